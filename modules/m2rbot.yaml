@@ -1,0 +1,55 @@
+# M²rBot module (Wang, Zhang, Ge 2015), as m2r models it. docs/module-model.md explains every number.
+# Units: SI (m, kg, rad, N·m, s). Coordinates are in the module frame: origin at the centre of the joint
+# axis, which is also the centre of the cube. At alpha = 0 both frames coincide with the module frame.
+name: M2rBot
+edge: 0.1                      # l: cube edge = lattice pitch [m]
+frames:
+  - name: a                    # U_a, the inner frame: carries C0, the latch motor and the wheels
+    mass: 0.5                  # half of the paper's 1 kg module
+    com: [0, 0.025, 0]         # modelled as a uniform solid half cube, y in [0, l/2]
+    inertia:                   # about the COM: m/12 * (b^2 + c^2) for a 0.1 x 0.05 x 0.1 block
+      ixx: 5.208333333333334e-4
+      iyy: 8.333333333333335e-4
+      izz: 5.208333333333334e-4
+      ixy: 0
+      ixz: 0
+      iyz: 0
+    boxes:
+      - {name: body, center: [0, 0.025, 0], size: [0.08, 0.05, 0.1]}
+  - name: b                    # U_b, the outer frame: a U whose base carries C2, whose arms carry C1 and C3
+    mass: 0.5
+    com: [0, -0.025, 0]        # uniform solid half cube, y in [-l/2, 0]
+    inertia:
+      ixx: 5.208333333333334e-4
+      iyy: 8.333333333333335e-4
+      izz: 5.208333333333334e-4
+      ixy: 0
+      ixz: 0
+      iyz: 0
+    boxes:
+      - {name: base, center: [0, -0.045, 0], size: [0.08, 0.01, 0.1]}
+      - {name: arm_left, center: [-0.045, 0, 0], size: [0.01, 0.1, 0.1]}
+      - {name: arm_right, center: [0.045, 0, 0], size: [0.01, 0.1, 0.1]}
+joint:                         # U_b relative to U_a: rotation by alpha about `axis` through `point`
+  axis: [1, 0, 0]
+  point: [0, 0, 0]
+  lower: -1.5707963267948966   # -90 deg
+  upper: 1.5707963267948966    # +90 deg
+  effort: 1.5                  # 35YF geared stepper, rated torque [N·m]
+  velocity: 1.0                # speed limit [rad/s]
+# Faces: origin at the face centre, `normal` outward, `x_axis` the key direction in the face plane.
+# Docking C0 of module i onto face Ck of module j with orientation N puts j's face frame at
+# Rz(N * orientation_step) * Rx(pi) in i's C0 frame: faces back to back, then N quarter turns about C0's
+# normal. With these frames that reproduces Table 1 (T = Transy(l) I_k O_k^N) literally.
+faces:
+  - {name: C0, frame: a, role: active,  origin: [0, 0.05, 0],  normal: [0, 1, 0],  x_axis: [1, 0, 0]}
+  - {name: C1, frame: b, role: passive, origin: [-0.05, 0, 0], normal: [-1, 0, 0], x_axis: [0, -1, 0], orientations: [0, 1, 2, 3]}
+  - {name: C2, frame: b, role: passive, origin: [0, -0.05, 0], normal: [0, -1, 0], x_axis: [1, 0, 0],  orientations: [0, 1, 2, 3]}
+  - {name: C3, frame: b, role: passive, origin: [0.05, 0, 0],  normal: [1, 0, 0],  x_axis: [0, 1, 0],  orientations: [0, 1, 2, 3]}
+orientation_step: 1.5707963267948966   # rad per N, about the active face's outward normal
+collision_margin: 0.0005       # boxes shrink by this on every side in the collision check [m]
+wheels:                        # differential drive under U_a; forward is +y, towards C0
+  frame: a
+  radius: 0.02
+  track: 0.07
+  max_speed: 0.15

@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# Installs every Debian package m2r needs to build, test and benchmark. Idempotent; run as root.
+# Only what is missing is installed, so a second run costs a few seconds.
+set -euo pipefail
+
+PACKAGES=(
+  build-essential cmake ninja-build ccache pkg-config
+  # the library's own dependencies
+  libeigen3-dev libboost-graph-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
+  libfcl-dev libccd-dev libtbb-dev libopenmpi-dev openmpi-bin libompl-dev
+  # tests and benchmarks: independent oracles and peers (never linked into the library)
+  libgtest-dev libgmock-dev libbenchmark-dev
+  liburdfdom-dev liborocos-kdl-dev libkdl-parser-dev libmujoco-dev
+  libdart-dev libdart-utils-urdf-dev
+  # renders reports in tests
+  chromium
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if ((${#missing[@]})); then
+  if [[ $(id -u) -ne 0 ]]; then
+    echo "setup-deps: missing packages: ${missing[*]}; run this script as root" >&2
+    exit 2
+  fi
+  echo "setup-deps: installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}"
+else
+  echo "setup-deps: all ${#PACKAGES[@]} packages present"
+fi

@@ -1,0 +1,65 @@
+#pragma once
+// An assembly: modules and the docks between them (docs/assembly-format.md).
+//
+// An Assembly that leaves loadAssembly()/finalizeAssembly() is valid: ids unique, docks legal, the graph
+// connected, every module in its own lattice cell, every loop closed. Code inside m2r relies on that.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "m2r/topology/module_spec.hpp"
+
+namespace m2r {
+
+/// C0 of module `active` docked onto passive face `face` of module `passive` with orientation N.
+struct Connection {
+  int active = -1;
+  int passive = -1;
+  int face = -1;         ///< face index in the module spec
+  int orientation = 0;   ///< N
+  int line = 0;          ///< line in the source file (1-based), 0 when built in code
+};
+
+struct Assembly {
+  std::string name;
+  std::string source;                          ///< file it came from, "" when built in code
+  std::shared_ptr<const ModuleSpec> spec;      ///< the module type (one type for every module)
+  std::vector<std::string> ids;                ///< module ids; joint vectors follow this order
+  int base = 0;                                ///< module whose frame 0 (U_a) is fixed to the world
+  Eigen::Isometry3d T_world_base = Eigen::Isometry3d::Identity();  ///< pose of the base's frame 0
+  std::vector<Connection> connections;
+
+  // Derived by finalizeAssembly():
+  std::vector<int> tree_connections;           ///< the depth-first spanning tree from the base, in visit order
+  std::vector<int> loop_connections;           ///< docks that close a loop (empty for a tree)
+  std::vector<Eigen::Isometry3d> T_base_module0;  ///< each module frame in the base's frame at alpha = 0
+  std::vector<Eigen::Vector3i> cells;          ///< lattice cell of each module (units of edge, base frame)
+
+  int size() const { return static_cast<int>(ids.size()); }
+  bool isTree() const { return loop_connections.empty(); }
+  /// Index of the module with this id, or -1.
+  int indexOf(const std::string& id) const;
+  /// "C0 of m2 onto C2 of m1 (N=0)" for messages.
+  std::string describe(const Connection& c) const;
+};
+
+struct AssemblyLoadOptions {
+  /// Module type to use when the file names none (nullptr: the built-in M²rBot).
+  std::shared_ptr<const ModuleSpec> default_spec;
+};
+
+/// Reads and validates an assembly file (YAML; JSON is accepted as well). Throws InputError naming the
+/// file, the line and the offending value.
+Assembly loadAssembly(const std::string& path, const AssemblyLoadOptions& options = {});
+/// Same, from text; `source` names it in messages and relative `module:` paths resolve against its folder.
+Assembly parseAssembly(const std::string& text, const std::string& source, const AssemblyLoadOptions& options = {});
+
+/// Validates an assembly built in code (ids, spec, base, pose and connections set) and fills the derived
+/// fields. Throws InputError on the first problem found.
+void finalizeAssembly(Assembly& assembly);
+
+/// The assembly in the file schema, as YAML (one document) or as one line of JSON.
+std::string assemblyToYaml(const Assembly& assembly);
+std::string assemblyToJson(const Assembly& assembly);
+
+}  // namespace m2r

@@ -1,0 +1,190 @@
+#include "m2r/topology/module_spec.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "yaml_reader.hpp"
+
+namespace m2r {
+
+extern const char* const kDefaultModuleYaml;  // generated from modules/m2rbot.yaml
+
+int ModuleSpec::faceIndex(const std::string& face_name) const {
+  for (size_t i = 0; i < faces.size(); ++i)
+    if (faces[i].name == face_name) return static_cast<int>(i);
+  return -1;
+}
+
+int ModuleSpec::activeFace() const {
+  for (size_t i = 0; i < faces.size(); ++i)
+    if (faces[i].role == FaceRole::Active) return static_cast<int>(i);
+  return -1;
+}
+
+namespace {
+
+Eigen::Matrix3d readInertia(const detail::YamlReader& r, const YAML::Node& n, const std::string& what) {
+  r.checkKeys(n, what, {"ixx", "iyy", "izz", "ixy", "ixz", "iyz"});
+  Eigen::Matrix3d J;
+  const double ixx = r.toDouble(r.require(n, "ixx", what), what + ".ixx");
+  const double iyy = r.toDouble(r.require(n, "iyy", what), what + ".iyy");
+  const double izz = r.toDouble(r.require(n, "izz", what), what + ".izz");
+  const double ixy = r.toDouble(r.require(n, "ixy", what), what + ".ixy");
+  const double ixz = r.toDouble(r.require(n, "ixz", what), what + ".ixz");
+  const double iyz = r.toDouble(r.require(n, "iyz", what), what + ".iyz");
+  J << ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz;
+  // A physical inertia is positive definite and satisfies the triangle inequalities of its eigenvalues.
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(J);
+  const Eigen::Vector3d ev = es.eigenvalues();
+  if (ev.minCoeff() <= 0 || ev(0) + ev(1) < ev(2) * (1 - 1e-12) || ev(0) + ev(2) < ev(1) * (1 - 1e-12) ||
+      ev(1) + ev(2) < ev(0) * (1 - 1e-12)) {
+    std::ostringstream os;
+    os << what << ": not a physical inertia (principal moments " << ev.transpose()
+       << " must be positive and satisfy the triangle inequality)";
+    r.fail(n, os.str());
+  }
+  return J;
+}
+
+int readFrameRef(const detail::YamlReader& r, const YAML::Node& n, const std::string& what,
+                 const ModuleSpec& spec) {
+  const std::string name = r.toString(n, what);
+  for (int i = 0; i < 2; ++i)
+    if (spec.frames[static_cast<size_t>(i)].name == name) return i;
+  r.fail(n, what + ": unknown frame '" + name + "' (expected '" + spec.frames[0].name + "' or '" +
+                spec.frames[1].name + "')");
+}
+
+}  // namespace
+
+ModuleSpec parseModuleSpec(const std::string& text, const std::string& source) {
+  const detail::YamlReader r(source);
+  const YAML::Node root = r.parse(text);
+  r.checkKeys(root, "module",
+              {"name", "edge", "frames", "joint", "faces", "orientation_step", "collision_margin", "wheels"});
+  ModuleSpec spec;
+  spec.source = source;
+  spec.name = r.toString(r.require(root, "name", "module"), "name");
+  spec.edge = r.positive(r.require(root, "edge", "module"), "edge");
+
+  const YAML::Node frames = r.require(root, "frames", "module");
+  if (!frames.IsSequence() || frames.size() != 2)
+    r.fail(frames, "frames: expected a list of exactly 2 frames (the joint's two sides), got " +
+                       detail::YamlReader::describe(frames) +
+                       (frames.IsSequence() ? " of " + std::to_string(frames.size()) : std::string()));
+  for (size_t i = 0; i < 2; ++i) {
+    const YAML::Node f = frames[i];
+    const std::string what = "frames[" + std::to_string(i) + "]";
+    r.checkKeys(f, what, {"name", "mass", "com", "inertia", "boxes"});
+    FrameSpec& fs = spec.frames[i];
+    fs.name = r.toString(r.require(f, "name", what), what + ".name");
+    fs.mass = r.positive(r.require(f, "mass", what), what + ".mass");
+    fs.com = r.toVec3(r.require(f, "com", what), what + ".com");
+    fs.inertia = readInertia(r, r.require(f, "inertia", what), what + ".inertia");
+    const YAML::Node boxes = r.require(f, "boxes", what);
+    if (!boxes.IsSequence()) r.fail(boxes, what + ".boxes: expected a list, got " + detail::YamlReader::describe(boxes));
+    for (size_t b = 0; b < boxes.size(); ++b) {
+      const std::string bw = what + ".boxes[" + std::to_string(b) + "]";
+      r.checkKeys(boxes[b], bw, {"name", "center", "size"});
+      Box box;
+      box.name = r.toString(r.require(boxes[b], "name", bw), bw + ".name");
+      box.center = r.toVec3(r.require(boxes[b], "center", bw), bw + ".center");
+      box.size = r.toVec3(r.require(boxes[b], "size", bw), bw + ".size");
+      if (box.size.minCoeff() <= 0) r.fail(boxes[b]["size"], bw + ".size: every edge must be positive");
+      fs.boxes.push_back(box);
+    }
+  }
+  if (spec.frames[0].name == spec.frames[1].name)
+    r.fail(frames[1], "frames[1].name: duplicate frame name '" + spec.frames[1].name + "'");
+
+  const YAML::Node j = r.require(root, "joint", "module");
+  r.checkKeys(j, "joint", {"axis", "point", "lower", "upper", "effort", "velocity"});
+  spec.joint.axis = r.toUnitVec3(r.require(j, "axis", "joint"), "joint.axis");
+  spec.joint.point = r.toVec3(r.require(j, "point", "joint"), "joint.point");
+  spec.joint.lower = r.toDouble(r.require(j, "lower", "joint"), "joint.lower");
+  spec.joint.upper = r.toDouble(r.require(j, "upper", "joint"), "joint.upper");
+  if (!(spec.joint.lower < spec.joint.upper))
+    r.fail(j["upper"], "joint: expected lower < upper, got lower " + std::to_string(spec.joint.lower) +
+                           " and upper " + std::to_string(spec.joint.upper));
+  spec.joint.effort = r.positive(r.require(j, "effort", "joint"), "joint.effort");
+  spec.joint.velocity = r.positive(r.require(j, "velocity", "joint"), "joint.velocity");
+
+  const YAML::Node faces = r.require(root, "faces", "module");
+  if (!faces.IsSequence() || faces.size() == 0)
+    r.fail(faces, "faces: expected a non-empty list, got " + detail::YamlReader::describe(faces));
+  std::set<std::string> face_names;
+  int active = 0;
+  for (size_t i = 0; i < faces.size(); ++i) {
+    const YAML::Node f = faces[i];
+    const std::string what = "faces[" + std::to_string(i) + "]";
+    r.checkKeys(f, what, {"name", "frame", "role", "origin", "normal", "x_axis", "orientations"});
+    FaceSpec fs;
+    fs.name = r.toString(r.require(f, "name", what), what + ".name");
+    if (!face_names.insert(fs.name).second) r.fail(f["name"], what + ".name: duplicate face '" + fs.name + "'");
+    fs.frame = readFrameRef(r, r.require(f, "frame", what), what + ".frame", spec);
+    const std::string role = r.toString(r.require(f, "role", what), what + ".role");
+    if (role == "active") {
+      fs.role = FaceRole::Active;
+      ++active;
+    } else if (role == "passive") {
+      fs.role = FaceRole::Passive;
+    } else {
+      r.fail(f["role"], what + ".role: expected 'active' or 'passive', got '" + role + "'");
+    }
+    const Eigen::Vector3d origin = r.toVec3(r.require(f, "origin", what), what + ".origin");
+    const Eigen::Vector3d z = r.toUnitVec3(r.require(f, "normal", what), what + ".normal");
+    const Eigen::Vector3d x = r.toUnitVec3(r.require(f, "x_axis", what), what + ".x_axis");
+    if (std::abs(x.dot(z)) > 1e-9) r.fail(f["x_axis"], what + ".x_axis: must be perpendicular to the normal");
+    fs.T_frame_face.linear().col(0) = x;
+    fs.T_frame_face.linear().col(1) = z.cross(x);
+    fs.T_frame_face.linear().col(2) = z;
+    fs.T_frame_face.translation() = origin;
+    if (fs.role == FaceRole::Passive) {
+      const YAML::Node o = r.require(f, "orientations", what);
+      if (!o.IsSequence() || o.size() == 0)
+        r.fail(o, what + ".orientations: expected a non-empty list of integers, got " + detail::YamlReader::describe(o));
+      for (size_t k = 0; k < o.size(); ++k) {
+        const long n = r.toInt(o[k], what + ".orientations[" + std::to_string(k) + "]");
+        if (n < 0) r.fail(o[k], what + ".orientations: expected integers >= 0");
+        fs.orientations.push_back(static_cast<int>(n));
+      }
+    } else if (f["orientations"].IsDefined()) {
+      r.fail(f["orientations"], what + ".orientations: only passive faces list orientations");
+    }
+    spec.faces.push_back(fs);
+  }
+  if (active != 1) r.fail(faces, "faces: expected exactly one active face, got " + std::to_string(active));
+
+  spec.orientation_step = r.toDouble(r.require(root, "orientation_step", "module"), "orientation_step");
+  spec.collision_margin = r.nonNegative(r.require(root, "collision_margin", "module"), "collision_margin");
+
+  const YAML::Node w = r.require(root, "wheels", "module");
+  r.checkKeys(w, "wheels", {"frame", "radius", "track", "max_speed"});
+  spec.wheels.frame = readFrameRef(r, r.require(w, "frame", "wheels"), "wheels.frame", spec);
+  spec.wheels.radius = r.positive(r.require(w, "radius", "wheels"), "wheels.radius");
+  spec.wheels.track = r.positive(r.require(w, "track", "wheels"), "wheels.track");
+  spec.wheels.max_speed = r.positive(r.require(w, "max_speed", "wheels"), "wheels.max_speed");
+  return spec;
+}
+
+ModuleSpec loadModuleSpec(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, 0, "cannot read the module file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parseModuleSpec(ss.str(), path);
+}
+
+const std::string& defaultModuleYaml() {
+  static const std::string text(kDefaultModuleYaml);
+  return text;
+}
+
+const ModuleSpec& defaultModuleSpec() {
+  static const ModuleSpec spec = parseModuleSpec(defaultModuleYaml(), "<builtin m2rbot.yaml>");
+  return spec;
+}
+
+}  // namespace m2r
