@@ -1,1 +1,4 @@
 include(GoogleTest)
+find_package(GTest REQUIRED)
+add_subdirectory(topology)
+add_subdirectory(dynamics)

@@ -127,7 +127,9 @@ ModuleSpec parseModuleSpec(const std::string& text, const std::string& source) {
     const std::string role = r.toString(r.require(f, "role", what), what + ".role");
     if (role == "active") {
       fs.role = FaceRole::Active;
-      ++active;
+      if (++active > 1)
+        r.fail(f["role"], what + ".role: expected exactly one active face, got 2 ('" +
+                              spec.faces[static_cast<size_t>(spec.activeFace())].name + "' and '" + fs.name + "')");
     } else if (role == "passive") {
       fs.role = FaceRole::Passive;
     } else {

@@ -1,0 +1,5 @@
+name: c0-used-twice
+modules: [m1, m2, m3]
+connections:
+  - {active: m2, passive: m1, face: C2, orientation: 0}
+  - {active: m2, passive: m3, face: C2, orientation: 0}

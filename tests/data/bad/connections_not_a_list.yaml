@@ -1,0 +1,3 @@
+name: connections-scalar
+modules: [m1, m2]
+connections: m2-m1

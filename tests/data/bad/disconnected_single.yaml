@@ -1,0 +1,2 @@
+name: disconnected-no-connections
+modules: [m1, m2]

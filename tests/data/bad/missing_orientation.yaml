@@ -1,0 +1,6 @@
+name: missing-orientation
+modules: [m1, m2]
+connections:
+  - active: m2
+    passive: m1
+    face: C2

@@ -1,0 +1,2 @@
+name: modules-scalar
+modules: m1

@@ -1,0 +1,4 @@
+name: orientation-minus-1
+modules: [m1, m2]
+connections:
+  - {active: m2, passive: m1, face: C3, orientation: -1}

@@ -1,0 +1,4 @@
+name: orientation-x
+modules: [m1, m2]
+connections:
+  - {active: m2, passive: m1, face: C2, orientation: x}

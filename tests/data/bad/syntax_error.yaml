@@ -1,0 +1,6 @@
+name: syntax-error
+modules: [m1, m2]
+connections:
+  - {active: m2, passive: m1, face: C2, orientation: 0}
+  - {active: m1, passive: m2, face: C1, orientation: 0
+base: m1

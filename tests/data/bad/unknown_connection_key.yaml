@@ -1,0 +1,4 @@
+name: typo-in-a-connection
+modules: [m1, m2]
+connections:
+  - {active: m2, passive: m1, face: C2, orientaton: 0}

@@ -1,0 +1,5 @@
+name: unknown-module
+modules: [m1, m2, m3]
+connections:
+  - {active: m2, passive: m1, face: C2, orientation: 0}
+  - {active: m3, passive: m9, face: C2, orientation: 0}
