@@ -1,5 +1,16 @@
-# m2r::dynamics — the automatic model of any tree assembly. Links topology only.
-add_library(m2r_dynamics INTERFACE)
+# m2r::dynamics — the automatic model of any tree assembly (SUMMARY §5–§9). Links topology only.
+add_library(m2r_dynamics
+  src/model.cpp
+  src/data.cpp
+  src/rnea.cpp
+  src/crba.cpp
+  src/coriolis.cpp
+  src/aba.cpp
+  src/gravity.cpp
+  src/static_holding.cpp
+  src/energy.cpp
+  src/global_form.cpp)
 add_library(m2r::dynamics ALIAS m2r_dynamics)
-target_include_directories(m2r_dynamics INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(m2r_dynamics INTERFACE m2r::topology)
+target_include_directories(m2r_dynamics PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_link_libraries(m2r_dynamics PUBLIC m2r::topology)
