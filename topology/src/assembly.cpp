@@ -152,24 +152,29 @@ void checkLattice(Assembly& a) {
   const double l = a.spec->edge;
   a.cells.resize(a.ids.size());
   std::map<std::tuple<int, int, int>, int> occupied;
-  for (size_t i = 0; i < a.ids.size(); ++i) {
+  // Modules in the order the traversal placed them (the base, then one per tree dock), so that a clash
+  // is reported at the dock that moved the second module into the cell.
+  std::vector<std::pair<int, int>> order{{a.base, 0}};  // (module, line of the dock that placed it)
+  std::vector<bool> placed(a.ids.size(), false);
+  placed[a.base] = true;
+  for (int k : a.tree_connections) {
+    const Connection& c = a.connections[k];
+    const int m = placed[c.active] ? c.passive : c.active;
+    placed[m] = true;
+    order.emplace_back(m, c.line);
+  }
+  for (const auto& [i, line] : order) {
     const Eigen::Vector3d p = a.T_base_module0[i].translation() / l;
     const Eigen::Vector3i cell(static_cast<int>(std::lround(p.x())), static_cast<int>(std::lround(p.y())),
                                static_cast<int>(std::lround(p.z())));
     a.cells[i] = cell;
     const auto key = std::make_tuple(cell.x(), cell.y(), cell.z());
     if (auto it = occupied.find(key); it != occupied.end()) {
-      // Report at the dock that placed the later module, where there is one.
-      int line = 0;
-      for (int k : a.tree_connections) {
-        const Connection& c = a.connections[k];
-        if (c.active == static_cast<int>(i) || c.passive == static_cast<int>(i)) line = c.line ? c.line : line;
-      }
       failAt(a, line, "modules '" + a.ids[it->second] + "' and '" + a.ids[i] + "' occupy the same lattice cell " +
                           vecToString(cell.cast<double>()) + " (in units of the edge " + std::to_string(l) +
                           " m, base frame)");
     }
-    occupied[key] = static_cast<int>(i);
+    occupied[key] = i;
   }
 }
 

@@ -54,8 +54,11 @@ class YamlReader {
   /// Rejects keys other than `allowed` (a typo must not be silently ignored).
   void checkKeys(const YAML::Node& map, const std::string& what, const std::vector<std::string>& allowed) const {
     if (!map.IsMap()) fail(map, what + ": expected a mapping, got " + describe(map));
+    std::set<std::string> seen;
     for (const auto& kv : map) {
       const std::string key = kv.first.Scalar();
+      // yaml-cpp keeps both entries of a repeated key but map[key] sees only the first: refuse it.
+      if (!seen.insert(key).second) fail(kv.first, what + ": duplicate key '" + key + "'");
       bool ok = false;
       for (const auto& a : allowed) ok = ok || a == key;
       if (!ok) {
@@ -120,7 +123,8 @@ class YamlReader {
 
   Eigen::Vector3d toVec3(const YAML::Node& n, const std::string& what) const {
     if (!n.IsSequence() || n.size() != 3)
-      fail(n, what + ": expected a list of 3 numbers [x, y, z], got " + describe(n));
+      fail(n, what + ": expected a list of 3 numbers [x, y, z], got " + describe(n) +
+                  (n.IsSequence() ? " of " + std::to_string(n.size()) : std::string()));
     return {toDouble(n[0], what + "[0]"), toDouble(n[1], what + "[1]"), toDouble(n[2], what + "[2]")};
   }
 
