@@ -15,6 +15,9 @@ add_library(m2r_topology
   src/export_urdf.cpp
   src/export_mjcf.cpp
   src/random_assembly.cpp
+  src/symmetry.cpp
+  src/canonical.cpp
+  src/enumeration.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/default_module.cpp)
 add_library(m2r::topology ALIAS m2r_topology)
 target_include_directories(m2r_topology PUBLIC

@@ -1,1 +1,29 @@
-int main() { return 0; }
+// m2r: the command-line tool. Exit codes: 0 success, 2 bad input (files, flags, values), 1 internal error.
+#include <iostream>
+
+#include "cli_common.hpp"
+#include "m2r/topology/errors.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"m2r: models, checks and plans mobile modular self-reconfigurable robots (M2rBot kind)"};
+  app.require_subcommand(1, 1);
+  app.set_version_flag("--version", "m2r 0.1.0");
+  int exit_code = 0;
+  m2r::cli::addValidateCommand(app, exit_code);
+  m2r::cli::addKinematicsCommand(app, exit_code);
+  m2r::cli::addExportCommand(app, exit_code);
+  m2r::cli::addDrawCommand(app, exit_code);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);  // prints help / the parse error
+    return code == 0 ? 0 : 2;
+  } catch (const m2r::InputError& e) {
+    std::cerr << "m2r: error: " << e.what() << std::endl;
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "m2r: internal error: " << e.what() << std::endl;
+    return 1;
+  }
+  return exit_code;
+}

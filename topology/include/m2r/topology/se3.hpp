@@ -7,6 +7,8 @@
 //  * Ad_T maps a twist expressed in frame b to frame a when T = T_a_b:
 //      Ad_T = [[R, p^ R], [0, R]].
 //  * ad_V is the Lie bracket on twists: ad_V = [[w^, v^], [0, w^]], ad*_V = ad_V^T.
+#include <cmath>
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -65,6 +67,11 @@ inline Eigen::Isometry3d poseFromXyzRpy(const Eigen::Vector3d& xyz, const Eigen:
                 Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
                 Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
                    .toRotationMatrix();
+  // Quarter turns given as 1.5707963267948966 should give exact zeros, not 6e-17, so that lattice
+  // positions read and compare exactly.
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c)
+      if (std::abs(T.linear()(r, c)) < 1e-15) T.linear()(r, c) = 0.0;
   T.translation() = xyz;
   return T;
 }

@@ -1,0 +1,66 @@
+// m2r kinematics FILE [--q a1,...] --json: poses of every module frame, link-body COMs, self-collision.
+#include <iostream>
+
+#include "cli_common.hpp"
+#include "m2r/topology/collision.hpp"
+#include "m2r/topology/errors.hpp"
+
+namespace m2r::cli {
+
+void addKinematicsCommand(CLI::App& app, int& exit_code) {
+  auto* sub = app.add_subcommand("kinematics", "Forward kinematics and self-collision at a joint vector");
+  auto args = std::make_shared<AssemblyArgs>();
+  auto q_text = std::make_shared<std::string>();
+  auto json = std::make_shared<bool>(false);
+  addAssemblyArgs(sub, *args);
+  sub->add_option("--q", *q_text, "Motor angles alpha [rad], one per module in file order (default: zeros)");
+  sub->add_flag("--json", *json, "Print JSON (the only output format; kept for symmetry with other commands)");
+  sub->callback([args, q_text, &exit_code] {
+    const Assembly a = loadAssemblyArg(*args);
+    const KinematicTree tree = buildKinematicTree(a);
+    Eigen::VectorXd q = Eigen::VectorXd::Zero(a.size());
+    if (!q_text->empty()) q = parseVector(*q_text, "--q", a.size());
+    const JointSpec& joint = a.spec->joint;
+    for (int i = 0; i < a.size(); ++i)
+      if (q[i] < joint.lower - 1e-12 || q[i] > joint.upper + 1e-12)
+        throw InputError("--q: angle " + std::to_string(q[i]) + " of module '" + a.ids[i] + "' is outside the joint limits [" +
+                         std::to_string(joint.lower) + ", " + std::to_string(joint.upper) + "] rad");
+    KinematicsData data(tree);
+    forwardKinematics(tree, data, q);
+    CollisionChecker checker(tree);
+    const CollisionResult col = checker.check(data);
+
+    Json j;
+    j["modules"] = Json::array();
+    for (int i = 0; i < a.size(); ++i)
+      j["modules"].push_back({{"id", a.ids[i]}, {"T_world_a", poseJson(data.T_world_frame[i][0])},
+                              {"T_world_b", poseJson(data.T_world_frame[i][1])}});
+    j["bodies"] = Json::array();
+    for (int k = 0; k < tree.numBodies(); ++k) {
+      const LinkBody& b = tree.bodies[k];
+      Json frames = Json::array();
+      for (const FrameRef& f : b.frames) frames.push_back(tree.frameName(f));
+      const Eigen::Vector3d c = data.p_world_com[k];
+      j["bodies"].push_back({{"frames", frames}, {"mass", b.mass}, {"com", {c.x(), c.y(), c.z()}}});
+    }
+    j["collision"] = col.collision;
+    Json pairs = Json::array();
+    for (const CollisionPair& p : col.pairs)
+      pairs.push_back({tree.frameName(p.frame_a) + "." + a.spec->frames[p.frame_a.frame].boxes[p.box_a].name,
+                       tree.frameName(p.frame_b) + "." + a.spec->frames[p.frame_b.frame].boxes[p.box_b].name});
+    j["collision_pairs"] = pairs;
+    if (!a.isTree()) {
+      Json loops = Json::array();
+      const auto errs = loopClosureErrors(tree, data);
+      for (size_t l = 0; l < errs.size(); ++l)
+        loops.push_back({{"dock", a.describe(a.connections[tree.loops[l].connection])},
+                         {"position_error", errs[l].first},
+                         {"rotation_error", errs[l].second}});
+      j["loops"] = loops;
+    }
+    printJson(j);
+    exit_code = 0;
+  });
+}
+
+}  // namespace m2r::cli

@@ -1,0 +1,16 @@
+# m2r::report — pictures and pages: isometric SVG drawings of assemblies, SVG line plots and histograms,
+# self-contained HTML reports. Returns strings; only the m2r executable writes files. Apps layer: may link
+# anything below apps (topology now; dynamics, planner, swarm when a picture needs them).
+add_library(m2r_report
+  src/svg_common.cpp
+  src/svg_canvas.cpp
+  src/scene_projection.cpp
+  src/painter_order.cpp
+  src/svg_assembly.cpp
+  src/plot_ticks.cpp
+  src/svg_plot.cpp
+  src/html_report.cpp)
+add_library(m2r::report ALIAS m2r_report)
+target_include_directories(m2r_report PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_link_libraries(m2r_report PUBLIC m2r::topology)

@@ -1,0 +1,36 @@
+#pragma once
+// Small pieces shared by every SVG and HTML writer of m2r::report: colours, escaping, number formatting.
+#include <string>
+#include <string_view>
+
+namespace m2r::report {
+
+/// An sRGB colour, each channel in [0, 1].
+struct Rgb {
+  double r = 0, g = 0, b = 0;
+  /// "#rrggbb" (channels clamped to [0, 1] and rounded).
+  std::string hex() const;
+  /// Every channel multiplied by `factor` (darker below 1), clamped.
+  Rgb scaled(double factor) const;
+  /// (1 - t) * this + t * other.
+  Rgb mixed(const Rgb& other, double t) const;
+  /// Parses "#rrggbb"; throws std::invalid_argument on anything else.
+  static Rgb fromHex(std::string_view hex);
+};
+
+/// Colour number `i` (i >= 0) of a palette of well-separated hues: the first nine are Tableau's (without
+/// its grey, which reads as the floor), later ones step round the hue circle by the golden angle.
+Rgb paletteColor(int i);
+
+/// Escapes & < > " ' for XML/HTML text and attribute values.
+std::string escapeXml(std::string_view text);
+
+/// `v` with at most `decimals` decimals, trailing zeros and a trailing point removed, "-0" printed as "0".
+/// Non-finite values print as "nan", "inf", "-inf".
+std::string formatNumber(double v, int decimals = 2);
+
+/// Rough width in px of `text` in a sans-serif font of size `font_px` (0.58 em per character; used to
+/// leave room for labels when fitting a viewBox, not for typesetting).
+double estimateTextWidth(std::string_view text, double font_px);
+
+}  // namespace m2r::report

@@ -1,0 +1,176 @@
+#pragma once
+// Enumeration of every assembly n identical modules can form (docs/enumeration.md).
+//
+// Levels, each a subset of the one before:
+//   descriptions    rooted plane trees: the module with a free active face is the root, every other module
+//                   docks its active face onto a passive face of its parent with an allowed orientation;
+//   collision_free  descriptions whose modules, at zero joint angles, sit in distinct lattice cells and pass
+//                   the FCL self-collision check;
+//   non_isomorphic  one representative (canonical.hpp) per physically distinct robot;
+//   feasible        non-isomorphic trees that can be held statically at zero joint angles, with one module's
+//                   U_a fixed upright on the floor, no module below the floor and only the base touching it
+//                   (the "cantilever" load case), every joint within its motor rating, for the best base.
+// and rings: non-isomorphic single-loop assemblies (n docks) that close at zero joint angles.
+//
+// The search grows descriptions one module at a time in preorder, keeps occupied lattice cells in a fixed
+// grid and prunes a branch as soon as a module lands in an occupied cell (branches that collide are still
+// counted as descriptions, in closed form). Representatives are generated in an orderly way: a dock whose
+// orientation is not the smallest its child's symmetries can give is never grown further (a representative
+// never has one), and each finished tree is kept only if its code is the canonical code, so no set of seen
+// robots is ever stored. The search is cut into shards (the subtrees below the states where the k-th
+// module is placed) that run independently on any thread or process, in a fixed order.
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "m2r/topology/canonical.hpp"
+#include "m2r/topology/kinematic_tree.hpp"
+
+namespace m2r {
+
+enum class EnumerationLevel { Descriptions = 0, CollisionFree = 1, NonIsomorphic = 2, Feasible = 3 };
+/// "descriptions", "collision_free", "non_isomorphic", "feasible".
+const char* levelName(EnumerationLevel level);
+/// Inverse of levelName(); throws InputError naming the value and the choices.
+EnumerationLevel parseLevel(const std::string& name);
+
+/// Static gravity torques of a tree assembly at zero joint angles: one per module in assembly order, N·m,
+/// written into `tau` (resized by the callee). The tree's base is fixed to the world at
+/// assembly.T_world_base, gravity 9.81 m/s² along world -z. Called from several threads at once: it must be
+/// thread-safe. The enumeration takes it from above (m2r::dynamics, wired in by the apps layer) so that
+/// topology does not link dynamics.
+using StaticTorqueFn = std::function<void(const KinematicTree& tree, Eigen::VectorXd& tau)>;
+
+/// The name of the only static load case so far (nothing but the base touches the floor).
+inline constexpr const char* kCantileverLoadCase = "cantilever";
+
+struct EnumerationRequest {
+  int modules = 1;
+  EnumerationLevel level = EnumerationLevel::Feasible;
+  /// Deliver every assembly of the final level (collision_free and above) in ShardResult::found.
+  bool list = false;
+  /// Required for level Feasible.
+  StaticTorqueFn static_torques;
+  /// Modules placed in a shard's starting state; 0 picks one from `modules`.
+  int shard_modules = 0;
+  /// Test switch: grow colliding branches module by module instead of counting them in closed form, and
+  /// take no shortcut at the last module (slow; the generator's reference).
+  bool explicit_descriptions = false;
+  /// Test switch: check every collision-free candidate with FCL even when the module's boxes provably
+  /// stay inside their own lattice cells.
+  bool always_fcl = false;
+};
+
+/// Counts per level; levels that were not computed stay 0 (EnumerationResult says which were).
+struct EnumerationCounts {
+  std::uint64_t descriptions = 0, collision_free = 0, non_isomorphic = 0, feasible = 0, rings = 0;
+  EnumerationCounts& operator+=(const EnumerationCounts& o);
+  bool operator==(const EnumerationCounts&) const = default;
+};
+
+/// A configuration worth remembering (best and worst static margins).
+struct NotableAssembly {
+  std::string slots;       ///< slotString() of the representative (docs/enumeration.md §1)
+  int base = -1;           ///< preorder index of the best base
+  int base_symmetry = 0;   ///< symmetry element the base is re-described by to stand upright
+  double margin = 0;       ///< 1 - max_i |tau_i| / rating at that base
+};
+
+/// Distributions for the report. Histograms map a value to a count.
+struct EnumerationStats {
+  std::map<int, std::uint64_t> dof;              ///< over non-isomorphic trees and rings: mobility at zero angles
+  std::map<int, std::uint64_t> branches;         ///< over feasible trees: modules with exactly one dock
+  std::map<int, std::uint64_t> depth;            ///< over feasible trees: docks from the best base to the farthest module
+  std::map<int, std::uint64_t> margin_percent;   ///< over feasible trees: floor(100 * margin) in steps of 5
+  std::optional<NotableAssembly> best, worst;    ///< largest and smallest margin (first found on ties)
+  void merge(const EnumerationStats& o);
+};
+
+/// One assembly of the final level.
+struct FoundAssembly {
+  enum class Kind { Tree, Ring } kind = Kind::Tree;
+  std::string slots;             ///< slotString() of the tree (for a ring: of the tree without its closing dock)
+  Assembly assembly;             ///< ids m1..mn in preorder; for feasible trees based at the best base, upright
+  double margin = 0;             ///< feasible trees: static margin at the best base
+};
+
+struct ShardResult {
+  EnumerationCounts counts;
+  EnumerationStats stats;
+  std::vector<FoundAssembly> found;   ///< in enumeration order (request.list)
+  std::uint64_t static_checks = 0;    ///< calls of the static-torque function
+};
+
+/// The search for one request, cut into shards. Built once; runShard() may be called from many threads.
+class Enumerator {
+ public:
+  /// Throws InputError for a bad request (modules < 1, or > 16; no static_torques for level Feasible) or a
+  /// module that is not a lattice module.
+  Enumerator(std::shared_ptr<const ModuleSpec> spec, EnumerationRequest request);
+  ~Enumerator();
+  Enumerator(const Enumerator&) = delete;
+  Enumerator& operator=(const Enumerator&) = delete;
+
+  const EnumerationRequest& request() const { return request_; }
+  const ModuleSpec& spec() const { return *spec_; }
+  const ModuleSymmetryGroup& symmetry() const { return group_; }
+  /// True when every collision box, shrunk by the collision margin, lies inside its module's own lattice
+  /// cell at zero angles for every dock, so that distinct cells already mean no FCL collision.
+  bool boxesInsideCells() const { return boxes_inside_cells_; }
+
+  /// Number of shards; shard ids are 0..numShards()-1 in enumeration order.
+  int numShards() const { return static_cast<int>(shards_.size()); }
+  /// What the search found while cutting itself into shards (small cases finish here). Count it once.
+  const ShardResult& prelude() const { return prelude_; }
+  /// Runs one shard. Thread-safe (each call uses its own workspace). `stop` (may be null) is polled; when
+  /// it becomes true the shard is abandoned and std::nullopt returned.
+  std::optional<ShardResult> runShard(int shard, const std::atomic<bool>* stop = nullptr) const;
+  /// Stable fingerprint of the shard plan (module file, request, shard count) for checkpoints.
+  std::string planFingerprint() const;
+
+  struct Impl;
+
+ private:
+  std::shared_ptr<const ModuleSpec> spec_;
+  EnumerationRequest request_;
+  ModuleSymmetryGroup group_;
+  bool boxes_inside_cells_ = false;
+  std::vector<std::vector<std::int8_t>> shards_;   // decision paths
+  ShardResult prelude_;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Callbacks of runEnumeration(). All are called with a lock held (never concurrently).
+struct EnumerationCallbacks {
+  /// A shard finished (any order). Its result is also merged into the returned total.
+  std::function<void(int shard, const ShardResult& result)> on_shard_done;
+  /// Progress: shards finished so far (including skipped ones) out of `total`.
+  std::function<void(int done, int total)> on_progress;
+};
+
+struct RunOptions {
+  int threads = 0;                        ///< worker threads; 0: every core
+  bool keep_found = true;                 ///< keep found assemblies in the merged result (else only callbacks see them)
+  const std::atomic<bool>* stop = nullptr;  ///< polled; when true, running shards are abandoned
+};
+
+/// Runs the shards listed in `shards` (all when empty) on several threads. Returns the merged result of the
+/// shards that finished, in shard order (the prelude is not included), so found assemblies come in
+/// enumeration order whatever the thread count.
+ShardResult runEnumeration(const Enumerator& enumerator, const std::vector<int>& shards, const RunOptions& options,
+                           const EnumerationCallbacks& callbacks = {});
+
+/// Merges shard results in the given order (deterministic).
+ShardResult mergeResults(const std::vector<const ShardResult*>& parts);
+
+/// The closed form of the number of tree descriptions of n modules with `p` passive faces and `a`
+/// orientations on each: the number of p-ary plane trees, C(pn, n)/((p-1)n+1), times a^(n-1). For M²rBot
+/// (p = 3, a = 4): C(3n, n)/(2n+1)·4^(n-1).
+std::uint64_t closedFormDescriptions(int n, int p = 3, int a = 4);
+
+}  // namespace m2r
