@@ -2,3 +2,9 @@
 m2r_add_test(topology_docking_test SOURCES docking_test.cpp LIBS m2r::topology)
 m2r_add_test(topology_module_spec_test SOURCES module_spec_test.cpp LIBS m2r::topology)
 m2r_add_test(topology_assembly_test SOURCES assembly_test.cpp LIBS m2r::topology)
+m2r_add_test(topology_forward_kinematics_test SOURCES forward_kinematics_test.cpp LIBS m2r::topology)
+# Exporters, checked by independent readers (urdfdom, Orocos KDL, MuJoCo): test-only dependencies.
+include(${PROJECT_SOURCE_DIR}/cmake/M2rPeers.cmake)
+m2r_add_test(topology_export_urdf_test SOURCES export_urdf_test.cpp LIBS m2r::topology m2r_peer_kdl)
+m2r_add_test(topology_export_mjcf_test SOURCES export_mjcf_test.cpp LIBS m2r::topology m2r_peer_mujoco)
+m2r_add_test(topology_kinematic_tree_test SOURCES kinematic_tree_test.cpp LIBS m2r::topology)

@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# The README's main command: installs what is missing, builds (Release) into build/, then runs the main
+# job end to end on the paper's two-branch robot and writes everything under out/.
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$here"
+bash scripts/build.sh build -DM2R_BUILD_TESTS=OFF -DM2R_BUILD_BENCHMARKS=OFF
+m2r=build/bin/m2r
+robot=examples/assemblies/two-branch.yaml
+out=out/two-branch
+mkdir -p "$out"
+
+echo "== validate $robot"
+$m2r validate "$robot"
+echo "== kinematics at zero and at a sample joint vector"
+$m2r kinematics "$robot" --json > "$out/kinematics.json.tmp" && mv "$out/kinematics.json.tmp" "$out/kinematics.json"
+$m2r kinematics "$robot" --q 0.3,-0.2,0.4,0,0.2,-0.4 --json > "$out/kinematics-q.json.tmp" \
+  && mv "$out/kinematics-q.json.tmp" "$out/kinematics-q.json"
+echo "== export"
+$m2r export "$robot" --format urdf -o "$out/two-branch.urdf"
+$m2r export "$robot" --format mjcf -o "$out/two-branch.xml"
+if $m2r draw --help >/dev/null 2>&1; then
+  echo "== picture"
+  $m2r draw "$robot" --labels -o "$out/two-branch.svg"
+fi
+
+echo
+echo "Results for the two-branch robot are in $here/$out:"
+ls -1 "$out" | sed 's/^/  /'

@@ -1,0 +1,8 @@
+#!/usr/bin/env bash
+# The README's test command: installs what is missing, builds (Release) into build/ and runs the whole
+# test suite with CTest. Leaves the CLI at build/bin/m2r.
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$here"
+bash scripts/build.sh build
+ctest --test-dir build --output-on-failure -j "$(nproc)" --timeout 900
