@@ -59,7 +59,9 @@ TEST(ModuleSpec, DefaultIsThePapersModule) {
     EXPECT_LT((f.T_frame_face.linear().transpose() * f.T_frame_face.linear() - Eigen::Matrix3d::Identity()).norm(),
               1e-15);
     EXPECT_NEAR(f.T_frame_face.linear().determinant(), 1.0, 1e-15);
-    if (e.role == FaceRole::Passive) EXPECT_EQ(f.orientations, (std::vector<int>{0, 1, 2, 3}));
+    if (e.role == FaceRole::Passive) {
+      EXPECT_EQ(f.orientations, (std::vector<int>{0, 1, 2, 3}));
+    }
   }
   EXPECT_EQ(s.activeFace(), s.faceIndex("C0"));
   EXPECT_EQ(s.faceIndex("C7"), -1);

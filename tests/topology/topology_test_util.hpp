@@ -117,7 +117,9 @@ inline void expectInputError(const std::function<void()>& f, const std::string& 
   } catch (const InputError& e) {
     const std::string what = e.what();
     EXPECT_EQ(e.file(), file) << what;
-    if (line >= 0) EXPECT_EQ(e.line(), line) << what;
+    if (line >= 0) {
+      EXPECT_EQ(e.line(), line) << what;
+    }
     // what() leads with "FILE:LINE:" so a user sees where.
     std::string head = file.empty() ? std::string() : file + ":";
     if (line > 0) head += std::to_string(line) + ":";
