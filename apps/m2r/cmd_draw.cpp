@@ -79,7 +79,7 @@ std::string drawModule(const DrawArgs& d) {
     alpha = q[0];
   }
   report::AssemblyDrawOptions opt;
-  opt.pixels_per_metre = d.scale > 0 ? d.scale : 2200;
+  opt.pixels_per_metre = d.scale > 0 ? d.scale : 1500;
   opt.module_labels = false;
   opt.frame_labels = true;
   opt.face_labels = true;
@@ -156,7 +156,7 @@ void addDrawCommand(CLI::App& app, int& exit_code) {
   sub->add_option("--view", d->views,
                   "View direction x,y,z from the scene to the viewer (default 1,1,1, isometric); repeat for more "
                   "panels; write negative values as --view=-1,-1,1");
-  sub->add_option("--scale", d->scale, "Drawing scale [px per m] (default 1000; 2200 with --module-only)")
+  sub->add_option("--scale", d->scale, "Drawing scale [px per m] (default 1000; 1500 with --module-only)")
       ->check(CLI::PositiveNumber);
   sub->add_option("--title", d->title, "Title printed above the picture (default: the assembly's name)");
   sub->add_flag("--no-grid", d->no_grid, "No floor grid");

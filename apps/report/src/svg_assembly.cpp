@@ -199,7 +199,7 @@ void drawFrameAxes(const PanelContext& c, SvgCanvas& cv) {
         const std::string axis_name(1, static_cast<char>('x' + a));
         const bool shared = f == 0 && (T[1].linear().col(a) - e).norm() < 1e-9 && (T[1].translation() - o).norm() < 1e-9;
         std::string sub = spec.frames[static_cast<size_t>(f)].name;
-        if (shared) sub += "=" + spec.frames[1].name;
+        if (shared) sub += "," + spec.frames[1].name;
         V2 dir = c.px(tip) - c.px(o);
         dir = dir.norm() > 1e-9 ? dir.normalized() : V2(1, 0);
         const V2 at = c.px(tip) + dir * (font * 0.9) + V2(0, 0);
@@ -242,7 +242,7 @@ void drawJointAxes(const PanelContext& c, SvgCanvas& cv) {
     if (c.opt.axis_labels) {
       const V2 at = c.px(centre + 1.9 * r * u1);
       cv.text(at, "+α", font, "middle", "font-style=\"italic\" fill=\"#222\" stroke=\"#fff\" stroke-width=\"3\" paint-order=\"stroke\"");
-      const V2 end = c.px(p + reach * a);
+      const V2 end = c.px(p - reach * a);  // at the - end: the + end carries the frame's x label
       const V2 dir = (end - c.px(p)).norm() > 1e-9 ? (end - c.px(p)).normalized() : V2(1, 0);
       cv.text(end + dir * font * 1.6, "joint axis", font * 0.9, "middle",
               "fill=\"#222\" stroke=\"#fff\" stroke-width=\"3\" paint-order=\"stroke\"");
@@ -275,7 +275,7 @@ void drawFaceLabels(const PanelContext& c, SvgCanvas& cv, std::vector<V2>& taken
                              (active ? "" : " stroke-dasharray=\"4 2.5\""));
       // Key direction (face x): the side that orientation N = 0 lines up with the mating face's x.
       const V3 k0 = o + lift + half * x;
-      cv.polygon({c.px(k0 + 0.1 * c.edge * x), c.px(k0 + 0.06 * c.edge * y), c.px(k0 - 0.06 * c.edge * y)},
+      cv.polygon({c.px(k0 + 0.07 * c.edge * x), c.px(k0 + 0.04 * c.edge * y), c.px(k0 - 0.04 * c.edge * y)},
                  "fill=\"" + stroke + "\"");
       taken.push_back(c.px(o + lift));
       cv.text(c.px(o + lift), face.name, font, "middle",
@@ -294,7 +294,7 @@ bool labelSpot(const PanelContext& c, int m, int frames_mask, const std::vector<
   double best = 0;
   for (const SceneFace& f : c.scene.faces) {
     if (f.module != m || !((frames_mask >> f.frame) & 1)) continue;
-    int visible = 0;
+    std::vector<V3> free;
     V3 sum = V3::Zero();
     for (int i = 0; i < n; ++i)
       for (int j = 0; j < n; ++j) {
@@ -306,16 +306,22 @@ bool labelSpot(const PanelContext& c, int m, int frames_mask, const std::vector<
         bool near = false;
         for (const V2& t : taken) near = near || (q - t).norm() < keep_away_px;
         if (near) continue;
-        ++visible;
+        free.push_back(p);
         sum += p;
       }
+    const int visible = static_cast<int>(free.size());
     if (visible == 0) continue;
+    // The free sample nearest the middle of the free part (their mean may lie in a taken spot).
+    const V3 mean = sum / visible;
+    V3 spot = free.front();
+    for (const V3& p : free)
+      if ((p - mean).norm() < (spot - mean).norm()) spot = p;
     const V2 a = c.px(f.p_world[0]), b = c.px(f.p_world[1]), d = c.px(f.p_world[3]);
     const double area = std::abs((b - a).x() * (d - a).y() - (b - a).y() * (d - a).x());
     const double score = area * visible / (n * n);
     if (score > best) {
       best = score;
-      at = sum / visible;
+      at = spot;
     }
   }
   return best > 0;
