@@ -68,4 +68,9 @@ double relErr(const A& a, const B& b, double scale = 0.0) {
   return d / s;
 }
 
+/// Scale of a product A x without cancellation: ‖ |A| |x| ‖∞, the natural reference for its rounding error.
+inline double productScale(const Eigen::MatrixXd& A, const Eigen::VectorXd& x) {
+  return (A.cwiseAbs() * x.cwiseAbs()).maxCoeff();
+}
+
 }  // namespace m2r::dynamics::test
