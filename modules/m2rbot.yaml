@@ -28,8 +28,10 @@ frames:
       iyz: 0
     boxes:
       - {name: base, center: [0, -0.045, 0], size: [0.08, 0.01, 0.1]}
-      - {name: arm_left, center: [-0.045, 0, 0], size: [0.01, 0.1, 0.1]}
-      - {name: arm_right, center: [0.045, 0, 0], size: [0.01, 0.1, 0.1]}
+      # The arms turn in their own plane about the joint axis: 0.07 x 0.07 squares stay inside the
+      # module's cube (corner radius 0.0495 < l/2) at every angle, like the real frame's rounded arms.
+      - {name: arm_left, center: [-0.045, 0, 0], size: [0.01, 0.07, 0.07]}
+      - {name: arm_right, center: [0.045, 0, 0], size: [0.01, 0.07, 0.07]}
 joint:                         # U_b relative to U_a: rotation by alpha about `axis` through `point`
   axis: [1, 0, 0]
   point: [0, 0, 0]

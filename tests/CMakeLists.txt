@@ -1,4 +1,6 @@
 include(GoogleTest)
 find_package(GTest REQUIRED)
 add_subdirectory(topology)
+include(${CMAKE_CURRENT_SOURCE_DIR}/topology/CMakeLists_enum.cmake)
 add_subdirectory(dynamics)
+add_subdirectory(apps)
