@@ -171,8 +171,7 @@ void checkLattice(Assembly& a) {
     const auto key = std::make_tuple(cell.x(), cell.y(), cell.z());
     if (auto it = occupied.find(key); it != occupied.end()) {
       failAt(a, line, "modules '" + a.ids[it->second] + "' and '" + a.ids[i] + "' occupy the same lattice cell " +
-                          vecToString(cell.cast<double>()) + " (in units of the edge " + std::to_string(l) +
-                          " m, base frame)");
+                          vecToString(cell.cast<double>()) + " (in units of the edge l, base frame)");
     }
     occupied[key] = i;
   }
