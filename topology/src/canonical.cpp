@@ -1,6 +1,7 @@
 #include "m2r/topology/canonical.hpp"
 
 #include <algorithm>
+#include <cstring>
 #include <stdexcept>
 
 #include "m2r/topology/errors.hpp"
@@ -230,62 +231,96 @@ std::vector<LabelledDock> applySymmetries(const ModuleSymmetryGroup& group, cons
 CanonicalForm::CanonicalForm(const ModuleSpec& spec, const ModuleSymmetryGroup& group)
     : spec_(spec), group_(group), slot_face_(passiveFaces(spec)), face_slot_(faceSlots(spec)) {
   const size_t p = slot_face_.size();
-  inv_slot_.assign(static_cast<size_t>(group.order()), std::vector<int>(p, -1));
-  for (int h = 0; h < group.order(); ++h)
+  H_ = static_cast<size_t>(group.order());
+  inv_slot_.assign(H_, std::vector<int>(p, -1));
+  for (size_t h = 0; h < H_; ++h)
     for (size_t j = 0; j < p; ++j) {
       const int new_face = group.elements[h].face_map[static_cast<size_t>(slot_face_[j])];
       inv_slot_[h][static_cast<size_t>(face_slot_[new_face])] = static_cast<int>(j);
     }
-  root_codes_.resize(static_cast<size_t>(group.order()));
 }
 
 void CanonicalForm::computeRootCodes(const TreeDescription& t) {
-  const int n = t.size();
-  const int H = group_.order();
+  n_ = t.size();
   const size_t p = slot_face_.size();
-  children_.resize(static_cast<size_t>(n));
-  for (int i = 0; i < n; ++i) children_[i].assign(p, -1);
-  for (int i = 1; i < n; ++i) children_[t.parent[i]][face_slot_[t.dock[i].face]] = i;
-  if (static_cast<int>(codes_.size()) < n) codes_.resize(static_cast<size_t>(n));
-  for (int v = n - 1; v >= 0; --v) {
-    codes_[v].resize(static_cast<size_t>(H));
-    for (int h = 0; h < H; ++h) {
-      Code& out = codes_[v][h];
-      out.clear();
+  const size_t n = static_cast<size_t>(n_);
+  L_ = p * n;
+  codes_.resize(n * H_ * L_);
+  len_.assign(n, static_cast<int>(p));
+  children_.assign(n * p, -1);
+  for (int i = 1; i < n_; ++i) children_[static_cast<size_t>(t.parent[i]) * p + static_cast<size_t>(face_slot_[t.dock[i].face])] = i;
+  for (int i = n_ - 1; i >= 1; --i) len_[t.parent[i]] += len_[i];
+  for (int v = n_ - 1; v >= 0; --v) {
+    for (size_t h = 0; h < H_; ++h) {
+      std::uint8_t* out = code(v, static_cast<int>(h));
+      size_t pos = 0;
       for (size_t jn = 0; jn < p; ++jn) {
-        const int c = children_[v][static_cast<size_t>(inv_slot_[h][jn])];
+        const int c = children_[static_cast<size_t>(v) * p + static_cast<size_t>(inv_slot_[h][jn])];
         if (c < 0) {
-          out.push_back(0);
+          out[pos++] = 0;
           continue;
         }
-        bool have = false;
-        for (int hc = 0; hc < H; ++hc) {
-          cand_.clear();
-          cand_.push_back(static_cast<std::uint8_t>(1 + group_.act(hc, h, t.dock[c]).orientation));
-          cand_.insert(cand_.end(), codes_[c][hc].begin(), codes_[c][hc].end());
-          if (!have || cand_ < best_) {
-            best_.swap(cand_);
-            have = true;
+        const size_t lc = static_cast<size_t>(len_[c]);
+        int best = 0;
+        std::uint8_t best_byte = static_cast<std::uint8_t>(1 + group_.act(0, static_cast<int>(h), t.dock[c]).orientation);
+        for (size_t hc = 1; hc < H_; ++hc) {
+          const std::uint8_t b = static_cast<std::uint8_t>(1 + group_.act(static_cast<int>(hc), static_cast<int>(h), t.dock[c]).orientation);
+          if (b < best_byte || (b == best_byte && std::memcmp(code(c, static_cast<int>(hc)), code(c, best), lc) < 0)) {
+            best = static_cast<int>(hc);
+            best_byte = b;
           }
         }
-        out.insert(out.end(), best_.begin(), best_.end());
+        out[pos++] = best_byte;
+        std::memcpy(out + pos, code(c, best), lc);
+        pos += lc;
       }
     }
   }
-  for (int h = 0; h < H; ++h) root_codes_[h] = codes_[0][h];
+}
+
+Code CanonicalForm::rootCode(int h) const { return Code(code(0, h), code(0, h) + len_[0]); }
+
+void CanonicalForm::plainInto(const TreeDescription& t, Code& out) const {
+  // Uses children_ of the last computeRootCodes(t).
+  const size_t p = slot_face_.size();
+  out.clear();
+  std::vector<std::pair<int, size_t>> stack{{0, 0}};
+  stack.reserve(static_cast<size_t>(n_));
+  while (!stack.empty()) {
+    auto& [v, j] = stack.back();
+    if (j == p) {
+      stack.pop_back();
+      continue;
+    }
+    const int c = children_[static_cast<size_t>(v) * p + j++];
+    if (c < 0) {
+      out.push_back(0);
+    } else {
+      out.push_back(static_cast<std::uint8_t>(1 + t.dock[c].orientation));
+      stack.emplace_back(c, 0);
+    }
+  }
 }
 
 const Code& CanonicalForm::canonicalCode(const TreeDescription& tree) {
   computeRootCodes(tree);
-  size_t best = 0;
-  for (size_t h = 1; h < root_codes_.size(); ++h)
-    if (root_codes_[h] < root_codes_[best]) best = h;
-  return root_codes_[best];
+  const size_t L = static_cast<size_t>(len_[0]);
+  int best = 0;
+  for (size_t h = 1; h < H_; ++h)
+    if (std::memcmp(code(0, static_cast<int>(h)), code(0, best), L) < 0) best = static_cast<int>(h);
+  canonical_.assign(code(0, best), code(0, best) + L);
+  return canonical_;
 }
 
 bool CanonicalForm::isCanonical(const TreeDescription& tree) {
-  const Code& c = canonicalCode(tree);
-  return c == plainCode(spec_, tree);
+  computeRootCodes(tree);
+  const size_t L = static_cast<size_t>(len_[0]);
+  // The plain code is never below code(0, 0) (that is a minimum over choices that include the plain one),
+  // so the tree is canonical exactly when it equals code(0, 0) and no other root element does better.
+  for (size_t h = 1; h < H_; ++h)
+    if (std::memcmp(code(0, static_cast<int>(h)), code(0, 0), L) < 0) return false;
+  plainInto(tree, plain_);
+  return std::memcmp(plain_.data(), code(0, 0), L) == 0;
 }
 
 TreeDescription CanonicalForm::canonicalTree(const TreeDescription& tree) {

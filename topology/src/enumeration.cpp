@@ -1,6 +1,7 @@
 #include "m2r/topology/enumeration.hpp"
 
 #include <Eigen/LU>
+#include <cstring>
 #include <algorithm>
 #include <cmath>
 #include <mutex>
@@ -13,6 +14,9 @@
 #include "m2r/topology/errors.hpp"
 
 namespace m2r {
+
+// Exact counts of closed-form completions exceed 64 bits in intermediate products.
+__extension__ typedef unsigned __int128 u128;
 
 const char* levelName(EnumerationLevel level) {
   switch (level) {
@@ -53,7 +57,7 @@ void EnumerationStats::merge(const EnumerationStats& o) {
 std::uint64_t closedFormDescriptions(int n, int p, int a) {
   if (n < 1) return 0;
   // C(pn, n) / ((p-1)n + 1) exactly, in 128-bit arithmetic.
-  unsigned __int128 c = 1;
+  u128 c = 1;
   for (int i = 1; i <= n; ++i) c = c * static_cast<unsigned>(p * n - n + i) / static_cast<unsigned>(i);
   c /= static_cast<unsigned>((p - 1) * n + 1);
   for (int i = 1; i < n; ++i) c *= static_cast<unsigned>(a);
@@ -65,6 +69,9 @@ std::uint64_t closedFormDescriptions(int n, int p, int a) {
 
 namespace {
 constexpr int kMaxSlots = 8;
+// Largest disagreement between the static screen and the static torque function, relative to the motor
+// rating, that still counts as agreement (both compute the same sums in double precision).
+constexpr double kScreenTolerance = 1e-9;
 constexpr int kMaxOrient = 8;
 }  // namespace
 
@@ -85,7 +92,7 @@ struct Enumerator::Impl {
   std::vector<int> type_orients;
   // pow_[t][c][k]: coefficient of x^k in T_t(x)^c, the number of ways to grow k modules into c free slots of
   // type t (with everything below them).
-  std::vector<std::vector<std::vector<unsigned __int128>>> pow_;
+  std::vector<std::vector<std::vector<u128>>> pow_;
   Eigen::Vector3i up_of[24];                   // world-up direction (root frame) of a module of rotation r
 };
 
@@ -159,7 +166,7 @@ void buildTables(Impl& t, const ModuleSpec& spec, const ModuleSymmetryGroup& gro
       t.slot_type.push_back(static_cast<int>(it - t.type_orients.begin()));
     }
   }
-  using Poly = std::vector<unsigned __int128>;
+  using Poly = std::vector<u128>;
   const size_t D = static_cast<size_t>(n) + 1;
   auto mul = [&](const Poly& a, const Poly& b) {
     Poly c(D, 0);
@@ -198,10 +205,10 @@ void buildTables(Impl& t, const ModuleSpec& spec, const ModuleSymmetryGroup& gro
 std::uint64_t completions(const Impl& t, const int* type_count, int k) {
   const size_t types = t.type_orients.size();
   if (types == 1) return static_cast<std::uint64_t>(t.pow_[0][static_cast<size_t>(type_count[0])][static_cast<size_t>(k)]);
-  std::vector<unsigned __int128> acc = t.pow_[0][static_cast<size_t>(type_count[0])];
+  std::vector<u128> acc = t.pow_[0][static_cast<size_t>(type_count[0])];
   for (size_t ty = 1; ty < types; ++ty) {
     const auto& b = t.pow_[ty][static_cast<size_t>(type_count[ty])];
-    std::vector<unsigned __int128> c(acc.size(), 0);
+    std::vector<u128> c(acc.size(), 0);
     for (size_t i = 0; i < acc.size(); ++i)
       for (size_t j = 0; i + j < acc.size(); ++j) c[i + j] += acc[i] * b[j];
     acc = c;
@@ -245,6 +252,7 @@ class Search {
     type_count_.assign(t.type_orients.size() + 1, 0);
     need_fcl_ = req.always_fcl || !boxes_inside;
     level_ = req.level;
+    for (int i = 0; i < n_; ++i) ids_.push_back("m" + std::to_string(i + 1));
     reset();
   }
 
@@ -513,56 +521,196 @@ class Search {
     return static_cast<int>(lu.rank());
   }
 
+  // Mass and first moment (root frame, at zero angles) of every module's subtree and of the U_b side of
+  // every joint, for the static screen.
+  void computeMoments(const TreeDescription& t) {
+    const auto& rots = latticeRotations();
+    const double l = spec_->edge;
+    sub_m_.assign(static_cast<size_t>(n_), 0.0);
+    sub_h_.assign(static_cast<size_t>(n_), Eigen::Vector3d::Zero());
+    bs_m_.assign(static_cast<size_t>(n_), 0.0);
+    bs_h_.assign(static_cast<size_t>(n_), Eigen::Vector3d::Zero());
+    size_.assign(static_cast<size_t>(n_), 1);
+    axis_.resize(static_cast<size_t>(n_));
+    point_.resize(static_cast<size_t>(n_));
+    for (int j = 0; j < n_; ++j) {
+      const Mod& md = mods_[static_cast<size_t>(j)];
+      const Eigen::Matrix3d R = rots[md.rot].cast<double>();
+      const Eigen::Vector3d p = md.pos.cast<double>() * l;
+      const FrameSpec& fa = spec_->frames[0];
+      const FrameSpec& fb = spec_->frames[1];
+      bs_m_[j] = fb.mass;
+      bs_h_[j] = fb.mass * (p + R * fb.com);
+      sub_m_[j] = fa.mass;
+      sub_h_[j] = fa.mass * (p + R * fa.com);
+      axis_[j] = R * spec_->joint.axis;
+      point_[j] = p + R * spec_->joint.point;
+    }
+    // Children come after their parent in preorder: accumulate from the back.
+    for (int j = n_ - 1; j >= 0; --j) {
+      sub_m_[j] += bs_m_[j];
+      sub_h_[j] += bs_h_[j];
+      if (j > 0) {
+        const int pj = t.parent[j];
+        bs_m_[pj] += sub_m_[j];
+        bs_h_[pj] += sub_h_[j];
+        size_[pj] += size_[j];
+      }
+    }
+  }
+
+  // Screened static torques |tau| (N m, module order) with base b and world up `up` (root frame).
+  double screen(int b, const Eigen::Vector3d& up, Eigen::VectorXd& tau_abs) const {
+    const Eigen::Vector3d g = -9.81 * up;
+    tau_abs.resize(n_);
+    const double M = sub_m_[0];
+    const Eigen::Vector3d& H = sub_h_[0];
+    for (int m = 0; m < n_; ++m) {
+      // The far side of joint m is its U_b side unless the base sits there (strictly inside m's subtree).
+      const bool base_below = b > m && b < m + size_[static_cast<size_t>(m)];
+      const double ms = base_below ? M - bs_m_[m] : bs_m_[m];
+      const Eigen::Vector3d hs = base_below ? Eigen::Vector3d(H - bs_h_[m]) : bs_h_[m];
+      tau_abs[m] = std::abs(g.dot(axis_[m].cross(hs - ms * point_[m])));
+    }
+    return tau_abs.maxCoeff() / spec_->joint.effort;
+  }
+
+  // The assembly with base b re-described by symmetry h (so that its own frame stands upright), with
+  // the derived fields finalizeAssembly() would fill (same traversal), without its checks: the tree is
+  // known to be valid. enumeration_test checks it against finalizeAssembly().
+  Assembly baseAssembly(const TreeDescription& t, int b, int h) const {
+    Assembly a;
+    a.spec = spec_;
+    a.ids = ids_;
+    a.base = b;
+    a.T_world_base = upright();
+    a.name = "n" + std::to_string(n_);
+    for (int i = 1; i < n_; ++i) {
+      Connection c;
+      c.active = i;
+      c.passive = t.parent[i];
+      DockLabel d = t.dock[i];
+      if (h != 0 && i == b) d = group_.act(h, 0, d);
+      if (h != 0 && t.parent[i] == b) d = group_.act(0, h, d);
+      c.face = d.face;
+      c.orientation = d.orientation;
+      a.connections.push_back(c);
+    }
+    fillDerived(a, b, h);
+    return a;
+  }
+
+  void fillDerived(Assembly& a, int b, int h) const {
+    const auto& rots = latticeRotations();
+    const int n = a.size();
+    std::vector<std::vector<int>> incident(static_cast<size_t>(n));
+    for (size_t k = 0; k < a.connections.size(); ++k) {
+      incident[a.connections[k].active].push_back(static_cast<int>(k));
+      incident[a.connections[k].passive].push_back(static_cast<int>(k));
+    }
+    std::vector<bool> placed(static_cast<size_t>(n), false), used(a.connections.size(), false);
+    placed[b] = true;
+    std::vector<std::pair<int, size_t>> frames{{b, 0}};
+    while (!frames.empty()) {
+      auto& [m, next] = frames.back();
+      if (next >= incident[m].size()) {
+        frames.pop_back();
+        continue;
+      }
+      const int k = incident[m][next++];
+      if (used[k]) continue;
+      used[k] = true;
+      const Connection& c = a.connections[k];
+      const int other = c.active == m ? c.passive : c.active;
+      if (!placed[other]) {
+        placed[other] = true;
+        a.tree_connections.push_back(k);
+        frames.emplace_back(other, 0);
+      }
+    }
+    // Poses from the lattice: module j at rotation R_j, cell pos_j in the root frame; the base's frame is
+    // re-described by G_h.
+    const Mod& mb = mods_[static_cast<size_t>(b)];
+    const Eigen::Matrix3i Rb = rots[mb.rot] * rots[group_.elements[h].rotation];
+    a.T_base_module0.resize(static_cast<size_t>(n));
+    a.cells.resize(static_cast<size_t>(n));
+    for (int j = 0; j < n; ++j) {
+      const Mod& md = mods_[static_cast<size_t>(j)];
+      const Eigen::Matrix3i Rj = j == b ? Rb : rots[md.rot];
+      const Eigen::Vector3i cell = Rb.transpose() * (md.pos - mb.pos);
+      Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+      T.linear() = (Rb.transpose() * Rj).cast<double>();
+      T.translation() = cell.cast<double>() * spec_->edge;
+      a.T_base_module0[j] = T;
+      a.cells[j] = cell;
+    }
+  }
+
+  // Calls the static torque function for one candidate; returns max |tau| / rating and |tau| in tau_abs.
+  double confirm(const TreeDescription& t, int b, int h, Eigen::VectorXd& tau_abs, Assembly* keep) {
+    Assembly a = baseAssembly(t, b, h);
+    const KinematicTree kt = buildKinematicTree(a);
+    req_.static_torques(kt, tau_);
+    ++out_->static_checks;
+    if (tau_.size() != n_)
+      throw std::logic_error("static torque function returned " + std::to_string(tau_.size()) + " torques for " +
+                             std::to_string(n_) + " modules");
+    tau_abs = tau_.cwiseAbs();
+    if (keep) *keep = std::move(a);
+    return tau_abs.maxCoeff() / spec_->joint.effort;
+  }
+
   void checkFeasible(const TreeDescription& t) {
     const auto& rots = latticeRotations();
-    const std::vector<LabelledDock> docks = docksOf(t);
-    std::vector<int> g(static_cast<size_t>(n_), 0);
-    double best_ratio = 0;
-    int best_base = -1, best_h = 0;
-    Assembly best_assembly;
+    computeMoments(t);
+    // Candidate placements: a base and one of its symmetric re-descriptions with a distinct world up,
+    // every module at or above the base's level.
+    using Candidate = CandidateSlot;
+    std::vector<Candidate>& cands = cands_;
+    cands.clear();
     for (int b = 0; b < n_; ++b) {
       const Mod& mb = mods_[static_cast<size_t>(b)];
-      std::vector<Eigen::Vector3i> ups_seen;
+      ups_seen_.clear();
       for (int h = 0; h < group_.order(); ++h) {
         const Eigen::Vector3i up = rots[mb.rot] * rots[group_.elements[h].rotation] * Eigen::Vector3i(0, 0, 1);
-        if (std::find(ups_seen.begin(), ups_seen.end(), up) != ups_seen.end()) continue;
-        ups_seen.push_back(up);
+        if (std::find(ups_seen_.begin(), ups_seen_.end(), up) != ups_seen_.end()) continue;
+        ups_seen_.push_back(up);
         bool above = true;
         for (int j = 0; j < n_ && above; ++j) above = (mods_[static_cast<size_t>(j)].pos - mb.pos).dot(up) >= 0;
-        if (!above) continue;
-        // Re-describe the base by h so that its own frame stands upright.
-        g[static_cast<size_t>(b)] = h;
-        const std::vector<LabelledDock> relabelled = h == 0 ? docks : applySymmetries(group_, docks, g);
-        g[static_cast<size_t>(b)] = 0;
+        if (above) cands.push_back({b, h, screen(b, up.cast<double>(), screened_)});
+      }
+    }
+    if (cands.empty()) return;
+    // The screen computes the same static torques from subtree moments; the model (the static torque
+    // function) decides. Confirm the best screened candidate; if the model and the screen disagree by more
+    // than kScreenTolerance (or on request), ask the model about every candidate.
+    size_t pick = 0;
+    for (size_t c = 1; c < cands.size(); ++c)
+      if (cands[c].screened < cands[pick].screened - 2 * kScreenTolerance) pick = c;
+    Assembly best_assembly;
+    double best_ratio = confirm(t, cands[pick].b, cands[pick].h, confirmed_, &best_assembly);
+    int best_base = cands[pick].b, best_h = cands[pick].h;
+    screen(cands[pick].b, (rots[mods_[static_cast<size_t>(best_base)].rot] * rots[group_.elements[best_h].rotation] *
+                           Eigen::Vector3i(0, 0, 1)).cast<double>(), screened_);
+    const bool agree = (confirmed_ - screened_).cwiseAbs().maxCoeff() <= kScreenTolerance * spec_->joint.effort;
+    bool mismatch = !agree;
+    if (!agree || req_.verify_static_screen) {
+      best_base = -1;
+      for (const Candidate& c : cands) {
         Assembly a;
-        a.spec = spec_;
-        for (int i = 0; i < n_; ++i) a.ids.push_back("m" + std::to_string(i + 1));
-        a.base = b;
-        a.T_world_base = upright();
-        for (const LabelledDock& d : relabelled) {
-          Connection c;
-          c.active = d.active;
-          c.passive = d.passive;
-          c.face = d.label.face;
-          c.orientation = d.label.orientation;
-          a.connections.push_back(c);
-        }
-        finalizeAssembly(a);
-        const KinematicTree kt = buildKinematicTree(a);
-        req_.static_torques(kt, tau_);
-        ++out_->static_checks;
-        if (tau_.size() != n_)
-          throw std::logic_error("static torque function returned " + std::to_string(tau_.size()) + " torques for " +
-                                 std::to_string(n_) + " modules");
-        const double ratio = tau_.cwiseAbs().maxCoeff() / spec_->joint.effort;
-        if (best_base < 0 || ratio < best_ratio) {
-          best_ratio = ratio;
-          best_base = b;
-          best_h = h;
+        const double r = confirm(t, c.b, c.h, confirmed_, &a);
+        const Eigen::Vector3i up = rots[mods_[static_cast<size_t>(c.b)].rot] * rots[group_.elements[c.h].rotation] * Eigen::Vector3i(0, 0, 1);
+        screen(c.b, up.cast<double>(), screened_);
+        if ((confirmed_ - screened_).cwiseAbs().maxCoeff() > kScreenTolerance * spec_->joint.effort) mismatch = true;
+        if (best_base < 0 || r < best_ratio - 2 * kScreenTolerance) {
+          best_ratio = r;
+          best_base = c.b;
+          best_h = c.h;
           best_assembly = std::move(a);
         }
       }
     }
+    if (mismatch) ++out_->screen_mismatches;
     if (best_base < 0 || best_ratio > 1.0) return;
     ++out_->counts.feasible;
     const double margin = 1.0 - best_ratio;
@@ -627,7 +775,17 @@ class Search {
   unsigned poll_ = 0;
   bool aborted_ = false;
   TreeDescription tree_;
-  Eigen::VectorXd tau_;
+  Eigen::VectorXd tau_, screened_, confirmed_;
+  std::vector<std::string> ids_;
+  std::vector<double> sub_m_, bs_m_;
+  std::vector<Eigen::Vector3d> sub_h_, bs_h_, axis_, point_;
+  std::vector<int> size_;
+  struct CandidateSlot {
+    int b, h;
+    double screened;
+  };
+  std::vector<CandidateSlot> cands_;
+  std::vector<Eigen::Vector3i> ups_seen_;
 };
 
 }  // namespace
@@ -684,6 +842,7 @@ ShardResult mergeResults(const std::vector<const ShardResult*>& parts) {
     out.counts += p->counts;
     out.stats.merge(p->stats);
     out.static_checks += p->static_checks;
+    out.screen_mismatches += p->screen_mismatches;
     out.found.insert(out.found.end(), p->found.begin(), p->found.end());
   }
   return out;

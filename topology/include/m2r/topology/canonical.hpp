@@ -97,22 +97,28 @@ class CanonicalForm {
   /// True when plainCode(ring.tree) is ringCode(ring) (the ring is its class's representative).
   bool isCanonicalRing(const RingDescription& ring);
 
-  /// Bottom-up minimum codes of `tree` for each symmetry element of its root; `best_[h]` then holds the
-  /// code with the root re-described by element h.
+  /// Bottom-up minimum codes of `tree` for each symmetry element h of its root: rootCode(h) is the
+  /// smallest code with the root re-described by element h.
   void computeRootCodes(const TreeDescription& tree);
-  const Code& rootCode(int h) const { return root_codes_[static_cast<size_t>(h)]; }
+  Code rootCode(int h) const;
 
  private:
+  const std::uint8_t* code(int v, int h) const { return codes_.data() + (static_cast<size_t>(v) * H_ + static_cast<size_t>(h)) * L_; }
+  std::uint8_t* code(int v, int h) { return codes_.data() + (static_cast<size_t>(v) * H_ + static_cast<size_t>(h)) * L_; }
+  void plainInto(const TreeDescription& t, Code& out) const;
+
   const ModuleSpec& spec_;
   const ModuleSymmetryGroup& group_;
   std::vector<int> slot_face_;                   // slot -> face index
   std::vector<int> face_slot_;                   // face index -> slot (-1 for the active face)
   std::vector<std::vector<int>> inv_slot_;       // [h][new slot] -> old slot
-  // Scratch.
-  std::vector<std::vector<Code>> codes_;          // [module][h]
-  std::vector<Code> root_codes_;
-  std::vector<std::vector<int>> children_;        // [module][slot] -> child or -1
-  Code best_, cand_;
+  size_t H_ = 1, L_ = 0;                          // group order; code capacity per (module, h)
+  int n_ = 0;
+  // Scratch, reused across calls.
+  std::vector<std::uint8_t> codes_;               // [module][h] -> L_ bytes, the first len_[module] used
+  std::vector<int> len_;                          // code length of each module's subtree
+  std::vector<int> children_;                     // [module * slots + slot] -> child or -1
+  Code canonical_, plain_;
 };
 
 }  // namespace m2r

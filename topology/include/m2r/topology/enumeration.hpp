@@ -64,6 +64,9 @@ struct EnumerationRequest {
   /// Test switch: check every collision-free candidate with FCL even when the module's boxes provably
   /// stay inside their own lattice cells.
   bool always_fcl = false;
+  /// Test switch: call static_torques for every candidate base, not only for the best one the static
+  /// screen finds (docs/enumeration.md §5), and count disagreements in ShardResult::screen_mismatches.
+  bool verify_static_screen = false;
 };
 
 /// Counts per level; levels that were not computed stay 0 (EnumerationResult says which were).
@@ -104,6 +107,7 @@ struct ShardResult {
   EnumerationStats stats;
   std::vector<FoundAssembly> found;   ///< in enumeration order (request.list)
   std::uint64_t static_checks = 0;    ///< calls of the static-torque function
+  std::uint64_t screen_mismatches = 0;  ///< trees where the static screen and the function disagreed
 };
 
 /// The search for one request, cut into shards. Built once; runShard() may be called from many threads.
