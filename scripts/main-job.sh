@@ -4,7 +4,7 @@
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$here"
-bash scripts/build.sh build -DM2R_BUILD_TESTS=OFF -DM2R_BUILD_BENCHMARKS=OFF
+M2R_TARGET=m2r bash scripts/build.sh build
 m2r=build/bin/m2r
 robot=examples/assemblies/two-branch.yaml
 out=out/two-branch

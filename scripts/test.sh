@@ -4,5 +4,5 @@
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$here"
-bash scripts/build.sh build
+bash scripts/build.sh build -DM2R_BUILD_TESTS=ON -DM2R_BUILD_BENCHMARKS=ON
 ctest --test-dir build --output-on-failure -j "$(nproc)" --timeout 900
