@@ -30,3 +30,12 @@ if(mujoco_FOUND AND NOT TARGET m2r_peer_mujoco)
 elseif(NOT TARGET m2r_peer_mujoco)
   message(FATAL_ERROR "MuJoCo not found: run scripts/setup-deps.sh")
 endif()
+
+# DART (inverse dynamics, mass matrix) with its URDF loader: dynamics oracle tests and benchmark peer.
+find_package(DART 6 QUIET CONFIG COMPONENTS utils-urdf)
+if(DART_FOUND AND NOT TARGET m2r_peer_dart)
+  add_library(m2r_peer_dart INTERFACE)
+  target_link_libraries(m2r_peer_dart INTERFACE dart dart-utils-urdf)
+elseif(NOT TARGET m2r_peer_dart)
+  message(FATAL_ERROR "DART (libdart-dev, libdart-utils-urdf-dev) not found: run scripts/setup-deps.sh")
+endif()

@@ -10,3 +10,6 @@ m2r_add_test(dynamics_global_form_test SOURCES global_form_test.cpp LIBS m2r::dy
 m2r_add_test(dynamics_gravity_test SOURCES gravity_test.cpp LIBS m2r::dynamics)
 m2r_add_test(dynamics_hand_cases_test SOURCES hand_cases_test.cpp LIBS m2r::dynamics)
 m2r_add_test(dynamics_no_alloc_test SOURCES no_alloc_test.cpp LIBS m2r::dynamics)
+# Independent libraries on our exported URDF (test-only dependencies, cmake/M2rPeers.cmake).
+include(${PROJECT_SOURCE_DIR}/cmake/M2rPeers.cmake)
+m2r_add_test(dynamics_peer_oracle_test SOURCES peer_oracle_test.cpp LIBS m2r::dynamics m2r_peer_kdl m2r_peer_dart)
