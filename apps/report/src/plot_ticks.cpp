@@ -21,14 +21,17 @@ namespace {
 std::string tickLabel(double v, double step) {
   if (v == 0) return "0";
   const double a = std::abs(v);
+  const int step_exp = static_cast<int>(std::floor(std::log10(step) + 1e-9));
+  const double mantissa = step / std::pow(10.0, step_exp);
+  const int extra = std::abs(mantissa - std::round(mantissa)) > 1e-6 ? 1 : 0;  // steps of 2.5
   if (a >= 1e6 || a < 1e-4) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.3g", v);
+    // Scientific, with as many digits as the step resolves.
+    const int digits = std::max(0, static_cast<int>(std::floor(std::log10(a) + 1e-9)) - step_exp + extra);
+    char buf[48];
+    std::snprintf(buf, sizeof buf, "%.*e", std::min(digits, 15), v);
     return buf;
   }
-  int decimals = std::max(0, static_cast<int>(-std::floor(std::log10(step) + 1e-9)));
-  const double scaled = step * std::pow(10.0, decimals);
-  if (std::abs(scaled - std::round(scaled)) > 1e-6) ++decimals;  // 2.5, 0.25, ...
+  const int decimals = std::max(0, -step_exp + extra);
   return formatNumber(v, decimals);
 }
 

@@ -279,7 +279,8 @@ void drawFaceLabels(const PanelContext& c, SvgCanvas& cv, std::vector<V2>& taken
                  "fill=\"" + stroke + "\"");
       taken.push_back(c.px(o + lift));
       cv.text(c.px(o + lift), face.name, font, "middle",
-              "class=\"face-label\" font-weight=\"bold\" fill=\"#111\" stroke=\"#fff\" stroke-width=\"2.5\" "
+              "class=\"face-label\" data-module=\"" + escapeXml(c.tree.assembly->ids[static_cast<size_t>(m)]) +
+                  "\" font-weight=\"bold\" fill=\"#111\" stroke=\"#fff\" stroke-width=\"2.5\" "
               "paint-order=\"stroke\"");
     }
   }

@@ -384,6 +384,7 @@ HistogramBins histogramBins(const std::vector<double>& values, int bins, std::op
     if (bins == 0) bins = std::max(1, static_cast<int>(std::ceil(std::log2(std::max<size_t>(n, 1)) + 1)));
     if (hi <= lo) hi = lo + 1;
     for (int i = 0; i <= bins; ++i) h.edges.push_back(lo + (hi - lo) * i / bins);
+    h.edges.back() = hi;  // exactly, so that the largest value is counted
   }
   h.counts.assign(h.edges.size() - 1, 0);
   for (double v : values) {

@@ -1,0 +1,22 @@
+# m2r::report tests: unit tests of the SVG and HTML writers (sources one folder up, tests/apps/report_*.cpp),
+# the `m2r draw` CLI, and a render test that opens the pictures and a report in headless Chromium.
+set(M2R_REPORT_TESTS ${CMAKE_CURRENT_SOURCE_DIR}/..)
+m2r_add_test(report_svg_assembly_test SOURCES ${M2R_REPORT_TESTS}/report_svg_assembly_test.cpp LIBS m2r::report)
+m2r_add_test(report_svg_plot_test SOURCES ${M2R_REPORT_TESTS}/report_svg_plot_test.cpp LIBS m2r::report)
+m2r_add_test(report_html_test SOURCES ${M2R_REPORT_TESTS}/report_html_test.cpp LIBS m2r::report)
+m2r_add_test(report_draw_cli_test SOURCES ${M2R_REPORT_TESTS}/report_draw_cli_test.cpp LIBS m2r::topology)
+add_dependencies(report_draw_cli_test m2r)
+
+# Helpers of the render test (kept out of bin/, which holds what users run).
+find_package(PNG REQUIRED)
+add_executable(m2r_png_stats png_stats.cpp)
+target_link_libraries(m2r_png_stats PRIVATE PNG::PNG)
+add_executable(m2r_render_samples render_samples.cpp)
+target_link_libraries(m2r_render_samples PRIVATE m2r::report)
+target_compile_definitions(m2r_render_samples PRIVATE M2R_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_target_properties(m2r_png_stats m2r_render_samples PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+add_test(NAME report_render_chromium
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/render_test.sh $<TARGET_FILE:m2r> $<TARGET_FILE:m2r_render_samples>
+                 $<TARGET_FILE:m2r_png_stats> ${CMAKE_CURRENT_BINARY_DIR}/out
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(report_render_chromium PROPERTIES TIMEOUT 240 LABELS render)
