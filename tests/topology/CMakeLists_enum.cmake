@@ -1,3 +1,5 @@
 # Enumeration, symmetry and canonical-form tests (issue 4). Included from tests/CMakeLists.txt.
 set(M2R_ENUM_TEST_DIR ${CMAKE_CURRENT_LIST_DIR})
+m2r_add_test(topology_symmetry_test SOURCES ${M2R_ENUM_TEST_DIR}/symmetry_test.cpp LIBS m2r::topology)
+m2r_add_test(topology_canonical_test SOURCES ${M2R_ENUM_TEST_DIR}/canonical_test.cpp LIBS m2r::topology)
 m2r_add_test(topology_enumeration_test SOURCES ${M2R_ENUM_TEST_DIR}/enumeration_test.cpp LIBS m2r::topology)

@@ -10,6 +10,7 @@
 
 #include "enumeration_test_util.hpp"
 #include "m2r/topology/collision.hpp"
+#include "m2r/topology/symmetry.hpp"
 
 namespace m2r {
 namespace {
@@ -99,6 +100,260 @@ TEST(Enumeration, CollisionFreeMatchesIndependentPlacementAndFinalizeAssembly) {
     EXPECT_EQ(runAll(req).collision_free, distinct) << "n = " << n;
     req.explicit_descriptions = true;
     EXPECT_EQ(runAll(req).collision_free, distinct) << "n = " << n << " (explicit)";
+  }
+}
+
+
+// The shortcut: M²rBot's boxes lie inside their own cells, so distinct cells need no FCL; full FCL agrees
+// on every small case, and forcing FCL changes nothing.
+TEST(Enumeration, LatticeShortcutAgreesWithFullFcl) {
+  const ModuleSpec& spec = defaultModuleSpec();
+  {
+    EnumerationRequest req;
+    req.level = EnumerationLevel::CollisionFree;
+    EXPECT_TRUE(Enumerator(builtinSpec(), req).boxesInsideCells());
+  }
+  for (int n = 2; n <= 5; ++n) {
+    std::uint64_t clear = 0;
+    for (const TreeDescription& t : test::naiveDescriptions(spec, n)) {
+      if (!test::distinctCells(spec, t)) continue;
+      const Assembly a = treeAssembly(builtinSpec(), t, 0, Eigen::Isometry3d::Identity(), "t");
+      const bool hit = checkSelfCollision(buildKinematicTree(a), Eigen::VectorXd::Zero(n)).collision;
+      EXPECT_FALSE(hit) << "n = " << n << ": FCL finds a collision in distinct cells: " << slotString(plainCode(spec, t));
+      clear += !hit;
+    }
+    EnumerationRequest req;
+    req.modules = n;
+    req.level = EnumerationLevel::CollisionFree;
+    req.always_fcl = n <= 4;
+    EXPECT_EQ(runAll(req).collision_free, clear) << "n = " << n;
+  }
+}
+
+// A module whose U_a box sticks out of its cell upwards: the shortcut is off, FCL runs on every candidate
+// and the counts equal full FCL's.
+TEST(Enumeration, BoxesOutsideTheCellFallBackToFcl) {
+  auto spec = std::make_shared<ModuleSpec>(defaultModuleSpec());
+  spec->frames[0].boxes[0].center.z() = 0.01;
+  for (int n = 2; n <= 4; ++n) {
+    std::uint64_t distinct = 0, clear = 0;
+    for (const TreeDescription& t : test::naiveDescriptions(*spec, n)) {
+      if (!test::distinctCells(*spec, t)) continue;
+      ++distinct;
+      const Assembly a = treeAssembly(spec, t, 0, Eigen::Isometry3d::Identity(), "t");
+      clear += !checkSelfCollision(buildKinematicTree(a), Eigen::VectorXd::Zero(n)).collision;
+    }
+    EnumerationRequest req;
+    req.modules = n;
+    req.level = EnumerationLevel::CollisionFree;
+    Enumerator e(spec, req);
+    EXPECT_FALSE(e.boxesInsideCells());
+    const ShardResult r = runEnumeration(e, {}, RunOptions{});
+    EXPECT_EQ(mergeResults({&e.prelude(), &r}).counts.collision_free, clear) << "n = " << n;
+    if (n >= 3) EXPECT_LT(clear, distinct) << "n = " << n << ": the protruding box should collide somewhere";
+  }
+}
+
+std::vector<std::string> slotsOf(const ShardResult& r) {
+  std::vector<std::string> out;
+  for (const FoundAssembly& f : r.found) out.push_back(f.slots + (f.kind == FoundAssembly::Kind::Ring ? "*" : ""));
+  return out;
+}
+
+// Representatives: exactly one per class of canonical codes over all collision-free descriptions.
+TEST(Enumeration, NonIsomorphicAreExactlyTheCanonicalDescriptions) {
+  const ModuleSpec& spec = defaultModuleSpec();
+  CanonicalForm canon(spec, deriveModuleSymmetry(spec));
+  for (int n = 1; n <= 5; ++n) {
+    std::set<std::string> codes;
+    for (const TreeDescription& t : test::naiveDescriptions(spec, n))
+      if (test::distinctCells(spec, t)) codes.insert(slotString(canon.canonicalCode(t)));
+    EnumerationRequest req;
+    req.modules = n;
+    req.level = EnumerationLevel::NonIsomorphic;
+    req.list = true;
+    ShardResult r;
+    const EnumerationCounts c = runAll(req, 2, &r);
+    EXPECT_EQ(c.non_isomorphic, codes.size()) << "n = " << n;
+    std::set<std::string> listed;
+    for (const FoundAssembly& f : r.found)
+      if (f.kind == FoundAssembly::Kind::Tree) EXPECT_TRUE(listed.insert(f.slots).second) << "listed twice: " << f.slots;
+    EXPECT_EQ(listed, codes) << "n = " << n;
+  }
+}
+
+// Shards are independent units: any cut, any thread count, any split gives the same counts and the same
+// list in the same order.
+TEST(Enumeration, FeasibleCountsDoNotDependOnShardsOrThreads) {
+  EnumerationRequest req;
+  req.modules = 5;
+  req.level = EnumerationLevel::Feasible;
+  req.list = true;
+  req.static_torques = test::bruteStaticTorques;
+  req.shard_modules = -1;
+  ShardResult reference;
+  const EnumerationCounts ref = runAll(req, 1, &reference);
+  EXPECT_GT(ref.feasible, 0u);
+  for (int cut : {2, 3}) {
+    req.shard_modules = cut;
+    ShardResult r;
+    EXPECT_EQ(runAll(req, 2, &r), ref) << "cut " << cut;
+    EXPECT_EQ(slotsOf(r), slotsOf(reference)) << "cut " << cut;
+  }
+}
+
+TEST(Enumeration, ShardsThreadsAndSplitsDoNotChangeTheResult) {
+  EnumerationRequest req;
+  req.modules = 6;
+  req.level = EnumerationLevel::NonIsomorphic;
+  req.list = true;
+  ShardResult reference;
+  req.shard_modules = -1;  // no shards: everything in the prelude
+  const EnumerationCounts ref = runAll(req, 1, &reference);
+  EXPECT_GT(ref.rings, 0u);
+  for (int cut : {2, 3, 4})
+    for (int threads : {1, 2}) {
+      req.shard_modules = cut;
+      ShardResult r;
+      EXPECT_EQ(runAll(req, threads, &r), ref) << "cut " << cut << " threads " << threads;
+      EXPECT_EQ(slotsOf(r), slotsOf(reference)) << "cut " << cut << " threads " << threads;
+    }
+  // Two halves run separately (as after an interruption) merge to the whole.
+  req.shard_modules = 3;
+  Enumerator e(builtinSpec(), req);
+  ASSERT_GT(e.numShards(), 4);
+  std::vector<int> first, second;
+  for (int i = 0; i < e.numShards(); ++i) (i % 3 == 0 ? first : second).push_back(i);
+  RunOptions opt;
+  opt.threads = 2;
+  const ShardResult a = runEnumeration(e, first, opt);
+  const ShardResult b = runEnumeration(e, second, opt);
+  // Merge in shard order.
+  std::map<int, ShardResult> by_shard;
+  for (int i = 0; i < e.numShards(); ++i) by_shard[i] = *e.runShard(i);
+  std::vector<const ShardResult*> parts{&e.prelude()};
+  for (auto& [i, r] : by_shard) parts.push_back(&r);
+  const ShardResult whole = mergeResults(parts);
+  EXPECT_EQ(whole.counts, ref);
+  EXPECT_EQ(slotsOf(whole), slotsOf(reference));
+  ShardResult halves = mergeResults({&e.prelude(), &a, &b});
+  EXPECT_EQ(halves.counts, ref);
+  std::vector<std::string> x = slotsOf(halves), y = slotsOf(reference);
+  std::sort(x.begin(), x.end());
+  std::sort(y.begin(), y.end());
+  EXPECT_EQ(x, y);
+}
+
+TEST(Enumeration, StopAbandonsShardsAndReportsNothingForThem) {
+  EnumerationRequest req;
+  req.modules = 7;
+  req.level = EnumerationLevel::NonIsomorphic;
+  Enumerator e(builtinSpec(), req);
+  std::atomic<bool> stop{true};
+  RunOptions opt;
+  opt.stop = &stop;
+  int done = 0;
+  EnumerationCallbacks cb;
+  cb.on_shard_done = [&](int, const ShardResult&) { ++done; };
+  const ShardResult r = runEnumeration(e, {}, opt, cb);
+  EXPECT_EQ(done, 0);
+  EXPECT_EQ(r.counts, EnumerationCounts{});
+  EXPECT_FALSE(e.runShard(0, &stop).has_value());
+}
+
+// Feasibility by brute force: every collision-free description (every member of every class), every base
+// standing upright in its own frame with no module below it, the static torque formula; a class is
+// feasible when some member and base hold, and its margin is the best of them.
+TEST(Enumeration, FeasibleMatchesBruteForceOverEveryMemberAndBase) {
+  const ModuleSpec& spec = defaultModuleSpec();
+  CanonicalForm canon(spec, deriveModuleSymmetry(spec));
+  for (int n = 1; n <= 5; ++n) {
+    std::map<std::string, double> best_margin;  // canonical code -> best margin over members and bases
+    for (const TreeDescription& t : test::naiveDescriptions(spec, n)) {
+      if (!test::distinctCells(spec, t)) continue;
+      const std::string code = slotString(canon.canonicalCode(t));
+      const std::vector<Eigen::Isometry3d> T = test::placements(spec, t);
+      for (int b = 0; b < n; ++b) {
+        bool above = true;
+        for (int j = 0; j < n; ++j) above = above && (T[b].inverse() * T[j]).translation().z() > -1e-9;
+        if (!above) continue;
+        Eigen::Isometry3d up = Eigen::Isometry3d::Identity();
+        up.translation().z() = spec.edge / 2;
+        const Assembly a = treeAssembly(builtinSpec(), t, b, up, "t");
+        Eigen::VectorXd tau;
+        test::bruteStaticTorques(buildKinematicTree(a), tau);
+        const double margin = 1 - tau.cwiseAbs().maxCoeff() / spec.joint.effort;
+        auto it = best_margin.find(code);
+        if (it == best_margin.end() || margin > it->second) best_margin[code] = margin;
+      }
+    }
+    std::map<std::string, double> feasible;
+    for (const auto& [code, m] : best_margin)
+      if (m >= 0) feasible[code] = m;
+    EnumerationRequest req;
+    req.modules = n;
+    req.level = EnumerationLevel::Feasible;
+    req.list = true;
+    req.static_torques = test::bruteStaticTorques;
+    ShardResult r;
+    const EnumerationCounts c = runAll(req, 2, &r);
+    EXPECT_EQ(c.feasible, feasible.size()) << "n = " << n;
+    EXPECT_EQ(r.screen_mismatches, 0u);
+    for (const FoundAssembly& f : r.found) {
+      auto it = feasible.find(f.slots);
+      ASSERT_NE(it, feasible.end()) << "n = " << n << ": listed but not feasible by brute force: " << f.slots;
+      EXPECT_NEAR(f.margin, it->second, 1e-9) << f.slots;
+      // The listed assembly stands on its best base, upright, and holds there.
+      Eigen::VectorXd tau;
+      test::bruteStaticTorques(buildKinematicTree(f.assembly), tau);
+      EXPECT_NEAR(1 - tau.cwiseAbs().maxCoeff() / spec.joint.effort, f.margin, 1e-9) << f.slots;
+      EXPECT_TRUE(f.assembly.T_world_base.linear().isIdentity(0));
+      // Its derived fields are what finalizeAssembly computes.
+      Assembly again = f.assembly;
+      again.tree_connections.clear();
+      again.T_base_module0.clear();
+      again.cells.clear();
+      finalizeAssembly(again);
+      EXPECT_EQ(again.tree_connections, f.assembly.tree_connections) << f.slots;
+      EXPECT_EQ(again.cells, f.assembly.cells) << f.slots;
+      for (int m = 0; m < n; ++m)
+        EXPECT_LT((again.T_base_module0[m].matrix() - f.assembly.T_base_module0[m].matrix()).norm(), 1e-12) << f.slots;
+    }
+  }
+}
+
+// The static screen only picks which base to ask about; with verification on, every candidate is asked
+// and nothing changes. A static torque function that disagrees with the screen is obeyed.
+TEST(Enumeration, StaticScreenAgreesWithTheFunctionAndYieldsToIt) {
+  EnumerationRequest req;
+  req.modules = 5;
+  req.level = EnumerationLevel::Feasible;
+  req.list = true;
+  req.static_torques = test::bruteStaticTorques;
+  ShardResult fast, verified;
+  const EnumerationCounts a = runAll(req, 2, &fast);
+  req.verify_static_screen = true;
+  const EnumerationCounts b = runAll(req, 2, &verified);
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(verified.screen_mismatches, 0u);
+  EXPECT_GT(verified.static_checks, fast.static_checks);
+  ASSERT_EQ(fast.found.size(), verified.found.size());
+  for (size_t i = 0; i < fast.found.size(); ++i) EXPECT_NEAR(fast.found[i].margin, verified.found[i].margin, 1e-9);
+  // A function that says every torque is 40% larger: fewer feasible, and the screen's mismatch is counted.
+  req.verify_static_screen = false;
+  req.static_torques = [](const KinematicTree& t, Eigen::VectorXd& tau) {
+    test::bruteStaticTorques(t, tau);
+    tau *= 1.4;
+  };
+  ShardResult heavy;
+  const EnumerationCounts c = runAll(req, 2, &heavy);
+  EXPECT_LT(c.feasible, a.feasible);
+  EXPECT_GT(heavy.screen_mismatches, 0u);
+  EXPECT_LE(heavy.screen_mismatches, fast.static_checks);
+  for (const FoundAssembly& f : heavy.found) {
+    Eigen::VectorXd tau;
+    test::bruteStaticTorques(buildKinematicTree(f.assembly), tau);
+    EXPECT_LE(1.4 * tau.cwiseAbs().maxCoeff(), defaultModuleSpec().joint.effort + 1e-9) << f.slots;
   }
 }
 

@@ -24,6 +24,41 @@ inline std::shared_ptr<const ModuleSpec> builtinSpec() {
   return std::shared_ptr<const ModuleSpec>(&defaultModuleSpec(), [](const ModuleSpec*) {});
 }
 
+// A module with six faces (active +y, passive on the other five), joint axis along y and mass spread
+// evenly about the y axis: its group is the four quarter turns about y.
+inline const char* kSixFaceModule = R"(name: hex
+edge: 0.1
+frames:
+  - name: a
+    mass: 0.5
+    com: [0, 0.025, 0]
+    inertia: {ixx: 4.0e-4, iyy: 5.0e-4, izz: 4.0e-4, ixy: 0, ixz: 0, iyz: 0}
+    boxes:
+      - {name: body, center: [0, 0.025, 0], size: [0.08, 0.05, 0.08]}
+  - name: b
+    mass: 0.5
+    com: [0, -0.025, 0]
+    inertia: {ixx: 4.0e-4, iyy: 5.0e-4, izz: 4.0e-4, ixy: 0, ixz: 0, iyz: 0}
+    boxes:
+      - {name: body, center: [0, -0.025, 0], size: [0.08, 0.05, 0.08]}
+joint: {axis: [0, 1, 0], point: [0, 0, 0], lower: -1.5, upper: 1.5, effort: 1.5, velocity: 1}
+faces:
+  - {name: C0, frame: a, role: active,  origin: [0, 0.05, 0],  normal: [0, 1, 0],  x_axis: [1, 0, 0]}
+  - {name: C1, frame: b, role: passive, origin: [-0.05, 0, 0], normal: [-1, 0, 0], x_axis: [0, -1, 0], orientations: [0, 1, 2, 3]}
+  - {name: C2, frame: b, role: passive, origin: [0, -0.05, 0], normal: [0, -1, 0], x_axis: [1, 0, 0],  orientations: [0, 1, 2, 3]}
+  - {name: C3, frame: b, role: passive, origin: [0.05, 0, 0],  normal: [1, 0, 0],  x_axis: [0, 1, 0],  orientations: [0, 1, 2, 3]}
+  - {name: C4, frame: b, role: passive, origin: [0, 0, 0.05],  normal: [0, 0, 1],  x_axis: [0, 1, 0],  orientations: [0, 1, 2, 3]}
+  - {name: C5, frame: b, role: passive, origin: [0, 0, -0.05], normal: [0, 0, -1], x_axis: [0, 1, 0],  orientations: [0, 1, 2, 3]}
+orientation_step: 1.5707963267948966
+collision_margin: 0.0005
+wheels: {frame: a, radius: 0.02, track: 0.07, max_speed: 0.15}
+)";
+
+inline const ModuleSpec& sixFaceModule() {
+  static const ModuleSpec spec = parseModuleSpec(kSixFaceModule, "six-face.yaml");
+  return spec;
+}
+
 /// Every tree description of n modules: breadth-first growth (add one module on any free passive face of
 /// any module, any allowed orientation), deduplicated by plain code. Independent of the enumerator.
 inline std::vector<TreeDescription> naiveDescriptions(const ModuleSpec& spec, int n) {
@@ -97,10 +132,11 @@ inline void bruteStaticTorques(const KinematicTree& tree, Eigen::VectorXd& tau) 
 }
 
 /// Purely geometric signature of an assembly at zero angles, up to proper rigid motions of the lattice:
-/// for every module its cell, the world positions of its frames' centres of mass, box centres and sizes,
-/// faces (with role) and the joint axis as an unoriented line, plus the world centre of every dock.
-/// Minimised over which module sits at the origin and the 24 lattice rotations. Two assemblies are the
-/// same robot exactly when their signatures are equal. Independent of the symmetry group.
+/// for every module the world positions of its frames' centres of mass, box centres and sizes, faces
+/// (with role) and the joint axis as an unoriented line, plus the world centre of every dock. Minimised
+/// over which module sits at the origin and the 24 lattice rotations (or the 24 improper ones, for a
+/// mirror image). Two assemblies are the same robot exactly when their signatures are equal. Independent
+/// of the symmetry group.
 using Signature = std::vector<std::vector<long>>;
 
 inline std::vector<long> rounded(const Eigen::Vector3d& v, double unit) {
@@ -109,57 +145,62 @@ inline std::vector<long> rounded(const Eigen::Vector3d& v, double unit) {
 
 inline Signature geometricSignature(const ModuleSpec& spec, const std::vector<Eigen::Isometry3d>& T_root_module,
                                     const std::vector<LabelledDock>& docks, const std::array<Eigen::Matrix3i, 24>& rots) {
+  using V = Eigen::Matrix<long, 3, 1>;
   const double unit = spec.edge * 1e-4;
-  Signature best;
+  auto r = [&](const Eigen::Vector3d& v) { return V(std::lround(v.x() / unit), std::lround(v.y() / unit), std::lround(v.z() / unit)); };
+  // Features in the root frame, as integers: (tag, point, second vector, kind of second vector).
+  struct Feat {
+    long tag;
+    V a, b;
+    int b_kind;  // 0 none, 1 size (transforms with |Q|), 2 point (unordered with a)
+  };
   const int n = static_cast<int>(T_root_module.size());
-  for (int anchor = 0; anchor < n; ++anchor)
-    for (const Eigen::Matrix3i& Ri : rots) {
-      const Eigen::Matrix3d Q = Ri.cast<double>();
-      auto map = [&](const Eigen::Vector3d& p_root) {
-        return Eigen::Vector3d(Q * (p_root - T_root_module[anchor].translation()));
-      };
-      std::vector<std::vector<long>> modules;
-      for (int m = 0; m < n; ++m) {
-        const Eigen::Isometry3d& T = T_root_module[m];
-        std::vector<std::vector<long>> feats;
-        for (int f = 0; f < 2; ++f) {
-          std::vector<long> c = rounded(map(T * spec.frames[f].com), unit);
-          c.insert(c.begin(), 100 + f);
-          feats.push_back(c);
-          for (const Box& b : spec.frames[f].boxes) {
-            std::vector<long> v = rounded(map(T * b.center), unit);
-            const std::vector<long> s = rounded((Q * T.linear()).cwiseAbs() * b.size, unit);
-            v.insert(v.end(), s.begin(), s.end());
-            v.insert(v.begin(), 200 + f);
-            feats.push_back(v);
-          }
-        }
-        for (const FaceSpec& F : spec.faces) {
-          std::vector<long> v = rounded(map(T * F.T_frame_face.translation()), unit);
-          v.insert(v.begin(), F.role == FaceRole::Active ? 300 : 301);
-          feats.push_back(v);
-        }
-        std::vector<long> ax1 = rounded(map(T * spec.joint.point) + Q * T.linear() * spec.joint.axis, unit);
-        std::vector<long> ax2 = rounded(map(T * spec.joint.point) - Q * T.linear() * spec.joint.axis, unit);
-        if (ax2 < ax1) std::swap(ax1, ax2);
-        ax1.insert(ax1.end(), ax2.begin(), ax2.end());
-        ax1.insert(ax1.begin(), 400);
-        feats.push_back(ax1);
-        std::sort(feats.begin(), feats.end());
-        std::vector<long> flat;
-        for (const auto& f : feats) flat.insert(flat.end(), f.begin(), f.end());
-        modules.push_back(flat);
-      }
-      for (const LabelledDock& d : docks) {
-        const Eigen::Isometry3d& T = T_root_module[d.active];
-        const FaceSpec& A = spec.face(spec.activeFace());
-        std::vector<long> v = rounded(map(T * A.T_frame_face.translation()), unit);
-        v.insert(v.begin(), 500);
-        modules.push_back(v);
-      }
-      std::sort(modules.begin(), modules.end());
-      if (best.empty() || modules < best) best = modules;
+  std::vector<std::vector<Feat>> feats(static_cast<size_t>(n) + 1);
+  for (int m = 0; m < n; ++m) {
+    const Eigen::Isometry3d& T = T_root_module[m];
+    for (int f = 0; f < 2; ++f) {
+      feats[m].push_back({100 + f, r(T * spec.frames[f].com), V::Zero(), 0});
+      for (const Box& b : spec.frames[f].boxes)
+        feats[m].push_back({200 + f, r(T * b.center), r(T.linear().cwiseAbs() * b.size), 1});
     }
+    for (const FaceSpec& F : spec.faces)
+      feats[m].push_back({F.role == FaceRole::Active ? 300L : 301L, r(T * F.T_frame_face.translation()), V::Zero(), 0});
+    const Eigen::Vector3d p = T * spec.joint.point, w = T.linear() * spec.joint.axis;
+    feats[m].push_back({400, r(p + w), r(p - w), 2});
+  }
+  for (const LabelledDock& d : docks)
+    feats[n].push_back({500, r(T_root_module[d.active] * spec.face(spec.activeFace()).T_frame_face.translation()), V::Zero(), 0});
+  Signature best;
+  Signature cur(static_cast<size_t>(n) + docks.size());
+  for (int anchor = 0; anchor < n; ++anchor) {
+    const V A = r(T_root_module[anchor].translation());
+    for (const Eigen::Matrix3i& Ri : rots) {
+      const Eigen::Matrix<long, 3, 3> Q = Ri.cast<long>(), Qa = Q.cwiseAbs();
+      size_t slot = 0;
+      for (int m = 0; m <= n; ++m) {
+        std::vector<std::array<long, 7>> list;
+        for (const Feat& f : feats[m]) {
+          V a = Q * (f.a - A), b = f.b;
+          if (f.b_kind == 1) b = Qa * f.b;
+          if (f.b_kind == 2) {
+            b = Q * (f.b - A);
+            if (std::lexicographical_compare(b.data(), b.data() + 3, a.data(), a.data() + 3)) std::swap(a, b);
+          }
+          list.push_back({f.tag, a[0], a[1], a[2], b[0], b[1], b[2]});
+        }
+        std::sort(list.begin(), list.end());
+        if (m < n) {
+          auto& out = cur[slot++];
+          out.clear();
+          for (const auto& x : list) out.insert(out.end(), x.begin(), x.end());
+        } else {
+          for (const auto& x : list) cur[slot++].assign(x.begin(), x.end());
+        }
+      }
+      std::sort(cur.begin(), cur.end());
+      if (best.empty() || cur < best) best = cur;
+    }
+  }
   return best;
 }
 

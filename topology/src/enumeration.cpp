@@ -351,7 +351,7 @@ class Search {
 
   bool stopRequested() {
     if (aborted_) return true;
-    if (stop_ && (++poll_ & 1023) == 0 && stop_->load(std::memory_order_relaxed)) aborted_ = true;
+    if (stop_ && (poll_++ & 1023) == 0 && stop_->load(std::memory_order_relaxed)) aborted_ = true;
     return aborted_;
   }
 

@@ -80,7 +80,8 @@ Assembly ringAssembly(std::shared_ptr<const ModuleSpec> spec, const RingDescript
 std::vector<LabelledDock> applySymmetries(const ModuleSymmetryGroup& group, const std::vector<LabelledDock>& docks,
                                           const std::vector<int>& g);
 
-/// Canonical forms of trees and rings for one module type. Holds scratch buffers: one per thread.
+/// Canonical forms of trees and rings for one module type. Holds scratch buffers: one per thread. Keeps a
+/// reference to `spec` (which must outlive it) and a copy of `group`.
 class CanonicalForm {
  public:
   CanonicalForm(const ModuleSpec& spec, const ModuleSymmetryGroup& group);
@@ -108,7 +109,7 @@ class CanonicalForm {
   void plainInto(const TreeDescription& t, Code& out) const;
 
   const ModuleSpec& spec_;
-  const ModuleSymmetryGroup& group_;
+  ModuleSymmetryGroup group_;                     // a copy: small, and callers may pass a temporary
   std::vector<int> slot_face_;                   // slot -> face index
   std::vector<int> face_slot_;                   // face index -> slot (-1 for the active face)
   std::vector<std::vector<int>> inv_slot_;       // [h][new slot] -> old slot

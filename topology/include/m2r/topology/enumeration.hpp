@@ -56,7 +56,8 @@ struct EnumerationRequest {
   bool list = false;
   /// Required for level Feasible.
   StaticTorqueFn static_torques;
-  /// Modules placed in a shard's starting state; 0 picks one from `modules`.
+  /// Modules placed in a shard's starting state; 0 picks one from `modules`, a negative value (or one
+  /// that leaves fewer than two modules below the cut) runs everything in the prelude.
   int shard_modules = 0;
   /// Test switch: grow colliding branches module by module instead of counting them in closed form, and
   /// take no shortcut at the last module (slow; the generator's reference).
