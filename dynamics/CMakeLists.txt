@@ -9,7 +9,10 @@ add_library(m2r_dynamics
   src/gravity.cpp
   src/static_holding.cpp
   src/energy.cpp
-  src/global_form.cpp)
+  src/global_form.cpp
+  src/trajectory.cpp
+  src/feasibility.cpp
+  src/simulation.cpp)
 add_library(m2r::dynamics ALIAS m2r_dynamics)
 target_include_directories(m2r_dynamics PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)

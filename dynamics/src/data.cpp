@@ -33,6 +33,9 @@ Data::Data(const Model& model)
       g_body(model.nbodies, Eigen::Vector3d::Zero()),
       m_sub(model.nbodies, 0.0),
       h_sub(model.nbodies, Eigen::Vector3d::Zero()),
-      f_zero(model.nbodies, Vector6d::Zero()) {}
+      f_zero(model.nbodies, Vector6d::Zero()),
+      q_sample(Eigen::VectorXd::Zero(model.nq)),
+      qd_sample(Eigen::VectorXd::Zero(model.nq)),
+      qdd_sample(Eigen::VectorXd::Zero(model.nq)) {}
 
 }  // namespace m2r::dynamics

@@ -13,3 +13,6 @@ m2r_add_test(dynamics_no_alloc_test SOURCES no_alloc_test.cpp LIBS m2r::dynamics
 # Independent libraries on our exported URDF (test-only dependencies, cmake/M2rPeers.cmake).
 include(${PROJECT_SOURCE_DIR}/cmake/M2rPeers.cmake)
 m2r_add_test(dynamics_peer_oracle_test SOURCES peer_oracle_test.cpp LIBS m2r::dynamics m2r_peer_kdl m2r_peer_dart)
+m2r_add_test(dynamics_simulation_test SOURCES simulation_test.cpp LIBS m2r::dynamics)
+m2r_add_test(dynamics_trajectory_test SOURCES trajectory_test.cpp LIBS m2r::dynamics)
+m2r_add_test(dynamics_feasibility_test SOURCES feasibility_test.cpp LIBS m2r::dynamics)

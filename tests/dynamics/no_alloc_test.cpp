@@ -10,6 +10,7 @@
 #include "m2r/dynamics/coriolis.hpp"
 #include "m2r/dynamics/crba.hpp"
 #include "m2r/dynamics/energy.hpp"
+#include "m2r/dynamics/feasibility.hpp"
 #include "m2r/dynamics/gravity.hpp"
 #include "m2r/dynamics/rnea.hpp"
 #include "m2r/dynamics/static_holding.hpp"
@@ -108,6 +109,11 @@ TEST(NoAllocation, HotCallsAllocateNothing) {
     EXPECT_EQ(allocationsOf([&] { staticHoldingMargin(model, data, s.q, g); }), 0) << "staticHoldingMargin";
     EXPECT_EQ(allocationsOf([&] { kineticEnergy(model, data, s.q, s.qd); }), 0) << "kineticEnergy";
     EXPECT_EQ(allocationsOf([&] { potentialEnergy(model, data, s.q, g); }), 0) << "potentialEnergy";
+    SinusoidTrajectory traj;
+    traj.A = Eigen::VectorXd::Constant(n, 0.1);
+    traj.B = Eigen::VectorXd::Constant(n, 0.5);
+    Eigen::VectorXd peak(n);
+    EXPECT_EQ(allocationsOf([&] { sinusoidPeaks(model, data, traj, 1.0, g, peak); }), 0) << "sinusoidPeaks";
   }
 #endif
 }

@@ -1,0 +1,63 @@
+#pragma once
+// Torque feasibility against the motor ratings (issue 3 §6): along a trajectory or for static holding.
+//
+// A joint is within rating at an instant when |τ_m(t)| <= effort_m (the module file's joint.effort).
+// The verdict is feasible when every joint is within rating at every instant of the grid.
+#include <vector>
+
+#include "m2r/dynamics/data.hpp"
+#include "m2r/dynamics/trajectory.hpp"
+
+namespace m2r::dynamics {
+
+struct FeasibilityRequest {
+  Eigen::Vector3d gravity = kStandardGravity;  ///< world frame, m/s²
+  bool keep_series = true;                     ///< fill FeasibilityResult::tau (samples x joints)
+  /// Bisection on the common scale s: stop when the bracket is narrower than this (relative to s_max).
+  double scale_tolerance = 1e-6;
+  /// Upper end of the scale search; <= 0: the largest scale that keeps every joint inside its limits.
+  double scale_limit = 0;
+};
+
+/// One joint at one instant.
+struct JointInstant {
+  int joint = -1;   ///< module index, -1 when none
+  double t = 0;     ///< s
+  double tau = 0;   ///< N m (signed)
+};
+
+struct FeasibilityResult {
+  bool feasible = true;
+  Eigen::VectorXd rating;   ///< N m per module
+  Eigen::VectorXd peak;     ///< max_t |τ_m(t)|, N m
+  Eigen::VectorXd margin;   ///< rating - peak, N m (negative: exceeded)
+  JointInstant worst;       ///< the largest |τ| / rating over joints and instants
+  JointInstant first_violation;  ///< first instant (then lowest module index) that exceeds; joint -1 if none
+  /// Largest common scale s of the amplitudes (A_i -> s A_i for sinusoids, q -> s q for static holding) in
+  /// [0, s_max] for which the verdict is feasible, found by bisection (it assumes the feasible scales form
+  /// an interval from 0). s_max is request.scale_limit, or the joint-limit scale. 0 if infeasible at s = 0.
+  double max_scale = 0;
+  double scale_limit = 0;   ///< the s_max used
+  std::vector<double> t;    ///< s (keep_series)
+  Eigen::MatrixXd tau;      ///< samples x joints, N m (keep_series)
+};
+
+/// Torques along a sampled trajectory (RNEA at every instant) and the verdict; max_scale is not computed
+/// (a sampled trajectory has no amplitude parameter) and stays 0 with scale_limit 0.
+FeasibilityResult checkTrajectory(const Model& model, Data& data, const JointTrajectory& traj,
+                                  const FeasibilityRequest& request = {});
+
+/// The paper's sinusoid family on its grid, and the largest common scale of the A_i.
+FeasibilityResult checkSinusoid(const Model& model, Data& data, const SinusoidTrajectory& traj,
+                                const FeasibilityRequest& request = {});
+
+/// Static holding at q (q̇ = q̈ = 0; one instant, t = 0), and the largest common scale of q.
+FeasibilityResult checkStaticHolding(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
+                                     const FeasibilityRequest& request = {});
+
+/// Peak |τ_m| over the sinusoid's grid with amplitudes scaled by `scale`, into `peak` (size nq). Allocates
+/// nothing; the inner loop of checkSinusoid's bisection.
+void sinusoidPeaks(const Model& model, Data& data, const SinusoidTrajectory& traj, double scale,
+                   const Eigen::Vector3d& g_world, Eigen::Ref<Eigen::VectorXd> peak);
+
+}  // namespace m2r::dynamics

@@ -1,0 +1,46 @@
+#pragma once
+// Joint trajectories sampled on a time grid: the paper's sinusoid family (§9) and CSV files.
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace m2r::dynamics {
+
+/// Samples of a joint trajectory; row k is instant t[k]; columns are joints in MODULE order.
+struct JointTrajectory {
+  std::vector<double> t;  ///< s, strictly increasing
+  Eigen::MatrixXd q;      ///< rad
+  Eigen::MatrixXd qd;     ///< rad/s
+  Eigen::MatrixXd qdd;    ///< rad/s²
+  int samples() const { return static_cast<int>(t.size()); }
+  int joints() const { return static_cast<int>(q.cols()); }
+};
+
+/// The paper's family (§9): q_i(t) = (π/2) A_i sin(B_i π t), with its exact derivatives.
+struct SinusoidTrajectory {
+  Eigen::VectorXd A;   ///< range coefficients (|A_i| <= 1 keeps q_i within ±π/2)
+  Eigen::VectorXd B;   ///< speed coefficients, 1/s (period 2/B_i s)
+  double t_end = 10;   ///< s
+  double dt = 0.01;    ///< s; the grid is t_k = k dt, k = 0..round(t_end/dt) (1001 instants by default)
+
+  int samples() const;
+  double time(int k) const { return k * dt; }
+  /// q, q̇, q̈ at time t (module order, written into the given vectors of size A.size()).
+  void evaluate(double t, double scale, Eigen::Ref<Eigen::VectorXd> q, Eigen::Ref<Eigen::VectorXd> qd,
+                Eigen::Ref<Eigen::VectorXd> qdd) const;
+};
+
+/// Samples `traj` on its grid, with every A_i multiplied by `scale`. Throws std::invalid_argument when A and
+/// B differ in size or dt/t_end are not positive.
+JointTrajectory sample(const SinusoidTrajectory& traj, double scale = 1.0);
+
+/// Reads a trajectory CSV: one row per instant, `t, q_1..q_n, qd_1..qd_n, qdd_1..qdd_n` (3n + 1 numbers,
+/// module order, SI units). Blank lines and lines starting with '#' are skipped; the first other line may be
+/// a header (its first field not a number). t must increase strictly. Throws InputError with the file, the
+/// line and the offending value.
+JointTrajectory loadTrajectoryCsv(const std::string& path, int joints);
+/// Same, from text; `source` names it in messages.
+JointTrajectory parseTrajectoryCsv(const std::string& text, const std::string& source, int joints);
+
+}  // namespace m2r::dynamics

@@ -1,0 +1,110 @@
+// Feasibility: peaks, margins and verdicts against brute force over the torque series; the bisection's
+// max_scale is the edge (feasible at it, infeasible just above); static holding equals gravity.
+#include "m2r/dynamics/feasibility.hpp"
+
+#include "m2r/dynamics/gravity.hpp"
+#include "m2r/dynamics/rnea.hpp"
+#include "test_util.hpp"
+
+namespace m2r::dynamics::test {
+namespace {
+
+bool feasibleAt(const Model& model, Data& data, const SinusoidTrajectory& traj, double s) {
+  const JointTrajectory tr = sample(traj, s);
+  for (int k = 0; k < tr.samples(); ++k) {
+    const Eigen::VectorXd tau = rnea(model, data, Eigen::VectorXd(tr.q.row(k).transpose()),
+                                     Eigen::VectorXd(tr.qd.row(k).transpose()), Eigen::VectorXd(tr.qdd.row(k).transpose()));
+    if ((tau.cwiseAbs() - model.effort).maxCoeff() > 0) return false;
+  }
+  return true;
+}
+
+TEST(Feasibility, SinusoidVerdictMatchesBruteForce) {
+  std::mt19937_64 rng(2468);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int trial = 0; trial < 12; ++trial) {
+    const int n = 2 + trial;
+    const std::uint64_t seed = 12000 + trial;
+    const Assembly a = randomAssembly(n, seed);
+    const Model model = buildModel(buildKinematicTree(a));
+    Data data(model);
+    SinusoidTrajectory traj;
+    traj.A.resize(n);
+    traj.B.resize(n);
+    for (int i = 0; i < n; ++i) {
+      traj.A[i] = u(rng);
+      traj.B[i] = std::pow(0.5, static_cast<int>(4 * std::abs(u(rng))));
+    }
+    traj.t_end = 4;
+    traj.dt = 0.02;
+    SCOPED_TRACE(assemblyToYaml(a) + "A = " + vec(traj.A) + "\nB = " + vec(traj.B));
+    const FeasibilityResult r = checkSinusoid(model, data, traj);
+    // brute force over the stored series
+    ASSERT_EQ(r.tau.rows(), traj.samples());
+    const JointTrajectory tr = sample(traj);
+    Eigen::VectorXd peak = Eigen::VectorXd::Zero(n);
+    JointInstant first;
+    for (int k = 0; k < tr.samples(); ++k) {
+      const Eigen::VectorXd tau = rnea(model, data, Eigen::VectorXd(tr.q.row(k).transpose()),
+                                       Eigen::VectorXd(tr.qd.row(k).transpose()), Eigen::VectorXd(tr.qdd.row(k).transpose()));
+      EXPECT_LT((tau.transpose() - r.tau.row(k)).cwiseAbs().maxCoeff(), 1e-12);
+      peak = peak.cwiseMax(tau.cwiseAbs());
+      for (int m = 0; m < n && first.joint < 0; ++m)
+        if (std::abs(tau[m]) > model.effort[m]) first = {m, tr.t[k], tau[m]};
+    }
+    EXPECT_LT((r.peak - peak).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_LT((r.margin - (model.effort - peak)).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_EQ(r.feasible, first.joint < 0);
+    EXPECT_EQ(r.first_violation.joint, first.joint);
+    EXPECT_DOUBLE_EQ(r.first_violation.t, first.t);
+    const Eigen::Index worst = (peak.array() / model.effort.array()).maxCoeff() >= 0 ? [&] {
+      Eigen::Index i;
+      (peak.array() / model.effort.array()).maxCoeff(&i);
+      return i;
+    }() : -1;
+    EXPECT_EQ(r.worst.joint, worst);
+    EXPECT_DOUBLE_EQ(std::abs(r.worst.tau), peak[worst]);
+    // the scale: feasible at max_scale, infeasible just above (unless max_scale is the joint-limit scale)
+    EXPECT_DOUBLE_EQ(r.scale_limit, 1.0 / traj.A.cwiseAbs().maxCoeff());
+    if (r.max_scale > 0) EXPECT_TRUE(feasibleAt(model, data, traj, r.max_scale)) << r.max_scale;
+    if (r.max_scale < r.scale_limit)
+      EXPECT_FALSE(feasibleAt(model, data, traj, r.max_scale + 2e-6 * r.scale_limit)) << r.max_scale;
+  }
+}
+
+TEST(Feasibility, StaticHoldingEqualsGravityAndScalesTheAngles) {
+  std::mt19937_64 rng(1357);
+  for (int trial = 0; trial < 30; ++trial) {
+    const int n = 1 + trial % 16;
+    const std::uint64_t seed = 13000 + trial;
+    const Assembly a = randomAssembly(n, seed);
+    const Model model = buildModel(buildKinematicTree(a));
+    Data data(model);
+    const State s = randomState(n, rng);
+    SCOPED_TRACE(describeCase(seed, a, s));
+    const FeasibilityResult r = checkStaticHolding(model, data, s.q);
+    const Eigen::VectorXd N = gravity(model, data, s.q);
+    EXPECT_LT(relErr(Eigen::VectorXd(r.tau.row(0).transpose()), N), 1e-12);
+    EXPECT_EQ(r.feasible, (N.cwiseAbs() - model.effort).maxCoeff() <= 0);
+    // the joint-limit scale brings the largest |q_i| to the limit
+    EXPECT_NEAR(r.scale_limit * s.q.cwiseAbs().maxCoeff(), M_PI / 2, 1e-12);
+    auto ok = [&](double sc) {
+      return (gravity(model, data, Eigen::VectorXd(sc * s.q)).cwiseAbs() - model.effort).maxCoeff() <= 0;
+    };
+    if (r.max_scale > 0) EXPECT_TRUE(ok(r.max_scale)) << r.max_scale << " of " << r.scale_limit;
+    if (r.max_scale < r.scale_limit) EXPECT_FALSE(ok(r.max_scale + 2e-6 * r.scale_limit));
+  }
+}
+
+TEST(Feasibility, SampledTrajectoryWithWrongJointCountIsRejected) {
+  const Model model = buildModel(buildKinematicTree(randomAssembly(3, 5)));
+  Data data(model);
+  SinusoidTrajectory traj;
+  traj.A = Eigen::VectorXd::Constant(2, 0.1);
+  traj.B = Eigen::VectorXd::Constant(2, 0.5);
+  EXPECT_THROW(checkTrajectory(model, data, sample(traj)), std::invalid_argument);
+  EXPECT_THROW(checkSinusoid(model, data, traj), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace m2r::dynamics::test
