@@ -255,7 +255,7 @@ void drawFaceLabels(const PanelContext& c, SvgCanvas& cv, std::vector<V2>& taken
   if (!c.opt.face_labels) return;
   const ModuleSpec& spec = c.tree.spec();
   const double font = std::clamp(0.15 * c.edge * c.scale, 8.0, 15.0);
-  const double half = 0.28 * c.edge;
+  const double half = 0.2 * c.edge;  // outline of the face, kept inside narrow faces (the arms)
   cv.raw("<g class=\"face-labels\">");
   for (int m = 0; m < c.tree.numJoints(); ++m) {
     for (int fi = 0; fi < static_cast<int>(spec.faces.size()); ++fi) {

@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# Regenerates every picture in docs/images/: the module with its frames (module.svg, module.png) and one
+# drawing per example assembly (examples/assemblies/NAME.yaml -> docs/images/NAME.svg), plus the two-branch
+# robot with its joints turned. PNG copies need headless Chromium (Debian package `chromium`).
+#   scripts/draw-docs.sh [M2R_BIN]        (default: build/bin/m2r; build it first, see README)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+m2r=${1:-build/bin/m2r}
+if [[ ! -x $m2r ]]; then
+  echo "draw-docs: $m2r not found; build the CLI first (README) or pass its path" >&2
+  exit 2
+fi
+out=docs/images
+mkdir -p "$out"
+
+"$m2r" draw --module-only -o "$out/module.svg"
+for f in examples/assemblies/*.yaml; do
+  "$m2r" draw "$f" -o "$out/$(basename "$f" .yaml).svg"
+done
+if [[ -e examples/assemblies/two-branch.yaml ]]; then
+  # The paper's motion family at one instant: branch 1 leans one way, branch 2 the other, q4 = 0.
+  "$m2r" draw examples/assemblies/two-branch.yaml --q 0.35,0.3,0.25,0,-0.3,-0.25 --view 1,1,1 --view=-1,0.25,0.2 \
+    --title "two-branch, joints turned (q = 0.35, 0.3, 0.25, 0, -0.3, -0.25 rad)" -o "$out/two-branch-turned.svg"
+fi
+
+# PNG copy of the module picture for viewers that do not show SVG.
+browser=$(command -v chromium || true)
+if [[ -n $browser ]]; then
+  svg=$out/module.svg
+  w=$(grep -o -m1 '<svg[^>]*' "$svg" | grep -o 'width="[0-9]*"' | grep -o '[0-9]*')
+  h=$(grep -o -m1 '<svg[^>]*' "$svg" | grep -o 'height="[0-9]*"' | grep -o '[0-9]*')
+  profile=$(mktemp -d)
+  timeout 120 "$browser" --headless --no-sandbox --disable-gpu --disable-quic --no-first-run \
+    --disable-background-networking --disable-component-update --disable-sync --hide-scrollbars \
+    --user-data-dir="$profile" --screenshot="$out/module.png" --window-size="$w,$h" "file://$PWD/$svg" >/dev/null 2>&1
+  rm -rf "$profile"
+else
+  echo "draw-docs: chromium not found, $out/module.png not updated" >&2
+fi
+echo "draw-docs: pictures in $out/:"
+ls -1 "$out"
