@@ -12,8 +12,8 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   liburdfdom-dev liborocos-kdl-dev libkdl-parser-dev libmujoco-dev
   libdart-dev libdart-utils-urdf-dev
-  # renders reports in tests
-  chromium
+  # renders reports in tests (Chromium screenshots, checked with libpng: tests/apps/render)
+  chromium libpng-dev
 )
 
 missing=()
