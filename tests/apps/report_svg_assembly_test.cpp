@@ -308,6 +308,13 @@ TEST(SvgAssembly, EveryModuleLabelledOnceAndColouredInTwoTonesOfItsHue) {
     tones.insert(tone.hex());
   }
   EXPECT_EQ(tones.size(), 2 * a.ids.size());  // U_a and U_b of every module differ, and modules differ
+
+  // Drawn tiny (edge 10 px), the cubes carry no labels.
+  AssemblyDrawOptions tiny;
+  tiny.pixels_per_metre = 100;
+  const Drawn small = draw(tree, Eigen::VectorXd::Zero(a.size()), tiny);
+  EXPECT_TRUE(small.root->withClass("text", "module-label").empty());
+  EXPECT_EQ(small.root->withClass("polygon", "face").size(), dr.root->withClass("polygon", "face").size());
 }
 
 TEST(SvgAssembly, HiddenAxisSegmentsAreFaint) {

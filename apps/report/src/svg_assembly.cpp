@@ -21,6 +21,9 @@ Rgb frameTone(int module, int frame) {
 
 namespace {
 
+// Modules drawn smaller than this (edge, px) get no id or face labels: the text would cover them.
+constexpr double kMinLabelledEdgePx = 14;
+
 const char* kAxisColor[3] = {"#d62020", "#169c2c", "#1f4fd6"};  // x red, y green, z blue
 
 struct PanelContext {
@@ -252,7 +255,7 @@ void drawJointAxes(const PanelContext& c, SvgCanvas& cv) {
 }
 
 void drawFaceLabels(const PanelContext& c, SvgCanvas& cv, std::vector<V2>& taken) {
-  if (!c.opt.face_labels) return;
+  if (!c.opt.face_labels || c.edge * c.scale < kMinLabelledEdgePx) return;
   const ModuleSpec& spec = c.tree.spec();
   const double font = std::clamp(0.15 * c.edge * c.scale, 8.0, 15.0);
   const double half = 0.2 * c.edge;  // outline of the face, kept inside narrow faces (the arms)
@@ -330,6 +333,7 @@ bool labelSpot(const PanelContext& c, int m, int frames_mask, const std::vector<
 
 void drawModuleLabels(const PanelContext& c, SvgCanvas& cv, const std::vector<V2>& taken) {
   if (!c.opt.module_labels && !c.opt.frame_labels) return;
+  if (c.edge * c.scale < kMinLabelledEdgePx) return;  // too small to read: the legend names the colours
   const double font = std::clamp(0.2 * c.edge * c.scale, 8.0, 17.0);
   const auto& ids = c.tree.assembly->ids;
   const ModuleSpec& spec = c.tree.spec();

@@ -24,7 +24,9 @@ struct AssemblyDrawOptions {
   double pixels_per_metre = 1000;  ///< drawing scale (px per m); reduced to honour the limits below
   double max_panel_width = 900;    ///< px
   double max_panel_height = 700;   ///< px
-  bool module_labels = true;       ///< module ids on the largest visible side of each module
+  /// Module ids on the largest visible side of each module (module and face labels are left out when a
+  /// module edge is drawn shorter than 14 px: they would hide the cubes).
+  bool module_labels = true;
   /// Frame names instead ("U_a", "U_b" for a single module, "m1.a" otherwise), on each frame's largest
   /// visible side; replaces module_labels.
   bool frame_labels = false;
