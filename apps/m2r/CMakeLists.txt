@@ -5,6 +5,23 @@ add_executable(m2r
   cmd_validate.cpp
   cmd_kinematics.cpp
   cmd_export.cpp
-  cmd_draw.cpp)
+  cmd_draw.cpp
+  cmd_enumerate.cpp
+  enumerate_io.cpp
+  enumerate_report.cpp
+  enumerate_mpi.cpp)
 target_link_libraries(m2r PRIVATE m2r::swarm CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_link_libraries(m2r PRIVATE m2r::report)
+
+# m2r enumerate under mpirun: m2r loads libm2r_mpi.so from its own folder with dlopen (enumerate_mpi.hpp), so
+# neither linking nor running m2r needs MPI. The plugin is built when MPI (Debian libopenmpi-dev) is found.
+target_link_libraries(m2r PRIVATE ${CMAKE_DL_LIBS})
+find_package(MPI COMPONENTS CXX)
+if(MPI_CXX_FOUND)
+  add_library(m2r_mpi MODULE enumerate_mpi_plugin.cpp)
+  target_link_libraries(m2r_mpi PRIVATE MPI::MPI_CXX)
+  set_target_properties(m2r_mpi PROPERTIES OUTPUT_NAME m2r_mpi PREFIX lib LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+  add_dependencies(m2r m2r_mpi)
+else()
+  message(STATUS "MPI not found: m2r enumerate runs in one process only (no libm2r_mpi.so)")
+endif()

@@ -451,7 +451,7 @@ class Search {
       const TreeDescription& t = currentTree();
       FoundAssembly f;
       f.slots = slotString(plainCode(*spec_, t));
-      f.assembly = treeAssembly(spec_, t, 0, upright(), "n" + std::to_string(n_) + "-tree-" + f.slots);
+      f.assembly = treeAssembly(spec_, t, 0, upright(), "n" + std::to_string(n_) + "-tree:" + f.slots);
       out_->found.push_back(std::move(f));
     }
     if (level_ < EnumerationLevel::NonIsomorphic || gauge_bad_ != 0) return true;
@@ -464,7 +464,7 @@ class Search {
       if (req_.list) {
         FoundAssembly f;
         f.slots = slotString(plainCode(*spec_, t));
-        f.assembly = treeAssembly(spec_, t, 0, upright(), "n" + std::to_string(n_) + "-tree-" + f.slots);
+        f.assembly = treeAssembly(spec_, t, 0, upright(), "n" + std::to_string(n_) + "-tree:" + f.slots);
         out_->found.push_back(std::move(f));
       }
       return true;
@@ -498,7 +498,7 @@ class Search {
       FoundAssembly f;
       f.kind = FoundAssembly::Kind::Ring;
       f.slots = slotString(plainCode(*spec_, t));
-      f.assembly = ringAssembly(spec_, ring, upright(), "n" + std::to_string(n_) + "-ring-" + f.slots);
+      f.assembly = ringAssembly(spec_, ring, upright(), "n" + std::to_string(n_) + "-ring:" + f.slots);
       out_->found.push_back(std::move(f));
     }
   }
@@ -746,7 +746,7 @@ class Search {
       f.slots = slots;
       f.margin = margin;
       f.assembly = std::move(best_assembly);
-      f.assembly.name = "n" + std::to_string(n_) + "-tree-" + slots;
+      f.assembly.name = "n" + std::to_string(n_) + "-tree:" + slots;
       out_->found.push_back(std::move(f));
     }
   }

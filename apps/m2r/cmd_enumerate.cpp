@@ -1,0 +1,363 @@
+// m2r enumerate --modules N [--level descriptions|collision_free|non_isomorphic|feasible] [--list OUT.jsonl]
+//               [--report DIR] [--threads K] [--checkpoint FILE] [--module FILE] [--json]
+// Every assembly N identical modules can form, level by level (docs/enumeration.md). Feasibility asks the
+// automatic model (m2r::dynamics static holding torques) through the callable topology takes.
+// Exit codes: 0 done, 2 bad input, 1 internal error, 130 interrupted (the checkpoint, if any, is saved:
+// run the same command again to resume).
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <mutex>
+#include <map>
+#include <optional>
+#include <sstream>
+#include <thread>
+
+#include "cli_common.hpp"
+#include "enumerate_io.hpp"
+#include "enumerate_mpi.hpp"
+#include "enumerate_report.hpp"
+#include "m2r/dynamics/data.hpp"
+#include "m2r/dynamics/model.hpp"
+#include "m2r/dynamics/static_holding.hpp"
+#include "m2r/topology/errors.hpp"
+
+namespace m2r::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace enumerate;
+using Clock = std::chrono::steady_clock;
+
+struct EnumerateArgs {
+  int modules = 0;
+  std::string level = "feasible";
+  std::string list, report, checkpoint, module_file;
+  int threads = 0;
+  int shard_modules = 0;
+  int stop_after = -1;
+  bool json = false;
+  bool no_progress = false;
+  std::string command;
+};
+
+std::atomic<bool> g_stop{false};
+extern "C" void onInterrupt(int) { g_stop.store(true); }
+
+// The automatic model's static holding torques at zero angles (m2r::dynamics), one model per call.
+StaticTorqueFn dynamicsStaticTorques() {
+  return [](const KinematicTree& tree, Eigen::VectorXd& tau) {
+    const dynamics::Model model = dynamics::buildModel(tree);
+    dynamics::Data data(model);
+    tau = dynamics::staticHoldingTorques(model, data, Eigen::VectorXd::Zero(model.nq));
+  };
+}
+
+// A one-line progress bar on stderr, only when stderr is a terminal.
+class ProgressBar {
+ public:
+  ProgressBar(bool enabled, std::string what) : enabled_(enabled && ::isatty(STDERR_FILENO)), what_(std::move(what)), t0_(Clock::now()) {}
+  void update(int done, int total) {
+    if (!enabled_) return;
+    const auto now = Clock::now();
+    if (done < total && now - last_ < std::chrono::milliseconds(100)) return;
+    last_ = now;
+    const double s = std::chrono::duration<double>(now - t0_).count();
+    const double f = total > 0 ? static_cast<double>(done) / total : 1.0;
+    const int width = 30, fill = static_cast<int>(f * width);
+    std::ostringstream os;
+    os << "\r" << what_ << " [" << std::string(static_cast<size_t>(fill), '#') << std::string(static_cast<size_t>(width - fill), '.')
+       << "] " << done << "/" << total << " shards " << std::setw(3) << static_cast<int>(100 * f) << "%  " << std::fixed
+       << std::setprecision(1) << s << " s";
+    if (done > 0 && done < total) os << ", ~" << s / f * (1 - f) << " s left";
+    os << "   ";
+    std::cerr << os.str() << std::flush;
+    shown_ = true;
+  }
+  void finish() {
+    if (enabled_ && shown_) std::cerr << "\n";
+  }
+
+ private:
+  bool enabled_;
+  std::string what_;
+  Clock::time_point t0_, last_{};
+  bool shown_ = false;
+};
+
+struct Outcome {
+  RunSummary summary;         // valid on rank 0
+  bool interrupted = false;
+  int shards_done = 0, shards_total = 0;
+};
+
+// One n, on every rank: this rank's shards (round robin) on its threads, checkpointed, then gathered and
+// merged at rank 0.
+Outcome runModules(const EnumerateArgs& args, std::shared_ptr<const ModuleSpec> spec, int n, EnumerationLevel level,
+                   Communicator& comm, bool main_run) {
+  const auto t0 = Clock::now();
+  EnumerationRequest req;
+  req.modules = n;
+  req.level = level;
+  req.list = main_run && !args.list.empty();
+  req.shard_modules = args.shard_modules;
+  if (level == EnumerationLevel::Feasible) req.static_torques = dynamicsStaticTorques();
+  Enumerator e(spec, req);
+  const int rank = comm.rank(), size = comm.size();
+  int threads = args.threads;
+  if (threads <= 0) threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()) / comm.localSize());
+
+  std::vector<int> mine;
+  for (int i = rank; i < e.numShards(); i += size) mine.push_back(i);
+
+  std::optional<Checkpoint> cp;
+  if (main_run && !args.checkpoint.empty()) {
+    const std::string path = size > 1 ? args.checkpoint + ".rank" + std::to_string(rank) + "-of-" + std::to_string(size) : args.checkpoint;
+    cp.emplace(path, e.planFingerprint() + "/rank" + std::to_string(rank) + "of" + std::to_string(size), e.numShards());
+  }
+  const std::string parts = args.list + ".parts";
+  auto partPath = [&](int shard) { return (fs::path(parts) / ("s" + std::to_string(shard) + ".jsonl")).string(); };
+  std::vector<int> todo;
+  int already = 0;
+  for (int i : mine) {
+    if (cp && cp->done(i) && req.list && !fs::exists(partPath(i))) cp->forget(i);  // its list part is gone
+    if (cp && cp->done(i)) {
+      ++already;
+    } else {
+      todo.push_back(i);
+    }
+  }
+
+  ProgressBar bar(main_run && rank == 0 && !args.no_progress, "m2r enumerate n=" + std::to_string(n));
+  int finished_here = 0;
+  auto last_save = Clock::now();
+  std::map<int, ShardResult> results;  // without checkpoint: this run's results
+  EnumerationCallbacks cb;
+  cb.on_shard_done = [&](int shard, const ShardResult& r) {
+    if (req.list) writeListPart(partPath(shard), r.found);
+    ShardResult slim = r;
+    slim.found.clear();
+    if (cp) {
+      cp->add(shard, slim);
+      if (Clock::now() - last_save > std::chrono::seconds(2)) {
+        cp->save();
+        last_save = Clock::now();
+      }
+    } else {
+      results[shard] = std::move(slim);
+    }
+    ++finished_here;
+    if (args.stop_after >= 0 && finished_here >= args.stop_after) g_stop.store(true);
+  };
+  cb.on_progress = [&](int done, int) { bar.update(already + done, static_cast<int>(mine.size())); };
+  RunOptions opt;
+  opt.threads = threads;
+  opt.keep_found = false;
+  opt.stop = &g_stop;
+  bar.update(already, static_cast<int>(mine.size()));
+  runEnumeration(e, todo, opt, cb);
+  bar.finish();
+  if (cp) cp->save();
+
+  Outcome out;
+  const bool complete = finished_here == static_cast<int>(todo.size());
+  // Gather this rank's shard results at rank 0.
+  Json mine_json;
+  mine_json["complete"] = complete;
+  mine_json["done"] = already + finished_here;
+  Json done = Json::object();
+  for (const auto& [shard, r] : cp ? cp->results() : results)
+    if (shard % size == rank) done[std::to_string(shard)] = shardToJson(r);
+  mine_json["shards"] = done;
+  const std::vector<std::string> all = comm.gather(mine_json.dump());
+  out.shards_total = e.numShards();
+  if (rank != 0) {
+    out.interrupted = !complete;
+    return out;
+  }
+  std::map<int, ShardResult> merged;
+  for (const std::string& text : all) {
+    const Json j = Json::parse(text);
+    if (!j["complete"].get<bool>()) out.interrupted = true;
+    out.shards_done += j["done"].get<int>();
+    for (auto it = j["shards"].begin(); it != j["shards"].end(); ++it)
+      merged[std::stoi(it.key())] = shardFromJson(it.value(), "rank result");
+  }
+  if (out.interrupted) return out;
+  std::vector<const ShardResult*> ordered{&e.prelude()};
+  for (const auto& [shard, r] : merged) ordered.push_back(&r);
+  out.summary.result = mergeResults(ordered);
+  out.summary.result.found.clear();
+  if (req.list) {
+    // The prelude's assemblies come first (they exist only when there are no shards), then the shards'.
+    std::vector<std::string> files;
+    const std::string prelude = (fs::path(parts) / "prelude.jsonl").string();
+    writeListPart(prelude, e.prelude().found);
+    files.push_back(prelude);
+    for (int i = 0; i < e.numShards(); ++i) files.push_back(partPath(i));
+    concatenateParts(files, args.list);
+    std::error_code ec;
+    fs::remove_all(parts, ec);
+  }
+  out.summary.modules = n;
+  out.summary.level = level;
+  out.summary.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  out.summary.shards = e.numShards();
+  out.summary.threads = threads;
+  out.summary.ranks = size;
+  out.summary.symmetry_order = e.symmetry().order();
+  out.summary.module_type = spec->name;
+  return out;
+}
+
+// A small run on this process only, keeping its assemblies (for the report's lower n and its gallery).
+RunSummary runLocal(std::shared_ptr<const ModuleSpec> spec, int n, EnumerationLevel level, int threads, bool list,
+                    std::vector<FoundAssembly>* found) {
+  const auto t0 = Clock::now();
+  EnumerationRequest req;
+  req.modules = n;
+  req.level = level;
+  req.list = list;
+  if (level == EnumerationLevel::Feasible) req.static_torques = dynamicsStaticTorques();
+  Enumerator e(spec, req);
+  RunOptions opt;
+  opt.threads = threads;
+  const ShardResult r = runEnumeration(e, {}, opt);
+  RunSummary s;
+  s.result = mergeResults({&e.prelude(), &r});
+  if (found) *found = s.result.found;
+  s.result.found.clear();
+  s.modules = n;
+  s.level = level;
+  s.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  s.shards = e.numShards();
+  s.threads = opt.threads > 0 ? opt.threads : static_cast<int>(std::thread::hardware_concurrency());
+  s.symmetry_order = e.symmetry().order();
+  s.module_type = spec->name;
+  return s;
+}
+
+void printText(const RunSummary& s) {
+  const Json j = summaryJson(s);
+  auto row = [&](const char* name, const Json& v) {
+    std::cout << "  " << std::left << std::setw(16) << name << std::right << std::setw(14) << (v.is_null() ? "-" : v.dump()) << "\n";
+  };
+  std::cout << "m2r enumerate: " << s.modules << " modules (" << s.module_type << ", symmetry group of order "
+            << s.symmetry_order << "), level " << levelName(s.level);
+  if (s.level == EnumerationLevel::Feasible) std::cout << ", " << kCantileverLoadCase << " load case";
+  std::cout << "\n";
+  row("descriptions", j["descriptions"]);
+  row("collision_free", j["collision_free"]);
+  row("non_isomorphic", j["non_isomorphic"]);
+  row("feasible", j["feasible"]);
+  row("rings", j["rings"]);
+  if (s.result.stats.best)
+    std::cout << "  best margin  " << s.result.stats.best->margin << " (" << s.result.stats.best->slots << ", base m"
+              << s.result.stats.best->base + 1 << ")\n  worst margin " << s.result.stats.worst->margin << " ("
+              << s.result.stats.worst->slots << ", base m" << s.result.stats.worst->base + 1 << ")\n";
+  std::cout << "  " << std::fixed << std::setprecision(2) << s.seconds << " s, " << s.shards << " shards, " << s.threads
+            << " thread(s) x " << s.ranks << " process(es)\n";
+}
+
+int runEnumerate(const EnumerateArgs& args) {
+  const auto t0 = Clock::now();
+  const EnumerationLevel level = parseLevel(args.level);
+  if (args.modules < 1 || args.modules > 15)
+    throw InputError("--modules: expected 1..15 modules, got " + std::to_string(args.modules));
+  if (args.threads < 0) throw InputError("--threads: expected 0 (every core) or more, got " + std::to_string(args.threads));
+  if (!args.list.empty() && level == EnumerationLevel::Descriptions)
+    throw InputError("--list: descriptions with two modules in one cell are not valid assemblies; use --level collision_free or higher");
+  std::shared_ptr<const ModuleSpec> spec;
+  if (!args.module_file.empty()) {
+    spec = std::make_shared<const ModuleSpec>(loadModuleSpec(args.module_file));
+  } else {
+    spec = std::shared_ptr<const ModuleSpec>(&defaultModuleSpec(), [](const ModuleSpec*) {});
+  }
+  std::unique_ptr<Communicator> comm = makeCommunicator();
+  try {
+    std::signal(SIGINT, onInterrupt);
+    std::signal(SIGTERM, onInterrupt);
+    Outcome main = runModules(args, spec, args.modules, level, *comm, true);
+    if (main.interrupted) {
+      if (comm->rank() == 0)
+        std::cerr << "m2r enumerate: interrupted after " << main.shards_done << " of " << main.shards_total << " shards; "
+                  << (args.checkpoint.empty() ? "nothing was saved (use --checkpoint FILE to resume later)"
+                                              : "checkpoint saved in " + args.checkpoint + ": run the same command to resume")
+                  << std::endl;
+      comm.reset();
+      return 130;
+    }
+    if (comm->rank() == 0) {
+      main.summary.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+      if (!args.report.empty()) {
+        ReportInput in;
+        in.spec = spec;
+        in.group = deriveModuleSymmetry(*spec);
+        in.level = level;
+        in.command = args.command;
+        const int threads = args.threads > 0 ? args.threads : 0;
+        for (int n = 1; n < args.modules; ++n) in.runs.push_back(runLocal(spec, n, level, threads, false, nullptr));
+        in.runs.push_back(main.summary);
+        const int gallery_max = std::min(args.modules, 3);
+        for (int n = 1; n <= gallery_max && level >= EnumerationLevel::NonIsomorphic; ++n)
+          runLocal(spec, n, level, threads, true, &in.gallery[n]);
+        const std::string page = writeReport(args.report, in);
+        std::cerr << "m2r enumerate: report written to " << page << std::endl;
+      }
+      if (args.json) {
+        printJson(summaryJson(main.summary));
+      } else {
+        printText(main.summary);
+        if (!args.list.empty()) std::cout << "  list: " << args.list << "\n";
+      }
+    }
+    comm.reset();
+    return 0;
+  } catch (const InputError& e) {
+    if (comm->size() > 1) {
+      std::cerr << "m2r: error (rank " << comm->rank() << "): " << e.what() << std::endl;
+      comm->abort(2);
+    }
+    throw;
+  } catch (const std::exception& e) {
+    if (comm->size() > 1) {
+      std::cerr << "m2r: internal error (rank " << comm->rank() << "): " << e.what() << std::endl;
+      comm->abort(1);
+    }
+    throw;
+  }
+}
+
+}  // namespace
+
+void addEnumerateCommand(CLI::App& app, int& exit_code) {
+  auto* sub = app.add_subcommand("enumerate", "Count (and list) every assembly N identical modules can form, level by level");
+  auto args = std::make_shared<EnumerateArgs>();
+  sub->add_option("--modules", args->modules, "Number of modules N (1..15)")->required();
+  sub->add_option("--level", args->level, "Stop at this level: descriptions, collision_free, non_isomorphic or feasible (default)");
+  sub->add_option("--list", args->list, "Write every assembly of the final level to this file, one assembly JSON per line");
+  sub->add_option("--report", args->report, "Write an HTML enumeration report for n = 1..N (with its JSON/CSV) into this folder");
+  sub->add_option("--threads", args->threads, "Worker threads per process (default 0: every core, shared between the processes of a host)");
+  sub->add_option("--checkpoint", args->checkpoint, "Save finished shards here and resume from it (per rank under MPI: FILE.rankR-of-K)");
+  sub->add_option("--module", args->module_file, "Module file (default: the built-in M2rBot, modules/m2rbot.yaml)");
+  sub->add_option("--shard-modules", args->shard_modules, "Modules placed in a shard's starting state (default: from N)");
+  sub->add_option("--stop-after", args->stop_after, "Testing: stop as if interrupted after this many shards finished here")->group("");
+  sub->add_flag("--no-progress", args->no_progress, "No progress bar (it is shown only when stderr is a terminal)");
+  sub->add_flag("--json", args->json, "Print the counts as JSON");
+  sub->callback([args, &exit_code, &app] {
+    std::string cmd = "m2r enumerate --modules " + std::to_string(args->modules) + " --level " + args->level;
+    if (!args->list.empty()) cmd += " --list " + args->list;
+    if (!args->report.empty()) cmd += " --report " + args->report;
+    args->command = cmd;
+    (void)app;
+    exit_code = runEnumerate(*args);
+  });
+}
+
+}  // namespace m2r::cli

@@ -1,0 +1,195 @@
+#include "enumerate_io.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include "m2r/topology/errors.hpp"
+
+namespace m2r::cli::enumerate {
+
+namespace {
+
+Json histogramJson(const std::map<int, std::uint64_t>& h) {
+  Json j = Json::object();
+  for (const auto& [k, v] : h) j[std::to_string(k)] = v;
+  return j;
+}
+
+std::map<int, std::uint64_t> histogramFrom(const Json& j) {
+  std::map<int, std::uint64_t> h;
+  for (auto it = j.begin(); it != j.end(); ++it) h[std::stoi(it.key())] = it.value().get<std::uint64_t>();
+  return h;
+}
+
+Json notableJson(const std::optional<NotableAssembly>& n) {
+  if (!n) return nullptr;
+  return Json{{"slots", n->slots}, {"base", n->base}, {"base_symmetry", n->base_symmetry}, {"margin", n->margin}};
+}
+
+std::optional<NotableAssembly> notableFrom(const Json& j) {
+  if (j.is_null()) return std::nullopt;
+  NotableAssembly n;
+  n.slots = j.at("slots").get<std::string>();
+  n.base = j.at("base").get<int>();
+  n.base_symmetry = j.at("base_symmetry").get<int>();
+  n.margin = j.at("margin").get<double>();
+  return n;
+}
+
+}  // namespace
+
+Json shardToJson(const ShardResult& r) {
+  Json j;
+  j["descriptions"] = r.counts.descriptions;
+  j["collision_free"] = r.counts.collision_free;
+  j["non_isomorphic"] = r.counts.non_isomorphic;
+  j["feasible"] = r.counts.feasible;
+  j["rings"] = r.counts.rings;
+  j["static_checks"] = r.static_checks;
+  j["screen_mismatches"] = r.screen_mismatches;
+  j["dof"] = histogramJson(r.stats.dof);
+  j["branches"] = histogramJson(r.stats.branches);
+  j["depth"] = histogramJson(r.stats.depth);
+  j["margin_percent"] = histogramJson(r.stats.margin_percent);
+  j["best"] = notableJson(r.stats.best);
+  j["worst"] = notableJson(r.stats.worst);
+  return j;
+}
+
+ShardResult shardFromJson(const Json& j, const std::string& source) {
+  try {
+    ShardResult r;
+    r.counts.descriptions = j.at("descriptions").get<std::uint64_t>();
+    r.counts.collision_free = j.at("collision_free").get<std::uint64_t>();
+    r.counts.non_isomorphic = j.at("non_isomorphic").get<std::uint64_t>();
+    r.counts.feasible = j.at("feasible").get<std::uint64_t>();
+    r.counts.rings = j.at("rings").get<std::uint64_t>();
+    r.static_checks = j.at("static_checks").get<std::uint64_t>();
+    r.screen_mismatches = j.at("screen_mismatches").get<std::uint64_t>();
+    r.stats.dof = histogramFrom(j.at("dof"));
+    r.stats.branches = histogramFrom(j.at("branches"));
+    r.stats.depth = histogramFrom(j.at("depth"));
+    r.stats.margin_percent = histogramFrom(j.at("margin_percent"));
+    r.stats.best = notableFrom(j.at("best"));
+    r.stats.worst = notableFrom(j.at("worst"));
+    return r;
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(source, 0, std::string("a shard result is malformed: ") + e.what());
+  }
+}
+
+Json summaryJson(const RunSummary& s) {
+  const EnumerationCounts& c = s.result.counts;
+  auto at = [&](EnumerationLevel l, std::uint64_t v) -> Json {
+    if (static_cast<int>(s.level) < static_cast<int>(l)) return nullptr;
+    return v;
+  };
+  Json j;
+  j["modules"] = s.modules;
+  j["descriptions"] = c.descriptions;
+  j["collision_free"] = at(EnumerationLevel::CollisionFree, c.collision_free);
+  j["non_isomorphic"] = at(EnumerationLevel::NonIsomorphic, c.non_isomorphic);
+  j["feasible"] = at(EnumerationLevel::Feasible, c.feasible);
+  j["rings"] = at(EnumerationLevel::NonIsomorphic, c.rings);
+  j["seconds"] = s.seconds;
+  j["level"] = levelName(s.level);
+  j["load_case"] = s.level == EnumerationLevel::Feasible ? Json(kCantileverLoadCase) : Json(nullptr);
+  j["module_type"] = s.module_type;
+  j["symmetry_group_order"] = s.symmetry_order;
+  j["shards"] = s.shards;
+  j["threads"] = s.threads;
+  j["ranks"] = s.ranks;
+  if (s.level == EnumerationLevel::Feasible) {
+    j["static_checks"] = s.result.static_checks;
+    j["screen_mismatches"] = s.result.screen_mismatches;
+    j["best"] = notableJson(s.result.stats.best);
+    j["worst"] = notableJson(s.result.stats.worst);
+  }
+  return j;
+}
+
+Checkpoint::Checkpoint(std::string path, std::string fingerprint, int total_shards)
+    : path_(std::move(path)), fingerprint_(std::move(fingerprint)), total_(total_shards) {
+  namespace fs = std::filesystem;
+  if (!fs::exists(path_)) return;
+  std::ifstream in(path_);
+  if (!in) throw InputError(path_, 0, "cannot read the checkpoint file");
+  Json j;
+  try {
+    j = Json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path_, 0, std::string("not a checkpoint (JSON syntax: ") + e.what() + ")");
+  }
+  if (!j.is_object() || j.value("format", "") != "m2r-enumeration-checkpoint")
+    throw InputError(path_, 0, "not an m2r enumeration checkpoint (expected \"format\": \"m2r-enumeration-checkpoint\")");
+  const std::string theirs = j.value("fingerprint", "");
+  if (theirs != fingerprint_)
+    throw InputError(path_, 0, "the checkpoint belongs to another run: it was written for '" + theirs +
+                                   "', this run is '" + fingerprint_ + "' (delete it or use another --checkpoint)");
+  if (!j.contains("done") || !j["done"].is_object()) throw InputError(path_, 0, "checkpoint without \"done\"");
+  for (auto it = j["done"].begin(); it != j["done"].end(); ++it) {
+    int shard = -1;
+    try {
+      shard = std::stoi(it.key());
+    } catch (const std::exception&) {
+      shard = -1;
+    }
+    if (shard < 0 || shard >= total_) throw InputError(path_, 0, "checkpoint names shard '" + it.key() + "', out of range");
+    results_[shard] = shardFromJson(it.value(), path_);
+  }
+}
+
+void Checkpoint::save() const {
+  Json j;
+  j["format"] = "m2r-enumeration-checkpoint";
+  j["version"] = 1;
+  j["fingerprint"] = fingerprint_;
+  j["shards"] = total_;
+  j["done_count"] = results_.size();
+  Json done = Json::object();
+  for (const auto& [shard, r] : results_) done[std::to_string(shard)] = shardToJson(r);
+  j["done"] = done;
+  writeFileAtomic(path_, j.dump() + "\n");
+}
+
+void writeListPart(const std::string& path, const std::vector<FoundAssembly>& found) {
+  std::string text;
+  for (const FoundAssembly& f : found) text += assemblyToJson(f.assembly) + "\n";
+  writeFileAtomic(path, text);
+}
+
+void concatenateParts(const std::vector<std::string>& parts, const std::string& out) {
+  namespace fs = std::filesystem;
+  const fs::path target(out);
+  std::error_code ec;
+  if (target.has_parent_path()) fs::create_directories(target.parent_path(), ec);
+  std::random_device rd;
+  const fs::path tmp = target.string() + ".tmp." + std::to_string(rd());
+  {
+    std::ofstream o(tmp, std::ios::binary);
+    if (!o) throw InputError(out, 0, "cannot write the list (could not create " + tmp.string() + ")");
+    for (const std::string& p : parts) {
+      std::ifstream in(p, std::ios::binary);
+      if (!in) {
+        o.close();
+        fs::remove(tmp, ec);
+        throw InputError(p, 0, "list part file is missing");
+      }
+      if (in.peek() != std::ifstream::traits_type::eof()) o << in.rdbuf();
+    }
+    o.close();
+    if (!o) {
+      fs::remove(tmp, ec);
+      throw InputError(out, 0, "cannot write the list (disk full or no permission?)");
+    }
+  }
+  fs::rename(tmp, target, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw InputError(out, 0, "cannot write the list: " + ec.message());
+  }
+}
+
+}  // namespace m2r::cli::enumerate

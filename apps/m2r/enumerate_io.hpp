@@ -1,0 +1,58 @@
+#pragma once
+// `m2r enumerate`'s files and messages: shard results as JSON (checkpoints, MPI), the result JSON of the
+// contract, checkpoints, list part files. Only the apps layer writes files.
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cli_common.hpp"
+#include "m2r/topology/enumeration.hpp"
+
+namespace m2r::cli::enumerate {
+
+/// A shard result without its found assemblies (those go to list part files), as JSON and back.
+Json shardToJson(const ShardResult& r);
+ShardResult shardFromJson(const Json& j, const std::string& source);
+
+/// The result of one run (one n) as the command prints it: the contract keys first, in the issue's
+/// order, null for levels that were not computed, then run information.
+struct RunSummary {
+  int modules = 0;
+  EnumerationLevel level = EnumerationLevel::Feasible;
+  ShardResult result;   ///< merged, prelude included
+  double seconds = 0;
+  int shards = 0;
+  int threads = 1;
+  int ranks = 1;
+  int symmetry_order = 1;
+  std::string module_type;
+};
+Json summaryJson(const RunSummary& s);
+
+/// Checkpoint of one process: which shards are done and their results. Written atomically.
+class Checkpoint {
+ public:
+  /// Loads `path` if it exists (InputError if it is unreadable, not a checkpoint, or belongs to another
+  /// run: the fingerprint differs); otherwise starts empty.
+  Checkpoint(std::string path, std::string fingerprint, int total_shards);
+  const std::string& path() const { return path_; }
+  bool done(int shard) const { return results_.count(shard) != 0; }
+  const std::map<int, ShardResult>& results() const { return results_; }
+  void add(int shard, const ShardResult& r) { results_[shard] = r; }
+  void forget(int shard) { results_.erase(shard); }
+  /// Writes the file (temp file + rename).
+  void save() const;
+
+ private:
+  std::string path_, fingerprint_;
+  int total_ = 0;
+  std::map<int, ShardResult> results_;
+};
+
+/// One list part file (one assembly per line, assembly JSON) written atomically.
+void writeListPart(const std::string& path, const std::vector<FoundAssembly>& found);
+/// Concatenates part files in order into `out` through a temporary file and a rename.
+void concatenateParts(const std::vector<std::string>& parts, const std::string& out);
+
+}  // namespace m2r::cli::enumerate
