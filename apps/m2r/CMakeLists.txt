@@ -6,6 +6,10 @@ add_executable(m2r
   cmd_kinematics.cpp
   cmd_export.cpp
   cmd_draw.cpp
+  dynamics_cli.cpp
+  cmd_model.cpp
+  cmd_check.cpp
+  cmd_bench.cpp
   cmd_enumerate.cpp
   enumerate_io.cpp
   enumerate_report.cpp

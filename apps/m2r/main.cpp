@@ -13,6 +13,9 @@ int main(int argc, char** argv) {
   m2r::cli::addKinematicsCommand(app, exit_code);
   m2r::cli::addExportCommand(app, exit_code);
   m2r::cli::addDrawCommand(app, exit_code);
+  m2r::cli::addModelCommand(app, exit_code);
+  m2r::cli::addCheckCommand(app, exit_code);
+  m2r::cli::addBenchCommand(app, exit_code);
   m2r::cli::addEnumerateCommand(app, exit_code);
   try {
     app.parse(argc, argv);

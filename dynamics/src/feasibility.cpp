@@ -71,6 +71,18 @@ double jointLimitScale(const Model& model, const Eigen::VectorXd& x_peak_pos, co
 
 }  // namespace
 
+/// Peak |τ| over the samples of `traj` with q, q̇, q̈ all multiplied by `scale` (the motion s·q(t)).
+void scaledPeaks(const Model& model, Data& data, const JointTrajectory& traj, double scale,
+                 const Eigen::Vector3d& g_world, Eigen::Ref<Eigen::VectorXd> peak) {
+  peak.setZero();
+  for (int k = 0; k < traj.samples(); ++k) {
+    data.q_sample = scale * traj.q.row(k).transpose();
+    data.qd_sample = scale * traj.qd.row(k).transpose();
+    data.qdd_sample = scale * traj.qdd.row(k).transpose();
+    peak = peak.cwiseMax(rnea(model, data, data.q_sample, data.qd_sample, data.qdd_sample, g_world).cwiseAbs());
+  }
+}
+
 FeasibilityResult checkTrajectory(const Model& model, Data& data, const JointTrajectory& traj,
                                   const FeasibilityRequest& request) {
   if (traj.joints() != model.nq)
@@ -92,6 +104,15 @@ FeasibilityResult checkTrajectory(const Model& model, Data& data, const JointTra
     if (request.keep_series) r.tau.row(k) = tau.transpose();
   }
   v.into(r);
+  r.scale_limit = request.scale_limit > 0
+                      ? request.scale_limit
+                      : jointLimitScale(model, traj.q.colwise().maxCoeff().transpose().cwiseMax(0.0),
+                                        traj.q.colwise().minCoeff().transpose().cwiseMin(0.0));
+  Eigen::VectorXd peak(model.nq);
+  r.max_scale = bisectScale(r.scale_limit, request.scale_tolerance, [&](double s) {
+    scaledPeaks(model, data, traj, s, request.gravity, peak);
+    return withinRating(model, peak);
+  });
   return r;
 }
 
@@ -115,16 +136,12 @@ FeasibilityResult checkSinusoid(const Model& model, Data& data, const SinusoidTr
     throw std::invalid_argument("checkSinusoid: A and B need " + std::to_string(model.nq) +
                                 " entries (one per module), got " + std::to_string(traj.A.size()) + " and " +
                                 std::to_string(traj.B.size()));
-  FeasibilityResult r = checkTrajectory(model, data, sample(traj), request);
-  // |q_i| peaks at (π/2)|A_i| (reached on the grid or not, the bound must hold for the motion).
+  // Scaling A scales q, q̇ and q̈ alike, so the sampled path's scale search is the A search. Its joint-limit
+  // scale is the analytic one: |q_i| peaks at (π/2)|A_i| whether the grid hits the peak or not.
   const Eigen::VectorXd amp = 0.5 * M_PI * traj.A.cwiseAbs();
-  r.scale_limit = request.scale_limit > 0 ? request.scale_limit : jointLimitScale(model, amp, -amp);
-  Eigen::VectorXd peak(model.nq);
-  r.max_scale = bisectScale(r.scale_limit, request.scale_tolerance, [&](double s) {
-    sinusoidPeaks(model, data, traj, s, request.gravity, peak);
-    return withinRating(model, peak);
-  });
-  return r;
+  FeasibilityRequest req = request;
+  if (req.scale_limit <= 0) req.scale_limit = jointLimitScale(model, amp, -amp);
+  return checkTrajectory(model, data, sample(traj), req);
 }
 
 FeasibilityResult checkStaticHolding(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,

@@ -96,6 +96,25 @@ TEST(Feasibility, StaticHoldingEqualsGravityAndScalesTheAngles) {
   }
 }
 
+TEST(Feasibility, SampledScaleSearchScalesTheWholeMotion) {
+  // Scaling A by s is scaling q(t), q̇(t), q̈(t) by s: the sampled path's max_scale is the sinusoid's.
+  const Assembly a = randomAssembly(5, 14000);
+  const Model model = buildModel(buildKinematicTree(a));
+  Data data(model);
+  SinusoidTrajectory traj;
+  traj.A = (Eigen::VectorXd(5) << 0.3, -0.2, 0.5, 0.1, 0.4).finished();
+  traj.B = (Eigen::VectorXd(5) << 0.5, 0.25, 1.0, 0.5, 0.125).finished();
+  const FeasibilityResult rs = checkSinusoid(model, data, traj);
+  FeasibilityRequest req;
+  req.scale_limit = rs.scale_limit;
+  const FeasibilityResult rt = checkTrajectory(model, data, sample(traj), req);
+  EXPECT_DOUBLE_EQ(rt.max_scale, rs.max_scale);
+  EXPECT_LT((rt.peak - rs.peak).cwiseAbs().maxCoeff(), 1e-15);
+  // and the sampled path's own joint-limit scale comes from its extreme samples
+  const FeasibilityResult own = checkTrajectory(model, data, sample(traj));
+  EXPECT_NEAR(own.scale_limit, (M_PI / 2) / sample(traj).q.cwiseAbs().maxCoeff(), 1e-12);
+}
+
 TEST(Feasibility, SampledTrajectoryWithWrongJointCountIsRejected) {
   const Model model = buildModel(buildKinematicTree(randomAssembly(3, 5)));
   Data data(model);

@@ -33,17 +33,18 @@ struct FeasibilityResult {
   Eigen::VectorXd margin;   ///< rating - peak, N m (negative: exceeded)
   JointInstant worst;       ///< the largest |τ| / rating over joints and instants
   JointInstant first_violation;  ///< first instant (then lowest module index) that exceeds; joint -1 if none
-  /// Largest common scale s of the amplitudes (A_i -> s A_i for sinusoids, q -> s q for static holding) in
-  /// [0, s_max] for which the verdict is feasible, found by bisection (it assumes the feasible scales form
-  /// an interval from 0). s_max is request.scale_limit, or the joint-limit scale. 0 if infeasible at s = 0.
+  /// Largest common scale s of the motion in [0, s_max] for which the verdict is feasible: A_i -> s A_i for
+  /// sinusoids, q(t) -> s q(t) (so q̇, q̈ scale too) for a sampled trajectory, q -> s q for static holding.
+  /// Found by bisection, which assumes the feasible scales form an interval from 0. s_max is
+  /// request.scale_limit, or the largest scale that keeps every joint within its limits (1 when the motion
+  /// is all zero). 0 if infeasible at s = 0.
   double max_scale = 0;
   double scale_limit = 0;   ///< the s_max used
   std::vector<double> t;    ///< s (keep_series)
   Eigen::MatrixXd tau;      ///< samples x joints, N m (keep_series)
 };
 
-/// Torques along a sampled trajectory (RNEA at every instant) and the verdict; max_scale is not computed
-/// (a sampled trajectory has no amplitude parameter) and stays 0 with scale_limit 0.
+/// Torques along a sampled trajectory (RNEA at every instant), the verdict and the largest scale.
 FeasibilityResult checkTrajectory(const Model& model, Data& data, const JointTrajectory& traj,
                                   const FeasibilityRequest& request = {});
 

@@ -1,0 +1,186 @@
+// m2r check FILE [--q ..] [--A a1,.. --B b1,.. --t-end 10 --dt 0.01 | --trajectory FILE.csv]
+//                [--gravity gx,gy,gz] [--plot DIR] [--json]
+// Torque feasibility against the motor ratings: static holding at --q, the paper's sinusoids
+// q_i = (pi/2) A_i sin(B_i pi t), or a CSV trajectory (docs/dynamics.md). Exit 0 whatever the verdict.
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include "cli_common.hpp"
+#include "dynamics_cli.hpp"
+#include "m2r/dynamics/feasibility.hpp"
+#include "m2r/report/svg_plot.hpp"
+#include "m2r/topology/errors.hpp"
+
+namespace m2r::cli {
+
+namespace {
+
+struct CheckArgs {
+  AssemblyArgs assembly;
+  StateArgs state;
+  std::string A, B, trajectory, plot_dir;
+  double t_end = 10, dt = 0.01;
+  bool json = false;
+};
+
+Json instantJson(const dynamics::Model& model, const dynamics::JointInstant& w) {
+  if (w.joint < 0) return nullptr;
+  return Json{{"joint", model.joint_names[w.joint]}, {"t", w.t}, {"tau", w.tau}};
+}
+
+std::string csvOf(const dynamics::Model& model, const dynamics::FeasibilityResult& r) {
+  std::ostringstream os;
+  os.precision(17);
+  os << "t";
+  for (const auto& id : model.joint_names) os << ",tau_" << id;
+  os << "\n";
+  for (size_t k = 0; k < r.t.size(); ++k) {
+    os << r.t[k];
+    for (int m = 0; m < model.nq; ++m) os << "," << r.tau(static_cast<Eigen::Index>(k), m);
+    os << "\n";
+  }
+  return os.str();
+}
+
+void writePlots(const std::string& dir, const dynamics::Model& model, const dynamics::FeasibilityResult& r,
+                const dynamics::JointTrajectory* traj, const std::string& title) {
+  writeFileAtomic(dir + "/torques.csv", csvOf(model, r));
+  if (!traj) {  // static holding: one bar per joint against the rating
+    report::BarChart chart;
+    chart.title = title + ": static holding torques";
+    chart.x_label = "module";
+    chart.y.label = "|torque| [N·m]";
+    chart.categories = model.joint_names;
+    report::BarSeries peak{"|tau|", {}, ""}, rating{"rating", {}, "#888888"};
+    for (int m = 0; m < model.nq; ++m) {
+      peak.values.push_back(r.peak[m]);
+      rating.values.push_back(r.rating[m]);
+    }
+    chart.series = {peak, rating};
+    chart.value_labels = true;
+    writeFileAtomic(dir + "/torques.svg", report::drawBarChart(chart));
+    return;
+  }
+  report::LinePlot torques;
+  torques.title = title + ": joint torques";
+  torques.x.label = "t [s]";
+  torques.y.label = "torque [N·m]";
+  report::LinePlot angles;
+  angles.title = title + ": joint angles";
+  angles.x.label = "t [s]";
+  angles.y.label = "alpha [rad]";
+  for (int m = 0; m < model.nq; ++m) {
+    report::PlotSeries ts, qs;
+    ts.name = qs.name = model.joint_names[m];
+    ts.x = qs.x = r.t;
+    for (size_t k = 0; k < r.t.size(); ++k) {
+      ts.y.push_back(r.tau(static_cast<Eigen::Index>(k), m));
+      qs.y.push_back(traj->q(static_cast<Eigen::Index>(k), m));
+    }
+    torques.series.push_back(ts);
+    angles.series.push_back(qs);
+  }
+  const double rating = r.rating.maxCoeff();
+  if (r.peak.maxCoeff() > 0.5 * rating) {  // show the rating when it is in view
+    torques.y_references.push_back({rating, "+rating", "#cc0000"});
+    torques.y_references.push_back({-rating, "-rating", "#cc0000"});
+  }
+  writeFileAtomic(dir + "/torques.svg", report::drawLinePlot(torques));
+  writeFileAtomic(dir + "/joints.svg", report::drawLinePlot(angles));
+}
+
+}  // namespace
+
+void addCheckCommand(CLI::App& app, int& exit_code) {
+  auto* sub = app.add_subcommand(
+      "check", "Torque feasibility: static holding at --q, sinusoids (--A, --B) or a CSV trajectory, against ratings");
+  auto args = std::make_shared<CheckArgs>();
+  addAssemblyArgs(sub, args->assembly);
+  addStateArgs(sub, args->state, false);
+  sub->add_option("--A", args->A, "Range coefficients A_i (|A_i| <= 1), module order: q_i = (pi/2) A_i sin(B_i pi t)");
+  sub->add_option("--B", args->B, "Speed coefficients B_i [1/s], module order (period 2/B_i s)");
+  sub->add_option("--t-end", args->t_end, "End of the time grid [s] (default 10)");
+  sub->add_option("--dt", args->dt, "Grid step [s] (default 0.01)");
+  sub->add_option("--trajectory", args->trajectory,
+                  "CSV of t, q_1..q_n, qd_1..qd_n, qdd_1..qdd_n (module order, SI units), one row per instant");
+  sub->add_option("--plot", args->plot_dir, "Write torques.csv, torques.svg (and joints.svg) into this folder");
+  sub->add_flag("--json", args->json,
+                "Print JSON: {feasible, rating, peak, margin, worst, max_scale, scale_limit, first_violation, mode}");
+  sub->callback([args, &exit_code] {
+    const CheckArgs& c = *args;
+    const bool sinus = !c.A.empty() || !c.B.empty();
+    if (sinus && !c.trajectory.empty())
+      throw InputError("--trajectory: give either --A/--B (sinusoids) or --trajectory (a CSV), not both");
+    if (sinus && (c.A.empty() || c.B.empty()))
+      throw InputError(std::string(c.A.empty() ? "--A" : "--B") + ": sinusoids need both --A and --B");
+    if ((sinus || !c.trajectory.empty()) && !c.state.q.empty())
+      throw InputError("--q: applies to static holding only (no --A/--B, no --trajectory)");
+    if (sinus && !(c.dt > 0)) throw InputError("--dt: expected a positive step [s], got " + std::to_string(c.dt));
+    if (sinus && !(c.t_end >= c.dt))
+      throw InputError("--t-end: expected an end time >= --dt [s], got " + std::to_string(c.t_end));
+
+    const Assembly a = loadAssemblyArg(c.assembly);
+    const dynamics::Model model = buildDynamicsModel(a);
+    const DynamicsState s = parseState(c.state, model);
+    dynamics::Data data(model);
+    dynamics::FeasibilityRequest req;
+    req.gravity = s.gravity;
+    dynamics::FeasibilityResult r;
+    std::string mode;
+    dynamics::JointTrajectory traj;
+    if (sinus) {
+      dynamics::SinusoidTrajectory sin;
+      sin.A = parseVector(c.A, "--A", model.nq);
+      sin.B = parseVector(c.B, "--B", model.nq);
+      for (int i = 0; i < model.nq; ++i)
+        if (std::abs(sin.A[i]) > 1 + 1e-12)
+          throw InputError("--A: |A| = " + std::to_string(std::abs(sin.A[i])) + " for module '" + model.joint_names[i] +
+                           "' drives it beyond +-90 deg (expected |A_i| <= 1)");
+      sin.t_end = c.t_end;
+      sin.dt = c.dt;
+      r = dynamics::checkSinusoid(model, data, sin, req);
+      traj = dynamics::sample(sin);
+      mode = "sinusoid";
+    } else if (!c.trajectory.empty()) {
+      traj = dynamics::loadTrajectoryCsv(c.trajectory, model.nq);
+      r = dynamics::checkTrajectory(model, data, traj, req);
+      mode = "trajectory";
+    } else {
+      r = dynamics::checkStaticHolding(model, data, s.q, req);
+      mode = "static";
+    }
+    if (!c.plot_dir.empty()) writePlots(c.plot_dir, model, r, mode == "static" ? nullptr : &traj, a.name);
+
+    if (c.json) {
+      Json j;
+      j["feasible"] = r.feasible;
+      j["rating"] = vectorJson(r.rating);
+      j["peak"] = vectorJson(r.peak);
+      j["margin"] = vectorJson(r.margin);
+      j["worst"] = instantJson(model, r.worst);
+      j["max_scale"] = r.max_scale;
+      j["scale_limit"] = r.scale_limit;
+      j["first_violation"] = instantJson(model, r.first_violation);
+      j["mode"] = mode;
+      j["samples"] = r.t.size();
+      printJson(j);
+    } else {
+      std::cout << "assembly: " << a.name << " (" << model.nq << " joints)\n"
+                << "mode:     " << mode << " (" << r.t.size() << " instant" << (r.t.size() == 1 ? "" : "s") << ")\n"
+                << std::setprecision(6);
+      printJointTable(std::cout, model, {{"rating [N m]", r.rating}, {"peak [N m]", r.peak}, {"margin [N m]", r.margin}});
+      std::cout << "verdict:  " << (r.feasible ? "feasible" : "NOT feasible") << "\n";
+      if (r.first_violation.joint >= 0)
+        std::cout << "first:    " << model.joint_names[r.first_violation.joint] << " exceeds its rating at t = "
+                  << r.first_violation.t << " s (tau = " << r.first_violation.tau << " N m)\n";
+      std::cout << "worst:    " << model.joint_names[r.worst.joint] << " at t = " << r.worst.t << " s, tau = " << r.worst.tau
+                << " N m\n"
+                << "max scale " << r.max_scale << " (of " << r.scale_limit << " allowed by the joint limits)\n";
+      if (!c.plot_dir.empty()) std::cout << "plots:    " << c.plot_dir << "/torques.svg\n";
+    }
+    exit_code = 0;
+  });
+}
+
+}  // namespace m2r::cli

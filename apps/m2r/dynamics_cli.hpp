@@ -1,0 +1,34 @@
+#pragma once
+// Shared pieces of the dynamics commands (model, check, bench): the state flags and the model.
+#include <ostream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "cli_common.hpp"
+#include "m2r/dynamics/data.hpp"
+
+namespace m2r::cli {
+
+/// --q, --qd, --qdd, --gravity as given on the command line.
+struct StateArgs {
+  std::string q, qd, qdd, gravity;
+};
+/// Adds --q (and --qd, --qdd when `rates`) and --gravity to a subcommand.
+void addStateArgs(CLI::App* sub, StateArgs& args, bool rates);
+
+struct DynamicsState {
+  Eigen::VectorXd q, qd, qdd;  ///< module order; omitted vectors are zero
+  Eigen::Vector3d gravity;     ///< world frame
+};
+/// Parses and checks the state (InputError naming the flag): sizes, q within the joint limits.
+DynamicsState parseState(const StateArgs& args, const dynamics::Model& model);
+
+/// The dynamic model of a loaded assembly (InputError for loops).
+dynamics::Model buildDynamicsModel(const Assembly& a);
+
+/// A table with one row per joint (module id first) and one column per named vector.
+void printJointTable(std::ostream& os, const dynamics::Model& model,
+                     const std::vector<std::pair<std::string, Eigen::VectorXd>>& columns);
+
+}  // namespace m2r::cli
