@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <set>
 #include <tuple>
@@ -284,6 +286,19 @@ TEST(AssemblyErrors, UnreadableFile) {
   expectInputError([&] { loadAssembly(missing); }, missing, 0, {"cannot read"});
   const std::string dir = dataPath("bad");
   expectInputError([&] { loadAssembly(dir); }, dir, 0, {"directory"});
+  // A file without read permission (meaningless as root, who reads it anyway).
+  const std::filesystem::path locked = std::filesystem::path(testing::TempDir()) / "m2r_locked_assembly.yaml";
+  {
+    std::ofstream(locked) << "modules: [m1]\n";
+  }
+  std::filesystem::permissions(locked, std::filesystem::perms::none);
+  if (std::ifstream(locked).good()) {
+    std::cout << "running as a user who reads files without permission: unreadable-file case not exercised\n";
+  } else {
+    expectInputError([&] { loadAssembly(locked.string()); }, locked.string(), 0, {"cannot read"});
+  }
+  std::filesystem::permissions(locked, std::filesystem::perms::owner_all);
+  std::filesystem::remove(locked);
 }
 
 // Assemblies built in code go through the same checks (they carry no file, so no file in the message).
