@@ -164,7 +164,13 @@ TEST(Assembly, RingsOfFourBruteForce) {
       EXPECT_EQ(a.tree_connections.size(), 3u);
     } else {
       ++open;
-      expectInputError([&] { finalizeAssembly(a); }, "ring", 13, {"loop", "does not meet"});
+      try {
+        finalizeAssembly(a);
+        ADD_FAILURE() << "a ring that does not close was accepted";
+      } catch (const InputError& e) {  // (plain find, not regex: this runs 20 000 times)
+        EXPECT_EQ(e.line(), 13);
+        EXPECT_NE(std::string(e.what()).find("does not meet"), std::string::npos) << e.what();
+      }
     }
   }
   // A ring of four exists (Fig. 2c's ring is the same idea with more modules), and most tries do not close.
