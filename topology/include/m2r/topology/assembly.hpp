@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "m2r/topology/errors.hpp"
 #include "m2r/topology/module_spec.hpp"
 
 namespace m2r {
