@@ -155,7 +155,10 @@ void addDrawCommand(CLI::App& app, int& exit_code) {
   sub->add_flag("--labels", d->labels, "Label the visible connection faces (C0..C3)");
   sub->add_option("--view", d->views,
                   "View direction x,y,z from the scene to the viewer (default 1,1,1, isometric); repeat for more "
-                  "panels; write negative values as --view=-1,-1,1");
+                  "panels; write negative values as --view=-1,-1,1")
+      ->expected(1)
+      ->allow_extra_args(false)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   sub->add_option("--scale", d->scale, "Drawing scale [px per m] (default 1000; 1500 with --module-only)")
       ->check(CLI::PositiveNumber);
   sub->add_option("--title", d->title, "Title printed above the picture (default: the assembly's name)");

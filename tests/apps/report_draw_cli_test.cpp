@@ -25,8 +25,8 @@ TEST(DrawCli, WritesAWellFormedPictureOfAnAssembly) {
   EXPECT_FALSE(root->withClass("text", "face-label").empty());
   EXPECT_FALSE(root->withClass("g", "frame-axes").empty());
   EXPECT_FALSE(root->withClass("g", "joint-axes").empty());
-  // Two views make two panels with their captions.
-  const CliResult r2 = runM2r("draw " + kTwoBranch + " --view 1,1,1 --view=-1,-1,1 --no-grid -o '" + out + "'");
+  // Two views make two panels with their captions; a --view before FILE takes one value, not FILE too.
+  const CliResult r2 = runM2r("draw --view 1,1,1 " + kTwoBranch + " --view=-1,-1,1 --no-grid -o '" + out + "'");
   ASSERT_EQ(r2.exit_code, 0) << r2.err;
   const auto root2 = parseXml(readText(out));
   EXPECT_EQ(root2->withClass("text", "caption").size(), 2u);
