@@ -119,7 +119,6 @@ void drawFloor(const PanelContext& c, SvgCanvas& cv) {
 }
 
 void drawFaces(const PanelContext& c, SvgCanvas& cv) {
-  const OrthoCamera& cam = c.scene.camera;
   cv.raw("<g class=\"solids\" stroke-linejoin=\"round\">");
   for (const SceneFace& f : c.scene.faces) {
     const double lambert = std::max(0.0, f.n_world.dot(c.light));
@@ -128,7 +127,6 @@ void drawFaces(const PanelContext& c, SvgCanvas& cv) {
     const Rgb stroke = frameTone(f.module, f.frame).scaled(0.45);
     std::vector<V2> pts;
     for (const V3& p : f.p_world) pts.push_back(c.px(p));
-    (void)cam;
     cv.polygon(pts, "class=\"face\" data-module=\"" + escapeXml(c.tree.assembly->ids[static_cast<size_t>(f.module)]) +
                         "\" data-frame=\"" + escapeXml(c.tree.spec().frames[static_cast<size_t>(f.frame)].name) +
                         "\" fill=\"" + fill.hex() + "\" stroke=\"" + stroke.hex() + "\" stroke-width=\"0.9\"");
@@ -161,7 +159,7 @@ void arrowHead(const PanelContext& c, SvgCanvas& cv, const V3& from, const V3& t
   const V2 t = c.px(tip), f = c.px(from);
   V2 d = t - f;
   const std::string opacity = c.scene.occluded(tip, 1e-6) ? " fill-opacity=\"0.35\"" : "";
-  if (d.norm() < 1e-6 * c.scale || d.norm() < 2.0) {  // pointing at the viewer: a dot
+  if (d.norm() < 2.0) {  // pointing (almost) at the viewer: a dot
     const double r = size_px * 0.35;
     std::vector<V2> pts;
     for (int i = 0; i < 12; ++i) pts.push_back(t + r * V2(std::cos(i * M_PI / 6), std::sin(i * M_PI / 6)));
@@ -384,6 +382,7 @@ SvgCanvas drawPanel(const KinematicTree& tree, const KinematicsData& data, const
                     const AssemblyDrawOptions& opt, double scale) {
   const OrthoCamera cam(view.toward_viewer);
   PanelContext c{tree, data, opt, buildAssemblyScene(tree, data, cam), scale, tree.spec().edge, V3::Zero()};
+  // Light from the viewer's upper left, so that the three sides of a cube seen isometrically differ.
   c.light = (0.55 * cam.toward_viewer + 0.7 * cam.up - 0.4 * cam.right).normalized();
   SvgCanvas cv;
   drawFloor(c, cv);
