@@ -1,1 +1,10 @@
+# Benchmarks (Google Benchmark, Release; not run by the tests). Peers (Orocos KDL, DART) run in the same
+# binary on the same exported URDF and states, so every figure is also a ratio. docs/performance.md.
+find_package(benchmark REQUIRED)
+include(${PROJECT_SOURCE_DIR}/cmake/M2rPeers.cmake)
 
+add_executable(m2r_bench_dynamics dynamics_bench.cpp)
+target_link_libraries(m2r_bench_dynamics PRIVATE m2r::dynamics m2r_peer_kdl m2r_peer_dart benchmark::benchmark)
+# peer_models.hpp: the same KDL/DART wrappers the oracle tests use
+target_include_directories(m2r_bench_dynamics PRIVATE ${PROJECT_SOURCE_DIR}/tests/dynamics)
+target_compile_definitions(m2r_bench_dynamics PRIVATE M2R_SOURCE_DIR_BENCH="${PROJECT_SOURCE_DIR}")

@@ -41,6 +41,7 @@ Model buildModel(std::shared_ptr<const KinematicTree> tree_ptr) {
   m.body_of_module = tree.body_of_module;
   m.joint_axis = spec.joint.axis.normalized();
   m.joint_point = spec.joint.point;
+  m.joint_is_x = m.joint_axis == Eigen::Vector3d::UnitX() && m.joint_point.isZero(0.0);
   m.T_world_root = a.T_world_base;
 
   for (int b = 0; b < m.nbodies; ++b) {

@@ -7,67 +7,77 @@
 //   forceToParent(T_p_c, F_c)  = Ad_{T_c_p}ᵀ F_c         (Eq. 15: a child wrench seen in the parent)
 //   motionCross(V, W)          = ad_V W                  (Lie bracket)
 //   forceCross(V, F)           = -ad*_V F = -ad_Vᵀ F     (the ×* of Featherstone)
+#include <cmath>
 #include <vector>
 
 #include "m2r/dynamics/model.hpp"
 
 namespace m2r::dynamics::detail {
 
-inline Vector6d motionToChild(const Eigen::Isometry3d& T_p_c, const Vector6d& V_p) {
+// The helpers are tiny and called in the innermost loops; GCC does not always inline them by itself.
+#define M2R_HOT inline __attribute__((always_inline))
+
+/// a × b written out: Eigen's cross() on 3-blocks of 6-vectors compiles to slower code here (perf).
+template <class A, class B>
+M2R_HOT Eigen::Vector3d cross(const A& a, const B& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+
+M2R_HOT Vector6d motionToChild(const Eigen::Isometry3d& T_p_c, const Vector6d& V_p) {
   const auto R = T_p_c.linear();
   const auto p = T_p_c.translation();
   const Eigen::Vector3d w = V_p.tail<3>();
   Vector6d out;
-  out.head<3>().noalias() = R.transpose() * (V_p.head<3>() - p.cross(w));
+  out.head<3>().noalias() = R.transpose() * (V_p.head<3>() - cross(p, w));
   out.tail<3>().noalias() = R.transpose() * w;
   return out;
 }
 
-inline Vector6d motionToParent(const Eigen::Isometry3d& T_p_c, const Vector6d& V_c) {
+M2R_HOT Vector6d motionToParent(const Eigen::Isometry3d& T_p_c, const Vector6d& V_c) {
   const auto R = T_p_c.linear();
   const auto p = T_p_c.translation();
   Vector6d out;
   out.tail<3>().noalias() = R * V_c.tail<3>();
   out.head<3>().noalias() = R * V_c.head<3>();
-  out.head<3>() += p.cross(out.tail<3>());
+  out.head<3>() += cross(p, out.tail<3>());
   return out;
 }
 
-inline Vector6d forceToParent(const Eigen::Isometry3d& T_p_c, const Vector6d& F_c) {
+M2R_HOT Vector6d forceToParent(const Eigen::Isometry3d& T_p_c, const Vector6d& F_c) {
   const auto R = T_p_c.linear();
   const auto p = T_p_c.translation();
   Vector6d out;
   out.head<3>().noalias() = R * F_c.head<3>();
   out.tail<3>().noalias() = R * F_c.tail<3>();
-  out.tail<3>() += p.cross(out.head<3>());
+  out.tail<3>() += cross(p, out.head<3>());
   return out;
 }
 
-inline Vector6d motionCross(const Vector6d& V, const Vector6d& W) {
+M2R_HOT Vector6d motionCross(const Vector6d& V, const Vector6d& W) {
   Vector6d out;
-  out.head<3>() = V.tail<3>().cross(W.head<3>()) + V.head<3>().cross(W.tail<3>());
-  out.tail<3>() = V.tail<3>().cross(W.tail<3>());
+  out.head<3>() = cross(V.tail<3>(), W.head<3>()) + cross(V.head<3>(), W.tail<3>());
+  out.tail<3>() = cross(V.tail<3>(), W.tail<3>());
   return out;
 }
 
-inline Vector6d forceCross(const Vector6d& V, const Vector6d& F) {
+M2R_HOT Vector6d forceCross(const Vector6d& V, const Vector6d& F) {
   Vector6d out;
-  out.head<3>() = V.tail<3>().cross(F.head<3>());
-  out.tail<3>() = V.head<3>().cross(F.head<3>()) + V.tail<3>().cross(F.tail<3>());
+  out.head<3>() = cross(V.tail<3>(), F.head<3>());
+  out.tail<3>() = cross(V.head<3>(), F.head<3>()) + cross(V.tail<3>(), F.tail<3>());
   return out;
 }
 
 /// M V for the compact inertia: [m v - h × w; h × v + Io w].
-inline Vector6d apply(const BodyInertia& I, const Vector6d& V) {
+M2R_HOT Vector6d apply(const BodyInertia& I, const Vector6d& V) {
   Vector6d out;
-  out.head<3>() = I.m * V.head<3>() - I.h.cross(V.tail<3>());
+  out.head<3>() = I.m * V.head<3>() - cross(I.h, V.tail<3>());
   out.tail<3>().noalias() = I.Io * V.tail<3>();
-  out.tail<3>() += I.h.cross(V.head<3>());
+  out.tail<3>() += cross(I.h, V.head<3>());
   return out;
 }
 
 /// The inertia of a child body expressed in its parent frame: Ad_{T_c_p}ᵀ M_c Ad_{T_c_p}.
-inline BodyInertia toParent(const Eigen::Isometry3d& T_p_c, const BodyInertia& I) {
+M2R_HOT BodyInertia toParent(const Eigen::Isometry3d& T_p_c, const BodyInertia& I) {
   const auto R = T_p_c.linear();
   const Eigen::Vector3d p = T_p_c.translation();
   BodyInertia out;
@@ -81,7 +91,7 @@ inline BodyInertia toParent(const Eigen::Isometry3d& T_p_c, const BodyInertia& I
   return out;
 }
 
-inline void addTo(BodyInertia& acc, const BodyInertia& I) {
+M2R_HOT void addTo(BodyInertia& acc, const BodyInertia& I) {
   acc.m += I.m;
   acc.h += I.h;
   acc.Io += I.Io;
@@ -96,10 +106,23 @@ inline Matrix6d matrix(const BodyInertia& I) {
   return M;
 }
 
-/// T_parent_body(q) = T_parent_joint * expRevolute(axis, point, q), written for speed.
-inline void jointPose(const Model& model, int b, double q, Eigen::Isometry3d& T_p_b) {
+/// T_parent_body(q) = T_parent_joint * expRevolute(axis, point, q), written for speed. For a joint about
+/// the x axis through the frame origin (M²rBot) the rotation is applied column-wise, without a 3x3 product.
+M2R_HOT void jointPose(const Model& model, int b, double q, Eigen::Isometry3d& T_p_b) {
   const Eigen::Isometry3d& T_pj = model.T_parent_joint[b];
-  const Eigen::Matrix3d Rq = Eigen::AngleAxisd(q, model.joint_axis).toRotationMatrix();
+  const double s = std::sin(q), c = std::cos(q);
+  if (model.joint_is_x) {
+    const auto R0 = T_pj.linear();
+    auto R = T_p_b.linear();
+    R.col(0) = R0.col(0);
+    R.col(1) = c * R0.col(1) + s * R0.col(2);
+    R.col(2) = c * R0.col(2) - s * R0.col(1);
+    T_p_b.translation() = T_pj.translation();
+    return;
+  }
+  // Rodrigues: Rq = I + s K + (1 - c) K², K = hat(axis)
+  const Eigen::Matrix3d K = hat(model.joint_axis);
+  const Eigen::Matrix3d Rq = Eigen::Matrix3d::Identity() + s * K + (1 - c) * K * K;
   T_p_b.linear().noalias() = T_pj.linear() * Rq;
   T_p_b.translation().noalias() = T_pj.linear() * (model.joint_point - Rq * model.joint_point);
   T_p_b.translation() += T_pj.translation();

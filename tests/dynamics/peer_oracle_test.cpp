@@ -98,6 +98,41 @@ TEST(PeerOracle, DartAgreesOnRandomTrees) {
   }
 }
 
+TEST(PeerOracle, GeneralJointAxisAgreesWithKdl) {
+  // A module type whose joint axis is oblique and off the frame origin takes the general (Rodrigues) path
+  // of every algorithm; joint-space τ and M do not depend on where the exporter puts the link frames.
+  auto spec = std::make_shared<ModuleSpec>(defaultModuleSpec());
+  spec->joint.axis = Eigen::Vector3d(0.3, -0.5, 0.8).normalized();
+  spec->joint.point = Eigen::Vector3d(0.01, -0.02, 0.015);
+  std::mt19937_64 rng(1618);
+  for (int trial = 0; trial < 40; ++trial) {
+    const int n = 1 + trial % 12;
+    const std::uint64_t seed = 300000 + trial;
+    RandomAssemblyRequest req;
+    req.modules = n;
+    req.seed = seed;
+    req.random_base_pose = true;
+    req.spec = spec;
+    const Assembly a = randomTreeAssembly(req);
+    const KinematicTree tree = buildKinematicTree(a);
+    const Model model = buildModel(tree);
+    ASSERT_FALSE(model.joint_is_x);
+    Data data(model);
+    peers::KdlModel kdl(tree);
+    const State s = randomState(n, rng);
+    const std::string what = describeCase(seed, a, s) + "(oblique joint axis, see the test)\n";
+    const Eigen::Vector3d g = randomGravity(rng);
+    const Ours o = ours(model, data, s, g);
+    EXPECT_LT(relErr(kdl.inverseDynamics(s.q, s.qd, s.qdd, g), o.tau), kTol) << what;
+    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(n);
+    Eigen::MatrixXd M(n, n);
+    for (int j = 0; j < n; ++j) M.col(j) = kdl.inverseDynamics(s.q, zero, Eigen::VectorXd::Unit(n, j), Eigen::Vector3d::Zero());
+    EXPECT_LT(relErr(M, o.M), kTol) << what;
+    const double cscale = o.M.cwiseAbs().maxCoeff() * s.qd.squaredNorm();
+    EXPECT_LT(relErr(kdl.inverseDynamics(s.q, s.qd, zero, Eigen::Vector3d::Zero()), o.Cqd, cscale), kTol) << what;
+  }
+}
+
 TEST(PeerOracle, ExamplesAgreeWithBothPeers) {
   std::mt19937_64 rng(42);
   for (const char* name : {"two-branch", "quadruped", "snake"}) {

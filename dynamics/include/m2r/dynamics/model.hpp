@@ -56,6 +56,8 @@ struct Model {
   /// The revolute joint: T_joint_body(q) = expRevolute(joint_axis, joint_point, q), in the joint frame.
   Eigen::Vector3d joint_axis = Eigen::Vector3d::UnitX();
   Eigen::Vector3d joint_point = Eigen::Vector3d::Zero();
+  /// joint_axis == x and joint_point == 0 (M²rBot): the algorithms take a faster path for the joint pose.
+  bool joint_is_x = false;
 
   /// Pose of the root body frame in the world (= assembly.T_world_base).
   Eigen::Isometry3d T_world_root = Eigen::Isometry3d::Identity();
