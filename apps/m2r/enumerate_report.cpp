@@ -103,7 +103,6 @@ std::string writeReport(const std::string& dir, const ReportInput& in) {
 
   // ---- page
   report::HtmlReport page("Topology enumeration: " + spec.name + ", n = 1.." + std::to_string(N));
-  page.heading("Topology enumeration of " + spec.name + " assemblies, n = 1.." + std::to_string(N), 1);
   std::string group_text;
   for (const ModuleSymmetry& s : in.group.elements) {
     const Eigen::Matrix3i R = latticeRotations()[s.rotation];
@@ -173,7 +172,7 @@ std::string writeReport(const std::string& dir, const ReportInput& in) {
     page.heading("Distributions for n = " + std::to_string(N), 2, "distributions");
     page.link("distributions.json", "distributions.json");
     if (!st.dof.empty())
-      page.figure(report::inlineSvg(report::drawBarChart(histogramChart("Mobility (DOF at zero angles) of non-isomorphic trees and rings", "DOF", st.dof))),
+      page.figure(report::inlineSvg(report::drawBarChart(histogramChart("Mobility at zero angles (trees and rings)", "DOF", st.dof))),
                   "Trees have one DOF per module; a ring loses the rank of its loop's joint twists.");
     if (feasible) {
       if (!st.branches.empty())

@@ -3,3 +3,7 @@ set(M2R_ENUM_TEST_DIR ${CMAKE_CURRENT_LIST_DIR})
 m2r_add_test(topology_symmetry_test SOURCES ${M2R_ENUM_TEST_DIR}/symmetry_test.cpp LIBS m2r::topology)
 m2r_add_test(topology_canonical_test SOURCES ${M2R_ENUM_TEST_DIR}/canonical_test.cpp LIBS m2r::topology)
 m2r_add_test(topology_enumeration_test SOURCES ${M2R_ENUM_TEST_DIR}/enumeration_test.cpp LIBS m2r::topology)
+# m2r enumerate as a subprocess (CLI, checkpoints, MPI, report); lives with the other CLI tests.
+m2r_add_test(enumerate_cli_test SOURCES ${M2R_ENUM_TEST_DIR}/../apps/enumerate_cli_test.cpp
+             LIBS m2r::topology nlohmann_json::nlohmann_json)
+add_dependencies(enumerate_cli_test m2r)

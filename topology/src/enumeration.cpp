@@ -805,7 +805,9 @@ Enumerator::Enumerator(std::shared_ptr<const ModuleSpec> spec, EnumerationReques
   buildTables(*impl_, *spec_, group_, request_.modules);
   const int n = request_.modules;
   int cut = request_.shard_modules;
-  if (cut == 0) cut = std::clamp(n - 3, 2, 5);
+  // Automatic cut: 12, 192, 3520 or 69120 shards (cut 2..5 for M²rBot); a few thousand keep two threads
+  // busy to the end and checkpoints small.
+  if (cut == 0) cut = n >= 10 ? 5 : std::clamp(n - 3, 2, 4);
   Search search(*impl_, request_, group_, spec_, boxes_inside_cells_);
   // Shards only make sense when there is a search below them (at least two modules left to place).
   search.plan(cut >= 2 && cut <= n - 2 ? cut : -1, &shards_, &prelude_);

@@ -1,0 +1,259 @@
+// m2r enumerate as a subprocess: the JSON contract against the library, --list read back by the loader and
+// by `m2r validate`, bad input, interruption and resume from a checkpoint (by flag and by SIGINT), thread
+// counts, two MPI ranks, and the HTML report opened in headless Chromium.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "../topology/enumeration_test_util.hpp"
+#include "cli_run.hpp"
+#include "m2r/topology/enumeration.hpp"
+
+namespace m2r {
+namespace {
+
+namespace fs = std::filesystem;
+using test::runM2r;
+using nlohmann::json;
+
+json parseOut(const test::CliResult& r) {
+  try {
+    return json::parse(r.out);
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "not JSON: " << e.what() << "\nstdout: " << r.out << "\nstderr: " << r.err;
+    return json();
+  }
+}
+
+// The counts without run information (seconds, threads, ranks).
+json counts(const json& j) {
+  json c;
+  for (const char* k : {"modules", "descriptions", "collision_free", "non_isomorphic", "feasible", "rings", "level", "load_case",
+                        "shards", "best", "worst"})
+    if (j.contains(k)) c[k] = j[k];
+  return c;
+}
+
+std::vector<std::string> lines(const std::string& path) {
+  std::vector<std::string> out;
+  std::ifstream in(path);
+  for (std::string l; std::getline(in, l);) out.push_back(l);
+  return out;
+}
+
+TEST(CliEnumerate, JsonContractMatchesTheLibrary) {
+  for (int n = 1; n <= 5; ++n) {
+    const auto r = runM2r("enumerate --modules " + std::to_string(n) + " --json");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const json j = parseOut(r);
+    // The contract's keys, in the order.
+    std::vector<std::string> keys;
+    const nlohmann::ordered_json ordered = nlohmann::ordered_json::parse(r.out);
+    for (auto it = ordered.begin(); it != ordered.end(); ++it) keys.push_back(it.key());
+    const std::vector<std::string> contract{"modules", "descriptions", "collision_free", "non_isomorphic", "feasible", "rings", "seconds"};
+    ASSERT_GE(keys.size(), contract.size());
+    EXPECT_EQ(std::vector<std::string>(keys.begin(), keys.begin() + 7), contract);
+    EnumerationRequest req;
+    req.modules = n;
+    req.static_torques = test::bruteStaticTorques;
+    Enumerator e(test::builtinSpec(), req);
+    const ShardResult s = runEnumeration(e, {}, RunOptions{});
+    const ShardResult t = mergeResults({&e.prelude(), &s});
+    EXPECT_EQ(j["modules"], n);
+    EXPECT_EQ(j["descriptions"], t.counts.descriptions);
+    EXPECT_EQ(j["descriptions"], closedFormDescriptions(n));
+    EXPECT_EQ(j["collision_free"], t.counts.collision_free);
+    EXPECT_EQ(j["non_isomorphic"], t.counts.non_isomorphic);
+    EXPECT_EQ(j["feasible"], t.counts.feasible) << "the dynamics model and the brute-force torque disagree at n = " << n;
+    EXPECT_EQ(j["rings"], t.counts.rings);
+    EXPECT_EQ(j["load_case"], "cantilever");
+    EXPECT_EQ(j["screen_mismatches"], 0);
+    EXPECT_GE(j["seconds"].get<double>(), 0.0);
+  }
+  // Levels below stop there: the higher ones are null.
+  const json d = parseOut(runM2r("enumerate --modules 4 --level descriptions --json"));
+  EXPECT_EQ(d["descriptions"], 3520);
+  EXPECT_TRUE(d["collision_free"].is_null());
+  EXPECT_TRUE(d["non_isomorphic"].is_null());
+  EXPECT_TRUE(d["feasible"].is_null());
+  EXPECT_TRUE(d["rings"].is_null());
+  const json c = parseOut(runM2r("enumerate --modules 4 --level non_isomorphic --json"));
+  EXPECT_EQ(c["non_isomorphic"], 228);
+  EXPECT_TRUE(c["feasible"].is_null());
+  EXPECT_EQ(c["rings"], 1);
+}
+
+TEST(CliEnumerate, ListIsReadBackByTheLoaderAndByValidate) {
+  const auto dir = test::tempDir("enum_list");
+  const std::string list = (dir / "n5.jsonl").string();
+  const auto r = runM2r("enumerate --modules 5 --list '" + list + "' --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json j = parseOut(r);
+  const std::vector<std::string> ls = lines(list);
+  EXPECT_EQ(ls.size(), j["feasible"].get<size_t>());
+  std::set<std::string> names;
+  for (size_t i = 0; i < ls.size(); ++i) {
+    const Assembly a = parseAssembly(ls[i], list + ":" + std::to_string(i + 1));
+    EXPECT_EQ(a.size(), 5);
+    EXPECT_TRUE(a.isTree());
+    EXPECT_TRUE(names.insert(a.name).second) << a.name;
+  }
+  for (size_t i : {size_t{0}, ls.size() / 2, ls.size() - 1}) {
+    const std::string one = (dir / ("one" + std::to_string(i) + ".json")).string();
+    std::ofstream(one) << ls[i] << "\n";
+    const auto v = runM2r("validate '" + one + "'");
+    EXPECT_EQ(v.exit_code, 0) << v.err;
+    EXPECT_NE(v.out.find("structure:   tree"), std::string::npos) << v.out;
+  }
+  // Rings are listed at level non_isomorphic and validate as loops.
+  const std::string rings = (dir / "n6.jsonl").string();
+  ASSERT_EQ(runM2r("enumerate --modules 6 --level non_isomorphic --list '" + rings + "'").exit_code, 0);
+  int loops = 0;
+  for (const std::string& l : lines(rings)) {
+    const Assembly a = parseAssembly(l, rings);
+    loops += !a.isTree();
+  }
+  EXPECT_EQ(loops, 60);
+  fs::remove_all(dir);
+}
+
+TEST(CliEnumerate, BadInputExitsTwoAndSaysWhy) {
+  auto expectTwo = [](const std::string& args, const std::string& says) {
+    const auto r = runM2r(args);
+    EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.err;
+    EXPECT_NE(r.err.find(says), std::string::npos) << args << "\n" << r.err;
+  };
+  expectTwo("enumerate --modules 0", "--modules");
+  expectTwo("enumerate --modules 40", "--modules");
+  expectTwo("enumerate --modules 3 --level everything", "everything");
+  expectTwo("enumerate --modules 3 --level descriptions --list /tmp/x.jsonl", "--list");
+  expectTwo("enumerate --modules 3 --threads -2", "--threads");
+  expectTwo("enumerate --modules 3 --module /nonexistent/module.yaml", "/nonexistent/module.yaml");
+  EXPECT_EQ(runM2r("enumerate").exit_code, 2);
+  EXPECT_EQ(runM2r("enumerate --help").exit_code, 0);
+  // A checkpoint of another run is refused, never silently reused.
+  const auto dir = test::tempDir("enum_badck");
+  const std::string ck = (dir / "ck.json").string();
+  ASSERT_EQ(runM2r("enumerate --modules 5 --checkpoint '" + ck + "'").exit_code, 0);
+  expectTwo("enumerate --modules 6 --checkpoint '" + ck + "'", "another run");
+  std::ofstream(ck) << "{not json";
+  expectTwo("enumerate --modules 5 --checkpoint '" + ck + "'", ck);
+  fs::remove_all(dir);
+}
+
+TEST(CliEnumerate, InterruptedRunsResumeWithoutLossOrDoubleCounting) {
+  const auto dir = test::tempDir("enum_resume");
+  const std::string full_list = (dir / "full.jsonl").string(), list = (dir / "resumed.jsonl").string();
+  const std::string ck = (dir / "ck.json").string();
+  const auto full = runM2r("enumerate --modules 6 --list '" + full_list + "' --json");
+  ASSERT_EQ(full.exit_code, 0) << full.err;
+  // Stop after a few shards, twice, then finish.
+  for (int round = 0; round < 2; ++round) {
+    const auto part = runM2r("enumerate --modules 6 --list '" + list + "' --checkpoint '" + ck + "' --stop-after 30 --json");
+    EXPECT_EQ(part.exit_code, 130) << part.err;
+    EXPECT_NE(part.err.find("resume"), std::string::npos) << part.err;
+    EXPECT_TRUE(part.out.empty()) << part.out;
+    const json c = json::parse(test::readText(ck));
+    EXPECT_GE(c["done_count"].get<int>(), 30 * (round + 1));
+    EXPECT_LT(c["done_count"].get<int>(), c["shards"].get<int>());
+  }
+  const auto resumed = runM2r("enumerate --modules 6 --list '" + list + "' --checkpoint '" + ck + "' --json");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_EQ(counts(parseOut(resumed)), counts(parseOut(full)));
+  EXPECT_EQ(test::readText(list), test::readText(full_list));
+  EXPECT_FALSE(fs::exists(list + ".parts"));
+  fs::remove_all(dir);
+}
+
+TEST(CliEnumerate, SigintSavesTheCheckpointAndTheRunResumes) {
+  const auto dir = test::tempDir("enum_sigint");
+  const std::string ck = (dir / "ck.json").string(), code = (dir / "code").string();
+  const std::string m2r = std::string(M2R_BINARY_DIR) + "/bin/m2r";
+  // n = 7 at level feasible on one thread runs for seconds: interrupt it soon after it starts.
+  const std::string run = "enumerate --modules 7 --threads 1";
+  const std::string cmd = "cd '" M2R_SOURCE_DIR "' && ( '" + m2r + "' " + run + " --checkpoint '" + ck +
+                          "' --json > '" + (dir / "out").string() + "' 2> '" + (dir / "err").string() +
+                          "' & pid=$!; sleep 0.7; kill -INT $pid; wait $pid; echo $? > '" + code + "' )";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  const int exit_code = std::stoi(test::readText(code));
+  if (exit_code == 0) GTEST_SKIP() << "the run finished before the interrupt (machine too fast for this test)";
+  EXPECT_EQ(exit_code, 130) << test::readText((dir / "err").string());
+  ASSERT_TRUE(fs::exists(ck));
+  const json c = json::parse(test::readText(ck));
+  EXPECT_LT(c["done_count"].get<int>(), c["shards"].get<int>());
+  const auto resumed = runM2r(run + " --checkpoint '" + ck + "' --json");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  const auto fresh = runM2r(run + " --json");
+  EXPECT_EQ(counts(parseOut(resumed)), counts(parseOut(fresh)));
+  fs::remove_all(dir);
+}
+
+TEST(CliEnumerate, ThreadCountsGiveTheSameOutput) {
+  const auto dir = test::tempDir("enum_threads");
+  const std::string a = (dir / "a.jsonl").string(), b = (dir / "b.jsonl").string();
+  const auto one = runM2r("enumerate --modules 6 --level non_isomorphic --threads 1 --list '" + a + "' --json");
+  const auto two = runM2r("enumerate --modules 6 --level non_isomorphic --threads 2 --list '" + b + "' --json");
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  ASSERT_EQ(two.exit_code, 0) << two.err;
+  EXPECT_EQ(counts(parseOut(one)), counts(parseOut(two)));
+  EXPECT_EQ(test::readText(a), test::readText(b));
+  fs::remove_all(dir);
+}
+
+TEST(CliEnumerate, TwoMpiRanksPrintWhatOneProcessPrints) {
+  if (std::system("command -v mpirun > /dev/null") != 0) GTEST_SKIP() << "mpirun not installed (Debian openmpi-bin)";
+  ASSERT_TRUE(fs::exists(std::string(M2R_BINARY_DIR) + "/bin/libm2r_mpi.so")) << "the MPI plugin was not built";
+  const auto dir = test::tempDir("enum_mpi");
+  const std::string a = (dir / "one.jsonl").string(), b = (dir / "two.jsonl").string();
+  const auto single = runM2r("enumerate --modules 6 --list '" + a + "' --json");
+  ASSERT_EQ(single.exit_code, 0) << single.err;
+  const std::string out = (dir / "out").string(), err = (dir / "err").string();
+  const std::string cmd = "cd '" M2R_SOURCE_DIR "' && mpirun --allow-run-as-root --oversubscribe -np 2 '" M2R_BINARY_DIR
+                          "/bin/m2r' enumerate --modules 6 --list '" + b + "' --json > '" + out + "' 2> '" + err + "'";
+  const int status = std::system(cmd.c_str());
+  ASSERT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 0) << test::readText(err);
+  test::CliResult two;
+  two.out = test::readText(out);
+  const json j2 = parseOut(two);
+  EXPECT_EQ(j2["ranks"], 2);
+  EXPECT_EQ(counts(j2), counts(parseOut(single)));
+  EXPECT_EQ(test::readText(b), test::readText(a));
+  fs::remove_all(dir);
+}
+
+TEST(CliEnumerate, ReportOpensInHeadlessChromiumWithTableAndPictures) {
+  const char* browser = std::system("command -v chromium > /dev/null") == 0 ? "chromium" : nullptr;
+  if (!browser) GTEST_SKIP() << "chromium not installed (scripts/setup-deps.sh installs it)";
+  const auto dir = test::tempDir("enum_report");
+  const auto r = runM2r("enumerate --modules 4 --report '" + dir.string() + "' --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const fs::path page = dir / "index.html";
+  ASSERT_TRUE(fs::exists(page));
+  for (const char* f : {"counts.json", "counts.csv", "distributions.json", "gallery-n3.jsonl"}) EXPECT_TRUE(fs::exists(dir / f)) << f;
+  const std::string dom = (dir / "dom.html").string();
+  const std::string cmd = "timeout 120 chromium --headless --no-sandbox --disable-gpu --no-first-run --user-data-dir='" +
+                          (dir / "profile").string() + "' --dump-dom 'file://" + page.string() + "' > '" + dom + "' 2> /dev/null";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  const std::string html = test::readText(dom);
+  ASSERT_FALSE(html.empty());
+  // The counts table with a row per n, holding the library's numbers.
+  EXPECT_NE(html.find("id=\"counts\""), std::string::npos);
+  for (const char* cell : {">3520<", ">228<", ">192<", ">27<"}) EXPECT_NE(html.find(cell), std::string::npos) << cell;
+  // Every non-isomorphic feasible configuration of n <= 3 has its picture (1 + 4 + 27), plus plots and the
+  // best/worst pictures.
+  auto count = [&](const std::string& what) {
+    size_t k = 0;
+    for (size_t at = html.find(what); at != std::string::npos; at = html.find(what, at + 1)) ++k;
+    return k;
+  };
+  EXPECT_NE(html.find("id=\"gallery-n3\""), std::string::npos);
+  const size_t svgs = count("<svg");
+  EXPECT_GE(svgs, 1u + 4u + 27u + 1u + 4u) << "inline pictures in the DOM";
+  EXPECT_GE(count("class=\"face\""), 100u) << "the assembly drawings have no box faces";
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace m2r
