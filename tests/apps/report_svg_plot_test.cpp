@@ -5,6 +5,8 @@
 #include <limits>
 #include <random>
 
+#include <Eigen/Geometry>
+
 #include "m2r/report/plot_ticks.hpp"
 #include "m2r/report/svg_plot.hpp"
 #include "report_test_xml.hpp"
@@ -163,6 +165,27 @@ TEST(SvgPlot, LogAxisPutsDecadesEvenly) {
   bad = plot;
   bad.series[0].x.pop_back();
   EXPECT_THROW(drawLinePlot(bad), std::invalid_argument);
+}
+
+TEST(SvgPlot, EqualAspectKeepsLengthsEqualOnBothAxes) {
+  // A circle of radius 0.1 m drawn with equal aspect: its px width equals its px height.
+  LinePlot plot;
+  plot.x.label = "y [m]";
+  plot.y.label = "z [m]";
+  plot.equal_aspect = true;
+  PlotSeries s;
+  for (int i = 0; i <= 360; ++i) {
+    s.x.push_back(0.3 + 0.1 * std::cos(i * M_PI / 180));
+    s.y.push_back(0.1 + 0.1 * std::sin(i * M_PI / 180));
+  }
+  plot.series = {s};
+  const auto root = parseXml(drawLinePlot(plot));
+  const Area a = plotArea(*root);
+  EXPECT_NEAR((a.x1 - a.x0) / a.w, (a.y1 - a.y0) / a.h, 1e-9);
+  Eigen::AlignedBox2d box;
+  for (const auto& p : seriesPoints(*root)) box.extend(p);
+  EXPECT_NEAR(box.sizes().x(), box.sizes().y(), 0.05);
+  EXPECT_GT(box.sizes().y(), 0.5 * a.h);  // and it is not drawn tiny
 }
 
 TEST(PlotTicks, NiceStepsInsideTheRange) {

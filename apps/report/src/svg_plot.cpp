@@ -231,6 +231,16 @@ std::string drawLinePlot(const LinePlot& plot) {
     if (!plot.series[i].name.empty()) legend.push_back({plot.series[i].name, colorOf(plot.series[i].color, i), plot.series[i].dashed});
   const Layout L = layoutFor(plot.title, plot.x.label, plot.y.label, ya, legend);
   Frame f{L.left, L.top, std::max(40.0, plot.width - L.left - L.right), std::max(40.0, plot.height - L.top - L.bottom), xa, ya};
+  if (plot.equal_aspect && !plot.x.log && !plot.y.log && !plot.x.min && !plot.x.max && !plot.y.min && !plot.y.max) {
+    // Same data units per px on both axes: widen the range that is short for its side, then re-tick it.
+    const double ux = (f.x.ticks.max - f.x.ticks.min) / f.w, uy = (f.y.ticks.max - f.y.ticks.min) / f.h;
+    auto widen = [](ResolvedAxis& a, double span) {
+      const double mid = (a.ticks.min + a.ticks.max) / 2;
+      a.ticks = linearTicks(mid - span / 2, mid + span / 2, 6, false);
+    };
+    if (ux > uy) widen(f.y, ux * f.h);
+    else widen(f.x, uy * f.w);
+  }
 
   std::string s = header(plot.width, plot.height, plot.title);
   s += axes(f, plot.x.label, plot.y.label);

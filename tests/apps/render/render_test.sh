@@ -12,27 +12,15 @@ rm -rf "$out" && mkdir -p "$out"
 failures=0
 fail() { echo "render_test: FAIL: $*"; failures=$((failures + 1)); }
 
-browser=$(command -v chromium || command -v chromium-browser || true)
-if [[ -z $browser ]]; then
+# shellcheck source=chromium.sh
+source "$(dirname "${BASH_SOURCE[0]}")/chromium.sh"
+if [[ -z $M2R_CHROMIUM ]]; then
   echo "render_test: FAIL: chromium not found (scripts/setup-deps.sh installs the Debian package 'chromium')"
   exit 1
 fi
 
-chrome() {  # chrome LOG ARGS...
-  local log=$1 profile
-  shift
-  profile=$(mktemp -d)
-  timeout 120 "$browser" --headless --no-sandbox --disable-gpu --disable-quic --no-first-run \
-    --disable-background-networking --disable-component-update --disable-sync --hide-scrollbars \
-    --user-data-dir="$profile" "$@" 2>"$log"
-  local rc=$?
-  rm -rf "$profile"
-  return $rc
-}
-
 shoot() {  # shoot FILE PNG WIDTH HEIGHT
-  chrome "$2.log" --screenshot="$2" --window-size="$3,$4" "file://$(realpath "$1")" >/dev/null
-  [[ -s $2 ]] || { fail "no screenshot of $1 (see $2.log)"; return 1; }
+  m2r_chromium_screenshot "$@" || { fail "no screenshot of $1 (see $2.log)"; return 1; }
 }
 
 svg_dim() {  # svg_dim FILE width|height: the root element's attribute, rounded up
@@ -107,7 +95,7 @@ shoot "$out/report.html" "$out/report.png" 1200 1600
 st=$("$stats" "$out/report.png")
 uniq=$(stat_of unique_colours "$st")
 ((uniq >= 40)) || fail "report: only $uniq colours in the screenshot"
-chrome "$out/report.dom.log" --dump-dom "file://$(realpath "$out/report.html")" >"$out/report.dom.html"
+m2r_chromium_dom "$out/report.html" "$out/report.dom.html" || fail "no DOM of report.html (see $out/report.dom.html.log)"
 tables=$(grep -o '<table' "$out/report.dom.html" | wc -l)
 svgs=$(grep -o '<svg' "$out/report.dom.html" | wc -l)
 pictures=$(ls examples/assemblies/*.yaml 2>/dev/null | wc -l)

@@ -36,6 +36,9 @@ struct LinePlot {
   PlotAxis x, y;
   std::vector<PlotSeries> series;
   std::vector<ReferenceLine> y_references;
+  /// One data unit is as long on x as on y (paths in space, e.g. a COM's y-z track in m): the shorter
+  /// range is widened about its middle. Only for linear axes without fixed ranges.
+  bool equal_aspect = false;
   double width = 640, height = 380;  ///< px, the whole picture
 };
 
