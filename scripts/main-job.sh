@@ -23,7 +23,14 @@ if $m2r draw --help >/dev/null 2>&1; then
   echo "== picture"
   $m2r draw "$robot" --labels -o "$out/two-branch.svg"
 fi
+if $m2r enumerate --help >/dev/null 2>&1; then
+  echo "== topology enumeration, n = 1..6, with its report (docs/enumeration.md)"
+  $m2r enumerate --modules 6 --report out/enumeration --no-progress
+fi
 
 echo
 echo "Results for the two-branch robot are in $here/$out:"
 ls -1 "$out" | sed 's/^/  /'
+if [[ -f out/enumeration/index.html ]]; then
+  echo "The topology enumeration report (n = 1..6) is $here/out/enumeration/index.html"
+fi
