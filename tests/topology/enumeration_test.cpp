@@ -67,8 +67,9 @@ TEST(Enumeration, ExplicitGeneratorProducesTheClosedFormNumberOfDescriptions) {
   }
 }
 
+// (n = 8, 7.1e8 descriptions, is left to the benchmark and the CLI: a few seconds, too slow under sanitizers.)
 TEST(Enumeration, PrunedGeneratorCountsTheSameDescriptions) {
-  for (int n = 1; n <= 8; ++n) {
+  for (int n = 1; n <= 7; ++n) {
     EnumerationRequest req;
     req.modules = n;
     req.level = EnumerationLevel::CollisionFree;

@@ -647,16 +647,14 @@ class Search {
   }
 
   // Calls the static torque function for one candidate; returns max |tau| / rating and |tau| in tau_abs.
-  double confirm(const TreeDescription& t, int b, int h, Eigen::VectorXd& tau_abs, Assembly* keep) {
-    Assembly a = baseAssembly(t, b, h);
-    const KinematicTree kt = buildKinematicTree(a);
+  double confirm(const TreeDescription& t, int b, int h, Eigen::VectorXd& tau_abs) {
+    const KinematicTree kt = buildKinematicTree(std::make_shared<const Assembly>(baseAssembly(t, b, h)));
     req_.static_torques(kt, tau_);
     ++out_->static_checks;
     if (tau_.size() != n_)
       throw std::logic_error("static torque function returned " + std::to_string(tau_.size()) + " torques for " +
                              std::to_string(n_) + " modules");
     tau_abs = tau_.cwiseAbs();
-    if (keep) *keep = std::move(a);
     return tau_abs.maxCoeff() / spec_->joint.effort;
   }
 
@@ -687,8 +685,7 @@ class Search {
     size_t pick = 0;
     for (size_t c = 1; c < cands.size(); ++c)
       if (cands[c].screened < cands[pick].screened - 2 * kScreenTolerance) pick = c;
-    Assembly best_assembly;
-    double best_ratio = confirm(t, cands[pick].b, cands[pick].h, confirmed_, &best_assembly);
+    double best_ratio = confirm(t, cands[pick].b, cands[pick].h, confirmed_);
     int best_base = cands[pick].b, best_h = cands[pick].h;
     screen(cands[pick].b, (rots[mods_[static_cast<size_t>(best_base)].rot] * rots[group_.elements[best_h].rotation] *
                            Eigen::Vector3i(0, 0, 1)).cast<double>(), screened_);
@@ -697,8 +694,7 @@ class Search {
     if (!agree || req_.verify_static_screen) {
       best_base = -1;
       for (const Candidate& c : cands) {
-        Assembly a;
-        const double r = confirm(t, c.b, c.h, confirmed_, &a);
+        const double r = confirm(t, c.b, c.h, confirmed_);
         const Eigen::Vector3i up = rots[mods_[static_cast<size_t>(c.b)].rot] * rots[group_.elements[c.h].rotation] * Eigen::Vector3i(0, 0, 1);
         screen(c.b, up.cast<double>(), screened_);
         if ((confirmed_ - screened_).cwiseAbs().maxCoeff() > kScreenTolerance * spec_->joint.effort) mismatch = true;
@@ -706,7 +702,6 @@ class Search {
           best_ratio = r;
           best_base = c.b;
           best_h = c.h;
-          best_assembly = std::move(a);
         }
       }
     }
@@ -745,7 +740,7 @@ class Search {
       FoundAssembly f;
       f.slots = slots;
       f.margin = margin;
-      f.assembly = std::move(best_assembly);
+      f.assembly = baseAssembly(t, best_base, best_h);
       f.assembly.name = "n" + std::to_string(n_) + "-tree:" + slots;
       out_->found.push_back(std::move(f));
     }
