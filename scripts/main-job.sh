@@ -27,6 +27,12 @@ if $m2r enumerate --help >/dev/null 2>&1; then
   echo "== topology enumeration, n = 1..6, with its report (docs/enumeration.md)"
   $m2r enumerate --modules 6 --report out/enumeration --no-progress
 fi
+echo "== dynamics: model at a state, torque check along the paper's trajectory, the paper's example (docs/paper-reproduction.md)"
+$m2r model "$robot" --q 0.3,-0.2,0.4,0,0.2,-0.4 --qd 0.1,0.1,0.1,0,-0.1,-0.1 --json > "$out/model.json.tmp" \
+  && mv "$out/model.json.tmp" "$out/model.json"
+$m2r check "$robot" --A 0.1,0.1,0.1,0,-0.1,-0.1 --B 0.25,0.25,0.25,0,0.25,0.25 --plot "$out/check" --json \
+  > "$out/check.json.tmp" && mv "$out/check.json.tmp" "$out/check.json"
+$m2r paper --out out/paper
 
 echo
 echo "Results for the two-branch robot are in $here/$out:"
@@ -34,3 +40,4 @@ ls -1 "$out" | sed 's/^/  /'
 if [[ -f out/enumeration/index.html ]]; then
   echo "The topology enumeration report (n = 1..6) is $here/out/enumeration/index.html"
 fi
+echo "The paper reproduction (CSV and plots like Fig. 7-11, claims checked) is in $here/out/paper"

@@ -10,6 +10,7 @@ add_executable(m2r
   cmd_model.cpp
   cmd_check.cpp
   cmd_bench.cpp
+  cmd_paper.cpp
   cmd_enumerate.cpp
   enumerate_io.cpp
   enumerate_report.cpp

@@ -46,6 +46,7 @@ void addDrawCommand(CLI::App& app, int& exit_code);
 void addModelCommand(CLI::App& app, int& exit_code);
 void addCheckCommand(CLI::App& app, int& exit_code);
 void addBenchCommand(CLI::App& app, int& exit_code);
+void addPaperCommand(CLI::App& app, int& exit_code);
 // topology enumeration (issue 4)
 void addEnumerateCommand(CLI::App& app, int& exit_code);
 

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   m2r::cli::addModelCommand(app, exit_code);
   m2r::cli::addCheckCommand(app, exit_code);
   m2r::cli::addBenchCommand(app, exit_code);
+  m2r::cli::addPaperCommand(app, exit_code);
   m2r::cli::addEnumerateCommand(app, exit_code);
   try {
     app.parse(argc, argv);

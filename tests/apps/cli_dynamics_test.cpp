@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <set>
 #include <nlohmann/json.hpp>
 
 #include "cli_run.hpp"
@@ -173,6 +174,37 @@ TEST(CliBench, JsonContract) {
   EXPECT_EQ(keys, (std::vector<std::string>{"rnea_ns", "crba_ns", "coriolis_ns", "aba_ns", "gravity_ns", "global_form_ns"}));
   for (const auto& k : keys) EXPECT_GT(j[k].get<double>(), 0.0) << k;
   EXPECT_EQ(runM2r("bench " + kTwoBranch + " --iterations 0").exit_code, 2);
+}
+
+}  // namespace
+}  // namespace m2r
+
+namespace m2r {
+namespace {
+
+TEST(CliPaper, WritesFilesAndChecksEveryClaim) {
+  const auto dir = test::tempDir("cli_paper");
+  const auto r = test::runM2r("paper --out '" + dir.string() + "' --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::ordered_json::parse(r.out);
+  EXPECT_EQ(j["samples"].get<int>(), 1001);
+  for (const auto& f : j["files"]) EXPECT_TRUE(std::filesystem::exists(dir / f.get<std::string>())) << f;
+  std::set<std::string> ids;
+  for (const auto& c : j["claims"]) {
+    ids.insert(c["id"].get<std::string>());
+    const std::string v = c["verdict"].get<std::string>();
+    EXPECT_TRUE(v == "reproduced" || v == "not reproduced" || v == "not checkable") << v;
+  }
+  for (const char* id : {"joint1_largest", "joint1_below_rating", "raising_A_exceeds", "others_far_below",
+                         "tau3_tau6_identical", "tau4_sinusoid_from_joint1", "period_8s", "symmetric_at_6s"})
+    EXPECT_TRUE(ids.count(id)) << id;
+  // The trajectory file is one `m2r check --trajectory` reads, and it gives the same peaks.
+  const auto c = test::runM2r("check examples/assemblies/two-branch.yaml --trajectory '" + (dir / "trajectory.csv").string() + "' --json");
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  const auto jc = nlohmann::ordered_json::parse(c.out);
+  for (int m = 0; m < 6; ++m)
+    EXPECT_NEAR(jc["peak"][m].get<double>(), j["peak"][m].get<double>(), 1e-9 * (1 + j["peak"][m].get<double>()));
+  EXPECT_EQ(test::runM2r("paper --A 2").exit_code, 2);
 }
 
 }  // namespace

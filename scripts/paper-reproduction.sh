@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# Regenerates the paper reproduction (docs/paper-reproduction.md): builds the CLI (Release) into build/,
+# runs `m2r paper` on the two-branch robot (Section 4 of the paper) and the B-value scan.
+# Output: out/paper/ (CSVs, SVG plots like Fig. 7-11, claims.json, b-scan.txt).
+# Usage: bash scripts/paper-reproduction.sh [BUILD_DIR] [OUT_DIR]
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$here"
+build="${1:-build}"
+out="${2:-out/paper}"
+M2R_TARGET=m2r bash scripts/build.sh "$build"
+m2r="$build/bin/m2r"
+mkdir -p "$out"
+"$m2r" paper --out "$out" --json > "$out/claims.json.tmp" && mv "$out/claims.json.tmp" "$out/claims.json"
+"$m2r" paper --scan > "$out/b-scan.txt.tmp" && mv "$out/b-scan.txt.tmp" "$out/b-scan.txt"
+"$m2r" paper --out "$out"
+echo "Paper reproduction written to $here/$out (claims.json, b-scan.txt, *.csv, fig*.svg, peak_vs_A.svg)"
