@@ -114,8 +114,9 @@ struct ShardResult {
 /// The search for one request, cut into shards. Built once; runShard() may be called from many threads.
 class Enumerator {
  public:
-  /// Throws InputError for a bad request (modules < 1, or > 16; no static_torques for level Feasible) or a
-  /// module that is not a lattice module.
+  /// Plans the shards (and runs the prelude, which for small n is the whole search). Throws InputError
+  /// when modules is outside 1..15 (counts beyond n = 15 overflow 64 bits) or the module is not a lattice
+  /// module, std::invalid_argument when level Feasible comes without static_torques.
   Enumerator(std::shared_ptr<const ModuleSpec> spec, EnumerationRequest request);
   ~Enumerator();
   Enumerator(const Enumerator&) = delete;
