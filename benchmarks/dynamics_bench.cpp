@@ -166,7 +166,7 @@ void BM_KdlRnea(benchmark::State& state, const std::string& name) {
   }
   tag(state, r);
 }
-/// KDL has no tree mass matrix: n + 1 tree RNEA calls (unit accelerations, no gravity) give it column by
+/// KDL has no tree mass matrix: n tree RNEA calls (unit accelerations, q̇ = 0, no gravity) give it column by
 /// column, the way a KDL user on a tree would get M(q).
 void BM_KdlMassMatrixByRnea(benchmark::State& state, const std::string& name) {
   Robot& r = robot(name);

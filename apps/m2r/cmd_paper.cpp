@@ -321,7 +321,10 @@ Json runExample(const KinematicTree& tree, const dynamics::Model& model, const P
          {"max_deviation_from_offset_m", {spread36.x(), spread36.y(), spread36.z()}}});
   const Eigen::Vector3d range2 = (c2.colwise().maxCoeff() - c2.colwise().minCoeff()).transpose();
   const Eigen::Vector3d range5 = (c5.colwise().maxCoeff() - c5.colwise().minCoeff()).transpose();
-  claim("com_2_5", "COMs of link bodies 2 and 5 cross each other in all three directions", "not checkable",
+  // "cross each other" is not quantified in the paper; motion along every axis is the checkable part.
+  const bool moves_3d = range2.minCoeff() > 1e-6 && range5.minCoeff() > 1e-6;
+  claim("com_2_5", "COMs of link bodies 2 and 5 cross each other in all three directions",
+        moves_3d ? "not checkable" : "not reproduced",
         {{"range_body2_m", {range2.x(), range2.y(), range2.z()}}, {"range_body5_m", {range5.x(), range5.y(), range5.z()}}});
   claim("mass_matrix_spd", "M(q) is symmetric positive definite (the printed example has -0.1152 on its diagonal)",
         verdictWord(min_eig > 0), {{"min_eigenvalue_along_trajectory", min_eig}});
