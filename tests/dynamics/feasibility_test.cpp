@@ -57,18 +57,18 @@ TEST(Feasibility, SinusoidVerdictMatchesBruteForce) {
     EXPECT_EQ(r.feasible, first.joint < 0);
     EXPECT_EQ(r.first_violation.joint, first.joint);
     EXPECT_DOUBLE_EQ(r.first_violation.t, first.t);
-    const Eigen::Index worst = (peak.array() / model.effort.array()).maxCoeff() >= 0 ? [&] {
-      Eigen::Index i;
-      (peak.array() / model.effort.array()).maxCoeff(&i);
-      return i;
-    }() : -1;
+    Eigen::Index worst = -1;
+    (peak.array() / model.effort.array()).maxCoeff(&worst);
     EXPECT_EQ(r.worst.joint, worst);
     EXPECT_DOUBLE_EQ(std::abs(r.worst.tau), peak[worst]);
     // the scale: feasible at max_scale, infeasible just above (unless max_scale is the joint-limit scale)
     EXPECT_DOUBLE_EQ(r.scale_limit, 1.0 / traj.A.cwiseAbs().maxCoeff());
-    if (r.max_scale > 0) EXPECT_TRUE(feasibleAt(model, data, traj, r.max_scale)) << r.max_scale;
-    if (r.max_scale < r.scale_limit)
+    if (r.max_scale > 0) {
+      EXPECT_TRUE(feasibleAt(model, data, traj, r.max_scale)) << r.max_scale;
+    }
+    if (r.max_scale < r.scale_limit) {
       EXPECT_FALSE(feasibleAt(model, data, traj, r.max_scale + 2e-6 * r.scale_limit)) << r.max_scale;
+    }
   }
 }
 
@@ -91,8 +91,12 @@ TEST(Feasibility, StaticHoldingEqualsGravityAndScalesTheAngles) {
     auto ok = [&](double sc) {
       return (gravity(model, data, Eigen::VectorXd(sc * s.q)).cwiseAbs() - model.effort).maxCoeff() <= 0;
     };
-    if (r.max_scale > 0) EXPECT_TRUE(ok(r.max_scale)) << r.max_scale << " of " << r.scale_limit;
-    if (r.max_scale < r.scale_limit) EXPECT_FALSE(ok(r.max_scale + 2e-6 * r.scale_limit));
+    if (r.max_scale > 0) {
+      EXPECT_TRUE(ok(r.max_scale)) << r.max_scale << " of " << r.scale_limit;
+    }
+    if (r.max_scale < r.scale_limit) {
+      EXPECT_FALSE(ok(r.max_scale + 2e-6 * r.scale_limit));
+    }
   }
 }
 

@@ -88,7 +88,9 @@ TEST(HandCases, StraightHorizontalChainHoldingItself) {
     }
     // The base module's joint in the longest chain tested carries all of it: for n = 8, module 1 holds
     // 7 modules' worth, well above the 1.5 N m rating (the reason the paper limits joint 1).
-    if (n == 8) EXPECT_LT(staticHoldingMargin(model, data, q), 0.0);
+    if (n == 8) {
+      EXPECT_LT(staticHoldingMargin(model, data, q), 0.0);
+    }
   }
 }
 
