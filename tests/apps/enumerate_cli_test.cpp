@@ -202,6 +202,22 @@ TEST(CliEnumerate, ThreadCountsGiveTheSameOutput) {
   fs::remove_all(dir);
 }
 
+// The single-process tool needs no MPI at run time: m2r does not link libmpi (the plugin does).
+TEST(CliEnumerate, M2rDoesNotLinkMpi) {
+  const auto dir = test::tempDir("enum_ldd");
+  const std::string out = (dir / "ldd").string();
+  ASSERT_EQ(std::system(("ldd '" M2R_BINARY_DIR "/bin/m2r' > '" + out + "'").c_str()), 0);
+  const std::string libs = test::readText(out);
+  EXPECT_NE(libs.find("libc.so"), std::string::npos) << libs;
+  EXPECT_EQ(libs.find("libmpi"), std::string::npos) << libs;
+  const std::string plugin = std::string(M2R_BINARY_DIR) + "/bin/libm2r_mpi.so";
+  if (fs::exists(plugin)) {
+    ASSERT_EQ(std::system(("ldd '" + plugin + "' > '" + out + "'").c_str()), 0);
+    EXPECT_NE(test::readText(out).find("libmpi"), std::string::npos);
+  }
+  fs::remove_all(dir);
+}
+
 TEST(CliEnumerate, TwoMpiRanksPrintWhatOneProcessPrints) {
   if (std::system("command -v mpirun > /dev/null") != 0) GTEST_SKIP() << "mpirun not installed (Debian openmpi-bin)";
   ASSERT_TRUE(fs::exists(std::string(M2R_BINARY_DIR) + "/bin/libm2r_mpi.so")) << "the MPI plugin was not built";

@@ -151,7 +151,9 @@ TEST(Enumeration, BoxesOutsideTheCellFallBackToFcl) {
     EXPECT_FALSE(e.boxesInsideCells());
     const ShardResult r = runEnumeration(e, {}, RunOptions{});
     EXPECT_EQ(mergeResults({&e.prelude(), &r}).counts.collision_free, clear) << "n = " << n;
-    if (n >= 3) EXPECT_LT(clear, distinct) << "n = " << n << ": the protruding box should collide somewhere";
+    if (n >= 3) {
+      EXPECT_LT(clear, distinct) << "n = " << n << ": the protruding box should collide somewhere";
+    }
   }
 }
 
@@ -178,7 +180,9 @@ TEST(Enumeration, NonIsomorphicAreExactlyTheCanonicalDescriptions) {
     EXPECT_EQ(c.non_isomorphic, codes.size()) << "n = " << n;
     std::set<std::string> listed;
     for (const FoundAssembly& f : r.found)
-      if (f.kind == FoundAssembly::Kind::Tree) EXPECT_TRUE(listed.insert(f.slots).second) << "listed twice: " << f.slots;
+      if (f.kind == FoundAssembly::Kind::Tree) {
+        EXPECT_TRUE(listed.insert(f.slots).second) << "listed twice: " << f.slots;
+      }
     EXPECT_EQ(listed, codes) << "n = " << n;
   }
 }

@@ -10,6 +10,7 @@
 #include <map>
 #include <memory>
 #include <set>
+#include <string>
 #include <vector>
 
 #include "m2r/topology/canonical.hpp"
@@ -61,7 +62,16 @@ inline const ModuleSpec& sixFaceModule() {
 
 /// Every tree description of n modules: breadth-first growth (add one module on any free passive face of
 /// any module, any allowed orientation), deduplicated by plain code. Independent of the enumerator.
-inline std::vector<TreeDescription> naiveDescriptions(const ModuleSpec& spec, int n) {
+/// Cached per module face layout and n (several tests of one binary share the lists).
+inline const std::vector<TreeDescription>& naiveDescriptions(const ModuleSpec& spec, int n) {
+  std::string key = std::to_string(n);
+  for (const FaceSpec& f : spec.faces) {
+    key += "|" + f.name + (f.role == FaceRole::Active ? "a" : "p");
+    for (int o : f.orientations) key += std::to_string(o);
+  }
+  static std::map<std::string, std::vector<TreeDescription>> cache;
+  auto hit = cache.find(key);
+  if (hit != cache.end()) return hit->second;
   std::map<Code, TreeDescription> level;
   TreeDescription root;
   root.parent = {-1};
@@ -88,7 +98,7 @@ inline std::vector<TreeDescription> naiveDescriptions(const ModuleSpec& spec, in
   }
   std::vector<TreeDescription> out;
   for (auto& [code, t] : level) out.push_back(t);
-  return out;
+  return cache.emplace(key, std::move(out)).first->second;
 }
 
 /// Module placements in the root frame at zero angles by chaining Table 1 (docking.hpp), independent of
