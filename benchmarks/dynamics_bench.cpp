@@ -206,7 +206,8 @@ void BM_DartInverseDynamics(benchmark::State& state, const std::string& name) {
     skel->setVelocities(QD[k]);
     skel->setAccelerations(QDD[k]);
     skel->computeInverseDynamics(false, false, false);
-    benchmark::DoNotOptimize(skel->getForces().data());
+    benchmark::ClobberMemory();
+    benchmark::DoNotOptimize(skel->getForce(0));  // getForces() would copy the vector into the timing
     k = (k + 1) % kStates;
   }
   tag(state, r);

@@ -107,7 +107,11 @@ class DartModel {
   Eigen::VectorXd inverseDynamics(const Eigen::VectorXd& qdd) {
     skel_->setAccelerations(P_ * qdd);
     skel_->computeInverseDynamics(false, false, false);
-    return P_.transpose() * skel_->getForces();
+    // Per DOF: getForces() returns a vector allocated inside libdart, and under AddressSanitizer Eigen
+    // frees with its own aligned allocator (EIGEN_MALLOC_ALREADY_ALIGNED is off there) -> a bad free.
+    Eigen::VectorXd f(n_);
+    for (int i = 0; i < n_; ++i) f[i] = skel_->getForce(static_cast<std::size_t>(i));
+    return P_.transpose() * f;
   }
   Eigen::MatrixXd massMatrix() { return P_.transpose() * skel_->getMassMatrix() * P_; }
   Eigen::VectorXd coriolisForces() { return P_.transpose() * skel_->getCoriolisForces(); }
