@@ -182,14 +182,16 @@ TEST(Canonical, MirrorImagesAreDifferentRobots) {
   const auto& rots = latticeRotations();
   std::array<Eigen::Matrix3i, 24> mirrored;
   for (int i = 0; i < 24; ++i) mirrored[i] = rots[i] * Eigen::Vector3i(-1, 1, 1).asDiagonal().toDenseMatrix();
+  // Signatures are class invariants (AgreesWithGeometricCongruence), so the representatives suffice.
   std::map<test::Signature, Code> code_of;
   std::vector<std::pair<Code, test::Signature>> mirrors;
   for (const TreeDescription& t : test::naiveDescriptions(spec, 4)) {
-    if (!test::distinctCells(spec, t)) continue;
-    const Code c = canon.canonicalCode(t);
+    if (!test::distinctCells(spec, t) || !canon.isCanonical(t)) continue;
+    const Code c = plainCode(spec, t);
     code_of.emplace(test::treeSignature(spec, t, rots), c);
     mirrors.emplace_back(c, test::treeSignature(spec, t, mirrored));
   }
+  EXPECT_EQ(code_of.size(), 228u);
   int chiral = 0;
   for (const auto& [c, ms] : mirrors) {
     auto it = code_of.find(ms);
@@ -207,19 +209,22 @@ std::size_t bruteForceRings(const ModuleSpec& spec, int n) {
   for (const TreeDescription& t : test::naiveDescriptions(spec, n)) {
     if (!test::distinctCells(spec, t)) continue;
     const std::vector<Eigen::Isometry3d> T = test::placements(spec, t);
-    for (int w = 1; w < n; ++w)
+    for (int w = 1; w < n; ++w) {
+      const Eigen::Isometry3d want = T[0].inverse() * T[w];
+      // Only a module right in front of the root's active face can close the loop.
+      if ((want.translation() - T_active_passive(spec, passiveFaces(spec)[0], 0).translation()).norm() > 1e-9) continue;
       for (int f : passiveFaces(spec)) {
         bool used = false;
         for (int i = 1; i < n; ++i) used = used || (t.parent[i] == w && t.dock[i].face == f);
         if (used) continue;
         for (int N : spec.face(f).orientations) {
-          const Eigen::Isometry3d want = T[0].inverse() * T[w];
           if ((want.matrix() - T_active_passive(spec, f, N).matrix()).norm() > 1e-9) continue;
           std::vector<LabelledDock> docks = docksOf(t);
           docks.push_back({0, w, {f, N}});
           orbits.insert(orbitKey(g, n, docks));
         }
       }
+    }
   }
   return orbits.size();
 }

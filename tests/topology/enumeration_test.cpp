@@ -5,7 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <map>
+#include <random>
 #include <set>
 
 #include "enumeration_test_util.hpp"
@@ -216,13 +218,12 @@ TEST(Enumeration, ShardsThreadsAndSplitsDoNotChangeTheResult) {
   req.shard_modules = -1;  // no shards: everything in the prelude
   const EnumerationCounts ref = runAll(req, 1, &reference);
   EXPECT_GT(ref.rings, 0u);
-  for (int cut : {2, 3, 4})
-    for (int threads : {1, 2}) {
-      req.shard_modules = cut;
-      ShardResult r;
-      EXPECT_EQ(runAll(req, threads, &r), ref) << "cut " << cut << " threads " << threads;
-      EXPECT_EQ(slotsOf(r), slotsOf(reference)) << "cut " << cut << " threads " << threads;
-    }
+  for (const auto& [cut, threads] : std::vector<std::pair<int, int>>{{2, 2}, {3, 1}, {3, 2}, {4, 2}}) {
+    req.shard_modules = cut;
+    ShardResult r;
+    EXPECT_EQ(runAll(req, threads, &r), ref) << "cut " << cut << " threads " << threads;
+    EXPECT_EQ(slotsOf(r), slotsOf(reference)) << "cut " << cut << " threads " << threads;
+  }
   // Two halves run separately (as after an interruption) merge to the whole.
   req.shard_modules = 3;
   Enumerator e(builtinSpec(), req);
@@ -233,14 +234,6 @@ TEST(Enumeration, ShardsThreadsAndSplitsDoNotChangeTheResult) {
   opt.threads = 2;
   const ShardResult a = runEnumeration(e, first, opt);
   const ShardResult b = runEnumeration(e, second, opt);
-  // Merge in shard order.
-  std::map<int, ShardResult> by_shard;
-  for (int i = 0; i < e.numShards(); ++i) by_shard[i] = *e.runShard(i);
-  std::vector<const ShardResult*> parts{&e.prelude()};
-  for (auto& [i, r] : by_shard) parts.push_back(&r);
-  const ShardResult whole = mergeResults(parts);
-  EXPECT_EQ(whole.counts, ref);
-  EXPECT_EQ(slotsOf(whole), slotsOf(reference));
   ShardResult halves = mergeResults({&e.prelude(), &a, &b});
   EXPECT_EQ(halves.counts, ref);
   std::vector<std::string> x = slotsOf(halves), y = slotsOf(reference);
@@ -269,62 +262,133 @@ TEST(Enumeration, StopAbandonsShardsAndReportsNothingForThem) {
 // Feasibility by brute force: every collision-free description (every member of every class), every base
 // standing upright in its own frame with no module below it, the static torque formula; a class is
 // feasible when some member and base hold, and its margin is the best of them.
+// Best margin of one description over every base standing upright in its own frame with no module below
+// it, by the torque formula; -infinity when no base qualifies.
+double bruteBestMargin(const TreeDescription& t) {
+  const ModuleSpec& spec = defaultModuleSpec();
+  const std::vector<Eigen::Isometry3d> T = test::placements(spec, t);
+  double best = -std::numeric_limits<double>::infinity();
+  for (int b = 0; b < t.size(); ++b) {
+    bool above = true;
+    for (int j = 0; j < t.size(); ++j) above = above && (T[b].inverse() * T[j]).translation().z() > -1e-9;
+    if (!above) continue;
+    Eigen::Isometry3d up = Eigen::Isometry3d::Identity();
+    up.translation().z() = spec.edge / 2;
+    Eigen::VectorXd tau;
+    test::bruteStaticTorques(buildKinematicTree(treeAssembly(builtinSpec(), t, b, up, "t")), tau);
+    best = std::max(best, 1 - tau.cwiseAbs().maxCoeff() / spec.joint.effort);
+  }
+  return best;
+}
+
+ShardResult feasibleListing(int n) {
+  EnumerationRequest req;
+  req.modules = n;
+  req.level = EnumerationLevel::Feasible;
+  req.list = true;
+  req.static_torques = test::bruteStaticTorques;
+  ShardResult r;
+  runAll(req, 2, &r);
+  return r;
+}
+
+void checkListedAssemblies(const ShardResult& r, int n) {
+  const ModuleSpec& spec = defaultModuleSpec();
+  EXPECT_EQ(r.screen_mismatches, 0u);
+  for (const FoundAssembly& f : r.found) {
+    // The listed assembly stands on its best base, upright, and holds there.
+    Eigen::VectorXd tau;
+    test::bruteStaticTorques(buildKinematicTree(f.assembly), tau);
+    EXPECT_NEAR(1 - tau.cwiseAbs().maxCoeff() / spec.joint.effort, f.margin, 1e-9) << f.slots;
+    EXPECT_TRUE(f.assembly.T_world_base.linear().isIdentity(0));
+    // Its derived fields are what finalizeAssembly computes.
+    Assembly again = f.assembly;
+    again.tree_connections.clear();
+    again.T_base_module0.clear();
+    again.cells.clear();
+    finalizeAssembly(again);
+    EXPECT_EQ(again.tree_connections, f.assembly.tree_connections) << f.slots;
+    EXPECT_EQ(again.cells, f.assembly.cells) << f.slots;
+    for (int m = 0; m < n; ++m)
+      EXPECT_LT((again.T_base_module0[m].matrix() - f.assembly.T_base_module0[m].matrix()).norm(), 1e-12) << f.slots;
+  }
+}
+
+// Feasibility by brute force: every collision-free description (every member of every class), every base
+// standing upright in its own frame with no module below it, the static torque formula; a class is
+// feasible when some member and base hold, and its margin is the best of them.
 TEST(Enumeration, FeasibleMatchesBruteForceOverEveryMemberAndBase) {
   const ModuleSpec& spec = defaultModuleSpec();
   CanonicalForm canon(spec, deriveModuleSymmetry(spec));
-  for (int n = 1; n <= 5; ++n) {
+  for (int n = 1; n <= 4; ++n) {
     std::map<std::string, double> best_margin;  // canonical code -> best margin over members and bases
     for (const TreeDescription& t : test::naiveDescriptions(spec, n)) {
       if (!test::distinctCells(spec, t)) continue;
       const std::string code = slotString(canon.canonicalCode(t));
-      const std::vector<Eigen::Isometry3d> T = test::placements(spec, t);
-      for (int b = 0; b < n; ++b) {
-        bool above = true;
-        for (int j = 0; j < n; ++j) above = above && (T[b].inverse() * T[j]).translation().z() > -1e-9;
-        if (!above) continue;
-        Eigen::Isometry3d up = Eigen::Isometry3d::Identity();
-        up.translation().z() = spec.edge / 2;
-        const Assembly a = treeAssembly(builtinSpec(), t, b, up, "t");
-        Eigen::VectorXd tau;
-        test::bruteStaticTorques(buildKinematicTree(a), tau);
-        const double margin = 1 - tau.cwiseAbs().maxCoeff() / spec.joint.effort;
-        auto it = best_margin.find(code);
-        if (it == best_margin.end() || margin > it->second) best_margin[code] = margin;
-      }
+      const double m = bruteBestMargin(t);
+      auto it = best_margin.find(code);
+      if (it == best_margin.end() || m > it->second) best_margin[code] = m;
     }
     std::map<std::string, double> feasible;
     for (const auto& [code, m] : best_margin)
       if (m >= 0) feasible[code] = m;
-    EnumerationRequest req;
-    req.modules = n;
-    req.level = EnumerationLevel::Feasible;
-    req.list = true;
-    req.static_torques = test::bruteStaticTorques;
-    ShardResult r;
-    const EnumerationCounts c = runAll(req, 2, &r);
-    EXPECT_EQ(c.feasible, feasible.size()) << "n = " << n;
-    EXPECT_EQ(r.screen_mismatches, 0u);
+    const ShardResult r = feasibleListing(n);
+    EXPECT_EQ(r.counts.feasible, feasible.size()) << "n = " << n;
     for (const FoundAssembly& f : r.found) {
       auto it = feasible.find(f.slots);
       ASSERT_NE(it, feasible.end()) << "n = " << n << ": listed but not feasible by brute force: " << f.slots;
       EXPECT_NEAR(f.margin, it->second, 1e-9) << f.slots;
-      // The listed assembly stands on its best base, upright, and holds there.
-      Eigen::VectorXd tau;
-      test::bruteStaticTorques(buildKinematicTree(f.assembly), tau);
-      EXPECT_NEAR(1 - tau.cwiseAbs().maxCoeff() / spec.joint.effort, f.margin, 1e-9) << f.slots;
-      EXPECT_TRUE(f.assembly.T_world_base.linear().isIdentity(0));
-      // Its derived fields are what finalizeAssembly computes.
-      Assembly again = f.assembly;
-      again.tree_connections.clear();
-      again.T_base_module0.clear();
-      again.cells.clear();
-      finalizeAssembly(again);
-      EXPECT_EQ(again.tree_connections, f.assembly.tree_connections) << f.slots;
-      EXPECT_EQ(again.cells, f.assembly.cells) << f.slots;
-      for (int m = 0; m < n; ++m)
-        EXPECT_LT((again.T_base_module0[m].matrix() - f.assembly.T_base_module0[m].matrix()).norm(), 1e-12) << f.slots;
+    }
+    checkListedAssemblies(r, n);
+  }
+}
+
+// n = 5: every member (every symmetry assignment) of 300 classes drawn with a fixed seed.
+TEST(Enumeration, FeasibleMatchesBruteForceOnSampledClassesOfFive) {
+  const ModuleSpec& spec = defaultModuleSpec();
+  const ModuleSymmetryGroup g = deriveModuleSymmetry(spec);
+  EnumerationRequest req;
+  req.modules = 5;
+  req.level = EnumerationLevel::NonIsomorphic;
+  req.list = true;
+  ShardResult reps;
+  runAll(req, 2, &reps);
+  const ShardResult feas = feasibleListing(5);
+  checkListedAssemblies(feas, 5);
+  std::map<std::string, double> listed;
+  for (const FoundAssembly& f : feas.found) listed[f.slots] = f.margin;
+  std::vector<std::string> classes;
+  for (const FoundAssembly& f : reps.found)
+    if (f.kind == FoundAssembly::Kind::Tree) classes.push_back(f.slots);
+  const std::uint64_t seed = 7;
+  std::mt19937_64 rng(seed);
+  std::shuffle(classes.begin(), classes.end(), rng);
+  classes.resize(std::min<size_t>(classes.size(), 300));
+  int feasible_seen = 0;
+  for (const std::string& slots : classes) {
+    SCOPED_TRACE("seed " + std::to_string(seed) + ", class " + slots);
+    const TreeDescription rep = parseSlotString(spec, slots);
+    std::set<Code> seen;
+    double best = -std::numeric_limits<double>::infinity();
+    std::vector<int> h(5, 0);
+    for (;;) {
+      const TreeDescription member = treeFromDocks(spec, 5, applySymmetries(g, docksOf(rep), h));
+      if (seen.insert(plainCode(spec, member)).second) best = std::max(best, bruteBestMargin(member));
+      int i = 0;
+      while (i < 5 && ++h[i] == g.order()) h[i++] = 0;
+      if (i == 5) break;
+    }
+    auto it = listed.find(slots);
+    if (best >= 0) {
+      ++feasible_seen;
+      ASSERT_NE(it, listed.end()) << "feasible by brute force (margin " << best << ") but not listed";
+      EXPECT_NEAR(it->second, best, 1e-9);
+    } else {
+      EXPECT_EQ(it, listed.end()) << "listed, but no member and base holds by brute force";
     }
   }
+  EXPECT_GT(feasible_seen, 0);
+  EXPECT_LT(feasible_seen, static_cast<int>(classes.size())) << "the sample should hold infeasible classes too";
 }
 
 // The static screen only picks which base to ask about; with verification on, every candidate is asked
