@@ -167,27 +167,34 @@ Outcome runModules(const EnumerateArgs& args, std::shared_ptr<const ModuleSpec> 
 
   Outcome out;
   const bool complete = finished_here == static_cast<int>(todo.size());
-  // Gather this rank's shard results at rank 0.
-  Json mine_json;
-  mine_json["complete"] = complete;
-  mine_json["done"] = already + finished_here;
-  Json done = Json::object();
-  for (const auto& [shard, r] : cp ? cp->results() : results)
-    if (shard % size == rank) done[std::to_string(shard)] = shardToJson(r);
-  mine_json["shards"] = done;
-  const std::vector<std::string> all = comm.gather(mine_json.dump());
   out.shards_total = e.numShards();
-  if (rank != 0) {
-    out.interrupted = !complete;
-    return out;
-  }
   std::map<int, ShardResult> merged;
-  for (const std::string& text : all) {
-    const Json j = Json::parse(text);
-    if (!j["complete"].get<bool>()) out.interrupted = true;
-    out.shards_done += j["done"].get<int>();
-    for (auto it = j["shards"].begin(); it != j["shards"].end(); ++it)
-      merged[std::stoi(it.key())] = shardFromJson(it.value(), "rank result");
+  if (size == 1) {
+    // One process: no round trip through JSON.
+    out.interrupted = !complete;
+    out.shards_done = already + finished_here;
+    merged = cp ? cp->results() : std::move(results);
+  } else {
+    // Gather every rank's shard results at rank 0.
+    Json mine_json;
+    mine_json["complete"] = complete;
+    mine_json["done"] = already + finished_here;
+    Json done = Json::object();
+    for (const auto& [shard, r] : cp ? cp->results() : results)
+      if (shard % size == rank) done[std::to_string(shard)] = shardToJson(r);
+    mine_json["shards"] = done;
+    const std::vector<std::string> all = comm.gather(mine_json.dump());
+    if (rank != 0) {
+      out.interrupted = !complete;
+      return out;
+    }
+    for (const std::string& text : all) {
+      const Json j = Json::parse(text);
+      if (!j["complete"].get<bool>()) out.interrupted = true;
+      out.shards_done += j["done"].get<int>();
+      for (auto it = j["shards"].begin(); it != j["shards"].end(); ++it)
+        merged[std::stoi(it.key())] = shardFromJson(it.value(), "rank result");
+    }
   }
   if (out.interrupted) return out;
   std::vector<const ShardResult*> ordered{&e.prelude()};
