@@ -11,11 +11,12 @@ void addKinematicsCommand(CLI::App& app, int& exit_code) {
   auto* sub = app.add_subcommand("kinematics", "Forward kinematics and self-collision at a joint vector");
   auto args = std::make_shared<AssemblyArgs>();
   auto q_text = std::make_shared<std::string>();
+  // CLI11 writes into these after this function returns, so each lives as long as the callback that owns it.
   auto json = std::make_shared<bool>(false);
   addAssemblyArgs(sub, *args);
   sub->add_option("--q", *q_text, "Motor angles alpha [rad], one per module in file order (default: zeros)");
   sub->add_flag("--json", *json, "Print JSON (the only output format; kept for symmetry with other commands)");
-  sub->callback([args, q_text, &exit_code] {
+  sub->callback([args, q_text, json, &exit_code] {
     const Assembly a = loadAssemblyArg(*args);
     const KinematicTree tree = buildKinematicTree(a);
     Eigen::VectorXd q = Eigen::VectorXd::Zero(a.size());

@@ -226,7 +226,11 @@ TEST(CliEnumerate, TwoMpiRanksPrintWhatOneProcessPrints) {
   const auto single = runM2r("enumerate --modules 6 --list '" + a + "' --json");
   ASSERT_EQ(single.exit_code, 0) << single.err;
   const std::string out = (dir / "out").string(), err = (dir / "err").string();
-  const std::string cmd = "cd '" M2R_SOURCE_DIR "' && mpirun --allow-run-as-root --oversubscribe -np 2 '" M2R_BINARY_DIR
+  // Under AddressSanitizer (.ci/run) LeakSanitizer would report OpenMPI's process-lifetime allocations: OpenMPI
+  // dlcloses its MCA components before exit, so their frames show as "<unknown module>" and no suppression can name
+  // them (google/sanitizers#89). Leak checking is switched off for the two ranks only; memory errors still abort, and
+  // the same enumeration runs leak-checked in one process above. Without ASan the variable is ignored.
+  const std::string cmd = "cd '" M2R_SOURCE_DIR "' && ASAN_OPTIONS=\"${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0\" mpirun --allow-run-as-root --oversubscribe -np 2 '" M2R_BINARY_DIR
                           "/bin/m2r' enumerate --modules 6 --list '" + b + "' --json > '" + out + "' 2> '" + err + "'";
   const int status = std::system(cmd.c_str());
   ASSERT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 0) << test::readText(err);
