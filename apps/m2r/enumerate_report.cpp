@@ -62,14 +62,7 @@ Assembly notableAssembly(std::shared_ptr<const ModuleSpec> spec, const ModuleSym
   a.base = note.base;
   a.T_world_base = Eigen::Isometry3d::Identity();
   a.T_world_base.translation().z() = a.spec->edge / 2;
-  for (const LabelledDock& d : docks) {
-    Connection c;
-    c.active = d.active;
-    c.passive = d.passive;
-    c.face = d.label.face;
-    c.orientation = d.label.orientation;
-    a.connections.push_back(c);
-  }
+  for (const LabelledDock& d : docks) a.connections.push_back(connectionOf(d));
   finalizeAssembly(a);
   return a;
 }

@@ -152,14 +152,7 @@ TEST(Symmetry, ActionsLeaveThePhysicalRobotUnchanged) {
     const std::vector<LabelledDock> moved = applySymmetries(g, docks, h);
     Assembly b = a;
     b.connections.clear();
-    for (const LabelledDock& d : moved) {
-      Connection c;
-      c.active = d.active;
-      c.passive = d.passive;
-      c.face = d.label.face;
-      c.orientation = d.label.orientation;
-      b.connections.push_back(c);
-    }
+    for (const LabelledDock& d : moved) b.connections.push_back(connectionOf(d));
     Eigen::Isometry3d G = Eigen::Isometry3d::Identity();
     G.linear() = latticeRotations()[g.elements[h[a.base]].rotation].cast<double>();
     b.T_world_base = a.T_world_base * G;

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "dock_traversal.hpp"
 #include "m2r/topology/docking.hpp"
 #include "yaml_reader.hpp"
 
@@ -100,52 +101,30 @@ void checkConnected(const Assembly& a) {
 // Depth-first traversal from the base (neighbours in file order): places every module at alpha = 0,
 // classifies docks into the spanning tree and loop closures, and checks that each loop closes.
 void placeModules(Assembly& a) {
-  const int n = a.size();
-  std::vector<std::vector<int>> incident(static_cast<size_t>(n));
-  for (size_t k = 0; k < a.connections.size(); ++k) {
-    incident[a.connections[k].active].push_back(static_cast<int>(k));
-    incident[a.connections[k].passive].push_back(static_cast<int>(k));
-  }
-  a.T_base_module0.assign(static_cast<size_t>(n), Eigen::Isometry3d::Identity());
+  a.T_base_module0.assign(a.ids.size(), Eigen::Isometry3d::Identity());
   a.tree_connections.clear();
   a.loop_connections.clear();
-  std::vector<bool> placed(static_cast<size_t>(n), false), used(a.connections.size(), false);
-  placed[a.base] = true;
-  // Iterative DFS that visits neighbours in file order (a stack of (module, next incident index)).
-  std::vector<std::pair<int, size_t>> frames{{a.base, 0}};
-  while (!frames.empty()) {
-    auto& [m, next] = frames.back();
-    if (next >= incident[m].size()) {
-      frames.pop_back();
-      continue;
-    }
-    const int k = incident[m][next++];
-    if (used[k]) continue;
-    used[k] = true;
-    const Connection& c = a.connections[k];
+  detail::traverseDocks(a, a.base, [&a](int m, int k, int other, bool discovers) {
+    const Connection& c = a.connections[static_cast<size_t>(k)];
     const Eigen::Isometry3d T_ap = T_active_passive(*a.spec, c.face, c.orientation);
-    const int other = c.active == m ? c.passive : c.active;
     const Eigen::Isometry3d T_base_other =
         c.active == m ? a.T_base_module0[m] * T_ap : a.T_base_module0[m] * T_ap.inverse();
-    if (!placed[other]) {
-      placed[other] = true;
+    if (discovers) {
       a.T_base_module0[other] = T_base_other;
       a.tree_connections.push_back(k);
-      frames.emplace_back(other, 0);
-    } else {
-      const Eigen::Isometry3d& T_have = a.T_base_module0[other];
-      const double dp = (T_have.translation() - T_base_other.translation()).norm();
-      const double dR = (T_have.linear() - T_base_other.linear()).norm();
-      if (dp > 1e-9 * a.spec->edge || dR > 1e-9) {
-        failAt(a, c.line,
-               "the loop closed by docking " + a.describe(c) + " does not meet: the dock would put '" +
-                   a.ids[other] + "' at " + vecToString(T_base_other.translation()) + " but the rest of the assembly puts it at " +
-                   vecToString(T_have.translation()) +
-                   (dp <= 1e-9 * a.spec->edge ? " with a different orientation" : ""));
-      }
-      a.loop_connections.push_back(k);
+      return;
     }
-  }
+    const Eigen::Isometry3d& T_have = a.T_base_module0[other];
+    const double dp = (T_have.translation() - T_base_other.translation()).norm();
+    const double dR = (T_have.linear() - T_base_other.linear()).norm();
+    if (dp > 1e-9 * a.spec->edge || dR > 1e-9) {
+      failAt(a, c.line,
+             "the loop closed by docking " + a.describe(c) + " does not meet: the dock would put '" + a.ids[other] +
+                 "' at " + vecToString(T_base_other.translation()) + " but the rest of the assembly puts it at " +
+                 vecToString(T_have.translation()) + (dp <= 1e-9 * a.spec->edge ? " with a different orientation" : ""));
+    }
+    a.loop_connections.push_back(k);
+  });
 }
 
 void checkLattice(Assembly& a) {

@@ -174,49 +174,34 @@ TreeDescription parseSlotString(const ModuleSpec& spec, const std::string& text)
   return t;
 }
 
-Assembly treeAssembly(std::shared_ptr<const ModuleSpec> spec, const TreeDescription& tree, int base,
-                      const Eigen::Isometry3d& T_world_base, const std::string& name) {
+namespace {
+
+// The spanning tree's docks of a generated assembly (module i docks its C0 onto its parent), not yet finalized.
+Assembly treeDocks(std::shared_ptr<const ModuleSpec> spec, const TreeDescription& tree, int base,
+                   const Eigen::Isometry3d& T_world_base, const std::string& name) {
   Assembly a;
   a.name = name;
   a.spec = std::move(spec);
   for (int i = 0; i < tree.size(); ++i) a.ids.push_back("m" + std::to_string(i + 1));
   a.base = base;
   a.T_world_base = T_world_base;
-  for (int i = 1; i < tree.size(); ++i) {
-    Connection c;
-    c.active = i;
-    c.passive = tree.parent[i];
-    c.face = tree.dock[i].face;
-    c.orientation = tree.dock[i].orientation;
-    a.connections.push_back(c);
-  }
+  for (int i = 1; i < tree.size(); ++i) a.connections.push_back(connectionOf({i, tree.parent[i], tree.dock[i]}));
+  return a;
+}
+
+}  // namespace
+
+Assembly treeAssembly(std::shared_ptr<const ModuleSpec> spec, const TreeDescription& tree, int base,
+                      const Eigen::Isometry3d& T_world_base, const std::string& name) {
+  Assembly a = treeDocks(std::move(spec), tree, base, T_world_base, name);
   finalizeAssembly(a);
   return a;
 }
 
 Assembly ringAssembly(std::shared_ptr<const ModuleSpec> spec, const RingDescription& ring,
                       const Eigen::Isometry3d& T_world_base, const std::string& name) {
-  Assembly a;
-  a.name = name;
-  a.spec = std::move(spec);
-  const TreeDescription& tree = ring.tree;
-  for (int i = 0; i < tree.size(); ++i) a.ids.push_back("m" + std::to_string(i + 1));
-  a.base = 0;
-  a.T_world_base = T_world_base;
-  for (int i = 1; i < tree.size(); ++i) {
-    Connection c;
-    c.active = i;
-    c.passive = tree.parent[i];
-    c.face = tree.dock[i].face;
-    c.orientation = tree.dock[i].orientation;
-    a.connections.push_back(c);
-  }
-  Connection c;
-  c.active = 0;
-  c.passive = ring.closing_module;
-  c.face = ring.closing.face;
-  c.orientation = ring.closing.orientation;
-  a.connections.push_back(c);
+  Assembly a = treeDocks(std::move(spec), ring.tree, 0, T_world_base, name);
+  a.connections.push_back(connectionOf({0, ring.closing_module, ring.closing}));
   finalizeAssembly(a);
   return a;
 }

@@ -12,6 +12,7 @@
 #include "m2r/topology/collision.hpp"
 #include "m2r/topology/docking.hpp"
 #include "m2r/topology/errors.hpp"
+#include "dock_traversal.hpp"
 
 namespace m2r {
 
@@ -586,15 +587,10 @@ class Search {
     a.T_world_base = upright();
     a.name = "n" + std::to_string(n_);
     for (int i = 1; i < n_; ++i) {
-      Connection c;
-      c.active = i;
-      c.passive = t.parent[i];
       DockLabel d = t.dock[i];
       if (h != 0 && i == b) d = group_.act(h, 0, d);
       if (h != 0 && t.parent[i] == b) d = group_.act(0, h, d);
-      c.face = d.face;
-      c.orientation = d.orientation;
-      a.connections.push_back(c);
+      a.connections.push_back(connectionOf({i, t.parent[i], d}));
     }
     fillDerived(a, b, h);
     return a;
@@ -603,31 +599,9 @@ class Search {
   void fillDerived(Assembly& a, int b, int h) const {
     const auto& rots = latticeRotations();
     const int n = a.size();
-    std::vector<std::vector<int>> incident(static_cast<size_t>(n));
-    for (size_t k = 0; k < a.connections.size(); ++k) {
-      incident[a.connections[k].active].push_back(static_cast<int>(k));
-      incident[a.connections[k].passive].push_back(static_cast<int>(k));
-    }
-    std::vector<bool> placed(static_cast<size_t>(n), false), used(a.connections.size(), false);
-    placed[b] = true;
-    std::vector<std::pair<int, size_t>> frames{{b, 0}};
-    while (!frames.empty()) {
-      auto& [m, next] = frames.back();
-      if (next >= incident[m].size()) {
-        frames.pop_back();
-        continue;
-      }
-      const int k = incident[m][next++];
-      if (used[k]) continue;
-      used[k] = true;
-      const Connection& c = a.connections[k];
-      const int other = c.active == m ? c.passive : c.active;
-      if (!placed[other]) {
-        placed[other] = true;
-        a.tree_connections.push_back(k);
-        frames.emplace_back(other, 0);
-      }
-    }
+    detail::traverseDocks(a, b, [&a](int, int k, int, bool discovers) {
+      if (discovers) a.tree_connections.push_back(k);
+    });
     // Poses from the lattice: module j at rotation R_j, cell pos_j in the root frame; the base's frame is
     // re-described by G_h.
     const Mod& mb = mods_[static_cast<size_t>(b)];

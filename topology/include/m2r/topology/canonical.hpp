@@ -45,6 +45,16 @@ struct LabelledDock {
   DockLabel label;
 };
 
+/// The assembly's dock for a labelled one (C0 of `active` on `label.face` of `passive`, orientation `label.orientation`).
+inline Connection connectionOf(const LabelledDock& d) {
+  Connection c;
+  c.active = d.active;
+  c.passive = d.passive;
+  c.face = d.label.face;
+  c.orientation = d.label.orientation;
+  return c;
+}
+
 using Code = std::vector<std::uint8_t>;
 
 /// Passive faces of a module type in file order: slot j of a module is face passiveFaces(spec)[j].
