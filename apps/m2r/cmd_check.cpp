@@ -106,7 +106,8 @@ void addCheckCommand(CLI::App& app, int& exit_code) {
                   "CSV of t, q_1..q_n, qd_1..qd_n, qdd_1..qdd_n (module order, SI units), one row per instant");
   sub->add_option("--plot", args->plot_dir, "Write torques.csv, torques.svg (and joints.svg) into this folder");
   sub->add_flag("--json", args->json,
-                "Print JSON: {feasible, rating, peak, margin, worst, max_scale, scale_limit, first_violation, mode}");
+                "Print JSON: {feasible, rating, peak, margin, worst, max_scale, scale_limit, first_violation, mode, "
+                "samples, speed}");
   sub->callback([args, &exit_code] {
     const CheckArgs& c = *args;
     const bool sinus = !c.A.empty() || !c.B.empty();
@@ -164,13 +165,21 @@ void addCheckCommand(CLI::App& app, int& exit_code) {
       j["first_violation"] = instantJson(model, r.first_violation);
       j["mode"] = mode;
       j["samples"] = r.t.size();
+      j["speed"] = {{"limit", vectorJson(r.speed_limit)}, {"peak", vectorJson(r.speed_peak)},
+                    {"within_limit", r.within_speed_limit}};
       printJson(j);
     } else {
       std::cout << "assembly: " << a.name << " (" << model.nq << " joints)\n"
                 << "mode:     " << mode << " (" << r.t.size() << " instant" << (r.t.size() == 1 ? "" : "s") << ")\n"
                 << std::setprecision(6);
       printJointTable(std::cout, model, {{"rating [N m]", r.rating}, {"peak [N m]", r.peak}, {"margin [N m]", r.margin}});
-      std::cout << "verdict:  " << (r.feasible ? "feasible" : "NOT feasible") << "\n";
+      std::cout << "verdict:  " << (r.feasible ? "feasible" : "NOT feasible") << " (torque against the ratings)\n";
+      if (!r.within_speed_limit) {
+        Eigen::Index m = 0;
+        (r.speed_peak.array() / r.speed_limit.array()).maxCoeff(&m);
+        std::cout << "speed:    " << model.joint_names[m] << " turns at up to " << r.speed_peak[m]
+                  << " rad/s, beyond its speed limit of " << r.speed_limit[m] << " rad/s\n";
+      }
       if (r.first_violation.joint >= 0)
         std::cout << "first:    " << model.joint_names[r.first_violation.joint] << " exceeds its rating at t = "
                   << r.first_violation.t << " s (tau = " << r.first_violation.tau << " N m)\n";

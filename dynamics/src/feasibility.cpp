@@ -39,6 +39,14 @@ struct Verdict {
   JointInstant worst, first;
 };
 
+/// Peak |q̇_m| over the samples against the speed limits.
+void speedCheck(const Model& model, const Eigen::MatrixXd& qd, FeasibilityResult& r) {
+  r.speed_limit = model.velocity_limit;
+  r.speed_peak = qd.rows() > 0 ? Eigen::VectorXd(qd.cwiseAbs().colwise().maxCoeff().transpose())
+                               : Eigen::VectorXd(Eigen::VectorXd::Zero(model.nq));
+  r.within_speed_limit = (r.speed_peak.array() <= r.speed_limit.array()).all();
+}
+
 /// |τ_m| <= rating_m for every module (τ signed or already a peak).
 bool withinRating(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& tau) {
   for (int m = 0; m < model.nq; ++m)
@@ -104,6 +112,7 @@ FeasibilityResult checkTrajectory(const Model& model, Data& data, const JointTra
     if (request.keep_series) r.tau.row(k) = tau.transpose();
   }
   v.into(r);
+  speedCheck(model, traj.qd, r);
   r.scale_limit = request.scale_limit > 0
                       ? request.scale_limit
                       : jointLimitScale(model, traj.q.colwise().maxCoeff().transpose().cwiseMax(0.0),
@@ -154,6 +163,7 @@ FeasibilityResult checkStaticHolding(const Model& model, Data& data, const Eigen
   const Eigen::VectorXd tau = staticHoldingTorques(model, data, q, request.gravity);
   v.add(0.0, tau);
   v.into(r);
+  speedCheck(model, Eigen::MatrixXd::Zero(1, model.nq), r);
   if (request.keep_series) {
     r.t = {0.0};
     r.tau = tau.transpose();

@@ -122,9 +122,29 @@ TEST(CliCheck, SinusoidsMatchTheLibraryAndPlot) {
   EXPECT_LT((vec(j["peak"]) - ref.peak).cwiseAbs().maxCoeff(), 1e-15);
   EXPECT_DOUBLE_EQ(j["max_scale"].get<double>(), ref.max_scale);
   EXPECT_DOUBLE_EQ(j["worst"]["t"].get<double>(), ref.worst.t);
+  EXPECT_LT((vec(j["speed"]["peak"]) - ref.speed_peak).cwiseAbs().maxCoeff(), 1e-15);
+  EXPECT_EQ(vec(j["speed"]["limit"]), lib.model.velocity_limit);
+  EXPECT_TRUE(j["speed"]["within_limit"].get<bool>());
   for (const char* f : {"torques.csv", "torques.svg", "joints.svg"}) EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
   EXPECT_NE(test::readText((dir / "torques.svg").string()).find("<svg"), std::string::npos);
   EXPECT_EQ(test::readText((dir / "torques.csv").string()).find("t,tau_m1,tau_m2"), 0u);
+}
+
+TEST(CliCheck, SpeedBeyondTheModuleLimitIsReportedBesideTheTorqueVerdict) {
+  // A_1 = 0.5, B_1 = 1: |q̇_1| peaks at (π/2)·0.5·π = 2.47 rad/s, beyond the module file's 1 rad/s.
+  const std::string args = "check " + kTwoBranch + " --A 0.5,0,0,0,0,0 --B 1,0,0,0,0,0 --t-end 2 --dt 0.01";
+  const auto r = runM2r(args + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json j = json::parse(r.out);
+  Lib lib;
+  EXPECT_FALSE(j["speed"]["within_limit"].get<bool>());
+  EXPECT_NEAR(j["speed"]["peak"][0].get<double>(), M_PI * M_PI / 4, 1e-12);
+  EXPECT_EQ(j["speed"]["peak"][1].get<double>(), 0.0);
+  EXPECT_EQ(j["speed"]["limit"][0].get<double>(), lib.model.velocity_limit[0]);
+  const auto text = runM2r(args);
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_NE(text.out.find("m1 turns at up to 2.4674 rad/s, beyond its speed limit of 1 rad/s"), std::string::npos)
+      << text.out;
 }
 
 TEST(CliCheck, CsvTrajectoryAndBadCsv) {

@@ -119,6 +119,45 @@ TEST(Feasibility, SampledScaleSearchScalesTheWholeMotion) {
   EXPECT_NEAR(own.scale_limit, (M_PI / 2) / sample(traj).q.cwiseAbs().maxCoeff(), 1e-12);
 }
 
+TEST(Feasibility, SpeedPeaksAreTheSinusoidsAnalyticPeaksAgainstTheLimit) {
+  // q_i = (π/2) A_i sin(B_i π t) has |q̇_i| <= (π/2)|A_i| B_i π, reached at t = 0, which is on the grid.
+  std::mt19937_64 rng(97531);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int over = 0, under = 0;
+  for (int trial = 0; trial < 10; ++trial) {
+    const int n = 2 + trial;
+    const std::uint64_t seed = 15000 + trial;
+    const Assembly a = randomAssembly(n, seed);
+    const Model model = buildModel(buildKinematicTree(a));
+    Data data(model);
+    SinusoidTrajectory traj;
+    traj.A.resize(n);
+    traj.B.resize(n);
+    for (int i = 0; i < n; ++i) {
+      traj.A[i] = 0.3 * u(rng);
+      traj.B[i] = std::abs(u(rng));
+    }
+    traj.t_end = 2;
+    traj.dt = 0.01;
+    SCOPED_TRACE("seed " + std::to_string(seed) + "\n" + assemblyToYaml(a) + "A = " + vec(traj.A) + "\nB = " + vec(traj.B));
+    const FeasibilityResult r = checkSinusoid(model, data, traj);
+    const Eigen::VectorXd analytic = (M_PI / 2) * M_PI * traj.A.cwiseAbs().cwiseProduct(traj.B);
+    EXPECT_LT((r.speed_peak - analytic).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_EQ(r.speed_limit, model.velocity_limit);
+    const bool within = (analytic.array() <= model.velocity_limit.array()).all();
+    EXPECT_EQ(r.within_speed_limit, within);
+    (within ? under : over)++;
+  }
+  EXPECT_GT(over, 0) << "no trial exceeded the speed limit: the comparison proves little";
+  EXPECT_GT(under, 0);
+  // Static holding does not move.
+  const Model model = buildModel(buildKinematicTree(randomAssembly(4, 15100)));
+  Data data(model);
+  const FeasibilityResult r = checkStaticHolding(model, data, Eigen::VectorXd::Constant(4, 0.3));
+  EXPECT_EQ(r.speed_peak, Eigen::VectorXd::Zero(4));
+  EXPECT_TRUE(r.within_speed_limit);
+}
+
 TEST(Feasibility, SampledTrajectoryWithWrongJointCountIsRejected) {
   const Model model = buildModel(buildKinematicTree(randomAssembly(3, 5)));
   Data data(model);

@@ -3,6 +3,9 @@
 //
 // A joint is within rating at an instant when |τ_m(t)| <= effort_m (the module file's joint.effort).
 // The verdict is feasible when every joint is within rating at every instant of the grid.
+// The joint speed limit (the module file's joint.velocity) is checked beside it, on the same grid, and reported
+// separately (speed_peak, within_speed_limit): the verdict stays the torque verdict the issue defines, so that a
+// caller can tell "the motor cannot carry it" from "the motor cannot turn that fast".
 #include <vector>
 
 #include "m2r/dynamics/data.hpp"
@@ -40,6 +43,9 @@ struct FeasibilityResult {
   /// is all zero). 0 if infeasible at s = 0.
   double max_scale = 0;
   double scale_limit = 0;   ///< the s_max used
+  Eigen::VectorXd speed_limit;  ///< rad/s per module (module file joint.velocity)
+  Eigen::VectorXd speed_peak;   ///< max_t |q̇_m(t)| over the grid, rad/s (zero for static holding)
+  bool within_speed_limit = true;  ///< speed_peak <= speed_limit for every module
   std::vector<double> t;    ///< s (keep_series)
   Eigen::MatrixXd tau;      ///< samples x joints, N m (keep_series)
 };
