@@ -19,6 +19,21 @@ bool feasibleAt(const Model& model, Data& data, const SinusoidTrajectory& traj, 
   return true;
 }
 
+/// The paper's sinusoids on [0, t_end] with coefficients drawn in module order (A_1, B_1, A_2, B_2, ...).
+template <class DrawA, class DrawB>
+SinusoidTrajectory randomSinusoid(int n, double t_end, double dt, DrawA&& draw_A, DrawB&& draw_B) {
+  SinusoidTrajectory traj;
+  traj.A.resize(n);
+  traj.B.resize(n);
+  for (int i = 0; i < n; ++i) {
+    traj.A[i] = draw_A();
+    traj.B[i] = draw_B();
+  }
+  traj.t_end = t_end;
+  traj.dt = dt;
+  return traj;
+}
+
 TEST(Feasibility, SinusoidVerdictMatchesBruteForce) {
   std::mt19937_64 rng(2468);
   std::uniform_real_distribution<double> u(-1, 1);
@@ -28,15 +43,8 @@ TEST(Feasibility, SinusoidVerdictMatchesBruteForce) {
     const Assembly a = randomAssembly(n, seed);
     const Model model = buildModel(buildKinematicTree(a));
     Data data(model);
-    SinusoidTrajectory traj;
-    traj.A.resize(n);
-    traj.B.resize(n);
-    for (int i = 0; i < n; ++i) {
-      traj.A[i] = u(rng);
-      traj.B[i] = std::pow(0.5, static_cast<int>(4 * std::abs(u(rng))));
-    }
-    traj.t_end = 4;
-    traj.dt = 0.02;
+    const SinusoidTrajectory traj = randomSinusoid(
+        n, 4, 0.02, [&] { return u(rng); }, [&] { return std::pow(0.5, static_cast<int>(4 * std::abs(u(rng)))); });
     SCOPED_TRACE(assemblyToYaml(a) + "A = " + vec(traj.A) + "\nB = " + vec(traj.B));
     const FeasibilityResult r = checkSinusoid(model, data, traj);
     // brute force over the stored series
@@ -130,15 +138,8 @@ TEST(Feasibility, SpeedPeaksAreTheSinusoidsAnalyticPeaksAgainstTheLimit) {
     const Assembly a = randomAssembly(n, seed);
     const Model model = buildModel(buildKinematicTree(a));
     Data data(model);
-    SinusoidTrajectory traj;
-    traj.A.resize(n);
-    traj.B.resize(n);
-    for (int i = 0; i < n; ++i) {
-      traj.A[i] = 0.3 * u(rng);
-      traj.B[i] = std::abs(u(rng));
-    }
-    traj.t_end = 2;
-    traj.dt = 0.01;
+    const SinusoidTrajectory traj = randomSinusoid(
+        n, 2, 0.01, [&] { return 0.3 * u(rng); }, [&] { return std::abs(u(rng)); });
     SCOPED_TRACE("seed " + std::to_string(seed) + "\n" + assemblyToYaml(a) + "A = " + vec(traj.A) + "\nB = " + vec(traj.B));
     const FeasibilityResult r = checkSinusoid(model, data, traj);
     const Eigen::VectorXd analytic = (M_PI / 2) * M_PI * traj.A.cwiseAbs().cwiseProduct(traj.B);
