@@ -20,6 +20,12 @@ if(CCACHE_PROGRAM)
 endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  # GCC 12 (Debian 12's compiler) reports impossible 2^63-byte copies in libstdc++'s inlined
+  # `"text" + std::string` at -O2 (-Wrestrict, -Wstringop-overread): known false positives, gone in GCC 13.
+  # Silenced so that a real warning is not lost among them.
+  add_compile_options(-Wno-restrict -Wno-stringop-overread)
+endif()
 if(M2R_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

@@ -139,7 +139,9 @@ TEST(CliKinematics, CollisionFlagIsTheLibrarysCheck) {
         qs += (i ? "," : "") + std::string(buf);
       }
       const bool expected = checkSelfCollision(tree, q).collision;
-      if (s == 0) EXPECT_FALSE(expected) << name << " collides at zero angles";
+      if (s == 0) {
+        EXPECT_FALSE(expected) << name << " collides at zero angles";
+      }
       const auto r = runM2r("kinematics " + kExamples + name + ".yaml --q " + qs + " --json");
       ASSERT_EQ(r.exit_code, 0) << r.err;
       const auto j = nlohmann::json::parse(r.out);
