@@ -14,7 +14,6 @@
 #include "dynamics_cli.hpp"
 #include "m2r/dynamics/crba.hpp"
 #include "m2r/dynamics/feasibility.hpp"
-#include "m2r/dynamics/rnea.hpp"
 #include "m2r/report/svg_plot.hpp"
 #include "m2r/topology/errors.hpp"
 #include "m2r/topology/forward_kinematics.hpp"
@@ -59,19 +58,6 @@ report::PlotSeries series(const std::string& name, const std::vector<double>& t,
   s.y.assign(y.data(), y.data() + y.size());
   s.dashed = dashed;
   return s;
-}
-
-/// Torques (samples x 6) of the sinusoids over [0, t_end] on the paper's 0.01 s grid.
-Eigen::MatrixXd torques(const dynamics::Model& model, dynamics::Data& data, dynamics::SinusoidTrajectory traj,
-                        double t_end) {
-  traj.t_end = t_end;
-  const dynamics::JointTrajectory s = dynamics::sample(traj);
-  Eigen::MatrixXd tau(s.samples(), model.nq);
-  for (int k = 0; k < s.samples(); ++k)
-    tau.row(k) = dynamics::rnea(model, data, Eigen::VectorXd(s.q.row(k).transpose()),
-                                Eigen::VectorXd(s.qd.row(k).transpose()), Eigen::VectorXd(s.qdd.row(k).transpose()))
-                     .transpose();
-  return tau;
 }
 
 /// max_t |y(t + shift) - sigma y'(t)| / max |y|, over the samples where both exist (shift in samples).
@@ -176,7 +162,9 @@ Json runExample(const KinematicTree& tree, const dynamics::Model& model, const P
     A1_alone = lo;
   }
   // Periods and phase shifts need more than the paper's 10 s (a period of 8 s repeats only after 16 s).
-  const Eigen::MatrixXd tau_long = torques(model, data, traj, 32.0);
+  dynamics::SinusoidTrajectory traj_long = traj;
+  traj_long.t_end = 32.0;
+  const Eigen::MatrixXd tau_long = dynamics::torqueSeries(model, data, dynamics::sample(traj_long), req.gravity);
   const Match m36 = bestShift(tau_long.col(2), tau_long.col(5));
   const double period4 = dyadicPeriod(tau_long.col(3)), period5 = dyadicPeriod(tau_long.col(4));
   // joint 4's torque with joint 1 still: "caused by joint 1" means it vanishes then.

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 
 #include "m2r/dynamics/rnea.hpp"
 #include "m2r/dynamics/static_holding.hpp"
@@ -91,6 +92,21 @@ void scaledPeaks(const Model& model, Data& data, const JointTrajectory& traj, do
   }
 }
 
+Eigen::MatrixXd torqueSeries(const Model& model, Data& data, const JointTrajectory& traj,
+                             const Eigen::Vector3d& g_world) {
+  if (traj.joints() != model.nq)
+    throw std::invalid_argument("torqueSeries: trajectory has " + std::to_string(traj.joints()) + " joints, expected " +
+                                std::to_string(model.nq) + " (one per module)");
+  Eigen::MatrixXd tau(traj.samples(), model.nq);
+  for (int k = 0; k < traj.samples(); ++k) {
+    data.q_sample = traj.q.row(k).transpose();
+    data.qd_sample = traj.qd.row(k).transpose();
+    data.qdd_sample = traj.qdd.row(k).transpose();
+    tau.row(k) = rnea(model, data, data.q_sample, data.qd_sample, data.qdd_sample, g_world).transpose();
+  }
+  return tau;
+}
+
 FeasibilityResult checkTrajectory(const Model& model, Data& data, const JointTrajectory& traj,
                                   const FeasibilityRequest& request) {
   if (traj.joints() != model.nq)
@@ -98,18 +114,11 @@ FeasibilityResult checkTrajectory(const Model& model, Data& data, const JointTra
                                 " joints, expected " + std::to_string(model.nq) + " (one per module)");
   FeasibilityResult r;
   Verdict v(model);
+  Eigen::MatrixXd tau = torqueSeries(model, data, traj, request.gravity);
+  for (int k = 0; k < traj.samples(); ++k) v.add(traj.t[k], tau.row(k).transpose());
   if (request.keep_series) {
     r.t = traj.t;
-    r.tau.resize(traj.samples(), model.nq);
-  }
-  Eigen::VectorXd q(model.nq), qd(model.nq), qdd(model.nq);
-  for (int k = 0; k < traj.samples(); ++k) {
-    q = traj.q.row(k).transpose();
-    qd = traj.qd.row(k).transpose();
-    qdd = traj.qdd.row(k).transpose();
-    const Eigen::VectorXd& tau = rnea(model, data, q, qd, qdd, request.gravity);
-    v.add(traj.t[k], tau);
-    if (request.keep_series) r.tau.row(k) = tau.transpose();
+    r.tau = std::move(tau);
   }
   v.into(r);
   speedCheck(model, traj.qd, r);

@@ -45,7 +45,7 @@ struct Data {
   std::vector<double> m_sub;                     ///< staticHoldingTorques(): subtree mass
   std::vector<Eigen::Vector3d> h_sub;            ///< staticHoldingTorques(): subtree first moment
   std::vector<Vector6d> f_zero;                  ///< no external wrenches (all zero)
-  Eigen::VectorXd q_sample, qd_sample, qdd_sample;  ///< sinusoidPeaks(): one instant of a trajectory
+  Eigen::VectorXd q_sample, qd_sample, qdd_sample;  ///< sinusoidPeaks(), torqueSeries(): one instant of a trajectory
 };
 
 }  // namespace m2r::dynamics

@@ -50,6 +50,10 @@ struct FeasibilityResult {
   Eigen::MatrixXd tau;      ///< samples x joints, N m (keep_series)
 };
 
+/// Joint torques along a sampled trajectory: RNEA at every instant, samples x joints, N m.
+Eigen::MatrixXd torqueSeries(const Model& model, Data& data, const JointTrajectory& traj,
+                             const Eigen::Vector3d& g_world = kStandardGravity);
+
 /// Torques along a sampled trajectory (RNEA at every instant), the verdict and the largest scale.
 FeasibilityResult checkTrajectory(const Model& model, Data& data, const JointTrajectory& traj,
                                   const FeasibilityRequest& request = {});
