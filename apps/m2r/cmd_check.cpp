@@ -4,7 +4,6 @@
 // q_i = (pi/2) A_i sin(B_i pi t), or a CSV trajectory (docs/dynamics.md). Exit 0 whatever the verdict.
 #include <iomanip>
 #include <iostream>
-#include <sstream>
 
 #include "cli_common.hpp"
 #include "dynamics_cli.hpp"
@@ -29,23 +28,9 @@ Json instantJson(const dynamics::Model& model, const dynamics::JointInstant& w) 
   return Json{{"joint", model.joint_names[w.joint]}, {"t", w.t}, {"tau", w.tau}};
 }
 
-std::string csvOf(const dynamics::Model& model, const dynamics::FeasibilityResult& r) {
-  std::ostringstream os;
-  os.precision(17);
-  os << "t";
-  for (const auto& id : model.joint_names) os << ",tau_" << id;
-  os << "\n";
-  for (size_t k = 0; k < r.t.size(); ++k) {
-    os << r.t[k];
-    for (int m = 0; m < model.nq; ++m) os << "," << r.tau(static_cast<Eigen::Index>(k), m);
-    os << "\n";
-  }
-  return os.str();
-}
-
 void writePlots(const std::string& dir, const dynamics::Model& model, const dynamics::FeasibilityResult& r,
                 const dynamics::JointTrajectory* traj, const std::string& title) {
-  writeFileAtomic(dir + "/torques.csv", csvOf(model, r));
+  writeFileAtomic(dir + "/torques.csv", timeSeriesCsv(torqueCsvHeader(model), r.t, {&r.tau}, 17));
   if (!traj) {  // static holding: one bar per joint against the rating
     report::BarChart chart;
     chart.title = title + ": static holding torques";

@@ -6,7 +6,6 @@
 #include <cmath>
 #include <iomanip>
 #include <iostream>
-#include <sstream>
 
 #include <Eigen/Eigenvalues>
 
@@ -35,20 +34,8 @@ struct PaperArgs {
 // branch 2 (m5, m6) -A.
 const Eigen::VectorXd kDirection = (Eigen::VectorXd(6) << 1, 1, 1, 0, -1, -1).finished();
 
-std::string csv(const std::vector<std::string>& header, const std::vector<double>& t,
-                const std::vector<const Eigen::MatrixXd*>& blocks) {
-  std::ostringstream os;
-  os.precision(12);
-  for (size_t i = 0; i < header.size(); ++i) os << (i ? "," : "") << header[i];
-  os << "\n";
-  for (size_t k = 0; k < t.size(); ++k) {
-    os << t[k];
-    for (const Eigen::MatrixXd* b : blocks)
-      for (Eigen::Index c = 0; c < b->cols(); ++c) os << "," << (*b)(static_cast<Eigen::Index>(k), c);
-    os << "\n";
-  }
-  return os.str();
-}
+/// Digits in the CSVs (the plots and claims do not depend on it).
+constexpr int kCsvPrecision = 12;
 
 report::PlotSeries series(const std::string& name, const std::vector<double>& t, const Eigen::VectorXd& y,
                           bool dashed = false) {
@@ -196,17 +183,15 @@ Json runExample(const KinematicTree& tree, const dynamics::Model& model, const P
     std::vector<std::string> hq{"t"};
     for (const char* pre : {"q_", "qd_", "qdd_"})
       for (const auto& id : model.joint_names) hq.push_back(pre + id);
-    writeFileAtomic(d + "/trajectory.csv", csv(hq, s.t, {&s.q, &s.qd, &s.qdd}));
-    std::vector<std::string> ht{"t"};
-    for (const auto& id : model.joint_names) ht.push_back("tau_" + id);
-    writeFileAtomic(d + "/torques.csv", csv(ht, s.t, {&r.tau}));
+    writeFileAtomic(d + "/trajectory.csv", timeSeriesCsv(hq, s.t, {&s.q, &s.qd, &s.qdd}, kCsvPrecision));
+    writeFileAtomic(d + "/torques.csv", timeSeriesCsv(torqueCsvHeader(model), s.t, {&r.tau}, kCsvPrecision));
     std::vector<std::string> hc{"t"};
     std::vector<const Eigen::MatrixXd*> cblocks;
     for (int i = 1; i <= 6; ++i) {
       for (const char* ax : {"x", "y", "z"}) hc.push_back("com" + std::to_string(i) + "_" + ax);
       cblocks.push_back(&com[linkBody(i)]);
     }
-    writeFileAtomic(d + "/com.csv", csv(hc, s.t, cblocks));
+    writeFileAtomic(d + "/com.csv", timeSeriesCsv(hc, s.t, cblocks, kCsvPrecision));
 
     report::LinePlot f7;
     f7.title = "Fig. 7: end joints 3 and 6";

@@ -1,6 +1,7 @@
 #include "dynamics_cli.hpp"
 
 #include <iomanip>
+#include <sstream>
 
 #include "m2r/topology/errors.hpp"
 
@@ -42,6 +43,27 @@ void printJointTable(std::ostream& os, const dynamics::Model& model,
     for (const auto& [name, v] : columns) os << std::right << std::setw(14) << v[i];
     os << "\n";
   }
+}
+
+std::string timeSeriesCsv(const std::vector<std::string>& header, const std::vector<double>& t,
+                          const std::vector<const Eigen::MatrixXd*>& blocks, int precision) {
+  std::ostringstream os;
+  os.precision(precision);
+  for (size_t i = 0; i < header.size(); ++i) os << (i ? "," : "") << header[i];
+  os << "\n";
+  for (size_t k = 0; k < t.size(); ++k) {
+    os << t[k];
+    for (const Eigen::MatrixXd* b : blocks)
+      for (Eigen::Index c = 0; c < b->cols(); ++c) os << "," << (*b)(static_cast<Eigen::Index>(k), c);
+    os << "\n";
+  }
+  return os.str();
+}
+
+std::vector<std::string> torqueCsvHeader(const dynamics::Model& model) {
+  std::vector<std::string> header{"t"};
+  for (const auto& id : model.joint_names) header.push_back("tau_" + id);
+  return header;
 }
 
 }  // namespace m2r::cli

@@ -1,5 +1,5 @@
 #pragma once
-// Shared pieces of the dynamics commands (model, check, bench): the state flags and the model.
+// Shared pieces of the dynamics commands (model, check, bench, paper): the state flags, the model, tables and CSVs.
 #include <ostream>
 #include <string>
 #include <utility>
@@ -30,5 +30,12 @@ dynamics::Model buildDynamicsModel(const Assembly& a);
 /// A table with one row per joint (module id first) and one column per named vector.
 void printJointTable(std::ostream& os, const dynamics::Model& model,
                      const std::vector<std::pair<std::string, Eigen::VectorXd>>& columns);
+
+/// A time series as CSV: the header line, then one row per instant: t[k], then row k of every block in turn
+/// (each block has t.size() rows), with `precision` significant digits.
+std::string timeSeriesCsv(const std::vector<std::string>& header, const std::vector<double>& t,
+                          const std::vector<const Eigen::MatrixXd*>& blocks, int precision);
+/// The header of a torque series: t, tau_<module id> for every joint.
+std::vector<std::string> torqueCsvHeader(const dynamics::Model& model);
 
 }  // namespace m2r::cli
