@@ -244,8 +244,11 @@ TEST(CliEnumerate, TwoMpiRanksPrintWhatOneProcessPrints) {
 }
 
 TEST(CliEnumerate, ReportOpensInHeadlessChromiumWithTableAndPictures) {
-  const char* browser = std::system("command -v chromium > /dev/null") == 0 ? "chromium" : nullptr;
-  if (!browser) GTEST_SKIP() << "chromium not installed (scripts/setup-deps.sh installs it)";
+  // The render tests' headless-Chromium helpers (fresh profile, no network): tests/apps/render/chromium.sh.
+  auto chromium = [](const std::string& call) {
+    return std::system(("bash -c 'source \"" M2R_SOURCE_DIR "/tests/apps/render/chromium.sh\" && " + call + "'").c_str());
+  };
+  if (chromium("[[ -n $M2R_CHROMIUM ]]") != 0) GTEST_SKIP() << "chromium not installed (scripts/setup-deps.sh installs it)";
   const auto dir = test::tempDir("enum_report");
   const auto r = runM2r("enumerate --modules 4 --report '" + dir.string() + "' --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -253,9 +256,7 @@ TEST(CliEnumerate, ReportOpensInHeadlessChromiumWithTableAndPictures) {
   ASSERT_TRUE(fs::exists(page));
   for (const char* f : {"counts.json", "counts.csv", "distributions.json", "gallery-n3.jsonl"}) EXPECT_TRUE(fs::exists(dir / f)) << f;
   const std::string dom = (dir / "dom.html").string();
-  const std::string cmd = "timeout 120 chromium --headless --no-sandbox --disable-gpu --no-first-run --user-data-dir='" +
-                          (dir / "profile").string() + "' --dump-dom 'file://" + page.string() + "' > '" + dom + "' 2> /dev/null";
-  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  ASSERT_EQ(chromium("m2r_chromium_dom \"" + page.string() + "\" \"" + dom + "\""), 0) << test::readText(dom + ".log");
   const std::string html = test::readText(dom);
   ASSERT_FALSE(html.empty());
   // The counts table with a row per n, holding the library's numbers.
