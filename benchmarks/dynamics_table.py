@@ -22,6 +22,12 @@ def main(path):
     t = {k: sorted(v)[len(v) // 2] for k, v in runs.items()}  # median, ns
 
     robots = ["two-branch"] + [f"tree{n}" for n in (6, 12, 24, 48, 96)] + [f"chain{n}" for n in (6, 12, 24, 48, 96)]
+    # (robot, time of a benchmark on it in ns or None, modules) for every robot that was measured
+    measured = []
+    for r in robots:
+        g = lambda k, r=r: t.get(f"{k}/{r}")
+        if g("Rnea") is not None:
+            measured.append((r, g, 6 if r == "two-branch" else int(r.lstrip("treechain"))))
     ctx = data.get("context", {})
     print(f"Host: {ctx.get('host_name', '?')}, {ctx.get('num_cpus', '?')} CPUs @ {ctx.get('mhz_per_cpu', '?')} MHz, "
           f"load average {', '.join(f'{x:.1f}' for x in ctx.get('load_avg', []))}; {ctx.get('date', '')}; "
@@ -34,11 +40,7 @@ def main(path):
     print("| robot | modules | m2r RNEA | KDL tree RNEA | ratio | DART inverse dynamics | ratio "
           "| m2r CRBA | DART mass matrix | ratio | KDL M by n RNEA | ratio |")
     print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
-    for r in robots:
-        g = lambda k: t.get(f"{k}/{r}")
-        if g("Rnea") is None:
-            continue
-        n = 6 if r == "two-branch" else int(r.lstrip("treechain"))
+    for r, g, n in measured:
         print(f"| {r} | {n} | {fmt(g('Rnea'))} | {fmt(g('KdlRnea'))} | {g('KdlRnea') / g('Rnea'):.1f}× "
               f"| {fmt(g('DartInverseDynamics'))} | {g('DartInverseDynamics') / g('Rnea'):.1f}× "
               f"| {fmt(g('Crba'))} | {fmt(g('DartMassMatrix'))} | {g('DartMassMatrix') / g('Crba'):.1f}× "
@@ -47,11 +49,7 @@ def main(path):
     print("\nAll m2r algorithms (CPU time per call; per module in parentheses for the O(n) ones):\n")
     print("| robot | RNEA | ABA | gravity | static holding | CRBA | Coriolis | global form (Eq. 18–25) |")
     print("|---|---:|---:|---:|---:|---:|---:|---:|")
-    for r in robots:
-        g = lambda k: t.get(f"{k}/{r}")
-        if g("Rnea") is None:
-            continue
-        n = 6 if r == "two-branch" else int(r.lstrip("treechain"))
+    for r, g, n in measured:
         lin = lambda k: f"{fmt(g(k))} ({g(k) / n:.0f})"
         gf = g("GlobalForm")
         print(f"| {r} | {lin('Rnea')} | {lin('Aba')} | {lin('Gravity')} | {lin('StaticHolding')} | {fmt(g('Crba'))} "
