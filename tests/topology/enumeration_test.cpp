@@ -259,9 +259,6 @@ TEST(Enumeration, StopAbandonsShardsAndReportsNothingForThem) {
   EXPECT_FALSE(e.runShard(0, &stop).has_value());
 }
 
-// Feasibility by brute force: every collision-free description (every member of every class), every base
-// standing upright in its own frame with no module below it, the static torque formula; a class is
-// feasible when some member and base hold, and its margin is the best of them.
 // Best margin of one description over every base standing upright in its own frame with no module below
 // it, by the torque formula; -infinity when no base qualifies.
 double bruteBestMargin(const TreeDescription& t) {
