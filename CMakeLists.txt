@@ -42,6 +42,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(fcl REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(TBB REQUIRED)  # the enumeration's thread pool (topology/src/enumeration_runner.cpp)
 
 include(cmake/M2rHelpers.cmake)
 

@@ -46,12 +46,14 @@ void BM_Enumerate(benchmark::State& state) {
     EnumerationRequest req;
     req.modules = n;
     req.level = level;
-    if (level == EnumerationLevel::Feasible) req.static_torques = staticTorques;
+    if (level == EnumerationLevel::Feasible) {
+      req.static_torques = staticTorques;
+      req.gravity = dynamics::kStandardGravity;
+    }
     Enumerator e(builtin(), req);
     RunOptions opt;
     opt.threads = threads;
-    const ShardResult r = runEnumeration(e, {}, opt);
-    const ShardResult total = mergeResults({&e.prelude(), &r});
+    const ShardResult total = enumerate(e, opt);
     counts = total.counts;
     checks = total.static_checks;
     benchmark::DoNotOptimize(counts);

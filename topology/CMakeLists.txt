@@ -17,11 +17,19 @@ add_library(m2r_topology
   src/random_assembly.cpp
   src/symmetry.cpp
   src/canonical.cpp
-  src/enumeration.cpp
+  src/enumeration_closed_form.cpp
+  src/enumeration_lattice.cpp
+  src/enumeration_search.cpp
+  src/enumeration_rings.cpp
+  src/enumeration_feasibility.cpp
+  src/enumeration_statistics.cpp
+  src/enumeration_runner.cpp
+  src/termination.cpp
+  src/cpus.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/default_module.cpp)
 add_library(m2r::topology ALIAS m2r_topology)
 target_include_directories(m2r_topology PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(m2r_topology
   PUBLIC Eigen3::Eigen
-  PRIVATE yaml-cpp fcl Boost::graph nlohmann_json::nlohmann_json)
+  PRIVATE yaml-cpp fcl Boost::graph nlohmann_json::nlohmann_json TBB::tbb)

@@ -17,6 +17,8 @@ add_executable(m2r
   enumerate_mpi.cpp)
 target_link_libraries(m2r PRIVATE m2r::swarm CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_link_libraries(m2r PRIVATE m2r::report)
+# The version a checkpoint records (m2r enumerate refuses a checkpoint of another version).
+target_compile_definitions(m2r PRIVATE M2R_VERSION="${PROJECT_VERSION}")
 
 # m2r enumerate under mpirun: m2r loads libm2r_mpi.so from its own folder with dlopen (enumerate_mpi.hpp), so
 # neither linking nor running m2r needs MPI. The plugin is built when MPI (Debian libopenmpi-dev) is found.

@@ -2,8 +2,8 @@
 //               [--report DIR] [--threads K] [--checkpoint FILE] [--module FILE] [--json]
 // Every assembly N identical modules can form, level by level (docs/enumeration.md). Feasibility asks the
 // automatic model (m2r::dynamics static holding torques) through the callable topology takes.
-// Exit codes: 0 done, 2 bad input, 1 internal error, 130 interrupted (the checkpoint, if any, is saved:
-// run the same command again to resume).
+// Exit codes: 0 done, 2 bad input (flags, the module file, output paths, a checkpoint of another run),
+// 1 internal error, 130 interrupted (the checkpoint, if any, is saved: run the same command again to resume).
 #include <unistd.h>
 
 #include <atomic>
@@ -25,6 +25,7 @@
 #include "m2r/dynamics/data.hpp"
 #include "m2r/dynamics/model.hpp"
 #include "m2r/dynamics/static_holding.hpp"
+#include "m2r/topology/cpus.hpp"
 #include "m2r/topology/errors.hpp"
 
 namespace m2r::cli {
@@ -50,13 +51,34 @@ struct EnumerateArgs {
 std::atomic<bool> g_stop{false};
 extern "C" void onInterrupt(int) { g_stop.store(true); }
 
-// The automatic model's static holding torques at zero angles (m2r::dynamics), one model per call.
-StaticTorqueFn dynamicsStaticTorques() {
-  return [](const KinematicTree& tree, Eigen::VectorXd& tau) {
+// The automatic model's static holding torques at zero angles (m2r::dynamics), one model per call, and the
+// gravity they apply (the enumeration's static screen predicts them with it).
+void useDynamics(EnumerationRequest& req) {
+  const Eigen::Vector3d g = dynamics::kStandardGravity;
+  req.gravity = g;
+  req.static_torques = [g](const KinematicTree& tree, Eigen::VectorXd& tau) {
     const dynamics::Model model = dynamics::buildModel(tree);
     dynamics::Data data(model);
-    tau = dynamics::staticHoldingTorques(model, data, Eigen::VectorXd::Zero(model.nq));
+    tau = dynamics::staticHoldingTorques(model, data, Eigen::VectorXd::Zero(model.nq), g);
   };
+}
+
+// Worker threads per process: --threads, or the CPUs this process may use shared by the ranks of its host.
+int threadCount(const EnumerateArgs& args, int local_ranks) {
+  if (args.threads > 0) return args.threads;
+  return std::max(1, usableCpuCount() / std::max(1, local_ranks));
+}
+
+// What a checkpoint must have been made by: everything that decides what shard i computes.
+Json runIdentity(const EnumerateArgs& args, const Enumerator& e, const std::string& module_content, int rank, int size) {
+  Json j;
+  j["m2r_version"] = M2R_VERSION;
+  j["module_file"] = args.module_file.empty() ? std::string("<builtin m2rbot.yaml>") : args.module_file;
+  j["module_content"] = contentHash(module_content);
+  j["load_case"] = e.request().level == EnumerationLevel::Feasible ? Json(kCantileverLoadCase) : Json(nullptr);
+  j["request"] = e.planFingerprint();
+  j["rank"] = std::to_string(rank) + " of " + std::to_string(size);
+  return j;
 }
 
 // A one-line progress bar on stderr, only when stderr is a terminal.
@@ -95,38 +117,51 @@ struct Outcome {
   RunSummary summary;         // valid on rank 0
   bool interrupted = false;
   int shards_done = 0, shards_total = 0;
+  std::vector<FoundAssembly> gallery;  // the run's assemblies when the report shows them (n <= 3)
 };
+
+// The report shows every assembly of the final level for n <= 3 (enumerate_report.hpp).
+bool inGallery(int n, EnumerationLevel level) { return n <= 3 && level >= EnumerationLevel::NonIsomorphic; }
 
 // One n, on every rank: this rank's shards (round robin) on its threads, checkpointed, then gathered and
 // merged at rank 0.
-Outcome runModules(const EnumerateArgs& args, std::shared_ptr<const ModuleSpec> spec, int n, EnumerationLevel level,
-                   Communicator& comm, bool main_run) {
+Outcome runModules(const EnumerateArgs& args, std::shared_ptr<const ModuleSpec> spec, const std::string& module_content,
+                   int n, EnumerationLevel level, Communicator& comm) {
   const auto t0 = Clock::now();
+  const bool to_file = !args.list.empty();
+  const bool keep = !args.report.empty() && inGallery(n, level);
   EnumerationRequest req;
   req.modules = n;
   req.level = level;
-  req.list = main_run && !args.list.empty();
+  req.list = to_file || keep;
   req.shard_modules = args.shard_modules;
-  if (level == EnumerationLevel::Feasible) req.static_torques = dynamicsStaticTorques();
+  if (level == EnumerationLevel::Feasible) useDynamics(req);
   Enumerator e(spec, req);
   const int rank = comm.rank(), size = comm.size();
-  int threads = args.threads;
-  if (threads <= 0) threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()) / comm.localSize());
+  const int threads = threadCount(args, comm.localSize());
 
   std::vector<int> mine;
   for (int i = rank; i < e.numShards(); i += size) mine.push_back(i);
 
-  std::optional<Checkpoint> cp;
-  if (main_run && !args.checkpoint.empty()) {
-    const std::string path = size > 1 ? args.checkpoint + ".rank" + std::to_string(rank) + "-of-" + std::to_string(size) : args.checkpoint;
-    cp.emplace(path, e.planFingerprint() + "/rank" + std::to_string(rank) + "of" + std::to_string(size), e.numShards());
-  }
+  // Output paths are tried before any work: a bad one is exit 2 at once, not after hours.
   const std::string parts = args.list + ".parts";
+  if (to_file) {
+    std::error_code ec;
+    fs::create_directories(parts, ec);
+    if (ec || !fs::is_directory(parts, ec))
+      throw InputError(args.list, 0, "cannot create the folder of the list's parts, " + parts + ": " +
+                                         (ec ? ec.message() : std::string("not a folder")));
+  }
+  std::optional<Checkpoint> cp;
+  if (!args.checkpoint.empty()) {
+    const std::string path = size > 1 ? args.checkpoint + ".rank" + std::to_string(rank) + "-of-" + std::to_string(size) : args.checkpoint;
+    cp.emplace(path, runIdentity(args, e, module_content, rank, size), e.numShards());
+  }
   auto partPath = [&](int shard) { return (fs::path(parts) / ("s" + std::to_string(shard) + ".jsonl")).string(); };
   std::vector<int> todo;
   int already = 0;
   for (int i : mine) {
-    if (cp && cp->done(i) && req.list && !fs::exists(partPath(i))) cp->forget(i);  // its list part is gone
+    if (cp && cp->done(i) && to_file && !fs::exists(partPath(i))) cp->forget(i);  // its list part is gone
     if (cp && cp->done(i)) {
       ++already;
     } else {
@@ -134,13 +169,19 @@ Outcome runModules(const EnumerateArgs& args, std::shared_ptr<const ModuleSpec> 
     }
   }
 
-  ProgressBar bar(main_run && rank == 0 && !args.no_progress, "m2r enumerate n=" + std::to_string(n));
+  if (cp) {
+    cp->save();  // creates it (a path that cannot be written fails here) and marks the start
+    if (rank == 0)
+      std::cerr << "m2r enumerate: n = " << n << ": " << already << " of " << mine.size() << " shards done before, "
+                << todo.size() << " to run; checkpoint " << cp->path() << std::endl;
+  }
+  ProgressBar bar(rank == 0 && !args.no_progress, "m2r enumerate n=" + std::to_string(n));
   int finished_here = 0;
   auto last_save = Clock::now();
   std::map<int, ShardResult> results;  // without checkpoint: this run's results
   EnumerationCallbacks cb;
   cb.on_shard_done = [&](int shard, const ShardResult& r) {
-    if (req.list) writeListPart(partPath(shard), r.found);
+    if (to_file) writeListPart(partPath(shard), r.found);
     ShardResult slim = r;
     slim.found.clear();
     if (cp) {
@@ -159,14 +200,14 @@ Outcome runModules(const EnumerateArgs& args, std::shared_ptr<const ModuleSpec> 
   RunOptions opt;
   opt.threads = threads;
   opt.keep_found = false;
-  opt.stop = &g_stop;
+  opt.termination = TerminationCondition::whenSet(g_stop);
   bar.update(already, static_cast<int>(mine.size()));
-  runEnumeration(e, todo, opt, cb);
+  const ShardResult ran = runEnumeration(e, todo, opt, cb);
   bar.finish();
   if (cp) cp->save();
 
   Outcome out;
-  const bool complete = finished_here == static_cast<int>(todo.size());
+  const bool complete = ran.status == RunStatus::Complete;
   out.shards_total = e.numShards();
   std::map<int, ShardResult> merged;
   if (size == 1) {
@@ -201,7 +242,9 @@ Outcome runModules(const EnumerateArgs& args, std::shared_ptr<const ModuleSpec> 
   for (const auto& [shard, r] : merged) ordered.push_back(&r);
   out.summary.result = mergeResults(ordered);
   out.summary.result.found.clear();
-  if (req.list) {
+  // n <= 3 has no shards (a shard needs two modules below its cut): the prelude holds every assembly.
+  if (keep) out.gallery = e.prelude().found;
+  if (to_file) {
     // The prelude's assemblies come first (they exist only when there are no shards), then the shards'.
     std::vector<std::string> files;
     const std::string prelude = (fs::path(parts) / "prelude.jsonl").string();
@@ -223,28 +266,33 @@ Outcome runModules(const EnumerateArgs& args, std::shared_ptr<const ModuleSpec> 
   return out;
 }
 
-// A small run on this process only, keeping its assemblies (for the report's lower n and its gallery).
-RunSummary runLocal(std::shared_ptr<const ModuleSpec> spec, int n, EnumerationLevel level, int threads, bool list,
+// An interruption while the report's smaller runs are computed.
+struct Interrupted {};
+
+// A smaller n for the report, on this process only, once: its counts, and its assemblies when the gallery
+// shows them. Throws InputError when interrupted (the report is not written then).
+RunSummary runLocal(std::shared_ptr<const ModuleSpec> spec, int n, EnumerationLevel level, int threads,
                     std::vector<FoundAssembly>* found) {
   const auto t0 = Clock::now();
   EnumerationRequest req;
   req.modules = n;
   req.level = level;
-  req.list = list;
-  if (level == EnumerationLevel::Feasible) req.static_torques = dynamicsStaticTorques();
+  req.list = found != nullptr;
+  if (level == EnumerationLevel::Feasible) useDynamics(req);
   Enumerator e(spec, req);
   RunOptions opt;
   opt.threads = threads;
-  const ShardResult r = runEnumeration(e, {}, opt);
+  opt.termination = TerminationCondition::whenSet(g_stop);
   RunSummary s;
-  s.result = mergeResults({&e.prelude(), &r});
+  s.result = m2r::enumerate(e, opt);
+  if (s.result.status != RunStatus::Complete) throw Interrupted{};
   if (found) *found = s.result.found;
   s.result.found.clear();
   s.modules = n;
   s.level = level;
   s.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   s.shards = e.numShards();
-  s.threads = opt.threads > 0 ? opt.threads : static_cast<int>(std::thread::hardware_concurrency());
+  s.threads = threads;
   s.symmetry_order = e.symmetry().order();
   s.module_type = spec->name;
   return s;
@@ -272,34 +320,58 @@ void printText(const RunSummary& s) {
             << " thread(s) x " << s.ranks << " process(es)\n";
 }
 
+// A filesystem error on one of the user's paths (--list, --checkpoint, --report) is bad input.
+InputError pathError(const fs::filesystem_error& e) {
+  std::string path = e.path1().string();
+  if (!e.path2().empty()) path += " -> " + e.path2().string();
+  return InputError(path, 0, "cannot use this path: " + e.code().message());
+}
+
 int runEnumerate(const EnumerateArgs& args) {
   const auto t0 = Clock::now();
-  const EnumerationLevel level = parseLevel(args.level);
+  EnumerationLevel level;
+  try {
+    level = parseLevel(args.level);
+  } catch (const InputError& e) {
+    throw InputError(std::string("--level: ") + e.what());
+  }
   if (args.modules < 1 || args.modules > 15)
     throw InputError("--modules: expected 1..15 modules, got " + std::to_string(args.modules));
-  if (args.threads < 0) throw InputError("--threads: expected 0 (every core) or more, got " + std::to_string(args.threads));
+  if (args.threads < 0 || args.threads > kMaxEnumerationThreads)
+    throw InputError("--threads: expected 0 (every usable CPU) or 1.." + std::to_string(kMaxEnumerationThreads) + ", got " +
+                     std::to_string(args.threads));
   if (!args.list.empty() && level == EnumerationLevel::Descriptions)
     throw InputError("--list: descriptions with two modules in one cell are not valid assemblies; use --level collision_free or higher");
   std::shared_ptr<const ModuleSpec> spec;
+  std::string module_content;
   if (!args.module_file.empty()) {
     spec = std::make_shared<const ModuleSpec>(loadModuleSpec(args.module_file));
+    module_content = readFileBytes(args.module_file);
   } else {
     spec = std::shared_ptr<const ModuleSpec>(&defaultModuleSpec(), [](const ModuleSpec*) {});
+    module_content = defaultModuleYaml();
+  }
+  if (!args.report.empty()) {
+    std::error_code ec;
+    fs::create_directories(args.report, ec);
+    if (ec || !fs::is_directory(args.report, ec))
+      throw InputError(args.report, 0, "--report: cannot create the report folder: " + (ec ? ec.message() : std::string("not a folder")));
   }
   std::unique_ptr<Communicator> comm = makeCommunicator();
+  auto interrupted = [&](const std::string& when) {
+    if (comm->rank() == 0)
+      std::cerr << "m2r enumerate: interrupted " << when << "; "
+                << (args.checkpoint.empty() ? "nothing was saved (use --checkpoint FILE to resume later)"
+                                            : "checkpoint saved in " + args.checkpoint + ": run the same command to resume")
+                << std::endl;
+    comm.reset();
+    return 130;
+  };
   try {
     std::signal(SIGINT, onInterrupt);
     std::signal(SIGTERM, onInterrupt);
-    Outcome main = runModules(args, spec, args.modules, level, *comm, true);
-    if (main.interrupted) {
-      if (comm->rank() == 0)
-        std::cerr << "m2r enumerate: interrupted after " << main.shards_done << " of " << main.shards_total << " shards; "
-                  << (args.checkpoint.empty() ? "nothing was saved (use --checkpoint FILE to resume later)"
-                                              : "checkpoint saved in " + args.checkpoint + ": run the same command to resume")
-                  << std::endl;
-      comm.reset();
-      return 130;
-    }
+    Outcome main = runModules(args, spec, module_content, args.modules, level, *comm);
+    if (main.interrupted) return interrupted("after " + std::to_string(main.shards_done) + " of " + std::to_string(main.shards_total) + " shards");
     if (comm->rank() == 0) {
       main.summary.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
       if (!args.report.empty()) {
@@ -308,12 +380,15 @@ int runEnumerate(const EnumerateArgs& args) {
         in.group = deriveModuleSymmetry(*spec);
         in.level = level;
         in.command = args.command;
-        const int threads = args.threads > 0 ? args.threads : 0;
-        for (int n = 1; n < args.modules; ++n) in.runs.push_back(runLocal(spec, n, level, threads, false, nullptr));
+        // Each smaller n once (counts and, for n <= 3, the gallery); N itself is the run above.
+        const int threads = threadCount(args, 1);
+        for (int n = 1; n < args.modules; ++n) {
+          in.runs.push_back(runLocal(spec, n, level, threads, inGallery(n, level) ? &in.gallery[n] : nullptr));
+          std::cerr << "m2r enumerate: report: n = " << n << " enumerated in " << std::fixed << std::setprecision(2)
+                    << in.runs.back().seconds << " s" << std::defaultfloat << std::endl;
+        }
         in.runs.push_back(main.summary);
-        const int gallery_max = std::min(args.modules, 3);
-        for (int n = 1; n <= gallery_max && level >= EnumerationLevel::NonIsomorphic; ++n)
-          runLocal(spec, n, level, threads, true, &in.gallery[n]);
+        if (inGallery(args.modules, level)) in.gallery[args.modules] = main.gallery;
         const std::string page = writeReport(args.report, in);
         std::cerr << "m2r enumerate: report written to " << page << std::endl;
       }
@@ -326,6 +401,15 @@ int runEnumerate(const EnumerateArgs& args) {
     }
     comm.reset();
     return 0;
+  } catch (const Interrupted&) {
+    return interrupted("while enumerating the smaller n of the report (the report was not written)");
+  } catch (const fs::filesystem_error& fe) {
+    const InputError e = pathError(fe);
+    if (comm->size() > 1) {
+      std::cerr << "m2r: error (rank " << comm->rank() << "): " << e.what() << std::endl;
+      comm->abort(2);
+    }
+    throw e;
   } catch (const InputError& e) {
     if (comm->size() > 1) {
       std::cerr << "m2r: error (rank " << comm->rank() << "): " << e.what() << std::endl;
@@ -350,7 +434,7 @@ void addEnumerateCommand(CLI::App& app, int& exit_code) {
   sub->add_option("--level", args->level, "Stop at this level: descriptions, collision_free, non_isomorphic or feasible (default)");
   sub->add_option("--list", args->list, "Write every assembly of the final level to this file, one assembly JSON per line");
   sub->add_option("--report", args->report, "Write an HTML enumeration report for n = 1..N (with its JSON/CSV) into this folder");
-  sub->add_option("--threads", args->threads, "Worker threads per process (default 0: every core, shared between the processes of a host)");
+  sub->add_option("--threads", args->threads, "Worker threads per process, at most 256 (default 0: the CPUs this process may use, shared between the processes of a host)");
   sub->add_option("--checkpoint", args->checkpoint, "Save finished shards here and resume from it (per rank under MPI: FILE.rankR-of-K)");
   sub->add_option("--module", args->module_file, "Module file (default: the built-in M2rBot, modules/m2rbot.yaml)");
   sub->add_option("--shard-modules", args->shard_modules, "Modules placed in a shard's starting state (default: from N)");

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <random>
 #include <sstream>
 
@@ -110,10 +111,37 @@ Json summaryJson(const RunSummary& s) {
   return j;
 }
 
-Checkpoint::Checkpoint(std::string path, std::string fingerprint, int total_shards)
-    : path_(std::move(path)), fingerprint_(std::move(fingerprint)), total_(total_shards) {
+std::string contentHash(const std::string& bytes) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : bytes) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  std::ostringstream os;
+  os << "fnv1a64:" << std::hex << std::setw(16) << std::setfill('0') << h;
+  return os.str();
+}
+
+std::string readFileBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, "cannot read the file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+namespace {
+constexpr int kCheckpointVersion = 2;
+}  // namespace
+
+Checkpoint::Checkpoint(std::string path, Json identity, int total_shards)
+    : path_(std::move(path)), identity_(std::move(identity)), total_(total_shards) {
   namespace fs = std::filesystem;
-  if (!fs::exists(path_)) return;
+  std::error_code ec;
+  const fs::file_status st = fs::status(path_, ec);
+  if (st.type() == fs::file_type::not_found) return;
+  if (ec) throw InputError(path_, 0, "cannot use the checkpoint path: " + ec.message());
+  if (st.type() != fs::file_type::regular) throw InputError(path_, 0, "the checkpoint path exists and is not a regular file");
   std::ifstream in(path_);
   if (!in) throw InputError(path_, 0, "cannot read the checkpoint file");
   Json j;
@@ -124,10 +152,17 @@ Checkpoint::Checkpoint(std::string path, std::string fingerprint, int total_shar
   }
   if (!j.is_object() || j.value("format", "") != "m2r-enumeration-checkpoint")
     throw InputError(path_, 0, "not an m2r enumeration checkpoint (expected \"format\": \"m2r-enumeration-checkpoint\")");
-  const std::string theirs = j.value("fingerprint", "");
-  if (theirs != fingerprint_)
-    throw InputError(path_, 0, "the checkpoint belongs to another run: it was written for '" + theirs +
-                                   "', this run is '" + fingerprint_ + "' (delete it or use another --checkpoint)");
+  if (!j.contains("version") || j["version"] != kCheckpointVersion || !j.contains("run") || !j["run"].is_object())
+    throw InputError(path_, 0, "the checkpoint belongs to another run: it was written in checkpoint format version " +
+                                   (j.contains("version") ? j["version"].dump() : std::string("?")) + ", this m2r writes version " +
+                                   std::to_string(kCheckpointVersion) + " (delete it or use another --checkpoint)");
+  const Json& theirs = j["run"];
+  for (auto it = identity_.begin(); it != identity_.end(); ++it) {
+    const Json their = theirs.contains(it.key()) ? theirs[it.key()] : Json(nullptr);
+    if (their != it.value())
+      throw InputError(path_, 0, "the checkpoint belongs to another run: its " + it.key() + " is " + their.dump() +
+                                     ", this run's is " + it.value().dump() + " (delete it or use another --checkpoint)");
+  }
   if (!j.contains("done") || !j["done"].is_object()) throw InputError(path_, 0, "checkpoint without \"done\"");
   for (auto it = j["done"].begin(); it != j["done"].end(); ++it) {
     int shard = -1;
@@ -144,8 +179,8 @@ Checkpoint::Checkpoint(std::string path, std::string fingerprint, int total_shar
 void Checkpoint::save() const {
   Json j;
   j["format"] = "m2r-enumeration-checkpoint";
-  j["version"] = 1;
-  j["fingerprint"] = fingerprint_;
+  j["version"] = kCheckpointVersion;
+  j["run"] = identity_;
   j["shards"] = total_;
   j["done_count"] = results_.size();
   Json done = Json::object();

@@ -30,12 +30,19 @@ struct RunSummary {
 };
 Json summaryJson(const RunSummary& s);
 
+/// A stable hash of a text (FNV-1a, 64 bits, hexadecimal): identifies a module file's content.
+std::string contentHash(const std::string& bytes);
+/// The bytes of a file (InputError naming it if it cannot be read).
+std::string readFileBytes(const std::string& path);
+
 /// Checkpoint of one process: which shards are done and their results. Written atomically.
 class Checkpoint {
  public:
-  /// Loads `path` if it exists (InputError if it is unreadable, not a checkpoint, or belongs to another
-  /// run: the fingerprint differs); otherwise starts empty.
-  Checkpoint(std::string path, std::string fingerprint, int total_shards);
+  /// Loads `path` if it exists; otherwise starts empty. `identity` is an object of strings that says what
+  /// made the shards (m2r version, module file content, request and shard plan, load case, rank): a
+  /// checkpoint whose identity differs in any key is refused with InputError naming the key and both
+  /// values, as is one that is unreadable or not a checkpoint.
+  Checkpoint(std::string path, Json identity, int total_shards);
   const std::string& path() const { return path_; }
   bool done(int shard) const { return results_.count(shard) != 0; }
   const std::map<int, ShardResult>& results() const { return results_; }
@@ -45,7 +52,8 @@ class Checkpoint {
   void save() const;
 
  private:
-  std::string path_, fingerprint_;
+  std::string path_;
+  Json identity_;
   int total_ = 0;
   std::map<int, ShardResult> results_;
 };

@@ -58,9 +58,9 @@ TEST(CliEnumerate, JsonContractMatchesTheLibrary) {
     EnumerationRequest req;
     req.modules = n;
     req.static_torques = test::bruteStaticTorques;
+    req.gravity = test::kGravity;
     Enumerator e(test::builtinSpec(), req);
-    const ShardResult s = runEnumeration(e, {}, RunOptions{});
-    const ShardResult t = mergeResults({&e.prelude(), &s});
+    const ShardResult t = enumerate(e);
     EXPECT_EQ(j["modules"], n);
     EXPECT_EQ(j["descriptions"], t.counts.descriptions);
     EXPECT_EQ(j["descriptions"], closedFormDescriptions(n));

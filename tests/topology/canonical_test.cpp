@@ -235,8 +235,7 @@ TEST(Canonical, RingsAgreeWithBruteForce) {
     req.modules = n;
     req.level = EnumerationLevel::NonIsomorphic;
     Enumerator e(builtinSpec(), req);
-    const ShardResult r = runEnumeration(e, {}, RunOptions{});
-    const ShardResult total = mergeResults({&e.prelude(), &r});
+    const ShardResult total = enumerate(e);
     EXPECT_EQ(total.counts.rings, bruteForceRings(defaultModuleSpec(), n)) << "n = " << n;
   }
 }

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <sched.h>
+
 #include <limits>
 #include <map>
 #include <random>
@@ -12,6 +14,8 @@
 
 #include "enumeration_test_util.hpp"
 #include "m2r/topology/collision.hpp"
+#include "m2r/topology/cpus.hpp"
+#include "m2r/topology/errors.hpp"
 #include "m2r/topology/symmetry.hpp"
 
 namespace m2r {
@@ -19,12 +23,18 @@ namespace {
 
 using test::builtinSpec;
 
+std::vector<int> allShards(const Enumerator& e) {
+  std::vector<int> all;
+  for (int i = 0; i < e.numShards(); ++i) all.push_back(i);
+  return all;
+}
+
 EnumerationCounts runAll(const EnumerationRequest& req, int threads = 1, ShardResult* out = nullptr) {
   Enumerator e(builtinSpec(), req);
   RunOptions opt;
   opt.threads = threads;
-  ShardResult r = runEnumeration(e, {}, opt);
-  ShardResult total = mergeResults({&e.prelude(), &r});
+  ShardResult total = enumerate(e, opt);
+  EXPECT_EQ(total.status, RunStatus::Complete);
   if (out) *out = total;
   return total.counts;
 }
@@ -151,8 +161,7 @@ TEST(Enumeration, BoxesOutsideTheCellFallBackToFcl) {
     req.level = EnumerationLevel::CollisionFree;
     Enumerator e(spec, req);
     EXPECT_FALSE(e.boxesInsideCells());
-    const ShardResult r = runEnumeration(e, {}, RunOptions{});
-    EXPECT_EQ(mergeResults({&e.prelude(), &r}).counts.collision_free, clear) << "n = " << n;
+    EXPECT_EQ(enumerate(e).counts.collision_free, clear) << "n = " << n;
     if (n >= 3) {
       EXPECT_LT(clear, distinct) << "n = " << n << ": the protruding box should collide somewhere";
     }
@@ -197,6 +206,7 @@ TEST(Enumeration, FeasibleCountsDoNotDependOnShardsOrThreads) {
   req.level = EnumerationLevel::Feasible;
   req.list = true;
   req.static_torques = test::bruteStaticTorques;
+  req.gravity = test::kGravity;
   req.shard_modules = -1;
   ShardResult reference;
   const EnumerationCounts ref = runAll(req, 1, &reference);
@@ -233,6 +243,7 @@ TEST(Enumeration, ShardsThreadsAndSplitsDoNotChangeTheResult) {
   RunOptions opt;
   opt.threads = 2;
   const ShardResult a = runEnumeration(e, first, opt);
+  EXPECT_EQ(a.status, RunStatus::Complete);
   const ShardResult b = runEnumeration(e, second, opt);
   ShardResult halves = mergeResults({&e.prelude(), &a, &b});
   EXPECT_EQ(halves.counts, ref);
@@ -247,16 +258,248 @@ TEST(Enumeration, StopAbandonsShardsAndReportsNothingForThem) {
   req.modules = 7;
   req.level = EnumerationLevel::NonIsomorphic;
   Enumerator e(builtinSpec(), req);
-  std::atomic<bool> stop{true};
   RunOptions opt;
-  opt.stop = &stop;
+  opt.termination = TerminationCondition::always();
   int done = 0;
   EnumerationCallbacks cb;
   cb.on_shard_done = [&](int, const ShardResult&) { ++done; };
-  const ShardResult r = runEnumeration(e, {}, opt, cb);
+  const ShardResult r = runEnumeration(e, allShards(e), opt, cb);
+  EXPECT_EQ(r.status, RunStatus::Stopped);
   EXPECT_EQ(done, 0);
   EXPECT_EQ(r.counts, EnumerationCounts{});
-  EXPECT_FALSE(e.runShard(0, &stop).has_value());
+  const ShardResult one = e.runShard(0, TerminationCondition::always());
+  EXPECT_EQ(one.status, RunStatus::Stopped);
+  EXPECT_EQ(one.counts, EnumerationCounts{});
+  EXPECT_EQ(enumerate(e, opt).status, RunStatus::Stopped);
+}
+
+// A run stopped part way holds exactly the shards its callbacks saw, each counted whole: their sum, shard by
+// shard, is the merged result.
+TEST(Enumeration, AStoppedRunHoldsExactlyTheShardsThatFinished) {
+  EnumerationRequest req;
+  req.modules = 6;
+  req.level = EnumerationLevel::NonIsomorphic;
+  Enumerator e(builtinSpec(), req);
+  ASSERT_GT(e.numShards(), 20);
+  for (int threads : {1, 2}) {
+    std::atomic<bool> stop{false};
+    RunOptions opt;
+    opt.threads = threads;
+    opt.termination = TerminationCondition::whenSet(stop);
+    std::vector<int> seen;
+    EnumerationCallbacks cb;
+    cb.on_shard_done = [&](int shard, const ShardResult&) {
+      seen.push_back(shard);
+      if (seen.size() == 5) stop = true;
+    };
+    const ShardResult r = runEnumeration(e, allShards(e), opt, cb);
+    EXPECT_EQ(r.status, RunStatus::Stopped) << threads << " threads";
+    ASSERT_GE(seen.size(), 5u);
+    EXPECT_LT(seen.size(), static_cast<size_t>(e.numShards()));
+    std::sort(seen.begin(), seen.end());
+    std::vector<ShardResult> alone;
+    for (int s : seen) alone.push_back(e.runShard(s));
+    std::vector<const ShardResult*> parts;
+    for (const auto& a : alone) parts.push_back(&a);
+    EXPECT_EQ(r.counts, mergeResults(parts).counts) << threads << " threads";
+  }
+}
+
+// Nothing to run is a complete run of nothing (a finished checkpoint resumes to an empty to-do list).
+TEST(Enumeration, AnEmptyShardListRunsNothingAndIsComplete) {
+  EnumerationRequest req;
+  req.modules = 6;
+  req.level = EnumerationLevel::NonIsomorphic;
+  Enumerator e(builtinSpec(), req);
+  int done = 0;
+  EnumerationCallbacks cb;
+  cb.on_shard_done = [&](int, const ShardResult&) { ++done; };
+  const ShardResult r = runEnumeration(e, std::vector<int>{}, RunOptions{}, cb);
+  EXPECT_EQ(r.status, RunStatus::Complete);
+  EXPECT_EQ(r.counts, EnumerationCounts{});
+  EXPECT_EQ(done, 0);
+}
+
+TEST(Enumeration, ThreadCountsAndShardIdsAreChecked) {
+  EnumerationRequest req;
+  req.modules = 5;
+  req.level = EnumerationLevel::CollisionFree;
+  Enumerator e(builtinSpec(), req);
+  for (int threads : {-1, kMaxEnumerationThreads + 1}) {
+    RunOptions opt;
+    opt.threads = threads;
+    EXPECT_THROW(runEnumeration(e, allShards(e), opt), std::invalid_argument) << threads;
+  }
+  EXPECT_THROW(runEnumeration(e, std::vector<int>{e.numShards()}, RunOptions{}), std::out_of_range);
+  EXPECT_THROW(e.runShard(-1), std::out_of_range);
+  const int cpus = usableCpuCount();
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  ASSERT_EQ(sched_getaffinity(0, sizeof(set), &set), 0);
+  EXPECT_GE(cpus, 1);
+  EXPECT_LE(cpus, CPU_COUNT(&set)) << "more threads by default than CPUs the process may run on";
+}
+
+// The first error of any worker (the static torque function or a callback) reaches the caller as the same
+// exception, and no shard is reported done after it.
+TEST(Enumeration, AnErrorInAWorkerStopsTheRunAndIsRethrownToTheCaller) {
+  struct Marked : std::runtime_error {
+    using std::runtime_error::runtime_error;
+  };
+  for (int threads : {1, 2}) {
+    EnumerationRequest req;
+    req.modules = 6;
+    req.level = EnumerationLevel::Feasible;
+    req.gravity = test::kGravity;
+    std::atomic<int> calls{0};
+    req.static_torques = [&](const KinematicTree& t, Eigen::VectorXd& tau) {
+      if (++calls == 500) throw InputError("torques.yaml", 3, "a bad value in the torque model");
+      test::bruteStaticTorques(t, tau);
+    };
+    Enumerator e(builtinSpec(), req);
+    RunOptions opt;
+    opt.threads = threads;
+    int after = 0, reported = 0;
+    bool thrown = false;
+    EnumerationCallbacks cb;
+    cb.on_shard_done = [&](int, const ShardResult&) {
+      ++reported;
+      after += calls >= 500;
+    };
+    try {
+      runEnumeration(e, allShards(e), opt, cb);
+    } catch (const InputError& err) {
+      thrown = true;
+      EXPECT_EQ(err.file(), "torques.yaml");
+      EXPECT_EQ(err.line(), 3);
+    }
+    EXPECT_TRUE(thrown) << threads << " threads";
+    EXPECT_LT(reported, e.numShards()) << threads << " threads: the run went on after the error";
+    // On one thread the order is fixed: nothing is reported after the error. (On two, the other worker may
+    // finish a shard in the instant between the throw and the flag that stops it.)
+    if (threads == 1) {
+      EXPECT_EQ(after, 0) << "a shard reported done after the error";
+    }
+    // A callback's exception, too.
+    req.static_torques = test::bruteStaticTorques;
+    Enumerator f(builtinSpec(), req);
+    int calls_cb = 0;
+    cb.on_shard_done = [&](int, const ShardResult&) {
+      if (++calls_cb == 3) throw Marked("cannot write the list part");
+    };
+    EXPECT_THROW(runEnumeration(f, allShards(f), opt, cb), Marked) << threads << " threads";
+    EXPECT_EQ(calls_cb, 3) << threads << " threads";
+  }
+}
+
+// The static screen predicts the torque function with the request's gravity (no constant of its own):
+// doubled in both, they still agree; doubled in the request only, they disagree and the function decides.
+TEST(Enumeration, TheStaticScreenUsesTheRequestsGravity) {
+  EnumerationRequest req;
+  req.modules = 5;
+  req.level = EnumerationLevel::Feasible;
+  req.gravity = test::kGravity;
+  req.static_torques = test::bruteStaticTorques;
+  ShardResult base;
+  runAll(req, 2, &base);
+  ASSERT_EQ(base.screen_mismatches, 0u);
+  auto doubled = [](const KinematicTree& t, Eigen::VectorXd& tau) {
+    test::bruteStaticTorques(t, tau);
+    tau *= 2;
+  };
+  req.gravity = 2 * test::kGravity;
+  req.static_torques = doubled;
+  ShardResult heavy;
+  runAll(req, 2, &heavy);
+  EXPECT_EQ(heavy.screen_mismatches, 0u) << "the screen did not follow the request's gravity";
+  EXPECT_LT(heavy.counts.feasible, base.counts.feasible);
+  req.static_torques = test::bruteStaticTorques;  // the function keeps 1 g, the request says 2 g
+  ShardResult wrong;
+  runAll(req, 2, &wrong);
+  EXPECT_GT(wrong.screen_mismatches, 0u);
+  EXPECT_EQ(wrong.counts.feasible, base.counts.feasible) << "the function, not the screen, decides";
+  // Level feasible needs a gravity.
+  req.gravity = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  EXPECT_THROW(Enumerator(builtinSpec(), req), std::invalid_argument);
+}
+
+// The fingerprint a checkpoint is matched by changes with every input that changes the work.
+TEST(Enumeration, PlanFingerprintCoversTheModuleAndTheRequest) {
+  EnumerationRequest req;
+  req.modules = 5;
+  req.level = EnumerationLevel::Feasible;
+  req.gravity = test::kGravity;
+  req.static_torques = test::bruteStaticTorques;
+  const std::string ref = Enumerator(builtinSpec(), req).planFingerprint();
+  EXPECT_EQ(Enumerator(builtinSpec(), req).planFingerprint(), ref) << "not stable";
+  auto differs = [&](const std::string& what, std::shared_ptr<const ModuleSpec> spec, const EnumerationRequest& r) {
+    EXPECT_NE(Enumerator(spec, r).planFingerprint(), ref) << what;
+  };
+  auto weaker = std::make_shared<ModuleSpec>(defaultModuleSpec());
+  weaker->joint.effort = 1.2;
+  differs("effort", weaker, req);
+  auto heavier = std::make_shared<ModuleSpec>(defaultModuleSpec());
+  heavier->frames[1].mass += 1e-9;
+  differs("mass", heavier, req);
+  EnumerationRequest r = req;
+  r.list = true;
+  differs("list", builtinSpec(), r);
+  r = req;
+  r.shard_modules = 3;
+  differs("cut", builtinSpec(), r);
+  r = req;
+  r.gravity = 1.01 * test::kGravity;
+  differs("gravity", builtinSpec(), r);
+  r = req;
+  r.level = EnumerationLevel::NonIsomorphic;
+  differs("level", builtinSpec(), r);
+  r = req;
+  r.modules = 6;
+  differs("modules", builtinSpec(), r);
+}
+
+// Library messages name no command-line flag: the CLI adds its own.
+TEST(Enumeration, LibraryErrorsNameNoFlags) {
+  try {
+    parseLevel("everything");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("enumeration level 'everything'"), std::string::npos) << e.what();
+    EXPECT_EQ(std::string(e.what()).find("--"), std::string::npos) << e.what();
+  }
+  EnumerationRequest req;
+  req.modules = 16;
+  try {
+    Enumerator e(builtinSpec(), req);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()).find("--"), std::string::npos) << e.what();
+  }
+}
+
+// A module whose faces are not on its cube of side `edge` (built in code, past the loader) is refused by the
+// enumerator's own table checks instead of overrunning the grid.
+TEST(Enumeration, AModuleOffTheLatticeIsRefusedNotOverrun) {
+  for (double edge : {0.05, 0.2, 0.1 / 3}) {
+    auto spec = std::make_shared<ModuleSpec>(defaultModuleSpec());
+    spec->edge = edge;
+    spec->source = "odd.yaml";
+    EnumerationRequest req;
+    req.modules = 6;
+    req.level = EnumerationLevel::CollisionFree;
+    try {
+      Enumerator e(spec, req);
+      ADD_FAILURE() << "edge " << edge << " accepted";
+    } catch (const InputError& err) {
+      EXPECT_EQ(err.file(), "odd.yaml") << err.what();
+    }
+  }
+  auto spec = std::make_shared<ModuleSpec>(defaultModuleSpec());
+  spec->faces[1].orientations = {0, 4};
+  EnumerationRequest req;
+  req.modules = 3;
+  req.level = EnumerationLevel::CollisionFree;
+  EXPECT_THROW(Enumerator(spec, req), InputError);
 }
 
 // Best margin of one description over every base standing upright in its own frame with no module below
@@ -284,6 +527,7 @@ ShardResult feasibleListing(int n) {
   req.level = EnumerationLevel::Feasible;
   req.list = true;
   req.static_torques = test::bruteStaticTorques;
+  req.gravity = test::kGravity;
   ShardResult r;
   runAll(req, 2, &r);
   return r;
@@ -396,6 +640,7 @@ TEST(Enumeration, StaticScreenAgreesWithTheFunctionAndYieldsToIt) {
   req.level = EnumerationLevel::Feasible;
   req.list = true;
   req.static_torques = test::bruteStaticTorques;
+  req.gravity = test::kGravity;
   ShardResult fast, verified;
   const EnumerationCounts a = runAll(req, 2, &fast);
   req.verify_static_screen = true;

@@ -119,13 +119,16 @@ inline bool distinctCells(const ModuleSpec& spec, const TreeDescription& t) {
   return true;
 }
 
+/// The gravity of bruteStaticTorques (world frame, m/s²), for EnumerationRequest::gravity.
+inline const Eigen::Vector3d kGravity(0, 0, -9.81);
+
 /// Brute-force static torque at zero angles (the formula): for each module's joint,
 /// tau = axis · sum over the bodies on the far side of the joint of (r_com - r_axis) x m g, in module
 /// order. This is the torque gravity applies; the motor holds -tau (only |tau| matters here).
 inline void bruteStaticTorques(const KinematicTree& tree, Eigen::VectorXd& tau) {
   KinematicsData data(tree);
   forwardKinematics(tree, data, Eigen::VectorXd::Zero(tree.numJoints()));
-  const Eigen::Vector3d g(0, 0, -9.81);
+  const Eigen::Vector3d g = kGravity;
   tau.setZero(tree.numJoints());
   for (int m = 0; m < tree.numJoints(); ++m) {
     const int b = tree.body_of_module[m];

@@ -19,32 +19,43 @@
 // never has one), and each finished tree is kept only if its code is the canonical code, so no set of seen
 // robots is ever stored. The search is cut into shards (the subtrees below the states where the k-th
 // module is placed) that run independently on any thread or process, in a fixed order.
-#include <atomic>
+//
+// Sources: closed-form counts in enumeration_closed_form.cpp, the lattice tables and the search in
+// enumeration_lattice.cpp and enumeration_search.cpp, rings in enumeration_rings.cpp, feasibility in
+// enumeration_feasibility.cpp, counts and distributions in enumeration_statistics.cpp, the shard plan and
+// the thread pool in enumeration_runner.cpp (all in topology/src).
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "m2r/topology/canonical.hpp"
 #include "m2r/topology/kinematic_tree.hpp"
+#include "m2r/topology/termination.hpp"
 
 namespace m2r {
 
 enum class EnumerationLevel { Descriptions = 0, CollisionFree = 1, NonIsomorphic = 2, Feasible = 3 };
 /// "descriptions", "collision_free", "non_isomorphic", "feasible".
 const char* levelName(EnumerationLevel level);
-/// Inverse of levelName(); throws InputError naming the value and the choices.
+/// Inverse of levelName(); throws InputError "enumeration level 'NAME' is unknown (expected ...)".
 EnumerationLevel parseLevel(const std::string& name);
 
 /// Static gravity torques of a tree assembly at zero joint angles: one per module in assembly order, N·m,
 /// written into `tau` (resized by the callee). The tree's base is fixed to the world at
-/// assembly.T_world_base, gravity 9.81 m/s² along world -z. Called from several threads at once: it must be
-/// thread-safe. The enumeration takes it from above (m2r::dynamics, wired in by the apps layer) so that
-/// topology does not link dynamics.
+/// assembly.T_world_base, under the gravity EnumerationRequest::gravity names. Called from several threads
+/// at once: it must be thread-safe. The enumeration takes it from above (m2r::dynamics, wired in by the
+/// apps layer) so that topology does not link dynamics.
 using StaticTorqueFn = std::function<void(const KinematicTree& tree, Eigen::VectorXd& tau)>;
+
+/// Most worker threads a run takes (RunOptions::threads, `m2r enumerate --threads`). Far more than any
+/// machine m2r runs on has cores; a larger request is a mistake, not a wish for speed.
+inline constexpr int kMaxEnumerationThreads = 256;
 
 /// The name of the only static load case so far (nothing but the base touches the floor).
 inline constexpr const char* kCantileverLoadCase = "cantilever";
@@ -56,6 +67,10 @@ struct EnumerationRequest {
   bool list = false;
   /// Required for level Feasible.
   StaticTorqueFn static_torques;
+  /// Gravity in the world frame (z up, the floor is z = 0), m/s²: the gravity `static_torques` applies.
+  /// The static screen (docs/enumeration.md §5) predicts the function's torques with it; the function
+  /// decides. Required (finite) for level Feasible; the apps layer passes m2r::dynamics::kStandardGravity.
+  Eigen::Vector3d gravity = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
   /// Modules placed in a shard's starting state; 0 picks one from `modules`, a negative value (or one
   /// that leaves fewer than two modules below the cut) runs everything in the prelude.
   int shard_modules = 0;
@@ -103,7 +118,11 @@ struct FoundAssembly {
   double margin = 0;             ///< feasible trees: static margin at the best base
 };
 
+/// What one shard (or a merge of several) found. `status` is Complete when every part ran to its end;
+/// Stopped when the termination condition ended a part first (a stopped shard contributes nothing: its
+/// counts are dropped, never half-counted).
 struct ShardResult {
+  RunStatus status = RunStatus::Complete;
   EnumerationCounts counts;
   EnumerationStats stats;
   std::vector<FoundAssembly> found;   ///< in enumeration order (request.list)
@@ -116,7 +135,8 @@ class Enumerator {
  public:
   /// Plans the shards (and runs the prelude, which for small n is the whole search). Throws InputError
   /// when modules is outside 1..15 (counts beyond n = 15 overflow 64 bits) or the module is not a lattice
-  /// module, std::invalid_argument when level Feasible comes without static_torques.
+  /// module (docs/enumeration.md §4), std::invalid_argument when level Feasible comes without
+  /// static_torques or a finite gravity.
   Enumerator(std::shared_ptr<const ModuleSpec> spec, EnumerationRequest request);
   ~Enumerator();
   Enumerator(const Enumerator&) = delete;
@@ -133,10 +153,13 @@ class Enumerator {
   int numShards() const { return static_cast<int>(shards_.size()); }
   /// What the search found while cutting itself into shards (small cases finish here). Count it once.
   const ShardResult& prelude() const { return prelude_; }
-  /// Runs one shard. Thread-safe (each call uses its own workspace). `stop` (may be null) is polled; when
-  /// it becomes true the shard is abandoned and std::nullopt returned.
-  std::optional<ShardResult> runShard(int shard, const std::atomic<bool>* stop = nullptr) const;
-  /// Stable fingerprint of the shard plan (module file, request, shard count) for checkpoints.
+  /// Runs one shard. Thread-safe (each call uses its own workspace). `termination` is polled every ~1000
+  /// search nodes; when it becomes true the shard is abandoned and an empty result with status Stopped
+  /// returned. Exceptions of the static torque function pass through.
+  ShardResult runShard(int shard, const TerminationCondition& termination = TerminationCondition::never()) const;
+  /// Stable fingerprint of the shard plan for checkpoints: every field of the module (geometry, masses,
+  /// joint, faces, at full precision), the request (modules, level, list, shard cut, gravity, test
+  /// switches) and the shard plan itself. Equal fingerprints mean shard i is the same work.
   std::string planFingerprint() const;
 
   struct Impl;
@@ -146,32 +169,48 @@ class Enumerator {
   EnumerationRequest request_;
   ModuleSymmetryGroup group_;
   bool boxes_inside_cells_ = false;
+  int cut_ = -1;                                   // modules placed in a shard's start, -1: no shards
   std::vector<std::vector<std::int8_t>> shards_;   // decision paths
   ShardResult prelude_;
   std::unique_ptr<Impl> impl_;
 };
 
-/// Callbacks of runEnumeration(). All are called with a lock held (never concurrently).
+/// Callbacks of runEnumeration(). All are called with a lock held (never concurrently). An exception a
+/// callback throws ends the run like an exception of the search (see runEnumeration()).
 struct EnumerationCallbacks {
   /// A shard finished (any order). Its result is also merged into the returned total.
   std::function<void(int shard, const ShardResult& result)> on_shard_done;
-  /// Progress: shards finished so far (including skipped ones) out of `total`.
+  /// Progress: shards of this call finished so far out of `total` (the number of shards passed).
   std::function<void(int done, int total)> on_progress;
 };
 
 struct RunOptions {
-  int threads = 0;                        ///< worker threads; 0: every core
-  bool keep_found = true;                 ///< keep found assemblies in the merged result (else only callbacks see them)
-  const std::atomic<bool>* stop = nullptr;  ///< polled; when true, running shards are abandoned
+  /// Worker threads, the calling thread included: 1..kMaxEnumerationThreads, or 0 for usableCpuCount()
+  /// (m2r/topology/cpus.hpp). Other values throw std::invalid_argument.
+  int threads = 0;
+  /// Keep found assemblies in the merged result (else only the callbacks see them).
+  bool keep_found = true;
+  /// Polled before every shard and inside running shards; when true, they are abandoned.
+  TerminationCondition termination;
 };
 
-/// Runs the shards listed in `shards` (all when empty) on several threads. Returns the merged result of the
-/// shards that finished, in shard order (the prelude is not included), so found assemblies come in
-/// enumeration order whatever the thread count.
-ShardResult runEnumeration(const Enumerator& enumerator, const std::vector<int>& shards, const RunOptions& options,
+/// Runs exactly the shards listed in `shards` (none when it is empty) on a TBB task arena of
+/// options.threads threads. Returns the merged result of the shards that finished, in the order of
+/// `shards` (the prelude is not included), so found assemblies come in enumeration order whatever the
+/// thread count when `shards` is ascending. Status Complete when every listed shard finished, Stopped when
+/// the termination condition ended some first (the callbacks saw exactly the ones that finished).
+///
+/// Errors: the first exception thrown by any shard or callback stops the other workers (their running
+/// shards are abandoned at the next poll, no new shard starts) and is rethrown here, on the calling thread,
+/// as the same exception. std::out_of_range for a shard id outside 0..numShards()-1.
+ShardResult runEnumeration(const Enumerator& enumerator, std::span<const int> shards, const RunOptions& options,
                            const EnumerationCallbacks& callbacks = {});
 
-/// Merges shard results in the given order (deterministic).
+/// The whole enumeration: the prelude and every shard, merged in shard order (status Stopped when the
+/// termination condition ended it first).
+ShardResult enumerate(const Enumerator& enumerator, const RunOptions& options = {});
+
+/// Merges shard results in the given order (deterministic). Status: Stopped if any part is not Complete.
 ShardResult mergeResults(const std::vector<const ShardResult*>& parts);
 
 /// The closed form of the number of tree descriptions of n modules with `p` passive faces and `a`
