@@ -1,6 +1,9 @@
 #include "m2r/topology/module_spec.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <array>
+#include <charconv>
+#include <cmath>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -55,6 +58,55 @@ int readFrameRef(const detail::YamlReader& r, const YAML::Node& n, const std::st
     if (spec.frames[static_cast<size_t>(i)].name == name) return i;
   r.fail(n, what + ": unknown frame '" + name + "' (expected '" + spec.frames[0].name + "' or '" +
                 spec.frames[1].name + "')");
+}
+
+// The lattice model (docs/module-model.md, docs/enumeration.md §4): the module is a cube of side `edge`
+// centred on the module origin, every face sits at the centre of one side of it with its normal and key
+// direction along lattice axes, the orientation step is a quarter turn and a passive face lists distinct
+// quarter turns 0..3. Then every dock moves a module by exactly one cell with a lattice rotation, which is
+// what the kinematics' cells, the symmetry group and the enumeration rely on. Fails naming the key and value.
+void checkLatticeModel(const detail::YamlReader& r, const YAML::Node& root, const ModuleSpec& spec) {
+  auto fmt = [](double v) {
+    char buf[32];
+    const auto end = std::to_chars(buf, buf + sizeof buf, v + 0.0).ptr;  // shortest exact form; + 0.0: no -0
+    return std::string(buf, end);
+  };
+  auto axisAligned = [](const Eigen::Vector3d& v) {
+    return std::abs(v.cwiseAbs().maxCoeff() - 1) <= 1e-9 && v.cwiseAbs().sum() - 1 <= 1e-9;
+  };
+  const double step = spec.orientation_step;
+  if (std::abs(step - M_PI / 2) > 1e-9)
+    r.fail(root["orientation_step"], "orientation_step: expected a quarter turn, 1.5707963267948966 rad (the faces are the "
+                                     "sides of a cube), got " + fmt(step));
+  const YAML::Node faces = root["faces"];
+  std::set<std::array<long, 3>> sides;
+  for (size_t i = 0; i < spec.faces.size(); ++i) {
+    const FaceSpec& f = spec.faces[i];
+    const std::string what = "faces[" + std::to_string(i) + "] (" + f.name + ")";
+    const Eigen::Vector3d z = f.T_frame_face.linear().col(2), x = f.T_frame_face.linear().col(0);
+    const Eigen::Vector3d o = f.T_frame_face.translation();
+    if (!axisAligned(z))
+      r.fail(faces[i]["normal"], what + ".normal: expected a lattice axis (+-x, +-y or +-z), got [" + fmt(z.x()) + ", " +
+                                     fmt(z.y()) + ", " + fmt(z.z()) + "]");
+    if (!axisAligned(x))
+      r.fail(faces[i]["x_axis"], what + ".x_axis: expected a lattice axis (+-x, +-y or +-z), got [" + fmt(x.x()) + ", " +
+                                     fmt(x.y()) + ", " + fmt(x.z()) + "]");
+    const Eigen::Vector3d expected = z * (spec.edge / 2);
+    if ((o - expected).cwiseAbs().maxCoeff() > 1e-9 * spec.edge)
+      r.fail(faces[i]["origin"], what + ".origin: expected the centre of the cube's side, normal * edge/2 = [" + fmt(expected.x()) +
+                                     ", " + fmt(expected.y()) + ", " + fmt(expected.z()) + "] with edge " + fmt(spec.edge) +
+                                     ", got [" + fmt(o.x()) + ", " + fmt(o.y()) + ", " + fmt(o.z()) + "]");
+    if (!sides.insert({std::lround(z.x()), std::lround(z.y()), std::lround(z.z())}).second)
+      r.fail(faces[i]["normal"], what + ".normal: another face already sits on this side of the cube");
+    std::set<int> seen;
+    for (size_t k = 0; k < f.orientations.size(); ++k) {
+      const int n = f.orientations[k];
+      if (n > 3)
+        r.fail(faces[i]["orientations"][k], what + ".orientations: expected quarter turns 0..3, got " + std::to_string(n));
+      if (!seen.insert(n).second)
+        r.fail(faces[i]["orientations"][k], what + ".orientations: " + std::to_string(n) + " is listed twice");
+    }
+  }
 }
 
 }  // namespace
@@ -161,6 +213,7 @@ ModuleSpec parseModuleSpec(const std::string& text, const std::string& source) {
 
   spec.orientation_step = r.toDouble(r.require(root, "orientation_step", "module"), "orientation_step");
   spec.collision_margin = r.nonNegative(r.require(root, "collision_margin", "module"), "collision_margin");
+  checkLatticeModel(r, root, spec);
 
   const YAML::Node w = r.require(root, "wheels", "module");
   r.checkKeys(w, "wheels", {"frame", "radius", "track", "max_speed"});
