@@ -23,12 +23,18 @@ target_compile_definitions(m2r PRIVATE M2R_VERSION="${PROJECT_VERSION}")
 # m2r enumerate under mpirun: m2r loads libm2r_mpi.so from its own folder with dlopen (enumerate_mpi.hpp), so
 # neither linking nor running m2r needs MPI. The plugin is built when MPI (Debian libopenmpi-dev) is found.
 target_link_libraries(m2r PRIVATE ${CMAKE_DL_LIBS})
+include(GNUInstallDirs)
+file(RELATIVE_PATH _m2r_plugin_dir ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR} ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBDIR}/m2r)
+target_compile_definitions(m2r PRIVATE M2R_MPI_PLUGIN_DIR="${_m2r_plugin_dir}")
 find_package(MPI COMPONENTS CXX)
 if(MPI_CXX_FOUND)
   add_library(m2r_mpi MODULE enumerate_mpi_plugin.cpp)
   target_link_libraries(m2r_mpi PRIVATE MPI::MPI_CXX)
   set_target_properties(m2r_mpi PROPERTIES OUTPUT_NAME m2r_mpi PREFIX lib LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
   add_dependencies(m2r m2r_mpi)
+  # Installed next to m2r's libraries; m2r finds it relative to its own folder (M2R_MPI_PLUGIN_DIR).
+  include(GNUInstallDirs)
+  install(TARGETS m2r_mpi LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/m2r)
 else()
   message(STATUS "MPI not found: m2r enumerate runs in one process only (no libm2r_mpi.so)")
 endif()

@@ -81,12 +81,27 @@ std::string executableDir() {
 
 std::unique_ptr<Communicator> makeCommunicator() {
   if (!std::getenv("OMPI_COMM_WORLD_SIZE")) return std::make_unique<SingleProcess>();
-  const std::string path = executableDir() + "/libm2r_mpi.so";
-  void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_GLOBAL);
+  // The build tree keeps the plugin next to m2r (build/bin); an installed m2r finds it in the library folder
+  // relative to its own (PREFIX/bin -> PREFIX/lib/m2r, M2R_MPI_PLUGIN_DIR from apps/m2r/CMakeLists.txt).
+  const std::string dir = executableDir();
+  std::string path, why;
+  void* handle = nullptr;
+  for (const std::string& candidate : {dir + "/libm2r_mpi.so", dir + "/" M2R_MPI_PLUGIN_DIR "/libm2r_mpi.so"}) {
+    std::error_code ec;
+    if (!std::filesystem::exists(candidate, ec)) continue;
+    path = candidate;
+    handle = dlopen(path.c_str(), RTLD_NOW | RTLD_GLOBAL);
+    if (handle) break;
+    const char* e = dlerror();
+    why = e ? e : "unknown error";
+  }
   if (!handle) {
-    const char* why = dlerror();
-    throw InputError(path, 0, std::string("running under mpirun (OMPI_COMM_WORLD_SIZE is set) but the MPI plugin cannot be loaded: ") +
-                                  (why ? why : "unknown error") + " (build it with libopenmpi-dev installed)");
+    if (path.empty()) {
+      path = dir + "/" M2R_MPI_PLUGIN_DIR "/libm2r_mpi.so";
+      why = "not found (looked next to m2r and in " + path + ")";
+    }
+    throw InputError(path, 0, "running under mpirun (OMPI_COMM_WORLD_SIZE is set) but the MPI plugin cannot be loaded: " + why +
+                                  " (build m2r with libopenmpi-dev installed)");
   }
   using ApiFn = const M2rMpiApi* (*)();
   auto fn = reinterpret_cast<ApiFn>(dlsym(handle, "m2r_mpi_api"));

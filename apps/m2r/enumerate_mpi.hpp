@@ -2,7 +2,8 @@
 // Scale-out of `m2r enumerate` over MPI without making m2r depend on MPI at run time.
 //
 // m2r itself never links libmpi. When it runs under mpirun (OMPI_COMM_WORLD_SIZE is set, OpenMPI's
-// launcher variable), it loads the plugin libm2r_mpi.so from the folder of the m2r executable with
+// launcher variable), it loads the plugin libm2r_mpi.so from the folder of the m2r executable (build tree)
+// or from the installed library folder relative to it (PREFIX/lib/m2r for PREFIX/bin/m2r) with
 // dlopen(RTLD_NOW | RTLD_GLOBAL) and talks to MPI through the small C table below. A plain `m2r enumerate`
 // loads nothing. docs/enumeration.md §7 describes the protocol.
 #include <cstdint>

@@ -7,3 +7,11 @@ m2r_add_test(topology_enumeration_test SOURCES ${M2R_ENUM_TEST_DIR}/enumeration_
 m2r_add_test(enumerate_cli_test SOURCES ${M2R_ENUM_TEST_DIR}/../apps/enumerate_cli_test.cpp
              LIBS m2r::topology nlohmann_json::nlohmann_json)
 add_dependencies(enumerate_cli_test m2r)
+m2r_add_test(topology_termination_test SOURCES ${M2R_ENUM_TEST_DIR}/termination_test.cpp LIBS m2r::topology)
+m2r_add_test(topology_module_lattice_test SOURCES ${M2R_ENUM_TEST_DIR}/module_lattice_test.cpp LIBS m2r::topology)
+# The installed m2r under mpirun: the MPI plugin is installed with it and found next to it (../lib/m2r).
+if(NOT M2R_SANITIZE)
+  add_test(NAME enumerate_installed_mpi
+           COMMAND bash ${M2R_ENUM_TEST_DIR}/../apps/enumerate_installed_mpi.sh ${PROJECT_BINARY_DIR})
+  set_tests_properties(enumerate_installed_mpi PROPERTIES LABELS "mpi;no_sanitizer" TIMEOUT 300)
+endif()
