@@ -6,6 +6,7 @@
 // 1 internal error, 130 interrupted (the checkpoint, if any, is saved: run the same command again to resume).
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -75,8 +76,8 @@ Json runIdentity(const EnumerateArgs& args, const Enumerator& e, const std::stri
   j["m2r_version"] = M2R_VERSION;
   j["module_file"] = args.module_file.empty() ? std::string("<builtin m2rbot.yaml>") : args.module_file;
   j["module_content"] = contentHash(module_content);
-  j["load_case"] = e.request().level == EnumerationLevel::Feasible ? Json(kCantileverLoadCase) : Json(nullptr);
   j["request"] = e.planFingerprint();
+  j["load_case"] = e.request().level == EnumerationLevel::Feasible ? Json(kCantileverLoadCase) : Json(nullptr);
   j["rank"] = std::to_string(rank) + " of " + std::to_string(size);
   return j;
 }
@@ -158,10 +159,19 @@ Outcome runModules(const EnumerateArgs& args, std::shared_ptr<const ModuleSpec> 
     cp.emplace(path, runIdentity(args, e, module_content, rank, size), e.numShards());
   }
   auto partPath = [&](int shard) { return (fs::path(parts) / ("s" + std::to_string(shard) + ".jsonl")).string(); };
+  // A finished run's list is the concatenation of the parts, which are gone: it still stands for them when it
+  // is the file this checkpoint recorded (same content hash).
+  bool list_stands = false;
+  if (to_file && cp && !cp->listHash().empty()) {
+    std::error_code ec;
+    list_stands = std::all_of(mine.begin(), mine.end(), [&](int i) { return cp->done(i); }) &&
+                  fs::is_regular_file(args.list, ec) && contentHash(readFileBytes(args.list)) == cp->listHash();
+    if (!list_stands) cp->setListHash("");
+  }
   std::vector<int> todo;
   int already = 0;
   for (int i : mine) {
-    if (cp && cp->done(i) && to_file && !fs::exists(partPath(i))) cp->forget(i);  // its list part is gone
+    if (cp && cp->done(i) && to_file && !list_stands && !fs::exists(partPath(i))) cp->forget(i);  // its list part is gone
     if (cp && cp->done(i)) {
       ++already;
     } else {
@@ -244,7 +254,7 @@ Outcome runModules(const EnumerateArgs& args, std::shared_ptr<const ModuleSpec> 
   out.summary.result.found.clear();
   // n <= 3 has no shards (a shard needs two modules below its cut): the prelude holds every assembly.
   if (keep) out.gallery = e.prelude().found;
-  if (to_file) {
+  if (to_file && !(list_stands && todo.empty())) {
     // The prelude's assemblies come first (they exist only when there are no shards), then the shards'.
     std::vector<std::string> files;
     const std::string prelude = (fs::path(parts) / "prelude.jsonl").string();
@@ -252,6 +262,12 @@ Outcome runModules(const EnumerateArgs& args, std::shared_ptr<const ModuleSpec> 
     files.push_back(prelude);
     for (int i = 0; i < e.numShards(); ++i) files.push_back(partPath(i));
     concatenateParts(files, args.list);
+    if (cp && size == 1) {
+      cp->setListHash(contentHash(readFileBytes(args.list)));
+      cp->save();
+    }
+  }
+  if (to_file) {
     std::error_code ec;
     fs::remove_all(parts, ec);
   }

@@ -164,6 +164,7 @@ Checkpoint::Checkpoint(std::string path, Json identity, int total_shards)
                                      ", this run's is " + it.value().dump() + " (delete it or use another --checkpoint)");
   }
   if (!j.contains("done") || !j["done"].is_object()) throw InputError(path_, 0, "checkpoint without \"done\"");
+  if (j.contains("list") && j["list"].is_string()) list_hash_ = j["list"].get<std::string>();
   for (auto it = j["done"].begin(); it != j["done"].end(); ++it) {
     int shard = -1;
     try {
@@ -186,6 +187,7 @@ void Checkpoint::save() const {
   Json done = Json::object();
   for (const auto& [shard, r] : results_) done[std::to_string(shard)] = shardToJson(r);
   j["done"] = done;
+  if (!list_hash_.empty()) j["list"] = list_hash_;
   writeFileAtomic(path_, j.dump() + "\n");
 }
 

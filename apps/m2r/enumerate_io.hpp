@@ -48,12 +48,16 @@ class Checkpoint {
   const std::map<int, ShardResult>& results() const { return results_; }
   void add(int shard, const ShardResult& r) { results_[shard] = r; }
   void forget(int shard) { results_.erase(shard); }
+  /// Content hash of the list a finished run wrote from these shards ("" when none was written).
+  const std::string& listHash() const { return list_hash_; }
+  void setListHash(std::string hash) { list_hash_ = std::move(hash); }
   /// Writes the file (temp file + rename).
   void save() const;
 
  private:
   std::string path_;
   Json identity_;
+  std::string list_hash_;
   int total_ = 0;
   std::map<int, ShardResult> results_;
 };

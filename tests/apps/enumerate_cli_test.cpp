@@ -36,6 +36,25 @@ json counts(const json& j) {
   return c;
 }
 
+// The library's counts for the built-in module (the CLI's independent oracle: same search, no CLI code;
+// descriptions are also checked against the closed form, feasibility against a brute-force torque).
+EnumerationCounts libraryCounts(int n, EnumerationLevel level) {
+  EnumerationRequest req;
+  req.modules = n;
+  req.level = level;
+  req.static_torques = test::bruteStaticTorques;
+  req.gravity = test::kGravity;
+  const EnumerationCounts c = enumerate(Enumerator(test::builtinSpec(), req)).counts;
+  EXPECT_EQ(c.descriptions, closedFormDescriptions(n)) << "n = " << n;
+  return c;
+}
+
+size_t countOf(const std::string& text, const std::string& what) {
+  size_t k = 0;
+  for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++k;
+  return k;
+}
+
 std::vector<std::string> lines(const std::string& path) {
   std::vector<std::string> out;
   std::ifstream in(path);
@@ -74,15 +93,17 @@ TEST(CliEnumerate, JsonContractMatchesTheLibrary) {
   }
   // Levels below stop there: the higher ones are null.
   const json d = parseOut(runM2r("enumerate --modules 4 --level descriptions --json"));
-  EXPECT_EQ(d["descriptions"], 3520);
+  EXPECT_EQ(d["descriptions"], closedFormDescriptions(4));
   EXPECT_TRUE(d["collision_free"].is_null());
   EXPECT_TRUE(d["non_isomorphic"].is_null());
   EXPECT_TRUE(d["feasible"].is_null());
   EXPECT_TRUE(d["rings"].is_null());
   const json c = parseOut(runM2r("enumerate --modules 4 --level non_isomorphic --json"));
-  EXPECT_EQ(c["non_isomorphic"], 228);
+  const EnumerationCounts lib4 = libraryCounts(4, EnumerationLevel::NonIsomorphic);
+  EXPECT_EQ(c["non_isomorphic"], lib4.non_isomorphic);
   EXPECT_TRUE(c["feasible"].is_null());
-  EXPECT_EQ(c["rings"], 1);
+  EXPECT_EQ(c["rings"], lib4.rings);
+  EXPECT_GT(lib4.rings, 0u) << "the square of four modules is a ring";
 }
 
 TEST(CliEnumerate, ListIsReadBackByTheLoaderAndByValidate) {
@@ -115,7 +136,8 @@ TEST(CliEnumerate, ListIsReadBackByTheLoaderAndByValidate) {
     const Assembly a = parseAssembly(l, rings);
     loops += !a.isTree();
   }
-  EXPECT_EQ(loops, 60);
+  EXPECT_EQ(static_cast<std::uint64_t>(loops), libraryCounts(6, EnumerationLevel::NonIsomorphic).rings);
+  EXPECT_GT(loops, 0);
   fs::remove_all(dir);
 }
 
@@ -130,6 +152,9 @@ TEST(CliEnumerate, BadInputExitsTwoAndSaysWhy) {
   expectTwo("enumerate --modules 3 --level everything", "everything");
   expectTwo("enumerate --modules 3 --level descriptions --list /tmp/x.jsonl", "--list");
   expectTwo("enumerate --modules 3 --threads -2", "--threads");
+  expectTwo("enumerate --modules 3 --threads 100000", "--threads");
+  expectTwo("enumerate --modules 3 --threads " + std::to_string(kMaxEnumerationThreads + 1), "--threads");
+  EXPECT_EQ(runM2r("enumerate --modules 4 --threads " + std::to_string(kMaxEnumerationThreads)).exit_code, 0);
   expectTwo("enumerate --modules 3 --module /nonexistent/module.yaml", "/nonexistent/module.yaml");
   EXPECT_EQ(runM2r("enumerate").exit_code, 2);
   EXPECT_EQ(runM2r("enumerate --help").exit_code, 0);
@@ -171,12 +196,16 @@ TEST(CliEnumerate, SigintSavesTheCheckpointAndTheRunResumes) {
   const auto dir = test::tempDir("enum_sigint");
   const std::string ck = (dir / "ck.json").string(), code = (dir / "code").string();
   const std::string m2r = std::string(M2R_BINARY_DIR) + "/bin/m2r";
-  // n = 7 at level feasible on one thread runs for seconds: interrupt it soon after it starts.
+  // n = 7 at level feasible on one thread runs for seconds: interrupt it once it has started working, which
+  // it says on stderr (after planning, with the checkpoint saved, just before the shards run).
   const std::string run = "enumerate --modules 7 --threads 1";
+  const std::string err = (dir / "err").string();
   const std::string cmd = "cd '" M2R_SOURCE_DIR "' && ( '" + m2r + "' " + run + " --checkpoint '" + ck +
-                          "' --json > '" + (dir / "out").string() + "' 2> '" + (dir / "err").string() +
-                          "' & pid=$!; sleep 0.7; kill -INT $pid; wait $pid; echo $? > '" + code + "' )";
+                          "' --json > '" + (dir / "out").string() + "' 2> '" + err +
+                          "' & pid=$!; for i in $(seq 6000); do grep -q 'to run; checkpoint' '" + err +
+                          "' && break; sleep 0.01; done; kill -INT $pid; wait $pid; echo $? > '" + code + "' )";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
+  ASSERT_NE(test::readText(err).find("to run; checkpoint"), std::string::npos) << "no start marker: " << test::readText(err);
   const int exit_code = std::stoi(test::readText(code));
   if (exit_code == 0) GTEST_SKIP() << "the run finished before the interrupt (machine too fast for this test)";
   EXPECT_EQ(exit_code, 130) << test::readText((dir / "err").string());
@@ -188,6 +217,154 @@ TEST(CliEnumerate, SigintSavesTheCheckpointAndTheRunResumes) {
   const auto fresh = runM2r(run + " --json");
   EXPECT_EQ(counts(parseOut(resumed)), counts(parseOut(fresh)));
   fs::remove_all(dir);
+}
+
+// A finished checkpointed run, run again, does no work and prints the same counts with exit 0 (its to-do
+// list is empty, which is not "every shard").
+TEST(CliEnumerate, ResumingAFinishedRunPrintsTheSameCounts) {
+  const auto dir = test::tempDir("enum_finished");
+  const std::string ck = (dir / "ck.json").string(), list = (dir / "l.jsonl").string();
+  const std::string run = "enumerate --modules 5 --list '" + list + "' --checkpoint '" + ck + "' --json";
+  const auto first = runM2r(run);
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  const std::string first_list = test::readText(list);
+  const int shards = json::parse(test::readText(ck))["shards"].get<int>();
+  ASSERT_GT(shards, 1);
+  for (int again = 0; again < 2; ++again) {
+    const auto r = runM2r(run);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(counts(parseOut(r)), counts(parseOut(first)));
+    EXPECT_NE(r.err.find(std::to_string(shards) + " of " + std::to_string(shards) + " shards done before, 0 to run"), std::string::npos)
+        << r.err;
+    EXPECT_EQ(test::readText(list), first_list);
+  }
+  // Without the list it stood for (its parts are gone), the shards are run again and the list rewritten.
+  fs::remove(list);
+  const auto again = runM2r(run);
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(counts(parseOut(again)), counts(parseOut(first)));
+  EXPECT_EQ(test::readText(list), first_list);
+  fs::remove_all(dir);
+}
+
+// The checkpoint knows the module file's content: one made with a module that differs only in `effort` (same
+// name, same path) is refused, never mixed into the other module's counts.
+TEST(CliEnumerate, ACheckpointOfAnotherModuleContentIsRefused) {
+  const auto dir = test::tempDir("enum_effort");
+  const std::string ck = (dir / "ck.json").string(), module = (dir / "module.yaml").string();
+  std::string text = defaultModuleYaml();
+  std::ofstream(module) << text;
+  const std::string run = "enumerate --modules 5 --module '" + module + "' --checkpoint '" + ck + "' --json";
+  const auto part = runM2r(run + " --stop-after 3");
+  ASSERT_EQ(part.exit_code, 130) << part.err;
+  const size_t at = text.find("effort: 1.5");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 11, "effort: 1.2");
+  std::ofstream(module) << text;
+  const auto r = runM2r(run);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("another run"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("module_content"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(ck), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  // Another level or listing is another request.
+  std::ofstream(module) << defaultModuleYaml();
+  const auto level = runM2r("enumerate --modules 5 --level non_isomorphic --module '" + module + "' --checkpoint '" + ck + "'");
+  EXPECT_EQ(level.exit_code, 2) << level.err;
+  EXPECT_NE(level.err.find("request"), std::string::npos) << level.err;
+  // The original module resumes.
+  const auto resumed = runM2r(run);
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_EQ(counts(parseOut(resumed)), counts(parseOut(runM2r("enumerate --modules 5 --json"))));
+  fs::remove_all(dir);
+}
+
+// Output paths that cannot be written are exit 2 naming the path, whether found before the run or by a
+// worker thread in the middle of it, never a signal or "internal error".
+TEST(CliEnumerate, BadOutputPathsExitTwoNamingThePath) {
+  const auto dir = test::tempDir("enum_paths");
+  const std::string file = (dir / "file").string();
+  std::ofstream(file) << "x\n";
+  const std::string long_name = (dir / std::string(300, 'n')).string() + ".jsonl";
+  auto expectTwo = [](const std::string& args, const std::string& says) {
+    const auto r = runM2r(args);
+    EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.err;
+    EXPECT_NE(r.err.find(says), std::string::npos) << args << "\n" << r.err;
+    EXPECT_EQ(r.err.find("internal error"), std::string::npos) << r.err;
+  };
+  expectTwo("enumerate --modules 6 --list '" + file + "/x.jsonl'", file + "/x.jsonl");
+  expectTwo("enumerate --modules 6 --checkpoint '" + file + "/ck.json'", file + "/ck.json");
+  expectTwo("enumerate --modules 6 --list '" + long_name + "'", std::string(300, 'n'));
+  expectTwo("enumerate --modules 6 --checkpoint '" + long_name + "'", std::string(300, 'n'));
+  expectTwo("enumerate --modules 6 --checkpoint /proc/m2r-checkpoint.json", "/proc/m2r-checkpoint.json");
+  expectTwo("enumerate --modules 6 --checkpoint '" + dir.string() + "'", dir.string());
+  expectTwo("enumerate --modules 4 --report '" + file + "/report'", file + "/report");
+  // A list part that a worker cannot write (a folder is in its way): the worker's error ends the run.
+  const std::string list = (dir / "l.jsonl").string();
+  fs::create_directories(list + ".parts/s5.jsonl");
+  for (const char* threads : {"1", "2"}) {
+    const auto r = runM2r(std::string("enumerate --modules 6 --threads ") + threads + " --list '" + list + "'");
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_NE(r.err.find("s5.jsonl"), std::string::npos) << r.err;
+  }
+  fs::remove_all(dir);
+}
+
+// A module file whose `edge` disagrees with its faces (they sit on a cube of side 0.1) is refused at load by
+// every command, before the enumerator could place modules two cells apart.
+TEST(CliEnumerate, AModuleWhoseEdgeDisagreesWithItsFacesExitsTwo) {
+  const auto dir = test::tempDir("enum_edge");
+  for (const char* edge : {"0.05", "0.2"}) {
+    std::string text = defaultModuleYaml();
+    text.replace(text.find("edge: 0.1 "), 10, std::string("edge: ") + edge + " ");
+    const std::string module = (dir / (std::string("edge") + edge + ".yaml")).string();
+    std::ofstream(module) << text;
+    for (const std::string& args : {"validate --module '" + module + "' examples/assemblies/snake.yaml",
+                                    "enumerate --modules 6 --module '" + module + "'",
+                                    "enumerate --modules 4 --level collision_free --module '" + module + "' --json"}) {
+      const auto r = runM2r(args);
+      EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.err;
+      EXPECT_NE(r.err.find(module), std::string::npos) << r.err;
+      EXPECT_NE(r.err.find("origin"), std::string::npos) << r.err;
+      EXPECT_NE(r.err.find(std::string("edge ") + edge), std::string::npos) << r.err;
+      EXPECT_TRUE(r.out.empty()) << r.out;
+    }
+  }
+  fs::remove_all(dir);
+}
+
+// --report computes each smaller n once and reuses N's run: the counts it writes are the library's.
+TEST(CliEnumerate, ReportEnumeratesEachSmallerNOnce) {
+  const auto dir = test::tempDir("enum_report_once");
+  const int N = 5;
+  const auto r = runM2r("enumerate --modules " + std::to_string(N) + " --report '" + dir.string() + "' --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(countOf(r.err, "m2r enumerate: report: n = "), static_cast<size_t>(N - 1)) << r.err;
+  for (int n = 1; n < N; ++n)
+    EXPECT_EQ(countOf(r.err, "report: n = " + std::to_string(n) + " "), 1u) << "n = " << n << "\n" << r.err;
+  const json c = json::parse(test::readText((dir / "counts.json").string()));
+  ASSERT_EQ(c.size(), static_cast<size_t>(N));
+  for (int n = 1; n <= N; ++n) {
+    const EnumerationCounts lib = libraryCounts(n, EnumerationLevel::Feasible);
+    const json& row = c[static_cast<size_t>(n - 1)];
+    EXPECT_EQ(row["modules"], n);
+    EXPECT_EQ(row["descriptions"], lib.descriptions);
+    EXPECT_EQ(row["collision_free"], lib.collision_free);
+    EXPECT_EQ(row["non_isomorphic"], lib.non_isomorphic);
+    EXPECT_EQ(row["feasible"], lib.feasible);
+    EXPECT_EQ(row["rings"], lib.rings);
+  }
+  EXPECT_EQ(counts(c[static_cast<size_t>(N - 1)]), counts(parseOut(r)));
+  for (int n = 1; n <= 3; ++n) {
+    const std::vector<std::string> g = lines((dir / ("gallery-n" + std::to_string(n) + ".jsonl")).string());
+    EXPECT_EQ(g.size(), libraryCounts(n, EnumerationLevel::Feasible).feasible) << "gallery of n = " << n;
+  }
+  // N <= 3: the gallery of N comes from N's own run.
+  const auto dir3 = test::tempDir("enum_report_three");
+  ASSERT_EQ(runM2r("enumerate --modules 3 --report '" + dir3.string() + "'").exit_code, 0);
+  EXPECT_EQ(lines((dir3 / "gallery-n3.jsonl").string()).size(), libraryCounts(3, EnumerationLevel::Feasible).feasible);
+  fs::remove_all(dir);
+  fs::remove_all(dir3);
 }
 
 TEST(CliEnumerate, ThreadCountsGiveTheSameOutput) {
@@ -261,17 +438,21 @@ TEST(CliEnumerate, ReportOpensInHeadlessChromiumWithTableAndPictures) {
   ASSERT_FALSE(html.empty());
   // The counts table with a row per n, holding the library's numbers.
   EXPECT_NE(html.find("id=\"counts\""), std::string::npos);
-  for (const char* cell : {">3520<", ">228<", ">192<", ">27<"}) EXPECT_NE(html.find(cell), std::string::npos) << cell;
-  // Every non-isomorphic feasible configuration of n <= 3 has its picture (1 + 4 + 27), plus plots and the
-  // best/worst pictures.
-  auto count = [&](const std::string& what) {
-    size_t k = 0;
-    for (size_t at = html.find(what); at != std::string::npos; at = html.find(what, at + 1)) ++k;
-    return k;
-  };
+  for (int n = 1; n <= 4; ++n) {
+    const EnumerationCounts lib = libraryCounts(n, EnumerationLevel::Feasible);
+    for (std::uint64_t v : {lib.descriptions, lib.non_isomorphic, lib.feasible}) {
+      const std::string cell = ">" + std::to_string(v) + "<";
+      EXPECT_NE(html.find(cell), std::string::npos) << "n = " << n << ": " << cell;
+    }
+  }
+  // Every non-isomorphic feasible configuration of n <= 3 has its picture, plus plots and the best/worst
+  // pictures.
+  auto count = [&](const std::string& what) { return countOf(html, what); };
   EXPECT_NE(html.find("id=\"gallery-n3\""), std::string::npos);
+  size_t gallery = 0;
+  for (int n = 1; n <= 3; ++n) gallery += libraryCounts(n, EnumerationLevel::Feasible).feasible;
   const size_t svgs = count("<svg");
-  EXPECT_GE(svgs, 1u + 4u + 27u + 1u + 4u) << "inline pictures in the DOM";
+  EXPECT_GE(svgs, gallery + 1u + 4u) << "inline pictures in the DOM";
   EXPECT_GE(count("class=\"face\""), 100u) << "the assembly drawings have no box faces";
   fs::remove_all(dir);
 }
