@@ -63,5 +63,5 @@ include(cmake/M2rInstall.cmake)
 if(M2R_BUILD_TESTS AND NOT M2R_SANITIZE)
   add_test(NAME cmake_export_consumer
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/cmake_export/run.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
-  set_tests_properties(cmake_export_consumer PROPERTIES LABELS no_sanitizer TIMEOUT 300)
+  set_tests_properties(cmake_export_consumer PROPERTIES LABELS "cli;no_sanitizer" TIMEOUT 120)
 endif()

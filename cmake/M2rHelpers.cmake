@@ -1,10 +1,55 @@
-# m2r_add_test(NAME SOURCES... [LIBS ...]): one GoogleTest executable registered with CTest.
+# m2r_add_test(NAME SOURCES... [LIBS ...] [LABEL label] [TIMEOUT seconds]
+#              [GROUP gtest-filter label seconds]...)
+# One GoogleTest executable registered with CTest; every test case it holds gets the CTest label LABEL
+# and the timeout TIMEOUT. Defaults: the variables M2R_TEST_LABEL and M2R_TEST_TIMEOUT when the calling
+# folder sets them, else label unit and 120 s. Labels (docs/testing.md): unit (in-process library
+# tests), cli (runs build/bin/m2r as a subprocess), render (headless Chromium), mpi (mpirun), slow (large
+# inputs). Fit TIMEOUT to about 3-5x the measured time so that a hang costs little.
+# Each GROUP gives the test cases matching a --gtest_filter pattern (e.g. "*Mpi*") their own label and
+# timeout; they are left out of the executable's default group.
 # Tests run with the repository root as working directory so they can find examples/ and modules/.
 function(m2r_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "LABEL;TIMEOUT" "SOURCES;LIBS;GROUP" ${ARGN})
+  if(NOT ARG_LABEL)
+    set(ARG_LABEL unit)
+    if(M2R_TEST_LABEL)
+      set(ARG_LABEL ${M2R_TEST_LABEL})
+    endif()
+  endif()
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 120)
+    if(M2R_TEST_TIMEOUT)
+      set(ARG_TIMEOUT ${M2R_TEST_TIMEOUT})
+    endif()
+  endif()
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE M2R_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              M2R_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+  list(LENGTH ARG_GROUP group_items)
+  math(EXPR group_mod "${group_items} % 3")
+  if(NOT group_mod EQUAL 0)
+    message(FATAL_ERROR "m2r_add_test(${name}): GROUP takes three values (filter label seconds), got ${ARG_GROUP}")
+  endif()
+  set(excluded "")
+  set(i 0)
+  while(i LESS group_items)
+    math(EXPR j1 "${i} + 1")
+    math(EXPR j2 "${i} + 2")
+    list(GET ARG_GROUP ${i} filter)
+    list(GET ARG_GROUP ${j1} label)
+    list(GET ARG_GROUP ${j2} seconds)
+    gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60
+                         TEST_FILTER "${filter}" PROPERTIES LABELS ${label} TIMEOUT ${seconds})
+    string(APPEND excluded "${excluded_sep}${filter}")
+    set(excluded_sep ":")
+    math(EXPR i "${i} + 3")
+  endwhile()
+  if(excluded)
+    gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60
+                         TEST_FILTER "-${excluded}" PROPERTIES LABELS ${ARG_LABEL} TIMEOUT ${ARG_TIMEOUT})
+  else()
+    gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60
+                         PROPERTIES LABELS ${ARG_LABEL} TIMEOUT ${ARG_TIMEOUT})
+  endif()
 endfunction()

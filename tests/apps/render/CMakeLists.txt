@@ -1,10 +1,15 @@
 # m2r::report tests: unit tests of the SVG and HTML writers (sources one folder up, tests/apps/report_*.cpp),
 # the `m2r draw` CLI, and a render test that opens the pictures and a report in headless Chromium.
 set(M2R_REPORT_TESTS ${CMAKE_CURRENT_SOURCE_DIR}/..)
+# Labels: the writers' tests unit, `m2r draw` cli, Chromium render; every case takes < 0.2 s in Release,
+# the Chromium test 7 s (docs/testing.md).
+set(M2R_TEST_LABEL unit)
+set(M2R_TEST_TIMEOUT 30)
 m2r_add_test(report_svg_assembly_test SOURCES ${M2R_REPORT_TESTS}/report_svg_assembly_test.cpp LIBS m2r::report)
 m2r_add_test(report_svg_plot_test SOURCES ${M2R_REPORT_TESTS}/report_svg_plot_test.cpp LIBS m2r::report)
 m2r_add_test(report_html_test SOURCES ${M2R_REPORT_TESTS}/report_html_test.cpp LIBS m2r::report)
-m2r_add_test(report_draw_cli_test SOURCES ${M2R_REPORT_TESTS}/report_draw_cli_test.cpp LIBS m2r::topology)
+m2r_add_test(report_draw_cli_test SOURCES ${M2R_REPORT_TESTS}/report_draw_cli_test.cpp LIBS m2r::topology
+             LABEL cli TIMEOUT 60)
 add_dependencies(report_draw_cli_test m2r)
 
 # Helpers of the render test (kept out of bin/, which holds what users run).
@@ -19,4 +24,4 @@ add_test(NAME report_render_chromium
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/render_test.sh $<TARGET_FILE:m2r> $<TARGET_FILE:m2r_render_samples>
                  $<TARGET_FILE:m2r_png_stats> ${CMAKE_CURRENT_BINARY_DIR}/out
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-set_tests_properties(report_render_chromium PROPERTIES TIMEOUT 240 LABELS render)
+set_tests_properties(report_render_chromium PROPERTIES TIMEOUT 60 LABELS render)
