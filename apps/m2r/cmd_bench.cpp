@@ -4,6 +4,7 @@
 #include <chrono>
 #include <iomanip>
 #include <iostream>
+#include <optional>
 #include <random>
 
 #include "cli_common.hpp"
@@ -23,12 +24,19 @@ namespace {
 /// Mean ns per call of f(state k) over `iterations` calls cycling through the states.
 template <class F>
 double nsPerCall(int iterations, int states, F&& f) {
+  // Both loops also stop at a time budget (after at least one call), so that a large assembly costs about
+  // a second per algorithm whatever `iterations` says: the mean is over the calls actually made.
+  using Clock = std::chrono::steady_clock;
+  constexpr std::chrono::milliseconds kWarmUpBudget{100}, kBudget{1000};
   volatile double sink = 0;
-  for (int k = 0; k < std::min(iterations, 16); ++k) sink = sink + f(k % states);  // warm-up
-  const auto t0 = std::chrono::steady_clock::now();
-  for (int k = 0; k < iterations; ++k) sink = sink + f(k % states);
-  const auto t1 = std::chrono::steady_clock::now();
-  return std::chrono::duration<double, std::nano>(t1 - t0).count() / iterations;
+  const auto w0 = Clock::now();
+  for (int k = 0; k < std::min(iterations, 16) && (k == 0 || Clock::now() - w0 < kWarmUpBudget); ++k)
+    sink = sink + f(k % states);  // warm-up
+  const auto t0 = Clock::now();
+  int calls = 0;
+  while (calls < iterations && (calls == 0 || Clock::now() - t0 < kBudget)) sink = sink + f(calls++ % states);
+  const auto t1 = Clock::now();
+  return std::chrono::duration<double, std::nano>(t1 - t0).count() / calls;
 }
 
 }  // namespace
@@ -44,13 +52,18 @@ void addBenchCommand(CLI::App& app, int& exit_code) {
                   "Calls per algorithm (default 20000; the O(n^3) global form runs max(10, N/100) calls)");
   sub->add_option("--seed", *seed, "Seed of the random states (default 1)");
   sub->add_flag("--json", *json,
-                "Print JSON: {rnea_ns, crba_ns, coriolis_ns, aba_ns, gravity_ns, global_form_ns}");
+                "Print JSON: {rnea_ns, crba_ns, coriolis_ns, aba_ns, gravity_ns, global_form_ns} (global_form_ns "
+                "only up to 200 joints)");
   sub->callback([args, iterations, seed, json, &exit_code] {
     if (*iterations < 1) throw InputError("--iterations: expected a positive count, got " + std::to_string(*iterations));
     const Assembly a = loadAssemblyArg(*args);
     const dynamics::Model model = buildDynamicsModel(a);
     dynamics::Data data(model);
-    dynamics::GlobalForm gf(model);
+    // The paper's dense global form (6n x 6n matrices, O(n^3) per call: about 1 s at 200 joints, hours of
+    // calls at 1 000) is timed only up to 200 joints; the recursive algorithms above it run at any size.
+    constexpr int kGlobalFormMaxJoints = 200;
+    std::optional<dynamics::GlobalForm> gf;
+    if (model.nq <= kGlobalFormMaxJoints) gf.emplace(model);
     constexpr int kStates = 64;
     std::mt19937_64 rng(*seed);
     std::uniform_real_distribution<double> u(-1, 1);
@@ -75,9 +88,9 @@ void addBenchCommand(CLI::App& app, int& exit_code) {
         nsPerCall(N, kStates, [&](int k) { return dynamics::coriolisMatrix(model, data, q[k], qd[k])(0, 0); });
     j["aba_ns"] = nsPerCall(N, kStates, [&](int k) { return dynamics::aba(model, data, q[k], qd[k], tau[k])[0]; });
     j["gravity_ns"] = nsPerCall(N, kStates, [&](int k) { return dynamics::gravity(model, data, q[k])[0]; });
-    j["global_form_ns"] = nsPerCall(std::max(10, N / 100), kStates, [&](int k) {
-      dynamics::globalForm(model, gf, q[k], qd[k]);
-      return gf.M(0, 0);
+    if (gf) j["global_form_ns"] = nsPerCall(std::max(10, N / 100), kStates, [&](int k) {
+      dynamics::globalForm(model, *gf, q[k], qd[k]);
+      return gf->M(0, 0);
     });
     if (*json) {
       printJson(j);
@@ -86,6 +99,7 @@ void addBenchCommand(CLI::App& app, int& exit_code) {
       for (const auto& [key, value] : j.items())
         std::cout << std::left << std::setw(16) << key << std::right << std::setw(14) << std::fixed
                   << std::setprecision(1) << value.get<double>() << "\n";
+      if (!gf) std::cout << "global_form_ns  not timed (" << model.nq << " joints > " << kGlobalFormMaxJoints << ")\n";
     }
     exit_code = 0;
   });

@@ -1,6 +1,13 @@
 # CLI tests: run build/bin/m2r as a subprocess. Each depends on the m2r target being built.
+# Label cli, 60 s: every case takes < 0.2 s in Release (docs/testing.md).
+set(M2R_TEST_LABEL cli)
+set(M2R_TEST_TIMEOUT 60)
 m2r_add_test(cli_topology_test SOURCES cli_topology_test.cpp LIBS m2r::topology nlohmann_json::nlohmann_json)
 add_dependencies(cli_topology_test m2r)
 m2r_add_test(cli_dynamics_test SOURCES cli_dynamics_test.cpp LIBS m2r::dynamics nlohmann_json::nlohmann_json)
 add_dependencies(cli_dynamics_test m2r)
+# 100 000-module files (docs/performance.md, "Large inputs"): 15 s in Release.
+m2r_add_test(cli_large_input_test SOURCES cli_large_input_test.cpp LIBS nlohmann_json::nlohmann_json
+             LABEL slow TIMEOUT 120)
+add_dependencies(cli_large_input_test m2r)
 add_subdirectory(render)  # m2r::report unit, CLI and render tests (tests/apps/render/CMakeLists.txt)
