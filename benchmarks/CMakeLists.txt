@@ -9,6 +9,6 @@ target_link_libraries(m2r_bench_dynamics PRIVATE m2r::dynamics m2r_peer_kdl m2r_
 target_include_directories(m2r_bench_dynamics PRIVATE ${PROJECT_SOURCE_DIR}/tests/dynamics)
 target_compile_definitions(m2r_bench_dynamics PRIVATE M2R_SOURCE_DIR_BENCH="${PROJECT_SOURCE_DIR}")
 
-# Enumeration throughput (issue 4): levels, n = 6..8, one and two threads.
+# Enumeration throughput (docs/performance.md, "Enumeration"): levels, n = 6..8, one and two threads.
 add_executable(m2r_bench_enumeration enumeration_bench.cpp)
 target_link_libraries(m2r_bench_enumeration PRIVATE m2r::topology m2r::dynamics benchmark::benchmark)

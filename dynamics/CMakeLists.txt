@@ -1,4 +1,4 @@
-# m2r::dynamics — the automatic model of any tree assembly (SUMMARY §5–§9). Links topology only.
+# m2r::dynamics — the automatic model of any tree assembly (the paper's Section 3, Eq. 4–25, and its example, Section 4). Links topology only.
 add_library(m2r_dynamics
   src/model.cpp
   src/data.cpp

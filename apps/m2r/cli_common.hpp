@@ -42,12 +42,12 @@ void addValidateCommand(CLI::App& app, int& exit_code);
 void addKinematicsCommand(CLI::App& app, int& exit_code);
 void addExportCommand(CLI::App& app, int& exit_code);
 void addDrawCommand(CLI::App& app, int& exit_code);
-// dynamics (issue 3)
+// dynamics (docs/dynamics.md)
 void addModelCommand(CLI::App& app, int& exit_code);
 void addCheckCommand(CLI::App& app, int& exit_code);
 void addBenchCommand(CLI::App& app, int& exit_code);
 void addPaperCommand(CLI::App& app, int& exit_code);
-// topology enumeration (issue 4)
+// topology enumeration (docs/enumeration.md)
 void addEnumerateCommand(CLI::App& app, int& exit_code);
 
 }  // namespace m2r::cli

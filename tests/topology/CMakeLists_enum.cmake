@@ -1,4 +1,4 @@
-# Enumeration, symmetry and canonical-form tests (issue 4). Included from tests/CMakeLists.txt.
+# Enumeration, symmetry and canonical-form tests (docs/enumeration.md). Included from tests/CMakeLists.txt.
 set(M2R_ENUM_TEST_DIR ${CMAKE_CURRENT_LIST_DIR})
 # Label unit, 60 s: the longest case takes 1.6 s in Release (docs/testing.md).
 set(M2R_TEST_TIMEOUT 60)
@@ -10,4 +10,3 @@ m2r_add_test(enumerate_cli_test SOURCES ${M2R_ENUM_TEST_DIR}/../apps/enumerate_c
              LIBS m2r::topology nlohmann_json::nlohmann_json LABEL cli TIMEOUT 60
              GROUP "*Mpi*" mpi 60 GROUP "*Chromium*" render 60)
 add_dependencies(enumerate_cli_test m2r)
-unset(M2R_TEST_TIMEOUT)  # included into tests/: keep the default for the folders added after it

@@ -1,4 +1,4 @@
-// Assembly files: the schema, every class of bad file (issue 2 item 5), loops that close and loops that
+// Assembly files: the schema, every class of bad file (docs/assembly-format.md), loops that close and loops that
 // do not.
 #include "m2r/topology/assembly.hpp"
 
@@ -208,7 +208,7 @@ TEST(Assembly, RingFileIsAValidLoop) {
   }
 }
 
-// ---- Bad files (issue 2 item 5) ------------------------------------------------------------------------
+// ---- Bad files (docs/assembly-format.md) ------------------------------------------------------------------------
 
 struct BadFile {
   const char* file;

@@ -47,7 +47,7 @@ Eigen::Matrix3d Rx(double t) {
   return R;
 }
 
-// Face centres and outward normals as SUMMARY §3 reads them (module frame, alpha = 0): C0 +y on U_a;
+// Face centres and outward normals as docs/module-model.md reads Table 1 (module frame, alpha = 0): C0 +y on U_a;
 // C1 -x, C2 -y, C3 +x on U_b. Typed here, not taken from the module file.
 const Eigen::Vector3d kFaceNormal[4] = {{0, 1, 0}, {-1, 0, 0}, {0, -1, 0}, {1, 0, 0}};
 const int kFaceFrame[4] = {0, 1, 1, 1};

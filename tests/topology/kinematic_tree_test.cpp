@@ -1,4 +1,4 @@
-// Link bodies and the kinematic tree over them (SUMMARY §4-§5): structure, rigidity, mass properties with
+// Link bodies and the kinematic tree over them (the paper's Sections 2 and 3.1, Eq. 3–8): structure, rigidity, mass properties with
 // the parallel-axis term (the paper's Eq. 6 erratum), against brute force and a hand computation.
 #include "m2r/topology/kinematic_tree.hpp"
 

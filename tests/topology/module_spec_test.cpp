@@ -24,7 +24,7 @@ std::string readFile(const std::string& path) {
 }
 
 // The default module is the paper's: 1 kg, l = 0.1 m, joint -90..+90 deg, 1.5 N m, and the face reading
-// of SUMMARY §3 (C0 active on U_a at +y; C1 -x, C2 -y, C3 +x passive on U_b; 4 orientations each).
+// of docs/module-model.md (C0 active on U_a at +y; C1 -x, C2 -y, C3 +x passive on U_b; 4 orientations each).
 TEST(ModuleSpec, DefaultIsThePapersModule) {
   const ModuleSpec& s = defaultModuleSpec();
   EXPECT_DOUBLE_EQ(s.edge, 0.1);

@@ -24,7 +24,7 @@ inline Eigen::Matrix4d homogeneous(const Eigen::Matrix3d& R) {
   return T;
 }
 
-/// Table 1 of the paper (SUMMARY §3), typed from the printed matrices, for k = 1..3 and N = 0..3:
+/// Table 1 of the paper (Section 2, Eq. 2), typed from the printed matrices, for k = 1..3 and N = 0..3:
 /// T = Transy(l) * I_k * O_k^N, as 4x4 homogeneous matrices.
 inline Eigen::Matrix4d table1(int k, int N, double l) {
   Eigen::Matrix3d I, O;

@@ -1,5 +1,5 @@
 #pragma once
-// The automatic model's front half: link bodies and the kinematic tree over them (SUMMARY §4–§5).
+// The automatic model's front half: link bodies and the kinematic tree over them (the paper's Sections 2 and 3.1, Eq. 3–8).
 //
 // A link body is a rigid cluster of module frames between joints. The body that holds the base's frame 0
 // is the root, fixed to the world. Every other body hangs from its parent body by exactly one module's
