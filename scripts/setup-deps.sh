@@ -14,6 +14,8 @@ PACKAGES=(
   libdart-dev libdart-utils-urdf-dev
   # renders reports in tests (Chromium screenshots, checked with libpng: tests/apps/render)
   chromium libpng-dev
+  # fuzzing (scripts/fuzz.sh): clang and its libFuzzer runtime (libclang_rt.fuzzer in libclang-rt-14-dev)
+  clang libclang-rt-14-dev
 )
 
 missing=()
