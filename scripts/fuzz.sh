@@ -35,10 +35,11 @@ for t in "${targets[@]}"; do
   mkdir -p "$corpus" "$crashes"
   echo "== fuzz $t for ${seconds} s (seeds: $seeds; corpus: $corpus)"
   # New inputs go to the first folder (build-fuzz/corpus/T); the seed folders are only read.
-  # -timeout: one input taking longer than 10 s counts as a hang; -rss_limit_mb: 2 GiB as a leak/blow-up bound.
+  # -timeout: one input taking longer than 10 s counts as a hang; -malloc_limit_mb: one allocation of more than
+  # 2 GiB is a blow-up; -rss_limit_mb: 4 GiB in all (the process grows to about 1 GiB in 3 minutes).
   # shellcheck disable=SC2086
   if ! ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-      "$out/bin/m2r_fuzz_$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=16384 \
+      "$out/bin/m2r_fuzz_$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=4096 -malloc_limit_mb=2048 -max_len=16384 \
       "${dict[@]}" -artifact_prefix="$crashes/$t-" -print_final_stats=1 "$corpus" $seeds \
       >"$out/fuzz-$t.log" 2>&1; then
     echo "fuzz.sh: $t FAILED; input: $(ls -t "$crashes/$t-"* 2>/dev/null | head -1); log: $out/fuzz-$t.log" >&2
