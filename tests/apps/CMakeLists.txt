@@ -6,7 +6,8 @@ m2r_add_test(cli_topology_test SOURCES cli_topology_test.cpp LIBS m2r::topology 
 add_dependencies(cli_topology_test m2r)
 m2r_add_test(cli_dynamics_test SOURCES cli_dynamics_test.cpp LIBS m2r::dynamics nlohmann_json::nlohmann_json)
 add_dependencies(cli_dynamics_test m2r)
-# 100 000-module files (docs/performance.md, "Large inputs"): 15 s in Release.
+# 100 000-module files (docs/performance.md, "Large inputs"): up to 6 s per case in Release (50 s while the
+# loader looked ids up by a linear scan).
 m2r_add_test(cli_large_input_test SOURCES cli_large_input_test.cpp LIBS nlohmann_json::nlohmann_json
              LABEL slow TIMEOUT 120)
 add_dependencies(cli_large_input_test m2r)
