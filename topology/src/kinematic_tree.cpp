@@ -1,5 +1,8 @@
 #include "m2r/topology/kinematic_tree.hpp"
 
+#include <utility>
+#include <vector>
+
 #include "m2r/topology/docking.hpp"
 
 namespace m2r {
@@ -46,7 +49,7 @@ KinematicTree buildKinematicTree(std::shared_ptr<const Assembly> assembly_ptr) {
   const Vector6d twist = spec.joint.twist();
   std::vector<bool> joint_used(n, false);
 
-  // Creates the body whose reference frame is `ref` (its subtree is grown by the loop below).
+  // Creates the body whose reference frame is `ref` (not its subtree) and returns its index.
   auto makeBody = [&](FrameRef ref, int parent, int module, int sign, const Eigen::Isometry3d& T_parent_joint) {
         const int id = static_cast<int>(tree.bodies.size());
         tree.bodies.emplace_back();
@@ -91,10 +94,11 @@ KinematicTree buildKinematicTree(std::shared_ptr<const Assembly> assembly_ptr) {
         if (module >= 0) tree.body_of_module[module] = id;
         return id;
       };
-  // Children of a body: through every not yet used joint of a module with a frame in it, in frame order,
-  // each child's subtree before the next child (depth-first order). An explicit stack of (body, next frame
-  // to look at) instead of recursion, so that a chain of 100 000 modules cannot overflow the call stack.
-  std::vector<std::pair<int, size_t>> stack{{makeBody(FrameRef{a.base, 0}, -1, -1, +1, Eigen::Isometry3d::Identity()), 0}};
+  // The bodies depth first (pre-order) from the base: children through every not yet used joint of a module
+  // with a frame in the body, in frame order. An explicit stack, so that a chain of 10^5 modules cannot
+  // overflow the call stack.
+  std::vector<std::pair<int, size_t>> stack;  // (body, next frame of it to look at)
+  stack.emplace_back(makeBody(FrameRef{a.base, 0}, -1, -1, +1, Eigen::Isometry3d::Identity()), 0);
   while (!stack.empty()) {
     const int id = stack.back().first;
     const size_t i = stack.back().second++;
@@ -107,9 +111,8 @@ KinematicTree buildKinematicTree(std::shared_ptr<const Assembly> assembly_ptr) {
     joint_used[f.module] = true;
     const FrameRef other{f.module, 1 - f.frame};
     const Eigen::Isometry3d T_pj = tree.bodies[id].T_body_frame[i];
-    const int child = makeBody(other, id, f.module, f.frame == 0 ? +1 : -1, T_pj);
-    tree.bodies[id].children.push_back(child);
-    stack.emplace_back(child, 0);
+    tree.bodies[id].children.push_back(static_cast<int>(tree.bodies.size()));
+    stack.emplace_back(makeBody(other, id, f.module, f.frame == 0 ? +1 : -1, T_pj), 0);
   }
 
   for (int k : a.loop_connections) {
