@@ -228,17 +228,19 @@ void BM_DartMassMatrix(benchmark::State& state, const std::string& name) {
 }
 
 // ---- the paper's whole trajectory: 1001 instants of RNEA on the two-branch robot ----
+// scaledPeaks() on the sampled trajectory: one step of checkSinusoid's scale bisection, the call it repeats.
 void BM_PaperTrajectory(benchmark::State& state) {
   Robot& r = robot("two-branch");
   SinusoidTrajectory traj;
   traj.A = (Eigen::VectorXd(6) << 0.1, 0.1, 0.1, 0, -0.1, -0.1).finished();
-  traj.B = (Eigen::VectorXd(6) << 0.5, 0.25, 0.125, 0, 0.25, 0.125).finished();
+  traj.B = (Eigen::VectorXd(6) << 0.25, 0.25, 0.25, 0, 0.25, 0.25).finished();
+  const JointTrajectory samples = sample(traj);
   Eigen::VectorXd peak(6);
   for (auto _ : state) {
-    sinusoidPeaks(r.model, r.data, traj, 1.0, kStandardGravity, peak);
+    scaledPeaks(r.model, r.data, samples, 1.0, kStandardGravity, peak);
     benchmark::DoNotOptimize(peak.data());
   }
-  state.counters["instants"] = traj.samples();
+  state.counters["instants"] = samples.samples();
 }
 BENCHMARK(BM_PaperTrajectory)->Unit(benchmark::kMicrosecond);
 

@@ -13,6 +13,7 @@ const Eigen::VectorXd& aba(const Model& model, Data& data, const Eigen::Ref<cons
 const Eigen::VectorXd& aba(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
                            const Eigen::Ref<const Eigen::VectorXd>& qd, const Eigen::Ref<const Eigen::VectorXd>& tau,
                            const std::vector<Vector6d>& f_ext, const Eigen::Vector3d& g_world) {
+  checkData(model, data, "aba");
   detail::checkSize(model, q.size(), "aba", "q");
   detail::checkSize(model, qd.size(), "aba", "qd");
   detail::checkSize(model, tau.size(), "aba", "tau");

@@ -21,6 +21,7 @@ Matrix6d crossBarStar(const Vector6d& h) {
 
 const Eigen::MatrixXd& coriolisMatrix(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
                                       const Eigen::Ref<const Eigen::VectorXd>& qd) {
+  checkData(model, data, "coriolisMatrix");
   detail::checkSize(model, q.size(), "coriolisMatrix", "q");
   detail::checkSize(model, qd.size(), "coriolisMatrix", "qd");
   data.C.setZero();

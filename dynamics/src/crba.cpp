@@ -5,6 +5,7 @@
 namespace m2r::dynamics {
 
 const Eigen::MatrixXd& crba(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) {
+  checkData(model, data, "crba");
   detail::checkSize(model, q.size(), "crba", "q");
   data.M.setZero();  // joints on different branches do not couple; those entries are never written below
   for (int b = 1; b < model.nbodies; ++b) {

@@ -1,9 +1,14 @@
 #include "m2r/dynamics/data.hpp"
 
+#include <stdexcept>
+#include <string>
+
 namespace m2r::dynamics {
 
 Data::Data(const Model& model)
-    : tau(Eigen::VectorXd::Zero(model.nq)),
+    : model_nq(model.nq),
+      model_nbodies(model.nbodies),
+      tau(Eigen::VectorXd::Zero(model.nq)),
       M(Eigen::MatrixXd::Zero(model.nq, model.nq)),
       C(Eigen::MatrixXd::Zero(model.nq, model.nq)),
       ddq(Eigen::VectorXd::Zero(model.nq)),
@@ -37,5 +42,13 @@ Data::Data(const Model& model)
       q_sample(Eigen::VectorXd::Zero(model.nq)),
       qd_sample(Eigen::VectorXd::Zero(model.nq)),
       qdd_sample(Eigen::VectorXd::Zero(model.nq)) {}
+
+void checkData(const Model& model, const Data& data, const char* function) {
+  if (data.model_nq == model.nq && data.model_nbodies == model.nbodies) return;
+  throw std::invalid_argument(std::string(function) + ": the Data was made for a model with " +
+                              std::to_string(data.model_nq) + " joints and " + std::to_string(data.model_nbodies) +
+                              " bodies, expected one made for this model (" + std::to_string(model.nq) +
+                              " joints, " + std::to_string(model.nbodies) + " bodies): make a Data(model) per model");
+}
 
 }  // namespace m2r::dynamics

@@ -6,6 +6,7 @@ namespace m2r::dynamics {
 
 double kineticEnergy(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
                      const Eigen::Ref<const Eigen::VectorXd>& qd) {
+  checkData(model, data, "kineticEnergy");
   detail::checkSize(model, q.size(), "kineticEnergy", "q");
   detail::checkSize(model, qd.size(), "kineticEnergy", "qd");
   data.V[0].setZero();
@@ -22,6 +23,7 @@ double kineticEnergy(const Model& model, Data& data, const Eigen::Ref<const Eige
 
 double potentialEnergy(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
                        const Eigen::Vector3d& g_world) {
+  checkData(model, data, "potentialEnergy");
   detail::checkSize(model, q.size(), "potentialEnergy", "q");
   data.T_root_body[0].setIdentity();
   Eigen::Vector3d h_root = model.mass[0] * model.com[0];  // Σ m c in the root frame

@@ -80,9 +80,13 @@ double jointLimitScale(const Model& model, const Eigen::VectorXd& x_peak_pos, co
 
 }  // namespace
 
-/// Peak |τ| over the samples of `traj` with q, q̇, q̈ all multiplied by `scale` (the motion s·q(t)).
 void scaledPeaks(const Model& model, Data& data, const JointTrajectory& traj, double scale,
                  const Eigen::Vector3d& g_world, Eigen::Ref<Eigen::VectorXd> peak) {
+  checkData(model, data, "scaledPeaks");
+  if (traj.joints() != model.nq || peak.size() != model.nq)
+    throw std::invalid_argument("scaledPeaks: trajectory has " + std::to_string(traj.joints()) + " joints and peak " +
+                                std::to_string(peak.size()) + " entries, expected " + std::to_string(model.nq) +
+                                " (one per module)");
   peak.setZero();
   for (int k = 0; k < traj.samples(); ++k) {
     data.q_sample = scale * traj.q.row(k).transpose();
@@ -94,6 +98,7 @@ void scaledPeaks(const Model& model, Data& data, const JointTrajectory& traj, do
 
 Eigen::MatrixXd torqueSeries(const Model& model, Data& data, const JointTrajectory& traj,
                              const Eigen::Vector3d& g_world) {
+  checkData(model, data, "torqueSeries");
   if (traj.joints() != model.nq)
     throw std::invalid_argument("torqueSeries: trajectory has " + std::to_string(traj.joints()) + " joints, expected " +
                                 std::to_string(model.nq) + " (one per module)");
@@ -109,6 +114,7 @@ Eigen::MatrixXd torqueSeries(const Model& model, Data& data, const JointTrajecto
 
 FeasibilityResult checkTrajectory(const Model& model, Data& data, const JointTrajectory& traj,
                                   const FeasibilityRequest& request) {
+  checkData(model, data, "checkTrajectory");
   if (traj.joints() != model.nq)
     throw std::invalid_argument("checkTrajectory: trajectory has " + std::to_string(traj.joints()) +
                                 " joints, expected " + std::to_string(model.nq) + " (one per module)");
@@ -134,22 +140,9 @@ FeasibilityResult checkTrajectory(const Model& model, Data& data, const JointTra
   return r;
 }
 
-void sinusoidPeaks(const Model& model, Data& data, const SinusoidTrajectory& traj, double scale,
-                   const Eigen::Vector3d& g_world, Eigen::Ref<Eigen::VectorXd> peak) {
-  Eigen::VectorXd& q = data.q_sample;
-  Eigen::VectorXd& qd = data.qd_sample;
-  Eigen::VectorXd& qdd = data.qdd_sample;
-  peak.setZero();
-  const int K = traj.samples();
-  for (int k = 0; k < K; ++k) {
-    traj.evaluate(traj.time(k), scale, q, qd, qdd);
-    const Eigen::VectorXd& tau = rnea(model, data, q, qd, qdd, g_world);
-    peak = peak.cwiseMax(tau.cwiseAbs());
-  }
-}
-
 FeasibilityResult checkSinusoid(const Model& model, Data& data, const SinusoidTrajectory& traj,
                                 const FeasibilityRequest& request) {
+  checkData(model, data, "checkSinusoid");
   if (traj.A.size() != model.nq || traj.B.size() != model.nq)
     throw std::invalid_argument("checkSinusoid: A and B need " + std::to_string(model.nq) +
                                 " entries (one per module), got " + std::to_string(traj.A.size()) + " and " +
@@ -164,6 +157,7 @@ FeasibilityResult checkSinusoid(const Model& model, Data& data, const SinusoidTr
 
 FeasibilityResult checkStaticHolding(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
                                      const FeasibilityRequest& request) {
+  checkData(model, data, "checkStaticHolding");
   if (q.size() != model.nq)
     throw std::invalid_argument("checkStaticHolding: q has " + std::to_string(q.size()) + " entries, expected " +
                                 std::to_string(model.nq));

@@ -1,5 +1,8 @@
 #include "m2r/dynamics/global_form.hpp"
 
+#include <stdexcept>
+#include <string>
+
 #include "spatial.hpp"
 
 namespace m2r::dynamics {
@@ -13,6 +16,10 @@ Eigen::Block<Eigen::MatrixXd, 6, 6> block(Eigen::MatrixXd& X, int i, int j) { re
 void buildMatrices(const Model& model, GlobalForm& gf, const Eigen::Ref<const Eigen::VectorXd>& q,
                    const Eigen::Ref<const Eigen::VectorXd>& qd, const Eigen::Vector3d& g_world,
                    const std::vector<Vector6d>* f_ext) {
+  if (gf.q_tree.size() != model.nq || gf.Mb.rows() != 6 * model.nq)
+    throw std::invalid_argument("globalForm: the GlobalForm was made for a model with " +
+                                std::to_string(gf.q_tree.size()) + " joints, expected one made for this model (" +
+                                std::to_string(model.nq) + " joints): make a GlobalForm(model) per model");
   detail::checkSize(model, q.size(), "globalForm", "q");
   detail::checkSize(model, qd.size(), "globalForm", "qd");
   if (f_ext) detail::checkWrenches(model, *f_ext, "globalForm");

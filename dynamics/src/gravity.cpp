@@ -41,6 +41,7 @@ void biasRnea(const Model& model, Data& data, const Eigen::Ref<const Eigen::Vect
 
 const Eigen::VectorXd& gravity(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
                                const Eigen::Vector3d& g_world) {
+  checkData(model, data, "gravity");
   detail::checkSize(model, q.size(), "gravity", "q");
   biasRnea(model, data, q, nullptr, g_world, data.g);
   return data.g;
@@ -48,6 +49,7 @@ const Eigen::VectorXd& gravity(const Model& model, Data& data, const Eigen::Ref<
 
 const Eigen::VectorXd& nonlinearEffects(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
                                         const Eigen::Ref<const Eigen::VectorXd>& qd, const Eigen::Vector3d& g_world) {
+  checkData(model, data, "nonlinearEffects");
   detail::checkSize(model, q.size(), "nonlinearEffects", "q");
   detail::checkSize(model, qd.size(), "nonlinearEffects", "qd");
   biasRnea(model, data, q, &qd, g_world, data.nle);

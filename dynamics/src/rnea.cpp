@@ -65,6 +65,7 @@ const Eigen::VectorXd& rnea(const Model& model, Data& data, const Eigen::Ref<con
 const Eigen::VectorXd& rnea(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
                             const Eigen::Ref<const Eigen::VectorXd>& qd, const Eigen::Ref<const Eigen::VectorXd>& qdd,
                             const std::vector<Vector6d>& f_ext, const Eigen::Vector3d& g_world) {
+  checkData(model, data, "rnea");
   detail::checkSize(model, q.size(), "rnea", "q");
   detail::checkSize(model, qd.size(), "rnea", "qd");
   detail::checkSize(model, qdd.size(), "rnea", "qdd");

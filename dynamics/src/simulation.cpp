@@ -16,6 +16,10 @@ Rk4Integrator::Rk4Integrator(const Model& model) {
 
 void Rk4Integrator::step(const Model& model, Data& data, double t, double dt, Eigen::VectorXd& q, Eigen::VectorXd& qd,
                          const TorqueLaw& law, const Eigen::Vector3d& g) {
+  checkData(model, data, "Rk4Integrator::step");
+  if (tau_.size() != model.nq)
+    throw std::invalid_argument("Rk4Integrator::step: the integrator was made for a model with " +
+                                std::to_string(tau_.size()) + " joints, this model has " + std::to_string(model.nq) + " joints");
   auto deriv = [&](double ts, const Eigen::VectorXd& qq, const Eigen::VectorXd& vv, Eigen::VectorXd& dq,
                    Eigen::VectorXd& dv) {
     if (law)
@@ -41,6 +45,7 @@ void Rk4Integrator::step(const Model& model, Data& data, double t, double dt, Ei
 
 SimulationResult simulate(const Model& model, Data& data, const Eigen::VectorXd& q0, const Eigen::VectorXd& qd0,
                           const SimulationRequest& request, const TorqueLaw& law) {
+  checkData(model, data, "simulate");
   if (q0.size() != model.nq || qd0.size() != model.nq)
     throw std::invalid_argument("simulate: q0 and qd0 need " + std::to_string(model.nq) +
                                 " entries (one per module), got " + std::to_string(q0.size()) + " and " +

@@ -9,6 +9,7 @@ namespace m2r::dynamics {
 const Eigen::VectorXd& staticHoldingTorques(const Model& model, Data& data,
                                             const Eigen::Ref<const Eigen::VectorXd>& q,
                                             const Eigen::Vector3d& g_world) {
+  checkData(model, data, "staticHoldingTorques");
   detail::checkSize(model, q.size(), "staticHoldingTorques", "q");
   data.g_body[0].noalias() = model.T_world_root.linear().transpose() * g_world;
   for (int b = 1; b < model.nbodies; ++b) {

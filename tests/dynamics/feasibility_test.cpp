@@ -2,6 +2,8 @@
 // max_scale is the edge (feasible at it, infeasible just above); static holding equals gravity.
 #include "m2r/dynamics/feasibility.hpp"
 
+#include <random>
+
 #include "m2r/dynamics/gravity.hpp"
 #include "m2r/dynamics/rnea.hpp"
 #include "test_util.hpp"
@@ -125,6 +127,37 @@ TEST(Feasibility, SampledScaleSearchScalesTheWholeMotion) {
   // and the sampled path's own joint-limit scale comes from its extreme samples
   const FeasibilityResult own = checkTrajectory(model, data, sample(traj));
   EXPECT_NEAR(own.scale_limit, (M_PI / 2) / sample(traj).q.cwiseAbs().maxCoeff(), 1e-12);
+}
+
+TEST(Feasibility, ScaledPeaksIsTheBisectionsInnerLoop) {
+  // scaledPeaks(samples, s) is the peak of the torque series of the motion s·q(t) (brute force, RNEA on
+  // sample(traj, s)), and the bisection's max_scale is the edge of withinRating(scaledPeaks(·, s)).
+  for (std::uint64_t seed : {14100u, 14101u, 14102u}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const Assembly a = randomAssembly(6, seed);
+    const Model model = buildModel(buildKinematicTree(a));
+    Data data(model);
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> uA(-0.6, 0.6);
+    const double Bs[] = {1.0, 0.5, 0.25};
+    SinusoidTrajectory traj = randomSinusoid(6, 4.0, 0.02, [&] { return uA(rng); }, [&] { return Bs[rng() % 3]; });
+    const JointTrajectory samples = sample(traj);
+    Eigen::VectorXd peak(6);
+    for (double s : {0.0, 0.3, 1.0, 1.7}) {
+      scaledPeaks(model, data, samples, s, kStandardGravity, peak);
+      const Eigen::MatrixXd tau = torqueSeries(model, data, sample(traj, s));
+      const Eigen::VectorXd brute = tau.cwiseAbs().colwise().maxCoeff().transpose();
+      EXPECT_LT((peak - brute).cwiseAbs().maxCoeff(), 1e-12 * (1 + brute.maxCoeff())) << "scale " << s;
+    }
+    const FeasibilityResult r = checkSinusoid(model, data, traj);
+    if (r.max_scale > 0 && r.max_scale < r.scale_limit) {
+      scaledPeaks(model, data, samples, r.max_scale, kStandardGravity, peak);
+      EXPECT_LE((peak - model.effort).maxCoeff(), 0.0) << "feasible at max_scale";
+      // the bracket is narrower than scale_tolerance · s_max (FeasibilityRequest)
+      scaledPeaks(model, data, samples, r.max_scale + 2e-6 * r.scale_limit, kStandardGravity, peak);
+      EXPECT_GT((peak - model.effort).maxCoeff(), 0.0) << "infeasible just above max_scale";
+    }
+  }
 }
 
 TEST(Feasibility, SpeedPeaksAreTheSinusoidsAnalyticPeaksAgainstTheLimit) {

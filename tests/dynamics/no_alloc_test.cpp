@@ -112,8 +112,10 @@ TEST(NoAllocation, HotCallsAllocateNothing) {
     SinusoidTrajectory traj;
     traj.A = Eigen::VectorXd::Constant(n, 0.1);
     traj.B = Eigen::VectorXd::Constant(n, 0.5);
+    const JointTrajectory samples = sample(traj);
     Eigen::VectorXd peak(n);
-    EXPECT_EQ(allocationsOf([&] { sinusoidPeaks(model, data, traj, 1.0, g, peak); }), 0) << "sinusoidPeaks";
+    // The inner loop of checkTrajectory's and checkSinusoid's bisection.
+    EXPECT_EQ(allocationsOf([&] { scaledPeaks(model, data, samples, 0.7, g, peak); }), 0) << "scaledPeaks";
   }
 #endif
 }

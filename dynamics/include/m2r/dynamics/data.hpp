@@ -2,7 +2,8 @@
 // Workspace of the dynamics algorithms: every buffer one call needs, sized once for a Model.
 //
 // One Data per thread; a Data may be reused across calls and algorithms but belongs to the model it was
-// built for. The algorithms allocate nothing once the Data exists.
+// built for: it records that model's size, and every algorithm checks it at entry (checkData(), like
+// Pinocchio's checkData) before touching a buffer. The algorithms allocate nothing once the Data exists.
 #include <vector>
 
 #include "m2r/dynamics/model.hpp"
@@ -11,6 +12,10 @@ namespace m2r::dynamics {
 
 struct Data {
   explicit Data(const Model& model);
+
+  // ---- The model this Data was made for ----
+  int model_nq = 0;       ///< model.nq at construction
+  int model_nbodies = 0;  ///< model.nbodies at construction
 
   // ---- Results, joint space in MODULE order (see model.hpp) ----
   Eigen::VectorXd tau;         ///< rnea(): joint torques, N m
@@ -45,7 +50,14 @@ struct Data {
   std::vector<double> m_sub;                     ///< staticHoldingTorques(): subtree mass
   std::vector<Eigen::Vector3d> h_sub;            ///< staticHoldingTorques(): subtree first moment
   std::vector<Vector6d> f_zero;                  ///< no external wrenches (all zero)
-  Eigen::VectorXd q_sample, qd_sample, qdd_sample;  ///< sinusoidPeaks(), torqueSeries(): one instant of a trajectory
+  Eigen::VectorXd q_sample, qd_sample, qdd_sample;  ///< scaledPeaks(), torqueSeries(): one instant of a trajectory
 };
+
+/// Throws std::invalid_argument, naming `function`, what the Data was made for and what `model` is, when
+/// `data` was made for a model of another size. Every buffer of a Data is sized from model.nq and
+/// model.nbodies, so a Data made for a smaller model would be written out of bounds; a Data made for
+/// another model of the same size is safe (its buffers are scratch, filled by each call). Allocates
+/// nothing when the sizes agree.
+void checkData(const Model& model, const Data& data, const char* function);
 
 }  // namespace m2r::dynamics

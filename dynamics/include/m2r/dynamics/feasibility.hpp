@@ -1,10 +1,10 @@
 #pragma once
-// Torque feasibility against the motor ratings (issue 3 §6): along a trajectory or for static holding.
+// Torque feasibility against the motor ratings: along a trajectory or for static holding.
 //
 // A joint is within rating at an instant when |τ_m(t)| <= effort_m (the module file's joint.effort).
 // The verdict is feasible when every joint is within rating at every instant of the grid.
 // The joint speed limit (the module file's joint.velocity) is checked beside it, on the same grid, and reported
-// separately (speed_peak, within_speed_limit): the verdict stays the torque verdict the issue defines, so that a
+// separately (speed_peak, within_speed_limit): the verdict stays the torque verdict, so that a
 // caller can tell "the motor cannot carry it" from "the motor cannot turn that fast".
 #include <vector>
 
@@ -66,9 +66,12 @@ FeasibilityResult checkSinusoid(const Model& model, Data& data, const SinusoidTr
 FeasibilityResult checkStaticHolding(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
                                      const FeasibilityRequest& request = {});
 
-/// Peak |τ_m| over the sinusoid's grid with amplitudes scaled by `scale`, into `peak` (size nq). Allocates
-/// nothing; the inner loop of checkSinusoid's bisection.
-void sinusoidPeaks(const Model& model, Data& data, const SinusoidTrajectory& traj, double scale,
-                   const Eigen::Vector3d& g_world, Eigen::Ref<Eigen::VectorXd> peak);
+/// Peak |τ_m| over the samples of `traj` with q, q̇ and q̈ all multiplied by `scale` (the motion s·q(t); for
+/// a sampled sinusoid that is A_i -> s A_i), into `peak` (size nq), N m. This is the inner loop of the
+/// scale bisection of checkTrajectory() and checkSinusoid() (which samples its sinusoid once and bisects
+/// on the samples): call it directly to evaluate one scale. Allocates nothing; throws
+/// std::invalid_argument on wrong sizes or a Data made for another model.
+void scaledPeaks(const Model& model, Data& data, const JointTrajectory& traj, double scale,
+                 const Eigen::Vector3d& g_world, Eigen::Ref<Eigen::VectorXd> peak);
 
 }  // namespace m2r::dynamics

@@ -1,5 +1,5 @@
 #pragma once
-// The paper's global matrix form and closed-form model (SUMMARY §7, paper Eq. 18–25), kept literal.
+// The paper's global matrix form and closed-form model (paper Eq. 18–25), kept literal.
 //
 // This is the reference implementation of the paper: dense 6n x 6n block matrices, one block per link
 // body (the n moving bodies 1..n of the tree; the fixed root plays the paper's "base", index 0). It costs

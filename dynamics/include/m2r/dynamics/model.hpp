@@ -1,5 +1,5 @@
 #pragma once
-// The dynamic model of a tree assembly (SUMMARY §5–§8): built once from a KinematicTree, immutable.
+// The dynamic model of a tree assembly (paper Eq. 4–25): built once from a KinematicTree, immutable.
 //
 // Bodies are the tree's link bodies in the same depth-first order: body 0 is the root (the base module's
 // U_a and everything welded to it), fixed to the world at T_world_root = assembly.T_world_base; body b > 0
@@ -73,7 +73,7 @@ struct Model {
 };
 
 /// Builds the model of a tree assembly. Throws InputError (naming the assembly file) when the assembly
-/// has a closed loop: RNEA as written in the paper (§6) handles trees only.
+/// has a closed loop: RNEA as written in the paper (Eq. 9–17) handles trees only.
 Model buildModel(const KinematicTree& tree);
 Model buildModel(std::shared_ptr<const KinematicTree> tree);
 

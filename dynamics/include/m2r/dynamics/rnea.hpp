@@ -1,5 +1,5 @@
 #pragma once
-// Recursive Newton–Euler inverse dynamics on a multi-branch tree (SUMMARY §6, paper Eq. 9–17).
+// Recursive Newton–Euler inverse dynamics on a multi-branch tree (paper Eq. 9–17).
 #include <vector>
 
 #include "m2r/dynamics/data.hpp"

@@ -1,5 +1,5 @@
 #pragma once
-// Joint trajectories sampled on a time grid: the paper's sinusoid family (§9) and CSV files.
+// Joint trajectories sampled on a time grid: the paper's sinusoid family (Section 4) and CSV files.
 #include <string>
 #include <vector>
 
@@ -17,7 +17,7 @@ struct JointTrajectory {
   int joints() const { return static_cast<int>(q.cols()); }
 };
 
-/// The paper's family (§9): q_i(t) = (π/2) A_i sin(B_i π t), with its exact derivatives.
+/// The paper's family (Section 4): q_i(t) = (π/2) A_i sin(B_i π t), with its exact derivatives.
 struct SinusoidTrajectory {
   Eigen::VectorXd A;   ///< range coefficients (|A_i| <= 1 keeps q_i within ±π/2)
   Eigen::VectorXd B;   ///< speed coefficients, 1/s (period 2/B_i s)
