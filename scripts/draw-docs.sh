@@ -18,7 +18,8 @@ for f in examples/assemblies/*.yaml; do
   "$m2r" draw "$f" -o "$out/$(basename "$f" .yaml).svg"
 done
 if [[ -e examples/assemblies/two-branch.yaml ]]; then
-  # The paper's motion family at one instant: branch 1 leans one way, branch 2 the other, q4 = 0.
+  # The paper's motion family at one instant: branch 2's motor angles opposite to branch 1's (q5 = -q2,
+  # q6 = -q3), q4 = 0; joint 5's axis points opposite to joint 2's, so both columns lean the same way.
   "$m2r" draw examples/assemblies/two-branch.yaml --q 0.35,0.3,0.25,0,-0.3,-0.25 --view 1,1,1 --view=-1,0.25,0.2 \
     --title "two-branch, joints turned (q = 0.35, 0.3, 0.25, 0, -0.3, -0.25 rad)" -o "$out/two-branch-turned.svg"
 fi

@@ -1,11 +1,14 @@
-// m2r paper [--assembly FILE] [--A 0.1] [--B b1,..,b6] [--out DIR] [--json]
-// Reproduces the paper's Section 4 example (SUMMARY §9) on the two-branch robot: t in [0, 10] s, step
+// m2r paper [--assembly FILE] [--A 0.1] [--B b1,..,b6] [--out DIR] [--json] [--scan | --readings]
+// Reproduces the paper's Section 4 example on the two-branch robot (Fig. 2a, 6): t in [0, 10] s, step
 // 0.01 s, q_4 = 0, q_i = (pi/2) A sin(B_i pi t) with branch 2 (m5, m6) moving opposite to branch 1 (m2, m3).
-// Writes CSVs and SVG plots like Fig. 7-11 into DIR and checks each claim of §9 with numbers
-// (docs/paper-reproduction.md explains the readings).
+// Writes CSVs and SVG plots like Fig. 7-11 into DIR and checks each claim of Section 4 with numbers and
+// the thresholds it uses (docs/paper-reproduction.md explains the readings). --scan scores every B reading,
+// --readings every dock face and orientation of the assembly's five docks.
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <iostream>
+#include <map>
 
 #include <Eigen/Eigenvalues>
 
@@ -28,7 +31,18 @@ struct PaperArgs {
   std::string B = "0.25,0.25,0.25,0,0.25,0.25";
   bool json = false;
   bool scan = false;
+  bool readings = false;
 };
+
+// Thresholds of the claims (reported with each verdict, asserted by tests/apps/cli_dynamics_test.cpp).
+constexpr double kOthersFarBelow = 0.5;     ///< "far below": every other joint's peak < this fraction of the rating
+constexpr double kIdenticalCurves = 1e-6;   ///< "identical": max |τ_6(t) - σ τ_3(t + δ)| / max |τ_3|
+constexpr double kSinusoidFit = 0.05;       ///< "a sinusoid": max residual of the fit / peak
+constexpr double kCausedByJoint1 = 1e-3;    ///< "caused by joint 1": peak with joint 1 still / peak
+constexpr double kPeriodic = 1e-9;          ///< "period P": max |τ(t + P) - τ(t)| / max |τ|
+constexpr double kSymmetric = 1e-6;         ///< "symmetric about 6 s": max |τ(6 + u) - τ(6 - u)| / max |τ|
+constexpr double kComTogether = 1e-3;       ///< "the same / overlapping" COM curves: deviation from a constant offset, m
+constexpr double kComMoves = 1e-6;          ///< a COM coordinate "varies" / two curves "cross": by more than this, m
 
 // Branch directions of the reading (docs/paper-reproduction.md): m1 and branch 1 (m2, m3) +A, m4 still,
 // branch 2 (m5, m6) -A.
@@ -47,18 +61,28 @@ report::PlotSeries series(const std::string& name, const std::vector<double>& t,
   return s;
 }
 
-/// max_t |y(t + shift) - sigma y'(t)| / max |y|, over the samples where both exist (shift in samples).
-double shiftResidual(const Eigen::VectorXd& x, const Eigen::VectorXd& y, Eigen::Index shift, int sigma) {
+/// max |x| (at least 1e-300): the size residuals are relative to.
+double sizeOf(const Eigen::VectorXd& x) { return std::max(x.cwiseAbs().maxCoeff(), 1e-300); }
+
+/// max_t |x(t + shift) - sigma y(t)| / max |x|, over the samples where both exist (shift in samples). Stops
+/// early, returning a value >= `stop`, once the residual reaches `stop`. `scale`: sizeOf(x), when known.
+double shiftResidual(const Eigen::VectorXd& x, const Eigen::VectorXd& y, Eigen::Index shift, int sigma,
+                     double stop = std::numeric_limits<double>::infinity(), double scale = 0) {
+  if (scale <= 0) scale = sizeOf(x);
+  const double stop_num = stop * scale;
   double num = 0;
-  for (Eigen::Index k = 0; k + shift < x.size(); ++k) num = std::max(num, std::abs(x[k + shift] - sigma * y[k]));
-  return num / std::max(x.cwiseAbs().maxCoeff(), 1e-300);
+  for (Eigen::Index k = 0; k + shift < x.size(); ++k) {
+    num = std::max(num, std::abs(x[k + shift] - sigma * y[k]));
+    if (num >= stop_num) break;
+  }
+  return num / scale;
 }
 
 /// Smallest period among 1, 2, 4, 8, 16 s (the periods 2/B of B = 1/2^n) that the signal repeats with, to
 /// 1e-9 of its size; 0 if none. `y` must cover at least 32 s on a 0.01 s grid.
 double dyadicPeriod(const Eigen::VectorXd& y) {
   for (double P : {1.0, 2.0, 4.0, 8.0, 16.0})
-    if (shiftResidual(y, y, static_cast<Eigen::Index>(std::lround(P / 0.01)), 1) < 1e-9) return P;
+    if (shiftResidual(y, y, static_cast<Eigen::Index>(std::lround(P / 0.01)), 1) < kPeriodic) return P;
   return 0;
 }
 
@@ -69,9 +93,10 @@ struct Match {
 };
 Match bestShift(const Eigen::VectorXd& x, const Eigen::VectorXd& y) {
   Match best;
+  const double scale = sizeOf(x);
   for (Eigen::Index d = 0; d < 1600; ++d)
     for (int sigma : {1, -1}) {
-      const double r = shiftResidual(x, y, d, sigma);
+      const double r = shiftResidual(x, y, d, sigma, best.residual, scale);
       if (r < best.residual) best = {r, d * 0.01, sigma};
     }
   return best;
@@ -84,12 +109,43 @@ double asymmetryAbout6(const Eigen::VectorXd& y) {
   return num / std::max(y.head(1001).cwiseAbs().maxCoeff(), 1e-300);
 }
 
+/// Joint torques over [0, 32] s (periods and phase shifts need more than the paper's 10 s: a period of 8 s
+/// repeats only after 16 s).
+Eigen::MatrixXd longTorques(const dynamics::Model& model, dynamics::Data& data, const dynamics::SinusoidTrajectory& traj,
+                            const Eigen::Vector3d& g) {
+  dynamics::SinusoidTrajectory traj_long = traj;
+  traj_long.t_end = 32.0;
+  return dynamics::torqueSeries(model, data, dynamics::sample(traj_long), g);
+}
+
+/// Mean of cb(t) - ca(t) and the largest deviation from it, per axis (COM curves, one row per instant).
+std::pair<Eigen::Vector3d, Eigen::Vector3d> offsetAndSpread(const Eigen::MatrixXd& ca, const Eigen::MatrixXd& cb) {
+  const Eigen::Vector3d offset = (cb - ca).colwise().mean().transpose();
+  const Eigen::Vector3d spread = ((cb - ca).rowwise() - offset.transpose()).cwiseAbs().colwise().maxCoeff().transpose();
+  return {offset, spread};
+}
+
+/// Fig. 8's "vary crosswise in all three directions": in each of x, y, z both COM curves vary by more than
+/// kComMoves and their difference takes both signs beyond it.
+bool crossInAllDirections(const Eigen::MatrixXd& c2, const Eigen::MatrixXd& c5) {
+  const Eigen::Vector3d range2 = (c2.colwise().maxCoeff() - c2.colwise().minCoeff()).transpose();
+  const Eigen::Vector3d range5 = (c5.colwise().maxCoeff() - c5.colwise().minCoeff()).transpose();
+  const Eigen::MatrixXd d25 = c5 - c2;
+  const Eigen::Vector3d d25_max = d25.colwise().maxCoeff().transpose(), d25_min = d25.colwise().minCoeff().transpose();
+  bool crosses = true;
+  for (int c = 0; c < 3; ++c)
+    crosses = crosses && range2[c] > kComMoves && range5[c] > kComMoves && d25_max[c] > kComMoves &&
+              d25_min[c] < -kComMoves;
+  return crosses;
+}
+
 std::string verdictWord(bool ok) { return ok ? "reproduced" : "not reproduced"; }
 
-/// Runs the example for one B, evaluates every claim of SUMMARY §9, and writes the CSVs and plots into
-/// `out` (nothing when empty).
+/// Runs the example for one B, evaluates every claim of Section 4, and writes the CSVs and plots into
+/// `out` (nothing when empty). `scan`: skip what no verdict needs (the A of joint 1 alone) and bisect the
+/// common A to `scale_tolerance` only.
 Json runExample(const KinematicTree& tree, const dynamics::Model& model, const PaperArgs& p, const Eigen::VectorXd& B,
-                const std::string& out) {
+                const std::string& out, bool scan = false, double scale_tolerance = 1e-6) {
   dynamics::Data data(model);
 
   dynamics::SinusoidTrajectory traj;
@@ -98,6 +154,7 @@ Json runExample(const KinematicTree& tree, const dynamics::Model& model, const P
   traj.t_end = 10;
   traj.dt = 0.01;
   dynamics::FeasibilityRequest req;
+  req.scale_tolerance = scale_tolerance;
   const dynamics::FeasibilityResult r = dynamics::checkSinusoid(model, data, traj, req);
   const dynamics::JointTrajectory s = dynamics::sample(traj);
   const int K = s.samples();
@@ -116,7 +173,7 @@ Json runExample(const KinematicTree& tree, const dynamics::Model& model, const P
                                       .eigenvalues()
                                       .minCoeff());
   }
-  // The paper's link body i is the one joint i moves (SUMMARY §5): body_of_module[i - 1].
+  // The paper's link body i is the one joint i moves (Section 3.1): body_of_module[i - 1].
   auto linkBody = [&](int i) { return model.body_of_module[i - 1]; };
 
   // ---- the claims ----
@@ -132,32 +189,30 @@ Json runExample(const KinematicTree& tree, const dynamics::Model& model, const P
     dynamics::SinusoidTrajectory t1 = traj;
     t1.A[0] = a1;
     Eigen::VectorXd pk(6);
-    dynamics::sinusoidPeaks(model, data, t1, 1.0, req.gravity, pk);
+    dynamics::scaledPeaks(model, data, dynamics::sample(t1), 1.0, req.gravity, pk);
     return pk[0];
   };
-  // which joint reaches the rating first when the common A grows
+  // which joint reaches the rating first when the common A grows: the worst joint just above max_scale
   Eigen::Index first_to_exceed = -1;
   if (r.max_scale < r.scale_limit) {
     Eigen::VectorXd pk(6);
-    dynamics::sinusoidPeaks(model, data, traj, r.max_scale * (1 + 1e-5), req.gravity, pk);
+    dynamics::scaledPeaks(model, data, s, r.max_scale * (1 + 10 * scale_tolerance), req.gravity, pk);
     (pk - model.effort).maxCoeff(&first_to_exceed);
   }
   double A1_alone = -1;
-  if (peakWithA1(1.0) >= rating) {
+  if (!scan && peakWithA1(1.0) >= rating) {
     double lo = 0, hi = 1;
     while (hi - lo > 1e-7) ((peakWithA1(0.5 * (lo + hi)) < rating) ? lo : hi) = 0.5 * (lo + hi);
     A1_alone = lo;
   }
-  // Periods and phase shifts need more than the paper's 10 s (a period of 8 s repeats only after 16 s).
-  dynamics::SinusoidTrajectory traj_long = traj;
-  traj_long.t_end = 32.0;
-  const Eigen::MatrixXd tau_long = dynamics::torqueSeries(model, data, dynamics::sample(traj_long), req.gravity);
+  const Eigen::MatrixXd tau_long = longTorques(model, data, traj, req.gravity);
   const Match m36 = bestShift(tau_long.col(2), tau_long.col(5));
   const double period4 = dyadicPeriod(tau_long.col(3)), period5 = dyadicPeriod(tau_long.col(4));
   // joint 4's torque with joint 1 still: "caused by joint 1" means it vanishes then.
   dynamics::SinusoidTrajectory still1 = traj;
   still1.A[0] = 0;
-  const dynamics::FeasibilityResult r_still1 = dynamics::checkSinusoid(model, data, still1, req);
+  const double peak4_still1 =
+      dynamics::torqueSeries(model, data, dynamics::sample(still1), req.gravity).col(3).cwiseAbs().maxCoeff();
   // a sinusoid: τ4 against its best fit c + a sin(π B_1 t) + b cos(π B_1 t) over [0, 10] s
   double sin_residual4 = 1;
   {
@@ -172,9 +227,7 @@ Json runExample(const KinematicTree& tree, const dynamics::Model& model, const P
   // COMs: Fig. 9 says X identical, Y and Z overlapping for link bodies 3 and 6.
   const Eigen::MatrixXd& c3 = com[linkBody(3)];
   const Eigen::MatrixXd& c6 = com[linkBody(6)];
-  const Eigen::Vector3d offset36 = (c6 - c3).colwise().mean().transpose();
-  const Eigen::Vector3d spread36 =
-      ((c6 - c3).rowwise() - offset36.transpose()).cwiseAbs().colwise().maxCoeff().transpose();
+  const auto [offset36, spread36] = offsetAndSpread(c3, c6);
   const Eigen::MatrixXd& c2 = com[linkBody(2)];
   const Eigen::MatrixXd& c5 = com[linkBody(5)];
 
@@ -238,7 +291,7 @@ Json runExample(const KinematicTree& tree, const dynamics::Model& model, const P
       Eigen::VectorXd pk(6);
       dynamics::SinusoidTrajectory ta = traj;
       ta.A = As.back() * kDirection;
-      dynamics::sinusoidPeaks(model, data, ta, 1.0, req.gravity, pk);
+      dynamics::scaledPeaks(model, data, dynamics::sample(ta), 1.0, req.gravity, pk);
       peaks.push_back(pk);
     }
     for (int m = 0; m < 6; ++m) {
@@ -261,50 +314,235 @@ Json runExample(const KinematicTree& tree, const dynamics::Model& model, const P
   j["rating"] = rating;
   j["peak"] = vectorJson(r.peak);
   j["claims"] = Json::array();
-  auto claim = [&](const std::string& id, const std::string& text, const std::string& verdict, Json numbers) {
-    j["claims"].push_back({{"id", id}, {"claim", text}, {"verdict", verdict}, {"numbers", numbers}});
+  auto claim = [&](const std::string& id, const std::string& text, bool ok, Json numbers, Json thresholds) {
+    j["claims"].push_back({{"id", id},
+                           {"claim", text},
+                           {"verdict", verdictWord(ok)},
+                           {"numbers", numbers},
+                           {"thresholds", thresholds}});
   };
-  claim("joint1_largest", "joint 1 has the largest peak torque", verdictWord(worst_joint == 0),
-        {{"largest", model.joint_names[worst_joint]}, {"peak_joint1", peak1}, {"next_largest", others_max}});
-  claim("joint1_below_rating", "joint 1's peak is below the rated 1.5 N·m with A = 0.1",
-        verdictWord(peak1 < rating), {{"peak_joint1", peak1}, {"margin", rating - peak1}});
-  claim("raising_A_exceeds", "raising A would make joint 1 exceed the rating",
-        verdictWord(first_to_exceed == 0),
+  claim("joint1_largest", "joint 1 has the largest peak torque", worst_joint == 0,
+        {{"largest", model.joint_names[worst_joint]}, {"peak_joint1", peak1}, {"next_largest", others_max}},
+        {{"test", "argmax_m peak_m = joint 1"}});
+  claim("joint1_below_rating", "joint 1's peak is below the rated 1.5 N·m with A = 0.1", peak1 < rating,
+        {{"peak_joint1", peak1}, {"margin", rating - peak1}}, {{"test", "peak_joint1 < rating"}, {"rating", rating}});
+  claim("raising_A_exceeds", "raising A would make joint 1 exceed the rating", first_to_exceed == 0,
         {{"A_common_at_rating", A_common},
          {"first_joint_to_exceed", first_to_exceed < 0 ? Json(nullptr) : Json(model.joint_names[first_to_exceed])},
-         {"A1_alone_at_rating", A1_alone < 0 ? Json(nullptr) : Json(A1_alone)}});
-  claim("others_far_below", "the other joints stay far below the rating", verdictWord(others_max < 0.5 * rating),
-        {{"largest_other_peak", others_max}, {"fraction_of_rating", others_max / rating}});
+         {"A1_alone_at_rating", A1_alone < 0 ? Json(nullptr) : Json(A1_alone)}},
+        {{"test", "as the common A grows, joint 1 is the first to exceed its rating"},
+         {"bisection_tolerance", scale_tolerance}});
+  claim("others_far_below", "the other joints stay far below the rating", others_max < kOthersFarBelow * rating,
+        {{"largest_other_peak", others_max}, {"fraction_of_rating", others_max / rating}},
+        {{"test", "every other peak < fraction * rating"}, {"fraction", kOthersFarBelow}});
   claim("tau3_tau6_identical", "joints 3 and 6 have identical torque curves, phase-shifted",
-        verdictWord(m36.residual < 1e-6),
-        {{"max_relative_residual", m36.residual}, {"best_shift_s", m36.delta}, {"sign", m36.sigma}});
+        m36.residual < kIdenticalCurves,
+        {{"max_relative_residual", m36.residual}, {"best_shift_s", m36.delta}, {"sign", m36.sigma}},
+        {{"test", "min over shift d in [0, 16) s and sign ±1 of max |tau6(t) - sign tau3(t + d)| / max |tau3| "
+                  "over 32 s < residual"},
+         {"residual", kIdenticalCurves}});
   claim("tau4_sinusoid_from_joint1", "joint 4's torque is a sinusoid caused by joint 1",
-        verdictWord(sin_residual4 < 0.05 && r_still1.peak[3] < 1e-3 * std::max(r.peak[3], 1e-300)),
+        sin_residual4 < kSinusoidFit && peak4_still1 < kCausedByJoint1 * std::max(r.peak[3], 1e-300),
         {{"max_relative_residual_of_sinusoid_fit", sin_residual4},
          {"peak_joint4", r.peak[3]},
-         {"peak_joint4_with_joint1_still", r_still1.peak[3]}});
-  claim("period_8s", "joints 4 and 5 have period 8 s", verdictWord(period4 == 8 && period5 == 8),
-        {{"period_joint4_s", period4}, {"period_joint5_s", period5}});
+         {"peak_joint4_with_joint1_still", peak4_still1}},
+        {{"test", "fit c + a sin(pi B1 t) + b cos(pi B1 t) leaves < sinusoid_fit of the peak, and with joint 1 still "
+                  "the peak falls below joint1_still of it"},
+         {"sinusoid_fit", kSinusoidFit},
+         {"joint1_still", kCausedByJoint1}});
+  claim("period_8s", "joints 4 and 5 have period 8 s", period4 == 8 && period5 == 8,
+        {{"period_joint4_s", period4}, {"period_joint5_s", period5}},
+        {{"test", "smallest P in {1, 2, 4, 8, 16} s with max |tau(t + P) - tau(t)| / max |tau| < periodic (32 s) is 8"},
+         {"periodic", kPeriodic}});
   claim("symmetric_at_6s", "the joint 4 and 5 curves are symmetric about t = 6 s",
-        verdictWord(asym4 < 1e-6 && asym5 < 1e-6),
-        {{"relative_asymmetry_joint4", asym4}, {"relative_asymmetry_joint5", asym5}});
+        asym4 < kSymmetric && asym5 < kSymmetric,
+        {{"relative_asymmetry_joint4", asym4}, {"relative_asymmetry_joint5", asym5}},
+        {{"test", "max over u in [0, 4] s of |tau(6 + u) - tau(6 - u)| / max |tau| < symmetric"},
+         {"symmetric", kSymmetric}});
   claim("com_3_6", "COMs of link bodies 3 and 6: X curves the same, Y and Z curves overlap",
-        verdictWord(spread36.maxCoeff() < 1e-3),
+        spread36.maxCoeff() < kComTogether,
         {{"mean_offset_m", {offset36.x(), offset36.y(), offset36.z()}},
-         {"max_deviation_from_offset_m", {spread36.x(), spread36.y(), spread36.z()}}});
+         {"max_deviation_from_offset_m", {spread36.x(), spread36.y(), spread36.z()}}},
+        {{"test", "in x, y and z, c6(t) - c3(t) stays within deviation of its mean"}, {"deviation_m", kComTogether}});
+  // Fig. 8: "they vary crosswise in all three directions, one full period apart". Two curves cross when
+  // their difference changes sign; a curve "varies" when its range exceeds kComMoves.
   const Eigen::Vector3d range2 = (c2.colwise().maxCoeff() - c2.colwise().minCoeff()).transpose();
   const Eigen::Vector3d range5 = (c5.colwise().maxCoeff() - c5.colwise().minCoeff()).transpose();
-  // "cross each other" is not quantified in the paper; motion along every axis is the checkable part.
-  const bool moves_3d = range2.minCoeff() > 1e-6 && range5.minCoeff() > 1e-6;
-  claim("com_2_5", "COMs of link bodies 2 and 5 cross each other in all three directions",
-        moves_3d ? "not checkable" : "not reproduced",
-        {{"range_body2_m", {range2.x(), range2.y(), range2.z()}}, {"range_body5_m", {range5.x(), range5.y(), range5.z()}}});
+  const Eigen::MatrixXd d25 = c5 - c2;
+  const Eigen::Vector3d d25_max = d25.colwise().maxCoeff().transpose(), d25_min = d25.colwise().minCoeff().transpose();
+  const bool crosses_3d = crossInAllDirections(c2, c5);
+  // "one full period apart": c5(t) against c2(t + P), P = 2/B_2, up to a constant offset
+  double period_apart = std::numeric_limits<double>::quiet_NaN();
+  if (traj.B[1] > 0) {
+    const Eigen::Index shift = std::lround(2.0 / traj.B[1] / 0.01);
+    if (shift < K) {
+      const Eigen::MatrixXd dd = c5.topRows(K - shift) - c2.bottomRows(K - shift);
+      const Eigen::RowVector3d mean = dd.colwise().mean();
+      period_apart = (dd.rowwise() - mean).cwiseAbs().maxCoeff();
+    }
+  }
+  claim("com_2_5", "COMs of link bodies 2 and 5 vary crosswise in all three directions, one full period apart",
+        crosses_3d,
+        {{"range_body2_m", {range2.x(), range2.y(), range2.z()}},
+         {"range_body5_m", {range5.x(), range5.y(), range5.z()}},
+         {"difference_c5_minus_c2_min_m", {d25_min.x(), d25_min.y(), d25_min.z()}},
+         {"difference_c5_minus_c2_max_m", {d25_max.x(), d25_max.y(), d25_max.z()}},
+         {"max_deviation_c5_t_from_c2_t_plus_period_m", std::isnan(period_apart) ? Json(nullptr) : Json(period_apart)}},
+        {{"test", "in each of x, y, z both curves vary by more than cross_m and c5 - c2 takes both signs beyond cross_m"},
+         {"cross_m", kComMoves}});
   claim("mass_matrix_spd", "M(q) is symmetric positive definite (the printed example has -0.1152 on its diagonal)",
-        verdictWord(min_eig > 0), {{"min_eigenvalue_along_trajectory", min_eig}});
+        min_eig > 0, {{"min_eigenvalue_along_trajectory", min_eig}},
+        {{"test", "smallest eigenvalue of M(q) at every 10th instant > 0"}});
   j["files"] = {"trajectory.csv", "torques.csv", "com.csv", "fig7_end_joints.svg", "fig8_com_bodies_2_5.svg",
                 "fig9_com_bodies_3_6.svg", "fig10_torques.svg", "fig11_torques.svg", "peak_vs_A.svg"};
   j["out"] = out;
   return j;
+}
+
+/// Claims tau3_tau6_identical or com_3_6 of runExample() (the same computation): a reading that reproduces
+/// neither reaches at most 9 of the 11 claims. Also claim com_2_5, into `com25`.
+bool tau36OrCom36(const KinematicTree& tree, const dynamics::Model& model, const PaperArgs& p, const Eigen::VectorXd& B,
+                  bool& com25) {
+  dynamics::Data data(model);
+  dynamics::SinusoidTrajectory traj;
+  traj.A = p.A * kDirection;
+  traj.B = B;
+  traj.t_end = 10;
+  traj.dt = 0.01;
+  const dynamics::JointTrajectory s = dynamics::sample(traj);
+  KinematicsData kin(tree);
+  const int b2 = model.body_of_module[1], b3 = model.body_of_module[2], b5 = model.body_of_module[4],
+            b6 = model.body_of_module[5];
+  Eigen::MatrixXd c2(s.samples(), 3), c3(s.samples(), 3), c5(s.samples(), 3), c6(s.samples(), 3);
+  for (int k = 0; k < s.samples(); ++k) {
+    forwardKinematics(tree, kin, s.q.row(k).transpose());
+    c2.row(k) = kin.p_world_com[b2].transpose();
+    c3.row(k) = kin.p_world_com[b3].transpose();
+    c5.row(k) = kin.p_world_com[b5].transpose();
+    c6.row(k) = kin.p_world_com[b6].transpose();
+  }
+  com25 = crossInAllDirections(c2, c5);
+  if (offsetAndSpread(c3, c6).second.maxCoeff() < kComTogether) return true;
+  const Eigen::MatrixXd tau_long = longTorques(model, data, traj, dynamics::kStandardGravity);
+  // bestShift(...).residual < kIdenticalCurves, stopping each shift as soon as it reaches the threshold
+  const Eigen::VectorXd x = tau_long.col(2), y = tau_long.col(5);
+  const double scale = sizeOf(x);
+  for (Eigen::Index d = 0; d < 1600; ++d)
+    for (int sigma : {1, -1})
+      if (shiftResidual(x, y, d, sigma, kIdenticalCurves, scale) < kIdenticalCurves) return true;
+  return false;
+}
+
+/// One reading of the docks: face index and N of every connection (assembly-file order).
+std::string describeDocks(const Assembly& a) {
+  std::string out;
+  for (const Connection& c : a.connections) {
+    if (!out.empty()) out += ", ";
+    out += a.ids[c.active] + "->" + a.ids[c.passive] + "." + a.spec->faces[c.face].name + " N" +
+           std::to_string(c.orientation);
+  }
+  return out;
+}
+
+/// Every passive face and orientation of the docks `vary` (0-based connection indices; the others as in the
+/// file), keeping which module docks onto which: builds each reading, drops those finalizeAssembly rejects
+/// (two docks on one face, two modules in one lattice cell), and scores the claims of each valid one.
+Json scoreReadings(const Assembly& a, const PaperArgs& p, const Eigen::VectorXd& B, const std::vector<int>& vary,
+                   bool full) {
+  struct Mode {
+    int face, orientation;
+  };
+  std::vector<Mode> modes;
+  for (int f = 0; f < static_cast<int>(a.spec->faces.size()); ++f)
+    if (a.spec->faces[f].role == FaceRole::Passive)
+      for (int n : a.spec->faces[f].orientations) modes.push_back({f, n});
+  long total = 1;
+  for (std::size_t i = 0; i < vary.size(); ++i) total *= static_cast<long>(modes.size());
+  const int nclaims = 11;
+  std::vector<long> histogram(nclaims + 1, 0);
+  std::map<std::string, long> per_claim;
+  struct Row {
+    int score;
+    std::vector<Connection> connections;
+  };
+  std::vector<Row> rows;
+  long valid = 0, misses_both = 0, com25_count = 0;
+  for (long n = 0; n < total; ++n) {
+    Assembly b = a;
+    long code = n;
+    for (int d : vary) {
+      const Mode& m = modes[code % static_cast<long>(modes.size())];
+      code /= static_cast<long>(modes.size());
+      b.connections[d].face = m.face;
+      b.connections[d].orientation = m.orientation;
+    }
+    b.tree_connections.clear();
+    b.loop_connections.clear();
+    b.T_base_module0.clear();
+    b.cells.clear();
+    try {
+      finalizeAssembly(b);
+    } catch (const InputError&) {
+      continue;
+    }
+    ++valid;
+    const KinematicTree tree = buildKinematicTree(b);
+    const dynamics::Model model = dynamics::buildModel(tree);
+    bool com25 = false;
+    const bool scored = full || tau36OrCom36(tree, model, p, B, com25);
+    if (com25) ++com25_count;  // without --full the check runs for every valid reading
+    if (!scored) {
+      ++misses_both;  // at most 9 of the 11 claims
+      continue;
+    }
+    const Json j = runExample(tree, model, p, B, "", true, 1e-4);
+    Row row{0, b.connections};
+    for (const auto& c : j["claims"])
+      if (c["verdict"] == "reproduced") {
+        ++row.score;
+        ++per_claim[c["id"].get<std::string>()];
+      }
+    ++histogram[row.score];
+    rows.push_back(std::move(row));
+  }
+  std::stable_sort(rows.begin(), rows.end(), [](const Row& x, const Row& y) { return x.score > y.score; });
+  Json out;
+  out["varied_docks"] = Json::array();
+  for (int d : vary) out["varied_docks"].push_back(a.describe(a.connections[d]));
+  out["readings"] = total;
+  out["valid"] = valid;
+  out["scored"] = valid - misses_both;
+  out["missing_tau3_tau6_and_com_3_6"] = full ? Json(nullptr) : Json(misses_both);
+  // Claim com_2_5 is cheap (kinematics only): checked for every valid reading, scored or not.
+  out["com_2_5_in_valid_readings"] =
+      full ? Json(per_claim.count("com_2_5") ? per_claim.at("com_2_5") : 0L) : Json(com25_count);
+  out["B"] = vectorJson(B);
+  out["A"] = p.A;
+  out["histogram"] = Json::object();
+  for (int k = nclaims; k >= 0; --k)
+    if (histogram[k] > 0) out["histogram"][std::to_string(k)] = histogram[k];
+  out["per_claim"] = per_claim;
+  // The best readings, re-scored at the full bisection tolerance of `m2r paper` (the scan bisects to 1e-4).
+  out["best"] = Json::array();
+  const int best = rows.empty() ? 0 : rows.front().score;
+  for (const Row& row : rows) {
+    if (row.score < best - 1 || out["best"].size() >= 200) break;
+    Assembly b = a;
+    b.connections = row.connections;
+    b.tree_connections.clear();
+    b.loop_connections.clear();
+    b.T_base_module0.clear();
+    b.cells.clear();
+    finalizeAssembly(b);
+    const KinematicTree tree = buildKinematicTree(b);
+    const Json j = runExample(tree, dynamics::buildModel(tree), p, B, "", true, 1e-6);
+    int score = 0;
+    Json missed = Json::array();
+    for (const auto& c : j["claims"]) (c["verdict"] == "reproduced") ? void(++score) : missed.push_back(c["id"]);
+    out["best"].push_back({{"claims", score}, {"claims_in_scan", row.score}, {"docks", describeDocks(b)},
+                           {"missed", missed}, {"peak", j["peak"]}});
+  }
+  return out;
 }
 
 }  // namespace
@@ -318,8 +556,17 @@ void addPaperCommand(CLI::App& app, int& exit_code) {
   sub->add_option("--out", args->out, "Folder for the CSVs and plots (default out/paper)");
   sub->add_flag("--scan", args->scan,
                 "Instead: evaluate the claims for every B_1, B_2 = B_5, B_3 = B_6 in {1, 1/2, 1/4, 1/8} (no files)");
+  sub->add_flag("--readings", args->readings,
+                "Instead: score the claims for every passive face and orientation of the assembly's docks (no files)");
+  auto vary = std::make_shared<std::string>("");
+  sub->add_option("--vary", *vary,
+                  "With --readings: the docks to vary, 1-based in file order, e.g. 4,5 (default: all of them)");
+  auto full = std::make_shared<bool>(false);
+  sub->add_flag("--full", *full,
+                "With --readings: score all 11 claims of every reading (default: only of those that reproduce "
+                "tau3_tau6_identical or com_3_6; the others reach at most 9)");
   sub->add_flag("--json", args->json, "Print the claims and numbers as JSON");
-  sub->callback([args, &exit_code] {
+  sub->callback([args, vary, full, &exit_code] {
     const PaperArgs& p = *args;
     const Assembly a = loadAssembly(p.assembly);
     if (a.size() != 6)
@@ -327,6 +574,44 @@ void addPaperCommand(CLI::App& app, int& exit_code) {
     if (!(std::abs(p.A) <= 1)) throw InputError("--A: expected |A| <= 1, got " + std::to_string(p.A));
     const KinematicTree tree = buildKinematicTree(a);
     const dynamics::Model model = dynamics::buildModel(tree);
+    if (p.readings) {
+      std::vector<int> docks;
+      if (vary->empty()) {
+        for (int d = 0; d < static_cast<int>(a.connections.size()); ++d) docks.push_back(d);
+      } else {
+        const Eigen::VectorXd v = parseVector(*vary, "--vary", -1);
+        for (double x : v) {
+          const int d = static_cast<int>(x);
+          if (d != x || d < 1 || d > static_cast<int>(a.connections.size()) ||
+              std::find(docks.begin(), docks.end(), d - 1) != docks.end())
+            throw InputError("--vary: expected distinct dock numbers 1.." + std::to_string(a.connections.size()) +
+                             ", got " + *vary);
+          docks.push_back(d - 1);
+        }
+      }
+      const Json r = scoreReadings(a, p, parseVector(p.B, "--B", 6), docks, *full);
+      if (p.json) {
+        printJson(r);
+      } else {
+        std::cout << "readings of the docks (" << r["varied_docks"].size() << " varied): " << r["readings"].get<long>()
+                  << ", valid " << r["valid"].get<long>() << ", all 11 claims scored for " << r["scored"].get<long>();
+        if (!r["missing_tau3_tau6_and_com_3_6"].is_null())
+          std::cout << " (the other " << r["missing_tau3_tau6_and_com_3_6"].get<long>()
+                    << " reproduce neither tau3_tau6_identical nor com_3_6: at most 9 claims)";
+        std::cout << "\n";
+        std::cout << "valid readings reproducing com_2_5: " << r["com_2_5_in_valid_readings"].get<long>() << "\n";
+        std::cout << "claims reproduced -> readings:";
+        for (const auto& [k, v] : r["histogram"].items()) std::cout << " " << k << ": " << v.get<long>() << ";";
+        std::cout << "\nreadings reproducing each claim:";
+        for (const auto& [k, v] : r["per_claim"].items()) std::cout << " " << k << " " << v.get<long>() << ";";
+        std::cout << "\nbest readings:\n";
+        for (const auto& row : r["best"])
+          std::cout << "  " << row["claims"].get<int>() << " claims  " << row["docks"].get<std::string>()
+                    << "  missed: " << row["missed"].dump() << "\n";
+      }
+      exit_code = 0;
+      return;
+    }
     if (p.scan) {
       // Every B_1, B_2 = B_5, B_3 = B_6 in {1, 1/2, 1/4, 1/8}: which claims each reading reproduces.
       Json rows = Json::array();

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <map>
 #include <set>
 #include <nlohmann/json.hpp>
 
@@ -209,15 +210,60 @@ TEST(CliPaper, WritesFilesAndChecksEveryClaim) {
   const auto j = nlohmann::ordered_json::parse(r.out);
   EXPECT_EQ(j["samples"].get<int>(), 1001);
   for (const auto& f : j["files"]) EXPECT_TRUE(std::filesystem::exists(dir / f.get<std::string>())) << f;
-  std::set<std::string> ids;
-  for (const auto& c : j["claims"]) {
-    ids.insert(c["id"].get<std::string>());
-    const std::string v = c["verdict"].get<std::string>();
-    EXPECT_TRUE(v == "reproduced" || v == "not reproduced" || v == "not checkable") << v;
+  // The verdict of every claim of Section 4 with the reading of examples/assemblies/two-branch.yaml
+  // (m5 on m4's C1 at N = 2, A = 0.1, B = 1/4; docs/paper-reproduction.md), and the thresholds it uses.
+  const std::vector<std::pair<std::string, std::string>> expected = {
+      {"joint1_largest", "reproduced"},        {"joint1_below_rating", "reproduced"},
+      {"raising_A_exceeds", "reproduced"},     {"others_far_below", "reproduced"},
+      {"tau3_tau6_identical", "reproduced"},   {"tau4_sinusoid_from_joint1", "reproduced"},
+      {"period_8s", "reproduced"},             {"symmetric_at_6s", "reproduced"},
+      {"com_3_6", "reproduced"},               {"com_2_5", "not reproduced"},
+      {"mass_matrix_spd", "reproduced"}};
+  ASSERT_EQ(j["claims"].size(), expected.size());
+  std::map<std::string, json> claims;
+  for (size_t i = 0; i < expected.size(); ++i) {
+    const auto& c = j["claims"][i];
+    EXPECT_EQ(c["id"].get<std::string>(), expected[i].first);
+    EXPECT_EQ(c["verdict"].get<std::string>(), expected[i].second) << expected[i].first << ": " << c["numbers"].dump();
+    EXPECT_TRUE(c["thresholds"].contains("test")) << expected[i].first;
+    claims[c["id"].get<std::string>()] = c;
   }
-  for (const char* id : {"joint1_largest", "joint1_below_rating", "raising_A_exceeds", "others_far_below",
-                         "tau3_tau6_identical", "tau4_sinusoid_from_joint1", "period_8s", "symmetric_at_6s"})
-    EXPECT_TRUE(ids.count(id)) << id;
+  EXPECT_EQ(claims["joint1_below_rating"]["thresholds"]["rating"].get<double>(), 1.5);
+  EXPECT_EQ(claims["raising_A_exceeds"]["thresholds"]["bisection_tolerance"].get<double>(), 1e-6);
+  EXPECT_EQ(claims["others_far_below"]["thresholds"]["fraction"].get<double>(), 0.5);
+  EXPECT_EQ(claims["tau3_tau6_identical"]["thresholds"]["residual"].get<double>(), 1e-6);
+  EXPECT_EQ(claims["tau4_sinusoid_from_joint1"]["thresholds"]["sinusoid_fit"].get<double>(), 0.05);
+  EXPECT_EQ(claims["tau4_sinusoid_from_joint1"]["thresholds"]["joint1_still"].get<double>(), 1e-3);
+  EXPECT_EQ(claims["period_8s"]["thresholds"]["periodic"].get<double>(), 1e-9);
+  EXPECT_EQ(claims["symmetric_at_6s"]["thresholds"]["symmetric"].get<double>(), 1e-6);
+  EXPECT_EQ(claims["com_3_6"]["thresholds"]["deviation_m"].get<double>(), 1e-3);
+  EXPECT_EQ(claims["com_2_5"]["thresholds"]["cross_m"].get<double>(), 1e-6);
+  // The numbers behind the verdicts, against the library (RNEA along the same sinusoids): τ_6 = -τ_3 and
+  // τ_5 = -τ_2 at every instant (branch 2 is branch 1 displaced along joint 1's axis), the peaks agree.
+  Lib lib;
+  dynamics::SinusoidTrajectory traj;
+  traj.A = (Eigen::VectorXd(6) << 0.1, 0.1, 0.1, 0, -0.1, -0.1).finished();
+  traj.B = (Eigen::VectorXd(6) << 0.25, 0.25, 0.25, 0, 0.25, 0.25).finished();
+  const Eigen::MatrixXd tau = dynamics::torqueSeries(lib.model, lib.data, dynamics::sample(traj));
+  const double size = tau.cwiseAbs().maxCoeff();
+  EXPECT_LT((tau.col(5) + tau.col(2)).cwiseAbs().maxCoeff(), 1e-12 * size);
+  EXPECT_LT((tau.col(4) + tau.col(1)).cwiseAbs().maxCoeff(), 1e-12 * size);
+  for (int m = 0; m < 6; ++m)
+    EXPECT_NEAR(j["peak"][m].get<double>(), tau.col(m).cwiseAbs().maxCoeff(), 1e-12 * (1 + size)) << m;
+  EXPECT_LT(claims["tau3_tau6_identical"]["numbers"]["max_relative_residual"].get<double>(), 1e-12);
+  EXPECT_EQ(claims["tau3_tau6_identical"]["numbers"]["sign"].get<int>(), -1);
+  // COM 2/5: the curves are translated copies (c5 - c2 = (l, 0, 0) throughout), so they never cross.
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_NEAR(claims["com_2_5"]["numbers"]["difference_c5_minus_c2_min_m"][c].get<double>(), c == 0 ? 0.1 : 0, 1e-12);
+    EXPECT_NEAR(claims["com_2_5"]["numbers"]["difference_c5_minus_c2_max_m"][c].get<double>(), c == 0 ? 0.1 : 0, 1e-12);
+  }
+  // The A at which joint 1 reaches its rating brackets the rating (peaks grow with A).
+  const double A_star = claims["raising_A_exceeds"]["numbers"]["A_common_at_rating"].get<double>();
+  Eigen::VectorXd pk(6);
+  dynamics::scaledPeaks(lib.model, lib.data, dynamics::sample(traj), A_star / 0.1, dynamics::kStandardGravity, pk);
+  EXPECT_LE(pk[0], 1.5);
+  dynamics::scaledPeaks(lib.model, lib.data, dynamics::sample(traj), (A_star + 1e-4) / 0.1, dynamics::kStandardGravity, pk);
+  EXPECT_GT(pk[0], 1.5);
   // The trajectory file is one `m2r check --trajectory` reads, and it gives the same peaks.
   const auto c = test::runM2r("check examples/assemblies/two-branch.yaml --trajectory '" + (dir / "trajectory.csv").string() + "' --json");
   ASSERT_EQ(c.exit_code, 0) << c.err;
@@ -225,6 +271,51 @@ TEST(CliPaper, WritesFilesAndChecksEveryClaim) {
   for (int m = 0; m < 6; ++m)
     EXPECT_NEAR(jc["peak"][m].get<double>(), j["peak"][m].get<double>(), 1e-9 * (1 + j["peak"][m].get<double>()));
   EXPECT_EQ(test::runM2r("paper --A 2").exit_code, 2);
+}
+
+TEST(CliPaper, TheMirroredReadingOfBranch2MissesTheTau36AndCom36Claims) {
+  // m5 on m4's C1 at N = 0 (joint 5's axis along joint 2's): the branches mirror each other, and exactly
+  // the two claims that need branch 2 to be a displaced copy of branch 1 fail, with 8 of 11 reproduced.
+  const auto dir = test::tempDir("cli_paper_mirrored");
+  std::ifstream in(std::string(M2R_SOURCE_DIR) + "/" + kTwoBranch);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string from = "{active: m5, passive: m4, face: C1, orientation: 2}";
+  const auto at = text.find(from);
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, from.size(), "{active: m5, passive: m4, face: C1, orientation: 0}");
+  const auto file = dir / "two-branch-n0.yaml";
+  std::ofstream(file) << text;
+  const auto r = test::runM2r("paper --assembly '" + file.string() + "' --out '" + dir.string() + "' --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::ordered_json::parse(r.out);
+  std::set<std::string> failed;
+  for (const auto& c : j["claims"])
+    if (c["verdict"] != "reproduced") failed.insert(c["id"].get<std::string>());
+  EXPECT_EQ(failed, (std::set<std::string>{"tau3_tau6_identical", "com_3_6", "com_2_5"}));
+}
+
+TEST(CliPaper, ReadingsOfTheM5DockSingleOutN2OnC1) {
+  // Every face and orientation of m5's dock (dock 4; the others as in the file): 12 readings, all valid;
+  // only C1 at N = 2 reproduces 10 claims, and none reproduces the COM 2/5 claim.
+  const auto r = test::runM2r("paper --readings --vary 4 --full --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::ordered_json::parse(r.out);
+  EXPECT_EQ(j["readings"].get<long>(), 12);
+  EXPECT_EQ(j["valid"].get<long>(), 12);
+  EXPECT_EQ(j["scored"].get<long>(), 12);
+  EXPECT_EQ(j["histogram"]["10"].get<long>(), 1);
+  EXPECT_FALSE(j["histogram"].contains("11"));
+  EXPECT_FALSE(j["per_claim"].contains("com_2_5"));
+  ASSERT_GE(j["best"].size(), 1u);
+  EXPECT_EQ(j["best"][0]["claims"].get<int>(), 10);
+  EXPECT_NE(j["best"][0]["docks"].get<std::string>().find("m5->m4.C1 N2"), std::string::npos) << j["best"][0]["docks"];
+  EXPECT_EQ(j["best"][0]["missed"], json::array({"com_2_5"}));
+  // the filtered scan agrees on the best reading, and the flag values are checked
+  const auto f = test::runM2r("paper --readings --vary 4 --json");
+  ASSERT_EQ(f.exit_code, 0) << f.err;
+  EXPECT_EQ(nlohmann::ordered_json::parse(f.out)["best"][0]["docks"], j["best"][0]["docks"]);
+  EXPECT_EQ(test::runM2r("paper --readings --vary 6").exit_code, 2);
+  EXPECT_EQ(test::runM2r("paper --readings --vary 4,4").exit_code, 2);
 }
 
 }  // namespace

@@ -23,9 +23,9 @@ TEST(Simulation, PassiveMotionConservesEnergyOverTenSeconds) {
     for (int i = 0; i < a.size(); ++i) q0[i] = 0.8 * u(rng);
     const Eigen::VectorXd qd0 = Eigen::VectorXd::Zero(a.size());
     SimulationRequest req;
-    req.dt = 1e-3;
+    req.dt = 5e-4;
     req.t_end = 10.0;
-    req.record_every = 10;
+    req.record_every = 20;
     const SimulationResult r = simulate(model, data, q0, qd0, req);
     // Drift relative to the energy that moves around: the largest kinetic energy reached, or m g l.
     double drift = 0, e_min = r.energy[0], e_max = r.energy[0];
@@ -38,9 +38,10 @@ TEST(Simulation, PassiveMotionConservesEnergyOverTenSeconds) {
     std::ostringstream measured;
     measured << drift / scale;
     RecordProperty(name + " relative energy drift over 10 s", measured.str());
-    // Measured here (RK4, 1 ms): 1.5e-6 for the two-branch robot (its columns fall and whip around), below
-    // 3e-7 for the random trees. Bounded at 1e-5.
-    EXPECT_LT(drift / scale, 1e-5) << name << "\n" << assemblyToYaml(a) << "q0 = " << vec(q0);
+    // Measured here (RK4, 0.5 ms): 1.2e-7 for the two-branch robot (its columns fall and whip around; at
+    // 1 ms it is 1.1e-5, so the drift is RK4's truncation error), below 2e-8 for the random trees. Bounded
+    // at 1e-6.
+    EXPECT_LT(drift / scale, 1e-6) << name << "\n" << assemblyToYaml(a) << "q0 = " << vec(q0);
     // the motion must be real for the test to mean anything
     EXPECT_GT((r.q.bottomRows(1).transpose() - q0).cwiseAbs().maxCoeff() + r.qd.cwiseAbs().maxCoeff(), 0.1) << name;
   }
