@@ -554,17 +554,20 @@ void addPaperCommand(CLI::App& app, int& exit_code) {
   sub->add_option("--A", args->A, "The common range coefficient A (default 0.1, the paper's value)");
   sub->add_option("--B", args->B, "Speed coefficients B_1..B_6 [1/s] (default 0.25,0.25,0.25,0,0.25,0.25; our reading)");
   sub->add_option("--out", args->out, "Folder for the CSVs and plots (default out/paper)");
-  sub->add_flag("--scan", args->scan,
+  auto* scan_flag = sub->add_flag("--scan", args->scan,
                 "Instead: evaluate the claims for every B_1, B_2 = B_5, B_3 = B_6 in {1, 1/2, 1/4, 1/8} (no files)");
-  sub->add_flag("--readings", args->readings,
+  auto* readings_flag = sub->add_flag("--readings", args->readings,
                 "Instead: score the claims for every passive face and orientation of the assembly's docks (no files)");
   auto vary = std::make_shared<std::string>("");
   sub->add_option("--vary", *vary,
-                  "With --readings: the docks to vary, 1-based in file order, e.g. 4,5 (default: all of them)");
+                  "With --readings: the docks to vary, 1-based in file order, e.g. 4,5 (default: all of them)")
+      ->needs(readings_flag);
   auto full = std::make_shared<bool>(false);
   sub->add_flag("--full", *full,
                 "With --readings: score all 11 claims of every reading (default: only of those that reproduce "
-                "tau3_tau6_identical or com_3_6; the others reach at most 9)");
+                "tau3_tau6_identical or com_3_6; the others reach at most 9)")
+      ->needs(readings_flag);
+  readings_flag->excludes(scan_flag);
   sub->add_flag("--json", args->json, "Print the claims and numbers as JSON");
   sub->callback([args, vary, full, &exit_code] {
     const PaperArgs& p = *args;

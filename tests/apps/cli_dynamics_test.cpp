@@ -316,6 +316,10 @@ TEST(CliPaper, ReadingsOfTheM5DockSingleOutN2OnC1) {
   EXPECT_EQ(nlohmann::ordered_json::parse(f.out)["best"][0]["docks"], j["best"][0]["docks"]);
   EXPECT_EQ(test::runM2r("paper --readings --vary 6").exit_code, 2);
   EXPECT_EQ(test::runM2r("paper --readings --vary 4,4").exit_code, 2);
+  EXPECT_EQ(test::runM2r("paper --readings --vary 0").exit_code, 2);
+  EXPECT_EQ(test::runM2r("paper --vary 4").exit_code, 2);  // --vary and --full need --readings
+  EXPECT_EQ(test::runM2r("paper --full").exit_code, 2);
+  EXPECT_EQ(test::runM2r("paper --scan --readings").exit_code, 2);
 }
 
 }  // namespace
