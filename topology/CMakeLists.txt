@@ -6,6 +6,8 @@ configure_file(src/default_module.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/default_mod
 
 add_library(m2r_topology
   src/se3.cpp
+  src/text.cpp
+  src/input_file.cpp
   src/module_spec.cpp
   src/docking.cpp
   src/assembly.cpp

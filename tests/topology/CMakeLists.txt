@@ -2,6 +2,7 @@
 m2r_add_test(topology_docking_test SOURCES docking_test.cpp LIBS m2r::topology)
 m2r_add_test(topology_module_spec_test SOURCES module_spec_test.cpp LIBS m2r::topology)
 m2r_add_test(topology_assembly_test SOURCES assembly_test.cpp LIBS m2r::topology)
+m2r_add_test(topology_text_test SOURCES text_test.cpp LIBS m2r::topology)
 m2r_add_test(topology_forward_kinematics_test SOURCES forward_kinematics_test.cpp LIBS m2r::topology)
 # Exporters, checked by independent readers (urdfdom, Orocos KDL, MuJoCo): test-only dependencies.
 include(${PROJECT_SOURCE_DIR}/cmake/M2rPeers.cmake)

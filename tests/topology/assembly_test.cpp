@@ -262,6 +262,11 @@ INSTANTIATE_TEST_SUITE_P(
         BadFile{"same_cell.yaml", 9, {"'m1' and 'm5'", "same lattice cell"}},
         // From m5, m1 is the module placed into an occupied cell, by the dock on line 6.
         BadFile{"same_cell_base_last.yaml", 6, {"'m5' and 'm1'|'m1' and 'm5'", "same lattice cell"}},
+        BadFile{"base_pose_far.yaml", 3, {"base_pose\\.xyz", "1000000\\.0000000002", "limit of 1000000 m"}},
+        BadFile{"base_pose_1e16.yaml", 4, {"base_pose\\.xyz", "\\[1e\\+16, 0, 0\\.05\\]", "limit"}},
+        BadFile{"id_control_char.yaml", 2, {"modules\\[1\\]", "'m\\\\x01'", "U\\+0001"}},
+        BadFile{"id_invalid_utf8.yaml", 3, {"modules\\[1\\]", "'m\\\\xFF2'", "not valid UTF-8"}},
+        BadFile{"name_newline.yaml", 2, {"name", "'two\\\\x0Alines'", "U\\+000A"}},
         BadFile{"loop_open.yaml", 8, {"loop", "C0 of m1 onto C1 of m3", "does not meet"}},
         BadFile{"loop_twisted.yaml", 9, {"loop", "C0 of m1 onto C1 of m4 \\(orientation 2\\)", "does not meet",
                                          "different orientation"}}),
@@ -272,6 +277,73 @@ INSTANTIATE_TEST_SUITE_P(
         if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
       return name;
     });
+
+// Both sides of the base-distance bound: 1e6 m is accepted (and the geometry there is exact to the lattice
+// check's 1e-9 m), the next double beyond it is refused, in files and in code.
+TEST(AssemblyLimits, BaseDistanceBound) {
+  const auto at = [](const std::string& x) {
+    return "modules: [m1, m2]\nbase_pose: {xyz: [" + x + ", 0, 0]}\n"
+           "connections:\n  - {active: m2, passive: m1, face: C2, orientation: 0}\n";
+  };
+  const Assembly a = parseAssembly(at("1e6"), "far.yaml");
+  EXPECT_EQ(a.T_world_base.translation().x(), 1e6);
+  EXPECT_EQ(a.cells[1].cwiseAbs().sum(), 1);  // the dock still moves m2 by exactly one cell
+  expectInputError([&] { parseAssembly(at("-1000000.0000000002"), "far.yaml"); }, "far.yaml", 2,
+                   {"base_pose\\.xyz", "-1000000\\.0000000002", "limit of 1000000 m"});
+  expectInputError([&] { parseAssembly(at("1e22"), "far.yaml"); }, "far.yaml", 2, {"1e\\+22"});
+  Assembly b = a;
+  b.source = "";
+  b.T_world_base.translation() = Eigen::Vector3d(0, 0, 1e16);
+  expectInputError([&] { finalizeAssembly(b); }, "", 0, {"1e\\+16 m from the world origin", "limit"});
+}
+
+TEST(AssemblyLimits, ModuleCount) {
+  EXPECT_EQ(kMaxAssemblyModules, 1000000);
+  Assembly a;
+  a.spec = std::shared_ptr<const ModuleSpec>(&defaultModuleSpec(), [](const ModuleSpec*) {});
+  a.ids.resize(static_cast<size_t>(kMaxAssemblyModules) + 1, "m");
+  expectInputError([&] { finalizeAssembly(a); }, "", 0, {"1000001 modules", "limit of 1000000"});
+}
+
+// Numbers: subnormal values are numbers (std::stod refuses them), overflowing ones are not.
+TEST(AssemblyNumbers, SubnormalIsANumber) {
+  const Assembly a = parseAssembly("modules: [m1]\nbase_pose: {xyz: [1e-310, 0, 0.05], rpy: [0, 4.9e-324, 0]}\n", "sub.yaml");
+  EXPECT_EQ(a.T_world_base.translation().x(), 1e-310);
+  expectInputError([] { parseAssembly("modules: [m1]\nbase_pose: {xyz: [1e400, 0, 0.05]}\n", "over.yaml"); }, "over.yaml", 2,
+                   {"base_pose\\.xyz\\[0\\]", "finite number", "'1e400'"});
+}
+
+// Ids with YAML's special characters, XML's and non-ASCII UTF-8 survive assemblyToYaml -> parseAssembly
+// (and JSON), unchanged.
+TEST(Assembly, YamlRoundTripOfAwkwardIds) {
+  const std::vector<std::string> ids = {"a: b", "#c", "- d", "[e]", "{f}", "g, h", "'i'", "\"j\"", "k&l<m>", "--n--",
+                                         "yes", "null", "~", "0x10", "1e3", " lead", "trail ", "m\xC3\xBC\xE2\x86\x92",
+                                         "\xF0\x9F\xA4\x96", "*alias", "&anchor", "!tag", "%pct", "@at", "`bt`", "|", ">"};
+  Assembly a;
+  a.spec = std::shared_ptr<const ModuleSpec>(&defaultModuleSpec(), [](const ModuleSpec*) {});
+  a.name = "name: with # and --";
+  a.ids = ids;
+  a.base = 3;
+  a.T_world_base = poseFromXyzRpy(Eigen::Vector3d(0.1, -2.5e-310, 0.05), Eigen::Vector3d(0, 0, 0.3));
+  // A chain: module i docks its C0 onto C2 of module i - 1 (straight along y, no cell clash).
+  for (int i = 1; i < static_cast<int>(ids.size()); ++i) a.connections.push_back({i, i - 1, a.spec->faceIndex("C2"), 0, 0});
+  finalizeAssembly(a);
+  for (int format = 0; format < 2; ++format) {
+    const std::string text = format ? assemblyToJson(a) : assemblyToYaml(a);
+    SCOPED_TRACE(text);
+    const Assembly b = parseAssembly(text, "awkward.yaml");
+    EXPECT_EQ(b.name, a.name);
+    EXPECT_EQ(b.ids, a.ids);
+    EXPECT_EQ(b.base, a.base);
+    EXPECT_EQ(b.T_world_base.translation(), a.T_world_base.translation());
+    EXPECT_LT(test::poseDiff(b.T_world_base, a.T_world_base), 1e-15);
+    ASSERT_EQ(b.connections.size(), a.connections.size());
+    for (size_t k = 0; k < a.connections.size(); ++k) {
+      EXPECT_EQ(b.connections[k].active, a.connections[k].active);
+      EXPECT_EQ(b.connections[k].passive, a.connections[k].passive);
+    }
+  }
+}
 
 // An unclosed flow mapping: the parser notices at the start of the next line; either line is fine.
 TEST(AssemblyErrors, SyntaxErrorInFlowMapping) {

@@ -4,13 +4,15 @@
 #include <boost/graph/connected_components.hpp>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <yaml-cpp/yaml.h>
 
 #include "dock_traversal.hpp"
 #include "m2r/topology/docking.hpp"
+#include "m2r/topology/input_file.hpp"
+#include "m2r/topology/text.hpp"
 #include "yaml_reader.hpp"
 
 namespace m2r {
@@ -162,6 +164,13 @@ void finalizeAssembly(Assembly& a) {
   if (!a.spec) throw InputError(a.source, 0, "the assembly has no module type");
   if (a.ids.empty()) throw InputError(a.source, 0, "the assembly has no modules");
   if (a.base < 0 || a.base >= a.size()) throw InputError(a.source, 0, "the base module index is out of range");
+  if (a.size() > kMaxAssemblyModules)
+    throw InputError(a.source, 0, "the assembly has " + std::to_string(a.size()) + " modules, more than the limit of " +
+                                      std::to_string(kMaxAssemblyModules));
+  if (!a.T_world_base.matrix().allFinite() || a.T_world_base.translation().norm() > kMaxBaseDistance)
+    throw InputError(a.source, 0, "base_pose.xyz: the base is " + formatNumber(a.T_world_base.translation().norm()) +
+                                      " m from the world origin, beyond the limit of " + formatNumber(kMaxBaseDistance, 0) +
+                                      " m (double precision cannot hold the geometry further out)");
   checkConnections(a);
   checkConnected(a);
   placeModules(a);
@@ -177,7 +186,10 @@ Assembly parseAssembly(const std::string& text, const std::string& source, const
   if (root["name"].IsDefined()) {
     a.name = r.toString(root["name"], "name");
   } else {
-    a.name = std::filesystem::path(source).stem().string();
+    // A file name may hold any bytes, a name must be text (nameProblem): show what is not as \xNN.
+    const std::string stem = std::filesystem::path(source).stem().string();
+    a.name = nameProblem(stem) ? printable(stem) : stem;
+    if (a.name.empty()) a.name = "assembly";
   }
 
   if (root["module"].IsDefined()) {
@@ -194,17 +206,21 @@ Assembly parseAssembly(const std::string& text, const std::string& source, const
   const YAML::Node modules = r.require(root, "modules", "assembly");
   if (!modules.IsSequence() || modules.size() == 0)
     r.fail(modules, "modules: expected a non-empty list of module ids, got " + detail::YamlReader::describe(modules));
+  if (modules.size() > static_cast<size_t>(kMaxAssemblyModules))
+    r.fail(modules, "modules: " + std::to_string(modules.size()) + " modules, more than the limit of " +
+                        std::to_string(kMaxAssemblyModules) + " (docs/assembly-format.md, \"Limits\")");
+  std::map<std::string, int> index;  // id -> module, so that a large file loads in O(n log n)
   for (size_t i = 0; i < modules.size(); ++i) {
     const std::string id = r.toString(modules[i], "modules[" + std::to_string(i) + "]");
-    if (a.indexOf(id) >= 0) r.fail(modules[i], "modules: duplicate module id '" + id + "'");
+    if (!index.emplace(id, static_cast<int>(i)).second) r.fail(modules[i], "modules: duplicate module id '" + id + "'");
     a.ids.push_back(id);
   }
 
   auto moduleRef = [&](const YAML::Node& n, const std::string& what) {
     const std::string id = r.toString(n, what);
-    const int i = a.indexOf(id);
-    if (i < 0) r.fail(n, what + ": unknown module id '" + id + "' (not in modules)");
-    return i;
+    const auto it = index.find(id);
+    if (it == index.end()) r.fail(n, what + ": unknown module id '" + id + "' (not in modules)");
+    return it->second;
   };
 
   a.base = root["base"].IsDefined() ? moduleRef(root["base"], "base") : 0;
@@ -214,6 +230,11 @@ Assembly parseAssembly(const std::string& text, const std::string& source, const
     r.checkKeys(bp, "base_pose", {"xyz", "rpy"});
     const Eigen::Vector3d xyz =
         bp["xyz"].IsDefined() ? r.toVec3(bp["xyz"], "base_pose.xyz") : Eigen::Vector3d(0, 0, spec.edge / 2);
+    if (!(xyz.norm() <= kMaxBaseDistance))
+      r.fail(bp["xyz"], "base_pose.xyz: [" + formatNumber(xyz.x()) + ", " + formatNumber(xyz.y()) + ", " +
+                            formatNumber(xyz.z()) + "] is " + formatNumber(xyz.norm()) +
+                            " m from the world origin, beyond the limit of " + formatNumber(kMaxBaseDistance, 0) +
+                            " m (double precision cannot hold the module geometry further out)");
     const Eigen::Vector3d rpy = bp["rpy"].IsDefined() ? r.toVec3(bp["rpy"], "base_pose.rpy") : Eigen::Vector3d::Zero();
     a.T_world_base = poseFromXyzRpy(xyz, rpy);
   } else {
@@ -262,12 +283,7 @@ Assembly parseAssembly(const std::string& text, const std::string& source, const
 }
 
 Assembly loadAssembly(const std::string& path, const AssemblyLoadOptions& options) {
-  if (std::filesystem::is_directory(path)) throw InputError(path, 0, "is a directory, expected an assembly file");
-  std::ifstream in(path);
-  if (!in) throw InputError(path, 0, "cannot read the assembly file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parseAssembly(ss.str(), path, options);
+  return parseAssembly(readInputFile(path, "assembly file"), path, options);
 }
 
 namespace {
@@ -292,18 +308,30 @@ nlohmann::ordered_json toJsonValue(const Assembly& a) {
 std::string assemblyToJson(const Assembly& a) { return toJsonValue(a).dump(); }
 
 std::string assemblyToYaml(const Assembly& a) {
-  std::ostringstream os;
-  os.precision(17);
   const Eigen::Vector3d xyz = a.T_world_base.translation();
   const Eigen::Vector3d rpy = rpyFromRotation(a.T_world_base.linear());
-  os << "name: " << a.name << "\nmodules: [";
-  for (size_t i = 0; i < a.ids.size(); ++i) os << (i ? ", " : "") << a.ids[i];
-  os << "]\nbase: " << a.ids[a.base] << "\nbase_pose: {xyz: [" << xyz.x() << ", " << xyz.y() << ", " << xyz.z()
-     << "], rpy: [" << rpy.x() << ", " << rpy.y() << ", " << rpy.z() << "]}\nconnections:\n";
+  YAML::Emitter out;
+  out.SetDoublePrecision(17);
+  auto vec = [&out](const Eigen::Vector3d& v) {
+    out << YAML::Flow << YAML::BeginSeq << v.x() + 0.0 << v.y() + 0.0 << v.z() + 0.0 << YAML::EndSeq;
+  };
+  out << YAML::BeginMap;
+  out << YAML::Key << "name" << YAML::Value << a.name;
+  out << YAML::Key << "modules" << YAML::Value << YAML::Flow << a.ids;
+  out << YAML::Key << "base" << YAML::Value << a.ids[a.base];
+  out << YAML::Key << "base_pose" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  out << YAML::Key << "xyz" << YAML::Value;
+  vec(xyz);
+  out << YAML::Key << "rpy" << YAML::Value;
+  vec(rpy);
+  out << YAML::EndMap;
+  out << YAML::Key << "connections" << YAML::Value << YAML::BeginSeq;
   for (const Connection& c : a.connections)
-    os << "  - {active: " << a.ids[c.active] << ", passive: " << a.ids[c.passive]
-       << ", face: " << a.spec->face(c.face).name << ", orientation: " << c.orientation << "}\n";
-  return os.str();
+    out << YAML::Flow << YAML::BeginMap << YAML::Key << "active" << YAML::Value << a.ids[c.active] << YAML::Key
+        << "passive" << YAML::Value << a.ids[c.passive] << YAML::Key << "face" << YAML::Value
+        << a.spec->face(c.face).name << YAML::Key << "orientation" << YAML::Value << c.orientation << YAML::EndMap;
+  out << YAML::EndSeq << YAML::EndMap;
+  return std::string(out.c_str()) + "\n";
 }
 
 }  // namespace m2r

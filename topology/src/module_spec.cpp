@@ -1,10 +1,10 @@
 #include "m2r/topology/module_spec.hpp"
 
 #include <Eigen/Eigenvalues>
-#include <fstream>
 #include <set>
 #include <sstream>
 
+#include "m2r/topology/input_file.hpp"
 #include "yaml_reader.hpp"
 
 namespace m2r {
@@ -172,11 +172,7 @@ ModuleSpec parseModuleSpec(const std::string& text, const std::string& source) {
 }
 
 ModuleSpec loadModuleSpec(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, 0, "cannot read the module file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parseModuleSpec(ss.str(), path);
+  return parseModuleSpec(readInputFile(path, "module file"), path);
 }
 
 const std::string& defaultModuleYaml() {

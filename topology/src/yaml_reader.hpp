@@ -4,12 +4,14 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
 
 #include "m2r/topology/errors.hpp"
 #include "m2r/topology/se3.hpp"
+#include "m2r/topology/text.hpp"
 
 namespace m2r::detail {
 
@@ -44,7 +46,7 @@ class YamlReader {
   static std::string describe(const YAML::Node& n) {
     switch (n.Type()) {
       case YAML::NodeType::Null: return "nothing (null)";
-      case YAML::NodeType::Scalar: return "'" + n.Scalar() + "'";
+      case YAML::NodeType::Scalar: return "'" + printable(n.Scalar()) + "'";
       case YAML::NodeType::Sequence: return "a list";
       case YAML::NodeType::Map: return "a mapping";
       default: return "nothing";
@@ -58,13 +60,13 @@ class YamlReader {
     for (const auto& kv : map) {
       const std::string key = kv.first.Scalar();
       // yaml-cpp keeps both entries of a repeated key but map[key] sees only the first: refuse it.
-      if (!seen.insert(key).second) fail(kv.first, what + ": duplicate key '" + key + "'");
+      if (!seen.insert(key).second) fail(kv.first, what + ": duplicate key '" + printable(key) + "'");
       bool ok = false;
       for (const auto& a : allowed) ok = ok || a == key;
       if (!ok) {
         std::string list;
         for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        fail(kv.first, what + ": unknown key '" + key + "' (expected one of: " + list + ")");
+        fail(kv.first, what + ": unknown key '" + printable(key) + "' (expected one of: " + list + ")");
       }
     }
   }
@@ -77,17 +79,9 @@ class YamlReader {
 
   double toDouble(const YAML::Node& n, const std::string& what) const {
     if (!n.IsScalar()) fail(n, what + ": expected a number, got " + describe(n));
-    double v = 0;
-    try {
-      size_t used = 0;
-      const std::string& s = n.Scalar();
-      v = std::stod(s, &used);
-      if (used != s.size()) throw std::invalid_argument(s);
-    } catch (const std::exception&) {
-      fail(n, what + ": expected a number, got " + describe(n));
-    }
-    if (!std::isfinite(v)) fail(n, what + ": expected a finite number, got " + describe(n));
-    return v;
+    const std::optional<double> v = parseNumber(n.Scalar());
+    if (!v) fail(n, what + ": expected a finite number, got " + describe(n));
+    return *v;
   }
 
   double positive(const YAML::Node& n, const std::string& what) const {
@@ -116,8 +110,11 @@ class YamlReader {
     return v;
   }
 
+  /// A name or id: non-empty, valid UTF-8, no control characters (m2r::nameProblem).
   std::string toString(const YAML::Node& n, const std::string& what) const {
     if (!n.IsScalar() || n.Scalar().empty()) fail(n, what + ": expected a name, got " + describe(n));
+    if (const auto why = nameProblem(n.Scalar()))
+      fail(n, what + ": expected a name of printable UTF-8 text, got '" + printable(n.Scalar()) + "' (" + *why + ")");
     return n.Scalar();
   }
 

@@ -12,6 +12,12 @@
 
 namespace m2r {
 
+/// Most modules one assembly may have (docs/assembly-format.md, "Limits").
+inline constexpr int kMaxAssemblyModules = 1000000;
+/// Largest distance [m] of the base from the world origin: further out, double precision (about 1e-16
+/// relative) cannot hold the module geometry to the 1e-9 m the lattice and collision checks need.
+inline constexpr double kMaxBaseDistance = 1e6;
+
 /// C0 of module `active` docked onto passive face `face` of module `passive` with orientation N.
 struct Connection {
   int active = -1;
@@ -56,10 +62,12 @@ Assembly loadAssembly(const std::string& path, const AssemblyLoadOptions& option
 Assembly parseAssembly(const std::string& text, const std::string& source, const AssemblyLoadOptions& options = {});
 
 /// Validates an assembly built in code (ids, spec, base, pose and connections set) and fills the derived
-/// fields. Throws InputError on the first problem found.
+/// fields. Throws InputError on the first problem found (also for more than kMaxAssemblyModules modules or
+/// a base further than kMaxBaseDistance from the origin).
 void finalizeAssembly(Assembly& assembly);
 
-/// The assembly in the file schema, as YAML (one document) or as one line of JSON.
+/// The assembly in the file schema, as YAML (one document, written with yaml-cpp's emitter so that any
+/// accepted id reads back unchanged) or as one line of JSON.
 std::string assemblyToYaml(const Assembly& assembly);
 std::string assemblyToJson(const Assembly& assembly);
 
