@@ -100,7 +100,7 @@ TEST(HtmlReport, RefusesWhatWouldBreakThePage) {
 }
 
 TEST(SvgCommon, EscapingColoursAndNumbers) {
-  EXPECT_EQ(escapeXml("<a href=\"x\">&'</a>"), "&lt;a href=&quot;x&quot;&gt;&amp;&#39;&lt;/a&gt;");
+  EXPECT_EQ(xmlEscape("<a href=\"x\">&'</a>"), "&lt;a href=&quot;x&quot;&gt;&amp;&#39;&lt;/a&gt;");
   EXPECT_EQ(formatNumber(-0.0001, 2), "0");
   EXPECT_EQ(formatNumber(1.5, 3), "1.5");
   EXPECT_EQ(formatNumber(2.0, 2), "2");

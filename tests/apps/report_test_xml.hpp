@@ -91,10 +91,21 @@ class XmlReader {
     if (k == std::string::npos) fail(std::string("unterminated construct, expected '") + end + "'");
     i_ = k + std::char_traits<char>::length(end);
   }
+  // XML 1.0 [15]: a comment may not contain "--" nor end in "-" ("--->").
+  void comment() {
+    i_ += 4;
+    const size_t dd = s_.find("--", i_);
+    if (dd == std::string::npos) fail("unterminated comment");
+    if (s_.compare(dd, 3, "-->") != 0 || (dd > i_ && s_[dd - 1] == '-')) {
+      i_ = dd;
+      fail("'--' inside a comment");
+    }
+    i_ = dd + 3;
+  }
   void skipMisc() {
     for (;;) {
       skipSpace();
-      if (at("<!--")) skipUntil("-->");
+      if (at("<!--")) comment();
       else if (at("<?")) skipUntil("?>");
       else return;
     }
@@ -136,7 +147,23 @@ class XmlReader {
         const std::string digits = ent.substr(hex ? 2 : 1);
         if (digits.empty() || digits.find_first_not_of(hex ? "0123456789abcdefABCDEF" : "0123456789") != std::string::npos)
           fail("bad character reference &" + ent + ";");
-        out += '?';  // the tests do not need the character itself
+        const unsigned long cp = std::stoul(digits, nullptr, hex ? 16 : 10);
+        if (cp == 0 || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) fail("character reference &" + ent + "; is no character");
+        if (cp < 0x80) {  // UTF-8 encoding of the referenced character
+          out += static_cast<char>(cp);
+        } else if (cp < 0x800) {
+          out += static_cast<char>(0xC0 | (cp >> 6));
+          out += static_cast<char>(0x80 | (cp & 0x3F));
+        } else if (cp < 0x10000) {
+          out += static_cast<char>(0xE0 | (cp >> 12));
+          out += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
+          out += static_cast<char>(0x80 | (cp & 0x3F));
+        } else {
+          out += static_cast<char>(0xF0 | (cp >> 18));
+          out += static_cast<char>(0x80 | ((cp >> 12) & 0x3F));
+          out += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
+          out += static_cast<char>(0x80 | (cp & 0x3F));
+        }
       } else {
         fail("unknown entity &" + ent + ";");
       }
@@ -200,7 +227,7 @@ class XmlReader {
         return node;
       }
       if (at("<!--")) {
-        skipUntil("-->");
+        comment();
         continue;
       }
       if (at("<")) {

@@ -1,34 +1,15 @@
 #pragma once
-// Shared pieces of the URDF and MJCF writers. Internal to the topology library.
-#include <cstdio>
+// Shared pieces of the URDF and MJCF writers (numbers and escaping: m2r/topology/text.hpp). Internal to the
+// topology library.
 #include <string>
 
 #include "m2r/topology/kinematic_tree.hpp"
+#include "m2r/topology/text.hpp"
 
 namespace m2r::detail {
 
-inline std::string num(double v) {
-  if (v == 0) return "0";  // no "-0"
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-
-inline std::string xmlVec(const Eigen::Vector3d& v) { return num(v.x()) + " " + num(v.y()) + " " + num(v.z()); }
-
-inline std::string xmlEscape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      default: out += c;
-    }
-  }
-  return out;
+inline std::string xmlVec(const Eigen::Vector3d& v) {
+  return formatNumber(v.x()) + " " + formatNumber(v.y()) + " " + formatNumber(v.z());
 }
 
 /// Pose of our body frame in the exported link frame: exporters put a non-root link's frame on its joint

@@ -49,9 +49,9 @@ HtmlReport& HtmlReport::heading(std::string_view text, int level, std::string_vi
   const char tag[3] = {'h', static_cast<char>('0' + level), '\0'};
   body_ += '<';
   body_ += tag;
-  if (!id.empty()) body_ += " id=\"" + escapeXml(id) + "\"";
+  if (!id.empty()) body_ += " id=\"" + xmlEscape(id) + "\"";
   body_ += '>';
-  body_ += escapeXml(text);
+  body_ += xmlEscape(text);
   body_ += "</";
   body_ += tag;
   body_ += ">\n";
@@ -59,13 +59,13 @@ HtmlReport& HtmlReport::heading(std::string_view text, int level, std::string_vi
 }
 
 HtmlReport& HtmlReport::paragraph(std::string_view text) {
-  body_ += "<p>" + escapeXml(text) + "</p>\n";
+  body_ += "<p>" + xmlEscape(text) + "</p>\n";
   return *this;
 }
 
 HtmlReport& HtmlReport::keyValues(const std::vector<std::pair<std::string, std::string>>& items) {
   body_ += "<dl class=\"kv\">\n";
-  for (const auto& [k, v] : items) body_ += "<dt>" + escapeXml(k) + "</dt><dd>" + escapeXml(v) + "</dd>\n";
+  for (const auto& [k, v] : items) body_ += "<dt>" + xmlEscape(k) + "</dt><dd>" + xmlEscape(v) + "</dd>\n";
   body_ += "</dl>\n";
   return *this;
 }
@@ -80,11 +80,11 @@ HtmlReport& HtmlReport::table(const HtmlTable& t) {
         if (c >= row.size() || !looksNumeric(row[c])) numeric[c] = false;
   }
   numeric.resize(cols, false);
-  body_ += "<table" + (t.id.empty() ? std::string() : " id=\"" + escapeXml(t.id) + "\"") + ">\n";
-  if (!t.caption.empty()) body_ += "<caption>" + escapeXml(t.caption) + "</caption>\n";
+  body_ += "<table" + (t.id.empty() ? std::string() : " id=\"" + xmlEscape(t.id) + "\"") + ">\n";
+  if (!t.caption.empty()) body_ += "<caption>" + xmlEscape(t.caption) + "</caption>\n";
   body_ += "<thead><tr>";
   for (size_t c = 0; c < cols; ++c)
-    body_ += std::string(numeric[c] ? "<th class=\"num\">" : "<th>") + escapeXml(t.header[c]) + "</th>";
+    body_ += std::string(numeric[c] ? "<th class=\"num\">" : "<th>") + xmlEscape(t.header[c]) + "</th>";
   body_ += "</tr></thead>\n<tbody>\n";
   for (const auto& row : t.rows) {
     if (row.size() != cols)
@@ -92,7 +92,7 @@ HtmlReport& HtmlReport::table(const HtmlTable& t) {
                                   std::to_string(cols) + " (one per header column)");
     body_ += "<tr>";
     for (size_t c = 0; c < cols; ++c)
-      body_ += std::string(numeric[c] ? "<td class=\"num\">" : "<td>") + escapeXml(row[c]) + "</td>";
+      body_ += std::string(numeric[c] ? "<td class=\"num\">" : "<td>") + xmlEscape(row[c]) + "</td>";
     body_ += "</tr>\n";
   }
   body_ += "</tbody>\n</table>\n";
@@ -101,13 +101,13 @@ HtmlReport& HtmlReport::table(const HtmlTable& t) {
 
 HtmlReport& HtmlReport::figure(std::string_view svg, std::string_view caption) {
   body_ += "<figure>\n" + inlineSvg(svg);
-  if (!caption.empty()) body_ += "<figcaption>" + escapeXml(caption) + "</figcaption>\n";
+  if (!caption.empty()) body_ += "<figcaption>" + xmlEscape(caption) + "</figcaption>\n";
   body_ += "</figure>\n";
   return *this;
 }
 
 HtmlReport& HtmlReport::gallery(const std::vector<HtmlFigure>& figures, std::string_view id) {
-  body_ += "<div class=\"gallery\"" + (id.empty() ? std::string() : " id=\"" + escapeXml(id) + "\"") + ">\n";
+  body_ += "<div class=\"gallery\"" + (id.empty() ? std::string() : " id=\"" + xmlEscape(id) + "\"") + ">\n";
   for (const HtmlFigure& f : figures) figure(f.svg, f.caption);
   body_ += "</div>\n";
   return *this;
@@ -120,12 +120,12 @@ HtmlReport& HtmlReport::link(std::string_view href, std::string_view text) {
   if (h.rfind("//", 0) == 0 || (colon != std::string::npos && (slash == std::string::npos || colon < slash)))
     throw std::invalid_argument("HtmlReport::link: expected a relative path or #anchor (the page is self-contained), got '" +
                                 h + "'");
-  body_ += "<p><a href=\"" + escapeXml(href) + "\">" + escapeXml(text) + "</a></p>\n";
+  body_ += "<p><a href=\"" + xmlEscape(href) + "\">" + xmlEscape(text) + "</a></p>\n";
   return *this;
 }
 
 HtmlReport& HtmlReport::preformatted(std::string_view text) {
-  body_ += "<pre>" + escapeXml(text) + "</pre>\n";
+  body_ += "<pre>" + xmlEscape(text) + "</pre>\n";
   return *this;
 }
 
@@ -137,8 +137,8 @@ HtmlReport& HtmlReport::html(std::string_view markup) {
 std::string HtmlReport::str() const {
   std::string s = "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";
   s += "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n";
-  s += "<title>" + escapeXml(title_) + "</title>\n<style>\n" + kCss + "</style>\n</head>\n<body>\n";
-  s += "<h1>" + escapeXml(title_) + "</h1>\n" + body_ + "</body>\n</html>\n";
+  s += "<title>" + xmlEscape(title_) + "</title>\n<style>\n" + kCss + "</style>\n</head>\n<body>\n";
+  s += "<h1>" + xmlEscape(title_) + "</h1>\n" + body_ + "</body>\n</html>\n";
   return s;
 }
 

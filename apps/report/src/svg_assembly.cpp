@@ -127,8 +127,8 @@ void drawFaces(const PanelContext& c, SvgCanvas& cv) {
     const Rgb stroke = frameTone(f.module, f.frame).scaled(0.45);
     std::vector<V2> pts;
     for (const V3& p : f.p_world) pts.push_back(c.px(p));
-    cv.polygon(pts, "class=\"face\" data-module=\"" + escapeXml(c.tree.assembly->ids[static_cast<size_t>(f.module)]) +
-                        "\" data-frame=\"" + escapeXml(c.tree.spec().frames[static_cast<size_t>(f.frame)].name) +
+    cv.polygon(pts, "class=\"face\" data-module=\"" + xmlEscape(c.tree.assembly->ids[static_cast<size_t>(f.module)]) +
+                        "\" data-frame=\"" + xmlEscape(c.tree.spec().frames[static_cast<size_t>(f.frame)].name) +
                         "\" fill=\"" + fill.hex() + "\" stroke=\"" + stroke.hex() + "\" stroke-width=\"0.9\"");
   }
   cv.raw("</g>");
@@ -173,7 +173,7 @@ void arrowHead(const PanelContext& c, SvgCanvas& cv, const V3& from, const V3& t
 }
 
 std::string subscripted(const std::string& base, const std::string& sub) {
-  return escapeXml(base) + "<tspan font-size=\"75%\" dy=\"0.3em\">" + escapeXml(sub) + "</tspan>";
+  return xmlEscape(base) + "<tspan font-size=\"75%\" dy=\"0.3em\">" + xmlEscape(sub) + "</tspan>";
 }
 
 void drawFrameAxes(const PanelContext& c, SvgCanvas& cv) {
@@ -280,7 +280,7 @@ void drawFaceLabels(const PanelContext& c, SvgCanvas& cv, std::vector<V2>& taken
                  "fill=\"" + stroke + "\"");
       taken.push_back(c.px(o + lift));
       cv.text(c.px(o + lift), face.name, font, "middle",
-              "class=\"face-label\" data-module=\"" + escapeXml(c.tree.assembly->ids[static_cast<size_t>(m)]) +
+              "class=\"face-label\" data-module=\"" + xmlEscape(c.tree.assembly->ids[static_cast<size_t>(m)]) +
                   "\" font-weight=\"bold\" fill=\"#111\" stroke=\"#fff\" stroke-width=\"2.5\" "
               "paint-order=\"stroke\"");
     }
@@ -474,7 +474,7 @@ std::string compose(const KinematicTree& tree, const std::vector<PanelInput>& pa
   out += "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + formatNumber(std::ceil(width), 0) + "\" height=\"" +
          formatNumber(std::ceil(height), 0) + "\" viewBox=\"0 0 " + formatNumber(std::ceil(width), 0) + " " +
          formatNumber(std::ceil(height), 0) + "\" font-family=\"DejaVu Sans, Helvetica, Arial, sans-serif\">\n";
-  out += "<title>" + escapeXml(opt.title.empty() ? (tree.assembly->name.empty() ? "assembly" : tree.assembly->name)
+  out += "<title>" + xmlEscape(opt.title.empty() ? (tree.assembly->name.empty() ? "assembly" : tree.assembly->name)
                                                  : opt.title) + "</title>\n";
   out += "<rect class=\"background\" x=\"0\" y=\"0\" width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>\n";
   all.write(out, V2::Zero());

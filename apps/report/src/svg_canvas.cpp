@@ -25,7 +25,7 @@ void SvgCanvas::text(const Eigen::Vector2d& at, const std::string& plain, double
   SvgElement e;
   e.kind = SvgElement::Kind::Text;
   e.pts = {at};
-  e.markup = markup.empty() ? escapeXml(plain) : markup;
+  e.markup = markup.empty() ? xmlEscape(plain) : markup;
   e.font_px = font_px;
   e.text_width = estimateTextWidth(plain, font_px);
   e.anchor = std::move(anchor);

@@ -102,12 +102,12 @@ Layout layoutFor(const std::string& title, const std::string& x_label, const std
 std::string header(double width, double height, const std::string& title) {
   std::string s = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + num(width) + "\" height=\"" + num(height) +
                   "\" viewBox=\"0 0 " + num(width) + " " + num(height) + "\" font-family=\"" + kFont + "\">\n";
-  s += "<title>" + escapeXml(title.empty() ? "plot" : title) + "</title>\n";
+  s += "<title>" + xmlEscape(title.empty() ? "plot" : title) + "</title>\n";
   s += "<rect class=\"background\" x=\"0\" y=\"0\" width=\"" + num(width) + "\" height=\"" + num(height) +
        "\" fill=\"#ffffff\"/>\n";
   if (!title.empty())
     s += "<text class=\"title\" x=\"" + num(width / 2) + "\" y=\"24\" font-size=\"15\" font-weight=\"bold\" "
-         "text-anchor=\"middle\" fill=\"#111\">" + escapeXml(title) + "</text>\n";
+         "text-anchor=\"middle\" fill=\"#111\">" + xmlEscape(title) + "</text>\n";
   return s;
 }
 
@@ -134,7 +134,7 @@ std::string axes(const Frame& f, const std::string& x_label, const std::string& 
     s += "<line x1=\"" + num(f.left - 5) + "\" x2=\"" + num(f.left) + "\" y1=\"" + num(y) + "\" y2=\"" + num(y) +
          "\" stroke=\"#444\"/>\n";
     s += "<text class=\"y-tick\" x=\"" + num(f.left - 8) + "\" y=\"" + num(y + 4) + "\" text-anchor=\"end\">" +
-         escapeXml(f.y.ticks.labels[i]) + "</text>\n";
+         xmlEscape(f.y.ticks.labels[i]) + "</text>\n";
   }
   if (x_ticks)
     for (size_t i = 0; i < f.x.ticks.values.size(); ++i) {
@@ -142,18 +142,18 @@ std::string axes(const Frame& f, const std::string& x_label, const std::string& 
       s += "<line x1=\"" + num(x) + "\" x2=\"" + num(x) + "\" y1=\"" + num(f.top + f.h) + "\" y2=\"" +
            num(f.top + f.h + 5) + "\" stroke=\"#444\"/>\n";
       s += "<text class=\"x-tick\" x=\"" + num(x) + "\" y=\"" + num(f.top + f.h + 18) + "\" text-anchor=\"middle\">" +
-           escapeXml(f.x.ticks.labels[i]) + "</text>\n";
+           xmlEscape(f.x.ticks.labels[i]) + "</text>\n";
     }
   s += "</g>\n";
   s += "<rect class=\"frame\" x=\"" + num(f.left) + "\" y=\"" + num(f.top) + "\" width=\"" + num(f.w) + "\" height=\"" +
        num(f.h) + "\" fill=\"none\" stroke=\"#444\" stroke-width=\"1\"/>\n";
   if (!x_label.empty())
     s += "<text class=\"x-label\" x=\"" + num(f.left + f.w / 2) + "\" y=\"" + num(f.top + f.h + 40) +
-         "\" font-size=\"12.5\" text-anchor=\"middle\" fill=\"#222\">" + escapeXml(x_label) + "</text>\n";
+         "\" font-size=\"12.5\" text-anchor=\"middle\" fill=\"#222\">" + xmlEscape(x_label) + "</text>\n";
   if (!y_label.empty()) {
     const double x = 18, y = f.top + f.h / 2;
     s += "<text class=\"y-label\" x=\"" + num(x) + "\" y=\"" + num(y) + "\" font-size=\"12.5\" text-anchor=\"middle\" "
-         "fill=\"#222\" transform=\"rotate(-90 " + num(x) + " " + num(y) + ")\">" + escapeXml(y_label) + "</text>\n";
+         "fill=\"#222\" transform=\"rotate(-90 " + num(x) + " " + num(y) + ")\">" + xmlEscape(y_label) + "</text>\n";
   }
   return s;
 }
@@ -170,7 +170,7 @@ std::string legendSvg(const Frame& f, const std::vector<LegendItem>& items) {
       s += "<line x1=\"" + num(x) + "\" x2=\"" + num(x + 22) + "\" y1=\"" + num(y) + "\" y2=\"" + num(y) + "\" stroke=\"" +
            it.color + "\" stroke-width=\"2.2\"" + (it.dashed ? " stroke-dasharray=\"6 3\"" : "") + "/>\n";
     }
-    s += "<text x=\"" + num(x + 30) + "\" y=\"" + num(y + 4) + "\">" + escapeXml(it.name) + "</text>\n";
+    s += "<text x=\"" + num(x + 30) + "\" y=\"" + num(y + 4) + "\">" + xmlEscape(it.name) + "</text>\n";
     y += 18;
   }
   s += "</g>\n";
@@ -251,13 +251,13 @@ std::string drawLinePlot(const LinePlot& plot) {
          "\" y2=\"" + num(y) + "\" stroke=\"" + r.color + "\" stroke-width=\"1.3\" stroke-dasharray=\"7 4\"/>\n";
     if (!r.label.empty())
       s += "<text x=\"" + num(f.left + f.w - 6) + "\" y=\"" + num(y - 5) + "\" font-size=\"11\" text-anchor=\"end\" "
-           "fill=\"" + r.color + "\">" + escapeXml(r.label) + "</text>\n";
+           "fill=\"" + r.color + "\">" + xmlEscape(r.label) + "</text>\n";
   }
   const double bx0 = f.left, by0 = f.top, bx1 = f.left + f.w, by1 = f.top + f.h;
   for (size_t i = 0; i < plot.series.size(); ++i) {
     const PlotSeries& ser = plot.series[i];
     const std::string color = colorOf(ser.color, i);
-    const std::string style = "class=\"series\" data-series=\"" + escapeXml(ser.name) + "\" fill=\"none\" stroke=\"" +
+    const std::string style = "class=\"series\" data-series=\"" + xmlEscape(ser.name) + "\" fill=\"none\" stroke=\"" +
                               color + "\" stroke-width=\"1.8\" stroke-linejoin=\"round\"" +
                               (ser.dashed ? " stroke-dasharray=\"7 4\"" : "");
     // Runs of consecutive usable points, each clipped segment by segment to the plot area.
@@ -342,11 +342,11 @@ std::string drawBarChart(const BarChart& chart) {
   s += "<g class=\"ticks\" font-size=\"11\" fill=\"#333\">\n";
   for (size_t c = 0; c < nc; c += every)
     s += "<text class=\"x-tick\" x=\"" + num(f.left + (c + 0.5) * slot) + "\" y=\"" + num(f.top + f.h + 18) +
-         "\" text-anchor=\"middle\">" + escapeXml(chart.categories[c]) + "</text>\n";
+         "\" text-anchor=\"middle\">" + xmlEscape(chart.categories[c]) + "</text>\n";
   s += "</g>\n";
   for (size_t i = 0; i < chart.series.size(); ++i) {
     const std::string color = colorOf(chart.series[i].color, i);
-    s += "<g class=\"bars\" data-series=\"" + escapeXml(chart.series[i].name) + "\" fill=\"" + color + "\">\n";
+    s += "<g class=\"bars\" data-series=\"" + xmlEscape(chart.series[i].name) + "\" fill=\"" + color + "\">\n";
     for (size_t c = 0; c < nc; ++c) {
       const double v = chart.series[i].values[c];
       if (!ya.usable(v)) continue;
@@ -357,7 +357,7 @@ std::string drawBarChart(const BarChart& chart) {
            "\" height=\"" + num(std::abs(y1 - y0)) + "\" data-value=\"" + formatNumber(v, 12) + "\"/>\n";
       if (chart.value_labels)
         s += "<text x=\"" + num(x + bar_w / 2) + "\" y=\"" + num(std::min(y0, y1) - 4) +
-             "\" font-size=\"10\" text-anchor=\"middle\" fill=\"#333\">" + escapeXml(formatNumber(v, 3)) + "</text>\n";
+             "\" font-size=\"10\" text-anchor=\"middle\" fill=\"#333\">" + xmlEscape(formatNumber(v, 3)) + "</text>\n";
     }
     s += "</g>\n";
   }

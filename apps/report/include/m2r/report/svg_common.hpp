@@ -1,7 +1,9 @@
 #pragma once
-// Small pieces shared by every SVG and HTML writer of m2r::report: colours, escaping, number formatting.
+// Small pieces shared by every SVG and HTML writer of m2r::report: colours, text widths.
 #include <string>
 #include <string_view>
+
+#include "m2r/topology/text.hpp"
 
 namespace m2r::report {
 
@@ -22,12 +24,10 @@ struct Rgb {
 /// its grey, which reads as the floor), later ones step round the hue circle by the golden angle.
 Rgb paletteColor(int i);
 
-/// Escapes & < > " ' for XML/HTML text and attribute values.
-std::string escapeXml(std::string_view text);
-
-/// `v` with at most `decimals` decimals, trailing zeros and a trailing point removed, "-0" printed as "0".
-/// Non-finite values print as "nan", "inf", "-inf".
-std::string formatNumber(double v, int decimals = 2);
+// Escaping and number formatting are topology's, shared with the URDF/MJCF writers (m2r/topology/text.hpp):
+// formatNumber(v, decimals) and xmlEscape(text).
+using m2r::formatNumber;
+using m2r::xmlEscape;
 
 /// Rough width in px of `text` in a sans-serif font of size `font_px` (0.58 em per character; used to
 /// leave room for labels when fitting a viewBox, not for typesetting).
