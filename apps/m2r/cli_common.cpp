@@ -1,12 +1,19 @@
 #include "cli_common.hpp"
 
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <random>
+#include <optional>
 #include <sstream>
 
 #include "m2r/topology/errors.hpp"
+#include "m2r/topology/text.hpp"
 
 namespace m2r::cli {
 
@@ -30,16 +37,9 @@ Eigen::VectorXd parseVector(const std::string& text, const std::string& flag, in
     const auto b = item.find_first_not_of(" \t");
     const auto e = item.find_last_not_of(" \t");
     const std::string t = b == std::string::npos ? "" : item.substr(b, e - b + 1);
-    size_t used = 0;
-    double v = 0;
-    try {
-      v = std::stod(t, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (t.empty() || used != t.size() || !std::isfinite(v))
-      throw InputError(flag + ": expected comma-separated numbers, got '" + t + "' in '" + text + "'");
-    values.push_back(v);
+    const std::optional<double> v = parseNumber(t);
+    if (!v) throw InputError(flag + ": expected comma-separated finite numbers, got '" + t + "' in '" + text + "'");
+    values.push_back(*v);
   }
   if (!text.empty() && text.back() == ',') throw InputError(flag + ": trailing comma in '" + text + "'");
   if (expected >= 0 && static_cast<int>(values.size()) != expected)
@@ -48,29 +48,53 @@ Eigen::VectorXd parseVector(const std::string& text, const std::string& flag, in
   return Eigen::Map<Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
 }
 
-void writeFileAtomic(const std::string& path, const std::string& content) {
+namespace {
+
+std::string reason(int err) { return std::strerror(err); }
+
+}  // namespace
+
+void writeFileAtomic(const std::string& path, const std::function<void(std::ostream&)>& write) {
   namespace fs = std::filesystem;
+  if (path.empty()) throw InputError("expected an output file name, got an empty one");
   const fs::path target(path);
+  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
   std::error_code ec;
-  if (target.has_parent_path()) fs::create_directories(target.parent_path(), ec);
-  if (fs::is_directory(target)) throw InputError(path, 0, "is a directory, expected a file name to write");
-  std::random_device rd;
-  const fs::path tmp = target.string() + ".tmp." + std::to_string(rd());
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out) throw InputError(path, 0, "cannot write (could not create " + tmp.string() + ")");
-    out << content;
-    out.close();
-    if (!out) {
-      fs::remove(tmp, ec);
-      throw InputError(path, 0, "cannot write (disk full or no permission?)");
-    }
-  }
-  fs::rename(tmp, target, ec);
-  if (ec) {
+  fs::create_directories(dir, ec);
+  if (ec) throw InputError(path, 0, "cannot create the folder " + dir.string() + ": " + ec.message());
+  if (fs::is_directory(target, ec)) throw InputError(path, 0, "is a directory, expected a file name to write");
+  // The temporary file sits beside the target (rename is atomic only within a file system) under a short
+  // name of its own, so that a target name near the length limit does not make the temporary one too long.
+  std::string tmp = (dir / ".m2r-tmp-XXXXXX").string();
+  const int fd = ::mkstemp(tmp.data());
+  if (fd < 0) throw InputError(path, 0, "cannot write into the folder " + dir.string() + ": " + reason(errno));
+  // mkstemp makes the file 0600; give it the mode a newly created file would have (0666 less the umask).
+  const mode_t mask = ::umask(0);
+  ::umask(mask);
+  ::fchmod(fd, 0666 & ~mask);
+  ::close(fd);
+  auto fail = [&](const std::string& why) {
     fs::remove(tmp, ec);
-    throw InputError(path, 0, "cannot write: " + ec.message());
+    throw InputError(path, 0, "cannot write: " + why);
+  };
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) fail("could not open the temporary file " + tmp);
+    try {
+      write(out);
+    } catch (...) {
+      out.close();
+      fs::remove(tmp, ec);
+      throw;
+    }
+    out.close();
+    if (!out) fail("the disk may be full");
   }
+  if (::rename(tmp.c_str(), target.c_str()) != 0) fail(reason(errno));
+}
+
+void writeFileAtomic(const std::string& path, const std::string& content) {
+  writeFileAtomic(path, [&content](std::ostream& out) { out << content; });
 }
 
 Json poseJson(const Eigen::Isometry3d& T) {
@@ -92,6 +116,7 @@ Json matrixJson(const Eigen::MatrixXd& m) {
   return rows;
 }
 
-void printJson(const Json& j) { std::cout << j.dump() << std::endl; }
+// replace: a string that is not UTF-8 (none should be: names are checked on input) must not abort the output.
+void printJson(const Json& j) { std::cout << j.dump(-1, ' ', false, Json::error_handler_t::replace) << std::endl; }
 
 }  // namespace m2r::cli

@@ -3,6 +3,8 @@
 #include <CLI/CLI.hpp>
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
+#include <functional>
+#include <ostream>
 #include <string>
 
 #include "m2r/topology/assembly.hpp"
@@ -26,8 +28,13 @@ Assembly loadAssemblyArg(const AssemblyArgs& args);
 Eigen::VectorXd parseVector(const std::string& text, const std::string& flag, int expected);
 
 /// Writes `content` to `path` through a temporary file in the same folder and a rename, so that a reader
-/// never sees a half-written file. Creates missing parent folders. Throws InputError if it cannot write.
+/// never sees a half-written file. Creates missing parent folders. Throws InputError naming the path and
+/// the system's reason if it cannot write (a folder in the way, a path under a regular file, a name too
+/// long, no permission, disk full). Every file m2r writes goes through here.
 void writeFileAtomic(const std::string& path, const std::string& content);
+/// Same, for content too large to hold at once: `write` streams it into the temporary file. If `write`
+/// throws, the temporary file is removed and the target left as it was.
+void writeFileAtomic(const std::string& path, const std::function<void(std::ostream&)>& write);
 
 /// Pose as a 4x4 row-major nested array.
 Json poseJson(const Eigen::Isometry3d& T);

@@ -2,6 +2,7 @@
 // Nanoseconds per call of each dynamics algorithm on this assembly, measured in-process on random states
 // (seeded). For careful numbers and peer comparisons use the benchmarks/ binary (docs/performance.md).
 #include <chrono>
+#include <cmath>
 #include <iomanip>
 #include <iostream>
 #include <random>
@@ -15,10 +16,14 @@
 #include "m2r/dynamics/gravity.hpp"
 #include "m2r/dynamics/rnea.hpp"
 #include "m2r/topology/errors.hpp"
+#include "m2r/topology/text.hpp"
 
 namespace m2r::cli {
 
 namespace {
+
+/// Most calls per algorithm: enough for a stable mean, few enough that a typo does not run for hours.
+constexpr int kMaxIterations = 10000000;
 
 /// Mean ns per call of f(state k) over `iterations` calls cycling through the states.
 template <class F>
@@ -41,12 +46,14 @@ void addBenchCommand(CLI::App& app, int& exit_code) {
   auto json = std::make_shared<bool>(false);
   addAssemblyArgs(sub, *args);
   sub->add_option("--iterations", *iterations,
-                  "Calls per algorithm (default 20000; the O(n^3) global form runs max(10, N/100) calls)");
+                  "Calls per algorithm, 1 to 10000000 (default 20000; the O(n^3) global form runs max(10, N/100) calls)");
   sub->add_option("--seed", *seed, "Seed of the random states (default 1)");
   sub->add_flag("--json", *json,
                 "Print JSON: {rnea_ns, crba_ns, coriolis_ns, aba_ns, gravity_ns, global_form_ns}");
   sub->callback([args, iterations, seed, json, &exit_code] {
-    if (*iterations < 1) throw InputError("--iterations: expected a positive count, got " + std::to_string(*iterations));
+    if (*iterations < 1 || *iterations > kMaxIterations)
+      throw InputError("--iterations: expected a count from 1 to " + std::to_string(kMaxIterations) + ", got " +
+                       std::to_string(*iterations));
     const Assembly a = loadAssemblyArg(*args);
     const dynamics::Model model = buildDynamicsModel(a);
     dynamics::Data data(model);
@@ -79,6 +86,10 @@ void addBenchCommand(CLI::App& app, int& exit_code) {
       dynamics::globalForm(model, gf, q[k], qd[k]);
       return gf.M(0, 0);
     });
+    for (const auto& [key, value] : j.items())
+      if (!std::isfinite(value.get<double>()))
+        throw InputError("--iterations: the time per call " + key + " is not finite (" +
+                         formatNumber(value.get<double>()) + ")");
     if (*json) {
       printJson(j);
     } else {

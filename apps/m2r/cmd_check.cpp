@@ -2,6 +2,7 @@
 //                [--gravity gx,gy,gz] [--plot DIR] [--json]
 // Torque feasibility against the motor ratings: static holding at --q, the paper's sinusoids
 // q_i = (pi/2) A_i sin(B_i pi t), or a CSV trajectory (docs/dynamics.md). Exit 0 whatever the verdict.
+#include <cmath>
 #include <iomanip>
 #include <iostream>
 
@@ -10,6 +11,7 @@
 #include "m2r/dynamics/feasibility.hpp"
 #include "m2r/report/svg_plot.hpp"
 #include "m2r/topology/errors.hpp"
+#include "m2r/topology/text.hpp"
 
 namespace m2r::cli {
 
@@ -102,9 +104,16 @@ void addCheckCommand(CLI::App& app, int& exit_code) {
       throw InputError(std::string(c.A.empty() ? "--A" : "--B") + ": sinusoids need both --A and --B");
     if ((sinus || !c.trajectory.empty()) && !c.state.q.empty())
       throw InputError("--q: applies to static holding only (no --A/--B, no --trajectory)");
-    if (sinus && !(c.dt > 0)) throw InputError("--dt: expected a positive step [s], got " + std::to_string(c.dt));
-    if (sinus && !(c.t_end >= c.dt))
-      throw InputError("--t-end: expected an end time >= --dt [s], got " + std::to_string(c.t_end));
+    if (sinus && !(c.dt > 0 && std::isfinite(c.dt)))
+      throw InputError("--dt: expected a positive finite step [s], got " + formatNumber(c.dt));
+    if (sinus && !(c.t_end >= c.dt && std::isfinite(c.t_end)))
+      throw InputError("--t-end: expected a finite end time >= --dt [s], got " + formatNumber(c.t_end));
+    // The grid's size in double first: t_end / dt may exceed every integer type.
+    const double instants = sinus ? std::round(c.t_end / c.dt) + 1 : 0;
+    if (instants > static_cast<double>(dynamics::kMaxTrajectorySamples))
+      throw InputError("--t-end, --dt: " + formatNumber(c.t_end) + " s in steps of " + formatNumber(c.dt) + " s make " +
+                       formatNumber(instants) + " instants, more than the limit of " +
+                       std::to_string(dynamics::kMaxTrajectorySamples) + " (raise --dt or lower --t-end)");
 
     const Assembly a = loadAssemblyArg(c.assembly);
     const dynamics::Model model = buildDynamicsModel(a);
@@ -125,6 +134,10 @@ void addCheckCommand(CLI::App& app, int& exit_code) {
                            "' drives it beyond +-90 deg (expected |A_i| <= 1)");
       sin.t_end = c.t_end;
       sin.dt = c.dt;
+      if (instants * model.nq > static_cast<double>(dynamics::kMaxTrajectoryValues))
+        throw InputError("--t-end, --dt: " + formatNumber(instants) + " instants of " + std::to_string(model.nq) +
+                         " joints make more than the limit of " + std::to_string(dynamics::kMaxTrajectoryValues) +
+                         " values per series (raise --dt or lower --t-end)");
       r = dynamics::checkSinusoid(model, data, sin, req);
       traj = dynamics::sample(sin);
       mode = "sinusoid";
@@ -136,6 +149,14 @@ void addCheckCommand(CLI::App& app, int& exit_code) {
       r = dynamics::checkStaticHolding(model, data, s.q, req);
       mode = "static";
     }
+    const std::string cause = sinus ? "--A, --B" : !c.trajectory.empty() ? c.trajectory : "--q, --gravity";
+    requireFinite(r.tau, "the joint torque tau(t)", model, cause);
+    requireFinite(r.peak, "the peak torque", model, cause);
+    requireFinite(r.margin, "the torque margin", model, cause);
+    requireFinite(r.speed_peak, "the peak joint speed", model, cause);
+    if (!std::isfinite(r.max_scale) || !std::isfinite(r.scale_limit))
+      throw InputError(cause + ": the amplitude scale overflowed (max scale " + formatNumber(r.max_scale) + " of " +
+                       formatNumber(r.scale_limit) + "), beyond double precision");
     if (!c.plot_dir.empty()) writePlots(c.plot_dir, model, r, mode == "static" ? nullptr : &traj, a.name);
 
     if (c.json) {

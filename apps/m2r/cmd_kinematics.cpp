@@ -28,6 +28,10 @@ void addKinematicsCommand(CLI::App& app, int& exit_code) {
                          std::to_string(joint.lower) + ", " + std::to_string(joint.upper) + "] rad");
     KinematicsData data(tree);
     forwardKinematics(tree, data, q);
+    for (int i = 0; i < a.size(); ++i)
+      for (int f = 0; f < 2; ++f)
+        if (!data.T_world_frame[i][f].matrix().allFinite())
+          throw InputError(a.source, 0, "the pose of module '" + a.ids[i] + "' overflowed (base_pose, --q)");
     CollisionChecker checker(tree);
     const CollisionResult col = checker.check(data);
 

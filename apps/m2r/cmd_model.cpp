@@ -44,6 +44,10 @@ void addModelCommand(CLI::App& app, int& exit_code) {
       N = dynamics::gravity(model, data, s.q, s.gravity);
     }
     const Eigen::VectorXd tau = M * s.qdd + C * s.qd + N;
+    requireFinite(M, "the mass matrix M(q)", model, "--q");
+    requireFinite(C, "the Coriolis matrix C(q, qd)", model, "--qd");
+    requireFinite(N, "the gravity torque N(q)", model, "--gravity");
+    requireFinite(tau, "the torque tau = M qdd + C qd + N", model, "--qdd, --qd, --gravity");
     if (*json) {
       Json j;
       j["joints"] = model.joint_names;

@@ -1,9 +1,11 @@
 #include "dynamics_cli.hpp"
 
+#include <cmath>
 #include <iomanip>
 #include <sstream>
 
 #include "m2r/topology/errors.hpp"
+#include "m2r/topology/text.hpp"
 
 namespace m2r::cli {
 
@@ -29,6 +31,28 @@ DynamicsState parseState(const StateArgs& args, const dynamics::Model& model) {
                        "' is outside the joint limits [" + std::to_string(model.lower[i]) + ", " +
                        std::to_string(model.upper[i]) + "] rad");
   return s;
+}
+
+void requireFinite(const Eigen::MatrixXd& values, const std::string& quantity, const dynamics::Model& model,
+                   const std::string& cause) {
+  for (Eigen::Index c = 0; c < values.cols(); ++c)
+    for (Eigen::Index r = 0; r < values.rows(); ++r) {
+      const double v = values(r, c);
+      if (std::isfinite(v)) continue;
+      std::string where;
+      if (values.cols() == 1 && values.rows() == model.nq) {
+        where = "module '" + model.joint_names[static_cast<size_t>(r)] + "'";
+      } else if (values.rows() == model.nq && values.cols() == model.nq) {
+        where = "entry (" + model.joint_names[static_cast<size_t>(r)] + ", " +
+                model.joint_names[static_cast<size_t>(c)] + ")";
+      } else if (values.cols() == model.nq) {
+        where = "row " + std::to_string(r + 1) + ", module '" + model.joint_names[static_cast<size_t>(c)] + "'";
+      } else {
+        where = "entry " + std::to_string(r * values.cols() + c + 1);
+      }
+      throw InputError(cause + ": " + quantity + " overflowed: " + where + " is " + formatNumber(v) +
+                       ", beyond double precision (expected inputs of physical size)");
+    }
 }
 
 dynamics::Model buildDynamicsModel(const Assembly& a) { return dynamics::buildModel(buildKinematicTree(a)); }

@@ -24,6 +24,12 @@ struct DynamicsState {
 /// Parses and checks the state (InputError naming the flag): sizes, q within the joint limits.
 DynamicsState parseState(const StateArgs& args, const dynamics::Model& model);
 
+/// Throws InputError "<quantity> overflowed ..." naming the first non-finite entry of `values` (row, column
+/// as joint names when they fit) and `cause`, the inputs that drive it (e.g. "--qd"): a result that double
+/// precision cannot hold is the input's fault and must not reach the output as null or inf.
+void requireFinite(const Eigen::MatrixXd& values, const std::string& quantity, const dynamics::Model& model,
+                   const std::string& cause);
+
 /// The dynamic model of a loaded assembly (InputError for loops).
 dynamics::Model buildDynamicsModel(const Assembly& a);
 

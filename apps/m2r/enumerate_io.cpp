@@ -161,35 +161,13 @@ void writeListPart(const std::string& path, const std::vector<FoundAssembly>& fo
 }
 
 void concatenateParts(const std::vector<std::string>& parts, const std::string& out) {
-  namespace fs = std::filesystem;
-  const fs::path target(out);
-  std::error_code ec;
-  if (target.has_parent_path()) fs::create_directories(target.parent_path(), ec);
-  std::random_device rd;
-  const fs::path tmp = target.string() + ".tmp." + std::to_string(rd());
-  {
-    std::ofstream o(tmp, std::ios::binary);
-    if (!o) throw InputError(out, 0, "cannot write the list (could not create " + tmp.string() + ")");
+  writeFileAtomic(out, [&parts](std::ostream& o) {
     for (const std::string& p : parts) {
       std::ifstream in(p, std::ios::binary);
-      if (!in) {
-        o.close();
-        fs::remove(tmp, ec);
-        throw InputError(p, 0, "list part file is missing");
-      }
+      if (!in) throw InputError(p, 0, "list part file is missing");
       if (in.peek() != std::ifstream::traits_type::eof()) o << in.rdbuf();
     }
-    o.close();
-    if (!o) {
-      fs::remove(tmp, ec);
-      throw InputError(out, 0, "cannot write the list (disk full or no permission?)");
-    }
-  }
-  fs::rename(tmp, target, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw InputError(out, 0, "cannot write the list: " + ec.message());
-  }
+  });
 }
 
 }  // namespace m2r::cli::enumerate

@@ -1,4 +1,5 @@
 // m2r: the command-line tool. Exit codes: 0 success, 2 bad input (files, flags, values), 1 internal error.
+#include <filesystem>
 #include <iostream>
 
 #include "cli_common.hpp"
@@ -25,6 +26,12 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : 2;
   } catch (const m2r::InputError& e) {
     std::cerr << "m2r: error: " << e.what() << std::endl;
+    return 2;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // A path the user gave that the system refuses (no such folder, a file in the way, a name too long,
+    // no permission): the user's to fix, like any other bad input. The readers and writers of m2r report
+    // these themselves as InputError; this catches what a library call reports on its own.
+    std::cerr << "m2r: error: " << e.path1().string() << ": " << e.code().message() << std::endl;
     return 2;
   } catch (const std::exception& e) {
     std::cerr << "m2r: internal error: " << e.what() << std::endl;

@@ -1,15 +1,27 @@
 #include "m2r/dynamics/trajectory.hpp"
 
 #include <cmath>
-#include <fstream>
+#include <algorithm>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
 #include "m2r/topology/errors.hpp"
+#include "m2r/topology/input_file.hpp"
+#include "m2r/topology/text.hpp"
 
 namespace m2r::dynamics {
 
-int SinusoidTrajectory::samples() const { return static_cast<int>(std::lround(t_end / dt)) + 1; }
+int SinusoidTrajectory::samples() const {
+  if (!(dt > 0) || !(t_end > 0) || !std::isfinite(dt) || !std::isfinite(t_end))
+    throw std::invalid_argument("SinusoidTrajectory: dt and t_end must be positive and finite, got dt = " +
+                                formatNumber(dt) + ", t_end = " + formatNumber(t_end));
+  const double count = std::round(t_end / dt) + 1;  // in double: t_end / dt may exceed every integer type
+  if (!(count <= static_cast<double>(kMaxTrajectorySamples)))
+    throw std::invalid_argument("SinusoidTrajectory: t_end / dt = " + formatNumber(t_end / dt) + " gives more than " +
+                                std::to_string(kMaxTrajectorySamples) + " instants");
+  return static_cast<int>(count);
+}
 
 void SinusoidTrajectory::evaluate(double t, double scale, Eigen::Ref<Eigen::VectorXd> q, Eigen::Ref<Eigen::VectorXd> qd,
                                   Eigen::Ref<Eigen::VectorXd> qdd) const {
@@ -32,6 +44,9 @@ JointTrajectory sample(const SinusoidTrajectory& traj, double scale) {
                                 ", t_end = " + std::to_string(traj.t_end));
   const int K = traj.samples();
   const Eigen::Index n = traj.A.size();
+  if (static_cast<double>(K) * static_cast<double>(n) > static_cast<double>(kMaxTrajectoryValues))
+    throw std::invalid_argument("sample: " + std::to_string(K) + " instants of " + std::to_string(n) +
+                                " joints exceed the limit of " + std::to_string(kMaxTrajectoryValues) + " values");
   JointTrajectory out;
   out.t.resize(K);
   out.q.resize(K, n);
@@ -57,15 +72,9 @@ std::string trim(const std::string& s) {
 }
 
 bool parseNumber(const std::string& field, double& v) {
-  const std::string t = trim(field);
-  if (t.empty()) return false;
-  size_t used = 0;
-  try {
-    v = std::stod(t, &used);
-  } catch (const std::exception&) {
-    return false;
-  }
-  return used == t.size() && std::isfinite(v);
+  const std::optional<double> x = m2r::parseNumber(field);
+  if (x) v = *x;
+  return x.has_value();
 }
 
 }  // namespace
@@ -74,6 +83,7 @@ JointTrajectory parseTrajectoryCsv(const std::string& text, const std::string& s
   const int columns = 3 * joints + 1;
   const std::string layout = "t, q_1..q_" + std::to_string(joints) + ", qd_1..qd_" + std::to_string(joints) +
                              ", qdd_1..qdd_" + std::to_string(joints);
+  const long max_rows = std::min(kMaxTrajectorySamples, kMaxTrajectoryValues / std::max(1, joints));
   std::vector<std::vector<double>> rows;
   std::istringstream in(text);
   std::string line;
@@ -108,6 +118,11 @@ JointTrajectory parseTrajectoryCsv(const std::string& text, const std::string& s
         throw InputError(source, line_no,
                          "column " + std::to_string(c + 1) + ": expected a finite number, got '" + trim(fields[c]) +
                              "'");
+    if (rows.size() >= static_cast<size_t>(max_rows))
+      throw InputError(source, line_no,
+                       "more than " + std::to_string(max_rows) + " rows of " + std::to_string(joints) +
+                           " joints (the limits are " + std::to_string(kMaxTrajectorySamples) + " rows and " +
+                           std::to_string(kMaxTrajectoryValues) + " values per column block; docs/dynamics.md)");
     if (!rows.empty() && !(row[0] > rows.back()[0]))
       throw InputError(source, line_no,
                        "time " + trim(fields[0]) + " does not increase (previous row has t = " +
@@ -133,11 +148,7 @@ JointTrajectory parseTrajectoryCsv(const std::string& text, const std::string& s
 }
 
 JointTrajectory loadTrajectoryCsv(const std::string& path, int joints) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, "cannot open trajectory file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parseTrajectoryCsv(ss.str(), path, joints);
+  return parseTrajectoryCsv(readInputFile(path, "trajectory file"), path, joints);
 }
 
 }  // namespace m2r::dynamics

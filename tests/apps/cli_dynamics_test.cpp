@@ -181,8 +181,8 @@ TEST(CliCheck, ConflictingFlagsExitTwo) {
   expect2("--A 0.1,0.1,0.1,0,0.1,0.1 --B 1,1,1,1,1,1 --trajectory x.csv", "not both");
   expect2("--A 0.1,0.1,0.1,0,0.1,0.1 --B 1,1,1,1,1,1 --q 0,0,0,0,0,0", "--q: applies to static holding only");
   expect2("--A 1.5,0.1,0.1,0,0.1,0.1 --B 1,1,1,1,1,1", "beyond +-90 deg");
-  expect2("--A 0.1,0.1,0.1,0,0.1,0.1 --B 1,1,1,1,1,1 --dt 0", "--dt: expected a positive step");
-  expect2("--trajectory /nonexistent/t.csv", "cannot open trajectory file");
+  expect2("--A 0.1,0.1,0.1,0,0.1,0.1 --B 1,1,1,1,1,1 --dt 0", "--dt: expected a positive finite step");
+  expect2("--trajectory /nonexistent/t.csv", "/nonexistent/t.csv: cannot read the trajectory file: No such file");
 }
 
 TEST(CliBench, JsonContract) {

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
+#include <utility>
 
 #include "m2r/topology/errors.hpp"
 
@@ -69,6 +71,53 @@ TEST(Trajectory, BadCsvNamesFileLineAndValue) {
   expectCsvError("0,1,2,3,4,5,nan\n", "bad.csv:1: column 7: expected a finite number, got 'nan'");
   expectCsvError("0,1,2,3,4,5,6,\n", "bad.csv:1: expected 7 comma-separated numbers");
   expectCsvError("# nothing\n", "bad.csv: no samples");
+}
+
+TEST(Trajectory, CsvSubnormalsAreNumbersOverflowIsNot) {
+  const JointTrajectory t = parseTrajectoryCsv("0,1e-310,0,0,0,0,4.9e-324\n1e-320,0,0,0,0,0,0\n", "sub.csv", 2);
+  EXPECT_EQ(t.q(0, 0), 1e-310);
+  EXPECT_EQ(t.qdd(0, 1), 4.9e-324);
+  EXPECT_EQ(t.t[1], 1e-320);
+  expectCsvError("0,1,2,3,4,5,1e999\n", "bad.csv:1: column 7: expected a finite number, got '1e999'");
+}
+
+// Rows beyond kMaxTrajectorySamples are refused at the first row too many, naming its line.
+TEST(Trajectory, CsvRowLimit) {
+  std::string text;
+  for (long k = 0; k < kMaxTrajectorySamples; ++k) text += std::to_string(k) + ",0,0,0\n";
+  EXPECT_EQ(parseTrajectoryCsv(text, "max.csv", 1).samples(), kMaxTrajectorySamples);
+  text += "1e9,0,0,0\n";
+  try {
+    parseTrajectoryCsv(text, "long.csv", 1);
+    FAIL() << "accepted " << kMaxTrajectorySamples + 1 << " rows";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), kMaxTrajectorySamples + 1) << e.what();
+    EXPECT_NE(std::string(e.what()).find("more than 1000000 rows"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Trajectory, SinusoidGridLimit) {
+  SinusoidTrajectory s;
+  s.A = Eigen::VectorXd::Zero(2);
+  s.B = Eigen::VectorXd::Ones(2);
+  s.dt = 0.01;
+  s.t_end = 0.01 * (kMaxTrajectorySamples - 1);
+  EXPECT_EQ(s.samples(), kMaxTrajectorySamples);
+  s.t_end = 0.01 * kMaxTrajectorySamples;
+  EXPECT_THROW(s.samples(), std::invalid_argument);
+  for (const auto& [t_end, dt] : {std::pair{1e300, 1e-300}, std::pair{1e308, 4.9e-324}, std::pair{HUGE_VAL, 1.0},
+                                  std::pair{1.0, std::nan("")}, std::pair{1.0, 0.0}}) {
+    s.t_end = t_end;
+    s.dt = dt;
+    EXPECT_THROW(s.samples(), std::invalid_argument) << t_end << " / " << dt;
+    EXPECT_THROW(sample(s), std::invalid_argument) << t_end << " / " << dt;
+  }
+  // Instants within the limit but too many values with many joints.
+  s.A = Eigen::VectorXd::Zero(100);
+  s.B = Eigen::VectorXd::Ones(100);
+  s.dt = 0.01;
+  s.t_end = 0.01 * (kMaxTrajectoryValues / 100);
+  EXPECT_THROW(sample(s), std::invalid_argument);
 }
 
 TEST(Trajectory, MissingFileIsInputError) {
