@@ -254,6 +254,24 @@ TEST(ModuleSpecErrors, UnknownFrameNameOnTheWheels) {
   expectBadModule({out, edited}, edited, {"wheels\\.frame", "unknown frame 'U_a'"});
 }
 
+// Names in a module file are text like ids in an assembly (docs/assembly-format.md, "Names"); awkward but
+// valid ones are kept as written.
+TEST(ModuleSpecErrors, NamesThatAreNotText) {
+  const Variant face = variant("name: C1", "name: \"C\\x7F1\"");
+  expectBadModule(face, face.line, {"faces\\[1\\]\\.name", "'C\\\\x7F1'", "U\\+007F"});
+  const Variant box = variant("name: body", "name: \"bo\\ndy\"");
+  expectBadModule(box, box.line, {"boxes\\[0\\]\\.name", "U\\+000A"});
+  const Variant raw = variant("name: M2rBot", "name: M2r\xC3(Bot");
+  expectBadModule(raw, raw.line, {"name", "not valid UTF-8"});
+  const Variant ok = variant("name: M2rBot", "name: \"M\xC2\xB2r <&> --\"");
+  EXPECT_EQ(parseModuleSpec(ok.text, "ok.yaml").name, "M\xC2\xB2r <&> --");
+}
+
+TEST(ModuleSpecErrors, SubnormalIsANumber) {
+  const Variant v = variant("collision_margin: 0.0005", "collision_margin: 4.9e-324");
+  EXPECT_EQ(parseModuleSpec(v.text, "sub.yaml").collision_margin, 4.9e-324);
+}
+
 TEST(ModuleSpecErrors, RoleNeitherActiveNorPassive) {
   const Variant v = variant("role: passive", "role: pasive");
   expectBadModule(v, v.line, {"role", "'pasive'"});
