@@ -89,8 +89,15 @@ TEST(CliHostile, InputsThatAreNotRegularFiles) {
   // Over the size limit (a sparse file: no disk used), refused from its size.
   const fs::path big = dir / "big.yaml";
   writeFile(big, "");
-  fs::resize_file(big, (std::uintmax_t{64} << 20) + 1);
-  expectExit2(runM2r("validate " + q(big.string())), {"big\\.yaml", "64 MiB"}, "64 MiB + 1");
+  fs::resize_file(big, (std::uintmax_t{16} << 20) + 1);
+  expectExit2(runM2r("validate " + q(big.string())), {"big\\.yaml", "16777217 bytes", "16 MiB"}, "16 MiB + 1");
+  expectExit2(runM2r("validate " + kTwoBranch + " --module " + q(big.string())), {"module file", "16 MiB"}, "module 16 MiB + 1");
+  const fs::path big_csv = dir / "big.csv";
+  writeFile(big_csv, "");
+  fs::resize_file(big_csv, (std::uintmax_t{16} << 20) + 1);  // a trajectory may be larger: read (and refused as CSV)
+  expectExit2(runM2r("check " + kTwoBranch + " --trajectory " + q(big_csv.string())), {"big\\.csv:1:"}, "csv 16 MiB + 1");
+  fs::resize_file(big_csv, (std::uintmax_t{64} << 20) + 1);
+  expectExit2(runM2r("check " + kTwoBranch + " --trajectory " + q(big_csv.string())), {"big\\.csv", "64 MiB"}, "csv 64 MiB + 1");
   fs::remove_all(dir);
 }
 

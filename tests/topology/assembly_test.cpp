@@ -298,11 +298,11 @@ TEST(AssemblyLimits, BaseDistanceBound) {
 }
 
 TEST(AssemblyLimits, ModuleCount) {
-  EXPECT_EQ(kMaxAssemblyModules, 1000000);
+  EXPECT_EQ(kMaxAssemblyModules, 200000);
   Assembly a;
   a.spec = std::shared_ptr<const ModuleSpec>(&defaultModuleSpec(), [](const ModuleSpec*) {});
   a.ids.resize(static_cast<size_t>(kMaxAssemblyModules) + 1, "m");
-  expectInputError([&] { finalizeAssembly(a); }, "", 0, {"1000001 modules", "limit of 1000000"});
+  expectInputError([&] { finalizeAssembly(a); }, "", 0, {"200001 modules", "limit of 200000"});
 }
 
 // Numbers: subnormal values are numbers (std::stod refuses them), overflowing ones are not.

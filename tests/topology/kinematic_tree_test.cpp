@@ -269,3 +269,32 @@ TEST(KinematicTree, RingKeepsItsClosingDockAsAConstraint) {
 
 }  // namespace
 }  // namespace m2r
+
+namespace m2r {
+namespace {
+
+// A chain as long as an assembly may usefully be (the loader's limit is kMaxAssemblyModules): the tree is
+// built without recursion (a recursive build overflowed the stack at about 10^5 modules), bodies in
+// depth-first order, and forward kinematics puts the last module where n straight docks put it.
+TEST(KinematicTree, HundredThousandModuleChain) {
+  const int n = 100000;
+  Assembly a;
+  a.spec = std::shared_ptr<const ModuleSpec>(&defaultModuleSpec(), [](const ModuleSpec*) {});
+  for (int i = 0; i < n; ++i) a.ids.push_back("m" + std::to_string(i));
+  const int c2 = a.spec->faceIndex("C2");
+  for (int i = 1; i < n; ++i) a.connections.push_back({i, i - 1, c2, 0, 0});
+  finalizeAssembly(a);
+  const KinematicTree tree = buildKinematicTree(a);
+  ASSERT_EQ(tree.numJoints(), n);
+  for (int m = 0; m < n; ++m) ASSERT_EQ(tree.bodies[tree.body_of_module[m]].module, m);
+  for (int k = 1; k < tree.numBodies(); ++k) ASSERT_LT(tree.bodies[k].parent, k);
+  KinematicsData data(tree);
+  forwardKinematics(tree, data, Eigen::VectorXd::Zero(n));
+  const Eigen::Isometry3d step = T_active_passive(*a.spec, c2, 0).inverse();  // module i in module i - 1's frame
+  Eigen::Isometry3d T = a.T_world_base;
+  for (int i = 1; i < n; ++i) T = T * step;
+  EXPECT_LT((data.T_world_frame[n - 1][0].translation() - T.translation()).norm(), 1e-6);
+}
+
+}  // namespace
+}  // namespace m2r

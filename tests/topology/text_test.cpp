@@ -181,7 +181,8 @@ TEST(ReadInputFile, SizeLimit) {
   const std::string sparse = (t.dir / "sparse.yaml").string();
   { std::ofstream(sparse) << ""; }
   fs::resize_file(sparse, kMaxInputFileBytes + 1);
-  expectInputError([&] { readInputFile(sparse, "assembly file"); }, sparse, 0, {"67108865 bytes", "64 MiB"});
+  expectInputError([&] { readInputFile(sparse, "trajectory file"); }, sparse, 0, {"67108865 bytes", "64 MiB"});
+  EXPECT_EQ(kMaxYamlFileBytes, std::size_t{16} << 20);
 }
 
 TEST(ReadInputFile, PermissionDenied) {

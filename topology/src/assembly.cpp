@@ -283,7 +283,7 @@ Assembly parseAssembly(const std::string& text, const std::string& source, const
 }
 
 Assembly loadAssembly(const std::string& path, const AssemblyLoadOptions& options) {
-  return parseAssembly(readInputFile(path, "assembly file"), path, options);
+  return parseAssembly(readInputFile(path, "assembly file", kMaxYamlFileBytes), path, options);
 }
 
 namespace {

@@ -1,6 +1,7 @@
 #include "m2r/topology/kinematic_tree.hpp"
 
-#include <functional>
+#include <utility>
+#include <vector>
 
 #include "m2r/topology/docking.hpp"
 
@@ -48,9 +49,8 @@ KinematicTree buildKinematicTree(std::shared_ptr<const Assembly> assembly_ptr) {
   const Vector6d twist = spec.joint.twist();
   std::vector<bool> joint_used(n, false);
 
-  // Creates the body whose reference frame is `ref`, then its subtree, depth first.
-  std::function<void(FrameRef, int, int, int, const Eigen::Isometry3d&)> grow =
-      [&](FrameRef ref, int parent, int module, int sign, const Eigen::Isometry3d& T_parent_joint) {
+  // Creates the body whose reference frame is `ref` (not its subtree) and returns its index.
+  auto makeBody = [&](FrameRef ref, int parent, int module, int sign, const Eigen::Isometry3d& T_parent_joint) {
         const int id = static_cast<int>(tree.bodies.size());
         tree.bodies.emplace_back();
         {
@@ -92,20 +92,28 @@ KinematicTree buildKinematicTree(std::shared_ptr<const Assembly> assembly_ptr) {
           }
         }
         if (module >= 0) tree.body_of_module[module] = id;
-        // Children: through every not yet used joint of a module with a frame in this body.
-        const size_t nframes = tree.bodies[id].frames.size();
-        for (size_t i = 0; i < nframes; ++i) {
-          const FrameRef f = tree.bodies[id].frames[i];
-          if (joint_used[f.module]) continue;
-          joint_used[f.module] = true;
-          const FrameRef other{f.module, 1 - f.frame};
-          const Eigen::Isometry3d T_pj = tree.bodies[id].T_body_frame[i];
-          const int child = static_cast<int>(tree.bodies.size());
-          tree.bodies[id].children.push_back(child);
-          grow(other, id, f.module, f.frame == 0 ? +1 : -1, T_pj);
-        }
+        return id;
       };
-  grow(FrameRef{a.base, 0}, -1, -1, +1, Eigen::Isometry3d::Identity());
+  // The bodies depth first (pre-order) from the base: children through every not yet used joint of a module
+  // with a frame in the body, in frame order. An explicit stack, so that a chain of 10^5 modules cannot
+  // overflow the call stack.
+  std::vector<std::pair<int, size_t>> stack;  // (body, next frame of it to look at)
+  stack.emplace_back(makeBody(FrameRef{a.base, 0}, -1, -1, +1, Eigen::Isometry3d::Identity()), 0);
+  while (!stack.empty()) {
+    const int id = stack.back().first;
+    const size_t i = stack.back().second++;
+    if (i >= tree.bodies[id].frames.size()) {
+      stack.pop_back();
+      continue;
+    }
+    const FrameRef f = tree.bodies[id].frames[i];
+    if (joint_used[f.module]) continue;
+    joint_used[f.module] = true;
+    const FrameRef other{f.module, 1 - f.frame};
+    const Eigen::Isometry3d T_pj = tree.bodies[id].T_body_frame[i];
+    tree.bodies[id].children.push_back(static_cast<int>(tree.bodies.size()));
+    stack.emplace_back(makeBody(other, id, f.module, f.frame == 0 ? +1 : -1, T_pj), 0);
+  }
 
   for (int k : a.loop_connections) {
     const Connection& c = a.connections[k];

@@ -172,7 +172,7 @@ ModuleSpec parseModuleSpec(const std::string& text, const std::string& source) {
 }
 
 ModuleSpec loadModuleSpec(const std::string& path) {
-  return parseModuleSpec(readInputFile(path, "module file"), path);
+  return parseModuleSpec(readInputFile(path, "module file", kMaxYamlFileBytes), path);
 }
 
 const std::string& defaultModuleYaml() {

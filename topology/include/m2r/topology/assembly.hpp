@@ -12,8 +12,9 @@
 
 namespace m2r {
 
-/// Most modules one assembly may have (docs/assembly-format.md, "Limits").
-inline constexpr int kMaxAssemblyModules = 1000000;
+/// Most modules one assembly may have (docs/assembly-format.md, "Limits"): twice the 100 000 that validate
+/// handles in about 3 s.
+inline constexpr int kMaxAssemblyModules = 200000;
 /// Largest distance [m] of the base from the world origin: further out, double precision (about 1e-16
 /// relative) cannot hold the module geometry to the 1e-9 m the lattice and collision checks need.
 inline constexpr double kMaxBaseDistance = 1e6;

@@ -5,8 +5,11 @@
 
 namespace m2r {
 
-/// Largest file readInputFile accepts by default: 64 MiB (docs/assembly-format.md, "Limits").
+/// Largest file readInputFile accepts by default (trajectory CSVs): 64 MiB (docs/assembly-format.md, "Limits").
 inline constexpr std::size_t kMaxInputFileBytes = std::size_t{64} << 20;
+/// Largest assembly or module file: 16 MiB. yaml-cpp holds about 75 bytes per byte of text (530 MB for the
+/// 7 MB file of a 100 000-module chain), so this bounds a load to about 1.2 GB.
+inline constexpr std::size_t kMaxYamlFileBytes = std::size_t{16} << 20;
 
 /// The whole content of the regular file `path`. Refuses at once, without blocking, anything else (a
 /// folder, a FIFO, a device such as /dev/zero), a file larger than `max_bytes`, and any file the system
