@@ -42,9 +42,12 @@ std::vector<report::AssemblyView> parseViews(const std::vector<std::string>& tex
   std::vector<report::AssemblyView> views;
   for (const std::string& t : texts) {
     const Eigen::VectorXd v = parseVector(t, "--view", 3);
-    if (v.norm() < 1e-12) throw InputError("--view: expected a non-zero direction x,y,z (scene to viewer), got '" + t + "'");
+    // Only the direction counts: scale by the largest component first, so that neither 1e308 (whose
+    // norm overflows) nor 1e-200 (whose norm underflows) loses it.
+    const double largest = v.cwiseAbs().maxCoeff();
+    if (!(largest > 0)) throw InputError("--view: expected a non-zero direction x,y,z (scene to viewer), got '" + t + "'");
     report::AssemblyView view;
-    view.toward_viewer = v.head<3>();
+    view.toward_viewer = (v / largest).head<3>();
     if (texts.size() > 1) view.caption = "view from (" + t + ")";
     views.push_back(view);
   }

@@ -207,6 +207,23 @@ TEST(CliHostile, FarBasePoseIsRefusedBeyondTheBoundAndExactWithinIt) {
   fs::remove_all(dir);
 }
 
+// A view direction is a direction whatever its length: huge and tiny components give the same picture.
+TEST(CliHostile, ViewDirectionOfAnyLength) {
+  const fs::path dir = test::tempDir("hostile_view");
+  std::string svg[3];
+  int i = 0;
+  for (const std::string v : {"1,1,1", "1e308,1e308,1e308", "1e-310,1e-310,1e-310"}) {
+    const fs::path out = dir / ("v" + std::to_string(i) + ".svg");
+    const auto r = runM2r("draw " + kTwoBranch + " --view=" + v + " -o " + q(out.string()));
+    ASSERT_EQ(r.exit_code, 0) << v << ": " << r.err;
+    svg[i++] = test::readText(out.string());
+  }
+  EXPECT_EQ(svg[1], svg[0]);
+  EXPECT_EQ(svg[2], svg[0]);
+  expectExit2(runM2r("draw " + kTwoBranch + " --view=0,0,0 -o " + q((dir / "z.svg").string())), {"--view", "non-zero"}, "zero view");
+  fs::remove_all(dir);
+}
+
 // ---- text: names XML must carry, names that are not text ----------------------------------------------
 
 TEST(CliHostile, AwkwardNamesGiveWellFormedXmlEverywhere) {
