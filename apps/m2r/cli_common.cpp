@@ -52,6 +52,21 @@ namespace {
 
 std::string reason(int err) { return std::strerror(err); }
 
+// The umask, read once. Linux shows it in /proc/self/status, which reads it without changing it; setting and
+// restoring it with umask() would race with threads creating files meanwhile (enumeration workers do).
+mode_t processUmask() {
+  static const mode_t mask = [] {
+    std::ifstream status("/proc/self/status");
+    std::string line;
+    while (std::getline(status, line))
+      if (line.rfind("Umask:", 0) == 0) return static_cast<mode_t>(std::strtoul(line.c_str() + 6, nullptr, 8));
+    const mode_t m = ::umask(0);
+    ::umask(m);
+    return m;
+  }();
+  return mask;
+}
+
 }  // namespace
 
 void writeFileAtomic(const std::string& path, const std::function<void(std::ostream&)>& write) {
@@ -69,9 +84,7 @@ void writeFileAtomic(const std::string& path, const std::function<void(std::ostr
   const int fd = ::mkstemp(tmp.data());
   if (fd < 0) throw InputError(path, 0, "cannot write into the folder " + dir.string() + ": " + reason(errno));
   // mkstemp makes the file 0600; give it the mode a newly created file would have (0666 less the umask).
-  const mode_t mask = ::umask(0);
-  ::umask(mask);
-  ::fchmod(fd, 0666 & ~mask);
+  ::fchmod(fd, 0666 & ~processUmask());
   ::close(fd);
   auto fail = [&](const std::string& why) {
     fs::remove(tmp, ec);

@@ -63,6 +63,11 @@ TEST(CliHostile, OutputPathsTheSystemRefuses) {
   const auto ok = runM2r("export " + kTwoBranch + " --format mjcf -o " + q(at_limit.string()));
   EXPECT_EQ(ok.exit_code, 0) << ok.err;
   EXPECT_TRUE(fs::is_regular_file(at_limit));
+  // The written file has the mode a newly created one would have (0666 less the umask, 022 under sh -c
+  // unless the environment sets another): not the temporary file's 0600.
+  const mode_t mask = ::umask(0);
+  ::umask(mask);
+  EXPECT_EQ(static_cast<unsigned>(fs::status(at_limit).permissions()) & 0777u, 0666u & ~static_cast<unsigned>(mask));
   for (const auto& e : fs::directory_iterator(dir))
     EXPECT_EQ(e.path().filename().string().find(".m2r-tmp"), std::string::npos) << "left behind: " << e.path();
   fs::remove_all(dir);
