@@ -73,6 +73,20 @@ TEST(CliHostile, OutputPathsTheSystemRefuses) {
   fs::remove_all(dir);
 }
 
+// Every command that writes files goes through the one writer: a path under a regular file is exit 2 naming it.
+TEST(CliHostile, EveryWriterReportsAPathUnderAFile) {
+  const fs::path dir = test::tempDir("hostile_writers");
+  const fs::path file = dir / "plain";
+  writeFile(file, "x");
+  const std::string under = (file / "sub").string();
+  for (const std::string args : {"enumerate --modules 3 --list " + q(under + "/l.jsonl"),
+                                 "enumerate --modules 3 --checkpoint " + q(under + "/c.json"),
+                                 "enumerate --modules 3 --report " + q(under), "paper --out " + q(under),
+                                 "check " + kTwoBranch + " --plot " + q(under)})
+    expectExit2(runM2r(args), {"plain/sub", "Not a directory"}, args);
+  fs::remove_all(dir);
+}
+
 // ---- reading: regular files only, at once, within the size limit --------------------------------------
 
 TEST(CliHostile, InputsThatAreNotRegularFiles) {
