@@ -79,7 +79,7 @@ TEST(CliHostile, EveryWriterReportsAPathUnderAFile) {
   const fs::path file = dir / "plain";
   writeFile(file, "x");
   const std::string under = (file / "sub").string();
-  for (const std::string args : {"enumerate --modules 3 --list " + q(under + "/l.jsonl"),
+  for (const std::string& args : {"enumerate --modules 3 --list " + q(under + "/l.jsonl"),
                                  "enumerate --modules 3 --checkpoint " + q(under + "/c.json"),
                                  "enumerate --modules 3 --report " + q(under), "paper --out " + q(under),
                                  "check " + kTwoBranch + " --plot " + q(under)})
@@ -177,7 +177,7 @@ TEST(CliHostile, OverflowIsExitTwoNamingTheQuantity) {
     std::vector<std::string> patterns;
   };
   const std::string q05 = " --q 0.5,0.5,0.5,0.5,0.5,0.5";  // away from zero, where C and N vanish for this robot
-  for (const Case& c : {Case{"model " + kTwoBranch + q05 + " --qd 1e200,1e200,1e200,1e200,1e200,1e200 --json", {"--qd", "tau", "overflowed", "inf"}},
+  for (const Case& c : {Case{"model " + kTwoBranch + q05 + " --qd 1e200,1e200,1e200,1e200,1e200,1e200 --json", {"--qd", "tau", "overflowed", "is (-?inf|nan)"}},
                         Case{"model " + kTwoBranch + q05 + " --gravity 0,0,-1.7e308 --json", {"--gravity", "gravity torque N", "overflowed"}},
                         Case{"model " + kTwoBranch + q05 + " --paper --qd 1e200,1e200,1e200,1e200,1e200,1e200 --json", {"--qd", "overflowed"}},
                         Case{"check " + kTwoBranch + q05 + " --gravity 1.7e308,1.7e308,-1.7e308 --json", {"--gravity", "tau\\(t\\) overflowed"}},

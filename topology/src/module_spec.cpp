@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "m2r/topology/input_file.hpp"
+#include "m2r/topology/text.hpp"
 #include "yaml_reader.hpp"
 
 namespace m2r {
@@ -65,11 +66,7 @@ int readFrameRef(const detail::YamlReader& r, const YAML::Node& n, const std::st
 // quarter turns 0..3. Then every dock moves a module by exactly one cell with a lattice rotation, which is
 // what the kinematics' cells, the symmetry group and the enumeration rely on. Fails naming the key and value.
 void checkLatticeModel(const detail::YamlReader& r, const YAML::Node& root, const ModuleSpec& spec) {
-  auto fmt = [](double v) {
-    char buf[32];
-    const auto end = std::to_chars(buf, buf + sizeof buf, v + 0.0).ptr;  // shortest exact form; + 0.0: no -0
-    return std::string(buf, end);
-  };
+  auto fmt = [](double v) { return formatNumber(v); };
   auto axisAligned = [](const Eigen::Vector3d& v) {
     return std::abs(v.cwiseAbs().maxCoeff() - 1) <= 1e-9 && v.cwiseAbs().sum() - 1 <= 1e-9;
   };
