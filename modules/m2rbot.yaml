@@ -55,3 +55,13 @@ wheels:                        # differential drive under U_a; forward is +y, to
   radius: 0.02
   track: 0.07
   max_speed: 0.15
+  friction: 0.8                # wheel/floor Coulomb coefficient (rubber on a hard floor; not in the paper)
+  # Lowest points of the 2 driven wheels and 2 passive casters, in U_a's frame: 2 mm below the cube, so that
+  # an upright module stands on them alone; they straddle the joint axis (y = 0), under which the module's
+  # COM lies at alpha = 0 (docs/module-model.md, "Floor contact").
+  contacts:
+    - {name: driven_left,  kind: driven,  point: [-0.035, 0.025, -0.052]}
+    - {name: driven_right, kind: driven,  point: [0.035, 0.025, -0.052]}
+    - {name: caster_left,  kind: passive, point: [-0.035, -0.025, -0.052]}
+    - {name: caster_right, kind: passive, point: [0.035, -0.025, -0.052]}
+frame_friction: 0.4            # frame (collision box)/floor Coulomb coefficient (plastic on a hard floor)

@@ -9,6 +9,7 @@ add_library(m2r_topology
   src/text.cpp
   src/input_file.cpp
   src/module_spec.cpp
+  src/module_spec_floor.cpp
   src/docking.cpp
   src/assembly.cpp
   src/kinematic_tree.cpp

@@ -13,3 +13,4 @@ m2r_add_test(topology_export_mjcf_test SOURCES export_mjcf_test.cpp LIBS m2r::to
 m2r_add_test(topology_kinematic_tree_test SOURCES kinematic_tree_test.cpp LIBS m2r::topology)
 m2r_add_test(topology_collision_test SOURCES collision_test.cpp LIBS m2r::topology)
 m2r_add_test(topology_random_assembly_test SOURCES random_assembly_test.cpp LIBS m2r::topology)
+m2r_add_test(topology_module_spec_floor_test SOURCES module_spec_floor_test.cpp LIBS m2r::topology)

@@ -8,6 +8,7 @@
 
 #include "m2r/topology/input_file.hpp"
 #include "m2r/topology/text.hpp"
+#include "module_spec_floor.hpp"
 #include "yaml_reader.hpp"
 
 namespace m2r {
@@ -111,7 +112,8 @@ ModuleSpec parseModuleSpec(const std::string& text, const std::string& source) {
   const detail::YamlReader r(source);
   const YAML::Node root = r.parse(text);
   r.checkKeys(root, "module",
-              {"name", "edge", "frames", "joint", "faces", "orientation_step", "collision_margin", "wheels"});
+              {"name", "edge", "frames", "joint", "faces", "orientation_step", "collision_margin", "wheels",
+               "frame_friction"});
   ModuleSpec spec;
   spec.source = source;
   spec.name = r.toString(r.require(root, "name", "module"), "name");
@@ -212,11 +214,12 @@ ModuleSpec parseModuleSpec(const std::string& text, const std::string& source) {
   checkLatticeModel(r, root, spec);
 
   const YAML::Node w = r.require(root, "wheels", "module");
-  r.checkKeys(w, "wheels", {"frame", "radius", "track", "max_speed"});
+  r.checkKeys(w, "wheels", {"frame", "radius", "track", "max_speed", "friction", "contacts"});
   spec.wheels.frame = readFrameRef(r, r.require(w, "frame", "wheels"), "wheels.frame", spec);
   spec.wheels.radius = r.positive(r.require(w, "radius", "wheels"), "wheels.radius");
   spec.wheels.track = r.positive(r.require(w, "track", "wheels"), "wheels.track");
   spec.wheels.max_speed = r.positive(r.require(w, "max_speed", "wheels"), "wheels.max_speed");
+  detail::readFloorContact(r, root, spec);
   return spec;
 }
 

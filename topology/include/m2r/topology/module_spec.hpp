@@ -56,12 +56,22 @@ struct FaceSpec {
   std::vector<int> orientations;  ///< allowed N for a passive face
 };
 
+/// Where one wheel touches the floor (docs/module-model.md, "Floor contact").
+struct WheelContact {
+  std::string name;
+  bool driven = false;                               ///< a driven wheel (true) or a passive caster
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();   ///< lowest point of the wheel, in the wheels' frame, m
+};
+
 /// Wheels of a mobile module (a differential drive on one frame).
 struct WheelSpec {
   int frame = 0;
   double radius = 0;     ///< m
   double track = 0;      ///< distance between the driven wheels, m
   double max_speed = 0;  ///< m/s at the wheel rim
+  /// Floor contact points of the wheels, in frame `frame` (`wheels.contacts`; default: see the docs).
+  std::vector<WheelContact> contacts;
+  double friction = 0.8;  ///< Coulomb coefficient wheel/floor (`wheels.friction`), dimensionless
 };
 
 struct ModuleSpec {
@@ -77,6 +87,8 @@ struct ModuleSpec {
   /// (docked or merely adjacent) are not reported as a collision. m.
   double collision_margin = 0;
   WheelSpec wheels;
+  /// Coulomb coefficient frame/floor (`frame_friction`): the collision boxes touching the floor.
+  double frame_friction = 0.4;
 
   double mass() const { return frames[0].mass + frames[1].mass; }
   /// Index of the face with this name, or -1.
