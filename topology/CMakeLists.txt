@@ -10,6 +10,7 @@ add_library(m2r_topology
   src/input_file.cpp
   src/module_spec.cpp
   src/module_spec_floor.cpp
+  src/floor_contact.cpp
   src/docking.cpp
   src/assembly.cpp
   src/kinematic_tree.cpp

@@ -14,3 +14,4 @@ m2r_add_test(topology_kinematic_tree_test SOURCES kinematic_tree_test.cpp LIBS m
 m2r_add_test(topology_collision_test SOURCES collision_test.cpp LIBS m2r::topology)
 m2r_add_test(topology_random_assembly_test SOURCES random_assembly_test.cpp LIBS m2r::topology)
 m2r_add_test(topology_module_spec_floor_test SOURCES module_spec_floor_test.cpp LIBS m2r::topology)
+m2r_add_test(topology_floor_contact_test SOURCES floor_contact_test.cpp LIBS m2r::topology)

@@ -1,0 +1,241 @@
+#include "m2r/topology/floor_contact.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <sstream>
+
+namespace m2r {
+
+const char* toString(FloorStatus status) {
+  switch (status) {
+    case FloorStatus::Stable: return "stable";
+    case FloorStatus::Tips: return "tips";
+    case FloorStatus::OnePoint: return "one point";
+    case FloorStatus::Collinear: return "collinear";
+    case FloorStatus::NoGeometry: return "no geometry";
+  }
+  return "?";
+}
+
+std::vector<FloorContact> frameFloorFeatures(const ModuleSpec& spec, int frame) {
+  std::vector<FloorContact> out;
+  if (spec.wheels.frame == frame) {
+    for (size_t i = 0; i < spec.wheels.contacts.size(); ++i) {
+      FloorContact c;
+      c.feature = FloorFeature::Wheel;
+      c.frame = frame;
+      c.index = static_cast<int>(i);
+      c.p_world = spec.wheels.contacts[i].point;
+      c.mu = spec.wheels.friction;
+      out.push_back(c);
+    }
+  }
+  const auto& boxes = spec.frames[static_cast<size_t>(frame)].boxes;
+  for (size_t b = 0; b < boxes.size(); ++b) {
+    for (int corner = 0; corner < 8; ++corner) {
+      FloorContact c;
+      c.feature = FloorFeature::BoxCorner;
+      c.frame = frame;
+      c.index = static_cast<int>(8 * b) + corner;
+      for (int k = 0; k < 3; ++k)
+        c.p_world(k) = boxes[b].center(k) + ((corner >> k & 1) ? 0.5 : -0.5) * boxes[b].size(k);
+      c.mu = spec.frame_friction;
+      out.push_back(c);
+    }
+  }
+  return out;
+}
+
+namespace {
+
+using Vec2 = Eigen::Vector2d;
+
+double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+double segmentDistance(const Vec2& a, const Vec2& b, const Vec2& p) {
+  const Vec2 d = b - a;
+  const double len2 = d.squaredNorm();
+  const double t = len2 > 0 ? std::clamp((p - a).dot(d) / len2, 0.0, 1.0) : 0.0;
+  return (a + t * d - p).norm();
+}
+
+// Convex hull (Andrew's monotone chain), counter-clockwise; a point within `tol` of the line through its
+// neighbours is dropped, so no hull vertex is (nearly) collinear or repeated. Needs points not all within
+// `tol` of one line (the caller has classified that case).
+std::vector<int> convexHull(const std::vector<Vec2>& p, double tol) {
+  std::vector<int> order(p.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    return p[a].x() < p[b].x() || (p[a].x() == p[b].x() && p[a].y() < p[b].y());
+  });
+  std::vector<int> h(2 * p.size());
+  size_t k = 0;
+  auto keep = [&](int i) {
+    // Pop the last vertex while it is not strictly left of the line from the one before it to p[i].
+    while (k >= 2) {
+      const Vec2& o = p[h[k - 2]];
+      const Vec2 ob = p[i] - o;
+      if (cross(p[h[k - 1]] - o, ob) > tol * ob.norm()) break;
+      --k;
+    }
+    h[k++] = i;
+  };
+  for (int i : order) keep(i);
+  const size_t lower = k + 1;
+  for (size_t j = order.size() - 1; j-- > 0;) {
+    const int i = order[j];
+    while (k >= lower) {
+      const Vec2& o = p[h[k - 2]];
+      const Vec2 ob = p[i] - o;
+      if (cross(p[h[k - 1]] - o, ob) > tol * ob.norm()) break;
+      --k;
+    }
+    h[k++] = i;
+  }
+  h.resize(k - 1);  // the last point repeats the first
+  return h;
+}
+
+std::string mm(double metres) {
+  std::ostringstream os;
+  os.precision(3);
+  os << std::fixed << metres * 1e3 << " mm";
+  return os.str();
+}
+
+std::string xy(const Eigen::Vector3d& p) {
+  std::ostringstream os;
+  os.precision(4);
+  os << std::fixed << "(" << p.x() << ", " << p.y() << ")";
+  return os.str();
+}
+
+}  // namespace
+
+RestOnFloorResult restOnFloor(const KinematicTree& tree, KinematicsData& data, const Eigen::VectorXd& alpha,
+                              const RestOnFloorRequest& request) {
+  forwardKinematics(tree, data, alpha);
+  const ModuleSpec& spec = tree.spec();
+  RestOnFloorResult res;
+  const std::array<std::vector<FloorContact>, 2> local = {frameFloorFeatures(spec, 0), frameFloorFeatures(spec, 1)};
+
+  // Every candidate in the world at the file's base pose, and the lowest height.
+  std::vector<FloorContact> all;
+  double z_min = std::numeric_limits<double>::infinity();
+  for (int m = 0; m < tree.assembly->size(); ++m) {
+    for (int f = 0; f < 2; ++f) {
+      const Eigen::Isometry3d& T = data.T_world_frame[static_cast<size_t>(m)][static_cast<size_t>(f)];
+      for (FloorContact c : local[static_cast<size_t>(f)]) {
+        c.module = m;
+        c.body = tree.body_of_frame[static_cast<size_t>(m)][static_cast<size_t>(f)];
+        c.p_world = T * c.p_world;
+        z_min = std::min(z_min, c.p_world.z());
+        all.push_back(c);
+      }
+    }
+  }
+  res.T_world_base = tree.assembly->T_world_base;
+  if (all.empty()) {
+    res.p_world_com = p_world_com(tree, data);
+    res.reason = "the module type has no wheel contacts and no collision boxes: nothing can touch the floor";
+    return res;
+  }
+
+  // Drop: move everything by -z_min along z.
+  res.drop = z_min;
+  res.T_world_base.translation().z() -= z_min;
+  for (auto& T : data.T_world_body) T.translation().z() -= z_min;
+  for (auto& Ts : data.T_world_frame)
+    for (auto& T : Ts) T.translation().z() -= z_min;
+  for (auto& p : data.p_world_com) p.z() -= z_min;
+  for (FloorContact& c : all) {
+    c.p_world.z() -= z_min;
+    if (c.p_world.z() <= request.contact_tolerance) res.contacts.push_back(c);
+  }
+  res.p_world_com = p_world_com(tree, data);
+
+  // Support polygon in the floor plane.
+  const double tol = request.margin_tolerance;
+  std::vector<Vec2> p;
+  p.reserve(res.contacts.size());
+  for (const FloorContact& c : res.contacts) p.emplace_back(c.p_world.x(), c.p_world.y());
+  const Vec2 com(res.p_world_com.x(), res.p_world_com.y());
+  size_t far = 0;
+  for (size_t i = 1; i < p.size(); ++i)
+    if ((p[i] - p[0]).norm() > (p[far] - p[0]).norm()) far = i;
+  if ((p[far] - p[0]).norm() <= tol) {
+    res.status = FloorStatus::OnePoint;
+    res.hull = {0};
+    res.edge = {0, 0};
+    res.margin = -(com - p[0]).norm();
+    res.reason = "the assembly touches the floor at a single point " + xy(res.contacts[0].p_world) +
+                 ": it cannot stand";
+    return res;
+  }
+  const Vec2 dir = (p[far] - p[0]).normalized();
+  double off_line = 0;
+  size_t lo = 0, hi = 0;
+  for (size_t i = 0; i < p.size(); ++i) {
+    off_line = std::max(off_line, std::abs(cross(dir, p[i] - p[0])));
+    if ((p[i] - p[0]).dot(dir) < (p[lo] - p[0]).dot(dir)) lo = i;
+    if ((p[i] - p[0]).dot(dir) > (p[hi] - p[0]).dot(dir)) hi = i;
+  }
+  if (off_line <= tol) {
+    res.status = FloorStatus::Collinear;
+    res.hull = {static_cast<int>(lo), static_cast<int>(hi)};
+    res.edge = {static_cast<int>(lo), static_cast<int>(hi)};
+    res.margin = -segmentDistance(p[lo], p[hi], com);
+    res.reason = "the " + std::to_string(p.size()) + " floor contacts lie on one line from " +
+                 xy(res.contacts[lo].p_world) + " to " + xy(res.contacts[hi].p_world) +
+                 ": no support area, it tips about that line";
+    return res;
+  }
+
+  res.hull = convexHull(p, tol);
+  // Signed distance to the polygon: inside, the smallest distance to an edge's line; outside, minus the
+  // smallest distance to an edge segment (the nearest edge; of two meeting at the nearest vertex, the one
+  // whose line the projection is farther outside).
+  const size_t n = res.hull.size();
+  double min_line = std::numeric_limits<double>::infinity(), best_seg = min_line, best_seg_line = 0;
+  std::array<int, 2> line_edge = {-1, -1}, seg_edge = {-1, -1};
+  for (size_t k = 0; k < n; ++k) {
+    const int a = res.hull[k], b = res.hull[(k + 1) % n];
+    const Vec2 &pa = p[static_cast<size_t>(a)], &pb = p[static_cast<size_t>(b)];
+    const double d_line = cross(pb - pa, com - pa) / (pb - pa).norm();  // > 0: on the inner (left) side
+    const double d_seg = segmentDistance(pa, pb, com);
+    if (d_line < min_line) {
+      min_line = d_line;
+      line_edge = {a, b};
+    }
+    const bool tie = std::abs(d_seg - best_seg) <= 1e-12;
+    if ((!tie && d_seg < best_seg) || (tie && d_line < best_seg_line)) {
+      best_seg = std::min(best_seg, d_seg);
+      best_seg_line = d_line;
+      seg_edge = {a, b};
+    }
+  }
+  if (min_line >= 0) {
+    res.margin = min_line;
+    res.edge = line_edge;
+  } else {
+    res.margin = -best_seg;
+    res.edge = seg_edge;
+  }
+  const std::string edge_text = xy(res.contacts[static_cast<size_t>(res.edge[0])].p_world) + " to " +
+                                xy(res.contacts[static_cast<size_t>(res.edge[1])].p_world);
+  if (res.margin > tol) {
+    res.status = FloorStatus::Stable;
+    res.stable = true;
+    res.reason = "the centre of mass projects " + mm(res.margin) + " inside the support polygon of " +
+                 std::to_string(res.contacts.size()) + " contacts (nearest edge " + edge_text + ")";
+  } else {
+    res.status = FloorStatus::Tips;
+    res.reason = "the centre of mass projects " + mm(-res.margin) + (res.margin < 0 ? " outside" : " inside") +
+                 " the support polygon, not strictly inside: it tips about the edge from " + edge_text;
+  }
+  return res;
+}
+
+}  // namespace m2r
