@@ -1,9 +1,11 @@
-// m2r kinematics FILE [--q a1,...] --json: poses of every module frame, link-body COMs, self-collision.
+// m2r kinematics FILE [--q a1,...] [--support base|floor] --json: poses of every module frame, link-body COMs,
+// self-collision; with --support floor the poses after resting on the floor and what touches it.
 #include <iostream>
 
 #include "cli_common.hpp"
 #include "m2r/topology/collision.hpp"
 #include "m2r/topology/errors.hpp"
+#include "m2r/topology/floor_contact.hpp"
 
 namespace m2r::cli {
 
@@ -13,10 +15,15 @@ void addKinematicsCommand(CLI::App& app, int& exit_code) {
   auto q_text = std::make_shared<std::string>();
   // CLI11 writes into these after this function returns, so each lives as long as the callback that owns it.
   auto json = std::make_shared<bool>(false);
+  auto support = std::make_shared<std::string>("base");
   addAssemblyArgs(sub, *args);
   sub->add_option("--q", *q_text, "Motor angles alpha [rad], one per module in file order (default: zeros)");
   sub->add_flag("--json", *json, "Print JSON (the only output format; kept for symmetry with other commands)");
-  sub->callback([args, q_text, json, &exit_code] {
+  sub->add_option("--support", *support,
+                  "base: the base's frame 0 at the file's pose (default); floor: the same attitude, dropped onto "
+                  "z = 0 (docs/statics.md)")
+      ->check(CLI::IsMember({"base", "floor"}));
+  sub->callback([args, q_text, json, support, &exit_code] {
     const Assembly a = loadAssemblyArg(*args);
     const KinematicTree tree = buildKinematicTree(a);
     Eigen::VectorXd q = Eigen::VectorXd::Zero(a.size());
@@ -32,6 +39,9 @@ void addKinematicsCommand(CLI::App& app, int& exit_code) {
       for (int f = 0; f < 2; ++f)
         if (!data.T_world_frame[i][f].matrix().allFinite())
           throw InputError(a.source, 0, "the pose of module '" + a.ids[i] + "' overflowed (base_pose, --q)");
+    const bool floor = *support == "floor";
+    RestOnFloorResult rest;
+    if (floor) rest = restOnFloor(tree, data, q);  // the same attitude, dropped onto z = 0: still finite
     CollisionChecker checker(tree);
     const CollisionResult col = checker.check(data);
 
@@ -62,6 +72,27 @@ void addKinematicsCommand(CLI::App& app, int& exit_code) {
                          {"position_error", errs[l].first},
                          {"rotation_error", errs[l].second}});
       j["loops"] = loops;
+    }
+    j["support"] = *support;
+    if (floor) {
+      auto vec = [](const Eigen::Vector3d& v) { return Json::array({v.x(), v.y(), v.z()}); };
+      j["stable"] = rest.stable;
+      j["status"] = toString(rest.status);
+      j["margin"] = rest.margin;
+      j["reason"] = rest.reason;
+      j["com"] = vec(rest.p_world_com);
+      Json contacts = Json::array();
+      for (const FloorContact& c : rest.contacts) {
+        const auto& boxes = a.spec->frames[c.frame].boxes;
+        const std::string what = c.feature == FloorFeature::Wheel
+                                     ? "wheel " + a.spec->wheels.contacts[c.index].name
+                                     : "box " + boxes[c.index / 8].name + " corner " + std::to_string(c.index % 8);
+        contacts.push_back({{"body", c.body}, {"frame", tree.frameName({c.module, c.frame})}, {"feature", what},
+                            {"point", vec(c.p_world)}, {"mu", c.mu}});
+      }
+      j["contacts"] = contacts;
+      j["support_polygon"] = rest.hull;
+      j["tipping_edge"] = rest.edge;
     }
     printJson(j);
     exit_code = 0;
