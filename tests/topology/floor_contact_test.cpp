@@ -153,6 +153,15 @@ TEST(RestOnFloor, DegenerateSupportIsAVerdict) {
   EXPECT_FALSE(r.res.reason.empty());
 }
 
+TEST(RestOnFloor, MisuseThrows) {
+  const Assembly a = assemblyFromYaml(single("[0, 0, 0]"));
+  const KinematicTree tree = buildKinematicTree(a);
+  KinematicsData d(tree);
+  EXPECT_THROW(restOnFloor(tree, d, Eigen::VectorXd::Zero(2)), std::invalid_argument);
+  EXPECT_THROW(restOnFloor(tree, d, Eigen::VectorXd::Zero(1), {.contact_tolerance = -1}), std::invalid_argument);
+  EXPECT_THROW(restOnFloor(tree, d, Eigen::VectorXd::Zero(1), {.margin_tolerance = NAN}), std::invalid_argument);
+}
+
 // Two modules in a line, flat: m2 docked on m1's C0, straight ahead (+y), both upright on 8 wheels;
 // COM at y = 0.05, support y in [-0.025, 0.125], x in +-0.035: margin 0.035.
 TEST(RestOnFloor, TwoModuleSnakeFlat) {

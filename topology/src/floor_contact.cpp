@@ -5,6 +5,7 @@
 #include <limits>
 #include <numeric>
 #include <sstream>
+#include <stdexcept>
 
 namespace m2r {
 
@@ -116,6 +117,11 @@ std::string xy(const Eigen::Vector3d& p) {
 
 RestOnFloorResult restOnFloor(const KinematicTree& tree, KinematicsData& data, const Eigen::VectorXd& alpha,
                               const RestOnFloorRequest& request) {
+  if (!(request.contact_tolerance >= 0 && std::isfinite(request.contact_tolerance)) ||
+      !(request.margin_tolerance >= 0 && std::isfinite(request.margin_tolerance)))
+    throw std::invalid_argument("restOnFloor: expected finite tolerances >= 0, got contact_tolerance " +
+                                std::to_string(request.contact_tolerance) + " and margin_tolerance " +
+                                std::to_string(request.margin_tolerance));
   forwardKinematics(tree, data, alpha);
   const ModuleSpec& spec = tree.spec();
   RestOnFloorResult res;
