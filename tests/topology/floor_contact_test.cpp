@@ -160,6 +160,11 @@ TEST(RestOnFloor, MisuseThrows) {
   EXPECT_THROW(restOnFloor(tree, d, Eigen::VectorXd::Zero(2)), std::invalid_argument);
   EXPECT_THROW(restOnFloor(tree, d, Eigen::VectorXd::Zero(1), {.contact_tolerance = -1}), std::invalid_argument);
   EXPECT_THROW(restOnFloor(tree, d, Eigen::VectorXd::Zero(1), {.margin_tolerance = NAN}), std::invalid_argument);
+  Assembly far = a;
+  far.T_world_base.translation().z() = INFINITY;
+  const KinematicTree far_tree = buildKinematicTree(far);
+  KinematicsData far_data(far_tree);
+  EXPECT_THROW(restOnFloor(far_tree, far_data, Eigen::VectorXd::Zero(1)), std::invalid_argument);
 }
 
 // Two modules in a line, flat: m2 docked on m1's C0, straight ahead (+y), both upright on 8 wheels;

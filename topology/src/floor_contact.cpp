@@ -143,6 +143,8 @@ RestOnFloorResult restOnFloor(const KinematicTree& tree, KinematicsData& data, c
     }
   }
   res.T_world_base = tree.assembly->T_world_base;
+  if (!all.empty() && !std::isfinite(z_min))
+    throw std::invalid_argument("restOnFloor: the assembly's poses are not finite (base pose or angles overflowed)");
   if (all.empty()) {
     res.p_world_com = p_world_com(tree, data);
     res.reason = "the module type has no wheel contacts and no collision boxes: nothing can touch the floor";

@@ -1,19 +1,15 @@
 #include "module_spec_floor.hpp"
 
 #include <algorithm>
-#include <charconv>
-#include <limits>
 #include <set>
+
+#include "m2r/topology/text.hpp"
 
 namespace m2r::detail {
 
 namespace {
 
-std::string fmt(double v) {
-  char buf[32];
-  const auto end = std::to_chars(buf, buf + sizeof buf, v + 0.0).ptr;  // shortest exact form; + 0.0: no -0
-  return std::string(buf, end);
-}
+std::string fmt(double v) { return formatNumber(v); }
 
 std::string fmt(const Eigen::Vector3d& v) { return "[" + fmt(v.x()) + ", " + fmt(v.y()) + ", " + fmt(v.z()) + "]"; }
 

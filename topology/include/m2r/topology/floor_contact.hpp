@@ -73,7 +73,8 @@ struct RestOnFloorResult {
 /// kinematics with the assembly's base attitude, then a vertical translation so that the lowest wheel point
 /// or box vertex is at z = 0. `data` holds the rested poses afterwards (every pose and COM moved by
 /// -drop along z). Expected outcomes (tipping, degenerate support) are statuses, never exceptions.
-/// Throws std::invalid_argument when alpha has the wrong size or a tolerance is negative or not finite.
+/// Throws std::invalid_argument when alpha has the wrong size, a tolerance is negative or not finite, or the
+/// poses are not finite (an overflowing base pose: callers with user input check that first).
 RestOnFloorResult restOnFloor(const KinematicTree& tree, KinematicsData& data, const Eigen::VectorXd& alpha,
                               const RestOnFloorRequest& request = {});
 
