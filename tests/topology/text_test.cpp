@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -67,6 +68,37 @@ TEST(FormatNumber, FixedDecimalsDropTrailingZeros) {
   EXPECT_EQ(formatNumber(2.0, 2), "2");
   EXPECT_EQ(formatNumber(-12.345, 1), "-12.3");
   EXPECT_EQ(formatNumber(1e300, 0), formatNumber(1e300));  // too long for fixed point: the shortest form
+}
+
+// Oracle: C's printf, which formatScientific() must match digit for digit (plot tick labels used it).
+TEST(FormatScientific, MatchesPrintfAndReadsBack) {
+  std::mt19937_64 rng(20261216);
+  std::uniform_real_distribution<double> exponent(-300, 300), mantissa(-10, 10);
+  for (int k = 0; k < 2000; ++k) {
+    const double v = mantissa(rng) * std::pow(10.0, exponent(rng));
+    const int digits = static_cast<int>(rng() % 18);
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.*e", digits, v);
+    ASSERT_EQ(formatScientific(v, digits), buf) << "seed 20261216, k " << k;
+  }
+  EXPECT_EQ(formatScientific(1.5e6, 2), "1.50e+06");
+  EXPECT_EQ(formatScientific(-3e-5, 0), "-3e-05");
+  EXPECT_EQ(formatScientific(-0.0, 1), "0.0e+00");
+  EXPECT_EQ(formatScientific(std::numeric_limits<double>::infinity(), 3), "inf");
+  EXPECT_EQ(formatScientific(std::nan(""), 3), "nan");
+  EXPECT_EQ(formatScientific(12345.0, 99), formatScientific(12345.0, 17));  // digits clamped to 0..17
+}
+
+TEST(MessageValue, ShortValuesAsIsLongOnesCutWithTheirSize) {
+  EXPECT_EQ(messageValue("0.5"), "0.5");
+  EXPECT_EQ(messageValue(std::string(kMessageValueBytes, 'x')), std::string(kMessageValueBytes, 'x'));
+  const std::string big(5u << 20, '7');
+  const std::string m = messageValue(big);
+  EXPECT_EQ(m, std::string(kMessageValueBytes, '7') + "\u2026(5242880 bytes)");
+  // Cut at a character boundary: 59 ASCII bytes then a 3-byte character straddling byte 60.
+  const std::string utf8 = std::string(59, 'a') + "\u2026" + std::string(100, 'b');
+  EXPECT_EQ(messageValue(utf8), std::string(59, 'a') + "\u2026(" + std::to_string(utf8.size()) + " bytes)");
+  EXPECT_EQ(messageValue("a\x01" "b"), "a\\x01b");  // printable() as well
 }
 
 // Independent oracle: decodes `s` as UTF-8 (RFC 3629) and checks that an XML 1.0 parser would accept it as

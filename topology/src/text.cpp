@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <algorithm>
 #include <cstdlib>
 #include <string>
 
@@ -175,6 +176,20 @@ std::string printable(std::string_view text) {
     }
   }
   return out;
+}
+
+std::string formatScientific(double v, int digits) {
+  if (!std::isfinite(v)) return formatNumber(v);
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*e", std::clamp(digits, 0, 17), v + 0.0);  // + 0.0: no -0
+  return buf;
+}
+
+std::string messageValue(std::string_view text) {
+  if (text.size() <= kMessageValueBytes) return printable(text);
+  size_t cut = kMessageValueBytes;  // back to the start of a UTF-8 character
+  while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) --cut;
+  return printable(text.substr(0, cut)) + "\u2026(" + std::to_string(text.size()) + " bytes)";
 }
 
 }  // namespace m2r

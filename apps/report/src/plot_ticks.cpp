@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "m2r/report/svg_common.hpp"
+#include "m2r/topology/text.hpp"
 
 namespace m2r::report {
 
@@ -27,9 +28,7 @@ std::string tickLabel(double v, double step) {
   if (a >= 1e6 || a < 1e-4) {
     // Scientific, with as many digits as the step resolves.
     const int digits = std::max(0, static_cast<int>(std::floor(std::log10(a) + 1e-9)) - step_exp + extra);
-    char buf[48];
-    std::snprintf(buf, sizeof buf, "%.*e", std::min(digits, 15), v);
-    return buf;
+    return formatScientific(v, std::min(digits, 15));
   }
   const int decimals = std::max(0, -step_exp + extra);
   return formatNumber(v, decimals);
@@ -39,8 +38,8 @@ std::string tickLabel(double v, double step) {
 
 AxisTicks linearTicks(double lo, double hi, int target, bool expand) {
   if (!std::isfinite(lo) || !std::isfinite(hi))
-    throw std::invalid_argument("linearTicks: expected finite bounds, got [" + std::to_string(lo) + ", " +
-                                std::to_string(hi) + "]");
+    throw std::invalid_argument("linearTicks: expected finite bounds, got [" + formatNumber(lo) + ", " +
+                                formatNumber(hi) + "]");
   if (lo > hi) std::swap(lo, hi);
   if (hi - lo <= 1e-12 * std::max(1.0, std::abs(lo))) {
     const double w = lo == 0 ? 1.0 : 0.1 * std::abs(lo);
@@ -70,8 +69,8 @@ AxisTicks linearTicks(double lo, double hi, int target, bool expand) {
 
 AxisTicks logTicks(double lo, double hi, bool expand) {
   if (!(lo > 0) || !std::isfinite(lo) || !std::isfinite(hi))
-    throw std::invalid_argument("logTicks: expected finite bounds with lo > 0, got [" + std::to_string(lo) + ", " +
-                                std::to_string(hi) + "]");
+    throw std::invalid_argument("logTicks: expected finite bounds with lo > 0, got [" + formatNumber(lo) + ", " +
+                                formatNumber(hi) + "]");
   if (lo > hi) std::swap(lo, hi);
   double e0 = std::log10(lo), e1 = std::log10(hi);
   if (expand) {
@@ -92,10 +91,7 @@ AxisTicks logTicks(double lo, double hi, bool expand) {
       const double v = m * std::pow(10.0, e);
       if (v < t.min * (1 - 1e-9) || v > t.max * (1 + 1e-9)) continue;
       t.values.push_back(v);
-      char buf[32];
-      if (v >= 1e6 || v < 1e-3) std::snprintf(buf, sizeof buf, "%.0e", v);
-      else std::snprintf(buf, sizeof buf, "%s", formatNumber(v, 3).c_str());
-      t.labels.push_back(buf);
+      t.labels.push_back(v >= 1e6 || v < 1e-3 ? formatScientific(v, 0) : formatNumber(v, 3));
     }
   }
   return t;

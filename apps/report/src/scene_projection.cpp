@@ -3,13 +3,14 @@
 #include <stdexcept>
 
 #include "m2r/report/assembly_scene.hpp"
+#include "m2r/topology/text.hpp"
 
 namespace m2r::report {
 
 OrthoCamera::OrthoCamera(const Eigen::Vector3d& d) {
   if (!d.allFinite() || d.norm() < 1e-12)
     throw std::invalid_argument("OrthoCamera: expected a non-zero view direction (scene to viewer), got [" +
-                                std::to_string(d.x()) + ", " + std::to_string(d.y()) + ", " + std::to_string(d.z()) +
+                                formatNumber(d.x()) + ", " + formatNumber(d.y()) + ", " + formatNumber(d.z()) +
                                 "]");
   toward_viewer = d.normalized();
   const Eigen::Vector3d forward = -toward_viewer;

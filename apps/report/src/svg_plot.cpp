@@ -32,12 +32,12 @@ ResolvedAxis resolveAxis(const PlotAxis& axis, double lo, double hi, const char*
   ResolvedAxis r;
   r.log = axis.log;
   if (axis.min && axis.max && !(*axis.min < *axis.max))
-    throw std::invalid_argument(std::string("plot: ") + which + " axis range [" + std::to_string(*axis.min) + ", " +
-                                std::to_string(*axis.max) + "] is empty; expected min < max");
+    throw std::invalid_argument(std::string("plot: ") + which + " axis range [" + formatNumber(*axis.min) + ", " +
+                                formatNumber(*axis.max) + "] is empty; expected min < max");
   if (axis.log && ((axis.min && *axis.min <= 0) || (axis.max && *axis.max <= 0)))
     throw std::invalid_argument(std::string("plot: ") + which + " log axis needs a positive range, got min " +
-                                (axis.min ? std::to_string(*axis.min) : "auto") + ", max " +
-                                (axis.max ? std::to_string(*axis.max) : "auto"));
+                                (axis.min ? formatNumber(*axis.min) : "auto") + ", max " +
+                                (axis.max ? formatNumber(*axis.max) : "auto"));
   if (!std::isfinite(lo) || !std::isfinite(hi)) {  // no data
     lo = axis.log ? 1 : 0;
     hi = axis.log ? 10 : 1;

@@ -1,6 +1,7 @@
 #pragma once
 // Text in and out of m2r: the one number parser, the one number formatter, the one XML escaper and the
 // check every user-given name passes (docs/assembly-format.md, "Names").
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -20,6 +21,10 @@ inline constexpr int kRoundTrip = -1;
 /// back to exactly `v`. "-0" prints as "0"; non-finite values print as "nan", "inf", "-inf".
 std::string formatNumber(double v, int decimals = kRoundTrip);
 
+/// `v` in scientific notation with `digits` (0 to 17) digits after the point, as C's "%.*e" writes it
+/// ("1.50e+06", "-3e-05"); "-0" prints as "0e+00" (with the digits); non-finite values as formatNumber.
+std::string formatScientific(double v, int digits);
+
 /// Escapes text for XML/HTML character data and attribute values: & < > " ' become entities, and any byte
 /// sequence XML 1.0 cannot carry (invalid UTF-8, control characters other than tab and newline, U+FFFE,
 /// U+FFFF) becomes U+FFFD, so the result is well-formed inside any element or quoted attribute.
@@ -35,5 +40,14 @@ std::optional<std::string> nameProblem(std::string_view text);
 
 /// `text` made printable for a message: invalid UTF-8 bytes and control characters shown as \xNN.
 std::string printable(std::string_view text);
+
+/// Longest text messageValue() shows of a value, in bytes (before the note of its full size).
+inline constexpr std::size_t kMessageValueBytes = 60;
+
+/// A user's value (a field, a flag's text, a path) for an error message: printable(), and cut after
+/// kMessageValueBytes bytes (at a character boundary) with "…(N bytes)" giving the full size, so that a
+/// 5 MB field makes a short message. Every value a message echoes goes through here (numbers through
+/// formatNumber()).
+std::string messageValue(std::string_view text);
 
 }  // namespace m2r
