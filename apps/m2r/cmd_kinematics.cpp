@@ -4,6 +4,7 @@
 #include "cli_common.hpp"
 #include "m2r/topology/collision.hpp"
 #include "m2r/topology/errors.hpp"
+#include "m2r/topology/text.hpp"
 
 namespace m2r::cli {
 
@@ -24,8 +25,8 @@ void addKinematicsCommand(CLI::App& app, int& exit_code) {
     const JointSpec& joint = a.spec->joint;
     for (int i = 0; i < a.size(); ++i)
       if (q[i] < joint.lower - 1e-12 || q[i] > joint.upper + 1e-12)
-        throw InputError("--q: angle " + std::to_string(q[i]) + " of module '" + a.ids[i] + "' is outside the joint limits [" +
-                         std::to_string(joint.lower) + ", " + std::to_string(joint.upper) + "] rad");
+        throw InputError("--q: angle " + formatNumber(q[i]) + " of module '" + a.ids[i] + "' is outside the joint limits [" +
+                         formatNumber(joint.lower) + ", " + formatNumber(joint.upper) + "] rad");
     KinematicsData data(tree);
     forwardKinematics(tree, data, q);
     for (int i = 0; i < a.size(); ++i)

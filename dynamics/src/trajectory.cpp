@@ -40,8 +40,8 @@ JointTrajectory sample(const SinusoidTrajectory& traj, double scale) {
     throw std::invalid_argument("sample: A has " + std::to_string(traj.A.size()) + " entries but B has " +
                                 std::to_string(traj.B.size()));
   if (!(traj.dt > 0) || !(traj.t_end > 0))
-    throw std::invalid_argument("sample: dt and t_end must be positive, got dt = " + std::to_string(traj.dt) +
-                                ", t_end = " + std::to_string(traj.t_end));
+    throw std::invalid_argument("sample: dt and t_end must be positive, got dt = " + formatNumber(traj.dt) +
+                                ", t_end = " + formatNumber(traj.t_end));
   const int K = traj.samples();
   const Eigen::Index n = traj.A.size();
   if (static_cast<double>(K) * static_cast<double>(n) > static_cast<double>(kMaxTrajectoryValues))
@@ -116,8 +116,8 @@ JointTrajectory parseTrajectoryCsv(const std::string& text, const std::string& s
     for (int c = 0; c < columns; ++c)
       if (!parseNumber(fields[c], row[c]))
         throw InputError(source, line_no,
-                         "column " + std::to_string(c + 1) + ": expected a finite number, got '" + trim(fields[c]) +
-                             "'");
+                         "column " + std::to_string(c + 1) + ": expected a finite number, got '" +
+                             messageValue(trim(fields[c])) + "'");
     if (rows.size() >= static_cast<size_t>(max_rows))
       throw InputError(source, line_no,
                        "more than " + std::to_string(max_rows) + " rows of " + std::to_string(joints) +
@@ -125,8 +125,8 @@ JointTrajectory parseTrajectoryCsv(const std::string& text, const std::string& s
                            std::to_string(kMaxTrajectoryValues) + " values per column block; docs/dynamics.md)");
     if (!rows.empty() && !(row[0] > rows.back()[0]))
       throw InputError(source, line_no,
-                       "time " + trim(fields[0]) + " does not increase (previous row has t = " +
-                           std::to_string(rows.back()[0]) + ")");
+                       "time " + messageValue(trim(fields[0])) + " does not increase (previous row has t = " +
+                           formatNumber(rows.back()[0]) + ")");
     rows.push_back(std::move(row));
   }
   if (rows.empty()) throw InputError(source, 0, "no samples (expected rows of " + layout + ")");

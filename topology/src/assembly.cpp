@@ -219,7 +219,7 @@ Assembly parseAssembly(const std::string& text, const std::string& source, const
   auto moduleRef = [&](const YAML::Node& n, const std::string& what) {
     const std::string id = r.toString(n, what);
     const auto it = index.find(id);
-    if (it == index.end()) r.fail(n, what + ": unknown module id '" + id + "' (not in modules)");
+    if (it == index.end()) r.fail(n, what + ": unknown module id '" + messageValue(id) + "' (not in modules)");
     return it->second;
   };
 
@@ -260,9 +260,9 @@ Assembly parseAssembly(const std::string& text, const std::string& source, const
       for (const auto& f : spec.faces)
         if (f.role == FaceRole::Passive) passive_list += (passive_list.empty() ? "" : ", ") + f.name;
       if (con.face < 0)
-        r.fail(face, what + ".face: unknown face '" + face_name + "' (expected one of " + passive_list + ")");
+        r.fail(face, what + ".face: unknown face '" + messageValue(face_name) + "' (expected one of " + passive_list + ")");
       if (spec.face(con.face).role != FaceRole::Passive)
-        r.fail(face, what + ".face: '" + face_name + "' is the active face; a dock needs a passive face (" +
+        r.fail(face, what + ".face: '" + messageValue(face_name) + "' is the active face; a dock needs a passive face (" +
                          passive_list + ")");
       const YAML::Node o = r.require(c, "orientation", what);
       const long N = r.toInt(o, what + ".orientation");

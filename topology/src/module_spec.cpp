@@ -154,8 +154,8 @@ ModuleSpec parseModuleSpec(const std::string& text, const std::string& source) {
   spec.joint.lower = r.toDouble(r.require(j, "lower", "joint"), "joint.lower");
   spec.joint.upper = r.toDouble(r.require(j, "upper", "joint"), "joint.upper");
   if (!(spec.joint.lower < spec.joint.upper))
-    r.fail(j["upper"], "joint: expected lower < upper, got lower " + std::to_string(spec.joint.lower) +
-                           " and upper " + std::to_string(spec.joint.upper));
+    r.fail(j["upper"], "joint: expected lower < upper, got lower " + formatNumber(spec.joint.lower) +
+                           " and upper " + formatNumber(spec.joint.upper));
   spec.joint.effort = r.positive(r.require(j, "effort", "joint"), "joint.effort");
   spec.joint.velocity = r.positive(r.require(j, "velocity", "joint"), "joint.velocity");
 
@@ -181,7 +181,7 @@ ModuleSpec parseModuleSpec(const std::string& text, const std::string& source) {
     } else if (role == "passive") {
       fs.role = FaceRole::Passive;
     } else {
-      r.fail(f["role"], what + ".role: expected 'active' or 'passive', got '" + role + "'");
+      r.fail(f["role"], what + ".role: expected 'active' or 'passive', got '" + messageValue(role) + "'");
     }
     const Eigen::Vector3d origin = r.toVec3(r.require(f, "origin", what), what + ".origin");
     const Eigen::Vector3d z = r.toUnitVec3(r.require(f, "normal", what), what + ".normal");

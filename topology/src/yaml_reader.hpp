@@ -46,7 +46,7 @@ class YamlReader {
   static std::string describe(const YAML::Node& n) {
     switch (n.Type()) {
       case YAML::NodeType::Null: return "nothing (null)";
-      case YAML::NodeType::Scalar: return "'" + printable(n.Scalar()) + "'";
+      case YAML::NodeType::Scalar: return "'" + messageValue(n.Scalar()) + "'";
       case YAML::NodeType::Sequence: return "a list";
       case YAML::NodeType::Map: return "a mapping";
       default: return "nothing";
@@ -60,13 +60,13 @@ class YamlReader {
     for (const auto& kv : map) {
       const std::string key = kv.first.Scalar();
       // yaml-cpp keeps both entries of a repeated key but map[key] sees only the first: refuse it.
-      if (!seen.insert(key).second) fail(kv.first, what + ": duplicate key '" + printable(key) + "'");
+      if (!seen.insert(key).second) fail(kv.first, what + ": duplicate key '" + messageValue(key) + "'");
       bool ok = false;
       for (const auto& a : allowed) ok = ok || a == key;
       if (!ok) {
         std::string list;
         for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        fail(kv.first, what + ": unknown key '" + printable(key) + "' (expected one of: " + list + ")");
+        fail(kv.first, what + ": unknown key '" + messageValue(key) + "' (expected one of: " + list + ")");
       }
     }
   }
@@ -114,7 +114,7 @@ class YamlReader {
   std::string toString(const YAML::Node& n, const std::string& what) const {
     if (!n.IsScalar() || n.Scalar().empty()) fail(n, what + ": expected a name, got " + describe(n));
     if (const auto why = nameProblem(n.Scalar()))
-      fail(n, what + ": expected a name of printable UTF-8 text, got '" + printable(n.Scalar()) + "' (" + *why + ")");
+      fail(n, what + ": expected a name of printable UTF-8 text, got '" + messageValue(n.Scalar()) + "' (" + *why + ")");
     return n.Scalar();
   }
 
