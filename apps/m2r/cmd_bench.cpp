@@ -26,9 +26,15 @@ namespace {
 /// Most calls per algorithm: enough for a stable mean, few enough that a typo does not run for hours.
 constexpr int kMaxIterations = 10000000;
 
-/// Mean ns per call of f(state k) over `iterations` calls cycling through the states.
+/// Mean time per call and the number of calls it is the mean of.
+struct Timing {
+  double ns = 0;
+  int calls = 0;
+};
+
+/// Mean ns per call of f(state k) over at most `iterations` calls cycling through the states.
 template <class F>
-double nsPerCall(int iterations, int states, F&& f) {
+Timing nsPerCall(int iterations, int states, F&& f) {
   // Both loops also stop at a time budget (after at least one call), so that a large assembly costs about
   // a second per algorithm whatever `iterations` says: the mean is over the calls actually made.
   using Clock = std::chrono::steady_clock;
@@ -41,7 +47,7 @@ double nsPerCall(int iterations, int states, F&& f) {
   int calls = 0;
   while (calls < iterations && (calls == 0 || Clock::now() - t0 < kBudget)) sink = sink + f(calls++ % states);
   const auto t1 = Clock::now();
-  return std::chrono::duration<double, std::nano>(t1 - t0).count() / calls;
+  return {std::chrono::duration<double, std::nano>(t1 - t0).count() / calls, calls};
 }
 
 }  // namespace
@@ -54,11 +60,12 @@ void addBenchCommand(CLI::App& app, int& exit_code) {
   auto json = std::make_shared<bool>(false);
   addAssemblyArgs(sub, *args);
   sub->add_option("--iterations", *iterations,
-                  "Calls per algorithm, 1 to 10000000 (default 20000; the O(n^3) global form runs max(10, N/100) calls)");
+                  "At most N calls, and at most about 1 s, per algorithm; N from 1 to 10000000 (default 20000; the "
+                  "O(n^3) global form runs at most max(10, N/100) calls). The calls actually made are reported");
   sub->add_option("--seed", *seed, "Seed of the random states (default 1)");
   sub->add_flag("--json", *json,
-                "Print JSON: {rnea_ns, crba_ns, coriolis_ns, aba_ns, gravity_ns, global_form_ns} (global_form_ns "
-                "only up to 200 joints)");
+                "Print JSON: {rnea_ns, crba_ns, coriolis_ns, aba_ns, gravity_ns, global_form_ns, calls: {rnea, "
+                "crba, coriolis, aba, gravity, global_form}} (global_form only up to 200 joints)");
   sub->callback([args, iterations, seed, json, &exit_code] {
     if (*iterations < 1 || *iterations > kMaxIterations)
       throw InputError("--iterations: expected a count from 1 to " + std::to_string(kMaxIterations) + ", got " +
@@ -88,28 +95,35 @@ void addBenchCommand(CLI::App& app, int& exit_code) {
       }
     }
     const int N = *iterations;
-    Json j;
-    j["rnea_ns"] = nsPerCall(N, kStates, [&](int k) { return dynamics::rnea(model, data, q[k], qd[k], qdd[k])[0]; });
-    j["crba_ns"] = nsPerCall(N, kStates, [&](int k) { return dynamics::crba(model, data, q[k])(0, 0); });
-    j["coriolis_ns"] =
-        nsPerCall(N, kStates, [&](int k) { return dynamics::coriolisMatrix(model, data, q[k], qd[k])(0, 0); });
-    j["aba_ns"] = nsPerCall(N, kStates, [&](int k) { return dynamics::aba(model, data, q[k], qd[k], tau[k])[0]; });
-    j["gravity_ns"] = nsPerCall(N, kStates, [&](int k) { return dynamics::gravity(model, data, q[k])[0]; });
-    if (gf) j["global_form_ns"] = nsPerCall(std::max(10, N / 100), kStates, [&](int k) {
+    std::vector<std::pair<std::string, Timing>> timings;
+    timings.emplace_back("rnea", nsPerCall(N, kStates, [&](int k) { return dynamics::rnea(model, data, q[k], qd[k], qdd[k])[0]; }));
+    timings.emplace_back("crba", nsPerCall(N, kStates, [&](int k) { return dynamics::crba(model, data, q[k])(0, 0); }));
+    timings.emplace_back(
+        "coriolis", nsPerCall(N, kStates, [&](int k) { return dynamics::coriolisMatrix(model, data, q[k], qd[k])(0, 0); }));
+    timings.emplace_back("aba", nsPerCall(N, kStates, [&](int k) { return dynamics::aba(model, data, q[k], qd[k], tau[k])[0]; }));
+    timings.emplace_back("gravity", nsPerCall(N, kStates, [&](int k) { return dynamics::gravity(model, data, q[k])[0]; }));
+    if (gf) timings.emplace_back("global_form", nsPerCall(std::max(10, N / 100), kStates, [&](int k) {
       dynamics::globalForm(model, *gf, q[k], qd[k]);
       return gf->M(0, 0);
-    });
-    for (const auto& [key, value] : j.items())
-      if (!std::isfinite(value.get<double>()))
-        throw InputError("--iterations: the time per call " + key + " is not finite (" +
-                         formatNumber(value.get<double>()) + ")");
+    }));
+    Json j, calls;
+    for (const auto& [name, t] : timings) {
+      if (!std::isfinite(t.ns))
+        throw InputError("--iterations: the time per call " + name + "_ns is not finite (" + formatNumber(t.ns) + ")");
+      j[name + "_ns"] = t.ns;
+      calls[name] = t.calls;
+    }
+    j["calls"] = calls;
     if (*json) {
       printJson(j);
     } else {
-      std::cout << "assembly: " << a.name << " (" << model.nq << " joints), " << N << " calls each, seed " << *seed << "\n";
-      for (const auto& [key, value] : j.items())
-        std::cout << std::left << std::setw(16) << key << std::right << std::setw(14) << std::fixed
-                  << std::setprecision(1) << value.get<double>() << "\n";
+      std::cout << "assembly: " << a.name << " (" << model.nq << " joints), at most " << N
+                << " calls and about 1 s per algorithm, seed " << *seed << "\n";
+      std::cout << std::left << std::setw(16) << "algorithm" << std::right << std::setw(14) << "ns/call" << std::setw(12)
+                << "calls" << "\n";
+      for (const auto& [name, t] : timings)
+        std::cout << std::left << std::setw(16) << name + "_ns" << std::right << std::setw(14) << std::fixed
+                  << std::setprecision(1) << t.ns << std::setw(12) << t.calls << "\n";
       if (!gf) std::cout << "global_form_ns  not timed (" << model.nq << " joints > " << kGlobalFormMaxJoints << ")\n";
     }
     exit_code = 0;

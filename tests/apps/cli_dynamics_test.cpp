@@ -192,8 +192,15 @@ TEST(CliBench, JsonContract) {
   const json j = json::parse(r.out);
   std::vector<std::string> keys;
   for (auto it = j.begin(); it != j.end(); ++it) keys.push_back(it.key());
-  EXPECT_EQ(keys, (std::vector<std::string>{"rnea_ns", "crba_ns", "coriolis_ns", "aba_ns", "gravity_ns", "global_form_ns"}));
-  for (const auto& k : keys) EXPECT_GT(j[k].get<double>(), 0.0) << k;
+  EXPECT_EQ(keys, (std::vector<std::string>{"rnea_ns", "crba_ns", "coriolis_ns", "aba_ns", "gravity_ns", "global_form_ns",
+                                            "calls"}));
+  for (const auto& k : keys) {
+    if (k != "calls") EXPECT_GT(j[k].get<double>(), 0.0) << k;
+  }
+  // The calls actually made: 200 each (well within the 1 s budget on this robot), max(10, 200 / 100) for the
+  // global form.
+  for (const char* k : {"rnea", "crba", "coriolis", "aba", "gravity"}) EXPECT_EQ(j["calls"][k], 200) << k;
+  EXPECT_EQ(j["calls"]["global_form"], 10);
   EXPECT_EQ(runM2r("bench " + kTwoBranch + " --iterations 0").exit_code, 2);
 }
 
