@@ -1,5 +1,12 @@
 # The m2r command-line tool. One cmd_*.cpp per subcommand; shared pieces in cli_common.*.
+# `m2r paper`'s default assembly, compiled in (as topology compiles in modules/m2rbot.yaml) so that the
+# command runs from any folder and when installed.
+set(M2R_PAPER_EXAMPLE_FILE ${PROJECT_SOURCE_DIR}/examples/assemblies/two-branch.yaml)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${M2R_PAPER_EXAMPLE_FILE})
+file(READ ${M2R_PAPER_EXAMPLE_FILE} M2R_PAPER_EXAMPLE_YAML)
+configure_file(paper_example.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/paper_example.cpp @ONLY)
 add_executable(m2r
+  ${CMAKE_CURRENT_BINARY_DIR}/paper_example.cpp
   main.cpp
   cli_common.cpp
   cmd_validate.cpp

@@ -38,14 +38,33 @@ Eigen::VectorXd parseVector(const std::string& text, const std::string& flag, in
     const auto e = item.find_last_not_of(" \t");
     const std::string t = b == std::string::npos ? "" : item.substr(b, e - b + 1);
     const std::optional<double> v = parseNumber(t);
-    if (!v) throw InputError(flag + ": expected comma-separated finite numbers, got '" + t + "' in '" + text + "'");
+    if (!v)
+      throw InputError(flag + ": expected comma-separated finite numbers, got '" + messageValue(t) + "' in '" +
+                       messageValue(text) + "'");
     values.push_back(*v);
   }
-  if (!text.empty() && text.back() == ',') throw InputError(flag + ": trailing comma in '" + text + "'");
+  if (!text.empty() && text.back() == ',') throw InputError(flag + ": trailing comma in '" + messageValue(text) + "'");
   if (expected >= 0 && static_cast<int>(values.size()) != expected)
     throw InputError(flag + ": expected " + std::to_string(expected) + " values (one per module, in file order), got " +
-                     std::to_string(values.size()) + " in '" + text + "'");
+                     std::to_string(values.size()) + " in '" + messageValue(text) + "'");
   return Eigen::Map<Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
+}
+
+CLI::Validator finiteNumber() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        return parseNumber(text) ? "" : "expected a finite number, got '" + messageValue(text) + "'";
+      },
+      "FINITE", "finite number");
+}
+
+CLI::Validator positiveFiniteNumber() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        const std::optional<double> v = parseNumber(text);
+        return v && *v > 0 ? "" : "expected a finite number > 0, got '" + messageValue(text) + "'";
+      },
+      "POSITIVE", "positive finite number");
 }
 
 namespace {
@@ -67,17 +86,63 @@ mode_t processUmask() {
   return mask;
 }
 
+// What kind of file an existing path is, in words, or "" when it is a regular file or does not exist.
+std::string nonRegularKind(const struct stat& st) {
+  if (S_ISREG(st.st_mode)) return "";
+  if (S_ISDIR(st.st_mode)) return "a directory";
+  if (S_ISCHR(st.st_mode)) return "a character device";
+  if (S_ISBLK(st.st_mode)) return "a block device";
+  if (S_ISFIFO(st.st_mode)) return "a FIFO";
+  if (S_ISSOCK(st.st_mode)) return "a socket";
+  return "not a regular file";
+}
+
+// The path writeFileAtomic() renames onto: `path` itself, or the file a symbolic link at `path` leads to
+// (so that the link survives). Throws InputError if what is there is not a regular file.
+std::string resolveOutput(const std::string& path, const std::string& flag) {
+  const std::string who = flag.empty() ? path : flag + ": " + path;
+  struct stat lst {};
+  if (::lstat(path.c_str(), &lst) != 0) return path;  // missing (or unreachable: the writer reports why)
+  if (!S_ISLNK(lst.st_mode)) {
+    const std::string kind = nonRegularKind(lst);
+    if (!kind.empty()) throw InputError(who + ": not a regular file (it is " + kind + "); expected a file name to write");
+    return path;
+  }
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) return path;  // a dangling link: replaced by the file
+  const std::string kind = nonRegularKind(st);
+  if (!kind.empty())
+    throw InputError(who + ": not a regular file (a symbolic link to " + kind + "); expected a file name to write");
+  std::error_code ec;
+  const std::filesystem::path target = std::filesystem::canonical(path, ec);
+  return ec ? path : target.string();
+}
+
 }  // namespace
+
+void checkOutputPath(const std::string& path, const std::string& flag) {
+  if (path.empty()) throw InputError(flag + ": expected an output file name, got an empty one");
+  resolveOutput(path, flag);
+}
+
+void checkOutputFolder(const std::string& dir, const std::string& flag, const std::vector<std::string>& files) {
+  if (dir.empty()) throw InputError(flag + ": expected an output folder, got an empty name");
+  struct stat st {};
+  if (::stat(dir.c_str(), &st) == 0 && !S_ISDIR(st.st_mode))
+    throw InputError(flag + ": " + dir + ": not a directory (it is " +
+                     (S_ISREG(st.st_mode) ? std::string("a regular file") : nonRegularKind(st)) +
+                     "); expected a folder to write into");
+  for (const std::string& f : files) checkOutputPath(dir + "/" + f, flag);
+}
 
 void writeFileAtomic(const std::string& path, const std::function<void(std::ostream&)>& write) {
   namespace fs = std::filesystem;
   if (path.empty()) throw InputError("expected an output file name, got an empty one");
-  const fs::path target(path);
+  const fs::path target(resolveOutput(path, ""));
   const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw InputError(path, 0, "cannot create the folder " + dir.string() + ": " + ec.message());
-  if (fs::is_directory(target, ec)) throw InputError(path, 0, "is a directory, expected a file name to write");
   // The temporary file sits beside the target (rename is atomic only within a file system) under a short
   // name of its own, so that a target name near the length limit does not make the temporary one too long.
   std::string tmp = (dir / ".m2r-tmp-XXXXXX").string();

@@ -6,6 +6,7 @@
 #include <functional>
 #include <ostream>
 #include <string>
+#include <vector>
 
 #include "m2r/topology/assembly.hpp"
 
@@ -27,14 +28,32 @@ Assembly loadAssemblyArg(const AssemblyArgs& args);
 /// and the offending value.
 Eigen::VectorXd parseVector(const std::string& text, const std::string& flag, int expected);
 
+/// Refuses, before any work, an output path whose existing target is not a regular file: a device, a FIFO,
+/// a socket or a directory (InputError naming `flag` and the path, "not a regular file"; exit 2). A symbolic
+/// link is followed: a link to a regular file is accepted and writeFileAtomic() replaces the link's target
+/// (the link stays); a link to anything else is refused like its target; a dangling link is replaced by the
+/// written file. A missing path is accepted (the writer creates it and its folders).
+void checkOutputPath(const std::string& path, const std::string& flag);
+/// The same for an output folder and the files a command writes into it: `dir`, if it exists, must be a
+/// folder (or a link to one), and each of `files` inside it passes checkOutputPath().
+void checkOutputFolder(const std::string& dir, const std::string& flag, const std::vector<std::string>& files);
+
 /// Writes `content` to `path` through a temporary file in the same folder and a rename, so that a reader
 /// never sees a half-written file. Creates missing parent folders. Throws InputError naming the path and
 /// the system's reason if it cannot write (a folder in the way, a path under a regular file, a name too
-/// long, no permission, disk full). Every file m2r writes goes through here.
+/// long, no permission, disk full) or if the existing target is not a regular file (checkOutputPath()).
+/// Every file m2r writes goes through here.
 void writeFileAtomic(const std::string& path, const std::string& content);
 /// Same, for content too large to hold at once: `write` streams it into the temporary file. If `write`
 /// throws, the temporary file is removed and the target left as it was.
 void writeFileAtomic(const std::string& path, const std::function<void(std::ostream&)>& write);
+
+/// CLI11 checks for options that take one number: CLI11's own (PositiveNumber, Range) let "nan" and "inf"
+/// through, these read the text with parseNumber(), so non-finite values, overflow and trailing characters
+/// are a parse error (exit 2 naming the flag and the value). Every floating-point option uses one of them.
+CLI::Validator finiteNumber();
+/// A finite number > 0.
+CLI::Validator positiveFiniteNumber();
 
 /// Pose as a 4x4 row-major nested array.
 Json poseJson(const Eigen::Isometry3d& T);

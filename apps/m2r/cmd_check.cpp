@@ -87,8 +87,8 @@ void addCheckCommand(CLI::App& app, int& exit_code) {
   addStateArgs(sub, args->state, false);
   sub->add_option("--A", args->A, "Range coefficients A_i (|A_i| <= 1), module order: q_i = (pi/2) A_i sin(B_i pi t)");
   sub->add_option("--B", args->B, "Speed coefficients B_i [1/s], module order (period 2/B_i s)");
-  sub->add_option("--t-end", args->t_end, "End of the time grid [s] (default 10)");
-  sub->add_option("--dt", args->dt, "Grid step [s] (default 0.01)");
+  sub->add_option("--t-end", args->t_end, "End of the time grid [s] (default 10)")->check(finiteNumber());
+  sub->add_option("--dt", args->dt, "Grid step [s] (default 0.01)")->check(finiteNumber());
   sub->add_option("--trajectory", args->trajectory,
                   "CSV of t, q_1..q_n, qd_1..qd_n, qdd_1..qdd_n (module order, SI units), one row per instant");
   sub->add_option("--plot", args->plot_dir, "Write torques.csv, torques.svg (and joints.svg) into this folder");
@@ -97,6 +97,7 @@ void addCheckCommand(CLI::App& app, int& exit_code) {
                 "samples, speed}");
   sub->callback([args, &exit_code] {
     const CheckArgs& c = *args;
+    if (!c.plot_dir.empty()) checkOutputFolder(c.plot_dir, "--plot", {"torques.csv", "torques.svg", "joints.svg"});
     const bool sinus = !c.A.empty() || !c.B.empty();
     if (sinus && !c.trajectory.empty())
       throw InputError("--trajectory: give either --A/--B (sinusoids) or --trajectory (a CSV), not both");
@@ -130,7 +131,7 @@ void addCheckCommand(CLI::App& app, int& exit_code) {
       sin.B = parseVector(c.B, "--B", model.nq);
       for (int i = 0; i < model.nq; ++i)
         if (std::abs(sin.A[i]) > 1 + 1e-12)
-          throw InputError("--A: |A| = " + std::to_string(std::abs(sin.A[i])) + " for module '" + model.joint_names[i] +
+          throw InputError("--A: |A| = " + formatNumber(std::abs(sin.A[i])) + " for module '" + model.joint_names[i] +
                            "' drives it beyond +-90 deg (expected |A_i| <= 1)");
       sin.t_end = c.t_end;
       sin.dt = c.dt;
@@ -149,14 +150,18 @@ void addCheckCommand(CLI::App& app, int& exit_code) {
       r = dynamics::checkStaticHolding(model, data, s.q, req);
       mode = "static";
     }
-    const std::string cause = sinus ? "--A, --B" : !c.trajectory.empty() ? c.trajectory : "--q, --gravity";
+    const bool g = !c.state.gravity.empty();
+    const std::string cause =
+        sinus                   ? overflowInputs(a, {{"--A, --B", true}, {"--gravity", g}})
+        : !c.trajectory.empty() ? overflowInputs(a, {{"--trajectory " + messageValue(c.trajectory), true}, {"--gravity", g}})
+                                : overflowInputs(a, {{"--q", !c.state.q.empty()}, {"--gravity", g}});
     requireFinite(r.tau, "the joint torque tau(t)", model, cause);
     requireFinite(r.peak, "the peak torque", model, cause);
     requireFinite(r.margin, "the torque margin", model, cause);
     requireFinite(r.speed_peak, "the peak joint speed", model, cause);
     if (!std::isfinite(r.max_scale) || !std::isfinite(r.scale_limit))
-      throw InputError(cause + ": the amplitude scale overflowed (max scale " + formatNumber(r.max_scale) + " of " +
-                       formatNumber(r.scale_limit) + "), beyond double precision");
+      throw InputError("the amplitude scale overflowed (max scale " + formatNumber(r.max_scale) + " of " +
+                       formatNumber(r.scale_limit) + "), beyond double precision (inputs: " + cause + ")");
     if (!c.plot_dir.empty()) writePlots(c.plot_dir, model, r, mode == "static" ? nullptr : &traj, a.name);
 
     if (c.json) {

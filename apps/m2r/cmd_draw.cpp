@@ -8,6 +8,7 @@
 #include "m2r/report/svg_assembly.hpp"
 #include "m2r/topology/collision.hpp"
 #include "m2r/topology/errors.hpp"
+#include "m2r/topology/text.hpp"
 
 namespace m2r::cli {
 
@@ -33,9 +34,9 @@ struct DrawArgs {
 void checkLimits(const Eigen::VectorXd& q, const JointSpec& joint, const std::vector<std::string>& ids) {
   for (Eigen::Index i = 0; i < q.size(); ++i)
     if (q[i] < joint.lower - 1e-12 || q[i] > joint.upper + 1e-12)
-      throw InputError("--q: angle " + std::to_string(q[i]) + " of module '" + ids[static_cast<size_t>(i)] +
-                       "' is outside the joint limits [" + std::to_string(joint.lower) + ", " +
-                       std::to_string(joint.upper) + "] rad");
+      throw InputError("--q: angle " + formatNumber(q[i]) + " of module '" + ids[static_cast<size_t>(i)] +
+                       "' is outside the joint limits [" + formatNumber(joint.lower) + ", " +
+                       formatNumber(joint.upper) + "] rad");
 }
 
 std::vector<report::AssemblyView> parseViews(const std::vector<std::string>& texts) {
@@ -45,7 +46,7 @@ std::vector<report::AssemblyView> parseViews(const std::vector<std::string>& tex
     // Only the direction counts: scale by the largest component first, so that neither 1e308 (whose
     // norm overflows) nor 1e-200 (whose norm underflows) loses it.
     const double largest = v.cwiseAbs().maxCoeff();
-    if (!(largest > 0)) throw InputError("--view: expected a non-zero direction x,y,z (scene to viewer), got '" + t + "'");
+    if (!(largest > 0)) throw InputError("--view: expected a non-zero direction x,y,z (scene to viewer), got '" + messageValue(t) + "'");
     report::AssemblyView view;
     view.toward_viewer = (v / largest).head<3>();
     if (texts.size() > 1) view.caption = "view from (" + t + ")";
@@ -163,16 +164,17 @@ void addDrawCommand(CLI::App& app, int& exit_code) {
       ->allow_extra_args(false)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   sub->add_option("--scale", d->scale, "Drawing scale [px per m] (default 1000; 1500 with --module-only)")
-      ->check(CLI::PositiveNumber);
+      ->check(positiveFiniteNumber());
   sub->add_option("--title", d->title, "Title printed above the picture (default: the assembly's name)");
   sub->add_flag("--no-grid", d->no_grid, "No floor grid");
   sub->add_flag("--no-shadows", d->no_shadows, "No shadows on the floor");
   sub->add_flag("--no-legend", d->no_legend, "No colour legend");
   sub->add_flag("--no-ids", d->no_ids, "No module ids on the cubes");
   sub->callback([d, &exit_code] {
+    checkOutputPath(d->output, "-o");
     if (d->module_only && !d->assembly.file.empty())
       throw InputError("draw: --module-only draws the module type alone; expected no assembly FILE, got '" +
-                       d->assembly.file + "'");
+                       messageValue(d->assembly.file) + "'");
     if (!d->module_only && d->assembly.file.empty())
       throw InputError("draw: expected an assembly FILE (or --module-only for the module alone)");
     const std::string svg = d->module_only ? drawModule(*d) : drawAssemblyFile(*d);

@@ -16,6 +16,7 @@ void addExportCommand(CLI::App& app, int& exit_code) {
   sub->add_option("--format", *format, "Output format")->required()->check(CLI::IsMember({"urdf", "mjcf"}));
   sub->add_option("-o,--output", *out, "Output file (written atomically)")->required();
   sub->callback([args, format, out, &exit_code] {
+    checkOutputPath(*out, "-o");
     const Assembly a = loadAssemblyArg(*args);
     const KinematicTree tree = buildKinematicTree(a);
     const std::string text = *format == "urdf" ? exportUrdf(tree) : exportMjcf(tree);

@@ -44,10 +44,12 @@ void addModelCommand(CLI::App& app, int& exit_code) {
       N = dynamics::gravity(model, data, s.q, s.gravity);
     }
     const Eigen::VectorXd tau = M * s.qdd + C * s.qd + N;
-    requireFinite(M, "the mass matrix M(q)", model, "--q");
-    requireFinite(C, "the Coriolis matrix C(q, qd)", model, "--qd");
-    requireFinite(N, "the gravity torque N(q)", model, "--gravity");
-    requireFinite(tau, "the torque tau = M qdd + C qd + N", model, "--qdd, --qd, --gravity");
+    const bool q = !st->q.empty(), qd = !st->qd.empty(), qdd = !st->qdd.empty(), g = !st->gravity.empty();
+    requireFinite(M, "the mass matrix M(q)", model, overflowInputs(a, {{"--q", q}}));
+    requireFinite(C, "the Coriolis matrix C(q, qd)", model, overflowInputs(a, {{"--q", q}, {"--qd", qd}}));
+    requireFinite(N, "the gravity torque N(q)", model, overflowInputs(a, {{"--q", q}, {"--gravity", g}}));
+    requireFinite(tau, "the torque tau = M qdd + C qd + N", model,
+                  overflowInputs(a, {{"--q", q}, {"--qd", qd}, {"--qdd", qdd}, {"--gravity", g}}));
     if (*json) {
       Json j;
       j["joints"] = model.joint_names;

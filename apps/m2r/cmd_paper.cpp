@@ -19,13 +19,19 @@
 #include "m2r/report/svg_plot.hpp"
 #include "m2r/topology/errors.hpp"
 #include "m2r/topology/forward_kinematics.hpp"
+#include "m2r/topology/text.hpp"
 
 namespace m2r::cli {
 
+extern const char* const kPaperExampleYaml;  // generated from examples/assemblies/two-branch.yaml
+
 namespace {
 
+/// What --assembly names when not given: the copy of examples/assemblies/two-branch.yaml compiled in.
+const char* const kBuiltinAssembly = "<builtin examples/assemblies/two-branch.yaml>";
+
 struct PaperArgs {
-  std::string assembly = "examples/assemblies/two-branch.yaml";
+  std::string assembly = kBuiltinAssembly;
   std::string out = "out/paper";
   double A = 0.1;
   std::string B = "0.25,0.25,0.25,0,0.25,0.25";
@@ -156,6 +162,14 @@ Json runExample(const KinematicTree& tree, const dynamics::Model& model, const P
   dynamics::FeasibilityRequest req;
   req.scale_tolerance = scale_tolerance;
   const dynamics::FeasibilityResult r = dynamics::checkSinusoid(model, data, traj, req);
+  // A result double precision cannot hold is the input's fault (as in `m2r check`): never NaN verdicts.
+  const std::string cause = p.assembly == kBuiltinAssembly ? "--A, --B" : "--A, --B, --assembly " + messageValue(p.assembly);
+  requireFinite(r.tau, "the joint torque tau(t)", model, cause);
+  requireFinite(r.peak, "the peak torque", model, cause);
+  requireFinite(r.speed_peak, "the peak joint speed", model, cause);
+  if (!std::isfinite(r.max_scale) || !std::isfinite(r.scale_limit))
+    throw InputError("the amplitude scale overflowed (max scale " + formatNumber(r.max_scale) + " of " +
+                     formatNumber(r.scale_limit) + "), beyond double precision (inputs: " + cause + ")");
   const dynamics::JointTrajectory s = dynamics::sample(traj);
   const int K = s.samples();
   const double rating = model.effort[0];
@@ -324,7 +338,8 @@ Json runExample(const KinematicTree& tree, const dynamics::Model& model, const P
   claim("joint1_largest", "joint 1 has the largest peak torque", worst_joint == 0,
         {{"largest", model.joint_names[worst_joint]}, {"peak_joint1", peak1}, {"next_largest", others_max}},
         {{"test", "argmax_m peak_m = joint 1"}});
-  claim("joint1_below_rating", "joint 1's peak is below the rated 1.5 N·m with A = 0.1", peak1 < rating,
+  claim("joint1_below_rating", "joint 1's peak is below the rated 1.5 N·m with A = " + formatNumber(p.A),
+        peak1 < rating,
         {{"peak_joint1", peak1}, {"margin", rating - peak1}}, {{"test", "peak_joint1 < rating"}, {"rating", rating}});
   claim("raising_A_exceeds", "raising A would make joint 1 exceed the rating", first_to_exceed == 0,
         {{"A_common_at_rating", A_common},
@@ -550,8 +565,11 @@ Json scoreReadings(const Assembly& a, const PaperArgs& p, const Eigen::VectorXd&
 void addPaperCommand(CLI::App& app, int& exit_code) {
   auto* sub = app.add_subcommand("paper", "Reproduce the paper's two-branch example (Section 4): CSV, plots, claims");
   auto args = std::make_shared<PaperArgs>();
-  sub->add_option("--assembly", args->assembly, "The two-branch robot (default examples/assemblies/two-branch.yaml)");
-  sub->add_option("--A", args->A, "The common range coefficient A (default 0.1, the paper's value)");
+  sub->add_option("--assembly", args->assembly,
+                  "The two-branch robot (default: examples/assemblies/two-branch.yaml as compiled into m2r, so the "
+                  "command runs from any folder)");
+  sub->add_option("--A", args->A, "The common range coefficient A, |A| <= 1 (default 0.1, the paper's value)")
+      ->check(finiteNumber());
   sub->add_option("--B", args->B, "Speed coefficients B_1..B_6 [1/s] (default 0.25,0.25,0.25,0,0.25,0.25; our reading)");
   sub->add_option("--out", args->out, "Folder for the CSVs and plots (default out/paper)");
   auto* scan_flag = sub->add_flag("--scan", args->scan,
@@ -571,10 +589,15 @@ void addPaperCommand(CLI::App& app, int& exit_code) {
   sub->add_flag("--json", args->json, "Print the claims and numbers as JSON");
   sub->callback([args, vary, full, &exit_code] {
     const PaperArgs& p = *args;
-    const Assembly a = loadAssembly(p.assembly);
+    if (!p.scan && !p.readings)
+      checkOutputFolder(p.out, "--out",
+                        {"trajectory.csv", "torques.csv", "com.csv", "fig7_end_joints.svg", "fig8_com_bodies_2_5.svg",
+                         "fig9_com_bodies_3_6.svg", "fig10_torques.svg", "fig11_torques.svg", "peak_vs_A.svg"});
+    const Assembly a =
+        p.assembly == kBuiltinAssembly ? parseAssembly(kPaperExampleYaml, kBuiltinAssembly) : loadAssembly(p.assembly);
     if (a.size() != 6)
       throw InputError(p.assembly, 0, "the paper's example has 6 modules, this assembly has " + std::to_string(a.size()));
-    if (!(std::abs(p.A) <= 1)) throw InputError("--A: expected |A| <= 1, got " + std::to_string(p.A));
+    if (!(std::abs(p.A) <= 1)) throw InputError("--A: expected |A| <= 1, got " + formatNumber(p.A));
     const KinematicTree tree = buildKinematicTree(a);
     const dynamics::Model model = dynamics::buildModel(tree);
     if (p.readings) {

@@ -27,9 +27,9 @@ DynamicsState parseState(const StateArgs& args, const dynamics::Model& model) {
   s.gravity = args.gravity.empty() ? dynamics::kStandardGravity : Eigen::Vector3d(parseVector(args.gravity, "--gravity", 3));
   for (int i = 0; i < n; ++i)
     if (s.q[i] < model.lower[i] - 1e-12 || s.q[i] > model.upper[i] + 1e-12)
-      throw InputError("--q: angle " + std::to_string(s.q[i]) + " of module '" + model.joint_names[i] +
-                       "' is outside the joint limits [" + std::to_string(model.lower[i]) + ", " +
-                       std::to_string(model.upper[i]) + "] rad");
+      throw InputError("--q: angle " + formatNumber(s.q[i]) + " of module '" + model.joint_names[i] +
+                       "' is outside the joint limits [" + formatNumber(model.lower[i]) + ", " +
+                       formatNumber(model.upper[i]) + "] rad");
   return s;
 }
 
@@ -50,9 +50,19 @@ void requireFinite(const Eigen::MatrixXd& values, const std::string& quantity, c
       } else {
         where = "entry " + std::to_string(r * values.cols() + c + 1);
       }
-      throw InputError(cause + ": " + quantity + " overflowed: " + where + " is " + formatNumber(v) +
-                       ", beyond double precision (expected inputs of physical size)");
+      throw InputError(quantity + " overflowed: " + where + " is " + formatNumber(v) +
+                       ", beyond double precision (inputs: " + cause + "; expected inputs of physical size)");
     }
+}
+
+std::string overflowInputs(const Assembly& a, const std::vector<std::pair<std::string, bool>>& flags) {
+  std::string out;
+  auto add = [&out](const std::string& s) { out += (out.empty() ? "" : ", ") + s; };
+  if (a.spec && a.spec->source.rfind("<builtin", 0) != 0) add("module file " + messageValue(a.spec->source));
+  for (const auto& [flag, given] : flags)
+    if (given) add(flag);
+  if (out.empty()) add("assembly file " + messageValue(a.source.empty() ? std::string("(built in code)") : a.source));
+  return out;
 }
 
 dynamics::Model buildDynamicsModel(const Assembly& a) { return dynamics::buildModel(buildKinematicTree(a)); }

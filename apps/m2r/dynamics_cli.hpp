@@ -24,11 +24,17 @@ struct DynamicsState {
 /// Parses and checks the state (InputError naming the flag): sizes, q within the joint limits.
 DynamicsState parseState(const StateArgs& args, const dynamics::Model& model);
 
-/// Throws InputError "<quantity> overflowed ..." naming the first non-finite entry of `values` (row, column
-/// as joint names when they fit) and `cause`, the inputs that drive it (e.g. "--qd"): a result that double
-/// precision cannot hold is the input's fault and must not reach the output as null or inf.
+/// Throws InputError "<quantity> overflowed: ... (inputs: <cause>)" naming the first non-finite entry of
+/// `values` (row, column as joint names when they fit) and `cause`, the inputs that drive it as the user gave
+/// them (overflowInputs()): a result that double precision cannot hold is the input's fault and must not
+/// reach the output as null or inf.
 void requireFinite(const Eigen::MatrixXd& values, const std::string& quantity, const dynamics::Model& model,
                    const std::string& cause);
+
+/// The inputs a result depends on, as the user gave them, for requireFinite(): "module file F" when the
+/// module type is not the built-in one (its masses and inertias feed every dynamic quantity), then each of
+/// `flags` that is set (name, given?), else "assembly file F" when nothing else is left to blame.
+std::string overflowInputs(const Assembly& a, const std::vector<std::pair<std::string, bool>>& flags);
 
 /// The dynamic model of a loaded assembly (InputError for loops).
 dynamics::Model buildDynamicsModel(const Assembly& a);

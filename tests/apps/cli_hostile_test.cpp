@@ -3,6 +3,7 @@
 // Filesystem errors, non-regular and oversized files, sizes the user controls, overflowing numbers, poses
 // far from the origin, and names that XML must carry (every written XML file is parsed back).
 #include <sys/stat.h>
+#include <sys/sysmacros.h>
 #include <unistd.h>
 
 #include <gtest/gtest.h>
@@ -294,6 +295,145 @@ TEST(CliHostile, NamesThatAreNotTextAreExitTwo) {
     writeFile(f, c.text);
     expectExit2(runM2r("validate " + q(f.string())), {"bad\\.yaml:" + std::to_string(c.line) + ":", c.pattern}, c.text);
   }
+  fs::remove_all(dir);
+}
+
+// ---- outputs: an existing target that is not a regular file is never replaced -------------------------
+
+// A FIFO, a device node made in the temporary folder (never a real /dev entry) or a link to either is exit 2
+// "not a regular file" naming the path, before any work, and is left as it was; a link to a regular file is
+// followed: the file it leads to is written and the link stays.
+TEST(CliHostile, OutputTargetsThatAreNotRegularFilesAreRefused) {
+  const fs::path dir = test::tempDir("hostile_special");
+  const fs::path fifo = dir / "fifo.out";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const fs::path fifo_link = dir / "fifo-link.out";
+  fs::create_symlink(fifo, fifo_link);
+  std::vector<fs::path> targets{fifo, fifo_link};
+  const fs::path node = dir / "null-node.out";  // as root only: a character device (1, 3) in the temp folder
+  if (::mknod(node.c_str(), S_IFCHR | 0600, makedev(1, 3)) == 0) targets.push_back(node);
+  const fs::path plot = dir / "plot", paper = dir / "paper";
+  fs::create_directories(plot);
+  fs::create_directories(paper);
+  ASSERT_EQ(::mkfifo((plot / "torques.svg").c_str(), 0600), 0);
+  ASSERT_EQ(::mkfifo((paper / "com.csv").c_str(), 0600), 0);
+  auto check = [](const test::CliResult& r, const std::string& path, const std::string& flag, const std::string& what) {
+    expectExit2(r, {flag, std::regex_replace(path, std::regex("[.]"), "\\."), "not a regular file"}, what);
+    EXPECT_EQ(r.out, "") << what << ": the refusal comes before any work";
+  };
+  for (const fs::path& t : targets) {
+    check(runM2r("export " + kTwoBranch + " --format urdf -o " + q(t.string())), t.string(), "-o", "export " + t.string());
+    check(runM2r("draw " + kTwoBranch + " -o " + q(t.string())), t.string(), "-o", "draw " + t.string());
+    check(runM2r("draw --module-only -o " + q(t.string())), t.string(), "-o", "draw --module-only " + t.string());
+  }
+  check(runM2r("check " + kTwoBranch + " --plot " + q(plot.string())), (plot / "torques.svg").string(), "--plot", "check --plot");
+  check(runM2r("paper --out " + q(paper.string())), (paper / "com.csv").string(), "--out", "paper --out");
+  expectExit2(runM2r("paper --out " + q(fifo.string())), {"--out", "fifo\\.out", "not a directory"}, "paper --out FIFO");
+  for (const fs::path& t : targets) EXPECT_FALSE(fs::is_regular_file(fs::symlink_status(t))) << t << " was replaced";
+  EXPECT_TRUE(fs::is_fifo(fs::status(fifo)));
+  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(fifo_link)));
+  EXPECT_TRUE(fs::is_fifo(plot / "torques.svg"));
+  EXPECT_TRUE(fs::is_fifo(paper / "com.csv"));
+  // A link to a regular file: the file it leads to gets the content, the link stays a link.
+  const fs::path real = dir / "real.urdf", link = dir / "link.urdf";
+  writeFile(real, "old");
+  fs::create_symlink(real, link);
+  const auto ok = runM2r("export " + kTwoBranch + " --format urdf -o " + q(link.string()));
+  ASSERT_EQ(ok.exit_code, 0) << ok.err;
+  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(link)));
+  EXPECT_NE(test::readText(real.string()).find("<robot"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+// ---- overflow names what overflowed and where it came from --------------------------------------------
+
+TEST(CliHostile, PaperOverflowIsExitTwoNamingTheQuantity) {
+  const auto r = runM2r("paper --B 1e308,1,1,1,1,1 --json");
+  expectExit2(r, {"overflowed", "--B"}, "paper --B 1e308");
+  EXPECT_EQ(r.out, "");
+  for (const std::string a : {"nan", "inf", "-inf", "1e999", "0.1x"})
+    expectExit2(runM2r("paper --A=" + a + " --json"), {"--A"}, "paper --A " + a);
+}
+
+// The module file's masses overflow: the message names the module file and no flag the user did not give.
+TEST(CliHostile, OverflowFromTheModuleFileNamesTheModuleFile) {
+  const fs::path dir = test::tempDir("hostile_mass");
+  std::string module = test::readText(M2R_SOURCE_DIR "/modules/m2rbot.yaml");
+  module = std::regex_replace(module, std::regex("mass: 0\\.5"), "mass: 1e308");
+  const fs::path mx = dir / "mx.yaml";
+  writeFile(mx, module);
+  for (const std::string cmd : {"check", "model"}) {
+    const auto r = runM2r(cmd + " examples/assemblies/snake.yaml --module " + q(mx.string()) + " --json");
+    expectExit2(r, {"overflowed", "inputs: module file [^;]*mx\\.yaml"}, cmd);
+    EXPECT_EQ(r.err.find("--q"), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("--gravity"), std::string::npos) << r.err;
+    EXPECT_EQ(r.out, "");
+  }
+  // A flag the user did give is named as well.
+  expectExit2(runM2r("check examples/assemblies/snake.yaml --module " + q(mx.string()) + " --gravity 0,0,-1 --json"),
+              {"inputs: module file [^;]*mx\\.yaml, --gravity"}, "check --gravity");
+  fs::remove_all(dir);
+}
+
+// ---- numeric flags: nan and inf are not numbers ----------------------------------------------------------
+
+TEST(CliHostile, FloatingPointFlagsRefuseNanAndInf) {
+  const fs::path dir = test::tempDir("hostile_nan");
+  const std::string svg = q((dir / "x.svg").string());
+  for (const std::string v : {"nan", "inf", "-inf", "1e999", "-1", "0"})
+    expectExit2(runM2r("draw " + kTwoBranch + " -o " + svg + " --scale=" + v), {"--scale"}, "--scale " + v);
+  const std::string sinus = "check " + kTwoBranch + " --A 0.1,0,0,0,0,0 --B 1,1,1,1,1,1 ";
+  for (const std::string f : {"--dt", "--t-end"})
+    for (const std::string v : {"nan", "inf", "-inf", "1e999"}) {
+      expectExit2(runM2r(sinus + f + "=" + v), {f}, f + " " + v);
+      expectExit2(runM2r("check " + kTwoBranch + " " + f + "=" + v), {f}, "static " + f + " " + v);
+    }
+  EXPECT_FALSE(fs::exists(dir / "x.svg"));
+  const auto ok = runM2r("draw " + kTwoBranch + " -o " + svg + " --scale 250.5");
+  EXPECT_EQ(ok.exit_code, 0) << ok.err;
+  fs::remove_all(dir);
+}
+
+// ---- messages: values are shortened, numbers formatted the one way ----------------------------------------
+
+TEST(CliHostile, MessagesEchoBoundedValues) {
+  const fs::path dir = test::tempDir("hostile_echo");
+  // A 5 MB CSV field.
+  const fs::path csv = dir / "wide.csv";
+  writeFile(csv, "0," + std::string(5u << 20, '9') + "x,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0\n");
+  const auto r = runM2r("check " + kTwoBranch + " --trajectory " + q(csv.string()));
+  expectExit2(r, {"wide\\.csv:1", "column 2", "bytes\\)"}, "5 MB field");
+  EXPECT_LT(r.err.size(), 600u) << r.err.substr(0, 600);
+  // A long flag value.
+  const std::string long_q(100000, '1');
+  const auto rq = runM2r("kinematics " + kTwoBranch + " --q " + long_q + "x,0,0,0,0,0");
+  expectExit2(rq, {"--q", "100001 bytes"}, "long --q");
+  EXPECT_LT(rq.err.size(), 600u) << rq.err.substr(0, 600);
+  // A huge angle: formatNumber's shortest form, not std::to_string's 309 digits.
+  for (const std::string cmd : {"kinematics", "model", "check", "draw"}) {
+    const auto rh = runM2r(cmd + " " + kTwoBranch + " --q 1e308,0,0,0,0,0" + (cmd == "draw" ? " -o " + q((dir / "d.svg").string()) : ""));
+    expectExit2(rh, {"--q", "angle 1e\\+308 ", "joint limits \\[-1\\.57"}, cmd + " --q 1e308");
+    EXPECT_LT(rh.err.size(), 300u) << rh.err;
+  }
+  fs::remove_all(dir);
+}
+
+// ---- m2r paper runs from any folder (its example is compiled in) and labels the claims with the A given ----
+
+TEST(CliHostile, PaperRunsOutsideTheRepositoryWithItsOwnA) {
+  const fs::path dir = test::tempDir("hostile_paper_cwd");
+  const std::string cmd = "cd " + q(dir.string()) + " && '" M2R_BINARY_DIR "/bin/m2r' paper --A 0.3 --out out --json > out.json 2> err.txt";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << test::readText((dir / "err.txt").string());
+  const auto j = nlohmann::json::parse(test::readText((dir / "out.json").string()));
+  EXPECT_EQ(j["A"], 0.3);
+  bool labelled = false;
+  for (const auto& c : j["claims"])
+    if (c["id"] == "joint1_below_rating") {
+      labelled = true;
+      EXPECT_NE(c["claim"].get<std::string>().find("with A = 0.3"), std::string::npos) << c["claim"];
+    }
+  EXPECT_TRUE(labelled);
+  EXPECT_TRUE(fs::is_regular_file(dir / "out" / "torques.csv"));
   fs::remove_all(dir);
 }
 
