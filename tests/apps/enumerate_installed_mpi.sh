@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
 # Installs the build tree into a temporary prefix and runs the installed m2r under mpirun: the MPI plugin must
 # be installed with m2r and found relative to it (apps/m2r/enumerate_mpi.cpp), and two ranks must print the
-# counts one process prints. Skips (exit 0 with a note) without mpirun or without the plugin in the build.
+# counts one process prints. Skips (exit 77 with a note, which CTest shows as skipped) without mpirun or without the plugin in the build.
 set -euo pipefail
 build_dir="$1"
-if ! command -v mpirun >/dev/null; then echo "SKIP: mpirun not installed"; exit 0; fi
-if [[ ! -f "$build_dir/bin/libm2r_mpi.so" ]]; then echo "SKIP: the MPI plugin was not built"; exit 0; fi
+if ! command -v mpirun >/dev/null; then echo "SKIP: mpirun not installed"; exit 77; fi
+if [[ ! -f "$build_dir/bin/libm2r_mpi.so" ]]; then echo "SKIP: the MPI plugin was not built"; exit 77; fi
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 cmake --install "$build_dir" --prefix "$work/prefix" >/dev/null

@@ -16,5 +16,5 @@ m2r_add_test(topology_module_lattice_test SOURCES ${M2R_ENUM_TEST_DIR}/module_la
 if(NOT M2R_SANITIZE)
   add_test(NAME enumerate_installed_mpi
            COMMAND bash ${M2R_ENUM_TEST_DIR}/../apps/enumerate_installed_mpi.sh ${PROJECT_BINARY_DIR})
-  set_tests_properties(enumerate_installed_mpi PROPERTIES LABELS "mpi;no_sanitizer" TIMEOUT 300)
+  set_tests_properties(enumerate_installed_mpi PROPERTIES LABELS "mpi;no_sanitizer" TIMEOUT 300 SKIP_RETURN_CODE 77)
 endif()
