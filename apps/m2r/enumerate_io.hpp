@@ -15,8 +15,8 @@ namespace m2r::cli::enumerate {
 Json shardToJson(const ShardResult& r);
 ShardResult shardFromJson(const Json& j, const std::string& source);
 
-/// The result of one run (one n) as the command prints it: the contract keys first, in the issue's
-/// order, null for levels that were not computed, then run information.
+/// The result of one run (one n) as the command prints it: the contract keys first, in the order of
+/// docs/enumeration.md §8, null for levels that were not computed, then run information.
 struct RunSummary {
   int modules = 0;
   EnumerationLevel level = EnumerationLevel::Feasible;

@@ -67,7 +67,7 @@ TEST(CliEnumerate, JsonContractMatchesTheLibrary) {
     const auto r = runM2r("enumerate --modules " + std::to_string(n) + " --json");
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const json j = parseOut(r);
-    // The contract's keys, in the order.
+    // The contract's keys, in the order of docs/enumeration.md §8.
     std::vector<std::string> keys;
     const nlohmann::ordered_json ordered = nlohmann::ordered_json::parse(r.out);
     for (auto it = ordered.begin(); it != ordered.end(); ++it) keys.push_back(it.key());

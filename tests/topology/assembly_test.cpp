@@ -23,7 +23,7 @@ using test::expectInputError;
 
 // ---- Valid files -------------------------------------------------------------------------------------
 
-TEST(Assembly, SchemaOfTheIssue) {
+TEST(Assembly, SchemaOfDocsAssemblyFormat) {
   const std::string text = R"(name: two-branch
 modules: [m1, m2, m3]    # ids; joint vectors follow this order
 base: m2

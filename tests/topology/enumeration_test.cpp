@@ -503,7 +503,7 @@ TEST(Enumeration, AModuleOffTheLatticeIsRefusedNotOverrun) {
 }
 
 // Best margin of one description over every base standing upright in its own frame with no module below
-// it, by the torque formula; -infinity when no base qualifies.
+// it, by the torque formula of docs/enumeration.md §5; -infinity when no base qualifies.
 double bruteBestMargin(const TreeDescription& t) {
   const ModuleSpec& spec = defaultModuleSpec();
   const std::vector<Eigen::Isometry3d> T = test::placements(spec, t);
@@ -556,7 +556,7 @@ void checkListedAssemblies(const ShardResult& r, int n) {
 }
 
 // Feasibility by brute force: every collision-free description (every member of every class), every base
-// standing upright in its own frame with no module below it, the static torque formula; a class is
+// standing upright in its own frame with no module below it, the static torque formula of docs/enumeration.md §5; a class is
 // feasible when some member and base hold, and its margin is the best of them.
 TEST(Enumeration, FeasibleMatchesBruteForceOverEveryMemberAndBase) {
   const ModuleSpec& spec = defaultModuleSpec();

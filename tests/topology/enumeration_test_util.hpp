@@ -122,7 +122,7 @@ inline bool distinctCells(const ModuleSpec& spec, const TreeDescription& t) {
 /// The gravity of bruteStaticTorques (world frame, m/s²), for EnumerationRequest::gravity.
 inline const Eigen::Vector3d kGravity(0, 0, -9.81);
 
-/// Brute-force static torque at zero angles (the formula): for each module's joint,
+/// Brute-force static torque at zero angles (the formula of docs/enumeration.md §5): for each module's joint,
 /// tau = axis · sum over the bodies on the far side of the joint of (r_com - r_axis) x m g, in module
 /// order. This is the torque gravity applies; the motor holds -tau (only |tau| matters here).
 inline void bruteStaticTorques(const KinematicTree& tree, Eigen::VectorXd& tau) {

@@ -52,7 +52,7 @@ Eigen::Matrix3d Rx(double t) {
 const Eigen::Vector3d kFaceNormal[4] = {{0, 1, 0}, {-1, 0, 0}, {0, -1, 0}, {1, 0, 0}};
 const int kFaceFrame[4] = {0, 1, 1, 1};
 
-// Issue 2 item 4, second half: with all joints at zero every module sits on the cubic lattice of pitch
+// The lattice model of docs/module-model.md: with all joints at zero every module sits on the cubic lattice of pitch
 // l, axes aligned, one per cell; every docked pair is face to face, and the pose of the passive module in
 // the active module's frame, as forward kinematics puts them, is Table 1's T.
 TEST(ForwardKinematics, LatticeAndTable1AtZeroOnRandomTrees) {
