@@ -91,12 +91,13 @@ void addCheckCommand(CLI::App& app, int& exit_code) {
   sub->add_option("--dt", args->dt, "Grid step [s] (default 0.01)");
   sub->add_option("--trajectory", args->trajectory,
                   "CSV of t, q_1..q_n, qd_1..qd_n, qdd_1..qdd_n (module order, SI units), one row per instant");
-  sub->add_option("--plot", args->plot_dir, "Write torques.csv, torques.svg (and joints.svg) into this folder");
+  CLI::Option* plot = sub->add_option("--plot", args->plot_dir, "Write torques.csv, torques.svg (and joints.svg) into this folder");
   sub->add_flag("--json", args->json,
                 "Print JSON: {feasible, rating, peak, margin, worst, max_scale, scale_limit, first_violation, mode, "
                 "samples, speed}");
-  sub->callback([args, &exit_code] {
+  sub->callback([args, &exit_code, plot] {
     const CheckArgs& c = *args;
+    if (plot->count() > 0 && c.plot_dir.empty()) throw InputError("--plot: expected an output folder name, got an empty one");
     const bool sinus = !c.A.empty() || !c.B.empty();
     if (sinus && !c.trajectory.empty())
       throw InputError("--trajectory: give either --A/--B (sinusoids) or --trajectory (a CSV), not both");

@@ -47,6 +47,8 @@ struct EnumerateArgs {
   bool json = false;
   bool no_progress = false;
   std::string command;
+  // Which output flags were given (an empty value given is an error, not "off").
+  bool list_given = false, report_given = false, checkpoint_given = false;
 };
 
 std::atomic<bool> g_stop{false};
@@ -71,10 +73,10 @@ int threadCount(const EnumerateArgs& args, int local_ranks) {
 }
 
 // What a checkpoint must have been made by: everything that decides what shard i computes.
-Json runIdentity(const EnumerateArgs& args, const Enumerator& e, const std::string& module_content, int rank, int size) {
+Json runIdentity(const Enumerator& e, const std::string& module_content, int rank, int size) {
   Json j;
   j["m2r_version"] = M2R_VERSION;
-  j["module_file"] = args.module_file.empty() ? std::string("<builtin m2rbot.yaml>") : args.module_file;
+  // The module by content only (the same file under another path name is the same run).
   j["module_content"] = contentHash(module_content);
   j["request"] = e.planFingerprint();
   j["load_case"] = e.request().level == EnumerationLevel::Feasible ? Json(kCantileverLoadCase) : Json(nullptr);
@@ -114,6 +116,33 @@ class ProgressBar {
   bool shown_ = false;
 };
 
+// The folder of the list's parts: removed when the run ends, unless it was interrupted with a checkpoint
+// (which the parts of its finished shards belong to). On a failure it is removed too when this run made it
+// or there is no checkpoint to resume from, so a failed run leaves only what was there before.
+class PartsFolder {
+ public:
+  PartsFolder(std::string path, bool keep_on_failure) : path_(std::move(path)) {
+    std::error_code ec;
+    existed_ = fs::exists(path_, ec);
+    keep_on_failure_ = keep_on_failure && existed_;
+  }
+  PartsFolder(const PartsFolder&) = delete;
+  PartsFolder& operator=(const PartsFolder&) = delete;
+  ~PartsFolder() {
+    if (state_ == State::Interrupted || (state_ == State::Running && keep_on_failure_)) return;
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  void interrupted() { state_ = State::Interrupted; }
+  void finished() { state_ = State::Finished; }
+
+ private:
+  enum class State { Running, Interrupted, Finished };
+  std::string path_;
+  bool existed_ = false, keep_on_failure_ = false;
+  State state_ = State::Running;
+};
+
 struct Outcome {
   RunSummary summary;         // valid on rank 0
   bool interrupted = false;
@@ -146,6 +175,9 @@ Outcome runModules(const EnumerateArgs& args, std::shared_ptr<const ModuleSpec> 
 
   // Output paths are tried before any work: a bad one is exit 2 at once, not after hours.
   const std::string parts = args.list + ".parts";
+  std::optional<PartsFolder> parts_guard;
+  // Rank 0 owns the shared folder (it concatenates the parts after every rank is done).
+  if (to_file && rank == 0) parts_guard.emplace(parts, !args.checkpoint.empty());
   if (to_file) {
     std::error_code ec;
     fs::create_directories(parts, ec);
@@ -156,7 +188,7 @@ Outcome runModules(const EnumerateArgs& args, std::shared_ptr<const ModuleSpec> 
   std::optional<Checkpoint> cp;
   if (!args.checkpoint.empty()) {
     const std::string path = size > 1 ? args.checkpoint + ".rank" + std::to_string(rank) + "-of-" + std::to_string(size) : args.checkpoint;
-    cp.emplace(path, runIdentity(args, e, module_content, rank, size), e.numShards());
+    cp.emplace(path, runIdentity(e, module_content, rank, size), e.numShards());
   }
   auto partPath = [&](int shard) { return (fs::path(parts) / ("s" + std::to_string(shard) + ".jsonl")).string(); };
   // A finished run's list is the concatenation of the parts, which are gone: it still stands for them when it
@@ -244,10 +276,13 @@ Outcome runModules(const EnumerateArgs& args, std::shared_ptr<const ModuleSpec> 
       if (!j["complete"].get<bool>()) out.interrupted = true;
       out.shards_done += j["done"].get<int>();
       for (auto it = j["shards"].begin(); it != j["shards"].end(); ++it)
-        merged[std::stoi(it.key())] = shardFromJson(it.value(), "rank result");
+        merged[std::stoi(it.key())] = shardFromJson(it.value(), "rank result", std::stoi(it.key()));
     }
   }
-  if (out.interrupted) return out;
+  if (out.interrupted) {
+    if (parts_guard && cp) parts_guard->interrupted();
+    return out;
+  }
   std::vector<const ShardResult*> ordered{&e.prelude()};
   for (const auto& [shard, r] : merged) ordered.push_back(&r);
   out.summary.result = mergeResults(ordered);
@@ -267,10 +302,8 @@ Outcome runModules(const EnumerateArgs& args, std::shared_ptr<const ModuleSpec> 
       cp->save();
     }
   }
-  if (to_file) {
-    std::error_code ec;
-    fs::remove_all(parts, ec);
-  }
+  if (parts_guard) parts_guard->finished();  // removed now
+  parts_guard.reset();
   out.summary.modules = n;
   out.summary.level = level;
   out.summary.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
@@ -343,6 +376,19 @@ InputError pathError(const fs::filesystem_error& e) {
   return InputError(path, 0, "cannot use this path: " + e.code().message());
 }
 
+// Every output target the flags name, before any work: a bad one is exit 2 at once, not after the run.
+void checkOutputs(const EnumerateArgs& args) {
+  if (args.list_given) {
+    checkOutputFile("--list", args.list);
+    const std::string parts = args.list + ".parts";
+    std::error_code ec;
+    if (fs::exists(parts, ec) && !fs::is_directory(parts, ec))
+      throw InputError(args.list, 0, "--list: the folder of the list's parts, " + parts + ", exists and is not a folder");
+  }
+  if (args.checkpoint_given) checkOutputFile("--checkpoint", args.checkpoint);
+  if (args.report_given) checkOutputFolder("--report", args.report);
+}
+
 int runEnumerate(const EnumerateArgs& args) {
   const auto t0 = Clock::now();
   EnumerationLevel level;
@@ -356,6 +402,14 @@ int runEnumerate(const EnumerateArgs& args) {
   if (args.threads < 0 || args.threads > kMaxEnumerationThreads)
     throw InputError("--threads: expected 0 (every usable CPU) or 1.." + std::to_string(kMaxEnumerationThreads) + ", got " +
                      std::to_string(args.threads));
+  if (args.shard_modules < 0)
+    throw InputError("--shard-modules: expected " + shardModulesRange(args.modules) + ", got " + std::to_string(args.shard_modules));
+  try {
+    checkShardModules(args.modules, args.shard_modules);
+  } catch (const InputError& e) {
+    throw InputError(std::string("--shard-modules: ") + e.what());
+  }
+  checkOutputs(args);
   if (!args.list.empty() && level == EnumerationLevel::Descriptions)
     throw InputError("--list: descriptions with two modules in one cell are not valid assemblies; use --level collision_free or higher");
   std::shared_ptr<const ModuleSpec> spec;
@@ -453,11 +507,15 @@ void addEnumerateCommand(CLI::App& app, int& exit_code) {
   sub->add_option("--threads", args->threads, "Worker threads per process, at most 256 (default 0: the CPUs this process may use, shared between the processes of a host)");
   sub->add_option("--checkpoint", args->checkpoint, "Save finished shards here and resume from it (per rank under MPI: FILE.rankR-of-K)");
   sub->add_option("--module", args->module_file, "Module file (default: the built-in M2rBot, modules/m2rbot.yaml)");
-  sub->add_option("--shard-modules", args->shard_modules, "Modules placed in a shard's starting state (default: from N)");
+  sub->add_option("--shard-modules", args->shard_modules,
+                  "Modules placed in a shard's starting state: 0 (default: from N) or 2..N-2");
   sub->add_option("--stop-after", args->stop_after, "Testing: stop as if interrupted after this many shards finished here")->group("");
   sub->add_flag("--no-progress", args->no_progress, "No progress bar (it is shown only when stderr is a terminal)");
   sub->add_flag("--json", args->json, "Print the counts as JSON");
-  sub->callback([args, &exit_code, &app] {
+  sub->callback([args, &exit_code, &app, sub] {
+    args->list_given = sub->get_option("--list")->count() > 0;
+    args->report_given = sub->get_option("--report")->count() > 0;
+    args->checkpoint_given = sub->get_option("--checkpoint")->count() > 0;
     std::string cmd = "m2r enumerate --modules " + std::to_string(args->modules) + " --level " + args->level;
     if (!args->list.empty()) cmd += " --list " + args->list;
     if (!args->report.empty()) cmd += " --report " + args->report;

@@ -18,10 +18,39 @@ Json histogramJson(const std::map<int, std::uint64_t>& h) {
   return j;
 }
 
-std::map<int, std::uint64_t> histogramFrom(const Json& j) {
+// A shard record's problem: "SOURCE: shard S: key 'KEY': WHY" (InputError).
+[[noreturn]] void badRecord(const std::string& source, int shard, const std::string& key, const std::string& why) {
+  throw InputError(source, 0, "shard " + std::to_string(shard) + ": key '" + key + "': " + why);
+}
+
+// A count: a JSON integer from 0 to 2^64-1 (not a float, not negative, not a string).
+std::uint64_t countFrom(const Json& j, const std::string& key, const std::string& source, int shard) {
+  if (!j.contains(key)) badRecord(source, shard, key, "missing");
+  const Json& v = j.at(key);
+  if (!v.is_number_unsigned()) badRecord(source, shard, key, "expected a non-negative integer (at most 2^64-1), got " + v.dump());
+  return v.get<std::uint64_t>();
+}
+
+std::map<int, std::uint64_t> histogramFrom(const Json& j, const std::string& key, const std::string& source, int shard) {
+  if (!j.contains(key) || !j.at(key).is_object()) badRecord(source, shard, key, "expected an object of counts");
   std::map<int, std::uint64_t> h;
-  for (auto it = j.begin(); it != j.end(); ++it) h[std::stoi(it.key())] = it.value().get<std::uint64_t>();
+  const Json& o = j.at(key);
+  for (auto it = o.begin(); it != o.end(); ++it) {
+    const std::string& k = it.key();
+    const bool integer = !k.empty() && k.size() <= 9 && k.find_first_not_of("0123456789") == std::string::npos;
+    if (!integer) badRecord(source, shard, key, "expected bins named by non-negative integers, got '" + k + "'");
+    if (!it.value().is_number_unsigned())
+      badRecord(source, shard, key + "." + k, "expected a non-negative integer (at most 2^64-1), got " + it.value().dump());
+    h[std::stoi(k)] = it.value().get<std::uint64_t>();
+  }
   return h;
+}
+
+// The hash that guards a shard record: of its JSON text without the "hash" key.
+std::string recordHash(const Json& record) {
+  Json j = record;
+  j.erase("hash");
+  return contentHash(j.dump());
 }
 
 Json notableJson(const std::optional<NotableAssembly>& n) {
@@ -56,29 +85,48 @@ Json shardToJson(const ShardResult& r) {
   j["margin_percent"] = histogramJson(r.stats.margin_percent);
   j["best"] = notableJson(r.stats.best);
   j["worst"] = notableJson(r.stats.worst);
+  j["hash"] = recordHash(j);
   return j;
 }
 
-ShardResult shardFromJson(const Json& j, const std::string& source) {
-  try {
-    ShardResult r;
-    r.counts.descriptions = j.at("descriptions").get<std::uint64_t>();
-    r.counts.collision_free = j.at("collision_free").get<std::uint64_t>();
-    r.counts.non_isomorphic = j.at("non_isomorphic").get<std::uint64_t>();
-    r.counts.feasible = j.at("feasible").get<std::uint64_t>();
-    r.counts.rings = j.at("rings").get<std::uint64_t>();
-    r.static_checks = j.at("static_checks").get<std::uint64_t>();
-    r.screen_mismatches = j.at("screen_mismatches").get<std::uint64_t>();
-    r.stats.dof = histogramFrom(j.at("dof"));
-    r.stats.branches = histogramFrom(j.at("branches"));
-    r.stats.depth = histogramFrom(j.at("depth"));
-    r.stats.margin_percent = histogramFrom(j.at("margin_percent"));
-    r.stats.best = notableFrom(j.at("best"));
-    r.stats.worst = notableFrom(j.at("worst"));
-    return r;
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(source, 0, std::string("a shard result is malformed: ") + e.what());
+ShardResult shardFromJson(const Json& j, const std::string& source, int shard) {
+  if (!j.is_object()) throw InputError(source, 0, "shard " + std::to_string(shard) + ": expected a shard record (an object)");
+  // The hash first: any edit of a record (a count, a bin, a margin) is refused, whatever it changed.
+  if (!j.contains("hash") || !j["hash"].is_string()) badRecord(source, shard, "hash", "missing (expected the record's content hash)");
+  const std::string expected = recordHash(j);
+  if (j["hash"].get<std::string>() != expected)
+    badRecord(source, shard, "hash", "the record does not match its content hash (it was edited or damaged): recorded " +
+                                         j["hash"].dump() + ", its content gives \"" + expected + "\"");
+  ShardResult r;
+  r.counts.descriptions = countFrom(j, "descriptions", source, shard);
+  r.counts.collision_free = countFrom(j, "collision_free", source, shard);
+  r.counts.non_isomorphic = countFrom(j, "non_isomorphic", source, shard);
+  r.counts.feasible = countFrom(j, "feasible", source, shard);
+  r.counts.rings = countFrom(j, "rings", source, shard);
+  r.static_checks = countFrom(j, "static_checks", source, shard);
+  r.screen_mismatches = countFrom(j, "screen_mismatches", source, shard);
+  // Each level keeps some of the one before; every ring is counted from a collision-free tree.
+  auto atMost = [&](const char* key, std::uint64_t v, const char* bound_key, std::uint64_t bound) {
+    if (v > bound)
+      badRecord(source, shard, key, "expected at most " + std::string(bound_key) + " (" + std::to_string(bound) + "), got " + std::to_string(v));
+  };
+  atMost("collision_free", r.counts.collision_free, "descriptions", r.counts.descriptions);
+  atMost("non_isomorphic", r.counts.non_isomorphic, "collision_free", r.counts.collision_free);
+  atMost("feasible", r.counts.feasible, "non_isomorphic", r.counts.non_isomorphic);
+  atMost("rings", r.counts.rings, "collision_free", r.counts.collision_free);
+  r.stats.dof = histogramFrom(j, "dof", source, shard);
+  r.stats.branches = histogramFrom(j, "branches", source, shard);
+  r.stats.depth = histogramFrom(j, "depth", source, shard);
+  r.stats.margin_percent = histogramFrom(j, "margin_percent", source, shard);
+  for (const std::string key : {"best", "worst"}) {
+    if (!j.contains(key)) badRecord(source, shard, key, "missing");
+    try {
+      (key == "best" ? r.stats.best : r.stats.worst) = notableFrom(j.at(key));
+    } catch (const nlohmann::json::exception& e) {
+      badRecord(source, shard, key, std::string("expected null or {slots, base, base_symmetry, margin}: ") + e.what());
+    }
   }
+  return r;
 }
 
 Json summaryJson(const RunSummary& s) {
@@ -131,7 +179,7 @@ std::string readFileBytes(const std::string& path) {
 }
 
 namespace {
-constexpr int kCheckpointVersion = 2;
+constexpr int kCheckpointVersion = 3;  // 3: each shard record carries its content hash
 }  // namespace
 
 Checkpoint::Checkpoint(std::string path, Json identity, int total_shards)
@@ -173,7 +221,7 @@ Checkpoint::Checkpoint(std::string path, Json identity, int total_shards)
       shard = -1;
     }
     if (shard < 0 || shard >= total_) throw InputError(path_, 0, "checkpoint names shard '" + it.key() + "', out of range");
-    results_[shard] = shardFromJson(it.value(), path_);
+    results_[shard] = shardFromJson(it.value(), path_, shard);
   }
 }
 
@@ -189,6 +237,49 @@ void Checkpoint::save() const {
   j["done"] = done;
   if (!list_hash_.empty()) j["list"] = list_hash_;
   writeFileAtomic(path_, j.dump() + "\n");
+}
+
+namespace {
+// The nearest existing ancestor of `path` must be a folder (the writers create the missing ones).
+void checkAncestorIsFolder(const std::string& flag, const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  for (fs::path p = fs::path(path).parent_path(); !p.empty(); p = p.parent_path()) {
+    const fs::file_status ps = fs::status(p, ec);
+    if (ps.type() == fs::file_type::not_found) {
+      if (p == p.parent_path()) break;
+      continue;
+    }
+    if (ps.type() != fs::file_type::directory) throw InputError(path, 0, flag + ": " + p.string() + " is not a folder");
+    break;
+  }
+}
+}  // namespace
+
+void checkOutputFile(const std::string& flag, const std::string& path) {
+  namespace fs = std::filesystem;
+  if (path.empty()) throw InputError(flag + ": expected an output file name, got an empty one");
+  std::error_code ec;
+  const fs::file_status st = fs::symlink_status(path, ec);
+  if (st.type() == fs::file_type::directory)
+    throw InputError(path, 0, flag + ": is a directory, expected a file name to write");
+  if (st.type() != fs::file_type::not_found && st.type() != fs::file_type::none) {
+    const fs::file_status target = fs::status(path, ec);  // a symbolic link to a regular file is fine
+    if (target.type() == fs::file_type::directory) throw InputError(path, 0, flag + ": is a directory, expected a file name to write");
+    if (target.type() != fs::file_type::regular && target.type() != fs::file_type::not_found)
+      throw InputError(path, 0, flag + ": exists and is not a regular file");
+  }
+  checkAncestorIsFolder(flag, path);
+}
+
+void checkOutputFolder(const std::string& flag, const std::string& path) {
+  namespace fs = std::filesystem;
+  if (path.empty()) throw InputError(flag + ": expected an output folder name, got an empty one");
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (st.type() != fs::file_type::not_found && st.type() != fs::file_type::none && st.type() != fs::file_type::directory)
+    throw InputError(path, 0, flag + ": exists and is not a folder");
+  checkAncestorIsFolder(flag, path);
 }
 
 void writeListPart(const std::string& path, const std::vector<FoundAssembly>& found) {

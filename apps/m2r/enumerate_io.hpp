@@ -11,9 +11,12 @@
 
 namespace m2r::cli::enumerate {
 
-/// A shard result without its found assemblies (those go to list part files), as JSON and back.
+/// A shard result without its found assemblies (those go to list part files), as JSON and back. The record
+/// carries "hash", the content hash of the rest of it. shardFromJson refuses (InputError "SOURCE: shard S:
+/// key 'K': ...") a record whose hash does not match, a count that is not an integer in 0..2^64-1, and
+/// counts out of order (feasible <= non_isomorphic <= collision_free <= descriptions, rings <= collision_free).
 Json shardToJson(const ShardResult& r);
-ShardResult shardFromJson(const Json& j, const std::string& source);
+ShardResult shardFromJson(const Json& j, const std::string& source, int shard);
 
 /// The result of one run (one n) as the command prints it: the contract keys first, in the order of
 /// docs/enumeration.md §8, null for levels that were not computed, then run information.
@@ -61,6 +64,13 @@ class Checkpoint {
   int total_ = 0;
   std::map<int, ShardResult> results_;
 };
+
+/// An output file `flag` names, checked before any work: InputError "FLAG: expected an output file name"
+/// for an empty one; naming the path when it is a directory or something else that is not a regular file,
+/// or when its parent is not a folder.
+void checkOutputFile(const std::string& flag, const std::string& path);
+/// An output folder (--report): empty, or existing and not a folder, is an InputError as above.
+void checkOutputFolder(const std::string& flag, const std::string& path);
 
 /// One list part file (one assembly per line, assembly JSON) written atomically.
 void writeListPart(const std::string& path, const std::vector<FoundAssembly>& found);

@@ -306,6 +306,8 @@ TEST(CliEnumerate, BadOutputPathsExitTwoNamingThePath) {
     const auto r = runM2r(std::string("enumerate --modules 6 --threads ") + threads + " --list '" + list + "'");
     EXPECT_EQ(r.exit_code, 2) << r.err;
     EXPECT_NE(r.err.find("s5.jsonl"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(list + ".parts")) << "a failed run without a checkpoint leaves its parts folder";
+    fs::create_directories(list + ".parts/s5.jsonl");
   }
   fs::remove_all(dir);
 }
@@ -330,6 +332,187 @@ TEST(CliEnumerate, AModuleWhoseEdgeDisagreesWithItsFacesExitsTwo) {
       EXPECT_TRUE(r.out.empty()) << r.out;
     }
   }
+  fs::remove_all(dir);
+}
+
+// The content hash of a checkpoint's shard record (docs/enumeration.md §7): FNV-1a (64 bits) of the record's
+// JSON text without its "hash" key, written here independently of the CLI.
+std::string recordHash(nlohmann::ordered_json record) {
+  record.erase("hash");
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : record.dump()) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "fnv1a64:%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+// An edited checkpoint never prints a wrong total: a record whose hash does not match, or (hash recomputed)
+// a count that is negative, a float, beyond 64 bits or a string, or counts out of order, is exit 2 naming the
+// checkpoint file, the shard and the key, with nothing on stdout; the untouched file resumes to the counts.
+TEST(CliEnumerate, TamperedCheckpointRecordsExitTwoNamingFileShardAndKey) {
+  const auto dir = test::tempDir("enum_tamper");
+  const std::string ck = (dir / "ck.json").string();
+  const std::string run = "enumerate --modules 6 --checkpoint '" + ck + "' --json";
+  const auto first = runM2r(run);
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  const std::string original = test::readText(ck);
+  const auto cp = nlohmann::ordered_json::parse(original);
+  ASSERT_TRUE(cp["done"].contains("1"));
+  const auto rec = cp["done"]["1"];
+  ASSERT_EQ(rec["hash"], recordHash(rec)) << "the test's hash must be the format's";
+  const std::uint64_t non_iso = rec["non_isomorphic"].get<std::uint64_t>();
+  struct Case {
+    std::string key;
+    nlohmann::ordered_json value;
+    bool rehash;
+    std::string says;
+  };
+  const std::vector<Case> cases{
+      {"descriptions", -5, false, "does not match its content hash"},
+      {"descriptions", -5, true, "non-negative integer"},
+      {"feasible", 1e30, true, "non-negative integer"},
+      {"feasible", 2.0, true, "non-negative integer"},
+      {"rings", "3", true, "non-negative integer"},
+      {"collision_free", 18446744073709551616.0, true, "non-negative integer"},  // 2^64: read as a float
+      {"feasible", non_iso + 1, true, "at most non_isomorphic"},
+      {"non_isomorphic", rec["collision_free"].get<std::uint64_t>() + 1, true, "at most collision_free"},
+      {"collision_free", rec["descriptions"].get<std::uint64_t>() + 1, true, "at most descriptions"},
+      {"rings", rec["collision_free"].get<std::uint64_t>() + 1, true, "at most collision_free"},
+      {"hash", nullptr, false, "hash"},
+  };
+  for (const Case& c : cases) {
+    auto t = cp;
+    auto& r = t["done"]["1"];
+    if (c.key == "hash") {
+      r.erase("hash");
+    } else {
+      r[c.key] = c.value;
+    }
+    if (c.rehash) r["hash"] = recordHash(r);
+    std::ofstream(ck, std::ios::trunc) << t.dump();
+    const auto out = runM2r(run);
+    const std::string what = c.key + " = " + c.value.dump() + (c.rehash ? " (rehashed)" : "");
+    EXPECT_EQ(out.exit_code, 2) << what << "\n" << out.err;
+    EXPECT_NE(out.err.find(ck), std::string::npos) << what << "\n" << out.err;
+    EXPECT_NE(out.err.find("shard 1"), std::string::npos) << what << "\n" << out.err;
+    EXPECT_NE(out.err.find("'" + (c.rehash || c.key == "hash" ? c.key : std::string("hash")) + "'"), std::string::npos)
+        << what << "\n" << out.err;
+    EXPECT_NE(out.err.find(c.says), std::string::npos) << what << "\n" << out.err;
+    EXPECT_TRUE(out.out.empty()) << what << "\n" << out.out;
+  }
+  std::ofstream(ck, std::ios::trunc) << original;
+  const auto resumed = runM2r(run);
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_EQ(counts(parseOut(resumed)), counts(parseOut(first)));
+  fs::remove_all(dir);
+}
+
+// --shard-modules is 0 (automatic) or 2..N-2: anything else is exit 2 naming the flag and the range, never a
+// run that quietly stops sharding; every accepted cut gives the automatic cut's counts.
+TEST(CliEnumerate, ShardModulesOutsideItsRangeExitsTwo) {
+  for (const char* k : {"-5", "-1", "1", "3", "4", "100"}) {
+    const auto r = runM2r(std::string("enumerate --modules 4 --shard-modules ") + k);
+    EXPECT_EQ(r.exit_code, 2) << k << "\n" << r.err;
+    EXPECT_NE(r.err.find("--shard-modules"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("0 (automatic) or 2..2"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(std::string("got ") + k), std::string::npos) << r.err;
+    EXPECT_TRUE(r.out.empty()) << r.out;
+  }
+  const auto three = runM2r("enumerate --modules 3 --shard-modules 2");
+  EXPECT_EQ(three.exit_code, 2) << three.err;
+  EXPECT_NE(three.err.find("expected 0 (automatic) for 3 modules"), std::string::npos) << three.err;
+  const json automatic = parseOut(runM2r("enumerate --modules 6 --json"));
+  for (const char* k : {"0", "2", "3", "4"}) {
+    const auto r = runM2r(std::string("enumerate --modules 6 --json --shard-modules ") + k);
+    ASSERT_EQ(r.exit_code, 0) << k << "\n" << r.err;
+    json c = counts(parseOut(r)), a = counts(automatic);
+    EXPECT_GT(c["shards"].get<int>(), 0) << k;
+    c.erase("shards");
+    a.erase("shards");
+    EXPECT_EQ(c, a) << "--shard-modules " << k;
+  }
+  EXPECT_NE(runM2r("enumerate --help").out.find("2..N-2"), std::string::npos);
+}
+
+// Output targets are checked before any work: a directory where --list's file goes is exit 2 at once and
+// leaves no parts folder; an empty --list/--checkpoint/--report (and check --plot) is exit 2, never "off".
+TEST(CliEnumerate, OutputTargetsAreCheckedBeforeTheRunAndEmptyNamesAreRefused) {
+  const auto dir = test::tempDir("enum_targets");
+  const std::string sub = (dir / "sub").string(), file = (dir / "file").string();
+  fs::create_directories(sub);
+  std::ofstream(file) << "x\n";
+  for (const std::string& args : {"enumerate --modules 6 --list '" + sub + "'", "enumerate --modules 6 --checkpoint '" + sub + "'",
+                                  "enumerate --modules 6 --level non_isomorphic --list '" + sub + "' --checkpoint '" + (dir / "ck.json").string() + "'"}) {
+    const auto r = runM2r(args);
+    EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.err;
+    EXPECT_NE(r.err.find(sub), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("is a directory"), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("to run; checkpoint"), std::string::npos) << "the run started: " << r.err;
+  }
+  const auto report = runM2r("enumerate --modules 4 --report '" + file + "'");
+  EXPECT_EQ(report.exit_code, 2) << report.err;
+  EXPECT_NE(report.err.find("--report"), std::string::npos) << report.err;
+  EXPECT_NE(report.err.find(file), std::string::npos) << report.err;
+  EXPECT_EQ(test::readText(file), "x\n");
+  // Nothing but the two entries made above is left.
+  std::set<std::string> left;
+  for (const auto& e : fs::directory_iterator(dir)) left.insert(e.path().filename().string());
+  EXPECT_EQ(left, (std::set<std::string>{"sub", "file"}));
+  EXPECT_TRUE(fs::is_empty(sub));
+  for (const char* flag : {"--list", "--checkpoint", "--report"}) {
+    const auto r = runM2r(std::string("enumerate --modules 4 --level non_isomorphic ") + flag + " ''");
+    EXPECT_EQ(r.exit_code, 2) << flag << "\n" << r.err;
+    EXPECT_NE(r.err.find(std::string(flag) + ": expected an output"), std::string::npos) << r.err;
+    EXPECT_TRUE(r.out.empty()) << r.out;
+  }
+  const auto plot = runM2r("check examples/assemblies/two-branch.yaml --plot ''");
+  EXPECT_EQ(plot.exit_code, 2) << plot.err;
+  EXPECT_NE(plot.err.find("--plot: expected an output folder name"), std::string::npos) << plot.err;
+  fs::remove_all(dir);
+}
+
+// The checkpoint knows the module by content: the same file under another path name resumes.
+TEST(CliEnumerate, TheSameModuleFileUnderAnotherPathResumes) {
+  const auto dir = test::tempDir("enum_modpath");
+  const std::string ck = (dir / "ck.json").string(), module = (dir / "module.yaml").string();
+  std::ofstream(module) << defaultModuleYaml();
+  const auto part = runM2r("enumerate --modules 6 --module '" + module + "' --checkpoint '" + ck + "' --stop-after 3");
+  ASSERT_EQ(part.exit_code, 130) << part.err;
+  const std::string other = (dir / "." / "module.yaml").string();
+  const auto resumed = runM2r("enumerate --modules 6 --module '" + other + "' --checkpoint '" + ck + "' --json");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_NE(resumed.err.find("shards done before"), std::string::npos) << resumed.err;
+  EXPECT_EQ(resumed.err.find(": 0 of"), std::string::npos) << "did not resume: " << resumed.err;
+  EXPECT_EQ(counts(parseOut(resumed)), counts(parseOut(runM2r("enumerate --modules 6 --json"))));
+  fs::remove_all(dir);
+}
+
+// A module whose masses would overflow the holding torques is refused at load (exit 2 naming the file, the
+// key and the value); 10^6 kg per frame is the documented bound.
+TEST(CliEnumerate, AnAbsurdlyHeavyModuleExitsTwoNamingTheFile) {
+  const auto dir = test::tempDir("enum_heavy");
+  for (const char* mass : {"1e308", "1.5e6"}) {
+    std::string text = defaultModuleYaml();
+    for (size_t at = text.find("mass: 0.5"); at != std::string::npos; at = text.find("mass: 0.5", at + 1))
+      text.replace(at, 9, std::string("mass: ") + mass);
+    const std::string module = (dir / (std::string("m") + mass + ".yaml")).string();
+    std::ofstream(module) << text;
+    const auto r = runM2r("enumerate --modules 4 --module '" + module + "'");
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_NE(r.err.find(module), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("mass"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(mass), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("internal error"), std::string::npos) << r.err;
+  }
+  std::string text = defaultModuleYaml();
+  for (size_t at = text.find("mass: 0.5"); at != std::string::npos; at = text.find("mass: 0.5", at + 1)) text.replace(at, 9, "mass: 1e6");
+  const std::string module = (dir / "bound.yaml").string();
+  std::ofstream(module) << text;
+  const auto r = runM2r("enumerate --modules 4 --module '" + module + "' --json");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
   fs::remove_all(dir);
 }
 

@@ -668,5 +668,73 @@ TEST(Enumeration, StaticScreenAgreesWithTheFunctionAndYieldsToIt) {
   }
 }
 
+// The shard cut: kNoShards, 0 or 2..n-2, anything else an InputError that names no flag (the CLI adds it);
+// checked against the definition for every n and a margin of values around the range.
+TEST(Enumeration, ShardCutOutsideItsRangeIsAnInputError) {
+  for (int n = 1; n <= 15; ++n) {
+    for (int k = -6; k <= n + 3; ++k) {
+      const bool valid = k == kNoShards || k == 0 || (k >= 2 && k <= n - 2);
+      if (valid) {
+        EXPECT_NO_THROW(checkShardModules(n, k)) << "n " << n << " k " << k;
+        continue;
+      }
+      try {
+        checkShardModules(n, k);
+        ADD_FAILURE() << "n " << n << " k " << k << " accepted";
+      } catch (const InputError& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find("got " + std::to_string(k)), std::string::npos) << what;
+        EXPECT_NE(what.find("expected " + shardModulesRange(n)), std::string::npos) << what;
+        EXPECT_EQ(what.find("--"), std::string::npos) << "the library names no flag: " << what;
+      }
+    }
+  }
+  EXPECT_EQ(shardModulesRange(3), "0 (automatic)");
+  EXPECT_EQ(shardModulesRange(7), "0 (automatic) or 2..5");
+  EnumerationRequest req;
+  req.modules = 5;
+  req.level = EnumerationLevel::CollisionFree;
+  for (int k : {-5, 1, 4, 100}) {
+    req.shard_modules = k;
+    EXPECT_THROW(Enumerator(builtinSpec(), req), InputError) << k;
+  }
+  req.shard_modules = 3;
+  EXPECT_GT(Enumerator(builtinSpec(), req).numShards(), 0);
+}
+
+// A non-finite holding torque is the module file's numbers overflowing: InputError naming the file and the
+// joint, never a logic_error. Both a function that returns infinity and the brute-force formula on a module
+// (built in memory, past the loader's mass bound) whose frames weigh 1e308 kg.
+TEST(Enumeration, AnOverflowingTorqueIsAnInputErrorNamingTheModuleFile) {
+  auto heavy = std::make_shared<ModuleSpec>(defaultModuleSpec());
+  heavy->source = "heavy-module.yaml";
+  EnumerationRequest req;
+  req.modules = 3;
+  req.level = EnumerationLevel::Feasible;
+  req.gravity = test::kGravity;
+  req.static_torques = [](const KinematicTree& tree, Eigen::VectorXd& tau) {
+    test::bruteStaticTorques(tree, tau);
+    tau[1] = std::numeric_limits<double>::infinity();
+  };
+  auto expectNamed = [&](std::shared_ptr<const ModuleSpec> spec, const EnumerationRequest& r, const std::string& what) {
+    try {
+      const Enumerator e(spec, r);
+      (void)enumerate(e);
+      ADD_FAILURE() << what << ": no error";
+    } catch (const InputError& e) {
+      const std::string msg = e.what();
+      EXPECT_EQ(msg.rfind("heavy-module.yaml: ", 0), 0u) << what << ": " << msg;
+      EXPECT_NE(msg.find("overflows"), std::string::npos) << what << ": " << msg;
+      EXPECT_NE(msg.find("joint "), std::string::npos) << what << ": " << msg;
+    }
+  };
+  expectNamed(heavy, req, "infinite torque");
+  req.modules = 4;
+  expectNamed(heavy, req, "infinite torque, n = 4");
+  heavy->frames[0].mass = heavy->frames[1].mass = 1e308;
+  req.static_torques = test::bruteStaticTorques;
+  expectNamed(heavy, req, "1e308 kg frames");
+}
+
 }  // namespace
 }  // namespace m2r

@@ -3,10 +3,13 @@
 // function (the dynamics model, passed in) decides about the best one, or about every one when the two
 // disagree. Gravity comes with the request: this file knows no physical constant.
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "dock_traversal.hpp"
 #include "enumeration_internal.hpp"
+#include "m2r/topology/errors.hpp"
+#include "m2r/topology/text.hpp"
 
 namespace m2r::detail {
 
@@ -123,7 +126,14 @@ double Search::confirm(const TreeDescription& t, int b, int h, Eigen::VectorXd& 
   if (tau_.size() != n_)
     throw std::logic_error("static torque function returned " + std::to_string(tau_.size()) + " torques for " +
                            std::to_string(n_) + " modules");
-  if (!tau_.allFinite()) throw std::logic_error("static torque function returned a non-finite torque");
+  // A finite function of finite masses and lengths overflows only when the module file's numbers are too
+  // large for double: bad input of that file, not an internal error.
+  for (int j = 0; j < n_; ++j)
+    if (!std::isfinite(tau_[j]))
+      throw InputError(spec_->source, 0,
+                       "the static holding torque of joint " + std::to_string(j + 1) + " in an assembly of " + std::to_string(n_) +
+                           " modules overflows (" + formatNumber(tau_[j]) +
+                           " N·m): the module's masses and lengths are too large for the torque to be computed");
   tau_abs = tau_.cwiseAbs();
   return tau_abs.maxCoeff() / spec_->joint.effort;
 }

@@ -35,6 +35,17 @@ EnumerationLevel parseLevel(const std::string& name) {
                    "' is unknown (expected descriptions, collision_free, non_isomorphic or feasible)");
 }
 
+std::string shardModulesRange(int modules) {
+  if (modules < 4) return "0 (automatic)";
+  return "0 (automatic) or 2.." + std::to_string(modules - 2);
+}
+
+void checkShardModules(int modules, int shard_modules) {
+  if (shard_modules == kNoShards || shard_modules == 0 || (shard_modules >= 2 && shard_modules <= modules - 2)) return;
+  throw InputError("modules in a shard's start: expected " + shardModulesRange(modules) + " for " + std::to_string(modules) +
+                   " modules (a shard needs two modules below its cut), got " + std::to_string(shard_modules));
+}
+
 Enumerator::Enumerator(std::shared_ptr<const ModuleSpec> spec, EnumerationRequest request)
     : spec_(std::move(spec)), request_(std::move(request)) {
   if (!spec_) throw std::invalid_argument("Enumerator: no module spec");
@@ -45,6 +56,7 @@ Enumerator::Enumerator(std::shared_ptr<const ModuleSpec> spec, EnumerationReques
     throw std::invalid_argument("Enumerator: level feasible needs a static torque function");
   if (request_.level == EnumerationLevel::Feasible && !request_.gravity.allFinite())
     throw std::invalid_argument("Enumerator: level feasible needs the gravity of the static torque function");
+  checkShardModules(request_.modules, request_.shard_modules);
   group_ = deriveModuleSymmetry(*spec_);
   boxes_inside_cells_ = detail::boxesInsideCells(*spec_);
   impl_ = std::make_unique<Impl>();
@@ -55,7 +67,8 @@ Enumerator::Enumerator(std::shared_ptr<const ModuleSpec> spec, EnumerationReques
   // Automatic cut: 12, 192, 3520 or 69120 shards (cut 2..5 for M²rBot); a few thousand keep two threads
   // busy to the end and checkpoints small.
   if (cut == 0) cut = n >= 10 ? 5 : std::clamp(n - 3, 2, 4);
-  // Shards only make sense when there is a search below them (at least two modules left to place).
+  // Shards only make sense when there is a search below them (at least two modules left to place); the
+  // automatic cut for n < 4 is none.
   cut_ = cut >= 2 && cut <= n - 2 ? cut : -1;
   detail::Search search(*impl_, request_, group_, spec_, boxes_inside_cells_);
   search.plan(cut_, &shards_, &prelude_);

@@ -128,7 +128,10 @@ ModuleSpec parseModuleSpec(const std::string& text, const std::string& source) {
     r.checkKeys(f, what, {"name", "mass", "com", "inertia", "boxes"});
     FrameSpec& fs = spec.frames[i];
     fs.name = r.toString(r.require(f, "name", what), what + ".name");
-    fs.mass = r.positive(r.require(f, "mass", what), what + ".mass");
+    const YAML::Node mass = r.require(f, "mass", what);
+    fs.mass = r.positive(mass, what + ".mass");
+    if (fs.mass > kMaxFrameMass)
+      r.fail(mass, what + ".mass: expected at most " + formatNumber(kMaxFrameMass) + " kg, got " + detail::YamlReader::describe(mass));
     fs.com = r.toVec3(r.require(f, "com", what), what + ".com");
     fs.inertia = readInertia(r, r.require(f, "inertia", what), what + ".inertia");
     const YAML::Node boxes = r.require(f, "boxes", what);

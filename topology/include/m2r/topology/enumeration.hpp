@@ -71,8 +71,9 @@ struct EnumerationRequest {
   /// The static screen (docs/enumeration.md §5) predicts the function's torques with it; the function
   /// decides. Required (finite) for level Feasible; the apps layer passes m2r::dynamics::kStandardGravity.
   Eigen::Vector3d gravity = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
-  /// Modules placed in a shard's starting state; 0 picks one from `modules`, a negative value (or one
-  /// that leaves fewer than two modules below the cut) runs everything in the prelude.
+  /// Modules placed in a shard's starting state: 0 picks one from `modules`, kNoShards runs everything in
+  /// the prelude, 2..modules-2 cuts there (a shard needs two modules below its cut). Any other value is an
+  /// InputError (checkShardModules).
   int shard_modules = 0;
   /// Test switch: grow colliding branches module by module instead of counting them in closed form, and
   /// take no shortcut at the last module (slow; the generator's reference).
@@ -130,11 +131,21 @@ struct ShardResult {
   std::uint64_t screen_mismatches = 0;  ///< trees where the static screen and the function disagreed
 };
 
+/// EnumerationRequest::shard_modules: no shards, everything runs in the prelude.
+inline constexpr int kNoShards = -1;
+/// The values a user may give for the shard cut with `modules` modules, as text: "0 (automatic) or 2..N-2"
+/// ("0 (automatic)" alone when N < 4).
+std::string shardModulesRange(int modules);
+/// Throws InputError (naming no flag; the caller adds it) unless `shard_modules` is kNoShards or in
+/// shardModulesRange(modules).
+void checkShardModules(int modules, int shard_modules);
+
 /// The search for one request, cut into shards. Built once; runShard() may be called from many threads.
 class Enumerator {
  public:
   /// Plans the shards (and runs the prelude, which for small n is the whole search). Throws InputError
-  /// when modules is outside 1..15 (counts beyond n = 15 overflow 64 bits) or the module is not a lattice
+  /// when modules is outside 1..15 (counts beyond n = 15 overflow 64 bits), shard_modules is out of range
+  /// (checkShardModules) or the module is not a lattice
   /// module (docs/enumeration.md §4), std::invalid_argument when level Feasible comes without
   /// static_torques or a finite gravity.
   Enumerator(std::shared_ptr<const ModuleSpec> spec, EnumerationRequest request);

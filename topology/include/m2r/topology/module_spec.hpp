@@ -88,6 +88,9 @@ struct ModuleSpec {
 
 /// Reads a module file (YAML). Throws InputError naming the file, line and value on bad input.
 ModuleSpec loadModuleSpec(const std::string& path);
+/// The largest mass of one frame a module file may give, kg (docs/module-model.md): far beyond any robot
+/// module, small enough that the torques of 15 modules stay finite.
+inline constexpr double kMaxFrameMass = 1e6;
 /// Parses module YAML text; `source` names it in error messages.
 ModuleSpec parseModuleSpec(const std::string& yaml_text, const std::string& source);
 /// The M²rBot module shipped in modules/m2rbot.yaml (compiled into the library).
