@@ -5,6 +5,7 @@
 #include <iomanip>
 #include <random>
 #include <sstream>
+#include <system_error>
 
 #include "m2r/topology/errors.hpp"
 
@@ -250,7 +251,9 @@ void checkAncestorIsFolder(const std::string& flag, const std::string& path) {
       if (p == p.parent_path()) break;
       continue;
     }
-    if (ps.type() != fs::file_type::directory) throw InputError(path, 0, flag + ": " + p.string() + " is not a folder");
+    if (ps.type() != fs::file_type::directory)
+      throw InputError(path, 0, flag + ": cannot create the folder " + fs::path(path).parent_path().string() + ": " + p.string() +
+                                    " is not a folder (" + std::make_error_code(std::errc::not_a_directory).message() + ")");
     break;
   }
 }
