@@ -421,8 +421,18 @@ int runEnumerate(const EnumerateArgs& args) {
     spec = std::shared_ptr<const ModuleSpec>(&defaultModuleSpec(), [](const ModuleSpec*) {});
     module_content = defaultModuleYaml();
   }
+  // The report folder is made now (a path that cannot be made fails at once) and removed again, when this
+  // run made it and it is still empty, if the run does not get to write the report.
+  struct MadeFolder {
+    std::string path;
+    ~MadeFolder() {
+      std::error_code ec;
+      if (!path.empty()) fs::remove(path, ec);  // only an empty folder
+    }
+  } made_report;
   if (!args.report.empty()) {
     std::error_code ec;
+    if (!fs::exists(args.report, ec)) made_report.path = args.report;
     fs::create_directories(args.report, ec);
     if (ec || !fs::is_directory(args.report, ec))
       throw InputError(args.report, 0, "--report: cannot create the report folder: " + (ec ? ec.message() : std::string("not a folder")));
@@ -460,6 +470,7 @@ int runEnumerate(const EnumerateArgs& args) {
         in.runs.push_back(main.summary);
         if (inGallery(args.modules, level)) in.gallery[args.modules] = main.gallery;
         const std::string page = writeReport(args.report, in);
+        made_report.path.clear();
         std::cerr << "m2r enumerate: report written to " << page << std::endl;
       }
       if (args.json) {

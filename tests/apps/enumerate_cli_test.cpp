@@ -303,10 +303,12 @@ TEST(CliEnumerate, BadOutputPathsExitTwoNamingThePath) {
   const std::string list = (dir / "l.jsonl").string();
   fs::create_directories(list + ".parts/s5.jsonl");
   for (const char* threads : {"1", "2"}) {
-    const auto r = runM2r(std::string("enumerate --modules 6 --threads ") + threads + " --list '" + list + "'");
+    const auto r = runM2r(std::string("enumerate --modules 6 --threads ") + threads + " --list '" + list + "' --report '" +
+                          (dir / "report").string() + "'");
     EXPECT_EQ(r.exit_code, 2) << r.err;
     EXPECT_NE(r.err.find("s5.jsonl"), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(list + ".parts")) << "a failed run without a checkpoint leaves its parts folder";
+    EXPECT_FALSE(fs::exists(dir / "report")) << "a failed run leaves the report folder it made";
     fs::create_directories(list + ".parts/s5.jsonl");
   }
   fs::remove_all(dir);
