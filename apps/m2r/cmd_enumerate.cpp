@@ -16,6 +16,7 @@
 #include <mutex>
 #include <map>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -286,6 +287,24 @@ Outcome runModules(const EnumerateArgs& args, std::shared_ptr<const ModuleSpec> 
   std::vector<const ShardResult*> ordered{&e.prelude()};
   for (const auto& [shard, r] : merged) ordered.push_back(&r);
   out.summary.result = mergeResults(ordered);
+  if (cp) {
+    // Resumed records add up to every description, C(pn, n)/((p-1)n+1)·a^(n-1) (docs/enumeration.md §1),
+    // checked when every passive face allows the same number a of orientations (p <= 3, a <= 4: no overflow).
+    int p = 0;
+    std::set<size_t> a;
+    for (const FaceSpec& f : spec->faces)
+      if (f.role == FaceRole::Passive) {
+        ++p;
+        a.insert(f.orientations.size());
+      }
+    if (a.size() == 1 && p <= 3 && *a.begin() <= 4) {
+      const std::uint64_t expected = closedFormDescriptions(n, p, static_cast<int>(*a.begin()));
+      if (out.summary.result.counts.descriptions != expected)
+        throw InputError(cp->path(), 0, "the checkpoint's shard records add up to " + std::to_string(out.summary.result.counts.descriptions) +
+                                            " descriptions, but " + std::to_string(n) + " modules of this module have " +
+                                            std::to_string(expected) + " (docs/enumeration.md §1): the checkpoint was edited");
+    }
+  }
   out.summary.result.found.clear();
   // n <= 3 has no shards (a shard needs two modules below its cut): the prelude holds every assembly.
   if (keep) out.gallery = e.prelude().found;

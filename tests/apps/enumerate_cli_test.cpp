@@ -405,6 +405,19 @@ TEST(CliEnumerate, TamperedCheckpointRecordsExitTwoNamingFileShardAndKey) {
     EXPECT_NE(out.err.find(c.says), std::string::npos) << what << "\n" << out.err;
     EXPECT_TRUE(out.out.empty()) << what << "\n" << out.out;
   }
+  // Descriptions raised within the order and rehashed: the records no longer add up to the closed form.
+  {
+    auto t = cp;
+    auto& r = t["done"]["1"];
+    r["descriptions"] = r["descriptions"].get<std::uint64_t>() + 1;
+    r["hash"] = recordHash(r);
+    std::ofstream(ck, std::ios::trunc) << t.dump();
+    const auto out = runM2r(run);
+    EXPECT_EQ(out.exit_code, 2) << out.err;
+    EXPECT_NE(out.err.find(ck), std::string::npos) << out.err;
+    EXPECT_NE(out.err.find("add up to " + std::to_string(closedFormDescriptions(6) + 1) + " descriptions"), std::string::npos) << out.err;
+    EXPECT_TRUE(out.out.empty()) << out.out;
+  }
   std::ofstream(ck, std::ios::trunc) << original;
   const auto resumed = runM2r(run);
   ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
