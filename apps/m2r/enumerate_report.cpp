@@ -89,7 +89,10 @@ std::string writeReport(const std::string& dir, const ReportInput& in) {
   writeFileAtomic((fs::path(dir) / "counts.json").string(), counts.dump(2) + "\n");
   writeFileAtomic((fs::path(dir) / "counts.csv").string(), csv.str());
   Json dist;
-  if (!in.runs.empty()) dist = shardToJson(in.runs.back().result);
+  if (!in.runs.empty()) {
+    dist = shardToJson(in.runs.back().result);
+    dist.erase("hash");  // the checkpoint record's guard, not a distribution
+  }
   dist["modules"] = N;
   writeFileAtomic((fs::path(dir) / "distributions.json").string(), dist.dump(2) + "\n");
   for (const auto& [n, found] : in.gallery) writeListPart((fs::path(dir) / ("gallery-n" + std::to_string(n) + ".jsonl")).string(), found);
