@@ -118,20 +118,39 @@ std::string resolveOutput(const std::string& path, const std::string& flag) {
   return ec ? path : target.string();
 }
 
+// The nearest existing ancestor of `path` must be a folder (the writers create the missing ones).
+void checkAncestorIsFolder(const std::string& flag, const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  for (fs::path p = fs::path(path).parent_path(); !p.empty(); p = p.parent_path()) {
+    const fs::file_status ps = fs::status(p, ec);
+    if (ps.type() == fs::file_type::not_found) {
+      if (p == p.parent_path()) break;
+      continue;
+    }
+    if (ps.type() != fs::file_type::directory)
+      throw InputError(path, 0, flag + ": cannot create the folder " + fs::path(path).parent_path().string() + ": " + p.string() +
+                                    " is not a folder (" + std::make_error_code(std::errc::not_a_directory).message() + ")");
+    break;
+  }
+}
+
 }  // namespace
 
 void checkOutputPath(const std::string& path, const std::string& flag) {
   if (path.empty()) throw InputError(flag + ": expected an output file name, got an empty one");
   resolveOutput(path, flag);
+  checkAncestorIsFolder(flag, path);
 }
 
 void checkOutputFolder(const std::string& dir, const std::string& flag, const std::vector<std::string>& files) {
-  if (dir.empty()) throw InputError(flag + ": expected an output folder, got an empty name");
+  if (dir.empty()) throw InputError(flag + ": expected an output folder name, got an empty one");
   struct stat st {};
   if (::stat(dir.c_str(), &st) == 0 && !S_ISDIR(st.st_mode))
     throw InputError(flag + ": " + dir + ": not a directory (it is " +
                      (S_ISREG(st.st_mode) ? std::string("a regular file") : nonRegularKind(st)) +
                      "); expected a folder to write into");
+  checkAncestorIsFolder(flag, dir);
   for (const std::string& f : files) checkOutputPath(dir + "/" + f, flag);
 }
 

@@ -97,8 +97,7 @@ void addCheckCommand(CLI::App& app, int& exit_code) {
                 "samples, speed}");
   sub->callback([args, &exit_code, plot] {
     const CheckArgs& c = *args;
-    if (plot->count() > 0 && c.plot_dir.empty()) throw InputError("--plot: expected an output folder name, got an empty one");
-    if (!c.plot_dir.empty()) checkOutputFolder(c.plot_dir, "--plot", {"torques.csv", "torques.svg", "joints.svg"});
+    if (plot->count() > 0) checkOutputFolder(c.plot_dir, "--plot", {"torques.csv", "torques.svg", "joints.svg"});
     const bool sinus = !c.A.empty() || !c.B.empty();
     if (sinus && !c.trajectory.empty())
       throw InputError("--trajectory: give either --A/--B (sinusoids) or --trajectory (a CSV), not both");

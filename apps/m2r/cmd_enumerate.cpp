@@ -398,14 +398,14 @@ InputError pathError(const fs::filesystem_error& e) {
 // Every output target the flags name, before any work: a bad one is exit 2 at once, not after the run.
 void checkOutputs(const EnumerateArgs& args) {
   if (args.list_given) {
-    checkOutputFile("--list", args.list);
+    checkOutputPath(args.list, "--list");
     const std::string parts = args.list + ".parts";
     std::error_code ec;
     if (fs::exists(parts, ec) && !fs::is_directory(parts, ec))
       throw InputError(args.list, 0, "--list: the folder of the list's parts, " + parts + ", exists and is not a folder");
   }
-  if (args.checkpoint_given) checkOutputFile("--checkpoint", args.checkpoint);
-  if (args.report_given) checkOutputFolder("--report", args.report);
+  if (args.checkpoint_given) checkOutputPath(args.checkpoint, "--checkpoint");
+  if (args.report_given) checkOutputFolder(args.report, "--report", {});
 }
 
 int runEnumerate(const EnumerateArgs& args) {

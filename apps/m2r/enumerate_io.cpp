@@ -240,51 +240,6 @@ void Checkpoint::save() const {
   writeFileAtomic(path_, j.dump() + "\n");
 }
 
-namespace {
-// The nearest existing ancestor of `path` must be a folder (the writers create the missing ones).
-void checkAncestorIsFolder(const std::string& flag, const std::string& path) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  for (fs::path p = fs::path(path).parent_path(); !p.empty(); p = p.parent_path()) {
-    const fs::file_status ps = fs::status(p, ec);
-    if (ps.type() == fs::file_type::not_found) {
-      if (p == p.parent_path()) break;
-      continue;
-    }
-    if (ps.type() != fs::file_type::directory)
-      throw InputError(path, 0, flag + ": cannot create the folder " + fs::path(path).parent_path().string() + ": " + p.string() +
-                                    " is not a folder (" + std::make_error_code(std::errc::not_a_directory).message() + ")");
-    break;
-  }
-}
-}  // namespace
-
-void checkOutputFile(const std::string& flag, const std::string& path) {
-  namespace fs = std::filesystem;
-  if (path.empty()) throw InputError(flag + ": expected an output file name, got an empty one");
-  std::error_code ec;
-  const fs::file_status st = fs::symlink_status(path, ec);
-  if (st.type() == fs::file_type::directory)
-    throw InputError(path, 0, flag + ": is a directory, expected a file name to write");
-  if (st.type() != fs::file_type::not_found && st.type() != fs::file_type::none) {
-    const fs::file_status target = fs::status(path, ec);  // a symbolic link to a regular file is fine
-    if (target.type() == fs::file_type::directory) throw InputError(path, 0, flag + ": is a directory, expected a file name to write");
-    if (target.type() != fs::file_type::regular && target.type() != fs::file_type::not_found)
-      throw InputError(path, 0, flag + ": exists and is not a regular file");
-  }
-  checkAncestorIsFolder(flag, path);
-}
-
-void checkOutputFolder(const std::string& flag, const std::string& path) {
-  namespace fs = std::filesystem;
-  if (path.empty()) throw InputError(flag + ": expected an output folder name, got an empty one");
-  std::error_code ec;
-  const fs::file_status st = fs::status(path, ec);
-  if (st.type() != fs::file_type::not_found && st.type() != fs::file_type::none && st.type() != fs::file_type::directory)
-    throw InputError(path, 0, flag + ": exists and is not a folder");
-  checkAncestorIsFolder(flag, path);
-}
-
 void writeListPart(const std::string& path, const std::vector<FoundAssembly>& found) {
   std::string text;
   for (const FoundAssembly& f : found) text += assemblyToJson(f.assembly) + "\n";

@@ -65,13 +65,6 @@ class Checkpoint {
   std::map<int, ShardResult> results_;
 };
 
-/// An output file `flag` names, checked before any work: InputError "FLAG: expected an output file name"
-/// for an empty one; naming the path when it is a directory or something else that is not a regular file,
-/// or when its parent is not a folder.
-void checkOutputFile(const std::string& flag, const std::string& path);
-/// An output folder (--report): empty, or existing and not a folder, is an InputError as above.
-void checkOutputFolder(const std::string& flag, const std::string& path);
-
 /// One list part file (one assembly per line, assembly JSON) written atomically.
 void writeListPart(const std::string& path, const std::vector<FoundAssembly>& found);
 /// Concatenates part files in order into `out` through a temporary file and a rename.

@@ -195,7 +195,9 @@ TEST(CliBench, JsonContract) {
   EXPECT_EQ(keys, (std::vector<std::string>{"rnea_ns", "crba_ns", "coriolis_ns", "aba_ns", "gravity_ns", "global_form_ns",
                                             "calls"}));
   for (const auto& k : keys) {
-    if (k != "calls") EXPECT_GT(j[k].get<double>(), 0.0) << k;
+    if (k != "calls") {
+      EXPECT_GT(j[k].get<double>(), 0.0) << k;
+    }
   }
   // The calls actually made: 200 each (well within the 1 s budget on this robot), max(10, 200 / 100) for the
   // global form.

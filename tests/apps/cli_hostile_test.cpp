@@ -358,20 +358,29 @@ TEST(CliHostile, PaperOverflowIsExitTwoNamingTheQuantity) {
 // The module file's masses overflow: the message names the module file and no flag the user did not give.
 TEST(CliHostile, OverflowFromTheModuleFileNamesTheModuleFile) {
   const fs::path dir = test::tempDir("hostile_mass");
-  std::string module = test::readText(M2R_SOURCE_DIR "/modules/m2rbot.yaml");
-  module = std::regex_replace(module, std::regex("mass: 0\\.5"), "mass: 1e308");
+  const std::string original = test::readText(M2R_SOURCE_DIR "/modules/m2rbot.yaml");
+  // Inertias of 1e308 load (no bound on them) and overflow M(q); the message blames the module file and
+  // only the flags the user gave.
+  const std::string inertial = std::regex_replace(original, std::regex("(i[xyz]{2}): [0-9.]+e-4"), "$1: 1e308");
+  ASSERT_NE(inertial, original);
   const fs::path mx = dir / "mx.yaml";
-  writeFile(mx, module);
-  for (const std::string cmd : {"check", "model"}) {
-    const auto r = runM2r(cmd + " examples/assemblies/snake.yaml --module " + q(mx.string()) + " --json");
-    expectExit2(r, {"overflowed", "inputs: module file [^;]*mx\\.yaml"}, cmd);
-    EXPECT_EQ(r.err.find("--q"), std::string::npos) << r.err;
-    EXPECT_EQ(r.err.find("--gravity"), std::string::npos) << r.err;
-    EXPECT_EQ(r.out, "");
-  }
+  writeFile(mx, inertial);
+  const auto model = runM2r("model examples/assemblies/snake.yaml --module " + q(mx.string()) + " --json");
+  expectExit2(model, {"M\\(q\\) overflowed", "inputs: module file [^;]*mx\\.yaml;"}, "model");
+  EXPECT_EQ(model.err.find("--q"), std::string::npos) << model.err;
+  EXPECT_EQ(model.err.find("--gravity"), std::string::npos) << model.err;
+  EXPECT_EQ(model.out, "");
+  const std::string sinus = "check examples/assemblies/snake.yaml --module " + q(mx.string()) +
+                            " --A 0.1,0.1,0.1,0.1,0.1,0.1 --B 1,1,1,1,1,1";
+  expectExit2(runM2r(sinus + " --json"), {"tau\\(t\\) overflowed", "inputs: module file [^;]*mx\\.yaml, --A, --B;"}, "check");
   // A flag the user did give is named as well.
-  expectExit2(runM2r("check examples/assemblies/snake.yaml --module " + q(mx.string()) + " --gravity 0,0,-1 --json"),
-              {"inputs: module file [^;]*mx\\.yaml, --gravity"}, "check --gravity");
+  expectExit2(runM2r(sinus + " --gravity 0,0,-1 --json"), {"inputs: module file [^;]*mx\\.yaml, --A, --B, --gravity;"},
+              "check --gravity");
+  // Masses that large are refused when the module file is read (docs/module-model.md), naming file, line, key.
+  writeFile(mx, std::regex_replace(original, std::regex("mass: 0\\.5"), "mass: 1e308"));
+  for (const std::string cmd : {"check", "model"})
+    expectExit2(runM2r(cmd + " examples/assemblies/snake.yaml --module " + q(mx.string()) + " --json"),
+                {"mx\\.yaml:8: frames\\[0\\]\\.mass", "1e308"}, cmd + " mass");
   fs::remove_all(dir);
 }
 
