@@ -7,7 +7,14 @@
 # inputs). Fit TIMEOUT to about 3-5x the measured time so that a hang costs little.
 # Each GROUP gives the test cases matching a --gtest_filter pattern (e.g. "*Mpi*") their own label and
 # timeout; they are left out of the executable's default group.
+# Every timeout is multiplied by M2R_TEST_TIMEOUT_SCALE: 1 for the plain build, 10 under the sanitizers
+# (ASan + UBSan run the same tests several times slower, and a CLI test's subprocesses are instrumented too).
 # Tests run with the repository root as working directory so they can find examples/ and modules/.
+if(M2R_SANITIZE)
+  set(M2R_TEST_TIMEOUT_SCALE 10 CACHE STRING "Factor applied to every test timeout")
+else()
+  set(M2R_TEST_TIMEOUT_SCALE 1 CACHE STRING "Factor applied to every test timeout")
+endif()
 function(m2r_add_test name)
   cmake_parse_arguments(ARG "" "LABEL;TIMEOUT" "SOURCES;LIBS;GROUP" ${ARGN})
   if(NOT ARG_LABEL)
@@ -22,6 +29,7 @@ function(m2r_add_test name)
       set(ARG_TIMEOUT ${M2R_TEST_TIMEOUT})
     endif()
   endif()
+  math(EXPR ARG_TIMEOUT "${ARG_TIMEOUT} * ${M2R_TEST_TIMEOUT_SCALE}")
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE M2R_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -39,6 +47,7 @@ function(m2r_add_test name)
     list(GET ARG_GROUP ${i} filter)
     list(GET ARG_GROUP ${j1} label)
     list(GET ARG_GROUP ${j2} seconds)
+    math(EXPR seconds "${seconds} * ${M2R_TEST_TIMEOUT_SCALE}")
     gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60
                          TEST_FILTER "${filter}" PROPERTIES LABELS ${label} TIMEOUT ${seconds})
     string(APPEND excluded "${excluded_sep}${filter}")
