@@ -155,13 +155,7 @@ void addCheckCommand(CLI::App& app, int& exit_code) {
         sinus                   ? overflowInputs(a, {{"--A, --B", true}, {"--gravity", g}})
         : !c.trajectory.empty() ? overflowInputs(a, {{"--trajectory " + messageValue(c.trajectory), true}, {"--gravity", g}})
                                 : overflowInputs(a, {{"--q", !c.state.q.empty()}, {"--gravity", g}});
-    requireFinite(r.tau, "the joint torque tau(t)", model, cause);
-    requireFinite(r.peak, "the peak torque", model, cause);
-    requireFinite(r.margin, "the torque margin", model, cause);
-    requireFinite(r.speed_peak, "the peak joint speed", model, cause);
-    if (!std::isfinite(r.max_scale) || !std::isfinite(r.scale_limit))
-      throw InputError("the amplitude scale overflowed (max scale " + formatNumber(r.max_scale) + " of " +
-                       formatNumber(r.scale_limit) + "), beyond double precision (inputs: " + cause + ")");
+    requireFiniteFeasibility(r, model, cause);
     if (!c.plot_dir.empty()) writePlots(c.plot_dir, model, r, mode == "static" ? nullptr : &traj, a.name);
 
     if (c.json) {

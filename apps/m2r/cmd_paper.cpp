@@ -147,29 +147,30 @@ bool crossInAllDirections(const Eigen::MatrixXd& c2, const Eigen::MatrixXd& c5) 
 
 std::string verdictWord(bool ok) { return ok ? "reproduced" : "not reproduced"; }
 
+/// The paper's Section 4 motion: q_i = (pi/2) A_i sin(B_i pi t) with A_i = A times the example's direction
+/// of each joint, on t in [0, 10] s every 0.01 s.
+dynamics::SinusoidTrajectory paperTrajectory(const PaperArgs& p, const Eigen::VectorXd& B) {
+  dynamics::SinusoidTrajectory traj;
+  traj.A = p.A * kDirection;
+  traj.B = B;
+  traj.t_end = 10;
+  traj.dt = 0.01;
+  return traj;
+}
+
 /// Runs the example for one B, evaluates every claim of Section 4, and writes the CSVs and plots into
 /// `out` (nothing when empty). `scan`: skip what no verdict needs (the A of joint 1 alone) and bisect the
 /// common A to `scale_tolerance` only.
 Json runExample(const KinematicTree& tree, const dynamics::Model& model, const PaperArgs& p, const Eigen::VectorXd& B,
                 const std::string& out, bool scan = false, double scale_tolerance = 1e-6) {
   dynamics::Data data(model);
-
-  dynamics::SinusoidTrajectory traj;
-  traj.A = p.A * kDirection;
-  traj.B = B;
-  traj.t_end = 10;
-  traj.dt = 0.01;
+  const dynamics::SinusoidTrajectory traj = paperTrajectory(p, B);
   dynamics::FeasibilityRequest req;
   req.scale_tolerance = scale_tolerance;
   const dynamics::FeasibilityResult r = dynamics::checkSinusoid(model, data, traj, req);
   // A result double precision cannot hold is the input's fault (as in `m2r check`): never NaN verdicts.
   const std::string cause = p.assembly == kBuiltinAssembly ? "--A, --B" : "--A, --B, --assembly " + messageValue(p.assembly);
-  requireFinite(r.tau, "the joint torque tau(t)", model, cause);
-  requireFinite(r.peak, "the peak torque", model, cause);
-  requireFinite(r.speed_peak, "the peak joint speed", model, cause);
-  if (!std::isfinite(r.max_scale) || !std::isfinite(r.scale_limit))
-    throw InputError("the amplitude scale overflowed (max scale " + formatNumber(r.max_scale) + " of " +
-                     formatNumber(r.scale_limit) + "), beyond double precision (inputs: " + cause + ")");
+  requireFiniteFeasibility(r, model, cause);
   const dynamics::JointTrajectory s = dynamics::sample(traj);
   const int K = s.samples();
   const double rating = model.effort[0];
@@ -419,11 +420,7 @@ Json runExample(const KinematicTree& tree, const dynamics::Model& model, const P
 bool tau36OrCom36(const KinematicTree& tree, const dynamics::Model& model, const PaperArgs& p, const Eigen::VectorXd& B,
                   bool& com25) {
   dynamics::Data data(model);
-  dynamics::SinusoidTrajectory traj;
-  traj.A = p.A * kDirection;
-  traj.B = B;
-  traj.t_end = 10;
-  traj.dt = 0.01;
+  const dynamics::SinusoidTrajectory traj = paperTrajectory(p, B);
   const dynamics::JointTrajectory s = dynamics::sample(traj);
   KinematicsData kin(tree);
   const int b2 = model.body_of_module[1], b3 = model.body_of_module[2], b5 = model.body_of_module[4],

@@ -55,6 +55,17 @@ void requireFinite(const Eigen::MatrixXd& values, const std::string& quantity, c
     }
 }
 
+void requireFiniteFeasibility(const dynamics::FeasibilityResult& r, const dynamics::Model& model,
+                              const std::string& cause) {
+  requireFinite(r.tau, "the joint torque tau(t)", model, cause);
+  requireFinite(r.peak, "the peak torque", model, cause);
+  requireFinite(r.margin, "the torque margin", model, cause);
+  requireFinite(r.speed_peak, "the peak joint speed", model, cause);
+  if (!std::isfinite(r.max_scale) || !std::isfinite(r.scale_limit))
+    throw InputError("the amplitude scale overflowed (max scale " + formatNumber(r.max_scale) + " of " +
+                     formatNumber(r.scale_limit) + "), beyond double precision (inputs: " + cause + ")");
+}
+
 std::string overflowInputs(const Assembly& a, const std::vector<std::pair<std::string, bool>>& flags) {
   std::string out;
   auto add = [&out](const std::string& s) { out += (out.empty() ? "" : ", ") + s; };

@@ -7,6 +7,7 @@
 
 #include "cli_common.hpp"
 #include "m2r/dynamics/data.hpp"
+#include "m2r/dynamics/feasibility.hpp"
 
 namespace m2r::cli {
 
@@ -30,6 +31,11 @@ DynamicsState parseState(const StateArgs& args, const dynamics::Model& model);
 /// reach the output as null or inf.
 void requireFinite(const Eigen::MatrixXd& values, const std::string& quantity, const dynamics::Model& model,
                    const std::string& cause);
+
+/// requireFinite() on every quantity of a feasibility result (torques, peaks, margins, speeds) and on its
+/// amplitude scale, with the same `cause`.
+void requireFiniteFeasibility(const dynamics::FeasibilityResult& r, const dynamics::Model& model,
+                              const std::string& cause);
 
 /// The inputs a result depends on, as the user gave them, for requireFinite(): "module file F" when the
 /// module type is not the built-in one (its masses and inertias feed every dynamic quantity), then each of
