@@ -76,7 +76,11 @@ std::string overflowInputs(const Assembly& a, const std::vector<std::pair<std::s
   return out;
 }
 
-dynamics::Model buildDynamicsModel(const Assembly& a) { return dynamics::buildModel(buildKinematicTree(a)); }
+dynamics::Model buildDynamicsModel(const Assembly& a) {
+  dynamics::Model model = dynamics::buildModel(buildKinematicTree(a));
+  dynamics::requireTree(model, "the dynamics model");
+  return model;
+}
 
 void printJointTable(std::ostream& os, const dynamics::Model& model,
                      const std::vector<std::pair<std::string, Eigen::VectorXd>>& columns) {

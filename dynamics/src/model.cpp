@@ -19,12 +19,6 @@ Model buildModel(const KinematicTree& tree) { return buildModel(std::make_shared
 Model buildModel(std::shared_ptr<const KinematicTree> tree_ptr) {
   const KinematicTree& tree = *tree_ptr;
   const Assembly& a = *tree.assembly;
-  if (!tree.loops.empty())
-    throw InputError(a.source, a.connections[tree.loops.front().connection].line,
-                     "the dynamics model handles tree assemblies only, but '" + a.name + "' has " +
-                         std::to_string(tree.loops.size()) + " loop-closing dock(s), first: " +
-                         a.describe(a.connections[tree.loops.front().connection]) +
-                         " (hint: remove the dock that closes the loop)");
   const ModuleSpec& spec = tree.spec();
   Model m;
   m.tree = tree_ptr;
@@ -43,6 +37,16 @@ Model buildModel(std::shared_ptr<const KinematicTree> tree_ptr) {
   m.joint_point = spec.joint.point;
   m.joint_is_x = m.joint_axis == Eigen::Vector3d::UnitX() && m.joint_point.isZero(0.0);
   m.T_world_root = a.T_world_base;
+  for (const LoopClosure& l : tree.loops) {
+    ModelLoop ml;
+    ml.connection = l.connection;
+    ml.body_active = tree.body_of_frame[l.active.module][l.active.frame];
+    ml.body_passive = tree.body_of_frame[l.passive.module][l.passive.frame];
+    ml.T_active_body_frame = tree.T_body_frame(l.active);
+    ml.T_passive_body_frame = tree.T_body_frame(l.passive);
+    ml.T_active_passive = l.T_active_passive;
+    m.loops.push_back(ml);
+  }
 
   for (int b = 0; b < m.nbodies; ++b) {
     const LinkBody& body = tree.bodies[b];
@@ -63,6 +67,16 @@ Model buildModel(std::shared_ptr<const KinematicTree> tree_ptr) {
     m.inertia_compact.push_back(I);
   }
   return m;
+}
+
+void requireTree(const Model& model, const std::string& what) {
+  if (model.loops.empty()) return;
+  const Assembly& a = *model.tree->assembly;
+  const Connection& c = a.connections[model.loops.front().connection];
+  throw InputError(a.source, c.line,
+                   what + " handles tree assemblies only, but '" + a.name + "' has " +
+                       std::to_string(model.loops.size()) + " loop-closing dock(s), first: " + a.describe(c) +
+                       " (hint: remove the dock that closes the loop)");
 }
 
 Eigen::Vector3d gravityInRoot(const Model& model, const Eigen::Vector3d& g_world) {

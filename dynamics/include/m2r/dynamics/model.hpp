@@ -30,6 +30,17 @@ struct BodyInertia {
   Eigen::Matrix3d Io = Eigen::Matrix3d::Zero();  ///< kg m², about the frame origin
 };
 
+/// A loop-closing dock of the assembly (KinematicTree::loops), seen from the model's bodies: the spanning
+/// tree's algorithms ignore it; the loop's constraint is that the passive frame sits at T_active_passive in
+/// the active frame.
+struct ModelLoop {
+  int connection = -1;                                ///< index into assembly.connections
+  int body_active = -1, body_passive = -1;            ///< bodies holding the active and the passive frame
+  Eigen::Isometry3d T_active_body_frame = Eigen::Isometry3d::Identity();   ///< active frame in its body
+  Eigen::Isometry3d T_passive_body_frame = Eigen::Isometry3d::Identity();  ///< passive frame in its body
+  Eigen::Isometry3d T_active_passive = Eigen::Isometry3d::Identity();      ///< the docked pose
+};
+
 struct Model {
   int nq = 0;       ///< number of joints = number of modules
   int nbodies = 0;  ///< number of link bodies including the root (nq + 1 for a tree)
@@ -62,6 +73,10 @@ struct Model {
   /// Pose of the root body frame in the world (= assembly.T_world_base).
   Eigen::Isometry3d T_world_root = Eigen::Isometry3d::Identity();
 
+  /// Loop-closing docks, empty for a tree. The bodies and every algorithm above are the spanning tree's
+  /// (KinematicTree); a closure is a constraint on top of it.
+  std::vector<ModelLoop> loops;
+
   /// The tree the model was built from (names, frames, forward kinematics).
   std::shared_ptr<const KinematicTree> tree;
 
@@ -72,10 +87,15 @@ struct Model {
   }
 };
 
-/// Builds the model of a tree assembly. Throws InputError (naming the assembly file) when the assembly
-/// has a closed loop: RNEA as written in the paper (Eq. 9–17) handles trees only.
+/// Builds the model of an assembly: the spanning tree's bodies and joints (KinematicTree), and its
+/// loop-closing docks in `loops`. RNEA as written in the paper (Eq. 9–17) is the tree's; a caller that
+/// cannot treat the loops' constraints calls requireTree() first.
 Model buildModel(const KinematicTree& tree);
 Model buildModel(std::shared_ptr<const KinematicTree> tree);
+
+/// Throws InputError naming the assembly file, the line of the first loop-closing dock and `what` (e.g.
+/// "m2r check") when the model has loops.
+void requireTree(const Model& model, const std::string& what);
 
 /// Gravity expressed in the root body frame, m/s²: R_world_rootᵀ g_world.
 Eigen::Vector3d gravityInRoot(const Model& model, const Eigen::Vector3d& g_world);
