@@ -1,0 +1,107 @@
+#pragma once
+// Contact statics on the floor: the torques the motors must hold when the assembly rests on the floor
+// (docs/statics.md, "Contact statics").
+//
+// The assembly is rested on the floor (restOnFloor(), topology/floor_contact.hpp). Unknowns: one force
+// f_k = [f_x, f_y, f_z] (world frame, floor on robot) per contact k, with f_z >= 0 and the 4-face friction
+// pyramid |f_x| <= mu_k f_z, |f_y| <= mu_k f_z; one free wrench per loop-closing dock (Model::loops); the joint
+// torques τ. Equilibrium of the free-floating assembly with its base at rest: the wrench the world would
+// have to apply to the root (RNEA's F[0] with every contact force and loop wrench as an external wrench) is
+// zero, and τ is RNEA's joint torque with those wrenches. The load ratio
+//   s* = min over admissible forces of max_i |τ_i| / rating_i
+// is a linear program, solved with CLP (coinor-libclp). Feasible iff stable and s* <= 1.
+#include <limits>
+#include <memory>
+#include <vector>
+
+#include "m2r/dynamics/data.hpp"
+#include "m2r/dynamics/trajectory.hpp"
+#include "m2r/topology/floor_contact.hpp"
+
+namespace m2r::dynamics {
+
+struct ContactStaticsRequest {
+  Eigen::Vector3d gravity = kStandardGravity;  ///< world frame, m/s²
+  RestOnFloorRequest rest;                     ///< contact tolerance and stability margin
+  /// Motor rating per module, N m; empty: model.effort.
+  Eigen::VectorXd rating;
+};
+
+enum class ContactStaticsStatus {
+  Feasible,       ///< stable and s* <= 1
+  Overloaded,     ///< stable, an equilibrium exists, but s* > 1
+  Unstable,       ///< rest.stable is false (tips, degenerate support or no geometry); load ratio still reported
+                  ///< when an equilibrium exists
+  NoEquilibrium,  ///< no admissible contact forces balance the assembly (the LP is infeasible)
+};
+
+/// A short lower-case name: "feasible", "overloaded", "unstable", "no equilibrium".
+const char* toString(ContactStaticsStatus status);
+
+struct ContactForce {
+  FloorContact contact;                                   ///< body, world point, mu (from restOnFloor())
+  Eigen::Vector3d force_world = Eigen::Vector3d::Zero();  ///< floor on robot, N
+};
+
+struct ContactStaticsResult {
+  ContactStaticsStatus status = ContactStaticsStatus::NoEquilibrium;
+  bool feasible = false;       ///< status == Feasible
+  bool stable = false;         ///< rest.stable
+  RestOnFloorResult rest;      ///< the resting pose and contact set
+  /// s*, +infinity for NoEquilibrium.
+  double load_ratio = std::numeric_limits<double>::infinity();
+  int binding_joint = -1;      ///< module index attaining max |τ_i| / rating_i (-1 without equilibrium)
+  Eigen::VectorXd tau;         ///< N m, module order (empty without equilibrium)
+  Eigen::VectorXd rating;      ///< N m, module order
+  Eigen::VectorXd margin;      ///< rating - |tau|, N m
+  std::vector<ContactForce> forces;    ///< one per rest.contacts entry, same order
+  std::vector<Vector6d> loop_wrenches; ///< one per Model::loops entry: [f; n] on the active frame, in it
+  /// Largest absolute entry of the equilibrium residual of the reported forces (root wrench and τ), N / N m.
+  double residual = 0;
+};
+
+/// Workspace: the dynamics Data, the kinematics data and the LP solver, reused across calls (one per thread).
+struct ContactStaticsData {
+  explicit ContactStaticsData(const Model& model);
+  ~ContactStaticsData();
+  ContactStaticsData(ContactStaticsData&&) noexcept;
+  ContactStaticsData& operator=(ContactStaticsData&&) noexcept;
+
+  Data dynamics;
+  KinematicsData kinematics;
+  struct Solver;                   ///< the LP (CLP), private to contact_statics.cpp
+  std::unique_ptr<Solver> solver;
+};
+
+/// Rests the assembly on the floor at motor angles q (rad, module order) with the base's attitude of
+/// model.T_world_root, and solves the contact statics LP.
+ContactStaticsResult contactStatics(const Model& model, ContactStaticsData& data,
+                                    const Eigen::Ref<const Eigen::VectorXd>& q,
+                                    const ContactStaticsRequest& request = {});
+
+/// The same LP with the joint motion's inertial terms: τ0 from RNEA at (q, q̇, q̈) with the base at rest
+/// on the floor (zero base twist and acceleration), i.e. the floating-base inverse dynamics whose base rows
+/// must be supplied by the contact forces.
+ContactStaticsResult contactDynamics(const Model& model, ContactStaticsData& data,
+                                     const Eigen::Ref<const Eigen::VectorXd>& q,
+                                     const Eigen::Ref<const Eigen::VectorXd>& qd,
+                                     const Eigen::Ref<const Eigen::VectorXd>& qdd,
+                                     const ContactStaticsRequest& request = {});
+
+/// contactStatics() (quasi-static) or contactDynamics() at every sample of a trajectory.
+struct FloorTrajectoryResult {
+  bool feasible = true;           ///< every instant feasible
+  double worst_load_ratio = 0;    ///< max over instants of s* (+inf if some instant has no equilibrium)
+  int worst_sample = -1;          ///< the instant attaining it (first on ties)
+  int first_infeasible = -1;      ///< first instant that is not Feasible, -1 if none
+  ContactStaticsResult worst;     ///< the full result at worst_sample
+  std::vector<double> t;          ///< s, per sample
+  std::vector<double> load_ratio; ///< s* per sample
+  std::vector<bool> stable;       ///< per sample
+};
+
+FloorTrajectoryResult checkTrajectoryOnFloor(const Model& model, ContactStaticsData& data,
+                                             const JointTrajectory& traj, bool dynamic,
+                                             const ContactStaticsRequest& request = {});
+
+}  // namespace m2r::dynamics
