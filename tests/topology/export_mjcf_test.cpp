@@ -12,6 +12,7 @@
 #include "m2r/topology/export_urdf.hpp"
 #include "m2r/topology/forward_kinematics.hpp"
 #include "m2r/topology/random_assembly.hpp"
+#include "topology_test_util.hpp"
 
 namespace m2r {
 namespace {
@@ -74,16 +75,7 @@ void checkAgainstMujoco(const Assembly& a, std::mt19937_64& rng, int samples) {
 // Ids with XML's special characters, "--" and non-ASCII UTF-8: MuJoCo loads the file and finds every joint
 // and body under its name.
 TEST(ExportMjcf, AwkwardNamesAreEscaped) {
-  const std::string text =
-      "name: \"<robot> & 'x' \\\"y\\\" -- \u00fc\"\n"
-      "modules: [\"<m1>\", \"a&b\", \"--\", \"'q'\", \"\\\"d\\\"\", \"m\u00fc\u2192\U0001F916\", \"c: #1\"]\n"
-      "connections:\n"
-      "  - {active: \"a&b\", passive: \"<m1>\", face: C2, orientation: 0}\n"
-      "  - {active: \"--\", passive: \"a&b\", face: C2, orientation: 0}\n"
-      "  - {active: \"'q'\", passive: \"--\", face: C1, orientation: 0}\n"
-      "  - {active: \"\\\"d\\\"\", passive: \"'q'\", face: C3, orientation: 0}\n"
-      "  - {active: \"m\u00fc\u2192\U0001F916\", passive: \"\\\"d\\\"\", face: C2, orientation: 1}\n"
-      "  - {active: \"c: #1\", passive: \"<m1>\", face: C3, orientation: 2}\n";
+  const std::string text = test::awkwardNamesAssembly();
   std::mt19937_64 rng(98);
   checkAgainstMujoco(parseAssembly(text, "/tmp/a--b/<x>--.yaml"), rng, 3);
 }

@@ -16,6 +16,7 @@
 #include "m2r/topology/export_urdf.hpp"
 #include "m2r/topology/forward_kinematics.hpp"
 #include "m2r/topology/random_assembly.hpp"
+#include "topology_test_util.hpp"
 
 namespace m2r {
 namespace {
@@ -104,16 +105,7 @@ TEST(ExportUrdf, ExamplesAgreeWithUrdfdomAndKdl) {
 // Ids and names with XML's special characters, "--" and non-ASCII UTF-8 (from a source path with "--" too):
 // urdfdom and KDL read the file and find every joint under its id.
 TEST(ExportUrdf, AwkwardNamesAreEscaped) {
-  const std::string text =
-      "name: \"<robot> & 'x' \\\"y\\\" -- \u00fc\"\n"
-      "modules: [\"<m1>\", \"a&b\", \"--\", \"'q'\", \"\\\"d\\\"\", \"m\u00fc\u2192\U0001F916\", \"c: #1\"]\n"
-      "connections:\n"
-      "  - {active: \"a&b\", passive: \"<m1>\", face: C2, orientation: 0}\n"
-      "  - {active: \"--\", passive: \"a&b\", face: C2, orientation: 0}\n"
-      "  - {active: \"'q'\", passive: \"--\", face: C1, orientation: 0}\n"
-      "  - {active: \"\\\"d\\\"\", passive: \"'q'\", face: C3, orientation: 0}\n"
-      "  - {active: \"m\u00fc\u2192\U0001F916\", passive: \"\\\"d\\\"\", face: C2, orientation: 1}\n"
-      "  - {active: \"c: #1\", passive: \"<m1>\", face: C3, orientation: 2}\n";
+  const std::string text = test::awkwardNamesAssembly();
   const Assembly a = parseAssembly(text, "/tmp/a--b/<x>--.yaml");
   std::mt19937_64 rng(99);
   checkAgainstUrdfReaders(a, rng, 3);

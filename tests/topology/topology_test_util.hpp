@@ -18,6 +18,21 @@ namespace m2r::test {
 inline std::string sourcePath(const std::string& relative) { return std::string(M2R_SOURCE_DIR) + "/" + relative; }
 inline std::string dataPath(const std::string& relative) { return sourcePath("tests/data/" + relative); }
 
+/// A seven-module tree whose name and ids have XML's special characters, "--", a YAML comment sign and
+/// non-ASCII UTF-8: what every exporter must escape.
+inline std::string awkwardNamesAssembly() {
+  return
+      "name: \"<robot> & 'x' \\\"y\\\" -- \u00fc\"\n"
+      "modules: [\"<m1>\", \"a&b\", \"--\", \"'q'\", \"\\\"d\\\"\", \"m\u00fc\u2192\U0001F916\", \"c: #1\"]\n"
+      "connections:\n"
+      "  - {active: \"a&b\", passive: \"<m1>\", face: C2, orientation: 0}\n"
+      "  - {active: \"--\", passive: \"a&b\", face: C2, orientation: 0}\n"
+      "  - {active: \"'q'\", passive: \"--\", face: C1, orientation: 0}\n"
+      "  - {active: \"\\\"d\\\"\", passive: \"'q'\", face: C3, orientation: 0}\n"
+      "  - {active: \"m\u00fc\u2192\U0001F916\", passive: \"\\\"d\\\"\", face: C2, orientation: 1}\n"
+      "  - {active: \"c: #1\", passive: \"<m1>\", face: C3, orientation: 2}\n";
+}
+
 inline Eigen::Matrix4d homogeneous(const Eigen::Matrix3d& R) {
   Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
   T.topLeftCorner<3, 3>() = R;
