@@ -12,7 +12,13 @@ add_library(m2r_dynamics
   src/global_form.cpp
   src/trajectory.cpp
   src/feasibility.cpp
-  src/simulation.cpp)
+  src/simulation.cpp
+  src/jacobian.cpp
+  src/floating_data.cpp
+  src/floating_rnea.cpp
+  src/floating_gravity.cpp
+  src/floating_crba.cpp
+  src/floating_aba.cpp)
 add_library(m2r::dynamics ALIAS m2r_dynamics)
 target_include_directories(m2r_dynamics PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)

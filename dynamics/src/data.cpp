@@ -15,6 +15,7 @@ Data::Data(const Model& model)
       g(Eigen::VectorXd::Zero(model.nq)),
       nle(Eigen::VectorXd::Zero(model.nq)),
       tau_static(Eigen::VectorXd::Zero(model.nq)),
+      J_point(Eigen::MatrixXd::Zero(6, model.nq)),
       T_parent_body(model.nbodies, Eigen::Isometry3d::Identity()),
       T_root_body(model.nbodies, Eigen::Isometry3d::Identity()),
       V(model.nbodies, Vector6d::Zero()),

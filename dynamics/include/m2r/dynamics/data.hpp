@@ -25,10 +25,12 @@ struct Data {
   Eigen::VectorXd g;           ///< gravity(): N(q) without external wrenches, N m
   Eigen::VectorXd nle;         ///< nonlinearEffects(): C(q, q̇) q̇ + N(q), N m
   Eigen::VectorXd tau_static;  ///< staticHoldingTorques(): torques that hold the assembly still, N m
+  Eigen::MatrixXd J_point;     ///< jacobian(): 6 x nq, rows [world linear velocity of the point; world ω]
 
   // ---- Per body (index 0 = root), body frames ----
   std::vector<Eigen::Isometry3d> T_parent_body;  ///< pose of body b in its parent
-  std::vector<Eigen::Isometry3d> T_root_body;    ///< pose of body b in the root frame (coriolisMatrix)
+  std::vector<Eigen::Isometry3d> T_root_body;    ///< pose of body b in the root frame (coriolisMatrix,
+                                                 ///< jacobian)
   std::vector<Vector6d> V;                       ///< body twists [v; w]
   std::vector<Vector6d> A;                       ///< body accelerations V̇ (gravity included as a base
                                                  ///< acceleration of -g, Eq. 9–11)
