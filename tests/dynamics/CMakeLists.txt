@@ -21,3 +21,5 @@ m2r_add_test(dynamics_trajectory_test SOURCES trajectory_test.cpp LIBS m2r::dyna
 m2r_add_test(dynamics_feasibility_test SOURCES feasibility_test.cpp LIBS m2r::dynamics)
 m2r_add_test(dynamics_data_check_test SOURCES data_check_test.cpp LIBS m2r::dynamics)
 m2r_add_test(dynamics_floating_base_test SOURCES floating_base_test.cpp LIBS m2r::dynamics)
+m2r_add_test(dynamics_floating_peer_test SOURCES floating_peer_test.cpp LIBS m2r::dynamics m2r_peer_dart
+             m2r_peer_mujoco TIMEOUT 60)

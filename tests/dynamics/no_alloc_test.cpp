@@ -11,7 +11,9 @@
 #include "m2r/dynamics/crba.hpp"
 #include "m2r/dynamics/energy.hpp"
 #include "m2r/dynamics/feasibility.hpp"
+#include "m2r/dynamics/floating_base.hpp"
 #include "m2r/dynamics/gravity.hpp"
+#include "m2r/dynamics/jacobian.hpp"
 #include "m2r/dynamics/rnea.hpp"
 #include "m2r/dynamics/static_holding.hpp"
 #include "test_util.hpp"
@@ -116,6 +118,29 @@ TEST(NoAllocation, HotCallsAllocateNothing) {
     Eigen::VectorXd peak(n);
     // The inner loop of checkTrajectory's and checkSinusoid's bisection.
     EXPECT_EQ(allocationsOf([&] { scaledPeaks(model, data, samples, 0.7, g, peak); }), 0) << "scaledPeaks";
+    EXPECT_EQ(allocationsOf([&] { jacobian(model, data, s.q, model.nbodies - 1, Eigen::Vector3d(0.01, 0.02, 0.03)); }),
+              0)
+        << "jacobian";
+
+    // Floating base.
+    FloatingData fdata(model);
+    const Eigen::VectorXd fq = floatingConfiguration(model, model.T_world_root, s.q);
+    Eigen::VectorXd fv(6 + n), fa(6 + n), ftau(6 + n);
+    fv << 0.1, -0.2, 0.3, 0.4, -0.5, 0.6, s.qd;
+    fa << 1, 2, -3, 0.5, -0.5, 0.25, s.qdd;
+    ftau << 0.1, 0.2, 0.3, 0.01, 0.02, 0.03, s.tau;
+    EXPECT_EQ(allocationsOf([&] { rneaFloating(model, fdata, fq, fv, fa, g); }), 0) << "rneaFloating";
+    EXPECT_EQ(allocationsOf([&] { rneaFloating(model, fdata, fq, fv, fa, f, g); }), 0) << "rneaFloating with f_ext";
+    EXPECT_EQ(allocationsOf([&] { crbaFloating(model, fdata, fq); }), 0) << "crbaFloating";
+    EXPECT_EQ(allocationsOf([&] { abaFloating(model, fdata, fq, fv, ftau, g); }), 0) << "abaFloating";
+    EXPECT_EQ(allocationsOf([&] { abaFloating(model, fdata, fq, fv, ftau, f, g); }), 0) << "abaFloating with f_ext";
+    EXPECT_EQ(allocationsOf([&] { gravityFloating(model, fdata, fq, g); }), 0) << "gravityFloating";
+    EXPECT_EQ(allocationsOf([&] { nonLinearEffectsFloating(model, fdata, fq, fv, g); }), 0)
+        << "nonLinearEffectsFloating";
+    EXPECT_EQ(allocationsOf([&] { jacobianFloating(model, fdata, fq, model.nbodies - 1, Eigen::Vector3d(0.01, 0, 0)); }),
+              0)
+        << "jacobianFloating";
+    EXPECT_EQ(allocationsOf([&] { floatingRootPose(model, fq); }), 0) << "floatingRootPose";
   }
 #endif
 }
