@@ -1,8 +1,9 @@
 // Dynamics benchmarks: m2r's RNEA, CRBA, Coriolis, ABA, gravity and the paper's global form, beside
 // Orocos KDL's tree RNEA and DART's inverse dynamics and mass matrix on the SAME exported URDF and the SAME
 // states, for the two-branch robot and random trees and chains of 6..96 modules; plus the paper's whole
-// trajectory (1001 instants). benchmarks/run_dynamics.sh turns the JSON output into docs/performance.md's
-// table of ratios.
+// trajectory (1001 instants); and the floating-base RNEA and CRBA (floating_base.hpp) beside the fixed-base
+// ones on the same robots and joint states. benchmarks/run_dynamics.sh turns the JSON output into
+// docs/performance.md's tables of ratios.
 //
 // Names: <algorithm>/<robot>, robot = two-branch | tree<N> | chain<N>. Counter "modules" = N.
 #include <benchmark/benchmark.h>
@@ -15,6 +16,7 @@
 #include "m2r/dynamics/coriolis.hpp"
 #include "m2r/dynamics/crba.hpp"
 #include "m2r/dynamics/feasibility.hpp"
+#include "m2r/dynamics/floating_base.hpp"
 #include "m2r/dynamics/global_form.hpp"
 #include "m2r/dynamics/gravity.hpp"
 #include "m2r/dynamics/rnea.hpp"
@@ -32,7 +34,7 @@ constexpr int kStates = 32;
 /// Everything one robot needs, built once (the Pinocchio model-fixture idea).
 struct Robot {
   explicit Robot(const Assembly& a)
-      : tree(buildKinematicTree(a)), model(buildModel(tree)), data(model), kdl(tree), dart(tree) {
+      : tree(buildKinematicTree(a)), model(buildModel(tree)), data(model), fdata(model), kdl(tree), dart(tree) {
     std::mt19937_64 rng(12345);
     std::uniform_real_distribution<double> u(-1, 1);
     for (int k = 0; k < kStates; ++k) {
@@ -47,14 +49,27 @@ struct Robot {
       this->qd.push_back(qd);
       this->qdd.push_back(qdd);
       this->tau.push_back(tau);
+      // The same joint state on a floating base at the fixed base's pose, with a random root twist.
+      Eigen::VectorXd v(6 + model.nq), a(6 + model.nq);
+      for (int i = 0; i < 6; ++i) {
+        v[i] = u(rng);
+        a[i] = u(rng);
+      }
+      v.tail(model.nq) = qd;
+      a.tail(model.nq) = qdd;
+      fq.push_back(floatingConfiguration(model, model.T_world_root, q));
+      fv.push_back(v);
+      fa.push_back(a);
     }
   }
   KinematicTree tree;
   Model model;
   Data data;
+  FloatingData fdata;
   peers::KdlModel kdl;
   peers::DartModel dart;
   std::vector<Eigen::VectorXd> q, qd, qdd, tau;
+  std::vector<Eigen::VectorXd> fq, fv, fa;  ///< floating base: [root pose; q], [root twist; qd], [..; qdd]
 };
 
 Assembly makeAssembly(const std::string& name) {
@@ -139,6 +154,26 @@ void BM_GlobalForm(benchmark::State& state, const std::string& name) {
   for (auto _ : state) {
     globalForm(r.model, gf, r.q[k], r.qd[k]);
     benchmark::DoNotOptimize(gf.M.data());
+    k = (k + 1) % kStates;
+  }
+  tag(state, r);
+}
+
+// ---- floating base, same robots and joint states ----
+void BM_RneaFloating(benchmark::State& state, const std::string& name) {
+  Robot& r = robot(name);
+  int k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(rneaFloating(r.model, r.fdata, r.fq[k], r.fv[k], r.fa[k]).data());
+    k = (k + 1) % kStates;
+  }
+  tag(state, r);
+}
+void BM_CrbaFloating(benchmark::State& state, const std::string& name) {
+  Robot& r = robot(name);
+  int k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(crbaFloating(r.model, r.fdata, r.fq[k]).data());
     k = (k + 1) % kStates;
   }
   tag(state, r);
@@ -253,6 +288,7 @@ const bool registered = [] {
       {"Rnea", BM_Rnea},         {"Crba", BM_Crba},
       {"Coriolis", BM_Coriolis}, {"Aba", BM_Aba},
       {"Gravity", BM_Gravity},   {"StaticHolding", BM_StaticHolding},
+      {"RneaFloating", BM_RneaFloating}, {"CrbaFloating", BM_CrbaFloating},
       {"KdlRnea", BM_KdlRnea},   {"KdlMassMatrixByRnea", BM_KdlMassMatrixByRnea},
       {"DartInverseDynamics", BM_DartInverseDynamics}, {"DartMassMatrix", BM_DartMassMatrix}};
   for (const auto& [fname, fn] : fns)

@@ -36,24 +36,37 @@ def main(path):
     def fmt(ns):
         return f"{ns / 1e3:.1f} µs" if ns >= 1e4 else f"{ns:.0f} ns"
 
-    print("Inverse dynamics and mass matrix against the peers (CPU time per call; ratio = peer / m2r):\n")
-    print("| robot | modules | m2r RNEA | KDL tree RNEA | ratio | DART inverse dynamics | ratio "
-          "| m2r CRBA | DART mass matrix | ratio | KDL M by n RNEA | ratio |")
-    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
-    for r, g, n in measured:
-        print(f"| {r} | {n} | {fmt(g('Rnea'))} | {fmt(g('KdlRnea'))} | {g('KdlRnea') / g('Rnea'):.1f}× "
-              f"| {fmt(g('DartInverseDynamics'))} | {g('DartInverseDynamics') / g('Rnea'):.1f}× "
-              f"| {fmt(g('Crba'))} | {fmt(g('DartMassMatrix'))} | {g('DartMassMatrix') / g('Crba'):.1f}× "
-              f"| {fmt(g('KdlMassMatrixByRnea'))} | {g('KdlMassMatrixByRnea') / g('Crba'):.1f}× |")
+    full = ["KdlRnea", "DartInverseDynamics", "Crba", "DartMassMatrix", "KdlMassMatrixByRnea", "Aba", "Gravity",
+            "StaticHolding", "Coriolis"]
+    if all(g(k) is not None for _, g, _ in measured for k in full):
+        print("Inverse dynamics and mass matrix against the peers (CPU time per call; ratio = peer / m2r):\n")
+        print("| robot | modules | m2r RNEA | KDL tree RNEA | ratio | DART inverse dynamics | ratio "
+              "| m2r CRBA | DART mass matrix | ratio | KDL M by n RNEA | ratio |")
+        print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+        for r, g, n in measured:
+            print(f"| {r} | {n} | {fmt(g('Rnea'))} | {fmt(g('KdlRnea'))} | {g('KdlRnea') / g('Rnea'):.1f}× "
+                  f"| {fmt(g('DartInverseDynamics'))} | {g('DartInverseDynamics') / g('Rnea'):.1f}× "
+                  f"| {fmt(g('Crba'))} | {fmt(g('DartMassMatrix'))} | {g('DartMassMatrix') / g('Crba'):.1f}× "
+                  f"| {fmt(g('KdlMassMatrixByRnea'))} | {g('KdlMassMatrixByRnea') / g('Crba'):.1f}× |")
 
-    print("\nAll m2r algorithms (CPU time per call; per module in parentheses for the O(n) ones):\n")
-    print("| robot | RNEA | ABA | gravity | static holding | CRBA | Coriolis | global form (Eq. 18–25) |")
-    print("|---|---:|---:|---:|---:|---:|---:|---:|")
-    for r, g, n in measured:
-        lin = lambda k: f"{fmt(g(k))} ({g(k) / n:.0f})"
-        gf = g("GlobalForm")
-        print(f"| {r} | {lin('Rnea')} | {lin('Aba')} | {lin('Gravity')} | {lin('StaticHolding')} | {fmt(g('Crba'))} "
-              f"| {fmt(g('Coriolis'))} | {fmt(gf) if gf else '—'} |")
+        print("\nAll m2r algorithms (CPU time per call; per module in parentheses for the O(n) ones):\n")
+        print("| robot | RNEA | ABA | gravity | static holding | CRBA | Coriolis | global form (Eq. 18–25) |")
+        print("|---|---:|---:|---:|---:|---:|---:|---:|")
+        for r, g, n in measured:
+            lin = lambda k: f"{fmt(g(k))} ({g(k) / n:.0f})"
+            gf = g("GlobalForm")
+            print(f"| {r} | {lin('Rnea')} | {lin('Aba')} | {lin('Gravity')} | {lin('StaticHolding')} | {fmt(g('Crba'))} "
+                  f"| {fmt(g('Coriolis'))} | {fmt(gf) if gf else '—'} |")
+    if any(g("RneaFloating") for _, g, _ in measured):
+        print("\nFloating base (floating_base.hpp) against the fixed base, same robots and joint states "
+              "(ratio = floating / fixed; goal ≤ 1.5):\n")
+        print("| robot | fixed RNEA | floating RNEA | ratio | fixed CRBA | floating CRBA | ratio |")
+        print("|---|---:|---:|---:|---:|---:|---:|")
+        for r, g, n in measured:
+            if g("RneaFloating") is None:
+                continue
+            print(f"| {r} | {fmt(g('Rnea'))} | {fmt(g('RneaFloating'))} | {g('RneaFloating') / g('Rnea'):.2f} "
+                  f"| {fmt(g('Crba'))} | {fmt(g('CrbaFloating'))} | {g('CrbaFloating') / g('Crba'):.2f} |")
     if "BM_PaperTrajectory" in t:
         print(f"\nThe paper's whole trajectory (1001 instants of RNEA on the two-branch robot, peaks included): "
               f"{t['BM_PaperTrajectory'] / 1e3:.0f} µs.")

@@ -195,6 +195,32 @@ TEST(FloatingBase, FreeFallAcceleratesTheCentreOfMassAtG) {
   });
 }
 
+TEST(FloatingBase, PointForcesAsExternalWrenchesEqualTheJacobianTranspose) {
+  // Virtual work: world-frame forces f_c at points of bodies, given to RNEA as body wrenches, change the
+  // generalized forces by -Σ J_cᵀ f_c (the floor contact statics' equation, docs/dynamics.md).
+  forRandomCases(765000, kAssemblies, [](const Model& model, const FloatingState& s, const Eigen::Vector3d& g,
+                                         std::mt19937_64& rng, const std::string& what) {
+    FloatingData d(model), dj(model);
+    std::uniform_real_distribution<double> u(-1, 1);
+    std::vector<Vector6d> f(model.nbodies, Vector6d::Zero());
+    Eigen::VectorXd JTf = Eigen::VectorXd::Zero(6 + model.nq);
+    for (int c = 0; c < 4; ++c) {
+      const int b = std::uniform_int_distribution<int>(0, model.nbodies - 1)(rng);
+      const Eigen::Vector3d p(0.1 * u(rng), 0.1 * u(rng), 0.1 * u(rng)), fw(u(rng), u(rng), 5 * u(rng));
+      const Eigen::MatrixXd J = jacobianFloating(model, dj, s.q, b, p);
+      JTf += J.topRows<3>().transpose() * fw;
+      const Eigen::Matrix3d R_wb = dj.T_world_root.linear() * dj.T_root_body[b].linear();
+      const Eigen::Vector3d fb = R_wb.transpose() * fw;
+      f[b].head<3>() += fb;
+      f[b].tail<3>() += p.cross(fb);
+    }
+    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(6 + model.nq);
+    const Eigen::VectorXd lhs = rneaFloating(model, d, s.q, zero, zero, f, g);
+    const Eigen::VectorXd rhs = gravityFloating(model, d, s.q, g) - JTf;
+    EXPECT_LT(relErr(lhs, rhs, model.totalMass() * 9.81 * 0.1), kTol) << what;
+  });
+}
+
 // ---- Jacobians against central differences of forward kinematics ----
 
 /// Angular velocity ω (world) with R(+h) ≈ exp(ω̂ h) R(0) ≈ R(-h) exp(ω̂ 2h), by the rotation's log.
