@@ -23,3 +23,4 @@ m2r_add_test(dynamics_data_check_test SOURCES data_check_test.cpp LIBS m2r::dyna
 m2r_add_test(dynamics_floating_base_test SOURCES floating_base_test.cpp LIBS m2r::dynamics)
 m2r_add_test(dynamics_floating_peer_test SOURCES floating_peer_test.cpp LIBS m2r::dynamics m2r_peer_dart
              m2r_peer_mujoco TIMEOUT 60)
+m2r_add_test(dynamics_jacobian_test SOURCES jacobian_test.cpp LIBS m2r::dynamics)

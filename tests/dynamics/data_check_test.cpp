@@ -12,8 +12,10 @@
 #include "m2r/dynamics/crba.hpp"
 #include "m2r/dynamics/energy.hpp"
 #include "m2r/dynamics/feasibility.hpp"
+#include "m2r/dynamics/floating_base.hpp"
 #include "m2r/dynamics/global_form.hpp"
 #include "m2r/dynamics/gravity.hpp"
+#include "m2r/dynamics/jacobian.hpp"
 #include "m2r/dynamics/rnea.hpp"
 #include "m2r/dynamics/simulation.hpp"
 #include "m2r/dynamics/static_holding.hpp"
@@ -82,8 +84,24 @@ TEST(DataCheck, EveryAlgorithmRejectsADataMadeForAnotherModelSize) {
            Eigen::VectorXd q = s.q, qd = s.qd;
            rk4.step(model, d, 0, 1e-3, q, qd, {});
          }},
+        {"jacobian", [&] { jacobian(model, d, s.q, 6, Eigen::Vector3d::Zero()); }},
     };
     for (const auto& [function, call] : calls) expectMismatch(call, function, other, 6);
+    // The floating base's FloatingData.
+    FloatingData fd(small);
+    const Eigen::VectorXd fq = floatingConfiguration(model, model.T_world_root, s.q);
+    const Eigen::VectorXd fv = Eigen::VectorXd::Zero(12);
+    const std::vector<std::pair<std::string, std::function<void()>>> floating_calls = {
+        {"rneaFloating", [&] { rneaFloating(model, fd, fq, fv, fv); }},
+        {"rneaFloating", [&] { rneaFloating(model, fd, fq, fv, fv, f); }},
+        {"crbaFloating", [&] { crbaFloating(model, fd, fq); }},
+        {"abaFloating", [&] { abaFloating(model, fd, fq, fv, fv); }},
+        {"abaFloating", [&] { abaFloating(model, fd, fq, fv, fv, f); }},
+        {"gravityFloating", [&] { gravityFloating(model, fd, fq); }},
+        {"nonLinearEffectsFloating", [&] { nonLinearEffectsFloating(model, fd, fq, fv); }},
+        {"jacobianFloating", [&] { jacobianFloating(model, fd, fq, 6, Eigen::Vector3d::Zero()); }},
+    };
+    for (const auto& [function, call] : floating_calls) expectMismatch(call, function, other, 6);
     // The workspaces of the global form and of the integrator are checked the same way.
     GlobalForm gf(small);
     expectMismatch([&] { globalForm(model, gf, s.q, s.qd); }, "globalForm", other, 6);

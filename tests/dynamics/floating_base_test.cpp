@@ -1,16 +1,15 @@
-// Floating-base dynamics (floating_base.hpp) and point Jacobians (jacobian.hpp), by identities on 210
+// Floating-base dynamics (floating_base.hpp), by identities on 210
 // seeded random assemblies of 1–16 modules at random states: aba(rnea(a)) = a; M a + nle = rnea;
 // M symmetric positive definite; a floating base that does not move is the fixed base (joint rows = rnea(),
 // base rows = the fixed base's root wrench data.F[0]); the joint block of M is crba(); gravity and nle are
 // RNEA with zero terms; kinetic energy and momentum from M against the bodies' twists from the Jacobians;
-// free fall; Jacobians against central differences of forward kinematics. Seeded; a failure prints the case.
+// free fall; point forces as external wrenches = -Jᵀ f. Seeded; a failure prints the case. (The Jacobians
+// themselves: jacobian_test.cpp.)
 #include <Eigen/Eigenvalues>
 
 #include "floating_test_util.hpp"
 #include "m2r/dynamics/crba.hpp"
-#include "m2r/dynamics/jacobian.hpp"
 #include "m2r/dynamics/rnea.hpp"
-#include "m2r/topology/forward_kinematics.hpp"
 
 namespace m2r::dynamics::test {
 namespace {
@@ -32,14 +31,22 @@ std::vector<Vector6d> randomWrenches(int n, std::mt19937_64& rng) {
   return f;
 }
 
-/// Visits `trials` random assemblies (1–16 modules) with their model, a random floating state and gravity.
+/// Visits `trials` random assemblies (1–16 modules) with their model, a random floating state and gravity;
+/// every fourth one made of obliqueJointSpec() modules.
 template <class F>
 void forRandomCases(std::uint64_t seed0, int trials, F&& check) {
   std::mt19937_64 rng(seed0);
   for (int trial = 0; trial < trials; ++trial) {
     const int n = 1 + trial % 16;
     const std::uint64_t seed = seed0 + trial;
-    const Assembly a = randomAssembly(n, seed, trial % 5 == 0);
+    RandomAssemblyRequest req;
+    req.modules = n;
+    req.seed = seed;
+    req.random_base = true;
+    req.random_base_pose = true;
+    req.chain = trial % 5 == 0;
+    if (trial % 4 == 3) req.spec = obliqueJointSpec();
+    const Assembly a = randomTreeAssembly(req);
     const Model model = buildModel(buildKinematicTree(a));
     const FloatingState s = randomFloatingState(n, rng);
     const Eigen::Vector3d g = randomGravity(rng);
@@ -221,112 +228,6 @@ TEST(FloatingBase, PointForcesAsExternalWrenchesEqualTheJacobianTranspose) {
   });
 }
 
-// ---- Jacobians against central differences of forward kinematics ----
-
-/// Angular velocity ω (world) with R(+h) ≈ exp(ω̂ h) R(0) ≈ R(-h) exp(ω̂ 2h), by the rotation's log.
-Eigen::Vector3d angularDifference(const Eigen::Matrix3d& Rp, const Eigen::Matrix3d& Rm, double h) {
-  const Eigen::AngleAxisd aa(Rp * Rm.transpose());
-  return aa.axis() * aa.angle() / (2 * h);
-}
-
-constexpr double kH = 1e-6;
-constexpr double kFdTol = 1e-7;  // central differences: O(h²) truncation, O(ε/h) rounding
-
-TEST(Jacobian, FixedBaseAgreesWithCentralDifferencesOfForwardKinematics) {
-  std::mt19937_64 rng(770000);
-  std::uniform_real_distribution<double> u(-1, 1);
-  for (int trial = 0; trial < kAssemblies; ++trial) {
-    const int n = 1 + trial % 16;
-    const std::uint64_t seed = 770000 + trial;
-    const Assembly a = randomAssembly(n, seed, trial % 5 == 0);
-    const KinematicTree tree = buildKinematicTree(a);
-    const Model model = buildModel(tree);
-    Data d(model);
-    KinematicsData kp(tree), km(tree);
-    const State s = randomState(n, rng);
-    const int body = std::uniform_int_distribution<int>(0, model.nbodies - 1)(rng);
-    const Eigen::Vector3d p(0.1 * u(rng), 0.1 * u(rng), 0.1 * u(rng));
-    const std::string what = describeCase(seed, a, s) + "body " + std::to_string(body) + " p " + vec(p) + "\n";
-    const Eigen::MatrixXd J = jacobian(model, d, s.q, body, p);
-    ASSERT_EQ(J.rows(), 6);
-    ASSERT_EQ(J.cols(), n);
-    for (int m = 0; m < n; ++m) {
-      Eigen::VectorXd qp = s.q, qm = s.q;
-      qp[m] += kH;
-      qm[m] -= kH;
-      forwardKinematics(tree, kp, qp);
-      forwardKinematics(tree, km, qm);
-      Vector6d fd;
-      fd.head<3>() = (kp.T_world_body[body] * p - km.T_world_body[body] * p) / (2 * kH);
-      fd.tail<3>() = angularDifference(kp.T_world_body[body].linear(), km.T_world_body[body].linear(), kH);
-      EXPECT_LT((J.col(m) - fd).cwiseAbs().maxCoeff(), kFdTol) << "module " << m << "\n" << what;
-    }
-    if (HasFailure()) return;
-  }
-}
-
-TEST(Jacobian, FloatingBaseAgreesWithCentralDifferencesIncludingTheBaseColumns) {
-  std::mt19937_64 rng(780000);
-  std::uniform_real_distribution<double> u(-1, 1);
-  for (int trial = 0; trial < kAssemblies; ++trial) {
-    const int n = 1 + trial % 16;
-    const std::uint64_t seed = 780000 + trial;
-    const Assembly a = randomAssembly(n, seed, trial % 5 == 0);
-    const KinematicTree tree = buildKinematicTree(a);
-    const Model model = buildModel(tree);
-    FloatingData fd(model);
-    Data d(model);
-    KinematicsData kin(tree);
-    const FloatingState s = randomFloatingState(n, rng);
-    const int body = std::uniform_int_distribution<int>(0, model.nbodies - 1)(rng);
-    const Eigen::Vector3d p(0.1 * u(rng), 0.1 * u(rng), 0.1 * u(rng));
-    const std::string what =
-        describeFloatingCase(seed, a, s) + "body " + std::to_string(body) + " p " + vec(p) + "\n";
-    const Eigen::MatrixXd J = jacobianFloating(model, fd, s.q, body, p);
-    ASSERT_EQ(J.rows(), 6);
-    ASSERT_EQ(J.cols(), 6 + n);
-    // Pose of the body for a root pose and motor angles, from forward kinematics (which puts the root at
-    // the assembly's base pose).
-    auto pose = [&](const Eigen::Isometry3d& T_wr, const Eigen::VectorXd& alpha) {
-      forwardKinematics(tree, kin, alpha);
-      return Eigen::Isometry3d(T_wr * a.T_world_base.inverse() * kin.T_world_body[body]);
-    };
-    auto column = [&](const Eigen::Isometry3d& Tp, const Eigen::Isometry3d& Tm) {
-      Vector6d c;
-      c.head<3>() = (Tp * p - Tm * p) / (2 * kH);
-      c.tail<3>() = angularDifference(Tp.linear(), Tm.linear(), kH);
-      return c;
-    };
-    const Eigen::Isometry3d T_wr = floatingRootPose(model, s.q);
-    const Eigen::VectorXd alpha = s.q.tail(n);
-    for (int i = 0; i < 6; ++i) {  // the root twist's unit directions, in the root frame
-      Eigen::Isometry3d Tp = T_wr, Tm = T_wr;
-      if (i < 3) {
-        Tp.translate(kH * Eigen::Vector3d::Unit(i));
-        Tm.translate(-kH * Eigen::Vector3d::Unit(i));
-      } else {
-        Tp.rotate(Eigen::AngleAxisd(kH, Eigen::Vector3d::Unit(i - 3)));
-        Tm.rotate(Eigen::AngleAxisd(-kH, Eigen::Vector3d::Unit(i - 3)));
-      }
-      EXPECT_LT((J.col(i) - column(pose(Tp, alpha), pose(Tm, alpha))).cwiseAbs().maxCoeff(), kFdTol)
-          << "base column " << i << "\n" << what;
-    }
-    for (int m = 0; m < n; ++m) {
-      Eigen::VectorXd ap = alpha, am = alpha;
-      ap[m] += kH;
-      am[m] -= kH;
-      EXPECT_LT((J.col(6 + m) - column(pose(T_wr, ap), pose(T_wr, am))).cwiseAbs().maxCoeff(), kFdTol)
-          << "module " << m << "\n" << what;
-    }
-    // At the fixed base's pose the joint columns are the fixed base's Jacobian.
-    const Eigen::VectorXd q0 = floatingConfiguration(model, model.T_world_root, alpha);
-    const Eigen::MatrixXd J0 = jacobianFloating(model, fd, q0, body, p);
-    EXPECT_LT((Eigen::MatrixXd(J0.rightCols(n)) - jacobian(model, d, alpha, body, p)).cwiseAbs().maxCoeff(), 1e-14)
-        << what;
-    if (HasFailure()) return;
-  }
-}
-
 // ---- Coordinates and misuse ----
 
 TEST(FloatingBase, ConfigurationRoundTripsTheRootPose) {
@@ -353,7 +254,6 @@ TEST(FloatingBase, MisuseSaysWhatWasExpected) {
   const Model model = buildModel(buildKinematicTree(randomAssembly(3, 6)));
   const Model other = buildModel(buildKinematicTree(randomAssembly(4, 6)));
   FloatingData d(model), wrong(other);
-  Data fixed(model);
   const Eigen::VectorXd q = floatingConfiguration(model, model.T_world_root, Eigen::VectorXd::Zero(3));
   const Eigen::VectorXd v = Eigen::VectorXd::Zero(9);
   auto message = [](auto&& f) {
@@ -378,10 +278,6 @@ TEST(FloatingBase, MisuseSaysWhatWasExpected) {
               ("FloatingData was made for a model with 4 joints"));
   expectContains(message([&] { jacobianFloating(model, d, q, 4, Eigen::Vector3d::Zero()); }),
               ("jacobianFloating: body 4 does not exist, expected a link body index in [0, 4)"));
-  expectContains(message([&] { jacobian(model, fixed, Eigen::VectorXd::Zero(3), -1, Eigen::Vector3d::Zero()); }),
-              ("jacobian: body -1 does not exist"));
-  expectContains(message([&] { jacobian(model, fixed, q, 0, Eigen::Vector3d::Zero()); }),
-              ("jacobian: q has 10 entries, expected 3"));
   expectContains(message([&] { floatingConfiguration(model, model.T_world_root, v); }),
               ("floatingConfiguration: alpha has 9 entries, expected 3"));
 }

@@ -16,6 +16,15 @@ struct FloatingState {
   Eigen::VectorXd q, v, a, tau;
 };
 
+/// A module type whose joint axis is oblique and off the frame origin: the general (Rodrigues, 6-vector
+/// twist) path of every algorithm instead of the M²rBot one.
+inline std::shared_ptr<const ModuleSpec> obliqueJointSpec() {
+  auto spec = std::make_shared<ModuleSpec>(defaultModuleSpec());
+  spec->joint.axis = Eigen::Vector3d(0.3, -0.5, 0.8).normalized();
+  spec->joint.point = Eigen::Vector3d(0.01, -0.02, 0.015);
+  return spec;
+}
+
 inline FloatingState randomFloatingState(int n, std::mt19937_64& rng) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   std::normal_distribution<double> gauss;
