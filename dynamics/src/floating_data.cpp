@@ -1,4 +1,5 @@
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -70,11 +71,20 @@ void checkFloatingSize(const Model& model, Eigen::Index size, int extra, const c
 void readRootPose(const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::Isometry3d& T, const char* function) {
   const Eigen::Vector4d c = q.segment<4>(3);
   const double n = c.norm();
-  if (!(std::abs(n - 1.0) <= 1e-6) || !q.head<3>().allFinite())
-    throw std::invalid_argument(std::string(function) + ": q[0..6] must be the root position and a unit "
-                                "quaternion (x, y, z, w); the quaternion has norm " + std::to_string(n) +
-                                (q.head<3>().allFinite() ? "" : " and the position is not finite") +
-                                ", expected 1 (to 1e-6)");
+  if (!q.head<3>().allFinite()) {
+    std::ostringstream os;
+    os.precision(17);
+    os << function << ": q[0..2], the root position, is (" << q[0] << ", " << q[1] << ", " << q[2]
+       << "), expected finite numbers (m)";
+    throw std::invalid_argument(os.str());
+  }
+  if (!(std::abs(n - 1.0) <= 1e-6)) {
+    std::ostringstream os;
+    os.precision(17);
+    os << function << ": q[3..6] must be the root orientation as a unit quaternion (x, y, z, w); it is (" << c[0]
+       << ", " << c[1] << ", " << c[2] << ", " << c[3] << ") of norm " << n << ", expected norm 1 (to 1e-6)";
+    throw std::invalid_argument(os.str());
+  }
   const Eigen::Quaterniond quat(c[3] / n, c[0] / n, c[1] / n, c[2] / n);
   T.linear() = quat.toRotationMatrix();
   T.translation() = q.head<3>();

@@ -6,6 +6,7 @@
 // free fall; point forces as external wrenches = -Jᵀ f. Seeded; a failure prints the case. (The Jacobians
 // themselves: jacobian_test.cpp.)
 #include <Eigen/Eigenvalues>
+#include <limits>
 
 #include "floating_test_util.hpp"
 #include "m2r/dynamics/crba.hpp"
@@ -271,9 +272,15 @@ TEST(FloatingBase, MisuseSaysWhatWasExpected) {
   Eigen::VectorXd bad = q;
   bad.segment<4>(3) << 0, 0, 0, 2;
   expectContains(message([&] { crbaFloating(model, d, bad); }),
-              ("unit quaternion (x, y, z, w); the quaternion has norm 2.0"));
+              ("crbaFloating: q[3..6] must be the root orientation as a unit quaternion (x, y, z, w); it is "
+               "(0, 0, 0, 2) of norm 2, expected norm 1 (to 1e-6)"));
   bad.segment<4>(3) << 0, 0, 0, std::nan("");
-  expectContains(message([&] { gravityFloating(model, d, bad); }), ("has norm nan"));
+  expectContains(message([&] { gravityFloating(model, d, bad); }), ("of norm nan, expected norm 1"));
+  bad = q;
+  bad[1] = std::numeric_limits<double>::infinity();
+  expectContains(message([&] { abaFloating(model, d, bad, v, v); }),
+                 ("abaFloating: q[0..2], the root position, is (" ));
+  expectContains(message([&] { abaFloating(model, d, bad, v, v); }), (", inf, "));
   expectContains(message([&] { rneaFloating(model, wrong, q, v, v); }),
               ("FloatingData was made for a model with 4 joints"));
   expectContains(message([&] { jacobianFloating(model, d, q, 4, Eigen::Vector3d::Zero()); }),

@@ -67,8 +67,9 @@ void checkData(const Model& model, const FloatingData& data, const char* functio
 Eigen::VectorXd floatingConfiguration(const Model& model, const Eigen::Isometry3d& T_world_root,
                                       const Eigen::Ref<const Eigen::VectorXd>& alpha);
 
-/// The root pose a floating configuration q (7 + nq) encodes. The quaternion must have unit norm to 1e-6
-/// (it is then normalized); throws std::invalid_argument otherwise, or when q has the wrong size.
+/// The root pose a floating configuration q (7 + nq) encodes. The position must be finite and the quaternion
+/// of unit norm to 1e-6 (it is then normalized); every floating-base function reads q this way and throws
+/// std::invalid_argument naming itself and the offending entries otherwise, or when q has the wrong size.
 Eigen::Isometry3d floatingRootPose(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& q);
 
 /// Floating-base inverse dynamics: the generalized forces [f_root; n_root; τ] (6 + nq, see above) that
