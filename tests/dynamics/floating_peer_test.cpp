@@ -62,6 +62,33 @@ TEST(FloatingPeerOracle, MujocoFreeJointAgreesOnRandomTrees) {
   compareOnRandomTrees<peers::MujocoFloatingModel>(820000);
 }
 
+TEST(FloatingPeerOracle, ExamplesAgreeWithBothPeers) {
+  std::mt19937_64 rng(840000);
+  for (const char* name : {"two-branch", "quadruped", "snake"}) {
+    const Assembly a = loadAssembly(std::string(M2R_SOURCE_DIR) + "/examples/assemblies/" + name + ".yaml");
+    const KinematicTree tree = buildKinematicTree(a);
+    const Model model = buildModel(tree);
+    FloatingData data(model);
+    peers::DartFloatingModel dart(tree);
+    peers::MujocoFloatingModel mujoco(tree);
+    for (int k = 0; k < 5; ++k) {
+      const FloatingState s = randomFloatingState(a.size(), rng);
+      const std::string what = std::string(name) + "\n" + describeFloatingCase(840000, a, s);
+      const Ours o = ours(model, data, s, kStandardGravity);
+      dart.setState(s.q, s.v, kStandardGravity);
+      mujoco.setState(s.q, s.v, kStandardGravity);
+      EXPECT_LT(relErr(dart.inverseDynamics(s.a), o.tau), kTol) << what;
+      EXPECT_LT(relErr(mujoco.inverseDynamics(s.a), o.tau), kTol) << what;
+      EXPECT_LT(relErr(dart.massMatrix(), o.M), kTol) << what;
+      EXPECT_LT(relErr(mujoco.massMatrix(), o.M), kTol) << what;
+      dart.setState(s.q, s.v, kStandardGravity);
+      mujoco.setState(s.q, s.v, kStandardGravity);
+      EXPECT_LT(relErr(dart.forwardDynamics(s.tau), o.ddq), kTol) << what;
+      EXPECT_LT(relErr(mujoco.forwardDynamics(s.tau), o.ddq), kTol) << what;
+    }
+  }
+}
+
 TEST(FloatingPeerOracle, DartFreeJointVelocityIsTheRootTwistInTheRootFrame) {
   // The conversion the DART comparison rests on: DART's own root body velocity equals our v_root.
   std::mt19937_64 rng(830000);
