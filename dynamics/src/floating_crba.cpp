@@ -15,10 +15,19 @@ const Eigen::MatrixXd& crbaFloating(const Model& model, FloatingData& data, cons
   // Composite inertias, tips to base, the root's included: it is the base block.
   for (int b = model.nbodies - 1; b >= 1; --b)
     detail::addTo(data.Ic[model.parent[b]], detail::toParent(data.T_parent_body[b], data.Ic[b]));
-  data.M.topLeftCorner<6, 6>() = detail::matrix(data.Ic[0]);
-  // toParent() keeps Io symmetric only to rounding; the result promises both triangles equal.
-  const Eigen::Matrix3d& Io = data.Ic[0].Io;
-  data.M.block<3, 3>(3, 3) = 0.5 * (Io + Io.transpose());
+  // The base block [[m 1, -ĥ], [ĥ, Io]], written entry by entry (Eigen's block assignment into the dynamic
+  // M is not inlined here, perf). toParent() keeps Io symmetric only to rounding; the result promises both
+  // triangles equal.
+  const BodyInertia& I0 = data.Ic[0];
+  Eigen::MatrixXd& M = data.M;
+  const Eigen::Matrix3d hh = hat(I0.h);
+  for (int c = 0; c < 3; ++c)
+    for (int r = 0; r < 3; ++r) {
+      M(r, c) = r == c ? I0.m : 0.0;
+      M(r, 3 + c) = -hh(r, c);
+      M(3 + r, c) = hh(r, c);
+      M(3 + r, 3 + c) = 0.5 * (I0.Io(r, c) + I0.Io(c, r));
+    }
   // Column j: the wrench Ic_j s_j carried up the path to the root; at the root it is the base rows.
   for (int j = 1; j < model.nbodies; ++j) {
     const int cj = 6 + model.module[j];
