@@ -68,7 +68,7 @@ const Eigen::MatrixXd& jacobianFloating(const Model& model, FloatingData& data, 
   const Eigen::Vector3d p_world = T_wr * (data.T_root_body[body] * p_body);
   data.J.setZero();
   // Root twist [v_root; ω_root] (root frame): ṗ = R v_root + (R ω_root) × (p - o_root), ω = R ω_root.
-  const Eigen::Matrix3d& R = T_wr.linear();
+  const Eigen::Matrix3d R = T_wr.linear();
   data.J.topLeftCorner<3, 3>() = R;
   data.J.block<3, 3>(0, 3).noalias() = -hat(p_world - T_wr.translation()) * R;
   data.J.block<3, 3>(3, 3) = R;
