@@ -1,0 +1,81 @@
+#pragma once
+// Dynamics of a loop assembly: the spanning tree's model under the closing docks' constraints
+// (loop_constraints.hpp; docs/dynamics.md, "Closed loops").
+//
+// Equations of motion, joint space in module order:
+//     M(q) q̈ + C(q, q̇) q̇ + N(q) = τ + Gᵀ λ,        G q̈ = γ,
+// λ (6 per loop, stacked) the wrench the active side exerts on the passive side, in the passive frame
+// (loop_constraints.hpp). As one KKT system:  [M Gᵀ; G 0] [q̈; −λ] = [τ − C q̇ − N; γ], with the constraint
+// acceleration γ = −Ġ q̇ − α G q̇ − β r (Baumgarte stabilisation: the closed loop's error obeys
+// ë + α ė + β e = 0 to first order; α = β = 0 keeps the exact G q̈ = −Ġ q̇).
+//
+// Rank-deficient G (a ring generally is: six docks' 36 rows can never all be independent, and even one
+// dock's 6 rows are not when the loop's joints cannot move it in every direction). The solvers work in the
+// row space of G: with the SVD G = U Σ Vᵀ truncated to the rank k (kLoopRankTolerance), the k independent
+// rows G_k = Σ_k V_kᵀ and γ_k = U_kᵀ γ replace G and γ. q̈ is then unique, λ = U_k λ_k is the constraint
+// wrench of minimum norm (any λ + null(Gᵀ) gives the same motion), and a γ outside the range of G (only
+// possible off the constraint manifold) is met in the least-squares sense (reported in
+// LoopData::gamma_error).
+#include "m2r/dynamics/loop_constraints.hpp"
+#include "m2r/dynamics/simulation.hpp"
+
+namespace m2r::dynamics {
+
+/// Baumgarte gains of γ = −Ġ q̇ − α G q̇ − β r.
+struct BaumgarteGains {
+  double alpha = 0;  ///< 1/s, on the constraint velocity G q̇
+  double beta = 0;   ///< 1/s², on the residual r
+  /// Critically damped error dynamics with time constant T (s): α = 2/T, β = 1/T².
+  static BaumgarteGains criticallyDamped(double time_constant) {
+    return {2.0 / time_constant, 1.0 / (time_constant * time_constant)};
+  }
+};
+
+/// Constrained forward dynamics by the KKT system (file comment), solved through the Schur complement
+/// (G_k M⁻¹ G_kᵀ) λ_k = γ_k − G_k M⁻¹ (τ − h), q̈ = M⁻¹ (τ − h + G_kᵀ λ_k), h = C q̇ + N (rnea()).
+/// q, qd, tau: rad, rad/s, N m, module order. Results: ld.ddq (rad/s²), ld.lambda (6L: N, N m per loop, in
+/// its passive frame), ld.rank, ld.gamma_error; also fills ld.G, ld.Gdot_qd, ld.residual (when β ≠ 0),
+/// data.M, data.nle. A tree (no loops) gives aba()'s q̈. Throws std::invalid_argument on wrong sizes.
+const Eigen::VectorXd& constrainedForwardDynamics(const Model& model, Data& data, LoopData& ld,
+                                                  const Eigen::Ref<const Eigen::VectorXd>& q,
+                                                  const Eigen::Ref<const Eigen::VectorXd>& qd,
+                                                  const Eigen::Ref<const Eigen::VectorXd>& tau,
+                                                  const BaumgarteGains& gains = {},
+                                                  const Eigen::Vector3d& g_world = kStandardGravity);
+
+/// Constrained inverse dynamics: the joint torques that produce q̈ at (q, q̇) on the loops. All modules are
+/// actuated, so τ = M q̈ + h − Gᵀλ holds for every λ: the minimum-norm τ is the projection of τ₀ =
+/// rnea(q, q̇, q̈) onto null(G) (the joint-space directions the loop leaves free), τ = (I − V_k V_kᵀ) τ₀, with
+/// the constraint wrench λ = (Gᵀ)⁺ τ₀ (minimum norm). q̈ is first replaced by the nearest q̈ consistent with
+/// the constraints, q̈ + G⁺(−Ġ q̇ − G q̈) (a consistent q̈ is kept to rounding). Results: ld.tau (N m),
+/// ld.lambda, ld.ddq (the q̈ used), ld.qdd_correction (‖Δq̈‖∞, rad/s²), ld.rank; also ld.G, ld.Gdot_qd,
+/// data.tau. (q, q̇) should be on the loops (projectOntoLoops()); it is not checked.
+const Eigen::VectorXd& constrainedInverseDynamics(const Model& model, Data& data, LoopData& ld,
+                                                  const Eigen::Ref<const Eigen::VectorXd>& q,
+                                                  const Eigen::Ref<const Eigen::VectorXd>& qd,
+                                                  const Eigen::Ref<const Eigen::VectorXd>& qdd,
+                                                  const Eigen::Vector3d& g_world = kStandardGravity);
+
+struct ConstrainedSimulationRequest {
+  SimulationRequest simulation;  ///< dt, t_end, gravity, record_every
+  BaumgarteGains gains;          ///< stabilisation (zero: none, the constraint drifts)
+  /// After every step, project (q, q̇) back onto the loops (projectOntoLoops()): removes the drift up to
+  /// the projection's tolerance, at the cost of a few Newton steps per step.
+  bool project = false;
+};
+
+struct ConstrainedSimulationResult : SimulationResult {
+  std::vector<double> residual;           ///< ‖r(q)‖∞ per recorded instant (m or rad)
+  std::vector<double> velocity_residual;  ///< ‖G(q) q̇‖∞ per recorded instant (m/s or rad/s)
+};
+
+/// Fixed-step RK4 of the constrained dynamics from (q0, q̇0) (which should be on the loops:
+/// projectOntoLoops()) under `law` (empty: passive, τ = 0); q̈ from constrainedForwardDynamics() with the
+/// request's gains. Energy (kinetic + potential, J) as simulate() records it. Throws
+/// std::invalid_argument for wrong sizes or a non-positive dt.
+ConstrainedSimulationResult simulateConstrained(const Model& model, Data& data, LoopData& ld,
+                                                const Eigen::VectorXd& q0, const Eigen::VectorXd& qd0,
+                                                const ConstrainedSimulationRequest& request,
+                                                const TorqueLaw& law = {});
+
+}  // namespace m2r::dynamics
