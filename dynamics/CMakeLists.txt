@@ -15,7 +15,8 @@ add_library(m2r_dynamics
   src/simulation.cpp
   src/loop_constraints.cpp
   src/constrained_forward_dynamics.cpp
-  src/constrained_inverse_dynamics.cpp)
+  src/constrained_inverse_dynamics.cpp
+  src/constrained_simulation.cpp)
 add_library(m2r::dynamics ALIAS m2r_dynamics)
 target_include_directories(m2r_dynamics PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)

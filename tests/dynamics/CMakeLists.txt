@@ -21,3 +21,4 @@ m2r_add_test(dynamics_trajectory_test SOURCES trajectory_test.cpp LIBS m2r::dyna
 m2r_add_test(dynamics_feasibility_test SOURCES feasibility_test.cpp LIBS m2r::dynamics)
 m2r_add_test(dynamics_data_check_test SOURCES data_check_test.cpp LIBS m2r::dynamics)
 m2r_add_test(dynamics_loop_constraints_test SOURCES loop_constraints_test.cpp LIBS m2r::dynamics)
+m2r_add_test(dynamics_constrained_dynamics_test SOURCES constrained_dynamics_test.cpp LIBS m2r::dynamics)

@@ -1,0 +1,82 @@
+#include <cmath>
+#include <stdexcept>
+
+#include "m2r/dynamics/constrained_dynamics.hpp"
+#include "m2r/dynamics/energy.hpp"
+
+namespace m2r::dynamics {
+
+ConstrainedSimulationResult simulateConstrained(const Model& model, Data& data, LoopData& ld,
+                                                const Eigen::VectorXd& q0, const Eigen::VectorXd& qd0,
+                                                const ConstrainedSimulationRequest& request, const TorqueLaw& law) {
+  checkData(model, data, "simulateConstrained");
+  checkLoopData(model, ld, "simulateConstrained");
+  const SimulationRequest& sr = request.simulation;
+  if (q0.size() != model.nq || qd0.size() != model.nq)
+    throw std::invalid_argument("simulateConstrained: q0 and qd0 need " + std::to_string(model.nq) +
+                                " entries (one per module), got " + std::to_string(q0.size()) + " and " +
+                                std::to_string(qd0.size()));
+  if (!(sr.dt > 0) || !(sr.t_end >= 0) || sr.record_every < 1)
+    throw std::invalid_argument("simulateConstrained: need dt > 0, t_end >= 0, record_every >= 1");
+  const long steps = std::lround(sr.t_end / sr.dt);
+  const long records = steps / sr.record_every + 1;
+  ConstrainedSimulationResult r;
+  r.t.reserve(records);
+  r.energy.reserve(records);
+  r.residual.reserve(records);
+  r.velocity_residual.reserve(records);
+  r.q.resize(records, model.nq);
+  r.qd.resize(records, model.nq);
+  r.tau.resize(records, model.nq);
+
+  const int n = model.nq;
+  Eigen::VectorXd q = q0, qd = qd0, tau = Eigen::VectorXd::Zero(n), qs(n), qds(n);
+  Eigen::VectorXd k1q(n), k1v(n), k2q(n), k2v(n), k3q(n), k3v(n), k4q(n), k4v(n);
+  auto deriv = [&](double t, const Eigen::VectorXd& qq, const Eigen::VectorXd& vv, Eigen::VectorXd& dq,
+                   Eigen::VectorXd& dv) {
+    if (law)
+      law(t, qq, vv, tau);
+    else
+      tau.setZero();
+    dq = vv;
+    dv = constrainedForwardDynamics(model, data, ld, qq, vv, tau, request.gains, sr.gravity);
+  };
+  long row = 0;
+  auto record = [&](double t) {
+    if (law)
+      law(t, q, qd, tau);
+    else
+      tau.setZero();
+    r.t.push_back(t);
+    r.q.row(row) = q.transpose();
+    r.qd.row(row) = qd.transpose();
+    r.tau.row(row) = tau.transpose();
+    r.energy.push_back(kineticEnergy(model, data, q, qd) + potentialEnergy(model, data, q, sr.gravity));
+    const bool loops = !model.loops.empty();
+    r.residual.push_back(loops ? loopResidual(model, ld, q).cwiseAbs().maxCoeff() : 0.0);
+    r.velocity_residual.push_back(loops ? (loopJacobian(model, ld, q) * qd).cwiseAbs().maxCoeff() : 0.0);
+    ++row;
+  };
+  record(0.0);
+  const double dt = sr.dt;
+  for (long k = 0; k < steps; ++k) {
+    const double t = k * dt;
+    deriv(t, q, qd, k1q, k1v);
+    qs = q + 0.5 * dt * k1q;
+    qds = qd + 0.5 * dt * k1v;
+    deriv(t + 0.5 * dt, qs, qds, k2q, k2v);
+    qs = q + 0.5 * dt * k2q;
+    qds = qd + 0.5 * dt * k2v;
+    deriv(t + 0.5 * dt, qs, qds, k3q, k3v);
+    qs = q + dt * k3q;
+    qds = qd + dt * k3v;
+    deriv(t + dt, qs, qds, k4q, k4v);
+    q += (dt / 6.0) * (k1q + 2.0 * k2q + 2.0 * k3q + k4q);
+    qd += (dt / 6.0) * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
+    if (request.project) projectOntoLoops(model, ld, q, &qd);
+    if ((k + 1) % sr.record_every == 0) record((k + 1) * dt);
+  }
+  return r;
+}
+
+}  // namespace m2r::dynamics

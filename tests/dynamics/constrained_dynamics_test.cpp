@@ -1,0 +1,188 @@
+// Constrained dynamics of loop assemblies (dynamics/constrained_dynamics.hpp) against identities and an
+// independent solution: the KKT q̈ meets G q̈ = −Ġ q̇; q̈ and λ equal the null-space (joint-space projection)
+// solution Zᵀ(M q̈ + h − τ) = 0, Gᵀλ = M q̈ + h − τ computed with an LU kernel and a complete orthogonal
+// decomposition; the same ring cut at another dock moves the same way; inverse and forward dynamics invert
+// each other and the inverse's τ is the minimum-norm one. Rings: the example and every non-isomorphic ring
+// of 4–6 modules (topology/enumeration.hpp), at projected random closed states. Seeded; failures print the
+// case.
+#include <Eigen/LU>
+#include <Eigen/QR>
+#include <iostream>
+
+#include "loop_test_util.hpp"
+#include "m2r/dynamics/aba.hpp"
+#include "m2r/dynamics/constrained_dynamics.hpp"
+#include "m2r/dynamics/crba.hpp"
+#include "m2r/dynamics/gravity.hpp"
+#include "m2r/dynamics/rnea.hpp"
+
+namespace m2r::dynamics::test {
+namespace {
+
+std::vector<Assembly> testRings() {
+  std::vector<Assembly> rings{exampleRing()};
+  for (int n = 4; n <= 6; ++n)
+    for (Assembly& a : enumeratedRings(n)) rings.push_back(std::move(a));
+  return rings;
+}
+
+struct NullSpaceSolution {
+  Eigen::VectorXd qdd, lambda;
+};
+
+/// The independent reference: q̈ = q̈_p + Z ν with G q̈_p = −Ġ q̇ (least squares), Z a basis of null(G)
+/// (FullPivLU kernel), (Zᵀ M Z) ν = Zᵀ(τ − h − M q̈_p); then λ the minimum-norm solution of
+/// Gᵀ λ = M q̈ + h − τ (complete orthogonal decomposition).
+NullSpaceSolution nullSpaceSolution(const Model& model, const State& s, const Eigen::Vector3d& g) {
+  Data data(model);
+  LoopData ld(model);
+  const Eigen::MatrixXd M = crba(model, data, s.q);
+  const Eigen::VectorXd h = nonlinearEffects(model, data, s.q, s.qd, g);
+  loopJacobianDerivative(model, ld, s.q, s.qd);
+  const Eigen::MatrixXd G = ld.G;
+  // The threshold decides the rank inside compute(): set it first.
+  Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(G.rows(), G.cols());
+  cod.setThreshold(kLoopRankTolerance);
+  cod.compute(G);
+  const Eigen::VectorXd qdd_p = cod.solve(Eigen::VectorXd(-ld.Gdot_qd));
+  Eigen::FullPivLU<Eigen::MatrixXd> lu(G);
+  lu.setThreshold(kLoopRankTolerance);
+  const Eigen::MatrixXd Z = lu.kernel();
+  NullSpaceSolution out;
+  if (lu.rank() == model.nq) {
+    out.qdd = qdd_p;
+  } else {
+    const Eigen::MatrixXd ZMZ = Z.transpose() * M * Z;
+    const Eigen::VectorXd nu = ZMZ.ldlt().solve(Z.transpose() * (s.tau - h - M * qdd_p));
+    out.qdd = qdd_p + Z * nu;
+  }
+  Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> codT(G.cols(), G.rows());
+  codT.setThreshold(kLoopRankTolerance);
+  codT.compute(G.transpose());
+  out.lambda = codT.solve(Eigen::VectorXd(M * out.qdd + h - s.tau));
+  return out;
+}
+
+TEST(ConstrainedDynamics, KktMeetsTheConstraintAndEqualsTheNullSpaceSolution) {
+  std::mt19937_64 rng(8101);
+  int cases = 0, moving = 0;
+  for (const Assembly& a : testRings()) {
+    const Model model = buildModel(buildKinematicTree(a));
+    Data data(model);
+    LoopData ld(model);
+    for (const State& s : loopTestStates(model, rng, 5)) {
+      ++cases;
+      moving += s.qd.norm() > 0;
+      const Eigen::VectorXd qdd = constrainedForwardDynamics(model, data, ld, s.q, s.qd, s.tau);
+      const Eigen::VectorXd lambda = ld.lambda;
+      std::ostringstream sv;
+      sv << "singular values of G: " << ld.singular_values.transpose() << "\n";
+      const std::string what = describeCase(8101, a, s) + sv.str();
+      // G q̈ = −Ġ q̇ (the closed loop's relative acceleration vanishes).
+      loopJacobianDerivative(model, ld, s.q, s.qd);
+      const double scale = std::max(1.0, productScale(ld.G, qdd));
+      EXPECT_LT((ld.G * qdd + ld.Gdot_qd).cwiseAbs().maxCoeff(), 1e-9 * scale) << what;
+      // M q̈ + h = τ + Gᵀλ.
+      const Eigen::VectorXd tau0 = rnea(model, data, s.q, s.qd, qdd);
+      EXPECT_LT(relErr(tau0, s.tau + ld.G.transpose() * lambda, s.tau.cwiseAbs().maxCoeff()), 1e-9) << what;
+      // The independent null-space solution.
+      const NullSpaceSolution ref = nullSpaceSolution(model, s, kStandardGravity);
+      EXPECT_LT(relErr(qdd, ref.qdd, 1.0), 1e-8) << what;
+      EXPECT_LT(relErr(lambda, ref.lambda, 1.0), 1e-8) << what;
+    }
+  }
+  EXPECT_GT(cases, 60);
+  EXPECT_GE(moving, 15);
+  std::cout << cases << " states, " << moving << " of them moving\n";
+}
+
+TEST(ConstrainedDynamics, TreeIsAba) {
+  std::mt19937_64 rng(8102);
+  const Model model = buildModel(buildKinematicTree(randomAssembly(7, 8102)));
+  Data data(model), data2(model);
+  LoopData ld(model);
+  const State s = randomState(7, rng);
+  EXPECT_LT(relErr(constrainedForwardDynamics(model, data, ld, s.q, s.qd, s.tau), aba(model, data2, s.q, s.qd, s.tau)),
+            1e-14);
+  EXPECT_LT(relErr(constrainedInverseDynamics(model, data, ld, s.q, s.qd, s.qdd), rnea(model, data2, s.q, s.qd, s.qdd)),
+            1e-14);
+}
+
+TEST(ConstrainedDynamics, TheSameRingCutAtAnotherDockMovesTheSame) {
+  // Each ring with its connections in reverse order: the spanning tree goes round the other way and another
+  // dock closes the loop. Same bodies, same fixed base: the same motion and the same minimum-norm torques.
+  std::mt19937_64 rng(8103);
+  int cases = 0;
+  for (const Assembly& a : testRings()) {
+    const Assembly b = reversedConnections(a);
+    const Model ma = buildModel(buildKinematicTree(a)), mb = buildModel(buildKinematicTree(b));
+    ASSERT_EQ(mb.loops.size(), 1u);
+    const Connection& ca = a.connections[ma.loops[0].connection];
+    const Connection& cb = b.connections[mb.loops[0].connection];
+    ASSERT_FALSE(ca.active == cb.active && ca.passive == cb.passive) << "another dock must close the loop";
+    Data da(ma), db(mb);
+    LoopData la(ma), lb(mb);
+    for (const State& s : loopTestStates(ma, rng, 2)) {
+      ++cases;
+      const std::string what = describeCase(8103, a, s);
+      EXPECT_LT(loopResidual(mb, lb, s.q).cwiseAbs().maxCoeff(), 1e-11) << what;
+      const Eigen::VectorXd qa = constrainedForwardDynamics(ma, da, la, s.q, s.qd, s.tau);
+      const Eigen::VectorXd qb = constrainedForwardDynamics(mb, db, lb, s.q, s.qd, s.tau);
+      EXPECT_EQ(la.rank, lb.rank) << what;
+      EXPECT_LT(relErr(qa, qb, 1.0), 1e-8) << what;
+      const Eigen::VectorXd ta = constrainedInverseDynamics(ma, da, la, s.q, s.qd, qa);
+      const Eigen::VectorXd tb = constrainedInverseDynamics(mb, db, lb, s.q, s.qd, qa);
+      EXPECT_LT(relErr(ta, tb, 1.0), 1e-8) << what;
+    }
+  }
+  EXPECT_GT(cases, 60);
+}
+
+TEST(ConstrainedDynamics, InverseDynamicsIsMinimumNormAndInvertsForwardDynamics) {
+  std::mt19937_64 rng(8104);
+  int cases = 0;
+  for (const Assembly& a : testRings()) {
+    const Model model = buildModel(buildKinematicTree(a));
+    Data data(model);
+    LoopData ld(model);
+    for (const State& s : loopTestStates(model, rng, 1)) {
+    ++cases;
+    const std::string what = describeCase(8104, a, s);
+    // A consistent q̈: the forward dynamics of a random τ.
+    const Eigen::VectorXd qdd = constrainedForwardDynamics(model, data, ld, s.q, s.qd, s.tau);
+    const Eigen::VectorXd tau = constrainedInverseDynamics(model, data, ld, s.q, s.qd, qdd);
+    EXPECT_LT(ld.qdd_correction, 1e-9 * std::max(1.0, qdd.cwiseAbs().maxCoeff())) << what;
+    // τ + Gᵀλ = M q̈ + h, and τ has no component along the rows of G (minimum norm).
+    const Eigen::VectorXd tau0 = rnea(model, data, s.q, s.qd, ld.ddq);
+    const Eigen::MatrixXd G = ld.G;
+    EXPECT_LT(relErr(tau + G.transpose() * ld.lambda, tau0, 1.0), 1e-10) << what;
+    EXPECT_LT((G * tau).cwiseAbs().maxCoeff(), 1e-10 * std::max(1.0, tau0.norm()) * G.norm()) << what;
+    // The minimum-norm τ is no longer than the random τ that made q̈ (which differs by Gᵀ(λ' − λ)).
+    EXPECT_LE(tau.norm(), s.tau.norm() + 1e-12) << what;
+    // ... and produces the same motion.
+    LoopData ld2(model);
+    EXPECT_LT(relErr(constrainedForwardDynamics(model, data, ld2, s.q, s.qd, tau), qdd, 1.0), 1e-8) << what;
+    // An inconsistent q̈ is replaced by the nearest consistent one.
+    Eigen::VectorXd bad = qdd;
+    bad += G.transpose() * Eigen::VectorXd::Ones(G.rows());
+    constrainedInverseDynamics(model, data, ld, s.q, s.qd, bad);
+    if (ld.rank > 0) {
+      EXPECT_GT(ld.qdd_correction, 1e-6) << what;
+      EXPECT_LT(relErr(ld.ddq, qdd, 1.0), 1e-8) << what;
+    }
+    }
+  }
+  EXPECT_GT(cases, 60);
+}
+
+TEST(ConstrainedDynamics, WrongSizesAreRefused) {
+  const Model model = buildModel(buildKinematicTree(exampleRing()));
+  Data data(model);
+  LoopData ld(model);
+  const Eigen::VectorXd z = Eigen::VectorXd::Zero(model.nq), z3 = Eigen::VectorXd::Zero(3);
+  EXPECT_THROW(constrainedForwardDynamics(model, data, ld, z, z, z3), std::invalid_argument);
+  EXPECT_THROW(constrainedInverseDynamics(model, data, ld, z, z3, z), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace m2r::dynamics::test
