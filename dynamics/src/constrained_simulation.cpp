@@ -74,8 +74,17 @@ ConstrainedSimulationResult simulateConstrained(const Model& model, Data& data, 
     q += (dt / 6.0) * (k1q + 2.0 * k2q + 2.0 * k3q + k4q);
     qd += (dt / 6.0) * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
     if (request.project) projectOntoLoops(model, ld, q, &qd);
+    const double res = model.loops.empty() ? 0.0 : loopResidual(model, ld, q).cwiseAbs().maxCoeff();
+    if (!q.allFinite() || !qd.allFinite() || !(res <= request.divergence_residual)) {
+      r.status = ConstrainedSimulationStatus::Diverged;
+      r.t_diverged = (k + 1) * dt;
+      break;
+    }
     if ((k + 1) % sr.record_every == 0) record((k + 1) * dt);
   }
+  r.q.conservativeResize(row, n);
+  r.qd.conservativeResize(row, n);
+  r.tau.conservativeResize(row, n);
   return r;
 }
 

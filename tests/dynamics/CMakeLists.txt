@@ -22,3 +22,4 @@ m2r_add_test(dynamics_feasibility_test SOURCES feasibility_test.cpp LIBS m2r::dy
 m2r_add_test(dynamics_data_check_test SOURCES data_check_test.cpp LIBS m2r::dynamics)
 m2r_add_test(dynamics_loop_constraints_test SOURCES loop_constraints_test.cpp LIBS m2r::dynamics)
 m2r_add_test(dynamics_constrained_dynamics_test SOURCES constrained_dynamics_test.cpp LIBS m2r::dynamics)
+m2r_add_test(dynamics_constrained_simulation_test SOURCES constrained_simulation_test.cpp LIBS m2r::dynamics)

@@ -62,9 +62,19 @@ struct ConstrainedSimulationRequest {
   /// After every step, project (q, q̇) back onto the loops (projectOntoLoops()): removes the drift up to
   /// the projection's tolerance, at the cost of a few Newton steps per step.
   bool project = false;
+  /// The run stops with status Diverged when ‖r‖∞ exceeds this (m or rad) or the state stops being finite.
+  double divergence_residual = 1e-2;
 };
 
+/// Completed: ran to t_end. Diverged: the loops came apart (ConstrainedSimulationRequest::
+/// divergence_residual) or the state overflowed; the result ends at the last step before that. At a
+/// singular configuration (G loses rank there, e.g. the example ring lying flat: first-order mobility 3 of a
+/// rigid ring) the acceleration-level constraint does not hold the loop together; projection does.
+enum class ConstrainedSimulationStatus { Completed, Diverged };
+
 struct ConstrainedSimulationResult : SimulationResult {
+  ConstrainedSimulationStatus status = ConstrainedSimulationStatus::Completed;
+  double t_diverged = 0;                  ///< s, the time of the first step that diverged (status Diverged)
   std::vector<double> residual;           ///< ‖r(q)‖∞ per recorded instant (m or rad)
   std::vector<double> velocity_residual;  ///< ‖G(q) q̇‖∞ per recorded instant (m/s or rad/s)
 };
