@@ -8,7 +8,7 @@
 namespace m2r::cli {
 
 void addExportCommand(CLI::App& app, int& exit_code) {
-  auto* sub = app.add_subcommand("export", "Write a tree assembly as URDF or MJCF");
+  auto* sub = app.add_subcommand("export", "Write an assembly as URDF (trees) or MJCF (trees, and loops with one weld per closing dock)");
   auto args = std::make_shared<AssemblyArgs>();
   auto format = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();

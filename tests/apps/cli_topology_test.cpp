@@ -170,6 +170,12 @@ TEST(CliExport, WritesUrdfAndMjcfAtomically) {
   EXPECT_EQ(ring.exit_code, 2);
   EXPECT_NE(ring.err.find("loop"), std::string::npos) << ring.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "ring.urdf"));
+  // MJCF closes the loop with a weld equality.
+  const auto mjcf = runM2r("export " + kExamples + "ring.yaml --format mjcf -o '" + (dir / "ring.xml").string() + "'");
+  ASSERT_EQ(mjcf.exit_code, 0) << mjcf.err;
+  const std::string xml = test::readText((dir / "ring.xml").string());
+  EXPECT_NE(xml.find("<equality>"), std::string::npos);
+  EXPECT_NE(xml.find("<weld name=\""), std::string::npos);
   std::filesystem::remove_all(dir);
 }
 

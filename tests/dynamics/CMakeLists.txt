@@ -23,3 +23,5 @@ m2r_add_test(dynamics_data_check_test SOURCES data_check_test.cpp LIBS m2r::dyna
 m2r_add_test(dynamics_loop_constraints_test SOURCES loop_constraints_test.cpp LIBS m2r::dynamics)
 m2r_add_test(dynamics_constrained_dynamics_test SOURCES constrained_dynamics_test.cpp LIBS m2r::dynamics)
 m2r_add_test(dynamics_constrained_simulation_test SOURCES constrained_simulation_test.cpp LIBS m2r::dynamics)
+# MuJoCo with weld equalities on the exported MJCF of loop assemblies (test-only dependency).
+m2r_add_test(dynamics_mujoco_loop_test SOURCES mujoco_loop_test.cpp LIBS m2r::dynamics m2r_peer_mujoco)

@@ -1,6 +1,7 @@
 // The MJCF exporter against MuJoCo itself: the model loads, has one hinge per module named after it with
 // the module's range, the total mass of the assembly, and MuJoCo's kinematics put every body where ours
-// puts the link body, at zero and at random joint vectors.
+// puts the link body, at zero and at random joint vectors. A loop assembly (the ring) exports its spanning
+// tree and one weld per closing dock (its accelerations: tests/dynamics/mujoco_loop_test.cpp).
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
@@ -35,6 +36,14 @@ void checkAgainstMujoco(const Assembly& a, std::mt19937_64& rng, int samples) {
   EXPECT_EQ(model->nbody, tree.numBodies() + 1);  // + world
   EXPECT_NEAR(mj_getTotalmass(model), a.size() * a.spec->mass(), 1e-9);
   EXPECT_EQ(model->nu, a.size());
+  // One weld per loop-closing dock, between the link bodies that hold its two frames.
+  ASSERT_EQ(model->neq, static_cast<int>(tree.loops.size()));
+  for (int e = 0; e < model->neq; ++e) {
+    const LoopClosure& l = tree.loops[e];
+    EXPECT_EQ(model->eq_type[e], mjEQ_WELD);
+    EXPECT_EQ(model->eq_obj1id[e], mj_name2id(model, mjOBJ_BODY, linkName(tree, tree.body_of_frame[l.active.module][l.active.frame]).c_str()));
+    EXPECT_EQ(model->eq_obj2id[e], mj_name2id(model, mjOBJ_BODY, linkName(tree, tree.body_of_frame[l.passive.module][l.passive.frame]).c_str()));
+  }
   std::vector<int> qadr(a.size());
   for (int m = 0; m < a.size(); ++m) {
     const int j = mj_name2id(model, mjOBJ_JOINT, a.ids[m].c_str());
@@ -90,7 +99,7 @@ TEST(ExportMjcf, AwkwardNamesAreEscaped) {
 
 TEST(ExportMjcf, ExamplesLoadInMujocoWithTheSameKinematics) {
   std::mt19937_64 rng(424242);
-  for (const char* name : {"two-branch", "quadruped", "snake"}) {
+  for (const char* name : {"two-branch", "quadruped", "snake", "ring"}) {
     SCOPED_TRACE(name);
     checkAgainstMujoco(loadAssembly(std::string(M2R_SOURCE_DIR) + "/examples/assemblies/" + name + ".yaml"), rng, 8);
   }

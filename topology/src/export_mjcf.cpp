@@ -18,9 +18,6 @@ std::string quat(const Eigen::Matrix3d& R) {
 
 std::string exportMjcf(const KinematicTree& tree) {
   const Assembly& a = *tree.assembly;
-  if (!a.isTree())
-    throw InputError(a.source, 0, "MJCF export needs a tree; this assembly has a loop (" +
-                                      a.describe(a.connections[a.loop_connections[0]]) + ")");
   const ModuleSpec& spec = tree.spec();
   const JointSpec& joint = spec.joint;
   std::ostringstream os;
@@ -64,7 +61,24 @@ std::string exportMjcf(const KinematicTree& tree) {
     os << pad << "</body>\n";
   };
   body(0, 0);
-  os << "  </worldbody>\n  <actuator>\n";
+  os << "  </worldbody>\n";
+  if (!tree.loops.empty()) {
+    // One weld per loop-closing dock: the passive link body held at its docked pose in the active one.
+    os << "  <equality>\n";
+    for (const LoopClosure& l : tree.loops) {
+      const int ba = tree.body_of_frame[l.active.module][l.active.frame];
+      const int bp = tree.body_of_frame[l.passive.module][l.passive.frame];
+      const Eigen::Isometry3d T_linkA_linkP = detail::T_link_body(tree, ba) * tree.T_body_frame(l.active) *
+                                              l.T_active_passive * tree.T_body_frame(l.passive).inverse() *
+                                              detail::T_link_body(tree, bp).inverse();
+      os << "    <weld name=\"" << xmlEscape(a.describe(a.connections[l.connection])) << "\" body1=\""
+         << xmlEscape(linkName(tree, ba)) << "\" body2=\"" << xmlEscape(linkName(tree, bp)) << "\" relpose=\""
+         << detail::xmlVec(T_linkA_linkP.translation()) << " " << quat(T_linkA_linkP.linear())
+         << "\" solref=\"" << kMjcfWeldSolref << "\" solimp=\"" << kMjcfWeldSolimp << "\"/>\n";
+    }
+    os << "  </equality>\n";
+  }
+  os << "  <actuator>\n";
   for (int k = 1; k < tree.numBodies(); ++k) {
     const std::string id = xmlEscape(a.ids[tree.bodies[k].module]);
     os << "    <motor name=\"" << id << "_motor\" joint=\"" << id << "\" gear=\"1\" ctrlrange=\""
