@@ -12,8 +12,13 @@ add_library(m2r_dynamics
   src/global_form.cpp
   src/trajectory.cpp
   src/feasibility.cpp
-  src/simulation.cpp)
+  src/simulation.cpp
+  src/torque_lp.cpp
+  src/contact_statics.cpp)
 add_library(m2r::dynamics ALIAS m2r_dynamics)
 target_include_directories(m2r_dynamics PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
-target_link_libraries(m2r_dynamics PUBLIC m2r::topology)
+# CLP (coinor-libclp) solves the contact statics LP (src/torque_lp.cpp); its headers stay private.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CLP REQUIRED IMPORTED_TARGET clp)
+target_link_libraries(m2r_dynamics PUBLIC m2r::topology PRIVATE PkgConfig::CLP)

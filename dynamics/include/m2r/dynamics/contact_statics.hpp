@@ -50,7 +50,10 @@ struct ContactStaticsResult {
   RestOnFloorResult rest;      ///< the resting pose and contact set
   /// s*, +infinity for NoEquilibrium.
   double load_ratio = std::numeric_limits<double>::infinity();
-  int binding_joint = -1;      ///< module index attaining max |τ_i| / rating_i (-1 without equilibrium)
+  /// Module index attaining max |τ_i| / rating_i (-1 without equilibrium). Of several joints at s* (to the
+  /// LP's tolerance, 1e-10 relative), the one whose bound limits s* most (largest weight in the LP's dual);
+  /// at s* = 0 the first joint at the maximum.
+  int binding_joint = -1;
   Eigen::VectorXd tau;         ///< N m, module order (empty without equilibrium)
   Eigen::VectorXd rating;      ///< N m, module order
   Eigen::VectorXd margin;      ///< rating - |tau|, N m
