@@ -20,5 +20,5 @@ target_include_directories(m2r_dynamics PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 # CLP (coinor-libclp) solves the contact statics LP (src/torque_lp.cpp); its headers stay private.
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(CLP REQUIRED IMPORTED_TARGET clp)
+pkg_check_modules(CLP REQUIRED IMPORTED_TARGET GLOBAL clp)  # GLOBAL: the tests use it too
 target_link_libraries(m2r_dynamics PUBLIC m2r::topology PRIVATE PkgConfig::CLP)

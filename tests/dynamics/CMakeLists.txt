@@ -20,4 +20,5 @@ m2r_add_test(dynamics_simulation_test SOURCES simulation_test.cpp LIBS m2r::dyna
 m2r_add_test(dynamics_trajectory_test SOURCES trajectory_test.cpp LIBS m2r::dynamics)
 m2r_add_test(dynamics_feasibility_test SOURCES feasibility_test.cpp LIBS m2r::dynamics)
 m2r_add_test(dynamics_data_check_test SOURCES data_check_test.cpp LIBS m2r::dynamics)
-m2r_add_test(dynamics_contact_statics_test SOURCES contact_statics_test.cpp LIBS m2r::dynamics)
+# CLP directly: the independent formulation of the contact LP (a different LP, solved from scratch).
+m2r_add_test(dynamics_contact_statics_test SOURCES contact_statics_test.cpp LIBS m2r::dynamics PkgConfig::CLP)

@@ -3,13 +3,20 @@
 // joint's far subtree), the friction pyramid and the unilateral contacts; hand cases from modules/m2rbot.yaml.
 #include "m2r/dynamics/contact_statics.hpp"
 
+#include <coin/ClpSimplex.hpp>
+#include <coin/CoinPackedMatrix.hpp>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
+#include <iostream>
+#include <random>
 #include <sstream>
 
 #include "m2r/dynamics/feasibility.hpp"
 #include "m2r/dynamics/rnea.hpp"
+#include "m2r/topology/random_assembly.hpp"
 #include "test_util.hpp"
 
 namespace m2r::dynamics {
@@ -225,6 +232,207 @@ TEST(ContactStatics, RingOnTheFloorHasALoopWrench) {
   const ContactStaticsResult o = solveAndCheck(open.model, Eigen::VectorXd::Zero(6));
   EXPECT_EQ(o.status, ContactStaticsStatus::Feasible);
   EXPECT_NEAR(o.load_ratio, kHalf * kG * kLever / kRating, 1e-9) << "one U_b alone at the open end";
+}
+
+// ---- An independent formulation of the same LP, for random cases ----
+//
+// Unknowns: each contact force f_k itself (f_z >= 0, the pyramid as 4 rows |f_x| <= mu f_z, |f_y| <= mu f_z),
+// each loop wrench in world axes at the active frame's origin, and s. The matrices come from RNEA with unit
+// external wrenches (one RNEA call per unknown: τ_u - τ0 and F0_u - F0), not from the kinematic paths; the
+// LP is solved by CLP's primal simplex from scratch.
+struct Independent {
+  bool feasible = false;
+  double s = 0;
+};
+
+Independent independentLoadRatio(const Model& model, const KinematicsData& kin, const RestOnFloorResult& rest,
+                                 const Eigen::VectorXd& q, const Eigen::VectorXd& rating, const Eigen::Vector3d& g) {
+  Data d(model);
+  const Eigen::VectorXd z = Eigen::VectorXd::Zero(model.nq);
+  const Eigen::VectorXd tau0 = rnea(model, d, q, z, z, g);
+  const Vector6d F0 = d.F[0];
+  const int nc = static_cast<int>(rest.contacts.size()), nl = static_cast<int>(model.loops.size());
+  const int m = 3 * nc + 6 * nl, n = model.nq;
+  Eigen::MatrixXd A(n, m), E(6, m);
+  auto bodyWrench = [&](int b, const Eigen::Vector3d& p, const Eigen::Vector3d& f, const Eigen::Vector3d& n_w) {
+    const Eigen::Isometry3d& T = kin.T_world_body[b];
+    Vector6d w;
+    w.head<3>() = T.linear().transpose() * f;
+    w.tail<3>() = T.linear().transpose() * ((p - T.translation()).cross(f) + n_w);
+    return w;
+  };
+  std::vector<Vector6d> f_ext(static_cast<size_t>(model.nbodies));
+  auto column = [&](int col) {
+    rnea(model, d, q, z, z, f_ext, g);
+    A.col(col) = d.tau - tau0;
+    E.col(col) = d.F[0] - F0;
+  };
+  for (int k = 0; k < nc; ++k)
+    for (int a = 0; a < 3; ++a) {
+      for (auto& w : f_ext) w.setZero();
+      const FloorContact& c = rest.contacts[static_cast<size_t>(k)];
+      f_ext[static_cast<size_t>(c.body)] = bodyWrench(c.body, c.p_world, Eigen::Vector3d::Unit(a), Eigen::Vector3d::Zero());
+      column(3 * k + a);
+    }
+  for (int l = 0; l < nl; ++l) {
+    const ModelLoop& L = model.loops[static_cast<size_t>(l)];
+    const Eigen::Vector3d p = (kin.T_world_body[L.body_active] * L.T_active_body_frame).translation();
+    for (int a = 0; a < 6; ++a) {
+      for (auto& w : f_ext) w.setZero();
+      Eigen::Vector3d f = Eigen::Vector3d::Zero(), nn = Eigen::Vector3d::Zero();
+      (a < 3 ? f : nn)[a % 3] = 1;
+      f_ext[static_cast<size_t>(L.body_active)] += bodyWrench(L.body_active, p, f, nn);
+      f_ext[static_cast<size_t>(L.body_passive)] -= bodyWrench(L.body_passive, p, f, nn);
+      column(3 * nc + 6 * l + a);
+    }
+  }
+  // Rows: 6 equilibrium, 4 per contact, 2 per joint. Columns: x (m), s.
+  const int rows = 6 + 4 * nc + 2 * n, cols = m + 1;
+  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(rows, cols);
+  std::vector<double> lo(static_cast<size_t>(rows), -COIN_DBL_MAX), hi(static_cast<size_t>(rows), 0.0);
+  M.topLeftCorner(6, m) = E;
+  for (int r = 0; r < 6; ++r) lo[static_cast<size_t>(r)] = hi[static_cast<size_t>(r)] = -F0[r];
+  for (int k = 0; k < nc; ++k) {
+    const double mu = rest.contacts[static_cast<size_t>(k)].mu;
+    for (int a = 0; a < 2; ++a)
+      for (int sgn = 0; sgn < 2; ++sgn) {
+        const int r = 6 + 4 * k + 2 * a + sgn;
+        M(r, 3 * k + a) = sgn ? -1 : 1;
+        M(r, 3 * k + 2) = -mu;
+      }
+  }
+  for (int i = 0; i < n; ++i) {
+    const int r = 6 + 4 * nc + 2 * i;
+    M.block(r, 0, 1, m) = A.row(i);
+    M(r, m) = -rating[i];
+    hi[static_cast<size_t>(r)] = -tau0[i];
+    M.block(r + 1, 0, 1, m) = -A.row(i);
+    M(r + 1, m) = -rating[i];
+    hi[static_cast<size_t>(r + 1)] = tau0[i];
+  }
+  std::vector<double> clo(static_cast<size_t>(cols), -COIN_DBL_MAX), chi(static_cast<size_t>(cols), COIN_DBL_MAX),
+      obj(static_cast<size_t>(cols), 0.0);
+  for (int k = 0; k < nc; ++k) clo[static_cast<size_t>(3 * k + 2)] = 0;
+  clo[static_cast<size_t>(m)] = 0;
+  obj[static_cast<size_t>(m)] = 1;
+  std::vector<int> ri, ci;
+  std::vector<double> v;
+  for (int r = 0; r < rows; ++r)
+    for (int c = 0; c < cols; ++c)
+      if (M(r, c) != 0) {
+        ri.push_back(r);
+        ci.push_back(c);
+        v.push_back(M(r, c));
+      }
+  const CoinPackedMatrix matrix(false, ri.data(), ci.data(), v.data(), static_cast<CoinBigIndex>(v.size()));
+  ClpSimplex clp;
+  clp.setLogLevel(0);
+  clp.loadProblem(matrix, clo.data(), chi.data(), obj.data(), lo.data(), hi.data());
+  clp.setPrimalTolerance(1e-10);
+  clp.setDualTolerance(1e-10);
+  clp.primal();
+  Independent out;
+  out.feasible = clp.status() == 0;
+  EXPECT_TRUE(clp.status() == 0 || clp.status() == 1) << "CLP status " << clp.status();
+  if (out.feasible) out.s = clp.primalColumnSolution()[m];
+  return out;
+}
+
+// The 24 rotations of the cube (entries 0, ±1, det +1): the lattice attitudes of the base.
+std::vector<Eigen::Matrix3d> latticeRotations() {
+  std::vector<Eigen::Matrix3d> out;
+  int perm[3] = {0, 1, 2};
+  do {
+    for (int sg = 0; sg < 8; ++sg) {
+      Eigen::Matrix3d R = Eigen::Matrix3d::Zero();
+      for (int r = 0; r < 3; ++r) R(r, perm[r]) = (sg >> r & 1) ? -1 : 1;
+      if (R.determinant() > 0) out.push_back(R);
+    }
+  } while (std::next_permutation(perm, perm + 3));
+  return out;
+}
+
+std::string describe(std::uint64_t seed, const Assembly& a, const Eigen::VectorXd& q) {
+  return "seed " + std::to_string(seed) + "\n--- assembly\n" + assemblyToYaml(a) + "\n--- q = " + test::vec(q) + "\n";
+}
+
+// s* against the independent formulation on seeded random trees of 1-10 modules in lattice attitudes:
+// zero angles (flat, many contacts), quarter turns, and small random angles. Every equilibrium the library
+// reports also passes the independent equilibrium check; the two LPs agree on whether one exists.
+TEST(ContactStaticsProperty, RandomAssembliesAgainstAnIndependentLp) {
+  const auto rots = latticeRotations();
+  int with_equilibrium = 0, without = 0, binding_nonzero = 0;
+  for (std::uint64_t seed = 1; seed <= 400; ++seed) {
+    std::mt19937_64 rng(seed * 104729);
+    RandomAssemblyRequest req;
+    req.modules = 1 + static_cast<int>(seed % 10);
+    req.seed = seed;
+    Assembly a = randomTreeAssembly(req);
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = rots[rng() % 24];
+    std::uniform_real_distribution<double> u(-1, 1);
+    T.translation() = Eigen::Vector3d(u(rng), u(rng), 1);
+    a.T_world_base = T;
+    Eigen::VectorXd q = Eigen::VectorXd::Zero(a.size());
+    const int kind = static_cast<int>(seed % 3);
+    for (int i = 0; i < a.size(); ++i) {
+      if (kind == 1) q[i] = (static_cast<int>(rng() % 3) - 1) * M_PI / 2;
+      if (kind == 2) q[i] = 0.3 * u(rng);
+    }
+    const std::string label = describe(seed, a, q);
+    const Built s(a);
+    ContactStaticsData data(s.model);
+    const ContactStaticsResult r = contactStatics(s.model, data, q);
+    const Independent ind = independentLoadRatio(s.model, data.kinematics, r.rest, q, r.rating, kStandardGravity);
+    const bool has = std::isfinite(r.load_ratio);
+    ASSERT_EQ(has, ind.feasible) << label << "status " << toString(r.status) << " " << r.rest.reason;
+    if (!has) {
+      ++without;
+      continue;
+    }
+    ++with_equilibrium;
+    if (r.load_ratio > 1e-6) ++binding_nonzero;
+    EXPECT_NEAR(r.load_ratio, ind.s, 1e-8 * std::max(1.0, ind.s)) << label;
+    std::string why;
+    EXPECT_LE(r.residual, 1e-9) << label;
+    EXPECT_LE(independentResidual(s.model, data, r, kStandardGravity, &why), 1e-9) << label << why;
+    EXPECT_EQ(r.status, !r.stable ? ContactStaticsStatus::Unstable
+                        : r.load_ratio <= 1 ? ContactStaticsStatus::Feasible
+                                            : ContactStaticsStatus::Overloaded)
+        << label;
+  }
+  std::cout << "random cases: " << with_equilibrium << " with an equilibrium (" << binding_nonzero
+            << " with s* > 0), " << without << " without\n";
+  EXPECT_GE(with_equilibrium, 150);
+  EXPECT_GE(binding_nonzero, 80);
+}
+
+// The rings (examples/assemblies/ring.yaml, tests/data/ring4.yaml) in each of the 24 lattice attitudes at
+// zero angles: the loop wrench's columns too agree with the independent formulation.
+TEST(ContactStaticsProperty, RingsInEveryLatticeAttitudeAgainstAnIndependentLp) {
+  int with_equilibrium = 0;
+  for (const char* file : {"/examples/assemblies/ring.yaml", "/tests/data/ring4.yaml"}) {
+    Assembly a = loadAssembly(std::string(M2R_SOURCE_DIR) + file);
+    const auto rots = latticeRotations();
+    for (size_t k = 0; k < rots.size(); ++k) {
+      a.T_world_base.linear() = rots[k];
+      const Eigen::VectorXd q = Eigen::VectorXd::Zero(a.size());
+      const std::string label = std::string(file) + " attitude " + std::to_string(k) + "\n" + describe(k, a, q);
+      const Built s(a);
+      ASSERT_FALSE(s.model.loops.empty());
+      ContactStaticsData data(s.model);
+      const ContactStaticsResult r = contactStatics(s.model, data, q);
+      const Independent ind = independentLoadRatio(s.model, data.kinematics, r.rest, q, r.rating, kStandardGravity);
+      ASSERT_EQ(std::isfinite(r.load_ratio), ind.feasible) << label << toString(r.status);
+      if (!ind.feasible) continue;
+      ++with_equilibrium;
+      EXPECT_NEAR(r.load_ratio, ind.s, 1e-8 * std::max(1.0, ind.s)) << label;
+      std::string why;
+      EXPECT_LE(r.residual, 1e-9) << label;
+      EXPECT_LE(independentResidual(s.model, data, r, kStandardGravity, &why), 1e-9) << label << why;
+    }
+  }
+  EXPECT_GE(with_equilibrium, 24);
 }
 
 }  // namespace
