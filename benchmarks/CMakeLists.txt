@@ -12,3 +12,8 @@ target_compile_definitions(m2r_bench_dynamics PRIVATE M2R_SOURCE_DIR_BENCH="${PR
 # Enumeration throughput (docs/performance.md, "Enumeration"): levels, n = 6..8, one and two threads.
 add_executable(m2r_bench_enumeration enumeration_bench.cpp)
 target_link_libraries(m2r_bench_enumeration PRIVATE m2r::topology m2r::dynamics benchmark::benchmark)
+
+# Contact statics on the floor (docs/performance.md, "Contact statics"): the CLP-backed LP for 10 modules.
+add_executable(m2r_bench_contact_statics contact_statics_bench.cpp)
+target_link_libraries(m2r_bench_contact_statics PRIVATE m2r::dynamics benchmark::benchmark)
+target_compile_definitions(m2r_bench_contact_statics PRIVATE M2R_SOURCE_DIR_BENCH="${PROJECT_SOURCE_DIR}")

@@ -1,5 +1,6 @@
 #include "m2r/dynamics/contact_statics.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -37,6 +38,9 @@ struct ContactStaticsData::Solver {
   std::vector<Vector6d> S;       ///< joint twist of body b in world axes about the rested root origin
   std::vector<Vector6d> f_ext;   ///< the reported wrenches on each body, body frame (residual check)
   std::vector<int> mark;         ///< loop columns: +1 on the active body's path, -1 on the passive one's
+  std::vector<int> used;         ///< contacts that get LP columns (supportingContacts())
+  std::vector<int> group;        ///< scratch of supportingContacts()
+  std::vector<int> hull;         ///< scratch of supportingContacts()
 };
 
 ContactStaticsData::ContactStaticsData(const Model& model)
@@ -67,6 +71,66 @@ Vector6d worldToBody(const Eigen::Matrix3d& R, const Eigen::Vector3d& p_rel, con
   out.head<3>() = R.transpose() * W.head<3>();
   out.tail<3>() = R.transpose() * (W.tail<3>() - p_rel.cross(W.head<3>()));
   return out;
+}
+
+/// A contact point is redundant when it is a convex combination of other contacts of the same body with
+/// the same mu, all on the floor plane: a force f there is the same wrench on the body as f split over
+/// those points with the combination's weights, inside the same pyramids. So only the vertices of the
+/// convex hull (x, y) of each (body, mu) group of contacts at z = 0 (to kPlanarTolerance) get LP columns;
+/// duplicates (coinciding box corners), edge midpoints and interior points carry no force in the reported
+/// solution. Contacts off the plane (up to the rest's contact tolerance above it) are always kept. This
+/// halves the LP of an assembly lying on its box faces and changes no s*.
+constexpr double kPlanarTolerance = 1e-12;
+
+void supportingContacts(const std::vector<FloorContact>& contacts, std::vector<int>& used, std::vector<int>& sorted,
+                        std::vector<int>& chain) {
+  used.clear();
+  sorted.clear();
+  const int n = static_cast<int>(contacts.size());
+  auto P = [&](int j) -> const Eigen::Vector3d& { return contacts[static_cast<size_t>(j)].p_world; };
+  for (int k = 0; k < n; ++k) (std::abs(P(k).z()) <= kPlanarTolerance ? sorted : used).push_back(k);
+  // Groups: the planar contacts sorted by (body, mu), then by (x, y) for Andrew's monotone chain, index last
+  // for a deterministic order.
+  std::sort(sorted.begin(), sorted.end(), [&](int a, int b) {
+    const FloorContact& A = contacts[static_cast<size_t>(a)];
+    const FloorContact& B = contacts[static_cast<size_t>(b)];
+    if (A.body != B.body) return A.body < B.body;
+    if (A.mu != B.mu) return A.mu < B.mu;
+    if (A.p_world.x() != B.p_world.x()) return A.p_world.x() < B.p_world.x();
+    if (A.p_world.y() != B.p_world.y()) return A.p_world.y() < B.p_world.y();
+    return a < b;
+  });
+  auto cross = [&](int o, int a, int b) {
+    return (P(a).x() - P(o).x()) * (P(b).y() - P(o).y()) - (P(a).y() - P(o).y()) * (P(b).x() - P(o).x());
+  };
+  auto same = [&](int a, int b) { return (P(a) - P(b)).head<2>().cwiseAbs().maxCoeff() <= kPlanarTolerance; };
+  for (size_t first = 0; first < sorted.size();) {
+    const FloorContact& c = contacts[static_cast<size_t>(sorted[first])];
+    size_t last = first;
+    while (last < sorted.size() && contacts[static_cast<size_t>(sorted[last])].body == c.body &&
+           contacts[static_cast<size_t>(sorted[last])].mu == c.mu)
+      ++last;
+    // The hull of sorted[first, last): lower chain left to right, upper chain back; a turn that is not
+    // strictly counter-clockwise (cross product within kPlanarTolerance m² of zero: collinear or a duplicate)
+    // drops the middle point, a convex combination of its neighbours.
+    chain.clear();
+    for (size_t t = first; t < last; ++t) {
+      while (chain.size() >= 2 && cross(chain[chain.size() - 2], chain.back(), sorted[t]) <= kPlanarTolerance)
+        chain.pop_back();
+      chain.push_back(sorted[t]);
+    }
+    const size_t lower = chain.size() + 1;
+    for (size_t t = last - 1; t-- > first;) {
+      while (chain.size() >= lower && cross(chain[chain.size() - 2], chain.back(), sorted[t]) <= kPlanarTolerance)
+        chain.pop_back();
+      chain.push_back(sorted[t]);
+    }
+    if (chain.size() > 1) chain.pop_back();  // the upper chain ends where the lower one began
+    if (chain.size() == 2 && same(chain[0], chain[1])) chain.pop_back();
+    used.insert(used.end(), chain.begin(), chain.end());
+    first = last;
+  }
+  std::sort(used.begin(), used.end());
 }
 
 std::string vectorText(const Eigen::VectorXd& v) {
@@ -141,18 +205,20 @@ ContactStaticsResult solveOnFloor(const Model& model, ContactStaticsData& data,
 
   const int nc = static_cast<int>(res.rest.contacts.size());
   const int nl = static_cast<int>(model.loops.size());
-  const int m = kRays * nc + 6 * nl;
+  supportingContacts(res.rest.contacts, W.used, W.group, W.hull);
+  const int nu = static_cast<int>(W.used.size());
+  const int m = kRays * nu + 6 * nl;
   detail::TorqueLpProblem& P = W.problem;
   P.resize(model.nq, m, 6, 0);
   P.tau0 = data.dynamics.tau;
   P.rating = res.rating;
   P.e = root;
-  // Contacts: column (k, j) is the ray e_j of contact k, a wrench [e_j; c × e_j] on its body.
-  for (int k = 0; k < nc; ++k) {
-    const FloorContact& c = res.rest.contacts[static_cast<size_t>(k)];
+  // Contacts: column (u, j) is the ray e_j of contact used[u], a wrench [e_j; c × e_j] on its body.
+  for (int u = 0; u < nu; ++u) {
+    const FloorContact& c = res.rest.contacts[static_cast<size_t>(W.used[static_cast<size_t>(u)])];
     const Eigen::Vector3d p = c.p_world - o;
     for (int j = 0; j < kRays; ++j) {
-      const int col = kRays * k + j;
+      const int col = kRays * u + j;
       Vector6d w;
       w.head<3>() = ray(c.mu, j);
       w.tail<3>() = p.cross(w.head<3>());
@@ -173,7 +239,7 @@ ContactStaticsResult solveOnFloor(const Model& model, ContactStaticsData& data,
     for (int b = L.body_active; b > 0; b = model.parent[b]) ++W.mark[b];
     for (int b = L.body_passive; b > 0; b = model.parent[b]) --W.mark[b];
     for (int i = 0; i < 6; ++i) {
-      const int col = kRays * nc + 6 * l + i;
+      const int col = kRays * nu + 6 * l + i;
       Vector6d w = Vector6d::Zero();
       if (i < 3) {
         w.head<3>() = Ra.col(i);
@@ -201,13 +267,14 @@ ContactStaticsResult solveOnFloor(const Model& model, ContactStaticsData& data,
   }
 
   // Report: forces, loop wrenches, τ = τ0 + A x, the load ratio from τ, the binding joint.
-  for (int k = 0; k < nc; ++k) {
+  for (int u = 0; u < nu; ++u) {
+    const int k = W.used[static_cast<size_t>(u)];
     Eigen::Vector3d f = Eigen::Vector3d::Zero();
     const double mu = res.rest.contacts[static_cast<size_t>(k)].mu;
-    for (int j = 0; j < kRays; ++j) f += sol.x[kRays * k + j] * ray(mu, j);
+    for (int j = 0; j < kRays; ++j) f += sol.x[kRays * u + j] * ray(mu, j);
     res.forces[static_cast<size_t>(k)].force_world = f;
   }
-  for (int l = 0; l < nl; ++l) res.loop_wrenches[static_cast<size_t>(l)] = sol.x.segment<6>(kRays * nc + 6 * l);
+  for (int l = 0; l < nl; ++l) res.loop_wrenches[static_cast<size_t>(l)] = sol.x.segment<6>(kRays * nu + 6 * l);
   res.tau = sol.tau;
   res.margin = res.rating - res.tau.cwiseAbs();
   // Several joints may sit at s* at the optimal vertex while only some of them hold it there: the binding

@@ -37,6 +37,7 @@ struct TorqueLp::Impl {
   // The previous optimal basis and the sizes it belongs to.
   std::vector<unsigned char> basis;
   int basis_rows = -1, basis_cols = -1;
+  int capacity = 0;  // columns of the LP handed to CLP (see solve())
 
   Impl() {
     clp.setLogLevel(0);
@@ -98,14 +99,26 @@ const TorqueLpSolution& TorqueLp::solve(const TorqueLpProblem& p) {
   const int l = static_cast<int>(p.G.rows());
   // Rows: E (k), G (l), then per joint i the two rows  A_i x - r_i s <= -τ0_i  and  -A_i x - r_i s <= τ0_i.
   const int rows = k + l + 2 * n;
-  const int cols = m + 1;  // x, then s
+  // Columns: s, then x, then empty columns fixed at 0 up to the most columns any call has had: problems
+  // of the same row count then have the same size, and each solve starts from the previous optimal basis
+  // even when the number of unknowns changed (another assembly of the same module count).
+  I.capacity = std::max(I.capacity, m + 1);
+  const int cols = I.capacity;
   I.start.clear();
   I.index.clear();
   I.value.clear();
-  I.start.reserve(static_cast<size_t>(cols) + 1);
-  I.col_lo.resize(static_cast<size_t>(cols));
-  I.col_hi.resize(static_cast<size_t>(cols));
+  I.col_lo.assign(static_cast<size_t>(cols), 0.0);
+  I.col_hi.assign(static_cast<size_t>(cols), 0.0);
   I.obj.assign(static_cast<size_t>(cols), 0.0);
+  I.start.push_back(0);
+  for (int i = 0; i < n; ++i) {
+    I.index.push_back(k + l + 2 * i);
+    I.value.push_back(-p.rating[i]);
+    I.index.push_back(k + l + 2 * i + 1);
+    I.value.push_back(-p.rating[i]);
+  }
+  I.col_hi[0] = COIN_DBL_MAX;
+  I.obj[0] = 1;
   for (int j = 0; j < m; ++j) {
     I.start.push_back(static_cast<CoinBigIndex>(I.index.size()));
     for (int r = 0; r < k; ++r)
@@ -125,20 +138,10 @@ const TorqueLpSolution& TorqueLp::solve(const TorqueLpProblem& p) {
         I.index.push_back(k + l + 2 * i + 1);
         I.value.push_back(-v);
       }
-    I.col_lo[static_cast<size_t>(j)] = clpBound(p.x_lo[j]);
-    I.col_hi[static_cast<size_t>(j)] = clpBound(p.x_hi[j]);
+    I.col_lo[static_cast<size_t>(j + 1)] = clpBound(p.x_lo[j]);
+    I.col_hi[static_cast<size_t>(j + 1)] = clpBound(p.x_hi[j]);
   }
-  I.start.push_back(static_cast<CoinBigIndex>(I.index.size()));
-  for (int i = 0; i < n; ++i) {
-    I.index.push_back(k + l + 2 * i);
-    I.value.push_back(-p.rating[i]);
-    I.index.push_back(k + l + 2 * i + 1);
-    I.value.push_back(-p.rating[i]);
-  }
-  I.start.push_back(static_cast<CoinBigIndex>(I.index.size()));
-  I.col_lo[static_cast<size_t>(m)] = 0;
-  I.col_hi[static_cast<size_t>(m)] = COIN_DBL_MAX;
-  I.obj[static_cast<size_t>(m)] = 1;
+  for (int j = m + 1; j <= cols; ++j) I.start.push_back(static_cast<CoinBigIndex>(I.index.size()));
 
   I.row_lo.resize(static_cast<size_t>(rows));
   I.row_hi.resize(static_cast<size_t>(rows));
@@ -157,13 +160,21 @@ const TorqueLpSolution& TorqueLp::solve(const TorqueLpProblem& p) {
   ClpSimplex& clp = I.clp;
   clp.loadProblem(cols, rows, I.start.data(), I.index.data(), I.value.data(), I.col_lo.data(), I.col_hi.data(),
                   I.obj.data(), I.row_lo.data(), I.row_hi.data());
+  // No scaling: the rows are already in N and N m of similar size, and CLP's geometric scaling took a third
+  // of the time of a 10-module solve (perf, benchmarks/contact_statics_bench.cpp).
+  clp.scaling(0);
   clp.setPrimalTolerance(I.tolerance);
   clp.setDualTolerance(I.tolerance);
   clp.setLogLevel(0);
   TorqueLpSolution& sol = I.sol;
   sol.warm = I.basis_rows == rows && I.basis_cols == cols;
   if (sol.warm) clp.copyinStatus(I.basis.data());
-  clp.dual();
+  // From the previous optimal basis the dual simplex repairs what changed (the bounds τ0 and the columns);
+  // from the slack basis the primal simplex was faster on 10-module cases (benchmarks/contact_statics_bench).
+  if (sol.warm)
+    clp.dual();
+  else
+    clp.primal();
   int status = clp.status();
   sol.iterations = clp.numberIterations();
   if (status != 0 && status != 1) {
@@ -176,8 +187,8 @@ const TorqueLpSolution& TorqueLp::solve(const TorqueLpProblem& p) {
   if (status == 0) {
     sol.status = TorqueLpStatus::Optimal;
     const double* x = clp.primalColumnSolution();
-    sol.x = Eigen::Map<const Eigen::VectorXd>(x, m);
-    sol.s = x[m];
+    sol.x = Eigen::Map<const Eigen::VectorXd>(x + 1, m);
+    sol.s = x[0];
     sol.tau.noalias() = p.A * sol.x;
     sol.tau += p.tau0;
     // Row duals of a minimization: <= 0 on an active <= row. The s column's reduced cost is

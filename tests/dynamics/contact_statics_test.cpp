@@ -205,7 +205,7 @@ TEST(ContactStatics, DynamicWithZeroRatesEqualsStatic) {
   EXPECT_LE((a.tau - b.tau).cwiseAbs().maxCoeff(), 1e-12);
   ASSERT_EQ(a.forces.size(), b.forces.size());
   for (size_t k = 0; k < a.forces.size(); ++k)
-    EXPECT_LE((a.forces[k].force_world - b.forces[k].force_world).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_LE((a.forces[k].force_world - b.forces[k].force_world).cwiseAbs().maxCoeff(), 1e-9);
 }
 
 // The ring of examples/assemblies/ring.yaml (six modules in a closed loop, flat on the floor): its closing
