@@ -16,8 +16,13 @@ add_library(m2r_dynamics
   src/loop_constraints.cpp
   src/constrained_forward_dynamics.cpp
   src/constrained_inverse_dynamics.cpp
-  src/constrained_simulation.cpp)
+  src/constrained_simulation.cpp
+  src/torque_lp.cpp
+  src/contact_statics.cpp)
 add_library(m2r::dynamics ALIAS m2r_dynamics)
 target_include_directories(m2r_dynamics PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
-target_link_libraries(m2r_dynamics PUBLIC m2r::topology)
+# CLP (coinor-libclp) solves the contact statics LP (src/torque_lp.cpp); its headers stay private.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CLP REQUIRED IMPORTED_TARGET GLOBAL clp)  # GLOBAL: the tests use it too
+target_link_libraries(m2r_dynamics PUBLIC m2r::topology PRIVATE PkgConfig::CLP)
