@@ -17,6 +17,7 @@ add_library(m2r_dynamics
   src/constrained_forward_dynamics.cpp
   src/constrained_inverse_dynamics.cpp
   src/constrained_simulation.cpp
+  src/constrained_min_max_torque.cpp
   src/torque_lp.cpp
   src/contact_statics.cpp)
 add_library(m2r::dynamics ALIAS m2r_dynamics)

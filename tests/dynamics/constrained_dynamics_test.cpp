@@ -175,6 +175,67 @@ TEST(ConstrainedDynamics, InverseDynamicsIsMinimumNormAndInvertsForwardDynamics)
   EXPECT_GT(cases, 60);
 }
 
+TEST(ConstrainedDynamics, MinMaxTorqueIsOptimalByItsDualCertificate) {
+  // The LP's answer against what optimality means: τ + Gᵀλ = M q̈ + h, max |τ_i|/r_i = s*, s* no more than
+  // the minimum-norm τ's ratio, no random move along the rows of G lowers it, and the dual weights w prove
+  // it (μ_i = sign(τ_i) w_i / r_i satisfies G μ = 0: no move along the rows of G helps, with w_i > 0 only at joints on their
+  // bound and Σ w_i = 1).
+  std::mt19937_64 rng(8105);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int cases = 0, loaded = 0;
+  for (const Assembly& a : testRings()) {
+    const Model model = buildModel(buildKinematicTree(a));
+    Data data(model);
+    LoopData ld(model);
+    for (const State& s : loopTestStates(model, rng, 1)) {
+      ++cases;
+      const std::string what = describeCase(8105, a, s);
+      const Eigen::VectorXd qdd = constrainedForwardDynamics(model, data, ld, s.q, s.qd, s.tau);
+      Eigen::VectorXd rating(model.nq);
+      for (int i = 0; i < model.nq; ++i) rating[i] = 1.0 + 0.5 * u(rng);
+      const MinMaxTorqueResult r = constrainedMinMaxTorque(model, data, ld, s.q, s.qd, qdd, rating);
+      ASSERT_EQ(r.status, MinMaxTorqueStatus::Optimal) << what;
+      const Eigen::MatrixXd G = ld.G;
+      const Eigen::VectorXd tau0 = rnea(model, data, s.q, s.qd, r.qdd);
+      const double scale = std::max(1.0, tau0.cwiseAbs().maxCoeff());
+      EXPECT_LT((r.tau + G.transpose() * r.lambda - tau0).cwiseAbs().maxCoeff(), 1e-8 * scale) << what;
+      const Eigen::VectorXd ratio = r.tau.cwiseAbs().cwiseQuotient(rating);
+      EXPECT_NEAR(ratio.maxCoeff(), r.load_ratio, 1e-8 * scale) << what;
+      const Eigen::VectorXd tmin = constrainedInverseDynamics(model, data, ld, s.q, s.qd, qdd);
+      EXPECT_LE(r.load_ratio, tmin.cwiseAbs().cwiseQuotient(rating).maxCoeff() + 1e-9) << what;
+      for (int t = 0; t < 50; ++t) {
+        const Eigen::VectorXd dl = 1e-3 * Eigen::VectorXd::NullaryExpr(G.rows(), [&] { return u(rng); });
+        EXPECT_GE((r.tau - G.transpose() * dl).cwiseAbs().cwiseQuotient(rating).maxCoeff(), r.load_ratio - 1e-9)
+            << what;
+      }
+      if (r.load_ratio > 1e-9) {
+        ++loaded;
+        EXPECT_NEAR(r.weight.sum(), 1.0, 1e-8) << what;
+        Eigen::VectorXd mu(model.nq);
+        for (int i = 0; i < model.nq; ++i) {
+          mu[i] = (r.tau[i] < 0 ? -1.0 : 1.0) * r.weight[i] / rating[i];
+          if (r.weight[i] > 1e-9) EXPECT_NEAR(ratio[i], r.load_ratio, 1e-7 * scale) << what;
+        }
+        EXPECT_LT((G * mu).cwiseAbs().maxCoeff(), 1e-7 * std::max(1.0, G.norm())) << what;
+        ASSERT_GE(r.binding_joint, 0);
+        EXPECT_NEAR(ratio[r.binding_joint], r.load_ratio, 1e-7 * scale) << what;
+      }
+    }
+  }
+  EXPECT_GT(cases, 60);
+  EXPECT_GT(loaded, 60);
+  // A tree has nothing to redistribute: s* = max |rnea| / rating.
+  const Model tree = buildModel(buildKinematicTree(randomAssembly(6, 8106)));
+  Data data(tree);
+  LoopData ld(tree);
+  const State s = randomState(6, rng);
+  const MinMaxTorqueResult r = constrainedMinMaxTorque(tree, data, ld, s.q, s.qd, s.qdd);
+  const Eigen::VectorXd tau = rnea(tree, data, s.q, s.qd, s.qdd);
+  EXPECT_NEAR(r.load_ratio, tau.cwiseAbs().cwiseQuotient(tree.effort).maxCoeff(), 1e-12);
+  EXPECT_THROW(constrainedMinMaxTorque(tree, data, ld, s.q, s.qd, s.qdd, Eigen::VectorXd::Zero(6)),
+               std::invalid_argument);
+}
+
 TEST(ConstrainedDynamics, WrongSizesAreRefused) {
   const Model model = buildModel(buildKinematicTree(exampleRing()));
   Data data(model);

@@ -56,6 +56,38 @@ const Eigen::VectorXd& constrainedInverseDynamics(const Model& model, Data& data
                                                   const Eigen::Ref<const Eigen::VectorXd>& qdd,
                                                   const Eigen::Vector3d& g_world = kStandardGravity);
 
+enum class MinMaxTorqueStatus {
+  Optimal,  ///< tau, lambda, load_ratio hold a minimiser
+  Failed,   ///< the LP solver stopped without an optimum (numerical trouble; never expected)
+};
+
+/// The torques of an actuated loop that keep every motor least loaded relative to its rating.
+struct MinMaxTorqueResult {
+  MinMaxTorqueStatus status = MinMaxTorqueStatus::Failed;
+  double load_ratio = 0;      ///< s* = min over λ of max_i |τ_i| / rating_i (≤ 1: every motor within rating)
+  int binding_joint = -1;     ///< module whose bound limits s* most (largest dual weight), -1 when s* = 0
+  Eigen::VectorXd tau;        ///< N m, module order: τ = M q̈ + h − Gᵀλ at the optimum
+  Eigen::VectorXd lambda;     ///< 6L, the constraint wrench at the optimum (in the row space of G)
+  Eigen::VectorXd qdd;        ///< the consistent q̈ used (as constrainedInverseDynamics())
+  double qdd_correction = 0;  ///< ‖Δq̈‖∞ that made the given q̈ consistent
+  Eigen::VectorXd weight;     ///< dual weight of each joint's bound (≥ 0, Σ = 1 when s* > 0)
+};
+
+/// Constrained inverse dynamics with motor ratings: among all τ = τ₀ − Gᵀλ (τ₀ = rnea(q, q̇, q̈) with q̈ made
+/// consistent as in constrainedInverseDynamics()), the one of least load ratio, by the linear program
+///     minimise s  subject to  τ = τ₀ + G_kᵀ x,  −s r_i ≤ τ_i ≤ s r_i
+/// over x ∈ R^k free (G_k the k independent rows of G, so the LP has no redundant unknowns; λ = −U_k x),
+/// solved with CLP (dynamics/src/torque_lp.hpp, shared with contact statics). `rating` (N m, module order,
+/// every entry > 0) defaults to model.effort when empty. Fills ld.G, ld.Gdot_qd and data.tau. Allocates
+/// (one LP per call). Throws std::invalid_argument on wrong sizes or a rating that is not positive and
+/// finite.
+MinMaxTorqueResult constrainedMinMaxTorque(const Model& model, Data& data, LoopData& ld,
+                                           const Eigen::Ref<const Eigen::VectorXd>& q,
+                                           const Eigen::Ref<const Eigen::VectorXd>& qd,
+                                           const Eigen::Ref<const Eigen::VectorXd>& qdd,
+                                           const Eigen::VectorXd& rating = {},
+                                           const Eigen::Vector3d& g_world = kStandardGravity);
+
 struct ConstrainedSimulationRequest {
   SimulationRequest simulation;  ///< dt, t_end, gravity, record_every
   BaumgarteGains gains;          ///< stabilisation (zero: none, the constraint drifts)
