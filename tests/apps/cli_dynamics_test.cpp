@@ -8,11 +8,17 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_run.hpp"
+#include <filesystem>
+#include <random>
+#include <sstream>
+
+#include "m2r/dynamics/constrained_dynamics.hpp"
 #include "m2r/dynamics/coriolis.hpp"
 #include "m2r/dynamics/crba.hpp"
 #include "m2r/dynamics/feasibility.hpp"
 #include "m2r/dynamics/gravity.hpp"
 #include "m2r/dynamics/rnea.hpp"
+#include "m2r/topology/enumeration.hpp"
 
 namespace m2r {
 namespace {
@@ -83,10 +89,97 @@ TEST(CliModel, OmittedVectorsAreZeroAndBadFlagsExitTwo) {
   const auto g = runM2r("model " + kTwoBranch + " --gravity 0,-9.81");
   EXPECT_EQ(g.exit_code, 2);
   EXPECT_NE(g.err.find("--gravity: expected 3 values"), std::string::npos) << g.err;
-  const auto ring = runM2r("model examples/assemblies/ring.yaml --json");
-  EXPECT_EQ(ring.exit_code, 2);
-  EXPECT_NE(ring.err.find("tree assemblies only"), std::string::npos) << ring.err;
-  EXPECT_NE(ring.err.find("ring.yaml:"), std::string::npos) << ring.err;
+}
+
+std::string csv(const Eigen::VectorXd& v) {
+  std::ostringstream os;
+  os.precision(17);
+  for (int i = 0; i < v.size(); ++i) os << (i ? "," : "") << v[i];
+  return os.str();
+}
+
+TEST(CliModel, RingPrintsTheConstrainedModel) {
+  const std::string ring_file = "examples/assemblies/ring.yaml";
+  const Assembly a = loadAssembly(std::string(M2R_SOURCE_DIR) + "/" + ring_file);
+  const dynamics::Model model = dynamics::buildModel(buildKinematicTree(a));
+  dynamics::Data data(model);
+  dynamics::LoopData ld(model);
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(model.nq);
+  const auto r = runM2r("model " + ring_file + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json j = json::parse(r.out);
+  for (const char* key : {"joints", "M", "C", "N", "tau", "constraint_jacobian", "constraint_rank", "mobility",
+                          "constraint_wrench"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  const Eigen::MatrixXd G = mat(j["constraint_jacobian"]);
+  ASSERT_EQ(G.rows(), 6);
+  ASSERT_EQ(G.cols(), model.nq);
+  EXPECT_LT((G - dynamics::loopJacobian(model, ld, zero)).cwiseAbs().maxCoeff(), 1e-15);
+  EXPECT_EQ(j["constraint_rank"].get<int>(), dynamics::loopRank(model, ld));
+  EXPECT_EQ(j["mobility"].get<int>(), 3);  // the enumerator's mobility of the flat ring
+  // tau is the loop's minimum-norm torque: with the constraint wrench it balances the tree's N(q).
+  const Eigen::VectorXd tau_ref = dynamics::constrainedInverseDynamics(model, data, ld, zero, zero, zero);
+  EXPECT_LT((vec(j["tau"]) - tau_ref).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((vec(j["tau"]) + G.transpose() * vec(j["constraint_wrench"]) - vec(j["N"])).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((G * vec(j["tau"])).cwiseAbs().maxCoeff(), 1e-12);  // no component along the rows of G
+  const auto text = runM2r("model " + ring_file);
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_NE(text.out.find("constraint rank 3, mobility 3"), std::string::npos) << text.out;
+  // A state off the loop is the user's mistake: exit 2 naming the flag and the dock.
+  const auto q_bad = runM2r("model " + ring_file + " --q 0.1,0,0,0,0,0 --json");
+  EXPECT_EQ(q_bad.exit_code, 2);
+  EXPECT_NE(q_bad.err.find("--q: the loop closed by docking C0 of r6 onto C1 of r1"), std::string::npos) << q_bad.err;
+  const auto qd_bad = runM2r("model " + ring_file + " --qd 1,0,0,0,0,0");
+  EXPECT_EQ(qd_bad.exit_code, 2);
+  EXPECT_NE(qd_bad.err.find("--qd: the loop closed by docking"), std::string::npos) << qd_bad.err;
+  const auto qdd_bad = runM2r("model " + ring_file + " --qdd 0,1,0,0,0,0");
+  EXPECT_EQ(qdd_bad.exit_code, 2);
+  EXPECT_NE(qdd_bad.err.find("--qdd: the loop closed by docking"), std::string::npos) << qdd_bad.err;
+}
+
+TEST(CliModel, MovingRingHasZeroTorqueWhenPassive) {
+  // A mobile 6-module ring (the first enumerated one with a well-conditioned closed state), moving
+  // passively: q̈ from the constrained forward dynamics at τ = 0, so the minimum-norm τ is zero.
+  EnumerationRequest req;
+  req.modules = 6;
+  req.level = EnumerationLevel::NonIsomorphic;
+  req.list = true;
+  Enumerator e(std::make_shared<ModuleSpec>(defaultModuleSpec()), req);
+  RunOptions opt;
+  opt.threads = 1;
+  std::mt19937_64 rng(4242);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (const FoundAssembly& f : enumerate(e, opt).found) {
+    if (f.kind != FoundAssembly::Kind::Ring) continue;
+    const dynamics::Model model = dynamics::buildModel(buildKinematicTree(f.assembly));
+    dynamics::Data data(model);
+    dynamics::LoopData ld(model);
+    for (int attempt = 0; attempt < 5; ++attempt) {
+    Eigen::VectorXd q(model.nq), qd(model.nq);
+    for (int i = 0; i < model.nq; ++i) {
+      q[i] = 0.8 * u(rng);
+      qd[i] = u(rng);
+    }
+    if (dynamics::projectOntoLoops(model, ld, q, &qd).status != dynamics::LoopProjectionStatus::Converged) continue;
+    if (q.cwiseAbs().maxCoeff() > 1.5 || q.cwiseAbs().maxCoeff() < 0.3 || qd.norm() < 0.1) continue;
+    dynamics::loopJacobian(model, ld, q);
+    const int k = dynamics::loopRank(model, ld);
+    if (k == 0 || ld.singular_values[k - 1] < 0.01 * ld.singular_values[0]) continue;
+    const Eigen::VectorXd qdd = dynamics::constrainedForwardDynamics(model, data, ld, q, qd, Eigen::VectorXd::Zero(model.nq));
+    const auto dir = test::tempDir("cli_moving_ring");
+    const std::string file = (dir / "ring.yaml").string();
+    std::ofstream(file) << assemblyToYaml(f.assembly);
+    const auto r = runM2r("model '" + file + "' --q " + csv(q) + " --qd " + csv(qd) + " --qdd " + csv(qdd) + " --json");
+    std::filesystem::remove_all(dir);
+    ASSERT_EQ(r.exit_code, 0) << r.err << "\n" << assemblyToYaml(f.assembly);
+    const json j = json::parse(r.out);
+    EXPECT_EQ(j["mobility"].get<int>(), model.nq - k);
+    const double scale = std::max(1.0, vec(j["N"]).cwiseAbs().maxCoeff());
+    EXPECT_LT(vec(j["tau"]).cwiseAbs().maxCoeff(), 1e-9 * scale) << r.out;
+    return;
+    }
+  }
+  FAIL() << "no mobile ring of 6 modules found";
 }
 
 TEST(CliCheck, StaticHoldingJsonContract) {
