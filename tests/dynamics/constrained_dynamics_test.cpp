@@ -236,6 +236,37 @@ TEST(ConstrainedDynamics, MinMaxTorqueIsOptimalByItsDualCertificate) {
                std::invalid_argument);
 }
 
+TEST(ConstrainedDynamics, RedundantLoopsStackAndShareTheWrench) {
+  // M²rBot modules have one active face each, so a file closes at most one loop; the algorithms stack any
+  // number. The same dock listed twice is the sharpest test of that: 12 rows of rank at most 6, the same
+  // q̈ and τ as with one, and the minimum-norm wrench split evenly between the two copies.
+  std::mt19937_64 rng(8107);
+  int cases = 0;
+  for (const Assembly& a : testRings()) {
+    const Model one = buildModel(buildKinematicTree(a));
+    Model two = one;
+    two.loops.push_back(two.loops[0]);
+    Data d1(one), d2(two);
+    LoopData l1(one), l2(two);
+    for (const State& s : loopTestStates(one, rng, 1)) {
+      ++cases;
+      const std::string what = describeCase(8107, a, s);
+      const Eigen::VectorXd q1 = constrainedForwardDynamics(one, d1, l1, s.q, s.qd, s.tau);
+      const Eigen::VectorXd q2 = constrainedForwardDynamics(two, d2, l2, s.q, s.qd, s.tau);
+      ASSERT_EQ(l2.G.rows(), 12);
+      EXPECT_EQ(l1.rank, l2.rank) << what;
+      EXPECT_LT(relErr(q1, q2, 1.0), 1e-9) << what;
+      EXPECT_LT(relErr(l2.lambda.head<6>(), 0.5 * l1.lambda, 1.0), 1e-8) << what;
+      EXPECT_LT(relErr(l2.lambda.tail<6>(), 0.5 * l1.lambda, 1.0), 1e-8) << what;
+      const Eigen::VectorXd t1 = constrainedInverseDynamics(one, d1, l1, s.q, s.qd, q1);
+      const Eigen::VectorXd t2 = constrainedInverseDynamics(two, d2, l2, s.q, s.qd, q1);
+      EXPECT_LT(relErr(t1, t2, 1.0), 1e-9) << what;
+      EXPECT_EQ(loopRank(two, l2), l1.rank) << what;
+    }
+  }
+  EXPECT_GT(cases, 60);
+}
+
 TEST(ConstrainedDynamics, WrongSizesAreRefused) {
   const Model model = buildModel(buildKinematicTree(exampleRing()));
   Data data(model);
