@@ -41,6 +41,7 @@ struct LoopData {
   Eigen::VectorXd residual;  ///< loopResidual(): r, 6L (m, rad), loop by loop, each in its passive frame
   Eigen::MatrixXd G;         ///< loopJacobian(): G(q), 6L x nq (module order), rows in the passive frames
   Eigen::VectorXd Gdot_qd;   ///< loopJacobianDerivative(): Ġ(q, q̇) q̇, 6L (m/s², rad/s²)
+  // singular_values, rank and mobility are also written by the constrained solvers (their G).
   Eigen::VectorXd singular_values;  ///< loopRank(): σ of G, descending (min(6L, nq) of them)
   int rank = 0;                     ///< loopRank(): numerical rank of G
   int mobility = 0;                 ///< loopRank(): nq − rank
