@@ -103,6 +103,9 @@ void addModelCommand(CLI::App& app, int& exit_code) {
     requireFinite(N, "the gravity torque N(q)", model, overflowInputs(a, {{"--q", q}, {"--gravity", g}}));
     requireFinite(tau, "the torque tau = M qdd + C qd + N", model,
                   overflowInputs(a, {{"--q", q}, {"--qd", qd}, {"--qdd", qdd}, {"--gravity", g}}));
+    if (loops)
+      requireFinite(ld.lambda, "the constraint wrench", model,
+                    overflowInputs(a, {{"--q", q}, {"--qd", qd}, {"--qdd", qdd}, {"--gravity", g}}));
     if (*json) {
       Json j;
       j["joints"] = model.joint_names;
