@@ -214,7 +214,9 @@ TEST(ConstrainedDynamics, MinMaxTorqueIsOptimalByItsDualCertificate) {
         Eigen::VectorXd mu(model.nq);
         for (int i = 0; i < model.nq; ++i) {
           mu[i] = (r.tau[i] < 0 ? -1.0 : 1.0) * r.weight[i] / rating[i];
-          if (r.weight[i] > 1e-9) EXPECT_NEAR(ratio[i], r.load_ratio, 1e-7 * scale) << what;
+          if (r.weight[i] > 1e-9) {
+            EXPECT_NEAR(ratio[i], r.load_ratio, 1e-7 * scale) << what;
+          }
         }
         EXPECT_LT((G * mu).cwiseAbs().maxCoeff(), 1e-7 * std::max(1.0, G.norm())) << what;
         ASSERT_GE(r.binding_joint, 0);
