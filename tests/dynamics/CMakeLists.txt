@@ -24,3 +24,10 @@ m2r_add_test(dynamics_floating_base_test SOURCES floating_base_test.cpp LIBS m2r
 m2r_add_test(dynamics_floating_peer_test SOURCES floating_peer_test.cpp LIBS m2r::dynamics m2r_peer_dart
              m2r_peer_mujoco TIMEOUT 60)
 m2r_add_test(dynamics_jacobian_test SOURCES jacobian_test.cpp LIBS m2r::dynamics)
+m2r_add_test(dynamics_loop_constraints_test SOURCES loop_constraints_test.cpp LIBS m2r::dynamics)
+m2r_add_test(dynamics_constrained_dynamics_test SOURCES constrained_dynamics_test.cpp LIBS m2r::dynamics)
+m2r_add_test(dynamics_constrained_simulation_test SOURCES constrained_simulation_test.cpp LIBS m2r::dynamics)
+# MuJoCo with weld equalities on the exported MJCF of loop assemblies (test-only dependency).
+m2r_add_test(dynamics_mujoco_loop_test SOURCES mujoco_loop_test.cpp LIBS m2r::dynamics m2r_peer_mujoco)
+# CLP directly: the independent formulation of the contact LP (a different LP, solved from scratch).
+m2r_add_test(dynamics_contact_statics_test SOURCES contact_statics_test.cpp LIBS m2r::dynamics PkgConfig::CLP)
