@@ -113,6 +113,30 @@ TEST(Assembly, YamlAndJsonRoundTrip) {
   }
 }
 
+// The `support` key: floor (the default) or base; any other value, or a value that is not text, is refused
+// with the file and the line; the writers write `support: base` and leave the default out.
+TEST(Assembly, SupportKey) {
+  const std::string body = "modules: [m1, m2]\nconnections:\n  - {active: m2, passive: m1, face: C2, orientation: 0}\n";
+  EXPECT_EQ(parseAssembly(body, "x.yaml").support, AssemblySupport::Floor);
+  EXPECT_EQ(parseAssembly("support: floor\n" + body, "x.yaml").support, AssemblySupport::Floor);
+  const Assembly fixed = parseAssembly("support: base\n" + body, "x.yaml");
+  EXPECT_EQ(fixed.support, AssemblySupport::Base);
+  EXPECT_STREQ(toString(AssemblySupport::Base), "base");
+  EXPECT_STREQ(toString(AssemblySupport::Floor), "floor");
+  for (int format = 0; format < 2; ++format) {
+    const std::string text = format ? assemblyToJson(fixed) : assemblyToYaml(fixed);
+    EXPECT_NE(text.find("support"), std::string::npos) << text;
+    EXPECT_EQ(parseAssembly(text, "roundtrip").support, AssemblySupport::Base) << text;
+    const std::string floor_text = format ? assemblyToJson(parseAssembly(body, "x.yaml"))
+                                          : assemblyToYaml(parseAssembly(body, "x.yaml"));
+    EXPECT_EQ(floor_text.find("support"), std::string::npos) << floor_text;  // the default is not written
+  }
+  expectInputError([&] { parseAssembly("modules: [m1]\nsupport: ceiling\n", "s.yaml"); }, "s.yaml", 2,
+                   {"support: unknown value 'ceiling'", "expected floor", "base"});
+  expectInputError([&] { parseAssembly("modules: [m1]\nsupport: [base]\n", "s.yaml"); }, "s.yaml", 2, {"support"});
+  expectInputError([&] { parseAssembly("modules: [m1]\nsupport: Base\n", "s.yaml"); }, "s.yaml", 2, {"'Base'"});
+}
+
 // ---- Loops ---------------------------------------------------------------------------------------------
 
 // Every ring of four: m2..m4 each dock C0 onto a passive face of the previous module, and m1's C0 closes

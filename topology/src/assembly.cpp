@@ -160,6 +160,8 @@ void checkLattice(Assembly& a) {
 
 }  // namespace
 
+const char* toString(AssemblySupport support) { return support == AssemblySupport::Base ? "base" : "floor"; }
+
 void finalizeAssembly(Assembly& a) {
   if (!a.spec) throw InputError(a.source, 0, "the assembly has no module type");
   if (a.ids.empty()) throw InputError(a.source, 0, "the assembly has no modules");
@@ -180,7 +182,7 @@ void finalizeAssembly(Assembly& a) {
 Assembly parseAssembly(const std::string& text, const std::string& source, const AssemblyLoadOptions& options) {
   const detail::YamlReader r(source);
   const YAML::Node root = r.parse(text);
-  r.checkKeys(root, "assembly", {"name", "modules", "base", "base_pose", "connections", "module"});
+  r.checkKeys(root, "assembly", {"name", "modules", "base", "base_pose", "support", "connections", "module"});
   Assembly a;
   a.source = source;
   if (root["name"].IsDefined()) {
@@ -241,6 +243,18 @@ Assembly parseAssembly(const std::string& text, const std::string& source, const
     a.T_world_base = poseFromXyzRpy(Eigen::Vector3d(0, 0, spec.edge / 2), Eigen::Vector3d::Zero());
   }
 
+  if (root["support"].IsDefined()) {
+    const std::string support = r.toString(root["support"], "support");
+    if (support == "floor") {
+      a.support = AssemblySupport::Floor;
+    } else if (support == "base") {
+      a.support = AssemblySupport::Base;
+    } else {
+      r.fail(root["support"], "support: unknown value '" + messageValue(support) +
+                                  "' (expected floor: resting on the floor, or base: the base module fixed to the world)");
+    }
+  }
+
   if (root["connections"].IsDefined() && !root["connections"].IsNull()) {
     const YAML::Node conns = root["connections"];
     if (!conns.IsSequence())
@@ -295,6 +309,7 @@ nlohmann::ordered_json toJsonValue(const Assembly& a) {
   const Eigen::Vector3d xyz = a.T_world_base.translation();
   const Eigen::Vector3d rpy = rpyFromRotation(a.T_world_base.linear());
   j["base_pose"] = {{"xyz", {xyz.x(), xyz.y(), xyz.z()}}, {"rpy", {rpy.x(), rpy.y(), rpy.z()}}};
+  if (a.support != AssemblySupport::Floor) j["support"] = toString(a.support);  // the default is left out
   j["connections"] = nlohmann::ordered_json::array();
   for (const Connection& c : a.connections)
     j["connections"].push_back({{"active", a.ids[c.active]},
@@ -325,6 +340,7 @@ std::string assemblyToYaml(const Assembly& a) {
   out << YAML::Key << "rpy" << YAML::Value;
   vec(rpy);
   out << YAML::EndMap;
+  if (a.support != AssemblySupport::Floor) out << YAML::Key << "support" << YAML::Value << toString(a.support);
   out << YAML::Key << "connections" << YAML::Value << YAML::BeginSeq;
   for (const Connection& c : a.connections)
     out << YAML::Flow << YAML::BeginMap << YAML::Key << "active" << YAML::Value << a.ids[c.active] << YAML::Key

@@ -28,6 +28,16 @@ struct Connection {
   int line = 0;          ///< line in the source file (1-based), 0 when built in code
 };
 
+/// What holds the assembly up (the file's `support` key, docs/assembly-format.md): the floor it rests on
+/// (the default: a real M²rBot stands on its wheels and frames) or the base module's U_a fixed to the world.
+enum class AssemblySupport {
+  Floor,  ///< `support: floor` or no key: free-floating base resting on the floor z = 0 (docs/statics.md)
+  Base,   ///< `support: base`: U_a of the base is fixed to the world at base_pose ("cantilever")
+};
+
+/// "floor" or "base", the file's spelling.
+const char* toString(AssemblySupport support);
+
 struct Assembly {
   std::string name;
   std::string source;                          ///< file it came from, "" when built in code
@@ -35,6 +45,7 @@ struct Assembly {
   std::vector<std::string> ids;                ///< module ids; joint vectors follow this order
   int base = 0;                                ///< module whose frame 0 (U_a) is fixed to the world
   Eigen::Isometry3d T_world_base = Eigen::Isometry3d::Identity();  ///< pose of the base's frame 0
+  AssemblySupport support = AssemblySupport::Floor;  ///< the file's `support` (default floor)
   std::vector<Connection> connections;
 
   // Derived by finalizeAssembly():
