@@ -334,5 +334,62 @@ TEST(SvgAssembly, HiddenAxisSegmentsAreFaint) {
   EXPECT_GE(visible_blue, 1);
 }
 
+// Force arrows: one "force" group per force, its head's tip at the force's point, its tail at
+// point - force * metres_per_newton, seen through the same camera (px = scale * projection, y down); the
+// legend's scale arrow is a round number of newtons at the same px per newton; a zero force is a dot.
+TEST(SvgAssembly, ForceArrowsPointAtTheirPointsToScale) {
+  const Assembly a = singleModule();
+  const KinematicTree tree(buildKinematicTree(a));
+  const Eigen::Vector3d c = a.T_world_base.translation();
+  AssemblyDrawOptions opt;
+  opt.floor_line = true;
+  opt.notes = {"stable: margin 0.01 m"};
+  const std::vector<Eigen::Vector3d> points = {c + Eigen::Vector3d(0.04, 0.03, -0.05), c + Eigen::Vector3d(-0.04, 0.03, -0.05),
+                                               c + Eigen::Vector3d(-0.04, -0.03, -0.05), c + Eigen::Vector3d(0.04, -0.03, -0.05)};
+  const std::vector<Eigen::Vector3d> forces = {{0.3, 0, 2.5}, {0, -0.2, 1.5}, {0, 0, 0}, {0.1, 0.1, 3.8}};
+  for (size_t i = 0; i < points.size(); ++i) opt.forces.push_back({points[i], forces[i]});
+  const Drawn d = draw(tree, Eigen::VectorXd::Zero(1), opt);
+  const auto groups = d.root->withClass("g", "force");
+  ASSERT_EQ(groups.size(), 4u);
+  EXPECT_EQ(d.root->withClass("polygon", "force-dot").size(), 1u);
+  EXPECT_EQ(d.root->withClass("polyline", "floor-line").size(), 1u);
+  const auto scale_legend = d.root->withClass("g", "force-scale");
+  ASSERT_EQ(scale_legend.size(), 1u);
+  const double newtons = std::stod(scale_legend[0]->attr("data-newtons"));
+  EXPECT_EQ(newtons, 1.0);  // half the largest force (|f| = 3.80 N) rounded down to 1, 2 or 5 x 10^k
+  const double px_per_newton = std::stod(scale_legend[0]->attr("data-px")) / newtons;
+  // The largest force is drawn 1.5 edges long by default: px per newton = 1.5 l * scale / |f|max.
+  const OrthoCamera cam(Eigen::Vector3d(1, 1, 1));
+  auto view = [&](const Eigen::Vector3d& p) {
+    const Eigen::Vector2d s = cam.project(p);
+    return Eigen::Vector2d(s.x(), -s.y());
+  };
+  std::vector<Eigen::Vector2d> tips;
+  std::vector<int> with_head;
+  for (size_t i = 0; i < groups.size(); ++i) {
+    const auto heads = groups[i]->withClass("polygon", "force-head");
+    if (forces[i].isZero()) {
+      EXPECT_TRUE(heads.empty());
+      continue;
+    }
+    ASSERT_EQ(heads.size(), 1u);
+    tips.push_back(parsePoints(heads[0]->attr("points"))[0]);
+    with_head.push_back(static_cast<int>(i));
+    // The tail: the first point of the first shaft piece, at scale from the tip.
+    const auto shaft = groups[i]->all("polyline");
+    ASSERT_FALSE(shaft.empty());
+    const Eigen::Vector2d tail = parsePoints(shaft[0]->attr("points"))[0];
+    const Eigen::Vector2d expect = view(forces[i]) * px_per_newton;  // tip - tail, px
+    EXPECT_NEAR((tips.back() - tail - expect).norm(), 0, 0.05) << "force " << i;
+  }
+  // Tips sit at the points: the px offsets between tips are the scene's, at the drawing's scale.
+  const double px_per_m = px_per_newton * forces[3].norm() / (1.5 * a.spec->edge);
+  for (size_t k = 1; k < tips.size(); ++k) {
+    const Eigen::Vector2d expect = (view(points[with_head[k]]) - view(points[with_head[0]])) * px_per_m;
+    EXPECT_NEAR((tips[k] - tips[0] - expect).norm(), 0, 0.05) << k;
+  }
+  EXPECT_NE(d.svg.find("stable: margin 0.01 m"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace m2r::report

@@ -378,6 +378,71 @@ Eigen::AlignedBox2d projectedExtent(const KinematicTree& tree, const KinematicsD
   return box;
 }
 
+// The scene length of a force arrow per newton: options.metres_per_newton, or the largest force 1.5 edges.
+double metresPerNewton(const AssemblyDrawOptions& opt, double edge) {
+  if (opt.metres_per_newton > 0) return opt.metres_per_newton;
+  double largest = 0;
+  for (const ForceArrow& f : opt.forces) largest = std::max(largest, f.force.norm());
+  return largest > 0 && std::isfinite(largest) ? 1.5 * edge / largest : 0;
+}
+
+// The floor's outline under the footprint (the same rectangle as the grid's), as a dark line: in a side
+// view it is the floor seen edge-on.
+void drawFloorLine(const PanelContext& c, SvgCanvas& cv) {
+  if (!c.opt.floor_line) return;
+  Eigen::AlignedBox2d xy;
+  const ModuleSpec& spec = c.tree.spec();
+  for (int m = 0; m < c.tree.numJoints(); ++m)
+    for (int f = 0; f < 2; ++f)
+      for (const Box& b : spec.frames[static_cast<size_t>(f)].boxes)
+        for (const V3& p : boxCorners(c.data.T_world_frame[static_cast<size_t>(m)][static_cast<size_t>(f)], b))
+          xy.extend(V2(p.x(), p.y()));
+  for (const ForceArrow& f : c.opt.forces) xy.extend(V2(f.p_world.x(), f.p_world.y()));
+  if (xy.isEmpty()) return;
+  const double pad = 0.45 * c.edge;
+  const double x0 = xy.min().x() - pad, x1 = xy.max().x() + pad, y0 = xy.min().y() - pad, y1 = xy.max().y() + pad;
+  std::vector<V2> ring = {c.px(V3(x0, y0, 0)), c.px(V3(x1, y0, 0)), c.px(V3(x1, y1, 0)), c.px(V3(x0, y1, 0))};
+  ring.push_back(ring.front());
+  cv.polyline(ring, "class=\"floor-line\" stroke=\"#6b6860\" stroke-width=\"1.6\"");
+}
+
+void drawForces(const PanelContext& c, SvgCanvas& cv) {
+  if (c.opt.forces.empty()) return;
+  const double mpn = metresPerNewton(c.opt, c.edge);
+  const std::string color = "#c2185b";
+  cv.raw("<g class=\"forces\">");
+  for (const ForceArrow& f : c.opt.forces) {
+    auto v3 = [](const V3& v) { return formatNumber(v.x()) + "," + formatNumber(v.y()) + "," + formatNumber(v.z()); };
+    cv.raw("<g class=\"force\" data-point=\"" + v3(f.p_world) + "\" data-force=\"" + v3(f.force) + "\">");
+    const V3 tail = f.p_world - mpn * f.force;
+    const V2 t = c.px(f.p_world);
+    if ((c.px(tail) - t).norm() < 3) {  // zero (or pointing at the viewer): a dot at the point
+      std::vector<V2> pts;
+      for (int i = 0; i < 12; ++i) pts.push_back(t + 2.5 * V2(std::cos(i * M_PI / 6), std::sin(i * M_PI / 6)));
+      cv.polygon(pts, "class=\"force-dot\" fill=\"" + color + "\"");
+    } else {
+      const V2 d = (t - c.px(tail)).normalized(), n(-d.y(), d.x());
+      const double head = std::min(9.0, 0.45 * (t - c.px(tail)).norm());
+      const double shaft = 1 - head / (t - c.px(tail)).norm();  // the shaft stops where the head begins
+      drawSegment3d(c, cv, tail, tail + shaft * (f.p_world - tail), color, 2.2, "");
+      cv.polygon({t, t - d * head + n * head * 0.42, t - d * head - n * head * 0.42},
+                 "class=\"force-head\" fill=\"" + color + "\"");
+    }
+    cv.raw("</g>");
+  }
+  cv.raw("</g>");
+}
+
+// A round number of newtons near half the largest force: 1, 2 or 5 times a power of ten.
+double roundNewtons(double largest) {
+  if (!(largest > 0) || !std::isfinite(largest)) return 1;
+  const double target = 0.5 * largest;
+  const double p = std::pow(10.0, std::floor(std::log10(target)));
+  for (double m : {5.0, 2.0, 1.0})
+    if (m * p <= target) return m * p;
+  return p;
+}
+
 SvgCanvas drawPanel(const KinematicTree& tree, const KinematicsData& data, const AssemblyView& view,
                     const AssemblyDrawOptions& opt, double scale) {
   const OrthoCamera cam(view.toward_viewer);
@@ -386,12 +451,14 @@ SvgCanvas drawPanel(const KinematicTree& tree, const KinematicsData& data, const
   c.light = (0.55 * cam.toward_viewer + 0.7 * cam.up - 0.4 * cam.right).normalized();
   SvgCanvas cv;
   drawFloor(c, cv);
+  drawFloorLine(c, cv);
   drawFaces(c, cv);
   std::vector<V2> taken;  // px anchors of labels already placed
   drawFaceLabels(c, cv, taken);
   drawJointAxes(c, cv);
   drawFrameAxes(c, cv);
   drawModuleLabels(c, cv, taken);
+  drawForces(c, cv);
   return cv;
 }
 
@@ -464,6 +531,27 @@ std::string compose(const KinematicTree& tree, const std::vector<PanelInput>& pa
       y += 22;
     }
     all.text(V2(margin, y + 6), note, 11.5, "start", "class=\"legend-note\" fill=\"#555\"");
+    y += 16;
+  }
+  if (!opt.forces.empty()) {  // the arrows' scale: a horizontal arrow of a round number of newtons
+    double largest = 0;
+    for (const ForceArrow& f : opt.forces) largest = std::max(largest, f.force.norm());
+    const double mpn = metresPerNewton(opt, edge);
+    const double newtons = roundNewtons(largest);
+    const double len = std::max(4.0, newtons * mpn * scale);
+    const double yy = y + 10;
+    all.raw("<g class=\"force-scale\" data-newtons=\"" + formatNumber(newtons) + "\" data-px=\"" +
+            formatNumber(newtons * mpn * scale) + "\">");
+    all.polyline({V2(margin, yy), V2(margin + len - 7, yy)}, "stroke=\"#c2185b\" stroke-width=\"2.2\"");
+    all.polygon({V2(margin + len, yy), V2(margin + len - 8, yy - 3.4), V2(margin + len - 8, yy + 3.4)},
+                "fill=\"#c2185b\"");
+    all.text(V2(margin + len + 8, yy), "= " + formatNumber(newtons) + " N (contact forces, floor on robot)", 11.5,
+             "start", "class=\"legend-note\" fill=\"#555\"");
+    all.raw("</g>");
+    y += 22;
+  }
+  for (const std::string& note : opt.notes) {
+    all.text(V2(margin, y + 6), note, 11.5, "start", "class=\"legend-note\" fill=\"#333\"");
     y += 16;
   }
   if (!opt.title.empty()) all.text(V2(margin, margin + 9), opt.title, 15, "start", "class=\"title\" font-weight=\"bold\" fill=\"#111\"");

@@ -19,6 +19,13 @@ struct AssemblyView {
   std::string caption;                                       ///< printed under the panel ("" = none)
 };
 
+/// A force acting at a world point, drawn as an arrow whose tip is at the point (a floor contact force
+/// pushes the robot from below: the arrow comes up out of the floor), docs/statics.md.
+struct ForceArrow {
+  Eigen::Vector3d p_world = Eigen::Vector3d::Zero();  ///< where it acts, m
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();    ///< world frame, N
+};
+
 struct AssemblyDrawOptions {
   std::vector<AssemblyView> views = {AssemblyView{}};  ///< panels, left to right (at least one)
   double pixels_per_metre = 1000;  ///< drawing scale (px per m); reduced to honour the limits below
@@ -38,6 +45,16 @@ struct AssemblyDrawOptions {
   bool shadows = true;             ///< vertical shadows of the boxes on the floor
   bool legend = true;              ///< module colour swatches (U_a / U_b) under the panels
   std::string title;               ///< printed above the panels ("" = none)
+  /// Force arrows (group "forces", one "force" group per entry with data-point and data-force in SI
+  /// units; a zero force is a small dot). Their length is force * metres_per_newton, in the scene's metres.
+  std::vector<ForceArrow> forces;
+  /// Arrow length per newton, m/N; <= 0: the largest force is drawn 1.5 module edges long. The legend
+  /// (when `forces` is not empty) shows a scale arrow of a round number of newtons.
+  double metres_per_newton = 0;
+  /// The floor's outline under the footprint as a dark line ("floor-line"), visible edge-on in side views
+  /// where the grid is not drawn.
+  bool floor_line = false;
+  std::vector<std::string> notes;  ///< lines printed under the legend ("legend-note" class)
 };
 
 /// Draws the assembly at the poses in `data` (after forwardKinematics). The viewBox fits every drawn
