@@ -1,13 +1,19 @@
 // m2r check FILE [--q ..] [--A a1,.. --B b1,.. --t-end 10 --dt 0.01 | --trajectory FILE.csv]
-//                [--gravity gx,gy,gz] [--plot DIR] [--json]
+//                [--support floor|base] [--quasi-static] [--gravity gx,gy,gz] [--plot DIR] [--json]
 // Torque feasibility against the motor ratings: static holding at --q, the paper's sinusoids
-// q_i = (pi/2) A_i sin(B_i pi t), or a CSV trajectory (docs/dynamics.md). Exit 0 whatever the verdict.
+// q_i = (pi/2) A_i sin(B_i pi t), or a CSV trajectory. Held by the base module fixed to the world
+// (--support base, docs/dynamics.md) or resting on the floor (--support floor, the default unless the file
+// says `support: base`; the contact statics LP of docs/statics.md). Exit 0 whatever the verdict.
 #include <cmath>
 #include <iomanip>
 #include <iostream>
+#include <limits>
+#include <sstream>
 
 #include "cli_common.hpp"
 #include "dynamics_cli.hpp"
+#include "floor_cli.hpp"
+#include "m2r/dynamics/contact_statics.hpp"
 #include "m2r/dynamics/feasibility.hpp"
 #include "m2r/report/svg_plot.hpp"
 #include "m2r/topology/errors.hpp"
@@ -20,9 +26,10 @@ namespace {
 struct CheckArgs {
   AssemblyArgs assembly;
   StateArgs state;
-  std::string A, B, trajectory, plot_dir;
+  std::string A, B, trajectory, plot_dir, support;
   double t_end = 10, dt = 0.01;
   bool json = false;
+  bool quasi_static = false;
 };
 
 Json instantJson(const dynamics::Model& model, const dynamics::JointInstant& w) {
@@ -77,6 +84,250 @@ void writePlots(const std::string& dir, const dynamics::Model& model, const dyna
   writeFileAtomic(dir + "/joints.svg", report::drawLinePlot(angles));
 }
 
+// ---- On the floor (docs/statics.md) -------------------------------------------------------------------
+
+// The floor verdict at every instant, and what the report needs: the worst instant's full result, the
+// LP's torques per instant (for the peaks and the plots), the counts of instants that tip or have no
+// equilibrium.
+struct FloorCheck {
+  dynamics::ContactStaticsResult worst;  // the instant of largest s* (first on ties)
+  double worst_t = 0;
+  bool feasible = true;
+  std::vector<double> t;
+  Eigen::MatrixXd tau;        // samples x joints, N m; rows of instants without equilibrium are NaN
+  std::vector<bool> equilibrium;  // per instant: the LP found admissible forces
+  bool finite = true;             // every reported torque, force and load ratio is a finite number
+  Eigen::VectorXd rating, peak, margin;  // peak over the instants with an equilibrium
+  Eigen::VectorXd speed_limit, speed_peak;
+  bool within_speed_limit = true;
+  dynamics::JointInstant first_violation;  // first |tau| > rating
+  int first_infeasible = -1;               // first instant that is not Feasible
+  std::string first_infeasible_status;
+  int unstable = 0, no_equilibrium = 0;    // instant counts
+};
+
+// The contact LP at every instant (contactDynamics, or contactStatics when quasi-static; the aggregation
+// is checkTrajectoryOnFloor()'s, which keeps no per-instant torques): the worst instant is the first of
+// largest s* (+inf without equilibrium). The LP's τ is one minimiser of max |τ_i| / rating_i; its joints
+// other than the binding one may take other values at the same s*.
+FloorCheck checkOnFloor(const dynamics::Model& model, const dynamics::JointTrajectory* traj, const Eigen::VectorXd& q,
+                        bool dynamic, const dynamics::ContactStaticsRequest& req) {
+  dynamics::ContactStaticsData data(model);
+  FloorCheck f;
+  const int n = model.nq;
+  f.rating = req.rating.size() == n ? req.rating : model.effort;
+  f.speed_limit = model.velocity_limit;
+  f.speed_peak = Eigen::VectorXd::Zero(n);
+  f.peak = Eigen::VectorXd::Zero(n);
+  f.t = traj ? traj->t : std::vector<double>{0};
+  if (traj)
+    for (int m = 0; m < n; ++m) f.speed_peak[m] = traj->qd.col(m).cwiseAbs().maxCoeff();
+  const Eigen::Index samples = static_cast<Eigen::Index>(f.t.size());
+  f.tau = Eigen::MatrixXd::Constant(samples, n, std::numeric_limits<double>::quiet_NaN());
+  f.equilibrium.assign(static_cast<size_t>(samples), false);
+  int worst = -1;
+  Eigen::VectorXd qk(n), qdk(n), qddk(n);
+  for (Eigen::Index k = 0; k < samples; ++k) {
+    dynamics::ContactStaticsResult rk;
+    if (!traj) {
+      rk = dynamics::contactStatics(model, data, q, req);
+    } else {
+      qk = traj->q.row(k).transpose();
+      if (dynamic) {
+        qdk = traj->qd.row(k).transpose();
+        qddk = traj->qdd.row(k).transpose();
+        rk = dynamics::contactDynamics(model, data, qk, qdk, qddk, req);
+      } else {
+        rk = dynamics::contactStatics(model, data, qk, req);
+      }
+    }
+    if (!rk.stable) ++f.unstable;
+    if (!rk.feasible) {
+      f.feasible = false;
+      if (f.first_infeasible < 0) {
+        f.first_infeasible = static_cast<int>(k);
+        f.first_infeasible_status = dynamics::toString(rk.status);
+      }
+    }
+    const bool eq = hasEquilibrium(rk, n);
+    if (eq) {
+      f.equilibrium[static_cast<size_t>(k)] = true;
+      f.tau.row(k) = rk.tau.transpose();
+      f.finite = f.finite && rk.tau.allFinite() && std::isfinite(rk.load_ratio);
+      for (const dynamics::ContactForce& c : rk.forces) f.finite = f.finite && c.force_world.allFinite();
+      for (int m = 0; m < n; ++m) {
+        const double a = std::abs(rk.tau[m]);
+        f.peak[m] = std::max(f.peak[m], a);
+        if (f.first_violation.joint < 0 && a > f.rating[m])
+          f.first_violation = {m, f.t[static_cast<size_t>(k)], rk.tau[m]};
+      }
+    } else {
+      ++f.no_equilibrium;
+    }
+    if (worst < 0 || rk.load_ratio > f.worst.load_ratio || (std::isnan(rk.load_ratio) && !std::isnan(f.worst.load_ratio))) {
+      worst = static_cast<int>(k);
+      f.worst_t = f.t[static_cast<size_t>(k)];
+      f.worst = std::move(rk);
+    }
+  }
+  f.margin = f.rating - f.peak;
+  f.within_speed_limit = (f.speed_peak.array() <= f.speed_limit.array()).all();
+  return f;
+}
+
+// The instants that have an equilibrium, as a FeasibilityResult for the plots (torques of the LP).
+dynamics::FeasibilityResult plotSeries(const FloorCheck& f, const dynamics::JointTrajectory* traj,
+                                       dynamics::JointTrajectory& kept) {
+  dynamics::FeasibilityResult r;
+  r.rating = f.rating;
+  r.peak = f.peak;
+  std::vector<Eigen::Index> rows;
+  for (Eigen::Index k = 0; k < f.tau.rows(); ++k)
+    if (f.equilibrium[static_cast<size_t>(k)]) rows.push_back(k);
+  const Eigen::Index n = f.tau.cols(), m = static_cast<Eigen::Index>(rows.size());
+  r.tau.resize(m, n);
+  if (traj) kept.q.resize(m, n);
+  for (Eigen::Index i = 0; i < m; ++i) {
+    r.t.push_back(f.t[static_cast<size_t>(rows[static_cast<size_t>(i)])]);
+    r.tau.row(i) = f.tau.row(rows[static_cast<size_t>(i)]);
+    if (traj) kept.q.row(i) = traj->q.row(rows[static_cast<size_t>(i)]);
+  }
+  kept.t = r.t;
+  return r;
+}
+
+std::string describeEdge(const dynamics::ContactStaticsResult& r) {
+  const auto& e = r.rest.edge;
+  if (e[0] < 0) return "";
+  if (e[0] == e[1]) return "contact " + std::to_string(e[0]);
+  return "contacts " + std::to_string(e[0]) + "-" + std::to_string(e[1]);
+}
+
+Json floorJson(const dynamics::Model& model, const FloorCheck& f, const std::string& mode, bool dynamic) {
+  const KinematicTree& tree = *model.tree;
+  const Assembly& a = *tree.assembly;
+  const dynamics::ContactStaticsResult& w = f.worst;
+  const bool eq = hasEquilibrium(w, model.nq);
+  auto instant = [&](const dynamics::JointInstant& i) {
+    return i.joint < 0 ? Json(nullptr) : Json{{"joint", model.joint_names[i.joint]}, {"t", i.t}, {"tau", i.tau}};
+  };
+  Json j;
+  // The keys of --support base, with the floor's values.
+  j["feasible"] = f.feasible;
+  j["rating"] = vectorJson(f.rating);
+  j["peak"] = vectorJson(f.peak);
+  j["margin"] = vectorJson(f.margin);
+  j["worst"] = eq && w.binding_joint >= 0
+                   ? Json{{"joint", model.joint_names[w.binding_joint]}, {"t", f.worst_t}, {"tau", w.tau[w.binding_joint]}}
+                   : Json(nullptr);
+  j["max_scale"] = nullptr;  // the amplitude scale search is --support base's
+  j["scale_limit"] = nullptr;
+  j["first_violation"] = instant(f.first_violation);
+  j["mode"] = mode;
+  j["samples"] = f.t.size();
+  j["speed"] = {{"limit", vectorJson(f.speed_limit)}, {"peak", vectorJson(f.speed_peak)},
+                {"within_limit", f.within_speed_limit}};
+  // The floor's own keys: the worst instant's (the only one for static holding).
+  j["support"] = "floor";
+  j["dynamic"] = dynamic;
+  j["status"] = dynamics::toString(w.status);
+  j["stable"] = f.unstable == 0;
+  j["load_ratio"] = finiteOrNull(w.load_ratio);
+  j["binding_joint"] = eq && w.binding_joint >= 0 ? Json(model.joint_names[w.binding_joint]) : Json(nullptr);
+  j["t"] = f.worst_t;
+  j["tau"] = eq ? vectorJson(w.tau) : Json(nullptr);
+  j["stability"] = {{"status", toString(w.rest.status)},
+                    {"margin", w.rest.margin},
+                    {"reason", w.rest.reason},
+                    {"tipping_edge", w.rest.edge},
+                    {"support_polygon", w.rest.hull},
+                    {"com", vec3Json(w.rest.p_world_com)}};
+  Json contacts = Json::array();
+  for (size_t k = 0; k < w.rest.contacts.size(); ++k) {
+    Json c = floorContactJson(tree, w.rest.contacts[k]);
+    c["force"] = eq && k < w.forces.size() ? vec3Json(w.forces[k].force_world) : Json(nullptr);
+    contacts.push_back(c);
+  }
+  j["contacts"] = contacts;
+  Json loops = Json::array();
+  for (size_t l = 0; l < model.loops.size(); ++l)
+    loops.push_back({{"dock", a.describe(a.connections[static_cast<size_t>(model.loops[l].connection)])},
+                     {"wrench", eq && l < w.loop_wrenches.size() ? vectorJson(w.loop_wrenches[l]) : Json(nullptr)}});
+  if (!model.loops.empty()) j["loop_wrenches"] = loops;
+  j["residual"] = eq ? Json(w.residual) : Json(nullptr);
+  j["unstable_instants"] = f.unstable;
+  j["no_equilibrium_instants"] = f.no_equilibrium;
+  j["first_infeasible"] = f.first_infeasible < 0 ? Json(nullptr)
+                                                 : Json{{"t", f.t[static_cast<size_t>(f.first_infeasible)]},
+                                                        {"status", f.first_infeasible_status}};
+  return j;
+}
+
+void printFloor(std::ostream& os, const dynamics::Model& model, const FloorCheck& f, const std::string& mode,
+                bool dynamic) {
+  const KinematicTree& tree = *model.tree;
+  const Assembly& a = *tree.assembly;
+  const dynamics::ContactStaticsResult& w = f.worst;
+  const bool eq = hasEquilibrium(w, model.nq);
+  const bool series = f.t.size() > 1 || mode != "static";
+  os << "assembly: " << a.name << " (" << model.nq << " joints" << (model.loops.empty() ? "" : ", loop") << ")\n"
+     << "support:  floor (rests on z = 0 with the file's base attitude; contact forces by LP, docs/statics.md)\n"
+     << "mode:     " << mode << (series ? (dynamic ? ", dynamic" : ", quasi-static") : "") << " (" << f.t.size()
+     << " instant" << (f.t.size() == 1 ? "" : "s") << ")\n"
+     << std::setprecision(6);
+  if (series)
+    os << "worst:    t = " << f.worst_t << " s (largest load ratio); " << f.unstable << " instant"
+       << (f.unstable == 1 ? "" : "s") << " not stable, " << f.no_equilibrium << " without equilibrium\n";
+  os << "stability: " << toString(w.rest.status) << ", margin " << w.rest.margin << " m";
+  const std::string edge = describeEdge(w);
+  if (!edge.empty()) os << (w.rest.stable ? " (nearest edge: " : " (tips about ") << edge << ")";
+  os << "\n           " << w.rest.reason << "\n";
+  if (eq) {
+    os << "load ratio s* = " << w.load_ratio << " (max |tau| / rating, minimised over the contact forces; binding joint "
+       << (w.binding_joint >= 0 ? model.joint_names[w.binding_joint] : std::string("none")) << ")\n";
+    printJointTable(os, model, {{"rating [N m]", w.rating}, {"tau [N m]", w.tau}, {"margin [N m]", w.margin}});
+    if (series) printJointTable(os, model, {{"peak [N m]", f.peak}, {"min margin", f.margin}});
+  } else {
+    os << "load ratio: none (no admissible contact forces balance the assembly)\n";
+  }
+  os << "contacts: " << w.rest.contacts.size() << " (force: floor on robot, world frame)\n";
+  os << std::left << std::setw(4) << "#" << std::setw(6) << "body" << std::setw(10) << "frame" << std::setw(26)
+     << "feature" << std::setw(34) << "point [m]" << "force [N]\n";
+  for (size_t k = 0; k < w.rest.contacts.size(); ++k) {
+    const Json c = floorContactJson(tree, w.rest.contacts[k]);
+    const Eigen::Vector3d& p = w.rest.contacts[k].p_world;
+    std::ostringstream pt, fo;
+    pt << std::setprecision(5) << "(" << p.x() << ", " << p.y() << ", " << p.z() << ")";
+    if (eq && k < w.forces.size()) {
+      const Eigen::Vector3d& F = w.forces[k].force_world;
+      fo << std::setprecision(5) << "(" << F.x() << ", " << F.y() << ", " << F.z() << ")";
+    } else {
+      fo << "-";
+    }
+    os << std::left << std::setw(4) << k << std::setw(6) << w.rest.contacts[k].body << std::setw(10)
+       << c["frame"].get<std::string>() << std::setw(26) << c["feature"].get<std::string>() << std::setw(34)
+       << pt.str() << fo.str() << "\n";
+  }
+  os << std::right;
+  if (!f.within_speed_limit) {
+    Eigen::Index m = 0;
+    (f.speed_peak.array() / f.speed_limit.array()).maxCoeff(&m);
+    os << "speed:    " << model.joint_names[m] << " turns at up to " << f.speed_peak[m] << " rad/s, beyond its speed limit of "
+       << f.speed_limit[m] << " rad/s\n";
+  }
+  if (f.first_infeasible >= 0 && series)
+    os << "first:    not feasible at t = " << f.t[static_cast<size_t>(f.first_infeasible)] << " s ("
+       << f.first_infeasible_status << ")\n";
+  std::string why;
+  if (!f.feasible) {
+    why = !eq                                                         ? "no equilibrium: it cannot rest there"
+          : f.unstable > 0 && !w.rest.stable                         ? "it tips: not stable on the floor"
+          : f.unstable > 0                                            ? "it tips at some instant"
+                                                                      : "overloaded: s* > 1";
+  }
+  os << "verdict:  " << (f.feasible ? "feasible (stable and s* <= 1)" : "NOT feasible (" + why + ")") << "\n";
+}
+
 }  // namespace
 
 void addCheckCommand(CLI::App& app, int& exit_code) {
@@ -92,10 +343,18 @@ void addCheckCommand(CLI::App& app, int& exit_code) {
   sub->add_option("--trajectory", args->trajectory,
                   "CSV of t, q_1..q_n, qd_1..qd_n, qdd_1..qdd_n (module order, SI units), one row per instant");
   CLI::Option* plot = sub->add_option("--plot", args->plot_dir, "Write torques.csv, torques.svg (and joints.svg) into this folder");
+  addSupportArg(sub, args->support,
+                "floor: resting on the floor z = 0, contact forces solved by LP (default, unless the file says "
+                "support: base); base: the base module's U_a fixed to the world (docs/statics.md)");
+  CLI::Option* quasi = sub->add_flag(
+      "--quasi-static", args->quasi_static,
+      "On the floor along a trajectory: leave out the motion's inertial terms (qd, qdd), statics at every instant");
   sub->add_flag("--json", args->json,
                 "Print JSON: {feasible, rating, peak, margin, worst, max_scale, scale_limit, first_violation, mode, "
-                "samples, speed}");
-  sub->callback([args, &exit_code, plot] {
+                "samples, speed, support, load_ratio} and on the floor {dynamic, status, stable, binding_joint, t, "
+                "tau, stability, contacts, loop_wrenches, residual, unstable_instants, no_equilibrium_instants, "
+                "first_infeasible}");
+  sub->callback([args, &exit_code, plot, quasi] {
     const CheckArgs& c = *args;
     if (plot->count() > 0) checkOutputFolder(c.plot_dir, "--plot", {"torques.csv", "torques.svg", "joints.svg"});
     const bool sinus = !c.A.empty() || !c.B.empty();
@@ -117,6 +376,98 @@ void addCheckCommand(CLI::App& app, int& exit_code) {
                        std::to_string(dynamics::kMaxTrajectorySamples) + " (raise --dt or lower --t-end)");
 
     const Assembly a = loadAssemblyArg(c.assembly);
+    const bool floor = resolveSupport(c.support, a) == AssemblySupport::Floor;
+    const std::string support_source = c.support.empty() ? "the file's support: base" : "--support base";
+    if (quasi->count() > 0 && !floor)
+      throw InputError("--quasi-static: applies to --support floor only (the base-held check of " + support_source +
+                       " always includes the motion's inertial terms)");
+    if (quasi->count() > 0 && !sinus && c.trajectory.empty())
+      throw InputError("--quasi-static: applies along a trajectory (--A/--B or --trajectory); static holding is static");
+    if (!floor && !a.isTree()) {
+      const Connection& loop = a.connections[static_cast<size_t>(a.loop_connections.front())];
+      throw InputError(a.source, loop.line,
+                       support_source + ": '" + messageValue(a.name) + "' is a loop, closed by docking " +
+                           a.describe(loop) + "; m2r check has no constrained inverse dynamics for a loop held by "
+                           "its base module (hint: --support floor checks it resting on the floor, the loop's "
+                           "wrench solved for with the contact forces)");
+    }
+    if (floor) {
+      const dynamics::Model model = buildFloorModel(a);
+      const DynamicsState s = parseState(c.state, model);
+      dynamics::ContactStaticsRequest req;
+      req.gravity = s.gravity;
+      dynamics::JointTrajectory traj;
+      std::string mode = "static";
+      if (sinus) {
+        dynamics::SinusoidTrajectory sin;
+        sin.A = parseVector(c.A, "--A", model.nq);
+        sin.B = parseVector(c.B, "--B", model.nq);
+        for (int i = 0; i < model.nq; ++i)
+          if (std::abs(sin.A[i]) > 1 + 1e-12)
+            throw InputError("--A: |A| = " + formatNumber(std::abs(sin.A[i])) + " for module '" + model.joint_names[i] +
+                             "' drives it beyond +-90 deg (expected |A_i| <= 1)");
+        sin.t_end = c.t_end;
+        sin.dt = c.dt;
+        if (instants * model.nq > static_cast<double>(dynamics::kMaxTrajectoryValues))
+          throw InputError("--t-end, --dt: " + formatNumber(instants) + " instants of " + std::to_string(model.nq) +
+                           " joints make more than the limit of " + std::to_string(dynamics::kMaxTrajectoryValues) +
+                           " values per series (raise --dt or lower --t-end)");
+        traj = dynamics::sample(sin);
+        mode = "sinusoid";
+      } else if (!c.trajectory.empty()) {
+        traj = dynamics::loadTrajectoryCsv(c.trajectory, model.nq);
+        mode = "trajectory";
+      }
+      const bool series = mode != "static";
+      const std::string flag = sinus ? "--A, --B" : series ? "--trajectory " + messageValue(c.trajectory) : "--q";
+      if (series) {
+        for (Eigen::Index k = 0; k < traj.q.rows(); ++k)
+          requireClosedLoops(model, traj.q.row(k).transpose(), flag,
+                             "at t = " + formatNumber(traj.t[static_cast<size_t>(k)]) + " s");
+      } else {
+        requireClosedLoops(model, s.q, "--q", "");
+      }
+      const bool dynamic = series && !c.quasi_static;
+      const std::string cause = overflowInputs(a, {{flag, sinus || series || !c.state.q.empty()},
+                                                   {"--gravity", !c.state.gravity.empty()}});
+      {
+        // Inputs beyond double precision first, as --support base finds them: the joint torques of the
+        // spanning tree held by its base (what the floor LP starts from) must be finite, and so must the
+        // weight the floor carries.
+        dynamics::JointTrajectory at = traj;
+        if (!series) {
+          at.t = {0};
+          at.q = s.q.transpose();
+          at.qd = at.qdd = Eigen::MatrixXd::Zero(1, model.nq);
+        } else if (!dynamic) {
+          at.qd.setZero();
+          at.qdd.setZero();
+        }
+        dynamics::Data tree_data(model);
+        requireFinite(dynamics::torqueSeries(model, tree_data, at, s.gravity), "the joint torque tau(t)", model, cause);
+        if (!std::isfinite(model.totalMass() * s.gravity.norm()))
+          throw InputError("the weight on the floor overflowed: " + formatNumber(model.totalMass()) + " kg under " +
+                           formatNumber(s.gravity.norm()) + " m/s^2, beyond double precision (inputs: " + cause + ")");
+      }
+      const FloorCheck f = checkOnFloor(model, series ? &traj : nullptr, s.q, dynamic, req);
+      if (!f.finite)
+        throw InputError("the contact forces or joint torques on the floor overflowed: the LP's solution is not finite "
+                         "(inputs: " + cause + "; expected inputs of physical size)");
+      if (!c.plot_dir.empty()) {
+        dynamics::JointTrajectory kept;
+        const dynamics::FeasibilityResult r = plotSeries(f, series ? &traj : nullptr, kept);
+        writePlots(c.plot_dir, model, r, series ? &kept : nullptr, a.name);
+      }
+      if (c.json) {
+        printJson(floorJson(model, f, mode, dynamic));
+      } else {
+        printFloor(std::cout, model, f, mode, dynamic);
+        if (!c.plot_dir.empty()) std::cout << "plots:    " << c.plot_dir << "/torques.svg\n";
+      }
+      exit_code = 0;
+      return;
+    }
+
     const dynamics::Model model = buildDynamicsModel(a);
     const DynamicsState s = parseState(c.state, model);
     dynamics::Data data(model);
@@ -172,9 +523,12 @@ void addCheckCommand(CLI::App& app, int& exit_code) {
       j["samples"] = r.t.size();
       j["speed"] = {{"limit", vectorJson(r.speed_limit)}, {"peak", vectorJson(r.speed_peak)},
                     {"within_limit", r.within_speed_limit}};
+      j["support"] = "base";
+      j["load_ratio"] = (r.peak.array() / r.rating.array()).maxCoeff();
       printJson(j);
     } else {
       std::cout << "assembly: " << a.name << " (" << model.nq << " joints)\n"
+                << "support:  base (U_a of the base module fixed to the world at base_pose, docs/dynamics.md)\n"
                 << "mode:     " << mode << " (" << r.t.size() << " instant" << (r.t.size() == 1 ? "" : "s") << ")\n"
                 << std::setprecision(6);
       printJointTable(std::cout, model, {{"rating [N m]", r.rating}, {"peak [N m]", r.peak}, {"margin [N m]", r.margin}});

@@ -1,10 +1,13 @@
 // m2r draw FILE [--q a1,..] [--module-frames] [--joint-axes] [--labels] [--view x,y,z ...] -o OUT.svg
 // m2r draw --module-only [--module FILE] [--q alpha] -o OUT.svg
+// m2r draw FILE --support floor [--q a1,..] -o OUT.svg: rested on the floor, with the contact forces
 // An isometric SVG picture of an assembly (or of the single module with its frames, faces and joint axis).
 #include <cmath>
 #include <iostream>
 
 #include "cli_common.hpp"
+#include "floor_cli.hpp"
+#include "m2r/dynamics/contact_statics.hpp"
 #include "m2r/report/svg_assembly.hpp"
 #include "m2r/topology/collision.hpp"
 #include "m2r/topology/errors.hpp"
@@ -20,6 +23,7 @@ struct DrawArgs {
   std::string output;
   std::vector<std::string> views;
   std::string title;
+  std::string support = "base";
   double scale = 0;
   bool module_only = false;
   bool module_frames = false;
@@ -121,6 +125,32 @@ std::string drawAssemblyFile(const DrawArgs& d) {
   checkLimits(q, a.spec->joint, a.ids);
   KinematicsData data(tree);
   forwardKinematics(tree, data, q);
+  for (int i = 0; i < a.size(); ++i)
+    for (int f = 0; f < 2; ++f)
+      if (!data.T_world_frame[i][f].matrix().allFinite())
+        throw InputError(a.source, 0, "the pose of module '" + a.ids[i] + "' overflowed (base_pose, --q)");
+  const bool floor = d.support == "floor";
+  std::vector<report::ForceArrow> arrows;
+  std::vector<std::string> notes;
+  if (floor) {
+    // The rested poses for the picture, the contact forces from the statics LP (which rests it the same way).
+    const RestOnFloorResult rest = restOnFloor(tree, data, q);
+    const dynamics::Model model = buildFloorModel(a);
+    requireClosedLoops(model, q, "--q", "");
+    dynamics::ContactStaticsData statics(model);
+    const dynamics::ContactStaticsResult r = dynamics::contactStatics(model, statics, q);
+    const bool eq = hasEquilibrium(r, model.nq);
+    if (eq)
+      for (const dynamics::ContactForce& f : r.forces) arrows.push_back({f.contact.p_world, f.force_world});
+    std::string stability = std::string(rest.stable ? "stands" : "does not stand") + " (" + toString(rest.status) +
+                            ", margin " + formatNumber(rest.margin * 1000, 1) + " mm): " + rest.reason;
+    notes.push_back(stability);
+    notes.push_back(eq ? "load ratio s* = " + formatNumber(r.load_ratio, 3) + " (binding joint " +
+                             (r.binding_joint >= 0 ? model.joint_names[r.binding_joint] : std::string("none")) +
+                             "), " + std::to_string(rest.contacts.size()) + " contacts: " + dynamics::toString(r.status)
+                       : "no equilibrium: no admissible contact forces balance it (" +
+                             std::to_string(rest.contacts.size()) + " contacts, no arrows)");
+  }
   CollisionChecker checker(tree);
   if (checker.check(data, {.first_only = true}).collision)
     std::cerr << "m2r draw: note: the assembly collides with itself at this joint vector (drawn anyway)\n";
@@ -135,8 +165,12 @@ std::string drawAssemblyFile(const DrawArgs& d) {
   opt.shadows = !d.no_shadows;
   opt.legend = !d.no_legend;
   opt.title = d.title.empty() ? a.name + " (" + std::to_string(a.size()) + " modules" +
-                                    (a.isTree() ? "" : ", loop") + (q.isZero() ? "" : ", joints set") + ")"
+                                    (a.isTree() ? "" : ", loop") + (q.isZero() ? "" : ", joints set") +
+                                    (floor ? ", on the floor" : "") + ")"
                               : d.title;
+  opt.forces = arrows;
+  opt.notes = notes;
+  opt.floor_line = floor;
   if (!d.views.empty()) opt.views = parseViews(d.views);
   return report::drawAssemblySvg(tree, data, opt);
 }
@@ -170,8 +204,15 @@ void addDrawCommand(CLI::App& app, int& exit_code) {
   sub->add_flag("--no-shadows", d->no_shadows, "No shadows on the floor");
   sub->add_flag("--no-legend", d->no_legend, "No colour legend");
   sub->add_flag("--no-ids", d->no_ids, "No module ids on the cubes");
-  sub->callback([d, &exit_code] {
+  CLI::Option* support = addSupportArg(
+      sub, d->support,
+      "base: at the file's pose (default); floor: rested on the floor z = 0 with the floor line, the contact "
+      "forces as arrows (scale in the legend) and whether it stands (docs/statics.md)");
+  sub->callback([d, &exit_code, support] {
     checkOutputPath(d->output, "-o");
+    if (d->module_only && support->count() > 0)
+      throw InputError("--support: draws an assembly FILE; --module-only draws the module type alone, expected "
+                       "no --support with it");
     if (d->module_only && !d->assembly.file.empty())
       throw InputError("draw: --module-only draws the module type alone; expected no assembly FILE, got '" +
                        messageValue(d->assembly.file) + "'");

@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "cli_common.hpp"
+#include "floor_cli.hpp"
 #include "m2r/topology/collision.hpp"
 #include "m2r/topology/errors.hpp"
 #include "m2r/topology/floor_contact.hpp"
@@ -20,10 +21,9 @@ void addKinematicsCommand(CLI::App& app, int& exit_code) {
   addAssemblyArgs(sub, *args);
   sub->add_option("--q", *q_text, "Motor angles alpha [rad], one per module in file order (default: zeros)");
   sub->add_flag("--json", *json, "Print JSON (the only output format; kept for symmetry with other commands)");
-  sub->add_option("--support", *support,
-                  "base: the base's frame 0 at the file's pose (default); floor: the same attitude, dropped onto "
-                  "z = 0 (docs/statics.md)")
-      ->check(CLI::IsMember({"base", "floor"}));
+  addSupportArg(sub, *support,
+                "base: the base's frame 0 at the file's pose (default, whatever the file's `support`); floor: the "
+                "same attitude, dropped onto z = 0, with the contacts m2r check puts its forces on (docs/statics.md)");
   sub->callback([args, q_text, json, support, &exit_code] {
     const Assembly a = loadAssemblyArg(*args);
     const KinematicTree tree = buildKinematicTree(a);
@@ -83,14 +83,7 @@ void addKinematicsCommand(CLI::App& app, int& exit_code) {
       j["reason"] = rest.reason;
       j["com"] = vec(rest.p_world_com);
       Json contacts = Json::array();
-      for (const FloorContact& c : rest.contacts) {
-        const auto& boxes = a.spec->frames[c.frame].boxes;
-        const std::string what = c.feature == FloorFeature::Wheel
-                                     ? "wheel " + a.spec->wheels.contacts[c.index].name
-                                     : "box " + boxes[c.index / 8].name + " corner " + std::to_string(c.index % 8);
-        contacts.push_back({{"body", c.body}, {"frame", tree.frameName({c.module, c.frame})}, {"feature", what},
-                            {"point", vec(c.p_world)}, {"mu", c.mu}});
-      }
+      for (const FloorContact& c : rest.contacts) contacts.push_back(floorContactJson(tree, c));  // as m2r check's
       j["contacts"] = contacts;
       j["support_polygon"] = rest.hull;
       j["tipping_edge"] = rest.edge;

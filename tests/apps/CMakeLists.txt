@@ -11,7 +11,7 @@ add_dependencies(cli_dynamics_test m2r)
 m2r_add_test(cli_large_input_test SOURCES cli_large_input_test.cpp LIBS nlohmann_json::nlohmann_json
              LABEL slow TIMEOUT 120)
 add_dependencies(cli_large_input_test m2r)
-m2r_add_test(cli_floor_test SOURCES cli_floor_test.cpp LIBS m2r::topology nlohmann_json::nlohmann_json)
+m2r_add_test(cli_floor_test SOURCES cli_floor_test.cpp LIBS m2r::dynamics nlohmann_json::nlohmann_json)
 add_dependencies(cli_floor_test m2r)
 add_subdirectory(render)  # m2r::report unit, CLI and render tests (tests/apps/render/CMakeLists.txt)
 m2r_add_test(cli_hostile_test SOURCES cli_hostile_test.cpp LIBS m2r::topology nlohmann_json::nlohmann_json)

@@ -90,10 +90,12 @@ TEST(CliModel, OmittedVectorsAreZeroAndBadFlagsExitTwo) {
 }
 
 TEST(CliCheck, StaticHoldingJsonContract) {
-  const auto r = runM2r("check " + kTwoBranch + " --q 0.5,0,0,0,0,0 --json");
+  // Held by its base (the default is the floor, docs/statics.md; its keys are checked in cli_floor_test).
+  const auto r = runM2r("check " + kTwoBranch + " --q 0.5,0,0,0,0,0 --support base --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json j = json::parse(r.out);
   for (const char* key : {"feasible", "rating", "peak", "margin", "worst", "max_scale"}) EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["support"], "base");
   EXPECT_TRUE(j["worst"].contains("joint") && j["worst"].contains("t") && j["worst"].contains("tau"));
   Lib lib;
   Eigen::VectorXd q = Eigen::VectorXd::Zero(6);
@@ -110,8 +112,8 @@ TEST(CliCheck, StaticHoldingJsonContract) {
 TEST(CliCheck, SinusoidsMatchTheLibraryAndPlot) {
   const auto dir = test::tempDir("cli_check");
   const std::string A = "0.1,0.1,0.1,0,-0.1,-0.1", B = "0.5,0.25,0.125,0,0.25,0.125";
-  const auto r = runM2r("check " + kTwoBranch + " --A " + A + " --B " + B + " --t-end 10 --dt 0.01 --plot '" +
-                        dir.string() + "' --json");
+  const auto r = runM2r("check " + kTwoBranch + " --support base --A " + A + " --B " + B +
+                        " --t-end 10 --dt 0.01 --plot '" + dir.string() + "' --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json j = json::parse(r.out);
   Lib lib;
@@ -274,7 +276,8 @@ TEST(CliPaper, WritesFilesAndChecksEveryClaim) {
   dynamics::scaledPeaks(lib.model, lib.data, dynamics::sample(traj), (A_star + 1e-4) / 0.1, dynamics::kStandardGravity, pk);
   EXPECT_GT(pk[0], 1.5);
   // The trajectory file is one `m2r check --trajectory` reads, and it gives the same peaks.
-  const auto c = test::runM2r("check examples/assemblies/two-branch.yaml --trajectory '" + (dir / "trajectory.csv").string() + "' --json");
+  const auto c = test::runM2r("check examples/assemblies/two-branch.yaml --support base --trajectory '" +
+                              (dir / "trajectory.csv").string() + "' --json");
   ASSERT_EQ(c.exit_code, 0) << c.err;
   const auto jc = nlohmann::ordered_json::parse(c.out);
   for (int m = 0; m < 6; ++m)
