@@ -2,9 +2,12 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <set>
+#include <sstream>
 
 #include "cli_run.hpp"
+#include "m2r/report/assembly_scene.hpp"
 #include "report_test_xml.hpp"
 
 namespace m2r::test {
@@ -50,6 +53,73 @@ TEST(DrawCli, ModuleOnlyShowsFramesFacesAndJointAxis) {
   std::set<std::string> tones;
   for (const XmlNode* f : root->withClass("polygon", "face")) tones.insert(f->attr("data-frame"));
   EXPECT_EQ(tones, (std::set<std::string>{"a", "b"}));
+  std::filesystem::remove_all(dir);
+}
+
+// --support floor: the rested assembly with one arrow per contact of `m2r check`, at its world point and
+// with its force (data attributes), the arrow tips where the points project (px offsets between tips are
+// the default isometric camera's projection at one scale), the floor line, the scale legend, the verdict.
+TEST(DrawCli, SupportFloorDrawsTheContactForcesOfCheck) {
+  const auto dir = tempDir("draw_floor");
+  const std::string out = (dir / "floor.svg").string();
+  for (const std::string& q : {std::string("0,0,0,0,1.5,0"), std::string("0,0,0,0,0,0")}) {
+    SCOPED_TRACE(q);
+    const CliResult r = runM2r("draw " + kTwoBranch + " --support floor --q " + q + " -o '" + out + "'");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const CliResult c = runM2r("check " + kTwoBranch + " --support floor --q " + q + " --json");
+    ASSERT_EQ(c.exit_code, 0) << c.err;
+    const auto j = nlohmann::json::parse(c.out);
+    const std::string svg = readText(out);
+    const auto root = parseXml(svg);
+    const auto arrows = root->withClass("g", "force");
+    ASSERT_EQ(arrows.size(), j["contacts"].size());
+    auto triple = [](const std::string& text) {
+      Eigen::Vector3d v;
+      char comma;
+      std::istringstream in(text);
+      in >> v.x() >> comma >> v.y() >> comma >> v.z();
+      return v;
+    };
+    auto json3 = [](const nlohmann::json& a) { return Eigen::Vector3d(a[0].get<double>(), a[1].get<double>(), a[2].get<double>()); };
+    const report::OrthoCamera cam(Eigen::Vector3d(1, 1, 1));
+    std::vector<Eigen::Vector2d> tips, views;
+    for (size_t k = 0; k < arrows.size(); ++k) {
+      const Eigen::Vector3d p = triple(arrows[k]->attr("data-point")), f = triple(arrows[k]->attr("data-force"));
+      EXPECT_LT((p - json3(j["contacts"][k]["point"])).norm(), 1e-12) << k;
+      EXPECT_LT((f - json3(j["contacts"][k]["force"])).norm(), 1e-9) << k;
+      const auto heads = arrows[k]->withClass("polygon", "force-head");
+      if (heads.empty()) {  // a zero force (the LP leaves some contacts unloaded): a dot at the point
+        EXPECT_EQ(arrows[k]->withClass("polygon", "force-dot").size(), 1u) << k;
+        continue;
+      }
+      tips.push_back(parsePoints(heads[0]->attr("points"))[0]);
+      const Eigen::Vector2d s = cam.project(p);
+      views.emplace_back(s.x(), -s.y());
+    }
+    ASSERT_GE(tips.size(), 2u);
+    // One scale for every tip: fitted on the pair farthest apart, checked on every tip.
+    size_t far = 1;
+    for (size_t k = 1; k < tips.size(); ++k)
+      if ((views[k] - views[0]).norm() > (views[far] - views[0]).norm()) far = k;
+    const double scale = (tips[far] - tips[0]).norm() / (views[far] - views[0]).norm();
+    EXPECT_GT(scale, 100);  // px per m: the drawing's scale, about 1000
+    for (size_t k = 1; k < tips.size(); ++k)
+      EXPECT_LT((tips[k] - tips[0] - scale * (views[k] - views[0])).norm(), 0.1) << k;
+    EXPECT_EQ(root->withClass("polyline", "floor-line").size(), 1u);
+    EXPECT_EQ(root->withClass("g", "force-scale").size(), 1u);
+    EXPECT_NE(svg.find("stands (stable"), std::string::npos);
+    EXPECT_NE(svg.find("load ratio s* = "), std::string::npos);
+  }
+  // Balanced on an edge: no equilibrium, no arrows, said so.
+  const CliResult e = runM2r("draw " + kTwoBranch + " --support floor --q 1.5,0,0,0,0,0 -o '" + out + "'");
+  ASSERT_EQ(e.exit_code, 0) << e.err;
+  const std::string svg = readText(out);
+  EXPECT_NE(svg.find("does not stand"), std::string::npos);
+  EXPECT_NE(svg.find("no equilibrium"), std::string::npos);
+  EXPECT_TRUE(parseXml(svg)->withClass("g", "force").empty());
+  // The default draws the file's pose with no forces.
+  ASSERT_EQ(runM2r("draw " + kTwoBranch + " -o '" + out + "'").exit_code, 0);
+  EXPECT_TRUE(parseXml(readText(out))->withClass("g", "forces").empty());
   std::filesystem::remove_all(dir);
 }
 
