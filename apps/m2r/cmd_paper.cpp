@@ -597,6 +597,9 @@ void addPaperCommand(CLI::App& app, int& exit_code) {
     if (!(std::abs(p.A) <= 1)) throw InputError("--A: expected |A| <= 1, got " + formatNumber(p.A));
     const KinematicTree tree = buildKinematicTree(a);
     const dynamics::Model model = dynamics::buildModel(tree);
+    // The paper's example is a tree held by its base: the tree's RNEA on a ring's spanning tree would
+    // silently ignore the closing dock.
+    dynamics::requireTree(model, "m2r paper (the paper's base-held example)");
     if (p.readings) {
       std::vector<int> docks;
       if (vary->empty()) {

@@ -323,6 +323,7 @@ TEST(CliCheckFloor, RingsAndBadInputs) {
     std::vector<std::string> says;
   };
   const std::string tb = kExamples + "two-branch.yaml";
+  const auto paper_dir = test::tempDir("cli_paper_ring");
   for (const Bad& b : std::vector<Bad>{
            {"check " + ring + " --support base", {"ring.yaml:", "loop", "--support floor"}},
            {"check " + ring + " --q 0.3,0,0,0,0,0", {"--q", "does not meet"}},
@@ -333,12 +334,16 @@ TEST(CliCheckFloor, RingsAndBadInputs) {
            {"kinematics " + tb + " --support wall", {"--support", "wall"}},
            {"draw " + tb + " --support sky -o x.svg", {"--support", "sky"}},
            {"draw --module-only --support floor -o x.svg", {"--support", "--module-only"}},
+           // The commands that treat trees only say so for a loop (docs/statics.md, "Loops on the command line").
+           {"paper --assembly " + ring + " --out " + paper_dir.string(), {"ring.yaml:", "m2r paper", "tree"}},
+           {"bench " + ring, {"ring.yaml:", "tree assemblies only"}},
        }) {
     SCOPED_TRACE(b.args);
     const auto r = runM2r(b.args);
     EXPECT_EQ(r.exit_code, 2) << r.out;
     for (const std::string& s : b.says) EXPECT_NE(r.err.find(s), std::string::npos) << s << "\n" << r.err;
   }
+  std::filesystem::remove_all(paper_dir);
 }
 
 }  // namespace
