@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Regenerates every picture in docs/images/: the module with its frames (module.svg, module.png) and one
 # drawing per example assembly (examples/assemblies/NAME.yaml -> docs/images/NAME.svg), plus the two-branch
-# robot with its joints turned. PNG copies need headless Chromium (Debian package `chromium`).
+# robot with its joints turned and two assemblies resting on the floor with their contact forces. PNG copies need headless Chromium (Debian package `chromium`).
 #   scripts/draw-docs.sh [M2R_BIN]        (default: build/bin/m2r; build it first, see README)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -22,6 +22,17 @@ if [[ -e examples/assemblies/two-branch.yaml ]]; then
   # q6 = -q3), q4 = 0; joint 5's axis points opposite to joint 2's, so both columns lean the same way.
   "$m2r" draw examples/assemblies/two-branch.yaml --q 0.35,0.3,0.25,0,-0.3,-0.25 --view 1,1,1 --view=-1,0.25,0.2 \
     --title "two-branch, joints turned (q = 0.35, 0.3, 0.25, 0, -0.3, -0.25 rad)" -o "$out/two-branch-turned.svg"
+fi
+
+# Resting on the floor with the contact forces of the statics LP (docs/statics.md): the two-branch robot with
+# m5's joint at 1.5 rad, seen from two sides, and the ring.
+if [[ -e examples/assemblies/two-branch.yaml ]]; then
+  "$m2r" draw examples/assemblies/two-branch.yaml --support floor --q 0,0,0,0,1.5,0 --view=1,-2,0.5 --view=-2,-1,0.5 \
+    --title "two-branch on the floor, q5 = 1.5 rad: contact forces of m2r check" -o "$out/two-branch-floor.svg"
+fi
+if [[ -e examples/assemblies/ring.yaml ]]; then
+  "$m2r" draw examples/assemblies/ring.yaml --support floor --view=1,-2,0.6 \
+    --title "ring on the floor: contact forces, the closing dock's wrench solved for" -o "$out/ring-floor.svg"
 fi
 
 # PNG copy of the module picture for viewers that do not show SVG.

@@ -30,8 +30,12 @@ fi
 echo "== dynamics: model at a state, torque check along the paper's trajectory, the paper's example (docs/paper-reproduction.md)"
 $m2r model "$robot" --q 0.3,-0.2,0.4,0,0.2,-0.4 --qd 0.1,0.1,0.1,0,-0.1,-0.1 --json > "$out/model.json.tmp" \
   && mv "$out/model.json.tmp" "$out/model.json"
-$m2r check "$robot" --A 0.1,0.1,0.1,0,-0.1,-0.1 --B 0.25,0.25,0.25,0,0.25,0.25 --plot "$out/check" --json \
+# The paper's setting: held by the base module (the default support is the floor, docs/statics.md).
+$m2r check "$robot" --support base --A 0.1,0.1,0.1,0,-0.1,-0.1 --B 0.25,0.25,0.25,0,0.25,0.25 --plot "$out/check" --json \
   > "$out/check.json.tmp" && mv "$out/check.json.tmp" "$out/check.json"
+echo "== on the floor: contact statics at rest and its picture with the contact forces (docs/statics.md)"
+$m2r check "$robot" --support floor --json > "$out/check-floor.json.tmp" && mv "$out/check-floor.json.tmp" "$out/check-floor.json"
+$m2r draw "$robot" --support floor -o "$out/floor.svg"
 $m2r paper --out out/paper
 
 echo
