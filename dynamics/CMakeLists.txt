@@ -13,6 +13,11 @@ add_library(m2r_dynamics
   src/trajectory.cpp
   src/feasibility.cpp
   src/simulation.cpp
+  src/loop_constraints.cpp
+  src/constrained_forward_dynamics.cpp
+  src/constrained_inverse_dynamics.cpp
+  src/constrained_simulation.cpp
+  src/constrained_min_max_torque.cpp
   src/torque_lp.cpp
   src/contact_statics.cpp)
 add_library(m2r::dynamics ALIAS m2r_dynamics)
