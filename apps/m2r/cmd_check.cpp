@@ -13,6 +13,7 @@
 #include "cli_common.hpp"
 #include "dynamics_cli.hpp"
 #include "floor_cli.hpp"
+#include "m2r/dynamics/constrained_dynamics.hpp"
 #include "m2r/dynamics/contact_statics.hpp"
 #include "m2r/dynamics/feasibility.hpp"
 #include "m2r/report/svg_plot.hpp"
@@ -328,6 +329,78 @@ void printFloor(std::ostream& os, const dynamics::Model& model, const FloorCheck
   os << "verdict:  " << (f.feasible ? "feasible (stable and s* <= 1)" : "NOT feasible (" + why + ")") << "\n";
 }
 
+// ---- A loop held by its base (constrained inverse dynamics) -----------------------------------------------
+
+// At every instant the least-loaded torques of the actuated loop (constrainedMinMaxTorque(): among all
+// τ = τ₀ − Gᵀλ the one of least max |τ_i| / rating_i), the peaks, the worst joint and instant, as the
+// base-held check of a tree reports them.
+struct LoopBaseCheck {
+  dynamics::FeasibilityResult r;       // rating, peak, margin, worst, first_violation, speed, t, tau
+  double load_ratio = 0;               // max over instants of s*
+  double worst_t = 0;
+  dynamics::MinMaxTorqueResult worst;  // at the instant of largest s*
+  double qdd_correction = 0;           // max over instants
+  int rank = 0, mobility = 0;          // of G at the first instant
+};
+
+LoopBaseCheck checkLoopOnBase(const dynamics::Model& model, const dynamics::JointTrajectory* traj,
+                              const Eigen::VectorXd& q, const Eigen::Vector3d& gravity) {
+  dynamics::Data data(model);
+  dynamics::LoopData ld(model);
+  LoopBaseCheck out;
+  dynamics::FeasibilityResult& r = out.r;
+  const int n = model.nq;
+  r.rating = model.effort;
+  r.speed_limit = model.velocity_limit;
+  r.speed_peak = Eigen::VectorXd::Zero(n);
+  r.peak = Eigen::VectorXd::Zero(n);
+  r.t = traj ? traj->t : std::vector<double>{0};
+  if (traj)
+    for (int m = 0; m < n; ++m) r.speed_peak[m] = traj->qd.col(m).cwiseAbs().maxCoeff();
+  const Eigen::Index samples = static_cast<Eigen::Index>(r.t.size());
+  r.tau.resize(samples, n);
+  Eigen::VectorXd qk = q, qdk = Eigen::VectorXd::Zero(n), qddk = Eigen::VectorXd::Zero(n);
+  double worst_ratio = -1;
+  for (Eigen::Index k = 0; k < samples; ++k) {
+    if (traj) {
+      qk = traj->q.row(k).transpose();
+      qdk = traj->qd.row(k).transpose();
+      qddk = traj->qdd.row(k).transpose();
+    }
+    if (k == 0) {
+      dynamics::loopJacobian(model, ld, qk);
+      out.rank = dynamics::loopRank(model, ld);
+      out.mobility = ld.mobility;
+    }
+    dynamics::MinMaxTorqueResult m = dynamics::constrainedMinMaxTorque(model, data, ld, qk, qdk, qddk, {}, gravity);
+    const double t = r.t[static_cast<size_t>(k)];
+    if (m.status != dynamics::MinMaxTorqueStatus::Optimal)
+      throw std::runtime_error("the constrained min-max torque LP stopped without an optimum at t = " + formatNumber(t) +
+                               " s (numerical trouble of the LP solver)");
+    r.tau.row(k) = m.tau.transpose();
+    out.qdd_correction = std::max(out.qdd_correction, m.qdd_correction);
+    for (int j = 0; j < n; ++j) {
+      const double a = std::abs(m.tau[j]);
+      r.peak[j] = std::max(r.peak[j], a);
+      if (r.first_violation.joint < 0 && a > r.rating[j]) r.first_violation = {j, t, m.tau[j]};
+      if (a / r.rating[j] > worst_ratio) {
+        worst_ratio = a / r.rating[j];
+        r.worst = {j, t, m.tau[j]};
+      }
+    }
+    if (k == 0 || m.load_ratio > out.load_ratio) {
+      out.load_ratio = m.load_ratio;
+      out.worst_t = t;
+      out.worst = std::move(m);
+    }
+  }
+  r.margin = r.rating - r.peak;
+  r.feasible = (r.peak.array() <= r.rating.array()).all();
+  r.within_speed_limit = (r.speed_peak.array() <= r.speed_limit.array()).all();
+  r.max_scale = r.scale_limit = std::numeric_limits<double>::quiet_NaN();  // no scale search for a loop
+  return out;
+}
+
 }  // namespace
 
 void addCheckCommand(CLI::App& app, int& exit_code) {
@@ -383,15 +456,7 @@ void addCheckCommand(CLI::App& app, int& exit_code) {
                        " always includes the motion's inertial terms)");
     if (quasi->count() > 0 && !sinus && c.trajectory.empty())
       throw InputError("--quasi-static: applies along a trajectory (--A/--B or --trajectory); static holding is static");
-    if (!floor && !a.isTree()) {
-      const Connection& loop = a.connections[static_cast<size_t>(a.loop_connections.front())];
-      throw InputError(a.source, loop.line,
-                       support_source + ": '" + messageValue(a.name) + "' is a loop, closed by docking " +
-                           a.describe(loop) + "; m2r check has no constrained inverse dynamics for a loop held by "
-                           "its base module (hint: --support floor checks it resting on the floor, the loop's "
-                           "wrench solved for with the contact forces)");
-    }
-    if (floor) {
+    if (floor || !a.isTree()) {  // the floor's LP, or a loop held by its base: both take loops
       const dynamics::Model model = buildFloorModel(a);
       const DynamicsState s = parseState(c.state, model);
       dynamics::ContactStaticsRequest req;
@@ -448,6 +513,64 @@ void addCheckCommand(CLI::App& app, int& exit_code) {
         if (!std::isfinite(model.totalMass() * s.gravity.norm()))
           throw InputError("the weight on the floor overflowed: " + formatNumber(model.totalMass()) + " kg under " +
                            formatNumber(s.gravity.norm()) + " m/s^2, beyond double precision (inputs: " + cause + ")");
+      }
+      if (!floor) {
+        const LoopBaseCheck l = checkLoopOnBase(model, series ? &traj : nullptr, s.q, s.gravity);
+        const dynamics::FeasibilityResult& r = l.r;
+        requireFinite(r.tau, "the joint torque tau(t)", model, cause);
+        if (!c.plot_dir.empty()) writePlots(c.plot_dir, model, r, series ? &traj : nullptr, a.name);
+        Json loops = Json::array();
+        for (size_t k = 0; k < model.loops.size(); ++k)
+          loops.push_back({{"dock", a.describe(a.connections[static_cast<size_t>(model.loops[k].connection)])},
+                           {"wrench", vectorJson(l.worst.lambda.segment(static_cast<Eigen::Index>(6 * k), 6))}});
+        if (c.json) {
+          Json j;
+          j["feasible"] = r.feasible;
+          j["rating"] = vectorJson(r.rating);
+          j["peak"] = vectorJson(r.peak);
+          j["margin"] = vectorJson(r.margin);
+          j["worst"] = instantJson(model, r.worst);
+          j["max_scale"] = nullptr;  // the amplitude-scale search is the tree's
+          j["scale_limit"] = nullptr;
+          j["first_violation"] = instantJson(model, r.first_violation);
+          j["mode"] = mode;
+          j["samples"] = r.t.size();
+          j["speed"] = {{"limit", vectorJson(r.speed_limit)}, {"peak", vectorJson(r.speed_peak)},
+                        {"within_limit", r.within_speed_limit}};
+          j["support"] = "base";
+          j["load_ratio"] = l.load_ratio;
+          j["binding_joint"] = l.worst.binding_joint >= 0 ? Json(model.joint_names[l.worst.binding_joint]) : Json(nullptr);
+          j["t"] = l.worst_t;
+          j["tau"] = vectorJson(l.worst.tau);
+          j["loop_wrenches"] = loops;
+          j["loop_rank"] = l.rank;
+          j["mobility"] = l.mobility;
+          j["qdd_correction"] = l.qdd_correction;
+          printJson(j);
+        } else {
+          std::cout << "assembly: " << a.name << " (" << model.nq << " joints, loop)\n"
+                    << "support:  base (U_a of the base module fixed to the world at base_pose; the loop's closing "
+                       "dock by constrained inverse dynamics, docs/statics.md)\n"
+                    << "mode:     " << mode << " (" << r.t.size() << " instant" << (r.t.size() == 1 ? "" : "s") << ")\n"
+                    << std::setprecision(6) << "loop:     rank " << l.rank << " of G, mobility " << l.mobility
+                    << "; the least-loaded torques among all that hold it (LP)\n"
+                    << "load ratio s* = " << l.load_ratio << " at t = " << l.worst_t << " s (binding joint "
+                    << (l.worst.binding_joint >= 0 ? model.joint_names[l.worst.binding_joint] : std::string("none")) << ")\n";
+          printJointTable(std::cout, model, {{"rating [N m]", r.rating}, {"peak [N m]", r.peak}, {"margin [N m]", r.margin}});
+          if (!r.within_speed_limit) {
+            Eigen::Index m = 0;
+            (r.speed_peak.array() / r.speed_limit.array()).maxCoeff(&m);
+            std::cout << "speed:    " << model.joint_names[m] << " turns at up to " << r.speed_peak[m]
+                      << " rad/s, beyond its speed limit of " << r.speed_limit[m] << " rad/s\n";
+          }
+          if (r.first_violation.joint >= 0)
+            std::cout << "first:    " << model.joint_names[r.first_violation.joint] << " exceeds its rating at t = "
+                      << r.first_violation.t << " s (tau = " << r.first_violation.tau << " N m)\n";
+          std::cout << "verdict:  " << (r.feasible ? "feasible" : "NOT feasible") << " (torque against the ratings)\n";
+          if (!c.plot_dir.empty()) std::cout << "plots:    " << c.plot_dir << "/torques.svg\n";
+        }
+        exit_code = 0;
+        return;
       }
       const FloorCheck f = checkOnFloor(model, series ? &traj : nullptr, s.q, dynamic, req);
       if (!f.finite)

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_run.hpp"
+#include "m2r/dynamics/constrained_dynamics.hpp"
 #include "m2r/dynamics/contact_statics.hpp"
 #include "m2r/topology/floor_contact.hpp"
 
@@ -310,8 +311,51 @@ TEST(CliCheckFloor, InfeasibleAndUnstableAreVerdictsWithExitZero) {
     EXPECT_NE(ok.out.find(text), std::string::npos) << text << "\n" << ok.out;
 }
 
-// Rings: on the floor they are checked (the loop's wrench is an unknown of the LP); held by the base they
-// are refused naming the loop and suggesting --support floor; joint angles that open the loop are refused.
+// A ring held by its base: the least-loaded torques of the actuated loop (constrainedMinMaxTorque), as
+// the library computes them; the loop can only help (λ = 0 is admissible), so s* is at most the load ratio
+// of the same chain with its closing dock removed, held the same way.
+TEST(CliCheckFloor, RingHeldByItsBaseIsTheConstrainedMinMaxTorque) {
+  const std::string ring = kExamples + "ring.yaml";
+  const Assembly a = loadAssembly(ring);
+  const dynamics::Model model = dynamics::buildModel(buildKinematicTree(a));
+  dynamics::Data data(model);
+  dynamics::LoopData ld(model);
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(model.nq);
+  const dynamics::MinMaxTorqueResult ref = dynamics::constrainedMinMaxTorque(model, data, ld, zero, zero, zero);
+  ASSERT_EQ(ref.status, dynamics::MinMaxTorqueStatus::Optimal);
+  const auto r = runM2r("check " + ring + " --support base --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json j = json::parse(r.out);
+  EXPECT_EQ(j["support"], "base");
+  EXPECT_DOUBLE_EQ(j["load_ratio"].get<double>(), ref.load_ratio);
+  EXPECT_EQ(vecX(j["tau"]), ref.tau);
+  EXPECT_EQ(vecX(j["peak"]), ref.tau.cwiseAbs());
+  EXPECT_NEAR((ref.tau.cwiseAbs().array() / model.effort.array()).maxCoeff(), ref.load_ratio, 1e-12);
+  EXPECT_EQ(j["feasible"].get<bool>(), ref.load_ratio <= 1);
+  EXPECT_EQ(j["loop_wrenches"].size(), 1u);
+  EXPECT_EQ(j["mobility"].get<int>(), model.nq - j["loop_rank"].get<int>());
+  EXPECT_TRUE(j["max_scale"].is_null());
+  // The open chain: the ring's file without its closing dock.
+  const auto dir = test::tempDir("cli_ring_open");
+  std::string text = test::readText(ring);
+  text = text.substr(0, text.find("  - {active: r6, passive: r1"));
+  const std::string open = (dir / "open.yaml").string();
+  std::ofstream(open) << text;
+  const auto o = runM2r("check " + open + " --support base --json");
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  const double open_ratio = json::parse(o.out)["load_ratio"].get<double>();
+  EXPECT_LE(ref.load_ratio, open_ratio + 1e-12);
+  EXPECT_LT(ref.load_ratio, open_ratio);  // here the loop does help: the chain's far end hangs free
+  // Along a motion that keeps the loop closed (all zeros), the same numbers at every instant.
+  const auto t = runM2r("check " + ring + " --support base --A 0,0,0,0,0,0 --B 1,1,1,1,1,1 --t-end 0.1 --dt 0.05 --json");
+  ASSERT_EQ(t.exit_code, 0) << t.err;
+  EXPECT_EQ(json::parse(t.out)["samples"].get<int>(), 3);
+  EXPECT_NEAR(json::parse(t.out)["load_ratio"].get<double>(), ref.load_ratio, 1e-12);
+  std::filesystem::remove_all(dir);
+}
+
+// Rings: on the floor they are checked (the loop's wrench is an unknown of the LP); joint angles that open
+// the loop are refused.
 // Bad --support values and contradicting flags exit 2 naming the flag.
 TEST(CliCheckFloor, RingsAndBadInputs) {
   const std::string ring = kExamples + "ring.yaml";
@@ -325,7 +369,6 @@ TEST(CliCheckFloor, RingsAndBadInputs) {
   const std::string tb = kExamples + "two-branch.yaml";
   const auto paper_dir = test::tempDir("cli_paper_ring");
   for (const Bad& b : std::vector<Bad>{
-           {"check " + ring + " --support base", {"ring.yaml:", "loop", "--support floor"}},
            {"check " + ring + " --q 0.3,0,0,0,0,0", {"--q", "does not meet"}},
            {"check " + ring + " --A 0.3,0,0,0,0,0 --B 1,1,1,1,1,1", {"--A, --B", "at t = ", "does not meet"}},
            {"check " + tb + " --support ceiling", {"--support", "ceiling", "base", "floor"}},
