@@ -16,6 +16,7 @@
 
 #include "m2r/dynamics/feasibility.hpp"
 #include "m2r/dynamics/rnea.hpp"
+#include "m2r/topology/errors.hpp"
 #include "m2r/topology/random_assembly.hpp"
 #include "test_util.hpp"
 
@@ -190,6 +191,212 @@ TEST(ContactStatics, OneModuleHoldsANeighbourStraightUp) {
   EXPECT_NEAR(std::abs(r.tau[0]), kHalf * kG * kLever, 1e-9);
   EXPECT_NEAR(std::abs(r.tau[1]), kHalf * kG * kLever, 1e-9);
   EXPECT_NEAR(r.load_ratio, kHalf * kG * kLever / kRating, 1e-9);
+}
+
+// Worked by hand, two modules: m1 upright on its 4 wheels, m2 docked on m1's C2 (a 2-snake), m1's joint at
+// alpha1 = -60°: U_b of m1 and all of m2 swing up by θ = 60° about m1's horizontal axis, into the air. Only the
+// root body (m1's U_a) touches the floor, so τ is unique: each joint holds the weight beyond it times its
+// horizontal lever, the levers being the distances along the tilted line times cos θ:
+//   τ1 = g cos θ (0.5 kg × 0.025 m [m1's U_b COM] + 1 kg × 0.1 m [m2's centre]) = 9.81 × 0.5 × 0.1125
+//      = 0.5518125 N m
+//   τ2 = g cos θ (0.5 kg × 0.025 m [m2's U_b COM from m2's axis])          = 9.81 × 0.5 × 0.0125
+//      = 0.0613125 N m
+// s* = 0.5518125 / 1.5 = 0.367875, binding joint m1. It stands: the COM's y is
+// (0.5 × 0.025 - cos θ (0.5 × 0.025 + 1 × 0.1)) / 2 = (0.0125 - 0.05625) / 2 = -0.021875, inside the wheels'
+// y in [-0.025, 0.025] (margin 0.003125). The floor carries the whole weight, 2 kg × 9.81 = 19.62 N.
+TEST(ContactStatics, TwoModulesLiftedByHand) {
+  const Built s(assemblyFromYaml(snake(2, "[0, 0, 0]")));
+  Eigen::VectorXd q(2);
+  q << -M_PI / 3, 0;
+  const ContactStaticsResult r = solveAndCheck(s.model, q);
+  EXPECT_EQ(r.status, ContactStaticsStatus::Feasible) << r.rest.reason;
+  EXPECT_EQ(r.rest.contacts.size(), 4u);
+  EXPECT_NEAR(r.rest.margin, 0.003125, 1e-12);
+  EXPECT_NEAR(std::abs(r.tau[0]), 0.5518125, 1e-9);
+  EXPECT_NEAR(std::abs(r.tau[1]), 0.0613125, 1e-9);
+  EXPECT_NEAR(r.load_ratio, 0.367875, 1e-9);
+  EXPECT_EQ(r.binding_joint, 0);
+  double fz = 0;
+  for (const ContactForce& c : r.forces) fz += c.force_world.z();
+  EXPECT_NEAR(fz, 19.62, 1e-9);
+}
+
+// Worked by hand, three modules: the same with m3 on m2's C2 (a 3-snake), m1's joint at alpha1 = -80°. Levers
+// along the tilted line: m1's U_b 0.025, m2's centre 0.1, m2's U_b 0.125 from m1's axis (0.025 from m2's),
+// m3's centre 0.2 (0.1 from m2's axis), m3's U_b 0.025 from m3's axis; c = cos 80° = 0.17364817766693041:
+//   τ1 = g c (0.5 × 0.025 + 1 × 0.1 + 1 × 0.2)  = 9.81 × 0.3125 c = 0.532339... N m
+//   τ2 = g c (0.5 × 0.025 + 1 × 0.1)            = 9.81 × 0.1125 c = 0.191642... N m
+//   τ3 = g c (0.5 × 0.025)                      = 9.81 × 0.0125 c = 0.021293... N m
+// The COM's y is (0.0125 - 0.3125 c) / 3 = -0.0139217 (stable, margin 0.0110783). With a rating of
+// 0.5 N m for m1 only, s* = τ1 / 0.5 = 1.06468 > 1: overloaded, binding joint m1.
+TEST(ContactStatics, ThreeModulesLiftedByHand) {
+  const Built s(assemblyFromYaml(snake(3, "[0, 0, 0]")));
+  Eigen::VectorXd q(3);
+  q << -80 * M_PI / 180, 0, 0;
+  const double c = std::cos(80 * M_PI / 180);
+  ContactStaticsRequest req;
+  ContactStaticsResult r = solveAndCheck(s.model, q, req);
+  EXPECT_EQ(r.status, ContactStaticsStatus::Feasible) << r.rest.reason;
+  EXPECT_NEAR(r.rest.margin, 0.025 + (0.0125 - 0.3125 * c) / 3, 1e-12);
+  EXPECT_NEAR(std::abs(r.tau[0]), kG * 0.3125 * c, 1e-9);
+  EXPECT_NEAR(std::abs(r.tau[1]), kG * 0.1125 * c, 1e-9);
+  EXPECT_NEAR(std::abs(r.tau[2]), kG * 0.0125 * c, 1e-9);
+  EXPECT_NEAR(r.load_ratio, kG * 0.3125 * c / kRating, 1e-9);
+  req.rating = Eigen::Vector3d(0.5, kRating, kRating);
+  r = solveAndCheck(s.model, q, req);
+  EXPECT_EQ(r.status, ContactStaticsStatus::Overloaded);
+  EXPECT_FALSE(r.feasible);
+  EXPECT_NEAR(r.load_ratio, kG * 0.3125 * c / 0.5, 1e-9);
+  EXPECT_EQ(r.binding_joint, 0);
+  EXPECT_NEAR(r.margin[0], 0.5 - kG * 0.3125 * c, 1e-9);
+}
+
+// Only the root body touches the floor, so the floor must supply exactly the root wrench of the fixed-base
+// inverse dynamics: contactDynamics's τ is RNEA's at (q, q̇, q̈), and the contact forces add up to the
+// root's reaction force (world frame). A q̈ whose horizontal inertial force the wheels' friction cannot
+// carry (|f_h| > 0.8 f_z) has no equilibrium.
+TEST(ContactStatics, DynamicTorquesAreRneaWhenOnlyTheRootTouches) {
+  const Built s(assemblyFromYaml(snake(2, "[0, 0, 0]")));
+  ContactStaticsData data(s.model);
+  Eigen::VectorXd q(2), qd(2), qdd(2);
+  q << -M_PI / 3, 0.2;
+  qd << 0.4, -0.3;
+  qdd << 1.5, -2.0;
+  const ContactStaticsResult r = contactDynamics(s.model, data, q, qd, qdd);
+  ASSERT_EQ(r.status, ContactStaticsStatus::Feasible) << r.rest.reason;
+  Data d(s.model);
+  const Eigen::VectorXd tau = rnea(s.model, d, q, qd, qdd);
+  EXPECT_LE((r.tau - tau).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LE(r.residual, 1e-9);
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (const ContactForce& c : r.forces) sum += c.force_world;
+  EXPECT_LE((sum - s.model.T_world_root.linear() * d.F[0].head<3>()).cwiseAbs().maxCoeff(), 1e-9);
+
+  qdd << 400, 0;
+  const ContactStaticsResult slip = contactDynamics(s.model, data, q, qd, qdd);
+  EXPECT_EQ(slip.status, ContactStaticsStatus::NoEquilibrium);
+  EXPECT_TRUE(slip.stable);
+  EXPECT_FALSE(slip.feasible);
+  EXPECT_EQ(slip.load_ratio, std::numeric_limits<double>::infinity());
+  EXPECT_EQ(slip.binding_joint, -1);
+  EXPECT_EQ(slip.tau.size(), 0);
+  EXPECT_EQ(slip.forces.size(), slip.rest.contacts.size());
+}
+
+// Tipping and degenerate support are verdicts: a 3-snake lifted at -60° has its COM beyond the wheels
+// (no equilibrium at all: Unstable, s* = +inf); a module balanced on a box edge (rolled 45°) has an
+// equilibrium with its COM over the edge but does not stand (Unstable with a finite s*).
+TEST(ContactStatics, UnstableIsAVerdict) {
+  const Built tower(assemblyFromYaml(snake(3, "[0, 0, 0]")));
+  Eigen::VectorXd q(3);
+  q << -M_PI / 3, 0, 0;
+  ContactStaticsData data(tower.model);
+  const ContactStaticsResult tips = contactStatics(tower.model, data, q);
+  EXPECT_EQ(tips.rest.status, FloorStatus::Tips);
+  EXPECT_EQ(tips.status, ContactStaticsStatus::Unstable);
+  EXPECT_EQ(tips.load_ratio, std::numeric_limits<double>::infinity());
+  EXPECT_STREQ(toString(tips.status), "unstable");
+
+  const Built edge(assemblyFromYaml("name: one\nmodules: [m1]\nbase: m1\nbase_pose: {xyz: [0, 0, 1], rpy: [0.7853981633974483, 0, 0]}\n"));
+  const ContactStaticsResult r = solveAndCheck(edge.model, Eigen::VectorXd::Zero(1));
+  EXPECT_EQ(r.rest.status, FloorStatus::Collinear);
+  EXPECT_EQ(r.status, ContactStaticsStatus::Unstable);
+  EXPECT_TRUE(std::isfinite(r.load_ratio));
+}
+
+/// A straight-line trajectory of m1's angle (the others at 0) from a to b, rad, in n samples, at rest.
+JointTrajectory liftM1(int joints, double a, double b, int n) {
+  JointTrajectory traj;
+  traj.q = Eigen::MatrixXd::Zero(n, joints);
+  traj.qd = Eigen::MatrixXd::Zero(n, joints);
+  traj.qdd = Eigen::MatrixXd::Zero(n, joints);
+  for (int k = 0; k < n; ++k) {
+    traj.t.push_back(0.1 * k);
+    traj.q(k, 0) = a + (b - a) * k / (n - 1);
+  }
+  return traj;
+}
+
+bool sameRatio(double a, double b) { return a == b || std::abs(a - b) <= 1e-9; }
+
+// Quasi-static and dynamic checks along a sampled trajectory: m1 of a 2-snake lifts m2 from flat to
+// straight up. Each instant is contactStatics() at that sample. Flat (instant 0) only the tail needs a
+// torque; once m2's wheels leave the floor the COM's y is (0.0125 - 0.1125 cos θ) / 2, beyond the wheels'
+// -0.025 until 0.1125 cos θ < 0.0625, cos θ < 5/9 (θ > 56.25°): those instants tip (no equilibrium, s* = +inf), so the worst instant
+// is the first lifted one and the motion is infeasible from there.
+TEST(ContactStatics, TrajectoryOnTheFloorReportsTheWorstInstant) {
+  const Built s(assemblyFromYaml(snake(2, "[0, 0, 0]")));
+  const int n = 19;
+  const JointTrajectory traj = liftM1(2, 0, -M_PI / 2, n);  // 5° steps
+  ContactStaticsData data(s.model);
+  const FloorTrajectoryResult quasi = checkTrajectoryOnFloor(s.model, data, traj, false);
+  const FloorTrajectoryResult dyn = checkTrajectoryOnFloor(s.model, data, traj, true);
+  ASSERT_EQ(quasi.load_ratio.size(), static_cast<size_t>(n));
+  ContactStaticsData fresh(s.model);
+  int stable = 0;
+  for (int k = 0; k < n; ++k) {
+    const ContactStaticsResult r = contactStatics(s.model, fresh, traj.q.row(k).transpose());
+    EXPECT_TRUE(sameRatio(quasi.load_ratio[static_cast<size_t>(k)], r.load_ratio)) << k;
+    EXPECT_TRUE(sameRatio(dyn.load_ratio[static_cast<size_t>(k)], r.load_ratio)) << k;
+    EXPECT_EQ(quasi.stable[static_cast<size_t>(k)], r.stable) << k;
+    const double theta = 5.0 * k;
+    if (k > 0) {
+      EXPECT_EQ(r.stable, std::cos(theta * M_PI / 180) < 5.0 / 9) << theta << "° " << r.rest.reason;
+    }
+    stable += r.stable;
+  }
+  EXPECT_EQ(stable, 1 + 7) << "flat, and 60°, 65°, ..., 90°";
+  EXPECT_NEAR(quasi.load_ratio[0], kHalf * kG * kLever / kRating, 1e-9);
+  EXPECT_FALSE(quasi.feasible);
+  EXPECT_EQ(quasi.first_infeasible, 1);
+  EXPECT_EQ(quasi.worst_sample, 1) << "the first instant without equilibrium";
+  EXPECT_EQ(quasi.worst_load_ratio, std::numeric_limits<double>::infinity());
+  EXPECT_EQ(quasi.worst.status, ContactStaticsStatus::Unstable);
+  EXPECT_EQ(dyn.first_infeasible, 1);
+
+  // From 75° to 90° it stands throughout; the worst instant is the lowest angle, τ1 = g 0.1125 cos θ. A
+  // rating of 0.25 N m for m1 fails the instants with τ1 > 0.25 (cos θ > 0.2265: θ < 76.9°, the first two).
+  const JointTrajectory high = liftM1(2, -75 * M_PI / 180, -M_PI / 2, 16);  // 1° steps
+  const FloorTrajectoryResult up = checkTrajectoryOnFloor(s.model, data, high, false);
+  EXPECT_TRUE(up.feasible);
+  EXPECT_EQ(up.worst_sample, 0);
+  EXPECT_NEAR(up.worst_load_ratio, kG * 0.1125 * std::cos(75 * M_PI / 180) / kRating, 1e-9);
+  ContactStaticsRequest req;
+  req.rating = Eigen::Vector2d(0.25, kRating);
+  const FloorTrajectoryResult weak = checkTrajectoryOnFloor(s.model, data, high, false, req);
+  EXPECT_FALSE(weak.feasible);
+  EXPECT_EQ(weak.first_infeasible, 0);
+  EXPECT_EQ(weak.worst.status, ContactStaticsStatus::Overloaded);
+  EXPECT_GT(weak.load_ratio[1], 1);
+  EXPECT_LT(weak.load_ratio[2], 1);
+}
+
+// Misuse throws with what was expected; a ring at angles that open its loop is refused naming the dock.
+TEST(ContactStatics, MisuseThrows) {
+  const Built s(assemblyFromYaml(snake(2, "[0, 0, 0]")));
+  ContactStaticsData data(s.model);
+  EXPECT_THROW(contactStatics(s.model, data, Eigen::VectorXd::Zero(3)), std::invalid_argument);
+  ContactStaticsRequest req;
+  req.rating = Eigen::VectorXd::Constant(2, 0.0);
+  EXPECT_THROW(contactStatics(s.model, data, Eigen::VectorXd::Zero(2), req), std::invalid_argument);
+  req.rating = Eigen::VectorXd::Constant(3, 1.0);
+  EXPECT_THROW(contactStatics(s.model, data, Eigen::VectorXd::Zero(2), req), std::invalid_argument);
+  const Built big(assemblyFromYaml(snake(4, "[0, 0, 0]")));
+  EXPECT_THROW(contactStatics(big.model, data, Eigen::VectorXd::Zero(4)), std::invalid_argument);
+
+  const Built ring(loadAssembly(std::string(M2R_SOURCE_DIR) + "/examples/assemblies/ring.yaml"));
+  ContactStaticsData rd(ring.model);
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(6);
+  q[2] = 0.3;
+  try {
+    contactStatics(ring.model, rd, q);
+    ADD_FAILURE() << "an open loop was accepted";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("ring.yaml"), std::string::npos) << what;
+    EXPECT_NE(what.find("r6"), std::string::npos) << what;
+    EXPECT_NE(what.find("close"), std::string::npos) << what;
+  }
 }
 
 // With q̇ = q̈ = 0 the dynamic version is the static one.
