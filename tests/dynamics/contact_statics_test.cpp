@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <iostream>
+#include <memory>
 #include <random>
 #include <sstream>
 
@@ -640,6 +641,33 @@ TEST(ContactStaticsProperty, RingsInEveryLatticeAttitudeAgainstAnIndependentLp) 
     }
   }
   EXPECT_GE(with_equilibrium, 24);
+}
+
+// One ContactStaticsData serves every model of the same size (a sweep over assemblies): the warm start from
+// another assembly's basis changes no answer.
+TEST(ContactStaticsProperty, OneDataForManyModelsOfTheSameSize) {
+  std::unique_ptr<ContactStaticsData> shared;
+  int compared = 0;
+  for (std::uint64_t seed = 1; seed <= 60; ++seed) {
+    RandomAssemblyRequest req;
+    req.modules = 6;
+    req.seed = seed;
+    const Assembly a = randomTreeAssembly(req);
+    const Built s(a);
+    if (!shared) shared = std::make_unique<ContactStaticsData>(s.model);
+    ContactStaticsData fresh(s.model);
+    const Eigen::VectorXd q = Eigen::VectorXd::Zero(6);
+    const ContactStaticsResult x = contactStatics(s.model, *shared, q);
+    const ContactStaticsResult y = contactStatics(s.model, fresh, q);
+    const std::string label = describe(seed, a, q);
+    ASSERT_EQ(x.status, y.status) << label;
+    EXPECT_TRUE(x.load_ratio == y.load_ratio || std::abs(x.load_ratio - y.load_ratio) <= 1e-9) << label;
+    if (std::isfinite(x.load_ratio)) {
+      ++compared;
+      EXPECT_LE(x.residual, 1e-9) << label;
+    }
+  }
+  EXPECT_GE(compared, 20);
 }
 
 }  // namespace
