@@ -3,6 +3,7 @@
 // them, and an equilibrium that anyone can rebuild from the two commands' JSON (docs/statics.md).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -251,6 +252,17 @@ TEST(CliCheckFloor, TrajectoryIsCheckTrajectoryOnFloor) {
     EXPECT_EQ(j["unstable_instants"].get<int>(), unstable);
     EXPECT_EQ(j["stable"].get<bool>(), unstable == 0);
     EXPECT_EQ(j["no_equilibrium_instants"].get<int>(), 0);
+    if (dynamic) {  // --plot: the LP's torques at every instant, one CSV row each
+      const auto dir = test::tempDir("cli_floor_plot");
+      const auto p = runM2r("check " + file + " --A 0,0.3,0.3,0,0.6,0.3 --B 1,2,1,1,0.5,1 --t-end 2 --dt 0.05 --plot '" +
+                            dir.string() + "'");
+      ASSERT_EQ(p.exit_code, 0) << p.err;
+      for (const char* f : {"torques.csv", "torques.svg", "joints.svg"}) EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+      const std::string csv = test::readText((dir / "torques.csv").string());
+      EXPECT_EQ(csv.find("t,tau_m1,tau_m2"), 0u);
+      EXPECT_EQ(static_cast<size_t>(std::count(csv.begin(), csv.end(), '\n')), traj.t.size() + 1);
+      std::filesystem::remove_all(dir);
+    }
     EXPECT_TRUE(j["max_scale"].is_null());
   }
 }
