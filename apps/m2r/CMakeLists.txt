@@ -16,6 +16,7 @@ add_executable(m2r
   dynamics_cli.cpp
   cmd_model.cpp
   cmd_check.cpp
+  check_support.cpp
   floor_cli.cpp
   cmd_bench.cpp
   cmd_paper.cpp
