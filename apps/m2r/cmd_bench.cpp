@@ -65,13 +65,16 @@ void addBenchCommand(CLI::App& app, int& exit_code) {
   sub->add_option("--seed", *seed, "Seed of the random states (default 1)");
   sub->add_flag("--json", *json,
                 "Print JSON: {rnea_ns, crba_ns, coriolis_ns, aba_ns, gravity_ns, global_form_ns, calls: {rnea, "
-                "crba, coriolis, aba, gravity, global_form}} (global_form only up to 200 joints)");
+                "crba, coriolis, aba, gravity, global_form}} (global_form only up to 200 joints; a loop assembly "
+                "adds spanning_tree_of_loop: true)");
   sub->callback([args, iterations, seed, json, &exit_code] {
     if (*iterations < 1 || *iterations > kMaxIterations)
       throw InputError("--iterations: expected a count from 1 to " + std::to_string(kMaxIterations) + ", got " +
                        std::to_string(*iterations));
     const Assembly a = loadAssemblyArg(*args);
-    const dynamics::Model model = buildDynamicsModel(a);
+    // A loop assembly: the algorithms are the spanning tree's (what its constrained dynamics is built on,
+    // docs/dynamics.md), timed as such and said so.
+    const dynamics::Model model = dynamics::buildModel(buildKinematicTree(a));
     dynamics::Data data(model);
     // The paper's dense global form (6n x 6n matrices, O(n^3) per call: about 1 s at 200 joints, hours of
     // calls at 1 000) is timed only up to 200 joints; the recursive algorithms above it run at any size.
@@ -114,11 +117,14 @@ void addBenchCommand(CLI::App& app, int& exit_code) {
       calls[name] = t.calls;
     }
     j["calls"] = calls;
+    if (!model.loops.empty()) j["spanning_tree_of_loop"] = true;
     if (*json) {
       printJson(j);
     } else {
       std::cout << "assembly: " << a.name << " (" << model.nq << " joints), at most " << N
                 << " calls and about 1 s per algorithm, seed " << *seed << "\n";
+      if (!model.loops.empty())
+        std::cout << "loop:     " << model.loops.size() << " closing dock(s); the spanning tree's algorithms are timed\n";
       std::cout << std::left << std::setw(16) << "algorithm" << std::right << std::setw(14) << "ns/call" << std::setw(12)
                 << "calls" << "\n";
       for (const auto& [name, t] : timings)

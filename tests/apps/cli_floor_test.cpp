@@ -391,7 +391,6 @@ TEST(CliCheckFloor, RingsAndBadInputs) {
            {"draw --module-only --support floor -o x.svg", {"--support", "--module-only"}},
            // The commands that treat trees only say so for a loop (docs/statics.md, "Loops on the command line").
            {"paper --assembly " + ring + " --out " + paper_dir.string(), {"ring.yaml:", "m2r paper", "tree"}},
-           {"bench " + ring, {"ring.yaml:", "tree assemblies only"}},
        }) {
     SCOPED_TRACE(b.args);
     const auto r = runM2r(b.args);
@@ -399,6 +398,14 @@ TEST(CliCheckFloor, RingsAndBadInputs) {
     for (const std::string& s : b.says) EXPECT_NE(r.err.find(s), std::string::npos) << s << "\n" << r.err;
   }
   std::filesystem::remove_all(paper_dir);
+  // m2r bench times a ring's spanning tree and says so; the same keys as for a tree, plus the note.
+  const auto bench = runM2r("bench " + ring + " --iterations 20 --json");
+  ASSERT_EQ(bench.exit_code, 0) << bench.err;
+  const json jb = json::parse(bench.out);
+  EXPECT_TRUE(jb["spanning_tree_of_loop"].get<bool>());
+  for (const char* key : {"rnea_ns", "crba_ns", "aba_ns", "calls"}) EXPECT_TRUE(jb.contains(key)) << key;
+  EXPECT_NE(runM2r("bench " + ring + " --iterations 20").out.find("the spanning tree's algorithms are timed"),
+            std::string::npos);
 }
 
 }  // namespace
