@@ -111,7 +111,8 @@ void addCheckCommand(CLI::App& app, int& exit_code) {
                 "Print JSON: {feasible, rating, peak, margin, worst, max_scale, scale_limit, first_violation, mode, "
                 "samples, speed, support, load_ratio} and on the floor {dynamic, status, stable, binding_joint, t, "
                 "tau, stability, contacts, loop_wrenches, residual, unstable_instants, no_equilibrium_instants, "
-                "first_infeasible}");
+                "first_infeasible}; a loop held by its base adds {binding_joint, t, tau, loop_wrenches, loop_rank, "
+                "mobility, qdd_correction}");
   sub->callback([args, &exit_code, plot, quasi] {
     const CheckArgs& c = *args;
     if (plot->count() > 0) checkOutputFolder(c.plot_dir, "--plot", {"torques.csv", "torques.svg", "joints.svg"});
