@@ -2,8 +2,9 @@
 // build the LP, solve it with CLP, residual check by RNEA) for 10-module assemblies, and the ring.
 // docs/performance.md, "Contact statics".
 //
-// Names: <variant>/<case>. Variants: Warm = one ContactStaticsData per assembly reused across calls (the LP
-// starts from the previous basis: what a trajectory does); Shared = one ContactStaticsData for all the
+// Names: <variant>/<case>. Variants: Warm = one ContactStaticsData per assembly, the same call repeated (the
+// LP starts from its own optimal basis: the solver's fixed cost); Motion = the same with the angles
+// changing from call to call (what a trajectory check does); Shared = one ContactStaticsData for all the
 // case's assemblies (same sizes: what a sweep over assemblies does); Cold = a fresh ContactStaticsData per
 // call (includes its construction); MakeData = that construction alone. Cases: tree10 = 16 seeded random 10-module trees, upright base at zero angles, that
 // have an equilibrium on the floor, cycled; snake10 = a straight 10-module snake upright on its wheels;
@@ -14,6 +15,7 @@
 #include <cmath>
 #include <map>
 #include <memory>
+#include <random>
 #include <string>
 
 #include "m2r/dynamics/contact_statics.hpp"
@@ -132,6 +134,49 @@ void BM_Shared(benchmark::State& state, const std::string& name) {
   tag(state, c);
 }
 
+/// One ContactStaticsData per assembly, the angles changing from call to call: 16 instants per assembly
+/// (seeded), each turning a random third of the joints by up to ±0.3 rad, kept only if the assembly still has
+/// an equilibrium on the floor there (most such changes tip an upright assembly; the ones kept mostly turn
+/// joints with vertical axes). The warm start as a trajectory check uses it, with a changing LP.
+void BM_Motion(benchmark::State& state, const std::string& name) {
+  Case& c = getCase(name);
+  std::vector<ContactStaticsData> data;
+  std::vector<std::vector<Eigen::VectorXd>> qs(c.models.size());
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-0.3, 0.3);
+  double changed = 0, instants = 0;
+  for (size_t m = 0; m < c.models.size(); ++m) {
+    data.emplace_back(c.models[m]);
+    const int n = c.models[m].nq;
+    const ContactStaticsResult r0 = contactStatics(c.models[m], data[m], Eigen::VectorXd::Zero(n));
+    for (int tries = 0; tries < 3000 && qs[m].size() < 16; ++tries) {
+      Eigen::VectorXd q = Eigen::VectorXd::Zero(n);
+      for (int i = 0; i < n; ++i)
+        if (rng() % 3 == 0) q[i] = u(rng);
+      const ContactStaticsResult r = contactStatics(c.models[m], data[m], q);
+      if (!std::isfinite(r.load_ratio)) continue;
+      qs[m].push_back(q);
+      changed += std::abs(r.load_ratio - r0.load_ratio) > 1e-9;
+      instants += 1;
+    }
+    if (qs[m].empty()) qs[m].push_back(Eigen::VectorXd::Zero(n));
+  }
+  size_t i = 0, k = 0;
+  double sink = 0;
+  for (auto _ : state) {
+    const ContactStaticsResult r = contactStatics(c.models[i], data[i], qs[i][k]);
+    sink += r.load_ratio;
+    benchmark::DoNotOptimize(sink);
+    if (++k == qs[i].size()) {
+      k = 0;
+      i = (i + 1) % c.models.size();
+    }
+  }
+  tag(state, c);
+  state.counters["instants"] = instants;
+  state.counters["s_changed"] = instants > 0 ? changed / instants : 0;  // share whose s* differs from q = 0
+}
+
 /// Only the construction of a ContactStaticsData (part of every cold call).
 void BM_MakeData(benchmark::State& state, const std::string& name) {
   Case& c = getCase(name);
@@ -152,8 +197,10 @@ void BM_MakeData(benchmark::State& state, const std::string& name) {
 M2R_CONTACT_BENCH(Warm, tree10);
 M2R_CONTACT_BENCH(Cold, tree10);
 M2R_CONTACT_BENCH(Shared, tree10);
+M2R_CONTACT_BENCH(Motion, tree10);
 M2R_CONTACT_BENCH(MakeData, tree10);
 M2R_CONTACT_BENCH(Warm, snake10);
+M2R_CONTACT_BENCH(Motion, snake10);
 M2R_CONTACT_BENCH(Warm, snake10_flat);
 M2R_CONTACT_BENCH(Cold, snake10_flat);
 M2R_CONTACT_BENCH(Warm, ring);

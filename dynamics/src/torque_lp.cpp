@@ -1,5 +1,6 @@
 #include "torque_lp.hpp"
 
+#include <coin/ClpPrimalColumnDantzig.hpp>
 #include <coin/ClpSimplex.hpp>
 #include <coin/CoinFinite.hpp>
 
@@ -42,6 +43,10 @@ struct TorqueLp::Impl {
   Impl() {
     clp.setLogLevel(0);
     clp.messageHandler()->setLogLevel(0);
+    // Dantzig pricing for the primal simplex: these LPs are tiny (tens of rows), so the cheaper pricing wins
+    // over steepest edge (benchmarks/contact_statics_bench.cpp, Motion and Cold).
+    ClpPrimalColumnDantzig pricing;
+    clp.setPrimalColumnPivotAlgorithm(pricing);
   }
 };
 
@@ -205,7 +210,15 @@ const TorqueLpSolution& TorqueLp::solve(const TorqueLpProblem& p) {
     sol.x.resize(0);
     sol.tau.resize(0);
     sol.weight.resize(0);
-    I.basis_rows = I.basis_cols = -1;
+    // The last basis of an infeasibility proof is still a fair start for the next, similar problem
+    // (a trajectory through instants that tip); after a failure start afresh.
+    if (status == 1) {
+      I.basis.assign(clp.statusArray(), clp.statusArray() + rows + cols);
+      I.basis_rows = rows;
+      I.basis_cols = cols;
+    } else {
+      I.basis_rows = I.basis_cols = -1;
+    }
   }
   return sol;
 }
