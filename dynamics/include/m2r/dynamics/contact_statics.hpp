@@ -57,13 +57,21 @@ struct ContactStaticsResult {
   Eigen::VectorXd tau;         ///< N m, module order (empty without equilibrium)
   Eigen::VectorXd rating;      ///< N m, module order
   Eigen::VectorXd margin;      ///< rating - |tau|, N m
-  std::vector<ContactForce> forces;    ///< one per rest.contacts entry, same order
+  /// One per rest.contacts entry, same order (zero forces without equilibrium). A contact that is a convex
+  /// combination of other contacts of its body on the floor plane (same mu) carries no force: the LP uses
+  /// the hull vertices only, which changes no s* (docs/statics.md, "Redundant contacts").
+  std::vector<ContactForce> forces;
   std::vector<Vector6d> loop_wrenches; ///< one per Model::loops entry: [f; n] on the active frame, in it
-  /// Largest absolute entry of the equilibrium residual of the reported forces (root wrench and τ), N / N m.
+  /// Largest absolute entry of the equilibrium residual of the reported forces: RNEA rerun with them as
+  /// external wrenches, max(|root wrench|, |τ_RNEA - tau|), N / N m. 0 without equilibrium.
   double residual = 0;
 };
 
 /// Workspace: the dynamics Data, the kinematics data and the LP solver, reused across calls (one per thread).
+/// After a call `kinematics` holds the rested poses the reported contacts and forces refer to. Like Data it
+/// may serve another model of the same size (nq and nbodies); the LP then starts from the basis of the
+/// previous call whenever the row count (6 + 2 nq) agrees, which makes trajectories and sweeps fast.
+/// Throws std::invalid_argument when the model has no kinematic tree.
 struct ContactStaticsData {
   explicit ContactStaticsData(const Model& model);
   ~ContactStaticsData();
@@ -77,7 +85,11 @@ struct ContactStaticsData {
 };
 
 /// Rests the assembly on the floor at motor angles q (rad, module order) with the base's attitude of
-/// model.T_world_root, and solves the contact statics LP.
+/// model.T_world_root, and solves the contact statics LP. Expected outcomes are statuses. Throws
+/// std::invalid_argument on wrong sizes, a rating that is not positive and finite, non-finite gravity or a
+/// workspace made for another size; InputError (naming the assembly file and the dock's line) when q does
+/// not close a loop of a loop assembly (closure error > 1e-6); std::runtime_error if CLP stops without a
+/// verdict.
 ContactStaticsResult contactStatics(const Model& model, ContactStaticsData& data,
                                     const Eigen::Ref<const Eigen::VectorXd>& q,
                                     const ContactStaticsRequest& request = {});
@@ -91,7 +103,8 @@ ContactStaticsResult contactDynamics(const Model& model, ContactStaticsData& dat
                                      const Eigen::Ref<const Eigen::VectorXd>& qdd,
                                      const ContactStaticsRequest& request = {});
 
-/// contactStatics() (quasi-static) or contactDynamics() at every sample of a trajectory.
+/// contactStatics() (quasi-static, dynamic = false: q only) or contactDynamics() at every sample of a
+/// trajectory; the assembly is rested anew at each sample (base attitude kept, contact set recomputed).
 struct FloorTrajectoryResult {
   bool feasible = true;           ///< every instant feasible
   double worst_load_ratio = 0;    ///< max over instants of s* (+inf if some instant has no equilibrium)
