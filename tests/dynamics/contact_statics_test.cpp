@@ -13,6 +13,7 @@
 #include <iostream>
 #include <memory>
 #include <random>
+#include <thread>
 #include <sstream>
 
 #include "m2r/dynamics/feasibility.hpp"
@@ -668,6 +669,35 @@ TEST(ContactStaticsProperty, OneDataForManyModelsOfTheSameSize) {
     }
   }
   EXPECT_GE(compared, 20);
+}
+
+// One ContactStaticsData per thread: two threads solving the same seeded cases at once give the serial
+// answers (CLP instances share no state).
+TEST(ContactStaticsProperty, TwoThreadsGiveTheSerialAnswers) {
+  std::vector<Model> models;
+  for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+    RandomAssemblyRequest req;
+    req.modules = 1 + static_cast<int>(seed % 8);
+    req.seed = seed;
+    models.push_back(Built(randomTreeAssembly(req)).model);
+  }
+  auto run = [&](std::vector<double>& out) {
+    for (const Model& m : models) {
+      ContactStaticsData data(m);
+      for (int rep = 0; rep < 5; ++rep) out.push_back(contactStatics(m, data, Eigen::VectorXd::Zero(m.nq)).load_ratio);
+    }
+  };
+  std::vector<double> serial, a, b;
+  run(serial);
+  std::thread ta([&] { run(a); }), tb([&] { run(b); });
+  ta.join();
+  tb.join();
+  ASSERT_EQ(a.size(), serial.size());
+  ASSERT_EQ(b.size(), serial.size());
+  for (size_t i = 0; i < serial.size(); ++i) {
+    EXPECT_TRUE(a[i] == serial[i] || std::abs(a[i] - serial[i]) <= 1e-12) << "seed " << 1 + i / 5;
+    EXPECT_TRUE(b[i] == serial[i] || std::abs(b[i] - serial[i]) <= 1e-12) << "seed " << 1 + i / 5;
+  }
 }
 
 }  // namespace
