@@ -163,7 +163,7 @@ ContactStaticsResult solveOnFloor(const Model& model, ContactStaticsData& data,
   for (int i = 0; i < model.nq; ++i)
     if (!(res.rating[i] > 0) || !std::isfinite(res.rating[i]))
       throw std::invalid_argument(std::string(function) + ": rating of module " + model.joint_names[i] + " is " +
-                                  std::to_string(res.rating[i]) + ", expected positive and finite");
+                                  formatNumber(res.rating[i]) + ", expected positive and finite");
 
   // Rest on the floor: the contact set and the rested poses (data.kinematics).
   W.q = q;

@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "m2r/topology/text.hpp"
+
 namespace m2r::dynamics::detail {
 
 void TorqueLpProblem::resize(int n, int m, int k, int l) {
@@ -58,7 +60,7 @@ TorqueLp& TorqueLp::operator=(TorqueLp&&) noexcept = default;
 void TorqueLp::setTolerance(double tolerance) {
   if (!(tolerance > 0) || !std::isfinite(tolerance))
     throw std::invalid_argument("TorqueLp::setTolerance: expected a positive finite tolerance, got " +
-                                std::to_string(tolerance));
+                                formatNumber(tolerance));
   impl_->tolerance = tolerance;
 }
 
@@ -90,7 +92,7 @@ void checkProblem(const TorqueLpProblem& p) {
          " entries, A has " + std::to_string(m) + " columns");
   for (Eigen::Index i = 0; i < n; ++i)
     if (!(p.rating[i] > 0) || !std::isfinite(p.rating[i]))
-      fail("rating " + std::to_string(i) + " is " + std::to_string(p.rating[i]) + ", expected positive and finite");
+      fail("rating " + std::to_string(i) + " is " + formatNumber(p.rating[i]) + ", expected positive and finite");
 }
 
 }  // namespace
