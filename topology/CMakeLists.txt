@@ -26,6 +26,7 @@ add_library(m2r_topology
   src/enumeration_search.cpp
   src/enumeration_rings.cpp
   src/enumeration_feasibility.cpp
+  src/enumeration_floor.cpp
   src/enumeration_statistics.cpp
   src/enumeration_runner.cpp
   src/termination.cpp

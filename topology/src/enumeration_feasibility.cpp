@@ -4,6 +4,7 @@
 // disagree. Gravity comes with the request: this file knows no physical constant.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "dock_traversal.hpp"
@@ -138,6 +139,22 @@ double Search::confirm(const TreeDescription& t, int b, int h, Eigen::VectorXd& 
   return tau_abs.maxCoeff() / spec_->joint.effort;
 }
 
+// One judged configuration: its required-rating bin (when its s* is exact) and, on request, its record.
+void Search::recordRequired(bool ring, const TreeDescription& t, double ratio, int b, int h, bool stable) {
+  const double rating = spec_->joint.effort;
+  ++out_->stats.required_mNm[requiredTorqueBin(b >= 0 ? ratio * rating : std::numeric_limits<double>::infinity())];
+  if (!req_.required_torque) return;
+  RequiredTorque r;
+  r.ring = ring;
+  r.slots = slotString(plainCode(*spec_, t));
+  r.load_ratio = b >= 0 ? ratio : std::numeric_limits<double>::infinity();
+  r.rating = rating;
+  r.base = b;
+  r.base_symmetry = b >= 0 ? h : 0;
+  r.stable = stable;
+  out_->required.push_back(std::move(r));
+}
+
 void Search::checkFeasible(const TreeDescription& t) {
   const auto& rots = latticeRotations();
   computeMoments(t);
@@ -157,7 +174,10 @@ void Search::checkFeasible(const TreeDescription& t) {
       if (above) cands.push_back({b, h, screen(b, baseRotation(b, h), screened_)});
     }
   }
-  if (cands.empty()) return;
+  if (cands.empty()) {
+    recordRequired(false, t, std::numeric_limits<double>::infinity(), -1, 0, false);
+    return;
+  }
   // The screen computes the same static torques from subtree moments; the model (the static torque
   // function) decides. Confirm the best screened candidate; if the model and the screen disagree by more
   // than kScreenTolerance (or on request), ask the model about every candidate.
@@ -183,6 +203,7 @@ void Search::checkFeasible(const TreeDescription& t) {
     }
   }
   if (mismatch) ++out_->screen_mismatches;
+  recordRequired(false, t, best_ratio, best_base, best_h, true);
   if (best_base < 0 || best_ratio > 1.0) return;
   ++out_->counts.feasible;
   const double margin = 1.0 - best_ratio;

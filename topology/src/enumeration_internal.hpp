@@ -55,9 +55,14 @@ std::uint64_t completions(const Enumerator::Impl& t, const int* type_count, int 
 /// Enumerator::boxesInsideCells() (enumeration_lattice.cpp).
 bool boxesInsideCells(const ModuleSpec& spec);
 
-/// Adds one feasible tree (standing on note.base) to the distributions over feasible trees and to the
-/// best/worst margins (enumeration_statistics.cpp).
-void recordFeasible(EnumerationStats& stats, const TreeDescription& t, const NotableAssembly& note);
+/// Adds one feasible tree (standing on note.base) to the distributions over feasible trees and, when
+/// `with_margin`, to the margin histogram and the best/worst margins (enumeration_statistics.cpp).
+void recordFeasible(EnumerationStats& stats, const TreeDescription& t, const NotableAssembly& note, bool with_margin = true);
+
+/// Ambiguity band of the floor screen, m (and, for load ratios, dimensionless): a quantity of the lattice
+/// geometry this close to a tolerance of restOnFloor (or s* this close to 1) is left to the floor verdict
+/// function instead of being decided by the screen (docs/enumeration.md §5.2).
+inline constexpr double kFloorAmbiguity = 1e-7;
 
 /// A placed module of the search.
 struct Mod {
@@ -109,6 +114,19 @@ class Search {
   void fillDerived(Assembly& a, int b, int h) const;
   double confirm(const TreeDescription& t, int b, int h, Eigen::VectorXd& tau_abs);
   void checkFeasible(const TreeDescription& t);
+  void recordRequired(bool ring, const TreeDescription& t, double ratio, int b, int h, bool stable);
+  // ---- enumeration_floor.cpp
+  struct Attitude {
+    int b = 0, h = 0;       // the first base (preorder) and symmetry element giving this world up
+    Eigen::Vector3i up;     // world up in the root frame
+    bool ambiguous = false, stable = false, known = false;
+    double lb = 0, ub = 0;  // bounds on s* from the screen (lb == ub: exact); the LP's value once known
+  };
+  void buildFloorFeatures();
+  void floorAttitudes();
+  void screenAttitude(Attitude& a, bool tree_bounds);
+  double floorVerdict(const TreeDescription& t, const RingDescription* ring, Attitude& a);
+  void checkFloor(const TreeDescription& t, const RingDescription* ring);
 
   const Enumerator::Impl& t_;
   const EnumerationRequest& req_;
@@ -145,6 +163,12 @@ class Search {
   };
   std::vector<CandidateSlot> cands_;
   std::vector<Eigen::Vector3i> ups_seen_;
+  // floor screen: per lattice rotation, every floor feature of the module (both frames) in the module frame
+  std::vector<std::vector<Eigen::Vector3d>> feat_pos_;
+  std::vector<int> feat_frame_;
+  std::vector<Attitude> atts_;
+  std::vector<Eigen::Vector2d> pts_, kpts_;
+  std::vector<int> pt_body_, cnt_, cnt_sub_;
 };
 
 }  // namespace detail

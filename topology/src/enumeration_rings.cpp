@@ -23,6 +23,9 @@ void Search::checkRing(const TreeDescription& t) {
   if (!canon_.isCanonicalRing(ring)) return;
   ++out_->counts.rings;
   ++out_->stats.dof[n_ - loopRank(ring)];
+  // Rings are judged on the floor (the LP takes the closing dock's wrench as free unknowns); the cantilever
+  // and motion load cases do not judge them (docs/enumeration.md §5).
+  if (level_ == EnumerationLevel::Feasible && req_.load_case == LoadCase::Floor) checkFloor(t, &ring);
   if (req_.list && level_ == EnumerationLevel::NonIsomorphic) {
     FoundAssembly f;
     f.kind = FoundAssembly::Kind::Ring;

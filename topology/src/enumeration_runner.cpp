@@ -35,6 +35,27 @@ EnumerationLevel parseLevel(const std::string& name) {
                    "' is unknown (expected descriptions, collision_free, non_isomorphic or feasible)");
 }
 
+const char* loadCaseName(LoadCase c) {
+  switch (c) {
+    case LoadCase::Floor: return "floor";
+    case LoadCase::Cantilever: return "cantilever";
+    case LoadCase::Motion: return "motion";
+  }
+  return "?";
+}
+
+LoadCase parseLoadCase(const std::string& name) {
+  for (auto c : {LoadCase::Floor, LoadCase::Cantilever, LoadCase::Motion})
+    if (name == loadCaseName(c)) return c;
+  throw InputError("load case '" + name + "' is unknown (expected floor, cantilever or motion)");
+}
+
+int requiredTorqueBin(double required_Nm) {
+  if (!std::isfinite(required_Nm)) return -1;
+  const double k = std::ceil(1000.0 * required_Nm);
+  return k >= 2147483647.0 ? 2147483647 : static_cast<int>(k);
+}
+
 std::string shardModulesRange(int modules) {
   if (modules < 4) return "0 (automatic)";
   return "0 (automatic) or 2.." + std::to_string(modules - 2);
@@ -52,10 +73,20 @@ Enumerator::Enumerator(std::shared_ptr<const ModuleSpec> spec, EnumerationReques
   if (request_.modules < 1 || request_.modules > 15)
     throw InputError("enumeration of " + std::to_string(request_.modules) +
                      " modules: expected 1..15 modules (counts beyond 15 overflow 64 bits)");
-  if (request_.level == EnumerationLevel::Feasible && !request_.static_torques)
-    throw std::invalid_argument("Enumerator: level feasible needs a static torque function");
-  if (request_.level == EnumerationLevel::Feasible && !request_.gravity.allFinite())
+  const bool feasible = request_.level == EnumerationLevel::Feasible;
+  const bool cantilever = request_.load_case == LoadCase::Cantilever;
+  if (feasible && cantilever && !request_.static_torques)
+    throw std::invalid_argument("Enumerator: level feasible in the cantilever load case needs a static torque function");
+  if (feasible && !cantilever && !request_.floor_verdict)
+    throw std::invalid_argument(std::string("Enumerator: level feasible in the ") + loadCaseName(request_.load_case) +
+                                " load case needs a floor verdict function");
+  if (feasible && !cantilever && request_.required_torque && !request_.exact_load_ratio)
+    throw std::invalid_argument("Enumerator: required-torque records need exact load ratios");
+  if (feasible && !request_.gravity.allFinite())
     throw std::invalid_argument("Enumerator: level feasible needs the gravity of the static torque function");
+  if (!(request_.rest.contact_tolerance >= 0 && std::isfinite(request_.rest.contact_tolerance)) ||
+      !(request_.rest.margin_tolerance >= 0 && std::isfinite(request_.rest.margin_tolerance)))
+    throw std::invalid_argument("Enumerator: the floor tolerances must be finite and >= 0");
   checkShardModules(request_.modules, request_.shard_modules);
   group_ = deriveModuleSymmetry(*spec_);
   boxes_inside_cells_ = detail::boxesInsideCells(*spec_);
@@ -141,10 +172,18 @@ std::string Enumerator::planFingerprint() const {
     std::ostringstream g;
     g << std::hexfloat << request_.gravity.x() << ',' << request_.gravity.y() << ',' << request_.gravity.z();
     os << "/gravity-" << std::hex << fnv1a(g.str()) << std::dec;
+    os << "/" << loadCaseName(request_.load_case);
+    if (request_.load_case != LoadCase::Cantilever) {
+      std::ostringstream r;
+      r << std::hexfloat << request_.rest.contact_tolerance << ',' << request_.rest.margin_tolerance;
+      os << "/rest-" << std::hex << fnv1a(r.str()) << std::dec << (request_.exact_load_ratio ? "/exact" : "/decide");
+    }
+    if (request_.required_torque) os << "/required";
   }
   if (request_.explicit_descriptions) os << "/explicit";
   if (request_.always_fcl) os << "/fcl";
   if (request_.verify_static_screen) os << "/verify";
+  if (request_.verify_floor_screen) os << "/verify-floor";
   os << "/g" << group_.order() << "/shards" << shards_.size() << "-" << std::hex << fnv1a(plan);
   return os.str();
 }

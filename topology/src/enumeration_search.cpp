@@ -255,7 +255,11 @@ bool Search::finishTree() {
     }
     return true;
   }
-  checkFeasible(t);
+  if (req_.load_case == LoadCase::Cantilever) {
+    checkFeasible(t);
+  } else {
+    checkFloor(t, nullptr);
+  }
   return true;
 }
 

@@ -13,6 +13,7 @@ EnumerationCounts& EnumerationCounts::operator+=(const EnumerationCounts& o) {
   non_isomorphic += o.non_isomorphic;
   feasible += o.feasible;
   rings += o.rings;
+  feasible_rings += o.feasible_rings;
   return *this;
 }
 
@@ -21,6 +22,7 @@ void EnumerationStats::merge(const EnumerationStats& o) {
   for (const auto& [k, v] : o.branches) branches[k] += v;
   for (const auto& [k, v] : o.depth) depth[k] += v;
   for (const auto& [k, v] : o.margin_percent) margin_percent[k] += v;
+  for (const auto& [k, v] : o.required_mNm) required_mNm[k] += v;
   if (o.best && (!best || o.best->margin > best->margin)) best = o.best;
   if (o.worst && (!worst || o.worst->margin < worst->margin)) worst = o.worst;
 }
@@ -33,6 +35,13 @@ ShardResult mergeResults(const std::vector<const ShardResult*>& parts) {
     out.stats.merge(p->stats);
     out.static_checks += p->static_checks;
     out.screen_mismatches += p->screen_mismatches;
+    out.attitudes += p->attitudes;
+    out.lp_calls += p->lp_calls;
+    out.screened_unstable += p->screened_unstable;
+    out.screened_exact += p->screened_exact;
+    out.screened_bound += p->screened_bound;
+    out.screened_ambiguous += p->screened_ambiguous;
+    out.required.insert(out.required.end(), p->required.begin(), p->required.end());
     out.found.insert(out.found.end(), p->found.begin(), p->found.end());
   }
   return out;
@@ -40,7 +49,7 @@ ShardResult mergeResults(const std::vector<const ShardResult*>& parts) {
 
 namespace detail {
 
-void recordFeasible(EnumerationStats& st, const TreeDescription& t, const NotableAssembly& note) {
+void recordFeasible(EnumerationStats& st, const TreeDescription& t, const NotableAssembly& note, bool with_margin) {
   const int n = t.size();
   // Distributions over the undirected module tree.
   std::vector<int> degree(static_cast<size_t>(n), 0);
@@ -63,6 +72,7 @@ void recordFeasible(EnumerationStats& st, const TreeDescription& t, const Notabl
       }
   ++st.branches[branches];
   ++st.depth[*std::max_element(dist.begin(), dist.end())];
+  if (!with_margin) return;
   ++st.margin_percent[std::min(95, static_cast<int>(std::floor(note.margin * 20.0)) * 5)];
   if (!st.best || note.margin > st.best->margin) st.best = note;
   if (!st.worst || note.margin < st.worst->margin) st.worst = note;

@@ -35,6 +35,7 @@
 #include <vector>
 
 #include "m2r/topology/canonical.hpp"
+#include "m2r/topology/floor_contact.hpp"
 #include "m2r/topology/kinematic_tree.hpp"
 #include "m2r/topology/termination.hpp"
 
@@ -57,16 +58,57 @@ using StaticTorqueFn = std::function<void(const KinematicTree& tree, Eigen::Vect
 /// machine m2r runs on has cores; a larger request is a mistake, not a wish for speed.
 inline constexpr int kMaxEnumerationThreads = 256;
 
-/// The name of the only static load case so far (nothing but the base touches the floor).
+/// The name of the cantilever load case (the base fixed, nothing else touches the floor).
 inline constexpr const char* kCantileverLoadCase = "cantilever";
+
+/// What the level `feasible` asks of a configuration (docs/enumeration.md §5):
+///   Floor       resting on the floor on its base module's wheels (U_a upright) at zero angles, stable, with
+///               the contact-statics load ratio s* <= 1, for the best attitude;
+///   Cantilever  the base fixed upright, nothing else touching the floor, the static holding torques within
+///               the rating, for the best base;
+///   Motion      like Floor, along the standard motion (docs/enumeration.md §5.3) at every sampled instant.
+enum class LoadCase { Floor, Cantilever, Motion };
+/// "floor", "cantilever", "motion".
+const char* loadCaseName(LoadCase c);
+/// Inverse of loadCaseName(); throws InputError "load case 'NAME' is unknown (expected floor, cantilever or motion)".
+LoadCase parseLoadCase(const std::string& name);
+
+/// The floor (or motion) verdict of one placement: what m2r::dynamics::contactStatics() (or the motion check)
+/// says about the assembly resting on the floor with the attitude of tree.assembly->T_world_base at zero
+/// joint angles (for Motion: along the standard motion from there).
+struct FloorVerdict {
+  bool stable = false;  ///< restOnFloor's verdict (Motion: at every instant)
+  /// s* = min over admissible contact forces of max_i |tau_i| / rating_i (Motion: the worst instant's);
+  /// +infinity when no equilibrium exists. Reported also when not stable, if an equilibrium exists.
+  double load_ratio = std::numeric_limits<double>::infinity();
+};
+/// Called from several threads at once: must be thread-safe. The apps layer wires in m2r::dynamics (the LP),
+/// so that topology does not link dynamics. The request's `rest` tolerances must be the ones it uses.
+using FloorVerdictFn = std::function<FloorVerdict(const KinematicTree& tree)>;
 
 struct EnumerationRequest {
   int modules = 1;
   EnumerationLevel level = EnumerationLevel::Feasible;
   /// Deliver every assembly of the final level (collision_free and above) in ShardResult::found.
   bool list = false;
-  /// Required for level Feasible.
+  /// The load case of level Feasible (the library's default is Cantilever; `m2r enumerate` defaults to Floor).
+  LoadCase load_case = LoadCase::Cantilever;
+  /// Required for level Feasible with the Cantilever load case.
   StaticTorqueFn static_torques;
+  /// Required for level Feasible with the Floor or Motion load case.
+  FloorVerdictFn floor_verdict;
+  /// The contact and stability tolerances floor_verdict applies (its restOnFloor request): the floor screen
+  /// (docs/enumeration.md §5.2) predicts its verdict with them.
+  RestOnFloorRequest rest;
+  /// Floor/Motion: find the exact s* of the best attitude of every configuration (the margins, the
+  /// required-torque records and their histogram need it). Without it a configuration is decided as soon as
+  /// one attitude is proven feasible (fewer LP calls); the margin statistics are then not kept.
+  bool exact_load_ratio = true;
+  /// Deliver one RequiredTorque record per non-isomorphic configuration in ShardResult::required.
+  bool required_torque = false;
+  /// Test switch (Floor/Motion): call floor_verdict for every candidate attitude and compare it with the
+  /// floor screen; disagreements are counted in ShardResult::screen_mismatches and the function is obeyed.
+  bool verify_floor_screen = false;
   /// Gravity in the world frame (z up, the floor is z = 0), m/s²: the gravity `static_torques` applies.
   /// The static screen (docs/enumeration.md §5) predicts the function's torques with it; the function
   /// decides. Required (finite) for level Feasible; the apps layer passes m2r::dynamics::kStandardGravity.
@@ -89,6 +131,8 @@ struct EnumerationRequest {
 /// Counts per level; levels that were not computed stay 0 (EnumerationResult says which were).
 struct EnumerationCounts {
   std::uint64_t descriptions = 0, collision_free = 0, non_isomorphic = 0, feasible = 0, rings = 0;
+  /// Rings that pass the Floor load case (Floor only; Cantilever and Motion do not judge rings).
+  std::uint64_t feasible_rings = 0;
   EnumerationCounts& operator+=(const EnumerationCounts& o);
   bool operator==(const EnumerationCounts&) const = default;
 };
@@ -107,8 +151,28 @@ struct EnumerationStats {
   std::map<int, std::uint64_t> branches;         ///< over feasible trees: modules with exactly one dock
   std::map<int, std::uint64_t> depth;            ///< over feasible trees: docks from the best base to the farthest module
   std::map<int, std::uint64_t> margin_percent;   ///< over feasible trees: floor(100 * margin) in steps of 5
+  /// Over every judged configuration (non-isomorphic trees; rings too for Floor): the required motor rating
+  /// s* x rating in whole mN·m rounded up (requiredTorqueBin()), -1 for none (no base, unstable, no
+  /// equilibrium). Cumulated, it is the feasible count as a function of the rating. Kept when the load
+  /// ratios are exact (always for Cantilever; EnumerationRequest::exact_load_ratio otherwise).
+  std::map<int, std::uint64_t> required_mNm;
   std::optional<NotableAssembly> best, worst;    ///< largest and smallest margin (first found on ties)
   void merge(const EnumerationStats& o);
+};
+
+/// The bin of EnumerationStats::required_mNm for a required rating in N·m: ceil(1000 * required), -1 when
+/// not finite.
+int requiredTorqueBin(double required_Nm);
+
+/// The load one configuration needs (EnumerationRequest::required_torque).
+struct RequiredTorque {
+  bool ring = false;
+  std::string slots;           ///< slotString() of the representative (a ring: of its tree)
+  double load_ratio = std::numeric_limits<double>::infinity();  ///< s* at the best base (+inf: none)
+  double rating = 0;           ///< the module's motor rating, N·m (required rating = load_ratio * rating)
+  int base = -1;               ///< preorder index of the best base (-1: none)
+  int base_symmetry = 0;       ///< its symmetry element (docs/enumeration.md §5)
+  bool stable = false;         ///< Floor/Motion: the best base's attitude is stable; Cantilever: a base exists
 };
 
 /// One assembly of the final level.
@@ -128,7 +192,16 @@ struct ShardResult {
   EnumerationStats stats;
   std::vector<FoundAssembly> found;   ///< in enumeration order (request.list)
   std::uint64_t static_checks = 0;    ///< calls of the static-torque function
-  std::uint64_t screen_mismatches = 0;  ///< trees where the static screen and the function disagreed
+  std::uint64_t screen_mismatches = 0;  ///< trees where the static (or floor) screen and the function disagreed
+  std::vector<RequiredTorque> required;  ///< in enumeration order (request.required_torque)
+  /// Floor/Motion: what the floor screen did (docs/enumeration.md §5.2). Attitudes are candidate placements
+  /// with distinct world up; each is either decided by the screen or passed to floor_verdict (lp_calls).
+  std::uint64_t attitudes = 0;            ///< candidate attitudes considered
+  std::uint64_t lp_calls = 0;             ///< calls of floor_verdict
+  std::uint64_t screened_unstable = 0;    ///< attitudes rejected as unstable by the lattice geometry
+  std::uint64_t screened_exact = 0;       ///< attitudes whose s* the screen knows exactly (one loaded body, bounds meet)
+  std::uint64_t screened_bound = 0;       ///< attitudes decided by a bound on s* (or not needed), no LP
+  std::uint64_t screened_ambiguous = 0;   ///< attitudes too close to a tolerance for the screen: asked the LP
 };
 
 /// EnumerationRequest::shard_modules: no shards, everything runs in the prelude.

@@ -1,0 +1,338 @@
+// Feasibility on the floor (docs/enumeration.md §5.2, §5.3): every attitude with some module's U_a upright
+// in the lowest layer is screened from the lattice (contacts, support polygon, bounds on the load ratio s*
+// from subtree moments), and the floor verdict function (contact statics by LP, passed in) is asked only
+// where the screen cannot decide. The screen reproduces restOnFloor() at zero angles; its bounds are proven
+// in docs/enumeration.md §5.2 and checked against the LP by tests/topology/enumeration_floor_test.cpp.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+
+#include "enumeration_internal.hpp"
+#include "m2r/topology/errors.hpp"
+#include "m2r/topology/text.hpp"
+
+namespace m2r::detail {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+// The support verdict restOnFloor() gives for contacts `p` (floor plane) and the COM projection `c`, with
+// its margin tolerance `tol`: +1 stable, 0 not stable, -1 too close to a tolerance to tell (any quantity
+// restOnFloor compares with tol within kFloorAmbiguity of it). `margin` receives the signed margin when the
+// polygon has an area (distance to the nearest edge line inside, negative outside).
+int supportVerdict(const std::vector<Eigen::Vector2d>& p, const Eigen::Vector2d& c, double tol, double* margin) {
+  const double amb = kFloorAmbiguity;
+  if (p.empty()) return 0;
+  size_t far = 0;
+  for (size_t i = 1; i < p.size(); ++i)
+    if ((p[i] - p[0]).norm() > (p[far] - p[0]).norm()) far = i;
+  const double spread = (p[far] - p[0]).norm();
+  if (std::abs(spread - tol) < amb) return -1;
+  if (spread <= tol) return 0;  // one point
+  const Eigen::Vector2d dir = (p[far] - p[0]) / spread;
+  double off = 0;
+  for (const auto& q : p) off = std::max(off, std::abs(cross2(dir, q - p[0])));
+  if (std::abs(off - tol) < amb) return -1;
+  if (off <= tol) return 0;  // collinear
+  // Convex hull (monotone chain; points within amb of a hull line dropped: they cannot change the margin by
+  // more than that), then the smallest signed distance of c to the edge lines.
+  std::vector<int> o(p.size());
+  std::iota(o.begin(), o.end(), 0);
+  std::sort(o.begin(), o.end(), [&](int a, int b) { return p[a].x() < p[b].x() || (p[a].x() == p[b].x() && p[a].y() < p[b].y()); });
+  std::vector<int> h(2 * p.size());
+  size_t k = 0;
+  auto push = [&](int i, size_t floor_k) {
+    while (k >= floor_k) {
+      const Eigen::Vector2d ob = p[i] - p[h[k - 2]];
+      if (cross2(p[h[k - 1]] - p[h[k - 2]], ob) > 1e-12 * ob.norm()) break;
+      --k;
+    }
+    h[k++] = i;
+  };
+  for (int i : o) push(i, 2);
+  const size_t lower = k + 1;
+  for (size_t j = o.size() - 1; j-- > 0;) push(o[j], lower);
+  h.resize(k - 1);
+  double m = kInf;
+  bool inside = true;
+  for (size_t e = 0; e < h.size(); ++e) {
+    const Eigen::Vector2d& a = p[h[e]];
+    const Eigen::Vector2d& b = p[h[(e + 1) % h.size()]];
+    const double d = cross2(b - a, c - a) / (b - a).norm();
+    m = std::min(m, d);
+    if (d < 0) inside = false;
+  }
+  *margin = m;
+  if (!inside) return std::abs(m - tol) < amb ? -1 : 0;  // outside: restOnFloor's margin is negative too
+  if (std::abs(m - tol) < amb) return -1;
+  return m > tol ? 1 : 0;
+}
+
+}  // namespace
+
+// Every wheel point and box vertex of a module (frame a, then b) in the module frame, for each of the 24
+// lattice rotations of the module: at zero angles both frames coincide with the module frame.
+void Search::buildFloorFeatures() {
+  const auto& rots = latticeRotations();
+  std::vector<Eigen::Vector3d> local;
+  feat_frame_.clear();
+  for (int f = 0; f < 2; ++f)
+    for (const FloorContact& c : frameFloorFeatures(*spec_, f)) {
+      local.push_back(c.p_world);
+      feat_frame_.push_back(f);
+    }
+  feat_pos_.assign(24, {});
+  for (int r = 0; r < 24; ++r)
+    for (const auto& q : local) feat_pos_[static_cast<size_t>(r)].push_back(rots[r].cast<double>() * q);
+}
+
+// The candidate attitudes of the current tree: for each world up, the first base (preorder) and symmetry
+// element that stands a module's U_a upright with no module below its layer.
+void Search::floorAttitudes() {
+  const auto& rots = latticeRotations();
+  atts_.clear();
+  for (int b = 0; b < n_; ++b) {
+    const Mod& mb = mods_[static_cast<size_t>(b)];
+    for (int h = 0; h < group_.order(); ++h) {
+      const Eigen::Vector3i up = rots[mb.rot] * rots[group_.elements[h].rotation] * Eigen::Vector3i(0, 0, 1);
+      if (std::any_of(atts_.begin(), atts_.end(), [&](const Attitude& a) { return a.up == up; })) continue;
+      bool above = true;
+      for (int j = 0; j < n_ && above; ++j) above = (mods_[static_cast<size_t>(j)].pos - mb.pos).dot(up) >= 0;
+      if (!above) continue;
+      Attitude a;
+      a.b = b;
+      a.h = h;
+      a.up = up;
+      atts_.push_back(a);
+    }
+  }
+}
+
+// The screen of one attitude (computeMoments() has run): restOnFloor's contact set and stability from the
+// lattice, and for trees (`tree_bounds`) a lower and an upper bound on s*.
+//   Lower: a joint with no contact on one side must hold that side's gravity moment about its axis alone:
+//          s* >= max over such joints of |tau| / rating.
+//   Upper: when the COM projects strictly inside the support polygon of the contacts of one link body K, the
+//          forces can all go to K; then every joint holds the gravity moment of its side away from K, and
+//          s* <= max |tau| / rating of that choice (the best such K).
+// Both are the same value when every contact is on one body: then s* is exact.
+void Search::screenAttitude(Attitude& a, bool tree_bounds) {
+  const double l = spec_->edge;
+  const double tol_c = req_.rest.contact_tolerance, tol_m = req_.rest.margin_tolerance;
+  const Eigen::Matrix3d R = baseRotation(a.b, a.h);  // world axes in the root frame (columns)
+  const Eigen::Vector3d ex = R.col(0), ey = R.col(1), ez = R.col(2);
+  // Heights of every feature; the lowest.
+  double zmin = kInf;
+  for (int j = 0; j < n_; ++j) {
+    const Mod& md = mods_[static_cast<size_t>(j)];
+    const double zj = ez.dot(md.pos.cast<double>() * l);
+    for (const auto& q : feat_pos_[static_cast<size_t>(md.rot)]) zmin = std::min(zmin, zj + ez.dot(q));
+  }
+  pts_.clear();
+  pt_body_.clear();
+  for (int j = 0; j < n_; ++j) {
+    const Mod& md = mods_[static_cast<size_t>(j)];
+    const Eigen::Vector3d pj = md.pos.cast<double>() * l;
+    const auto& fp = feat_pos_[static_cast<size_t>(md.rot)];
+    for (size_t k = 0; k < fp.size(); ++k) {
+      const Eigen::Vector3d q = pj + fp[k];
+      const double dz = ez.dot(q) - zmin;
+      if (std::abs(dz - tol_c) < kFloorAmbiguity) {
+        a.ambiguous = true;
+        return;
+      }
+      if (dz > tol_c) continue;
+      pts_.emplace_back(ex.dot(q), ey.dot(q));
+      // Link bodies: U_b of module j with the U_a of its children is body j; the root's U_a is body n.
+      pt_body_.push_back(feat_frame_[k] == 1 ? j : (j == 0 ? n_ : mods_[static_cast<size_t>(j)].parent));
+    }
+  }
+  const Eigen::Vector3d com = sub_h_[0] / sub_m_[0];
+  const Eigen::Vector2d c(ex.dot(com), ey.dot(com));
+  double margin = 0;
+  const int v = supportVerdict(pts_, c, tol_m, &margin);
+  if (v < 0) {
+    a.ambiguous = true;
+    return;
+  }
+  a.stable = v > 0;
+  if (!a.stable || !tree_bounds) return;
+
+  // Bounds on s* (trees). Contacts per body, and per subtree of B bodies (preorder: subtree of m is
+  // m..m+size-1).
+  const Eigen::Vector3d g = R * req_.gravity;
+  const double rating = spec_->joint.effort;
+  const int C = static_cast<int>(pts_.size());
+  cnt_.assign(static_cast<size_t>(n_ + 1), 0);
+  for (int bd : pt_body_) ++cnt_[static_cast<size_t>(bd)];
+  cnt_sub_.assign(static_cast<size_t>(n_), 0);
+  for (int m = n_ - 1; m >= 0; --m) {
+    cnt_sub_[static_cast<size_t>(m)] += cnt_[static_cast<size_t>(m)];
+    if (m > 0) cnt_sub_[static_cast<size_t>(mods_[static_cast<size_t>(m)].parent)] += cnt_sub_[static_cast<size_t>(m)];
+  }
+  const double M = sub_m_[0];
+  const Eigen::Vector3d& H = sub_h_[0];
+  // Gravity moment about joint m's axis of its U_b side (tub) and of its U_a side (tua).
+  auto tub = [&](int m) { return std::abs(g.dot(axis_[m].cross(bs_h_[m] - bs_m_[m] * point_[m]))); };
+  auto tua = [&](int m) {
+    return std::abs(g.dot(axis_[m].cross((H - bs_h_[m]) - (M - bs_m_[m]) * point_[m])));
+  };
+  double lb = 0;
+  for (int m = 0; m < n_; ++m) {
+    const int ub_side = cnt_sub_[static_cast<size_t>(m)];
+    if (ub_side == 0) lb = std::max(lb, tub(m) / rating);
+    if (ub_side == C) lb = std::max(lb, tua(m) / rating);
+  }
+  double ub = kInf;
+  for (int K = 0; K <= n_; ++K) {
+    if (cnt_[static_cast<size_t>(K)] == 0) continue;
+    kpts_.clear();
+    for (int i = 0; i < C; ++i)
+      if (pt_body_[static_cast<size_t>(i)] == K) kpts_.push_back(pts_[static_cast<size_t>(i)]);
+    double mk = 0;
+    if (supportVerdict(kpts_, c, kFloorAmbiguity, &mk) <= 0) continue;  // strictly inside, by more than the band
+    double worst = 0;
+    for (int m = 0; m < n_; ++m) {
+      // K is on joint m's U_b side when K = B_k with k in m's subtree.
+      const bool k_ub = K < n_ && K >= m && K < m + size_[static_cast<size_t>(m)];
+      worst = std::max(worst, (k_ub ? tua(m) : tub(m)) / rating);
+    }
+    ub = std::min(ub, worst);
+  }
+  a.lb = lb;
+  a.ub = ub;
+  a.known = ub - lb <= 1e-12 * std::max(1.0, ub);
+  if (a.known) a.lb = a.ub;
+}
+
+// Asks the floor verdict function about one attitude: the representative (or ring) based at module 0 with
+// the attitude's rotation. Records the value in `a` and returns s* (+inf when not stable for the LP).
+double Search::floorVerdict(const TreeDescription& t, const RingDescription* ring, Attitude& a) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = baseRotation(a.b, a.h).transpose();
+  const std::string name = "n" + std::to_string(n_) + "-floor";
+  const Assembly as = ring ? ringAssembly(spec_, *ring, T, name) : treeAssembly(spec_, t, 0, T, name);
+  const KinematicTree kt = buildKinematicTree(std::make_shared<const Assembly>(as));
+  const FloorVerdict v = req_.floor_verdict(kt);
+  ++out_->lp_calls;
+  if (std::isnan(v.load_ratio))
+    throw std::logic_error("floor verdict function returned a NaN load ratio");
+  if (v.stable && !std::isfinite(v.load_ratio))
+    throw InputError(spec_->source, 0, "the load ratio of a stable assembly of " + std::to_string(n_) +
+                                           " modules is not finite: the module's masses and lengths are too large for the floor statics");
+  bool mismatch = false;
+  if (!a.ambiguous && req_.verify_floor_screen) {
+    // The screen's claims: stability, and the bounds (exact when they meet).
+    const double tol = kFloorAmbiguity * std::max(1.0, v.load_ratio);
+    if (v.stable != a.stable) mismatch = true;
+    if (v.stable && a.stable && (v.load_ratio < a.lb - tol || v.load_ratio > a.ub + tol)) mismatch = true;
+  }
+  if (mismatch) ++out_->screen_mismatches;
+  a.stable = v.stable;
+  a.known = true;
+  a.lb = a.ub = v.stable ? v.load_ratio : kInf;
+  return a.lb;
+}
+
+// The Floor and Motion load cases for one non-isomorphic tree (ring == nullptr) or ring.
+void Search::checkFloor(const TreeDescription& t, const RingDescription* ring) {
+  const bool motion = req_.load_case == LoadCase::Motion;
+  const bool bounds = !motion && ring == nullptr;
+  if (feat_pos_.empty()) buildFloorFeatures();
+  computeMoments(t);
+  floorAttitudes();
+  out_->attitudes += atts_.size();
+  for (Attitude& a : atts_) {
+    screenAttitude(a, bounds);
+    if (!bounds && a.stable) {  // no bound: only the LP knows s*
+      a.lb = 0;
+      a.ub = kInf;
+    }
+  }
+  // The function decides where the screen cannot, and everywhere on request.
+  std::vector<bool> asked(atts_.size(), false);
+  auto ask = [&](size_t i) {
+    if (asked[i]) return;
+    asked[i] = true;
+    floorVerdict(t, ring, atts_[i]);
+  };
+  for (size_t i = 0; i < atts_.size(); ++i) {
+    if (atts_[i].ambiguous) ++out_->screened_ambiguous;
+    if (atts_[i].ambiguous || req_.verify_floor_screen) ask(i);
+  }
+  // A value too close to 1 for the screen to call is the LP's to call.
+  auto nearOne = [](double x) { return std::abs(x - 1.0) <= kFloorAmbiguity; };
+  int best = -1;
+  double best_ratio = kInf;
+  if (req_.exact_load_ratio) {
+    // The smallest s* over stable attitudes: visit them by lower bound; stop when no bound can beat the best.
+    std::vector<size_t> order;
+    for (size_t i = 0; i < atts_.size(); ++i)
+      if (atts_[i].stable) order.push_back(i);
+    std::stable_sort(order.begin(), order.end(), [&](size_t x, size_t y) { return atts_[x].lb < atts_[y].lb; });
+    for (size_t i : order) {
+      Attitude& a = atts_[i];
+      if (a.lb > best_ratio + 2e-9) break;
+      if (!a.known || nearOne(a.lb)) ask(i);
+      if (!a.stable) continue;
+      const bool better = a.lb < best_ratio - 2e-9 || (a.lb <= best_ratio + 2e-9 && static_cast<int>(i) < best);
+      if (best < 0 || better) {
+        best = static_cast<int>(i);
+        best_ratio = a.lb;
+      }
+    }
+  } else {
+    // Decide only: the first attitude (in order) proven to hold, by the screen's upper bound or the LP.
+    for (size_t i = 0; i < atts_.size() && best < 0; ++i) {
+      const Attitude& a = atts_[i];
+      if (a.stable && a.ub <= 1.0 - kFloorAmbiguity) best = static_cast<int>(i);
+    }
+    for (size_t i = 0; i < atts_.size() && best < 0; ++i) {
+      Attitude& a = atts_[i];
+      if (!a.stable || a.lb > 1.0 + kFloorAmbiguity) continue;
+      ask(i);
+      if (a.stable && a.lb <= 1.0) best = static_cast<int>(i);
+    }
+  }
+  for (size_t i = 0; i < atts_.size(); ++i) {
+    const Attitude& a = atts_[i];
+    if (asked[i] || a.ambiguous) continue;
+    if (!a.stable) {
+      ++out_->screened_unstable;
+    } else if (a.known) {
+      ++out_->screened_exact;
+    } else {
+      ++out_->screened_bound;
+    }
+  }
+  const bool stable = best >= 0;
+  const int b = stable ? atts_[static_cast<size_t>(best)].b : -1;
+  const int h = stable ? atts_[static_cast<size_t>(best)].h : 0;
+  // Without exact load ratios neither the histogram nor the records would be complete: none are kept.
+  if (req_.exact_load_ratio) recordRequired(ring != nullptr, t, best_ratio, b, h, stable);
+  const bool feasible = stable && (req_.exact_load_ratio ? best_ratio <= 1.0 : true);
+  if (!feasible) return;
+  if (ring) {
+    ++out_->counts.feasible_rings;
+    return;
+  }
+  ++out_->counts.feasible;
+  const double margin = req_.exact_load_ratio ? 1.0 - best_ratio : 0.0;
+  const std::string slots = slotString(plainCode(*spec_, t));
+  recordFeasible(out_->stats, t, NotableAssembly{slots, b, h, margin}, req_.exact_load_ratio);
+  if (req_.list) {
+    FoundAssembly f;
+    f.slots = slots;
+    f.margin = margin;
+    f.assembly = baseAssembly(t, b, h);
+    f.assembly.name = "n" + std::to_string(n_) + "-tree:" + slots;
+    out_->found.push_back(std::move(f));
+  }
+}
+
+}  // namespace m2r::detail
