@@ -1,7 +1,9 @@
-// m2r enumerate --modules N [--level descriptions|collision_free|non_isomorphic|feasible] [--list OUT.jsonl]
+// m2r enumerate --modules N [--level descriptions|collision_free|non_isomorphic|feasible]
+//               [--load-case floor|cantilever|motion] [--list OUT.jsonl] [--required-torque OUT.csv]
 //               [--report DIR] [--threads K] [--checkpoint FILE] [--module FILE] [--json]
 // Every assembly N identical modules can form, level by level (docs/enumeration.md). Feasibility asks the
-// automatic model (m2r::dynamics static holding torques) through the callable topology takes.
+// automatic model through the callables topology takes: m2r::dynamics static holding torques (cantilever),
+// contact statics by LP on the floor (floor), the floor check along the standard motion (motion).
 // Exit codes: 0 done, 2 bad input (flags, the module file, output paths, a checkpoint of another run),
 // 1 internal error, 130 interrupted (the checkpoint, if any, is saved: run the same command again to resume).
 #include <unistd.h>
@@ -19,11 +21,13 @@
 #include <set>
 #include <sstream>
 #include <thread>
+#include <tuple>
 
 #include "cli_common.hpp"
 #include "enumerate_io.hpp"
 #include "enumerate_mpi.hpp"
 #include "enumerate_report.hpp"
+#include "m2r/dynamics/contact_statics.hpp"
 #include "m2r/dynamics/data.hpp"
 #include "m2r/dynamics/model.hpp"
 #include "m2r/dynamics/static_holding.hpp"
@@ -41,7 +45,8 @@ using Clock = std::chrono::steady_clock;
 struct EnumerateArgs {
   int modules = 0;
   std::string level = "feasible";
-  std::string list, report, checkpoint, module_file;
+  std::string load_case = "floor";
+  std::string list, report, checkpoint, module_file, required;
   int threads = 0;
   int shard_modules = 0;
   int stop_after = -1;
@@ -49,7 +54,7 @@ struct EnumerateArgs {
   bool no_progress = false;
   std::string command;
   // Which output flags were given (an empty value given is an error, not "off").
-  bool list_given = false, report_given = false, checkpoint_given = false;
+  bool list_given = false, report_given = false, checkpoint_given = false, required_given = false;
 };
 
 std::atomic<bool> g_stop{false};
@@ -67,6 +72,68 @@ void useDynamics(EnumerationRequest& req) {
   };
 }
 
+// The standard motion of the motion load case (docs/enumeration.md §5.3): the paper's sinusoid family
+// q_i = (π/2) A sin(B π t) with the paper example's A = 0.1 and B = 0.25 1/s on every joint, over one period
+// (8 s) sampled every 0.5 s (17 instants), judged dynamically on the floor.
+constexpr double kMotionA = 0.1, kMotionB = 0.25, kMotionEnd = 8.0, kMotionDt = 0.5;
+
+dynamics::JointTrajectory standardMotion(int joints) {
+  dynamics::SinusoidTrajectory traj;
+  traj.A = Eigen::VectorXd::Constant(joints, kMotionA);
+  traj.B = Eigen::VectorXd::Constant(joints, kMotionB);
+  traj.t_end = kMotionEnd;
+  traj.dt = kMotionDt;
+  return dynamics::sample(traj);
+}
+
+// The floor verdicts: contact statics at zero angles (floor) or along the standard motion (motion), one
+// model and LP workspace per call, under the gravity the floor screen assumes.
+void useFloor(EnumerationRequest& req, LoadCase load_case) {
+  const Eigen::Vector3d g = dynamics::kStandardGravity;
+  req.gravity = g;
+  req.load_case = load_case;
+  const RestOnFloorRequest rest = req.rest;
+  if (load_case == LoadCase::Floor) {
+    req.floor_verdict = [g, rest](const KinematicTree& tree) {
+      const dynamics::Model model = dynamics::buildModel(tree);
+      dynamics::ContactStaticsData data(model);
+      dynamics::ContactStaticsRequest r;
+      r.gravity = g;
+      r.rest = rest;
+      const dynamics::ContactStaticsResult res = dynamics::contactStatics(model, data, Eigen::VectorXd::Zero(model.nq), r);
+      return FloorVerdict{res.stable, res.load_ratio};
+    };
+  } else {
+    req.floor_verdict = [g, rest](const KinematicTree& tree) {
+      const dynamics::Model model = dynamics::buildModel(tree);
+      dynamics::ContactStaticsData data(model);
+      dynamics::ContactStaticsRequest r;
+      r.gravity = g;
+      r.rest = rest;
+      const dynamics::FloorTrajectoryResult res =
+          dynamics::checkTrajectoryOnFloor(model, data, standardMotion(model.nq), true, r);
+      const bool stable = std::all_of(res.stable.begin(), res.stable.end(), [](bool b) { return b; });
+      return FloorVerdict{stable, res.worst_load_ratio};
+    };
+  }
+}
+
+// Level feasible in the given load case; `exact`: every configuration's exact s* (floor, motion).
+void useLoadCase(EnumerationRequest& req, LoadCase load_case, bool exact) {
+  if (req.level != EnumerationLevel::Feasible) return;
+  if (load_case == LoadCase::Cantilever) {
+    useDynamics(req);
+    req.load_case = LoadCase::Cantilever;
+  } else {
+    useFloor(req, load_case);
+    req.exact_load_ratio = exact;
+  }
+}
+
+// Whether a run needs every exact load ratio: the required-torque CSV, the report's curves and margins,
+// the list's margins. A plain count decides each configuration with as few LP calls as it can.
+bool needsExact(const EnumerateArgs& args) { return !args.required.empty() || !args.report.empty() || !args.list.empty(); }
+
 // Worker threads per process: --threads, or the CPUs this process may use shared by the ranks of its host.
 int threadCount(const EnumerateArgs& args, int local_ranks) {
   if (args.threads > 0) return args.threads;
@@ -80,7 +147,7 @@ Json runIdentity(const Enumerator& e, const std::string& module_content, int ran
   // The module by content only (the same file under another path name is the same run).
   j["module_content"] = contentHash(module_content);
   j["request"] = e.planFingerprint();
-  j["load_case"] = e.request().level == EnumerationLevel::Feasible ? Json(kCantileverLoadCase) : Json(nullptr);
+  j["load_case"] = e.request().level == EnumerationLevel::Feasible ? Json(loadCaseName(e.request().load_case)) : Json(nullptr);
   j["rank"] = std::to_string(rank) + " of " + std::to_string(size);
   return j;
 }
@@ -157,16 +224,18 @@ bool inGallery(int n, EnumerationLevel level) { return n <= 3 && level >= Enumer
 // One n, on every rank: this rank's shards (round robin) on its threads, checkpointed, then gathered and
 // merged at rank 0.
 Outcome runModules(const EnumerateArgs& args, std::shared_ptr<const ModuleSpec> spec, const std::string& module_content,
-                   int n, EnumerationLevel level, Communicator& comm) {
+                   int n, EnumerationLevel level, LoadCase load_case, Communicator& comm) {
   const auto t0 = Clock::now();
   const bool to_file = !args.list.empty();
+  const bool to_csv = !args.required.empty();
   const bool keep = !args.report.empty() && inGallery(n, level);
   EnumerationRequest req;
   req.modules = n;
   req.level = level;
   req.list = to_file || keep;
   req.shard_modules = args.shard_modules;
-  if (level == EnumerationLevel::Feasible) useDynamics(req);
+  req.required_torque = to_csv;
+  useLoadCase(req, load_case, needsExact(args));
   Enumerator e(spec, req);
   const int rank = comm.rank(), size = comm.size();
   const int threads = threadCount(args, comm.localSize());
@@ -176,14 +245,17 @@ Outcome runModules(const EnumerateArgs& args, std::shared_ptr<const ModuleSpec> 
 
   // Output paths are tried before any work: a bad one is exit 2 at once, not after hours.
   const std::string parts = args.list + ".parts";
-  std::optional<PartsFolder> parts_guard;
-  // Rank 0 owns the shared folder (it concatenates the parts after every rank is done).
+  const std::string csv_parts = args.required + ".parts";
+  std::optional<PartsFolder> parts_guard, csv_guard;
+  // Rank 0 owns the shared folders (it concatenates the parts after every rank is done).
   if (to_file && rank == 0) parts_guard.emplace(parts, !args.checkpoint.empty());
-  if (to_file) {
+  if (to_csv && rank == 0) csv_guard.emplace(csv_parts, !args.checkpoint.empty());
+  for (const auto& [on, folder, target, what] : {std::tuple{to_file, parts, args.list, "list"}, std::tuple{to_csv, csv_parts, args.required, "required-torque CSV"}}) {
+    if (!on) continue;
     std::error_code ec;
-    fs::create_directories(parts, ec);
-    if (ec || !fs::is_directory(parts, ec))
-      throw InputError(args.list, 0, "cannot create the folder of the list's parts, " + parts + ": " +
+    fs::create_directories(folder, ec);
+    if (ec || !fs::is_directory(folder, ec))
+      throw InputError(target, 0, std::string("cannot create the folder of the ") + what + "'s parts, " + folder + ": " +
                                          (ec ? ec.message() : std::string("not a folder")));
   }
   std::optional<Checkpoint> cp;
@@ -192,6 +264,7 @@ Outcome runModules(const EnumerateArgs& args, std::shared_ptr<const ModuleSpec> 
     cp.emplace(path, runIdentity(e, module_content, rank, size), e.numShards());
   }
   auto partPath = [&](int shard) { return (fs::path(parts) / ("s" + std::to_string(shard) + ".jsonl")).string(); };
+  auto csvPath = [&](int shard) { return (fs::path(csv_parts) / ("s" + std::to_string(shard) + ".csv")).string(); };
   // A finished run's list is the concatenation of the parts, which are gone: it still stands for them when it
   // is the file this checkpoint recorded (same content hash).
   bool list_stands = false;
@@ -205,6 +278,7 @@ Outcome runModules(const EnumerateArgs& args, std::shared_ptr<const ModuleSpec> 
   int already = 0;
   for (int i : mine) {
     if (cp && cp->done(i) && to_file && !list_stands && !fs::exists(partPath(i))) cp->forget(i);  // its list part is gone
+    if (cp && cp->done(i) && to_csv && !fs::exists(csvPath(i))) cp->forget(i);  // its CSV part is gone
     if (cp && cp->done(i)) {
       ++already;
     } else {
@@ -225,8 +299,10 @@ Outcome runModules(const EnumerateArgs& args, std::shared_ptr<const ModuleSpec> 
   EnumerationCallbacks cb;
   cb.on_shard_done = [&](int shard, const ShardResult& r) {
     if (to_file) writeListPart(partPath(shard), r.found);
+    if (to_csv) writeRequiredPart(csvPath(shard), n, load_case, r.required);
     ShardResult slim = r;
     slim.found.clear();
+    slim.required.clear();
     if (cp) {
       cp->add(shard, slim);
       if (Clock::now() - last_save > std::chrono::seconds(2)) {
@@ -282,6 +358,7 @@ Outcome runModules(const EnumerateArgs& args, std::shared_ptr<const ModuleSpec> 
   }
   if (out.interrupted) {
     if (parts_guard && cp) parts_guard->interrupted();
+    if (csv_guard && cp) csv_guard->interrupted();
     return out;
   }
   std::vector<const ShardResult*> ordered{&e.prelude()};
@@ -321,10 +398,22 @@ Outcome runModules(const EnumerateArgs& args, std::shared_ptr<const ModuleSpec> 
       cp->save();
     }
   }
+  if (to_csv) {
+    std::vector<std::string> files;
+    const std::string prelude = (fs::path(csv_parts) / "prelude.csv").string();
+    writeRequiredPart(prelude, n, load_case, e.prelude().required);
+    files.push_back(prelude);
+    for (int i = 0; i < e.numShards(); ++i) files.push_back(csvPath(i));
+    concatenateParts(files, args.required, kRequiredTorqueHeader);
+  }
   if (parts_guard) parts_guard->finished();  // removed now
   parts_guard.reset();
+  if (csv_guard) csv_guard->finished();
+  csv_guard.reset();
   out.summary.modules = n;
   out.summary.level = level;
+  out.summary.load_case = load_case;
+  out.summary.exact_load_ratio = load_case == LoadCase::Cantilever || req.exact_load_ratio;
   out.summary.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   out.summary.shards = e.numShards();
   out.summary.threads = threads;
@@ -339,14 +428,14 @@ struct Interrupted {};
 
 // A smaller n for the report, on this process only, once: its counts, and its assemblies when the gallery
 // shows them. Throws InputError when interrupted (the report is not written then).
-RunSummary runLocal(std::shared_ptr<const ModuleSpec> spec, int n, EnumerationLevel level, int threads,
+RunSummary runLocal(std::shared_ptr<const ModuleSpec> spec, int n, EnumerationLevel level, LoadCase load_case, int threads,
                     std::vector<FoundAssembly>* found) {
   const auto t0 = Clock::now();
   EnumerationRequest req;
   req.modules = n;
   req.level = level;
   req.list = found != nullptr;
-  if (level == EnumerationLevel::Feasible) useDynamics(req);
+  useLoadCase(req, load_case, true);
   Enumerator e(spec, req);
   RunOptions opt;
   opt.threads = threads;
@@ -358,6 +447,8 @@ RunSummary runLocal(std::shared_ptr<const ModuleSpec> spec, int n, EnumerationLe
   s.result.found.clear();
   s.modules = n;
   s.level = level;
+  s.load_case = load_case;
+  s.exact_load_ratio = true;
   s.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   s.shards = e.numShards();
   s.threads = threads;
@@ -373,13 +464,18 @@ void printText(const RunSummary& s) {
   };
   std::cout << "m2r enumerate: " << s.modules << " modules (" << s.module_type << ", symmetry group of order "
             << s.symmetry_order << "), level " << levelName(s.level);
-  if (s.level == EnumerationLevel::Feasible) std::cout << ", " << kCantileverLoadCase << " load case";
+  if (s.level == EnumerationLevel::Feasible) std::cout << ", " << loadCaseName(s.load_case) << " load case";
   std::cout << "\n";
   row("descriptions", j["descriptions"]);
   row("collision_free", j["collision_free"]);
   row("non_isomorphic", j["non_isomorphic"]);
   row("feasible", j["feasible"]);
   row("rings", j["rings"]);
+  if (!j["feasible_rings"].is_null()) row("feasible_rings", j["feasible_rings"]);
+  if (j.contains("lp_calls"))
+    std::cout << "  floor screen: " << j["attitudes"].dump() << " attitudes, " << j["lp_calls"].dump() << " LP calls, "
+              << j["screened_unstable"].dump() << " unstable, " << j["screened_exact"].dump() << " exact, "
+              << j["screened_bound"].dump() << " by bounds, " << j["screened_ambiguous"].dump() << " ambiguous\n";
   if (s.result.stats.best)
     std::cout << "  best margin  " << s.result.stats.best->margin << " (" << s.result.stats.best->slots << ", base m"
               << s.result.stats.best->base + 1 << ")\n  worst margin " << s.result.stats.worst->margin << " ("
@@ -405,6 +501,13 @@ void checkOutputs(const EnumerateArgs& args) {
       throw InputError(args.list, 0, "--list: the folder of the list's parts, " + parts + ", exists and is not a folder");
   }
   if (args.checkpoint_given) checkOutputPath(args.checkpoint, "--checkpoint");
+  if (args.required_given) {
+    checkOutputPath(args.required, "--required-torque");
+    const std::string parts = args.required + ".parts";
+    std::error_code ec;
+    if (fs::exists(parts, ec) && !fs::is_directory(parts, ec))
+      throw InputError(args.required, 0, "--required-torque: the folder of the CSV's parts, " + parts + ", exists and is not a folder");
+  }
   if (args.report_given) checkOutputFolder(args.report, "--report", {});
 }
 
@@ -416,8 +519,16 @@ int runEnumerate(const EnumerateArgs& args) {
   } catch (const InputError& e) {
     throw InputError(std::string("--level: ") + e.what());
   }
+  LoadCase load_case;
+  try {
+    load_case = parseLoadCase(args.load_case);
+  } catch (const InputError& e) {
+    throw InputError(std::string("--load-case: ") + e.what());
+  }
   if (args.modules < 1 || args.modules > 15)
     throw InputError("--modules: expected 1..15 modules, got " + std::to_string(args.modules));
+  if (args.required_given && level != EnumerationLevel::Feasible)
+    throw InputError("--required-torque: the required rating is computed at level feasible, got --level " + args.level);
   if (args.threads < 0 || args.threads > kMaxEnumerationThreads)
     throw InputError("--threads: expected 0 (every usable CPU) or 1.." + std::to_string(kMaxEnumerationThreads) + ", got " +
                      std::to_string(args.threads));
@@ -469,7 +580,7 @@ int runEnumerate(const EnumerateArgs& args) {
   try {
     std::signal(SIGINT, onInterrupt);
     std::signal(SIGTERM, onInterrupt);
-    Outcome main = runModules(args, spec, module_content, args.modules, level, *comm);
+    Outcome main = runModules(args, spec, module_content, args.modules, level, load_case, *comm);
     if (main.interrupted) return interrupted("after " + std::to_string(main.shards_done) + " of " + std::to_string(main.shards_total) + " shards");
     if (comm->rank() == 0) {
       main.summary.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
@@ -478,16 +589,31 @@ int runEnumerate(const EnumerateArgs& args) {
         in.spec = spec;
         in.group = deriveModuleSymmetry(*spec);
         in.level = level;
+        in.load_case = load_case;
         in.command = args.command;
         // Each smaller n once (counts and, for n <= 3, the gallery); N itself is the run above.
         const int threads = threadCount(args, 1);
         for (int n = 1; n < args.modules; ++n) {
-          in.runs.push_back(runLocal(spec, n, level, threads, inGallery(n, level) ? &in.gallery[n] : nullptr));
+          in.runs.push_back(runLocal(spec, n, level, load_case, threads, inGallery(n, level) ? &in.gallery[n] : nullptr));
           std::cerr << "m2r enumerate: report: n = " << n << " enumerated in " << std::fixed << std::setprecision(2)
                     << in.runs.back().seconds << " s" << std::defaultfloat << std::endl;
         }
         in.runs.push_back(main.summary);
         if (inGallery(args.modules, level)) in.gallery[args.modules] = main.gallery;
+        // The required-rating curves: this load case's from the runs above, and the other static case's
+        // (floor <-> cantilever; a motion run adds both) from one more pass per n.
+        if (level == EnumerationLevel::Feasible) {
+          in.curves[load_case] = in.runs;
+          std::vector<LoadCase> others;
+          if (load_case != LoadCase::Floor) others.push_back(LoadCase::Floor);
+          if (load_case != LoadCase::Cantilever) others.push_back(LoadCase::Cantilever);
+          for (LoadCase other : others)
+            for (int n = 1; n <= args.modules; ++n) {
+              in.curves[other].push_back(runLocal(spec, n, level, other, threads, nullptr));
+              std::cerr << "m2r enumerate: report: the " << loadCaseName(other) << " load case for n = " << n << " in " << std::fixed
+                        << std::setprecision(2) << in.curves[other].back().seconds << " s" << std::defaultfloat << std::endl;
+            }
+        }
         const std::string page = writeReport(args.report, in);
         made_report.path.clear();
         std::cerr << "m2r enumerate: report written to " << page << std::endl;
@@ -532,7 +658,11 @@ void addEnumerateCommand(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<EnumerateArgs>();
   sub->add_option("--modules", args->modules, "Number of modules N (1..15)")->required();
   sub->add_option("--level", args->level, "Stop at this level: descriptions, collision_free, non_isomorphic or feasible (default)");
+  sub->add_option("--load-case", args->load_case,
+                  "Feasibility on the floor (default), as a cantilever from the base, or along the standard motion: floor, cantilever or motion");
   sub->add_option("--list", args->list, "Write every assembly of the final level to this file, one assembly JSON per line");
+  sub->add_option("--required-torque", args->required,
+                  "Write the required motor rating (s* x rating) of every non-isomorphic configuration to this CSV (level feasible)");
   sub->add_option("--report", args->report, "Write an HTML enumeration report for n = 1..N (with its JSON/CSV) into this folder");
   sub->add_option("--threads", args->threads, "Worker threads per process, at most 256 (default 0: the CPUs this process may use, shared between the processes of a host)");
   sub->add_option("--checkpoint", args->checkpoint, "Save finished shards here and resume from it (per rank under MPI: FILE.rankR-of-K)");
@@ -546,7 +676,9 @@ void addEnumerateCommand(CLI::App& app, int& exit_code) {
     args->list_given = sub->get_option("--list")->count() > 0;
     args->report_given = sub->get_option("--report")->count() > 0;
     args->checkpoint_given = sub->get_option("--checkpoint")->count() > 0;
-    std::string cmd = "m2r enumerate --modules " + std::to_string(args->modules) + " --level " + args->level;
+    args->required_given = sub->get_option("--required-torque")->count() > 0;
+    std::string cmd = "m2r enumerate --modules " + std::to_string(args->modules) + " --level " + args->level + " --load-case " + args->load_case;
+    if (!args->required.empty()) cmd += " --required-torque " + args->required;
     if (!args->list.empty()) cmd += " --list " + args->list;
     if (!args->report.empty()) cmd += " --report " + args->report;
     args->command = cmd;

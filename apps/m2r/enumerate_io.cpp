@@ -1,6 +1,7 @@
 #include "enumerate_io.hpp"
 
 #include <filesystem>
+#include <cmath>
 #include <fstream>
 #include <iomanip>
 #include <random>
@@ -32,14 +33,19 @@ std::uint64_t countFrom(const Json& j, const std::string& key, const std::string
   return v.get<std::uint64_t>();
 }
 
-std::map<int, std::uint64_t> histogramFrom(const Json& j, const std::string& key, const std::string& source, int shard) {
+// `none_bin`: the bin "-1" is allowed too (required_mNm: configurations without a finite required rating).
+std::map<int, std::uint64_t> histogramFrom(const Json& j, const std::string& key, const std::string& source, int shard,
+                                           bool none_bin = false) {
   if (!j.contains(key) || !j.at(key).is_object()) badRecord(source, shard, key, "expected an object of counts");
   std::map<int, std::uint64_t> h;
   const Json& o = j.at(key);
   for (auto it = o.begin(); it != o.end(); ++it) {
     const std::string& k = it.key();
-    const bool integer = !k.empty() && k.size() <= 9 && k.find_first_not_of("0123456789") == std::string::npos;
-    if (!integer) badRecord(source, shard, key, "expected bins named by non-negative integers, got '" + k + "'");
+    const bool integer = (!k.empty() && k.size() <= 9 && k.find_first_not_of("0123456789") == std::string::npos) ||
+                         (none_bin && k == "-1");
+    if (!integer)
+      badRecord(source, shard, key, std::string("expected bins named by non-negative integers") + (none_bin ? " or -1" : "") +
+                                        ", got '" + k + "'");
     if (!it.value().is_number_unsigned())
       badRecord(source, shard, key + "." + k, "expected a non-negative integer (at most 2^64-1), got " + it.value().dump());
     h[std::stoi(k)] = it.value().get<std::uint64_t>();
@@ -78,12 +84,20 @@ Json shardToJson(const ShardResult& r) {
   j["non_isomorphic"] = r.counts.non_isomorphic;
   j["feasible"] = r.counts.feasible;
   j["rings"] = r.counts.rings;
+  j["feasible_rings"] = r.counts.feasible_rings;
   j["static_checks"] = r.static_checks;
   j["screen_mismatches"] = r.screen_mismatches;
+  j["attitudes"] = r.attitudes;
+  j["lp_calls"] = r.lp_calls;
+  j["screened_unstable"] = r.screened_unstable;
+  j["screened_exact"] = r.screened_exact;
+  j["screened_bound"] = r.screened_bound;
+  j["screened_ambiguous"] = r.screened_ambiguous;
   j["dof"] = histogramJson(r.stats.dof);
   j["branches"] = histogramJson(r.stats.branches);
   j["depth"] = histogramJson(r.stats.depth);
   j["margin_percent"] = histogramJson(r.stats.margin_percent);
+  j["required_mNm"] = histogramJson(r.stats.required_mNm);
   j["best"] = notableJson(r.stats.best);
   j["worst"] = notableJson(r.stats.worst);
   j["hash"] = recordHash(j);
@@ -104,8 +118,15 @@ ShardResult shardFromJson(const Json& j, const std::string& source, int shard) {
   r.counts.non_isomorphic = countFrom(j, "non_isomorphic", source, shard);
   r.counts.feasible = countFrom(j, "feasible", source, shard);
   r.counts.rings = countFrom(j, "rings", source, shard);
+  r.counts.feasible_rings = countFrom(j, "feasible_rings", source, shard);
   r.static_checks = countFrom(j, "static_checks", source, shard);
   r.screen_mismatches = countFrom(j, "screen_mismatches", source, shard);
+  r.attitudes = countFrom(j, "attitudes", source, shard);
+  r.lp_calls = countFrom(j, "lp_calls", source, shard);
+  r.screened_unstable = countFrom(j, "screened_unstable", source, shard);
+  r.screened_exact = countFrom(j, "screened_exact", source, shard);
+  r.screened_bound = countFrom(j, "screened_bound", source, shard);
+  r.screened_ambiguous = countFrom(j, "screened_ambiguous", source, shard);
   // Each level keeps some of the one before; every ring is counted from a collision-free tree.
   auto atMost = [&](const char* key, std::uint64_t v, const char* bound_key, std::uint64_t bound) {
     if (v > bound)
@@ -115,10 +136,12 @@ ShardResult shardFromJson(const Json& j, const std::string& source, int shard) {
   atMost("non_isomorphic", r.counts.non_isomorphic, "collision_free", r.counts.collision_free);
   atMost("feasible", r.counts.feasible, "non_isomorphic", r.counts.non_isomorphic);
   atMost("rings", r.counts.rings, "collision_free", r.counts.collision_free);
+  atMost("feasible_rings", r.counts.feasible_rings, "rings", r.counts.rings);
   r.stats.dof = histogramFrom(j, "dof", source, shard);
   r.stats.branches = histogramFrom(j, "branches", source, shard);
   r.stats.depth = histogramFrom(j, "depth", source, shard);
   r.stats.margin_percent = histogramFrom(j, "margin_percent", source, shard);
+  r.stats.required_mNm = histogramFrom(j, "required_mNm", source, shard, true);
   for (const std::string key : {"best", "worst"}) {
     if (!j.contains(key)) badRecord(source, shard, key, "missing");
     try {
@@ -145,15 +168,27 @@ Json summaryJson(const RunSummary& s) {
   j["rings"] = at(EnumerationLevel::NonIsomorphic, c.rings);
   j["seconds"] = s.seconds;
   j["level"] = levelName(s.level);
-  j["load_case"] = s.level == EnumerationLevel::Feasible ? Json(kCantileverLoadCase) : Json(nullptr);
+  const bool feasible = s.level == EnumerationLevel::Feasible;
+  j["load_case"] = feasible ? Json(loadCaseName(s.load_case)) : Json(nullptr);
+  // Rings are judged in the floor load case only.
+  j["feasible_rings"] = feasible && s.load_case == LoadCase::Floor ? Json(c.feasible_rings) : Json(nullptr);
   j["module_type"] = s.module_type;
   j["symmetry_group_order"] = s.symmetry_order;
   j["shards"] = s.shards;
   j["threads"] = s.threads;
   j["ranks"] = s.ranks;
-  if (s.level == EnumerationLevel::Feasible) {
+  if (feasible) {
     j["static_checks"] = s.result.static_checks;
     j["screen_mismatches"] = s.result.screen_mismatches;
+    if (s.load_case != LoadCase::Cantilever) {
+      j["attitudes"] = s.result.attitudes;
+      j["lp_calls"] = s.result.lp_calls;
+      j["screened_unstable"] = s.result.screened_unstable;
+      j["screened_exact"] = s.result.screened_exact;
+      j["screened_bound"] = s.result.screened_bound;
+      j["screened_ambiguous"] = s.result.screened_ambiguous;
+      j["exact_load_ratios"] = s.exact_load_ratio;
+    }
     j["best"] = notableJson(s.result.stats.best);
     j["worst"] = notableJson(s.result.stats.worst);
   }
@@ -180,7 +215,7 @@ std::string readFileBytes(const std::string& path) {
 }
 
 namespace {
-constexpr int kCheckpointVersion = 3;  // 3: each shard record carries its content hash
+constexpr int kCheckpointVersion = 4;  // 3: each shard record carries its content hash; 4: load cases
 }  // namespace
 
 Checkpoint::Checkpoint(std::string path, Json identity, int total_shards)
@@ -246,8 +281,30 @@ void writeListPart(const std::string& path, const std::vector<FoundAssembly>& fo
   writeFileAtomic(path, text);
 }
 
+void writeRequiredPart(const std::string& path, int modules, LoadCase load_case, const std::vector<RequiredTorque>& rows) {
+  std::ostringstream os;
+  os.precision(17);
+  for (const RequiredTorque& r : rows) {
+    os << modules << ',' << (r.ring ? "ring" : "tree") << ',' << r.slots << ',' << loadCaseName(load_case) << ',';
+    if (std::isfinite(r.load_ratio)) {
+      os << r.load_ratio << ',' << r.load_ratio * r.rating;
+    } else {
+      os << "inf,inf";
+    }
+    os << ',' << r.rating << ',';
+    if (r.base >= 0) os << 'm' << r.base + 1;
+    os << ',' << r.base_symmetry << ',' << (r.stable ? "true" : "false") << '\n';
+  }
+  writeFileAtomic(path, os.str());
+}
+
 void concatenateParts(const std::vector<std::string>& parts, const std::string& out) {
-  writeFileAtomic(out, [&parts](std::ostream& o) {
+  concatenateParts(parts, out, "");
+}
+
+void concatenateParts(const std::vector<std::string>& parts, const std::string& out, const std::string& header) {
+  writeFileAtomic(out, [&parts, &header](std::ostream& o) {
+    o << header;
     for (const std::string& p : parts) {
       std::ifstream in(p, std::ios::binary);
       if (!in) throw InputError(p, 0, "list part file is missing");

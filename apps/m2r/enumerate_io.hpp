@@ -23,6 +23,8 @@ ShardResult shardFromJson(const Json& j, const std::string& source, int shard);
 struct RunSummary {
   int modules = 0;
   EnumerationLevel level = EnumerationLevel::Feasible;
+  LoadCase load_case = LoadCase::Floor;  ///< of level feasible
+  bool exact_load_ratio = true;          ///< floor/motion: the run found every exact s* (margins, curves)
   ShardResult result;   ///< merged, prelude included
   double seconds = 0;
   int shards = 0;
@@ -69,5 +71,13 @@ class Checkpoint {
 void writeListPart(const std::string& path, const std::vector<FoundAssembly>& found);
 /// Concatenates part files in order into `out` through a temporary file and a rename.
 void concatenateParts(const std::vector<std::string>& parts, const std::string& out);
+/// Same, with `header` first.
+void concatenateParts(const std::vector<std::string>& parts, const std::string& out, const std::string& header);
+
+/// The header line of the --required-torque CSV (docs/enumeration.md §5.4).
+inline constexpr const char* kRequiredTorqueHeader =
+    "modules,kind,slots,load_case,load_ratio,required_Nm,rating_Nm,best_base,base_symmetry,stable\n";
+/// One part of the --required-torque CSV (rows without the header) written atomically.
+void writeRequiredPart(const std::string& path, int modules, LoadCase load_case, const std::vector<RequiredTorque>& rows);
 
 }  // namespace m2r::cli::enumerate

@@ -111,7 +111,11 @@ std::string writeReport(const std::string& dir, const ReportInput& in) {
   page.keyValues({{"module type", spec.name + " (" + spec.source + ")"},
                   {"symmetry group (derived from the module file)", std::to_string(in.group.order()) + " elements: " + group_text},
                   {"level", levelName(in.level)},
-                  {"static load case", feasible ? std::string(kCantileverLoadCase) + ": one module's U_a fixed upright on the floor, nothing else touches it, zero joint angles, every joint within " + report::formatNumber(spec.joint.effort, 3) + " N·m" : "not computed"},
+                  {"load case", !feasible ? std::string("not computed")
+                                : in.load_case == LoadCase::Cantilever
+                                    ? std::string(kCantileverLoadCase) + ": one module's U_a fixed upright on the floor, nothing else touches it, zero joint angles, every joint within " + report::formatNumber(spec.joint.effort, 3) + " N·m"
+                                    : std::string(loadCaseName(in.load_case)) + ": resting on the floor on a module's wheels (U_a upright), stable, contact-statics load ratio s* <= 1 (" +
+                                          report::formatNumber(spec.joint.effort, 3) + " N·m)" + (in.load_case == LoadCase::Motion ? " along the standard motion (docs/enumeration.md §5.3)" : " at zero joint angles")},
                   {"time", report::formatNumber(total_seconds, 2) + " s in total"},
                   {"command", in.command}});
   page.paragraph("Definitions: docs/enumeration.md. A description is a rooted plane tree of docks (the root is the module "
@@ -160,6 +164,61 @@ std::string writeReport(const std::string& dir, const ReportInput& in) {
     series("feasible", [](const EnumerationCounts& c) { return c.feasible; }, feasible);
     series("rings", [](const EnumerationCounts& c) { return c.rings; }, noniso);
     if (in.runs.size() >= 2) page.figure(report::inlineSvg(report::drawLinePlot(plot)), "Counts per level (log scale); rings start at n = 4.");
+  }
+
+  // Required motor rating: per load case and n, how many configurations a motor of a given rating holds.
+  if (feasible && !in.curves.empty()) {
+    page.heading("Feasible configurations as a function of the motor rating", 2, "required-torque");
+    page.paragraph("Each configuration needs one number, the required rating s* x rating (its best base; docs/enumeration.md "
+                   "§5.4); the curve counts the configurations whose required rating is at most the abscissa. At the module's "
+                   "rating (" + report::formatNumber(spec.joint.effort, 3) + " N·m, the paper's 1.5 N·m for M²rBot; dashed) "
+                   "it is the feasible count. The required rating scales linearly with the module mass and, at fixed mass, "
+                   "with the edge (static loads only), so other masses and edges rescale the abscissa.");
+    for (const auto& [lc, runs] : in.curves) {
+      report::LinePlot plot;
+      plot.title = std::string("Required motor rating, ") + loadCaseName(lc) + " load case";
+      plot.x.label = "motor rating [N·m]";
+      plot.y.label = "feasible configurations";
+      plot.y.log = true;
+      plot.x.min = 0;
+      double x_max = 2 * spec.joint.effort, y_max = 1;
+      for (const RunSummary& r : runs) {
+        const auto& h = r.result.stats.required_mNm;
+        if (h.empty()) continue;
+        report::PlotSeries s;
+        s.name = "n = " + std::to_string(r.modules);
+        std::uint64_t cum = 0;
+        for (const auto& [bin, count] : h) {
+          if (bin < 0) continue;
+          const double x = bin / 1000.0;
+          if (cum > 0) {
+            s.x.push_back(x);
+            s.y.push_back(static_cast<double>(cum));
+          }
+          cum += count;
+          s.x.push_back(x);
+          s.y.push_back(static_cast<double>(cum));
+          x_max = std::max(x_max, x);
+        }
+        y_max = std::max(y_max, static_cast<double>(cum));
+        if (!s.x.empty()) plot.series.push_back(s);
+      }
+      for (report::PlotSeries& s : plot.series) {  // flat to the right end
+        s.x.push_back(x_max);
+        s.y.push_back(s.y.back());
+      }
+      report::PlotSeries mark;
+      mark.name = report::formatNumber(spec.joint.effort, 3) + " N·m (module rating)";
+      mark.dashed = true;
+      mark.color = "#444444";
+      mark.x = {spec.joint.effort, spec.joint.effort};
+      mark.y = {1, y_max};
+      plot.series.push_back(mark);
+      if (plot.series.size() > 1)
+        page.figure(report::inlineSvg(report::drawLinePlot(plot)),
+                    std::string("Cumulative count of non-isomorphic configurations") + (lc == LoadCase::Floor ? " (trees and rings)" : " (trees)") +
+                        " that a motor of the given rating holds, " + loadCaseName(lc) + " load case, per n.");
+    }
   }
 
   // Distributions of the largest n.

@@ -16,6 +16,9 @@ struct ReportInput {
   std::shared_ptr<const ModuleSpec> spec;
   ModuleSymmetryGroup group;
   EnumerationLevel level = EnumerationLevel::Feasible;
+  LoadCase load_case = LoadCase::Floor;               ///< of `runs` (level feasible)
+  /// Level feasible: per load case, the runs n = 1..N whose required-rating histograms the curves plot.
+  std::map<LoadCase, std::vector<RunSummary>> curves;
   std::vector<RunSummary> runs;                       ///< n = 1..N, in order
   std::map<int, std::vector<FoundAssembly>> gallery;  ///< n -> every configuration of the final level
   std::string command;                                ///< the command line, for the record
