@@ -105,7 +105,7 @@ struct Brute {
 Brute bruteForce(int n, FloorVerdict (*verdict)(const KinematicTree&), int max_classes = 0, unsigned seed = 0) {
   const auto spec = builtinSpec();
   const ModuleSymmetryGroup group = deriveModuleSymmetry(*spec);
-  const CanonicalForm canon(*spec, group);
+  CanonicalForm canon(*spec, group);
   std::map<Code, std::vector<const TreeDescription*>> classes;
   for (const TreeDescription& t : test::naiveDescriptions(*spec, n))
     if (test::distinctCells(*spec, t)) classes[canon.canonicalCode(t)].push_back(&t);
@@ -192,7 +192,7 @@ TEST(EnumerationFloor, CountsMatchABruteForceOverEveryDescription) {
     const ShardResult r = enumerate(Enumerator(builtinSpec(), req));
     EXPECT_EQ(r.counts.feasible, b.feasible) << "n = " << n;
     const auto spec = builtinSpec();
-    const CanonicalForm canon(*spec, deriveModuleSymmetry(*spec));
+    CanonicalForm canon(*spec, deriveModuleSymmetry(*spec));
     size_t trees = 0;
     for (const RequiredTorque& q : r.required) {
       if (q.ring) continue;
@@ -217,7 +217,7 @@ TEST(EnumerationFloor, CountsOfFiveModulesMatchTheBruteForceOnSeededClasses) {
   req.required_torque = true;
   const ShardResult r = enumerate(Enumerator(builtinSpec(), req));
   const auto spec = builtinSpec();
-  const CanonicalForm canon(*spec, deriveModuleSymmetry(*spec));
+  CanonicalForm canon(*spec, deriveModuleSymmetry(*spec));
   size_t checked = 0;
   for (const RequiredTorque& q : r.required) {
     if (q.ring) continue;

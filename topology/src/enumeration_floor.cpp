@@ -133,6 +133,7 @@ void Search::screenAttitude(Attitude& a, bool tree_bounds) {
     const double zj = ez.dot(md.pos.cast<double>() * l);
     for (const auto& q : feat_pos_[static_cast<size_t>(md.rot)]) zmin = std::min(zmin, zj + ez.dot(q));
   }
+  a.zmin = zmin;
   pts_.clear();
   pt_body_.clear();
   for (int j = 0; j < n_; ++j) {
@@ -317,19 +318,35 @@ void Search::checkFloor(const TreeDescription& t, const RingDescription* ring) {
   if (req_.exact_load_ratio) recordRequired(ring != nullptr, t, best_ratio, b, h, stable);
   const bool feasible = stable && (req_.exact_load_ratio ? best_ratio <= 1.0 : true);
   if (!feasible) return;
+  const double margin = req_.exact_load_ratio ? 1.0 - best_ratio : 0.0;
+  const std::string slots = slotString(plainCode(*spec_, t));
+  const Attitude& ba = atts_[static_cast<size_t>(best)];
   if (ring) {
     ++out_->counts.feasible_rings;
+    if (req_.list) {
+      // Listed resting on the floor: the root at the attitude's rotation, the lowest point at z = 0.
+      Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+      T.linear() = baseRotation(ba.b, ba.h).transpose();
+      T.translation().z() = -ba.zmin;
+      FoundAssembly f;
+      f.kind = FoundAssembly::Kind::Ring;
+      f.slots = slots;
+      f.margin = margin;
+      f.assembly = ringAssembly(spec_, *ring, T, "n" + std::to_string(n_) + "-ring:" + slots);
+      out_->found.push_back(std::move(f));
+    }
     return;
   }
   ++out_->counts.feasible;
-  const double margin = req_.exact_load_ratio ? 1.0 - best_ratio : 0.0;
-  const std::string slots = slotString(plainCode(*spec_, t));
   recordFeasible(out_->stats, t, NotableAssembly{slots, b, h, margin}, req_.exact_load_ratio);
   if (req_.list) {
+    // Listed standing on its best base, upright, resting on the floor (the lowest point at z = 0).
     FoundAssembly f;
     f.slots = slots;
     f.margin = margin;
     f.assembly = baseAssembly(t, b, h);
+    f.assembly.T_world_base.translation().z() =
+        baseRotation(b, h).col(2).dot(mods_[static_cast<size_t>(b)].pos.cast<double>() * spec_->edge) - ba.zmin;
     f.assembly.name = "n" + std::to_string(n_) + "-tree:" + slots;
     out_->found.push_back(std::move(f));
   }

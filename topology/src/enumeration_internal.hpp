@@ -121,6 +121,7 @@ class Search {
     Eigen::Vector3i up;     // world up in the root frame
     bool ambiguous = false, stable = false, known = false;
     double lb = 0, ub = 0;  // bounds on s* from the screen (lb == ub: exact); the LP's value once known
+    double zmin = 0;        // height of the lowest wheel point or box vertex above the root's origin, m
   };
   void buildFloorFeatures();
   void floorAttitudes();
