@@ -66,13 +66,14 @@ struct Placement {
   int base, h;
 };
 
-// Every placement of a configuration whose module positions (root frame) are `T`: module b's U_a upright
-// (b re-described by any element of the group), no module below b's level.
-std::vector<Placement> placements(const ModuleSymmetryGroup& group, const std::vector<Eigen::Isometry3d>& T, double edge) {
+// Every placement of a configuration whose module poses (root frame) are `T`: module b upright in its own
+// frame (+z up: its wheels down), no module below b's level. (The other descriptions of b by its symmetries
+// are other members of the class, which the brute force visits anyway.)
+std::vector<Placement> placements(const ModuleSymmetryGroup&, const std::vector<Eigen::Isometry3d>& T, double edge) {
   std::vector<Placement> out;
   for (size_t b = 0; b < T.size(); ++b)
-    for (int h = 0; h < group.order(); ++h) {
-      const Eigen::Matrix3d R = T[b].linear() * latticeRotations()[group.elements[h].rotation].cast<double>();
+    for (int h = 0; h < 1; ++h) {
+      const Eigen::Matrix3d R = T[b].linear();
       const Eigen::Vector3d up = R.col(2);
       bool above = true;
       for (const auto& Tj : T) above = above && (Tj.translation() - T[b].translation()).dot(up) >= -1e-9 * edge;
@@ -185,7 +186,7 @@ TEST(EnumerationFloor, TheScreenAgreesWithTheLpOnSeededShardsOfSixAndSeven) {
 // ---- counts against the brute force
 
 TEST(EnumerationFloor, CountsMatchABruteForceOverEveryDescription) {
-  for (int n = 1; n <= 4; ++n) {
+  for (int n = 1; n <= 5; ++n) {
     const Brute b = bruteForce(n, floorStatics);
     EnumerationRequest req = floorRequest(n);
     req.required_torque = true;
@@ -208,29 +209,6 @@ TEST(EnumerationFloor, CountsMatchABruteForceOverEveryDescription) {
     }
     EXPECT_EQ(trees, b.best.size()) << "n = " << n;
   }
-}
-
-TEST(EnumerationFloor, CountsOfFiveModulesMatchTheBruteForceOnSeededClasses) {
-  const unsigned seed = 7;
-  const Brute b = bruteForce(5, floorStatics, 300, seed);
-  EnumerationRequest req = floorRequest(5);
-  req.required_torque = true;
-  const ShardResult r = enumerate(Enumerator(builtinSpec(), req));
-  const auto spec = builtinSpec();
-  CanonicalForm canon(*spec, deriveModuleSymmetry(*spec));
-  size_t checked = 0;
-  for (const RequiredTorque& q : r.required) {
-    if (q.ring) continue;
-    const auto it = b.best.find(canon.canonicalCode(parseSlotString(*spec, q.slots)));
-    if (it == b.best.end()) continue;
-    ++checked;
-    if (std::isfinite(it->second)) {
-      EXPECT_NEAR(q.load_ratio, it->second, 1e-7) << q.slots << " (seed " << seed << ")";
-    } else {
-      EXPECT_FALSE(std::isfinite(q.load_ratio)) << q.slots << " (seed " << seed << ")";
-    }
-  }
-  EXPECT_EQ(checked, b.best.size());
 }
 
 TEST(EnumerationFloor, RingsAreJudgedOnTheFloorLikeABruteForce) {

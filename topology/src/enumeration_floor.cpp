@@ -3,6 +3,8 @@
 // from subtree moments), and the floor verdict function (contact statics by LP, passed in) is asked only
 // where the screen cannot decide. The screen reproduces restOnFloor() at zero angles; its bounds are proven
 // in docs/enumeration.md §5.2 and checked against the LP by tests/topology/enumeration_floor_test.cpp.
+#include <Eigen/QR>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -41,10 +43,11 @@ int supportVerdict(const std::vector<Eigen::Vector2d>& p, const Eigen::Vector2d&
   if (off <= tol) return 0;  // collinear
   // Convex hull (monotone chain; points within amb of a hull line dropped: they cannot change the margin by
   // more than that), then the smallest signed distance of c to the edge lines.
-  std::vector<int> o(p.size());
+  thread_local std::vector<int> o, h;  // scratch: no allocation per call
+  o.resize(p.size());
   std::iota(o.begin(), o.end(), 0);
   std::sort(o.begin(), o.end(), [&](int a, int b) { return p[a].x() < p[b].x() || (p[a].x() == p[b].x() && p[a].y() < p[b].y()); });
-  std::vector<int> h(2 * p.size());
+  h.assign(2 * p.size(), 0);
   size_t k = 0;
   auto push = [&](int i, size_t floor_k) {
     while (k >= floor_k) {
@@ -58,6 +61,19 @@ int supportVerdict(const std::vector<Eigen::Vector2d>& p, const Eigen::Vector2d&
   const size_t lower = k + 1;
   for (size_t j = o.size() - 1; j-- > 0;) push(o[j], lower);
   h.resize(k - 1);
+  // Near-collinear points: restOnFloor and this hull might keep different vertices.
+  for (size_t e = 0; e < h.size(); ++e) {
+    const Eigen::Vector2d& a = p[h[e]];
+    const Eigen::Vector2d& b = p[h[(e + 1) % h.size()]];
+    const Eigen::Vector2d& prev = p[h[(e + h.size() - 1) % h.size()]];
+    const double len = (b - a).norm();
+    for (const auto& q : p) {
+      const double d = std::abs(cross2(b - a, q - a)) / len;
+      if (d > 1e-12 && d < kHullAmbiguity) return -1;
+    }
+    const double dv = std::abs(cross2(b - prev, a - prev)) / (b - prev).norm();
+    if (dv < kHullAmbiguity) return -1;
+  }
   double m = kInf;
   bool inside = true;
   for (size_t e = 0; e < h.size(); ++e) {
@@ -75,8 +91,19 @@ int supportVerdict(const std::vector<Eigen::Vector2d>& p, const Eigen::Vector2d&
 
 }  // namespace
 
+namespace {
+// Index of an up direction (a unit lattice vector) among +x, -x, +y, -y, +z, -z.
+int dirIndex(const Eigen::Vector3i& u) {
+  for (int k = 0; k < 3; ++k)
+    if (u[k] != 0) return 2 * k + (u[k] < 0 ? 1 : 0);
+  return 0;
+}
+}  // namespace
+
 // Every wheel point and box vertex of a module (frame a, then b) in the module frame, for each of the 24
-// lattice rotations of the module: at zero angles both frames coincide with the module frame.
+// lattice rotations of the module: at zero angles both frames coincide with the module frame. And, per
+// rotation and up direction, the symmetric description that puts the module's lowest point lowest (the
+// wheels down, for an M²rBot whose joint axis is horizontal and U_a vertical).
 void Search::buildFloorFeatures() {
   const auto& rots = latticeRotations();
   std::vector<Eigen::Vector3d> local;
@@ -89,6 +116,21 @@ void Search::buildFloorFeatures() {
   feat_pos_.assign(24, {});
   for (int r = 0; r < 24; ++r)
     for (const auto& q : local) feat_pos_[static_cast<size_t>(r)].push_back(rots[r].cast<double>() * q);
+  for (int r = 0; r < 24; ++r)
+    for (int d = 0; d < 6; ++d) {
+      Eigen::Vector3d up = Eigen::Vector3d::Zero();
+      up[d / 2] = d % 2 ? -1.0 : 1.0;
+      low_z_[r][d] = kInf;
+      for (int h = 0; h < group_.order(); ++h) {
+        const int rr = latticeRotationProduct(r, group_.elements[h].rotation);
+        double z = kInf;
+        for (const auto& q : feat_pos_[static_cast<size_t>(rr)]) z = std::min(z, up.dot(q));
+        if (z < low_z_[r][d] - 1e-12) {
+          low_z_[r][d] = z;
+          low_h_[r][d] = static_cast<std::int8_t>(h);
+        }
+      }
+    }
 }
 
 // The candidate attitudes of the current tree: for each world up, the first base (preorder) and symmetry
@@ -126,20 +168,38 @@ void Search::screenAttitude(Attitude& a, bool tree_bounds) {
   const double tol_c = req_.rest.contact_tolerance, tol_m = req_.rest.margin_tolerance;
   const Eigen::Matrix3d R = baseRotation(a.b, a.h);  // world axes in the root frame (columns)
   const Eigen::Vector3d ex = R.col(0), ey = R.col(1), ez = R.col(2);
-  // Heights of every feature; the lowest.
+  // Each module in the description that puts its lowest point lowest (the symmetry group ignores the
+  // wheels, docs/enumeration.md §2: of the class's members this is the one with the most wheels down); the
+  // lowest height over all modules.
+  const int d = dirIndex(a.up);
   double zmin = kInf;
+  // The base stands upright in its description h by definition.
+  auto lowestOf = [&](int j) {
+    const Mod& md = mods_[static_cast<size_t>(j)];
+    if (j != a.b) return low_z_[md.rot][d];
+    double z = kInf;
+    for (const auto& q : feat_pos_[static_cast<size_t>(latticeRotationProduct(md.rot, group_.elements[a.h].rotation))])
+      z = std::min(z, ez.dot(q));
+    return z;
+  };
   for (int j = 0; j < n_; ++j) {
     const Mod& md = mods_[static_cast<size_t>(j)];
-    const double zj = ez.dot(md.pos.cast<double>() * l);
-    for (const auto& q : feat_pos_[static_cast<size_t>(md.rot)]) zmin = std::min(zmin, zj + ez.dot(q));
+    a.g[static_cast<size_t>(j)] = j == a.b ? static_cast<std::int8_t>(a.h) : low_h_[md.rot][d];
+    zmin = std::min(zmin, ez.dot(md.pos.cast<double>() * l) + lowestOf(j));
   }
   a.zmin = zmin;
   pts_.clear();
+  pts3_.clear();
   pt_body_.clear();
+  pt_mod_.clear();
+  pt_frame_.clear();
   for (int j = 0; j < n_; ++j) {
     const Mod& md = mods_[static_cast<size_t>(j)];
     const Eigen::Vector3d pj = md.pos.cast<double>() * l;
-    const auto& fp = feat_pos_[static_cast<size_t>(md.rot)];
+    const double lowest = ez.dot(pj) + lowestOf(j);
+    if (lowest - zmin > tol_c + kFloorAmbiguity) continue;  // no feature of this module is near the floor
+    const int rr = latticeRotationProduct(md.rot, group_.elements[a.g[static_cast<size_t>(j)]].rotation);
+    const auto& fp = feat_pos_[static_cast<size_t>(rr)];
     for (size_t k = 0; k < fp.size(); ++k) {
       const Eigen::Vector3d q = pj + fp[k];
       const double dz = ez.dot(q) - zmin;
@@ -149,8 +209,11 @@ void Search::screenAttitude(Attitude& a, bool tree_bounds) {
       }
       if (dz > tol_c) continue;
       pts_.emplace_back(ex.dot(q), ey.dot(q));
+      pts3_.push_back(q);
       // Link bodies: U_b of module j with the U_a of its children is body j; the root's U_a is body n.
       pt_body_.push_back(feat_frame_[k] == 1 ? j : (j == 0 ? n_ : mods_[static_cast<size_t>(j)].parent));
+      pt_mod_.push_back(j);
+      pt_frame_.push_back(feat_frame_[k]);
     }
   }
   const Eigen::Vector3d com = sub_h_[0] / sub_m_[0];
@@ -205,9 +268,162 @@ void Search::screenAttitude(Attitude& a, bool tree_bounds) {
     }
     ub = std::min(ub, worst);
   }
+  // Local carriers: every frame is carried by the contacts of its own module (the frame's own body if that
+  // frame touches, else the other frame's), a module without contacts by the nearest module with contacts
+  // (module tree, breadth first). Valid when each carrier body's group projects strictly inside that body's
+  // own contacts; then each group is in equilibrium on its carrier, and joint m holds the moments of the
+  // frames on one side whose carrier is on the other.
+  if (C > 0) {
+    const auto& rots = latticeRotations();
+    frame_h_.resize(static_cast<size_t>(2 * n_));
+    carrier_.assign(static_cast<size_t>(2 * n_), -1);
+    auto bodyOf = [&](int j, int f) { return f == 1 ? j : (j == 0 ? n_ : mods_[static_cast<size_t>(j)].parent); };
+    thread_local std::vector<std::array<int, 2>> touch;
+    touch.assign(static_cast<size_t>(n_), std::array<int, 2>{-1, -1});
+    for (int i = 0; i < C; ++i) touch[static_cast<size_t>(pt_mod_[i])][static_cast<size_t>(pt_frame_[i])] = pt_body_[i];
+    for (int j = 0; j < n_; ++j) {
+      const Mod& md = mods_[static_cast<size_t>(j)];
+      const Eigen::Matrix3d Rj = rots[md.rot].cast<double>();
+      const Eigen::Vector3d pj = md.pos.cast<double>() * l;
+      for (int f = 0; f < 2; ++f) {
+        const FrameSpec& fs = spec_->frames[static_cast<size_t>(f)];
+        frame_h_[static_cast<size_t>(2 * j + f)] = fs.mass * (pj + Rj * fs.com);
+      }
+      const auto& t = touch[static_cast<size_t>(j)];
+      if (t[0] >= 0 || t[1] >= 0)
+        for (int f = 0; f < 2; ++f) carrier_[static_cast<size_t>(2 * j + f)] = t[f] >= 0 ? t[f] : t[1 - f];
+    }
+    // Breadth first from the modules with contacts over the module tree (parents and children).
+    bfs_.clear();
+    for (int j = 0; j < n_; ++j)
+      if (carrier_[static_cast<size_t>(2 * j)] >= 0) bfs_.push_back(j);
+    for (size_t q = 0; q < bfs_.size(); ++q) {
+      const int j = bfs_[q];
+      auto visit = [&](int k) {
+        if (k < 0 || carrier_[static_cast<size_t>(2 * k)] >= 0) return;
+        carrier_[static_cast<size_t>(2 * k)] = carrier_[static_cast<size_t>(2 * k + 1)] = carrier_[static_cast<size_t>(2 * j)];
+        bfs_.push_back(k);
+      };
+      visit(mods_[static_cast<size_t>(j)].parent);
+      for (int k = j + 1; k < n_; ++k)
+        if (mods_[static_cast<size_t>(k)].parent == j) visit(k);
+    }
+    grp_m_.assign(static_cast<size_t>(n_ + 1), 0.0);
+    grp_h_.assign(static_cast<size_t>(n_ + 1), Eigen::Vector3d::Zero());
+    for (int j = 0; j < n_; ++j)
+      for (int f = 0; f < 2; ++f) {
+        const int K = carrier_[static_cast<size_t>(2 * j + f)];
+        grp_m_[static_cast<size_t>(K)] += spec_->frames[static_cast<size_t>(f)].mass;
+        grp_h_[static_cast<size_t>(K)] += frame_h_[static_cast<size_t>(2 * j + f)];
+      }
+    bool valid = true;
+    for (int K = 0; K <= n_ && valid; ++K) {
+      if (grp_m_[static_cast<size_t>(K)] == 0) continue;
+      kpts_.clear();
+      for (int i = 0; i < C; ++i)
+        if (pt_body_[static_cast<size_t>(i)] == K) kpts_.push_back(pts_[static_cast<size_t>(i)]);
+      const Eigen::Vector3d cK = grp_h_[static_cast<size_t>(K)] / grp_m_[static_cast<size_t>(K)];
+      double mk = 0;
+      valid = supportVerdict(kpts_, Eigen::Vector2d(ex.dot(cK), ey.dot(cK)), kFloorAmbiguity, &mk) > 0;
+    }
+    if (valid) {
+      double worst = 0;
+      for (int m = 0; m < n_; ++m) {
+        const int end = m + size_[static_cast<size_t>(m)];
+        auto bodyUb = [&](int K) { return K < n_ && K >= m && K < end; };
+        Eigen::Vector3d h = Eigen::Vector3d::Zero();
+        double mass = 0;
+        for (int j = 0; j < n_; ++j)
+          for (int f = 0; f < 2; ++f) {
+            const bool frame_ub = bodyUb(bodyOf(j, f));
+            const bool carrier_ub = bodyUb(carrier_[static_cast<size_t>(2 * j + f)]);
+            if (frame_ub == carrier_ub) continue;
+            const double sgn = frame_ub ? 1.0 : -1.0;
+            h += sgn * frame_h_[static_cast<size_t>(2 * j + f)];
+            mass += sgn * spec_->frames[static_cast<size_t>(f)].mass;
+          }
+        worst = std::max(worst, std::abs(g.dot(axis_[m].cross(h - mass * point_[m]))) / rating);
+      }
+      ub = std::min(ub, worst);
+    }
+  }
+  // Certificate: vertical contact forces that zero the torque of every joint with contacts on both sides
+  // (the others hold what the lower bound says). Equilibrium (total force, two moments) and those torques
+  // are linear equations in the forces: the least-norm correction of the uniform distribution solves them;
+  // when it is non-negative it is admissible (no friction needed), and s* <= its max |tau| / rating.
+  if (!(std::isfinite(ub) && ub - lb <= 1e-12 * std::max(1.0, ub))) {
+    thread_local std::vector<int> bridging;
+    bridging.clear();
+    for (int m = 0; m < n_; ++m)
+      if (cnt_sub_[static_cast<size_t>(m)] > 0 && cnt_sub_[static_cast<size_t>(m)] < C) bridging.push_back(m);
+    const double W = M * g.norm();
+    const int rows = 3 + static_cast<int>(bridging.size());
+    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(rows, C);
+    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(rows);
+    rhs(0) = W;
+    for (int i = 0; i < C; ++i) {
+      A(0, i) = 1;
+      A(1, i) = pts_[static_cast<size_t>(i)].x() - c.x();
+      A(2, i) = pts_[static_cast<size_t>(i)].y() - c.y();
+    }
+    auto onUb = [&](int i, int m) {
+      const int K = pt_body_[static_cast<size_t>(i)];
+      return K < n_ && K >= m && K < m + size_[static_cast<size_t>(m)];
+    };
+    thread_local std::vector<double> G;
+    G.resize(static_cast<size_t>(n_));
+    for (int m = 0; m < n_; ++m) G[static_cast<size_t>(m)] = axis_[m].dot((bs_h_[m] - bs_m_[m] * point_[m]).cross(g));
+    for (size_t r = 0; r < bridging.size(); ++r) {
+      const int m = bridging[r];
+      rhs(3 + static_cast<int>(r)) = -G[static_cast<size_t>(m)];
+      for (int i = 0; i < C; ++i)
+        if (onUb(i, m)) A(3 + static_cast<int>(r), i) = axis_[m].dot((pts3_[static_cast<size_t>(i)] - point_[m]).cross(ez));
+    }
+    // A few rounds of dropping the contacts that came out negative (a heuristic: whatever it finds is
+    // checked exactly below). First with every bridging torque zero, then (a weaker certificate, for the
+    // decision only) with equilibrium alone.
+    const double scale = W * (1.0 + l);
+    Eigen::VectorXd f = Eigen::VectorXd::Zero(C);
+    for (int variant = 0; variant < 2; ++variant) {
+    const int use_rows = variant == 0 ? rows : 3;
+    std::vector<bool> active(static_cast<size_t>(C), true);
+    bool found = false;
+    for (int round = 0; round < 4 && !found; ++round) {
+      Eigen::MatrixXd Aa = A.topRows(use_rows);
+      int on = 0;
+      for (int i = 0; i < C; ++i) {
+        if (!active[static_cast<size_t>(i)]) Aa.col(i).setZero();
+        on += active[static_cast<size_t>(i)] ? 1 : 0;
+      }
+      if (on == 0) break;
+      Eigen::VectorXd f0 = Eigen::VectorXd::Zero(C);
+      for (int i = 0; i < C; ++i)
+        if (active[static_cast<size_t>(i)]) f0(i) = W / on;
+      f = f0 + Aa.completeOrthogonalDecomposition().solve(rhs.head(use_rows) - Aa * f0);
+      for (int i = 0; i < C; ++i)
+        if (!active[static_cast<size_t>(i)]) f(i) = 0;
+      if ((A.topRows(use_rows) * f - rhs.head(use_rows)).cwiseAbs().maxCoeff() > 1e-9 * scale) break;
+      found = f.minCoeff() >= 0;
+      for (int i = 0; i < C; ++i)
+        if (f(i) < 0) active[static_cast<size_t>(i)] = false;
+    }
+    if (found) {
+      double worst = 0;
+      for (int m = 0; m < n_; ++m) {
+        double tau = G[static_cast<size_t>(m)];
+        for (int i = 0; i < C; ++i)
+          if (onUb(i, m)) tau += f(i) * axis_[m].dot((pts3_[static_cast<size_t>(i)] - point_[m]).cross(ez));
+        worst = std::max(worst, std::abs(tau) / rating);
+      }
+      ub = std::min(ub, worst);
+    }
+    if (ub - lb <= 1e-9 * std::max(1.0, ub) || (!req_.exact_load_ratio && ub <= 1.0 - kLoadAmbiguity)) break;
+    }
+  }
   a.lb = lb;
   a.ub = ub;
-  a.known = ub - lb <= 1e-12 * std::max(1.0, ub);
+  // Exact when the bounds meet (to the LP's own accuracy).
+  a.known = std::isfinite(ub) && ub - lb <= 1e-9 * std::max(1.0, ub);
   if (a.known) a.lb = a.ub;
 }
 
@@ -215,9 +431,8 @@ void Search::screenAttitude(Attitude& a, bool tree_bounds) {
 // the attitude's rotation. Records the value in `a` and returns s* (+inf when not stable for the LP).
 double Search::floorVerdict(const TreeDescription& t, const RingDescription* ring, Attitude& a) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = baseRotation(a.b, a.h).transpose();
-  const std::string name = "n" + std::to_string(n_) + "-floor";
-  const Assembly as = ring ? ringAssembly(spec_, *ring, T, name) : treeAssembly(spec_, t, 0, T, name);
+  T.linear() = baseRotation(a.b, a.h).transpose() * latticeRotations()[group_.elements[a.g[0]].rotation].cast<double>();
+  const Assembly as = memberAssembly(t, ring, a, 0, T, "n" + std::to_string(n_) + "-floor");
   const KinematicTree kt = buildKinematicTree(std::make_shared<const Assembly>(as));
   const FloorVerdict v = req_.floor_verdict(kt);
   ++out_->lp_calls;
@@ -229,7 +444,7 @@ double Search::floorVerdict(const TreeDescription& t, const RingDescription* rin
   bool mismatch = false;
   if (!a.ambiguous && req_.verify_floor_screen) {
     // The screen's claims: stability, and the bounds (exact when they meet).
-    const double tol = kFloorAmbiguity * std::max(1.0, v.load_ratio);
+    const double tol = kLoadAmbiguity * std::max(1.0, v.load_ratio);
     if (v.stable != a.stable) mismatch = true;
     if (v.stable && a.stable && (v.load_ratio < a.lb - tol || v.load_ratio > a.ub + tol)) mismatch = true;
   }
@@ -240,6 +455,24 @@ double Search::floorVerdict(const TreeDescription& t, const RingDescription* rin
   return a.lb;
 }
 
+// The class member the attitude stands for: every module re-described by a.g (docks relabelled), based at
+// `base` with the given pose of the base's re-described frame.
+Assembly Search::memberAssembly(const TreeDescription& t, const RingDescription* ring, const Attitude& a, int base,
+                                const Eigen::Isometry3d& T_world_base, const std::string& name) const {
+  std::vector<LabelledDock> docks = docksOf(t);
+  if (ring) docks.push_back({0, ring->closing_module, ring->closing});
+  const std::vector<int> g(a.g.begin(), a.g.begin() + n_);
+  Assembly as;
+  as.spec = spec_;
+  as.ids = ids_;
+  as.base = base;
+  as.T_world_base = T_world_base;
+  as.name = name;
+  for (const LabelledDock& dk : applySymmetries(group_, docks, g)) as.connections.push_back(connectionOf(dk));
+  finalizeAssembly(as);
+  return as;
+}
+
 // The Floor and Motion load cases for one non-isomorphic tree (ring == nullptr) or ring.
 void Search::checkFloor(const TreeDescription& t, const RingDescription* ring) {
   const bool motion = req_.load_case == LoadCase::Motion;
@@ -248,9 +481,12 @@ void Search::checkFloor(const TreeDescription& t, const RingDescription* ring) {
   computeMoments(t);
   floorAttitudes();
   out_->attitudes += atts_.size();
+  // Stability first for every attitude; the bounds at once when every stable attitude needs them (exact
+  // load ratios), else one attitude at a time below.
+  const bool all_bounds = bounds && req_.exact_load_ratio;
   for (Attitude& a : atts_) {
-    screenAttitude(a, bounds);
-    if (!bounds && a.stable) {  // no bound: only the LP knows s*
+    screenAttitude(a, all_bounds);
+    if (!all_bounds && a.stable) {  // no bound yet: only the LP knows s*
       a.lb = 0;
       a.ub = kInf;
     }
@@ -267,7 +503,7 @@ void Search::checkFloor(const TreeDescription& t, const RingDescription* ring) {
     if (atts_[i].ambiguous || req_.verify_floor_screen) ask(i);
   }
   // A value too close to 1 for the screen to call is the LP's to call.
-  auto nearOne = [](double x) { return std::abs(x - 1.0) <= kFloorAmbiguity; };
+  auto nearOne = [](double x) { return std::abs(x - 1.0) <= kLoadAmbiguity; };
   int best = -1;
   double best_ratio = kInf;
   if (req_.exact_load_ratio) {
@@ -290,12 +526,13 @@ void Search::checkFloor(const TreeDescription& t, const RingDescription* ring) {
   } else {
     // Decide only: the first attitude (in order) proven to hold, by the screen's upper bound or the LP.
     for (size_t i = 0; i < atts_.size() && best < 0; ++i) {
-      const Attitude& a = atts_[i];
-      if (a.stable && a.ub <= 1.0 - kFloorAmbiguity) best = static_cast<int>(i);
+      Attitude& a = atts_[i];
+      if (bounds && a.stable && !asked[i]) screenAttitude(a, true);  // the same contacts, now with bounds
+      if (a.stable && a.ub <= 1.0 - kLoadAmbiguity) best = static_cast<int>(i);
     }
     for (size_t i = 0; i < atts_.size() && best < 0; ++i) {
       Attitude& a = atts_[i];
-      if (!a.stable || a.lb > 1.0 + kFloorAmbiguity) continue;
+      if (!a.stable || a.lb > 1.0 + kLoadAmbiguity) continue;
       ask(i);
       if (a.stable && a.lb <= 1.0) best = static_cast<int>(i);
     }
@@ -324,15 +561,16 @@ void Search::checkFloor(const TreeDescription& t, const RingDescription* ring) {
   if (ring) {
     ++out_->counts.feasible_rings;
     if (req_.list) {
-      // Listed resting on the floor: the root at the attitude's rotation, the lowest point at z = 0.
+      // Listed as the judged member, resting on the floor: the root at the attitude's rotation, the lowest
+      // point at z = 0.
       Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-      T.linear() = baseRotation(ba.b, ba.h).transpose();
+      T.linear() = baseRotation(ba.b, ba.h).transpose() * latticeRotations()[group_.elements[ba.g[0]].rotation].cast<double>();
       T.translation().z() = -ba.zmin;
       FoundAssembly f;
       f.kind = FoundAssembly::Kind::Ring;
       f.slots = slots;
       f.margin = margin;
-      f.assembly = ringAssembly(spec_, *ring, T, "n" + std::to_string(n_) + "-ring:" + slots);
+      f.assembly = memberAssembly(t, ring, ba, 0, T, "n" + std::to_string(n_) + "-ring:" + slots);
       out_->found.push_back(std::move(f));
     }
     return;
@@ -344,9 +582,10 @@ void Search::checkFloor(const TreeDescription& t, const RingDescription* ring) {
     FoundAssembly f;
     f.slots = slots;
     f.margin = margin;
-    f.assembly = baseAssembly(t, b, h);
-    f.assembly.T_world_base.translation().z() =
-        baseRotation(b, h).col(2).dot(mods_[static_cast<size_t>(b)].pos.cast<double>() * spec_->edge) - ba.zmin;
+    // The judged member (every module's lowest side down), standing on its best base, upright.
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.translation().z() = baseRotation(b, h).col(2).dot(mods_[static_cast<size_t>(b)].pos.cast<double>() * spec_->edge) - ba.zmin;
+    f.assembly = memberAssembly(t, nullptr, ba, b, T, "");
     f.assembly.name = "n" + std::to_string(n_) + "-tree:" + slots;
     out_->found.push_back(std::move(f));
   }

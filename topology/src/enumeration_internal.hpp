@@ -1,6 +1,7 @@
 #pragma once
 // Internals of the enumeration shared by its source files (topology/src/enumeration_*.cpp): the tables
 // built once per request (Enumerator::Impl) and the search workspace, one per thread (Search).
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <utility>
@@ -59,10 +60,16 @@ bool boxesInsideCells(const ModuleSpec& spec);
 /// `with_margin`, to the margin histogram and the best/worst margins (enumeration_statistics.cpp).
 void recordFeasible(EnumerationStats& stats, const TreeDescription& t, const NotableAssembly& note, bool with_margin = true);
 
-/// Ambiguity band of the floor screen, m (and, for load ratios, dimensionless): a quantity of the lattice
-/// geometry this close to a tolerance of restOnFloor (or s* this close to 1) is left to the floor verdict
-/// function instead of being decided by the screen (docs/enumeration.md §5.2).
-inline constexpr double kFloorAmbiguity = 1e-7;
+/// Ambiguity band of the floor screen, m: a quantity of the lattice geometry this close to a tolerance of
+/// restOnFloor is left to the floor verdict function instead of being decided by the screen (both compute
+/// the same geometry in double precision; docs/enumeration.md §5.2).
+inline constexpr double kFloorAmbiguity = 1e-11;
+/// Hull points this close to an edge line (but not on it, within 1e-12) make the screen ambiguous too:
+/// restOnFloor drops points within its margin tolerance of a line, the screen within 1e-12.
+inline constexpr double kHullAmbiguity = 1e-8;
+/// Load ratios: a screen value within this of 1 is left to the LP, and an LP value outside the screen's
+/// bounds by more than this is a mismatch (the LP's own tolerances are far smaller).
+inline constexpr double kLoadAmbiguity = 1e-7;
 
 /// A placed module of the search.
 struct Mod {
@@ -122,11 +129,14 @@ class Search {
     bool ambiguous = false, stable = false, known = false;
     double lb = 0, ub = 0;  // bounds on s* from the screen (lb == ub: exact); the LP's value once known
     double zmin = 0;        // height of the lowest wheel point or box vertex above the root's origin, m
+    std::array<std::int8_t, 16> g{};  // symmetry element each module is re-described by (its lowest side down)
   };
   void buildFloorFeatures();
   void floorAttitudes();
   void screenAttitude(Attitude& a, bool tree_bounds);
   double floorVerdict(const TreeDescription& t, const RingDescription* ring, Attitude& a);
+  Assembly memberAssembly(const TreeDescription& t, const RingDescription* ring, const Attitude& a, int base,
+                          const Eigen::Isometry3d& T_world_base, const std::string& name) const;
   void checkFloor(const TreeDescription& t, const RingDescription* ring);
 
   const Enumerator::Impl& t_;
@@ -167,9 +177,16 @@ class Search {
   // floor screen: per lattice rotation, every floor feature of the module (both frames) in the module frame
   std::vector<std::vector<Eigen::Vector3d>> feat_pos_;
   std::vector<int> feat_frame_;
+  // per lattice rotation r and up direction d (+x, -x, +y, -y, +z, -z in the root frame): the symmetry element
+  // that puts the module's lowest feature lowest, and that feature's height
+  std::array<std::array<std::int8_t, 6>, 24> low_h_{};
+  std::array<std::array<double, 6>, 24> low_z_{};
   std::vector<Attitude> atts_;
   std::vector<Eigen::Vector2d> pts_, kpts_;
-  std::vector<int> pt_body_, cnt_, cnt_sub_;
+  std::vector<Eigen::Vector3d> pts3_;
+  std::vector<int> pt_body_, pt_mod_, pt_frame_, cnt_, cnt_sub_, carrier_, bfs_;
+  std::vector<double> grp_m_;
+  std::vector<Eigen::Vector3d> grp_h_, frame_h_;
 };
 
 }  // namespace detail

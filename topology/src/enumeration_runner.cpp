@@ -52,7 +52,8 @@ LoadCase parseLoadCase(const std::string& name) {
 
 int requiredTorqueBin(double required_Nm) {
   if (!std::isfinite(required_Nm)) return -1;
-  const double k = std::ceil(1000.0 * required_Nm);
+  // A value within 1e-9 N·m above a whole mN·m counts in that bin: the LP and the screen may differ by that.
+  const double k = std::max(0.0, std::ceil(1000.0 * required_Nm - 1e-6));
   return k >= 2147483647.0 ? 2147483647 : static_cast<int>(k);
 }
 

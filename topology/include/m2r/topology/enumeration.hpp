@@ -160,8 +160,9 @@ struct EnumerationStats {
   void merge(const EnumerationStats& o);
 };
 
-/// The bin of EnumerationStats::required_mNm for a required rating in N·m: ceil(1000 * required), -1 when
-/// not finite.
+/// The bin of EnumerationStats::required_mNm for a required rating in N·m: ceil(1000 * required - 1e-6) (a
+/// value within 1e-9 N·m above a whole mN·m counts in that bin: LP and screen values differ by that much),
+/// -1 when not finite.
 int requiredTorqueBin(double required_Nm);
 
 /// The load one configuration needs (EnumerationRequest::required_torque).
