@@ -5,10 +5,16 @@
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <functional>
+#include <limits>
 #include <set>
+#include <sstream>
 
 #include "../topology/enumeration_test_util.hpp"
 #include "cli_run.hpp"
+#include "report_test_xml.hpp"
+#include "m2r/dynamics/contact_statics.hpp"
+#include "m2r/dynamics/model.hpp"
 #include "m2r/topology/enumeration.hpp"
 
 namespace m2r {
@@ -49,6 +55,24 @@ EnumerationCounts libraryCounts(int n, EnumerationLevel level) {
   return c;
 }
 
+// The library's floor counts (contact statics called from the test, as `m2r enumerate` wires it in).
+EnumerationCounts libraryFloorCounts(int n) {
+  EnumerationRequest req;
+  req.modules = n;
+  req.level = EnumerationLevel::Feasible;
+  req.load_case = LoadCase::Floor;
+  req.gravity = test::kGravity;
+  req.floor_verdict = [](const KinematicTree& tree) {
+    const dynamics::Model model = dynamics::buildModel(tree);
+    dynamics::ContactStaticsData data(model);
+    dynamics::ContactStaticsRequest r;
+    r.gravity = test::kGravity;
+    const auto res = dynamics::contactStatics(model, data, Eigen::VectorXd::Zero(model.nq), r);
+    return FloorVerdict{res.stable, res.load_ratio};
+  };
+  return enumerate(Enumerator(test::builtinSpec(), req)).counts;
+}
+
 size_t countOf(const std::string& text, const std::string& what) {
   size_t k = 0;
   for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++k;
@@ -64,7 +88,7 @@ std::vector<std::string> lines(const std::string& path) {
 
 TEST(CliEnumerate, JsonContractMatchesTheLibrary) {
   for (int n = 1; n <= 5; ++n) {
-    const auto r = runM2r("enumerate --modules " + std::to_string(n) + " --json");
+    const auto r = runM2r("enumerate --modules " + std::to_string(n) + " --load-case cantilever --json");
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const json j = parseOut(r);
     // The contract's keys, in the order of docs/enumeration.md §8.
@@ -88,8 +112,22 @@ TEST(CliEnumerate, JsonContractMatchesTheLibrary) {
     EXPECT_EQ(j["feasible"], t.counts.feasible) << "the dynamics model and the brute-force torque disagree at n = " << n;
     EXPECT_EQ(j["rings"], t.counts.rings);
     EXPECT_EQ(j["load_case"], "cantilever");
+    EXPECT_TRUE(j["feasible_rings"].is_null());
     EXPECT_EQ(j["screen_mismatches"], 0);
     EXPECT_GE(j["seconds"].get<double>(), 0.0);
+    // The default load case is the floor: the library with contact statics gives the same counts.
+    const auto f = runM2r("enumerate --modules " + std::to_string(n) + " --json");
+    ASSERT_EQ(f.exit_code, 0) << f.err;
+    const json jf = parseOut(f);
+    const EnumerationCounts lf = libraryFloorCounts(n);
+    EXPECT_EQ(jf["load_case"], "floor");
+    EXPECT_EQ(jf["non_isomorphic"], t.counts.non_isomorphic);
+    EXPECT_EQ(jf["feasible"], lf.feasible) << "n = " << n;
+    EXPECT_EQ(jf["feasible_rings"], lf.feasible_rings) << "n = " << n;
+    EXPECT_EQ(jf["exact_load_ratios"], false);
+    EXPECT_TRUE(jf["best"].is_null());
+    EXPECT_EQ(jf["attitudes"].get<std::uint64_t>(), jf["lp_calls"].get<std::uint64_t>() + jf["screened_unstable"].get<std::uint64_t>() +
+                                                    jf["screened_exact"].get<std::uint64_t>() + jf["screened_bound"].get<std::uint64_t>());
   }
   // Levels below stop there: the higher ones are null.
   const json d = parseOut(runM2r("enumerate --modules 4 --level descriptions --json"));
@@ -113,14 +151,17 @@ TEST(CliEnumerate, ListIsReadBackByTheLoaderAndByValidate) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json j = parseOut(r);
   const std::vector<std::string> ls = lines(list);
-  EXPECT_EQ(ls.size(), j["feasible"].get<size_t>());
+  // The floor load case lists its feasible rings too.
+  EXPECT_EQ(ls.size(), j["feasible"].get<size_t>() + j["feasible_rings"].get<size_t>());
   std::set<std::string> names;
+  size_t trees = 0;
   for (size_t i = 0; i < ls.size(); ++i) {
     const Assembly a = parseAssembly(ls[i], list + ":" + std::to_string(i + 1));
     EXPECT_EQ(a.size(), 5);
-    EXPECT_TRUE(a.isTree());
+    trees += a.isTree() ? 1 : 0;
     EXPECT_TRUE(names.insert(a.name).second) << a.name;
   }
+  EXPECT_EQ(trees, j["feasible"].get<size_t>());
   for (size_t i : {size_t{0}, ls.size() / 2, ls.size() - 1}) {
     const std::string one = (dir / ("one" + std::to_string(i) + ".json")).string();
     std::ofstream(one) << ls[i] << "\n";
@@ -535,7 +576,7 @@ TEST(CliEnumerate, AnAbsurdlyHeavyModuleExitsTwoNamingTheFile) {
 TEST(CliEnumerate, ReportEnumeratesEachSmallerNOnce) {
   const auto dir = test::tempDir("enum_report_once");
   const int N = 5;
-  const auto r = runM2r("enumerate --modules " + std::to_string(N) + " --report '" + dir.string() + "' --json");
+  const auto r = runM2r("enumerate --modules " + std::to_string(N) + " --load-case cantilever --report '" + dir.string() + "' --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(countOf(r.err, "m2r enumerate: report: n = "), static_cast<size_t>(N - 1)) << r.err;
   for (int n = 1; n < N; ++n)
@@ -559,7 +600,7 @@ TEST(CliEnumerate, ReportEnumeratesEachSmallerNOnce) {
   }
   // N <= 3: the gallery of N comes from N's own run.
   const auto dir3 = test::tempDir("enum_report_three");
-  ASSERT_EQ(runM2r("enumerate --modules 3 --report '" + dir3.string() + "'").exit_code, 0);
+  ASSERT_EQ(runM2r("enumerate --modules 3 --load-case cantilever --report '" + dir3.string() + "'").exit_code, 0);
   EXPECT_EQ(lines((dir3 / "gallery-n3.jsonl").string()).size(), libraryCounts(3, EnumerationLevel::Feasible).feasible);
   fs::remove_all(dir);
   fs::remove_all(dir3);
@@ -598,7 +639,8 @@ TEST(CliEnumerate, TwoMpiRanksPrintWhatOneProcessPrints) {
   ASSERT_TRUE(fs::exists(std::string(M2R_BINARY_DIR) + "/bin/libm2r_mpi.so")) << "the MPI plugin was not built";
   const auto dir = test::tempDir("enum_mpi");
   const std::string a = (dir / "one.jsonl").string(), b = (dir / "two.jsonl").string();
-  const auto single = runM2r("enumerate --modules 6 --list '" + a + "' --json");
+  const std::string ca = (dir / "one.csv").string(), cb = (dir / "two.csv").string();
+  const auto single = runM2r("enumerate --modules 6 --list '" + a + "' --required-torque '" + ca + "' --json");
   ASSERT_EQ(single.exit_code, 0) << single.err;
   const std::string out = (dir / "out").string(), err = (dir / "err").string();
   // Under AddressSanitizer (.ci/run) LeakSanitizer would report OpenMPI's process-lifetime allocations: OpenMPI
@@ -606,7 +648,7 @@ TEST(CliEnumerate, TwoMpiRanksPrintWhatOneProcessPrints) {
   // them (google/sanitizers#89). Leak checking is switched off for the two ranks only; memory errors still abort, and
   // the same enumeration runs leak-checked in one process above. Without ASan the variable is ignored.
   const std::string cmd = "cd '" M2R_SOURCE_DIR "' && ASAN_OPTIONS=\"${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0\" mpirun --allow-run-as-root --oversubscribe -np 2 '" M2R_BINARY_DIR
-                          "/bin/m2r' enumerate --modules 6 --list '" + b + "' --json > '" + out + "' 2> '" + err + "'";
+                          "/bin/m2r' enumerate --modules 6 --list '" + b + "' --required-torque '" + cb + "' --json > '" + out + "' 2> '" + err + "'";
   const int status = std::system(cmd.c_str());
   ASSERT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 0) << test::readText(err);
   test::CliResult two;
@@ -615,6 +657,8 @@ TEST(CliEnumerate, TwoMpiRanksPrintWhatOneProcessPrints) {
   EXPECT_EQ(j2["ranks"], 2);
   EXPECT_EQ(counts(j2), counts(parseOut(single)));
   EXPECT_EQ(test::readText(b), test::readText(a));
+  EXPECT_EQ(test::readText(cb), test::readText(ca));
+  EXPECT_FALSE(fs::exists(cb + ".parts"));
   fs::remove_all(dir);
 }
 
@@ -625,7 +669,7 @@ TEST(CliEnumerate, ReportOpensInHeadlessChromiumWithTableAndPictures) {
   };
   if (chromium("[[ -n $M2R_CHROMIUM ]]") != 0) GTEST_SKIP() << "chromium not installed (scripts/setup-deps.sh installs it)";
   const auto dir = test::tempDir("enum_report");
-  const auto r = runM2r("enumerate --modules 4 --report '" + dir.string() + "' --json");
+  const auto r = runM2r("enumerate --modules 4 --load-case cantilever --report '" + dir.string() + "' --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const fs::path page = dir / "index.html";
   ASSERT_TRUE(fs::exists(page));
@@ -652,6 +696,156 @@ TEST(CliEnumerate, ReportOpensInHeadlessChromiumWithTableAndPictures) {
   const size_t svgs = count("<svg");
   EXPECT_GE(svgs, gallery + 1u + 4u) << "inline pictures in the DOM";
   EXPECT_GE(count("class=\"face\""), 100u) << "the assembly drawings have no box faces";
+  fs::remove_all(dir);
+}
+
+// One row of the --required-torque CSV.
+struct RequiredRow {
+  int modules = 0;
+  std::string kind, slots, load_case, base;
+  double load_ratio = 0, required = 0, rating = 0;
+  bool stable = false;
+};
+
+std::vector<RequiredRow> readRequired(const std::string& path) {
+  std::vector<RequiredRow> rows;
+  const std::vector<std::string> ls = lines(path);
+  EXPECT_FALSE(ls.empty()) << path;
+  if (ls.empty()) return rows;
+  EXPECT_EQ(ls[0], "modules,kind,slots,load_case,load_ratio,required_Nm,rating_Nm,best_base,base_symmetry,stable");
+  for (size_t i = 1; i < ls.size(); ++i) {
+    std::vector<std::string> f;
+    std::stringstream ss(ls[i]);
+    for (std::string cell; std::getline(ss, cell, ',');) f.push_back(cell);
+    if (ls[i].back() == ',') f.push_back("");
+    EXPECT_EQ(f.size(), 10u) << path << ":" << i + 1 << ": " << ls[i];
+    if (f.size() != 10) continue;
+    RequiredRow r;
+    r.modules = std::stoi(f[0]);
+    r.kind = f[1];
+    r.slots = f[2];
+    r.load_case = f[3];
+    r.load_ratio = f[4] == "inf" ? std::numeric_limits<double>::infinity() : std::stod(f[4]);
+    r.required = f[5] == "inf" ? std::numeric_limits<double>::infinity() : std::stod(f[5]);
+    r.rating = std::stod(f[6]);
+    r.base = f[7];
+    r.stable = f[9] == "true";
+    EXPECT_TRUE(r.kind == "tree" || r.kind == "ring") << ls[i];
+    if (std::isfinite(r.load_ratio)) EXPECT_NEAR(r.required, r.load_ratio * r.rating, 1e-12 * std::max(1.0, r.required)) << ls[i];
+    EXPECT_EQ(r.base.empty(), !std::isfinite(r.required)) << ls[i];
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+TEST(CliEnumerate, RequiredTorqueCsvHoldsEveryConfigurationAndItsFeasibleCount) {
+  const auto dir = test::tempDir("enum_required");
+  for (const std::string lc : {"floor", "cantilever", "motion"}) {
+    const int n = lc == "motion" ? 3 : 5;
+    const std::string csv = (dir / (lc + ".csv")).string();
+    const auto r = runM2r("enumerate --modules " + std::to_string(n) + " --load-case " + lc + " --required-torque '" + csv + "' --json");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const json j = parseOut(r);
+    EXPECT_EQ(j["load_case"], lc);
+    const std::vector<RequiredRow> rows = readRequired(csv);
+    const std::uint64_t rings = lc == "floor" ? j["rings"].get<std::uint64_t>() : 0;
+    const std::uint64_t feasible = j["feasible"].get<std::uint64_t>() + (lc == "floor" ? j["feasible_rings"].get<std::uint64_t>() : 0);
+    EXPECT_EQ(rows.size(), j["non_isomorphic"].get<std::uint64_t>() + rings) << lc;
+    std::uint64_t within = 0, ring_rows = 0;
+    std::set<std::string> keys;
+    for (const RequiredRow& row : rows) {
+      EXPECT_EQ(row.modules, n);
+      EXPECT_EQ(row.load_case, lc);
+      EXPECT_DOUBLE_EQ(row.rating, 1.5);
+      within += row.required <= 1.5 ? 1 : 0;
+      ring_rows += row.kind == "ring" ? 1 : 0;
+      EXPECT_TRUE(keys.insert(row.kind + row.slots).second) << row.slots;
+    }
+    EXPECT_EQ(within, feasible) << lc;
+    EXPECT_EQ(ring_rows, rings) << lc;
+    EXPECT_FALSE(fs::exists(csv + ".parts"));
+    if (lc != "cantilever") {
+      EXPECT_EQ(j["exact_load_ratios"], true);
+      EXPECT_FALSE(j["best"].is_null());
+      // The count-only run (no CSV) decides the same configurations.
+      const json plain = parseOut(runM2r("enumerate --modules " + std::to_string(n) + " --load-case " + lc + " --json"));
+      EXPECT_EQ(plain["feasible"], j["feasible"]) << lc;
+      EXPECT_EQ(plain["feasible_rings"], j["feasible_rings"]) << lc;
+    }
+    if (lc == "motion") EXPECT_TRUE(j["feasible_rings"].is_null());
+  }
+  // Threads and an interrupted, resumed run give the same file.
+  const std::string full = (dir / "full.csv").string(), two = (dir / "two.csv").string(), resumed = (dir / "resumed.csv").string();
+  const std::string ck = (dir / "ck.json").string();
+  ASSERT_EQ(runM2r("enumerate --modules 6 --threads 1 --required-torque '" + full + "'").exit_code, 0);
+  ASSERT_EQ(runM2r("enumerate --modules 6 --threads 2 --required-torque '" + two + "'").exit_code, 0);
+  EXPECT_EQ(test::readText(two), test::readText(full));
+  const auto part = runM2r("enumerate --modules 6 --required-torque '" + resumed + "' --checkpoint '" + ck + "' --stop-after 20");
+  EXPECT_EQ(part.exit_code, 130) << part.err;
+  EXPECT_TRUE(fs::exists(resumed + ".parts")) << "the parts of an interrupted run with a checkpoint stay";
+  ASSERT_EQ(runM2r("enumerate --modules 6 --required-torque '" + resumed + "' --checkpoint '" + ck + "'").exit_code, 0);
+  EXPECT_EQ(test::readText(resumed), test::readText(full));
+  EXPECT_FALSE(fs::exists(resumed + ".parts"));
+  fs::remove_all(dir);
+}
+
+TEST(CliEnumerate, LoadCaseAndRequiredTorqueMistakesExitTwo) {
+  const auto dir = test::tempDir("enum_required_bad");
+  const std::string file = (dir / "file").string();
+  std::ofstream(file) << "x\n";
+  auto expectTwo = [](const std::string& args, const std::vector<std::string>& says) {
+    const auto r = runM2r(args);
+    EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.err;
+    for (const std::string& w : says) EXPECT_NE(r.err.find(w), std::string::npos) << args << "\n" << r.err;
+    EXPECT_TRUE(r.out.empty()) << r.out;
+  };
+  expectTwo("enumerate --modules 3 --load-case ceiling", {"--load-case", "ceiling", "floor, cantilever or motion"});
+  expectTwo("enumerate --modules 3 --required-torque '" + dir.string() + "'", {"--required-torque", dir.string(), "is a directory"});
+  expectTwo("enumerate --modules 3 --required-torque '" + file + "/x.csv'", {"--required-torque", file + "/x.csv"});
+  expectTwo("enumerate --modules 3 --required-torque ''", {"--required-torque: expected an output"});
+  expectTwo("enumerate --modules 3 --level non_isomorphic --required-torque '" + (dir / "x.csv").string() + "'",
+            {"--required-torque", "level feasible"});
+  EXPECT_FALSE(fs::exists(dir / "x.csv"));
+  fs::remove_all(dir);
+}
+
+TEST(CliEnumerate, ReportPlotsTheRequiredRatingCurvesOfBothStaticLoadCases) {
+  const auto dir = test::tempDir("enum_report_curves");
+  const auto r = runM2r("enumerate --modules 4 --report '" + dir.string() + "' --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string html = test::readText((dir / "index.html").string());
+  for (const std::string lc : {"floor", "cantilever"}) {
+    const std::string title = "Required motor rating, " + lc + " load case";
+    const size_t at = html.find(title);
+    ASSERT_NE(at, std::string::npos) << title;
+    const size_t begin = html.rfind("<svg", at), end = html.find("</svg>", at);
+    ASSERT_TRUE(begin != std::string::npos && end != std::string::npos);
+    const auto svg = test::parseXml(html.substr(begin, end + 6 - begin));
+    ASSERT_TRUE(svg) << title;
+    // One line per n plus the dashed rating, in a plot area.
+    size_t lines_drawn = 0;
+    bool area = false;
+    std::function<void(const test::XmlNode&)> walk = [&](const test::XmlNode& node) {
+      if (node.name == "polyline") ++lines_drawn;
+      if (node.name == "rect" && node.hasClass("plot-area")) area = true;
+      for (const auto& c : node.children) walk(*c);
+    };
+    walk(*svg);
+    EXPECT_GE(lines_drawn, 5u) << title;
+    EXPECT_TRUE(area) << title;
+    EXPECT_NE(svg->allText().find("1.5 N·m"), std::string::npos) << title;
+  }
+  // The histogram behind the curve, for N: every non-isomorphic tree and ring, the feasible ones at most 1500 mN·m.
+  const json d = json::parse(test::readText((dir / "distributions.json").string()));
+  std::uint64_t total = 0, within = 0;
+  for (auto it = d["required_mNm"].begin(); it != d["required_mNm"].end(); ++it) {
+    total += it.value().get<std::uint64_t>();
+    const int bin = std::stoi(it.key());
+    if (bin >= 0 && bin <= 1500) within += it.value().get<std::uint64_t>();
+  }
+  const json j = parseOut(r);
+  EXPECT_EQ(total, j["non_isomorphic"].get<std::uint64_t>() + j["rings"].get<std::uint64_t>());
+  EXPECT_EQ(within, j["feasible"].get<std::uint64_t>() + j["feasible_rings"].get<std::uint64_t>());
   fs::remove_all(dir);
 }
 

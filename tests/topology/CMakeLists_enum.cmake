@@ -10,7 +10,7 @@ m2r_add_test(topology_enumeration_floor_test SOURCES ${M2R_ENUM_TEST_DIR}/enumer
              LIBS m2r::topology m2r::dynamics TIMEOUT 300)
 # m2r enumerate as a subprocess (CLI, checkpoints, MPI, report); lives with the other CLI tests.
 m2r_add_test(enumerate_cli_test SOURCES ${M2R_ENUM_TEST_DIR}/../apps/enumerate_cli_test.cpp
-             LIBS m2r::topology nlohmann_json::nlohmann_json LABEL cli TIMEOUT 60
+             LIBS m2r::topology m2r::dynamics nlohmann_json::nlohmann_json LABEL cli TIMEOUT 60
              GROUP "*Mpi*" mpi 60 GROUP "*Chromium*" render 60)
 add_dependencies(enumerate_cli_test m2r)
 m2r_add_test(topology_termination_test SOURCES ${M2R_ENUM_TEST_DIR}/termination_test.cpp LIBS m2r::topology)

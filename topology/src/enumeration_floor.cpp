@@ -379,7 +379,7 @@ void Search::screenAttitude(Attitude& a, bool tree_bounds) {
       for (int i = 0; i < C; ++i)
         if (onUb(i, m)) A(3 + static_cast<int>(r), i) = axis_[m].dot((pts3_[static_cast<size_t>(i)] - point_[m]).cross(ez));
     }
-    // A few rounds of dropping the contacts that came out negative (a heuristic: whatever it finds is
+    // Up to twelve rounds of dropping the contacts that came out negative (a heuristic: whatever it finds is
     // checked exactly below). First with every bridging torque zero, then (a weaker certificate, for the
     // decision only) with equilibrium alone.
     const double scale = W * (1.0 + l);
@@ -388,7 +388,7 @@ void Search::screenAttitude(Attitude& a, bool tree_bounds) {
     const int use_rows = variant == 0 ? rows : 3;
     std::vector<bool> active(static_cast<size_t>(C), true);
     bool found = false;
-    for (int round = 0; round < 4 && !found; ++round) {
+    for (int round = 0; round < 12 && !found; ++round) {
       Eigen::MatrixXd Aa = A.topRows(use_rows);
       int on = 0;
       for (int i = 0; i < C; ++i) {
@@ -530,9 +530,15 @@ void Search::checkFloor(const TreeDescription& t, const RingDescription* ring) {
       if (bounds && a.stable && !asked[i]) screenAttitude(a, true);  // the same contacts, now with bounds
       if (a.stable && a.ub <= 1.0 - kLoadAmbiguity) best = static_cast<int>(i);
     }
-    for (size_t i = 0; i < atts_.size() && best < 0; ++i) {
+    // The LP in order of the lower bound (the likeliest to hold first).
+    thread_local std::vector<size_t> order;
+    order.clear();
+    for (size_t i = 0; i < atts_.size(); ++i)
+      if (atts_[i].stable && atts_[i].lb <= 1.0 + kLoadAmbiguity) order.push_back(i);
+    std::stable_sort(order.begin(), order.end(), [&](size_t x, size_t y) { return atts_[x].lb < atts_[y].lb; });
+    for (size_t i : order) {
+      if (best >= 0) break;
       Attitude& a = atts_[i];
-      if (!a.stable || a.lb > 1.0 + kLoadAmbiguity) continue;
       ask(i);
       if (a.stable && a.lb <= 1.0) best = static_cast<int>(i);
     }
