@@ -73,9 +73,10 @@ void useDynamics(EnumerationRequest& req) {
 }
 
 // The standard motion of the motion load case (docs/enumeration.md §5.3): the paper's sinusoid family
-// q_i = (π/2) A sin(B π t) with the paper example's A = 0.1 and B = 0.25 1/s on every joint, over one period
-// (8 s) sampled every 0.5 s (17 instants), judged dynamically on the floor.
-constexpr double kMotionA = 0.1, kMotionB = 0.25, kMotionEnd = 8.0, kMotionDt = 0.5;
+// q_i = (π/2) A sin(B π t) with A = 0.02 (1.8°; the paper example's 0.1 swings the corners of U_b's base box
+// below the wheels) and the paper example's B = 0.25 1/s on every joint, over one period (8 s) sampled every
+// 0.5 s (17 instants), judged dynamically on the floor.
+constexpr double kMotionA = 0.02, kMotionB = 0.25, kMotionEnd = 8.0, kMotionDt = 0.5;
 
 dynamics::JointTrajectory standardMotion(int joints) {
   dynamics::SinusoidTrajectory traj;

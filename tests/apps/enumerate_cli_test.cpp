@@ -167,7 +167,8 @@ TEST(CliEnumerate, ListIsReadBackByTheLoaderAndByValidate) {
     std::ofstream(one) << ls[i] << "\n";
     const auto v = runM2r("validate '" + one + "'");
     EXPECT_EQ(v.exit_code, 0) << v.err;
-    EXPECT_NE(v.out.find("structure:   tree"), std::string::npos) << v.out;
+    const bool tree = parseAssembly(ls[i], list).isTree();
+    EXPECT_NE(v.out.find(tree ? "structure:   tree" : "structure:   loop"), std::string::npos) << v.out;
   }
   // Rings are listed at level non_isomorphic and validate as loops.
   const std::string rings = (dir / "n6.jsonl").string();
@@ -766,7 +767,7 @@ TEST(CliEnumerate, RequiredTorqueCsvHoldsEveryConfigurationAndItsFeasibleCount) 
     EXPECT_FALSE(fs::exists(csv + ".parts"));
     if (lc != "cantilever") {
       EXPECT_EQ(j["exact_load_ratios"], true);
-      EXPECT_FALSE(j["best"].is_null());
+      EXPECT_EQ(j["best"].is_null(), j["feasible"] == 0) << lc;
       // The count-only run (no CSV) decides the same configurations.
       const json plain = parseOut(runM2r("enumerate --modules " + std::to_string(n) + " --load-case " + lc + " --json"));
       EXPECT_EQ(plain["feasible"], j["feasible"]) << lc;

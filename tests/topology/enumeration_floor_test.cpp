@@ -33,7 +33,7 @@ FloorVerdict floorStatics(const KinematicTree& tree) {
 // The standard motion of docs/enumeration.md §5.3.
 dynamics::JointTrajectory standardMotion(int joints) {
   dynamics::SinusoidTrajectory traj;
-  traj.A = Eigen::VectorXd::Constant(joints, 0.1);
+  traj.A = Eigen::VectorXd::Constant(joints, 0.02);
   traj.B = Eigen::VectorXd::Constant(joints, 0.25);
   traj.t_end = 8;
   traj.dt = 0.5;
@@ -246,13 +246,70 @@ TEST(EnumerationFloor, RingsAreJudgedOnTheFloorLikeABruteForce) {
   }
 }
 
+// The motion case judges one member per class: the floor case's (docs/enumeration.md §5.2: for M²rBot
+// every module whose U_a z axis points down is re-described by the half turn, so that its wheels are down; a
+// module re-described runs its sinusoid about the reversed axis, so members differ in motion). Rebuilt here
+// from the representative's own placements, for every base and symmetry element.
+Brute bruteMotion(int n) {
+  const auto spec = builtinSpec();
+  const ModuleSymmetryGroup group = deriveModuleSymmetry(*spec);
+  EXPECT_EQ(group.order(), 2);
+  const int flip = latticeRotations()[group.elements[0].rotation] == Eigen::Matrix3i::Identity() ? 1 : 0;
+  CanonicalForm canon(*spec, group);
+  Brute out;
+  for (const TreeDescription& t : test::naiveDescriptions(*spec, n)) {
+    if (!test::distinctCells(*spec, t) || canon.canonicalCode(t) != plainCode(*spec, t)) continue;
+    const std::vector<Eigen::Isometry3d> T = test::placements(*spec, t);
+    double best = std::numeric_limits<double>::infinity();
+    for (int b = 0; b < n; ++b)
+      for (int h = 0; h < 2; ++h) {
+        const Eigen::Matrix3d Rb = T[b].linear() * latticeRotations()[group.elements[h].rotation].cast<double>();
+        const Eigen::Vector3d up = Rb.col(2);
+        bool above = true;
+        for (const auto& Tj : T) above = above && (Tj.translation() - T[b].translation()).dot(up) >= -1e-9;
+        if (!above) continue;
+        std::vector<int> g(static_cast<size_t>(n), 1 - flip);
+        for (int j = 0; j < n; ++j) g[j] = T[j].linear().col(2).dot(up) < -0.5 ? flip : 1 - flip;
+        g[b] = h;
+        Assembly a;
+        a.spec = spec;
+        for (int i = 0; i < n; ++i) a.ids.push_back("m" + std::to_string(i + 1));
+        a.base = 0;
+        a.T_world_base = Eigen::Isometry3d::Identity();
+        a.T_world_base.linear() = Rb.transpose() * latticeRotations()[group.elements[g[0]].rotation].cast<double>();
+        for (const LabelledDock& d : applySymmetries(group, docksOf(t), g)) a.connections.push_back(connectionOf(d));
+        finalizeAssembly(a);
+        const FloorVerdict v = floorMotion(buildKinematicTree(std::make_shared<const Assembly>(a)));
+        if (v.stable) best = std::min(best, v.load_ratio);
+      }
+    out.best[plainCode(*spec, t)] = best;
+    if (best <= 1.0) ++out.feasible;
+  }
+  return out;
+}
+
 TEST(EnumerationFloor, MotionCountsMatchABruteForce) {
-  for (int n = 1; n <= 3; ++n) {
-    const Brute b = bruteForce(n, floorMotion);
-    const ShardResult r = enumerate(Enumerator(builtinSpec(), floorRequest(n, LoadCase::Motion)));
+  std::uint64_t feasible = 0;
+  for (int n = 1; n <= 4; ++n) {
+    const Brute b = bruteMotion(n);
+    EnumerationRequest req = floorRequest(n, LoadCase::Motion);
+    req.required_torque = true;
+    const ShardResult r = enumerate(Enumerator(builtinSpec(), req));
     EXPECT_EQ(r.counts.feasible, b.feasible) << "n = " << n;
     EXPECT_EQ(r.counts.feasible_rings, 0u);
+    const auto spec = builtinSpec();
+    CanonicalForm canon(*spec, deriveModuleSymmetry(*spec));
+    for (const RequiredTorque& q : r.required) {
+      const double want = b.best.at(canon.canonicalCode(parseSlotString(*spec, q.slots)));
+      if (std::isfinite(want)) {
+        EXPECT_NEAR(q.load_ratio, want, 1e-7) << q.slots;
+      } else {
+        EXPECT_FALSE(std::isfinite(q.load_ratio)) << q.slots;
+      }
+    }
+    feasible += r.counts.feasible;
   }
+  EXPECT_GT(feasible, 0u) << "the standard motion holds nothing: the comparison means little";
 }
 
 // ---- records, histogram, scaling
