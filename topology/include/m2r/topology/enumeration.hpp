@@ -7,9 +7,11 @@
 //   collision_free  descriptions whose modules, at zero joint angles, sit in distinct lattice cells and pass
 //                   the FCL self-collision check;
 //   non_isomorphic  one representative (canonical.hpp) per physically distinct robot;
-//   feasible        non-isomorphic trees that can be held statically at zero joint angles, with one module's
-//                   U_a fixed upright on the floor, no module below the floor and only the base touching it
-//                   (the "cantilever" load case), every joint within its motor rating, for the best base.
+//   feasible        non-isomorphic trees that hold themselves in the request's load case (LoadCase): resting
+//                   on the floor on a module's wheels, stable, contact-statics load ratio s* <= 1 (Floor; rings
+//                   are judged too), the same along the standard motion (Motion), or with one module's U_a fixed
+//                   upright, nothing else touching the floor, the static holding torques within the rating
+//                   (Cantilever); for the best base.
 // and rings: non-isomorphic single-loop assemblies (n docks) that close at zero joint angles.
 //
 // The search grows descriptions one module at a time in preorder, keeps occupied lattice cells in a fixed
@@ -22,7 +24,7 @@
 //
 // Sources: closed-form counts in enumeration_closed_form.cpp, the lattice tables and the search in
 // enumeration_lattice.cpp and enumeration_search.cpp, rings in enumeration_rings.cpp, feasibility in
-// enumeration_feasibility.cpp, counts and distributions in enumeration_statistics.cpp, the shard plan and
+// enumeration_feasibility.cpp (cantilever) and enumeration_floor.cpp (floor, motion), counts and distributions in enumeration_statistics.cpp, the shard plan and
 // the thread pool in enumeration_runner.cpp (all in topology/src).
 #include <cstdint>
 #include <functional>
