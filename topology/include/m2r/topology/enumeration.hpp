@@ -77,7 +77,9 @@ LoadCase parseLoadCase(const std::string& name);
 
 /// The floor (or motion) verdict of one placement: what m2r::dynamics::contactStatics() (or the motion check)
 /// says about the assembly resting on the floor with the attitude of tree.assembly->T_world_base at zero
-/// joint angles (for Motion: along the standard motion from there).
+/// joint angles (for Motion: along the standard motion from there). The assembly is the class member the
+/// floor judges (docs/enumeration.md §5.2: every module re-described so that its lowest side is down),
+/// based at module 0.
 struct FloorVerdict {
   bool stable = false;  ///< restOnFloor's verdict (Motion: at every instant)
   /// s* = min over admissible contact forces of max_i |tau_i| / rating_i (Motion: the worst instant's);
