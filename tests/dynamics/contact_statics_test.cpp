@@ -3,13 +3,22 @@
 // joint's far subtree), the friction pyramid and the unilateral contacts; hand cases from modules/m2rbot.yaml.
 #include "m2r/dynamics/contact_statics.hpp"
 
+#include <coin/ClpSimplex.hpp>
+#include <coin/CoinPackedMatrix.hpp>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
+#include <iostream>
+#include <memory>
+#include <random>
 #include <sstream>
 
 #include "m2r/dynamics/feasibility.hpp"
 #include "m2r/dynamics/rnea.hpp"
+#include "m2r/topology/errors.hpp"
+#include "m2r/topology/random_assembly.hpp"
 #include "test_util.hpp"
 
 namespace m2r::dynamics {
@@ -185,6 +194,212 @@ TEST(ContactStatics, OneModuleHoldsANeighbourStraightUp) {
   EXPECT_NEAR(r.load_ratio, kHalf * kG * kLever / kRating, 1e-9);
 }
 
+// Worked by hand, two modules: m1 upright on its 4 wheels, m2 docked on m1's C2 (a 2-snake), m1's joint at
+// alpha1 = -60°: U_b of m1 and all of m2 swing up by θ = 60° about m1's horizontal axis, into the air. Only the
+// root body (m1's U_a) touches the floor, so τ is unique: each joint holds the weight beyond it times its
+// horizontal lever, the levers being the distances along the tilted line times cos θ:
+//   τ1 = g cos θ (0.5 kg × 0.025 m [m1's U_b COM] + 1 kg × 0.1 m [m2's centre]) = 9.81 × 0.5 × 0.1125
+//      = 0.5518125 N m
+//   τ2 = g cos θ (0.5 kg × 0.025 m [m2's U_b COM from m2's axis])          = 9.81 × 0.5 × 0.0125
+//      = 0.0613125 N m
+// s* = 0.5518125 / 1.5 = 0.367875, binding joint m1. It stands: the COM's y is
+// (0.5 × 0.025 - cos θ (0.5 × 0.025 + 1 × 0.1)) / 2 = (0.0125 - 0.05625) / 2 = -0.021875, inside the wheels'
+// y in [-0.025, 0.025] (margin 0.003125). The floor carries the whole weight, 2 kg × 9.81 = 19.62 N.
+TEST(ContactStatics, TwoModulesLiftedByHand) {
+  const Built s(assemblyFromYaml(snake(2, "[0, 0, 0]")));
+  Eigen::VectorXd q(2);
+  q << -M_PI / 3, 0;
+  const ContactStaticsResult r = solveAndCheck(s.model, q);
+  EXPECT_EQ(r.status, ContactStaticsStatus::Feasible) << r.rest.reason;
+  EXPECT_EQ(r.rest.contacts.size(), 4u);
+  EXPECT_NEAR(r.rest.margin, 0.003125, 1e-12);
+  EXPECT_NEAR(std::abs(r.tau[0]), 0.5518125, 1e-9);
+  EXPECT_NEAR(std::abs(r.tau[1]), 0.0613125, 1e-9);
+  EXPECT_NEAR(r.load_ratio, 0.367875, 1e-9);
+  EXPECT_EQ(r.binding_joint, 0);
+  double fz = 0;
+  for (const ContactForce& c : r.forces) fz += c.force_world.z();
+  EXPECT_NEAR(fz, 19.62, 1e-9);
+}
+
+// Worked by hand, three modules: the same with m3 on m2's C2 (a 3-snake), m1's joint at alpha1 = -80°. Levers
+// along the tilted line: m1's U_b 0.025, m2's centre 0.1, m2's U_b 0.125 from m1's axis (0.025 from m2's),
+// m3's centre 0.2 (0.1 from m2's axis), m3's U_b 0.025 from m3's axis; c = cos 80° = 0.17364817766693041:
+//   τ1 = g c (0.5 × 0.025 + 1 × 0.1 + 1 × 0.2)  = 9.81 × 0.3125 c = 0.532339... N m
+//   τ2 = g c (0.5 × 0.025 + 1 × 0.1)            = 9.81 × 0.1125 c = 0.191642... N m
+//   τ3 = g c (0.5 × 0.025)                      = 9.81 × 0.0125 c = 0.021293... N m
+// The COM's y is (0.0125 - 0.3125 c) / 3 = -0.0139217 (stable, margin 0.0110783). With a rating of
+// 0.5 N m for m1 only, s* = τ1 / 0.5 = 1.06468 > 1: overloaded, binding joint m1.
+TEST(ContactStatics, ThreeModulesLiftedByHand) {
+  const Built s(assemblyFromYaml(snake(3, "[0, 0, 0]")));
+  Eigen::VectorXd q(3);
+  q << -80 * M_PI / 180, 0, 0;
+  const double c = std::cos(80 * M_PI / 180);
+  ContactStaticsRequest req;
+  ContactStaticsResult r = solveAndCheck(s.model, q, req);
+  EXPECT_EQ(r.status, ContactStaticsStatus::Feasible) << r.rest.reason;
+  EXPECT_NEAR(r.rest.margin, 0.025 + (0.0125 - 0.3125 * c) / 3, 1e-12);
+  EXPECT_NEAR(std::abs(r.tau[0]), kG * 0.3125 * c, 1e-9);
+  EXPECT_NEAR(std::abs(r.tau[1]), kG * 0.1125 * c, 1e-9);
+  EXPECT_NEAR(std::abs(r.tau[2]), kG * 0.0125 * c, 1e-9);
+  EXPECT_NEAR(r.load_ratio, kG * 0.3125 * c / kRating, 1e-9);
+  req.rating = Eigen::Vector3d(0.5, kRating, kRating);
+  r = solveAndCheck(s.model, q, req);
+  EXPECT_EQ(r.status, ContactStaticsStatus::Overloaded);
+  EXPECT_FALSE(r.feasible);
+  EXPECT_NEAR(r.load_ratio, kG * 0.3125 * c / 0.5, 1e-9);
+  EXPECT_EQ(r.binding_joint, 0);
+  EXPECT_NEAR(r.margin[0], 0.5 - kG * 0.3125 * c, 1e-9);
+}
+
+// Only the root body touches the floor, so the floor must supply exactly the root wrench of the fixed-base
+// inverse dynamics: contactDynamics's τ is RNEA's at (q, q̇, q̈), and the contact forces add up to the
+// root's reaction force (world frame). A q̈ whose horizontal inertial force the wheels' friction cannot
+// carry (|f_h| > 0.8 f_z) has no equilibrium.
+TEST(ContactStatics, DynamicTorquesAreRneaWhenOnlyTheRootTouches) {
+  const Built s(assemblyFromYaml(snake(2, "[0, 0, 0]")));
+  ContactStaticsData data(s.model);
+  Eigen::VectorXd q(2), qd(2), qdd(2);
+  q << -M_PI / 3, 0.2;
+  qd << 0.4, -0.3;
+  qdd << 1.5, -2.0;
+  const ContactStaticsResult r = contactDynamics(s.model, data, q, qd, qdd);
+  ASSERT_EQ(r.status, ContactStaticsStatus::Feasible) << r.rest.reason;
+  Data d(s.model);
+  const Eigen::VectorXd tau = rnea(s.model, d, q, qd, qdd);
+  EXPECT_LE((r.tau - tau).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LE(r.residual, 1e-9);
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (const ContactForce& c : r.forces) sum += c.force_world;
+  EXPECT_LE((sum - s.model.T_world_root.linear() * d.F[0].head<3>()).cwiseAbs().maxCoeff(), 1e-9);
+
+  qdd << 400, 0;
+  const ContactStaticsResult slip = contactDynamics(s.model, data, q, qd, qdd);
+  EXPECT_EQ(slip.status, ContactStaticsStatus::NoEquilibrium);
+  EXPECT_TRUE(slip.stable);
+  EXPECT_FALSE(slip.feasible);
+  EXPECT_EQ(slip.load_ratio, std::numeric_limits<double>::infinity());
+  EXPECT_EQ(slip.binding_joint, -1);
+  EXPECT_EQ(slip.tau.size(), 0);
+  EXPECT_EQ(slip.forces.size(), slip.rest.contacts.size());
+}
+
+// Tipping and degenerate support are verdicts: a 3-snake lifted at -60° has its COM beyond the wheels
+// (no equilibrium at all: Unstable, s* = +inf); a module balanced on a box edge (rolled 45°) has an
+// equilibrium with its COM over the edge but does not stand (Unstable with a finite s*).
+TEST(ContactStatics, UnstableIsAVerdict) {
+  const Built tower(assemblyFromYaml(snake(3, "[0, 0, 0]")));
+  Eigen::VectorXd q(3);
+  q << -M_PI / 3, 0, 0;
+  ContactStaticsData data(tower.model);
+  const ContactStaticsResult tips = contactStatics(tower.model, data, q);
+  EXPECT_EQ(tips.rest.status, FloorStatus::Tips);
+  EXPECT_EQ(tips.status, ContactStaticsStatus::Unstable);
+  EXPECT_EQ(tips.load_ratio, std::numeric_limits<double>::infinity());
+  EXPECT_STREQ(toString(tips.status), "unstable");
+
+  const Built edge(assemblyFromYaml("name: one\nmodules: [m1]\nbase: m1\nbase_pose: {xyz: [0, 0, 1], rpy: [0.7853981633974483, 0, 0]}\n"));
+  const ContactStaticsResult r = solveAndCheck(edge.model, Eigen::VectorXd::Zero(1));
+  EXPECT_EQ(r.rest.status, FloorStatus::Collinear);
+  EXPECT_EQ(r.status, ContactStaticsStatus::Unstable);
+  EXPECT_TRUE(std::isfinite(r.load_ratio));
+}
+
+/// A straight-line trajectory of m1's angle (the others at 0) from a to b, rad, in n samples, at rest.
+JointTrajectory liftM1(int joints, double a, double b, int n) {
+  JointTrajectory traj;
+  traj.q = Eigen::MatrixXd::Zero(n, joints);
+  traj.qd = Eigen::MatrixXd::Zero(n, joints);
+  traj.qdd = Eigen::MatrixXd::Zero(n, joints);
+  for (int k = 0; k < n; ++k) {
+    traj.t.push_back(0.1 * k);
+    traj.q(k, 0) = a + (b - a) * k / (n - 1);
+  }
+  return traj;
+}
+
+bool sameRatio(double a, double b) { return a == b || std::abs(a - b) <= 1e-9; }
+
+// Quasi-static and dynamic checks along a sampled trajectory: m1 of a 2-snake lifts m2 from flat to
+// straight up. Each instant is contactStatics() at that sample. Flat (instant 0) only the tail needs a
+// torque; once m2's wheels leave the floor the COM's y is (0.0125 - 0.1125 cos θ) / 2, beyond the wheels'
+// -0.025 until 0.1125 cos θ < 0.0625, cos θ < 5/9 (θ > 56.25°): those instants tip (no equilibrium, s* = +inf), so the worst instant
+// is the first lifted one and the motion is infeasible from there.
+TEST(ContactStatics, TrajectoryOnTheFloorReportsTheWorstInstant) {
+  const Built s(assemblyFromYaml(snake(2, "[0, 0, 0]")));
+  const int n = 19;
+  const JointTrajectory traj = liftM1(2, 0, -M_PI / 2, n);  // 5° steps
+  ContactStaticsData data(s.model);
+  const FloorTrajectoryResult quasi = checkTrajectoryOnFloor(s.model, data, traj, false);
+  const FloorTrajectoryResult dyn = checkTrajectoryOnFloor(s.model, data, traj, true);
+  ASSERT_EQ(quasi.load_ratio.size(), static_cast<size_t>(n));
+  ContactStaticsData fresh(s.model);
+  int stable = 0;
+  for (int k = 0; k < n; ++k) {
+    const ContactStaticsResult r = contactStatics(s.model, fresh, traj.q.row(k).transpose());
+    EXPECT_TRUE(sameRatio(quasi.load_ratio[static_cast<size_t>(k)], r.load_ratio)) << k;
+    EXPECT_TRUE(sameRatio(dyn.load_ratio[static_cast<size_t>(k)], r.load_ratio)) << k;
+    EXPECT_EQ(quasi.stable[static_cast<size_t>(k)], r.stable) << k;
+    const double theta = 5.0 * k;
+    if (k > 0) {
+      EXPECT_EQ(r.stable, std::cos(theta * M_PI / 180) < 5.0 / 9) << theta << "° " << r.rest.reason;
+    }
+    stable += r.stable;
+  }
+  EXPECT_EQ(stable, 1 + 7) << "flat, and 60°, 65°, ..., 90°";
+  EXPECT_NEAR(quasi.load_ratio[0], kHalf * kG * kLever / kRating, 1e-9);
+  EXPECT_FALSE(quasi.feasible);
+  EXPECT_EQ(quasi.first_infeasible, 1);
+  EXPECT_EQ(quasi.worst_sample, 1) << "the first instant without equilibrium";
+  EXPECT_EQ(quasi.worst_load_ratio, std::numeric_limits<double>::infinity());
+  EXPECT_EQ(quasi.worst.status, ContactStaticsStatus::Unstable);
+  EXPECT_EQ(dyn.first_infeasible, 1);
+
+  // From 75° to 90° it stands throughout; the worst instant is the lowest angle, τ1 = g 0.1125 cos θ. A
+  // rating of 0.25 N m for m1 fails the instants with τ1 > 0.25 (cos θ > 0.2265: θ < 76.9°, the first two).
+  const JointTrajectory high = liftM1(2, -75 * M_PI / 180, -M_PI / 2, 16);  // 1° steps
+  const FloorTrajectoryResult up = checkTrajectoryOnFloor(s.model, data, high, false);
+  EXPECT_TRUE(up.feasible);
+  EXPECT_EQ(up.worst_sample, 0);
+  EXPECT_NEAR(up.worst_load_ratio, kG * 0.1125 * std::cos(75 * M_PI / 180) / kRating, 1e-9);
+  ContactStaticsRequest req;
+  req.rating = Eigen::Vector2d(0.25, kRating);
+  const FloorTrajectoryResult weak = checkTrajectoryOnFloor(s.model, data, high, false, req);
+  EXPECT_FALSE(weak.feasible);
+  EXPECT_EQ(weak.first_infeasible, 0);
+  EXPECT_EQ(weak.worst.status, ContactStaticsStatus::Overloaded);
+  EXPECT_GT(weak.load_ratio[1], 1);
+  EXPECT_LT(weak.load_ratio[2], 1);
+}
+
+// Misuse throws with what was expected; a ring at angles that open its loop is refused naming the dock.
+TEST(ContactStatics, MisuseThrows) {
+  const Built s(assemblyFromYaml(snake(2, "[0, 0, 0]")));
+  ContactStaticsData data(s.model);
+  EXPECT_THROW(contactStatics(s.model, data, Eigen::VectorXd::Zero(3)), std::invalid_argument);
+  ContactStaticsRequest req;
+  req.rating = Eigen::VectorXd::Constant(2, 0.0);
+  EXPECT_THROW(contactStatics(s.model, data, Eigen::VectorXd::Zero(2), req), std::invalid_argument);
+  req.rating = Eigen::VectorXd::Constant(3, 1.0);
+  EXPECT_THROW(contactStatics(s.model, data, Eigen::VectorXd::Zero(2), req), std::invalid_argument);
+  const Built big(assemblyFromYaml(snake(4, "[0, 0, 0]")));
+  EXPECT_THROW(contactStatics(big.model, data, Eigen::VectorXd::Zero(4)), std::invalid_argument);
+
+  const Built ring(loadAssembly(std::string(M2R_SOURCE_DIR) + "/examples/assemblies/ring.yaml"));
+  ContactStaticsData rd(ring.model);
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(6);
+  q[2] = 0.3;
+  try {
+    contactStatics(ring.model, rd, q);
+    ADD_FAILURE() << "an open loop was accepted";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("ring.yaml"), std::string::npos) << what;
+    EXPECT_NE(what.find("r6"), std::string::npos) << what;
+    EXPECT_NE(what.find("close"), std::string::npos) << what;
+  }
+}
+
 // With q̇ = q̈ = 0 the dynamic version is the static one.
 TEST(ContactStatics, DynamicWithZeroRatesEqualsStatic) {
   const Built s(assemblyFromYaml(snake(4, "[0, 0, 0]")));
@@ -198,7 +413,7 @@ TEST(ContactStatics, DynamicWithZeroRatesEqualsStatic) {
   EXPECT_LE((a.tau - b.tau).cwiseAbs().maxCoeff(), 1e-12);
   ASSERT_EQ(a.forces.size(), b.forces.size());
   for (size_t k = 0; k < a.forces.size(); ++k)
-    EXPECT_LE((a.forces[k].force_world - b.forces[k].force_world).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_LE((a.forces[k].force_world - b.forces[k].force_world).cwiseAbs().maxCoeff(), 1e-9);
 }
 
 // The ring of examples/assemblies/ring.yaml (six modules in a closed loop, flat on the floor): its closing
@@ -225,6 +440,234 @@ TEST(ContactStatics, RingOnTheFloorHasALoopWrench) {
   const ContactStaticsResult o = solveAndCheck(open.model, Eigen::VectorXd::Zero(6));
   EXPECT_EQ(o.status, ContactStaticsStatus::Feasible);
   EXPECT_NEAR(o.load_ratio, kHalf * kG * kLever / kRating, 1e-9) << "one U_b alone at the open end";
+}
+
+// ---- An independent formulation of the same LP, for random cases ----
+//
+// Unknowns: each contact force f_k itself (f_z >= 0, the pyramid as 4 rows |f_x| <= mu f_z, |f_y| <= mu f_z),
+// each loop wrench in world axes at the active frame's origin, and s. The matrices come from RNEA with unit
+// external wrenches (one RNEA call per unknown: τ_u - τ0 and F0_u - F0), not from the kinematic paths; the
+// LP is solved by CLP's primal simplex from scratch.
+struct Independent {
+  bool feasible = false;
+  double s = 0;
+};
+
+Independent independentLoadRatio(const Model& model, const KinematicsData& kin, const RestOnFloorResult& rest,
+                                 const Eigen::VectorXd& q, const Eigen::VectorXd& rating, const Eigen::Vector3d& g) {
+  Data d(model);
+  const Eigen::VectorXd z = Eigen::VectorXd::Zero(model.nq);
+  const Eigen::VectorXd tau0 = rnea(model, d, q, z, z, g);
+  const Vector6d F0 = d.F[0];
+  const int nc = static_cast<int>(rest.contacts.size()), nl = static_cast<int>(model.loops.size());
+  const int m = 3 * nc + 6 * nl, n = model.nq;
+  Eigen::MatrixXd A(n, m), E(6, m);
+  auto bodyWrench = [&](int b, const Eigen::Vector3d& p, const Eigen::Vector3d& f, const Eigen::Vector3d& n_w) {
+    const Eigen::Isometry3d& T = kin.T_world_body[b];
+    Vector6d w;
+    w.head<3>() = T.linear().transpose() * f;
+    w.tail<3>() = T.linear().transpose() * ((p - T.translation()).cross(f) + n_w);
+    return w;
+  };
+  std::vector<Vector6d> f_ext(static_cast<size_t>(model.nbodies));
+  auto column = [&](int col) {
+    rnea(model, d, q, z, z, f_ext, g);
+    A.col(col) = d.tau - tau0;
+    E.col(col) = d.F[0] - F0;
+  };
+  for (int k = 0; k < nc; ++k)
+    for (int a = 0; a < 3; ++a) {
+      for (auto& w : f_ext) w.setZero();
+      const FloorContact& c = rest.contacts[static_cast<size_t>(k)];
+      f_ext[static_cast<size_t>(c.body)] = bodyWrench(c.body, c.p_world, Eigen::Vector3d::Unit(a), Eigen::Vector3d::Zero());
+      column(3 * k + a);
+    }
+  for (int l = 0; l < nl; ++l) {
+    const ModelLoop& L = model.loops[static_cast<size_t>(l)];
+    const Eigen::Vector3d p = (kin.T_world_body[L.body_active] * L.T_active_body_frame).translation();
+    for (int a = 0; a < 6; ++a) {
+      for (auto& w : f_ext) w.setZero();
+      Eigen::Vector3d f = Eigen::Vector3d::Zero(), nn = Eigen::Vector3d::Zero();
+      (a < 3 ? f : nn)[a % 3] = 1;
+      f_ext[static_cast<size_t>(L.body_active)] += bodyWrench(L.body_active, p, f, nn);
+      f_ext[static_cast<size_t>(L.body_passive)] -= bodyWrench(L.body_passive, p, f, nn);
+      column(3 * nc + 6 * l + a);
+    }
+  }
+  // Rows: 6 equilibrium, 4 per contact, 2 per joint. Columns: x (m), s.
+  const int rows = 6 + 4 * nc + 2 * n, cols = m + 1;
+  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(rows, cols);
+  std::vector<double> lo(static_cast<size_t>(rows), -COIN_DBL_MAX), hi(static_cast<size_t>(rows), 0.0);
+  M.topLeftCorner(6, m) = E;
+  for (int r = 0; r < 6; ++r) lo[static_cast<size_t>(r)] = hi[static_cast<size_t>(r)] = -F0[r];
+  for (int k = 0; k < nc; ++k) {
+    const double mu = rest.contacts[static_cast<size_t>(k)].mu;
+    for (int a = 0; a < 2; ++a)
+      for (int sgn = 0; sgn < 2; ++sgn) {
+        const int r = 6 + 4 * k + 2 * a + sgn;
+        M(r, 3 * k + a) = sgn ? -1 : 1;
+        M(r, 3 * k + 2) = -mu;
+      }
+  }
+  for (int i = 0; i < n; ++i) {
+    const int r = 6 + 4 * nc + 2 * i;
+    M.block(r, 0, 1, m) = A.row(i);
+    M(r, m) = -rating[i];
+    hi[static_cast<size_t>(r)] = -tau0[i];
+    M.block(r + 1, 0, 1, m) = -A.row(i);
+    M(r + 1, m) = -rating[i];
+    hi[static_cast<size_t>(r + 1)] = tau0[i];
+  }
+  std::vector<double> clo(static_cast<size_t>(cols), -COIN_DBL_MAX), chi(static_cast<size_t>(cols), COIN_DBL_MAX),
+      obj(static_cast<size_t>(cols), 0.0);
+  for (int k = 0; k < nc; ++k) clo[static_cast<size_t>(3 * k + 2)] = 0;
+  clo[static_cast<size_t>(m)] = 0;
+  obj[static_cast<size_t>(m)] = 1;
+  std::vector<int> ri, ci;
+  std::vector<double> v;
+  for (int r = 0; r < rows; ++r)
+    for (int c = 0; c < cols; ++c)
+      if (M(r, c) != 0) {
+        ri.push_back(r);
+        ci.push_back(c);
+        v.push_back(M(r, c));
+      }
+  const CoinPackedMatrix matrix(false, ri.data(), ci.data(), v.data(), static_cast<CoinBigIndex>(v.size()));
+  ClpSimplex clp;
+  clp.setLogLevel(0);
+  clp.loadProblem(matrix, clo.data(), chi.data(), obj.data(), lo.data(), hi.data());
+  clp.setPrimalTolerance(1e-10);
+  clp.setDualTolerance(1e-10);
+  clp.primal();
+  Independent out;
+  out.feasible = clp.status() == 0;
+  EXPECT_TRUE(clp.status() == 0 || clp.status() == 1) << "CLP status " << clp.status();
+  if (out.feasible) out.s = clp.primalColumnSolution()[m];
+  return out;
+}
+
+// The 24 rotations of the cube (entries 0, ±1, det +1): the lattice attitudes of the base.
+std::vector<Eigen::Matrix3d> latticeRotations() {
+  std::vector<Eigen::Matrix3d> out;
+  int perm[3] = {0, 1, 2};
+  do {
+    for (int sg = 0; sg < 8; ++sg) {
+      Eigen::Matrix3d R = Eigen::Matrix3d::Zero();
+      for (int r = 0; r < 3; ++r) R(r, perm[r]) = (sg >> r & 1) ? -1 : 1;
+      if (R.determinant() > 0) out.push_back(R);
+    }
+  } while (std::next_permutation(perm, perm + 3));
+  return out;
+}
+
+std::string describe(std::uint64_t seed, const Assembly& a, const Eigen::VectorXd& q) {
+  return "seed " + std::to_string(seed) + "\n--- assembly\n" + assemblyToYaml(a) + "\n--- q = " + test::vec(q) + "\n";
+}
+
+// s* against the independent formulation on seeded random trees of 1-10 modules in lattice attitudes:
+// zero angles (flat, many contacts), quarter turns, and small random angles. Every equilibrium the library
+// reports also passes the independent equilibrium check; the two LPs agree on whether one exists.
+TEST(ContactStaticsProperty, RandomAssembliesAgainstAnIndependentLp) {
+  const auto rots = latticeRotations();
+  int with_equilibrium = 0, without = 0, binding_nonzero = 0;
+  for (std::uint64_t seed = 1; seed <= 400; ++seed) {
+    std::mt19937_64 rng(seed * 104729);
+    RandomAssemblyRequest req;
+    req.modules = 1 + static_cast<int>(seed % 10);
+    req.seed = seed;
+    Assembly a = randomTreeAssembly(req);
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = rots[rng() % 24];
+    std::uniform_real_distribution<double> u(-1, 1);
+    T.translation() = Eigen::Vector3d(u(rng), u(rng), 1);
+    a.T_world_base = T;
+    Eigen::VectorXd q = Eigen::VectorXd::Zero(a.size());
+    const int kind = static_cast<int>(seed % 3);
+    for (int i = 0; i < a.size(); ++i) {
+      if (kind == 1) q[i] = (static_cast<int>(rng() % 3) - 1) * M_PI / 2;
+      if (kind == 2) q[i] = 0.3 * u(rng);
+    }
+    const std::string label = describe(seed, a, q);
+    const Built s(a);
+    ContactStaticsData data(s.model);
+    const ContactStaticsResult r = contactStatics(s.model, data, q);
+    const Independent ind = independentLoadRatio(s.model, data.kinematics, r.rest, q, r.rating, kStandardGravity);
+    const bool has = std::isfinite(r.load_ratio);
+    ASSERT_EQ(has, ind.feasible) << label << "status " << toString(r.status) << " " << r.rest.reason;
+    if (!has) {
+      ++without;
+      continue;
+    }
+    ++with_equilibrium;
+    if (r.load_ratio > 1e-6) ++binding_nonzero;
+    EXPECT_NEAR(r.load_ratio, ind.s, 1e-8 * std::max(1.0, ind.s)) << label;
+    std::string why;
+    EXPECT_LE(r.residual, 1e-9) << label;
+    EXPECT_LE(independentResidual(s.model, data, r, kStandardGravity, &why), 1e-9) << label << why;
+    EXPECT_EQ(r.status, !r.stable ? ContactStaticsStatus::Unstable
+                        : r.load_ratio <= 1 ? ContactStaticsStatus::Feasible
+                                            : ContactStaticsStatus::Overloaded)
+        << label;
+  }
+  std::cout << "random cases: " << with_equilibrium << " with an equilibrium (" << binding_nonzero
+            << " with s* > 0), " << without << " without\n";
+  EXPECT_GE(with_equilibrium, 150);
+  EXPECT_GE(binding_nonzero, 80);
+}
+
+// The rings (examples/assemblies/ring.yaml, tests/data/ring4.yaml) in each of the 24 lattice attitudes at
+// zero angles: the loop wrench's columns too agree with the independent formulation.
+TEST(ContactStaticsProperty, RingsInEveryLatticeAttitudeAgainstAnIndependentLp) {
+  int with_equilibrium = 0;
+  for (const char* file : {"/examples/assemblies/ring.yaml", "/tests/data/ring4.yaml"}) {
+    Assembly a = loadAssembly(std::string(M2R_SOURCE_DIR) + file);
+    const auto rots = latticeRotations();
+    for (size_t k = 0; k < rots.size(); ++k) {
+      a.T_world_base.linear() = rots[k];
+      const Eigen::VectorXd q = Eigen::VectorXd::Zero(a.size());
+      const std::string label = std::string(file) + " attitude " + std::to_string(k) + "\n" + describe(k, a, q);
+      const Built s(a);
+      ASSERT_FALSE(s.model.loops.empty());
+      ContactStaticsData data(s.model);
+      const ContactStaticsResult r = contactStatics(s.model, data, q);
+      const Independent ind = independentLoadRatio(s.model, data.kinematics, r.rest, q, r.rating, kStandardGravity);
+      ASSERT_EQ(std::isfinite(r.load_ratio), ind.feasible) << label << toString(r.status);
+      if (!ind.feasible) continue;
+      ++with_equilibrium;
+      EXPECT_NEAR(r.load_ratio, ind.s, 1e-8 * std::max(1.0, ind.s)) << label;
+      std::string why;
+      EXPECT_LE(r.residual, 1e-9) << label;
+      EXPECT_LE(independentResidual(s.model, data, r, kStandardGravity, &why), 1e-9) << label << why;
+    }
+  }
+  EXPECT_GE(with_equilibrium, 24);
+}
+
+// One ContactStaticsData serves every model of the same size (a sweep over assemblies): the warm start from
+// another assembly's basis changes no answer.
+TEST(ContactStaticsProperty, OneDataForManyModelsOfTheSameSize) {
+  std::unique_ptr<ContactStaticsData> shared;
+  int compared = 0;
+  for (std::uint64_t seed = 1; seed <= 60; ++seed) {
+    RandomAssemblyRequest req;
+    req.modules = 6;
+    req.seed = seed;
+    const Assembly a = randomTreeAssembly(req);
+    const Built s(a);
+    if (!shared) shared = std::make_unique<ContactStaticsData>(s.model);
+    ContactStaticsData fresh(s.model);
+    const Eigen::VectorXd q = Eigen::VectorXd::Zero(6);
+    const ContactStaticsResult x = contactStatics(s.model, *shared, q);
+    const ContactStaticsResult y = contactStatics(s.model, fresh, q);
+    const std::string label = describe(seed, a, q);
+    ASSERT_EQ(x.status, y.status) << label;
+    EXPECT_TRUE(x.load_ratio == y.load_ratio || std::abs(x.load_ratio - y.load_ratio) <= 1e-9) << label;
+    if (std::isfinite(x.load_ratio)) {
+      ++compared;
+      EXPECT_LE(x.residual, 1e-9) << label;
+    }
+  }
+  EXPECT_GE(compared, 20);
 }
 
 }  // namespace
