@@ -87,40 +87,42 @@ dynamics::JointTrajectory standardMotion(int joints) {
   return dynamics::sample(traj);
 }
 
-// The contact-statics workspace of this thread for models of this size: docs/statics.md ("Workspace") allows
-// one for every model with the same joints and bodies, and the LP then starts from the previous basis.
-dynamics::ContactStaticsData& threadWorkspace(const dynamics::Model& model) {
-  thread_local std::map<std::pair<int, int>, std::unique_ptr<dynamics::ContactStaticsData>> workspaces;
-  auto& w = workspaces[{model.nq, model.nbodies}];
+// The contact-statics workspaces of one search (one shard), per model size: docs/statics.md ("Workspace")
+// allows one for every model with the same joints and bodies, and the LP then starts from the previous
+// basis. Kept in the search's workspace slot, so that every shard starts afresh (FloorVerdictFn).
+dynamics::ContactStaticsData& searchWorkspace(const dynamics::Model& model, std::shared_ptr<void>& slot) {
+  using Cache = std::map<std::pair<int, int>, std::unique_ptr<dynamics::ContactStaticsData>>;
+  if (!slot) slot = std::make_shared<Cache>();
+  auto& w = (*static_cast<Cache*>(slot.get()))[{model.nq, model.nbodies}];
   if (!w) w = std::make_unique<dynamics::ContactStaticsData>(model);
   return *w;
 }
 
 // The floor verdicts: contact statics at zero angles (floor) or along the standard motion (motion), one
-// model per call and one LP workspace per thread and model size, under the gravity the floor screen assumes.
+// model per call and one LP workspace per shard and model size, under the gravity the floor screen assumes.
 void useFloor(EnumerationRequest& req, LoadCase load_case) {
   const Eigen::Vector3d g = dynamics::kStandardGravity;
   req.gravity = g;
   req.load_case = load_case;
   const RestOnFloorRequest rest = req.rest;
   if (load_case == LoadCase::Floor) {
-    req.floor_verdict = [g, rest](const KinematicTree& tree) {
+    req.floor_verdict = [g, rest](const KinematicTree& tree, std::shared_ptr<void>& slot) {
       const dynamics::Model model = dynamics::buildModel(tree);
       dynamics::ContactStaticsRequest r;
       r.gravity = g;
       r.rest = rest;
       const dynamics::ContactStaticsResult res =
-          dynamics::contactStatics(model, threadWorkspace(model), Eigen::VectorXd::Zero(model.nq), r);
+          dynamics::contactStatics(model, searchWorkspace(model, slot), Eigen::VectorXd::Zero(model.nq), r);
       return FloorVerdict{res.stable, res.load_ratio};
     };
   } else {
-    req.floor_verdict = [g, rest](const KinematicTree& tree) {
+    req.floor_verdict = [g, rest](const KinematicTree& tree, std::shared_ptr<void>& slot) {
       const dynamics::Model model = dynamics::buildModel(tree);
       dynamics::ContactStaticsRequest r;
       r.gravity = g;
       r.rest = rest;
       const dynamics::FloorTrajectoryResult res =
-          dynamics::checkTrajectoryOnFloor(model, threadWorkspace(model), standardMotion(model.nq), true, r);
+          dynamics::checkTrajectoryOnFloor(model, searchWorkspace(model, slot), standardMotion(model.nq), true, r);
       const bool stable = std::all_of(res.stable.begin(), res.stable.end(), [](bool b) { return b; });
       return FloorVerdict{stable, res.worst_load_ratio};
     };

@@ -62,7 +62,7 @@ EnumerationCounts libraryFloorCounts(int n) {
   req.level = EnumerationLevel::Feasible;
   req.load_case = LoadCase::Floor;
   req.gravity = test::kGravity;
-  req.floor_verdict = [](const KinematicTree& tree) {
+  req.floor_verdict = [](const KinematicTree& tree, std::shared_ptr<void>&) {
     const dynamics::Model model = dynamics::buildModel(tree);
     dynamics::ContactStaticsData data(model);
     dynamics::ContactStaticsRequest r;

@@ -54,7 +54,11 @@ EnumerationRequest floorRequest(int n, LoadCase lc = LoadCase::Floor) {
   req.modules = n;
   req.level = EnumerationLevel::Feasible;
   req.load_case = lc;
-  req.floor_verdict = lc == LoadCase::Motion ? floorMotion : floorStatics;
+  if (lc == LoadCase::Motion) {
+    req.floor_verdict = [](const KinematicTree& t, std::shared_ptr<void>&) { return floorMotion(t); };
+  } else {
+    req.floor_verdict = [](const KinematicTree& t, std::shared_ptr<void>&) { return floorStatics(t); };
+  }
   req.gravity = test::kGravity;
   return req;
 }

@@ -434,7 +434,7 @@ double Search::floorVerdict(const TreeDescription& t, const RingDescription* rin
   T.linear() = baseRotation(a.b, a.h).transpose() * latticeRotations()[group_.elements[a.g[0]].rotation].cast<double>();
   const Assembly as = memberAssembly(t, ring, a, 0, T, "n" + std::to_string(n_) + "-floor");
   const KinematicTree kt = buildKinematicTree(std::make_shared<const Assembly>(as));
-  const FloorVerdict v = req_.floor_verdict(kt);
+  const FloorVerdict v = req_.floor_verdict(kt, floor_ws_);
   ++out_->lp_calls;
   if (std::isnan(v.load_ratio))
     throw std::logic_error("floor verdict function returned a NaN load ratio");

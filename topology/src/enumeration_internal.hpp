@@ -182,6 +182,7 @@ class Search {
   std::array<std::array<std::int8_t, 6>, 24> low_h_{};
   std::array<std::array<double, 6>, 24> low_z_{};
   std::vector<Attitude> atts_;
+  std::shared_ptr<void> floor_ws_;  // the floor verdict function's workspace for this search (one shard)
   std::vector<Eigen::Vector2d> pts_, kpts_;
   std::vector<Eigen::Vector3d> pts3_;
   std::vector<int> pt_body_, pt_mod_, pt_frame_, cnt_, cnt_sub_, carrier_, bfs_;

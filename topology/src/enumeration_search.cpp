@@ -25,6 +25,7 @@ Search::Search(const Enumerator::Impl& t, const EnumerationRequest& req, const M
 }
 
 void Search::reset() {
+  floor_ws_.reset();  // each shard (and the prelude) starts the floor verdict function afresh
   std::fill(owner_.begin(), owner_.end(), static_cast<std::int8_t>(-1));
   for (auto& c : children_) std::fill(c.begin(), c.end(), -1);
   std::fill(type_count_.begin(), type_count_.end(), 0);

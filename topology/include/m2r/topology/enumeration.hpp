@@ -88,7 +88,10 @@ struct FloorVerdict {
 };
 /// Called from several threads at once: must be thread-safe. The apps layer wires in m2r::dynamics (the LP),
 /// so that topology does not link dynamics. The request's `rest` tolerances must be the ones it uses.
-using FloorVerdictFn = std::function<FloorVerdict(const KinematicTree& tree)>;
+/// `workspace` belongs to the calling search (one per shard, empty at its start, never shared between
+/// threads): the function may keep a reusable solver workspace there. Because each shard starts empty and
+/// calls in a fixed order, results that depend on a warm start are the same for any thread or rank count.
+using FloorVerdictFn = std::function<FloorVerdict(const KinematicTree& tree, std::shared_ptr<void>& workspace)>;
 
 struct EnumerationRequest {
   int modules = 1;
