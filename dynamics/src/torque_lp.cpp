@@ -1,5 +1,6 @@
 #include "torque_lp.hpp"
 
+#include <coin/ClpPrimalColumnDantzig.hpp>
 #include <coin/ClpSimplex.hpp>
 #include <coin/CoinFinite.hpp>
 
@@ -9,6 +10,8 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "m2r/topology/text.hpp"
 
 namespace m2r::dynamics::detail {
 
@@ -42,6 +45,10 @@ struct TorqueLp::Impl {
   Impl() {
     clp.setLogLevel(0);
     clp.messageHandler()->setLogLevel(0);
+    // Dantzig pricing for the primal simplex: these LPs are tiny (tens of rows), so the cheaper pricing wins
+    // over steepest edge (benchmarks/contact_statics_bench.cpp, Motion and Cold).
+    ClpPrimalColumnDantzig pricing;
+    clp.setPrimalColumnPivotAlgorithm(pricing);
   }
 };
 
@@ -53,7 +60,7 @@ TorqueLp& TorqueLp::operator=(TorqueLp&&) noexcept = default;
 void TorqueLp::setTolerance(double tolerance) {
   if (!(tolerance > 0) || !std::isfinite(tolerance))
     throw std::invalid_argument("TorqueLp::setTolerance: expected a positive finite tolerance, got " +
-                                std::to_string(tolerance));
+                                formatNumber(tolerance));
   impl_->tolerance = tolerance;
 }
 
@@ -85,7 +92,7 @@ void checkProblem(const TorqueLpProblem& p) {
          " entries, A has " + std::to_string(m) + " columns");
   for (Eigen::Index i = 0; i < n; ++i)
     if (!(p.rating[i] > 0) || !std::isfinite(p.rating[i]))
-      fail("rating " + std::to_string(i) + " is " + std::to_string(p.rating[i]) + ", expected positive and finite");
+      fail("rating " + std::to_string(i) + " is " + formatNumber(p.rating[i]) + ", expected positive and finite");
 }
 
 }  // namespace
@@ -205,7 +212,15 @@ const TorqueLpSolution& TorqueLp::solve(const TorqueLpProblem& p) {
     sol.x.resize(0);
     sol.tau.resize(0);
     sol.weight.resize(0);
-    I.basis_rows = I.basis_cols = -1;
+    // The last basis of an infeasibility proof is still a fair start for the next, similar problem
+    // (a trajectory through instants that tip); after a failure start afresh.
+    if (status == 1) {
+      I.basis.assign(clp.statusArray(), clp.statusArray() + rows + cols);
+      I.basis_rows = rows;
+      I.basis_cols = cols;
+    } else {
+      I.basis_rows = I.basis_cols = -1;
+    }
   }
   return sol;
 }
