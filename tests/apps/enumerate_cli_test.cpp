@@ -732,7 +732,9 @@ std::vector<RequiredRow> readRequired(const std::string& path) {
     r.base = f[7];
     r.stable = f[9] == "true";
     EXPECT_TRUE(r.kind == "tree" || r.kind == "ring") << ls[i];
-    if (std::isfinite(r.load_ratio)) EXPECT_NEAR(r.required, r.load_ratio * r.rating, 1e-12 * std::max(1.0, r.required)) << ls[i];
+    if (std::isfinite(r.load_ratio)) {
+      EXPECT_NEAR(r.required, r.load_ratio * r.rating, 1e-12 * std::max(1.0, r.required)) << ls[i];
+    }
     EXPECT_EQ(r.base.empty(), !std::isfinite(r.required)) << ls[i];
     rows.push_back(r);
   }
@@ -773,7 +775,9 @@ TEST(CliEnumerate, RequiredTorqueCsvHoldsEveryConfigurationAndItsFeasibleCount) 
       EXPECT_EQ(plain["feasible"], j["feasible"]) << lc;
       EXPECT_EQ(plain["feasible_rings"], j["feasible_rings"]) << lc;
     }
-    if (lc == "motion") EXPECT_TRUE(j["feasible_rings"].is_null());
+    if (lc == "motion") {
+      EXPECT_TRUE(j["feasible_rings"].is_null());
+    }
   }
   // Threads and an interrupted, resumed run give the same file.
   const std::string full = (dir / "full.csv").string(), two = (dir / "two.csv").string(), resumed = (dir / "resumed.csv").string();

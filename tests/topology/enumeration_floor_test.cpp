@@ -155,7 +155,9 @@ TEST(EnumerationFloor, TheScreenAgreesWithTheLpOnEveryAttitudeUpToFiveModules) {
     }
     // The screen's bookkeeping adds up; it saves LP calls.
     EXPECT_EQ(fast.attitudes, fast.lp_calls + fast.screened_unstable + fast.screened_exact + fast.screened_bound) << "n = " << n;
-    if (n >= 3) EXPECT_LT(fast.lp_calls, fast.attitudes) << "n = " << n;
+    if (n >= 3) {
+      EXPECT_LT(fast.lp_calls, fast.attitudes) << "n = " << n;
+    }
     // The count-only mode decides the same configurations.
     EnumerationRequest dec = floorRequest(n);
     dec.exact_load_ratio = false;
