@@ -30,15 +30,13 @@ ConstrainedSimulationResult simulateConstrained(const Model& model, Data& data, 
   r.tau.resize(records, model.nq);
 
   const int n = model.nq;
-  Eigen::VectorXd q = q0, qd = qd0, tau = Eigen::VectorXd::Zero(n), qs(n), qds(n);
-  Eigen::VectorXd k1q(n), k1v(n), k2q(n), k2v(n), k3q(n), k3v(n), k4q(n), k4v(n);
-  auto deriv = [&](double t, const Eigen::VectorXd& qq, const Eigen::VectorXd& vv, Eigen::VectorXd& dq,
-                   Eigen::VectorXd& dv) {
+  Eigen::VectorXd q = q0, qd = qd0, tau = Eigen::VectorXd::Zero(n);
+  Rk4Integrator rk4(model);
+  auto accel = [&](double t, const Eigen::VectorXd& qq, const Eigen::VectorXd& vv, Eigen::VectorXd& dv) {
     if (law)
       law(t, qq, vv, tau);
     else
       tau.setZero();
-    dq = vv;
     dv = constrainedForwardDynamics(model, data, ld, qq, vv, tau, request.gains, sr.gravity);
   };
   long row = 0;
@@ -61,18 +59,7 @@ ConstrainedSimulationResult simulateConstrained(const Model& model, Data& data, 
   const double dt = sr.dt;
   for (long k = 0; k < steps; ++k) {
     const double t = k * dt;
-    deriv(t, q, qd, k1q, k1v);
-    qs = q + 0.5 * dt * k1q;
-    qds = qd + 0.5 * dt * k1v;
-    deriv(t + 0.5 * dt, qs, qds, k2q, k2v);
-    qs = q + 0.5 * dt * k2q;
-    qds = qd + 0.5 * dt * k2v;
-    deriv(t + 0.5 * dt, qs, qds, k3q, k3v);
-    qs = q + dt * k3q;
-    qds = qd + dt * k3v;
-    deriv(t + dt, qs, qds, k4q, k4v);
-    q += (dt / 6.0) * (k1q + 2.0 * k2q + 2.0 * k3q + k4q);
-    qd += (dt / 6.0) * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
+    rk4.stepWith(t, dt, q, qd, accel);
     if (request.project) projectOntoLoops(model, ld, q, &qd);
     const double res = model.loops.empty() ? 0.0 : loopResidual(model, ld, q).cwiseAbs().maxCoeff();
     if (!q.allFinite() || !qd.allFinite() || !(res <= request.divergence_residual)) {

@@ -20,27 +20,13 @@ void Rk4Integrator::step(const Model& model, Data& data, double t, double dt, Ei
   if (tau_.size() != model.nq)
     throw std::invalid_argument("Rk4Integrator::step: the integrator was made for a model with " +
                                 std::to_string(tau_.size()) + " joints, this model has " + std::to_string(model.nq) + " joints");
-  auto deriv = [&](double ts, const Eigen::VectorXd& qq, const Eigen::VectorXd& vv, Eigen::VectorXd& dq,
-                   Eigen::VectorXd& dv) {
+  stepWith(t, dt, q, qd, [&](double ts, const Eigen::VectorXd& qq, const Eigen::VectorXd& vv, Eigen::VectorXd& dv) {
     if (law)
       law(ts, qq, vv, tau_);
     else
       tau_.setZero();
-    dq = vv;
     dv = aba(model, data, qq, vv, tau_, g);
-  };
-  deriv(t, q, qd, k1q_, k1v_);
-  qs_ = q + 0.5 * dt * k1q_;
-  qds_ = qd + 0.5 * dt * k1v_;
-  deriv(t + 0.5 * dt, qs_, qds_, k2q_, k2v_);
-  qs_ = q + 0.5 * dt * k2q_;
-  qds_ = qd + 0.5 * dt * k2v_;
-  deriv(t + 0.5 * dt, qs_, qds_, k3q_, k3v_);
-  qs_ = q + dt * k3q_;
-  qds_ = qd + dt * k3v_;
-  deriv(t + dt, qs_, qds_, k4q_, k4v_);
-  q += (dt / 6.0) * (k1q_ + 2.0 * k2q_ + 2.0 * k3q_ + k4q_);
-  qd += (dt / 6.0) * (k1v_ + 2.0 * k2v_ + 2.0 * k3v_ + k4v_);
+  });
 }
 
 SimulationResult simulate(const Model& model, Data& data, const Eigen::VectorXd& q0, const Eigen::VectorXd& qd0,

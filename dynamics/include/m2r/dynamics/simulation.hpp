@@ -38,6 +38,25 @@ class Rk4Integrator {
   /// Advances (q, q̇) from t to t + dt in place. An empty law means τ = 0 (passive).
   void step(const Model& model, Data& data, double t, double dt, Eigen::VectorXd& q, Eigen::VectorXd& qd,
             const TorqueLaw& law, const Eigen::Vector3d& g_world = kStandardGravity);
+  /// The same RK4 step for any dynamics: accel(t, q, q̇, q̈) writes the acceleration at (t, q, q̇) into q̈
+  /// (step() passes ABA under the torque law; simulateConstrained() the constrained forward dynamics).
+  template <class Acceleration>
+  void stepWith(double t, double dt, Eigen::VectorXd& q, Eigen::VectorXd& qd, Acceleration&& accel) {
+    accel(t, q, qd, k1v_);
+    qs_ = q + 0.5 * dt * qd;
+    qds_ = qd + 0.5 * dt * k1v_;
+    k2q_ = qds_;
+    accel(t + 0.5 * dt, qs_, qds_, k2v_);
+    qs_ = q + 0.5 * dt * k2q_;
+    qds_ = qd + 0.5 * dt * k2v_;
+    k3q_ = qds_;
+    accel(t + 0.5 * dt, qs_, qds_, k3v_);
+    qs_ = q + dt * k3q_;
+    qds_ = qd + dt * k3v_;
+    accel(t + dt, qs_, qds_, k4v_);
+    q += (dt / 6.0) * (qd + 2.0 * k2q_ + 2.0 * k3q_ + qds_);
+    qd += (dt / 6.0) * (k1v_ + 2.0 * k2v_ + 2.0 * k3v_ + k4v_);
+  }
 
  private:
   Eigen::VectorXd tau_, qs_, qds_, k1q_, k1v_, k2q_, k2v_, k3q_, k3v_, k4q_, k4v_;
