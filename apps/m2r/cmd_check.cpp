@@ -34,6 +34,25 @@ struct CheckArgs {
   bool quasi_static = false;
 };
 
+// The paper's sinusoid of --A, --B, --t-end, --dt, with `instants` samples: |A_i| <= 1 (within ±90°) and
+// at most kMaxTrajectoryValues values per series.
+dynamics::SinusoidTrajectory parseSinusoid(const CheckArgs& c, const dynamics::Model& model, double instants) {
+  dynamics::SinusoidTrajectory sin;
+  sin.A = parseVector(c.A, "--A", model.nq);
+  sin.B = parseVector(c.B, "--B", model.nq);
+  for (int i = 0; i < model.nq; ++i)
+    if (std::abs(sin.A[i]) > 1 + 1e-12)
+      throw InputError("--A: |A| = " + formatNumber(std::abs(sin.A[i])) + " for module '" + model.joint_names[i] +
+                       "' drives it beyond +-90 deg (expected |A_i| <= 1)");
+  sin.t_end = c.t_end;
+  sin.dt = c.dt;
+  if (instants * model.nq > static_cast<double>(dynamics::kMaxTrajectoryValues))
+    throw InputError("--t-end, --dt: " + formatNumber(instants) + " instants of " + std::to_string(model.nq) +
+                     " joints make more than the limit of " + std::to_string(dynamics::kMaxTrajectoryValues) +
+                     " values per series (raise --dt or lower --t-end)");
+  return sin;
+}
+
 Json instantJson(const dynamics::Model& model, const dynamics::JointInstant& w) {
   if (w.joint < 0) return nullptr;
   return Json{{"joint", model.joint_names[w.joint]}, {"t", w.t}, {"tau", w.tau}};
@@ -150,19 +169,7 @@ void addCheckCommand(CLI::App& app, int& exit_code) {
       dynamics::JointTrajectory traj;
       std::string mode = "static";
       if (sinus) {
-        dynamics::SinusoidTrajectory sin;
-        sin.A = parseVector(c.A, "--A", model.nq);
-        sin.B = parseVector(c.B, "--B", model.nq);
-        for (int i = 0; i < model.nq; ++i)
-          if (std::abs(sin.A[i]) > 1 + 1e-12)
-            throw InputError("--A: |A| = " + formatNumber(std::abs(sin.A[i])) + " for module '" + model.joint_names[i] +
-                             "' drives it beyond +-90 deg (expected |A_i| <= 1)");
-        sin.t_end = c.t_end;
-        sin.dt = c.dt;
-        if (instants * model.nq > static_cast<double>(dynamics::kMaxTrajectoryValues))
-          throw InputError("--t-end, --dt: " + formatNumber(instants) + " instants of " + std::to_string(model.nq) +
-                           " joints make more than the limit of " + std::to_string(dynamics::kMaxTrajectoryValues) +
-                           " values per series (raise --dt or lower --t-end)");
+        const dynamics::SinusoidTrajectory sin = parseSinusoid(c, model, instants);
         traj = dynamics::sample(sin);
         mode = "sinusoid";
       } else if (!c.trajectory.empty()) {
@@ -286,19 +293,7 @@ void addCheckCommand(CLI::App& app, int& exit_code) {
     std::string mode;
     dynamics::JointTrajectory traj;
     if (sinus) {
-      dynamics::SinusoidTrajectory sin;
-      sin.A = parseVector(c.A, "--A", model.nq);
-      sin.B = parseVector(c.B, "--B", model.nq);
-      for (int i = 0; i < model.nq; ++i)
-        if (std::abs(sin.A[i]) > 1 + 1e-12)
-          throw InputError("--A: |A| = " + formatNumber(std::abs(sin.A[i])) + " for module '" + model.joint_names[i] +
-                           "' drives it beyond +-90 deg (expected |A_i| <= 1)");
-      sin.t_end = c.t_end;
-      sin.dt = c.dt;
-      if (instants * model.nq > static_cast<double>(dynamics::kMaxTrajectoryValues))
-        throw InputError("--t-end, --dt: " + formatNumber(instants) + " instants of " + std::to_string(model.nq) +
-                         " joints make more than the limit of " + std::to_string(dynamics::kMaxTrajectoryValues) +
-                         " values per series (raise --dt or lower --t-end)");
+      const dynamics::SinusoidTrajectory sin = parseSinusoid(c, model, instants);
       r = dynamics::checkSinusoid(model, data, sin, req);
       traj = dynamics::sample(sin);
       mode = "sinusoid";

@@ -311,7 +311,9 @@ TEST(CliCheckFloor, InfeasibleAndUnstableAreVerdictsWithExitZero) {
     EXPECT_FALSE(j["feasible"].get<bool>());
     EXPECT_EQ(j["status"], v.status);
     EXPECT_EQ(j["stable"].get<bool>(), v.stable);
-    if (v.status == "overloaded") EXPECT_GT(j["load_ratio"].get<double>(), 1);
+    if (v.status == "overloaded") {
+      EXPECT_GT(j["load_ratio"].get<double>(), 1);
+    }
     const auto t = runM2r("check " + file + " " + v.args);
     ASSERT_EQ(t.exit_code, 0) << t.err;
     EXPECT_NE(t.out.find("verdict:  NOT feasible"), std::string::npos) << t.out;
