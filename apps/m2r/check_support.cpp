@@ -221,12 +221,7 @@ void printFloor(std::ostream& os, const dynamics::Model& model, const FloorCheck
        << pt.str() << fo.str() << "\n";
   }
   os << std::right;
-  if (!f.within_speed_limit) {
-    Eigen::Index m = 0;
-    (f.speed_peak.array() / f.speed_limit.array()).maxCoeff(&m);
-    os << "speed:    " << model.joint_names[m] << " turns at up to " << f.speed_peak[m] << " rad/s, beyond its speed limit of "
-       << f.speed_limit[m] << " rad/s\n";
-  }
+  if (!f.within_speed_limit) printSpeedExcess(os, model, f.speed_peak, f.speed_limit);
   if (f.first_infeasible >= 0 && series)
     os << "first:    not feasible at t = " << f.t[static_cast<size_t>(f.first_infeasible)] << " s ("
        << f.first_infeasible_status << ")\n";

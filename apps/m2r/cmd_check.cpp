@@ -53,6 +53,14 @@ dynamics::SinusoidTrajectory parseSinusoid(const CheckArgs& c, const dynamics::M
   return sin;
 }
 
+// The "speed:" line when a joint exceeds its speed limit, and the "first:" line of the first violation.
+void printSpeedAndFirstViolation(const dynamics::Model& model, const dynamics::FeasibilityResult& r) {
+  if (!r.within_speed_limit) printSpeedExcess(std::cout, model, r.speed_peak, r.speed_limit);
+  if (r.first_violation.joint >= 0)
+    std::cout << "first:    " << model.joint_names[r.first_violation.joint] << " exceeds its rating at t = "
+              << r.first_violation.t << " s (tau = " << r.first_violation.tau << " N m)\n";
+}
+
 Json instantJson(const dynamics::Model& model, const dynamics::JointInstant& w) {
   if (w.joint < 0) return nullptr;
   return Json{{"joint", model.joint_names[w.joint]}, {"t", w.t}, {"tau", w.tau}};
@@ -250,15 +258,7 @@ void addCheckCommand(CLI::App& app, int& exit_code) {
                     << "load ratio s* = " << l.load_ratio << " at t = " << l.worst_t << " s (binding joint "
                     << (l.worst.binding_joint >= 0 ? model.joint_names[l.worst.binding_joint] : std::string("none")) << ")\n";
           printJointTable(std::cout, model, {{"rating [N m]", r.rating}, {"peak [N m]", r.peak}, {"margin [N m]", r.margin}});
-          if (!r.within_speed_limit) {
-            Eigen::Index m = 0;
-            (r.speed_peak.array() / r.speed_limit.array()).maxCoeff(&m);
-            std::cout << "speed:    " << model.joint_names[m] << " turns at up to " << r.speed_peak[m]
-                      << " rad/s, beyond its speed limit of " << r.speed_limit[m] << " rad/s\n";
-          }
-          if (r.first_violation.joint >= 0)
-            std::cout << "first:    " << model.joint_names[r.first_violation.joint] << " exceeds its rating at t = "
-                      << r.first_violation.t << " s (tau = " << r.first_violation.tau << " N m)\n";
+          printSpeedAndFirstViolation(model, r);
           std::cout << "verdict:  " << (r.feasible ? "feasible" : "NOT feasible") << " (torque against the ratings)\n";
           if (!c.plot_dir.empty()) std::cout << "plots:    " << c.plot_dir << "/torques.svg\n";
         }
@@ -337,15 +337,7 @@ void addCheckCommand(CLI::App& app, int& exit_code) {
                 << std::setprecision(6);
       printJointTable(std::cout, model, {{"rating [N m]", r.rating}, {"peak [N m]", r.peak}, {"margin [N m]", r.margin}});
       std::cout << "verdict:  " << (r.feasible ? "feasible" : "NOT feasible") << " (torque against the ratings)\n";
-      if (!r.within_speed_limit) {
-        Eigen::Index m = 0;
-        (r.speed_peak.array() / r.speed_limit.array()).maxCoeff(&m);
-        std::cout << "speed:    " << model.joint_names[m] << " turns at up to " << r.speed_peak[m]
-                  << " rad/s, beyond its speed limit of " << r.speed_limit[m] << " rad/s\n";
-      }
-      if (r.first_violation.joint >= 0)
-        std::cout << "first:    " << model.joint_names[r.first_violation.joint] << " exceeds its rating at t = "
-                  << r.first_violation.t << " s (tau = " << r.first_violation.tau << " N m)\n";
+      printSpeedAndFirstViolation(model, r);
       std::cout << "worst:    " << model.joint_names[r.worst.joint] << " at t = " << r.worst.t << " s, tau = " << r.worst.tau
                 << " N m\n"
                 << "max scale " << r.max_scale << " (of " << r.scale_limit << " allowed by the joint limits)\n";

@@ -82,6 +82,14 @@ dynamics::Model buildDynamicsModel(const Assembly& a) {
   return model;
 }
 
+void printSpeedExcess(std::ostream& os, const dynamics::Model& model, const Eigen::VectorXd& speed_peak,
+                      const Eigen::VectorXd& speed_limit) {
+  Eigen::Index m = 0;
+  (speed_peak.array() / speed_limit.array()).maxCoeff(&m);
+  os << "speed:    " << model.joint_names[m] << " turns at up to " << speed_peak[m] << " rad/s, beyond its speed limit of "
+     << speed_limit[m] << " rad/s\n";
+}
+
 void printJointTable(std::ostream& os, const dynamics::Model& model,
                      const std::vector<std::pair<std::string, Eigen::VectorXd>>& columns) {
   os << std::left << std::setw(10) << "joint";

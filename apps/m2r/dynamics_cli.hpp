@@ -45,6 +45,11 @@ std::string overflowInputs(const Assembly& a, const std::vector<std::pair<std::s
 /// The dynamic model of a loaded assembly (InputError for loops).
 dynamics::Model buildDynamicsModel(const Assembly& a);
 
+/// The "speed:" line of a check: the joint whose peak speed is the largest fraction of its limit, its peak
+/// and its limit (rad/s). Callers print it when some joint exceeds its limit.
+void printSpeedExcess(std::ostream& os, const dynamics::Model& model, const Eigen::VectorXd& speed_peak,
+                      const Eigen::VectorXd& speed_limit);
+
 /// A table with one row per joint (module id first) and one column per named vector.
 void printJointTable(std::ostream& os, const dynamics::Model& model,
                      const std::vector<std::pair<std::string, Eigen::VectorXd>>& columns);

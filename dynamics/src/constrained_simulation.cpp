@@ -3,6 +3,7 @@
 
 #include "m2r/dynamics/constrained_dynamics.hpp"
 #include "m2r/dynamics/energy.hpp"
+#include "simulation_setup.hpp"
 
 namespace m2r::dynamics {
 
@@ -12,14 +13,7 @@ ConstrainedSimulationResult simulateConstrained(const Model& model, Data& data, 
   checkData(model, data, "simulateConstrained");
   checkLoopData(model, ld, "simulateConstrained");
   const SimulationRequest& sr = request.simulation;
-  if (q0.size() != model.nq || qd0.size() != model.nq)
-    throw std::invalid_argument("simulateConstrained: q0 and qd0 need " + std::to_string(model.nq) +
-                                " entries (one per module), got " + std::to_string(q0.size()) + " and " +
-                                std::to_string(qd0.size()));
-  if (!(sr.dt > 0) || !(sr.t_end >= 0) || sr.record_every < 1)
-    throw std::invalid_argument("simulateConstrained: need dt > 0, t_end >= 0, record_every >= 1");
-  const long steps = std::lround(sr.t_end / sr.dt);
-  const long records = steps / sr.record_every + 1;
+  const auto [steps, records] = detail::checkSimulation(model, q0, qd0, sr, "simulateConstrained");
   ConstrainedSimulationResult r;
   r.t.reserve(records);
   r.energy.reserve(records);

@@ -6,8 +6,27 @@
 #include "m2r/dynamics/aba.hpp"
 #include "m2r/dynamics/energy.hpp"
 #include "m2r/dynamics/rnea.hpp"
+#include "simulation_setup.hpp"
 
 namespace m2r::dynamics {
+
+namespace detail {
+
+SimulationSteps checkSimulation(const Model& model, const Eigen::VectorXd& q0, const Eigen::VectorXd& qd0,
+                                const SimulationRequest& request, const char* function) {
+  if (q0.size() != model.nq || qd0.size() != model.nq)
+    throw std::invalid_argument(std::string(function) + ": q0 and qd0 need " + std::to_string(model.nq) +
+                                " entries (one per module), got " + std::to_string(q0.size()) + " and " +
+                                std::to_string(qd0.size()));
+  if (!(request.dt > 0) || !(request.t_end >= 0) || request.record_every < 1)
+    throw std::invalid_argument(std::string(function) + ": need dt > 0, t_end >= 0, record_every >= 1");
+  SimulationSteps n;
+  n.steps = std::lround(request.t_end / request.dt);
+  n.records = n.steps / request.record_every + 1;
+  return n;
+}
+
+}  // namespace detail
 
 Rk4Integrator::Rk4Integrator(const Model& model) {
   for (Eigen::VectorXd* v : {&tau_, &qs_, &qds_, &k1q_, &k1v_, &k2q_, &k2v_, &k3q_, &k3v_, &k4q_, &k4v_})
@@ -32,14 +51,7 @@ void Rk4Integrator::step(const Model& model, Data& data, double t, double dt, Ei
 SimulationResult simulate(const Model& model, Data& data, const Eigen::VectorXd& q0, const Eigen::VectorXd& qd0,
                           const SimulationRequest& request, const TorqueLaw& law) {
   checkData(model, data, "simulate");
-  if (q0.size() != model.nq || qd0.size() != model.nq)
-    throw std::invalid_argument("simulate: q0 and qd0 need " + std::to_string(model.nq) +
-                                " entries (one per module), got " + std::to_string(q0.size()) + " and " +
-                                std::to_string(qd0.size()));
-  if (!(request.dt > 0) || !(request.t_end >= 0) || request.record_every < 1)
-    throw std::invalid_argument("simulate: need dt > 0, t_end >= 0, record_every >= 1");
-  const long steps = std::lround(request.t_end / request.dt);
-  const long records = steps / request.record_every + 1;
+  const auto [steps, records] = detail::checkSimulation(model, q0, qd0, request, "simulate");
   SimulationResult r;
   r.t.reserve(records);
   r.energy.reserve(records);
