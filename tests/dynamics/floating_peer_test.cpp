@@ -12,12 +12,6 @@ namespace {
 constexpr int kAssemblies = 210;
 constexpr double kTol = 1e-9;
 
-Eigen::Vector3d randomGravity(std::mt19937_64& rng) {
-  std::uniform_real_distribution<double> u(-1, 1);
-  if (u(rng) < 0) return kStandardGravity;
-  return Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized() * 9.81;
-}
-
 struct Ours {
   Eigen::VectorXd tau, ddq;
   Eigen::MatrixXd M;

@@ -29,13 +29,6 @@ Ours ours(const Model& model, Data& data, const State& s, const Eigen::Vector3d&
   return o;
 }
 
-/// Random gravity direction half the time, so that the base pose and gravity are both exercised.
-Eigen::Vector3d randomGravity(std::mt19937_64& rng) {
-  std::uniform_real_distribution<double> u(-1, 1);
-  if (u(rng) < 0) return kStandardGravity;
-  return Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized() * 9.81;
-}
-
 TEST(PeerOracle, KdlTreeRneaAgreesOnRandomTrees) {
   std::mt19937_64 rng(314159);
   std::uniform_real_distribution<double> u(-1, 1);

@@ -12,6 +12,14 @@
 
 namespace m2r::dynamics::test {
 
+/// Standard gravity half the time, else a random direction at 9.81 m/s², so that the base pose and gravity are
+/// both exercised.
+inline Eigen::Vector3d randomGravity(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(-1, 1);
+  if (u(rng) < 0) return kStandardGravity;
+  return Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized() * 9.81;
+}
+
 /// A random tree of `modules` modules with a random base module and base pose, from `seed`.
 inline Assembly randomAssembly(int modules, std::uint64_t seed, bool chain = false) {
   RandomAssemblyRequest req;
