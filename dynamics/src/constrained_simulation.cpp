@@ -2,7 +2,6 @@
 #include <stdexcept>
 
 #include "m2r/dynamics/constrained_dynamics.hpp"
-#include "m2r/dynamics/energy.hpp"
 #include "simulation_setup.hpp"
 
 namespace m2r::dynamics {
@@ -15,13 +14,9 @@ ConstrainedSimulationResult simulateConstrained(const Model& model, Data& data, 
   const SimulationRequest& sr = request.simulation;
   const auto [steps, records] = detail::checkSimulation(model, q0, qd0, sr, "simulateConstrained");
   ConstrainedSimulationResult r;
-  r.t.reserve(records);
-  r.energy.reserve(records);
+  detail::startRecording(r, records, model.nq);
   r.residual.reserve(records);
   r.velocity_residual.reserve(records);
-  r.q.resize(records, model.nq);
-  r.qd.resize(records, model.nq);
-  r.tau.resize(records, model.nq);
 
   const int n = model.nq;
   Eigen::VectorXd q = q0, qd = qd0, tau = Eigen::VectorXd::Zero(n);
@@ -35,15 +30,7 @@ ConstrainedSimulationResult simulateConstrained(const Model& model, Data& data, 
   };
   long row = 0;
   auto record = [&](double t) {
-    if (law)
-      law(t, q, qd, tau);
-    else
-      tau.setZero();
-    r.t.push_back(t);
-    r.q.row(row) = q.transpose();
-    r.qd.row(row) = qd.transpose();
-    r.tau.row(row) = tau.transpose();
-    r.energy.push_back(kineticEnergy(model, data, q, qd) + potentialEnergy(model, data, q, sr.gravity));
+    detail::recordInstant(model, data, law, t, q, qd, tau, sr.gravity, row, r);
     const bool loops = !model.loops.empty();
     r.residual.push_back(loops ? loopResidual(model, ld, q).cwiseAbs().maxCoeff() : 0.0);
     r.velocity_residual.push_back(loops ? (loopJacobian(model, ld, q) * qd).cwiseAbs().maxCoeff() : 0.0);

@@ -26,6 +26,28 @@ SimulationSteps checkSimulation(const Model& model, const Eigen::VectorXd& q0, c
   return n;
 }
 
+void startRecording(SimulationResult& r, long records, int nq) {
+  r.t.reserve(records);
+  r.energy.reserve(records);
+  r.q.resize(records, nq);
+  r.qd.resize(records, nq);
+  r.tau.resize(records, nq);
+}
+
+void recordInstant(const Model& model, Data& data, const TorqueLaw& law, double t, const Eigen::VectorXd& q,
+                   const Eigen::VectorXd& qd, Eigen::VectorXd& tau, const Eigen::Vector3d& g_world, long row,
+                   SimulationResult& r) {
+  if (law)
+    law(t, q, qd, tau);
+  else
+    tau.setZero();
+  r.t.push_back(t);
+  r.q.row(row) = q.transpose();
+  r.qd.row(row) = qd.transpose();
+  r.tau.row(row) = tau.transpose();
+  r.energy.push_back(kineticEnergy(model, data, q, qd) + potentialEnergy(model, data, q, g_world));
+}
+
 }  // namespace detail
 
 Rk4Integrator::Rk4Integrator(const Model& model) {
@@ -53,26 +75,11 @@ SimulationResult simulate(const Model& model, Data& data, const Eigen::VectorXd&
   checkData(model, data, "simulate");
   const auto [steps, records] = detail::checkSimulation(model, q0, qd0, request, "simulate");
   SimulationResult r;
-  r.t.reserve(records);
-  r.energy.reserve(records);
-  r.q.resize(records, model.nq);
-  r.qd.resize(records, model.nq);
-  r.tau.resize(records, model.nq);
+  detail::startRecording(r, records, model.nq);
   Eigen::VectorXd q = q0, qd = qd0, tau = Eigen::VectorXd::Zero(model.nq);
   Rk4Integrator rk4(model);
   long row = 0;
-  auto record = [&](double t) {
-    if (law)
-      law(t, q, qd, tau);
-    else
-      tau.setZero();
-    r.t.push_back(t);
-    r.q.row(row) = q.transpose();
-    r.qd.row(row) = qd.transpose();
-    r.tau.row(row) = tau.transpose();
-    r.energy.push_back(kineticEnergy(model, data, q, qd) + potentialEnergy(model, data, q, request.gravity));
-    ++row;
-  };
+  auto record = [&](double t) { detail::recordInstant(model, data, law, t, q, qd, tau, request.gravity, row++, r); };
   record(0.0);
   for (long k = 0; k < steps; ++k) {
     const double t = k * request.dt;

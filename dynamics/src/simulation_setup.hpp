@@ -15,4 +15,13 @@ struct SimulationSteps {
 SimulationSteps checkSimulation(const Model& model, const Eigen::VectorXd& q0, const Eigen::VectorXd& qd0,
                                 const SimulationRequest& request, const char* function);
 
+/// Sizes r's series for `records` instants of `nq` joints (recordInstant() fills them row by row).
+void startRecording(SimulationResult& r, long records, int nq);
+
+/// Records the instant t into row `row` of r: q, q̇, the law's τ (zero without a law, written into `tau`)
+/// and the energy (kinetic + potential under g_world).
+void recordInstant(const Model& model, Data& data, const TorqueLaw& law, double t, const Eigen::VectorXd& q,
+                   const Eigen::VectorXd& qd, Eigen::VectorXd& tau, const Eigen::Vector3d& g_world, long row,
+                   SimulationResult& r);
+
 }  // namespace m2r::dynamics::detail
