@@ -66,6 +66,25 @@ Json instantJson(const dynamics::Model& model, const dynamics::JointInstant& w) 
   return Json{{"joint", model.joint_names[w.joint]}, {"t", w.t}, {"tau", w.tau}};
 }
 
+// The JSON keys of a check held by its base, in their documented order, through "support".
+Json baseCheckJson(const dynamics::Model& model, const dynamics::FeasibilityResult& r, const std::string& mode) {
+  Json j;
+  j["feasible"] = r.feasible;
+  j["rating"] = vectorJson(r.rating);
+  j["peak"] = vectorJson(r.peak);
+  j["margin"] = vectorJson(r.margin);
+  j["worst"] = instantJson(model, r.worst);
+  j["max_scale"] = r.max_scale;
+  j["scale_limit"] = r.scale_limit;
+  j["first_violation"] = instantJson(model, r.first_violation);
+  j["mode"] = mode;
+  j["samples"] = r.t.size();
+  j["speed"] = {{"limit", vectorJson(r.speed_limit)}, {"peak", vectorJson(r.speed_peak)},
+                {"within_limit", r.within_speed_limit}};
+  j["support"] = "base";
+  return j;
+}
+
 void writePlots(const std::string& dir, const dynamics::Model& model, const dynamics::FeasibilityResult& r,
                 const dynamics::JointTrajectory* traj, const std::string& title) {
   writeFileAtomic(dir + "/torques.csv", timeSeriesCsv(torqueCsvHeader(model), r.t, {&r.tau}, 17));
@@ -225,20 +244,9 @@ void addCheckCommand(CLI::App& app, int& exit_code) {
           loops.push_back({{"dock", a.describe(a.connections[static_cast<size_t>(model.loops[k].connection)])},
                            {"wrench", vectorJson(l.worst.lambda.segment(static_cast<Eigen::Index>(6 * k), 6))}});
         if (c.json) {
-          Json j;
-          j["feasible"] = r.feasible;
-          j["rating"] = vectorJson(r.rating);
-          j["peak"] = vectorJson(r.peak);
-          j["margin"] = vectorJson(r.margin);
-          j["worst"] = instantJson(model, r.worst);
+          Json j = baseCheckJson(model, r, mode);
           j["max_scale"] = nullptr;  // the amplitude-scale search is the tree's
           j["scale_limit"] = nullptr;
-          j["first_violation"] = instantJson(model, r.first_violation);
-          j["mode"] = mode;
-          j["samples"] = r.t.size();
-          j["speed"] = {{"limit", vectorJson(r.speed_limit)}, {"peak", vectorJson(r.speed_peak)},
-                        {"within_limit", r.within_speed_limit}};
-          j["support"] = "base";
           j["load_ratio"] = l.load_ratio;
           j["binding_joint"] = l.worst.binding_joint >= 0 ? Json(model.joint_names[l.worst.binding_joint]) : Json(nullptr);
           j["t"] = l.worst_t;
@@ -314,20 +322,7 @@ void addCheckCommand(CLI::App& app, int& exit_code) {
     if (!c.plot_dir.empty()) writePlots(c.plot_dir, model, r, mode == "static" ? nullptr : &traj, a.name);
 
     if (c.json) {
-      Json j;
-      j["feasible"] = r.feasible;
-      j["rating"] = vectorJson(r.rating);
-      j["peak"] = vectorJson(r.peak);
-      j["margin"] = vectorJson(r.margin);
-      j["worst"] = instantJson(model, r.worst);
-      j["max_scale"] = r.max_scale;
-      j["scale_limit"] = r.scale_limit;
-      j["first_violation"] = instantJson(model, r.first_violation);
-      j["mode"] = mode;
-      j["samples"] = r.t.size();
-      j["speed"] = {{"limit", vectorJson(r.speed_limit)}, {"peak", vectorJson(r.speed_peak)},
-                    {"within_limit", r.within_speed_limit}};
-      j["support"] = "base";
+      Json j = baseCheckJson(model, r, mode);
       j["load_ratio"] = (r.peak.array() / r.rating.array()).maxCoeff();
       printJson(j);
     } else {
