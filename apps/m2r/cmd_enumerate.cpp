@@ -104,23 +104,19 @@ void useFloor(EnumerationRequest& req, LoadCase load_case) {
   const Eigen::Vector3d g = dynamics::kStandardGravity;
   req.gravity = g;
   req.load_case = load_case;
-  const RestOnFloorRequest rest = req.rest;
+  dynamics::ContactStaticsRequest r;
+  r.gravity = g;
+  r.rest = req.rest;
   if (load_case == LoadCase::Floor) {
-    req.floor_verdict = [g, rest](const KinematicTree& tree, std::shared_ptr<void>& slot) {
+    req.floor_verdict = [r](const KinematicTree& tree, std::shared_ptr<void>& slot) {
       const dynamics::Model model = dynamics::buildModel(tree);
-      dynamics::ContactStaticsRequest r;
-      r.gravity = g;
-      r.rest = rest;
       const dynamics::ContactStaticsResult res =
           dynamics::contactStatics(model, searchWorkspace(model, slot), Eigen::VectorXd::Zero(model.nq), r);
       return FloorVerdict{res.stable, res.load_ratio};
     };
   } else {
-    req.floor_verdict = [g, rest](const KinematicTree& tree, std::shared_ptr<void>& slot) {
+    req.floor_verdict = [r](const KinematicTree& tree, std::shared_ptr<void>& slot) {
       const dynamics::Model model = dynamics::buildModel(tree);
-      dynamics::ContactStaticsRequest r;
-      r.gravity = g;
-      r.rest = rest;
       const dynamics::FloorTrajectoryResult res =
           dynamics::checkTrajectoryOnFloor(model, searchWorkspace(model, slot), standardMotion(model.nq), true, r);
       const bool stable = std::all_of(res.stable.begin(), res.stable.end(), [](bool b) { return b; });
