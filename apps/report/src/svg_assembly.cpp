@@ -72,9 +72,8 @@ std::vector<V2> convexHull(std::vector<V2> p) {
   return h;
 }
 
-void drawFloor(const PanelContext& c, SvgCanvas& cv) {
-  const OrthoCamera& cam = c.scene.camera;
-  if (!c.opt.floor_grid || cam.toward_viewer.z() < 0.05) return;
+// The (x, y) extent of every collision-box corner of the assembly.
+Eigen::AlignedBox2d footprint(const PanelContext& c) {
   Eigen::AlignedBox2d xy;
   const ModuleSpec& spec = c.tree.spec();
   for (int m = 0; m < c.tree.numJoints(); ++m)
@@ -82,6 +81,13 @@ void drawFloor(const PanelContext& c, SvgCanvas& cv) {
       for (const Box& b : spec.frames[static_cast<size_t>(f)].boxes)
         for (const V3& p : boxCorners(c.data.T_world_frame[static_cast<size_t>(m)][static_cast<size_t>(f)], b))
           xy.extend(V2(p.x(), p.y()));
+  return xy;
+}
+
+void drawFloor(const PanelContext& c, SvgCanvas& cv) {
+  const OrthoCamera& cam = c.scene.camera;
+  if (!c.opt.floor_grid || cam.toward_viewer.z() < 0.05) return;
+  const Eigen::AlignedBox2d xy = footprint(c);
   if (xy.isEmpty()) return;
   const double l = c.edge;
   const V3 base = c.tree.assembly->T_world_base.translation();
@@ -100,6 +106,7 @@ void drawFloor(const PanelContext& c, SvgCanvas& cv) {
   cv.raw("</g>");
 
   if (!c.opt.shadows) return;
+  const ModuleSpec& spec = c.tree.spec();
   cv.raw("<g class=\"shadows\" opacity=\"0.13\">");
   for (int m = 0; m < c.tree.numJoints(); ++m)
     for (int f = 0; f < 2; ++f)
@@ -390,13 +397,7 @@ double metresPerNewton(const AssemblyDrawOptions& opt, double edge) {
 // view it is the floor seen edge-on.
 void drawFloorLine(const PanelContext& c, SvgCanvas& cv) {
   if (!c.opt.floor_line) return;
-  Eigen::AlignedBox2d xy;
-  const ModuleSpec& spec = c.tree.spec();
-  for (int m = 0; m < c.tree.numJoints(); ++m)
-    for (int f = 0; f < 2; ++f)
-      for (const Box& b : spec.frames[static_cast<size_t>(f)].boxes)
-        for (const V3& p : boxCorners(c.data.T_world_frame[static_cast<size_t>(m)][static_cast<size_t>(f)], b))
-          xy.extend(V2(p.x(), p.y()));
+  Eigen::AlignedBox2d xy = footprint(c);
   for (const ForceArrow& f : c.opt.forces) xy.extend(V2(f.p_world.x(), f.p_world.y()));
   if (xy.isEmpty()) return;
   const double pad = 0.45 * c.edge;
