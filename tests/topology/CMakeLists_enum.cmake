@@ -5,9 +5,12 @@ set(M2R_TEST_TIMEOUT 60)
 m2r_add_test(topology_symmetry_test SOURCES ${M2R_ENUM_TEST_DIR}/symmetry_test.cpp LIBS m2r::topology)
 m2r_add_test(topology_canonical_test SOURCES ${M2R_ENUM_TEST_DIR}/canonical_test.cpp LIBS m2r::topology)
 m2r_add_test(topology_enumeration_test SOURCES ${M2R_ENUM_TEST_DIR}/enumeration_test.cpp LIBS m2r::topology)
-# The floor and motion load cases against contact statics (the LP of m2r::dynamics) called directly.
+# The floor and motion load cases against contact statics (the LP of m2r::dynamics) called directly. The
+# brute force over every description of n <= 5 (37 s in Release, 530 s under ASan) is label slow: it runs in
+# the Release pass, the other cases of this file exercise the same code under the sanitizers.
 m2r_add_test(topology_enumeration_floor_test SOURCES ${M2R_ENUM_TEST_DIR}/enumeration_floor_test.cpp
-             LIBS m2r::topology m2r::dynamics TIMEOUT 300)
+             LIBS m2r::topology m2r::dynamics TIMEOUT 300
+             GROUP "EnumerationFloor.CountsMatchABruteForceOverEveryDescription" slow 300)
 # m2r enumerate as a subprocess (CLI, checkpoints, MPI, report); lives with the other CLI tests.
 m2r_add_test(enumerate_cli_test SOURCES ${M2R_ENUM_TEST_DIR}/../apps/enumerate_cli_test.cpp
              LIBS m2r::topology m2r::dynamics nlohmann_json::nlohmann_json LABEL cli TIMEOUT 60
