@@ -14,7 +14,7 @@ install(TARGETS ${_m2r_layers} EXPORT m2rTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS m2r RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-foreach(layer topology dynamics)
+foreach(layer topology dynamics planner)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${layer}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endforeach()
 install(FILES ${PROJECT_SOURCE_DIR}/modules/m2rbot.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/m2r/modules)

@@ -1,4 +1,20 @@
-# m2r::planner — reconfiguration sequences and motion planning (not yet implemented). Links dynamics and below.
-add_library(m2r_planner INTERFACE)
+# m2r::planner — reconfiguration sequences and motion planning (docs/planner.md). Links dynamics and below;
+# OMPL (motion planning) and FCL (collision, through topology) are its own dependencies.
+find_package(ompl REQUIRED)
+add_library(m2r_planner
+  src/plan_verdict.cpp)
 add_library(m2r::planner ALIAS m2r_planner)
-target_link_libraries(m2r_planner INTERFACE m2r::dynamics)
+# Scenes, the world state and its collision (scene.hpp, world_state.hpp, world_collision.hpp).
+target_sources(m2r_planner PRIVATE)
+# Motion planning with OMPL (drive_planner.hpp, joint_planner.hpp).
+target_sources(m2r_planner PRIVATE)
+# Plans as data and their replay (plan.hpp, replay.hpp).
+target_sources(m2r_planner PRIVATE)
+# Docking from the floor, the mapping bound and the sequence search (floor_docking.hpp, sequence.hpp).
+target_sources(m2r_planner PRIVATE)
+target_include_directories(m2r_planner PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+# OMPL's headers stay private (src/ only); its library is linked by path so that the exported package
+# needs no find_package(ompl) in consumers.
+target_include_directories(m2r_planner SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+target_link_libraries(m2r_planner PUBLIC m2r::dynamics PRIVATE ${OMPL_LIBRARIES})

@@ -1,0 +1,56 @@
+#pragma once
+// The reconfiguration planner (docs/planner.md): from a start scene to a goal configuration, a sequence of
+// undock / set_joints / drive / dock actions with the fewest docks + undocks it can prove.
+//
+// Combinatorial layer: A* over world states (docks, motor angles from a grid, free modules parked), cost =
+// docks + undocks, heuristic = |E| + |E_goal| - 2 K, where K is the most docks a mapping of modules (up to
+// the module's symmetry group) can keep; admissible because one dock or undock changes |E| by one and K by
+// at most one. Successors are filtered by the geometric layer: FCL collision, floor contact statics,
+// OMPL joint paths (joint_planner.hpp) and OMPL drives (drive_planner.hpp).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "m2r/planner/plan.hpp"
+
+namespace m2r::planner {
+
+struct PlanRequest {
+  std::uint64_t seed = 1;
+  double time_limit = 10;          ///< s for the whole search; past it the best plan so far is returned
+  /// Up to this many modules the search is exhaustive up to the bound (proven minimal); beyond, weighted A*
+  /// (anytime) with the bound and gap reported.
+  int exact_max_modules = 8;
+  double anytime_weight = 2.0;     ///< heuristic weight beyond exact_max_modules
+  /// Motor angles the search may set a joint to before a dock or an undock, rad.
+  std::vector<double> joint_grid = {-1.5707963267948966, 0.0, 1.5707963267948966};
+  double standoff = 0.05;          ///< m from the pre-dock pose to the docked pose
+  PlanTiming timing;
+  DriveRequest drive;              ///< seed and time limit per drive (the seed is derived from `seed`)
+  JointPlanRequest joints;
+};
+
+enum class PlanVerdict {
+  Planned,          ///< a plan (optimal or not)
+  GoalInfeasible,   ///< the goal cannot stand on the floor within the motor ratings
+  Unreachable,      ///< the search proved no plan exists within the action model
+  NoPlanInTime,     ///< the time limit ended the search without a plan
+  Mismatch,         ///< start and goal differ in module count or module type
+};
+const char* toString(PlanVerdict verdict);
+
+struct PlanResult {
+  PlanVerdict verdict = PlanVerdict::NoPlanInTime;
+  bool feasible = false;        ///< verdict == Planned
+  std::string reason;           ///< one sentence (for GoalInfeasible: the joint and its load ratio)
+  Plan plan;                    ///< the actions (empty unless Planned)
+  int lower_bound = 0;          ///< proven lower bound on docks + undocks
+  bool optimal = false;
+  int expanded = 0;             ///< search states expanded
+  double planning_seconds = 0;
+  Scene final_scene;            ///< the scene the plan ends in (Planned only)
+};
+
+PlanResult planReconfiguration(const Scene& start, const Scene& goal, const PlanRequest& request = {});
+
+}  // namespace m2r::planner

@@ -1,0 +1,48 @@
+#pragma once
+// Collision of a world state (FCL): module boxes of different modules (shrunk by the module file's
+// collision_margin, as in topology/collision.hpp), modules against obstacles, modules against the floor
+// (a box vertex below z = -floor_tolerance) and against the floor's edge (a box vertex outside the rectangle).
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "m2r/planner/world_state.hpp"
+
+namespace m2r::planner {
+
+struct WorldCollisionResult {
+  bool collision = false;
+  /// The first contact found, for a user: "m3.b arm_left and m5.a body", "m2.a body and obstacle wall",
+  /// "m4.b base 3.1 mm below the floor", "m1.a body outside the floor". Empty without collision.
+  std::string what;
+};
+
+struct WorldCollisionRequest {
+  double floor_tolerance = 1e-6;  ///< m: a resting assembly touches z = 0 within this
+  /// Only pairs involving at least one of these modules are checked (empty: every pair). The planner
+  /// passes the modules that moved.
+  std::vector<int> moving;
+};
+
+/// Builds FCL geometry once for a module type, obstacles and floor; check() may be called many times (not
+/// thread-safe: one per thread).
+class WorldCollisionChecker {
+ public:
+  WorldCollisionChecker(const ModuleSpec& spec, const FloorSpec& floor, const std::vector<Obstacle>& obstacles);
+  ~WorldCollisionChecker();
+  WorldCollisionChecker(const WorldCollisionChecker&) = delete;
+  WorldCollisionChecker& operator=(const WorldCollisionChecker&) = delete;
+
+  /// Collision of the world as its poses and motor angles stand.
+  WorldCollisionResult check(const WorldState& world, const WorldCollisionRequest& request = {});
+  /// Collision of one module at pose T_world_module and motor angle alpha against the world's other
+  /// modules (those not in `ignore`), the obstacles and the floor: the drive planner's query.
+  WorldCollisionResult checkModuleAt(const WorldState& world, const Eigen::Isometry3d& T_world_module, double alpha,
+                                     const std::vector<int>& ignore);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace m2r::planner

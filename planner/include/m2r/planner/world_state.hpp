@@ -1,0 +1,56 @@
+#pragma once
+// The planner's working picture of a scene: every module with its pose and motor angle, every dock, the
+// floor and the obstacles. Assemblies are its connected components; docking and undocking add and remove
+// one connection. Both the sequence search (sequence.hpp) and the scene writer go through it.
+#include <string>
+#include <vector>
+
+#include "m2r/planner/scene.hpp"
+#include "m2r/topology/floor_contact.hpp"
+
+namespace m2r::planner {
+
+struct WorldModule {
+  std::string id;
+  Eigen::Isometry3d T_world_module = Eigen::Isometry3d::Identity();  ///< frame 0 (U_a) in the world
+  double alpha = 0;                                                   ///< motor angle, rad
+};
+
+struct WorldState {
+  std::shared_ptr<const ModuleSpec> spec;
+  FloorSpec floor;
+  std::vector<Obstacle> obstacles;
+  std::vector<WorldModule> modules;     ///< global module index = position here (scene order)
+  std::vector<Connection> connections;  ///< active/passive are global module indices
+
+  int size() const { return static_cast<int>(modules.size()); }
+  int indexOf(const std::string& id) const;
+};
+
+/// The scene's modules in scene order (assembly by assembly, each in assembly order) with their resting
+/// poses; connections re-indexed globally.
+WorldState worldFromScene(const Scene& scene);
+/// The scene of a world state: one PlacedAssembly per component (components() order), its base the
+/// component's first module, x, y, yaw from that module's pose. Throws std::invalid_argument when a base
+/// is not upright enough to be described by a yaw on the floor (its attitude is kept in the assembly's
+/// base_pose rpy instead: see docs/scene-format.md).
+Scene sceneFromWorld(const WorldState& world, const std::string& name);
+
+/// Connected components, each sorted ascending, ordered by their smallest module index.
+std::vector<std::vector<int>> components(const WorldState& world);
+/// Component (index into components()) of every module.
+std::vector<int> componentOf(const WorldState& world);
+
+/// The assembly of one component: ids and docks from the world, base = component[0], T_world_base its
+/// pose, validated with finalizeAssembly(). Module i of the assembly is component[i].
+Assembly componentAssembly(const WorldState& world, const std::vector<int>& component);
+/// Motor angles of a component in componentAssembly() order.
+Eigen::VectorXd componentAlpha(const WorldState& world, const std::vector<int>& component);
+
+/// Sets the component's motor angles and rests it on the floor: forward kinematics from its base
+/// (component[0], attitude and x, y kept), then the vertical drop of restOnFloor. Updates every
+/// T_world_module and alpha of the component; returns the rest result (stability, contacts).
+RestOnFloorResult setComponentJoints(WorldState& world, const std::vector<int>& component,
+                                     const Eigen::VectorXd& alpha);
+
+}  // namespace m2r::planner
