@@ -4,8 +4,11 @@ find_package(ompl REQUIRED)
 add_library(m2r_planner
   src/plan_verdict.cpp)
 add_library(m2r::planner ALIAS m2r_planner)
-# Scenes, the world state and its collision (scene.hpp, world_state.hpp, world_collision.hpp).
-target_sources(m2r_planner PRIVATE)
+# Scenes, the world state and its collision (scene.hpp, world_state.hpp, world_collision.hpp). The scene
+# reader shares topology's checked YAML access (topology/src/yaml_reader.hpp, header only).
+target_sources(m2r_planner PRIVATE
+  src/scene.cpp
+  src/world_state.cpp)
 # Motion planning with OMPL (drive_planner.hpp, joint_planner.hpp).
 target_sources(m2r_planner PRIVATE)
 # Plans as data and their replay (plan.hpp, replay.hpp).

@@ -1,6 +1,7 @@
 # Planner tests (label unit unless a case says otherwise; docs/testing.md).
 set(M2R_TEST_TIMEOUT 60)
 # Scenes, world state, world collision.
+m2r_add_test(planner_world_state_test SOURCES world_state_test.cpp LIBS m2r::planner)
 # Motion planning (OMPL).
 # Plans and replay.
 # Floor docking, mapping bound, sequence search.

@@ -2,6 +2,7 @@
 // A scene: the floor, box obstacles and assemblies placed on it (docs/scene-format.md). The start and the
 // goal of a reconfiguration plan are scenes; a free module is an assembly of one.
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -32,7 +33,10 @@ struct PlacedAssembly {
   /// point or box vertex at z = 0 with the joints at `alpha` (restOnFloor, topology/floor_contact.hpp).
   Assembly assembly;
   double x = 0, y = 0, yaw = 0;  ///< the base module's frame origin on the floor (m) and its yaw (rad), as written
-  Eigen::VectorXd alpha;         ///< motor angles, rad, assembly order (default zeros)
+  Eigen::VectorXd alpha;         ///< motor angles, rad, assembly order (empty: zeros)
+  /// R_file. Empty: finalizeScene() takes it from assembly.T_world_base (as loadAssembly() leaves it) and
+  /// keeps it here, so that finalizing a scene twice gives the same poses.
+  std::optional<Eigen::Matrix3d> R_file;
   int line = 0;                  ///< line of the entry in the scene file, 0 when built in code
 };
 

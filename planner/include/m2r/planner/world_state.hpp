@@ -31,9 +31,9 @@ struct WorldState {
 /// poses; connections re-indexed globally.
 WorldState worldFromScene(const Scene& scene);
 /// The scene of a world state: one PlacedAssembly per component (components() order), its base the
-/// component's first module, x, y, yaw from that module's pose. Throws std::invalid_argument when a base
-/// is not upright enough to be described by a yaw on the floor (its attitude is kept in the assembly's
-/// base_pose rpy instead: see docs/scene-format.md).
+/// component's first module, x, y from that module's pose, yaw the yaw of its roll-pitch-yaw angles and
+/// R_file = Rz(-yaw) * R_world_base (roll and pitch: docs/scene-format.md). T_world_base is the world's pose
+/// as it stands (not rested again, not validated). Throws std::invalid_argument when a pose is not finite.
 Scene sceneFromWorld(const WorldState& world, const std::string& name);
 
 /// Connected components, each sorted ascending, ordered by their smallest module index.
