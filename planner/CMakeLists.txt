@@ -8,7 +8,10 @@ add_library(m2r::planner ALIAS m2r_planner)
 # reader shares topology's checked YAML access (topology/src/yaml_reader.hpp, header only).
 target_sources(m2r_planner PRIVATE
   src/scene.cpp
+  src/world_collision.cpp
   src/world_state.cpp)
+target_include_directories(m2r_planner PRIVATE ${PROJECT_SOURCE_DIR}/topology/src)
+target_link_libraries(m2r_planner PRIVATE yaml-cpp fcl nlohmann_json::nlohmann_json)
 # Motion planning with OMPL (drive_planner.hpp, joint_planner.hpp).
 target_sources(m2r_planner PRIVATE)
 # Plans as data and their replay (plan.hpp, replay.hpp).

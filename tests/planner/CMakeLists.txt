@@ -2,6 +2,8 @@
 set(M2R_TEST_TIMEOUT 60)
 # Scenes, world state, world collision.
 m2r_add_test(planner_world_state_test SOURCES world_state_test.cpp LIBS m2r::planner)
+m2r_add_test(planner_world_collision_test SOURCES world_collision_test.cpp LIBS m2r::planner)
+m2r_add_test(planner_scene_test SOURCES scene_test.cpp LIBS m2r::planner)
 # Motion planning (OMPL).
 # Plans and replay.
 # Floor docking, mapping bound, sequence search.

@@ -13,6 +13,7 @@
 #include "m2r/topology/docking.hpp"
 #include "m2r/topology/input_file.hpp"
 #include "m2r/topology/text.hpp"
+#include "assembly_node.hpp"
 #include "yaml_reader.hpp"
 
 namespace m2r {
@@ -182,17 +183,20 @@ void finalizeAssembly(Assembly& a) {
 Assembly parseAssembly(const std::string& text, const std::string& source, const AssemblyLoadOptions& options) {
   const detail::YamlReader r(source);
   const YAML::Node root = r.parse(text);
+  // A file name may hold any bytes, a name must be text (nameProblem): show what is not as \xNN.
+  const std::string stem = std::filesystem::path(source).stem().string();
+  std::string name = nameProblem(stem) ? printable(stem) : stem;
+  if (name.empty()) name = "assembly";
+  return detail::parseAssemblyNode(r, root, name, options);
+}
+
+Assembly detail::parseAssemblyNode(const YamlReader& r, const YAML::Node& root, const std::string& default_name,
+                                   const AssemblyLoadOptions& options) {
+  const std::string& source = r.source();
   r.checkKeys(root, "assembly", {"name", "modules", "base", "base_pose", "support", "connections", "module"});
   Assembly a;
   a.source = source;
-  if (root["name"].IsDefined()) {
-    a.name = r.toString(root["name"], "name");
-  } else {
-    // A file name may hold any bytes, a name must be text (nameProblem): show what is not as \xNN.
-    const std::string stem = std::filesystem::path(source).stem().string();
-    a.name = nameProblem(stem) ? printable(stem) : stem;
-    if (a.name.empty()) a.name = "assembly";
-  }
+  a.name = root["name"].IsDefined() ? r.toString(root["name"], "name") : default_name;
 
   if (root["module"].IsDefined()) {
     std::filesystem::path p = r.toString(root["module"], "module");

@@ -59,9 +59,10 @@ struct SceneLoadOptions {
 };
 
 /// Reads and validates a scene file (YAML or JSON, schema in docs/scene-format.md): ids unique across the
-/// scene, every assembly valid and stable on the floor inside the floor rectangle, joints within limits,
-/// no assembly intersecting another assembly or an obstacle. Throws InputError naming the file, the line and
-/// the offending value.
+/// scene, every assembly valid, resting on the floor (support: floor) and inside the floor rectangle, joints
+/// within limits, no assembly intersecting itself, another assembly or an obstacle (FCL, boxes shrunk by the
+/// collision margin). Stability is not required: an assembly that tips is a verdict of the planner, not bad
+/// input. Throws InputError naming the file, the line and the offending value.
 Scene loadScene(const std::string& path, const SceneLoadOptions& options = {});
 Scene parseScene(const std::string& text, const std::string& source, const SceneLoadOptions& options = {});
 /// A start or a goal as the CLI takes it: a scene file (a mapping with the key `assemblies`) or one

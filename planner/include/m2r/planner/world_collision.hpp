@@ -10,8 +10,23 @@
 
 namespace m2r::planner {
 
+/// What a collision involves.
+enum class WorldContact {
+  None,          ///< no collision
+  Modules,       ///< boxes of two different modules
+  Obstacle,      ///< a module's box and an obstacle
+  BelowFloor,    ///< a box vertex or a wheel point below z = -floor_tolerance
+  OutsideFloor,  ///< a box vertex outside the floor rectangle (by more than floor_tolerance)
+};
+
 struct WorldCollisionResult {
   bool collision = false;
+  WorldContact contact = WorldContact::None;
+  /// World index of the module involved (the lower one for Modules); -1 for checkModuleAt's module.
+  int module = -1;
+  /// Modules: the other module's world index (-1 for checkModuleAt's module); Obstacle: the obstacle's
+  /// index; otherwise -1.
+  int other = -1;
   /// The first contact found, for a user: "m3.b arm_left and m5.a body", "m2.a body and obstacle wall",
   /// "m4.b base 3.1 mm below the floor", "m1.a body outside the floor". Empty without collision.
   std::string what;
@@ -36,7 +51,10 @@ class WorldCollisionChecker {
   /// Collision of the world as its poses and motor angles stand.
   WorldCollisionResult check(const WorldState& world, const WorldCollisionRequest& request = {});
   /// Collision of one module at pose T_world_module and motor angle alpha against the world's other
-  /// modules (those not in `ignore`), the obstacles and the floor: the drive planner's query.
+  /// modules (those not in `ignore`), the obstacles and the floor (default floor_tolerance): the drive
+  /// planner's query. Equal to check() of the world without the ignored modules and with this one added, with
+  /// `moving` = {the added module}. Messages name the module as ignore[0] (the module that moves), or
+  /// "module" when `ignore` is empty.
   WorldCollisionResult checkModuleAt(const WorldState& world, const Eigen::Isometry3d& T_world_module, double alpha,
                                      const std::vector<int>& ignore);
 

@@ -1,0 +1,267 @@
+// Collision of a world state (planner/include/m2r/planner/world_collision.hpp): hand cases with the
+// module file's geometry (modules/m2rbot.yaml: the arms reach x = +-0.05 m, boxes shrink by 0.5 mm), the
+// broadphase against the pairs taken one at a time, and checkModuleAt against check() of the world with
+// that module added.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <random>
+
+#include "m2r/planner/world_collision.hpp"
+#include "m2r/topology/random_assembly.hpp"
+
+namespace m2r::planner {
+namespace {
+
+std::shared_ptr<const ModuleSpec> builtin() {
+  return std::shared_ptr<const ModuleSpec>(&defaultModuleSpec(), [](const ModuleSpec*) {});
+}
+
+// Resting height of an upright module's frame origin: the wheels' lowest points are 0.052 m below it.
+double restZ() { return -defaultModuleSpec().wheels.contacts[0].point.z(); }
+
+Eigen::Isometry3d upright(double x, double y, double yaw = 0) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  T.translation() = Eigen::Vector3d(x, y, restZ());
+  return T;
+}
+
+WorldState freeModules(const std::vector<Eigen::Isometry3d>& poses, FloorSpec floor = {}) {
+  WorldState w;
+  w.spec = builtin();
+  w.floor = floor;
+  for (size_t i = 0; i < poses.size(); ++i) w.modules.push_back({"f" + std::to_string(i + 1), poses[i], 0.0});
+  return w;
+}
+
+TEST(WorldCollision, TwoFreeModules) {
+  WorldState w = freeModules({upright(0, 0), upright(0.2, 0)});
+  WorldCollisionChecker checker(*w.spec, w.floor, w.obstacles);
+  EXPECT_FALSE(checker.check(w).collision);
+  // Side by side along x: the arms (x = +-0.05) touch at 0.1; shrunk by 0.5 mm each they overlap below 0.099.
+  for (const auto& [dx, expected] : std::vector<std::pair<double, bool>>{
+           {0.1, false}, {0.0995, false}, {0.0985, true}, {0.05, true}}) {
+    SCOPED_TRACE("dx " + std::to_string(dx));
+    w.modules[1].T_world_module = upright(dx, 0);
+    const WorldCollisionResult r = checker.check(w);
+    EXPECT_EQ(r.collision, expected) << r.what;
+    if (expected) {
+      EXPECT_EQ(r.contact, WorldContact::Modules);
+      EXPECT_EQ(r.module, 0);
+      EXPECT_EQ(r.other, 1);
+      EXPECT_NE(r.what.find("f1."), std::string::npos) << r.what;
+      EXPECT_NE(r.what.find("f2."), std::string::npos) << r.what;
+      EXPECT_NE(r.what.find(" and "), std::string::npos) << r.what;
+    } else {
+      EXPECT_EQ(r.contact, WorldContact::None);
+      EXPECT_TRUE(r.what.empty());
+    }
+  }
+}
+
+TEST(WorldCollision, ModuleAgainstObstacle) {
+  // A wall whose face is at x = 0.25.
+  Obstacle wall;
+  wall.name = "wall";
+  wall.center = Eigen::Vector3d(0.3, 0, 0.1);
+  wall.size = Eigen::Vector3d(0.1, 1.0, 0.2);
+  WorldState w = freeModules({upright(0.2, 0)});
+  w.obstacles = {wall};
+  WorldCollisionChecker checker(*w.spec, w.floor, w.obstacles);
+  EXPECT_FALSE(checker.check(w).collision);  // touching, with the module's margin
+  w.modules[0].T_world_module = upright(0.21, 0);
+  const WorldCollisionResult r = checker.check(w);
+  ASSERT_TRUE(r.collision);
+  EXPECT_EQ(r.contact, WorldContact::Obstacle);
+  EXPECT_EQ(r.module, 0);
+  EXPECT_EQ(r.other, 0);
+  EXPECT_NE(r.what.find("f1."), std::string::npos) << r.what;
+  EXPECT_NE(r.what.find("obstacle wall"), std::string::npos) << r.what;
+  // Turned by 45 degrees, the same wall is hit at a larger distance (the box's diagonal reaches further).
+  Obstacle turned = wall;
+  turned.yaw = M_PI / 4;
+  WorldCollisionChecker checker2(*w.spec, w.floor, {turned});
+  w.modules[0].T_world_module = upright(0.2, 0);
+  EXPECT_TRUE(checker2.check(w).collision);
+}
+
+TEST(WorldCollision, OutsideAndBelowTheFloor) {
+  WorldState w = freeModules({upright(0.44, 0)}, FloorSpec{1.0, 1.0});
+  WorldCollisionChecker checker(*w.spec, w.floor, w.obstacles);
+  EXPECT_FALSE(checker.check(w).collision);
+  w.modules[0].T_world_module = upright(0.47, 0);  // the arm reaches x = 0.52
+  WorldCollisionResult r = checker.check(w);
+  ASSERT_TRUE(r.collision);
+  EXPECT_EQ(r.contact, WorldContact::OutsideFloor);
+  EXPECT_EQ(r.module, 0);
+  EXPECT_NE(r.what.find("f1."), std::string::npos) << r.what;
+  EXPECT_NE(r.what.find("outside the floor"), std::string::npos) << r.what;
+  w.modules[0].T_world_module = upright(0, -0.47);
+  EXPECT_EQ(checker.check(w).contact, WorldContact::OutsideFloor);
+
+  w.modules[0].T_world_module = upright(0, 0);
+  w.modules[0].T_world_module.translation().z() -= 0.0031;
+  r = checker.check(w);
+  ASSERT_TRUE(r.collision);
+  EXPECT_EQ(r.contact, WorldContact::BelowFloor);
+  EXPECT_NE(r.what.find("3.1 mm below the floor"), std::string::npos) << r.what;
+  // Resting within the tolerance is no collision.
+  w.modules[0].T_world_module = upright(0, 0);
+  w.modules[0].T_world_module.translation().z() -= 5e-7;
+  EXPECT_FALSE(checker.check(w).collision);
+}
+
+// A random cluttered world: free modules at random poses (upright at rest, or tumbled above the floor) and
+// random motor angles on a 1.2 x 1.2 m floor, close enough that many of them collide.
+WorldState randomWorld(int n, std::mt19937_64& rng, double spread) {
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<Eigen::Isometry3d> poses;
+  for (int i = 0; i < n; ++i) {
+    Eigen::Isometry3d T = upright(spread * u(rng), spread * u(rng), M_PI * u(rng));
+    if (u(rng) > 0.5) {
+      T.linear() = Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized().toRotationMatrix();
+      T.translation().z() = 0.08 + 0.1 * (1 + u(rng));
+    }
+    poses.push_back(T);
+  }
+  WorldState w = freeModules(poses, FloorSpec{1.2, 1.2});
+  for (auto& m : w.modules) m.alpha = 0.5 * M_PI * u(rng);
+  return w;
+}
+
+WorldState subWorld(const WorldState& w, const std::vector<int>& keep) {
+  WorldState s = w;
+  s.modules.clear();
+  for (int i : keep) s.modules.push_back(w.modules[i]);
+  return s;
+}
+
+TEST(WorldCollision, BroadphaseAgreesWithPairsOneAtATime) {
+  const std::uint64_t seed = 9001;
+  std::mt19937_64 rng(seed);
+  Obstacle box;
+  box.name = "crate";
+  box.center = Eigen::Vector3d(0.1, -0.1, 0.05);
+  box.size = Eigen::Vector3d(0.12, 0.2, 0.1);
+  box.yaw = 0.3;
+  int collisions = 0, clear = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    SCOPED_TRACE("seed " + std::to_string(seed) + " trial " + std::to_string(trial));
+    WorldState w = randomWorld(2 + trial % 8, rng, 0.45);
+    w.obstacles = {box};
+    WorldCollisionChecker checker(*w.spec, w.floor, w.obstacles);
+    WorldCollisionChecker one(*w.spec, w.floor, w.obstacles);
+    // Oracle: every single module (floor, obstacle) and every pair (modules) in a world of its own.
+    bool any = false;
+    std::vector<bool> involves(w.modules.size(), false);
+    for (int i = 0; i < w.size(); ++i) {
+      if (one.check(subWorld(w, {i})).collision) any = involves[i] = true;
+      for (int j = i + 1; j < w.size(); ++j)
+        if (one.check(subWorld(w, {i, j})).collision) any = involves[i] = involves[j] = true;
+    }
+    EXPECT_EQ(checker.check(w).collision, any);
+    (any ? collisions : clear)++;
+    // Only the pairs of one moving module.
+    for (int m = 0; m < w.size(); ++m) {
+      bool expected = one.check(subWorld(w, {m})).collision;
+      for (int j = 0; j < w.size(); ++j)
+        if (j != m) expected = expected || one.check(subWorld(w, {m, j}), {.moving = {0}}).collision;
+      EXPECT_EQ(checker.check(w, {.moving = {m}}).collision, expected) << "moving " << m;
+    }
+  }
+  // The random worlds cover both answers.
+  EXPECT_GT(collisions, 5);
+  EXPECT_GT(clear, 5);
+}
+
+TEST(WorldCollision, CheckModuleAtEqualsCheckOfTheWorldWithThatModule) {
+  const std::uint64_t seed = 31337;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1, 1);
+  Obstacle pillar;
+  pillar.name = "pillar";
+  pillar.center = Eigen::Vector3d(-0.2, 0.2, 0.15);
+  pillar.size = Eigen::Vector3d(0.1, 0.1, 0.3);
+  int collisions = 0, clear = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    WorldState w = randomWorld(6, rng, 0.4);
+    w.obstacles = {pillar};
+    WorldCollisionChecker checker(*w.spec, w.floor, w.obstacles);
+    WorldCollisionChecker reference(*w.spec, w.floor, w.obstacles);
+    for (int q = 0; q < 50; ++q) {
+      SCOPED_TRACE("seed " + std::to_string(seed) + " trial " + std::to_string(trial) + " query " + std::to_string(q));
+      Eigen::Isometry3d T = upright(0.45 * u(rng), 0.45 * u(rng), M_PI * u(rng));
+      if (q % 5 == 0) T.translation().z() -= 0.002 * (1 + u(rng));  // sometimes into the floor
+      const double alpha = 0.5 * M_PI * u(rng);
+      std::vector<int> ignore;
+      for (int i = 0; i < w.size(); ++i)
+        if (u(rng) > 0.6) ignore.push_back(i);
+      const WorldCollisionResult r = checker.checkModuleAt(w, T, alpha, ignore);
+      // The world without the ignored modules, plus the probe as its last module, checked for that module.
+      std::vector<int> keep;
+      for (int i = 0; i < w.size(); ++i)
+        if (std::find(ignore.begin(), ignore.end(), i) == ignore.end()) keep.push_back(i);
+      WorldState with = subWorld(w, keep);
+      with.modules.push_back({"probe", T, alpha});
+      const WorldCollisionResult e = reference.check(with, {.moving = {with.size() - 1}});
+      ASSERT_EQ(r.collision, e.collision) << "checkModuleAt: " << r.what << " | check: " << e.what;
+      EXPECT_EQ(r.contact, e.contact);
+      if (r.contact == WorldContact::Modules) {
+        // The module it names is one that the probe hits, not an ignored one.
+        EXPECT_EQ(r.other, -1);
+        ASSERT_GE(r.module, 0);
+        EXPECT_EQ(std::find(ignore.begin(), ignore.end(), r.module), ignore.end());
+        WorldState pair = subWorld(w, {r.module});
+        pair.modules.push_back({"probe", T, alpha});
+        EXPECT_TRUE(reference.check(pair, {.moving = {1}}).collision) << r.what;
+      }
+      (r.collision ? collisions : clear)++;
+    }
+  }
+  EXPECT_GT(collisions, 100);
+  EXPECT_GT(clear, 100);
+}
+
+TEST(WorldCollision, FiftyModulesQuickly) {
+  // 50 modules on a 2.5 x 2.5 m grid, 0.3 m apart (no collision), the planner's pattern: one module moves,
+  // check the moving one, and the whole world.
+  std::vector<Eigen::Isometry3d> poses;
+  for (int i = 0; i < 50; ++i) poses.push_back(upright(-1.0 + 0.3 * (i % 7), -1.0 + 0.3 * (i / 7)));
+  WorldState w = freeModules(poses, FloorSpec{2.5, 2.5});
+  WorldCollisionChecker checker(*w.spec, w.floor, w.obstacles);
+  ASSERT_FALSE(checker.check(w).collision);
+  const std::uint64_t seed = 5;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-0.05, 0.05);
+  const int rounds = 2000;
+  int hits = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int k = 0; k < rounds; ++k) {
+    const int m = k % 50;
+    w.modules[m].T_world_module = upright(poses[m].translation().x() + u(rng), poses[m].translation().y() + u(rng), 20 * u(rng));
+    w.modules[m].alpha = 20 * u(rng);
+    hits += checker.check(w).collision;
+  }
+  const double full = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / rounds;
+  const auto t1 = std::chrono::steady_clock::now();
+  for (int k = 0; k < rounds; ++k) {
+    const int m = k % 50;
+    w.modules[m].T_world_module = upright(poses[m].translation().x() + u(rng), poses[m].translation().y() + u(rng), 20 * u(rng));
+    hits += checker.check(w, {.moving = {m}}).collision;
+  }
+  const double moving = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count() / rounds;
+  const auto t2 = std::chrono::steady_clock::now();
+  for (int k = 0; k < rounds; ++k)
+    hits += checker.checkModuleAt(w, upright(2 * u(rng), 2 * u(rng), 60 * u(rng)), 0.0, {}).collision;
+  const double probe = std::chrono::duration<double>(std::chrono::steady_clock::now() - t2).count() / rounds;
+  std::printf("50 modules: check %.1f us, check(moving one) %.1f us, checkModuleAt %.1f us (seed %llu, %d hits)\n",
+              1e6 * full, 1e6 * moving, 1e6 * probe, static_cast<unsigned long long>(seed), hits);
+  // Generous bounds (a loaded 2-core machine, sanitizer builds): the planner calls these thousands of times.
+  EXPECT_LT(full, 2e-3);
+  EXPECT_LT(moving, 1e-3);
+  EXPECT_LT(probe, 1e-3);
+}
+
+}  // namespace
+}  // namespace m2r::planner
