@@ -194,6 +194,19 @@ void finalizeScene(Scene& s) {
       fail(s, pa.line, assemblyLabel(s, k) + ": base_pose: the attitude is not finite");
     restPlaced(pa);
     finalizeAssembly(a);
+    if (!a.isTree()) {
+      // A loop's joints are coupled: only angles that keep every closing dock docked are states of it (the
+      // 1e-6 tolerance of m2r check's loop test, apps/m2r/floor_cli.cpp).
+      const KinematicTree tree = buildKinematicTree(a);
+      KinematicsData data(tree);
+      forwardKinematics(tree, data, pa.alpha);
+      const auto errors = loopClosureErrors(tree, data);
+      for (size_t l = 0; l < errors.size(); ++l)
+        if (!(errors[l].first <= 1e-6 && errors[l].second <= 1e-6))
+          fail(s, pa.line, assemblyLabel(s, k) + ": joints: the loop closed by docking " +
+                               a.describe(a.connections[tree.loops[l].connection]) + " opens by " +
+                               formatNumber(errors[l].first * 1e3, 3) + " mm at these joint angles");
+    }
   }
   checkCollisions(s);
 }

@@ -19,3 +19,6 @@ add_subdirectory(render)  # m2r::report unit, CLI and render tests (tests/apps/r
 m2r_add_test(cli_hostile_test SOURCES cli_hostile_test.cpp LIBS m2r::topology nlohmann_json::nlohmann_json
              GROUP "CliHostile.CheckTimeGridIsBounded" slow 120)
 add_dependencies(cli_hostile_test m2r)
+# m2r validate on scenes (planner scenes, docs/scene-format.md).
+m2r_add_test(cli_scene_test SOURCES cli_scene_test.cpp LIBS m2r::planner nlohmann_json::nlohmann_json)
+add_dependencies(cli_scene_test m2r)
