@@ -188,7 +188,7 @@ void finalizeScene(Scene& s) {
       if (!(std::isfinite(q) && q >= spec.joint.lower && q <= spec.joint.upper))
         fail(s, pa.line, assemblyLabel(s, k) + ": joints: " + formatNumber(q) + " rad for module '" +
                              messageValue(a.ids[i]) + "' is outside the joint limits [" +
-                             formatNumber(spec.joint.lower) + ", " + formatNumber(spec.joint.upper) + "] rad");
+                             formatNumber(spec.joint.lower, 4) + ", " + formatNumber(spec.joint.upper, 4) + "] rad");
     }
     if (!(pa.R_file ? pa.R_file->allFinite() : a.T_world_base.linear().allFinite()))
       fail(s, pa.line, assemblyLabel(s, k) + ": base_pose: the attitude is not finite");
@@ -251,8 +251,8 @@ void readJoints(const YamlReader& r, const YAML::Node& n, const std::string& wha
   auto angle = [&](const YAML::Node& v, const std::string& label) {
     const double q = r.toDouble(v, label);
     if (q < spec.joint.lower || q > spec.joint.upper)
-      r.fail(v, label + ": " + formatNumber(q) + " rad is outside the joint limits [" + formatNumber(spec.joint.lower) +
-                    ", " + formatNumber(spec.joint.upper) + "] rad");
+      r.fail(v, label + ": " + formatNumber(q) + " rad is outside the joint limits [" +
+                    formatNumber(spec.joint.lower, 4) + ", " + formatNumber(spec.joint.upper, 4) + "] rad");
     return q;
   };
   if (n.IsNull()) return;
@@ -368,7 +368,8 @@ Scene parseScene(const std::string& text, const std::string& source, const Scene
 
   const YAML::Node list = r.require(root, "assemblies", "scene");
   if (!list.IsSequence() || list.size() == 0)
-    r.fail(list, "assemblies: expected a non-empty list of assemblies, got " + YamlReader::describe(list));
+    r.fail(list, "assemblies: expected a non-empty list of assemblies, got " +
+                     (list.IsSequence() ? std::string("an empty list") : YamlReader::describe(list)));
   if (list.size() > static_cast<size_t>(kMaxAssemblyModules))
     r.fail(list, "assemblies: " + std::to_string(list.size()) + " entries, more than the limit of " +
                      std::to_string(kMaxAssemblyModules) + " modules");
