@@ -303,8 +303,9 @@ PlacedAssembly readPlaced(const YamlReader& r, const YAML::Node& n, size_t k, co
   } else {
     const YAML::Node body = n["assembly"];
     std::string name = "assembly" + std::to_string(k + 1);
-    if (body.IsMap() && body["modules"].IsSequence() && body["modules"].size() > 0 && body["modules"][0].IsScalar() &&
-        !nameProblem(body["modules"][0].Scalar()))
+    // yaml-cpp throws on the type of a missing key's node: test IsDefined() first.
+    if (body.IsMap() && body["modules"].IsDefined() && body["modules"].IsSequence() && body["modules"].size() > 0 &&
+        body["modules"][0].IsScalar() && !nameProblem(body["modules"][0].Scalar()))
       name = body["modules"][0].Scalar();
     try {
       pa.assembly = detail::parseAssemblyNode(r, body, name, aopt);

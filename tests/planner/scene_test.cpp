@@ -282,6 +282,46 @@ TEST(Scene, ShippedExamplesLoad) {
   EXPECT_EQ(obs.obstacles.size(), 2u);
 }
 
+TEST(Scene, MutatedScenesAreValidOrInputErrors) {
+  // A cheap in-tree fuzz: seeded byte mutations of the shipped scenes either load or raise InputError naming
+  // the file; nothing else escapes (no yaml-cpp exception, no std::invalid_argument, no crash).
+  const std::uint64_t seed = 777;
+  std::mt19937_64 rng(seed);
+  std::vector<std::string> texts;
+  for (const char* f : {"six-free", "caterpillar", "obstacles"}) {
+    std::ifstream in(std::string(M2R_SOURCE_DIR) + "/examples/scenes/" + f + ".yaml");
+    texts.emplace_back(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  const std::string alphabet = "{}[]:,-#'\" \n0123456789.eE+xyzabc_";
+  const std::string source = std::string(M2R_SOURCE_DIR) + "/examples/scenes/fuzz-input.yaml";
+  int loaded = 0, refused = 0;
+  for (int trial = 0; trial < 1500; ++trial) {
+    std::string t = texts[trial % texts.size()];
+    const int edits = 1 + trial % 4;
+    for (int e = 0; e < edits && !t.empty(); ++e) {
+      std::uniform_int_distribution<size_t> pos(0, t.size() - 1);
+      std::uniform_int_distribution<size_t> ch(0, alphabet.size() - 1);
+      switch (rng() % 3) {
+        case 0: t.erase(pos(rng), 1); break;
+        case 1: t.insert(pos(rng), 1, alphabet[ch(rng)]); break;
+        default: t[pos(rng)] = alphabet[ch(rng)]; break;
+      }
+    }
+    try {
+      const Scene s = parseScene(t, source);
+      EXPECT_GT(s.moduleCount(), 0);
+      ++loaded;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), source) << "seed " << seed << " trial " << trial << ": " << e.what();
+      ++refused;
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "seed " << seed << " trial " << trial << ": " << e.what() << "\n" << t;
+    }
+  }
+  EXPECT_GT(loaded, 50);
+  EXPECT_GT(refused, 50);
+}
+
 struct BadCase {
   std::string name;
   std::string text;

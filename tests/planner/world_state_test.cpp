@@ -3,6 +3,7 @@
 // assembly directly, a breadth-first search for components, and the scene -> world -> scene round trip.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <deque>
 #include <random>
 
@@ -264,6 +265,51 @@ TEST(WorldState, WorldFromSceneSceneFromWorldRoundTrip) {
     for (size_t k = 0; k < back.assemblies.size(); ++k)
       EXPECT_LT(poseError(again.assemblies[k].assembly.T_world_base, back.assemblies[k].assembly.T_world_base), 1e-12);
   }
+}
+
+}  // namespace
+}  // namespace m2r::planner
+
+namespace m2r::planner {
+namespace {
+
+TEST(WorldState, SetComponentJointsCost) {
+  // The planner sets a component's joints at every sampled instant: measure it for a 10-module tree among
+  // 30 free modules (printed; a loose bound only).
+  const std::uint64_t seed = 3;
+  std::mt19937_64 rng(seed);
+  Scene scene;
+  scene.floor = {10, 10};
+  PlacedAssembly tree;
+  tree.assembly = randomTree(10, seed);
+  scene.assemblies.push_back(tree);
+  for (int i = 0; i < 30; ++i) {
+    PlacedAssembly f;
+    f.assembly = componentAssembly(worldFromScene([&] {
+                                     Scene one;
+                                     PlacedAssembly p;
+                                     p.assembly = randomTree(1, 1);
+                                     one.assemblies.push_back(p);
+                                     finalizeScene(one);
+                                     return one;
+                                   }()),
+                                   {0});
+    f.assembly.ids = {"free" + std::to_string(i)};
+    f.x = -4.0 + 0.3 * (i % 10);
+    f.y = 3.0 + 0.3 * (i / 10);
+    scene.assemblies.push_back(f);
+  }
+  finalizeScene(scene);
+  WorldState world = worldFromScene(scene);
+  const std::vector<int> comp = components(world)[0];
+  ASSERT_EQ(comp.size(), 10u);
+  const int rounds = 500;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int k = 0; k < rounds; ++k) setComponentJoints(world, comp, randomAlpha(10, rng));
+  const double per = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / rounds;
+  std::printf("setComponentJoints, 10 modules in a 40-module world: %.1f us (seed %llu)\n", 1e6 * per,
+              static_cast<unsigned long long>(seed));
+  EXPECT_LT(per, 5e-3);
 }
 
 }  // namespace

@@ -34,8 +34,8 @@ struct WorldCollisionResult {
 
 struct WorldCollisionRequest {
   double floor_tolerance = 1e-6;  ///< m: a resting assembly touches z = 0 within this
-  /// Only pairs involving at least one of these modules are checked (empty: every pair). The planner
-  /// passes the modules that moved.
+  /// Only pairs involving at least one of these modules (world indices), and only these modules against the
+  /// floor and the obstacles, are checked (empty: every module). The planner passes the modules that moved.
   std::vector<int> moving;
 };
 
