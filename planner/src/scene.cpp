@@ -61,13 +61,15 @@ bool sameModuleFile(const ModuleSpec& a, const ModuleSpec& b) {
 }
 
 // Puts one assembly at its scene pose and rests it on the floor: T_world_base = Trans(x, y, z_rest) *
-// Rz(yaw) * R_file with the joints at alpha.
+// Rz(yaw) * R_file with the joints at alpha. The assembly is validated (finalizeAssembly) at Trans(x, y, 0)
+// first, so that one built in code gets its derived fields before its kinematic tree is built.
 void restPlaced(PlacedAssembly& pa) {
   if (!pa.R_file) pa.R_file = pa.assembly.T_world_base.linear();
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.linear() = Eigen::AngleAxisd(pa.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * *pa.R_file;
   T.translation() = Eigen::Vector3d(pa.x, pa.y, 0.0);
   pa.assembly.T_world_base = T;
+  finalizeAssembly(pa.assembly);
   const KinematicTree tree = buildKinematicTree(pa.assembly);
   KinematicsData data(tree);
   pa.assembly.T_world_base = restOnFloor(tree, data, pa.alpha).T_world_base;
@@ -193,7 +195,6 @@ void finalizeScene(Scene& s) {
     if (!(pa.R_file ? pa.R_file->allFinite() : a.T_world_base.linear().allFinite()))
       fail(s, pa.line, assemblyLabel(s, k) + ": base_pose: the attitude is not finite");
     restPlaced(pa);
-    finalizeAssembly(a);
     if (!a.isTree()) {
       // A loop's joints are coupled: only angles that keep every closing dock docked are states of it (the
       // 1e-6 tolerance of m2r check's loop test, apps/m2r/floor_cli.cpp).

@@ -187,7 +187,7 @@ TEST(WorldState, ChainSplitsWhereTheDockIsRemoved) {
   const int c2 = a.spec->faceIndex("C2");
   for (int i = 1; i < 6; ++i) a.connections.push_back({i, i - 1, c2, 0, 0});
   a.T_world_base = Eigen::Isometry3d::Identity();
-  finalizeAssembly(a);
+  // Not finalized: finalizeScene() derives the spanning tree and lattice itself.
   Scene scene;
   PlacedAssembly pa;
   pa.assembly = a;
@@ -195,6 +195,11 @@ TEST(WorldState, ChainSplitsWhereTheDockIsRemoved) {
   finalizeScene(scene);
   WorldState world = worldFromScene(scene);
   ASSERT_EQ(components(world).size(), 1u);
+  // A straight upright chain along -y: module i at y = -0.1 i, all on their wheels.
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_NEAR(world.modules[i].T_world_module.translation().y(), -0.1 * i, 1e-12);
+    EXPECT_NEAR(world.modules[i].T_world_module.translation().z(), 0.052, 1e-12);
+  }
   world.connections.erase(world.connections.begin() + 2);  // m4 onto m3
   const auto comps = components(world);
   ASSERT_EQ(comps.size(), 2u);
