@@ -385,6 +385,9 @@ Scene loadScene(const std::string& path, const SceneLoadOptions& options) {
 }
 
 bool isSceneText(const std::string& text) {
+  // Without the word (or an escape that could spell it) there is no such key: skip parsing a large assembly
+  // file twice (m2r validate reads it once more as an assembly).
+  if (text.find("assemblies") == std::string::npos && text.find('\\') == std::string::npos) return false;
   try {
     const YAML::Node root = YAML::Load(text);
     return root.IsMap() && root["assemblies"].IsDefined();

@@ -134,6 +134,8 @@ TEST_F(SceneFiles, LoadSceneOrAssembly) {
   EXPECT_TRUE(isSceneText("{\"assemblies\": [{\"assembly\": {\"modules\": [\"x\"]}}]}"));
   EXPECT_FALSE(isSceneText("[1, 2"));
   EXPECT_FALSE(isSceneText("- assemblies"));
+  EXPECT_TRUE(isSceneText("\"\\x61ssemblies\": []"));  // the key spelled with an escape is still the key
+  EXPECT_FALSE(isSceneText("modules: [a]\nname: \"\\x61\"\n"));
   const Scene s = loadSceneOrAssembly(a);
   ASSERT_EQ(s.assemblies.size(), 1u);
   EXPECT_EQ(s.assemblies[0].assembly.ids, (std::vector<std::string>{"c1", "c2", "c3"}));
