@@ -71,7 +71,9 @@ Scene loadSceneOrAssembly(const std::string& path, const SceneLoadOptions& optio
 /// True when the YAML/JSON text is a scene (a mapping with the key `assemblies`), false for anything else.
 bool isSceneText(const std::string& text);
 
-/// Validates a scene built in code (as loadScene does) and fills each assembly's resting T_world_base.
+/// Validates a scene built in code (as loadScene does; a null spec becomes the first assembly's or the
+/// built-in one, an empty alpha zeros) and fills each assembly's resting T_world_base, finalizing each
+/// assembly (finalizeAssembly). Throws InputError naming scene.source and the entry's line.
 void finalizeScene(Scene& scene);
 
 /// The scene in the file schema, as YAML, with every assembly inline (reads back with parseScene to the
