@@ -7,7 +7,7 @@ add_library(m2r::planner ALIAS m2r_planner)
 # Scenes, the world state and its collision (scene.hpp, world_state.hpp, world_collision.hpp).
 target_sources(m2r_planner PRIVATE)
 # Motion planning with OMPL (drive_planner.hpp, joint_planner.hpp).
-target_sources(m2r_planner PRIVATE)
+target_sources(m2r_planner PRIVATE src/drive_planner.cpp src/joint_planner.cpp)
 # Plans as data and their replay (plan.hpp, replay.hpp).
 target_sources(m2r_planner PRIVATE)
 # Docking from the floor, the mapping bound and the sequence search (floor_docking.hpp, sequence.hpp).

@@ -2,5 +2,7 @@
 set(M2R_TEST_TIMEOUT 60)
 # Scenes, world state, world collision.
 # Motion planning (OMPL).
+m2r_add_test(planner_drive_planner_test SOURCES drive_planner_test.cpp LIBS m2r::planner)
+m2r_add_test(planner_joint_planner_test SOURCES joint_planner_test.cpp LIBS m2r::planner)
 # Plans and replay.
 # Floor docking, mapping bound, sequence search.

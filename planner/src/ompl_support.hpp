@@ -1,0 +1,78 @@
+#pragma once
+// What planner/src/drive_planner.cpp and planner/src/joint_planner.cpp share about OMPL, and the drive
+// problem's setup as the drive benchmark needs it (benchmarks/drive_planner_benchmark.cpp). Private to
+// src/ and benchmarks/: OMPL's headers never reach m2r's public headers.
+#include <cstdint>
+#include <mutex>
+#include <string>
+
+#include <ompl/base/Planner.h>
+#include <ompl/base/SpaceInformation.h>
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/geometric/PathSimplifier.h>
+#include <ompl/geometric/SimpleSetup.h>
+#include <ompl/util/Console.h>
+
+#include "m2r/planner/drive_planner.hpp"
+
+namespace m2r::planner::detail {
+
+/// OMPL draws the seed of every ompl::RNG it constructs (samplers, planners, nearest-neighbour structures,
+/// the path simplifier) from one process-wide generator that ompl::RNG::setSeed re-seeds (OMPL 1.5
+/// src/ompl/util/src/RandomNumbers.cpp; after the first RNG it logs an error but still re-seeds). A plan is
+/// therefore deterministic for a seed when setSeed and every construction and solve that follow run with no
+/// other thread creating RNGs in between: planDrive and planJointPath hold this mutex over their OMPL part.
+inline std::mutex& omplMutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+
+/// OMPL's seed for a request's 64-bit seed: OMPL's seed generator keeps 31 bits and rejects 0, so the seed
+/// is reduced to 1 .. 2147483562 (one-to-one below 2147483562).
+inline std::uint_fast32_t omplSeed(std::uint64_t seed) {
+  return static_cast<std::uint_fast32_t>(1 + seed % 2147483562ULL);
+}
+
+/// OMPL writes its messages to the console by default; library code must not (docs/planner.md, "Driving").
+inline void silenceOmpl() {
+  static std::once_flag once;
+  std::call_once(once, [] { ompl::msg::setLogLevel(ompl::msg::LOG_NONE); });
+}
+
+/// OMPL's shortcutting (PathSimplifier: reduceVertices, collapseCloseVertices, shortcutPath), each change
+/// kept only when `path_ok` accepts the changed path. A shortcut splits an edge at an interpolated state and
+/// checks only the new edge, yet the two pieces of the split edge are sampled at other points than the edge
+/// was (and a drive's piece ends with a new turn), so every changed path is checked whole. B-spline
+/// smoothing (PathSimplifier::simplify) is left out: it makes many short segments, each a stop and a turn
+/// in place for a differential drive.
+template <class PathOk>
+void simplifyChecked(ompl::geometric::PathSimplifier& simplifier, ompl::geometric::PathGeometric& path,
+                     const PathOk& path_ok) {
+  for (int round = 0; round < 8; ++round) {
+    bool changed = false;
+    for (int op = 0; op < 3; ++op) {
+      ompl::geometric::PathGeometric trial(path);
+      const bool trial_changed = op == 0   ? simplifier.reduceVertices(trial)
+                                 : op == 1 ? simplifier.collapseCloseVertices(trial)
+                                           : simplifier.shortcutPath(trial);
+      if (trial_changed && path_ok(trial)) {
+        path = trial;
+        changed = true;
+      }
+    }
+    if (!changed) break;
+  }
+}
+
+/// The OMPL planner of a drive or joint request by name ("RRTConnect", "PRM", "RRTstar", "KPIECE1");
+/// throws std::invalid_argument for any other name.
+ompl::base::PlannerPtr makePlanner(const std::string& name, const ompl::base::SpaceInformationPtr& si);
+
+/// The drive problem exactly as planDrive() hands it to OMPL: SE(2) within request.bounds, state validity =
+/// `valid` inside the bounds, the turn-drive-turn motion validator at request.resolution, start and goal.
+/// No planner is set. The caller seeds (ompl::RNG::setSeed) before calling. Throws std::invalid_argument on
+/// bad input, like planDrive().
+ompl::geometric::SimpleSetupPtr makeDriveSetup(const Pose2& start, const Pose2& goal, const PoseValidityFn& valid,
+                                               const DriveRequest& request);
+
+}  // namespace m2r::planner::detail
