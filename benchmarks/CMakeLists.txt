@@ -17,3 +17,12 @@ target_link_libraries(m2r_bench_enumeration PRIVATE m2r::topology m2r::dynamics 
 add_executable(m2r_bench_contact_statics contact_statics_bench.cpp)
 target_link_libraries(m2r_bench_contact_statics PRIVATE m2r::dynamics benchmark::benchmark)
 target_compile_definitions(m2r_bench_contact_statics PRIVATE M2R_SOURCE_DIR_BENCH="${PROJECT_SOURCE_DIR}")
+
+# The drive-to-dock planner through ompl::tools::Benchmark (docs/performance.md, "Drive planning"): OMPL's
+# standard log for Planner Arena. It builds the problem with planDrive()'s own setup (planner/src/
+# ompl_support.hpp, private to the library and its benchmark), so it links OMPL itself.
+find_package(ompl REQUIRED)
+add_executable(m2r_bench_drive_planner drive_planner_benchmark.cpp)
+target_include_directories(m2r_bench_drive_planner PRIVATE ${PROJECT_SOURCE_DIR}/planner/src)
+target_include_directories(m2r_bench_drive_planner SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+target_link_libraries(m2r_bench_drive_planner PRIVATE m2r::planner ${OMPL_LIBRARIES})

@@ -373,6 +373,43 @@ ompl::geometric::SimpleSetupPtr makeDriveSetup(const Pose2& start, const Pose2& 
   return setup;
 }
 
+std::optional<std::vector<Pose2>> executableDrive(const ompl::base::SpaceInformationPtr& si,
+                                                  ompl::geometric::PathGeometric path, const Pose2& start,
+                                                  const Pose2& goal, const PoseValidityFn& valid,
+                                                  const DriveRequest& request, std::string& reason) {
+  const PoseValidityFn inside = withinBounds(valid, request.bounds);
+  if (request.simplify) {
+    og::PathSimplifier simplifier(si);
+    simplifyChecked(simplifier, path, [&](og::PathGeometric& trial) {
+      const std::vector<ob::State*>& states = trial.getStates();
+      for (std::size_t k = 0; k + 1 < states.size(); ++k)
+        if (!driveEdge(toPose(states[k]), toPose(states[k + 1]), inside, request.resolution)) return false;
+      return true;
+    });
+  }
+  std::vector<Pose2> waypoints;
+  for (const ob::State* state : path.getStates()) waypoints.push_back(toPose(state));
+  if (waypoints.empty()) {
+    reason = "OMPL's solution path is empty";
+    return std::nullopt;
+  }
+  // The path's ends are the request's poses (OMPL holds the yaw wrapped to [-pi, pi)).
+  if (samePosition(waypoints.front(), start) && sameYaw(waypoints.front().z(), start.z()))
+    waypoints.front() = start;
+  else
+    waypoints.insert(waypoints.begin(), start);
+  if (samePosition(waypoints.back(), goal) && sameYaw(waypoints.back().z(), goal.z()))
+    waypoints.back() = goal;
+  else
+    waypoints.push_back(goal);
+  std::optional<std::vector<Pose2>> executable = convert(waypoints, inside, request.resolution, reason);
+  if (executable && !motionValid(*executable, inside, request.resolution, true)) {
+    reason = "the converted turn + segment path collides when checked again";
+    executable.reset();
+  }
+  return executable;
+}
+
 }  // namespace detail
 
 DriveResult planDrive(const Pose2& start, const Pose2& goal, const PoseValidityFn& valid, const DriveLimits& limits,
@@ -424,7 +461,8 @@ DriveResult planDrive(const Pose2& start, const Pose2& goal, const PoseValidityF
     return finish(result);
   }
 
-  std::vector<Pose2> waypoints;
+  std::optional<std::vector<Pose2>> path;
+  std::string reason;
   {
     std::lock_guard<std::mutex> lock(detail::omplMutex());
     detail::silenceOmpl();
@@ -441,33 +479,8 @@ DriveResult planDrive(const Pose2& start, const Pose2& goal, const PoseValidityF
                       " s (" + status.asString() + ")";
       return finish(result);
     }
-    og::PathGeometric path = setup->getSolutionPath();
-    if (request.simplify) {
-      og::PathSimplifier simplifier(setup->getSpaceInformation());
-      detail::simplifyChecked(simplifier, path, [&](og::PathGeometric& trial) {
-        const std::vector<ob::State*>& states = trial.getStates();
-        for (std::size_t k = 0; k + 1 < states.size(); ++k)
-          if (!driveEdge(toPose(states[k]), toPose(states[k + 1]), inside, request.resolution)) return false;
-        return true;
-      });
-    }
-    for (const ob::State* state : path.getStates()) waypoints.push_back(toPose(state));
-  }
-  // The path's ends are the request's poses (OMPL holds the yaw wrapped to [-pi, pi]).
-  if (samePosition(waypoints.front(), start) && sameYaw(waypoints.front().z(), start.z()))
-    waypoints.front() = start;
-  else
-    waypoints.insert(waypoints.begin(), start);
-  if (samePosition(waypoints.back(), goal) && sameYaw(waypoints.back().z(), goal.z()))
-    waypoints.back() = goal;
-  else
-    waypoints.push_back(goal);
-
-  std::string reason;
-  std::optional<std::vector<Pose2>> path = convert(waypoints, inside, request.resolution, reason);
-  if (path && !motionValid(*path, inside, request.resolution, true)) {
-    reason = "the converted turn + segment path collides when checked again";
-    path.reset();
+    path = detail::executableDrive(setup->getSpaceInformation(), setup->getSolutionPath(), start, goal, valid,
+                                   request, reason);
   }
   if (!path) {
     result.status = DriveStatus::Timeout;

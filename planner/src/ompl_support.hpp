@@ -4,7 +4,9 @@
 // src/ and benchmarks/: OMPL's headers never reach m2r's public headers.
 #include <cstdint>
 #include <mutex>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include <ompl/base/Planner.h>
 #include <ompl/base/SpaceInformation.h>
@@ -74,5 +76,13 @@ ompl::base::PlannerPtr makePlanner(const std::string& name, const ompl::base::Sp
 /// bad input, like planDrive().
 ompl::geometric::SimpleSetupPtr makeDriveSetup(const Pose2& start, const Pose2& goal, const PoseValidityFn& valid,
                                                const DriveRequest& request);
+
+/// From OMPL's solution path of the drive problem to planDrive()'s executable path: checked shortcutting
+/// (when request.simplify; simplifyChecked), the ends set to the request's poses, the turn + segment
+/// conversion and its check at request.resolution. Empty, with `reason` set, when that path collides.
+std::optional<std::vector<Pose2>> executableDrive(const ompl::base::SpaceInformationPtr& si,
+                                                  ompl::geometric::PathGeometric path, const Pose2& start,
+                                                  const Pose2& goal, const PoseValidityFn& valid,
+                                                  const DriveRequest& request, std::string& reason);
 
 }  // namespace m2r::planner::detail
