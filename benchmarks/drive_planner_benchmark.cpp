@@ -82,7 +82,8 @@ int main(int argc, char** argv) {
       return usage(("bad value for " + arg).c_str());
     }
   }
-  if (runs == 0 || !(time_limit > 0.0) || !std::isfinite(time_limit)) return usage("--runs and --time must be positive");
+  if (runs == 0 || !(time_limit > 0.0) || !std::isfinite(time_limit))
+    return usage("--runs and --time must be positive");
 
   // The floor: the parked module (0.1 m cube) at the far corner, its C0 face towards -x; seven boxes from a
   // fixed generator between the start and the dock, none on the start or the pre-dock pose.

@@ -479,8 +479,8 @@ DriveResult planDrive(const Pose2& start, const Pose2& goal, const PoseValidityF
                       " s (" + status.asString() + ")";
       return finish(result);
     }
-    path = detail::executableDrive(setup->getSpaceInformation(), setup->getSolutionPath(), start, goal, valid,
-                                   request, reason);
+    path = detail::executableDrive(setup->getSpaceInformation(), setup->getSolutionPath(), start, goal, valid, request,
+                                   reason);
   }
   if (!path) {
     result.status = DriveStatus::Timeout;

@@ -127,8 +127,8 @@ std::vector<Eigen::VectorXd> sampleJointPath(const std::vector<Eigen::VectorXd>&
                                   std::to_string(path[k].size()) + " joints, waypoint 0 has " +
                                   std::to_string(path[0].size()));
     if (!path[k].allFinite())
-      throw std::invalid_argument("sampleJointPath: waypoint " + std::to_string(k) + " is not finite: " +
-                                  vectorText(path[k]));
+      throw std::invalid_argument("sampleJointPath: waypoint " + std::to_string(k) +
+                                  " is not finite: " + vectorText(path[k]));
     if (k == 0) {
       samples.push_back(path[0]);
       continue;
@@ -152,8 +152,8 @@ double jointPathDuration(const std::vector<Eigen::VectorXd>& path, const Eigen::
                                   std::to_string(path[k].size()) + " joints, the velocity limits " +
                                   std::to_string(velocity_limit.size()));
     if (!path[k].allFinite())
-      throw std::invalid_argument("jointPathDuration: waypoint " + std::to_string(k) + " is not finite: " +
-                                  vectorText(path[k]));
+      throw std::invalid_argument("jointPathDuration: waypoint " + std::to_string(k) +
+                                  " is not finite: " + vectorText(path[k]));
     if (k > 0 && velocity_limit.size() > 0)
       seconds += ((path[k] - path[k - 1]).cwiseAbs().array() / velocity_limit.array()).maxCoeff();
   }
@@ -186,8 +186,7 @@ JointPlanResult planJointPath(const Eigen::VectorXd& lower, const Eigen::VectorX
     throw std::invalid_argument("planJointPath: request.time_limit must be a positive number of s, got " +
                                 std::to_string(request.time_limit));
   if (request.planner != "RRTConnect" && request.planner != "PRM")
-    throw std::invalid_argument("planJointPath: unknown planner '" + request.planner +
-                                "'; expected RRTConnect or PRM");
+    throw std::invalid_argument("planJointPath: unknown planner '" + request.planner + "'; expected RRTConnect or PRM");
 
   JointPlanResult result;
   std::atomic<int> checks{0};

@@ -11,6 +11,7 @@
 #include <numbers>
 #include <random>
 #include <stdexcept>
+#include <thread>
 #include <vector>
 
 #include "m2r/planner/drive_planner.hpp"
@@ -160,13 +161,11 @@ TEST(DrivePlanner, DurationIdentities) {
   EXPECT_NEAR(driveDuration({Pose2(0, 0, kPi / 2), Pose2(0, -0.15, kPi / 2)}, limits), 1.0, 1e-12);
   EXPECT_NEAR(driveDuration({Pose2(1, 1, 0.2), Pose2(1, 1, 0.2 + kPi)}, limits), kPi / (2 * 0.15 / 0.07), 1e-12);
   // the shortest way round: -3 rad to +3 rad is 2 pi - 6 rad
-  EXPECT_NEAR(driveDuration({Pose2(0, 0, -3.0), Pose2(0, 0, 3.0)}, limits), (2 * kPi - 6.0) / limits.turnRate(),
-              1e-12);
+  EXPECT_NEAR(driveDuration({Pose2(0, 0, -3.0), Pose2(0, 0, 3.0)}, limits), (2 * kPi - 6.0) / limits.turnRate(), 1e-12);
   EXPECT_EQ(driveDuration({}, limits), 0.0);
   EXPECT_THROW(driveDuration({Pose2(0, 0, 0), Pose2(0.1, 0.1, 0)}, limits), std::invalid_argument);
   EXPECT_THROW(driveDuration({Pose2(0, 0, 0), Pose2(0.1, 0, 0.1)}, limits), std::invalid_argument);
-  EXPECT_THROW(driveDuration({Pose2(0, 0, 0), Pose2(0.1, 0, 0)}, DriveLimits{.max_speed = 0.0}),
-               std::invalid_argument);
+  EXPECT_THROW(driveDuration({Pose2(0, 0, 0), Pose2(0.1, 0, 0)}, DriveLimits{.max_speed = 0.0}), std::invalid_argument);
 }
 
 TEST(DrivePlanner, SampleDriveSpacing) {
@@ -207,8 +206,8 @@ TEST(DrivePlanner, WallForcesOmplAndThePathIsFreeAt1mm) {
       EXPECT_NEAR(result.duration, result.length / limits.max_speed + result.turn / limits.turnRate(), 1e-9);
       EXPECT_GT(result.planning_seconds, 0.0);
       std::cout << name << " seed " << seed << ": " << result.path.size() << " poses, " << result.length << " m, "
-                << result.turn << " rad, " << result.duration << " s, planned in " << result.planning_seconds
-                << " s; " << checked << " poses re-checked at 1 mm\n";
+                << result.turn << " rad, " << result.duration << " s, planned in " << result.planning_seconds << " s; "
+                << checked << " poses re-checked at 1 mm\n";
     }
   }
 }
@@ -266,10 +265,37 @@ TEST(DrivePlanner, SameSeedSamePath) {
   EXPECT_TRUE(differ);
 }
 
+TEST(DrivePlanner, SameSeedFromThreadsAtOnce) {
+  // planDrive serialises its OMPL part and seeds OMPL inside it (planner/src/ompl_support.hpp), so calls
+  // from several threads at once give the paths of sequential calls.
+  const Floor floor = wallFloor();
+  const Pose2 start(0.0, 0.0, 0.0);
+  const Pose2 goal(1.0, 0.1, kPi / 2);
+  const std::vector<std::uint64_t> seeds{5, 5, 9, 5};
+  std::cout << "seeds 5 and 9\n";
+  std::vector<std::vector<Pose2>> expected;
+  for (std::uint64_t seed : seeds) {
+    DriveRequest request{.seed = seed, .time_limit = 2.0};
+    expected.push_back(planDrive(start, goal, plannerView(floor, request), DriveLimits{}, request).path);
+  }
+  std::vector<std::vector<Pose2>> got(seeds.size());
+  std::vector<std::thread> threads;
+  for (std::size_t i = 0; i < seeds.size(); ++i)
+    threads.emplace_back([&, i] {
+      DriveRequest request{.seed = seeds[i], .time_limit = 2.0};
+      got[i] = planDrive(start, goal, plannerView(floor, request), DriveLimits{}, request).path;
+    });
+  for (std::thread& thread : threads) thread.join();
+  for (std::size_t i = 0; i < seeds.size(); ++i) {
+    ASSERT_FALSE(expected[i].empty());
+    EXPECT_EQ(got[i], expected[i]) << "call " << i << ", seed " << seeds[i];
+  }
+}
+
 TEST(DrivePlanner, EnclosedGoalTimesOut) {
   // A closed room around the goal.
-  const Floor floor{{Box{0.8, 0.8, 1.2, 0.85}, Box{0.8, 1.15, 1.2, 1.2}, Box{0.8, 0.8, 0.85, 1.2},
-                     Box{1.15, 0.8, 1.2, 1.2}}};
+  const Floor floor{
+      {Box{0.8, 0.8, 1.2, 0.85}, Box{0.8, 1.15, 1.2, 1.2}, Box{0.8, 0.8, 0.85, 1.2}, Box{1.15, 0.8, 1.2, 1.2}}};
   const Pose2 start(0.0, 0.0, 0.0);
   const Pose2 goal(1.0, 1.0, 0.0);
   for (const char* name : {"RRTConnect", "PRM"}) {

@@ -102,6 +102,35 @@ TEST(JointPlanner, SameSeedSamePath) {
   EXPECT_EQ(a.checks, b.checks);
 }
 
+TEST(JointPlanner, FourJointsThroughAWindow) {
+  // In 4-D: a slab across joint 0 with one window (joints 1..3 near +1 rad): the path must pass the window.
+  const Eigen::VectorXd lower = Eigen::VectorXd::Constant(4, -1.5);
+  const Eigen::VectorXd upper = Eigen::VectorXd::Constant(4, 1.5);
+  const double h = 0.02;
+  const auto blocked = [](const Eigen::VectorXd& q, double grow) {
+    if (std::abs(q[0]) > 0.1 + grow) return false;
+    for (int i = 1; i < 4; ++i)
+      if (std::abs(q[i] - 1.0) > 0.35 - grow) return true;  // outside the window
+    return false;
+  };
+  const JointValidityFn valid = [&](const Eigen::VectorXd& q) { return !blocked(q, h); };
+  Eigen::VectorXd start(4), goal(4);
+  start << -1.0, -1.0, 0.0, -1.0;
+  goal << 1.0, -1.0, -0.5, 0.0;
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    SCOPED_TRACE(::testing::Message() << "seed " << seed);
+    const JointPlanRequest request{.seed = seed, .time_limit = 2.0, .resolution = h};
+    const JointPlanResult result = planJointPath(lower, upper, start, goal, valid, request);
+    ASSERT_TRUE(result.solved) << result.reason;
+    EXPECT_EQ(result.planner, "RRTConnect");  // the straight line (joint 1 at -1 rad) misses the window
+    // independent re-check at h / 20 against the exact slab
+    for (const Eigen::VectorXd& q : sampleJointPath(result.path, h / 20))
+      ASSERT_FALSE(blocked(q, 0.0)) << q.transpose();
+    std::cout << "seed " << seed << ": " << result.path.size() << " waypoints, " << result.checks << " checks, "
+              << jointPathDuration(result.path, Eigen::VectorXd::Constant(4, 1.0)) << " s at 1 rad/s\n";
+  }
+}
+
 TEST(JointPlanner, InvalidStartGoalAndTimeout) {
   const std::vector<JointBox> boxes{{Eigen::Vector2d(-0.3, -1.2), Eigen::Vector2d(0.3, 1.2)}};
   const JointValidityFn valid = avoiding(boxes, 0.02);
@@ -117,8 +146,8 @@ TEST(JointPlanner, InvalidStartGoalAndTimeout) {
   const std::vector<JointBox> wall{{Eigen::Vector2d(-0.3, -2.0), Eigen::Vector2d(0.3, 2.0)}};
   const JointPlanRequest request{.seed = 9, .time_limit = 0.2};
   const auto t0 = std::chrono::steady_clock::now();
-  const JointPlanResult none =
-      planJointPath(kLower, kUpper, Eigen::Vector2d(-1.0, 0.0), Eigen::Vector2d(1.0, 0.0), avoiding(wall, 0.02), request);
+  const JointPlanResult none = planJointPath(kLower, kUpper, Eigen::Vector2d(-1.0, 0.0), Eigen::Vector2d(1.0, 0.0),
+                                             avoiding(wall, 0.02), request);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_EQ(none.status, JointPlanStatus::Timeout);
   EXPECT_FALSE(none.reason.empty());
@@ -150,8 +179,9 @@ TEST(JointPlanner, BadInputsThrow) {
                std::invalid_argument);
   EXPECT_THROW(planJointPath(kUpper, kLower, Eigen::Vector2d(0, 0), Eigen::Vector2d(0, 0), valid),
                std::invalid_argument);
-  EXPECT_THROW(planJointPath(kLower, kUpper, Eigen::Vector2d(0, 0), Eigen::Vector2d(0, 0), valid, {.planner = "KPIECE1"}),
-               std::invalid_argument);
+  EXPECT_THROW(
+      planJointPath(kLower, kUpper, Eigen::Vector2d(0, 0), Eigen::Vector2d(0, 0), valid, {.planner = "KPIECE1"}),
+      std::invalid_argument);
   EXPECT_THROW(planJointPath(kLower, kUpper, Eigen::Vector2d(0, 0), Eigen::Vector2d(0, 0), valid, {.resolution = 0}),
                std::invalid_argument);
   EXPECT_THROW(sampleJointPath({Eigen::Vector2d(0, 0), Eigen::Vector3d(0, 0, 0)}, 0.1), std::invalid_argument);
