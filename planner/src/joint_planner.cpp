@@ -4,7 +4,6 @@
 // conversion, and the simplified path is checked once more at the resolution before it is returned.
 #include "m2r/planner/joint_planner.hpp"
 
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -189,13 +188,13 @@ JointPlanResult planJointPath(const Eigen::VectorXd& lower, const Eigen::VectorX
     throw std::invalid_argument("planJointPath: unknown planner '" + request.planner + "'; expected RRTConnect or PRM");
 
   JointPlanResult result;
-  std::atomic<int> checks{0};
+  int checks = 0;
   const JointValidityFn counted = [&valid, &checks](const Eigen::VectorXd& q) {
     ++checks;
     return valid(q);
   };
   const auto finish = [&]() -> JointPlanResult {
-    result.checks = checks.load();
+    result.checks = checks;
     result.planning_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return result;
   };

@@ -6,6 +6,7 @@
 // straight segment along the heading with tolerance code of this file.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <numbers>
@@ -290,6 +291,27 @@ TEST(DrivePlanner, SameSeedFromThreadsAtOnce) {
     ASSERT_FALSE(expected[i].empty());
     EXPECT_EQ(got[i], expected[i]) << "call " << i << ", seed " << seeds[i];
   }
+}
+
+TEST(DrivePlanner, PrmCallsTheValidityFunctionFromTheCallingThreadOnly) {
+  // OMPL's PRM runs a second thread (PRM::checkForSolution); with one goal state it only searches the
+  // roadmap, so a validity function that is not thread-safe (a collision scene) is safe to pass.
+  const Floor floor = wallFloor();
+  const std::thread::id caller = std::this_thread::get_id();
+  std::atomic<int> calls{0}, elsewhere{0};
+  const PoseValidityFn valid = [&](const Pose2& pose) {
+    ++calls;
+    if (std::this_thread::get_id() != caller) ++elsewhere;
+    return floor.free(pose, 0.005);
+  };
+  for (std::uint64_t seed : {1u, 2u, 3u, 4u}) {
+    DriveRequest request{.seed = seed, .time_limit = 0.5, .planner = "PRM"};
+    const DriveResult result = planDrive(Pose2(0.0, 0.0, 0.0), Pose2(1.0, 0.1, kPi / 2), valid, DriveLimits{}, request);
+    EXPECT_TRUE(result.solved) << "seed " << seed << ": " << result.reason;
+    EXPECT_EQ(result.planner, "PRM");
+  }
+  EXPECT_GT(calls.load(), 0);
+  EXPECT_EQ(elsewhere.load(), 0);
 }
 
 TEST(DrivePlanner, EnclosedGoalTimesOut) {

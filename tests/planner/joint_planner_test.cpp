@@ -4,10 +4,12 @@
 // at a twentieth of the resolution against the true box.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
+#include <thread>
 #include <vector>
 
 #include "m2r/planner/joint_planner.hpp"
@@ -87,6 +89,24 @@ TEST(JointPlanner, ForbiddenBoxForcesADetour) {
                 << " checks, " << result.planning_seconds << " s\n";
     }
   }
+}
+
+TEST(JointPlanner, PrmCallsTheValidityFunctionFromTheCallingThreadOnly) {
+  const std::vector<JointBox> boxes{{Eigen::Vector2d(-0.3, -1.2), Eigen::Vector2d(0.3, 1.2)}};
+  const JointValidityFn inner = avoiding(boxes, 0.02);
+  const std::thread::id caller = std::this_thread::get_id();
+  std::atomic<int> elsewhere{0};
+  const JointValidityFn valid = [&](const Eigen::VectorXd& q) {
+    if (std::this_thread::get_id() != caller) ++elsewhere;
+    return inner(q);
+  };
+  const JointPlanRequest request{.seed = 5, .time_limit = 0.5, .planner = "PRM"};
+  std::cout << "seed " << request.seed << "\n";
+  const JointPlanResult result =
+      planJointPath(kLower, kUpper, Eigen::Vector2d(-1.0, 0.0), Eigen::Vector2d(1.0, 0.1), valid, request);
+  ASSERT_TRUE(result.solved) << result.reason;
+  EXPECT_EQ(result.planner, "PRM");
+  EXPECT_EQ(elsewhere.load(), 0);
 }
 
 TEST(JointPlanner, SameSeedSamePath) {
