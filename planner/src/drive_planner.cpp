@@ -253,7 +253,9 @@ std::optional<std::vector<Pose2>> convert(const std::vector<Pose2>& waypoints, c
     for (std::size_t k = 1; k < edge->size(); ++k) {
       const Pose2& next = (*edge)[k];
       // Merge a turn that follows a turn at the same position when the single turn is valid.
-      if (path.size() >= 2 && samePosition(path[path.size() - 2], path.back()) && samePosition(path.back(), next)) {
+      // (All three positions within the tolerance of each other, so that a merged turn never drifts.)
+      if (path.size() >= 2 && samePosition(path[path.size() - 2], path.back()) && samePosition(path.back(), next) &&
+          samePosition(path[path.size() - 2], next)) {
         const std::vector<Pose2> merged{path[path.size() - 2], next};
         if (motionValid(merged, valid, resolution, false)) {
           path.back() = next;

@@ -240,6 +240,25 @@ TEST(DrivePlanner, TurnsAreCheckedInANarrowCorridor) {
   }
 }
 
+TEST(DrivePlanner, YawsBeyondPiAreKeptAtTheEnds) {
+  // OMPL holds yaw in [-pi, pi); the returned path starts and ends at the request's poses as given.
+  const Floor floor = wallFloor();
+  const Pose2 start(0.0, 0.0, 7.0);
+  const Pose2 goal(1.0, 0.1, -10.0);
+  const DriveRequest request{.seed = 4};
+  std::cout << "seed " << request.seed << "\n";
+  const DriveResult result = planDrive(start, goal, plannerView(floor, request), DriveLimits{}, request);
+  ASSERT_TRUE(result.solved) << result.reason;
+  EXPECT_EQ(result.planner, "RRTConnect");
+  expectEnds(result, start, goal);
+  expectExecutable(result.path);
+  expectFreeAt1mm(result.path, floor);
+  // a yaw of exactly pi (OMPL's bound is open there) as the goal
+  const DriveResult to_pi = planDrive(start, Pose2(1.0, 0.1, kPi), plannerView(floor, request), DriveLimits{}, request);
+  ASSERT_TRUE(to_pi.solved) << to_pi.reason;
+  EXPECT_EQ(to_pi.path.back(), Pose2(1.0, 0.1, kPi));
+}
+
 TEST(DrivePlanner, SameSeedSamePath) {
   const Floor floor = wallFloor();
   const Pose2 start(0.0, 0.0, 0.0);
