@@ -13,7 +13,7 @@ target_sources(m2r_planner PRIVATE
 target_include_directories(m2r_planner PRIVATE ${PROJECT_SOURCE_DIR}/topology/src)
 target_link_libraries(m2r_planner PRIVATE yaml-cpp fcl nlohmann_json::nlohmann_json)
 # Motion planning with OMPL (drive_planner.hpp, joint_planner.hpp).
-target_sources(m2r_planner PRIVATE)
+target_sources(m2r_planner PRIVATE src/drive_planner.cpp src/joint_planner.cpp)
 # Plans as data and their replay (plan.hpp, replay.hpp).
 target_sources(m2r_planner PRIVATE)
 # Docking from the floor, the mapping bound and the sequence search (floor_docking.hpp, sequence.hpp).
