@@ -14,7 +14,7 @@ target_sources(m2r_planner PRIVATE)
 # Plans as data and their replay (plan.hpp, replay.hpp). PLAN.json is written with nlohmann-json and read
 # with yaml-cpp (JSON is YAML), whose line numbers name the offending value.
 target_sources(m2r_planner PRIVATE src/plan.cpp src/replay.cpp)
-target_link_libraries(m2r_planner PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
+target_link_libraries(m2r_planner PRIVATE yaml-cpp nlohmann_json::nlohmann_json fcl)
 # Docking from the floor, the mapping bound and the sequence search (floor_docking.hpp, sequence.hpp).
 target_sources(m2r_planner PRIVATE)
 target_include_directories(m2r_planner PUBLIC
