@@ -2,8 +2,12 @@
 //
 // Written apart from the planner on purpose: it keeps its own module poses, dock list and components, and
 // decides each action with topology (forward kinematics, docking, canonical forms), dynamics (floor contact
-// statics) and FCL collision (world_collision.hpp) only; nothing of floor_docking.hpp or sequence.hpp.
+// statics) and its own FCL collision (ReplayCollision below) only; nothing of floor_docking.hpp,
+// sequence.hpp or the planner's world_collision.hpp, so that a bug there is caught here, not repeated.
 #include "m2r/planner/replay.hpp"
+
+#include <fcl/geometry/shape/box.h>
+#include <fcl/narrowphase/collision.h>
 
 #include <algorithm>
 #include <cmath>
@@ -15,7 +19,6 @@
 
 #include "m2r/dynamics/contact_statics.hpp"
 #include "m2r/dynamics/model.hpp"
-#include "m2r/planner/world_collision.hpp"
 #include "m2r/planner/world_state.hpp"
 #include "m2r/topology/canonical.hpp"
 #include "m2r/topology/docking.hpp"
@@ -52,8 +55,23 @@ double yawDiff(double a, double b) { return wrapAngle(a - b); }
 
 Eigen::Matrix3d Rz(double yaw) { return Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix(); }
 
-/// Forward direction of a module of this yaw on the floor: the module frame's +y (towards C0).
-Eigen::Vector2d heading(double yaw) { return {-std::sin(yaw), std::cos(yaw)}; }
+/// The direction a module drives in, in its frame 0 at alpha = 0, from the module file: perpendicular to the
+/// axle through its two driven wheels, in the floor plane of the wheels' frame (for M²rBot +y, towards C0:
+/// modules/m2rbot.yaml). Forward and backward are both allowed, so the axle's sign does not matter. A module
+/// type without exactly two driven wheels drives along +y.
+Eigen::Vector2d driveDirection(const ModuleSpec& spec) {
+  std::vector<Eigen::Vector3d> driven;
+  for (const WheelContact& w : spec.wheels.contacts)
+    if (w.driven) driven.push_back(w.point);
+  Eigen::Vector3d forward = Eigen::Vector3d::UnitY();
+  if (driven.size() == 2) {
+    const Eigen::Vector3d f = Eigen::Vector3d::UnitZ().cross(driven[1] - driven[0]);
+    if (f.norm() > 1e-12) forward = f.normalized();
+  }
+  if (spec.wheels.frame == 1) forward = expRevolute(spec.joint.axis, spec.joint.point, 0.0).linear() * forward;
+  Eigen::Vector2d d = forward.head<2>();
+  return d.norm() > 1e-12 ? d.normalized() : Eigen::Vector2d::UnitY();
+}
 
 std::string joinIds(const std::vector<std::string>& ids) {
   std::string s;
@@ -61,11 +79,139 @@ std::string joinIds(const std::vector<std::string>& ids) {
   return s;
 }
 
+/// Collision of the replay's world, with FCL directly: the module boxes of two different modules (shrunk by
+/// the module file's collision_margin on every side, as topology/collision.hpp does, so that docked faces
+/// touch without colliding), module boxes against the obstacles (full size), and module box vertices (full
+/// size) against the floor (below z = -kFloorTolerance) and its edge (outside the rectangle).
+class ReplayCollision {
+ public:
+  static constexpr double kFloorTolerance = 1e-6;  // m
+
+  ReplayCollision(const ModuleSpec& spec, const FloorSpec& floor, const std::vector<Obstacle>& obstacles)
+      : spec_(spec), floor_(floor) {
+    for (int f = 0; f < 2; ++f) {
+      for (const Box& b : spec.frames[static_cast<size_t>(f)].boxes) {
+        FrameBox fb;
+        fb.frame = f;
+        fb.name = b.name;
+        fb.center = b.center;
+        fb.size = b.size;
+        const Eigen::Vector3d shrunk = (b.size.array() - 2 * spec.collision_margin).max(1e-9).matrix();
+        fb.shape = std::make_shared<fcl::Boxd>(shrunk.x(), shrunk.y(), shrunk.z());
+        // Bound of the box from the module origin at any motor angle (frame 1 turns about the joint axis).
+        const double r = 0.5 * b.size.norm();
+        radius_ = std::max(radius_, f == 0 ? b.center.norm() + r
+                                           : spec.joint.point.norm() + (b.center - spec.joint.point).norm() + r);
+        boxes_.push_back(std::move(fb));
+      }
+    }
+    for (const Obstacle& o : obstacles) {
+      Placed p;
+      p.name = o.name;
+      p.shape = std::make_shared<fcl::Boxd>(o.size.x(), o.size.y(), o.size.z());
+      p.T.setIdentity();
+      p.T.linear() = Rz(o.yaw);
+      p.T.translation() = o.center;
+      p.radius = 0.5 * o.size.norm();
+      obstacles_.push_back(std::move(p));
+    }
+  }
+
+  /// The first collision of a module in `moving` (with a module not in `moving`, with another module in
+  /// `moving`, with an obstacle, the floor or its edge), as "B.a body and A.b base"; nothing if none.
+  std::optional<std::string> check(const WorldState& world, const std::vector<int>& moving) const {
+    std::vector<char> is_moving(static_cast<size_t>(world.size()), 0);
+    for (int m : moving) is_moving[static_cast<size_t>(m)] = 1;
+    for (int m : moving) {
+      const auto mine = placedBoxes(world, m);
+      if (auto what = floorProblem(world, m, mine)) return what;
+      for (int o = 0; o < world.size(); ++o) {
+        if (o == m || (is_moving[static_cast<size_t>(o)] && o < m)) continue;  // each moving pair once
+        const Eigen::Vector3d d = world.modules[static_cast<size_t>(o)].T_world_module.translation() -
+                                  world.modules[static_cast<size_t>(m)].T_world_module.translation();
+        if (d.norm() > 2 * radius_) continue;
+        const auto theirs = placedBoxes(world, o);
+        for (size_t i = 0; i < mine.size(); ++i)
+          for (size_t j = 0; j < theirs.size(); ++j)
+            if (collide(*boxes_[i].shape, mine[i], *boxes_[j].shape, theirs[j]))
+              return boxName(world, m, i) + " and " + boxName(world, o, j);
+      }
+      for (const Placed& ob : obstacles_) {
+        if ((ob.T.translation() - world.modules[static_cast<size_t>(m)].T_world_module.translation()).norm() >
+            radius_ + ob.radius)
+          continue;
+        for (size_t i = 0; i < mine.size(); ++i)
+          if (collide(*boxes_[i].shape, mine[i], *ob.shape, ob.T)) return boxName(world, m, i) + " and obstacle " + ob.name;
+      }
+    }
+    return std::nullopt;
+  }
+
+ private:
+  struct FrameBox {
+    int frame = 0;
+    std::string name;
+    Eigen::Vector3d center, size;
+    std::shared_ptr<fcl::Boxd> shape;  // shrunk
+  };
+  struct Placed {
+    std::string name;
+    std::shared_ptr<fcl::Boxd> shape;
+    Eigen::Isometry3d T;
+    double radius = 0;
+  };
+
+  std::vector<Eigen::Isometry3d> placedBoxes(const WorldState& world, int m) const {
+    const WorldModule& wm = world.modules[static_cast<size_t>(m)];
+    const Eigen::Isometry3d T_b = wm.T_world_module * expRevolute(spec_.joint.axis, spec_.joint.point, wm.alpha);
+    std::vector<Eigen::Isometry3d> out;
+    for (const FrameBox& b : boxes_) {
+      Eigen::Isometry3d T = b.frame == 0 ? wm.T_world_module : T_b;
+      T.translation() = T * b.center;
+      out.push_back(T);
+    }
+    return out;
+  }
+
+  std::string boxName(const WorldState& world, int m, size_t i) const {
+    return world.modules[static_cast<size_t>(m)].id + "." + spec_.frames[static_cast<size_t>(boxes_[i].frame)].name +
+           " " + boxes_[i].name;
+  }
+
+  std::optional<std::string> floorProblem(const WorldState& world, int m, const std::vector<Eigen::Isometry3d>& T) const {
+    const double hx = 0.5 * floor_.size_x + kFloorTolerance, hy = 0.5 * floor_.size_y + kFloorTolerance;
+    for (size_t i = 0; i < T.size(); ++i) {
+      for (int c = 0; c < 8; ++c) {
+        const Eigen::Vector3d corner((c & 1 ? 0.5 : -0.5) * boxes_[i].size.x(), (c & 2 ? 0.5 : -0.5) * boxes_[i].size.y(),
+                                     (c & 4 ? 0.5 : -0.5) * boxes_[i].size.z());
+        const Eigen::Vector3d p = T[i] * corner;
+        if (p.z() < -kFloorTolerance) return boxName(world, m, i) + " " + mm(-p.z()) + " below the floor";
+        if (std::abs(p.x()) > hx || std::abs(p.y()) > hy)
+          return boxName(world, m, i) + " outside the floor (a corner at " + num(p.x()) + ", " + num(p.y()) + ")";
+      }
+    }
+    return std::nullopt;
+  }
+
+  static bool collide(const fcl::Boxd& a, const Eigen::Isometry3d& Ta, const fcl::Boxd& b, const Eigen::Isometry3d& Tb) {
+    fcl::CollisionRequestd request;
+    fcl::CollisionResultd result;
+    return fcl::collide(&a, Ta, &b, Tb, request, result) > 0;
+  }
+
+  const ModuleSpec& spec_;
+  FloorSpec floor_;
+  std::vector<FrameBox> boxes_;
+  std::vector<Placed> obstacles_;
+  double radius_ = 0;  // bound of every box from the module origin, m
+};
+
 /// The world as the replay sees it.
 class Replayer {
  public:
   Replayer(const Scene& start, const ReplayRequest& request)
-      : req_(request), spec_(*start.spec), checker_(*start.spec, start.floor, start.obstacles) {
+      : req_(request), spec_(*start.spec), forward_(driveDirection(*start.spec)),
+        collision_(*start.spec, start.floor, start.obstacles) {
     world_.spec = start.spec;
     world_.floor = start.floor;
     world_.obstacles = start.obstacles;
@@ -314,10 +460,7 @@ class Replayer {
 
   void collisionCheck(const std::vector<int>& moving, double offset, const std::string& context) {
     ++checks_;
-    WorldCollisionRequest cr;
-    cr.moving = moving;
-    const WorldCollisionResult c = checker_.check(world_, cr);
-    if (c.collision) violate(offset, context + ": collision " + c.what);
+    if (const auto what = collision_.check(world_, moving)) violate(offset, context + ": collision of " + *what);
   }
 
   void requireUpright(int m, double offset, const std::string& context) const {
@@ -344,7 +487,7 @@ class Replayer {
   double straightStep(const Pose2& p0, const Pose2& p1, double offset, const std::string& context) const {
     const Eigen::Vector2d d = p1.head<2>() - p0.head<2>();
     const double turn = yawDiff(p1.z(), p0.z());
-    const Eigen::Vector2d h = heading(p0.z());
+    const Eigen::Vector2d h = Eigen::Rotation2Dd(p0.z()) * forward_;
     const double sideways = std::abs(h.x() * d.y() - h.y() * d.x());
     if (std::abs(turn) > req_.pose_tolerance || sideways > req_.pose_tolerance)
       violate(offset, context + ": the step from " + poseText(p0) + " to " + poseText(p1) +
@@ -431,10 +574,10 @@ class Replayer {
       for (const auto& [p, s] : sampleStep(dp.steps[k].first, dp.steps[k].second, dp.turn[k])) {
         if (k > 0 && s == 0) continue;
         place(p);
+        wm.T_world_module = T;
         ++checks_;
-        const WorldCollisionResult c = checker_.checkModuleAt(world_, T, wm.alpha, self);
-        if (c.collision)
-          violate((elapsed + s * dp.time[k]) * scale, context + ": at " + poseText(p) + " collision " + c.what);
+        if (const auto what = collision_.check(world_, self))
+          violate((elapsed + s * dp.time[k]) * scale, context + ": at " + poseText(p) + " collision of " + *what);
       }
       elapsed += dp.time[k];
     }
@@ -446,7 +589,7 @@ class Replayer {
     const std::string context = "drive of " + a.module;
     const int m = moduleIndex(a.module, "the driving module");
     if (componentOf(m).size() > 1)
-      violate(0, context + ": " + a.module + " is docked to " + joinIds(idsOf(componentOf(m))) +
+      violate(0, context + ": " + a.module + " is docked (in the assembly of " + joinIds(idsOf(componentOf(m))) + ")" +
                      "; only a free module drives");
     if (a.drive_path.empty()) violate(0, context + ": the path is empty");
     requireUpright(m, 0, context);
@@ -475,7 +618,7 @@ class Replayer {
     if (!a.approach.empty()) {
       if (a.approach.size() != 2) violate(0, context + ": the approach has " + std::to_string(a.approach.size()) + " poses, not 2");
       if (componentOf(am).size() > 1)
-        violate(0, context + ": " + a.active + " is docked to " + joinIds(idsOf(componentOf(am))) +
+        violate(0, context + ": " + a.active + " is docked (in the assembly of " + joinIds(idsOf(componentOf(am))) + ")" +
                        "; only a free module approaches");
       requireUpright(am, 0, context);
       const std::string ctx = context + " (approach)";
@@ -622,9 +765,10 @@ class Replayer {
 
   const ReplayRequest& req_;
   const ModuleSpec& spec_;
+  const Eigen::Vector2d forward_;  // drive direction in the module frame (driveDirection())
   WorldState world_;
   std::map<std::string, int> index_;
-  WorldCollisionChecker checker_;
+  ReplayCollision collision_;
   int checks_ = 0;
 };
 
