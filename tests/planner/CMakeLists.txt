@@ -6,4 +6,6 @@ m2r_add_test(planner_world_collision_test SOURCES world_collision_test.cpp LIBS 
 m2r_add_test(planner_scene_test SOURCES scene_test.cpp LIBS m2r::planner)
 # Motion planning (OMPL).
 # Plans and replay.
+m2r_add_test(planner_plan_test SOURCES plan_test.cpp LIBS m2r::planner)
+m2r_add_test(planner_replay_test SOURCES replay_test.cpp LIBS m2r::planner)
 # Floor docking, mapping bound, sequence search.
