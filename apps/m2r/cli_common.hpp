@@ -75,5 +75,7 @@ void addBenchCommand(CLI::App& app, int& exit_code);
 void addPaperCommand(CLI::App& app, int& exit_code);
 // topology enumeration (docs/enumeration.md)
 void addEnumerateCommand(CLI::App& app, int& exit_code);
+// the independent replay of a plan (docs/planner.md, "Replay")
+void addReplayCommand(CLI::App& app, int& exit_code);
 
 }  // namespace m2r::cli

@@ -541,7 +541,8 @@ class Replayer {
       if (is_turn) {
         t = std::abs(yawDiff(b.z(), a.z())) / turn_rate;
       } else {
-        t = straightStep(a, b, 0, context + " (step " + std::to_string(k) + ")") / v;
+        // A step that is not executable is reported at its start, at the speed limits.
+        t = straightStep(a, b, dp.total, context + " (step " + std::to_string(k) + ")") / v;
       }
       dp.steps.emplace_back(a, b);
       dp.turn.push_back(is_turn);

@@ -19,3 +19,6 @@ add_subdirectory(render)  # m2r::report unit, CLI and render tests (tests/apps/r
 m2r_add_test(cli_hostile_test SOURCES cli_hostile_test.cpp LIBS m2r::topology nlohmann_json::nlohmann_json
              GROUP "CliHostile.CheckTimeGridIsBounded" slow 120)
 add_dependencies(cli_hostile_test m2r)
+# m2r replay with hand-written plans (docs/planner.md, "Replay").
+m2r_add_test(cli_replay_test SOURCES cli_replay_test.cpp LIBS nlohmann_json::nlohmann_json)
+add_dependencies(cli_replay_test m2r)
