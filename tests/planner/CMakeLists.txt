@@ -5,6 +5,8 @@ m2r_add_test(planner_world_state_test SOURCES world_state_test.cpp LIBS m2r::pla
 m2r_add_test(planner_world_collision_test SOURCES world_collision_test.cpp LIBS m2r::planner)
 m2r_add_test(planner_scene_test SOURCES scene_test.cpp LIBS m2r::planner)
 # Motion planning (OMPL).
+m2r_add_test(planner_drive_planner_test SOURCES drive_planner_test.cpp LIBS m2r::planner)
+m2r_add_test(planner_joint_planner_test SOURCES joint_planner_test.cpp LIBS m2r::planner)
 # Plans and replay.
 m2r_add_test(planner_plan_test SOURCES plan_test.cpp LIBS m2r::planner)
 m2r_add_test(planner_replay_test SOURCES replay_test.cpp LIBS m2r::planner)
