@@ -3,6 +3,7 @@
 // collision is checked against the analytic answer for a box beside a straight drive.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -500,6 +501,69 @@ TEST(Replay, DriveCollisionMatchesTheFootprintBeside) {
     const ReplayResult r = replayPlan(start, p);
     EXPECT_EQ(r.ok, dx > limit) << r.what;
   }
+}
+
+// ---- Rings and the plan file ---------------------------------------------------------------------------
+
+TEST(Replay, OpeningAndClosingARingHolds) {
+  // The six-module ring of examples/assemblies/ lying on the floor: r6 lets go of r1 (the ring opens into a
+  // chain that still stands), then docks again without an approach: the faces still touch (a loop closing).
+  const Scene start = loadSceneOrAssembly("examples/assemblies/ring.yaml");
+  Plan p;
+  p.start = start;
+  p.goal = start;
+  for (const auto& id : start.assemblies[0].assembly.ids) p.mapping[id] = id;
+  p.actions.push_back(undockAction("r6", 0));
+  p.actions.push_back(dockAction("r6", "r1", "C1", 0, {}, 1));
+  const ReplayResult r = replayPlan(start, p);
+  EXPECT_TRUE(r.ok) << "step " << r.step << ": " << r.what;
+  // The open chain is not the ring.
+  p.actions.pop_back();
+  expectFailure(replayPlan(start, p), 1, "not the goal's");
+  // Closing onto another face, or with another N, is refused: the faces do not touch that way.
+  p.actions.push_back(dockAction("r6", "r1", "C3", 0, {}, 1));
+  expectFailure(replayPlan(start, p), 1, "without an approach, C0 of r6 is");
+  p.actions.back() = dockAction("r6", "r1", "C1", 2, {}, 1);
+  expectFailure(replayPlan(start, p), 1, "(N=2)");
+}
+
+TEST(Replay, TheRingGoalIsMatchedWhateverItsDescription) {
+  // The same ring described from another module: renamed, another base, the loop closed by another dock.
+  const Scene start = loadSceneOrAssembly("examples/assemblies/ring.yaml");
+  const Assembly& ring = start.assemblies[0].assembly;
+  // Renaming r_i -> q_{(i + 2) mod 6}: the goal's module q_k sits where r_{k-2} does.
+  std::vector<std::string> ids;
+  for (int i = 0; i < 6; ++i) ids.push_back("q" + std::to_string((i + 2) % 6 + 1));
+  Assembly renamed = ring;
+  renamed.ids = ids;
+  renamed.base = 3;
+  renamed.T_world_base = Eigen::Isometry3d::Identity();
+  std::rotate(renamed.connections.begin(), renamed.connections.begin() + 2, renamed.connections.end());
+  finalizeAssembly(renamed);
+  Plan p;
+  p.start = start;
+  p.goal = scene({place(renamed, 0.3, -0.2, 1.0)});
+  for (int i = 0; i < 6; ++i) p.mapping[ring.ids[static_cast<size_t>(i)]] = ids[static_cast<size_t>(i)];
+  const ReplayResult r = replayPlan(start, p);
+  EXPECT_TRUE(r.ok) << r.what;
+}
+
+TEST(Replay, APlanReadFromItsFileReplaysTheSame) {
+  DockScenario s;
+  for (const Plan& p : {s.dockPlan(), s.roundTripPlan()}) {
+    const Plan q = parsePlanJson(planToJson(p), "plan.json");
+    const ReplayResult a = replayPlan(s.start, p), b = replayPlan(q.start, q);
+    EXPECT_TRUE(a.ok) << a.what;
+    EXPECT_EQ(a.ok, b.ok);
+    EXPECT_EQ(a.checks, b.checks);
+  }
+  Plan bad = s.dockPlan();
+  bad.actions[1].approach[1].y() = -0.101;
+  const Plan q = parsePlanJson(planToJson(bad), "plan.json");
+  const ReplayResult a = replayPlan(s.start, bad), b = replayPlan(q.start, q);
+  EXPECT_EQ(b.step, a.step);
+  EXPECT_EQ(b.instant, a.instant);
+  EXPECT_EQ(b.what, a.what);
 }
 
 }  // namespace
