@@ -593,7 +593,7 @@ class Replayer {
       violate(0, context + ": " + a.module + " is docked (in the assembly of " + joinIds(idsOf(componentOf(m))) + ")" +
                      "; only a free module drives");
     if (a.drive_path.empty()) violate(0, context + ": the path is empty");
-    requireUpright(m, 0, context);
+    requireOnWheels(m, 0, context);
     const DrivePlan dp = checkDrivePath(m, a.drive_path, context);
     checkDuration(a, dp.total, context,
                   "the wheel speed limit (" + num(spec_.wheels.max_speed) + " m/s, turns at " +
@@ -621,7 +621,7 @@ class Replayer {
       if (componentOf(am).size() > 1)
         violate(0, context + ": " + a.active + " is docked (in the assembly of " + joinIds(idsOf(componentOf(am))) + ")" +
                        "; only a free module approaches");
-      requireUpright(am, 0, context);
+      requireOnWheels(am, 0, context);
       const std::string ctx = context + " (approach)";
       const DrivePlan dp = checkDrivePath(am, a.approach, ctx);
       for (bool t : dp.turn)
