@@ -8,6 +8,8 @@
 #include <random>
 
 #include "m2r/planner/replay.hpp"
+#include "m2r/planner/world_collision.hpp"
+#include "m2r/planner/world_state.hpp"
 #include "m2r/topology/text.hpp"
 
 namespace m2r::planner {
@@ -501,6 +503,65 @@ TEST(Replay, DriveCollisionMatchesTheFootprintBeside) {
     const ReplayResult r = replayPlan(start, p);
     EXPECT_EQ(r.ok, dx > limit) << r.what;
   }
+}
+
+TEST(Replay, DriveCollisionAgreesWithThePlannersCheckerOnRandomCrates) {
+  // Two independent FCL checks: the replay's own and the planner's WorldCollisionChecker, sample by sample
+  // along random straight drives past randomly turned crates. The replay's first colliding sample (its
+  // instant) must be the first sample the planner's checker finds in collision, or both find none.
+  const std::uint64_t seed = 20261218;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int collided = 0, clean = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    SCOPED_TRACE("seed " + std::to_string(seed) + " trial " + std::to_string(trial));
+    const double yaw = kPi * u(rng);
+    std::vector<Obstacle> crates;
+    for (int k = 0; k < 3; ++k) {
+      Obstacle o = box("crate" + std::to_string(k), {0.5 * u(rng), 0.5 * u(rng), 0.05},
+                       {0.06 + 0.04 * u(rng), 0.06 + 0.04 * u(rng), 0.1});
+      o.yaw = kPi * u(rng);
+      crates.push_back(o);
+    }
+    Scene start;
+    try {
+      start = scene({place(assembly({"B"}), 0, 0, yaw)}, crates);
+    } catch (const InputError&) {
+      continue;  // a crate on the start pose: the scene itself is refused
+    }
+    const double length = 0.6 * std::abs(u(rng)) + 0.01;
+    const PathBuilder path = PathBuilder(Pose2(0, 0, yaw)).straight(u(rng) < 0 ? -length : length);
+    Plan p;
+    p.start = start;
+    p.goal = start;
+    p.mapping = {{"B", "B"}};
+    p.actions.push_back(driveAction("B", path, 0));
+    const ReplayResult r = replayPlan(start, p);
+
+    // The oracle: the same samples (every 2 mm, ends included) through the planner's checker.
+    const WorldState world = worldFromScene(start);
+    WorldCollisionChecker checker(*start.spec, start.floor, start.obstacles);
+    const int n = static_cast<int>(std::ceil(length / 0.002));
+    int first = -1;
+    for (int k = 0; k <= n && first < 0; ++k) {
+      const Pose2 q = path.path[0] + (path.path[1] - path.path[0]) * (static_cast<double>(k) / n);
+      Eigen::Isometry3d T = world.modules[0].T_world_module;
+      T.translation().head<2>() = q.head<2>();
+      if (checker.checkModuleAt(world, T, 0.0, {0}).collision) first = k;
+    }
+    if (first < 0) {
+      EXPECT_TRUE(r.ok) << r.what;
+      ++clean;
+    } else {
+      ASSERT_FALSE(r.ok);
+      EXPECT_NE(r.what.find("obstacle crate"), std::string::npos) << r.what;
+      EXPECT_NEAR(r.instant, (static_cast<double>(first) / n) * path.time, 1e-9) << r.what;
+      ++collided;
+    }
+  }
+  // Both outcomes occur in the sample.
+  EXPECT_GT(collided, 5);
+  EXPECT_GT(clean, 5);
 }
 
 // ---- Rings and the plan file ---------------------------------------------------------------------------
