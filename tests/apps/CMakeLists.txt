@@ -22,3 +22,6 @@ add_dependencies(cli_hostile_test m2r)
 # m2r replay with hand-written plans (docs/planner.md, "Replay").
 m2r_add_test(cli_replay_test SOURCES cli_replay_test.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(cli_replay_test m2r)
+# m2r validate on scenes (planner scenes, docs/scene-format.md).
+m2r_add_test(cli_scene_test SOURCES cli_scene_test.cpp LIBS m2r::planner nlohmann_json::nlohmann_json)
+add_dependencies(cli_scene_test m2r)
