@@ -4,3 +4,4 @@ set(M2R_TEST_TIMEOUT 60)
 # Motion planning (OMPL).
 # Plans and replay.
 # Floor docking, mapping bound, sequence search.
+m2r_add_test(planner_floor_docking_test SOURCES floor_docking_test.cpp LIBS m2r::planner)
