@@ -5,3 +5,4 @@ set(M2R_TEST_TIMEOUT 60)
 # Plans and replay.
 # Floor docking, mapping bound, sequence search.
 m2r_add_test(planner_floor_docking_test SOURCES floor_docking_test.cpp LIBS m2r::planner)
+m2r_add_test(planner_dock_mapping_test SOURCES dock_mapping_test.cpp LIBS m2r::planner)
