@@ -14,7 +14,7 @@ target_sources(m2r_planner PRIVATE)
 # Plans as data and their replay (plan.hpp, replay.hpp).
 target_sources(m2r_planner PRIVATE)
 # Docking from the floor, the mapping bound and the sequence search (floor_docking.hpp, sequence.hpp).
-target_sources(m2r_planner PRIVATE src/floor_docking.cpp src/dock_mapping.cpp)
+target_sources(m2r_planner PRIVATE src/floor_docking.cpp src/dock_mapping.cpp src/sequence.cpp)
 target_include_directories(m2r_planner PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 # OMPL's headers stay private (src/ only); its library is linked by path so that the exported package

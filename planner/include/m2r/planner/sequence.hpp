@@ -54,4 +54,12 @@ struct PlanResult {
 
 PlanResult planReconfiguration(const Scene& start, const Scene& goal, const PlanRequest& request = {});
 
+namespace detail {
+/// The same search with the heuristic switched off when `use_heuristic` is false: uniform-cost search over
+/// the same successors and checks (the brute-force reference planner of the tests). With it on, this is
+/// planReconfiguration().
+PlanResult planReconfigurationWith(const Scene& start, const Scene& goal, const PlanRequest& request,
+                                   bool use_heuristic);
+}  // namespace detail
+
 }  // namespace m2r::planner

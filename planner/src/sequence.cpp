@@ -1,0 +1,868 @@
+#include "m2r/planner/sequence.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <memory>
+#include <queue>
+#include <set>
+#include <sstream>
+#include <unordered_map>
+
+#include "m2r/dynamics/contact_statics.hpp"
+#include "m2r/dynamics/model.hpp"
+#include "m2r/planner/dock_mapping.hpp"
+#include "m2r/planner/floor_docking.hpp"
+#include "m2r/planner/world_collision.hpp"
+#include "m2r/planner/world_state.hpp"
+#include "m2r/topology/docking.hpp"
+#include "m2r/topology/forward_kinematics.hpp"
+#include "m2r/topology/text.hpp"
+
+namespace m2r::planner {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+constexpr double kPoseTol = 1e-6;
+
+double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// SplitMix64: the per-step seeds of drives and joint paths, from the request's seed and the step.
+std::uint64_t mixSeed(std::uint64_t seed, std::uint64_t step) {
+  std::uint64_t z = seed + 0x9e3779b97f4a7c15ULL * (step + 1);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  z = z ^ (z >> 31);
+  return z == 0 ? 1 : z;
+}
+
+std::vector<LabelledDock> labelledDocks(const std::vector<Connection>& connections) {
+  std::vector<LabelledDock> out;
+  out.reserve(connections.size());
+  for (const Connection& c : connections) out.push_back({c.active, c.passive, {c.face, c.orientation}});
+  return out;
+}
+
+// A move of the combinatorial layer; its geometry is worked out when the state is popped (lazy evaluation).
+struct Move {
+  enum Kind { Root, Undock, Dock, Close } kind = Root;
+  int connection = -1;                  // Undock: index into the parent's connections
+  int passive = -1, face = -1, orientation = 0;  // Dock, Close
+  int active = -1;                      // Close: the module whose C0 closes the ring
+  int joint_module = -1;                // Dock: the target's joint turned first (-1: none)
+  double joint_value = 0;
+};
+
+struct Node {
+  int parent = -1;
+  Move move;
+  int g = 0, h = 0;
+  std::uint64_t seq = 0;
+  // Filled by the evaluation.
+  bool evaluated = false;
+  WorldState world;
+  std::vector<Action> actions;
+  std::string key;
+};
+
+struct OpenEntry {
+  double f;
+  int g;
+  std::uint64_t seq;
+  int node;
+  bool operator<(const OpenEntry& o) const {  // priority_queue: the top is the smallest f, then larger g, then older
+    if (f != o.f) return f > o.f;
+    if (g != o.g) return g < o.g;
+    return seq > o.seq;
+  }
+};
+
+class Search {
+ public:
+  Search(const Scene& start, const Scene& goal, const PlanRequest& request, bool use_heuristic)
+      : start_(start), goal_(goal), req_(request), use_h_(use_heuristic), t0_(Clock::now()),
+        spec_(*start.spec), group_(deriveModuleSymmetry(*start.spec)),
+        checker_(*start.spec, start.floor, start.obstacles) {}
+
+  PlanResult run();
+
+ private:
+  // --- the geometric layer -------------------------------------------------------------------------------
+  struct StaticsVerdict {
+    bool ok = false;
+    double load_ratio = 0;
+    int binding = -1;
+  };
+  StaticsVerdict statics(const WorldState& world, const std::vector<int>& comp);
+  bool restedValid(WorldState& world, const std::vector<int>& comp, const Eigen::VectorXd& alpha, bool check_collision);
+  bool collisionFree(const WorldState& world, const std::vector<int>& moving);
+  bool planJoints(const WorldState& world, const std::vector<int>& comp, const Eigen::VectorXd& target,
+                  std::uint64_t step, Action& action, WorldState& out);
+  std::optional<Pose2> parkingPose(const WorldState& world, int module);
+  bool drive(const WorldState& world, int module, const Pose2& from, const Pose2& to, std::uint64_t step, Action& action);
+  bool evaluate(Node& node, const Node& parent);
+  bool splitRests(const WorldState& before, int connection);
+  bool evalUndock(Node& node, const WorldState& before, std::uint64_t step);
+  bool undockAfter(Node& node, WorldState& world, std::uint64_t step);
+  bool evalDock(Node& node, const WorldState& before, std::uint64_t step);
+  bool evalClose(Node& node, const WorldState& before);
+
+  // --- the combinatorial layer ---------------------------------------------------------------------------
+  std::string stateKey(const std::vector<Connection>& connections, const std::vector<double>& alpha) const;
+  int heuristic(const std::vector<Connection>& connections);
+  void expand(int index);
+  void push(Node node);
+  bool finish(int index, PlanResult& result);
+
+  const Scene& start_;
+  const Scene& goal_;
+  PlanRequest req_;
+  bool use_h_;
+  Clock::time_point t0_;
+  const ModuleSpec& spec_;
+  ModuleSymmetryGroup group_;
+  WorldCollisionChecker checker_;
+  std::unique_ptr<DockMapper> mapper_;
+  WorldState goal_world_;
+  std::vector<LabelledDock> goal_docks_;
+  double weight_ = 1.0;
+  DriveLimits limits_;
+
+  std::vector<Node> nodes_;
+  std::priority_queue<OpenEntry> open_;
+  std::unordered_map<std::string, int> best_open_g_;   // predicted key -> smallest g pushed
+  std::unordered_map<std::string, int> closed_;        // evaluated key -> g
+  std::uint64_t seq_ = 0;
+  int expanded_ = 0;
+
+  std::map<std::pair<int, int>, std::unique_ptr<dynamics::ContactStaticsData>> statics_data_;
+  std::unordered_map<std::string, StaticsVerdict> statics_cache_;
+};
+
+std::string Search::stateKey(const std::vector<Connection>& connections, const std::vector<double>& alpha) const {
+  std::vector<std::array<int, 4>> docks;
+  for (const Connection& c : connections) docks.push_back({c.active, c.passive, c.face, c.orientation});
+  std::sort(docks.begin(), docks.end());
+  std::string key;
+  key.reserve(docks.size() * 8 + alpha.size() * 4);
+  for (const auto& d : docks) {
+    for (int v : d) {
+      key += std::to_string(v);
+      key += ',';
+    }
+    key += ';';
+  }
+  key += '|';
+  for (double a : alpha) {
+    // The joint grid (and any start angle) to 1e-6 rad.
+    key += std::to_string(std::llround(a * 1e6));
+    key += ',';
+  }
+  return key;
+}
+
+int Search::heuristic(const std::vector<Connection>& connections) {
+  if (!use_h_) return 0;
+  return mapper_->lowerBound(labelledDocks(connections));
+}
+
+Search::StaticsVerdict Search::statics(const WorldState& world, const std::vector<int>& comp) {
+  // Key: the component's docks, angles and the base attitude (the floor only sees the attitude).
+  std::ostringstream key;
+  key.precision(6);
+  std::vector<int> in(static_cast<size_t>(world.size()), 0);
+  for (int m : comp) in[static_cast<size_t>(m)] = 1;
+  for (const Connection& c : world.connections)
+    if (in[static_cast<size_t>(c.active)]) key << c.active << ',' << c.passive << ',' << c.face << ',' << c.orientation << ';';
+  key << '|';
+  for (int m : comp) key << std::llround(world.modules[static_cast<size_t>(m)].alpha * 1e6) << ',';
+  const Eigen::Matrix3d& R = world.modules[static_cast<size_t>(comp[0])].T_world_module.linear();
+  for (int i = 0; i < 9; ++i) key << std::llround(R(i / 3, i % 3) * 1e6) << ',';
+  const std::string k = key.str();
+  if (auto it = statics_cache_.find(k); it != statics_cache_.end()) return it->second;
+  StaticsVerdict v;
+  try {
+    const Assembly assembly = componentAssembly(world, comp);
+    const dynamics::Model model = dynamics::buildModel(buildKinematicTree(assembly));
+    auto& data = statics_data_[{model.nq, model.nbodies}];
+    if (!data) data = std::make_unique<dynamics::ContactStaticsData>(model);
+    const dynamics::ContactStaticsResult r = dynamics::contactStatics(model, *data, componentAlpha(world, comp));
+    v.ok = r.feasible;
+    v.load_ratio = r.load_ratio;
+    v.binding = r.binding_joint >= 0 ? comp[static_cast<size_t>(r.binding_joint)] : -1;
+  } catch (const std::exception&) {
+    v.ok = false;  // an assembly the model rejects (cells overlapping at zero angles, an open loop)
+  }
+  statics_cache_.emplace(k, v);
+  return v;
+}
+
+bool Search::collisionFree(const WorldState& world, const std::vector<int>& moving) {
+  WorldCollisionRequest r;
+  r.moving = moving;
+  return !checker_.check(world, r).collision;
+}
+
+// Rests `comp` at `alpha` in `world` (base attitude kept) and checks it stands, holds and touches nothing.
+bool Search::restedValid(WorldState& world, const std::vector<int>& comp, const Eigen::VectorXd& alpha,
+                         bool check_collision) {
+  RestOnFloorResult rest;
+  try {
+    rest = setComponentJoints(world, comp, alpha);
+  } catch (const std::exception&) {
+    return false;
+  }
+  if (!rest.stable) return false;
+  if (comp.size() > 1 && !statics(world, comp).ok) return false;
+  return !check_collision || collisionFree(world, comp);
+}
+
+bool Search::planJoints(const WorldState& world, const std::vector<int>& comp, const Eigen::VectorXd& target,
+                        std::uint64_t step, Action& action, WorldState& out) {
+  const Eigen::VectorXd start = componentAlpha(world, comp);
+  const Eigen::Index n = start.size();
+  const Eigen::VectorXd lower = Eigen::VectorXd::Constant(n, spec_.joint.lower);
+  const Eigen::VectorXd upper = Eigen::VectorXd::Constant(n, spec_.joint.upper);
+  WorldState scratch = world;
+  const JointValidityFn valid = [&](const Eigen::VectorXd& q) { return restedValid(scratch, comp, q, true); };
+  JointPlanRequest jr = req_.joints;
+  jr.seed = mixSeed(req_.seed, 2 * step + 1);
+  const double left = req_.time_limit - secondsSince(t0_);
+  jr.time_limit = std::max(0.01, std::min(jr.time_limit, left));
+  JointPlanResult r;
+  try {
+    r = planJointPath(lower, upper, start, target, valid, jr);
+  } catch (const std::exception&) {
+    return false;
+  }
+  if (!r.solved) return false;
+  action = Action{};
+  action.type = ActionType::SetJoints;
+  for (int m : comp) action.assembly.push_back(world.modules[static_cast<size_t>(m)].id);
+  action.joint_path = r.path;
+  action.planner = r.planner;
+  action.duration = jointPathDuration(r.path, Eigen::VectorXd::Constant(n, spec_.joint.velocity));
+  out = world;
+  return restedValid(out, comp, target, false);
+}
+
+// The nearest free slot of the floor's border (0.15 m in from the edge, slots 0.15 m apart, facing inwards)
+// at least 0.2 m from every other module and touching nothing.
+std::optional<Pose2> Search::parkingPose(const WorldState& world, int module) {
+  const double inset = 0.15, pitch = 0.15, clearance = 0.2;
+  const double hx = world.floor.size_x / 2 - inset, hy = world.floor.size_y / 2 - inset;
+  if (hx <= 0 || hy <= 0) return std::nullopt;
+  std::vector<Pose2> slots;
+  for (double x = -hx; x <= hx + 1e-9; x += pitch) {
+    slots.emplace_back(x, -hy, 0.0);                 // bottom edge, facing +y
+    slots.emplace_back(x, hy, M_PI);                 // top edge, facing -y
+  }
+  for (double y = -hy + pitch; y <= hy - pitch + 1e-9; y += pitch) {
+    slots.emplace_back(-hx, y, -M_PI / 2);           // left edge, facing +x
+    slots.emplace_back(hx, y, M_PI / 2);             // right edge, facing -x
+  }
+  const Eigen::Vector2d here = world.modules[static_cast<size_t>(module)].T_world_module.translation().head<2>();
+  std::sort(slots.begin(), slots.end(), [&](const Pose2& a, const Pose2& b) {
+    const double da = (a.head<2>() - here).squaredNorm(), db = (b.head<2>() - here).squaredNorm();
+    if (da != db) return da < db;
+    return std::tie(a.x(), a.y()) < std::tie(b.x(), b.y());
+  });
+  for (const Pose2& s : slots) {
+    bool clear = true;
+    for (int m = 0; m < world.size() && clear; ++m) {
+      if (m == module) continue;
+      clear = (world.modules[static_cast<size_t>(m)].T_world_module.translation().head<2>() - s.head<2>()).norm() >= clearance;
+    }
+    if (!clear) continue;
+    if (checker_.checkModuleAt(world, uprightPose(spec_, s), world.modules[static_cast<size_t>(module)].alpha, {module})
+            .collision)
+      continue;
+    return s;
+  }
+  return std::nullopt;
+}
+
+bool Search::drive(const WorldState& world, int module, const Pose2& from, const Pose2& to, std::uint64_t step,
+                   Action& action) {
+  const double alpha = world.modules[static_cast<size_t>(module)].alpha;
+  const PoseValidityFn valid = [&](const Pose2& p) {
+    return !checker_.checkModuleAt(world, uprightPose(spec_, p), alpha, {module}).collision;
+  };
+  DriveRequest dr = req_.drive;
+  dr.seed = mixSeed(req_.seed, 2 * step);
+  dr.bounds = Eigen::Vector4d(-world.floor.size_x / 2, -world.floor.size_y / 2, world.floor.size_x / 2,
+                              world.floor.size_y / 2);
+  const double left = req_.time_limit - secondsSince(t0_);
+  dr.time_limit = std::max(0.01, std::min(dr.time_limit, left));
+  DriveResult r;
+  try {
+    r = planDrive(from, to, valid, limits_, dr);
+  } catch (const std::exception&) {
+    return false;
+  }
+  if (!r.solved) return false;
+  action = Action{};
+  action.type = ActionType::Drive;
+  action.module = world.modules[static_cast<size_t>(module)].id;
+  action.drive_path = r.path;
+  action.planner = r.planner;
+  action.duration = r.duration;
+  return true;
+}
+
+// The release of one dock, both parts resting; a single-module part backs off by `standoff` and parks.
+bool Search::undockAfter(Node& node, WorldState& world, std::uint64_t step) {
+  const Connection c = world.connections[static_cast<size_t>(node.move.connection)];
+  world.connections.erase(world.connections.begin() + node.move.connection);
+  const std::vector<int> comp_of = componentOf(world);
+  const auto comps = components(world);
+  const std::vector<int>& pa = comps[static_cast<size_t>(comp_of[static_cast<size_t>(c.active)])];
+  const std::vector<int>& pp = comps[static_cast<size_t>(comp_of[static_cast<size_t>(c.passive)])];
+  std::vector<int> moved;
+  for (const std::vector<int>* part : {&pa, &pp}) {
+    if (part->size() == 1) {
+      // One module: it stands on its wheels where it is (it is not dropped: the floor must already carry it).
+      const WorldModule& m = world.modules[static_cast<size_t>((*part)[0])];
+      if (!isUpright(m.T_world_module, kPoseTol)) return false;
+      if (std::abs(m.T_world_module.translation().z() - uprightPose(spec_, Pose2::Zero()).translation().z()) > kPoseTol)
+        return false;
+    } else if (!restedValid(world, *part, componentAlpha(world, *part), false)) {
+      return false;
+    }
+    moved.insert(moved.end(), part->begin(), part->end());
+  }
+  if (!collisionFree(world, moved)) return false;
+  Action undock;
+  undock.type = ActionType::Undock;
+  undock.active = world.modules[static_cast<size_t>(c.active)].id;
+  undock.duration = req_.timing.latch;
+  node.actions.push_back(undock);
+  // Single parts drive away: the active one backs straight off its partner first.
+  int k = 0;
+  for (const std::vector<int>* part : {&pa, &pp}) {
+    if (part->size() != 1) continue;
+    const int m = (*part)[0];
+    Pose2 pose = floorPose(world.modules[static_cast<size_t>(m)].T_world_module);
+    if (m == c.active) {
+      const Pose2 back(pose.x() + std::sin(pose.z()) * req_.standoff, pose.y() - std::cos(pose.z()) * req_.standoff,
+                       pose.z());
+      for (int i = 1; i <= 10; ++i) {
+        const Pose2 p = pose + (back - pose) * (i / 10.0);
+        if (checker_.checkModuleAt(world, uprightPose(spec_, p), world.modules[static_cast<size_t>(m)].alpha, {m}).collision)
+          return false;
+      }
+      Action retreat;
+      retreat.type = ActionType::Drive;
+      retreat.module = world.modules[static_cast<size_t>(m)].id;
+      retreat.drive_path = {pose, back};
+      retreat.duration = driveDuration(retreat.drive_path, limits_);
+      node.actions.push_back(retreat);
+      world.modules[static_cast<size_t>(m)].T_world_module = uprightPose(spec_, back);
+      pose = back;
+    }
+    const auto park = parkingPose(world, m);
+    if (!park) return false;
+    Action go;
+    if (!drive(world, m, pose, *park, step * 4 + static_cast<std::uint64_t>(k++), go)) return false;
+    node.actions.push_back(go);
+    world.modules[static_cast<size_t>(m)].T_world_module = uprightPose(spec_, *park);
+  }
+  return true;
+}
+
+// Whether undocking connection `ci` leaves parts that rest: a single module upright on its wheels where it
+// is, a larger part stable and within the ratings (no collision or drive checked: a cheap filter).
+bool Search::splitRests(const WorldState& before, int ci) {
+  WorldState world = before;
+  const Connection c = world.connections[static_cast<size_t>(ci)];
+  world.connections.erase(world.connections.begin() + ci);
+  const std::vector<int> comp_of = componentOf(world);
+  const auto comps = components(world);
+  for (int end : {c.active, c.passive}) {
+    const std::vector<int>& part = comps[static_cast<size_t>(comp_of[static_cast<size_t>(end)])];
+    if (part.size() == 1) {
+      const WorldModule& m = world.modules[static_cast<size_t>(part[0])];
+      if (!isUpright(m.T_world_module, kPoseTol) ||
+          std::abs(m.T_world_module.translation().z() - uprightPose(spec_, Pose2::Zero()).translation().z()) > kPoseTol)
+        return false;
+    } else if (!restedValid(world, part, componentAlpha(world, part), false)) {
+      return false;
+    }
+  }
+  return true;
+}
+
+bool Search::evalUndock(Node& node, const WorldState& before, std::uint64_t step) {
+  {
+    WorldState world = before;
+    const size_t mark = node.actions.size();
+    if (undockAfter(node, world, step)) {
+      node.world = std::move(world);
+      return true;
+    }
+    node.actions.resize(mark);
+  }
+  // One joint of the component to a grid value first (e.g. to bring a leaf upright onto the floor).
+  const Connection c = before.connections[static_cast<size_t>(node.move.connection)];
+  const auto comps = components(before);
+  const std::vector<int> comp = comps[static_cast<size_t>(componentOf(before)[static_cast<size_t>(c.active)])];
+  for (size_t k = 0; k < comp.size(); ++k) {
+    for (double v : req_.joint_grid) {
+      const Eigen::VectorXd alpha0 = componentAlpha(before, comp);
+      if (std::abs(alpha0[static_cast<Eigen::Index>(k)] - v) < 1e-9) continue;
+      if (secondsSince(t0_) > req_.time_limit) return false;
+      Eigen::VectorXd target = alpha0;
+      target[static_cast<Eigen::Index>(k)] = v;
+      WorldState probe = before;
+      if (!restedValid(probe, comp, target, true) || !splitRests(probe, node.move.connection)) continue;
+      Action joints;
+      WorldState moved;
+      if (!planJoints(before, comp, target, step * 64 + k * 4 + 1, joints, moved)) continue;
+      node.actions.clear();
+      node.actions.push_back(joints);
+      if (undockAfter(node, moved, step)) {
+        node.world = std::move(moved);
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
+bool Search::evalDock(Node& node, const WorldState& before, std::uint64_t step) {
+  WorldState world = before;
+  const auto comps = components(before);
+  const std::vector<int> cof = componentOf(before);
+  const std::vector<int> target_comp = comps[static_cast<size_t>(cof[static_cast<size_t>(node.move.passive)])];
+  if (node.move.joint_module >= 0) {
+    Eigen::VectorXd target = componentAlpha(before, target_comp);
+    const auto pos = std::find(target_comp.begin(), target_comp.end(), node.move.joint_module) - target_comp.begin();
+    target[pos] = node.move.joint_value;
+    Action joints;
+    if (!planJoints(before, target_comp, target, step * 64 + 1, joints, world)) return false;
+    node.actions.push_back(joints);
+  }
+  const auto fd = floorDock(world, node.move.passive, node.move.face, req_.standoff);
+  if (!fd || fd->orientation != node.move.orientation) return false;
+  // The free modules (upright, alone, not the target), nearest to the pre-dock pose first.
+  std::vector<std::pair<double, int>> free;
+  for (const auto& comp : comps) {
+    if (comp.size() != 1 || comp[0] == node.move.passive) continue;
+    const WorldModule& m = world.modules[static_cast<size_t>(comp[0])];
+    if (!isUpright(m.T_world_module, kPoseTol)) continue;
+    free.push_back({(m.T_world_module.translation().head<2>() - fd->pre_dock.head<2>()).norm(), comp[0]});
+  }
+  std::sort(free.begin(), free.end());
+  const size_t mark = node.actions.size();
+  for (size_t i = 0; i < free.size() && i < 2; ++i) {
+    const int a = free[i].second;
+    node.actions.resize(mark);
+    const double alpha = world.modules[static_cast<size_t>(a)].alpha;
+    if (checker_.checkModuleAt(world, fd->T_world_active, alpha, {a}).collision) return false;
+    if (checker_.checkModuleAt(world, uprightPose(spec_, fd->pre_dock), alpha, {a}).collision) return false;
+    // The approach, checked at 5 mm.
+    const int steps = std::max(1, static_cast<int>(std::ceil(req_.standoff / 0.005)));
+    bool approach_ok = true;
+    for (int s = 1; s < steps && approach_ok; ++s) {
+      const Pose2 p = fd->pre_dock + (fd->docked - fd->pre_dock) * (static_cast<double>(s) / steps);
+      approach_ok = !checker_.checkModuleAt(world, uprightPose(spec_, p), alpha, {a}).collision;
+    }
+    if (!approach_ok) return false;
+    WorldState docked = world;
+    docked.modules[static_cast<size_t>(a)].T_world_module = fd->T_world_active;
+    Connection c;
+    c.active = a;
+    c.passive = node.move.passive;
+    c.face = node.move.face;
+    c.orientation = node.move.orientation;
+    docked.connections.push_back(c);
+    std::vector<int> merged = target_comp;
+    merged.push_back(a);
+    std::sort(merged.begin(), merged.end());
+    const StaticsVerdict sv = statics(docked, merged);
+    if (!sv.ok) return false;
+    Action go;
+    const Pose2 from = floorPose(world.modules[static_cast<size_t>(a)].T_world_module);
+    if (!drive(world, a, from, fd->pre_dock, step * 4 + i, go)) continue;
+    node.actions.push_back(go);
+    Action dock;
+    dock.type = ActionType::Dock;
+    dock.active = world.modules[static_cast<size_t>(a)].id;
+    dock.passive = world.modules[static_cast<size_t>(node.move.passive)].id;
+    dock.face = spec_.face(node.move.face).name;
+    dock.orientation = node.move.orientation;
+    dock.approach = {fd->pre_dock, fd->docked};
+    dock.duration = driveDuration(dock.approach, limits_) + req_.timing.latch;
+    node.actions.push_back(dock);
+    node.world = std::move(docked);
+    return true;
+  }
+  return false;
+}
+
+bool Search::evalClose(Node& node, const WorldState& before) {
+  WorldState world = before;
+  Connection c;
+  c.active = node.move.active;
+  c.passive = node.move.passive;
+  c.face = node.move.face;
+  c.orientation = node.move.orientation;
+  world.connections.push_back(c);
+  const auto comps = components(world);
+  const std::vector<int> comp = comps[static_cast<size_t>(componentOf(world)[static_cast<size_t>(c.active)])];
+  if (!statics(world, comp).ok) return false;
+  Action dock;
+  dock.type = ActionType::Dock;
+  dock.active = world.modules[static_cast<size_t>(c.active)].id;
+  dock.passive = world.modules[static_cast<size_t>(c.passive)].id;
+  dock.face = spec_.face(c.face).name;
+  dock.orientation = c.orientation;
+  dock.duration = req_.timing.latch;
+  node.actions.push_back(dock);
+  node.world = std::move(world);
+  return true;
+}
+
+bool Search::evaluate(Node& node, const Node& parent) {
+  const std::uint64_t step = node.seq;
+  switch (node.move.kind) {
+    case Move::Undock: return evalUndock(node, parent.world, step);
+    case Move::Dock: return evalDock(node, parent.world, step);
+    case Move::Close: return evalClose(node, parent.world);
+    case Move::Root: return true;
+  }
+  return false;
+}
+
+void Search::push(Node node) {
+  // The predicted key: the graph after the move and the angles the move sets (a dock's free module is any).
+  const Node& parent = nodes_[static_cast<size_t>(node.parent)];
+  std::vector<Connection> conns = parent.world.connections;
+  std::vector<double> alpha;
+  for (const WorldModule& m : parent.world.modules) alpha.push_back(m.alpha);
+  std::string tag;
+  if (node.move.kind == Move::Undock) {
+    conns.erase(conns.begin() + node.move.connection);
+  } else if (node.move.kind == Move::Dock) {
+    Connection c;
+    c.active = -1;
+    c.passive = node.move.passive;
+    c.face = node.move.face;
+    c.orientation = node.move.orientation;
+    conns.push_back(c);
+    if (node.move.joint_module >= 0) alpha[static_cast<size_t>(node.move.joint_module)] = node.move.joint_value;
+  } else if (node.move.kind == Move::Close) {
+    Connection c;
+    c.active = node.move.active;
+    c.passive = node.move.passive;
+    c.face = node.move.face;
+    c.orientation = node.move.orientation;
+    conns.push_back(c);
+  }
+  // For the heuristic a dock's active module is one of the free ones: any will do for K (free modules
+  // keep no dock), so the first free module stands for it.
+  if (node.move.kind == Move::Dock) {
+    const auto comps = components(parent.world);
+    int stand_in = -1;
+    for (const auto& comp : comps)
+      if (comp.size() == 1 && comp[0] != node.move.passive) {
+        stand_in = comp[0];
+        break;
+      }
+    if (stand_in < 0) return;
+    std::vector<Connection> with = conns;
+    with.back().active = stand_in;
+    node.h = heuristic(with);
+  } else {
+    node.h = heuristic(conns);
+  }
+  const std::string pkey = stateKey(conns, alpha);
+  if (auto it = best_open_g_.find(pkey); it != best_open_g_.end() && it->second <= node.g) return;
+  best_open_g_[pkey] = node.g;
+  node.seq = ++seq_;
+  const double f = node.g + weight_ * node.h;
+  nodes_.push_back(std::move(node));
+  open_.push({f, nodes_.back().g, nodes_.back().seq, static_cast<int>(nodes_.size()) - 1});
+}
+
+void Search::expand(int index) {
+  ++expanded_;
+  const WorldState& world = nodes_[static_cast<size_t>(index)].world;
+  const int g = nodes_[static_cast<size_t>(index)].g;
+  const auto comps = components(world);
+  const std::vector<int> cof = componentOf(world);
+  std::vector<Node> out;
+  // Undocks.
+  for (size_t c = 0; c < world.connections.size(); ++c) {
+    Node n;
+    n.parent = index;
+    n.move.kind = Move::Undock;
+    n.move.connection = static_cast<int>(c);
+    n.g = g + 1;
+    out.push_back(std::move(n));
+  }
+  // Docks: only when some free module is there to drive.
+  int free_count = 0;
+  for (const auto& comp : comps) free_count += comp.size() == 1 ? 1 : 0;
+  if (free_count > 0) {
+    for (const FloorDock& d : floorDocks(world, req_.standoff)) {
+      if (comps[static_cast<size_t>(cof[static_cast<size_t>(d.passive)])].size() == 1 && free_count < 2) continue;
+      Node n;
+      n.parent = index;
+      n.move.kind = Move::Dock;
+      n.move.passive = d.passive;
+      n.move.face = d.face;
+      n.move.orientation = d.orientation;
+      n.g = g + 1;
+      out.push_back(std::move(n));
+    }
+    // The same with the target module's joint turned to a grid value first: other faces, other N.
+    for (int p = 0; p < world.size(); ++p) {
+      const std::vector<int>& comp = comps[static_cast<size_t>(cof[static_cast<size_t>(p)])];
+      if (comp.size() == 1 && free_count < 2) continue;
+      for (double v : req_.joint_grid) {
+        if (std::abs(world.modules[static_cast<size_t>(p)].alpha - v) < 1e-9) continue;
+        WorldState probe = world;
+        Eigen::VectorXd target = componentAlpha(world, comp);
+        target[std::find(comp.begin(), comp.end(), p) - comp.begin()] = v;
+        RestOnFloorResult rest;
+        try {
+          rest = setComponentJoints(probe, comp, target);
+        } catch (const std::exception&) {
+          continue;
+        }
+        if (!rest.stable) continue;
+        for (int face = 0; face < static_cast<int>(spec_.faces.size()); ++face) {
+          const auto d = floorDock(probe, p, face, req_.standoff);
+          if (!d) continue;
+          Node n;
+          n.parent = index;
+          n.move.kind = Move::Dock;
+          n.move.passive = p;
+          n.move.face = face;
+          n.move.orientation = d->orientation;
+          n.move.joint_module = p;
+          n.move.joint_value = v;
+          n.g = g + 1;
+          out.push_back(std::move(n));
+        }
+      }
+    }
+  }
+  // Ring closures: a free C0 back to back with a free passive face of its own assembly.
+  const int active_face = spec_.activeFace();
+  std::vector<char> c0_used(static_cast<size_t>(world.size()), 0);
+  for (const Connection& c : world.connections) c0_used[static_cast<size_t>(c.active)] = 1;
+  for (int a = 0; a < world.size(); ++a) {
+    if (c0_used[static_cast<size_t>(a)] || comps[static_cast<size_t>(cof[static_cast<size_t>(a)])].size() < 3) continue;
+    const Eigen::Isometry3d T_c0 = world.modules[static_cast<size_t>(a)].T_world_module * spec_.face(active_face).T_frame_face;
+    for (int p : comps[static_cast<size_t>(cof[static_cast<size_t>(a)])]) {
+      if (p == a) continue;
+      const WorldModule& pm = world.modules[static_cast<size_t>(p)];
+      for (int face = 0; face < static_cast<int>(spec_.faces.size()); ++face) {
+        const FaceSpec& f = spec_.face(face);
+        if (f.role != FaceRole::Passive) continue;
+        bool used = false;
+        for (const Connection& c : world.connections) used = used || (c.passive == p && c.face == face);
+        if (used) continue;
+        const Eigen::Isometry3d T_frame =
+            f.frame == 0 ? pm.T_world_module : pm.T_world_module * expRevolute(spec_.joint.axis, spec_.joint.point, pm.alpha);
+        const Eigen::Isometry3d T_face = T_frame * f.T_frame_face;
+        if ((T_face.translation() - T_c0.translation()).norm() > kPoseTol) continue;
+        for (int N : f.orientations) {
+          const Eigen::Isometry3d want = T_c0 * T_activeFace_passiveFace(spec_, N);
+          if ((want.linear() - T_face.linear()).norm() > 1e-6) continue;
+          Node n;
+          n.parent = index;
+          n.move.kind = Move::Close;
+          n.move.active = a;
+          n.move.passive = p;
+          n.move.face = face;
+          n.move.orientation = N;
+          n.g = g + 1;
+          out.push_back(std::move(n));
+        }
+      }
+    }
+  }
+  for (Node& n : out) push(std::move(n));
+}
+
+bool Search::finish(int index, PlanResult& result) {
+  const Node& node = nodes_[static_cast<size_t>(index)];
+  const int n = node.world.size();
+  const auto iso = findIsomorphism(group_, static_cast<int>(spec_.faces.size()), n, labelledDocks(node.world.connections),
+                                   goal_docks_);
+  if (!iso) return false;
+  // The goal's joint angles, read in each module's description (the element's axis sign).
+  std::vector<Action> tail;
+  WorldState world = node.world;
+  for (const auto& comp : components(world)) {
+    Eigen::VectorXd target(static_cast<Eigen::Index>(comp.size()));
+    for (size_t k = 0; k < comp.size(); ++k) {
+      const int u = comp[k];
+      const int e = iso->element[static_cast<size_t>(u)];
+      target[static_cast<Eigen::Index>(k)] =
+          group_.elements[static_cast<size_t>(e)].axis_sign * goal_world_.modules[static_cast<size_t>(iso->goal_of[static_cast<size_t>(u)])].alpha;
+    }
+    const Eigen::VectorXd current = componentAlpha(world, comp);
+    if ((current - target).cwiseAbs().maxCoeff() < 1e-9) continue;
+    if (comp.size() == 1) return false;  // a free module's joint is not part of the search
+    Action joints;
+    WorldState moved;
+    if (!planJoints(world, comp, target, node.seq * 64 + 63, joints, moved)) return false;
+    world = std::move(moved);
+    tail.push_back(joints);
+  }
+  // The plan: the actions from the root down.
+  std::vector<int> chain;
+  for (int i = index; i >= 0; i = nodes_[static_cast<size_t>(i)].parent) chain.push_back(i);
+  std::reverse(chain.begin(), chain.end());
+  Plan& plan = result.plan;
+  plan.start = start_;
+  plan.goal = goal_;
+  double t = 0;
+  for (int i : chain) {
+    for (Action a : nodes_[static_cast<size_t>(i)].actions) {
+      a.t_start = t;
+      t += a.duration;
+      plan.docks += a.type == ActionType::Dock ? 1 : 0;
+      plan.undocks += a.type == ActionType::Undock ? 1 : 0;
+      plan.actions.push_back(std::move(a));
+    }
+  }
+  for (Action a : tail) {
+    a.t_start = t;
+    t += a.duration;
+    plan.actions.push_back(std::move(a));
+  }
+  for (int u = 0; u < n; ++u)
+    plan.mapping[world.modules[static_cast<size_t>(u)].id] =
+        goal_world_.modules[static_cast<size_t>(iso->goal_of[static_cast<size_t>(u)])].id;
+  plan.seed = req_.seed;
+  result.final_scene = sceneFromWorld(world, goal_.name.empty() ? "final" : goal_.name);
+  return true;
+}
+
+PlanResult Search::run() {
+  PlanResult result;
+  const int n = start_.moduleCount();
+  limits_.max_speed = spec_.wheels.max_speed;
+  limits_.track = spec_.wheels.track;
+  // Mismatch: module count and module type.
+  if (n != goal_.moduleCount()) {
+    result.verdict = PlanVerdict::Mismatch;
+    result.reason = "the start has " + std::to_string(n) + " modules, the goal " + std::to_string(goal_.moduleCount());
+    result.planning_seconds = secondsSince(t0_);
+    return result;
+  }
+  const ModuleSpec& gs = *goal_.spec;
+  if (gs.name != spec_.name || gs.mass() != spec_.mass() || gs.edge != spec_.edge || gs.faces.size() != spec_.faces.size() ||
+      gs.joint.effort != spec_.joint.effort) {
+    result.verdict = PlanVerdict::Mismatch;
+    result.reason = "the start's modules are " + spec_.name + " (" + spec_.source + "), the goal's " + gs.name + " (" +
+                    gs.source + ")";
+    result.planning_seconds = secondsSince(t0_);
+    return result;
+  }
+  // The goal on the floor, assembly by assembly: the automatic model and contact statics.
+  for (const PlacedAssembly& pa : goal_.assemblies) {
+    if (pa.assembly.size() < 2) continue;
+    const dynamics::Model model = dynamics::buildModel(buildKinematicTree(pa.assembly));
+    dynamics::ContactStaticsData data(model);
+    const Eigen::VectorXd alpha = pa.alpha.size() == pa.assembly.size() ? pa.alpha : Eigen::VectorXd::Zero(pa.assembly.size());
+    const dynamics::ContactStaticsResult r = dynamics::contactStatics(model, data, alpha);
+    if (!r.feasible) {
+      result.verdict = PlanVerdict::GoalInfeasible;
+      std::ostringstream why;
+      why << "goal assembly '" << pa.assembly.name << "' " << (r.stable ? "" : "does not stand on the floor (" + r.rest.reason + ")");
+      if (r.binding_joint >= 0) {
+        why << (r.stable ? "" : "; ") << "joint of " << pa.assembly.ids[static_cast<size_t>(r.binding_joint)]
+            << " at load ratio " << formatNumber(r.load_ratio, 4);
+      } else {
+        why << (r.stable ? "" : "; ") << "no contact forces balance it";
+      }
+      result.reason = why.str();
+      result.planning_seconds = secondsSince(t0_);
+      return result;
+    }
+  }
+  goal_world_ = worldFromScene(goal_);
+  goal_docks_ = labelledDocks(goal_world_.connections);
+  mapper_ = std::make_unique<DockMapper>(group_, static_cast<int>(spec_.faces.size()), n, goal_docks_);
+  const bool exact = n <= req_.exact_max_modules;
+  weight_ = (exact || !use_h_) ? 1.0 : req_.anytime_weight;
+
+  Node root;
+  root.world = worldFromScene(start_);
+  root.evaluated = true;
+  std::vector<double> alpha;
+  for (const WorldModule& m : root.world.modules) alpha.push_back(m.alpha);
+  root.key = stateKey(root.world.connections, alpha);
+  root.h = mapper_->lowerBound(labelledDocks(root.world.connections));
+  result.lower_bound = root.h;
+  nodes_.push_back(std::move(root));
+  open_.push({static_cast<double>(nodes_[0].h), 0, 0, 0});
+
+  bool timed_out = false;
+  while (!open_.empty()) {
+    if (secondsSince(t0_) > req_.time_limit) {
+      timed_out = true;
+      result.verdict = PlanVerdict::NoPlanInTime;
+      result.reason = "no plan within the time limit of " + formatNumber(req_.time_limit, 4) + " s (" +
+                      std::to_string(expanded_) + " states expanded)";
+      break;
+    }
+    const OpenEntry top = open_.top();
+    open_.pop();
+    Node& node = nodes_[static_cast<size_t>(top.node)];
+    if (!node.evaluated) {
+      const Node& parent = nodes_[static_cast<size_t>(node.parent)];
+      if (!evaluate(node, parent)) continue;
+      node.evaluated = true;
+      std::vector<double> a;
+      for (const WorldModule& m : node.world.modules) a.push_back(m.alpha);
+      node.key = stateKey(node.world.connections, a);
+    }
+    if (auto it = closed_.find(node.key); it != closed_.end() && it->second <= node.g) continue;
+    closed_[node.key] = node.g;
+    if (node.world.connections.size() == goal_docks_.size() && finish(top.node, result)) {
+      result.verdict = PlanVerdict::Planned;
+      result.feasible = true;
+      const int cost = result.plan.docks + result.plan.undocks;
+      // Weight 1 with a consistent heuristic (or none): the first goal popped is a cheapest one.
+      result.optimal = weight_ == 1.0 || cost == result.lower_bound;
+      result.plan.lower_bound = result.lower_bound;
+      result.plan.optimal = result.optimal;
+      result.reason = std::to_string(cost) + " docks + undocks (lower bound " + std::to_string(result.lower_bound) + ")";
+      break;
+    }
+    expand(top.node);
+  }
+  if (!timed_out && !result.feasible) {
+    result.verdict = PlanVerdict::Unreachable;
+    result.reason = "no sequence of the planner's actions reaches the goal: the search explored " +
+                    std::to_string(expanded_) + " states";
+  }
+  result.expanded = expanded_;
+  result.planning_seconds = secondsSince(t0_);
+  result.plan.planning_seconds = result.planning_seconds;
+  return result;
+}
+
+}  // namespace
+
+PlanResult detail::planReconfigurationWith(const Scene& start, const Scene& goal, const PlanRequest& request,
+                                           bool use_heuristic) {
+  if (!start.spec || !goal.spec) throw std::invalid_argument("planReconfiguration: a scene has no module spec");
+  Search search(start, goal, request, use_heuristic);
+  return search.run();
+}
+
+PlanResult planReconfiguration(const Scene& start, const Scene& goal, const PlanRequest& request) {
+  return detail::planReconfigurationWith(start, goal, request, true);
+}
+
+}  // namespace m2r::planner
