@@ -10,7 +10,7 @@ target_sources(m2r_planner PRIVATE
   src/scene.cpp
   src/world_state.cpp)
 # Motion planning with OMPL (drive_planner.hpp, joint_planner.hpp).
-target_sources(m2r_planner PRIVATE)
+target_sources(m2r_planner PRIVATE src/drive_planner.cpp src/joint_planner.cpp)
 # Plans as data and their replay (plan.hpp, replay.hpp).
 target_sources(m2r_planner PRIVATE)
 # Docking from the floor, the mapping bound and the sequence search (floor_docking.hpp, sequence.hpp).
