@@ -9,3 +9,4 @@ m2r_add_test(planner_joint_planner_test SOURCES joint_planner_test.cpp LIBS m2r:
 # Floor docking, mapping bound, sequence search.
 m2r_add_test(planner_floor_docking_test SOURCES floor_docking_test.cpp LIBS m2r::planner)
 m2r_add_test(planner_dock_mapping_test SOURCES dock_mapping_test.cpp LIBS m2r::planner)
+m2r_add_test(planner_sequence_test SOURCES sequence_test.cpp LIBS m2r::planner TIMEOUT 300)
