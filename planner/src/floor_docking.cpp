@@ -106,6 +106,16 @@ std::optional<FloorDock> floorDock(const WorldState& world, int passive, int fac
   return floorDockAt(world, passive, face, standoff, tol, uprightActiveFaceHeight(*world.spec));
 }
 
+std::optional<FloorDock> floorDockAtHeight(const WorldState& world, int passive, int face, double h0, double standoff,
+                                           double tol) {
+  if (!world.spec) throw std::invalid_argument("floorDockAtHeight: the world has no module spec");
+  if (passive < 0 || passive >= world.size() || face < 0 || face >= static_cast<int>(world.spec->faces.size())) {
+    throw std::invalid_argument("floorDockAtHeight: module " + std::to_string(passive) + " or face " +
+                                std::to_string(face) + " out of range");
+  }
+  return floorDockAt(world, passive, face, standoff, tol, h0);
+}
+
 std::vector<FloorDock> floorDocks(const WorldState& world, double standoff, double tol) {
   if (!world.spec) throw std::invalid_argument("floorDocks: the world has no module spec");
   const double h0 = uprightActiveFaceHeight(*world.spec);

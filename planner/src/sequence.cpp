@@ -1,6 +1,7 @@
 #include "m2r/planner/sequence.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -26,6 +27,13 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 constexpr double kPoseTol = 1e-6;
+
+void appendInt(std::string& out, long long v) {
+  char buf[24];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, r.ptr);
+  out += ',';
+}
 
 double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
@@ -95,6 +103,7 @@ class Search {
     double load_ratio = 0;
     int binding = -1;
   };
+  std::string staticsKey(const WorldState& world, const std::vector<int>& comp) const;
   StaticsVerdict statics(const WorldState& world, const std::vector<int>& comp);
   bool restedValid(WorldState& world, const std::vector<int>& comp, const Eigen::VectorXd& alpha, bool check_collision);
   bool collisionFree(const WorldState& world, const std::vector<int>& moving);
@@ -129,6 +138,15 @@ class Search {
   std::vector<LabelledDock> goal_docks_;
   double weight_ = 1.0;
   DriveLimits limits_;
+  double forward_yaw_ = 0;  // direction of travel in the module frame (towards C0), rad
+  double h0_ = 0;           // uprightActiveFaceHeight(spec), m
+  double z_upright_ = 0;    // height of an upright module's frame origin, m
+  Eigen::Isometry3d upright(const Pose2& p) const {
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = Eigen::AngleAxisd(p.z(), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    T.translation() = Eigen::Vector3d(p.x(), p.y(), z_upright_);
+    return T;
+  }
 
   std::vector<Node> nodes_;
   std::priority_queue<OpenEntry> open_;
@@ -139,6 +157,8 @@ class Search {
 
   std::map<std::pair<int, int>, std::unique_ptr<dynamics::ContactStaticsData>> statics_data_;
   std::unordered_map<std::string, StaticsVerdict> statics_cache_;
+  std::set<std::string> failed_joint_plans_;
+  int evaluated_ = 0;
 };
 
 std::string Search::stateKey(const std::vector<Connection>& connections, const std::vector<double>& alpha) const {
@@ -148,18 +168,12 @@ std::string Search::stateKey(const std::vector<Connection>& connections, const s
   std::string key;
   key.reserve(docks.size() * 8 + alpha.size() * 4);
   for (const auto& d : docks) {
-    for (int v : d) {
-      key += std::to_string(v);
-      key += ',';
-    }
+    for (int v : d) appendInt(key, v);
     key += ';';
   }
   key += '|';
-  for (double a : alpha) {
-    // The joint grid (and any start angle) to 1e-6 rad.
-    key += std::to_string(std::llround(a * 1e6));
-    key += ',';
-  }
+  // The joint grid (and any start angle) to 1e-6 rad.
+  for (double a : alpha) appendInt(key, std::llround(a * 1e6));
   return key;
 }
 
@@ -168,19 +182,26 @@ int Search::heuristic(const std::vector<Connection>& connections) {
   return mapper_->lowerBound(labelledDocks(connections));
 }
 
-Search::StaticsVerdict Search::statics(const WorldState& world, const std::vector<int>& comp) {
-  // Key: the component's docks, angles and the base attitude (the floor only sees the attitude).
-  std::ostringstream key;
-  key.precision(6);
-  std::vector<int> in(static_cast<size_t>(world.size()), 0);
+// Key of a component as the floor sees it: its docks, angles and the base attitude.
+std::string Search::staticsKey(const WorldState& world, const std::vector<int>& comp) const {
+  std::string key;
+  key.reserve(128);
+  std::vector<char> in(static_cast<size_t>(world.size()), 0);
   for (int m : comp) in[static_cast<size_t>(m)] = 1;
-  for (const Connection& c : world.connections)
-    if (in[static_cast<size_t>(c.active)]) key << c.active << ',' << c.passive << ',' << c.face << ',' << c.orientation << ';';
-  key << '|';
-  for (int m : comp) key << std::llround(world.modules[static_cast<size_t>(m)].alpha * 1e6) << ',';
+  for (const Connection& c : world.connections) {
+    if (!in[static_cast<size_t>(c.active)]) continue;
+    for (int v : {c.active, c.passive, c.face, c.orientation}) appendInt(key, v);
+    key += ';';
+  }
+  key += '|';
+  for (int m : comp) appendInt(key, std::llround(world.modules[static_cast<size_t>(m)].alpha * 1e6));
   const Eigen::Matrix3d& R = world.modules[static_cast<size_t>(comp[0])].T_world_module.linear();
-  for (int i = 0; i < 9; ++i) key << std::llround(R(i / 3, i % 3) * 1e6) << ',';
-  const std::string k = key.str();
+  for (int i = 0; i < 9; ++i) appendInt(key, std::llround(R(i / 3, i % 3) * 1e6));
+  return key;
+}
+
+Search::StaticsVerdict Search::statics(const WorldState& world, const std::vector<int>& comp) {
+  const std::string k = staticsKey(world, comp);
   if (auto it = statics_cache_.find(k); it != statics_cache_.end()) return it->second;
   StaticsVerdict v;
   try {
@@ -227,17 +248,31 @@ bool Search::planJoints(const WorldState& world, const std::vector<int>& comp, c
   const Eigen::VectorXd upper = Eigen::VectorXd::Constant(n, spec_.joint.upper);
   WorldState scratch = world;
   const JointValidityFn valid = [&](const Eigen::VectorXd& q) { return restedValid(scratch, comp, q, true); };
+  // A failed attempt is not repeated: the same component, angles, attitude and target fail again.
+  std::string key = staticsKey(world, comp) + '>';
+  for (Eigen::Index i = 0; i < n; ++i) appendInt(key, std::llround(target[i] * 1e6));
+  if (failed_joint_plans_.count(key)) return false;
   JointPlanRequest jr = req_.joints;
   jr.seed = mixSeed(req_.seed, 2 * step + 1);
   const double left = req_.time_limit - secondsSince(t0_);
   jr.time_limit = std::max(0.01, std::min(jr.time_limit, left));
   JointPlanResult r;
   try {
-    r = planJointPath(lower, upper, start, target, valid, jr);
+    if (n == 1) {
+      // One joint: the straight line is the only path, no sampling planner can do better.
+      const std::vector<Eigen::VectorXd> line = sampleJointPath({start, target}, jr.resolution);
+      r.solved = std::all_of(line.begin(), line.end(), valid);
+      r.path = {start, target};
+    } else {
+      r = planJointPath(lower, upper, start, target, valid, jr);
+    }
   } catch (const std::exception&) {
+    r.solved = false;
+  }
+  if (!r.solved) {
+    failed_joint_plans_.insert(key);
     return false;
   }
-  if (!r.solved) return false;
   action = Action{};
   action.type = ActionType::SetJoints;
   for (int m : comp) action.assembly.push_back(world.modules[static_cast<size_t>(m)].id);
@@ -276,7 +311,7 @@ std::optional<Pose2> Search::parkingPose(const WorldState& world, int module) {
       clear = (world.modules[static_cast<size_t>(m)].T_world_module.translation().head<2>() - s.head<2>()).norm() >= clearance;
     }
     if (!clear) continue;
-    if (checker_.checkModuleAt(world, uprightPose(spec_, s), world.modules[static_cast<size_t>(module)].alpha, {module})
+    if (checker_.checkModuleAt(world, upright(s), world.modules[static_cast<size_t>(module)].alpha, {module})
             .collision)
       continue;
     return s;
@@ -287,8 +322,13 @@ std::optional<Pose2> Search::parkingPose(const WorldState& world, int module) {
 bool Search::drive(const WorldState& world, int module, const Pose2& from, const Pose2& to, std::uint64_t step,
                    Action& action) {
   const double alpha = world.modules[static_cast<size_t>(module)].alpha;
+  // planDrive takes a pose's yaw as the direction of travel (drive_planner.cpp: heading (cos yaw, sin yaw));
+  // plans, the replay and the world describe a module by its frame's yaw, and the module drives towards
+  // C0. The two differ by forward_yaw_; converted here, at the one call.
+  const auto toDrive = [&](const Pose2& p) { return Pose2(p.x(), p.y(), p.z() + forward_yaw_); };
+  const auto fromDrive = [&](const Pose2& p) { return Pose2(p.x(), p.y(), p.z() - forward_yaw_); };
   const PoseValidityFn valid = [&](const Pose2& p) {
-    return !checker_.checkModuleAt(world, uprightPose(spec_, p), alpha, {module}).collision;
+    return !checker_.checkModuleAt(world, upright(fromDrive(p)), alpha, {module}).collision;
   };
   DriveRequest dr = req_.drive;
   dr.seed = mixSeed(req_.seed, 2 * step);
@@ -298,7 +338,7 @@ bool Search::drive(const WorldState& world, int module, const Pose2& from, const
   dr.time_limit = std::max(0.01, std::min(dr.time_limit, left));
   DriveResult r;
   try {
-    r = planDrive(from, to, valid, limits_, dr);
+    r = planDrive(toDrive(from), toDrive(to), valid, limits_, dr);
   } catch (const std::exception&) {
     return false;
   }
@@ -306,7 +346,9 @@ bool Search::drive(const WorldState& world, int module, const Pose2& from, const
   action = Action{};
   action.type = ActionType::Drive;
   action.module = world.modules[static_cast<size_t>(module)].id;
-  action.drive_path = r.path;
+  for (const Pose2& p : r.path) action.drive_path.push_back(fromDrive(p));
+  action.drive_path.front() = from;
+  action.drive_path.back() = to;
   action.planner = r.planner;
   action.duration = r.duration;
   return true;
@@ -326,7 +368,7 @@ bool Search::undockAfter(Node& node, WorldState& world, std::uint64_t step) {
       // One module: it stands on its wheels where it is (it is not dropped: the floor must already carry it).
       const WorldModule& m = world.modules[static_cast<size_t>((*part)[0])];
       if (!isUpright(m.T_world_module, kPoseTol)) return false;
-      if (std::abs(m.T_world_module.translation().z() - uprightPose(spec_, Pose2::Zero()).translation().z()) > kPoseTol)
+      if (std::abs(m.T_world_module.translation().z() - z_upright_) > kPoseTol)
         return false;
     } else if (!restedValid(world, *part, componentAlpha(world, *part), false)) {
       return false;
@@ -350,16 +392,16 @@ bool Search::undockAfter(Node& node, WorldState& world, std::uint64_t step) {
                        pose.z());
       for (int i = 1; i <= 10; ++i) {
         const Pose2 p = pose + (back - pose) * (i / 10.0);
-        if (checker_.checkModuleAt(world, uprightPose(spec_, p), world.modules[static_cast<size_t>(m)].alpha, {m}).collision)
+        if (checker_.checkModuleAt(world, upright(p), world.modules[static_cast<size_t>(m)].alpha, {m}).collision)
           return false;
       }
       Action retreat;
       retreat.type = ActionType::Drive;
       retreat.module = world.modules[static_cast<size_t>(m)].id;
       retreat.drive_path = {pose, back};
-      retreat.duration = driveDuration(retreat.drive_path, limits_);
+      retreat.duration = req_.standoff / limits_.max_speed;
       node.actions.push_back(retreat);
-      world.modules[static_cast<size_t>(m)].T_world_module = uprightPose(spec_, back);
+      world.modules[static_cast<size_t>(m)].T_world_module = upright(back);
       pose = back;
     }
     const auto park = parkingPose(world, m);
@@ -367,7 +409,7 @@ bool Search::undockAfter(Node& node, WorldState& world, std::uint64_t step) {
     Action go;
     if (!drive(world, m, pose, *park, step * 4 + static_cast<std::uint64_t>(k++), go)) return false;
     node.actions.push_back(go);
-    world.modules[static_cast<size_t>(m)].T_world_module = uprightPose(spec_, *park);
+    world.modules[static_cast<size_t>(m)].T_world_module = upright(*park);
   }
   return true;
 }
@@ -385,7 +427,7 @@ bool Search::splitRests(const WorldState& before, int ci) {
     if (part.size() == 1) {
       const WorldModule& m = world.modules[static_cast<size_t>(part[0])];
       if (!isUpright(m.T_world_module, kPoseTol) ||
-          std::abs(m.T_world_module.translation().z() - uprightPose(spec_, Pose2::Zero()).translation().z()) > kPoseTol)
+          std::abs(m.T_world_module.translation().z() - z_upright_) > kPoseTol)
         return false;
     } else if (!restedValid(world, part, componentAlpha(world, part), false)) {
       return false;
@@ -444,7 +486,7 @@ bool Search::evalDock(Node& node, const WorldState& before, std::uint64_t step) 
     if (!planJoints(before, target_comp, target, step * 64 + 1, joints, world)) return false;
     node.actions.push_back(joints);
   }
-  const auto fd = floorDock(world, node.move.passive, node.move.face, req_.standoff);
+  const auto fd = floorDockAtHeight(world, node.move.passive, node.move.face, h0_, req_.standoff);
   if (!fd || fd->orientation != node.move.orientation) return false;
   // The free modules (upright, alone, not the target), nearest to the pre-dock pose first.
   std::vector<std::pair<double, int>> free;
@@ -461,13 +503,13 @@ bool Search::evalDock(Node& node, const WorldState& before, std::uint64_t step) 
     node.actions.resize(mark);
     const double alpha = world.modules[static_cast<size_t>(a)].alpha;
     if (checker_.checkModuleAt(world, fd->T_world_active, alpha, {a}).collision) return false;
-    if (checker_.checkModuleAt(world, uprightPose(spec_, fd->pre_dock), alpha, {a}).collision) return false;
+    if (checker_.checkModuleAt(world, upright(fd->pre_dock), alpha, {a}).collision) return false;
     // The approach, checked at 5 mm.
     const int steps = std::max(1, static_cast<int>(std::ceil(req_.standoff / 0.005)));
     bool approach_ok = true;
     for (int s = 1; s < steps && approach_ok; ++s) {
       const Pose2 p = fd->pre_dock + (fd->docked - fd->pre_dock) * (static_cast<double>(s) / steps);
-      approach_ok = !checker_.checkModuleAt(world, uprightPose(spec_, p), alpha, {a}).collision;
+      approach_ok = !checker_.checkModuleAt(world, upright(p), alpha, {a}).collision;
     }
     if (!approach_ok) return false;
     WorldState docked = world;
@@ -494,7 +536,7 @@ bool Search::evalDock(Node& node, const WorldState& before, std::uint64_t step) 
     dock.face = spec_.face(node.move.face).name;
     dock.orientation = node.move.orientation;
     dock.approach = {fd->pre_dock, fd->docked};
-    dock.duration = driveDuration(dock.approach, limits_) + req_.timing.latch;
+    dock.duration = req_.standoff / limits_.max_speed + req_.timing.latch;
     node.actions.push_back(dock);
     node.world = std::move(docked);
     return true;
@@ -635,7 +677,7 @@ void Search::expand(int index) {
         }
         if (!rest.stable) continue;
         for (int face = 0; face < static_cast<int>(spec_.faces.size()); ++face) {
-          const auto d = floorDock(probe, p, face, req_.standoff);
+          const auto d = floorDockAtHeight(probe, p, face, h0_, req_.standoff);
           if (!d) continue;
           Node n;
           n.parent = index;
@@ -751,6 +793,12 @@ PlanResult Search::run() {
   const int n = start_.moduleCount();
   limits_.max_speed = spec_.wheels.max_speed;
   limits_.track = spec_.wheels.track;
+  {
+    const Eigen::Vector3d n = spec_.face(spec_.activeFace()).T_frame_face.linear().col(2);
+    forward_yaw_ = std::atan2(n.y(), n.x());
+  }
+  h0_ = uprightActiveFaceHeight(spec_);
+  z_upright_ = uprightPose(spec_, Pose2::Zero()).translation().z();
   // Mismatch: module count and module type.
   if (n != goal_.moduleCount()) {
     result.verdict = PlanVerdict::Mismatch;
@@ -819,6 +867,7 @@ PlanResult Search::run() {
     open_.pop();
     Node& node = nodes_[static_cast<size_t>(top.node)];
     if (!node.evaluated) {
+      ++evaluated_;
       const Node& parent = nodes_[static_cast<size_t>(node.parent)];
       if (!evaluate(node, parent)) continue;
       node.evaluated = true;
@@ -844,7 +893,8 @@ PlanResult Search::run() {
   if (!timed_out && !result.feasible) {
     result.verdict = PlanVerdict::Unreachable;
     result.reason = "no sequence of the planner's actions reaches the goal: the search explored " +
-                    std::to_string(expanded_) + " states";
+                    std::to_string(expanded_) + " states (" + std::to_string(evaluated_) +
+                    " successors checked, every other one failed its geometric checks)";
   }
   result.expanded = expanded_;
   result.planning_seconds = secondsSince(t0_);

@@ -39,6 +39,11 @@ Pose2 floorPose(const Eigen::Isometry3d& T_world_module);
 std::optional<FloorDock> floorDock(const WorldState& world, int passive, int face, double standoff = 0.05,
                                    double tol = 1e-6);
 
+/// floorDock() with the height h0 = uprightActiveFaceHeight(spec) given: for callers in a loop (h0 costs a
+/// rest of a module). No argument checks beyond floorDock()'s on the indices.
+std::optional<FloorDock> floorDockAtHeight(const WorldState& world, int passive, int face, double h0,
+                                           double standoff = 0.05, double tol = 1e-6);
+
 /// Every floor dock of the world's free passive faces.
 std::vector<FloorDock> floorDocks(const WorldState& world, double standoff = 0.05, double tol = 1e-6);
 
