@@ -104,7 +104,7 @@ class Search {
     int binding = -1;
   };
   std::string staticsKey(const WorldState& world, const std::vector<int>& comp) const;
-  StaticsVerdict statics(const WorldState& world, const std::vector<int>& comp);
+  StaticsVerdict statics(const WorldState& world, const std::vector<int>& comp, const dynamics::Model* prebuilt = nullptr);
   bool restedValid(WorldState& world, const std::vector<int>& comp, const Eigen::VectorXd& alpha, bool check_collision);
   bool collisionFree(const WorldState& world, const std::vector<int>& moving);
   bool planJoints(const WorldState& world, const std::vector<int>& comp, const Eigen::VectorXd& target,
@@ -200,13 +200,15 @@ std::string Search::staticsKey(const WorldState& world, const std::vector<int>& 
   return key;
 }
 
-Search::StaticsVerdict Search::statics(const WorldState& world, const std::vector<int>& comp) {
+Search::StaticsVerdict Search::statics(const WorldState& world, const std::vector<int>& comp,
+                                       const dynamics::Model* prebuilt) {
   const std::string k = staticsKey(world, comp);
   if (auto it = statics_cache_.find(k); it != statics_cache_.end()) return it->second;
   StaticsVerdict v;
   try {
-    const Assembly assembly = componentAssembly(world, comp);
-    const dynamics::Model model = dynamics::buildModel(buildKinematicTree(assembly));
+    std::unique_ptr<dynamics::Model> built;
+    if (!prebuilt) built = std::make_unique<dynamics::Model>(dynamics::buildModel(buildKinematicTree(componentAssembly(world, comp))));
+    const dynamics::Model& model = prebuilt ? *prebuilt : *built;
     auto& data = statics_data_[{model.nq, model.nbodies}];
     if (!data) data = std::make_unique<dynamics::ContactStaticsData>(model);
     const dynamics::ContactStaticsResult r = dynamics::contactStatics(model, *data, componentAlpha(world, comp));
@@ -246,8 +248,29 @@ bool Search::planJoints(const WorldState& world, const std::vector<int>& comp, c
   const Eigen::Index n = start.size();
   const Eigen::VectorXd lower = Eigen::VectorXd::Constant(n, spec_.joint.lower);
   const Eigen::VectorXd upper = Eigen::VectorXd::Constant(n, spec_.joint.upper);
+  // The component's tree and model built once for every state the joint planner checks.
   WorldState scratch = world;
-  const JointValidityFn valid = [&](const Eigen::VectorXd& q) { return restedValid(scratch, comp, q, true); };
+  std::shared_ptr<const KinematicTree> tree;
+  std::unique_ptr<dynamics::Model> model;
+  try {
+    tree = std::make_shared<const KinematicTree>(
+        buildKinematicTree(std::shared_ptr<const Assembly>(std::make_shared<Assembly>(componentAssembly(world, comp)))));
+    model = std::make_unique<dynamics::Model>(dynamics::buildModel(tree));
+  } catch (const std::exception&) {
+    return false;
+  }
+  KinematicsData kin(*tree);
+  const JointValidityFn valid = [&](const Eigen::VectorXd& q) {
+    const RestOnFloorResult rest = restOnFloor(*tree, kin, q);
+    if (!rest.stable) return false;
+    for (size_t k = 0; k < comp.size(); ++k) {
+      WorldModule& m = scratch.modules[static_cast<size_t>(comp[k])];
+      m.T_world_module = kin.T_world_frame[k][0];
+      m.alpha = q[static_cast<Eigen::Index>(k)];
+    }
+    if (!collisionFree(scratch, comp)) return false;
+    return comp.size() == 1 || statics(scratch, comp, model.get()).ok;
+  };
   // A failed attempt is not repeated: the same component, angles, attitude and target fail again.
   std::string key = staticsKey(world, comp) + '>';
   for (Eigen::Index i = 0; i < n; ++i) appendInt(key, std::llround(target[i] * 1e6));

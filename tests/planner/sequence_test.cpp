@@ -110,7 +110,7 @@ PlanRequest quickRequest(std::uint64_t seed) {
   req.seed = seed;
   req.time_limit = 20;
   req.drive.time_limit = 0.5;
-  req.joints.time_limit = 0.5;
+  req.joints.time_limit = 0.2;
   return req;
 }
 
