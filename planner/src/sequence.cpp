@@ -915,9 +915,9 @@ PlanResult Search::run() {
   }
   if (!timed_out && !result.feasible) {
     result.verdict = PlanVerdict::Unreachable;
-    result.reason = "no sequence of the planner's actions reaches the goal: the search explored " +
-                    std::to_string(expanded_) + " states (" + std::to_string(evaluated_) +
-                    " successors checked, every other one failed its geometric checks)";
+    result.reason = "no sequence of the planner's actions reaches the goal: the search expanded " +
+                    std::to_string(expanded_) + " states and checked " + std::to_string(evaluated_) +
+                    " successors; every other successor failed its geometric checks";
   }
   result.expanded = expanded_;
   result.planning_seconds = secondsSince(t0_);

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include "m2r/topology/docking.hpp"
@@ -110,6 +111,7 @@ TEST(FloorDocking, TurnedJointGivesNPlusMinusOneOnTheArmsAndHidesC2) {
     // A quarter turn of U_b about x turns C1 (-x) and C3 (+x) about their normals by opposite signs.
     const int c1 = n_of["C1"], c3 = n_of["C3"];
     EXPECT_TRUE((c1 == 1 && c3 == 3) || (c1 == 3 && c3 == 1)) << c1 << " " << c3;
+    std::printf("alpha %+.4f: C1 N=%d, C3 N=%d\n", alpha, c1, c3);
     c1_of_alpha.push_back(c1);
   }
   // The two signs of alpha give the two different N on each arm.

@@ -51,10 +51,11 @@ void place(Scene& s, Assembly a, double x, double y, double yaw, Eigen::VectorXd
   s.assemblies.push_back(std::move(pa));
 }
 
-// n free modules in a row near the bottom edge, ids f1..fn.
+// n free modules in rows of six near the bottom edge, ids f1..fn.
 Scene freeModules(int n, const std::shared_ptr<const ModuleSpec>& spec = stockSpec()) {
   Scene s = sceneOf(spec, "free");
-  for (int i = 0; i < n; ++i) place(s, single(spec, "f" + std::to_string(i + 1)), -0.6 + 0.3 * i, -0.5, 0.0);
+  for (int i = 0; i < n; ++i)
+    place(s, single(spec, "f" + std::to_string(i + 1)), -0.75 + 0.3 * (i % 6), -0.45 - 0.3 * (i / 6), 0.0);
   finalizeScene(s);
   return s;
 }
@@ -212,7 +213,7 @@ TEST(Sequence, SnakeToQuadrupedVerdict) {
   std::printf("snake -> quadruped: %s (%s), %d expanded, %.2f s\n", toString(r.verdict), r.reason.c_str(), r.expanded,
               r.planning_seconds);
   EXPECT_EQ(r.verdict, PlanVerdict::Unreachable) << r.reason;
-  EXPECT_NE(r.reason.find("explored"), std::string::npos);
+  EXPECT_NE(r.reason.find("expanded"), std::string::npos);
 }
 
 }  // namespace
