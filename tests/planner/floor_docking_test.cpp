@@ -153,10 +153,14 @@ TEST(FloorDocking, QuadrupedIsBuiltFromUprightDocks) {
 TEST(FloorDocking, SnakeHasRolledModules) {
   Assembly a = loadAssembly(std::string(M2R_SOURCE_DIR) + "/examples/assemblies/snake.yaml");
   const WorldState world = restedWorld(a, Eigen::VectorXd::Zero(a.size()));
-  int upright = 0;
-  for (const WorldModule& m : world.modules) upright += isUpright(m.T_world_module, 1e-9) ? 1 : 0;
-  EXPECT_LT(upright, world.size());
-  EXPECT_GT(upright, 0);
+  // N = 1 four times is a full turn about the chain: s1 and s5 upright, s3 upside down, the others on a side.
+  std::vector<std::string> upright, upside_down;
+  for (const WorldModule& m : world.modules) {
+    if (isUpright(m.T_world_module, 1e-9)) upright.push_back(m.id);
+    if (std::abs(m.T_world_module.linear()(2, 2) + 1) < 1e-9) upside_down.push_back(m.id);
+  }
+  EXPECT_EQ(upright, (std::vector<std::string>{"s1", "s5"}));
+  EXPECT_EQ(upside_down, (std::vector<std::string>{"s3"}));
   // A free module in front of C2 of an upright module docks with N = 0, never 1.
   const WorldState one = restedWorld(oneModule(), Eigen::VectorXd::Zero(1));
   const auto d = floorDock(one, 0, one.spec->faceIndex("C2"));
