@@ -96,7 +96,26 @@ DockMapper::DockMapper(const ModuleSymmetryGroup& group, int num_faces, int n, c
   parentsOf(n, goal, parent, label, "DockMapper goal");
   childTable(n, num_faces, goal, goal_child_, &goal_orientation_, "DockMapper goal");
   M_.assign(static_cast<size_t>(n) * static_cast<size_t>(n) * static_cast<size_t>(H_), 0);
+  C_ = M_;
   children_.resize(static_cast<size_t>(n));
+  // How many goal assemblies have a dock: with one, every kept dock must lie in one connected subtree.
+  std::vector<int> root(static_cast<size_t>(n));
+  std::iota(root.begin(), root.end(), 0);
+  const auto find = [&](int x) {
+    while (root[static_cast<size_t>(x)] != x) x = root[static_cast<size_t>(x)] = root[static_cast<size_t>(root[static_cast<size_t>(x)])];
+    return x;
+  };
+  for (const LabelledDock& d : goal) root[static_cast<size_t>(find(d.active))] = find(d.passive);
+  std::vector<char> seen(static_cast<size_t>(n), 0);
+  int docked_assemblies = 0;
+  for (const LabelledDock& d : goal) {
+    const int r = find(d.active);
+    if (!seen[static_cast<size_t>(r)]) {
+      seen[static_cast<size_t>(r)] = 1;
+      ++docked_assemblies;
+    }
+  }
+  single_goal_assembly_ = docked_assemblies <= 1;
 }
 
 int DockMapper::keptRelaxed(const std::vector<LabelledDock>& current) {
@@ -138,6 +157,7 @@ int DockMapper::keptRelaxed(const std::vector<LabelledDock>& current) {
     }
   }
   F_.assign(static_cast<size_t>(n), 0);
+  connected_ = 0;
   bestV_.assign(static_cast<size_t>(n), 0);
   bestG_.assign(static_cast<size_t>(n), 0);
   const size_t nf = static_cast<size_t>(num_faces_);
@@ -161,6 +181,23 @@ int DockMapper::keptRelaxed(const std::vector<LabelledDock>& current) {
         }
         M_[(static_cast<size_t>(u) * static_cast<size_t>(n) + static_cast<size_t>(v)) * static_cast<size_t>(H_) +
            static_cast<size_t>(g)] = sum;
+        // The same with unmatched children contributing nothing: one connected kept subtree rooted at u.
+        int connected = 0;
+        for (int c : children_[static_cast<size_t>(u)]) {
+          int best = 0;
+          for (int gc = 0; gc < H_; ++gc) {
+            const DockLabel l = group_.act(gc, g, label_[static_cast<size_t>(c)]);
+            const size_t i = static_cast<size_t>(v) * nf + static_cast<size_t>(l.face);
+            const int w = goal_child_[i];
+            if (w < 0 || goal_orientation_[i] != l.orientation) continue;
+            best = std::max(best, 1 + C_[(static_cast<size_t>(c) * static_cast<size_t>(n) + static_cast<size_t>(w)) *
+                                             static_cast<size_t>(H_) + static_cast<size_t>(gc)]);
+          }
+          connected += best;
+        }
+        C_[(static_cast<size_t>(u) * static_cast<size_t>(n) + static_cast<size_t>(v)) * static_cast<size_t>(H_) +
+           static_cast<size_t>(g)] = connected;
+        connected_ = std::max(connected_, connected);
         if (sum > best_u) {
           best_u = sum;
           bestV_[static_cast<size_t>(u)] = v;
@@ -170,6 +207,7 @@ int DockMapper::keptRelaxed(const std::vector<LabelledDock>& current) {
     }
     F_[static_cast<size_t>(u)] = best_u;
   }
+  loops_ = loops;
   int kept = loops;
   assignment_.goal_of.assign(static_cast<size_t>(n), -1);
   assignment_.element.assign(static_cast<size_t>(n), 0);
@@ -208,7 +246,8 @@ void DockMapper::reconstruct(int u, int v, int g) {
 }
 
 int DockMapper::lowerBound(const std::vector<LabelledDock>& current) {
-  const int kept = keptRelaxed(current);
+  int kept = keptRelaxed(current);
+  if (single_goal_assembly_) kept = std::min(kept, connected_ + loops_);
   return std::max(0, static_cast<int>(current.size()) + goalDocks() - 2 * kept);
 }
 

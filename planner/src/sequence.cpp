@@ -917,7 +917,7 @@ PlanResult Search::run() {
     result.verdict = PlanVerdict::Unreachable;
     result.reason = "no sequence of the planner's actions reaches the goal: the search expanded " +
                     std::to_string(expanded_) + " states and checked " + std::to_string(evaluated_) +
-                    " successors; every other successor failed its geometric checks";
+                    " successors (those that failed their geometric checks included) before no state was left";
   }
   result.expanded = expanded_;
   result.planning_seconds = secondsSince(t0_);

@@ -98,8 +98,10 @@ TEST(DockMapping, RelaxedBoundIsAtLeastTheExactKeptCount) {
     const int exact = keptExactBruteForce(fx.group, n, current, goal);
     ASSERT_GE(relaxed, exact);
     EXPECT_LE(relaxed, static_cast<int>(std::min(current.size(), goal.size())));
+    // One connected kept group is a mapping's kept set: at most the exact K (and at most K_r).
+    EXPECT_LE(mapper.keptConnected(), exact);
     const int h = mapper.lowerBound(current);
-    EXPECT_LE(h, static_cast<int>(current.size() + goal.size()) - 2 * exact);
+    EXPECT_GE(h, static_cast<int>(current.size() + goal.size()) - 2 * relaxed);
     // When the relaxed optimum happens to be a bijection it is a mapping: then it is the exact K.
     const ModuleMapping a = completed(fx, n, current, goal, mapper.relaxedAssignment());
     if (injective(a)) {
@@ -166,9 +168,18 @@ TEST(DockMapping, OneDockChangesTheBoundByAtMostOne) {
     if (current.empty()) continue;
     DockMapper mapper(fx.group, fx.faces(), n, goal);
     const int with = mapper.keptRelaxed(current);
-    current.erase(current.begin() + static_cast<long>(std::uniform_int_distribution<size_t>(0, current.size() - 1)(rng)));
+    const int connected_with = mapper.keptConnected();
+    const size_t k = std::uniform_int_distribution<size_t>(0, current.size() - 1)(rng);
+    const int released = current[k].active;
+    bool leaf = true;  // the released module carries nothing: it leaves alone (the inverse is a single dock)
+    for (const LabelledDock& d : current) leaf = leaf && d.passive != released;
+    current.erase(current.begin() + static_cast<long>(k));
     const int without = mapper.keptRelaxed(current);
+    const int connected_without = mapper.keptConnected();
     EXPECT_TRUE(with == without || with == without + 1) << with << " " << without;
+    // One connected group: an undock never adds to it; a single module leaving takes at most one dock.
+    EXPECT_LE(connected_without, connected_with);
+    if (leaf) EXPECT_LE(connected_with, connected_without + 1);
   }
 }
 

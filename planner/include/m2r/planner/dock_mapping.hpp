@@ -47,7 +47,15 @@ class DockMapper {
   /// K_r for a current dock set over modules 0..n-1. A current loop (a cycle of docks) adds its closing
   /// dock to K_r unconditionally (the cycle is cut there for the tree recursion), which keeps K_r >= K.
   int keptRelaxed(const std::vector<LabelledDock>& current);
-  /// |E_cur| + |E_goal| - 2 K_r, never negative.
+  /// The most docks ONE connected group of current docks can keep (computed by the last keptRelaxed()):
+  /// the exact maximum common connected sub-configuration of the current trees and the goal. Loops of the
+  /// current configuration are cut as in keptRelaxed() and not counted here.
+  int keptConnected() const { return connected_; }
+  /// |E_cur| + |E_goal| - 2 K, never negative, with K = K_r; when the goal has at most one assembly with
+  /// docks, K = min(K_r, keptConnected() + current loops). The second bound holds for the sequence search's
+  /// action model, in which two assemblies of several modules never merge (only single modules drive and
+  /// dock): docks never undocked that end in one goal assembly form one connected subtree of one current
+  /// assembly (docs/planner.md, "The bound").
   int lowerBound(const std::vector<LabelledDock>& current);
   /// The assignment the last keptRelaxed() call chose: every current module's (goal module, element), not
   /// necessarily injective across kept groups.
@@ -68,6 +76,9 @@ class DockMapper {
   std::vector<DockLabel> label_;
   std::vector<std::vector<int>> children_;
   std::vector<int> M_;                   // [(u * n + v) * H + g]
+  std::vector<int> C_;                   // same index: one connected kept subtree rooted at u
+  int connected_ = 0, loops_ = 0;
+  bool single_goal_assembly_ = true;
   std::vector<int> F_, bestV_, bestG_;
   ModuleMapping assignment_;
 };
