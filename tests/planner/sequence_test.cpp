@@ -218,3 +218,32 @@ TEST(Sequence, SnakeToQuadrupedVerdict) {
 
 }  // namespace
 }  // namespace m2r::planner
+
+namespace m2r::planner {
+namespace {
+
+// The ring of examples/ opened at its closing dock: its C0 still sits back to back with the face, so the
+// one dock that closes it again needs no approach (a ring-closing successor).
+TEST(Sequence, OpenRingClosesWithOneDockWithoutApproach) {
+  const Assembly ring = example("ring.yaml");
+  ASSERT_FALSE(ring.isTree());
+  Assembly open = ring;
+  open.connections.erase(open.connections.begin() + ring.loop_connections.front());
+  open.name = "ring opened";
+  finalizeAssembly(open);
+  const Scene start = oneAssembly(open, "open ring");
+  const Scene goal = oneAssembly(ring, "ring");
+  const PlanResult r = planReconfiguration(start, goal, quickRequest(3));
+  ASSERT_EQ(r.verdict, PlanVerdict::Planned) << r.reason;
+  EXPECT_EQ(r.plan.docks, 1);
+  EXPECT_EQ(r.plan.undocks, 0);
+  EXPECT_EQ(r.lower_bound, 1);
+  EXPECT_TRUE(r.optimal);
+  ASSERT_EQ(r.plan.actions.size(), 1u);
+  EXPECT_EQ(r.plan.actions[0].type, ActionType::Dock);
+  EXPECT_TRUE(r.plan.actions[0].approach.empty());
+  expectReplays(start, r, "open ring -> ring");
+}
+
+}  // namespace
+}  // namespace m2r::planner
