@@ -247,3 +247,26 @@ TEST(Sequence, OpenRingClosesWithOneDockWithoutApproach) {
 
 }  // namespace
 }  // namespace m2r::planner
+
+namespace m2r::planner {
+namespace {
+
+// The paper's shapes (examples/assemblies): the quadruped becomes the two-branch robot with three undocks
+// and three docks, the bound; the two-branch robot (its base stands on C0, so its modules are not on their
+// wheels) cannot go back within the action model: the search runs out of states.
+TEST(Sequence, QuadrupedToTwoBranchAndBack) {
+  const Scene quadruped = oneAssembly(example("quadruped.yaml"), "quadruped");
+  const Scene two_branch = oneAssembly(example("two-branch.yaml"), "two-branch");
+  const PlanResult there = planReconfiguration(quadruped, two_branch, quickRequest(1));
+  ASSERT_EQ(there.verdict, PlanVerdict::Planned) << there.reason;
+  EXPECT_EQ(there.plan.docks, 3);
+  EXPECT_EQ(there.plan.undocks, 3);
+  EXPECT_EQ(there.lower_bound, 6);
+  EXPECT_TRUE(there.optimal);
+  expectReplays(quadruped, there, "quadruped -> two-branch");
+  const PlanResult back = planReconfiguration(two_branch, quadruped, quickRequest(1));
+  EXPECT_EQ(back.verdict, PlanVerdict::Unreachable) << back.reason;
+}
+
+}  // namespace
+}  // namespace m2r::planner
