@@ -15,7 +15,10 @@
 
 namespace m2r::planner {
 
-/// A pose on the floor: x, y (m) and yaw (rad) of the module frame.
+/// A pose on the floor: x, y (m) and yaw (rad). For planDrive, driveDuration and sampleDrive the yaw is the
+/// direction of travel: a straight step moves along (cos yaw, sin yaw). Plans, scenes and the replay use the
+/// module frame's yaw instead (M²rBot drives along its +y, towards C0: (-sin yaw, cos yaw)); the one caller
+/// that plans drives converts at the call (planner/src/sequence.cpp, Search::drive).
 using Pose2 = Eigen::Vector3d;
 
 /// True when the module placed at the pose touches nothing (the caller's collision check).
