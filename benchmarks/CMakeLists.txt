@@ -26,3 +26,8 @@ add_executable(m2r_bench_drive_planner drive_planner_benchmark.cpp)
 target_include_directories(m2r_bench_drive_planner PRIVATE ${PROJECT_SOURCE_DIR}/planner/src)
 target_include_directories(m2r_bench_drive_planner SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 target_link_libraries(m2r_bench_drive_planner PRIVATE m2r::planner ${OMPL_LIBRARIES})
+
+# Profiling driver of the sequence search (docs/performance.md, "Reconfiguration planning"): fixed seeded
+# start/goal pairs planned and replayed, median and p95 of the planning time; run it under perf or callgrind.
+add_executable(m2r_plan_search_profile plan_search_profile.cpp)
+target_link_libraries(m2r_plan_search_profile PRIVATE m2r::planner)

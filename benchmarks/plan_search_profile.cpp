@@ -1,0 +1,179 @@
+// Profiling driver of the sequence search (planner/src/sequence.cpp; docs/performance.md, "Reconfiguration
+// planning"): a fixed list of seeded start/goal pairs (half free modules -> a random tree of upright docks,
+// half tree -> tree, built as in tests/planner/sequence_test.cpp), each planned once, every plan replayed
+// (replayPlan), one line per pair and the median and p95 of the planning time at the end. Rerun it before and
+// after a change of the search on the same pairs; run it under perf or valgrind --tool=callgrind for the
+// profile. The benchmark over pairs drawn from the enumeration is another program (plan_benchmark).
+//
+//   m2r_plan_search_profile [--n N] [--pairs P] [--seed0 S] [--time-limit T] [--drive-limit D] [--joint-limit J]
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "m2r/planner/replay.hpp"
+#include "m2r/planner/scene.hpp"
+#include "m2r/planner/sequence.hpp"
+#include "m2r/topology/canonical.hpp"
+
+using namespace m2r;
+using namespace m2r::planner;
+
+namespace {
+
+std::shared_ptr<const ModuleSpec> stockSpec() {
+  static const auto s = std::make_shared<const ModuleSpec>(defaultModuleSpec());
+  return s;
+}
+
+Scene sceneOf(const std::string& name, double size) {
+  Scene s;
+  s.name = name;
+  s.spec = stockSpec();
+  s.floor.size_x = size;
+  s.floor.size_y = size;
+  return s;
+}
+
+void place(Scene& s, Assembly a, double x, double y) {
+  PlacedAssembly pa;
+  pa.alpha = Eigen::VectorXd::Zero(a.size());
+  pa.assembly = std::move(a);
+  pa.x = x;
+  pa.y = y;
+  pa.yaw = 0;
+  s.assemblies.push_back(std::move(pa));
+}
+
+Scene freeModules(int n, double size) {
+  Scene s = sceneOf("free", size);
+  for (int i = 0; i < n; ++i) {
+    Assembly a;
+    a.name = "f" + std::to_string(i + 1);
+    a.spec = stockSpec();
+    a.ids = {a.name};
+    finalizeAssembly(a);
+    place(s, std::move(a), -0.75 + 0.3 * (i % 6), -0.45 - 0.3 * (i / 6));
+  }
+  finalizeScene(s);
+  return s;
+}
+
+Scene oneAssembly(const Assembly& a, const std::string& name, double size) {
+  Scene s = sceneOf(name, size);
+  place(s, a, 0, 0.2);
+  finalizeScene(s);
+  return s;
+}
+
+// A random tree of upright docks (N = 0 onto C1, C2 or C3) that stands on the floor; as in
+// tests/planner/sequence_test.cpp.
+std::optional<Assembly> randomUprightTree(int n, std::mt19937_64& rng, const std::string& prefix, double size) {
+  const auto spec = stockSpec();
+  const std::vector<int> faces = passiveFaces(*spec);
+  for (int attempt = 0; attempt < 50; ++attempt) {
+    std::vector<LabelledDock> docks;
+    std::vector<std::vector<char>> used(static_cast<size_t>(n), std::vector<char>(spec->faces.size(), 0));
+    for (int i = 1; i < n; ++i) {
+      std::vector<std::pair<int, int>> free;
+      for (int j = 0; j < i; ++j)
+        for (int f : faces)
+          if (!used[static_cast<size_t>(j)][static_cast<size_t>(f)]) free.push_back({j, f});
+      const auto [j, f] = free[std::uniform_int_distribution<size_t>(0, free.size() - 1)(rng)];
+      used[static_cast<size_t>(j)][static_cast<size_t>(f)] = 1;
+      docks.push_back({i, j, {f, 0}});
+    }
+    try {
+      Assembly a = treeAssembly(spec, treeFromDocks(*spec, n, docks), 0, Eigen::Isometry3d::Identity(), prefix + "tree");
+      for (auto& id : a.ids) id = prefix + id;
+      finalizeAssembly(a);
+      (void)oneAssembly(a, "probe", size);  // throws when it does not stand
+      return a;
+    } catch (const std::exception&) {
+    }
+  }
+  return std::nullopt;
+}
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const double pos = q * static_cast<double>(v.size() - 1);
+  const size_t i = static_cast<size_t>(pos);
+  const double frac = pos - static_cast<double>(i);
+  return i + 1 < v.size() ? v[i] * (1 - frac) + v[i + 1] * frac : v[i];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int n = 10, pairs = 10;
+  std::uint64_t seed0 = 1;
+  double time_limit = 10, drive_limit = 0.1, joint_limit = 0.1, size = 2.0;
+  for (int i = 1; i < argc; ++i) {
+    const auto arg = [&](const char* name) { return std::strcmp(argv[i], name) == 0 && i + 1 < argc; };
+    if (arg("--n")) n = std::atoi(argv[++i]);
+    else if (arg("--pairs")) pairs = std::atoi(argv[++i]);
+    else if (arg("--seed0")) seed0 = std::strtoull(argv[++i], nullptr, 10);
+    else if (arg("--time-limit")) time_limit = std::atof(argv[++i]);
+    else if (arg("--drive-limit")) drive_limit = std::atof(argv[++i]);
+    else if (arg("--joint-limit")) joint_limit = std::atof(argv[++i]);
+    else if (arg("--floor")) size = std::atof(argv[++i]);
+    else {
+      std::fprintf(stderr, "usage: %s [--n N] [--pairs P] [--seed0 S] [--time-limit T] [--drive-limit D] "
+                   "[--joint-limit J] [--floor M]\n", argv[0]);
+      return 2;
+    }
+  }
+  std::vector<double> times;
+  int planned = 0, replay_ok = 0, at_bound = 0;
+  for (int k = 0; k < pairs; ++k) {
+    const std::uint64_t seed = seed0 + static_cast<std::uint64_t>(k);
+    std::mt19937_64 rng(seed);
+    Scene start;
+    if (k % 2 == 0) {
+      start = freeModules(n, size);
+    } else {
+      const auto a = randomUprightTree(n, rng, "s", size);
+      if (!a) {
+        std::printf("seed %llu: no standing start tree\n", static_cast<unsigned long long>(seed));
+        continue;
+      }
+      start = oneAssembly(*a, "start", size);
+    }
+    const auto g = randomUprightTree(n, rng, "g", size);
+    if (!g) {
+      std::printf("seed %llu: no standing goal tree\n", static_cast<unsigned long long>(seed));
+      continue;
+    }
+    const Scene goal = oneAssembly(*g, "goal", size);
+    PlanRequest req;
+    req.seed = seed;
+    req.time_limit = time_limit;
+    req.drive.time_limit = drive_limit;
+    req.joints.time_limit = joint_limit;
+    const PlanResult r = planReconfiguration(start, goal, req);
+    times.push_back(r.planning_seconds);
+    std::string replay = "-";
+    if (r.verdict == PlanVerdict::Planned) {
+      ++planned;
+      const ReplayResult rr = replayPlan(start, r.plan);
+      replay = rr.ok ? "clean" : "FAILS at step " + std::to_string(rr.step) + ": " + rr.what;
+      replay_ok += rr.ok ? 1 : 0;
+      at_bound += r.plan.docks + r.plan.undocks == r.lower_bound ? 1 : 0;
+    }
+    std::printf("seed %llu %s n=%d: %s cost %d bound %d optimal %d expanded %d %.3f s replay %s\n",
+                static_cast<unsigned long long>(seed), k % 2 == 0 ? "free->tree" : "tree->tree", n,
+                toString(r.verdict), r.plan.docks + r.plan.undocks, r.lower_bound, r.optimal ? 1 : 0, r.expanded,
+                r.planning_seconds, replay.c_str());
+    std::fflush(stdout);
+  }
+  std::printf("pairs %zu planned %d (at the bound %d) replayed clean %d; planning time median %.3f s p95 %.3f s\n",
+              times.size(), planned, at_bound, replay_ok, quantile(times, 0.5), quantile(times, 0.95));
+  return replay_ok == planned ? 0 : 1;
+}
