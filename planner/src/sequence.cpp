@@ -70,6 +70,10 @@ struct Node {
   std::uint64_t seq = 0;
   // Filled by the evaluation.
   bool evaluated = false;
+  // The first evaluation checks joint paths as straight lines only; when one of those fails where OMPL might
+  // still find a way (a valid goal, several joints), the node goes back into the open list with the same f
+  // behind the others of that f, and its second evaluation runs OMPL (Search::run).
+  bool ompl_pass = false;
   WorldState world;
   std::vector<Action> actions;
   std::string key;
@@ -78,11 +82,19 @@ struct Node {
 struct OpenEntry {
   double f;
   int g;
+  int rank;  // 0: a move without a joint path first (cheap to check, likely valid); 1: a dock after a joint turn
   std::uint64_t seq;
   int node;
-  bool operator<(const OpenEntry& o) const {  // priority_queue: the top is the smallest f, then larger g, then older
+  bool deferred = false;  // its joint path needs OMPL (the straight line failed): evaluated again, with OMPL
+  // priority_queue: the top is the smallest f, then not deferred, then larger g, then the cheaper move, then
+  // older. Any order of equal f keeps A* optimal with a consistent heuristic (every entry of an f is evaluated,
+  // OMPL included, before any larger f); this one evaluates the moves that need no OMPL joint path first, so
+  // that a plan found among them ends the search before the expensive ones are tried.
+  bool operator<(const OpenEntry& o) const {
     if (f != o.f) return f > o.f;
+    if (deferred != o.deferred) return deferred;
     if (g != o.g) return g < o.g;
+    if (rank != o.rank) return rank > o.rank;
     return seq > o.seq;
   }
 };
@@ -116,6 +128,7 @@ class Search {
   bool evalUndock(Node& node, const WorldState& before, std::uint64_t step);
   bool undockAfter(Node& node, WorldState& world, std::uint64_t step);
   bool evalDock(Node& node, const WorldState& before, std::uint64_t step);
+  bool stage(WorldState& world, int m, std::uint64_t step, Action& action);
   bool evalClose(Node& node, const WorldState& before);
 
   // --- the combinatorial layer ---------------------------------------------------------------------------
@@ -159,6 +172,11 @@ class Search {
   std::unordered_map<std::string, StaticsVerdict> statics_cache_;
   std::set<std::string> failed_joint_plans_;
   int evaluated_ = 0;
+  // planJoints: straight lines only (the first evaluation of a node); set when such a line failed where OMPL
+  // could still plan (the node is then deferred, see Node::ompl_pass).
+  bool straight_only_ = false;
+  bool straight_failed_ = false;
+  int deferred_ = 0;
 };
 
 std::string Search::stateKey(const std::vector<Connection>& connections, const std::vector<double>& alpha) const {
@@ -281,11 +299,17 @@ bool Search::planJoints(const WorldState& world, const std::vector<int>& comp, c
   jr.time_limit = std::max(0.01, std::min(jr.time_limit, left));
   JointPlanResult r;
   try {
-    if (n == 1) {
-      // One joint: the straight line is the only path, no sampling planner can do better.
+    if (n == 1 || straight_only_) {
+      // One joint: the straight line is the only path, no sampling planner can do better. Several joints in
+      // a node's first evaluation: the straight line (what planJointPath tries first, at the same
+      // resolution); OMPL waits for the node's second evaluation.
       const std::vector<Eigen::VectorXd> line = sampleJointPath({start, target}, jr.resolution);
       r.solved = std::all_of(line.begin(), line.end(), valid);
       r.path = {start, target};
+      if (!r.solved && n > 1) {
+        straight_failed_ = true;
+        return false;  // not a failed joint plan: OMPL has not run
+      }
     } else {
       r = planJointPath(lower, upper, start, target, valid, jr);
     }
@@ -496,47 +520,76 @@ bool Search::evalUndock(Node& node, const WorldState& before, std::uint64_t step
   return false;
 }
 
-bool Search::evalDock(Node& node, const WorldState& before, std::uint64_t step) {
-  WorldState world = before;
-  const auto comps = components(before);
-  const std::vector<int> cof = componentOf(before);
+// Drives the free module `m` to the free pose nearest to the floor's centre (a grid 0.15 m apart, 0.3 m in
+// from the edges, its yaw kept, at least 0.3 m from every other module and touching nothing) when that pose
+// is more than 0.05 m nearer to the centre than where it stands; true (with the drive in `action` and `world`
+// updated) when it moved.
+bool Search::stage(WorldState& world, int m, std::uint64_t step, Action& action) {
+  const double inset = 0.3, pitch = 0.15, clearance = 0.3;
+  const double hx = world.floor.size_x / 2 - inset, hy = world.floor.size_y / 2 - inset;
+  if (hx < 0 || hy < 0) return false;
+  const Pose2 here = floorPose(world.modules[static_cast<size_t>(m)].T_world_module);
+  const double here_d = here.head<2>().norm();
+  std::vector<Pose2> slots;
+  for (double x = -std::floor(hx / pitch) * pitch; x <= hx + 1e-9; x += pitch)
+    for (double y = -std::floor(hy / pitch) * pitch; y <= hy + 1e-9; y += pitch) slots.emplace_back(x, y, here.z());
+  std::sort(slots.begin(), slots.end(), [](const Pose2& a, const Pose2& b) {
+    const double da = a.head<2>().squaredNorm(), db = b.head<2>().squaredNorm();
+    if (da != db) return da < db;
+    return std::tie(a.x(), a.y()) < std::tie(b.x(), b.y());
+  });
+  for (const Pose2& s : slots) {
+    if (s.head<2>().norm() > here_d - 0.05) return false;
+    bool clear = true;
+    for (int k = 0; k < world.size() && clear; ++k)
+      clear = k == m || (world.modules[static_cast<size_t>(k)].T_world_module.translation().head<2>() - s.head<2>()).norm() >= clearance;
+    if (!clear) continue;
+    if (checker_.checkModuleAt(world, upright(s), world.modules[static_cast<size_t>(m)].alpha, {m}).collision) continue;
+    if (!drive(world, m, here, s, step, action)) return false;
+    world.modules[static_cast<size_t>(m)].T_world_module = upright(s);
+    return true;
+  }
+  return false;
+}
+
+bool Search::evalDock(Node& node, const WorldState& given, std::uint64_t step) {
+  const auto comps = components(given);
+  const std::vector<int> cof = componentOf(given);
   const std::vector<int> target_comp = comps[static_cast<size_t>(cof[static_cast<size_t>(node.move.passive)])];
-  if (node.move.joint_module >= 0) {
-    Eigen::VectorXd target = componentAlpha(before, target_comp);
-    const auto pos = std::find(target_comp.begin(), target_comp.end(), node.move.joint_module) - target_comp.begin();
-    target[pos] = node.move.joint_value;
-    Action joints;
-    if (!planJoints(before, target_comp, target, step * 64 + 1, joints, world)) return false;
-    node.actions.push_back(joints);
+  // A free target (the first dock of a new assembly) first drives towards the floor's centre, where the
+  // assembly has room to grow (an assembly started at the border runs off the floor; docs/planner.md).
+  WorldState before = given;
+  if (target_comp.size() == 1) {
+    Action go;
+    if (stage(before, node.move.passive, step * 4 + 3, go)) node.actions.push_back(go);
   }
-  const auto fd = floorDockAtHeight(world, node.move.passive, node.move.face, h0_, req_.standoff);
-  if (!fd || fd->orientation != node.move.orientation) return false;
+  WorldState world = before;
   // The free modules (upright, alone, not the target), nearest to the pre-dock pose first.
-  std::vector<std::pair<double, int>> free;
-  for (const auto& comp : comps) {
-    if (comp.size() != 1 || comp[0] == node.move.passive) continue;
-    const WorldModule& m = world.modules[static_cast<size_t>(comp[0])];
-    if (!isUpright(m.T_world_module, kPoseTol)) continue;
-    free.push_back({(m.T_world_module.translation().head<2>() - fd->pre_dock.head<2>()).norm(), comp[0]});
-  }
-  std::sort(free.begin(), free.end());
-  const size_t mark = node.actions.size();
-  for (size_t i = 0; i < free.size() && i < 2; ++i) {
-    const int a = free[i].second;
-    node.actions.resize(mark);
-    const double alpha = world.modules[static_cast<size_t>(a)].alpha;
-    if (checker_.checkModuleAt(world, fd->T_world_active, alpha, {a}).collision) return false;
-    if (checker_.checkModuleAt(world, upright(fd->pre_dock), alpha, {a}).collision) return false;
-    // The approach, checked at 5 mm.
-    const int steps = std::max(1, static_cast<int>(std::ceil(req_.standoff / 0.005)));
-    bool approach_ok = true;
-    for (int s = 1; s < steps && approach_ok; ++s) {
-      const Pose2 p = fd->pre_dock + (fd->docked - fd->pre_dock) * (static_cast<double>(s) / steps);
-      approach_ok = !checker_.checkModuleAt(world, upright(p), alpha, {a}).collision;
+  const auto freeNearest = [&](const WorldState& w, const Pose2& pre_dock) {
+    std::vector<std::pair<double, int>> free;
+    for (const auto& comp : comps) {
+      if (comp.size() != 1 || comp[0] == node.move.passive) continue;
+      const WorldModule& m = w.modules[static_cast<size_t>(comp[0])];
+      if (!isUpright(m.T_world_module, kPoseTol)) continue;
+      free.push_back({(m.T_world_module.translation().head<2>() - pre_dock.head<2>()).norm(), comp[0]});
     }
-    if (!approach_ok) return false;
-    WorldState docked = world;
-    docked.modules[static_cast<size_t>(a)].T_world_module = fd->T_world_active;
+    std::sort(free.begin(), free.end());
+    return free;
+  };
+  // Module a docked at fd in w: it touches nothing there, at the pre-dock pose and along the approach
+  // (checked at 5 mm), and the merged assembly holds (contact statics). Only a's joint angle and which module
+  // is left out of the collision depend on a.
+  const auto dockFits = [&](const WorldState& w, const FloorDock& fd, int a) {
+    const double alpha = w.modules[static_cast<size_t>(a)].alpha;
+    if (checker_.checkModuleAt(w, fd.T_world_active, alpha, {a}).collision) return false;
+    if (checker_.checkModuleAt(w, upright(fd.pre_dock), alpha, {a}).collision) return false;
+    const int steps = std::max(1, static_cast<int>(std::ceil(req_.standoff / 0.005)));
+    for (int s = 1; s < steps; ++s) {
+      const Pose2 p = fd.pre_dock + (fd.docked - fd.pre_dock) * (static_cast<double>(s) / steps);
+      if (checker_.checkModuleAt(w, upright(p), alpha, {a}).collision) return false;
+    }
+    WorldState docked = w;
+    docked.modules[static_cast<size_t>(a)].T_world_module = fd.T_world_active;
     Connection c;
     c.active = a;
     c.passive = node.move.passive;
@@ -546,8 +599,34 @@ bool Search::evalDock(Node& node, const WorldState& before, std::uint64_t step) 
     std::vector<int> merged = target_comp;
     merged.push_back(a);
     std::sort(merged.begin(), merged.end());
-    const StaticsVerdict sv = statics(docked, merged);
-    if (!sv.ok) return false;
+    return statics(docked, merged).ok;
+  };
+  if (node.move.joint_module >= 0) {
+    Eigen::VectorXd target = componentAlpha(before, target_comp);
+    const auto pos = std::find(target_comp.begin(), target_comp.end(), node.move.joint_module) - target_comp.begin();
+    target[pos] = node.move.joint_value;
+    // Fail fast before OMPL: the joint path ends in the component rested at the target angles (planJoints
+    // below: setComponentJoints), so that world must be valid (stable, within the ratings, touching nothing:
+    // the joint path's goal check), give the face at the move's N, and take the nearest free module docked
+    // (the first candidate's checks of the loop below). The same checks, made before the path is planned.
+    WorldState probe = before;
+    if (!restedValid(probe, target_comp, target, true)) return false;
+    const auto pfd = floorDockAtHeight(probe, node.move.passive, node.move.face, h0_, req_.standoff);
+    if (!pfd || pfd->orientation != node.move.orientation) return false;
+    const auto free = freeNearest(probe, pfd->pre_dock);
+    if (free.empty() || !dockFits(probe, *pfd, free[0].second)) return false;
+    Action joints;
+    if (!planJoints(before, target_comp, target, step * 64 + 1, joints, world)) return false;
+    node.actions.push_back(joints);
+  }
+  const auto fd = floorDockAtHeight(world, node.move.passive, node.move.face, h0_, req_.standoff);
+  if (!fd || fd->orientation != node.move.orientation) return false;
+  const auto free = freeNearest(world, fd->pre_dock);
+  const size_t mark = node.actions.size();
+  for (size_t i = 0; i < free.size() && i < 2; ++i) {
+    const int a = free[i].second;
+    node.actions.resize(mark);
+    if (!dockFits(world, *fd, a)) return false;
     Action go;
     const Pose2 from = floorPose(world.modules[static_cast<size_t>(a)].T_world_module);
     if (!drive(world, a, from, fd->pre_dock, step * 4 + i, go)) continue;
@@ -561,6 +640,14 @@ bool Search::evalDock(Node& node, const WorldState& before, std::uint64_t step) 
     dock.approach = {fd->pre_dock, fd->docked};
     dock.duration = req_.standoff / limits_.max_speed + req_.timing.latch;
     node.actions.push_back(dock);
+    WorldState docked = world;
+    docked.modules[static_cast<size_t>(a)].T_world_module = fd->T_world_active;
+    Connection c;
+    c.active = a;
+    c.passive = node.move.passive;
+    c.face = node.move.face;
+    c.orientation = node.move.orientation;
+    docked.connections.push_back(c);
     node.world = std::move(docked);
     return true;
   }
@@ -649,7 +736,8 @@ void Search::push(Node node) {
   node.seq = ++seq_;
   const double f = node.g + weight_ * node.h;
   nodes_.push_back(std::move(node));
-  open_.push({f, nodes_.back().g, nodes_.back().seq, static_cast<int>(nodes_.size()) - 1});
+  const int rank = nodes_.back().move.kind == Move::Dock && nodes_.back().move.joint_module >= 0 ? 1 : 0;
+  open_.push({f, nodes_.back().g, rank, nodes_.back().seq, static_cast<int>(nodes_.size()) - 1, false});
 }
 
 void Search::expand(int index) {
@@ -875,7 +963,7 @@ PlanResult Search::run() {
   root.h = mapper_->lowerBound(labelledDocks(root.world.connections));
   result.lower_bound = root.h;
   nodes_.push_back(std::move(root));
-  open_.push({static_cast<double>(nodes_[0].h), 0, 0, 0});
+  open_.push({static_cast<double>(nodes_[0].h), 0, 0, 0, 0, false});
 
   bool timed_out = false;
   while (!open_.empty()) {
@@ -890,9 +978,23 @@ PlanResult Search::run() {
     open_.pop();
     Node& node = nodes_[static_cast<size_t>(top.node)];
     if (!node.evaluated) {
-      ++evaluated_;
+      if (!node.ompl_pass) ++evaluated_;
       const Node& parent = nodes_[static_cast<size_t>(node.parent)];
-      if (!evaluate(node, parent)) continue;
+      straight_only_ = !node.ompl_pass;
+      straight_failed_ = false;
+      const bool ok = evaluate(node, parent);
+      straight_only_ = false;
+      if (!ok) {
+        if (straight_failed_ && !node.ompl_pass) {
+          node.ompl_pass = true;
+          node.actions.clear();
+          ++deferred_;
+          OpenEntry again = top;
+          again.deferred = true;
+          open_.push(again);
+        }
+        continue;
+      }
       node.evaluated = true;
       std::vector<double> a;
       for (const WorldModule& m : node.world.modules) a.push_back(m.alpha);

@@ -1,6 +1,7 @@
 #include "m2r/topology/floor_contact.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -99,18 +100,29 @@ std::vector<int> convexHull(const std::vector<Vec2>& p, double tol) {
   return h;
 }
 
+// Fixed-point text of v with `digits` decimals (as std::fixed with that precision prints it). std::to_chars:
+// restOnFloor writes its reason on every call, and the planner's joint paths call it thousands of times per
+// search (docs/performance.md, "Reconfiguration planning"), where a stream cost a sixth of the time.
+void appendFixed(std::string& out, double v, int digits) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, digits);
+  out.append(buf, r.ec == std::errc() ? r.ptr : buf);
+}
+
 std::string mm(double metres) {
-  std::ostringstream os;
-  os.precision(3);
-  os << std::fixed << metres * 1e3 << " mm";
-  return os.str();
+  std::string s;
+  appendFixed(s, metres * 1e3, 3);
+  s += " mm";
+  return s;
 }
 
 std::string xy(const Eigen::Vector3d& p) {
-  std::ostringstream os;
-  os.precision(4);
-  os << std::fixed << "(" << p.x() << ", " << p.y() << ")";
-  return os.str();
+  std::string s = "(";
+  appendFixed(s, p.x(), 4);
+  s += ", ";
+  appendFixed(s, p.y(), 4);
+  s += ')';
+  return s;
 }
 
 }  // namespace
