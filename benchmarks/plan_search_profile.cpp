@@ -164,6 +164,16 @@ int main(int argc, char** argv) {
       ++planned;
       const ReplayResult rr = replayPlan(start, r.plan);
       replay = rr.ok ? "clean" : "FAILS at step " + std::to_string(rr.step) + ": " + rr.what;
+      if (!rr.ok && rr.step >= 0 && rr.step < static_cast<int>(r.plan.actions.size())) {
+        // The failing action and the one before it (a staging drive precedes a dock's drive).
+        for (int s = std::max(0, rr.step - 1); s <= rr.step; ++s) {
+          const Action& a = r.plan.actions[static_cast<size_t>(s)];
+          std::printf("  action %d: %s module %s planner '%s', %zu poses:", s, toString(a.type), a.module.c_str(),
+                      a.planner.c_str(), a.drive_path.size());
+          for (const Pose2& p : a.drive_path) std::printf(" (%.4f %.4f %.4f)", p.x(), p.y(), p.z());
+          std::printf("\n");
+        }
+      }
       replay_ok += rr.ok ? 1 : 0;
       at_bound += r.plan.docks + r.plan.undocks == r.lower_bound ? 1 : 0;
     }

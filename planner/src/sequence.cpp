@@ -15,6 +15,7 @@
 #include "m2r/dynamics/model.hpp"
 #include "m2r/planner/dock_mapping.hpp"
 #include "m2r/planner/floor_docking.hpp"
+#include "m2r/planner/replay.hpp"
 #include "m2r/planner/world_collision.hpp"
 #include "m2r/planner/world_state.hpp"
 #include "m2r/topology/docking.hpp"
@@ -390,6 +391,16 @@ bool Search::drive(const WorldState& world, int module, const Pose2& from, const
     return false;
   }
   if (!r.solved) return false;
+  // planDrive checks a turn in place every resolution / 0.05 m rad (0.1 rad); the replay samples every
+  // drive at its own, finer resolution (replay.hpp: 2 mm and 0.04 rad), and a brief contact between two of
+  // the planner's samples fails the plan there (seen on a 10-module pair: a turn sweeping an arm past a
+  // docked module). So the path is checked once more here at the replay's resolution.
+  try {
+    for (const Pose2& p : sampleDrive(r.path, ReplayRequest{}.drive_resolution))
+      if (!valid(p)) return false;
+  } catch (const std::exception&) {
+    return false;
+  }
   action = Action{};
   action.type = ActionType::Drive;
   action.module = world.modules[static_cast<size_t>(module)].id;

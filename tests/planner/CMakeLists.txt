@@ -13,4 +13,7 @@ m2r_add_test(planner_replay_test SOURCES replay_test.cpp LIBS m2r::planner)
 # Floor docking, mapping bound, sequence search.
 m2r_add_test(planner_floor_docking_test SOURCES floor_docking_test.cpp LIBS m2r::planner)
 m2r_add_test(planner_dock_mapping_test SOURCES dock_mapping_test.cpp LIBS m2r::planner)
-m2r_add_test(planner_sequence_test SOURCES sequence_test.cpp LIBS m2r::planner TIMEOUT 300)
+# The brute-force comparisons with four modules (uniform cost expands up to 390 states; about 10 s in
+# Release, ten times that under the sanitizers) are label slow; the two- and three-module comparison stays unit.
+m2r_add_test(planner_sequence_test SOURCES sequence_test.cpp LIBS m2r::planner TIMEOUT 60
+             GROUP "*BruteForce*" slow 120)

@@ -6,6 +6,7 @@
 
 #include <cstdio>
 #include <random>
+#include <stdexcept>
 
 #include "m2r/planner/dock_mapping.hpp"
 #include "m2r/planner/replay.hpp"
@@ -163,43 +164,93 @@ TEST(Sequence, IdenticalStartAndGoalNeedNothing) {
   expectReplays(start, r, "quadruped -> quadruped");
 }
 
-// A* and the brute-force planner (uniform cost over the same successors) agree on the cost; both plans
-// replay; the bound never exceeds the cost.
+// One seeded pair of the brute-force comparison: n = 2 + seed % 3 modules; an even seed starts from free
+// modules, an odd one from a random upright tree; the goal is a random upright tree.
+struct SmallPair {
+  int n = 0;
+  Scene start, goal;
+};
+SmallPair smallPair(std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  SmallPair p;
+  p.n = 2 + static_cast<int>(seed % 3);  // 2..4
+  if (seed % 2 == 0) {
+    p.start = freeModules(p.n);
+  } else {
+    const auto a = randomUprightTree(p.n, rng, "s");
+    if (!a) throw std::runtime_error("no standing start tree for seed " + std::to_string(seed));
+    p.start = oneAssembly(*a, "start");
+  }
+  const auto g = randomUprightTree(p.n, rng, "g");
+  if (!g) throw std::runtime_error("no standing goal tree for seed " + std::to_string(seed));
+  p.goal = oneAssembly(*g, "goal");
+  return p;
+}
+
+// A* and the brute-force planner (uniform cost over the same successors) on one pair: the same verdict,
+// the same cost, the bound at most the cost, A* optimal and expanding no more states; both plans replay.
+// Returns the A* result.
+PlanResult compareWithBruteForce(const Scene& start, const Scene& goal, const PlanRequest& req, const std::string& what) {
+  const PlanResult astar = planReconfiguration(start, goal, req);
+  const PlanResult brute = detail::planReconfigurationWith(start, goal, req, false);
+  EXPECT_EQ(astar.verdict, brute.verdict) << what << ": " << astar.reason << " / " << brute.reason;
+  if (astar.verdict != PlanVerdict::Planned || brute.verdict != PlanVerdict::Planned) return astar;
+  const int ca = astar.plan.docks + astar.plan.undocks, cb = brute.plan.docks + brute.plan.undocks;
+  EXPECT_EQ(ca, cb) << what;
+  EXPECT_LE(astar.lower_bound, ca) << what;
+  EXPECT_TRUE(astar.optimal) << what;
+  EXPECT_LE(astar.expanded, brute.expanded) << what;
+  std::printf("  %s: cost %d, bound %d, expanded A* %d brute %d (%.2f s / %.2f s)\n", what.c_str(), ca,
+              astar.lower_bound, astar.expanded, brute.expanded, astar.planning_seconds, brute.planning_seconds);
+  expectReplays(start, astar, what + ", A*");
+  expectReplays(start, brute, what + ", brute force");
+  return astar;
+}
+
+// The cheap part of the comparison (label unit, also under the sanitizers): the seeds of 2 and 3 modules.
+TEST(Sequence, AStarMatchesUniformCostOnTwoAndThreeModules) {
+  int planned = 0;
+  for (std::uint64_t seed : {1, 3, 4, 6, 7}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const SmallPair p = smallPair(seed);
+    ASSERT_LE(p.n, 3);
+    const PlanResult r = compareWithBruteForce(p.start, p.goal, quickRequest(seed), "seed " + std::to_string(seed) +
+                                                                                         " n=" + std::to_string(p.n));
+    planned += r.verdict == PlanVerdict::Planned ? 1 : 0;
+  }
+  EXPECT_GE(planned, 3);
+}
+
+// Every seed 1..8, the four-module ones included (their uniform-cost searches expand up to 390 states:
+// label slow, tests/planner/CMakeLists.txt).
 TEST(Sequence, AStarEqualsBruteForceOnSmallPairs) {
   int planned = 0;
   for (std::uint64_t seed = 1; seed <= 8; ++seed) {
     SCOPED_TRACE("seed " + std::to_string(seed));
-    std::printf("seed %llu\n", static_cast<unsigned long long>(seed));
-    std::mt19937_64 rng(seed);
-    const int n = 2 + static_cast<int>(seed % 3);  // 2..4
-    Scene start;
-    if (seed % 2 == 0) {
-      start = freeModules(n);
-    } else {
-      const auto a = randomUprightTree(n, rng, "s");
-      ASSERT_TRUE(a.has_value());
-      start = oneAssembly(*a, "start");
-    }
-    const auto g = randomUprightTree(n, rng, "g");
-    ASSERT_TRUE(g.has_value());
-    const Scene goal = oneAssembly(*g, "goal");
-    const PlanRequest req = quickRequest(seed);
-    const PlanResult astar = planReconfiguration(start, goal, req);
-    const PlanResult brute = detail::planReconfigurationWith(start, goal, req, false);
-    ASSERT_EQ(astar.verdict, brute.verdict) << astar.reason << " / " << brute.reason;
-    if (astar.verdict != PlanVerdict::Planned) continue;
-    ++planned;
-    const int ca = astar.plan.docks + astar.plan.undocks, cb = brute.plan.docks + brute.plan.undocks;
-    EXPECT_EQ(ca, cb);
-    EXPECT_LE(astar.lower_bound, ca);
-    EXPECT_TRUE(astar.optimal);
-    EXPECT_LE(astar.expanded, brute.expanded);
-    std::printf("  n=%d cost %d, bound %d, expanded A* %d brute %d\n", n, ca, astar.lower_bound, astar.expanded,
-                brute.expanded);
-    expectReplays(start, astar, "A*");
-    expectReplays(start, brute, "brute force");
+    const SmallPair p = smallPair(seed);
+    const PlanResult r = compareWithBruteForce(p.start, p.goal, quickRequest(seed), "seed " + std::to_string(seed) +
+                                                                                         " n=" + std::to_string(p.n));
+    planned += r.verdict == PlanVerdict::Planned ? 1 : 0;
   }
   EXPECT_GE(planned, 4);
+}
+
+// A pair whose cheapest plan costs more than the bound (found with benchmarks/plan_search_profile.cpp --n 4,
+// seed 20: cost 4 against the bound 2): four modules, random upright trees from seed 20 for the start and
+// the goal. A* proves the cost by exhausting the states below it; the brute force agrees.
+TEST(Sequence, AStarAboveTheBoundEqualsBruteForce) {
+  const std::uint64_t seed = 20;
+  std::printf("seed %llu\n", static_cast<unsigned long long>(seed));
+  std::mt19937_64 rng(seed);
+  const auto a = randomUprightTree(4, rng, "s");
+  ASSERT_TRUE(a.has_value());
+  const auto g = randomUprightTree(4, rng, "g");
+  ASSERT_TRUE(g.has_value());
+  const Scene start = oneAssembly(*a, "start"), goal = oneAssembly(*g, "goal");
+  const PlanResult r = compareWithBruteForce(start, goal, quickRequest(seed), "seed 20 n=4");
+  ASSERT_EQ(r.verdict, PlanVerdict::Planned) << r.reason;
+  EXPECT_GT(r.plan.docks + r.plan.undocks, r.lower_bound);
+  EXPECT_TRUE(r.optimal);  // n <= exact_max_modules: proven by the search, not by the bound
 }
 
 // The snake of examples/ rolls every other module a quarter turn about the chain: such a module can
