@@ -104,7 +104,7 @@ std::vector<int> convexHull(const std::vector<Vec2>& p, double tol) {
 // restOnFloor writes its reason on every call, and the planner's joint paths call it thousands of times per
 // search (docs/performance.md, "Reconfiguration planning"), where a stream cost a sixth of the time.
 void appendFixed(std::string& out, double v, int digits) {
-  char buf[64];
+  char buf[400];  // the largest double in fixed notation: 309 digits, the sign, the point and the decimals
   const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, digits);
   out.append(buf, r.ec == std::errc() ? r.ptr : buf);
 }
