@@ -16,6 +16,15 @@
 
 namespace m2r::planner {
 
+namespace detail {
+/// A request with another time limit (for PlanRequest's defaults).
+template <class R>
+R withTimeLimit(R r, double seconds) {
+  r.time_limit = seconds;
+  return r;
+}
+}  // namespace detail
+
 struct PlanRequest {
   std::uint64_t seed = 1;
   double time_limit = 10;          ///< s for the whole search; past it the best plan so far is returned
@@ -27,8 +36,13 @@ struct PlanRequest {
   std::vector<double> joint_grid = {-1.5707963267948966, 0.0, 1.5707963267948966};
   double standoff = 0.05;          ///< m from the pre-dock pose to the docked pose
   PlanTiming timing;
-  DriveRequest drive;              ///< seed and time limit per drive (the seed is derived from `seed`)
-  JointPlanRequest joints;
+  /// Per drive: OMPL planner, resolution, time limit (0.1 s: a drive that an open floor allows is found in
+  /// about a millisecond, and a failing one must not hold the search; docs/performance.md). The seed is
+  /// derived from `seed` and the step.
+  DriveRequest drive = detail::withTimeLimit(DriveRequest{}, 0.1);
+  /// Per joint path, likewise (0.1 s).
+  JointPlanRequest joints = detail::withTimeLimit(JointPlanRequest{}, 0.1);
+
 };
 
 enum class PlanVerdict {
