@@ -9,6 +9,7 @@ add_library(m2r_report
   src/svg_assembly.cpp
   src/plot_ticks.cpp
   src/svg_plot.cpp
+  src/svg_scene.cpp
   src/html_report.cpp)
 add_library(m2r::report ALIAS m2r_report)
 target_include_directories(m2r_report PUBLIC
