@@ -21,6 +21,10 @@ Rgb frameTone(int module, int frame) {
 
 namespace {
 
+int paletteIndex(const AssemblyDrawOptions& opt, int module) {
+  return module < static_cast<int>(opt.colors.size()) ? opt.colors[static_cast<size_t>(module)] : module;
+}
+
 // Modules drawn smaller than this (edge, px) get no id or face labels: the text would cover them.
 constexpr double kMinLabelledEdgePx = 14;
 
@@ -130,8 +134,9 @@ void drawFaces(const PanelContext& c, SvgCanvas& cv) {
   for (const SceneFace& f : c.scene.faces) {
     const double lambert = std::max(0.0, f.n_world.dot(c.light));
     const double shade = 0.58 + 0.42 * lambert;
-    const Rgb fill = frameTone(f.module, f.frame).scaled(shade);
-    const Rgb stroke = frameTone(f.module, f.frame).scaled(0.45);
+    const int hue = paletteIndex(c.opt, f.module);
+    const Rgb fill = frameTone(hue, f.frame).scaled(shade);
+    const Rgb stroke = frameTone(hue, f.frame).scaled(0.45);
     std::vector<V2> pts;
     for (const V3& p : f.p_world) pts.push_back(c.px(p));
     cv.polygon(pts, "class=\"face\" data-module=\"" + xmlEscape(c.tree.assembly->ids[static_cast<size_t>(f.module)]) +
@@ -523,8 +528,8 @@ std::string compose(const KinematicTree& tree, const std::vector<PanelInput>& pa
         for (int f = 0; f < 2; ++f) {
           const double x0 = lx + f * sw;
           all.polygon({V2(x0, y), V2(x0 + sw, y), V2(x0 + sw, y + sw), V2(x0, y + sw)},
-                      "class=\"swatch\" fill=\"" + frameTone(m, f).hex() + "\" stroke=\"" +
-                          frameTone(m, f).scaled(0.45).hex() + "\" stroke-width=\"0.8\"");
+                      "class=\"swatch\" fill=\"" + frameTone(paletteIndex(opt, m), f).hex() + "\" stroke=\"" +
+                          frameTone(paletteIndex(opt, m), f).scaled(0.45).hex() + "\" stroke-width=\"0.8\"");
         }
         all.text(V2(lx + 2 * sw + 5, y + sw / 2), id, font, "start", "fill=\"#222\"");
         lx += item_w;

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "m2r/planner/joint_planner.hpp"
 #include "m2r/planner/plan.hpp"
 
 namespace m2r::planner {

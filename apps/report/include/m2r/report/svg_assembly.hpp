@@ -55,6 +55,9 @@ struct AssemblyDrawOptions {
   /// where the grid is not drawn.
   bool floor_line = false;
   std::vector<std::string> notes;  ///< lines printed under the legend ("legend-note" class)
+  /// Palette index of each module (assembly order) for its hue; empty or too short: the module index. A
+  /// part of a larger scene keeps its modules' scene colours this way (the plan report, svg_scene.hpp).
+  std::vector<int> colors;
 };
 
 /// Draws the assembly at the poses in `data` (after forwardKinematics). The viewBox fits every drawn
