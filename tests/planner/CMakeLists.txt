@@ -5,3 +5,5 @@ m2r_add_test(planner_world_state_test SOURCES world_state_test.cpp LIBS m2r::pla
 # Motion planning (OMPL).
 # Plans and replay.
 # Floor docking, mapping bound, sequence search.
+m2r_add_test(planner_floor_docking_test SOURCES floor_docking_test.cpp LIBS m2r::planner)
+m2r_add_test(planner_dock_mapping_test SOURCES dock_mapping_test.cpp LIBS m2r::planner)
