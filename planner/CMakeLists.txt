@@ -10,7 +10,7 @@ target_sources(m2r_planner PRIVATE
   src/scene.cpp
   src/world_state.cpp)
 # Motion planning with OMPL (drive_planner.hpp, joint_planner.hpp).
-target_sources(m2r_planner PRIVATE)
+target_sources(m2r_planner PRIVATE src/drive_planner.cpp src/joint_planner.cpp)
 # Plans as data and their replay (plan.hpp, replay.hpp). PLAN.json is written with nlohmann-json and read
 # with yaml-cpp (JSON is YAML), whose line numbers name the offending value.
 target_sources(m2r_planner PRIVATE src/plan.cpp src/replay.cpp)
