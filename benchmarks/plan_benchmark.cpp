@@ -1,0 +1,283 @@
+// Reconfiguration planning over seeded random start/goal pairs (docs/performance.md, "Reconfiguration
+// planning"): for each module count n, `pairs` pairs (start, goal) of configurations that stand on the
+// floor within the motor ratings, each one assembly placed at the floor's origin; planReconfiguration()
+// plans it, replayPlan() replays every plan produced. Reported per n: success rate, planning time (median,
+// p95, over every pair), docks + undocks against the proven lower bound and against the naive plan (take
+// everything apart, rebuild: 2 (n - 1) operations), how often the plan is proven minimal, execution duration,
+// replay-clean rate.
+//
+// How the pairs are drawn:
+//  * n <= --enumerate-max (default 8): uniformly from the enumeration's feasible trees in the floor load case
+//    (topology's Enumerator at level feasible, as `m2r enumerate --modules n --list` lists them: collision-free,
+//    non-isomorphic, resting upright on the best base with s* <= 1), by reservoir sampling over the shards.
+//  * larger n (the enumeration of 10 modules is out of reach): random trees grown by randomTreeAssembly()
+//    (topology/random_assembly.hpp, seeded), kept when their base stands upright on the floor at zero angles
+//    stable with contact-statics load ratio s* <= 1 (the same verdict, at the tree's own base).
+// Start and goal of a pair are two independent draws (equal draws are kept: the empty plan counts).
+//
+//   m2r_bench_plan [--modules 4,6,8,10,12] [--pairs 50] [--seed 1] [--time-limit 10] [--log FILE.jsonl]
+//                  [--enumerate-max 8]
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <mutex>
+#include <random>
+#include <sstream>
+
+#include "m2r/dynamics/contact_statics.hpp"
+#include "m2r/dynamics/model.hpp"
+#include "m2r/planner/replay.hpp"
+#include "m2r/planner/sequence.hpp"
+#include "m2r/topology/collision.hpp"
+#include "m2r/topology/enumeration.hpp"
+#include "m2r/topology/random_assembly.hpp"
+
+namespace {
+
+using namespace m2r;
+
+std::shared_ptr<const ModuleSpec> builtin() { return std::make_shared<const ModuleSpec>(defaultModuleSpec()); }
+
+// Contact statics at zero angles, the floor load case's verdict (apps/m2r/cmd_enumerate.cpp, useFloor).
+dynamics::ContactStaticsResult floorVerdict(const KinematicTree& tree) {
+  const dynamics::Model model = dynamics::buildModel(tree);
+  dynamics::ContactStaticsData data(model);
+  return dynamics::contactStatics(model, data, Eigen::VectorXd::Zero(model.nq));
+}
+
+// `count` feasible trees of n modules drawn uniformly from the enumeration (reservoir sampling, seeded).
+std::vector<Assembly> drawFromEnumeration(int n, int count, std::uint64_t seed) {
+  EnumerationRequest req;
+  req.modules = n;
+  req.level = EnumerationLevel::Feasible;
+  req.list = true;
+  req.load_case = LoadCase::Floor;
+  req.exact_load_ratio = false;
+  req.gravity = dynamics::kStandardGravity;
+  req.floor_verdict = [](const KinematicTree& tree, std::shared_ptr<void>&) {
+    const dynamics::ContactStaticsResult r = floorVerdict(tree);
+    return FloorVerdict{r.stable, r.load_ratio};
+  };
+  const Enumerator e(builtin(), req);
+  std::mt19937_64 rng(seed);
+  std::vector<Assembly> sample;
+  std::uint64_t seen = 0;
+  auto offer = [&](const FoundAssembly& f) {
+    if (f.kind != FoundAssembly::Kind::Tree) return;
+    ++seen;
+    if (sample.size() < static_cast<size_t>(count)) {
+      sample.push_back(f.assembly);
+    } else {
+      const std::uint64_t j = std::uniform_int_distribution<std::uint64_t>(0, seen - 1)(rng);
+      if (j < static_cast<std::uint64_t>(count)) sample[j] = f.assembly;
+    }
+  };
+  for (const FoundAssembly& f : e.prelude().found) offer(f);
+  std::vector<int> shards(static_cast<size_t>(e.numShards()));
+  for (int i = 0; i < e.numShards(); ++i) shards[static_cast<size_t>(i)] = i;
+  RunOptions opt;
+  opt.threads = 1;
+  opt.keep_found = false;
+  // Shards finish in any order; their assemblies are offered in shard order so that the draw is the same
+  // for a seed whatever the timing.
+  std::map<int, std::vector<FoundAssembly>> pending;
+  int next = 0;
+  EnumerationCallbacks cb;
+  cb.on_shard_done = [&](int shard, const ShardResult& r) {
+    pending[shard] = r.found;
+    while (pending.count(next)) {
+      for (const FoundAssembly& f : pending[next]) offer(f);
+      pending.erase(next++);
+    }
+  };
+  runEnumeration(e, shards, opt, cb);
+  std::shuffle(sample.begin(), sample.end(), rng);
+  std::cerr << "plan_benchmark: n = " << n << ": " << count << " of " << seen << " feasible trees of the enumeration\n";
+  return sample;
+}
+
+// `count` random trees of n modules whose base stands on the floor within the ratings.
+std::vector<Assembly> drawRandomTrees(int n, int count, std::uint64_t seed) {
+  std::vector<Assembly> out;
+  int tried = 0;
+  for (std::uint64_t s = seed * 1000003ULL; static_cast<int>(out.size()) < count; ++s) {
+    ++tried;
+    RandomAssemblyRequest req;
+    req.modules = n;
+    req.seed = s;
+    req.random_base = true;
+    Assembly a = randomTreeAssembly(req);
+    const KinematicTree tree = buildKinematicTree(a);
+    if (checkSelfCollision(tree, Eigen::VectorXd::Zero(n), {.first_only = true}).collision) continue;
+    if (!floorVerdict(tree).feasible) continue;
+    a.name = "random-n" + std::to_string(n) + "-seed" + std::to_string(s);
+    out.push_back(std::move(a));
+  }
+  std::cerr << "plan_benchmark: n = " << n << ": " << count << " random trees standing on the floor (of " << tried << " grown)\n";
+  return out;
+}
+
+planner::Scene sceneOf(const Assembly& a, const std::string& name) {
+  planner::Scene s;
+  s.name = name;
+  s.spec = a.spec;
+  s.floor = {4.0, 4.0};
+  planner::PlacedAssembly pa;
+  pa.assembly = a;
+  s.assemblies.push_back(pa);
+  planner::finalizeScene(s);
+  return s;
+}
+
+struct Run {
+  int n = 0, pair = 0;
+  std::string start, goal;
+  std::string verdict;
+  bool planned = false, optimal = false, replay_ok = false;
+  int ops = 0, lower_bound = 0, expanded = 0, steps = 0;
+  double seconds = 0, duration = 0;
+  std::string replay_what;
+};
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const double pos = q * static_cast<double>(v.size() - 1);
+  const size_t i = static_cast<size_t>(std::floor(pos));
+  const double f = pos - static_cast<double>(i);
+  return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
+}
+
+std::string fmt(double v, int prec = 3) {
+  if (!std::isfinite(v)) return "-";
+  std::ostringstream os;
+  os << std::fixed << std::setprecision(prec) << v;
+  return os.str();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"m2r_bench_plan: reconfiguration planning over seeded random start/goal pairs"};
+  std::vector<int> sizes = {4, 6, 8, 10, 12};
+  int pairs = 50, enumerate_max = 8;
+  std::uint64_t seed = 1;
+  double time_limit = 10;
+  std::string log_path;
+  app.add_option("--modules", sizes, "Module counts n")->delimiter(',');
+  app.add_option("--pairs", pairs, "Start/goal pairs per n (default 50)")->check(CLI::PositiveNumber);
+  app.add_option("--seed", seed, "Seed of the draw and of the planner (default 1)");
+  app.add_option("--time-limit", time_limit, "Seconds per plan (default 10)")->check(CLI::PositiveNumber);
+  app.add_option("--log", log_path, "Write one JSON line per run here");
+  app.add_option("--enumerate-max", enumerate_max, "Draw from the enumeration up to this n, random trees beyond (default 8)");
+  CLI11_PARSE(app, argc, argv);
+
+  std::ofstream log;
+  if (!log_path.empty()) log.open(log_path);
+  char host[256] = {0};
+  gethostname(host, sizeof host - 1);
+  nlohmann::ordered_json header = {{"benchmark", "m2r_bench_plan"}, {"host", host},       {"seed", seed},
+                                   {"pairs", pairs},                 {"time_limit", time_limit}, {"enumerate_max", enumerate_max}};
+  if (log) log << header.dump() << "\n";
+  std::cout << "m2r_bench_plan: host " << host << ", seed " << seed << ", " << pairs << " pairs per n, time limit " << time_limit
+            << " s per plan\n";
+
+  std::vector<std::vector<Run>> all;
+  for (int n : sizes) {
+    const std::uint64_t draw_seed = seed * 7919 + static_cast<std::uint64_t>(n);
+    std::vector<Assembly> pool = n <= enumerate_max ? drawFromEnumeration(n, 2 * pairs, draw_seed) : drawRandomTrees(n, 2 * pairs, draw_seed);
+    std::vector<Run> runs;
+    std::mt19937_64 pick(draw_seed + 1);
+    for (int p = 0; p < pairs; ++p) {
+      Run r;
+      r.n = n;
+      r.pair = p;
+      // Two independent uniform draws from the pool (of at most 2 pairs distinct configurations).
+      const Assembly& A = pool[std::uniform_int_distribution<size_t>(0, pool.size() - 1)(pick)];
+      const Assembly& B = pool[std::uniform_int_distribution<size_t>(0, pool.size() - 1)(pick)];
+      r.start = A.name;
+      r.goal = B.name;
+      const planner::Scene start = sceneOf(A, "start"), goal = sceneOf(B, "goal");
+      planner::PlanRequest req;
+      req.seed = seed + static_cast<std::uint64_t>(p);
+      req.time_limit = time_limit;
+      const auto t0 = std::chrono::steady_clock::now();
+      const planner::PlanResult res = planner::planReconfiguration(start, goal, req);
+      r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      r.verdict = planner::toString(res.verdict);
+      r.planned = res.verdict == planner::PlanVerdict::Planned;
+      r.lower_bound = res.lower_bound;
+      r.expanded = res.expanded;
+      if (r.planned) {
+        r.optimal = res.optimal;
+        r.ops = res.plan.docks + res.plan.undocks;
+        r.steps = static_cast<int>(res.plan.actions.size());
+        r.duration = res.plan.duration();
+        const planner::ReplayResult rp = planner::replayPlan(start, res.plan);
+        r.replay_ok = rp.ok;
+        if (!rp.ok) r.replay_what = "step " + std::to_string(rp.step + 1) + ": " + rp.what;
+      }
+      if (log)
+        log << nlohmann::ordered_json{{"n", n}, {"pair", p}, {"start", r.start}, {"goal", r.goal}, {"verdict", r.verdict},
+                                      {"reason", res.reason}, {"seconds", r.seconds}, {"planning_seconds", res.planning_seconds},
+                                      {"expanded", r.expanded}, {"ops", r.ops}, {"lower_bound", r.lower_bound},
+                                      {"naive", 2 * (n - 1)}, {"optimal", r.optimal}, {"steps", r.steps},
+                                      {"duration_s", r.duration}, {"replay_ok", r.replay_ok}, {"replay_what", r.replay_what}}
+                   .dump()
+            << "\n"
+            << std::flush;
+      std::cerr << "  n = " << n << " pair " << p << ": " << r.verdict << ", " << fmt(r.seconds) << " s"
+                << (r.planned ? ", " + std::to_string(r.ops) + " ops (bound " + std::to_string(r.lower_bound) + ")" +
+                                    (r.replay_ok ? ", replay clean" : ", REPLAY FAILS: " + r.replay_what)
+                              : "")
+                << "\n";
+      runs.push_back(r);
+    }
+    all.push_back(runs);
+  }
+
+  std::cout << "\n| n | pairs | planned | time median [s] | time p95 [s] | ops / bound | ops = bound | proven minimal | ops / naive 2(n-1) | "
+               "duration median [s] | replay clean |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const std::vector<Run>& runs : all) {
+    if (runs.empty()) continue;
+    const int n = runs.front().n;
+    std::vector<double> t, dur;
+    double ratio_bound = 0, ratio_naive = 0;
+    int planned = 0, at_bound = 0, optimal = 0, clean = 0, with_bound = 0;
+    for (const Run& r : runs) {
+      t.push_back(r.seconds);
+      if (!r.planned) continue;
+      ++planned;
+      dur.push_back(r.duration);
+      if (r.lower_bound > 0) {
+        ratio_bound += static_cast<double>(r.ops) / r.lower_bound;
+        ++with_bound;
+      }
+      at_bound += r.ops == r.lower_bound;
+      optimal += r.optimal;
+      clean += r.replay_ok;
+      ratio_naive += static_cast<double>(r.ops) / (2.0 * (n - 1));
+    }
+    auto pct = [](int a, int b) { return b ? fmt(100.0 * a / b, 0) + " %" : std::string("-"); };
+    std::cout << "| " << n << " | " << runs.size() << " | " << planned << " (" << pct(planned, static_cast<int>(runs.size())) << ") | "
+              << fmt(quantile(t, 0.5)) << " | " << fmt(quantile(t, 0.95)) << " | "
+              << (with_bound ? fmt(ratio_bound / with_bound, 2) : "-") << " | " << pct(at_bound, planned) << " | "
+              << pct(optimal, planned) << " | " << (planned ? fmt(ratio_naive / planned, 2) : "-") << " | "
+              << fmt(quantile(dur, 0.5), 1) << " | " << pct(clean, planned) << " |\n";
+  }
+  std::cout << "\ntime: wall-clock seconds of planReconfiguration per pair, every pair counted (a pair that ends at the time "
+               "limit counts its full time). ops = docks + undocks of the plan; bound = the planner's proven lower bound "
+               "(pairs with bound 0 are left out of ops / bound); replay clean = plans that replayPlan() accepts.\n";
+  // Non-zero when some plan does not replay: a benchmark run doubles as a check.
+  for (const auto& runs : all)
+    for (const Run& r : runs)
+      if (r.planned && !r.replay_ok) return 1;
+  return 0;
+}
