@@ -38,6 +38,35 @@ $m2r check "$robot" --support floor --json > "$out/check-floor.json.tmp" && mv "
 $m2r draw "$robot" --support floor -o "$out/floor.svg"
 $m2r paper --out out/paper
 
+# Reconfiguration planning (docs/planner.md): the paper's shapes into one another, then reachable plans from
+# scenes of free modules and a caterpillar. Each verdict is printed as m2r plan gives it (a goal may be
+# unreachable from the floor: that is an answer, with its reason); every plan produced is replayed by
+# m2r replay, and each pair gets its report (out/plans/NAME/index.html).
+planned_pairs=()
+if $m2r plan --help >/dev/null 2>&1; then
+  echo "== reconfiguration planning: plans, replays and reports (docs/planner.md)"
+  plan_pair() {  # plan_pair NAME START GOAL
+    local name=$1 start=$2 goal=$3 dir=out/plans/$1
+    [[ -e $start && -e $goal ]] || { echo "-- $name: $start or $goal not found, skipped"; return; }
+    rm -rf "$dir" && mkdir -p "$dir"
+    echo "-- $name: $start -> $goal"
+    $m2r plan "$start" "$goal" --seed 1 --time-limit 60 --report "$dir" --final "$dir/final.yaml" | sed 's/^/   /'
+    if [[ -f $dir/plan.json ]]; then
+      local replayed
+      if replayed=$($m2r replay "$start" "$dir/plan.json"); then
+        echo "   replay: $replayed"
+      else
+        echo "   REPLAY FAILED: $replayed"
+      fi
+    fi
+    planned_pairs+=("$dir/index.html")
+  }
+  plan_pair snake-to-quadruped examples/assemblies/snake.yaml examples/assemblies/quadruped.yaml
+  plan_pair quadruped-to-two-branch examples/assemblies/quadruped.yaml examples/assemblies/two-branch.yaml
+  plan_pair six-free-to-quadruped examples/scenes/six-free.yaml examples/assemblies/quadruped.yaml
+  plan_pair caterpillar-to-quadruped examples/scenes/caterpillar.yaml examples/assemblies/quadruped.yaml
+fi
+
 echo
 echo "Results for the two-branch robot are in $here/$out:"
 ls -1 "$out" | sed 's/^/  /'
@@ -45,3 +74,7 @@ if [[ -f out/enumeration/index.html ]]; then
   echo "The topology enumeration report (n = 1..6) is $here/out/enumeration/index.html"
 fi
 echo "The paper reproduction (CSV and plots like Fig. 7-11, claims checked) is in $here/out/paper"
+if ((${#planned_pairs[@]})); then
+  echo "The reconfiguration plans (verdicts above; plan.json, final.yaml and a report per pair) are in $here/out/plans:"
+  for r in "${planned_pairs[@]}"; do echo "  $here/$r"; done
+fi
