@@ -8,6 +8,9 @@ set(M2R_TEST_TIMEOUT 30)
 m2r_add_test(report_svg_assembly_test SOURCES ${M2R_REPORT_TESTS}/report_svg_assembly_test.cpp LIBS m2r::report)
 m2r_add_test(report_svg_plot_test SOURCES ${M2R_REPORT_TESTS}/report_svg_plot_test.cpp LIBS m2r::report)
 m2r_add_test(report_svg_scene_test SOURCES ${M2R_REPORT_TESTS}/report_svg_scene_test.cpp LIBS m2r::report)
+# The plan report on a hand-made plan; its Chromium case is label render.
+m2r_add_test(report_plan_test SOURCES ${M2R_REPORT_TESTS}/report_plan_test.cpp LIBS m2r::report
+             GROUP "*Chromium*" render 60)
 m2r_add_test(report_html_test SOURCES ${M2R_REPORT_TESTS}/report_html_test.cpp LIBS m2r::report)
 m2r_add_test(report_draw_cli_test SOURCES ${M2R_REPORT_TESTS}/report_draw_cli_test.cpp LIBS m2r::report nlohmann_json::nlohmann_json
              LABEL cli TIMEOUT 60)
