@@ -267,7 +267,10 @@ TEST(PlanReportChromium, ReportOpensInHeadlessChromiumWithOneFigurePerStep) {
   const HandPlan h = handPlan();
   PlanReportInput in;
   in.result = &h.result;
-  const auto dir = test::tempDir("plan_report");
+  // M2R_REPORT_OUT=DIR keeps the page and its screenshot there for a human to look at.
+  const char* keep = std::getenv("M2R_REPORT_OUT");
+  const auto dir = keep ? std::filesystem::path(keep) : test::tempDir("plan_report");
+  std::filesystem::create_directories(dir);
   const std::string file = (dir / "index.html").string(), dom = (dir / "dom.html").string(), png = (dir / "shot.png").string();
   std::ofstream(file) << planReportHtml(in);
   ASSERT_EQ(chromium("m2r_chromium_dom \"" + file + "\" \"" + dom + "\""), 0) << test::readText(dom + ".log");
@@ -279,7 +282,7 @@ TEST(PlanReportChromium, ReportOpensInHeadlessChromiumWithOneFigurePerStep) {
   ASSERT_EQ(chromium("m2r_chromium_screenshot \"" + file + "\" \"" + png + "\" 1200 1600"), 0) << test::readText(png + ".log");
   std::ifstream shot(png, std::ios::binary | std::ios::ate);
   EXPECT_GT(static_cast<long>(shot.tellg()), 20000) << "a near-blank screenshot";
-  std::filesystem::remove_all(dir);
+  if (!keep) std::filesystem::remove_all(dir);
 }
 
 }  // namespace
