@@ -75,8 +75,8 @@ void addBenchCommand(CLI::App& app, int& exit_code);
 void addPaperCommand(CLI::App& app, int& exit_code);
 // topology enumeration (docs/enumeration.md)
 void addEnumerateCommand(CLI::App& app, int& exit_code);
-// reconfiguration planning (docs/planner.md): m2r plan, m2r replay (cmd_plan.cpp)
+// reconfiguration planning (docs/planner.md): m2r plan, m2r docks (cmd_plan.cpp)
 void addPlanCommand(CLI::App& app, int& exit_code);
-void addReplayCommand(CLI::App& app, int& exit_code);
+void addDocksCommand(CLI::App& app, int& exit_code);
 
 }  // namespace m2r::cli

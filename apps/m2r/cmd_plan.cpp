@@ -3,17 +3,23 @@
 // sequence of undock / set_joints / drive / dock actions with the fewest docks + undocks it can prove.
 // START and GOAL are scene files or assembly files (placed at the floor's origin). Exit 0 for a plan and for
 // a verdict without one (infeasible goal, unreachable, no plan in time), 2 for bad input, 1 internal error.
+// `m2r replay` (cmd_replay.cpp) checks the plans it writes.
 //
-// m2r replay START PLAN [--json]: re-applies every action of PLAN with checks of its own (replay.hpp).
-// Exit 0 when the plan holds, 1 with the first violation (step, instant, what failed), 2 for bad input.
+// m2r docks SCENE [--face ID:FACE] [--standoff M] [-o OUT.svg] [--json]: where a free, upright module can
+// dock onto the scene from the floor (floor_docking.hpp): each face, the N it gives, the pre-dock pose; the
+// picture shows the face normals, the pre-dock poses and (with --face) a free module there and the result.
 #include <filesystem>
 #include <iostream>
 #include <sstream>
 
 #include "cli_common.hpp"
+#include "m2r/planner/floor_docking.hpp"
 #include "m2r/planner/replay.hpp"
 #include "m2r/planner/sequence.hpp"
+#include "m2r/report/html_report.hpp"
 #include "m2r/report/plan_report.hpp"
+#include "m2r/report/svg_assembly.hpp"
+#include "m2r/report/svg_scene.hpp"
 #include "m2r/topology/errors.hpp"
 #include "m2r/topology/text.hpp"
 
@@ -140,37 +146,180 @@ int runPlan(const PlanArgs& args) {
   return 0;
 }
 
-struct ReplayArgs {
-  std::string start, plan, module_file;
+struct DocksArgs {
+  std::string scene, module_file, face, out;
+  double standoff = 0.05;
   bool json = false;
 };
 
-int runReplay(const ReplayArgs& args) {
-  const planner::Scene start = planner::loadSceneOrAssembly(args.start, sceneOptions(args.module_file));
-  const planner::Plan plan = planner::loadPlan(args.plan);
-  const planner::ReplayResult r = planner::replayPlan(start, plan);
+Json poseJson2(const planner::Pose2& p) { return Json::array({p.x(), p.y(), p.z()}); }
+
+Eigen::Isometry3d faceInWorld(const planner::WorldState& w, int module, int face) {
+  const ModuleSpec& spec = *w.spec;
+  const FaceSpec& f = spec.face(face);
+  const planner::WorldModule& m = w.modules[static_cast<size_t>(module)];
+  Eigen::Isometry3d T = m.T_world_module;
+  if (f.frame == 1) T = T * expRevolute(spec.joint.axis, spec.joint.point, m.alpha);
+  return T * f.T_frame_face;
+}
+
+// Two or more SVG documents side by side in one (nested <svg> elements, tops aligned).
+std::string sideBySide(const std::vector<std::string>& svgs) {
+  double x = 0, h = 0;
+  std::string body;
+  auto attr = [](const std::string& svg, const std::string& name) {
+    const auto tag_end = svg.find('>');
+    const auto at = svg.find(" " + name + "=\"");
+    if (at == std::string::npos || at > tag_end) return 0.0;
+    return std::stod(svg.substr(at + name.size() + 3));
+  };
+  for (const std::string& raw : svgs) {
+    const std::string svg = report::inlineSvg(raw);
+    const double w = attr(svg, "width"), hh = attr(svg, "height");
+    body += "<svg x=\"" + formatNumber(x, 1) + "\" y=\"0\"" + svg.substr(svg.find("<svg") + 4);
+    x += w + 10;
+    h = std::max(h, hh);
+  }
+  const std::string W = formatNumber(std::ceil(x - 10), 0), H = formatNumber(std::ceil(h), 0);
+  return "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + W + "\" height=\"" + H + "\" viewBox=\"0 0 " + W + " " + H +
+         "\">\n<rect x=\"0\" y=\"0\" width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>\n" + body + "</svg>\n";
+}
+
+int runDocks(const DocksArgs& args) {
+  if (!args.out.empty()) checkOutputPath(args.out, "-o");
+  const planner::Scene scene = planner::loadSceneOrAssembly(args.scene, sceneOptions(args.module_file));
+  planner::WorldState world = planner::worldFromScene(scene);
+  const ModuleSpec& spec = *world.spec;
+  std::vector<planner::FloorDock> docks = planner::floorDocks(world, args.standoff);
+  if (!args.face.empty()) {
+    const auto colon = args.face.rfind(':');
+    const std::string id = colon == std::string::npos ? "" : args.face.substr(0, colon);
+    const std::string face = colon == std::string::npos ? "" : args.face.substr(colon + 1);
+    const int m = world.indexOf(id), f = spec.faceIndex(face);
+    if (m < 0 || f < 0)
+      throw InputError("--face: expected MODULE:FACE with a module of the scene and a face of " + spec.name + " (e.g. " +
+                       world.modules.front().id + ":" + spec.face(spec.activeFace() == 0 ? 1 : 0).name + "), got '" +
+                       messageValue(args.face) + "'");
+    std::erase_if(docks, [&](const planner::FloorDock& d) { return d.passive != m || d.face != f; });
+    if (docks.empty())
+      throw InputError("--face: " + face + " of " + id + " is not dockable from the floor as the scene stands (its normal "
+                       "must be horizontal, its centre at the upright C0 height " + formatNumber(planner::uprightActiveFaceHeight(spec), 4) +
+                       " m, the face free, and some N must leave the docked module upright)");
+  }
+  const double h0 = planner::uprightActiveFaceHeight(spec);
+  if (!args.out.empty()) {
+    report::SceneTopView v;
+    v.spec = &spec;
+    v.floor_x = world.floor.size_x;
+    v.floor_y = world.floor.size_y;
+    for (const planner::Obstacle& o : world.obstacles) v.obstacles.push_back({o.name, o.center, o.size, o.yaw});
+    for (int i = 0; i < world.size(); ++i) {
+      const planner::WorldModule& m = world.modules[static_cast<size_t>(i)];
+      report::TopViewModule t;
+      t.id = m.id;
+      t.color = i;
+      t.T_world_frame = {m.T_world_module, m.T_world_module * expRevolute(spec.joint.axis, spec.joint.point, m.alpha)};
+      v.modules.push_back(t);
+    }
+    for (const planner::FloorDock& d : docks) {
+      const Eigen::Isometry3d F = faceInWorld(world, d.passive, d.face);
+      const Eigen::Vector2d c = F.translation().head<2>(), n = F.linear().col(2).head<2>().normalized();
+      v.arrows.push_back({c, c + n * (args.standoff + spec.edge), "n of " + spec.face(d.face).name + ": N = " + std::to_string(d.orientation)});
+      v.poses.push_back({d.pre_dock, docks.size() == 1 ? "pre-dock pose" : ""});
+    }
+    std::vector<std::string> svgs;
+    if (docks.size() == 1) {
+      // The free module at the pre-dock pose, its straight approach, and the docked result from the side.
+      const planner::FloorDock& d = docks.front();
+      report::TopViewModule free;
+      free.id = "free";
+      free.color = world.size();
+      free.highlight = true;
+      const Eigen::Isometry3d T_pre = planner::uprightPose(spec, d.pre_dock);
+      free.T_world_frame = {T_pre, T_pre};
+      v.modules.push_back(free);
+      v.paths.push_back({"free", {d.pre_dock, d.docked}, true, "#c2185b"});
+      v.title = "docking from the floor onto " + spec.face(d.face).name + " of " + world.modules[static_cast<size_t>(d.passive)].id +
+                ": top view";
+      v.notes = {"the free module drives to the pre-dock pose " + formatNumber(args.standoff * 100, 3) +
+                     " cm out along the face normal n, then straight in;",
+                 "the docked module stands upright: N = " + std::to_string(d.orientation) + " is fixed by the face's roll about n"};
+      svgs.push_back(report::drawSceneTopView(v));
+      planner::WorldState after = world;
+      planner::WorldModule docked;
+      docked.id = "free";
+      docked.T_world_module = d.T_world_active;
+      after.modules.push_back(docked);
+      Connection con;
+      con.active = after.size() - 1;
+      con.passive = d.passive;
+      con.face = d.face;
+      con.orientation = d.orientation;
+      after.connections.push_back(con);
+      const std::vector<int> of = planner::componentOf(after);
+      const std::vector<int> comp = planner::components(after).at(static_cast<size_t>(of.back()));
+      const Assembly a = planner::componentAssembly(after, comp);
+      const KinematicTree tree = buildKinematicTree(a);
+      KinematicsData data(tree);
+      forwardKinematics(tree, data, planner::componentAlpha(after, comp));
+      report::AssemblyDrawOptions opt;
+      const Eigen::Vector2d n = faceInWorld(world, d.passive, d.face).linear().col(2).head<2>().normalized();
+      // Seen along the face (perpendicular to n, slightly from above): the two C0 / face centres at h0.
+      opt.views = {report::AssemblyView{Eigen::Vector3d(-n.y(), n.x(), 0.05), "from the side: faces back to back"},
+                   report::AssemblyView{Eigen::Vector3d(-n.y() + n.x(), n.x() + n.y(), 0.9), "3-D"}};
+      opt.floor_line = true;
+      opt.legend = false;
+      opt.face_labels = true;
+      opt.colors = comp;
+      opt.max_panel_width = 320;
+      opt.max_panel_height = 300;
+      opt.title = "the result: C0 of the free module on " + spec.face(d.face).name + ", N = " + std::to_string(d.orientation);
+      opt.notes = {"C0 of an upright module and the face centre at h0 = " + formatNumber(h0 * 1000, 4) + " mm above the floor"};
+      svgs.push_back(report::drawAssemblySvg(tree, data, opt));
+    } else {
+      v.title = "faces dockable from the floor: normals and pre-dock poses";
+      svgs.push_back(report::drawSceneTopView(v));
+    }
+    writeFileAtomic(args.out, svgs.size() == 1 ? svgs.front() : sideBySide(svgs));
+  }
   if (args.json) {
     Json j;
-    j["ok"] = r.ok;
-    j["actions"] = plan.actions.size();
-    j["step"] = r.step;
-    j["instant"] = r.instant;
-    j["what"] = r.what;
-    j["checks"] = r.checks;
-    j["duration_s"] = plan.duration();
+    j["h0"] = h0;
+    j["standoff"] = args.standoff;
+    j["docks"] = Json::array();
+    for (const planner::FloorDock& d : docks)
+      j["docks"].push_back({{"passive", world.modules[static_cast<size_t>(d.passive)].id},
+                            {"face", spec.face(d.face).name},
+                            {"orientation", d.orientation},
+                            {"pre_dock", poseJson2(d.pre_dock)},
+                            {"docked", poseJson2(d.docked)}});
     printJson(j);
-  } else if (r.ok) {
-    std::cout << args.plan << ": " << replaySentence(r, plan.actions.size()) << "; " << formatNumber(plan.duration(), 4)
-              << " s to execute\n";
   } else {
-    std::cout << args.plan << ": " << (r.step >= static_cast<int>(plan.actions.size()) ? "the final state: " + r.what
-                                                                                        : replaySentence(r, plan.actions.size()))
-              << "\n";
+    std::cout << scene.source << ": " << docks.size() << " face" << (docks.size() == 1 ? "" : "s")
+              << " dockable from the floor (C0 of an upright module at h0 = " << formatNumber(h0, 4) << " m)\n";
+    for (const planner::FloorDock& d : docks)
+      std::cout << "  " << spec.face(d.face).name << " of " << world.modules[static_cast<size_t>(d.passive)].id << ": N = "
+                << d.orientation << ", pre-dock (" << formatNumber(d.pre_dock.x(), 4) << ", " << formatNumber(d.pre_dock.y(), 4)
+                << ", " << formatNumber(d.pre_dock.z(), 4) << ")\n";
+    if (!args.out.empty()) std::cout << "picture: " << args.out << "\n";
   }
-  return r.ok ? 0 : 1;
+  return 0;
 }
 
 }  // namespace
+
+void addDocksCommand(CLI::App& app, int& exit_code) {
+  auto* sub = app.add_subcommand("docks", "List (and draw) the faces a free module can dock onto from the floor");
+  auto args = std::make_shared<DocksArgs>();
+  sub->add_option("SCENE", args->scene, "A scene file or an assembly file")->required();
+  sub->add_option("--face", args->face, "Only this face: MODULE:FACE (e.g. m1:C2); the picture then adds a free module and the result");
+  sub->add_option("--standoff", args->standoff, "Distance of the pre-dock pose from the docked pose, m (default 0.05)")
+      ->check(positiveFiniteNumber());
+  sub->add_option("-o,--output", args->out, "Write the picture here (SVG)");
+  sub->add_option("--module", args->module_file, "Module file for files that name none (default: the built-in M2rBot)");
+  sub->add_flag("--json", args->json, "Print {h0, standoff, docks: [{passive, face, orientation, pre_dock, docked}]}");
+  sub->callback([args, &exit_code] { exit_code = runDocks(*args); });
+}
 
 void addPlanCommand(CLI::App& app, int& exit_code) {
   auto* sub = app.add_subcommand("plan", "Plan a reconfiguration from START to GOAL (scene or assembly files)");
@@ -188,16 +337,6 @@ void addPlanCommand(CLI::App& app, int& exit_code) {
   sub->add_flag("--json", args->json,
                 "Print {feasible, verdict, reason, steps, docks, undocks, lower_bound, optimal, planning_seconds, duration_s, expanded}");
   sub->callback([args, &exit_code] { exit_code = runPlan(*args); });
-}
-
-void addReplayCommand(CLI::App& app, int& exit_code) {
-  auto* sub = app.add_subcommand("replay", "Check a plan again, action by action, with checks of its own");
-  auto args = std::make_shared<ReplayArgs>();
-  sub->add_option("START", args->start, "The plan's start: a scene file or an assembly file")->required();
-  sub->add_option("PLAN", args->plan, "The plan (PLAN.json, as m2r plan -o writes it)")->required();
-  sub->add_option("--module", args->module_file, "Module file for files that name none (default: the built-in M2rBot)");
-  sub->add_flag("--json", args->json, "Print {ok, actions, step, instant, what, checks, duration_s}");
-  sub->callback([args, &exit_code] { exit_code = runReplay(*args); });
 }
 
 }  // namespace m2r::cli
