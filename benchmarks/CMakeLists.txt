@@ -26,3 +26,13 @@ add_executable(m2r_bench_drive_planner drive_planner_benchmark.cpp)
 target_include_directories(m2r_bench_drive_planner PRIVATE ${PROJECT_SOURCE_DIR}/planner/src)
 target_include_directories(m2r_bench_drive_planner SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 target_link_libraries(m2r_bench_drive_planner PRIVATE m2r::planner ${OMPL_LIBRARIES})
+
+# Reconfiguration planning over seeded random start/goal pairs (docs/performance.md, "Reconfiguration
+# planning"): m2r_bench_plan [--modules 4,6,8,10,12] [--pairs 50] [--seed 1] [--time-limit 10] [--log F].
+add_executable(m2r_bench_plan plan_benchmark.cpp)
+target_link_libraries(m2r_bench_plan PRIVATE m2r::planner CLI11::CLI11 nlohmann_json::nlohmann_json)
+if(M2R_BUILD_TESTS)
+  # A smoke run: three pairs of four modules, every plan replayed (exit 1 if one does not replay).
+  add_test(NAME plan_benchmark_smoke COMMAND m2r_bench_plan --modules 4 --pairs 3 --time-limit 5)
+  set_tests_properties(plan_benchmark_smoke PROPERTIES LABELS slow TIMEOUT 120)
+endif()

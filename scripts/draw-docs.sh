@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Regenerates every picture in docs/images/: the module with its frames (module.svg, module.png) and one
 # drawing per example assembly (examples/assemblies/NAME.yaml -> docs/images/NAME.svg), plus the two-branch
-# robot with its joints turned and two assemblies resting on the floor with their contact forces. PNG copies need headless Chromium (Debian package `chromium`).
+# robot with its joints turned, two assemblies resting on the floor with their contact forces, and docking from
+# the floor (floor-docking.svg). PNG copies need headless Chromium (Debian package `chromium`).
 #   scripts/draw-docs.sh [M2R_BIN]        (default: build/bin/m2r; build it first, see README)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -33,6 +34,20 @@ fi
 if [[ -e examples/assemblies/ring.yaml ]]; then
   "$m2r" draw examples/assemblies/ring.yaml --support floor --view=1,-2,0.6 \
     --title "ring on the floor: contact forces, the closing dock's wrench solved for" -o "$out/ring-floor.svg"
+fi
+
+# Docking from the floor (docs/planner.md): one upright module on the floor, a free module at the pre-dock
+# pose in front of its C3, the face normal, and the docked result with the N it gives, drawn by m2r docks.
+if "$m2r" docks --help >/dev/null 2>&1; then
+  scene=$(mktemp --suffix=.yaml)
+  cat >"$scene" <<'SCENE'
+name: floor-docking
+floor: {size: [1, 1]}
+assemblies:
+  - {assembly: {name: target, modules: [m1]}, pose: {x: 0, y: 0, yaw: 0}}
+SCENE
+  "$m2r" docks "$scene" --face m1:C3 -o "$out/floor-docking.svg" >/dev/null
+  rm -f "$scene"
 fi
 
 # PNG copy of the module picture for viewers that do not show SVG.

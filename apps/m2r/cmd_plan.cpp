@@ -8,6 +8,7 @@
 // m2r docks SCENE [--face ID:FACE] [--standoff M] [-o OUT.svg] [--json]: where a free, upright module can
 // dock onto the scene from the floor (floor_docking.hpp): each face, the N it gives, the pre-dock pose; the
 // picture shows the face normals, the pre-dock poses and (with --face) a free module there and the result.
+#include <charconv>
 #include <filesystem>
 #include <iostream>
 #include <sstream>
@@ -146,6 +147,19 @@ int runPlan(const PlanArgs& args) {
   return 0;
 }
 
+// A seed: a decimal integer in 0..2^64-1 (CLI11 alone would wrap "-3" round to 2^64 - 3).
+CLI::Validator seedNumber() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        std::uint64_t v = 0;
+        const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+        return !text.empty() && ec == std::errc() && end == text.data() + text.size()
+                   ? ""
+                   : "expected an integer in 0..18446744073709551615, got '" + messageValue(text) + "'";
+      },
+      "SEED", "seed");
+}
+
 struct DocksArgs {
   std::string scene, module_file, face, out;
   double standoff = 0.05;
@@ -224,7 +238,8 @@ int runDocks(const DocksArgs& args) {
     for (const planner::FloorDock& d : docks) {
       const Eigen::Isometry3d F = faceInWorld(world, d.passive, d.face);
       const Eigen::Vector2d c = F.translation().head<2>(), n = F.linear().col(2).head<2>().normalized();
-      v.arrows.push_back({c, c + n * (args.standoff + spec.edge), "n of " + spec.face(d.face).name + ": N = " + std::to_string(d.orientation)});
+      v.arrows.push_back({c, c + n * std::max(0.8 * args.standoff, 0.3 * spec.edge),
+                          "n of " + spec.face(d.face).name + ": N = " + std::to_string(d.orientation)});
       v.poses.push_back({d.pre_dock, docks.size() == 1 ? "pre-dock pose" : ""});
     }
     std::vector<std::string> svgs;
@@ -239,6 +254,8 @@ int runDocks(const DocksArgs& args) {
       free.T_world_frame = {T_pre, T_pre};
       v.modules.push_back(free);
       v.paths.push_back({"free", {d.pre_dock, d.docked}, true, "#c2185b"});
+      v.max_width = 420;
+      v.max_height = 320;
       v.title = "docking from the floor onto " + spec.face(d.face).name + " of " + world.modules[static_cast<size_t>(d.passive)].id +
                 ": top view";
       v.notes = {"the free module drives to the pre-dock pose " + formatNumber(args.standoff * 100, 3) +
@@ -326,7 +343,8 @@ void addPlanCommand(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<PlanArgs>();
   sub->add_option("START", args->start, "Start: a scene file or an assembly file (docs/scene-format.md)")->required();
   sub->add_option("GOAL", args->goal, "Goal: a scene file or an assembly file")->required();
-  sub->add_option("--seed", args->seed, "Seed of the OMPL planners (default 1): a plan is reproducible for a seed");
+  sub->add_option("--seed", args->seed, "Seed of the OMPL planners (default 1): a plan is reproducible for a seed")
+      ->check(seedNumber());
   sub->add_option("--time-limit", args->time_limit, "Seconds for the whole search (default 10); past it the best plan so far")
       ->check(positiveFiniteNumber());
   sub->add_option("-o,--output", args->plan_out, "Write the plan here (PLAN.json, docs/planner.md)");

@@ -20,6 +20,8 @@ int main(int argc, char** argv) {
   m2r::cli::addPaperCommand(app, exit_code);
   m2r::cli::addEnumerateCommand(app, exit_code);
   m2r::cli::addReplayCommand(app, exit_code);
+  m2r::cli::addPlanCommand(app, exit_code);
+  m2r::cli::addDocksCommand(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

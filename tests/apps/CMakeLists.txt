@@ -22,3 +22,6 @@ add_dependencies(cli_hostile_test m2r)
 # m2r replay with hand-written plans (docs/planner.md, "Replay").
 m2r_add_test(cli_replay_test SOURCES cli_replay_test.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(cli_replay_test m2r)
+# m2r plan and m2r replay (apps/m2r/cmd_plan.cpp): each case plans and replays small scenes.
+m2r_add_test(cli_plan_test SOURCES cli_plan_test.cpp LIBS nlohmann_json::nlohmann_json TIMEOUT 240)
+add_dependencies(cli_plan_test m2r)

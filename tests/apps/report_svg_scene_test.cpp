@@ -144,6 +144,18 @@ TEST(SvgSceneTest, MapPointsReadBackToWorldCoordinates) {
     for (size_t i = 0; i < pts.size(); ++i) EXPECT_NEAR((map.world(pts[i]) - expected[i]).norm(), 0, 0.01 / map.scale);
     EXPECT_EQ(p->hasClass("highlight"), m == 1) << p->attr("data-module");
   }
+  // Heading ticks point from each module's centre towards its C0 (module +y, the wheels' forward): at yaw θ
+  // that is (-sin θ, cos θ).
+  const auto headings = root->withClass("polyline", "heading");
+  ASSERT_EQ(headings.size(), 2u);
+  for (const XmlNode* h : headings) {
+    const int m = h->attr("data-module") == "m1" ? 0 : 1;
+    const double yaw = m == 0 ? 0.4 : -1.2;
+    const auto hp = parsePoints(h->attr("points"));
+    ASSERT_EQ(hp.size(), 2u);
+    const Eigen::Vector2d d = (map.world(hp[1]) - map.world(hp[0])).normalized();
+    EXPECT_NEAR((d - Eigen::Vector2d(-std::sin(yaw), std::cos(yaw))).norm(), 0, 0.05) << h->attr("data-module");
+  }
   // The obstacle's corners.
   const auto obstacles = root->withClass("polygon", "obstacle");
   ASSERT_EQ(obstacles.size(), 1u);

@@ -270,7 +270,7 @@ std::string planReportHtml(const PlanReportInput& in, const PlanReportOptions& o
       s += inlineSvg(drawSceneTopView(v));
     }
     s += "</div>\n<figcaption>The start and the goal from above: footprints of every module frame (light: U_a, dark: U_b), "
-         "the line from each module's centre its heading (U_a's x axis).</figcaption>\n</figure>";
+         "the line from each module's centre points to its C0 (forward for the wheels).</figcaption>\n</figure>";
     page.html(s);
   }
 

@@ -179,13 +179,21 @@ std::string drawSceneTopView(const SceneTopView& v) {
                                 "\" data-z=\"" + formatNumber(p.z_top, 6) + "\" fill=\"" + fill.hex() + "\" stroke=\"" + stroke +
                                 "\" stroke-width=\"" + (m.highlight ? "2.6" : "0.9") + "\"");
   }
-  // Heading ticks: U_a's x axis from its centre (the drive direction of an upright module).
+  // Heading ticks: from each module's centre towards its active face (C0 for M²rBot, the way its wheels
+  // drive forward), when that face's normal is horizontal.
+  const int active = [&] {
+    for (size_t f = 0; f < spec.faces.size(); ++f)
+      if (spec.faces[f].role == FaceRole::Active) return static_cast<int>(f);
+    return -1;
+  }();
   for (const TopViewModule& m : v.modules) {
-    const Eigen::Isometry3d& T = m.T_world_frame[0];
-    const V3 x_axis = T.linear().col(0);
-    if (x_axis.head<2>().norm() < 0.5) continue;  // lying on its side: no heading on the floor
-    const V2 c = T.translation().head<2>();
-    const V2 tip = c + x_axis.head<2>().normalized() * spec.edge * 0.45;
+    if (active < 0) break;
+    const FaceSpec& face = spec.faces[static_cast<size_t>(active)];
+    const Eigen::Isometry3d T = m.T_world_frame[static_cast<size_t>(face.frame)] * face.T_frame_face;
+    const V3 normal = T.linear().col(2);
+    if (normal.head<2>().norm() < 0.5) continue;  // the face points up or down: no heading on the floor
+    const V2 c = m.T_world_frame[0].translation().head<2>();
+    const V2 tip = c + normal.head<2>().normalized() * spec.edge * 0.45;
     cv.polyline({px(c), px(tip)}, "class=\"heading\" data-module=\"" + xmlEscape(m.id) + "\" stroke=\"#263238\" stroke-width=\"1.2\"");
   }
   for (const TopViewPath& p : v.paths) {
@@ -206,9 +214,14 @@ std::string drawSceneTopView(const SceneTopView& v) {
     cv.raw("<g class=\"arrow\">");
     cv.polyline({f, t - 8 * d}, "stroke=\"" + a.color + "\" stroke-width=\"2\"");
     cv.polygon({t, t - 10 * d + 4 * n, t - 10 * d - 4 * n}, "fill=\"" + a.color + "\"");
-    if (!a.label.empty())
-      cv.text(t + 12 * d + V2(0, -2), a.label, 12, d.x() >= 0 ? "start" : "end",
+    // The label beside the arrow's middle (above it, or right of it), clear of a module the arrow points at
+    // and of pose labels (written below their markers).
+    if (!a.label.empty()) {
+      const V2 side = std::abs(n.y()) >= std::abs(n.x()) ? (n.y() <= 0 ? n : V2(-n)) : (n.x() >= 0 ? n : V2(-n));
+      const double off = std::max(14.0, 0.65 * spec.edge * scale + 8);
+      cv.text((f + t) / 2 + off * side, a.label, 12, std::abs(side.y()) >= std::abs(side.x()) ? "middle" : "start",
               "fill=\"" + a.color + "\" stroke=\"#fff\" stroke-width=\"3\" paint-order=\"stroke\"");
+    }
     cv.raw("</g>");
   }
   for (const TopViewPose& p : v.poses) {
@@ -218,8 +231,10 @@ std::string drawSceneTopView(const SceneTopView& v) {
     cv.raw("<g class=\"pose-marker\" data-pose=\"" + formatNumber(p.pose.x()) + " " + formatNumber(p.pose.y()) + " " +
            formatNumber(p.pose.z()) + "\">");
     cv.polygon({c + 9 * d, c - 5 * d + 5 * n, c - 5 * d - 5 * n}, "fill=\"none\" stroke=\"" + p.color + "\" stroke-width=\"1.8\"");
+    // The label below the marker, clear of a module standing there.
     if (!p.label.empty())
-      cv.text(c + V2(0, 16), p.label, 12, "middle", "fill=\"" + p.color + "\" stroke=\"#fff\" stroke-width=\"3\" paint-order=\"stroke\"");
+      cv.text(c + V2(0, 0.65 * spec.edge * scale + 10), p.label, 12, "middle",
+              "fill=\"" + p.color + "\" stroke=\"#fff\" stroke-width=\"3\" paint-order=\"stroke\"");
     cv.raw("</g>");
   }
   if (v.module_labels)

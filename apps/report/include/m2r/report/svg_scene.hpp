@@ -9,7 +9,8 @@
 // and data attributes in SI units so that tests and other tools can read the picture back:
 //   <g class="map" data-world="x_min y_min x_max y_max" data-scale="px per m" data-origin="px_x px_y">
 //   polygon.floor, polygon.obstacle[data-name], polygon.footprint[data-module, data-frame, data-z],
-//   polyline.drive-path[data-module], g.arrow, g.pose-marker[data-pose="x y yaw"].
+//   polyline.drive-path[data-module], polyline.heading[data-module] (from the module's centre towards its
+//   active face, the drive's forward direction for M²rBot), g.arrow, g.pose-marker[data-pose="x y yaw"].
 // A world point (x, y) is at px (origin_x + scale x, origin_y - scale y).
 #include <array>
 #include <string>
