@@ -61,13 +61,15 @@ bool sameModuleFile(const ModuleSpec& a, const ModuleSpec& b) {
 }
 
 // Puts one assembly at its scene pose and rests it on the floor: T_world_base = Trans(x, y, z_rest) *
-// Rz(yaw) * R_file with the joints at alpha.
+// Rz(yaw) * R_file with the joints at alpha. The assembly is validated (finalizeAssembly) at Trans(x, y, 0)
+// first, so that one built in code gets its derived fields before its kinematic tree is built.
 void restPlaced(PlacedAssembly& pa) {
   if (!pa.R_file) pa.R_file = pa.assembly.T_world_base.linear();
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.linear() = Eigen::AngleAxisd(pa.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * *pa.R_file;
   T.translation() = Eigen::Vector3d(pa.x, pa.y, 0.0);
   pa.assembly.T_world_base = T;
+  finalizeAssembly(pa.assembly);
   const KinematicTree tree = buildKinematicTree(pa.assembly);
   KinematicsData data(tree);
   pa.assembly.T_world_base = restOnFloor(tree, data, pa.alpha).T_world_base;
@@ -188,12 +190,24 @@ void finalizeScene(Scene& s) {
       if (!(std::isfinite(q) && q >= spec.joint.lower && q <= spec.joint.upper))
         fail(s, pa.line, assemblyLabel(s, k) + ": joints: " + formatNumber(q) + " rad for module '" +
                              messageValue(a.ids[i]) + "' is outside the joint limits [" +
-                             formatNumber(spec.joint.lower) + ", " + formatNumber(spec.joint.upper) + "] rad");
+                             formatNumber(spec.joint.lower, 4) + ", " + formatNumber(spec.joint.upper, 4) + "] rad");
     }
     if (!(pa.R_file ? pa.R_file->allFinite() : a.T_world_base.linear().allFinite()))
       fail(s, pa.line, assemblyLabel(s, k) + ": base_pose: the attitude is not finite");
     restPlaced(pa);
-    finalizeAssembly(a);
+    if (!a.isTree()) {
+      // A loop's joints are coupled: only angles that keep every closing dock docked are states of it (the
+      // 1e-6 tolerance of m2r check's loop test, apps/m2r/floor_cli.cpp).
+      const KinematicTree tree = buildKinematicTree(a);
+      KinematicsData data(tree);
+      forwardKinematics(tree, data, pa.alpha);
+      const auto errors = loopClosureErrors(tree, data);
+      for (size_t l = 0; l < errors.size(); ++l)
+        if (!(errors[l].first <= 1e-6 && errors[l].second <= 1e-6))
+          fail(s, pa.line, assemblyLabel(s, k) + ": joints: the loop closed by docking " +
+                               a.describe(a.connections[tree.loops[l].connection]) + " opens by " +
+                               formatNumber(errors[l].first * 1e3, 3) + " mm at these joint angles");
+    }
   }
   checkCollisions(s);
 }
@@ -238,8 +252,8 @@ void readJoints(const YamlReader& r, const YAML::Node& n, const std::string& wha
   auto angle = [&](const YAML::Node& v, const std::string& label) {
     const double q = r.toDouble(v, label);
     if (q < spec.joint.lower || q > spec.joint.upper)
-      r.fail(v, label + ": " + formatNumber(q) + " rad is outside the joint limits [" + formatNumber(spec.joint.lower) +
-                    ", " + formatNumber(spec.joint.upper) + "] rad");
+      r.fail(v, label + ": " + formatNumber(q) + " rad is outside the joint limits [" +
+                    formatNumber(spec.joint.lower, 4) + ", " + formatNumber(spec.joint.upper, 4) + "] rad");
     return q;
   };
   if (n.IsNull()) return;
@@ -290,8 +304,9 @@ PlacedAssembly readPlaced(const YamlReader& r, const YAML::Node& n, size_t k, co
   } else {
     const YAML::Node body = n["assembly"];
     std::string name = "assembly" + std::to_string(k + 1);
-    if (body.IsMap() && body["modules"].IsSequence() && body["modules"].size() > 0 && body["modules"][0].IsScalar() &&
-        !nameProblem(body["modules"][0].Scalar()))
+    // yaml-cpp throws on the type of a missing key's node: test IsDefined() first.
+    if (body.IsMap() && body["modules"].IsDefined() && body["modules"].IsSequence() && body["modules"].size() > 0 &&
+        body["modules"][0].IsScalar() && !nameProblem(body["modules"][0].Scalar()))
       name = body["modules"][0].Scalar();
     try {
       pa.assembly = detail::parseAssemblyNode(r, body, name, aopt);
@@ -355,7 +370,8 @@ Scene parseScene(const std::string& text, const std::string& source, const Scene
 
   const YAML::Node list = r.require(root, "assemblies", "scene");
   if (!list.IsSequence() || list.size() == 0)
-    r.fail(list, "assemblies: expected a non-empty list of assemblies, got " + YamlReader::describe(list));
+    r.fail(list, "assemblies: expected a non-empty list of assemblies, got " +
+                     (list.IsSequence() ? std::string("an empty list") : YamlReader::describe(list)));
   if (list.size() > static_cast<size_t>(kMaxAssemblyModules))
     r.fail(list, "assemblies: " + std::to_string(list.size()) + " entries, more than the limit of " +
                      std::to_string(kMaxAssemblyModules) + " modules");
