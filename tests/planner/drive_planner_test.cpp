@@ -6,6 +6,7 @@
 // straight segment along the heading with tolerance code of this file.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <numbers>
@@ -239,6 +240,25 @@ TEST(DrivePlanner, TurnsAreCheckedInANarrowCorridor) {
   }
 }
 
+TEST(DrivePlanner, YawsBeyondPiAreKeptAtTheEnds) {
+  // OMPL holds yaw in [-pi, pi); the returned path starts and ends at the request's poses as given.
+  const Floor floor = wallFloor();
+  const Pose2 start(0.0, 0.0, 7.0);
+  const Pose2 goal(1.0, 0.1, -10.0);
+  const DriveRequest request{.seed = 4};
+  std::cout << "seed " << request.seed << "\n";
+  const DriveResult result = planDrive(start, goal, plannerView(floor, request), DriveLimits{}, request);
+  ASSERT_TRUE(result.solved) << result.reason;
+  EXPECT_EQ(result.planner, "RRTConnect");
+  expectEnds(result, start, goal);
+  expectExecutable(result.path);
+  expectFreeAt1mm(result.path, floor);
+  // a yaw of exactly pi (OMPL's bound is open there) as the goal
+  const DriveResult to_pi = planDrive(start, Pose2(1.0, 0.1, kPi), plannerView(floor, request), DriveLimits{}, request);
+  ASSERT_TRUE(to_pi.solved) << to_pi.reason;
+  EXPECT_EQ(to_pi.path.back(), Pose2(1.0, 0.1, kPi));
+}
+
 TEST(DrivePlanner, SameSeedSamePath) {
   const Floor floor = wallFloor();
   const Pose2 start(0.0, 0.0, 0.0);
@@ -290,6 +310,27 @@ TEST(DrivePlanner, SameSeedFromThreadsAtOnce) {
     ASSERT_FALSE(expected[i].empty());
     EXPECT_EQ(got[i], expected[i]) << "call " << i << ", seed " << seeds[i];
   }
+}
+
+TEST(DrivePlanner, PrmCallsTheValidityFunctionFromTheCallingThreadOnly) {
+  // OMPL's PRM runs a second thread (PRM::checkForSolution); with one goal state it only searches the
+  // roadmap, so a validity function that is not thread-safe (a collision scene) is safe to pass.
+  const Floor floor = wallFloor();
+  const std::thread::id caller = std::this_thread::get_id();
+  std::atomic<int> calls{0}, elsewhere{0};
+  const PoseValidityFn valid = [&](const Pose2& pose) {
+    ++calls;
+    if (std::this_thread::get_id() != caller) ++elsewhere;
+    return floor.free(pose, 0.005);
+  };
+  for (std::uint64_t seed : {1u, 2u, 3u, 4u}) {
+    DriveRequest request{.seed = seed, .time_limit = 0.5, .planner = "PRM"};
+    const DriveResult result = planDrive(Pose2(0.0, 0.0, 0.0), Pose2(1.0, 0.1, kPi / 2), valid, DriveLimits{}, request);
+    EXPECT_TRUE(result.solved) << "seed " << seed << ": " << result.reason;
+    EXPECT_EQ(result.planner, "PRM");
+  }
+  EXPECT_GT(calls.load(), 0);
+  EXPECT_EQ(elsewhere.load(), 0);
 }
 
 TEST(DrivePlanner, EnclosedGoalTimesOut) {
