@@ -22,8 +22,8 @@ add_dependencies(cli_hostile_test m2r)
 # m2r replay with hand-written plans (docs/planner.md, "Replay").
 m2r_add_test(cli_replay_test SOURCES cli_replay_test.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(cli_replay_test m2r)
-# m2r plan and m2r replay (apps/m2r/cmd_plan.cpp): each case plans and replays small scenes.
-m2r_add_test(cli_plan_test SOURCES cli_plan_test.cpp LIBS nlohmann_json::nlohmann_json TIMEOUT 240)
+# m2r plan and m2r replay (apps/m2r/cmd_plan.cpp): each case plans and replays small scenes (< 0.4 s each).
+m2r_add_test(cli_plan_test SOURCES cli_plan_test.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(cli_plan_test m2r)
 # m2r validate on scenes (planner scenes, docs/scene-format.md).
 m2r_add_test(cli_scene_test SOURCES cli_scene_test.cpp LIBS m2r::planner nlohmann_json::nlohmann_json)
