@@ -33,6 +33,6 @@ add_executable(m2r_bench_plan plan_benchmark.cpp)
 target_link_libraries(m2r_bench_plan PRIVATE m2r::planner CLI11::CLI11 nlohmann_json::nlohmann_json)
 if(M2R_BUILD_TESTS)
   # A smoke run: three pairs of four modules, every plan replayed (exit 1 if one does not replay).
-  add_test(NAME plan_benchmark_smoke COMMAND m2r_bench_plan --modules 4 --pairs 3 --time-limit 5)
+  add_test(NAME plan_benchmark_smoke COMMAND m2r_bench_plan --modules 4 --pairs 3 --time-limit 2)
   set_tests_properties(plan_benchmark_smoke PROPERTIES LABELS slow TIMEOUT 120)
 endif()
