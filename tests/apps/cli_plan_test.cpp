@@ -253,5 +253,30 @@ TEST(CliPlan, ReportHasOneFigurePerStepAndItsFiles) {
   std::filesystem::remove_all(f.dir);
 }
 
+TEST(CliPlanChromium, ReportOpensInHeadlessChromiumWithOneFigurePerStep) {
+  // The render tests' headless-Chromium helpers (fresh profile, no network): tests/apps/render/chromium.sh.
+  auto chromium = [](const std::string& call) {
+    return std::system(("bash -c 'source \"" M2R_SOURCE_DIR "/tests/apps/render/chromium.sh\" && " + call + "'").c_str());
+  };
+  if (chromium("[[ -n $M2R_CHROMIUM ]]") != 0) GTEST_SKIP() << "chromium not installed (scripts/setup-deps.sh installs it)";
+  const Files f = makeFiles();
+  const std::string dir = f.path("report");
+  const auto r = runM2r("plan '" + f.path("pair.yaml") + "' '" + f.path("pair-side.yaml") + "' --seed 3 --report '" + dir + "' --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json j = parseJson(r.out);
+  ASSERT_GT(j["steps"].get<int>(), 0);
+  const std::string page = dir + "/index.html", dom = f.path("dom.html"), png = f.path("shot.png");
+  ASSERT_EQ(chromium("m2r_chromium_dom \"" + page + "\" \"" + dom + "\""), 0) << readText(dom + ".log");
+  const std::string html = readText(dom);
+  size_t figures = 0;
+  for (size_t at = html.find("<figure class=\"step\""); at != std::string::npos; at = html.find("<figure class=\"step\"", at + 1)) ++figures;
+  EXPECT_EQ(figures, j["steps"].get<size_t>());
+  EXPECT_NE(html.find("id=\"steps-table\""), std::string::npos);
+  ASSERT_EQ(chromium("m2r_chromium_screenshot \"" + page + "\" \"" + png + "\" 1200 1600"), 0) << readText(png + ".log");
+  std::ifstream shot(png, std::ios::binary | std::ios::ate);
+  EXPECT_GT(static_cast<long>(shot.tellg()), 20000) << "a near-blank screenshot";
+  std::filesystem::remove_all(f.dir);
+}
+
 }  // namespace
 }  // namespace m2r::test
