@@ -120,6 +120,14 @@ std::string drawSceneTopView(const SceneTopView& v) {
     if (world.isEmpty()) world = floor_box;
     world.min() -= V2::Constant(v.zoom_margin);
     world.max() += V2::Constant(v.zoom_margin);
+    // A long drive would make a sliver of a map: keep the window's sides within 1 : 2.5 of each other.
+    for (int k = 0; k < 2; ++k) {
+      const double want = world.sizes()[1 - k] / 2.5 - world.sizes()[k];
+      if (want > 0) {
+        world.min()[k] -= want / 2;
+        world.max()[k] += want / 2;
+      }
+    }
     const Eigen::AlignedBox2d clipped = world.intersection(floor_box);
     if (!clipped.isEmpty()) world = clipped;
   } else {
