@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include "m2r/topology/docking.hpp"
@@ -110,6 +111,7 @@ TEST(FloorDocking, TurnedJointGivesNPlusMinusOneOnTheArmsAndHidesC2) {
     // A quarter turn of U_b about x turns C1 (-x) and C3 (+x) about their normals by opposite signs.
     const int c1 = n_of["C1"], c3 = n_of["C3"];
     EXPECT_TRUE((c1 == 1 && c3 == 3) || (c1 == 3 && c3 == 1)) << c1 << " " << c3;
+    std::printf("alpha %+.4f: C1 N=%d, C3 N=%d\n", alpha, c1, c3);
     c1_of_alpha.push_back(c1);
   }
   // The two signs of alpha give the two different N on each arm.
@@ -151,10 +153,14 @@ TEST(FloorDocking, QuadrupedIsBuiltFromUprightDocks) {
 TEST(FloorDocking, SnakeHasRolledModules) {
   Assembly a = loadAssembly(std::string(M2R_SOURCE_DIR) + "/examples/assemblies/snake.yaml");
   const WorldState world = restedWorld(a, Eigen::VectorXd::Zero(a.size()));
-  int upright = 0;
-  for (const WorldModule& m : world.modules) upright += isUpright(m.T_world_module, 1e-9) ? 1 : 0;
-  EXPECT_LT(upright, world.size());
-  EXPECT_GT(upright, 0);
+  // N = 1 four times is a full turn about the chain: s1 and s5 upright, s3 upside down, the others on a side.
+  std::vector<std::string> upright, upside_down;
+  for (const WorldModule& m : world.modules) {
+    if (isUpright(m.T_world_module, 1e-9)) upright.push_back(m.id);
+    if (std::abs(m.T_world_module.linear()(2, 2) + 1) < 1e-9) upside_down.push_back(m.id);
+  }
+  EXPECT_EQ(upright, (std::vector<std::string>{"s1", "s5"}));
+  EXPECT_EQ(upside_down, (std::vector<std::string>{"s3"}));
   // A free module in front of C2 of an upright module docks with N = 0, never 1.
   const WorldState one = restedWorld(oneModule(), Eigen::VectorXd::Zero(1));
   const auto d = floorDock(one, 0, one.spec->faceIndex("C2"));
