@@ -23,7 +23,7 @@ add_dependencies(cli_hostile_test m2r)
 m2r_add_test(cli_replay_test SOURCES cli_replay_test.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(cli_replay_test m2r)
 # m2r plan and m2r replay (apps/m2r/cmd_plan.cpp): each case plans and replays small scenes (< 0.4 s each).
-m2r_add_test(cli_plan_test SOURCES cli_plan_test.cpp LIBS nlohmann_json::nlohmann_json
+m2r_add_test(cli_plan_test SOURCES cli_plan_test.cpp LIBS Eigen3::Eigen nlohmann_json::nlohmann_json
              GROUP "*Chromium*" render 60)
 add_dependencies(cli_plan_test m2r)
 # m2r validate on scenes (planner scenes, docs/scene-format.md).

@@ -4,7 +4,10 @@
 // line, or the flag), an infeasible goal (exit 0, feasible false, a reason), and the report.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+#include <cmath>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "cli_run.hpp"
@@ -250,6 +253,51 @@ TEST(CliPlan, ReportHasOneFigurePerStepAndItsFiles) {
   EXPECT_NE(html.find("the plan holds"), std::string::npos) << "the report's replay verdict";
   EXPECT_TRUE(std::filesystem::exists(dir + "/plan.json"));
   EXPECT_TRUE(std::filesystem::exists(dir + "/final.yaml"));
+  std::filesystem::remove_all(f.dir);
+}
+
+TEST(CliDocks, ALoneModuleOffersItsThreePassiveFacesWithNZero) {
+  const Files f = makeFiles();
+  writeText(f.dir / "one.yaml", "name: one\nassemblies:\n  - {assembly: {name: a, modules: [m1]}, pose: {x: 0.2, y: -0.1, yaw: 0.5}}\n");
+  const auto r = runM2r("docks '" + f.path("one.yaml") + "' --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json j = parseJson(r.out);
+  EXPECT_NEAR(j["h0"].get<double>(), 0.052, 1e-9);
+  ASSERT_EQ(j["docks"].size(), 3u);
+  // Oracle (modules/m2rbot.yaml): C1, C2, C3 face -x, -y, +x of the module at its yaw; the docked module's
+  // centre is one edge (0.1 m) out along the normal, the pre-dock pose the standoff (0.05 m) further, and the
+  // docked module faces the target: its +y (towards C0) is minus the normal.
+  const double yaw = 0.5;
+  const Eigen::Rotation2Dd R(yaw);
+  const std::map<std::string, Eigen::Vector2d> normal = {{"C1", R * Eigen::Vector2d(-1, 0)}, {"C2", R * Eigen::Vector2d(0, -1)},
+                                                         {"C3", R * Eigen::Vector2d(1, 0)}};
+  for (const json& d : j["docks"]) {
+    const std::string face = d["face"];
+    ASSERT_TRUE(normal.count(face)) << face;
+    EXPECT_EQ(d["passive"], "m1");
+    EXPECT_EQ(d["orientation"], 0);
+    const Eigen::Vector2d n = normal.at(face), c(0.2, -0.1);
+    const Eigen::Vector2d pre(d["pre_dock"][0].get<double>(), d["pre_dock"][1].get<double>());
+    const Eigen::Vector2d docked(d["docked"][0].get<double>(), d["docked"][1].get<double>());
+    EXPECT_NEAR((docked - (c + 0.1 * n)).norm(), 0, 1e-9) << face;
+    EXPECT_NEAR((pre - (c + 0.15 * n)).norm(), 0, 1e-9) << face;
+    const double y = d["pre_dock"][2].get<double>();
+    EXPECT_NEAR((Eigen::Vector2d(-std::sin(y), std::cos(y)) + n).norm(), 0, 1e-9) << face;
+  }
+  // One face drawn: a free module at the pre-dock pose, the normal, the approach.
+  const std::string svg = f.path("dock.svg");
+  const auto one = runM2r("docks '" + f.path("one.yaml") + "' --face m1:C3 -o '" + svg + "'");
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  const std::string pic = readText(svg);
+  EXPECT_NE(pic.find("class=\"pose-marker\""), std::string::npos);
+  EXPECT_NE(pic.find("class=\"arrow\""), std::string::npos);
+  EXPECT_NE(pic.find("data-module=\"free\""), std::string::npos);
+  // A face that is not dockable, and one that does not exist: exit 2 naming the flag.
+  for (const char* face : {"m1:C0", "m7:C1", "m1:C9", "C1"}) {
+    const auto bad = runM2r("docks '" + f.path("one.yaml") + "' --face " + face);
+    EXPECT_EQ(bad.exit_code, 2) << face;
+    EXPECT_NE(bad.err.find("--face"), std::string::npos) << bad.err;
+  }
   std::filesystem::remove_all(f.dir);
 }
 
