@@ -3,7 +3,7 @@
 // floor within the motor ratings, each one assembly placed at the floor's origin; planReconfiguration()
 // plans it, replayPlan() replays every plan produced. Reported per n: success rate, planning time (median,
 // p95, over every pair), docks + undocks against the proven lower bound and against the naive plan (take
-// everything apart, rebuild: 2 (n - 1) operations), how often the plan is proven minimal, execution duration,
+// everything apart, rebuild: 2 (n - 1) operations between two trees), how often the plan is proven minimal, execution duration,
 // replay-clean rate.
 //
 // How the pairs are drawn:
@@ -13,10 +13,11 @@
 //  * larger n (the enumeration of 10 modules is out of reach): random trees grown by randomTreeAssembly()
 //    (topology/random_assembly.hpp, seeded), kept when their base stands upright on the floor at zero angles
 //    stable with contact-statics load ratio s* <= 1 (the same verdict, at the tree's own base).
-// Start and goal of a pair are two independent draws (equal draws are kept: the empty plan counts).
+// Start and goal of a pair are two independent draws (equal draws are kept: the empty plan counts). With
+// --free-start the start is instead n free modules standing in a grid (a build from the floor).
 //
 //   m2r_bench_plan [--modules 4,6,8,10,12] [--pairs 50] [--seed 1] [--time-limit 10] [--log FILE.jsonl]
-//                  [--enumerate-max 8]
+//                  [--enumerate-max 8] [--free-start]
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 #include <unistd.h>
@@ -136,7 +137,37 @@ planner::Scene sceneOf(const Assembly& a, const std::string& name) {
   return s;
 }
 
+// n free modules standing upright on the floor in a grid, 0.3 m apart, centred, all yaw 0: the start of a
+// build from the floor (--free-start), ids m1..mn like the drawn trees.
+planner::Scene freeModules(int n, std::shared_ptr<const ModuleSpec> spec) {
+  planner::Scene s;
+  s.name = "free";
+  s.spec = spec;
+  s.floor = {4.0, 4.0};
+  const int cols = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n))));
+  const int rows = (n + cols - 1) / cols;
+  for (int i = 0; i < n; ++i) {
+    planner::PlacedAssembly pa;
+    pa.assembly.name = "m" + std::to_string(i + 1);
+    pa.assembly.spec = spec;
+    pa.assembly.ids = {"m" + std::to_string(i + 1)};
+    finalizeAssembly(pa.assembly);
+    pa.x = 0.3 * (i % cols - 0.5 * (cols - 1));
+    pa.y = 0.3 * (i / cols - 0.5 * (rows - 1));
+    s.assemblies.push_back(pa);
+  }
+  planner::finalizeScene(s);
+  return s;
+}
+
+int docksOf(const planner::Scene& s) {
+  int e = 0;
+  for (const planner::PlacedAssembly& pa : s.assemblies) e += static_cast<int>(pa.assembly.connections.size());
+  return e;
+}
+
 struct Run {
+  int naive = 0;  ///< take everything apart, rebuild: the start's docks + the goal's (2 (n - 1) for two trees)
   int n = 0, pair = 0;
   std::string start, goal;
   std::string verdict;
@@ -171,6 +202,8 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 1;
   double time_limit = 10;
   std::string log_path;
+  bool free_start = false;
+  app.add_flag("--free-start", free_start, "Start from n free modules in a grid (0.3 m apart) instead of a drawn configuration");
   app.add_option("--modules", sizes, "Module counts n")->delimiter(',');
   app.add_option("--pairs", pairs, "Start/goal pairs per n (default 50)")->check(CLI::PositiveNumber);
   app.add_option("--seed", seed, "Seed of the draw and of the planner (default 1)");
@@ -184,10 +217,11 @@ int main(int argc, char** argv) {
   char host[256] = {0};
   gethostname(host, sizeof host - 1);
   nlohmann::ordered_json header = {{"benchmark", "m2r_bench_plan"}, {"host", host},       {"seed", seed},
-                                   {"pairs", pairs},                 {"time_limit", time_limit}, {"enumerate_max", enumerate_max}};
+                                   {"pairs", pairs},                 {"time_limit", time_limit}, {"enumerate_max", enumerate_max},
+                                   {"free_start", free_start}};
   if (log) log << header.dump() << "\n";
   std::cout << "m2r_bench_plan: host " << host << ", seed " << seed << ", " << pairs << " pairs per n, time limit " << time_limit
-            << " s per plan\n";
+            << " s per plan" << (free_start ? ", starts: n free modules" : "") << "\n";
 
   std::vector<std::vector<Run>> all;
   for (int n : sizes) {
@@ -202,9 +236,10 @@ int main(int argc, char** argv) {
       // Two independent uniform draws from the pool (of at most 2 pairs distinct configurations).
       const Assembly& A = pool[std::uniform_int_distribution<size_t>(0, pool.size() - 1)(pick)];
       const Assembly& B = pool[std::uniform_int_distribution<size_t>(0, pool.size() - 1)(pick)];
-      r.start = A.name;
+      r.start = free_start ? "free" : A.name;
       r.goal = B.name;
-      const planner::Scene start = sceneOf(A, "start"), goal = sceneOf(B, "goal");
+      const planner::Scene start = free_start ? freeModules(n, A.spec) : sceneOf(A, "start"), goal = sceneOf(B, "goal");
+      r.naive = docksOf(start) + docksOf(goal);
       planner::PlanRequest req;
       req.seed = seed + static_cast<std::uint64_t>(p);
       req.time_limit = time_limit;
@@ -228,7 +263,7 @@ int main(int argc, char** argv) {
         log << nlohmann::ordered_json{{"n", n}, {"pair", p}, {"start", r.start}, {"goal", r.goal}, {"verdict", r.verdict},
                                       {"reason", res.reason}, {"seconds", r.seconds}, {"planning_seconds", res.planning_seconds},
                                       {"expanded", r.expanded}, {"ops", r.ops}, {"lower_bound", r.lower_bound},
-                                      {"naive", 2 * (n - 1)}, {"optimal", r.optimal}, {"steps", r.steps},
+                                      {"naive", r.naive}, {"optimal", r.optimal}, {"steps", r.steps},
                                       {"duration_s", r.duration}, {"replay_ok", r.replay_ok}, {"replay_what", r.replay_what}}
                    .dump()
             << "\n"
@@ -243,7 +278,7 @@ int main(int argc, char** argv) {
     all.push_back(runs);
   }
 
-  std::cout << "\n| n | pairs | planned | time median [s] | time p95 [s] | ops / bound | ops = bound | proven minimal | ops / naive 2(n-1) | "
+  std::cout << "\n| n | pairs | planned | time median [s] | time p95 [s] | ops / bound | ops = bound | proven minimal | ops / naive | "
                "duration median [s] | replay clean |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const std::vector<Run>& runs : all) {
     if (runs.empty()) continue;
@@ -263,7 +298,7 @@ int main(int argc, char** argv) {
       at_bound += r.ops == r.lower_bound;
       optimal += r.optimal;
       clean += r.replay_ok;
-      ratio_naive += static_cast<double>(r.ops) / (2.0 * (n - 1));
+      ratio_naive += r.naive > 0 ? static_cast<double>(r.ops) / r.naive : 1.0;
     }
     auto pct = [](int a, int b) { return b ? fmt(100.0 * a / b, 0) + " %" : std::string("-"); };
     std::cout << "| " << n << " | " << runs.size() << " | " << planned << " (" << pct(planned, static_cast<int>(runs.size())) << ") | "
@@ -274,7 +309,7 @@ int main(int argc, char** argv) {
   }
   std::cout << "\ntime: wall-clock seconds of planReconfiguration per pair, every pair counted (a pair that ends at the time "
                "limit counts its full time). ops = docks + undocks of the plan; bound = the planner's proven lower bound "
-               "(pairs with bound 0 are left out of ops / bound); replay clean = plans that replayPlan() accepts.\n";
+               "(pairs with bound 0 are left out of ops / bound); naive = the start's docks + the goal's (take everything apart, rebuild: 2 (n - 1) between two trees, n - 1 from free modules); replay clean = plans that replayPlan() accepts.\n";
   // Non-zero when some plan does not replay: a benchmark run doubles as a check.
   for (const auto& runs : all)
     for (const Run& r : runs)
