@@ -218,3 +218,55 @@ TEST(Sequence, SnakeToQuadrupedVerdict) {
 
 }  // namespace
 }  // namespace m2r::planner
+
+namespace m2r::planner {
+namespace {
+
+// The ring of examples/ opened at its closing dock: its C0 still sits back to back with the face, so the
+// one dock that closes it again needs no approach (a ring-closing successor).
+TEST(Sequence, OpenRingClosesWithOneDockWithoutApproach) {
+  const Assembly ring = example("ring.yaml");
+  ASSERT_FALSE(ring.isTree());
+  Assembly open = ring;
+  open.connections.erase(open.connections.begin() + ring.loop_connections.front());
+  open.name = "ring opened";
+  finalizeAssembly(open);
+  const Scene start = oneAssembly(open, "open ring");
+  const Scene goal = oneAssembly(ring, "ring");
+  const PlanResult r = planReconfiguration(start, goal, quickRequest(3));
+  ASSERT_EQ(r.verdict, PlanVerdict::Planned) << r.reason;
+  EXPECT_EQ(r.plan.docks, 1);
+  EXPECT_EQ(r.plan.undocks, 0);
+  EXPECT_EQ(r.lower_bound, 1);
+  EXPECT_TRUE(r.optimal);
+  ASSERT_EQ(r.plan.actions.size(), 1u);
+  EXPECT_EQ(r.plan.actions[0].type, ActionType::Dock);
+  EXPECT_TRUE(r.plan.actions[0].approach.empty());
+  expectReplays(start, r, "open ring -> ring");
+}
+
+}  // namespace
+}  // namespace m2r::planner
+
+namespace m2r::planner {
+namespace {
+
+// The paper's shapes (examples/assemblies): the quadruped becomes the two-branch robot with three undocks
+// and three docks, the bound; the two-branch robot (its base stands on C0, so its modules are not on their
+// wheels) cannot go back within the action model: the search runs out of states.
+TEST(Sequence, QuadrupedToTwoBranchAndBack) {
+  const Scene quadruped = oneAssembly(example("quadruped.yaml"), "quadruped");
+  const Scene two_branch = oneAssembly(example("two-branch.yaml"), "two-branch");
+  const PlanResult there = planReconfiguration(quadruped, two_branch, quickRequest(1));
+  ASSERT_EQ(there.verdict, PlanVerdict::Planned) << there.reason;
+  EXPECT_EQ(there.plan.docks, 3);
+  EXPECT_EQ(there.plan.undocks, 3);
+  EXPECT_EQ(there.lower_bound, 6);
+  EXPECT_TRUE(there.optimal);
+  expectReplays(quadruped, there, "quadruped -> two-branch");
+  const PlanResult back = planReconfiguration(two_branch, quadruped, quickRequest(1));
+  EXPECT_EQ(back.verdict, PlanVerdict::Unreachable) << back.reason;
+}
+
+}  // namespace
+}  // namespace m2r::planner
