@@ -77,5 +77,8 @@ void addPaperCommand(CLI::App& app, int& exit_code);
 void addEnumerateCommand(CLI::App& app, int& exit_code);
 // the independent replay of a plan (docs/planner.md, "Replay")
 void addReplayCommand(CLI::App& app, int& exit_code);
+// reconfiguration planning (docs/planner.md): m2r plan, m2r docks (cmd_plan.cpp)
+void addPlanCommand(CLI::App& app, int& exit_code);
+void addDocksCommand(CLI::App& app, int& exit_code);
 
 }  // namespace m2r::cli
