@@ -171,9 +171,11 @@ TEST(PlanReport, JointLoadMaxOverJointsIsTheLoadRatioAndTimeFollowsTheSpeedLimit
   // s* = max_i |τ_i| / rating_i at the LP's optimum (contact_statics.hpp): the worst sample's largest joint load is
   // the worst load ratio.
   double worst = 0;
-  for (const auto& j : c.load)
-    for (double y : j)
+  for (const auto& j : c.load) {
+    for (double y : j) {
       if (std::isfinite(y)) worst = std::max(worst, y);
+    }
+  }
   if (std::isfinite(c.worst)) EXPECT_NEAR(worst, c.worst, 1e-9);
   EXPECT_GT(worst, 0);
 }
