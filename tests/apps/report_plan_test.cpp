@@ -176,7 +176,9 @@ TEST(PlanReport, JointLoadMaxOverJointsIsTheLoadRatioAndTimeFollowsTheSpeedLimit
       if (std::isfinite(y)) worst = std::max(worst, y);
     }
   }
-  if (std::isfinite(c.worst)) EXPECT_NEAR(worst, c.worst, 1e-9);
+  if (std::isfinite(c.worst)) {
+    EXPECT_NEAR(worst, c.worst, 1e-9);
+  }
   EXPECT_GT(worst, 0);
 }
 
