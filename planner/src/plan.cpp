@@ -10,13 +10,13 @@
 #include <cmath>
 #include <limits>
 #include <nlohmann/json.hpp>
-#include <optional>
 #include <set>
 #include <sstream>
 
 #include "m2r/topology/errors.hpp"
 #include "m2r/topology/input_file.hpp"
 #include "m2r/topology/text.hpp"
+#include "yaml_reader.hpp"  // topology/src: checked YAML access with file and line
 
 namespace m2r::planner {
 
@@ -73,71 +73,20 @@ Json actionJson(const Action& a) {
 
 // ---- Reading --------------------------------------------------------------------------------------------
 
-class Reader {
+// The plan reader is topology's checked YAML access (topology/src/yaml_reader.hpp: fail, checkKeys, require,
+// toDouble, nonNegative, toInt), with what a plan needs beyond it: ranged and unsigned integers, booleans, free text
+// and rows of numbers. Its own messages name a list's length ("a list of 3").
+class Reader : public detail::YamlReader {
  public:
-  explicit Reader(std::string source) : source_(std::move(source)) {}
+  using detail::YamlReader::YamlReader;
 
-  [[noreturn]] void fail(const YAML::Node& n, const std::string& message) const {
-    throw InputError(source_, lineOf(n), message);
-  }
-  static int lineOf(const YAML::Node& n) {
-    if (!n.IsDefined()) return 0;
-    return n.Mark().line >= 0 ? n.Mark().line + 1 : 0;
-  }
   static std::string describe(const YAML::Node& n) {
-    switch (n.Type()) {
-      case YAML::NodeType::Null: return "nothing (null)";
-      case YAML::NodeType::Scalar: return "'" + messageValue(n.Scalar()) + "'";
-      case YAML::NodeType::Sequence: return "a list of " + std::to_string(n.size());
-      case YAML::NodeType::Map: return "a mapping";
-      default: return "nothing";
-    }
-  }
-
-  void checkKeys(const YAML::Node& map, const std::string& what, const std::vector<std::string>& allowed) const {
-    if (!map.IsMap()) fail(map, what + ": expected a mapping, got " + describe(map));
-    std::set<std::string> seen;
-    for (const auto& kv : map) {
-      const std::string key = kv.first.Scalar();
-      if (!seen.insert(key).second) fail(kv.first, what + ": duplicate key '" + messageValue(key) + "'");
-      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
-        std::string list;
-        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        fail(kv.first, what + ": unknown key '" + messageValue(key) + "' (expected one of: " + list + ")");
-      }
-    }
-  }
-
-  YAML::Node require(const YAML::Node& map, const std::string& key, const std::string& what) const {
-    YAML::Node v = map[key];
-    if (!v.IsDefined()) fail(map, what + ": missing key '" + key + "'");
-    return v;
-  }
-
-  double number(const YAML::Node& n, const std::string& what) const {
-    if (!n.IsScalar()) fail(n, what + ": expected a number, got " + describe(n));
-    const std::optional<double> v = parseNumber(n.Scalar());
-    if (!v) fail(n, what + ": expected a finite number, got " + describe(n));
-    return *v;
-  }
-
-  double nonNegative(const YAML::Node& n, const std::string& what) const {
-    const double v = number(n, what);
-    if (v < 0) fail(n, what + ": expected a number >= 0, got " + describe(n));
-    return v;
+    if (n.IsSequence()) return "a list of " + std::to_string(n.size());
+    return detail::YamlReader::describe(n);
   }
 
   long long integer(const YAML::Node& n, const std::string& what, long long lo, long long hi) const {
-    if (!n.IsScalar()) fail(n, what + ": expected an integer, got " + describe(n));
-    const std::string& s = n.Scalar();
-    size_t used = 0;
-    long long v = 0;
-    try {
-      v = std::stoll(s, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != s.size()) fail(n, what + ": expected an integer, got " + describe(n));
+    const long long v = toInt(n, what);
     if (v < lo || v > hi)
       fail(n, what + ": expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
                   describe(n));
@@ -183,7 +132,7 @@ class Reader {
         fail(row, w + ": expected " + std::to_string(width) + " numbers, got " + describe(row));
       Eigen::VectorXd v(static_cast<Eigen::Index>(row.size()));
       for (std::size_t k = 0; k < row.size(); ++k)
-        v[static_cast<Eigen::Index>(k)] = number(row[k], w + "[" + std::to_string(k) + "]");
+        v[static_cast<Eigen::Index>(k)] = toDouble(row[k], w + "[" + std::to_string(k) + "]");
       out.push_back(v);
     }
     return out;
@@ -195,10 +144,6 @@ class Reader {
     return out;
   }
 
-  const std::string& source() const { return source_; }
-
- private:
-  std::string source_;
 };
 
 /// The text of a flow mapping that starts at `pos` ('{'), through its matching '}': JSON strings and YAML
