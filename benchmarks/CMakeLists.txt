@@ -31,6 +31,8 @@ target_link_libraries(m2r_bench_drive_planner PRIVATE m2r::planner ${OMPL_LIBRAR
 # start/goal pairs planned and replayed, median and p95 of the planning time; run it under perf or callgrind.
 add_executable(m2r_plan_search_profile plan_search_profile.cpp)
 target_link_libraries(m2r_plan_search_profile PRIVATE m2r::planner)
+# planner_test_util.hpp: the seeded start/goal builders of tests/planner/sequence_test.cpp
+target_include_directories(m2r_plan_search_profile PRIVATE ${PROJECT_SOURCE_DIR}/tests/planner)
 
 # Reconfiguration planning over seeded random start/goal pairs (docs/performance.md, "Reconfiguration
 # planning"): m2r_bench_plan [--modules 4,6,8,10,12] [--pairs 50] [--seed 1] [--time-limit 10] [--log F].

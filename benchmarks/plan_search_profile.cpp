@@ -20,85 +20,20 @@
 #include "m2r/planner/scene.hpp"
 #include "m2r/planner/sequence.hpp"
 #include "m2r/topology/canonical.hpp"
+#include "planner_test_util.hpp"  // tests/planner: the seeded pair builders
 
 using namespace m2r;
 using namespace m2r::planner;
 
 namespace {
 
-std::shared_ptr<const ModuleSpec> stockSpec() {
-  static const auto s = std::make_shared<const ModuleSpec>(defaultModuleSpec());
-  return s;
-}
-
-Scene sceneOf(const std::string& name, double size) {
-  Scene s;
-  s.name = name;
-  s.spec = stockSpec();
-  s.floor.size_x = size;
-  s.floor.size_y = size;
-  return s;
-}
-
-void place(Scene& s, Assembly a, double x, double y) {
-  PlacedAssembly pa;
-  pa.alpha = Eigen::VectorXd::Zero(a.size());
-  pa.assembly = std::move(a);
-  pa.x = x;
-  pa.y = y;
-  pa.yaw = 0;
-  s.assemblies.push_back(std::move(pa));
-}
-
-Scene freeModules(int n, double size) {
-  Scene s = sceneOf("free", size);
-  for (int i = 0; i < n; ++i) {
-    Assembly a;
-    a.name = "f" + std::to_string(i + 1);
-    a.spec = stockSpec();
-    a.ids = {a.name};
-    finalizeAssembly(a);
-    place(s, std::move(a), -0.75 + 0.3 * (i % 6), -0.45 - 0.3 * (i / 6));
-  }
-  finalizeScene(s);
-  return s;
-}
-
+// The pair builders are tests/planner/planner_test_util.hpp's, so that the profiled pairs are built as
+// tests/planner/sequence_test.cpp builds its own.
+Scene freeModules(int n, double size) { return test::freeModules(n, test::stockSpec(), size); }
 Scene oneAssembly(const Assembly& a, const std::string& name, double size) {
-  Scene s = sceneOf(name, size);
-  place(s, a, 0, 0.2);
-  finalizeScene(s);
-  return s;
+  return test::oneAssembly(a, name, {}, size);
 }
-
-// A random tree of upright docks (N = 0 onto C1, C2 or C3) that stands on the floor; as in
-// tests/planner/sequence_test.cpp.
-std::optional<Assembly> randomUprightTree(int n, std::mt19937_64& rng, const std::string& prefix, double size) {
-  const auto spec = stockSpec();
-  const std::vector<int> faces = passiveFaces(*spec);
-  for (int attempt = 0; attempt < 50; ++attempt) {
-    std::vector<LabelledDock> docks;
-    std::vector<std::vector<char>> used(static_cast<size_t>(n), std::vector<char>(spec->faces.size(), 0));
-    for (int i = 1; i < n; ++i) {
-      std::vector<std::pair<int, int>> free;
-      for (int j = 0; j < i; ++j)
-        for (int f : faces)
-          if (!used[static_cast<size_t>(j)][static_cast<size_t>(f)]) free.push_back({j, f});
-      const auto [j, f] = free[std::uniform_int_distribution<size_t>(0, free.size() - 1)(rng)];
-      used[static_cast<size_t>(j)][static_cast<size_t>(f)] = 1;
-      docks.push_back({i, j, {f, 0}});
-    }
-    try {
-      Assembly a = treeAssembly(spec, treeFromDocks(*spec, n, docks), 0, Eigen::Isometry3d::Identity(), prefix + "tree");
-      for (auto& id : a.ids) id = prefix + id;
-      finalizeAssembly(a);
-      (void)oneAssembly(a, "probe", size);  // throws when it does not stand
-      return a;
-    } catch (const std::exception&) {
-    }
-  }
-  return std::nullopt;
-}
+using test::randomUprightTree;
 
 double quantile(std::vector<double> v, double q) {
   if (v.empty()) return 0;

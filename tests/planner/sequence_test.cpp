@@ -12,93 +12,19 @@
 #include "m2r/planner/replay.hpp"
 #include "m2r/planner/world_state.hpp"
 #include "m2r/topology/canonical.hpp"
+#include "planner_test_util.hpp"
 
 namespace m2r::planner {
 namespace {
 
 const double kHalfPi = 1.5707963267948966;
 
-std::shared_ptr<const ModuleSpec> stockSpec() {
-  static const auto s = std::make_shared<const ModuleSpec>(defaultModuleSpec());
-  return s;
-}
-
-Assembly single(const std::shared_ptr<const ModuleSpec>& spec, const std::string& id) {
-  Assembly a;
-  a.name = id;
-  a.spec = spec;
-  a.ids = {id};
-  finalizeAssembly(a);
-  return a;
-}
-
-Scene sceneOf(const std::shared_ptr<const ModuleSpec>& spec, const std::string& name) {
-  Scene s;
-  s.name = name;
-  s.spec = spec;
-  s.floor.size_x = 2.0;
-  s.floor.size_y = 2.0;
-  return s;
-}
-
-void place(Scene& s, Assembly a, double x, double y, double yaw, Eigen::VectorXd alpha = {}) {
-  PlacedAssembly pa;
-  if (alpha.size() == 0) alpha = Eigen::VectorXd::Zero(a.size());
-  pa.assembly = std::move(a);
-  pa.x = x;
-  pa.y = y;
-  pa.yaw = yaw;
-  pa.alpha = alpha;
-  s.assemblies.push_back(std::move(pa));
-}
-
-// n free modules in rows of six near the bottom edge, ids f1..fn.
-Scene freeModules(int n, const std::shared_ptr<const ModuleSpec>& spec = stockSpec()) {
-  Scene s = sceneOf(spec, "free");
-  for (int i = 0; i < n; ++i)
-    place(s, single(spec, "f" + std::to_string(i + 1)), -0.75 + 0.3 * (i % 6), -0.45 - 0.3 * (i / 6), 0.0);
-  finalizeScene(s);
-  return s;
-}
-
-Scene oneAssembly(const Assembly& a, const std::string& name, const Eigen::VectorXd& alpha = {}) {
-  Scene s = sceneOf(a.spec, name);
-  place(s, a, 0, 0.2, 0, alpha);
-  finalizeScene(s);
-  return s;
-}
+using test::freeModules;
+using test::oneAssembly;
+using test::randomUprightTree;
 
 Assembly example(const std::string& file) {
   return loadAssembly(std::string(M2R_SOURCE_DIR) + "/examples/assemblies/" + file);
-}
-
-// A random tree of upright docks (every dock N = 0 onto C1, C2 or C3: what floorDock gives at zero angles),
-// ids prefixed, that finalizes (distinct cells) and stands on the floor; nullopt after 50 tries.
-std::optional<Assembly> randomUprightTree(int n, std::mt19937_64& rng, const std::string& prefix) {
-  const auto spec = stockSpec();
-  const std::vector<int> faces = passiveFaces(*spec);
-  for (int attempt = 0; attempt < 50; ++attempt) {
-    std::vector<LabelledDock> docks;
-    std::vector<std::vector<char>> used(static_cast<size_t>(n), std::vector<char>(spec->faces.size(), 0));
-    for (int i = 1; i < n; ++i) {
-      std::vector<std::pair<int, int>> free;
-      for (int j = 0; j < i; ++j)
-        for (int f : faces)
-          if (!used[static_cast<size_t>(j)][static_cast<size_t>(f)]) free.push_back({j, f});
-      const auto [j, f] = free[std::uniform_int_distribution<size_t>(0, free.size() - 1)(rng)];
-      used[static_cast<size_t>(j)][static_cast<size_t>(f)] = 1;
-      docks.push_back({i, j, {f, 0}});
-    }
-    try {
-      Assembly a = treeAssembly(spec, treeFromDocks(*spec, n, docks), 0, Eigen::Isometry3d::Identity(), prefix + "tree");
-      for (auto& id : a.ids) id = prefix + id;
-      finalizeAssembly(a);
-      Scene probe = oneAssembly(a, "probe");  // throws when it does not stand
-      return a;
-    } catch (const std::exception&) {
-    }
-  }
-  return std::nullopt;
 }
 
 void expectReplays(const Scene& start, const PlanResult& r, const std::string& what) {
