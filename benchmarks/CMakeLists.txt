@@ -24,6 +24,8 @@ target_compile_definitions(m2r_bench_contact_statics PRIVATE M2R_SOURCE_DIR_BENC
 find_package(ompl REQUIRED)
 add_executable(m2r_bench_drive_planner drive_planner_benchmark.cpp)
 target_include_directories(m2r_bench_drive_planner PRIVATE ${PROJECT_SOURCE_DIR}/planner/src)
+# drive_footprint.hpp: the module footprint and box obstacles of tests/planner/drive_planner_test.cpp
+target_include_directories(m2r_bench_drive_planner PRIVATE ${PROJECT_SOURCE_DIR}/tests/planner)
 target_include_directories(m2r_bench_drive_planner SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 target_link_libraries(m2r_bench_drive_planner PRIVATE m2r::planner ${OMPL_LIBRARIES})
 

@@ -22,34 +22,18 @@
 #include <ompl/util/RandomNumbers.h>
 
 #include "m2r/planner/drive_planner.hpp"
+#include "drive_footprint.hpp"  // tests/planner: the footprint and the box obstacles
 #include "ompl_support.hpp"
 
 namespace {
 
 using m2r::planner::Pose2;
 
-struct Box {
-  double x0, y0, x1, y1;
-};
-
-// The module's footprint (m): the M2rBot cube's 0.1 x 0.1 m plan would reach 0.071 m from its centre; the
-// benchmark uses a 0.08 x 0.05 m rectangle (corners at 0.047 m) so that the turn resolution of
-// drive_planner.hpp holds, as the planner tests do (tests/planner/drive_planner_test.cpp).
-constexpr double kHalfLong = 0.04;
-constexpr double kHalfWide = 0.025;
-
-bool overlaps(const Pose2& pose, const Box& box, double grow) {
-  const double c = std::cos(pose.z());
-  const double s = std::sin(pose.z());
-  const Eigen::Vector2d d(pose.x() - 0.5 * (box.x0 + box.x1), pose.y() - 0.5 * (box.y0 + box.y1));
-  const double hx = 0.5 * (box.x1 - box.x0) + grow;
-  const double hy = 0.5 * (box.y1 - box.y0) + grow;
-  if (std::abs(d.x()) > hx + kHalfLong * std::abs(c) + kHalfWide * std::abs(s)) return false;
-  if (std::abs(d.y()) > hy + kHalfLong * std::abs(s) + kHalfWide * std::abs(c)) return false;
-  if (std::abs(d.x() * c + d.y() * s) > kHalfLong + hx * std::abs(c) + hy * std::abs(s)) return false;
-  if (std::abs(-d.x() * s + d.y() * c) > kHalfWide + hx * std::abs(s) + hy * std::abs(c)) return false;
-  return true;
-}
+// The obstacles and the 0.08 x 0.05 m footprint are the planner tests' (tests/planner/drive_footprint.hpp),
+// so that the turn resolution of drive_planner.hpp holds here as it does there.
+using m2r::planner::test::Box;
+using m2r::planner::test::kHalfLong;
+using m2r::planner::test::overlaps;
 
 int usage(const char* why) {
   std::cerr << why << "\nusage: m2r_bench_drive_planner [LOG] [--runs N] [--time SECONDS] [--seed S]\n";
