@@ -587,6 +587,18 @@ bool Search::evalDock(Node& node, const WorldState& given, std::uint64_t step) {
     std::sort(free.begin(), free.end());
     return free;
   };
+  // w with module a at fd's docked pose and its C0 latched by the move's dock.
+  const auto dockedWorld = [&](const WorldState& w, const FloorDock& fd, int a) {
+    WorldState docked = w;
+    docked.modules[static_cast<size_t>(a)].T_world_module = fd.T_world_active;
+    Connection c;
+    c.active = a;
+    c.passive = node.move.passive;
+    c.face = node.move.face;
+    c.orientation = node.move.orientation;
+    docked.connections.push_back(c);
+    return docked;
+  };
   // Module a docked at fd in w: it touches nothing there, at the pre-dock pose and along the approach
   // (checked at 5 mm), and the merged assembly holds (contact statics). Only a's joint angle and which module
   // is left out of the collision depend on a.
@@ -599,14 +611,7 @@ bool Search::evalDock(Node& node, const WorldState& given, std::uint64_t step) {
       const Pose2 p = fd.pre_dock + (fd.docked - fd.pre_dock) * (static_cast<double>(s) / steps);
       if (checker_.checkModuleAt(w, upright(p), alpha, {a}).collision) return false;
     }
-    WorldState docked = w;
-    docked.modules[static_cast<size_t>(a)].T_world_module = fd.T_world_active;
-    Connection c;
-    c.active = a;
-    c.passive = node.move.passive;
-    c.face = node.move.face;
-    c.orientation = node.move.orientation;
-    docked.connections.push_back(c);
+    const WorldState docked = dockedWorld(w, fd, a);
     std::vector<int> merged = target_comp;
     merged.push_back(a);
     std::sort(merged.begin(), merged.end());
@@ -651,15 +656,7 @@ bool Search::evalDock(Node& node, const WorldState& given, std::uint64_t step) {
     dock.approach = {fd->pre_dock, fd->docked};
     dock.duration = req_.standoff / limits_.max_speed + req_.timing.latch;
     node.actions.push_back(dock);
-    WorldState docked = world;
-    docked.modules[static_cast<size_t>(a)].T_world_module = fd->T_world_active;
-    Connection c;
-    c.active = a;
-    c.passive = node.move.passive;
-    c.face = node.move.face;
-    c.orientation = node.move.orientation;
-    docked.connections.push_back(c);
-    node.world = std::move(docked);
+    node.world = dockedWorld(world, *fd, a);
     return true;
   }
   return false;
