@@ -6,21 +6,20 @@
 #include <nlohmann/json.hpp>
 
 #include "m2r/planner/plan.hpp"
+#include "planner_test_util.hpp"
 
 namespace m2r::planner {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-std::shared_ptr<const ModuleSpec> spec() {
-  static const auto s = std::shared_ptr<const ModuleSpec>(&defaultModuleSpec(), [](const ModuleSpec*) {});
-  return s;
-}
+using test::builtinSpec;
+using test::placed;
 
 Assembly assembly(const std::vector<std::string>& ids, const std::vector<std::array<int, 3>>& docks = {}) {
   Assembly a;
   a.name = ids[0];
-  a.spec = spec();
+  a.spec = builtinSpec();
   a.ids = ids;
   for (const auto& d : docks) {
     Connection c;
@@ -33,28 +32,19 @@ Assembly assembly(const std::vector<std::string>& ids, const std::vector<std::ar
   return a;
 }
 
-PlacedAssembly place(Assembly a, double x, double y, double yaw) {
-  PlacedAssembly pa;
-  pa.assembly = std::move(a);
-  pa.x = x;
-  pa.y = y;
-  pa.yaw = yaw;
-  return pa;
-}
-
 /// A plan with one action of each type and every field set to something that is not its default.
 Plan samplePlan() {
-  const int c2 = spec()->faceIndex("C2");
+  const int c2 = builtinSpec()->faceIndex("C2");
   Plan p;
   p.start.name = "start";
-  p.start.spec = spec();
-  p.start.assemblies = {place(assembly({"A"}), 0, 0, 0), place(assembly({"B"}), 0.4, 0, 0.1),
-                        place(assembly({"C", "D"}, {{{1, 0, c2}}}), -0.5, 0.5, -0.3)};
+  p.start.spec = builtinSpec();
+  p.start.assemblies = {placed(assembly({"A"}), 0, 0, 0), placed(assembly({"B"}), 0.4, 0, 0.1),
+                        placed(assembly({"C", "D"}, {{{1, 0, c2}}}), -0.5, 0.5, -0.3)};
   finalizeScene(p.start);
   p.goal.name = "goal";
-  p.goal.spec = spec();
-  p.goal.assemblies = {place(assembly({"g1", "g2"}, {{{1, 0, c2}}}), 0, 0, 0),
-                       place(assembly({"g3", "g4"}, {{{1, 0, c2}}}), 1, 1, kPi / 3)};
+  p.goal.spec = builtinSpec();
+  p.goal.assemblies = {placed(assembly({"g1", "g2"}, {{{1, 0, c2}}}), 0, 0, 0),
+                       placed(assembly({"g3", "g4"}, {{{1, 0, c2}}}), 1, 1, kPi / 3)};
   finalizeScene(p.goal);
   p.mapping = {{"A", "g1"}, {"B", "g2"}, {"C", "g3"}, {"D", "g4"}};
 

@@ -18,6 +18,24 @@
 
 namespace m2r::planner::test {
 
+/// The built-in module type itself (defaultModuleSpec(), not owned): scenes built on it compare equal to
+/// what the readers give for files that name no module file.
+inline std::shared_ptr<const ModuleSpec> builtinSpec() {
+  static const auto s = std::shared_ptr<const ModuleSpec>(&defaultModuleSpec(), [](const ModuleSpec*) {});
+  return s;
+}
+
+/// `a` at (x, y, yaw) with joint angles `alpha` (empty: the scene's default, all zero).
+inline PlacedAssembly placed(Assembly a, double x, double y, double yaw, Eigen::VectorXd alpha = {}) {
+  PlacedAssembly pa;
+  pa.assembly = std::move(a);
+  pa.x = x;
+  pa.y = y;
+  pa.yaw = yaw;
+  pa.alpha = std::move(alpha);
+  return pa;
+}
+
 /// The stock module type, owned (shared by every scene of a test).
 inline std::shared_ptr<const ModuleSpec> stockSpec() {
   static const auto s = std::make_shared<const ModuleSpec>(defaultModuleSpec());

@@ -11,18 +11,17 @@
 #include "m2r/planner/world_collision.hpp"
 #include "m2r/planner/world_state.hpp"
 #include "m2r/topology/text.hpp"
+#include "planner_test_util.hpp"
 
 namespace m2r::planner {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-std::shared_ptr<const ModuleSpec> spec() {
-  static const auto s = std::shared_ptr<const ModuleSpec>(&defaultModuleSpec(), [](const ModuleSpec*) {});
-  return s;
-}
+using test::builtinSpec;
+using test::placed;
 
-int face(const std::string& name) { return spec()->faceIndex(name); }
+int face(const std::string& name) { return builtinSpec()->faceIndex(name); }
 
 /// An assembly of modules `ids`; docks[i] = {active, passive, face, N} as module indices.
 struct Dock {
@@ -33,7 +32,7 @@ struct Dock {
 Assembly assembly(const std::vector<std::string>& ids, const std::vector<Dock>& docks = {}) {
   Assembly a;
   a.name = ids[0];
-  a.spec = spec();
+  a.spec = builtinSpec();
   a.ids = ids;
   for (const Dock& d : docks) {
     Connection c;
@@ -47,20 +46,10 @@ Assembly assembly(const std::vector<std::string>& ids, const std::vector<Dock>& 
   return a;
 }
 
-PlacedAssembly place(Assembly a, double x, double y, double yaw, Eigen::VectorXd alpha = {}) {
-  PlacedAssembly pa;
-  pa.assembly = std::move(a);
-  pa.x = x;
-  pa.y = y;
-  pa.yaw = yaw;
-  pa.alpha = std::move(alpha);
-  return pa;
-}
-
 Scene scene(std::vector<PlacedAssembly> assemblies, std::vector<Obstacle> obstacles = {}) {
   Scene s;
   s.name = "test";
-  s.spec = spec();
+  s.spec = builtinSpec();
   s.assemblies = std::move(assemblies);
   s.obstacles = std::move(obstacles);
   finalizeScene(s);
@@ -147,8 +136,8 @@ double end(const Plan& p) { return p.actions.empty() ? 0.0 : p.actions.back().t_
 /// Two free upright modules, A at the origin and B at (0.4, 0): B backs up, turns, drives in front of A's
 /// C2, turns to face it, approaches and docks (N = 0), then undocks and backs away.
 struct DockScenario {
-  Scene start = scene({place(assembly({"A"}), 0, 0, 0), place(assembly({"B"}), 0.4, 0, 0)});
-  Scene docked_goal = scene({place(assembly({"g1", "g2"}, {{1, 0, "C2", 0}}), 1.0, 1.0, 0.3)});
+  Scene start = scene({placed(assembly({"A"}), 0, 0, 0), placed(assembly({"B"}), 0.4, 0, 0)});
+  Scene docked_goal = scene({placed(assembly({"g1", "g2"}, {{1, 0, "C2", 0}}), 1.0, 1.0, 0.3)});
   PathBuilder to_predock = PathBuilder(Pose2(0.4, 0, 0)).straight(-0.15).turnTo(kPi / 2).straight(0.4).turnTo(0);
 
   /// Drive and dock: ends in the docked pair.
@@ -165,7 +154,7 @@ struct DockScenario {
   /// The dock plan, then undock and back away: ends in two free modules.
   Plan roundTripPlan() const {
     Plan p = dockPlan();
-    p.goal = scene({place(assembly({"g1"}), -1, -1, 0), place(assembly({"g2"}), 1, 1, 0)});
+    p.goal = scene({placed(assembly({"g1"}), -1, -1, 0), placed(assembly({"g2"}), 1, 1, 0)});
     p.actions.push_back(undockAction("B", end(p)));
     p.actions.push_back(driveAction("B", PathBuilder(Pose2(0, -0.1, 0)).straight(-0.2), end(p)));
     p.undocks = 1;
@@ -198,7 +187,7 @@ TEST(Replay, DockUndockDriveAwayHolds) {
 TEST(Replay, DriveThroughAnObstacleFails) {
   DockScenario s;
   // A crate on B's way along y = -0.15, half-way between x = 0.4 and x = 0.
-  Scene start = scene({place(assembly({"A"}), 0, 0, 0), place(assembly({"B"}), 0.4, 0, 0)},
+  Scene start = scene({placed(assembly({"A"}), 0, 0, 0), placed(assembly({"B"}), 0.4, 0, 0)},
                       {box("crate", {0.2, -0.15, 0.05}, {0.05, 0.05, 0.1})});
   const Plan p = s.dockPlan();
   const ReplayResult r = replayPlan(start, p);
@@ -225,7 +214,7 @@ TEST(Replay, DriveIntoAnotherModuleFails) {
 
 TEST(Replay, DriveOffTheFloorFails) {
   // The default floor is 4 m x 4 m: B at y = 1.8 drives 0.2 m towards the edge at y = 2.
-  const Scene start = scene({place(assembly({"B"}), 0, 1.8, 0)});
+  const Scene start = scene({placed(assembly({"B"}), 0, 1.8, 0)});
   Plan p;
   p.start = start;
   p.goal = start;
@@ -248,7 +237,7 @@ Scene armScene(bool two_arm_modules, std::vector<Obstacle> obstacles = {}) {
     ids.push_back("M2");
     docks.push_back({4, 3, "C2", 0});
   }
-  return scene({place(assembly(ids, docks), 0, 0.1, 0)}, std::move(obstacles));
+  return scene({placed(assembly(ids, docks), 0, 0.1, 0)}, std::move(obstacles));
 }
 
 std::vector<Eigen::VectorXd> liftJ(int n, double to) {
@@ -283,8 +272,8 @@ TEST(Replay, UndockingALiftedModuleLeavesItNotUpright) {
 
 TEST(Replay, UndockInsideAChainLeavesTwoStandingParts) {
   const Scene start = armScene(false);
-  const Scene goal = scene({place(assembly({"g1", "g2"}, {{1, 0, "C2", 0}}), 0, 0, 0),
-                            place(assembly({"g3", "g4"}, {{1, 0, "C2", 0}}), 1, 0, 0)});
+  const Scene goal = scene({placed(assembly({"g1", "g2"}, {{1, 0, "C2", 0}}), 0, 0, 0),
+                            placed(assembly({"g3", "g4"}, {{1, 0, "C2", 0}}), 1, 0, 0)});
   Plan p;
   p.start = start;
   p.goal = goal;
@@ -335,7 +324,7 @@ TEST(Replay, DriveOfADockedModuleFails) {
 
 TEST(Replay, DockOntoAnOccupiedFaceFails) {
   // C already sits on A's C2; B tries the same face.
-  const Scene start = scene({place(assembly({"A", "C"}, {{1, 0, "C2", 0}}), 0, 0, 0), place(assembly({"B"}), 0.4, 0, 0)});
+  const Scene start = scene({placed(assembly({"A", "C"}, {{1, 0, "C2", 0}}), 0, 0, 0), placed(assembly({"B"}), 0.4, 0, 0)});
   Plan p;
   p.start = start;
   p.goal = start;
@@ -406,19 +395,19 @@ TEST(Replay, TheGoalIsMatchedUpToSymmetryNotByPose) {
   DockScenario s;
   Plan p = s.dockPlan();
   // The goal pair may stand elsewhere, turned, with other ids: only the configuration counts.
-  p.goal = scene({place(assembly({"x", "y"}, {{1, 0, "C2", 0}}), -1.2, 0.5, 2.0)});
+  p.goal = scene({placed(assembly({"x", "y"}, {{1, 0, "C2", 0}}), -1.2, 0.5, 2.0)});
   p.mapping = {{"A", "x"}, {"B", "y"}};
   EXPECT_TRUE(replayPlan(s.start, p).ok);
   // Another configuration of two modules (B on C1 of A) is not the goal.
-  p.goal = scene({place(assembly({"x", "y"}, {{1, 0, "C1", 0}}), -1.2, 0.5, 2.0)});
+  p.goal = scene({placed(assembly({"x", "y"}, {{1, 0, "C1", 0}}), -1.2, 0.5, 2.0)});
   expectFailure(replayPlan(s.start, p), 2, "not the goal's");
 }
 
 TEST(Replay, MappingThatSplitsAnAssemblyFails) {
-  const Scene start = scene({place(assembly({"A", "B"}, {{1, 0, "C2", 0}}), 0, 0, 0),
-                             place(assembly({"C", "D"}, {{1, 0, "C2", 0}}), 0.5, 0, 0)});
-  const Scene goal = scene({place(assembly({"g1", "g2"}, {{1, 0, "C2", 0}}), 0, 0, 0),
-                            place(assembly({"g3", "g4"}, {{1, 0, "C2", 0}}), 0.5, 0, 0)});
+  const Scene start = scene({placed(assembly({"A", "B"}, {{1, 0, "C2", 0}}), 0, 0, 0),
+                             placed(assembly({"C", "D"}, {{1, 0, "C2", 0}}), 0.5, 0, 0)});
+  const Scene goal = scene({placed(assembly({"g1", "g2"}, {{1, 0, "C2", 0}}), 0, 0, 0),
+                            placed(assembly({"g3", "g4"}, {{1, 0, "C2", 0}}), 0.5, 0, 0)});
   Plan p;
   p.start = start;
   p.goal = goal;
@@ -494,7 +483,7 @@ TEST(Replay, DriveCollisionMatchesTheFootprintBeside) {
   for (int k = 0; k < 12; ++k) {
     const double dx = limit + (k % 2 == 0 ? 1 : -1) * (0.0005 + std::abs(off(rng)));
     SCOPED_TRACE("seed " + std::to_string(seed) + " dx " + std::to_string(dx));
-    const Scene start = scene({place(assembly({"B"}), 0, -0.3, 0)}, {box("crate", {dx, 0, 0.05}, {0.05, 0.05, 0.1})});
+    const Scene start = scene({placed(assembly({"B"}), 0, -0.3, 0)}, {box("crate", {dx, 0, 0.05}, {0.05, 0.05, 0.1})});
     Plan p;
     p.start = start;
     p.goal = start;
@@ -525,7 +514,7 @@ TEST(Replay, DriveCollisionAgreesWithThePlannersCheckerOnRandomCrates) {
     }
     Scene start;
     try {
-      start = scene({place(assembly({"B"}), 0, 0, yaw)}, crates);
+      start = scene({placed(assembly({"B"}), 0, 0, yaw)}, crates);
     } catch (const InputError&) {
       continue;  // a crate on the start pose: the scene itself is refused
     }
@@ -603,7 +592,7 @@ TEST(Replay, TheRingGoalIsMatchedWhateverItsDescription) {
   finalizeAssembly(renamed);
   Plan p;
   p.start = start;
-  p.goal = scene({place(renamed, 0.3, -0.2, 1.0)});
+  p.goal = scene({placed(renamed, 0.3, -0.2, 1.0)});
   for (int i = 0; i < 6; ++i) p.mapping[ring.ids[static_cast<size_t>(i)]] = ids[static_cast<size_t>(i)];
   const ReplayResult r = replayPlan(start, p);
   EXPECT_TRUE(r.ok) << r.what;

@@ -9,13 +9,12 @@
 
 #include "m2r/planner/world_collision.hpp"
 #include "m2r/topology/random_assembly.hpp"
+#include "planner_test_util.hpp"
 
 namespace m2r::planner {
 namespace {
 
-std::shared_ptr<const ModuleSpec> builtin() {
-  return std::shared_ptr<const ModuleSpec>(&defaultModuleSpec(), [](const ModuleSpec*) {});
-}
+using test::builtinSpec;
 
 // Resting height of an upright module's frame origin: the wheels' lowest points are 0.052 m below it.
 double restZ() { return -defaultModuleSpec().wheels.contacts[0].point.z(); }
@@ -29,7 +28,7 @@ Eigen::Isometry3d upright(double x, double y, double yaw = 0) {
 
 WorldState freeModules(const std::vector<Eigen::Isometry3d>& poses, FloorSpec floor = {}) {
   WorldState w;
-  w.spec = builtin();
+  w.spec = builtinSpec();
   w.floor = floor;
   for (size_t i = 0; i < poses.size(); ++i) w.modules.push_back({"f" + std::to_string(i + 1), poses[i], 0.0});
   return w;
