@@ -39,6 +39,15 @@ TopViewModule upright(const std::string& id, double x, double y, double yaw, dou
   return m;
 }
 
+/// An empty top view of the built-in module type on a floor_x by floor_y m floor.
+SceneTopView viewOnFloor(double floor_x, double floor_y) {
+  SceneTopView v;
+  v.spec = &defaultModuleSpec();
+  v.floor_x = floor_x;
+  v.floor_y = floor_y;
+  return v;
+}
+
 Eigen::Vector3d readTriple(const std::string& s) {
   std::istringstream in(s);
   Eigen::Vector3d v;
@@ -102,10 +111,7 @@ TEST(SvgSceneTest, FootprintOfAnUprightModuleIsInvariantUnderYawAndMovesWithIt) 
 
 TEST(SvgSceneTest, MapPointsReadBackToWorldCoordinates) {
   const ModuleSpec& spec = defaultModuleSpec();
-  SceneTopView v;
-  v.spec = &spec;
-  v.floor_x = 2;
-  v.floor_y = 1.5;
+  SceneTopView v = viewOnFloor(2, 1.5);
   v.zoom = false;
   v.modules = {upright("m1", 0.3, -0.2, 0.4, 0, 0), upright("m2", -0.5, 0.4, -1.2, 0.8, 1)};
   v.modules[1].highlight = true;
@@ -192,10 +198,7 @@ TEST(SvgSceneTest, MapPointsReadBackToWorldCoordinates) {
 
 TEST(SvgSceneTest, ZoomFitsTheContentAndKeepsOneMetreEqualOnBothAxes) {
   const ModuleSpec& spec = defaultModuleSpec();
-  SceneTopView v;
-  v.spec = &spec;
-  v.floor_x = 4;
-  v.floor_y = 4;
+  SceneTopView v = viewOnFloor(4, 4);
   v.modules = {upright("m1", 0, 0, 0, 0, 0), upright("m2", 0.3, 0, 0, 0, 1)};
   const auto root = parseXml(drawSceneTopView(v));
   std::istringstream in(root->withClass("g", "map").at(0)->attr("data-world"));
