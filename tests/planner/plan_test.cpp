@@ -16,35 +16,20 @@ constexpr double kPi = 3.14159265358979323846;
 using test::builtinSpec;
 using test::placed;
 
-Assembly assembly(const std::vector<std::string>& ids, const std::vector<std::array<int, 3>>& docks = {}) {
-  Assembly a;
-  a.name = ids[0];
-  a.spec = builtinSpec();
-  a.ids = ids;
-  for (const auto& d : docks) {
-    Connection c;
-    c.active = d[0];
-    c.passive = d[1];
-    c.face = d[2];
-    a.connections.push_back(c);
-  }
-  finalizeAssembly(a);
-  return a;
-}
+using test::assembly;
 
 /// A plan with one action of each type and every field set to something that is not its default.
 Plan samplePlan() {
-  const int c2 = builtinSpec()->faceIndex("C2");
   Plan p;
   p.start.name = "start";
   p.start.spec = builtinSpec();
   p.start.assemblies = {placed(assembly({"A"}), 0, 0, 0), placed(assembly({"B"}), 0.4, 0, 0.1),
-                        placed(assembly({"C", "D"}, {{{1, 0, c2}}}), -0.5, 0.5, -0.3)};
+                        placed(assembly({"C", "D"}, {{1, 0, "C2"}}), -0.5, 0.5, -0.3)};
   finalizeScene(p.start);
   p.goal.name = "goal";
   p.goal.spec = builtinSpec();
-  p.goal.assemblies = {placed(assembly({"g1", "g2"}, {{{1, 0, c2}}}), 0, 0, 0),
-                       placed(assembly({"g3", "g4"}, {{{1, 0, c2}}}), 1, 1, kPi / 3)};
+  p.goal.assemblies = {placed(assembly({"g1", "g2"}, {{1, 0, "C2"}}), 0, 0, 0),
+                       placed(assembly({"g3", "g4"}, {{1, 0, "C2"}}), 1, 1, kPi / 3)};
   finalizeScene(p.goal);
   p.mapping = {{"A", "g1"}, {"B", "g2"}, {"C", "g3"}, {"D", "g4"}};
 

@@ -25,6 +25,31 @@ inline std::shared_ptr<const ModuleSpec> builtinSpec() {
   return s;
 }
 
+/// A dock of assembly(): module indices, the passive face by name, N.
+struct Dock {
+  int active, passive;
+  std::string face;
+  int orientation = 0;
+};
+
+/// An assembly of the built-in module type with modules `ids` (named after the first) and `docks`.
+inline Assembly assembly(const std::vector<std::string>& ids, const std::vector<Dock>& docks = {}) {
+  Assembly a;
+  a.name = ids[0];
+  a.spec = builtinSpec();
+  a.ids = ids;
+  for (const Dock& d : docks) {
+    Connection c;
+    c.active = d.active;
+    c.passive = d.passive;
+    c.face = a.spec->faceIndex(d.face);
+    c.orientation = d.orientation;
+    a.connections.push_back(c);
+  }
+  finalizeAssembly(a);
+  return a;
+}
+
 /// `a` at (x, y, yaw) with joint angles `alpha` (empty: the scene's default, all zero).
 inline PlacedAssembly placed(Assembly a, double x, double y, double yaw, Eigen::VectorXd alpha = {}) {
   PlacedAssembly pa;

@@ -21,30 +21,8 @@ constexpr double kPi = 3.14159265358979323846;
 using test::builtinSpec;
 using test::placed;
 
-int face(const std::string& name) { return builtinSpec()->faceIndex(name); }
-
-/// An assembly of modules `ids`; docks[i] = {active, passive, face, N} as module indices.
-struct Dock {
-  int active, passive;
-  std::string face;
-  int orientation = 0;
-};
-Assembly assembly(const std::vector<std::string>& ids, const std::vector<Dock>& docks = {}) {
-  Assembly a;
-  a.name = ids[0];
-  a.spec = builtinSpec();
-  a.ids = ids;
-  for (const Dock& d : docks) {
-    Connection c;
-    c.active = d.active;
-    c.passive = d.passive;
-    c.face = face(d.face);
-    c.orientation = d.orientation;
-    a.connections.push_back(c);
-  }
-  finalizeAssembly(a);
-  return a;
-}
+using test::assembly;
+using test::Dock;
 
 Scene scene(std::vector<PlacedAssembly> assemblies, std::vector<Obstacle> obstacles = {}) {
   Scene s;
