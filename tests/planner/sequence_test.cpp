@@ -33,6 +33,15 @@ void expectReplays(const Scene& start, const PlanResult& r, const std::string& w
   EXPECT_TRUE(rr.ok) << what << ": replay fails at step " << rr.step << ": " << rr.what;
 }
 
+// Planned with `docks` docks and `undocks` undocks, against a lower bound of `bound`, and proven optimal.
+void expectOptimalPlan(const PlanResult& r, int docks, int undocks, int bound) {
+  ASSERT_EQ(r.verdict, PlanVerdict::Planned) << r.reason;
+  EXPECT_EQ(r.plan.docks, docks);
+  EXPECT_EQ(r.plan.undocks, undocks);
+  EXPECT_EQ(r.lower_bound, bound);
+  EXPECT_TRUE(r.optimal);
+}
+
 PlanRequest quickRequest(std::uint64_t seed) {
   PlanRequest req;
   req.seed = seed;
@@ -46,11 +55,7 @@ TEST(Sequence, SixFreeModulesBuildTheQuadrupedWithFiveDocks) {
   const Scene start = freeModules(6);
   const Scene goal = oneAssembly(example("quadruped.yaml"), "quadruped");
   const PlanResult r = planReconfiguration(start, goal, quickRequest(1));
-  ASSERT_EQ(r.verdict, PlanVerdict::Planned) << r.reason;
-  EXPECT_EQ(r.plan.docks, 5);
-  EXPECT_EQ(r.plan.undocks, 0);
-  EXPECT_EQ(r.lower_bound, 5);
-  EXPECT_TRUE(r.optimal);
+  ASSERT_NO_FATAL_FAILURE(expectOptimalPlan(r, 5, 0, 5));
   EXPECT_EQ(r.plan.mapping.size(), 6u);
   std::printf("six free -> quadruped: %zu actions, %d expanded, %.3f s\n", r.plan.actions.size(), r.expanded,
               r.planning_seconds);
@@ -211,11 +216,7 @@ TEST(Sequence, OpenRingClosesWithOneDockWithoutApproach) {
   const Scene start = oneAssembly(open, "open ring");
   const Scene goal = oneAssembly(ring, "ring");
   const PlanResult r = planReconfiguration(start, goal, quickRequest(3));
-  ASSERT_EQ(r.verdict, PlanVerdict::Planned) << r.reason;
-  EXPECT_EQ(r.plan.docks, 1);
-  EXPECT_EQ(r.plan.undocks, 0);
-  EXPECT_EQ(r.lower_bound, 1);
-  EXPECT_TRUE(r.optimal);
+  ASSERT_NO_FATAL_FAILURE(expectOptimalPlan(r, 1, 0, 1));
   ASSERT_EQ(r.plan.actions.size(), 1u);
   EXPECT_EQ(r.plan.actions[0].type, ActionType::Dock);
   EXPECT_TRUE(r.plan.actions[0].approach.empty());
@@ -235,11 +236,7 @@ TEST(Sequence, QuadrupedToTwoBranchAndBack) {
   const Scene quadruped = oneAssembly(example("quadruped.yaml"), "quadruped");
   const Scene two_branch = oneAssembly(example("two-branch.yaml"), "two-branch");
   const PlanResult there = planReconfiguration(quadruped, two_branch, quickRequest(1));
-  ASSERT_EQ(there.verdict, PlanVerdict::Planned) << there.reason;
-  EXPECT_EQ(there.plan.docks, 3);
-  EXPECT_EQ(there.plan.undocks, 3);
-  EXPECT_EQ(there.lower_bound, 6);
-  EXPECT_TRUE(there.optimal);
+  ASSERT_NO_FATAL_FAILURE(expectOptimalPlan(there, 3, 3, 6));
   expectReplays(quadruped, there, "quadruped -> two-branch");
   const PlanResult back = planReconfiguration(two_branch, quadruped, quickRequest(1));
   EXPECT_EQ(back.verdict, PlanVerdict::Unreachable) << back.reason;
