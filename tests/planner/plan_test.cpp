@@ -199,61 +199,58 @@ void expectBad(const std::string& text, int line, const std::string& pattern) {
     EXPECT_EQ(e.file(), "bad.json");
     EXPECT_EQ(e.line(), line) << e.what();
     EXPECT_NE(std::string(e.what()).find(pattern), std::string::npos) << e.what() << "\nexpected: " << pattern;
-    if (line > 0) EXPECT_EQ(std::string(e.what()).rfind("bad.json:" + std::to_string(line) + ": ", 0), 0u) << e.what();
+    if (line > 0) {
+      EXPECT_EQ(std::string(e.what()).rfind("bad.json:" + std::to_string(line) + ": ", 0), 0u) << e.what();
+    }
   }
+}
+
+/// `text` with the line holding `marker` edited fails with `pattern`, naming that line.
+void expectBadEdit(const std::string& text, const std::string& marker, const std::function<std::string(std::string)>& edit,
+                   const std::string& pattern) {
+  int line = 0;
+  const std::string bad = editLine(text, marker, edit, line);
+  expectBad(bad, line, pattern);
 }
 
 TEST(PlanJson, BadActionsNameTheirLine) {
   const std::string text = planToJson(samplePlan());
-  int line = 0;
-  std::string bad = editLine(text, "\"type\":\"undock\"", replace("\"undock\"", "\"teleport\""), line);
-  expectBad(bad, line, "unknown action type 'teleport'");
-  bad = editLine(text, "\"type\":\"undock\"", replace("\"active\":\"D\",", ""), line);
-  expectBad(bad, line, "plan.actions[3]: missing key 'active'");
-  bad = editLine(text, "\"type\":\"dock\"", replace("\"passive\":\"A\"", "\"passive\":\"Z\""), line);
-  expectBad(bad, line, "plan.actions[1].passive: unknown module 'Z'");
-  bad = editLine(text, "\"type\":\"set_joints\"", replace("\"assembly\":[\"D\",\"C\"]", "\"assembly\":[\"D\",\"m9\"]"), line);
-  expectBad(bad, line, "plan.actions[2].assembly[1]: unknown module 'm9'");
-  bad = editLine(text, "\"type\":\"drive\"", replace("\"path\":[[", "\"path\":[[1.0],["), line);
-  expectBad(bad, line, "plan.actions[0].path[0]: expected 3 numbers, got a list of 1");
-  bad = editLine(text, "\"type\":\"set_joints\"", replace("\"path\":[[", "\"path\":[[1.0,2.0,3.0],["), line);
-  expectBad(bad, line, "plan.actions[2].path[0]: expected 2 numbers, got a list of 3");
-  bad = editLine(text, "\"type\":\"dock\"", setValue("duration", "-1.0"), line);
-  expectBad(bad, line, "plan.actions[1].duration: expected a number >= 0, got '-1.0'");
-  bad = editLine(text, "\"type\":\"dock\"", setValue("t", "1e999"), line);
-  expectBad(bad, line, "plan.actions[1].t: expected a finite number, got '1e999'");
-  bad = editLine(text, "\"type\":\"set_joints\"", replace("\"path\":[[0.0,", "\"path\":[[.nan,"), line);
-  expectBad(bad, line, "expected a finite number, got '.nan'");
-  bad = editLine(text, "\"type\":\"undock\"", setValue("t", "0.5"), line);
-  expectBad(bad, line, "plan.actions[3].t: times must not decrease, got 0.5 s after");
-  bad = editLine(text, "\"type\":\"dock\"", setValue("face", "\"C0\""), line);
-  expectBad(bad, line, "expected a passive face of the module type, got 'C0'");
-  bad = editLine(text, "\"type\":\"dock\"", setValue("orientation", "1.5"), line);
-  expectBad(bad, line, "plan.actions[1].orientation: expected an integer, got '1.5'");
-  bad = editLine(text, "\"type\":\"drive\"", replace("\"module\":", "\"speed\":2,\"module\":"), line);
-  expectBad(bad, line, "unknown key 'speed'");
+  expectBadEdit(text, "\"type\":\"undock\"", replace("\"undock\"", "\"teleport\""), "unknown action type 'teleport'");
+  expectBadEdit(text, "\"type\":\"undock\"", replace("\"active\":\"D\",", ""), "plan.actions[3]: missing key 'active'");
+  expectBadEdit(text, "\"type\":\"dock\"", replace("\"passive\":\"A\"", "\"passive\":\"Z\""),
+                "plan.actions[1].passive: unknown module 'Z'");
+  expectBadEdit(text, "\"type\":\"set_joints\"", replace("\"assembly\":[\"D\",\"C\"]", "\"assembly\":[\"D\",\"m9\"]"),
+                "plan.actions[2].assembly[1]: unknown module 'm9'");
+  expectBadEdit(text, "\"type\":\"drive\"", replace("\"path\":[[", "\"path\":[[1.0],["),
+                "plan.actions[0].path[0]: expected 3 numbers, got a list of 1");
+  expectBadEdit(text, "\"type\":\"set_joints\"", replace("\"path\":[[", "\"path\":[[1.0,2.0,3.0],["),
+                "plan.actions[2].path[0]: expected 2 numbers, got a list of 3");
+  expectBadEdit(text, "\"type\":\"dock\"", setValue("duration", "-1.0"),
+                "plan.actions[1].duration: expected a number >= 0, got '-1.0'");
+  expectBadEdit(text, "\"type\":\"dock\"", setValue("t", "1e999"),
+                "plan.actions[1].t: expected a finite number, got '1e999'");
+  expectBadEdit(text, "\"type\":\"set_joints\"", replace("\"path\":[[0.0,", "\"path\":[[.nan,"),
+                "expected a finite number, got '.nan'");
+  expectBadEdit(text, "\"type\":\"undock\"", setValue("t", "0.5"),
+                "plan.actions[3].t: times must not decrease, got 0.5 s after");
+  expectBadEdit(text, "\"type\":\"dock\"", setValue("face", "\"C0\""),
+                "expected a passive face of the module type, got 'C0'");
+  expectBadEdit(text, "\"type\":\"dock\"", setValue("orientation", "1.5"),
+                "plan.actions[1].orientation: expected an integer, got '1.5'");
+  expectBadEdit(text, "\"type\":\"drive\"", replace("\"module\":", "\"speed\":2,\"module\":"), "unknown key 'speed'");
 }
 
 TEST(PlanJson, BadTopLevelNamesItsLine) {
   const std::string text = planToJson(samplePlan());
-  int line = 0;
-  std::string bad = editLine(text, "\"format\"", setValue("format", "\"other\""), line);
-  expectBad(bad, line, "plan.format: expected 'm2r-plan', got 'other'");
-  bad = editLine(text, "\"version\"", setValue("version", "2"), line);
-  expectBad(bad, line, "plan.version: this m2r reads version 1, got '2'");
-  bad = editLine(text, "\"mapping\"", replace("\"g3\"", "\"g7\""), line);
-  expectBad(bad, line, "unknown module 'g7' (not in the goal scene)");
-  bad = editLine(text, "\"mapping\"", replace("\"g3\"", "\"g1\""), line);
-  expectBad(bad, line, "goal module 'g1' is the image of two modules");
-  bad = editLine(text, "\"mapping\"", replace(",\"C\":\"g3\"", ""), line);
-  expectBad(bad, line, "start module 'C' has no goal module");
-  bad = editLine(text, "\"seed\"", setValue("seed", "-3"), line);
-  expectBad(bad, line, "plan.seed: expected an integer >= 0, got '-3'");
-  bad = editLine(text, "\"optimal\"", setValue("optimal", "\"yes\""), line);
-  expectBad(bad, line, "plan.optimal: expected true or false");
+  expectBadEdit(text, "\"format\"", setValue("format", "\"other\""), "plan.format: expected 'm2r-plan', got 'other'");
+  expectBadEdit(text, "\"version\"", setValue("version", "2"), "plan.version: this m2r reads version 1, got '2'");
+  expectBadEdit(text, "\"mapping\"", replace("\"g3\"", "\"g7\""), "unknown module 'g7' (not in the goal scene)");
+  expectBadEdit(text, "\"mapping\"", replace("\"g3\"", "\"g1\""), "goal module 'g1' is the image of two modules");
+  expectBadEdit(text, "\"mapping\"", replace(",\"C\":\"g3\"", ""), "start module 'C' has no goal module");
+  expectBadEdit(text, "\"seed\"", setValue("seed", "-3"), "plan.seed: expected an integer >= 0, got '-3'");
+  expectBadEdit(text, "\"optimal\"", setValue("optimal", "\"yes\""), "plan.optimal: expected true or false");
   // A missing key is reported at the top-level mapping (line 1).
-  bad = editLine(text, "\"actions\"", replace("\"actions\"", "\"steps\""), line);
-  expectBad(bad, line, "unknown key 'steps'");
+  expectBadEdit(text, "\"actions\"", replace("\"actions\"", "\"steps\""), "unknown key 'steps'");
   // A syntax error (the file cut short) names the line where the parser stopped.
   const std::string cut = text.substr(0, text.find("\"type\":\"dock\""));
   try {
