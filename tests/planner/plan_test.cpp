@@ -13,10 +13,7 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-using test::builtinSpec;
-using test::placed;
-
-using test::assembly;
+using namespace test;  // planner_test_util.hpp: builtinSpec, assembly, placed
 
 /// A plan with one action of each type and every field set to something that is not its default.
 Plan samplePlan() {

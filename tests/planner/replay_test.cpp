@@ -18,11 +18,7 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-using test::builtinSpec;
-using test::placed;
-
-using test::assembly;
-using test::Dock;
+using namespace test;  // planner_test_util.hpp: builtinSpec, assembly, placed
 
 Scene scene(std::vector<PlacedAssembly> assemblies, std::vector<Obstacle> obstacles = {}) {
   Scene s;
