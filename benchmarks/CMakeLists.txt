@@ -40,6 +40,7 @@ target_include_directories(m2r_plan_search_profile PRIVATE ${PROJECT_SOURCE_DIR}
 # planning"): m2r_bench_plan [--modules 4,6,8,10,12] [--pairs 50] [--seed 1] [--time-limit 10] [--log F].
 add_executable(m2r_bench_plan plan_benchmark.cpp)
 target_link_libraries(m2r_bench_plan PRIVATE m2r::planner CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_include_directories(m2r_bench_plan PRIVATE ${PROJECT_SOURCE_DIR}/tests/planner)  # --upright's trees
 if(M2R_BUILD_TESTS)
   # A smoke run: three pairs of four modules, every plan replayed (exit 1 if one does not replay).
   add_test(NAME plan_benchmark_smoke COMMAND m2r_bench_plan --modules 4 --pairs 3 --time-limit 2)

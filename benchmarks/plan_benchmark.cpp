@@ -14,10 +14,14 @@
 //    (topology/random_assembly.hpp, seeded), kept when their base stands upright on the floor at zero angles
 //    stable with contact-statics load ratio s* <= 1 (the same verdict, at the tree's own base).
 // Start and goal of a pair are two independent draws (equal draws are kept: the empty plan counts). With
-// --free-start the start is instead n free modules standing in a grid (a build from the floor).
+// --free-start the start is instead n free modules standing in a grid (a build from the floor). With --upright
+// only configurations in which every module, rested on the floor, stands on its wheels (U_a's z axis up) are
+// drawn: those an upright module docking from the floor can build without turning a joint first
+// (docs/planner.md, "Docking from the floor"); most of the enumeration's trees have modules turned on their
+// side, which the planner's action model cannot release or right.
 //
 //   m2r_bench_plan [--modules 4,6,8,10,12] [--pairs 50] [--seed 1] [--time-limit 10] [--log FILE.jsonl]
-//                  [--enumerate-max 8] [--free-start]
+//                  [--enumerate-max 8] [--free-start] [--upright]
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 #include <unistd.h>
@@ -34,11 +38,13 @@
 
 #include "m2r/dynamics/contact_statics.hpp"
 #include "m2r/dynamics/model.hpp"
+#include "m2r/planner/floor_docking.hpp"
 #include "m2r/planner/replay.hpp"
 #include "m2r/planner/sequence.hpp"
 #include "m2r/topology/collision.hpp"
 #include "m2r/topology/enumeration.hpp"
 #include "m2r/topology/random_assembly.hpp"
+#include "planner_test_util.hpp"
 
 namespace {
 
@@ -53,8 +59,20 @@ dynamics::ContactStaticsResult floorVerdict(const KinematicTree& tree) {
   return dynamics::contactStatics(model, data, Eigen::VectorXd::Zero(model.nq));
 }
 
-// `count` feasible trees of n modules drawn uniformly from the enumeration (reservoir sampling, seeded).
-std::vector<Assembly> drawFromEnumeration(int n, int count, std::uint64_t seed) {
+// Every module stands on its wheels when the assembly rests on the floor at zero angles (--upright).
+bool everyModuleUpright(const Assembly& a) {
+  const KinematicTree tree = buildKinematicTree(a);
+  KinematicsData data(tree);
+  restOnFloor(tree, data, Eigen::VectorXd::Zero(a.size()));
+  for (const auto& frames : data.T_world_frame) {
+    if (!planner::isUpright(frames[0], 1e-9)) return false;
+  }
+  return true;
+}
+
+// `count` feasible trees of n modules drawn uniformly from the enumeration (reservoir sampling, seeded);
+// with `upright`, from those whose every module stands on its wheels.
+std::vector<Assembly> drawFromEnumeration(int n, int count, std::uint64_t seed, bool upright) {
   EnumerationRequest req;
   req.modules = n;
   req.level = EnumerationLevel::Feasible;
@@ -72,6 +90,7 @@ std::vector<Assembly> drawFromEnumeration(int n, int count, std::uint64_t seed) 
   std::uint64_t seen = 0;
   auto offer = [&](const FoundAssembly& f) {
     if (f.kind != FoundAssembly::Kind::Tree) return;
+    if (upright && !everyModuleUpright(f.assembly)) return;
     ++seen;
     if (sample.size() < static_cast<size_t>(count)) {
       sample.push_back(f.assembly);
@@ -105,19 +124,30 @@ std::vector<Assembly> drawFromEnumeration(int n, int count, std::uint64_t seed) 
 }
 
 // `count` random trees of n modules whose base stands on the floor within the ratings.
-std::vector<Assembly> drawRandomTrees(int n, int count, std::uint64_t seed) {
+std::vector<Assembly> drawRandomTrees(int n, int count, std::uint64_t seed, bool upright) {
   std::vector<Assembly> out;
   int tried = 0;
+  std::mt19937_64 rng(seed);
   for (std::uint64_t s = seed * 1000003ULL; static_cast<int>(out.size()) < count; ++s) {
     ++tried;
-    RandomAssemblyRequest req;
-    req.modules = n;
-    req.seed = s;
-    req.random_base = true;
-    Assembly a = randomTreeAssembly(req);
+    Assembly a;
+    if (upright) {
+      // Random growth with N drawn from {0..3} gives an all-upright tree with probability 4^-(n-1): grow
+      // upright docks directly (tests/planner/planner_test_util.hpp, the trees the sequence test plans).
+      std::optional<Assembly> t = planner::test::randomUprightTree(n, rng, "", 4.0);
+      if (!t) continue;
+      a = std::move(*t);
+    } else {
+      RandomAssemblyRequest req;
+      req.modules = n;
+      req.seed = s;
+      req.random_base = true;
+      a = randomTreeAssembly(req);
+    }
     const KinematicTree tree = buildKinematicTree(a);
     if (checkSelfCollision(tree, Eigen::VectorXd::Zero(n), {.first_only = true}).collision) continue;
     if (!floorVerdict(tree).feasible) continue;
+    if (upright && !everyModuleUpright(a)) continue;  // the base's own attitude: checked, not assumed
     a.name = "random-n" + std::to_string(n) + "-seed" + std::to_string(s);
     out.push_back(std::move(a));
   }
@@ -202,7 +232,8 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 1;
   double time_limit = 10;
   std::string log_path;
-  bool free_start = false;
+  bool free_start = false, upright = false;
+  app.add_flag("--upright", upright, "Draw only configurations whose every module stands on its wheels on the floor");
   app.add_flag("--free-start", free_start, "Start from n free modules in a grid (0.3 m apart) instead of a drawn configuration");
   app.add_option("--modules", sizes, "Module counts n")->delimiter(',');
   app.add_option("--pairs", pairs, "Start/goal pairs per n (default 50)")->check(CLI::PositiveNumber);
@@ -218,15 +249,17 @@ int main(int argc, char** argv) {
   gethostname(host, sizeof host - 1);
   nlohmann::ordered_json header = {{"benchmark", "m2r_bench_plan"}, {"host", host},       {"seed", seed},
                                    {"pairs", pairs},                 {"time_limit", time_limit}, {"enumerate_max", enumerate_max},
-                                   {"free_start", free_start}};
+                                   {"free_start", free_start}, {"upright", upright}};
   if (log) log << header.dump() << "\n";
   std::cout << "m2r_bench_plan: host " << host << ", seed " << seed << ", " << pairs << " pairs per n, time limit " << time_limit
-            << " s per plan" << (free_start ? ", starts: n free modules" : "") << "\n";
+            << " s per plan" << (free_start ? ", starts: n free modules" : "")
+            << (upright ? ", upright configurations only" : "") << "\n";
 
   std::vector<std::vector<Run>> all;
   for (int n : sizes) {
     const std::uint64_t draw_seed = seed * 7919 + static_cast<std::uint64_t>(n);
-    std::vector<Assembly> pool = n <= enumerate_max ? drawFromEnumeration(n, 2 * pairs, draw_seed) : drawRandomTrees(n, 2 * pairs, draw_seed);
+    std::vector<Assembly> pool = n <= enumerate_max ? drawFromEnumeration(n, 2 * pairs, draw_seed, upright)
+                                                    : drawRandomTrees(n, 2 * pairs, draw_seed, upright);
     std::vector<Run> runs;
     std::mt19937_64 pick(draw_seed + 1);
     for (int p = 0; p < pairs; ++p) {

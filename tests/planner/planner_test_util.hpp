@@ -1,6 +1,6 @@
 #pragma once
-// Scene builders shared by the planner tests and by the sequence-search profiling driver
-// (benchmarks/plan_search_profile.cpp, which adds tests/planner to its include path as m2r_bench_dynamics
+// Scene builders shared by the planner tests, the sequence-search profiling driver and the planning
+// benchmark's upright draw (benchmarks/plan_search_profile.cpp and plan_benchmark.cpp, which add tests/planner to its include path as m2r_bench_dynamics
 // does with tests/dynamics): the random start/goal pairs it profiles must be the ones
 // tests/planner/sequence_test.cpp plans, so they are built by one copy of the code. Header only, no gtest.
 #include <Eigen/Core>
