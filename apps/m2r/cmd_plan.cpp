@@ -113,6 +113,13 @@ int runPlan(const PlanArgs& args) {
     j["docks"] = plan.docks;
     j["undocks"] = plan.undocks;
     j["lower_bound"] = result.lower_bound;
+    // How far the plan may be from the minimum: docks + undocks - the proven lower bound (0 when the count
+    // is proven minimal by the bound; without a plan, null).
+    if (planned) {
+      j["gap"] = plan.docks + plan.undocks - result.lower_bound;
+    } else {
+      j["gap"] = nullptr;
+    }
     j["optimal"] = result.optimal;
     j["planning_seconds"] = result.planning_seconds;
     j["duration_s"] = plan.duration();
@@ -126,7 +133,8 @@ int runPlan(const PlanArgs& args) {
   std::cout << "\n";
   if (planned) {
     std::cout << "  " << plan.actions.size() << " steps, " << plan.docks << " docks + " << plan.undocks
-              << " undocks (lower bound " << result.lower_bound << (result.optimal ? ", proven minimal" : ", not proven minimal")
+              << " undocks (lower bound " << result.lower_bound << ", gap " << plan.docks + plan.undocks - result.lower_bound
+              << (result.optimal ? ", proven minimal" : ", not proven minimal")
               << "), " << formatNumber(plan.duration(), 4) << " s to execute; planned in "
               << formatNumber(result.planning_seconds, 4) << " s (" << result.expanded << " states expanded, seed "
               << args.seed << ")\n";
@@ -353,7 +361,7 @@ void addPlanCommand(CLI::App& app, int& exit_code) {
   sub->add_option("--module", args->module_file, "Module file for files that name none (default: the built-in M2rBot)");
   sub->add_flag("--no-replay", args->no_replay, "Do not replay the plan for the report");
   sub->add_flag("--json", args->json,
-                "Print {feasible, verdict, reason, steps, docks, undocks, lower_bound, optimal, planning_seconds, duration_s, expanded}");
+                "Print {feasible, verdict, reason, steps, docks, undocks, lower_bound, gap, optimal, planning_seconds, duration_s, expanded, seed}");
   sub->callback([args, &exit_code] { exit_code = runPlan(*args); });
 }
 

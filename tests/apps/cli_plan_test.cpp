@@ -66,8 +66,8 @@ json parseJson(const std::string& out) {
 }
 
 void expectPlanKeys(const json& j) {
-  for (const char* k : {"feasible", "verdict", "reason", "steps", "docks", "undocks", "lower_bound", "optimal",
-                        "planning_seconds", "duration_s", "expanded"})
+  for (const char* k : {"feasible", "verdict", "reason", "steps", "docks", "undocks", "lower_bound", "gap",
+                        "optimal", "planning_seconds", "duration_s", "expanded", "seed"})
     EXPECT_TRUE(j.contains(k)) << k << " missing in " << j.dump();
 }
 
@@ -95,6 +95,7 @@ json planAndReplay(const Files& f, const std::string& start, const std::string& 
   EXPECT_EQ(docks, j["docks"].get<int>());
   EXPECT_EQ(undocks, j["undocks"].get<int>());
   EXPECT_GE(docks + undocks, j["lower_bound"].get<int>());
+  EXPECT_EQ(j["gap"].get<int>(), docks + undocks - j["lower_bound"].get<int>());
   // Replayed by the separate checker.
   const auto rp = runM2r("replay '" + f.path(start) + "' '" + plan + "' --json");
   EXPECT_EQ(rp.exit_code, 0) << rp.out << rp.err;
@@ -201,6 +202,7 @@ assemblies:
   expectPlanKeys(j);
   EXPECT_FALSE(j["feasible"].get<bool>()) << j.dump();
   EXPECT_EQ(j["verdict"], "goal infeasible") << j.dump();
+  EXPECT_TRUE(j["gap"].is_null()) << j.dump();
   EXPECT_EQ(j["steps"], 0);
   // The reason names the binding joint.
   EXPECT_NE(j["reason"].get<std::string>().find(joint), std::string::npos) << j.dump() << " (m2r check: " << joint << ")";
