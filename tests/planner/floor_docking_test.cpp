@@ -98,7 +98,8 @@ TEST(FloorDocking, DockedModuleFacesTheTargetAndPreDockIsStandoffOut) {
 }
 
 TEST(FloorDocking, TurnedJointGivesNPlusMinusOneOnTheArmsAndHidesC2) {
-  const ModuleSpec& s = *spec();
+  const auto spec_ptr = spec();  // kept alive: s refers into it
+  const ModuleSpec& s = *spec_ptr;
   std::vector<int> c1_of_alpha;
   for (double alpha : {kPi / 2, -kPi / 2}) {
     SCOPED_TRACE(alpha);
