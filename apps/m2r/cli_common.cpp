@@ -67,6 +67,23 @@ CLI::Validator positiveFiniteNumber() {
       "POSITIVE", "positive finite number");
 }
 
+CLI::Validator numberInRange(double lo, double hi) {
+  return CLI::Validator(
+      [lo, hi](std::string& text) -> std::string {
+        const std::optional<double> v = parseNumber(text);
+        return v && *v >= lo && *v <= hi ? ""
+                                         : "expected a finite number in [" + formatNumber(lo) + ", " +
+                                               formatNumber(hi) + "], got '" + messageValue(text) + "'";
+      },
+      "NUMBER", "number in range");
+}
+
+CLI::Validator nonEmptyText() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string { return text.empty() ? "expected a value, got an empty one" : ""; },
+      "TEXT", "non-empty");
+}
+
 namespace {
 
 std::string reason(int err) { return std::strerror(err); }

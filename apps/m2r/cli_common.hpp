@@ -54,6 +54,10 @@ void writeFileAtomic(const std::string& path, const std::function<void(std::ostr
 CLI::Validator finiteNumber();
 /// A finite number > 0.
 CLI::Validator positiveFiniteNumber();
+/// A finite number in [lo, hi] (a sampling resolution, say: below lo the sample count would not fit an int).
+CLI::Validator numberInRange(double lo, double hi);
+/// A non-empty value: for file and folder options, where an empty value would silently mean "not given".
+CLI::Validator nonEmptyText();
 
 /// Pose as a 4x4 row-major nested array.
 Json poseJson(const Eigen::Isometry3d& T);

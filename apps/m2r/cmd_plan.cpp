@@ -337,11 +337,12 @@ void addDocksCommand(CLI::App& app, int& exit_code) {
   auto* sub = app.add_subcommand("docks", "List (and draw) the faces a free module can dock onto from the floor");
   auto args = std::make_shared<DocksArgs>();
   sub->add_option("SCENE", args->scene, "A scene file or an assembly file")->required();
-  sub->add_option("--face", args->face, "Only this face: MODULE:FACE (e.g. m1:C2); the picture then adds a free module and the result");
+  sub->add_option("--face", args->face, "Only this face: MODULE:FACE (e.g. m1:C2); the picture then adds a free module and the result")->check(nonEmptyText());
   sub->add_option("--standoff", args->standoff, "Distance of the pre-dock pose from the docked pose, m (default 0.05)")
       ->check(positiveFiniteNumber());
-  sub->add_option("-o,--output", args->out, "Write the picture here (SVG)");
-  sub->add_option("--module", args->module_file, "Module file for files that name none (default: the built-in M2rBot)");
+  sub->add_option("-o,--output", args->out, "Write the picture here (SVG)")->check(nonEmptyText());
+  sub->add_option("--module", args->module_file, "Module file for files that name none (default: the built-in M2rBot)")
+      ->check(nonEmptyText());
   sub->add_flag("--json", args->json, "Print {h0, standoff, docks: [{passive, face, orientation, pre_dock, docked}]}");
   sub->callback([args, &exit_code] { exit_code = runDocks(*args); });
 }
@@ -355,10 +356,11 @@ void addPlanCommand(CLI::App& app, int& exit_code) {
       ->check(seedNumber());
   sub->add_option("--time-limit", args->time_limit, "Seconds for the whole search (default 10); past it the best plan so far")
       ->check(positiveFiniteNumber());
-  sub->add_option("-o,--output", args->plan_out, "Write the plan here (PLAN.json, docs/planner.md)");
-  sub->add_option("--final", args->final_out, "Write the scene the plan ends in here (YAML, readable by m2r validate)");
-  sub->add_option("--report", args->report_dir, "Write an HTML report (index.html, plan.json, final.yaml) into this folder");
-  sub->add_option("--module", args->module_file, "Module file for files that name none (default: the built-in M2rBot)");
+  sub->add_option("-o,--output", args->plan_out, "Write the plan here (PLAN.json, docs/planner.md)")->check(nonEmptyText());
+  sub->add_option("--final", args->final_out, "Write the scene the plan ends in here (YAML, readable by m2r validate)")->check(nonEmptyText());
+  sub->add_option("--report", args->report_dir, "Write an HTML report (index.html, plan.json, final.yaml) into this folder")->check(nonEmptyText());
+  sub->add_option("--module", args->module_file, "Module file for files that name none (default: the built-in M2rBot)")
+      ->check(nonEmptyText());
   sub->add_flag("--no-replay", args->no_replay, "Do not replay the plan for the report");
   sub->add_flag("--json", args->json,
                 "Print {feasible, verdict, reason, steps, docks, undocks, lower_bound, gap, optimal, planning_seconds, duration_s, expanded, seed}");

@@ -38,12 +38,13 @@ void addReplayCommand(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<ReplayArgs>();
   sub->add_option("START", args->start, "Start: a scene file or one assembly file (placed at the origin)")->required();
   sub->add_option("PLAN", args->plan, "The plan (PLAN.json, docs/planner.md)")->required();
-  sub->add_option("--module", args->module_file, "Module file for a START that names no module type");
-  sub->add_option("--drive-resolution", args->drive_resolution, "m between collision samples of a drive (default 0.002)")
-      ->check(positiveFiniteNumber());
+  sub->add_option("--module", args->module_file, "Module file for a START that names no module type")
+      ->check(nonEmptyText());
+  sub->add_option("--drive-resolution", args->drive_resolution, "m between collision samples of a drive (default 0.002; 1e-5 to 1)")
+      ->check(numberInRange(1e-5, 1.0));
   sub->add_option("--joint-resolution", args->joint_resolution,
-                  "rad between samples of a set_joints path (default 0.01)")
-      ->check(positiveFiniteNumber());
+                  "rad between samples of a set_joints path (default 0.01; 1e-5 to 1)")
+      ->check(numberInRange(1e-5, 1.0));
   sub->add_flag("--json", args->json, "Print the verdict as JSON");
   sub->callback([args, &exit_code] {
     planner::SceneLoadOptions options;

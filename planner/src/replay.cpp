@@ -35,6 +35,16 @@ constexpr double kPi = 3.14159265358979323846;
 /// Largest turn between two collision samples of a turn in place, rad.
 constexpr double kTurnResolution = 0.04;
 
+/// Intervals of a sampled step of `span` resolutions (at least 1). A resolution so fine that the count would
+/// pass 10^8 is refused rather than cast past int's range into a wrong (or undefined) count.
+int sampleCount(double span) {
+  if (!(span <= 1e8)) {
+    throw std::invalid_argument("replayPlan: the resolution is too fine for a step of " + std::to_string(span) +
+                                " resolutions (at most 1e8 samples per step)");
+  }
+  return std::max(1, static_cast<int>(std::ceil(span)));
+}
+
 /// Thrown inside the replay to stop at the first violation; caught in replayPlan().
 struct Violation {
   double offset = 0;  ///< s from the action's start
@@ -501,8 +511,7 @@ class Replayer {
     std::vector<std::pair<Pose2, double>> out;
     const double turn = yawDiff(p1.z(), p0.z());
     const double length = (p1.head<2>() - p0.head<2>()).norm();
-    const int n = std::max(1, static_cast<int>(std::ceil(is_turn ? std::abs(turn) / kTurnResolution
-                                                                  : length / req_.drive_resolution)));
+    const int n = sampleCount(is_turn ? std::abs(turn) / kTurnResolution : length / req_.drive_resolution);
     for (int k = 0; k <= n; ++k) {
       const double s = static_cast<double>(k) / n;
       Pose2 p;
@@ -733,7 +742,7 @@ class Replayer {
     double elapsed = 0;
     for (size_t k = 1; k < path.size(); ++k) {
       const double step = (path[k] - path[k - 1]).cwiseAbs().maxCoeff();
-      const int m = std::max(1, static_cast<int>(std::ceil(step / req_.joint_resolution)));
+      const int m = sampleCount(step / req_.joint_resolution);
       for (int j = 1; j <= m; ++j) {
         const double s = static_cast<double>(j) / m;
         const Eigen::VectorXd q = path[k - 1] + s * (path[k] - path[k - 1]);
@@ -778,6 +787,9 @@ class Replayer {
 ReplayResult replayPlan(const Scene& start, const Plan& plan, const ReplayRequest& request) {
   ReplayResult result;
   if (!start.spec) throw std::invalid_argument("replayPlan: the start scene has no module type");
+  for (const double r : {request.drive_resolution, request.joint_resolution}) {
+    if (!(std::isfinite(r) && r > 0)) throw std::invalid_argument("replayPlan: a resolution must be finite and > 0");
+  }
   Replayer replay(start, request);
   double previous_end = 0;
   for (size_t i = 0; i < plan.actions.size(); ++i) {

@@ -224,7 +224,9 @@ TEST(CliPlan, BadInputExitsTwoNamingTheFileAndLine) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("nothere.yaml"), std::string::npos) << r.err;
   // Bad flags.
-  for (const std::string flags : {"--time-limit -1", "--time-limit 0", "--time-limit nan", "--seed abc", "--seed -3"}) {
+  // Empty file and folder values would otherwise read as "not given": refused, naming the flag.
+  for (const std::string flags : {"--time-limit -1", "--time-limit 0", "--time-limit nan", "--seed abc", "--seed -3",
+                                  "-o ''", "--final ''", "--report ''", "--module ''"}) {
     r = runM2r("plan '" + f.path("two-free.yaml") + "' '" + f.path("pair.yaml") + "' " + flags);
     EXPECT_EQ(r.exit_code, 2) << flags << ": " << r.out;
     EXPECT_NE(r.err.find(flags.substr(0, flags.find(' '))), std::string::npos) << flags << ": " << r.err;
@@ -234,6 +236,17 @@ TEST(CliPlan, BadInputExitsTwoNamingTheFileAndLine) {
   r = runM2r("replay '" + f.path("two-free.yaml") + "' '" + f.path("notaplan.json") + "'");
   EXPECT_EQ(r.exit_code, 2) << r.out;
   EXPECT_NE(r.err.find("notaplan.json"), std::string::npos) << r.err;
+  // Replay resolutions outside [1e-5, 1]: a finer one would overflow the sample count.
+  for (const std::string flags : {"--drive-resolution 1e-300", "--joint-resolution 2", "--drive-resolution ''"}) {
+    r = runM2r("replay '" + f.path("two-free.yaml") + "' '" + f.path("notaplan.json") + "' " + flags);
+    EXPECT_EQ(r.exit_code, 2) << flags << ": " << r.out;
+    EXPECT_NE(r.err.find(flags.substr(0, flags.find(' '))), std::string::npos) << flags << ": " << r.err;
+  }
+  // m2r docks: an empty face or output.
+  for (const std::string flags : {"--face ''", "-o ''"}) {
+    r = runM2r("docks '" + f.path("two-free.yaml") + "' " + flags);
+    EXPECT_EQ(r.exit_code, 2) << flags << ": " << r.out;
+  }
   // An output folder in the way of -o.
   std::filesystem::create_directories(f.dir / "taken");
   r = runM2r("plan '" + f.path("two-free.yaml") + "' '" + f.path("pair.yaml") + "' -o '" + f.path("taken") + "'");
