@@ -8,11 +8,13 @@ PACKAGES=(
   # the library's own dependencies
   libeigen3-dev libboost-graph-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libfcl-dev libccd-dev libtbb-dev libopenmpi-dev openmpi-bin libompl-dev
+  # the swarm simulator's physics: Box2D (planar) and MuJoCo (mujoco; also a test oracle for the dynamics)
+  libbox2d-dev libmujoco-dev
   # the contact statics LP solver (dynamics/src/torque_lp.cpp)
   coinor-libclp-dev
   # tests and benchmarks: independent oracles and peers (never linked into the library)
   libgtest-dev libgmock-dev libbenchmark-dev
-  liburdfdom-dev liborocos-kdl-dev libkdl-parser-dev libmujoco-dev
+  liburdfdom-dev liborocos-kdl-dev libkdl-parser-dev
   libdart-dev libdart-utils-urdf-dev
   # renders reports in tests (Chromium screenshots, checked with libpng: tests/apps/render)
   chromium libpng-dev

@@ -6,3 +6,4 @@ unset(M2R_TEST_TIMEOUT)  # the included file sets its own default timeout (cmake
 add_subdirectory(dynamics)
 add_subdirectory(apps)
 add_subdirectory(planner)
+add_subdirectory(swarm)

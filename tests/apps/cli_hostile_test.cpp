@@ -358,7 +358,7 @@ TEST(CliHostile, PaperOverflowIsExitTwoNamingTheQuantity) {
 // The module file's masses overflow: the message names the module file and no flag the user did not give.
 TEST(CliHostile, OverflowFromTheModuleFileNamesTheModuleFile) {
   const fs::path dir = test::tempDir("hostile_mass");
-  const std::string original = test::readText(M2R_SOURCE_DIR "/modules/m2rbot.yaml");
+  const std::string original = test::readText(std::string(M2R_SOURCE_DIR) + "/modules/m2rbot.yaml");
   // Inertias of 1e308 load (no bound on them) and overflow M(q); the message blames the module file and
   // only the flags the user gave.
   const std::string inertial = std::regex_replace(original, std::regex("(i[xyz]{2}): [0-9.]+e-4"), "$1: 1e308");
@@ -431,7 +431,7 @@ TEST(CliHostile, MessagesEchoBoundedValues) {
 
 TEST(CliHostile, PaperRunsOutsideTheRepositoryWithItsOwnA) {
   const fs::path dir = test::tempDir("hostile_paper_cwd");
-  const std::string cmd = "cd " + q(dir.string()) + " && '" M2R_BINARY_DIR "/bin/m2r' paper --A 0.3 --out out --json > out.json 2> err.txt";
+  const std::string cmd = "cd " + q(dir.string()) + " && '" + M2R_BINARY_DIR + "/bin/m2r' paper --A 0.3 --out out --json > out.json 2> err.txt";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << test::readText((dir / "err.txt").string());
   const auto j = nlohmann::json::parse(test::readText((dir / "out.json").string()));
   EXPECT_EQ(j["A"], 0.3);

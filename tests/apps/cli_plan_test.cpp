@@ -319,7 +319,7 @@ TEST(CliDocks, ALoneModuleOffersItsThreePassiveFacesWithNZero) {
 TEST(CliPlanChromium, ReportOpensInHeadlessChromiumWithOneFigurePerStep) {
   // The render tests' headless-Chromium helpers (fresh profile, no network): tests/apps/render/chromium.sh.
   auto chromium = [](const std::string& call) {
-    return std::system(("bash -c 'source \"" M2R_SOURCE_DIR "/tests/apps/render/chromium.sh\" && " + call + "'").c_str());
+    return std::system((std::string("bash -c 'source \"") + M2R_SOURCE_DIR + "/tests/apps/render/chromium.sh\" && " + call + "'").c_str());
   };
   if (chromium("[[ -n $M2R_CHROMIUM ]]") != 0) GTEST_SKIP() << "chromium not installed (scripts/setup-deps.sh installs it)";
   const Files f = makeFiles();

@@ -29,7 +29,7 @@ inline CliResult runM2r(const std::string& args) {
   const fs::path dir = fs::temp_directory_path() / ("m2r_cli_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
   fs::create_directories(dir);
   const std::string out = (dir / "out").string(), err = (dir / "err").string();
-  const std::string cmd = "cd '" M2R_SOURCE_DIR "' && '" M2R_BINARY_DIR "/bin/m2r' " + args + " > '" + out + "' 2> '" + err + "' < /dev/null";
+  const std::string cmd = std::string("cd '") + M2R_SOURCE_DIR + "' && '" + M2R_BINARY_DIR + "/bin/m2r' " + args + " > '" + out + "' 2> '" + err + "' < /dev/null";
   const int status = std::system(cmd.c_str());
   CliResult r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;

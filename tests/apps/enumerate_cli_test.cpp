@@ -242,7 +242,7 @@ TEST(CliEnumerate, SigintSavesTheCheckpointAndTheRunResumes) {
   // it says on stderr (after planning, with the checkpoint saved, just before the shards run).
   const std::string run = "enumerate --modules 7 --threads 1";
   const std::string err = (dir / "err").string();
-  const std::string cmd = "cd '" M2R_SOURCE_DIR "' && ( '" + m2r + "' " + run + " --checkpoint '" + ck +
+  const std::string cmd = std::string("cd '") + M2R_SOURCE_DIR + "' && ( '" + m2r + "' " + run + " --checkpoint '" + ck +
                           "' --json > '" + (dir / "out").string() + "' 2> '" + err +
                           "' & pid=$!; for i in $(seq 6000); do grep -q 'to run; checkpoint' '" + err +
                           "' && break; sleep 0.01; done; kill -INT $pid; wait $pid; echo $? > '" + code + "' )";
@@ -623,7 +623,7 @@ TEST(CliEnumerate, ThreadCountsGiveTheSameOutput) {
 TEST(CliEnumerate, M2rDoesNotLinkMpi) {
   const auto dir = test::tempDir("enum_ldd");
   const std::string out = (dir / "ldd").string();
-  ASSERT_EQ(std::system(("ldd '" M2R_BINARY_DIR "/bin/m2r' > '" + out + "'").c_str()), 0);
+  ASSERT_EQ(std::system((std::string("ldd '") + M2R_BINARY_DIR + "/bin/m2r' > '" + out + "'").c_str()), 0);
   const std::string libs = test::readText(out);
   EXPECT_NE(libs.find("libc.so"), std::string::npos) << libs;
   EXPECT_EQ(libs.find("libmpi"), std::string::npos) << libs;
@@ -648,7 +648,7 @@ TEST(CliEnumerate, TwoMpiRanksPrintWhatOneProcessPrints) {
   // dlcloses its MCA components before exit, so their frames show as "<unknown module>" and no suppression can name
   // them (google/sanitizers#89). Leak checking is switched off for the two ranks only; memory errors still abort, and
   // the same enumeration runs leak-checked in one process above. Without ASan the variable is ignored.
-  const std::string cmd = "cd '" M2R_SOURCE_DIR "' && ASAN_OPTIONS=\"${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0\" mpirun --allow-run-as-root --oversubscribe -np 2 '" M2R_BINARY_DIR
+  const std::string cmd = std::string("cd '") + M2R_SOURCE_DIR + "' && ASAN_OPTIONS=\"${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0\" mpirun --allow-run-as-root --oversubscribe -np 2 '" + M2R_BINARY_DIR +
                           "/bin/m2r' enumerate --modules 6 --list '" + b + "' --required-torque '" + cb + "' --json > '" + out + "' 2> '" + err + "'";
   const int status = std::system(cmd.c_str());
   ASSERT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 0) << test::readText(err);
@@ -666,7 +666,7 @@ TEST(CliEnumerate, TwoMpiRanksPrintWhatOneProcessPrints) {
 TEST(CliEnumerate, ReportOpensInHeadlessChromiumWithTableAndPictures) {
   // The render tests' headless-Chromium helpers (fresh profile, no network): tests/apps/render/chromium.sh.
   auto chromium = [](const std::string& call) {
-    return std::system(("bash -c 'source \"" M2R_SOURCE_DIR "/tests/apps/render/chromium.sh\" && " + call + "'").c_str());
+    return std::system((std::string("bash -c 'source \"") + M2R_SOURCE_DIR + "/tests/apps/render/chromium.sh\" && " + call + "'").c_str());
   };
   if (chromium("[[ -n $M2R_CHROMIUM ]]") != 0) GTEST_SKIP() << "chromium not installed (scripts/setup-deps.sh installs it)";
   const auto dir = test::tempDir("enum_report");

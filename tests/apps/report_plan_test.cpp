@@ -265,7 +265,7 @@ TEST(PlanReport, AVerdictWithoutPlanShowsTheReasonAndTheScenes) {
 
 TEST(PlanReportChromium, ReportOpensInHeadlessChromiumWithOneFigurePerStep) {
   auto chromium = [](const std::string& call) {
-    return std::system(("bash -c 'source \"" M2R_SOURCE_DIR "/tests/apps/render/chromium.sh\" && " + call + "'").c_str());
+    return std::system((std::string("bash -c 'source \"") + M2R_SOURCE_DIR + "/tests/apps/render/chromium.sh\" && " + call + "'").c_str());
   };
   if (chromium("[[ -n $M2R_CHROMIUM ]]") != 0) GTEST_SKIP() << "chromium not installed (scripts/setup-deps.sh installs it)";
   const HandPlan h = handPlan();

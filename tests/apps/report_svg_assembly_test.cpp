@@ -101,7 +101,7 @@ TEST(SvgAssembly, SingleModuleDrawsExactlyTheFrontSidesOfEveryBox) {
 }
 
 TEST(SvgAssembly, IsWellFormedWithEveryOptionAndEscapesText) {
-  const Assembly a = loadAssembly(M2R_SOURCE_DIR "/examples/assemblies/two-branch.yaml");
+  const Assembly a = loadAssembly(std::string(M2R_SOURCE_DIR) + "/examples/assemblies/two-branch.yaml");
   const KinematicTree tree = buildKinematicTree(a);
   AssemblyDrawOptions opt = everything();
   opt.views = {{Eigen::Vector3d(1, 1, 1), "iso"}, {Eigen::Vector3d(-1, 0.5, 0.7), "other <side>"}};
@@ -267,7 +267,7 @@ TEST(SvgAssembly, FaceLabelsOnlyOnVisibleFreeFaces) {
     EXPECT_EQ(labelled, expected) << "view " << d.transpose();
   }
   // In an assembly, docked faces are hidden inside: neither the passive face nor the active C0 is labelled.
-  const Assembly a = loadAssembly(M2R_SOURCE_DIR "/examples/assemblies/two-branch.yaml");
+  const Assembly a = loadAssembly(std::string(M2R_SOURCE_DIR) + "/examples/assemblies/two-branch.yaml");
   const KinematicTree tree = buildKinematicTree(a);
   for (const Eigen::Vector3d& d : {Eigen::Vector3d(1, 1, 1), Eigen::Vector3d(-1, -1, 1), Eigen::Vector3d(1, -1, -1)}) {
     opt.views = {{d, ""}};
@@ -285,7 +285,7 @@ TEST(SvgAssembly, FaceLabelsOnlyOnVisibleFreeFaces) {
 }
 
 TEST(SvgAssembly, EveryModuleLabelledOnceAndColouredInTwoTonesOfItsHue) {
-  const Assembly a = loadAssembly(M2R_SOURCE_DIR "/examples/assemblies/quadruped.yaml");
+  const Assembly a = loadAssembly(std::string(M2R_SOURCE_DIR) + "/examples/assemblies/quadruped.yaml");
   const KinematicTree tree = buildKinematicTree(a);
   const Drawn dr = draw(tree, Eigen::VectorXd::Zero(a.size()), AssemblyDrawOptions{});
   std::multiset<std::string> labels;

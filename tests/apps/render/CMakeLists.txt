@@ -21,8 +21,9 @@ find_package(PNG REQUIRED)
 add_executable(m2r_png_stats png_stats.cpp)
 target_link_libraries(m2r_png_stats PRIVATE PNG::PNG)
 add_executable(m2r_render_samples render_samples.cpp)
-target_link_libraries(m2r_render_samples PRIVATE m2r::report)
-target_compile_definitions(m2r_render_samples PRIVATE M2R_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+m2r_test_paths_library()
+target_link_libraries(m2r_render_samples PRIVATE m2r::report m2r_test_paths)
+target_compile_options(m2r_render_samples PRIVATE -include ${PROJECT_SOURCE_DIR}/tests/support/test_paths.hpp)
 set_target_properties(m2r_png_stats m2r_render_samples PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 add_test(NAME report_render_chromium
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/render_test.sh $<TARGET_FILE:m2r> $<TARGET_FILE:m2r_render_samples>

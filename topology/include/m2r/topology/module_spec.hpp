@@ -72,6 +72,48 @@ struct WheelSpec {
   /// Floor contact points of the wheels, in frame `frame` (`wheels.contacts`; default: see the docs).
   std::vector<WheelContact> contacts;
   double friction = 0.8;  ///< Coulomb coefficient wheel/floor (`wheels.friction`), dimensionless
+  /// Rim acceleration limit of the driven wheels, m/s^2 (`wheels.max_acceleration`; the swarm simulator's
+  /// wheel motors). Default 0.5.
+  double max_acceleration = 0.5;
+};
+
+/// The sensors of a module (`sensors` in the module file; docs/module-model.md, "Sensors"): the ultrasonic
+/// range finder and the infrared receiver sit on C0 and look along its outward normal; every passive face
+/// carries an infrared emitter; the micro-switch on C0 closes on contact. Poses are C0's (active face) and
+/// each passive face's frame; angles are half-angles of the cones about the face normal.
+struct UltrasonicSpec {
+  double half_angle = 0.2618;   ///< rad (15 deg): cone half-angle about C0's normal
+  double min_range = 0.02;      ///< m: closer echoes read as min_range
+  double max_range = 2.0;       ///< m: no echo reads as max_range
+  int rays = 5;                 ///< ray casts spread evenly across the cone (odd: one on the axis)
+  double noise = 0.003;         ///< m: standard deviation of the Gaussian range noise
+  double rate = 20;             ///< Hz: readings per second
+};
+struct InfraredSpec {
+  double receiver_half_angle = 0.5236;  ///< rad (30 deg): receiver cone about C0's normal
+  double emitter_half_angle = 1.0472;   ///< rad (60 deg): each emitter's cone about its face normal
+  double max_range = 1.0;               ///< m: beyond it nothing is received
+  double bearing_noise = 0.01;          ///< rad: standard deviation of the bearing noise
+  double intensity_noise = 0.02;        ///< relative standard deviation of the intensity
+  double rate = 20;                     ///< Hz
+};
+struct MicroSwitchSpec {
+  double travel = 0.002;  ///< m: the switch closes when C0 is this close to a surface ahead, faces parallel
+};
+struct SensorSpec {
+  UltrasonicSpec ultrasonic;
+  InfraredSpec infrared;
+  MicroSwitchSpec micro_switch;
+};
+
+/// The docking latch of C0 (`latch` in the module file; docs/module-model.md, "Latch"): the latch motor
+/// drives four shafts along a sine-acceleration groove into the partner's pin holes in `lock_time`; the lock
+/// holds when, at the end of the stroke, C0's misalignment with the face is within the pin-hole tolerances.
+/// The groove's end is a singular point: the lock holds any load without power. Release runs it backwards.
+struct LatchSpec {
+  double lock_time = 1.0;            ///< s for one stroke (lock or release)
+  double lateral_tolerance = 0.004;  ///< m: offset of C0's centre from the face centre, in the face plane
+  double angular_tolerance = 0.05;   ///< rad: angle between C0's frame and the ideal docked frame
 };
 
 struct ModuleSpec {
@@ -89,6 +131,8 @@ struct ModuleSpec {
   WheelSpec wheels;
   /// Coulomb coefficient frame/floor (`frame_friction`): the collision boxes touching the floor.
   double frame_friction = 0.4;
+  SensorSpec sensors;  ///< `sensors` (optional: these defaults)
+  LatchSpec latch;     ///< `latch` (optional: these defaults)
 
   double mass() const { return frames[0].mass + frames[1].mass; }
   /// Index of the face with this name, or -1.

@@ -1,0 +1,44 @@
+#pragma once
+// The coordinator (docs/swarm.md, "Executing a plan"): hands the actions of a plan (planner/plan.hpp) to
+// the modules, starts independent actions at once, waits for each one's outcome, and after a failure asks
+// for a new plan from the scene as it stands.
+//
+// Two actions depend on each other when they touch a common module, where an action touches every module of
+// the components it acts on as the plan's world stands just before it (set_joints: its assembly; undock: the
+// assembly it splits; dock: both parts; drive: the module). Each action waits for the earlier actions it
+// depends on; the others run in parallel. Drives that meet are resolved by the controllers (Blocked, a new
+// path).
+#include <vector>
+
+#include "m2r/planner/plan.hpp"
+#include "m2r/planner/world_state.hpp"
+
+namespace m2r::swarm {
+
+enum class ActionStatus { Waiting, Running, Done, Failed };
+
+class Coordinator {
+ public:
+  /// `start`: the world the plan starts from (its module ids are the plan's). Throws InputError when an
+  /// action names a module the world does not have.
+  Coordinator(const planner::Plan& plan, const planner::WorldState& start);
+  /// Actions whose dependencies are all Done and that have not started, ascending.
+  std::vector<int> ready() const;
+  void start(int action);
+  void finish(int action, bool ok);
+  ActionStatus status(int action) const;
+  const planner::Plan& plan() const { return plan_; }
+  /// Every action Done.
+  bool done() const;
+  /// Some action Failed: the simulator re-plans from the current scene.
+  bool failed() const;
+  /// The actions each action waits for (for tests and the report).
+  const std::vector<std::vector<int>>& dependencies() const { return depends_on_; }
+
+ private:
+  planner::Plan plan_;
+  std::vector<std::vector<int>> depends_on_;
+  std::vector<ActionStatus> status_;
+};
+
+}  // namespace m2r::swarm
