@@ -55,6 +55,7 @@ wheels:                        # differential drive under U_a; forward is +y, to
   radius: 0.02
   track: 0.07
   max_speed: 0.15
+  max_acceleration: 0.5        # rim acceleration limit of the driven wheels [m/s^2] (not in the paper)
   friction: 0.8                # wheel/floor Coulomb coefficient (rubber on a hard floor; not in the paper)
   # Lowest points of the 2 driven wheels and 2 passive casters, in U_a's frame: 2 mm below the cube, so that
   # an upright module stands on them alone; they straddle the joint axis (y = 0), under which the module's
@@ -65,3 +66,30 @@ wheels:                        # differential drive under U_a; forward is +y, to
     - {name: caster_left,  kind: passive, point: [-0.035, -0.025, -0.052]}
     - {name: caster_right, kind: passive, point: [0.035, -0.025, -0.052]}
 frame_friction: 0.4            # frame (collision box)/floor Coulomb coefficient (plastic on a hard floor)
+# Sensors (the paper's Fig. 1: ultrasonic sensor, infrared receiver and micro-switch on C0, infrared
+# emitters on the passive faces). The paper gives no figures: these are m2r's choices, typical of hobby
+# ultrasonic rangers and IR beacons (docs/module-model.md, "Sensors").
+sensors:
+  ultrasonic:                  # range finder on C0, looking along its outward normal
+    half_angle: 0.2618         # cone half-angle about C0's normal [rad] (15 deg)
+    min_range: 0.02            # closer echoes read as this [m]
+    max_range: 2.0             # no echo reads as this [m]
+    rays: 5                    # ray casts across the cone (odd, 1..63: one on the axis)
+    noise: 0.003               # standard deviation of the range noise [m]
+    rate: 20                   # readings per second [Hz]
+  infrared:                    # receiver on C0; every passive face carries an emitter
+    receiver_half_angle: 0.5236   # receiver cone about C0's normal [rad] (30 deg)
+    emitter_half_angle: 1.0472    # each emitter's cone about its face normal [rad] (60 deg)
+    max_range: 1.0             # beyond it nothing is received [m]
+    bearing_noise: 0.01        # standard deviation of the bearing [rad]
+    intensity_noise: 0.02      # relative standard deviation of the intensity
+    rate: 20                   # [Hz]
+  micro_switch:                # on C0: closes when a surface ahead is this close, faces parallel
+    travel: 0.002              # [m]
+# The docking latch (the paper's Fig. 3): the latch motor on C0 drives four shafts along a sine-acceleration
+# groove into the partner's pin holes; the groove's end is a singular point, so the lock holds unpowered.
+# The times and tolerances are m2r's choices (docs/module-model.md, "Latch").
+latch:
+  lock_time: 1.0               # one stroke, lock or release [s]
+  lateral_tolerance: 0.004     # offset of C0's centre from the face centre, in the face plane [m]
+  angular_tolerance: 0.05      # angle between C0's frame and the ideal docked frame [rad]

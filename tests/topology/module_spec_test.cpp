@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -123,6 +124,108 @@ TEST(ModuleSpec, BoxesStayInsideTheCube) {
       EXPECT_GT(b.size.minCoeff(), 2 * s.collision_margin);
     }
   EXPECT_GT(s.collision_margin, 0);
+}
+
+// The shipped file lists every sensor and latch parameter with the value the header documents as the
+// default (docs/module-model.md, "Sensors", "Latch"), so a file without them behaves as the shipped one.
+TEST(ModuleSpec, ShippedSensorsAndLatchAreTheDefaults) {
+  const ModuleSpec& s = defaultModuleSpec();
+  const SensorSpec d;
+  EXPECT_EQ(s.sensors.ultrasonic.half_angle, d.ultrasonic.half_angle);
+  EXPECT_EQ(s.sensors.ultrasonic.min_range, d.ultrasonic.min_range);
+  EXPECT_EQ(s.sensors.ultrasonic.max_range, d.ultrasonic.max_range);
+  EXPECT_EQ(s.sensors.ultrasonic.rays, d.ultrasonic.rays);
+  EXPECT_EQ(s.sensors.ultrasonic.noise, d.ultrasonic.noise);
+  EXPECT_EQ(s.sensors.ultrasonic.rate, d.ultrasonic.rate);
+  EXPECT_EQ(s.sensors.infrared.receiver_half_angle, d.infrared.receiver_half_angle);
+  EXPECT_EQ(s.sensors.infrared.emitter_half_angle, d.infrared.emitter_half_angle);
+  EXPECT_EQ(s.sensors.infrared.max_range, d.infrared.max_range);
+  EXPECT_EQ(s.sensors.infrared.bearing_noise, d.infrared.bearing_noise);
+  EXPECT_EQ(s.sensors.infrared.intensity_noise, d.infrared.intensity_noise);
+  EXPECT_EQ(s.sensors.infrared.rate, d.infrared.rate);
+  EXPECT_EQ(s.sensors.micro_switch.travel, d.micro_switch.travel);
+  const LatchSpec l;
+  EXPECT_EQ(s.latch.lock_time, l.lock_time);
+  EXPECT_EQ(s.latch.lateral_tolerance, l.lateral_tolerance);
+  EXPECT_EQ(s.latch.angular_tolerance, l.angular_tolerance);
+  EXPECT_EQ(s.wheels.max_acceleration, WheelSpec{}.max_acceleration);
+  // The documented figures: 15 and 30 deg cones, 60 deg emitters, 5 rays.
+  EXPECT_NEAR(s.sensors.ultrasonic.half_angle, M_PI / 12, 1e-4);
+  EXPECT_NEAR(s.sensors.infrared.receiver_half_angle, M_PI / 6, 1e-4);
+  EXPECT_NEAR(s.sensors.infrared.emitter_half_angle, M_PI / 3, 1e-4);
+  EXPECT_EQ(s.sensors.ultrasonic.rays, 5);
+}
+
+// The shipped text without the sensors, the latch and wheels.max_acceleration, as a file written before
+// they existed.
+std::string withoutSensorsAndLatch() {
+  std::string text = defaultModuleYaml();
+  const auto at = text.find("# Sensors (");
+  EXPECT_NE(at, std::string::npos);
+  text.erase(at);
+  const auto acc = text.find("  max_acceleration:");
+  EXPECT_NE(acc, std::string::npos);
+  text.erase(acc, text.find('\n', acc) + 1 - acc);
+  return text;
+}
+
+TEST(ModuleSpec, SensorsAndLatchAbsentKeepTheDefaults) {
+  const std::string old = withoutSensorsAndLatch();
+  ASSERT_EQ(old.find("sensors"), std::string::npos) << old;
+  ASSERT_EQ(old.find("latch:"), std::string::npos) << old;
+  ASSERT_EQ(old.find("max_acceleration"), std::string::npos) << old;
+  const ModuleSpec s = parseModuleSpec(old, "old.yaml");
+  const SensorSpec d;
+  EXPECT_EQ(s.sensors.ultrasonic.half_angle, d.ultrasonic.half_angle);
+  EXPECT_EQ(s.sensors.ultrasonic.rays, d.ultrasonic.rays);
+  EXPECT_EQ(s.sensors.ultrasonic.max_range, d.ultrasonic.max_range);
+  EXPECT_EQ(s.sensors.infrared.max_range, d.infrared.max_range);
+  EXPECT_EQ(s.sensors.infrared.emitter_half_angle, d.infrared.emitter_half_angle);
+  EXPECT_EQ(s.sensors.micro_switch.travel, d.micro_switch.travel);
+  EXPECT_EQ(s.latch.lock_time, LatchSpec{}.lock_time);
+  EXPECT_EQ(s.latch.lateral_tolerance, LatchSpec{}.lateral_tolerance);
+  EXPECT_EQ(s.wheels.max_acceleration, 0.5);
+  // A partial section keeps the defaults of the keys it leaves out.
+  const ModuleSpec p = parseModuleSpec(old + "sensors:\n  ultrasonic: {rays: 7}\nlatch: {lock_time: 2}\n", "p.yaml");
+  EXPECT_EQ(p.sensors.ultrasonic.rays, 7);
+  EXPECT_EQ(p.sensors.ultrasonic.half_angle, d.ultrasonic.half_angle);
+  EXPECT_EQ(p.sensors.infrared.max_range, d.infrared.max_range);
+  EXPECT_EQ(p.latch.lock_time, 2.0);
+  EXPECT_EQ(p.latch.angular_tolerance, LatchSpec{}.angular_tolerance);
+}
+
+// Every key is read: a file with other values gives exactly those values.
+TEST(ModuleSpec, SensorsAndLatchValuesAreRead) {
+  const std::string text = withoutSensorsAndLatch() +
+                           "sensors:\n"
+                           "  ultrasonic: {half_angle: 0.5, min_range: 0.05, max_range: 3.5, rays: 9, noise: 0, rate: 40}\n"
+                           "  infrared: {receiver_half_angle: 0.25, emitter_half_angle: 1.5707963267948966, "
+                           "max_range: 0.75, bearing_noise: 0.125, intensity_noise: 0.5, rate: 10}\n"
+                           "  micro_switch: {travel: 0.005}\n"
+                           "latch: {lock_time: 0.25, lateral_tolerance: 0.001, angular_tolerance: 0.125}\n";
+  std::string with_acc = text;
+  const std::string max_speed = "  max_speed: 0.15\n";
+  const auto at = with_acc.find(max_speed);
+  ASSERT_NE(at, std::string::npos);
+  with_acc.insert(at + max_speed.size(), "  max_acceleration: 2.5\n");
+  const ModuleSpec s = parseModuleSpec(with_acc, "round.yaml");
+  EXPECT_EQ(s.sensors.ultrasonic.half_angle, 0.5);
+  EXPECT_EQ(s.sensors.ultrasonic.min_range, 0.05);
+  EXPECT_EQ(s.sensors.ultrasonic.max_range, 3.5);
+  EXPECT_EQ(s.sensors.ultrasonic.rays, 9);
+  EXPECT_EQ(s.sensors.ultrasonic.noise, 0.0);
+  EXPECT_EQ(s.sensors.ultrasonic.rate, 40.0);
+  EXPECT_EQ(s.sensors.infrared.receiver_half_angle, 0.25);
+  EXPECT_EQ(s.sensors.infrared.emitter_half_angle, M_PI / 2);
+  EXPECT_EQ(s.sensors.infrared.max_range, 0.75);
+  EXPECT_EQ(s.sensors.infrared.bearing_noise, 0.125);
+  EXPECT_EQ(s.sensors.infrared.intensity_noise, 0.5);
+  EXPECT_EQ(s.sensors.infrared.rate, 10.0);
+  EXPECT_EQ(s.sensors.micro_switch.travel, 0.005);
+  EXPECT_EQ(s.latch.lock_time, 0.25);
+  EXPECT_EQ(s.latch.lateral_tolerance, 0.001);
+  EXPECT_EQ(s.latch.angular_tolerance, 0.125);
+  EXPECT_EQ(s.wheels.max_acceleration, 2.5);
 }
 
 // ---- Bad module files --------------------------------------------------------------------------------
@@ -338,6 +441,68 @@ TEST(ModuleSpecErrors, BadModuleNamedByAnAssembly) {
                    (dir / "bad_axis.yaml").string(), v.line, {"joint\\.axis"});
   expectInputError([&] { parseAssembly("modules: [m1]\nmodule: missing.yaml\n", assembly_path); },
                    (dir / "missing.yaml").string(), 0, {"cannot read the module file"});
+}
+
+// Hostile sensor, latch and wheel values: each refused at its own line, naming the key and the value.
+TEST(ModuleSpecErrors, BadSensorValues) {
+  struct Case {
+    const char* from;
+    const char* to;
+    std::vector<std::string> patterns;
+  };
+  const Case cases[] = {
+      {"half_angle: 0.2618", "half_angle: 0", {"sensors\\.ultrasonic\\.half_angle", "\\(0, pi/2\\]", "'0'"}},
+      {"half_angle: 0.2618", "half_angle: 1.6", {"sensors\\.ultrasonic\\.half_angle", "pi/2", "'1\\.6'"}},
+      {"half_angle: 0.2618", "half_angle: -0.1", {"sensors\\.ultrasonic\\.half_angle", "'-0\\.1'"}},
+      {"half_angle: 0.2618", "half_angle: nan", {"sensors\\.ultrasonic\\.half_angle", "finite", "'nan'"}},
+      {"min_range: 0.02", "min_range: 0", {"sensors\\.ultrasonic\\.min_range", "positive", "'0'"}},
+      {"max_range: 2.0", "max_range: inf", {"sensors\\.ultrasonic\\.max_range", "finite", "'inf'"}},
+      {"max_range: 2.0", "max_range: 0.01",
+       {"sensors\\.ultrasonic", "min_range < max_range", "min_range 0\\.02", "max_range 0\\.01"}},
+      {"max_range: 2.0", "max_range: 0.02", {"min_range < max_range", "max_range 0\\.02"}},
+      {"rays: 5", "rays: 4", {"sensors\\.ultrasonic\\.rays", "odd integer from 1 to 63", "'4'"}},
+      {"rays: 5", "rays: 0", {"sensors\\.ultrasonic\\.rays", "'0'"}},
+      {"rays: 5", "rays: 65", {"sensors\\.ultrasonic\\.rays", "'65'"}},
+      {"rays: 5", "rays: -3", {"sensors\\.ultrasonic\\.rays", "'-3'"}},
+      {"rays: 5", "rays: 2.5", {"sensors\\.ultrasonic\\.rays", "integer", "'2\\.5'"}},
+      {"noise: 0.003", "noise: -0.001", {"sensors\\.ultrasonic\\.noise", ">= 0", "'-0\\.001'"}},
+      {"rate: 20", "rate: 0", {"sensors\\.ultrasonic\\.rate", "positive", "'0'"}},
+      {"receiver_half_angle: 0.5236", "receiver_half_angle: 2",
+       {"sensors\\.infrared\\.receiver_half_angle", "pi/2", "'2'"}},
+      {"emitter_half_angle: 1.0472", "emitter_half_angle: 0",
+       {"sensors\\.infrared\\.emitter_half_angle", "'0'"}},
+      {"max_range: 1.0", "max_range: -1", {"sensors\\.infrared\\.max_range", "positive", "'-1'"}},
+      {"bearing_noise: 0.01", "bearing_noise: nan", {"sensors\\.infrared\\.bearing_noise", "finite", "'nan'"}},
+      {"intensity_noise: 0.02", "intensity_noise: -1", {"sensors\\.infrared\\.intensity_noise", "'-1'"}},
+      {"rate: 20                   # [Hz]", "rate: [20]", {"sensors\\.infrared\\.rate", "a number", "a list"}},
+      {"travel: 0.002", "travel: 0", {"sensors\\.micro_switch\\.travel", "positive", "'0'"}},
+      {"lock_time: 1.0", "lock_time: 0", {"latch\\.lock_time", "positive", "'0'"}},
+      {"lock_time: 1.0", "lock_time: -inf", {"latch\\.lock_time", "finite", "'-inf'"}},
+      {"lateral_tolerance: 0.004", "lateral_tolerance: -0.004", {"latch\\.lateral_tolerance", "'-0\\.004'"}},
+      {"angular_tolerance: 0.05", "angular_tolerance: 0", {"latch\\.angular_tolerance", "positive", "'0'"}},
+      {"max_acceleration: 0.5", "max_acceleration: 0", {"wheels\\.max_acceleration", "positive", "'0'"}},
+      {"max_acceleration: 0.5", "max_acceleration: nan", {"wheels\\.max_acceleration", "finite", "'nan'"}},
+      {"  ultrasonic:", "  ultrasonics:", {"sensors: unknown key 'ultrasonics'", "ultrasonic, infrared, micro_switch"}},
+      {"    rays: 5", "    ray: 5", {"sensors\\.ultrasonic: unknown key 'ray'"}},
+      {"    travel: 0.002", "    travel: 0.002\n    force: 1", {"sensors\\.micro_switch: unknown key 'force'"}},
+      {"  lock_time: 1.0", "  lock_tim: 1.0", {"latch: unknown key 'lock_tim'"}},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(std::string(c.from) + " -> " + c.to);
+    Variant v = variant(c.from, c.to);
+    // The added key of the micro-switch case sits on the line after the edit.
+    if (std::string(c.to).find("force") != std::string::npos) ++v.line;
+    expectBadModule(v, v.line, c.patterns);
+  }
+}
+
+TEST(ModuleSpecErrors, SensorSectionsThatAreNotMappings) {
+  const std::string old = withoutSensorsAndLatch();
+  const int last = static_cast<int>(std::count(old.begin(), old.end(), '\n'));
+  expectBadModule({old + "sensors: 3\n", last + 1}, last + 1, {"sensors: expected a mapping", "'3'"});
+  expectBadModule({old + "latch: [1]\n", last + 1}, last + 1, {"latch: expected a mapping", "a list"});
+  expectBadModule({old + "sensors:\n  infrared: 0.5\n", last + 2}, last + 2,
+                  {"sensors\\.infrared: expected a mapping", "'0\\.5'"});
 }
 
 }  // namespace

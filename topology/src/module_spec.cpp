@@ -106,6 +106,82 @@ void checkLatticeModel(const detail::YamlReader& r, const YAML::Node& root, cons
   }
 }
 
+// An optional key of a mapping: `read` turns the node into the value, absent keeps `value` (the default).
+template <class Read>
+void optionalKey(const YAML::Node& map, const std::string& key, Read read) {
+  if (const YAML::Node n = map[key]; n.IsDefined()) read(n);
+}
+
+// A cone half-angle about a face normal: in (0, pi/2] (a cone wider than a half space looks behind the face).
+double halfAngle(const detail::YamlReader& r, const YAML::Node& n, const std::string& what) {
+  const double v = r.toDouble(n, what);
+  if (!(v > 0 && v <= M_PI / 2))
+    r.fail(n, what + ": expected a half-angle in (0, pi/2] = (0, 1.5707963267948966] rad, got " +
+                  detail::YamlReader::describe(n));
+  return v;
+}
+
+// `sensors` (docs/module-model.md, "Sensors"): every key optional, absent keys keep SensorSpec's defaults.
+void readSensors(const detail::YamlReader& r, const YAML::Node& root, SensorSpec& s) {
+  const YAML::Node sensors = root["sensors"];
+  if (!sensors.IsDefined()) return;
+  r.checkKeys(sensors, "sensors", {"ultrasonic", "infrared", "micro_switch"});
+  if (const YAML::Node u = sensors["ultrasonic"]; u.IsDefined()) {
+    const std::string w = "sensors.ultrasonic";
+    r.checkKeys(u, w, {"half_angle", "min_range", "max_range", "rays", "noise", "rate"});
+    UltrasonicSpec& us = s.ultrasonic;
+    optionalKey(u, "half_angle", [&](const YAML::Node& n) { us.half_angle = halfAngle(r, n, w + ".half_angle"); });
+    optionalKey(u, "min_range", [&](const YAML::Node& n) { us.min_range = r.positive(n, w + ".min_range"); });
+    optionalKey(u, "max_range", [&](const YAML::Node& n) { us.max_range = r.positive(n, w + ".max_range"); });
+    optionalKey(u, "rays", [&](const YAML::Node& n) {
+      const long rays = r.toInt(n, w + ".rays");
+      if (rays < 1 || rays > 63 || rays % 2 == 0)
+        r.fail(n, w + ".rays: expected an odd integer from 1 to 63 (one ray on the axis), got " +
+                      detail::YamlReader::describe(n));
+      us.rays = static_cast<int>(rays);
+    });
+    optionalKey(u, "noise", [&](const YAML::Node& n) { us.noise = r.nonNegative(n, w + ".noise"); });
+    optionalKey(u, "rate", [&](const YAML::Node& n) { us.rate = r.positive(n, w + ".rate"); });
+    if (!(us.min_range < us.max_range)) {
+      const YAML::Node at = u["max_range"].IsDefined() ? u["max_range"] : u["min_range"];
+      r.fail(at, w + ": expected min_range < max_range, got min_range " + formatNumber(us.min_range) +
+                     " and max_range " + formatNumber(us.max_range));
+    }
+  }
+  if (const YAML::Node i = sensors["infrared"]; i.IsDefined()) {
+    const std::string w = "sensors.infrared";
+    r.checkKeys(i, w,
+                {"receiver_half_angle", "emitter_half_angle", "max_range", "bearing_noise", "intensity_noise", "rate"});
+    InfraredSpec& is = s.infrared;
+    optionalKey(i, "receiver_half_angle",
+                [&](const YAML::Node& n) { is.receiver_half_angle = halfAngle(r, n, w + ".receiver_half_angle"); });
+    optionalKey(i, "emitter_half_angle",
+                [&](const YAML::Node& n) { is.emitter_half_angle = halfAngle(r, n, w + ".emitter_half_angle"); });
+    optionalKey(i, "max_range", [&](const YAML::Node& n) { is.max_range = r.positive(n, w + ".max_range"); });
+    optionalKey(i, "bearing_noise", [&](const YAML::Node& n) { is.bearing_noise = r.nonNegative(n, w + ".bearing_noise"); });
+    optionalKey(i, "intensity_noise",
+                [&](const YAML::Node& n) { is.intensity_noise = r.nonNegative(n, w + ".intensity_noise"); });
+    optionalKey(i, "rate", [&](const YAML::Node& n) { is.rate = r.positive(n, w + ".rate"); });
+  }
+  if (const YAML::Node m = sensors["micro_switch"]; m.IsDefined()) {
+    r.checkKeys(m, "sensors.micro_switch", {"travel"});
+    optionalKey(m, "travel",
+                [&](const YAML::Node& n) { s.micro_switch.travel = r.positive(n, "sensors.micro_switch.travel"); });
+  }
+}
+
+// `latch` (docs/module-model.md, "Latch"): every key optional, absent keys keep LatchSpec's defaults.
+void readLatch(const detail::YamlReader& r, const YAML::Node& root, LatchSpec& l) {
+  const YAML::Node latch = root["latch"];
+  if (!latch.IsDefined()) return;
+  r.checkKeys(latch, "latch", {"lock_time", "lateral_tolerance", "angular_tolerance"});
+  optionalKey(latch, "lock_time", [&](const YAML::Node& n) { l.lock_time = r.positive(n, "latch.lock_time"); });
+  optionalKey(latch, "lateral_tolerance",
+              [&](const YAML::Node& n) { l.lateral_tolerance = r.positive(n, "latch.lateral_tolerance"); });
+  optionalKey(latch, "angular_tolerance",
+              [&](const YAML::Node& n) { l.angular_tolerance = r.positive(n, "latch.angular_tolerance"); });
+}
+
 }  // namespace
 
 ModuleSpec parseModuleSpec(const std::string& text, const std::string& source) {
@@ -113,7 +189,7 @@ ModuleSpec parseModuleSpec(const std::string& text, const std::string& source) {
   const YAML::Node root = r.parse(text);
   r.checkKeys(root, "module",
               {"name", "edge", "frames", "joint", "faces", "orientation_step", "collision_margin", "wheels",
-               "frame_friction"});
+               "frame_friction", "sensors", "latch"});
   ModuleSpec spec;
   spec.source = source;
   spec.name = r.toString(r.require(root, "name", "module"), "name");
@@ -217,12 +293,16 @@ ModuleSpec parseModuleSpec(const std::string& text, const std::string& source) {
   checkLatticeModel(r, root, spec);
 
   const YAML::Node w = r.require(root, "wheels", "module");
-  r.checkKeys(w, "wheels", {"frame", "radius", "track", "max_speed", "friction", "contacts"});
+  r.checkKeys(w, "wheels", {"frame", "radius", "track", "max_speed", "max_acceleration", "friction", "contacts"});
   spec.wheels.frame = readFrameRef(r, r.require(w, "frame", "wheels"), "wheels.frame", spec);
   spec.wheels.radius = r.positive(r.require(w, "radius", "wheels"), "wheels.radius");
   spec.wheels.track = r.positive(r.require(w, "track", "wheels"), "wheels.track");
   spec.wheels.max_speed = r.positive(r.require(w, "max_speed", "wheels"), "wheels.max_speed");
+  if (const YAML::Node a = w["max_acceleration"]; a.IsDefined())
+    spec.wheels.max_acceleration = r.positive(a, "wheels.max_acceleration");
   detail::readFloorContact(r, root, spec);
+  readSensors(r, root, spec.sensors);
+  readLatch(r, root, spec.latch);
   return spec;
 }
 
