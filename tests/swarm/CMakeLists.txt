@@ -1,4 +1,5 @@
 # Tests of m2r::swarm (swarm/include/m2r/swarm/), one executable per header's algorithm.
 # Sensors and the latch (sensors.hpp, latch.hpp), on a test double of the physics (box_world_physics.hpp).
-m2r_add_test(swarm_sensors_test SOURCES sensors_test.cpp LIBS m2r::swarm LABEL unit TIMEOUT 30)
-m2r_add_test(swarm_latch_test SOURCES latch_test.cpp LIBS m2r::swarm LABEL unit TIMEOUT 30)
+# Each runs in about 0.1 s in Release; 10 s leaves room for the sanitizer build.
+m2r_add_test(swarm_sensors_test SOURCES sensors_test.cpp LIBS m2r::swarm LABEL unit TIMEOUT 10)
+m2r_add_test(swarm_latch_test SOURCES latch_test.cpp LIBS m2r::swarm LABEL unit TIMEOUT 10)
