@@ -128,7 +128,8 @@ InfraredReading Sensors::infrared(const Physics& physics, int module, ModuleRng&
   const Eigen::Vector3d normal = T_world_c0.linear().col(2);
   const Eigen::Vector3d up = T_world_module.linear().col(2);
   const double max_normal_z = std::sin(kHorizontalTolerance);
-  // A face centre lies within edge/2 * sqrt(3) of its module's origin: this radius finds every candidate.
+  // A face centre lies edge/2 from its module's origin (the lattice model, docs/module-model.md): this
+  // radius finds every emitter within max_range.
   const double search = is.max_range + spec_.edge;
   for (const int other : physics.modulesNear(receiver.head<2>(), search)) {
     if (other == module) continue;
