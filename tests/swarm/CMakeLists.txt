@@ -3,3 +3,5 @@
 # Each runs in about 0.1 s in Release; 10 s leaves room for the sanitizer build.
 m2r_add_test(swarm_sensors_test SOURCES sensors_test.cpp LIBS m2r::swarm LABEL unit TIMEOUT 10)
 m2r_add_test(swarm_latch_test SOURCES latch_test.cpp LIBS m2r::swarm LABEL unit TIMEOUT 10)
+# The sensors on the real planar physics (needs planar_physics.cpp's makePlanarPhysics).
+m2r_add_test(swarm_sensors_planar_test SOURCES sensors_planar_test.cpp LIBS m2r::swarm LABEL unit TIMEOUT 10)
