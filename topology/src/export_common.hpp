@@ -12,6 +12,12 @@ inline std::string xmlVec(const Eigen::Vector3d& v) {
   return formatNumber(v.x()) + " " + formatNumber(v.y()) + " " + formatNumber(v.z());
 }
 
+/// A rotation as MJCF's quat attribute: w x y z.
+inline std::string xmlQuat(const Eigen::Matrix3d& R) {
+  const Eigen::Quaterniond q(R);
+  return formatNumber(q.w()) + " " + formatNumber(q.x()) + " " + formatNumber(q.y()) + " " + formatNumber(q.z());
+}
+
 /// Pose of our body frame in the exported link frame: exporters put a non-root link's frame on its joint
 /// axis (at the joint's `point`), ours sits at the module frame origin.
 inline Eigen::Isometry3d T_link_body(const KinematicTree& tree, int body) {

@@ -9,13 +9,6 @@
 
 namespace m2r {
 
-namespace {
-std::string quat(const Eigen::Matrix3d& R) {
-  const Eigen::Quaterniond q(R);
-  return formatNumber(q.w()) + " " + formatNumber(q.x()) + " " + formatNumber(q.y()) + " " + formatNumber(q.z());
-}
-}  // namespace
-
 std::string exportMjcf(const KinematicTree& tree) {
   const Assembly& a = *tree.assembly;
   const ModuleSpec& spec = tree.spec();
@@ -37,7 +30,8 @@ std::string exportMjcf(const KinematicTree& tree) {
         b.parent < 0 ? a.T_world_base
                      : detail::T_link_body(tree, b.parent) * b.T_parent_joint * Eigen::Translation3d(joint.point);
     os << pad << "<body name=\"" << xmlEscape(linkName(tree, k)) << "\" pos=\""
-       << detail::xmlVec(T_parent_link.translation()) << "\" quat=\"" << quat(T_parent_link.linear()) << "\">\n";
+       << detail::xmlVec(T_parent_link.translation()) << "\" quat=\"" << detail::xmlQuat(T_parent_link.linear())
+       << "\">\n";
     if (b.parent >= 0) {
       os << pad << "  <joint name=\"" << xmlEscape(a.ids[b.module]) << "\" type=\"hinge\" pos=\"0 0 0\" axis=\""
          << detail::xmlVec(b.sign * joint.axis) << "\" range=\"" << formatNumber(joint.lower) << " "
@@ -53,7 +47,7 @@ std::string exportMjcf(const KinematicTree& tree) {
         const Eigen::Isometry3d T = T_link_body * b.T_body_frame[i] * Eigen::Translation3d(box.center);
         os << pad << "  <geom name=\"" << xmlEscape(tree.frameName(b.frames[i]) + "." + box.name)
            << "\" type=\"box\" size=\"" << detail::xmlVec(box.size / 2) << "\" pos=\"" << detail::xmlVec(T.translation())
-           << "\" quat=\"" << quat(T.linear()) << "\" rgba=\"" << detail::frameColor(b.frames[i])
+           << "\" quat=\"" << detail::xmlQuat(T.linear()) << "\" rgba=\"" << detail::frameColor(b.frames[i])
            << "\" mass=\"0\" contype=\"0\" conaffinity=\"0\"/>\n";
       }
     }
@@ -73,7 +67,7 @@ std::string exportMjcf(const KinematicTree& tree) {
                                               detail::T_link_body(tree, bp).inverse();
       os << "    <weld name=\"" << xmlEscape(a.describe(a.connections[l.connection])) << "\" body1=\""
          << xmlEscape(linkName(tree, ba)) << "\" body2=\"" << xmlEscape(linkName(tree, bp)) << "\" relpose=\""
-         << detail::xmlVec(T_linkA_linkP.translation()) << " " << quat(T_linkA_linkP.linear())
+         << detail::xmlVec(T_linkA_linkP.translation()) << " " << detail::xmlQuat(T_linkA_linkP.linear())
          << "\" solref=\"" << kMjcfWeldSolref << "\" solimp=\"" << kMjcfWeldSolimp << "\"/>\n";
     }
     os << "  </equality>\n";

@@ -1,0 +1,395 @@
+// The MuJoCo physics (swarm/include/m2r/swarm/mujoco_physics.hpp). Oracles: the module file's mass and COM
+// against MuJoCo's compiled model, the docked transform of topology/docking.hpp against the welded bodies,
+// the differential drive's kinematics (v = rim speed, omega = 2 v / track), the floor statics' load ratio
+// (dynamics/contact_statics.hpp, as the planner checks joint motions) against the motor's stall, ray
+// distances against hand geometry, and a second run for determinism.
+#include <gtest/gtest.h>
+
+#include <mujoco/mujoco.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "m2r/dynamics/contact_statics.hpp"
+#include "m2r/dynamics/model.hpp"
+#include "m2r/planner/scene.hpp"
+#include "m2r/planner/world_state.hpp"
+#include "m2r/swarm/mujoco_physics.hpp"
+#include "m2r/topology/docking.hpp"
+#include "m2r/topology/kinematic_tree.hpp"
+#include "m2r/topology/se3.hpp"
+
+namespace m2r::swarm {
+namespace {
+
+planner::WorldState worldOf(const std::string& yaml) {
+  return planner::worldFromScene(planner::parseScene(yaml, "<test scene>"));
+}
+
+planner::WorldState exampleWorld(const std::string& name) {
+  return planner::worldFromScene(planner::loadScene(std::string(M2R_SOURCE_DIR) + "/examples/scenes/" + name + ".yaml"));
+}
+
+double yawOf(const Eigen::Isometry3d& T) { return std::atan2(T(1, 0), T(0, 0)); }
+
+double angleOf(const Eigen::Matrix3d& R) { return Eigen::AngleAxisd(R).angle(); }
+
+/// Frame 1 (U_b) of a module in the world.
+Eigen::Isometry3d frameB(const Physics& physics, const ModuleSpec& spec, int module) {
+  return physics.T_world_module(module) * expRevolute(spec.joint.axis, spec.joint.point, physics.alpha(module));
+}
+
+/// Pose error of a dock: the active module's frame 0 against where the passive one's face frame puts it.
+void dockError(const Physics& physics, const ModuleSpec& spec, const Connection& c, double& dist, double& angle) {
+  const Eigen::Isometry3d T_passive =
+      spec.face(c.face).frame == 0 ? physics.T_world_module(c.passive) : frameB(physics, spec, c.passive);
+  const Eigen::Isometry3d expected = T_passive * T_activeUFrame_passiveUFrame(spec, c.face, c.orientation).inverse();
+  const Eigen::Isometry3d actual = physics.T_world_module(c.active);
+  dist = (expected.translation() - actual.translation()).norm();
+  angle = angleOf(expected.linear().transpose() * actual.linear());
+}
+
+void run(Physics& physics, double seconds) { physics.step(seconds); }
+
+TEST(MujocoPhysics, MjcfOfTheExampleScenesCompilesWithTheModuleFilesMassAndPoses) {
+  for (const char* name : {"six-free", "caterpillar"}) {
+    SCOPED_TRACE(name);
+    const planner::WorldState world = exampleWorld(name);
+    const std::string xml = worldToMjcf(world);
+    // Compile the text on its own: total mass and centre of mass are the module file's.
+    const std::string path =
+        (std::filesystem::temp_directory_path() / ("m2r_mujoco_physics_" + std::to_string(::getpid()) + ".xml")).string();
+    {
+      std::ofstream out(path);
+      out << xml;
+    }
+    char error[1000] = "";
+    mjModel* m = mj_loadXML(path.c_str(), nullptr, error, sizeof error);
+    std::filesystem::remove(path);
+    ASSERT_NE(m, nullptr) << error;
+    mjData* d = mj_makeData(m);
+    mj_forward(m, d);
+    const ModuleSpec& spec = *world.spec;
+    double mass = 0;
+    for (int b = 1; b < m->nbody; ++b) mass += m->body_mass[b];
+    EXPECT_NEAR(mass, world.size() * spec.mass(), 1e-12);
+    const Eigen::Vector3d com_module = (spec.frames[0].mass * spec.frames[0].com + spec.frames[1].mass * spec.frames[1].com) / spec.mass();
+    for (int k = 0; k < world.size(); ++k) {
+      const int body = mj_name2id(m, mjOBJ_BODY, (world.modules[k].id + ".a").c_str());
+      ASSERT_GE(body, 0);
+      const Eigen::Vector3d com(d->subtree_com[3 * body], d->subtree_com[3 * body + 1], d->subtree_com[3 * body + 2]);
+      EXPECT_LT((com - world.modules[k].T_world_module * com_module).norm(), 1e-12) << world.modules[k].id;
+    }
+    EXPECT_EQ(m->neq, static_cast<int>(world.connections.size()));
+    mj_deleteData(d);
+    mj_deleteModel(m);
+
+    // The physics starts where the world stands, docks included, and holds the docked transforms.
+    auto physics = makeMujocoPhysics(world);
+    EXPECT_STREQ(physics->name(), "mujoco");
+    ASSERT_EQ(physics->moduleCount(), world.size());
+    for (int k = 0; k < world.size(); ++k) {
+      EXPECT_LT((physics->T_world_module(k).matrix() - world.modules[k].T_world_module.matrix()).cwiseAbs().maxCoeff(), 1e-9);
+      EXPECT_NEAR(physics->alpha(k), world.modules[k].alpha, 1e-12);
+    }
+    ASSERT_EQ(physics->connections().size(), world.connections.size());
+    run(*physics, 0.5);
+    for (const Connection& c : physics->connections()) {
+      double dist = 0, angle = 0;
+      dockError(*physics, spec, c, dist, angle);
+      EXPECT_LT(dist, 1e-4);
+      EXPECT_LT(angle, 1e-3);
+    }
+    for (int k = 0; k < world.size(); ++k) {
+      EXPECT_GT(physics->T_world_module(k)(2, 2), 0.999) << "module " << k << " tipped";
+      EXPECT_LT((physics->T_world_module(k).translation() - world.modules[k].T_world_module.translation()).head<2>().norm(), 1e-3);
+    }
+    const planner::WorldState now = physics->worldState();
+    EXPECT_EQ(now.connections.size(), world.connections.size());
+    EXPECT_EQ(now.size(), world.size());
+  }
+}
+
+TEST(MujocoPhysics, RefusesTooManyModules) {
+  const planner::WorldState world = exampleWorld("six-free");
+  MujocoPhysicsOptions options;
+  options.max_modules = 5;
+  try {
+    makeMujocoPhysics(world, options);
+    FAIL() << "6 modules accepted with max_modules = 5";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("at most 5 modules, the world has 6"), std::string::npos) << e.what();
+  }
+}
+
+TEST(MujocoPhysics, FreeModuleAtRestStaysUprightOnItsWheels) {
+  const planner::WorldState world = worldOf("assemblies:\n  - {assembly: {modules: [f1]}, pose: {x: 0.2, y: -0.3, yaw: 0.7}}\n");
+  auto physics = makeMujocoPhysics(world);
+  const Eigen::Isometry3d T0 = world.modules[0].T_world_module;
+  double worst = 0;
+  for (int i = 0; i < 200; ++i) {
+    physics->step(0.01);
+    worst = std::max(worst, (physics->T_world_module(0).translation() - T0.translation()).head<2>().norm());
+  }
+  EXPECT_LT(worst, 1e-3);
+  const Eigen::Isometry3d T = physics->T_world_module(0);
+  EXPECT_GT(T(2, 2), 0.9999);
+  EXPECT_NEAR(yawOf(T), 0.7, 1e-3);
+  // Sunk into the soft floor contact by well under a millimetre, not through it.
+  EXPECT_NEAR(T.translation().z(), T0.translation().z(), 1e-3);
+  EXPECT_LT(physics->speed(0), 1e-4);
+  EXPECT_EQ(physics->motorState(0), MotorState::Idle);
+}
+
+TEST(MujocoPhysics, DrivesStraightAtTheCommandedSpeed) {
+  const planner::WorldState world = worldOf("assemblies:\n  - {assembly: {modules: [f1]}, pose: {x: 0, y: -0.8}}\n");
+  auto physics = makeMujocoPhysics(world);
+  const double v = 0.1;
+  physics->setWheels(0, {v, v});
+  physics->step(1.0);  // 0.2 s to reach v at 0.5 m/s^2, then steady
+  const Eigen::Isometry3d T1 = physics->T_world_module(0);
+  EXPECT_NEAR(physics->speed(0), v, 0.05 * v);
+  physics->step(10.0);
+  const Eigen::Isometry3d T2 = physics->T_world_module(0);
+  const Eigen::Vector2d travel = (T2.translation() - T1.translation()).head<2>();
+  EXPECT_NEAR(travel.norm() / 10.0, v, 0.05 * v);
+  EXPECT_GT(travel.y(), 0.9);  // forward is +y at yaw 0
+  EXPECT_LT(std::abs(yawOf(T2) - yawOf(T1)), 0.02);
+  EXPECT_LT(std::abs(travel.x()), 0.02);
+  EXPECT_NEAR(physics->speed(0), v, 0.05 * v);
+  // A command beyond the rim speed limit is clamped to it.
+  physics->setWheels(0, {1.0, 1.0});
+  physics->step(1.0);
+  EXPECT_NEAR(physics->speed(0), physics->worldState().spec->wheels.max_speed, 0.05 * v);
+}
+
+TEST(MujocoPhysics, TurnsInPlaceAtTwiceTheRimSpeedOverTheTrack) {
+  const planner::WorldState world = worldOf("assemblies:\n  - {assembly: {modules: [f1]}, pose: {x: 0, y: 0}}\n");
+  const WheelSpec& wheels = world.spec->wheels;
+  auto physics = makeMujocoPhysics(world);
+  const double v = 0.05;
+  physics->setWheels(0, {-v, v});  // left back, right forward: counter-clockwise
+  physics->step(0.5);
+  const double yaw1 = yawOf(physics->T_world_module(0));
+  const Eigen::Vector3d p1 = physics->T_world_module(0).translation();
+  double turned = 0, last = yaw1;
+  for (int i = 0; i < 100; ++i) {
+    physics->step(0.01);
+    const double y = yawOf(physics->T_world_module(0));
+    turned += std::remainder(y - last, 2 * M_PI);
+    last = y;
+  }
+  const double omega = turned / 1.0;
+  EXPECT_NEAR(omega, 2 * v / wheels.track, 0.1 * 2 * v / wheels.track);
+  EXPECT_LT((physics->T_world_module(0).translation() - p1).head<2>().norm(), 0.01);
+}
+
+// Two modules face to face as a dock would leave them: f2's C0 on f1's C2.
+constexpr const char* kTouching =
+    "assemblies:\n"
+    "  - {assembly: {modules: [f1]}, pose: {x: 0, y: 0.05}}\n"
+    "  - {assembly: {modules: [f2]}, pose: {x: 0, y: -0.05}}\n";
+
+TEST(MujocoPhysics, LockedWeldKeepsTheDockedTransformAndReleaseLetsGo) {
+  const planner::WorldState world = worldOf(kTouching);
+  const ModuleSpec& spec = *world.spec;
+  const Connection dock{.active = 1, .passive = 0, .face = spec.faceIndex("C2"), .orientation = 0};
+  MujocoPhysicsOptions options;
+  options.candidate_docks = {dock};
+  auto physics = makeMujocoPhysics(world, options);
+  EXPECT_TRUE(physics->connections().empty());
+  double dist = 1, angle = 1;
+  dockError(*physics, spec, dock, dist, angle);
+  ASSERT_LT(dist, 1e-9) << "the scene is not at the docked pose";
+  EXPECT_TRUE(physics->activeFaceContact(1, spec.sensors.micro_switch.travel));
+  EXPECT_FALSE(physics->activeFaceContact(0, spec.sensors.micro_switch.travel));
+
+  // Locking a dock that was not declared is a logic error that names it.
+  try {
+    physics->lock({.active = 0, .passive = 1, .face = spec.faceIndex("C2"), .orientation = 0});
+    FAIL() << "an undeclared dock locked";
+  } catch (const std::logic_error& e) {
+    EXPECT_NE(std::string(e.what()).find("C0 of f1 onto C2 of f2 (orientation 0)"), std::string::npos) << e.what();
+  }
+
+  physics->lock(dock);
+  ASSERT_EQ(physics->connections().size(), 1u);
+  // f2 may not drive while docked.
+  physics->setWheels(1, {0.1, 0.1});
+  physics->setJointTarget(0, 0.4);
+  double worst_dist = 0, worst_angle = 0;
+  for (int i = 0; i < 100; ++i) {
+    physics->step(0.01);
+    dockError(*physics, spec, dock, dist, angle);
+    worst_dist = std::max(worst_dist, dist);
+    worst_angle = std::max(worst_angle, angle);
+  }
+  EXPECT_NEAR(physics->alpha(0), 0.4, 0.02);
+  EXPECT_LT(worst_dist, 1e-3);
+  EXPECT_LT(worst_angle, 0.01);
+  EXPECT_LT(physics->speed(1), 0.02);
+  physics->setJointTarget(0, 0.0);
+  physics->setWheels(1, {0, 0});
+  physics->step(1.0);
+  EXPECT_NEAR(physics->alpha(0), 0.0, 0.02);
+
+  // Released, f2 backs away on its wheels.
+  physics->release(1);
+  EXPECT_TRUE(physics->connections().empty());
+  physics->setWheels(1, {-0.1, -0.1});
+  physics->step(1.0);
+  const double gap = (physics->T_world_module(1).translation() - physics->T_world_module(0).translation()).norm();
+  EXPECT_GT(gap, 0.1 + 0.06);
+  EXPECT_FALSE(physics->activeFaceContact(1, spec.sensors.micro_switch.travel));
+}
+
+/// The floor statics' worst load ratio along the straight joint motion of one module of an assembly world.
+double worstLoadRatio(const planner::WorldState& world, int module, double target) {
+  const std::vector<int> comp = planner::components(world)[0];
+  const Assembly a = planner::componentAssembly(world, comp);
+  const dynamics::Model model = dynamics::buildModel(buildKinematicTree(a));
+  dynamics::ContactStaticsData data(model);
+  Eigen::VectorXd q = planner::componentAlpha(world, comp);
+  const int j = static_cast<int>(std::find(comp.begin(), comp.end(), module) - comp.begin());
+  double worst = 0;
+  for (int i = 0; i <= 20; ++i) {
+    q[j] = target * i / 20.0;
+    const dynamics::ContactStaticsResult r = dynamics::contactStatics(model, data, q);
+    worst = std::max(worst, r.load_ratio);
+  }
+  return worst;
+}
+
+TEST(MujocoPhysics, JointWithinItsRatingReachesTheTargetAndOverloadedStalls) {
+  struct Case {
+    const char* what;
+    std::string yaml;
+    int module;
+    double target;
+  };
+  const std::string pair =
+      "assemblies:\n"
+      "  - assembly: {modules: [p1, p2], connections: [{active: p2, passive: p1, face: C2, orientation: 0}]}\n"
+      "    pose: {x: 0, y: 0.05}\n";
+  const std::string snake =
+      "assemblies:\n"
+      "  - assembly:\n"
+      "      modules: [s1, s2, s3, s4, s5, s6]\n"
+      "      connections:\n"
+      "        - {active: s2, passive: s1, face: C2, orientation: 0}\n"
+      "        - {active: s3, passive: s2, face: C2, orientation: 0}\n"
+      "        - {active: s4, passive: s3, face: C2, orientation: 0}\n"
+      "        - {active: s5, passive: s4, face: C2, orientation: 0}\n"
+      "        - {active: s6, passive: s5, face: C2, orientation: 0}\n"
+      "    pose: {x: 0, y: 0.25}\n";
+  const Case cases[] = {{"pair lifts p2's U_b", pair, 1, 0.8}, {"snake bends s3", snake, 2, 0.6}};
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.what);
+    const planner::WorldState world = worldOf(c.yaml);
+    const double ratio = worstLoadRatio(world, c.module, c.target);
+    std::printf("%s: worst floor-statics load ratio %.3f\n", c.what, ratio);
+    ASSERT_TRUE(ratio < 0.8 || ratio > 1.25) << "too close to the rating to tell: " << ratio;
+    auto physics = makeMujocoPhysics(world);
+    physics->setJointTarget(c.module, c.target);
+    bool stalled = false;
+    for (int i = 0; i < 200 && !stalled; ++i) {
+      physics->step(0.01);
+      stalled = physics->motorState(c.module) == MotorState::Stalled;
+    }
+    if (ratio < 1) {
+      EXPECT_FALSE(stalled);
+      EXPECT_NEAR(physics->alpha(c.module), c.target, 0.05);
+      EXPECT_EQ(physics->motorState(c.module), MotorState::Idle);
+    } else {
+      EXPECT_TRUE(stalled) << "alpha " << physics->alpha(c.module);
+      EXPECT_LT(std::abs(physics->alpha(c.module)), std::abs(c.target) - 0.1);
+      // It stays stalled on the same target.
+      physics->setJointTarget(c.module, c.target);
+      physics->step(0.2);
+      EXPECT_EQ(physics->motorState(c.module), MotorState::Stalled);
+    }
+  }
+}
+
+TEST(MujocoPhysics, RayCastMeetsModulesObstaclesAndWallsWhereHandGeometryPutsThem) {
+  const planner::WorldState world = worldOf(
+      "floor: {size: [4, 4]}\n"
+      "obstacles:\n"
+      "  - {name: crate, center: [0, 0.5, 0.1], size: [0.4, 0.1, 0.2], yaw: 0}\n"
+      "assemblies:\n"
+      "  - {assembly: {modules: [f1]}, pose: {x: 0, y: 0}}\n");
+  const ModuleSpec& spec = *world.spec;
+  auto physics = makeMujocoPhysics(world);
+  const Eigen::Isometry3d T = physics->T_world_module(0);
+  const double z = T.translation().z();
+  // From C0 forward: the crate's near face at y = 0.45.
+  const Eigen::Vector3d c0 = T * spec.face(spec.activeFace()).T_frame_face.translation();
+  RayHit h = physics->rayCast(c0, Eigen::Vector3d::UnitY(), 2.0, 0);
+  ASSERT_TRUE(h.hit);
+  EXPECT_NEAR(h.distance, 0.45 - c0.y(), 1e-9);
+  EXPECT_EQ(h.obstacle, 0);
+  EXPECT_EQ(h.module, -1);
+  // Along +x at the module's height: U_b's left arm (x in [-0.05, -0.04] as the module file gives it).
+  const Eigen::Vector3d from(-0.5, 0, z);
+  h = physics->rayCast(from, Eigen::Vector3d::UnitX(), 2.0, -1);
+  ASSERT_TRUE(h.hit);
+  EXPECT_EQ(h.module, 0);
+  EXPECT_EQ(h.obstacle, -1);
+  EXPECT_NEAR(h.distance, 0.45, 1e-6);
+  // Ignoring the module, the ray goes on to the floor's edge at x = 2.
+  h = physics->rayCast(from, Eigen::Vector3d::UnitX(), 3.0, 0);
+  ASSERT_TRUE(h.hit);
+  EXPECT_EQ(h.module, -1);
+  EXPECT_EQ(h.obstacle, -1);
+  EXPECT_NEAR(h.distance, 2.5, 1e-6);
+  // Out of range, and down onto the floor (not a body): no hit, the range as distance.
+  h = physics->rayCast(from, Eigen::Vector3d::UnitX(), 0.3, -1);
+  EXPECT_FALSE(h.hit);
+  EXPECT_EQ(h.distance, 0.3);
+  h = physics->rayCast(Eigen::Vector3d(1, 1, 0.5), -Eigen::Vector3d::UnitZ(), 1.0, -1);
+  EXPECT_FALSE(h.hit);
+  EXPECT_FALSE(physics->activeFaceContact(0, spec.sensors.micro_switch.travel));
+}
+
+TEST(MujocoPhysics, ModulesNearIsTheDiscAroundThePoint) {
+  auto physics = makeMujocoPhysics(exampleWorld("six-free"));
+  // f1..f3 at y = 0.15, f4..f6 at y = -0.15, x = -0.3, 0, 0.3.
+  EXPECT_EQ(physics->modulesNear({0, 0.15}, 0.31), (std::vector<int>{0, 1, 2, 4}));
+  EXPECT_EQ(physics->modulesNear({0.3, -0.15}, 0.01), (std::vector<int>{5}));
+  EXPECT_TRUE(physics->modulesNear({1, 1}, 0.1).empty());
+}
+
+/// Six free modules driving with different commands for `seconds`: every module pose, bit for bit.
+std::vector<Eigen::Matrix4d> driveSix(double seconds, double* wall = nullptr) {
+  auto physics = makeMujocoPhysics(exampleWorld("six-free"));
+  for (int k = 0; k < 6; ++k) physics->setWheels(k, {0.05 + 0.01 * k, 0.08 - 0.01 * k});
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < static_cast<int>(std::lround(seconds / 0.01)); ++i) physics->step(0.01);
+  if (wall) *wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::vector<Eigen::Matrix4d> out;
+  for (int k = 0; k < 6; ++k) out.push_back(physics->T_world_module(k).matrix());
+  return out;
+}
+
+TEST(MujocoPhysics, SameCommandsGiveBitIdenticalRuns) {
+  const auto a = driveSix(1.0);
+  const auto b = driveSix(1.0);
+  for (int k = 0; k < 6; ++k) EXPECT_TRUE((a[k].array() == b[k].array()).all()) << "module " << k;
+  // They did move.
+  const planner::WorldState world = exampleWorld("six-free");
+  for (int k = 0; k < 6; ++k)
+    EXPECT_GT((a[k].block<3, 1>(0, 3) - world.modules[k].T_world_module.translation()).norm(), 0.03);
+}
+
+// The wall-time ratio of docs/swarm.md ("MuJoCo physics"): run with --gtest_also_run_disabled_tests.
+TEST(MujocoPhysics, DISABLED_SixFreeDrivingTenSecondsWallTime) {
+  double wall = 0;
+  const auto poses = driveSix(10.0, &wall);
+  std::printf("six-free, 10 s simulated in %.3f s wall: %.1fx real time\n", wall, 10.0 / wall);
+  for (const auto& T : poses) EXPECT_GT(T(2, 2), 0.99);
+}
+
+}  // namespace
+}  // namespace m2r::swarm
