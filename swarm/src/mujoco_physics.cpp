@@ -44,10 +44,12 @@ constexpr double kWheelMassFraction = 0.01; ///< of the wheels' frame mass, per 
 constexpr double kWheelArmature = 1e-4;     ///< kg m^2, rotor inertia of a wheel's geared motor seen at the wheel
 constexpr double kWheelKv = 0.03;           ///< N m s/rad, wheel velocity servo gain (about 10 ms to track)
 constexpr double kCasterRadius = 0.005;     ///< m
-constexpr double kMotorLagAtRating = 0.05;  ///< rad of lag at which the joint servo reaches joint.effort
+constexpr double kMotorLagAtRating = 0.02;  ///< rad of lag at which the joint servo reaches joint.effort
 constexpr double kMotorArmature = 1e-3;     ///< kg m^2, the joint motor's geared rotor seen at the joint
-constexpr double kStallTime = 0.05;         ///< s of saturated servo force before the motor counts as stalled
-constexpr double kAtTarget = 0.01;          ///< rad: a motor this close to its (reached) target is Idle
+constexpr double kMotorRampTime = 0.2;      ///< s the joint servo's setpoint takes to reach joint.velocity
+constexpr double kStallTime = 0.1;          ///< s of saturated servo force before the motor counts as stalled
+constexpr double kSettled = 0.01;           ///< rad/s: a motor whose setpoint is at the target and that turns
+                                            ///< slower than this is Idle (its lag under load is < kMotorLagAtRating)
 constexpr double kUprightCos = 0.995;       ///< cos of the tilt (0.1 rad) beyond which a module does not drive
 constexpr double kWallHeight = 0.3;         ///< m, the floor's edges as walls
 constexpr double kWallThickness = 0.05;     ///< m
@@ -379,6 +381,7 @@ class MujocoPhysics final : public Physics {
     geom_obstacle_.assign(static_cast<size_t>(m_->ngeom), -1);
     for (size_t i = 0; i < world.obstacles.size(); ++i)
       geom_obstacle_[static_cast<size_t>(lookup(mjOBJ_GEOM, "obstacle:" + std::to_string(i)))] = static_cast<int>(i);
+    floor_geom_ = lookup(mjOBJ_GEOM, "floor");
     geom_box_.assign(static_cast<size_t>(m_->ngeom), 0);
     for (int g = 0; g < m_->ngeom; ++g) geom_box_[static_cast<size_t>(g)] = m_->geom_group[g] == kRayGroupBoxes;
     refreshDocked();
@@ -481,7 +484,9 @@ class MujocoPhysics final : public Physics {
     const Module& md = at(module);
     if (md.stalled) return MotorState::Stalled;
     if (md.dead) return MotorState::Idle;
-    if (md.setpoint == md.target && std::abs(d_->qpos[md.qadr] - md.target) < kAtTarget) return MotorState::Idle;
+    if (md.setpoint == md.target && std::abs(d_->qvel[md.dadr]) < kSettled &&
+        std::abs(d_->qpos[md.qadr] - md.target) <= kMotorLagAtRating)
+      return MotorState::Idle;
     return MotorState::Moving;
   }
 
@@ -520,7 +525,9 @@ class MujocoPhysics final : public Physics {
       const Eigen::Vector3d p = origin + travelled * direction;
       int geom = -1;
       const double d = mj_ray(m_, d_, p.data(), direction.data(), groups, 1, exclude, &geom);
-      if (d < 0 || geom < 0 || travelled + d > max_range) return hit;
+      // MuJoCo 2.2 casts against planes whatever their group (and may then report geom -1): a ray that
+      // meets the floor plane meets nothing else.
+      if (d < 0 || geom < 0 || geom == floor_geom_ || travelled + d > max_range) return hit;
       const int module = body_module_[static_cast<size_t>(m_->geom_bodyid[geom])];
       if (module >= 0 && module == ignore) {
         travelled += d + 1e-7;
@@ -626,9 +633,18 @@ class MujocoPhysics final : public Physics {
         d_->ctrl[md.wheel_act[w]] = md.rim[w] / wheels.radius;
       }
       if (!md.stalled) {
-        const double step = std::clamp(md.target - md.setpoint, -velocity * dt, velocity * dt);
-        md.setpoint = std::abs(md.target - md.setpoint) <= velocity * dt ? md.target : md.setpoint + step;
-        md.setpoint_rate = step / dt;
+        // Trapezoidal profile: up to joint.velocity, accelerating and braking at kMotorRampTime per velocity.
+        const double accel = velocity / kMotorRampTime;
+        const double e = md.target - md.setpoint;
+        const double want = std::copysign(std::min(velocity, std::sqrt(2 * accel * std::abs(e))), e);
+        const double rate = md.setpoint_rate + std::clamp(want - md.setpoint_rate, -accel * dt, accel * dt);
+        if (std::abs(e) <= std::abs(rate) * dt || std::abs(e) < 1e-12) {
+          md.setpoint = md.target;
+          md.setpoint_rate = 0;
+        } else {
+          md.setpoint += rate * dt;
+          md.setpoint_rate = rate;
+        }
       } else {
         md.setpoint_rate = 0;
       }
@@ -677,6 +693,7 @@ class MujocoPhysics final : public Physics {
   std::vector<int> body_module_;   ///< module of each MuJoCo body, -1 for the world
   std::vector<int> geom_obstacle_; ///< obstacle index of each geom, -1 otherwise
   std::vector<char> geom_box_;     ///< a module's (shrunk) box
+  int floor_geom_ = -1;
 };
 
 }  // namespace

@@ -9,6 +9,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
@@ -172,8 +173,12 @@ TEST(MujocoPhysics, TurnsInPlaceAtTwiceTheRimSpeedOverTheTrack) {
   const double v = 0.05;
   physics->setWheels(0, {-v, v});  // left back, right forward: counter-clockwise
   physics->step(0.5);
+  // It turns about the midpoint of its driven wheels.
+  Eigen::Vector3d axle = Eigen::Vector3d::Zero();
+  for (const WheelContact& c : wheels.contacts)
+    if (c.driven) axle += c.point / 2;
   const double yaw1 = yawOf(physics->T_world_module(0));
-  const Eigen::Vector3d p1 = physics->T_world_module(0).translation();
+  const Eigen::Vector3d p1 = physics->T_world_module(0) * axle;
   double turned = 0, last = yaw1;
   for (int i = 0; i < 100; ++i) {
     physics->step(0.01);
@@ -183,7 +188,7 @@ TEST(MujocoPhysics, TurnsInPlaceAtTwiceTheRimSpeedOverTheTrack) {
   }
   const double omega = turned / 1.0;
   EXPECT_NEAR(omega, 2 * v / wheels.track, 0.1 * 2 * v / wheels.track);
-  EXPECT_LT((physics->T_world_module(0).translation() - p1).head<2>().norm(), 0.01);
+  EXPECT_LT((physics->T_world_module(0) * axle - p1).head<2>().norm(), 0.005);
 }
 
 // Two modules face to face as a dock would leave them: f2's C0 on f1's C2.
@@ -257,6 +262,8 @@ double worstLoadRatio(const planner::WorldState& world, int module, double targe
   for (int i = 0; i <= 20; ++i) {
     q[j] = target * i / 20.0;
     const dynamics::ContactStaticsResult r = dynamics::contactStatics(model, data, q);
+    if (std::getenv("M2R_TEST_VERBOSE"))
+      std::printf("  q %.3f: %s, load ratio %.3f\n", q[j], dynamics::toString(r.status), r.load_ratio);
     worst = std::max(worst, r.load_ratio);
   }
   return worst;
@@ -273,18 +280,18 @@ TEST(MujocoPhysics, JointWithinItsRatingReachesTheTargetAndOverloadedStalls) {
       "assemblies:\n"
       "  - assembly: {modules: [p1, p2], connections: [{active: p2, passive: p1, face: C2, orientation: 0}]}\n"
       "    pose: {x: 0, y: 0.05}\n";
-  const std::string snake =
-      "assemblies:\n"
-      "  - assembly:\n"
-      "      modules: [s1, s2, s3, s4, s5, s6]\n"
-      "      connections:\n"
-      "        - {active: s2, passive: s1, face: C2, orientation: 0}\n"
-      "        - {active: s3, passive: s2, face: C2, orientation: 0}\n"
-      "        - {active: s4, passive: s3, face: C2, orientation: 0}\n"
-      "        - {active: s5, passive: s4, face: C2, orientation: 0}\n"
-      "        - {active: s6, passive: s5, face: C2, orientation: 0}\n"
-      "    pose: {x: 0, y: 0.25}\n";
-  const Case cases[] = {{"pair lifts p2's U_b", pair, 1, 0.8}, {"snake bends s3", snake, 2, 0.6}};
+  auto snake = [](int n) {
+    std::string yaml = "assemblies:\n  - assembly:\n      modules: [s1";
+    for (int i = 2; i <= n; ++i) yaml += ", s" + std::to_string(i);
+    yaml += "]\n      connections:\n";
+    for (int i = 2; i <= n; ++i)
+      yaml += "        - {active: s" + std::to_string(i) + ", passive: s" + std::to_string(i - 1) + ", face: C2, orientation: 0}\n";
+    return yaml + "    pose: {x: 0, y: " + std::to_string(0.05 * (n - 1)) + "}\n";
+  };
+  // Negative angles lift what hangs behind the module's U_b (positive ones would push it into the floor).
+  const Case cases[] = {{"pair lifts p2's U_b", pair, 1, -0.8},
+                        {"three-module snake lifts s2's U_b and s3", snake(3), 1, -0.5},
+                        {"six-module snake lifts three modules behind s4", snake(6), 3, -0.6}};
   for (const Case& c : cases) {
     SCOPED_TRACE(c.what);
     const planner::WorldState world = worldOf(c.yaml);
@@ -349,7 +356,7 @@ TEST(MujocoPhysics, RayCastMeetsModulesObstaclesAndWallsWhereHandGeometryPutsThe
   EXPECT_FALSE(h.hit);
   EXPECT_EQ(h.distance, 0.3);
   h = physics->rayCast(Eigen::Vector3d(1, 1, 0.5), -Eigen::Vector3d::UnitZ(), 1.0, -1);
-  EXPECT_FALSE(h.hit);
+  EXPECT_FALSE(h.hit) << h.distance << " " << h.module << " " << h.obstacle;
   EXPECT_FALSE(physics->activeFaceContact(0, spec.sensors.micro_switch.travel));
 }
 
