@@ -399,6 +399,10 @@ class MujocoPhysics final : public Physics {
 
   void setWheels(int module, const WheelCommand& command) override {
     Module& md = at(module);
+    if (!std::isfinite(command.left) || !std::isfinite(command.right))
+      throw std::invalid_argument("mujoco physics: wheel speeds of module " + std::to_string(module) + " are " +
+                                  formatNumber(command.left) + ", " + formatNumber(command.right));
+    if (md.dead) return;
     const double v = world_.spec->wheels.max_speed;
     md.command[0] = std::clamp(command.left, -v, v);
     md.command[1] = std::clamp(command.right, -v, v);
@@ -407,7 +411,11 @@ class MujocoPhysics final : public Physics {
   void setJointTarget(int module, double alpha) override {
     Module& md = at(module);
     const JointSpec& j = world_.spec->joint;
+    if (!std::isfinite(alpha))
+      throw std::invalid_argument("mujoco physics: joint target of module " + std::to_string(module) + " is " +
+                                  formatNumber(alpha));
     const double target = std::clamp(alpha, j.lower, j.upper);
+    if (md.dead) return;
     if (md.stalled && target == md.target) return;  // a stalled motor stays stalled on the same target
     if (md.stalled) {
       md.stalled = false;
@@ -450,13 +458,16 @@ class MujocoPhysics final : public Physics {
   }
 
   void kill(int module) override {
+    // Its controls go to zero for good: the wheel servos hold zero speed (the geared drive is not back-driven)
+    // and the joint servo holds the angle it has, taking no new target.
     Module& md = at(module);
     md.dead = true;
-    for (int a : md.allActuators()) {
-      for (int i = 0; i < mjNGAIN; ++i) m_->actuator_gainprm[a * mjNGAIN + i] = 0;
-      for (int i = 0; i < mjNBIAS; ++i) m_->actuator_biasprm[a * mjNBIAS + i] = 0;
-      d_->ctrl[a] = 0;
-    }
+    md.stalled = false;
+    md.command[0] = md.command[1] = md.rim[0] = md.rim[1] = 0;
+    for (int a : md.wheel_act) d_->ctrl[a] = 0;
+    md.target = md.setpoint = d_->qpos[md.qadr];
+    md.setpoint_rate = 0;
+    d_->ctrl[md.motor] = md.setpoint;
   }
 
   void step(double dt) override {
@@ -583,11 +594,6 @@ class MujocoPhysics final : public Physics {
     bool stalled = false;
     bool dead = false;
     bool docked = false;
-    std::vector<int> allActuators() const {
-      std::vector<int> a = wheel_act;
-      a.push_back(motor);
-      return a;
-    }
   };
 
   int lookup(mjtObj type, const std::string& name) const {

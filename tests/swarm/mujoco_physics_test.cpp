@@ -12,6 +12,9 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <thread>
+
+#include <unistd.h>
 
 #include "m2r/dynamics/contact_statics.hpp"
 #include "m2r/dynamics/model.hpp"
@@ -113,6 +116,28 @@ TEST(MujocoPhysics, MjcfOfTheExampleScenesCompilesWithTheModuleFilesMassAndPoses
   }
 }
 
+TEST(MujocoPhysics, LockRefusesATakenActiveFaceOrPassiveFace) {
+  const planner::WorldState world = exampleWorld("six-free");
+  const ModuleSpec& spec = *world.spec;
+  const int c2 = spec.faceIndex("C2"), c1 = spec.faceIndex("C1");
+  MujocoPhysicsOptions options;
+  options.candidate_docks = {{.active = 1, .passive = 0, .face = c2}, {.active = 1, .passive = 2, .face = c1},
+                             {.active = 3, .passive = 0, .face = c2}};
+  auto physics = makeMujocoPhysics(world, options);
+  physics->lock(options.candidate_docks[0]);
+  EXPECT_THROW(physics->lock(options.candidate_docks[1]), std::logic_error);  // f2's C0 is docked
+  EXPECT_THROW(physics->lock(options.candidate_docks[2]), std::logic_error);  // f1's C2 is taken
+  EXPECT_EQ(physics->connections().size(), 1u);
+  physics->release(0);  // f1's C0 is not docked: no-op
+  EXPECT_EQ(physics->connections().size(), 1u);
+  physics->release(1);
+  EXPECT_TRUE(physics->connections().empty());
+  options.candidate_docks = {{.active = 1, .passive = 1, .face = c2}};
+  EXPECT_THROW(makeMujocoPhysics(world, options), std::invalid_argument);
+  options.candidate_docks = {{.active = 1, .passive = 0, .face = spec.activeFace()}};
+  EXPECT_THROW(makeMujocoPhysics(world, options), std::invalid_argument);
+}
+
 TEST(MujocoPhysics, RefusesTooManyModules) {
   const planner::WorldState world = exampleWorld("six-free");
   MujocoPhysicsOptions options;
@@ -191,6 +216,56 @@ TEST(MujocoPhysics, TurnsInPlaceAtTwiceTheRimSpeedOverTheTrack) {
   EXPECT_LT((physics->T_world_module(0) * axle - p1).head<2>().norm(), 0.005);
 }
 
+TEST(MujocoPhysics, KilledModuleStopsForGood) {
+  const planner::WorldState world = worldOf(
+      "assemblies:\n  - {assembly: {modules: [f1]}, pose: {x: 0, y: -0.5}}\n"
+      "  - {assembly: {modules: [f2]}, pose: {x: 0.5, y: -0.5}}\n");
+  auto physics = makeMujocoPhysics(world);
+  for (int k = 0; k < 2; ++k) physics->setWheels(k, {0.1, 0.1});
+  physics->setJointTarget(0, -0.5);  // lifts U_b's base off the floor side (+0.5 would tip it onto U_b)
+  physics->step(0.4);
+  ASSERT_GT(physics->speed(0), 0.05);
+  const double alpha = physics->alpha(0);
+  physics->kill(0);
+  physics->setWheels(0, {0.1, 0.1});  // ignored from now on
+  physics->setJointTarget(0, -1.0);
+  physics->step(0.5);
+  EXPECT_LT(physics->speed(0), 1e-3);
+  EXPECT_NEAR(physics->alpha(0), alpha, 0.02);
+  const Eigen::Vector3d p = physics->T_world_module(0).translation();
+  physics->step(1.0);
+  EXPECT_LT((physics->T_world_module(0).translation() - p).norm(), 1e-3);
+  EXPECT_NEAR(physics->speed(1), 0.1, 0.005);  // the other one drives on
+  EXPECT_THROW(physics->setWheels(1, {std::nan(""), 0}), std::invalid_argument);
+  EXPECT_THROW(physics->setJointTarget(1, std::nan("")), std::invalid_argument);
+}
+
+TEST(MujocoPhysics, RayCastsFromSeveralThreadsAgreeWithOneThread) {
+  auto physics = makeMujocoPhysics(exampleWorld("six-free"));
+  physics->step(0.1);
+  std::vector<RayHit> serial(64), parallel(64);
+  auto cast = [&](int i) {
+    const double a = 2 * M_PI * i / 64;
+    return physics->rayCast({0, 0, 0.05}, {std::cos(a), std::sin(a), 0}, 3.0, -1);
+  };
+  for (int i = 0; i < 64; ++i) serial[i] = cast(i);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 4; ++t)
+    threads.emplace_back([&, t] {
+      for (int i = t; i < 64; i += 4) parallel[i] = cast(i);
+    });
+  for (std::thread& t : threads) t.join();
+  int modules = 0;
+  for (int i = 0; i < 64; ++i) {
+    EXPECT_EQ(serial[i].hit, parallel[i].hit) << i;
+    EXPECT_EQ(serial[i].distance, parallel[i].distance) << i;
+    EXPECT_EQ(serial[i].module, parallel[i].module) << i;
+    modules += serial[i].module >= 0;
+    EXPECT_TRUE(serial[i].hit) << "ray " << i << " left a walled floor";
+  }
+  EXPECT_GT(modules, 0);
+}
+
 // Two modules face to face as a dock would leave them: f2's C0 on f1's C2.
 constexpr const char* kTouching =
     "assemblies:\n"
@@ -220,6 +295,8 @@ TEST(MujocoPhysics, LockedWeldKeepsTheDockedTransformAndReleaseLetsGo) {
   }
 
   physics->lock(dock);
+  ASSERT_EQ(physics->connections().size(), 1u);
+  physics->lock(dock);  // again: no change
   ASSERT_EQ(physics->connections().size(), 1u);
   // f2 may not drive while docked.
   physics->setWheels(1, {0.1, 0.1});
