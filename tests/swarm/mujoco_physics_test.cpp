@@ -163,6 +163,7 @@ TEST(MujocoPhysics, FreeModuleAtRestStaysUprightOnItsWheels) {
   const Eigen::Isometry3d T = physics->T_world_module(0);
   EXPECT_GT(T(2, 2), 0.9999);
   EXPECT_NEAR(yawOf(T), 0.7, 1e-3);
+  std::printf("at rest after 2 s: drift %.3g m, sunk %.3g m\n", worst, T0.translation().z() - T.translation().z());
   // Sunk into the soft floor contact by well under a millimetre, not through it.
   EXPECT_NEAR(T.translation().z(), T0.translation().z(), 1e-3);
   EXPECT_LT(physics->speed(0), 1e-4);
@@ -308,6 +309,7 @@ TEST(MujocoPhysics, LockedWeldKeepsTheDockedTransformAndReleaseLetsGo) {
     worst_dist = std::max(worst_dist, dist);
     worst_angle = std::max(worst_angle, angle);
   }
+  std::printf("weld while f1's joint moves: worst %.3g m, %.3g rad\n", worst_dist, worst_angle);
   EXPECT_NEAR(physics->alpha(0), 0.4, 0.02);
   EXPECT_LT(worst_dist, 1e-3);
   EXPECT_LT(worst_angle, 0.01);
