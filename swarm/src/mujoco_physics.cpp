@@ -156,7 +156,6 @@ void frameWithoutWheels(const ModuleSpec& spec, const ModelParams& p, int f, dou
 
 struct Names {
   std::set<std::string> used;
-  const planner::WorldState* world = nullptr;
   std::string add(const std::string& name) {
     if (!used.insert(name).second)
       throw InputError("the mujoco physics names its bodies and joints after the module ids, and two ids give the "
@@ -346,7 +345,7 @@ mjModel* compile(const std::string& xml) {
 class MujocoPhysics final : public Physics {
  public:
   MujocoPhysics(const planner::WorldState& world, const MujocoPhysicsOptions& options)
-      : world_(world), options_(options), docks_(declaredDocks(world, options)), params_(modelParams(*world.spec)) {
+      : world_(world), docks_(declaredDocks(world, options)), params_(modelParams(*world.spec)) {
     m_ = compile(buildMjcf(world, options, docks_));
     d_ = mj_makeData(m_);
     const ModuleSpec& spec = *world.spec;
@@ -690,7 +689,6 @@ class MujocoPhysics final : public Physics {
   }
 
   planner::WorldState world_;
-  MujocoPhysicsOptions options_;
   std::vector<Connection> docks_;
   ModelParams params_;
   mjModel* m_ = nullptr;

@@ -329,6 +329,29 @@ TEST(MujocoPhysics, LockedWeldKeepsTheDockedTransformAndReleaseLetsGo) {
   EXPECT_FALSE(physics->activeFaceContact(1, spec.sensors.micro_switch.travel));
 }
 
+TEST(MujocoPhysics, LockPullsTheActiveModuleIntoTheDockedPose) {
+  // f2 3 mm to the side and 0.03 rad turned from the docked pose: within the latch's tolerances.
+  const planner::WorldState world = worldOf(
+      "assemblies:\n"
+      "  - {assembly: {modules: [f1]}, pose: {x: 0, y: 0.05}}\n"
+      "  - {assembly: {modules: [f2]}, pose: {x: 0.003, y: -0.0505, yaw: 0.03}}\n");
+  const ModuleSpec& spec = *world.spec;
+  const Connection dock{.active = 1, .passive = 0, .face = spec.faceIndex("C2"), .orientation = 0};
+  MujocoPhysicsOptions options;
+  options.candidate_docks = {dock};
+  auto physics = makeMujocoPhysics(world, options);
+  double dist = 0, angle = 0;
+  dockError(*physics, spec, dock, dist, angle);
+  ASSERT_GT(dist, 0.002);
+  physics->lock(dock);
+  physics->step(0.5);
+  dockError(*physics, spec, dock, dist, angle);
+  std::printf("lock from 3 mm / 0.03 rad off: after 0.5 s %.3g m, %.3g rad\n", dist, angle);
+  EXPECT_LT(dist, 1e-4);
+  EXPECT_LT(angle, 1e-3);
+  for (int k = 0; k < 2; ++k) EXPECT_GT(physics->T_world_module(k)(2, 2), 0.999);
+}
+
 /// The floor statics' worst load ratio along the straight joint motion of one module of an assembly world.
 double worstLoadRatio(const planner::WorldState& world, int module, double target) {
   const std::vector<int> comp = planner::components(world)[0];
