@@ -39,20 +39,20 @@ namespace {
 
 // --- the model's own parameters (the module file has no field for them; docs/swarm.md says why) ---
 constexpr double kGravity = 9.81;
-constexpr double kWheelWidth = 0.006;       ///< m, cylinder length of a driven wheel
-constexpr double kWheelMassFraction = 0.01; ///< of the wheels' frame mass, per driven wheel
-constexpr double kWheelArmature = 1e-4;     ///< kg m^2, rotor inertia of a wheel's geared motor seen at the wheel
-constexpr double kWheelKv = 0.03;           ///< N m s/rad, wheel velocity servo gain (about 10 ms to track)
-constexpr double kCasterRadius = 0.005;     ///< m
-constexpr double kMotorLagAtRating = 0.02;  ///< rad of lag at which the joint servo reaches joint.effort
-constexpr double kMotorArmature = 1e-3;     ///< kg m^2, the joint motor's geared rotor seen at the joint
-constexpr double kMotorRampTime = 0.2;      ///< s the joint servo's setpoint takes to reach joint.velocity
-constexpr double kStallTime = 0.1;          ///< s of saturated servo force before the motor counts as stalled
-constexpr double kSettled = 0.01;           ///< rad/s: a motor whose setpoint is at the target and that turns
-                                            ///< slower than this is Idle (its lag under load is < kMotorLagAtRating)
-constexpr double kUprightCos = 0.995;       ///< cos of the tilt (0.1 rad) beyond which a module does not drive
-constexpr double kWallHeight = 0.3;         ///< m, the floor's edges as walls
-constexpr double kWallThickness = 0.05;     ///< m
+constexpr double kWheelWidth = 0.006;        ///< m, cylinder length of a driven wheel
+constexpr double kWheelMassFraction = 0.01;  ///< of the wheels' frame mass, per driven wheel
+constexpr double kWheelArmature = 1e-4;      ///< kg m^2, rotor inertia of a wheel's geared motor seen at the wheel
+constexpr double kWheelKv = 0.03;            ///< N m s/rad, wheel velocity servo gain (about 10 ms to track)
+constexpr double kCasterRadius = 0.005;      ///< m
+constexpr double kMotorLagAtRating = 0.02;   ///< rad of lag at which the joint servo reaches joint.effort
+constexpr double kMotorArmature = 1e-3;      ///< kg m^2, the joint motor's geared rotor seen at the joint
+constexpr double kMotorRampTime = 0.2;       ///< s the joint servo's setpoint takes to reach joint.velocity
+constexpr double kStallTime = 0.1;           ///< s of saturated servo force before the motor counts as stalled
+constexpr double kSettled = 0.01;            ///< rad/s: a motor whose setpoint is at the target and that turns
+                                             ///< slower than this is Idle (its lag under load is < kMotorLagAtRating)
+constexpr double kUprightCos = 0.995;        ///< cos of the tilt (0.1 rad) beyond which a module does not drive
+constexpr double kWallHeight = 0.3;          ///< m, the floor's edges as walls
+constexpr double kWallThickness = 0.05;      ///< m
 constexpr int kRayGroupBoxes = 0, kRayGroupWheels = 1, kRayGroupStatic = 2, kRayGroupFloor = 3;
 
 /// The docks the model declares a weld for: the world's, then the candidates not already among them.
@@ -62,8 +62,8 @@ std::vector<Connection> declaredDocks(const planner::WorldState& world, const Mu
   for (const Connection& c : options.candidate_docks) {
     if (c.active < 0 || c.active >= n || c.passive < 0 || c.passive >= n || c.active == c.passive)
       throw std::invalid_argument("makeMujocoPhysics: candidate dock " + std::to_string(c.active) + " -> " +
-                                  std::to_string(c.passive) + " names no pair of the world's " +
-                                  std::to_string(n) + " modules");
+                                  std::to_string(c.passive) + " names no pair of the world's " + std::to_string(n) +
+                                  " modules");
     if (c.face < 0 || c.face >= static_cast<int>(world.spec->faces.size()) ||
         world.spec->face(c.face).role != FaceRole::Passive)
       throw std::invalid_argument("makeMujocoPhysics: candidate dock face " + std::to_string(c.face) +
@@ -78,27 +78,31 @@ std::vector<Connection> declaredDocks(const planner::WorldState& world, const Mu
 
 std::string describeDock(const planner::WorldState& world, const Connection& c) {
   const ModuleSpec& spec = *world.spec;
-  auto id = [&](int k) { return k >= 0 && k < world.size() ? world.modules[static_cast<size_t>(k)].id : "#" + std::to_string(k); };
-  const std::string face = c.face >= 0 && c.face < static_cast<int>(spec.faces.size()) ? spec.face(c.face).name
-                                                                                        : "face #" + std::to_string(c.face);
+  auto id = [&](int k) {
+    return k >= 0 && k < world.size() ? world.modules[static_cast<size_t>(k)].id : "#" + std::to_string(k);
+  };
+  const std::string face = c.face >= 0 && c.face < static_cast<int>(spec.faces.size())
+                               ? spec.face(c.face).name
+                               : "face #" + std::to_string(c.face);
   return spec.face(spec.activeFace()).name + " of " + id(c.active) + " onto " + face + " of " + id(c.passive) +
          " (orientation " + std::to_string(c.orientation) + ")";
 }
 
 /// The numbers the model is made of, derived from the module file.
 struct ModelParams {
-  double wheel_mass = 0;        ///< kg per driven wheel (taken out of the wheels' frame)
-  double wheel_force = 0;       ///< N m, a wheel servo's torque limit: the friction limit mu * m g / contacts * r
-  double motor_kp = 0;          ///< N m/rad
-  double motor_kv = 0;          ///< N m s/rad
-  std::vector<int> driven;      ///< indices into wheels.contacts
+  double wheel_mass = 0;    ///< kg per driven wheel (taken out of the wheels' frame)
+  double wheel_force = 0;   ///< N m, a wheel servo's torque limit: the friction limit mu * m g / contacts * r
+  double motor_kp = 0;      ///< N m/rad
+  double motor_kv = 0;      ///< N m s/rad
+  std::vector<int> driven;  ///< indices into wheels.contacts
   std::vector<int> casters;
 };
 
 ModelParams modelParams(const ModuleSpec& spec) {
   ModelParams p;
   const WheelSpec& w = spec.wheels;
-  for (size_t i = 0; i < w.contacts.size(); ++i) (w.contacts[i].driven ? p.driven : p.casters).push_back(static_cast<int>(i));
+  for (size_t i = 0; i < w.contacts.size(); ++i)
+    (w.contacts[i].driven ? p.driven : p.casters).push_back(static_cast<int>(i));
   p.wheel_mass = kWheelMassFraction * spec.frames[static_cast<size_t>(w.frame)].mass;
   const double load = w.contacts.empty() ? 0.0 : spec.mass() * kGravity / static_cast<double>(w.contacts.size());
   p.wheel_force = w.friction * load * w.radius;
@@ -143,7 +147,8 @@ void frameWithoutWheels(const ModuleSpec& spec, const ModelParams& p, int f, dou
   Eigen::Vector3d first = fs.mass * fs.com;
   const double r = spec.wheels.radius, mw = p.wheel_mass;
   const Eigen::Matrix3d Iw = Eigen::Vector3d(mw * r * r / 2, mw * (3 * r * r + kWheelWidth * kWheelWidth) / 12,
-                                             mw * (3 * r * r + kWheelWidth * kWheelWidth) / 12).asDiagonal();
+                                             mw * (3 * r * r + kWheelWidth * kWheelWidth) / 12)
+                                 .asDiagonal();
   for (int k : p.driven) {
     const Eigen::Vector3d c = wheelCentre(spec, k);
     J -= Iw + steiner(mw, c);
@@ -158,8 +163,10 @@ struct Names {
   std::set<std::string> used;
   std::string add(const std::string& name) {
     if (!used.insert(name).second)
-      throw InputError("the mujoco physics names its bodies and joints after the module ids, and two ids give the "
-                       "same name '" + messageValue(name) + "'; rename a module");
+      throw InputError(
+          "the mujoco physics names its bodies and joints after the module ids, and two ids give the "
+          "same name '" +
+          messageValue(name) + "'; rename a module");
     return name;
   }
 };
@@ -204,8 +211,8 @@ std::string buildMjcf(const planner::WorldState& world, const MujocoPhysicsOptio
      << "\"/>\n"
      << "  <worldbody>\n";
   const double hx = world.floor.size_x / 2, hy = world.floor.size_y / 2;
-  os << "    <geom name=\"floor\" type=\"plane\" size=\"" << num(hx + kWallThickness) << " "
-     << num(hy + kWallThickness) << " 0.1\" rgba=\"0.9 0.9 0.9 1\" " << geomClass(1, 6, kRayGroupFloor) << "/>\n";
+  os << "    <geom name=\"floor\" type=\"plane\" size=\"" << num(hx + kWallThickness) << " " << num(hy + kWallThickness)
+     << " 0.1\" rgba=\"0.9 0.9 0.9 1\" " << geomClass(1, 6, kRayGroupFloor) << "/>\n";
   names.add("floor");
   // The floor's edges: four walls just outside the rectangle, overlapping at the corners.
   const double t = kWallThickness;
@@ -254,7 +261,8 @@ std::string buildMjcf(const planner::WorldState& world, const MujocoPhysicsOptio
       }
       if (f != wheels.frame) return;
       for (int c : p.casters) {
-        const Eigen::Vector3d centre = wheels.contacts[static_cast<size_t>(c)].point + Eigen::Vector3d(0, 0, kCasterRadius);
+        const Eigen::Vector3d centre =
+            wheels.contacts[static_cast<size_t>(c)].point + Eigen::Vector3d(0, 0, kCasterRadius);
         os << pad << "<geom name=\"" << xmlEscape(names.add(wheelName(id, spec, c))) << "\" type=\"sphere\" size=\""
            << num(kCasterRadius) << "\" pos=\"" << vec(centre)
            << "\" rgba=\"0.2 0.2 0.2 1\" mass=\"0\" condim=\"1\" friction=\"0 0 0\" priority=\"1\" " << wheel_class
@@ -263,7 +271,8 @@ std::string buildMjcf(const planner::WorldState& world, const MujocoPhysicsOptio
       const double r = wheels.radius, mw = p.wheel_mass, h = kWheelWidth / 2;
       for (int c : p.driven) {
         const std::string name = xmlEscape(names.add(wheelName(id, spec, c)));
-        os << pad << "<body name=\"" << name << "\" pos=\"" << vec(wheelCentre(spec, c)) << "\">\n"
+        os << pad << "<body name=\"" << name << "\" pos=\"" << vec(wheelCentre(spec, c))
+           << "\">\n"
            // Axis -x: a positive wheel speed rolls the module forward (+y).
            << pad << "  <joint name=\"" << name << "\" type=\"hinge\" axis=\"-1 0 0\" armature=\""
            << num(kWheelArmature) << "\"/>\n"
@@ -314,8 +323,8 @@ std::string buildMjcf(const planner::WorldState& world, const MujocoPhysicsOptio
     // A position servo with velocity feed-forward (ctrl = setpoint + kv/kp * setpoint rate):
     // force = kp (setpoint - alpha) + kv (setpoint rate - alpha rate), clamped to the rating.
     os << "    <general name=\"" << id << ".motor\" joint=\"" << id << "\" gainprm=\"" << num(p.motor_kp)
-       << "\" biastype=\"affine\" biasprm=\"0 " << num(-p.motor_kp) << " " << num(-p.motor_kv)
-       << "\" forcerange=\"" << num(-joint.effort) << " " << num(joint.effort) << "\"/>\n";
+       << "\" biastype=\"affine\" biasprm=\"0 " << num(-p.motor_kp) << " " << num(-p.motor_kv) << "\" forcerange=\""
+       << num(-joint.effort) << " " << num(joint.effort) << "\"/>\n";
     for (int c : p.driven) {
       const std::string w = xmlEscape(wheelName(world.modules[static_cast<size_t>(k)].id, spec, c));
       os << "    <velocity name=\"" << w << ".motor\" joint=\"" << w << "\" kv=\"" << num(kWheelKv)
@@ -479,8 +488,8 @@ class MujocoPhysics final : public Physics {
       mj_step1(m_, d_);
       for (int w : {mjWARN_BADQPOS, mjWARN_BADQVEL, mjWARN_BADQACC, mjWARN_CONTACTFULL, mjWARN_CNSTRFULL})
         if (d_->warning[w].number > 0)
-          throw std::runtime_error("mujoco physics: MuJoCo warning " + std::to_string(w) + " at t = " +
-                                   formatNumber(d_->time) + " s (the simulation diverged or overflowed)");
+          throw std::runtime_error("mujoco physics: MuJoCo warning " + std::to_string(w) +
+                                   " at t = " + formatNumber(d_->time) + " s (the simulation diverged or overflowed)");
       watchMotors(m_->opt.timestep);
     }
   }
@@ -547,7 +556,8 @@ class MujocoPhysics final : public Physics {
       hit.module = module;
       hit.obstacle = geom_obstacle_[static_cast<size_t>(geom)];
       hit.distance = travelled + d;
-      if (geom_box_[static_cast<size_t>(geom)]) hit.distance = std::min(hit.distance, fullBoxDistance(geom, origin, direction));
+      if (geom_box_[static_cast<size_t>(geom)])
+        hit.distance = std::min(hit.distance, fullBoxDistance(geom, origin, direction));
       return hit;
     }
     return hit;
@@ -694,9 +704,9 @@ class MujocoPhysics final : public Physics {
   mjModel* m_ = nullptr;
   mjData* d_ = nullptr;
   std::vector<Module> modules_;
-  std::vector<int> body_module_;   ///< module of each MuJoCo body, -1 for the world
-  std::vector<int> geom_obstacle_; ///< obstacle index of each geom, -1 otherwise
-  std::vector<char> geom_box_;     ///< a module's (shrunk) box
+  std::vector<int> body_module_;    ///< module of each MuJoCo body, -1 for the world
+  std::vector<int> geom_obstacle_;  ///< obstacle index of each geom, -1 otherwise
+  std::vector<char> geom_box_;      ///< a module's (shrunk) box
   int floor_geom_ = -1;
 };
 

@@ -3,9 +3,11 @@
 // the differential drive's kinematics (v = rim speed, omega = 2 v / track), the floor statics' load ratio
 // (dynamics/contact_statics.hpp, as the planner checks joint motions) against the motor's stall, ray
 // distances against hand geometry, and a second run for determinism.
-#include <gtest/gtest.h>
+#include "m2r/swarm/mujoco_physics.hpp"
 
+#include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
@@ -14,13 +16,10 @@
 #include <fstream>
 #include <thread>
 
-#include <unistd.h>
-
 #include "m2r/dynamics/contact_statics.hpp"
 #include "m2r/dynamics/model.hpp"
 #include "m2r/planner/scene.hpp"
 #include "m2r/planner/world_state.hpp"
-#include "m2r/swarm/mujoco_physics.hpp"
 #include "m2r/topology/docking.hpp"
 #include "m2r/topology/kinematic_tree.hpp"
 #include "m2r/topology/se3.hpp"
@@ -33,7 +32,8 @@ planner::WorldState worldOf(const std::string& yaml) {
 }
 
 planner::WorldState exampleWorld(const std::string& name) {
-  return planner::worldFromScene(planner::loadScene(std::string(M2R_SOURCE_DIR) + "/examples/scenes/" + name + ".yaml"));
+  return planner::worldFromScene(
+      planner::loadScene(std::string(M2R_SOURCE_DIR) + "/examples/scenes/" + name + ".yaml"));
 }
 
 double yawOf(const Eigen::Isometry3d& T) { return std::atan2(T(1, 0), T(0, 0)); }
@@ -64,7 +64,8 @@ TEST(MujocoPhysics, MjcfOfTheExampleScenesCompilesWithTheModuleFilesMassAndPoses
     const std::string xml = worldToMjcf(world);
     // Compile the text on its own: total mass and centre of mass are the module file's.
     const std::string path =
-        (std::filesystem::temp_directory_path() / ("m2r_mujoco_physics_" + std::to_string(::getpid()) + ".xml")).string();
+        (std::filesystem::temp_directory_path() / ("m2r_mujoco_physics_" + std::to_string(::getpid()) + ".xml"))
+            .string();
     {
       std::ofstream out(path);
       out << xml;
@@ -79,7 +80,8 @@ TEST(MujocoPhysics, MjcfOfTheExampleScenesCompilesWithTheModuleFilesMassAndPoses
     double mass = 0;
     for (int b = 1; b < m->nbody; ++b) mass += m->body_mass[b];
     EXPECT_NEAR(mass, world.size() * spec.mass(), 1e-12);
-    const Eigen::Vector3d com_module = (spec.frames[0].mass * spec.frames[0].com + spec.frames[1].mass * spec.frames[1].com) / spec.mass();
+    const Eigen::Vector3d com_module =
+        (spec.frames[0].mass * spec.frames[0].com + spec.frames[1].mass * spec.frames[1].com) / spec.mass();
     for (int k = 0; k < world.size(); ++k) {
       const int body = mj_name2id(m, mjOBJ_BODY, (world.modules[k].id + ".a").c_str());
       ASSERT_GE(body, 0);
@@ -95,7 +97,8 @@ TEST(MujocoPhysics, MjcfOfTheExampleScenesCompilesWithTheModuleFilesMassAndPoses
     EXPECT_STREQ(physics->name(), "mujoco");
     ASSERT_EQ(physics->moduleCount(), world.size());
     for (int k = 0; k < world.size(); ++k) {
-      EXPECT_LT((physics->T_world_module(k).matrix() - world.modules[k].T_world_module.matrix()).cwiseAbs().maxCoeff(), 1e-9);
+      EXPECT_LT((physics->T_world_module(k).matrix() - world.modules[k].T_world_module.matrix()).cwiseAbs().maxCoeff(),
+                1e-9);
       EXPECT_NEAR(physics->alpha(k), world.modules[k].alpha, 1e-12);
     }
     ASSERT_EQ(physics->connections().size(), world.connections.size());
@@ -108,7 +111,9 @@ TEST(MujocoPhysics, MjcfOfTheExampleScenesCompilesWithTheModuleFilesMassAndPoses
     }
     for (int k = 0; k < world.size(); ++k) {
       EXPECT_GT(physics->T_world_module(k)(2, 2), 0.999) << "module " << k << " tipped";
-      EXPECT_LT((physics->T_world_module(k).translation() - world.modules[k].T_world_module.translation()).head<2>().norm(), 1e-3);
+      EXPECT_LT(
+          (physics->T_world_module(k).translation() - world.modules[k].T_world_module.translation()).head<2>().norm(),
+          1e-3);
     }
     const planner::WorldState now = physics->worldState();
     EXPECT_EQ(now.connections.size(), world.connections.size());
@@ -121,7 +126,8 @@ TEST(MujocoPhysics, LockRefusesATakenActiveFaceOrPassiveFace) {
   const ModuleSpec& spec = *world.spec;
   const int c2 = spec.faceIndex("C2"), c1 = spec.faceIndex("C1");
   MujocoPhysicsOptions options;
-  options.candidate_docks = {{.active = 1, .passive = 0, .face = c2}, {.active = 1, .passive = 2, .face = c1},
+  options.candidate_docks = {{.active = 1, .passive = 0, .face = c2},
+                             {.active = 1, .passive = 2, .face = c1},
                              {.active = 3, .passive = 0, .face = c2}};
   auto physics = makeMujocoPhysics(world, options);
   physics->lock(options.candidate_docks[0]);
@@ -151,7 +157,8 @@ TEST(MujocoPhysics, RefusesTooManyModules) {
 }
 
 TEST(MujocoPhysics, FreeModuleAtRestStaysUprightOnItsWheels) {
-  const planner::WorldState world = worldOf("assemblies:\n  - {assembly: {modules: [f1]}, pose: {x: 0.2, y: -0.3, yaw: 0.7}}\n");
+  const planner::WorldState world =
+      worldOf("assemblies:\n  - {assembly: {modules: [f1]}, pose: {x: 0.2, y: -0.3, yaw: 0.7}}\n");
   auto physics = makeMujocoPhysics(world);
   const Eigen::Isometry3d T0 = world.modules[0].T_world_module;
   double worst = 0;
@@ -387,7 +394,8 @@ TEST(MujocoPhysics, JointWithinItsRatingReachesTheTargetAndOverloadedStalls) {
     for (int i = 2; i <= n; ++i) yaml += ", s" + std::to_string(i);
     yaml += "]\n      connections:\n";
     for (int i = 2; i <= n; ++i)
-      yaml += "        - {active: s" + std::to_string(i) + ", passive: s" + std::to_string(i - 1) + ", face: C2, orientation: 0}\n";
+      yaml += "        - {active: s" + std::to_string(i) + ", passive: s" + std::to_string(i - 1) +
+              ", face: C2, orientation: 0}\n";
     return yaml + "    pose: {x: 0, y: " + std::to_string(0.05 * (n - 1)) + "}\n";
   };
   // Negative angles lift what hangs behind the module's U_b (positive ones would push it into the floor).
