@@ -2,4 +2,4 @@
 # The MuJoCo physics (mujoco_physics.hpp); the test also compiles the MJCF text with MuJoCo on its own.
 include(${PROJECT_SOURCE_DIR}/cmake/M2rPeers.cmake)
 m2r_add_test(swarm_mujoco_physics_test SOURCES mujoco_physics_test.cpp LIBS m2r::swarm m2r_peer_mujoco LABEL unit
-             TIMEOUT 60)
+             TIMEOUT 10)
