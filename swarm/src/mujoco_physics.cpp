@@ -13,7 +13,8 @@
 // touch the floor only). Friction: module geoms have priority 1 over the floor and obstacles, so a contact
 // takes the module geom's friction and condim: wheels.friction for the wheels, frame_friction for the boxes,
 // condim 1 (frictionless) for the casters.
-// Ray groups: 0 boxes, 1 wheels and casters, 2 walls and obstacles, 3 the floor plane (never cast against).
+// Ray groups: 0 boxes, 1 wheels and casters, 2 walls and obstacles, 3 the floor plane (excluded; MuJoCo 2.2 casts
+// against planes whatever their group, so rayCast ends a ray that meets the floor as meeting nothing).
 #include "m2r/swarm/mujoco_physics.hpp"
 
 #include <mujoco/mujoco.h>
