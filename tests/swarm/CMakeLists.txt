@@ -5,3 +5,7 @@ m2r_add_test(swarm_sensors_test SOURCES sensors_test.cpp LIBS m2r::swarm LABEL u
 m2r_add_test(swarm_latch_test SOURCES latch_test.cpp LIBS m2r::swarm LABEL unit TIMEOUT 10)
 # The sensors on the real planar physics (needs planar_physics.cpp's makePlanarPhysics).
 m2r_add_test(swarm_sensors_planar_test SOURCES sensors_planar_test.cpp LIBS m2r::swarm LABEL unit TIMEOUT 10)
+# The MuJoCo physics (mujoco_physics.hpp); the test also compiles the MJCF text with MuJoCo on its own.
+include(${PROJECT_SOURCE_DIR}/cmake/M2rPeers.cmake)
+m2r_add_test(swarm_mujoco_physics_test SOURCES mujoco_physics_test.cpp LIBS m2r::swarm m2r_peer_mujoco LABEL unit
+             TIMEOUT 10)
