@@ -339,7 +339,9 @@ PlacedAssembly readPlaced(const YamlReader& r, const YAML::Node& n, size_t k, co
 Scene parseScene(const std::string& text, const std::string& source, const SceneLoadOptions& options) {
   const YamlReader r(source);
   const YAML::Node root = r.parse(text);
-  r.checkKeys(root, "scene", {"name", "module", "floor", "obstacles", "assemblies"});
+  std::vector<std::string> keys = {"name", "module", "floor", "obstacles", "assemblies"};
+  keys.insert(keys.end(), options.extra_keys.begin(), options.extra_keys.end());
+  r.checkKeys(root, "scene", keys);
   Scene s;
   s.source = source;
   if (root["name"].IsDefined()) {

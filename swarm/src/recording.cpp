@@ -1,1 +1,440 @@
-// Filled in by its header's implementation (swarm/include/m2r/swarm/).
+// Recordings (recording.hpp, docs/recording-format.md): JSON Lines written as the run goes, read back line by
+// line with nlohmann::json (yaml-cpp is far too slow for files of millions of lines).
+//
+// Byte-identical output for identical input: every number is printed by std::to_chars (locale-independent),
+// positions rounded to 1e-6 m, quaternions (w >= 0) to 1e-7 and angles to 1e-6 rad, times in the shortest
+// text that reads back to the same double; strings and the end object by nlohmann::json's dump.
+#include "m2r/swarm/recording.hpp"
+
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <stdexcept>
+
+#include "m2r/planner/world_state.hpp"
+#include "m2r/topology/errors.hpp"
+#include "m2r/topology/input_file.hpp"
+#include "m2r/topology/text.hpp"
+
+namespace m2r::swarm {
+
+namespace {
+
+using Json = nlohmann::json;
+using OrderedJson = nlohmann::ordered_json;
+
+/// Changes smaller than this (m, rad) since a module was last written are not written again.
+constexpr double kChangeThreshold = 1e-5;
+
+/// `v` rounded to `decimals` decimals, trailing zeros and point removed, "-0" as "0".
+void appendFixed(std::string& out, double v, int decimals) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, decimals);
+  std::string_view s(buf, static_cast<size_t>(r.ptr - buf));
+  if (s.find('.') != std::string_view::npos) {
+    while (s.back() == '0') s.remove_suffix(1);
+    if (s.back() == '.') s.remove_suffix(1);
+  }
+  if (s == "-0") s = "0";
+  out += s;
+}
+
+/// The shortest text that reads back to `v`.
+void appendShortest(std::string& out, double v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v + 0.0);
+  out.append(buf, static_cast<size_t>(r.ptr - buf));
+}
+
+std::string jsonString(const std::string& s) {
+  return Json(s).dump(-1, ' ', false, Json::error_handler_t::replace);
+}
+
+bool isBuiltin(const ModuleSpec& spec) { return &spec == &defaultModuleSpec() || spec.source == defaultModuleSpec().source; }
+
+double rotationAngle(const Eigen::Matrix3d& A, const Eigen::Matrix3d& B) {
+  const double c = std::clamp(0.5 * ((A.transpose() * B).trace() - 1.0), -1.0, 1.0);
+  return std::acos(c);
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------- writer
+
+struct RecordingWriter::Impl {
+  std::string path, part;
+  std::FILE* file = nullptr;
+  std::uint64_t bytes = 0;
+  size_t modules = 0;
+  bool first = true;
+  bool finished = false;
+  std::vector<Eigen::Isometry3d> last_T;
+  std::vector<double> last_alpha;
+  std::string line;
+
+  void write(const std::string& text) {
+    if (std::fwrite(text.data(), 1, text.size(), file) != text.size() || std::fflush(file) != 0)
+      throw InputError(part, 0, std::string("cannot write the recording: ") + std::strerror(errno));
+    bytes += text.size();
+  }
+};
+
+RecordingWriter::RecordingWriter(const std::string& path, const RecordingHeader& header) : impl_(std::make_unique<Impl>()) {
+  Impl& s = *impl_;
+  s.path = path;
+  s.part = path + ".part";
+  s.modules = header.modules.size();
+  OrderedJson h;
+  h["format"] = "m2r-recording";
+  h["version"] = 1;
+  h["physics"] = header.physics;
+  h["seed"] = header.seed;
+  h["time_step"] = header.time_step;
+  h["record_period"] = header.record_period;
+  h["modules"] = header.modules;
+  const ModuleSpec& spec = header.scene.spec ? *header.scene.spec : defaultModuleSpec();
+  h["spec"] = spec.name;
+  if (!isBuiltin(spec)) h["module"] = readInputFile(spec.source, "module file", kMaxYamlFileBytes);
+  OrderedJson scene = OrderedJson::parse(planner::sceneToJson(header.scene));
+  scene.erase("module");  // a path on the writer's machine: the header carries the text instead
+  h["scene"] = std::move(scene);
+  std::error_code ec;
+  const auto parent = std::filesystem::path(s.part).parent_path();
+  if (!parent.empty()) std::filesystem::create_directories(parent, ec);
+  s.file = std::fopen(s.part.c_str(), "wb");
+  if (!s.file) throw InputError(s.part, 0, std::string("cannot write the recording: ") + std::strerror(errno));
+  s.write(h.dump(-1, ' ', false, Json::error_handler_t::replace) + "\n");
+}
+
+RecordingWriter::~RecordingWriter() {
+  if (impl_ && impl_->file) std::fclose(impl_->file);
+}
+
+void RecordingWriter::frame(double t, const std::vector<Eigen::Isometry3d>& T_world_module, const std::vector<double>& alpha) {
+  Impl& s = *impl_;
+  if (s.finished) throw std::logic_error("RecordingWriter::frame after finish()");
+  if (T_world_module.size() != s.modules || alpha.size() != s.modules)
+    throw std::invalid_argument("RecordingWriter::frame: expected " + std::to_string(s.modules) + " poses and angles, got " +
+                                std::to_string(T_world_module.size()) + " and " + std::to_string(alpha.size()));
+  if (s.first) {
+    s.last_T = T_world_module;
+    s.last_alpha = alpha;
+  }
+  std::string& out = s.line;
+  out.assign("{\"t\":");
+  appendShortest(out, t);
+  out += ",\"m\":[";
+  bool any = false;
+  for (size_t i = 0; i < s.modules; ++i) {
+    const Eigen::Isometry3d& T = T_world_module[i];
+    if (!s.first && (T.translation() - s.last_T[i].translation()).norm() <= kChangeThreshold &&
+        rotationAngle(T.linear(), s.last_T[i].linear()) <= kChangeThreshold &&
+        std::abs(alpha[i] - s.last_alpha[i]) <= kChangeThreshold)
+      continue;
+    s.last_T[i] = T;
+    s.last_alpha[i] = alpha[i];
+    Eigen::Quaterniond q(T.linear());
+    q.normalize();
+    if (q.w() < 0) q.coeffs() = -q.coeffs();
+    if (any) out += ',';
+    any = true;
+    out += '[';
+    out += std::to_string(i);
+    for (int k = 0; k < 3; ++k) {
+      out += ',';
+      appendFixed(out, T.translation()[k], 6);
+    }
+    for (const double c : {q.w(), q.x(), q.y(), q.z()}) {
+      out += ',';
+      appendFixed(out, c, 7);
+    }
+    out += ',';
+    appendFixed(out, alpha[i], 6);
+    out += ']';
+  }
+  s.first = false;
+  if (!any) return;  // nothing moved: no line
+  out += "]}\n";
+  s.write(out);
+}
+
+void RecordingWriter::event(const RecordedEvent& e) {
+  Impl& s = *impl_;
+  if (s.finished) throw std::logic_error("RecordingWriter::event after finish()");
+  std::string out = "{\"t\":";
+  appendShortest(out, e.t);
+  out += ",\"event\":" + jsonString(e.type);
+  for (const auto& [key, value] : {std::pair{"active", &e.active}, std::pair{"passive", &e.passive},
+                                   std::pair{"face", &e.face}, std::pair{"module", &e.module}})
+    if (!value->empty()) out += std::string(",\"") + key + "\":" + jsonString(*value);
+  if (e.type == "dock" || e.type == "dock_failed" || e.orientation != 0)
+    out += ",\"orientation\":" + std::to_string(e.orientation);
+  if (!e.detail.empty()) out += ",\"detail\":" + jsonString(e.detail);
+  out += "}\n";
+  s.write(out);
+}
+
+void RecordingWriter::finish(double t, const std::string& end_json) {
+  Impl& s = *impl_;
+  if (s.finished) throw std::logic_error("RecordingWriter::finish called twice");
+  OrderedJson end = OrderedJson::parse(end_json, nullptr, false);
+  if (end.is_discarded() || !end.is_object())
+    throw std::invalid_argument("RecordingWriter::finish: the end is not a JSON object: " + end_json.substr(0, 80));
+  std::string out = "{\"t\":";
+  appendShortest(out, t);
+  out += ",\"end\":" + end.dump(-1, ' ', false, Json::error_handler_t::replace) + "}\n";
+  s.write(out);
+  s.finished = true;
+  const int closed = std::fclose(s.file);
+  s.file = nullptr;
+  if (closed != 0) throw InputError(s.part, 0, std::string("cannot write the recording: ") + std::strerror(errno));
+  std::error_code ec;
+  std::filesystem::rename(s.part, s.path, ec);
+  if (ec) throw InputError(s.path, 0, "cannot move the recording into place: " + ec.message());
+}
+
+std::uint64_t RecordingWriter::bytesWritten() const { return impl_->bytes; }
+
+// ---------------------------------------------------------------------------------------------- reader
+
+namespace {
+
+const std::set<std::string> kEventTypes = {"dock", "undock", "dock_failed", "switch", "ir", "death", "replan", "stall"};
+
+struct LineReader {
+  const std::string& path;
+  int line = 0;
+
+  [[noreturn]] void fail(const std::string& message) const { throw InputError(path, line, message); }
+
+  const Json& require(const Json& j, const char* key, const char* what) const {
+    const auto it = j.find(key);
+    if (it == j.end()) fail(std::string(what) + ": missing key '" + key + "'");
+    return *it;
+  }
+  double number(const Json& j, const std::string& what) const {
+    if (!j.is_number()) fail(what + ": expected a number, got " + messageValue(j.dump()));
+    const double v = j.get<double>();
+    if (!std::isfinite(v)) fail(what + ": expected a finite number");
+    return v;
+  }
+  std::string text(const Json& j, const std::string& what) const {
+    if (!j.is_string()) fail(what + ": expected a string, got " + messageValue(j.dump()));
+    return j.get<std::string>();
+  }
+  long long integer(const Json& j, const std::string& what) const {
+    if (j.is_number_integer()) return j.get<long long>();
+    if (j.is_number_float()) {
+      const double v = j.get<double>();
+      if (std::isfinite(v) && v == std::floor(v) && std::abs(v) < 9e15) return static_cast<long long>(v);
+    }
+    fail(what + ": expected an integer, got " + messageValue(j.dump()));
+  }
+};
+
+}  // namespace
+
+Recording readRecording(const std::string& path) {
+  namespace fs = std::filesystem;
+  if (path.empty()) throw InputError("expected the path of a recording, got an empty one");
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (ec || !fs::exists(st)) throw InputError(path, 0, "cannot read the recording: " + (ec ? ec.message() : "No such file"));
+  if (fs::is_directory(st)) throw InputError(path, 0, "is a directory, expected a recording");
+  if (!fs::is_regular_file(st)) throw InputError(path, 0, "is not a regular file, expected a recording");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, std::string("cannot read the recording: ") + std::strerror(errno));
+
+  Recording rec;
+  rec.source = path;
+  LineReader r{path};
+  std::string text;
+  size_t n = 0;
+  std::map<std::string, int> index;  // module id -> index
+  bool have_end = false;
+  bool first_frame = true;
+  double last_t = 0;
+  std::vector<char> in_frame;
+  while (std::getline(in, text)) {
+    ++r.line;
+    const bool complete_line = !in.eof();  // getline stopped at a newline
+    if (have_end) {
+      if (text.empty() && !complete_line) break;
+      r.fail("a line after the end line");
+    }
+    Json j = Json::parse(text, nullptr, false);
+    if (j.is_discarded() || !j.is_object()) {
+      if (!complete_line) r.fail("truncated: the last line is incomplete (the run did not finish writing)");
+      if (r.line == 1) r.fail("not an m2r recording: the first line is not a JSON object");
+      r.fail("malformed line: not a JSON object: " + messageValue(text));
+    }
+    if (r.line == 1) {
+      const auto f = j.find("format");
+      if (f == j.end() || !f->is_string() || f->get<std::string>() != "m2r-recording")
+        r.fail("not an m2r recording: the header has no \"format\":\"m2r-recording\"");
+      const Json& v = r.require(j, "version", "header");
+      if (!v.is_number_integer() || v.get<long long>() != 1)
+        r.fail("unknown recording version " + messageValue(v.dump()) + " (this m2r reads version 1)");
+      RecordingHeader& h = rec.header;
+      h.physics = r.text(r.require(j, "physics", "header"), "header.physics");
+      const Json& seed = r.require(j, "seed", "header");
+      if (!seed.is_number_unsigned() && !(seed.is_number_integer() && seed.get<long long>() >= 0))
+        r.fail("header.seed: expected an integer >= 0, got " + messageValue(seed.dump()));
+      h.seed = seed.get<std::uint64_t>();
+      h.time_step = r.number(r.require(j, "time_step", "header"), "header.time_step");
+      h.record_period = r.number(r.require(j, "record_period", "header"), "header.record_period");
+      if (!(h.time_step > 0)) r.fail("header.time_step: expected a positive number");
+      if (!(h.record_period > 0)) r.fail("header.record_period: expected a positive number");
+      const Json& mods = r.require(j, "modules", "header");
+      if (!mods.is_array()) r.fail("header.modules: expected a list of module ids");
+      for (const Json& m : mods) {
+        h.modules.push_back(r.text(m, "header.modules"));
+        if (!index.emplace(h.modules.back(), static_cast<int>(index.size())).second)
+          r.fail("header.modules: module id '" + messageValue(h.modules.back()) + "' given twice");
+      }
+      n = h.modules.size();
+      planner::SceneLoadOptions opt;
+      if (const auto m = j.find("module"); m != j.end()) {
+        const std::string yaml = r.text(*m, "header.module");
+        try {
+          opt.default_spec = std::make_shared<const ModuleSpec>(parseModuleSpec(yaml, path + " (header.module)"));
+        } catch (const InputError& e) {
+          r.fail(std::string("header.module: ") + e.what());
+        }
+      }
+      const Json& scene = r.require(j, "scene", "header");
+      if (!scene.is_object()) r.fail("header.scene: expected a scene object");
+      try {
+        h.scene = planner::parseScene(scene.dump(), path, opt);
+      } catch (const InputError& e) {
+        if (e.line() > 0) throw;
+        r.fail(std::string("header.scene: ") + e.what());
+      }
+      const planner::WorldState world = planner::worldFromScene(h.scene);
+      bool same = world.size() == static_cast<int>(n);
+      for (size_t i = 0; same && i < n; ++i) same = world.modules[i].id == h.modules[i];
+      if (!same) r.fail("header.modules: the ids are not the scene's modules in scene order");
+      in_frame.assign(n, 0);
+      continue;
+    }
+    const double t = r.number(r.require(j, "t", "line"), "t");
+    if (t < last_t) r.fail("time goes backwards: t " + formatNumber(t) + " after " + formatNumber(last_t));
+    last_t = t;
+    if (const auto e = j.find("end"); e != j.end()) {
+      if (!e->is_object()) r.fail("end: expected an object");
+      const Json& m = r.require(*e, "modules", "end");
+      rec.end.modules = static_cast<int>(r.integer(m, "end.modules"));
+      if (const auto c = e->find("completed"); c != e->end()) {
+        if (!c->is_boolean()) r.fail("end.completed: expected true or false");
+        rec.end.completed = c->get<bool>();
+      }
+      rec.end.json = e->dump(-1, ' ', false, Json::error_handler_t::replace);
+      have_end = true;
+      continue;
+    }
+    if (const auto m = j.find("m"); m != j.end()) {
+      if (!m->is_array()) r.fail("m: expected a list of samples");
+      RecordedFrame f;
+      f.t = t;
+      f.line = r.line;
+      f.samples.reserve(m->size());
+      for (const Json& a : *m) {
+        if (!a.is_array() || a.size() != 9) r.fail("m: expected samples [i, x, y, z, qw, qx, qy, qz, alpha]");
+        const long long i = r.integer(a[0], "m: module index");
+        if (i < 0 || i >= static_cast<long long>(n))
+          r.fail("m: module index " + std::to_string(i) + " out of range (the recording has " + std::to_string(n) +
+                 " modules)");
+        if (in_frame[static_cast<size_t>(i)]) r.fail("m: module index " + std::to_string(i) + " twice in one frame");
+        in_frame[static_cast<size_t>(i)] = 1;
+        double v[8];
+        for (int k = 0; k < 8; ++k) v[k] = r.number(a[static_cast<size_t>(k + 1)], "m: sample of module " + std::to_string(i));
+        Eigen::Quaterniond q(v[3], v[4], v[5], v[6]);
+        if (std::abs(q.norm() - 1.0) > 1e-5)
+          r.fail("m: the quaternion of module " + std::to_string(i) + " has norm " + formatNumber(q.norm(), 7) +
+                 ", expected 1");
+        ModuleSample s;
+        s.module = static_cast<int>(i);
+        s.T_world_module.linear() = q.normalized().toRotationMatrix();
+        s.T_world_module.translation() = Eigen::Vector3d(v[0], v[1], v[2]);
+        s.alpha = v[7];
+        f.samples.push_back(s);
+      }
+      for (const ModuleSample& s : f.samples) in_frame[static_cast<size_t>(s.module)] = 0;
+      if (first_frame && f.samples.size() != n)
+        r.fail("the first frame lists " + std::to_string(f.samples.size()) + " of the " + std::to_string(n) +
+               " modules (it must list every module)");
+      first_frame = false;
+      rec.frames.push_back(std::move(f));
+      continue;
+    }
+    if (const auto ev = j.find("event"); ev != j.end()) {
+      RecordedEvent e;
+      e.t = t;
+      e.line = r.line;
+      e.type = r.text(*ev, "event");
+      if (!kEventTypes.count(e.type)) r.fail("unknown event '" + messageValue(e.type) + "'");
+      auto id = [&](const char* key, bool required, std::string& out) {
+        const auto it = j.find(key);
+        if (it == j.end()) {
+          if (required) r.fail(e.type + ": missing key '" + key + "'");
+          return;
+        }
+        out = r.text(*it, e.type + "." + key);
+        if (!index.count(out)) r.fail(e.type + "." + key + ": unknown module '" + messageValue(out) + "'");
+      };
+      const bool dock_kind = e.type == "dock" || e.type == "undock" || e.type == "dock_failed";
+      id("active", dock_kind, e.active);
+      id("passive", e.type == "dock", e.passive);
+      id("module", e.type == "switch" || e.type == "ir" || e.type == "death" || e.type == "stall", e.module);
+      if (const auto it = j.find("face"); it != j.end()) {
+        e.face = r.text(*it, e.type + ".face");
+        const int fi = rec.header.scene.spec->faceIndex(e.face);
+        if (fi < 0 || rec.header.scene.spec->face(fi).role != FaceRole::Passive)
+          r.fail(e.type + ".face: '" + messageValue(e.face) + "' is not a passive face of the module type");
+      } else if (e.type == "dock") {
+        r.fail("dock: missing key 'face'");
+      }
+      if (const auto it = j.find("orientation"); it != j.end())
+        e.orientation = static_cast<int>(r.integer(*it, e.type + ".orientation"));
+      else if (e.type == "dock")
+        r.fail("dock: missing key 'orientation'");
+      if (const auto it = j.find("detail"); it != j.end()) e.detail = r.text(*it, e.type + ".detail");
+      rec.events.push_back(std::move(e));
+      continue;
+    }
+    r.fail("malformed line: neither a frame (\"m\"), an event (\"event\") nor the end (\"end\")");
+  }
+  if (r.line == 0) throw InputError(path, 0, "truncated: the file is empty (not an m2r recording)");
+  if (!have_end) throw InputError(path, r.line, "truncated: no end line (the run did not finish writing)");
+  return rec;
+}
+
+// ---------------------------------------------------------------------------------------------- cursor
+
+RecordingCursor::RecordingCursor(const Recording& recording) : recording_(&recording) {
+  const planner::WorldState world = planner::worldFromScene(recording.header.scene);
+  const size_t n = recording.header.modules.size();
+  T_world_module.assign(n, Eigen::Isometry3d::Identity());
+  alpha.assign(n, 0.0);
+  for (size_t i = 0; i < n && i < world.modules.size(); ++i) {
+    T_world_module[i] = world.modules[i].T_world_module;
+    alpha[i] = world.modules[i].alpha;
+  }
+}
+
+void RecordingCursor::advanceTo(std::size_t frame) {
+  const auto& frames = recording_->frames;
+  for (; next <= frame && next < frames.size(); ++next)
+    for (const ModuleSample& s : frames[next].samples) {
+      T_world_module[static_cast<size_t>(s.module)] = s.T_world_module;
+      alpha[static_cast<size_t>(s.module)] = s.alpha;
+    }
+}
+
+}  // namespace m2r::swarm

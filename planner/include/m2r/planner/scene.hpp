@@ -56,6 +56,9 @@ struct Scene {
 
 struct SceneLoadOptions {
   std::shared_ptr<const ModuleSpec> default_spec;  ///< nullptr: the built-in M²rBot
+  /// Top-level keys accepted besides the scene's and ignored (a world file's `simulation`, `goal`, ...:
+  /// swarm/world.hpp reads them itself).
+  std::vector<std::string> extra_keys;
 };
 
 /// Reads and validates a scene file (YAML or JSON, schema in docs/scene-format.md): ids unique across the

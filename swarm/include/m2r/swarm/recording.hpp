@@ -2,7 +2,8 @@
 // The recording of a simulation run (docs/recording-format.md): JSON Lines, one JSON object per line,
 // written as the run goes (streamed to REC.part, renamed to REC when the run ends, interrupted or not).
 //   line 1     header: {"format":"m2r-recording","version":1,"physics":..,"seed":..,"time_step":..,
-//                       "record_period":..,"modules":[ids],"spec":<module file name>,"scene":<start scene>}
+//                       "record_period":..,"modules":[ids],"spec":<module type name>,"scene":<start scene>}
+//              plus "module":<the module file's YAML text> when the module type is not the built-in one
 //   frames     {"t":T,"m":[[i,x,y,z,qw,qx,qy,qz,alpha],...]}: the modules whose pose or angle changed by
 //              more than 1e-5 m / 1e-5 rad since they were last written (the first frame lists every module)
 //   events     {"t":T,"event":"dock"|"undock"|"dock_failed"|"switch"|"ir"|"death"|"replan"|"stall",...}
@@ -38,6 +39,7 @@ struct ModuleSample {
 struct RecordedFrame {
   double t = 0;
   std::vector<ModuleSample> samples;  ///< only the modules that changed (see above)
+  int line = 0;                       ///< line in the recording
 };
 
 struct RecordedEvent {

@@ -82,6 +82,10 @@ struct World {
 World loadWorld(const std::string& path, const planner::SceneLoadOptions& options = {});
 World parseWorld(const std::string& text, const std::string& source, const planner::SceneLoadOptions& options = {});
 
+/// True when the YAML/JSON text is a world: a scene (planner::isSceneText) with at least one of the keys
+/// `simulation`, `noise`, `faults` or `goal` (`m2r validate` tells worlds from scenes with it).
+bool isWorldText(const std::string& text);
+
 /// The world in the file schema (reads back with parseWorld to the same world; an external goal file is
 /// written inline).
 std::string worldToYaml(const World& world);
