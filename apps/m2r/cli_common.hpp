@@ -84,5 +84,7 @@ void addReplayCommand(CLI::App& app, int& exit_code);
 // reconfiguration planning (docs/planner.md): m2r plan, m2r docks (cmd_plan.cpp)
 void addPlanCommand(CLI::App& app, int& exit_code);
 void addDocksCommand(CLI::App& app, int& exit_code);
+// the swarm simulator's world files (docs/world-format.md): m2r world (cmd_world.cpp)
+void addWorldCommand(CLI::App& app, int& exit_code);
 
 }  // namespace m2r::cli

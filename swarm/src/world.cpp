@@ -396,7 +396,7 @@ World randomWorld(const RandomWorldOptions& o) {
   const int n = o.modules;
   // A jittered grid: k x k cells on a square floor of n / density m^2, n of them chosen at random, each module
   // anywhere in its cell with its footprint circle inside it, so that no two footprints overlap.
-  const double side = std::sqrt(n / o.density);
+  const double side = std::ceil(std::sqrt(n / o.density) * 1e3) / 1e3;  // m, rounded up to the millimetre
   const int k = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n))));
   const double cell = side / k;
   const double radius = footprintRadius(*spec) + 1e-4;

@@ -1,0 +1,75 @@
+// m2r world --random N --seed S [--density D] [--group K] [--behaviour idle|wander] -o WORLD.yaml
+// Writes a world file (docs/world-format.md) of N free upright modules m1..mN scattered on a square floor
+// (swarm::randomWorld: no overlaps, D modules per m^2) with a goal of N / K snakes of K modules.
+// Exit 0 when written, 2 for bad flags.
+#include <charconv>
+#include <iostream>
+
+#include "cli_common.hpp"
+#include "m2r/swarm/world.hpp"
+#include "m2r/topology/text.hpp"
+
+namespace m2r::cli {
+
+namespace {
+
+struct WorldArgs {
+  int modules = 0;
+  std::uint64_t seed = 1;
+  double density = swarm::RandomWorldOptions{}.density;
+  int group = swarm::RandomWorldOptions{}.group;
+  std::string behaviour = "idle";
+  std::string out;
+};
+
+// A seed: a decimal integer in 0..2^64-1 (CLI11 alone would wrap "-3" round to 2^64 - 3).
+CLI::Validator worldSeed() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        std::uint64_t v = 0;
+        const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+        return !text.empty() && ec == std::errc() && end == text.data() + text.size()
+                   ? ""
+                   : "expected an integer in 0..18446744073709551615, got '" + messageValue(text) + "'";
+      },
+      "SEED", "seed");
+}
+
+}  // namespace
+
+void addWorldCommand(CLI::App& app, int& exit_code) {
+  auto* sub = app.add_subcommand("world", "Write a world file for the swarm simulator (docs/world-format.md)");
+  auto args = std::make_shared<WorldArgs>();
+  sub->add_option("--random", args->modules, "N: scatter N free upright modules m1..mN on a square floor")
+      ->required()
+      ->check(CLI::Range(1, kMaxAssemblyModules));
+  sub->add_option("--seed", args->seed, "Seed of the positions and yaws (default 1)")->check(worldSeed());
+  sub->add_option("--density", args->density, "Modules per m^2 of floor (default 4)")->check(positiveFiniteNumber());
+  sub->add_option("--group", args->group, "Modules per snake of the goal (default 5; 0: no goal)")
+      ->check(CLI::Range(0, kMaxAssemblyModules));
+  sub->add_option("--behaviour", args->behaviour, "What a module without a task does: idle (default) or wander")
+      ->check(CLI::IsMember({"idle", "wander"}));
+  sub->add_option("-o,--output", args->out, "The world file to write")->required()->check(nonEmptyText());
+  sub->callback([args, &exit_code] {
+    checkOutputPath(args->out, "-o");
+    swarm::RandomWorldOptions o;
+    o.modules = args->modules;
+    o.seed = args->seed;
+    o.density = args->density;
+    o.group = args->group;
+    o.behaviour = args->behaviour == "wander" ? swarm::Behaviour::Wander : swarm::Behaviour::Idle;
+    const swarm::World w = swarm::randomWorld(o);
+    writeFileAtomic(args->out, "# m2r world --random " + std::to_string(o.modules) + " --seed " + std::to_string(o.seed) +
+                                   " --density " + formatNumber(o.density) + " --group " + std::to_string(o.group) +
+                                   " --behaviour " + args->behaviour + "\n" + swarm::worldToYaml(w));
+    std::cout << args->out << ": " << o.modules << " free modules on a " << formatNumber(w.scene.floor.size_x, 3)
+              << " x " << formatNumber(w.scene.floor.size_y, 3) << " m floor (seed " << o.seed << ")";
+    if (w.goal.kind == swarm::GoalSpec::Kind::Copies)
+      std::cout << ", goal: " << w.goal.count << " snake" << (w.goal.count == 1 ? "" : "s") << " of " << o.group
+                << " modules";
+    std::cout << "\n";
+    exit_code = 0;
+  });
+}
+
+}  // namespace m2r::cli
