@@ -334,7 +334,8 @@ Recording readRecording(const std::string& path) {
         if (!c->is_boolean()) r.fail("end.completed: expected true or false");
         rec.end.completed = c->get<bool>();
       }
-      rec.end.json = e->dump(-1, ' ', false, Json::error_handler_t::replace);
+      // The end object as written, keys in their order (the json type above sorts them).
+      rec.end.json = OrderedJson::parse(text).at("end").dump(-1, ' ', false, Json::error_handler_t::replace);
       have_end = true;
       continue;
     }
