@@ -29,3 +29,6 @@ add_dependencies(cli_plan_test m2r)
 # m2r validate on scenes (planner scenes, docs/scene-format.md).
 m2r_add_test(cli_scene_test SOURCES cli_scene_test.cpp LIBS m2r::planner nlohmann_json::nlohmann_json)
 add_dependencies(cli_scene_test m2r)
+# m2r world, m2r validate on worlds, m2r replay --recording (docs/world-format.md, docs/recording-format.md).
+m2r_add_test(cli_world_test SOURCES cli_world_test.cpp LIBS m2r::swarm nlohmann_json::nlohmann_json)
+add_dependencies(cli_world_test m2r)
