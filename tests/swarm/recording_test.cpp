@@ -591,3 +591,57 @@ TEST_F(RecordingFiles, BroadphaseAgreesWithBruteForceOnALargerWorld) {
 
 }  // namespace
 }  // namespace m2r::swarm
+
+namespace m2r::swarm {
+namespace {
+
+TEST(RecordingScale, ALargeRecordingIsReadAndChecked) {
+  // A random world of M2R_RECORDING_SCALE_MODULES modules (default 5000), 20 frames in which a tenth of them
+  // drive 0.5 mm along their heading: written, read and checked, with the times printed (docs/performance.md).
+  const char* env = std::getenv("M2R_RECORDING_SCALE_MODULES");
+  RandomWorldOptions o;
+  o.modules = env ? std::atoi(env) : 5000;
+  o.seed = 12;
+  o.density = 4;
+  const World world = randomWorld(o);
+  RecordingHeader h;
+  h.physics = "planar";
+  h.seed = 12;
+  h.time_step = 0.01;
+  h.record_period = 0.1;
+  h.scene = world.scene;
+  const planner::WorldState state = planner::worldFromScene(world.scene);
+  for (const auto& m : state.modules) h.modules.push_back(m.id);
+  const fs::path dir = fs::temp_directory_path() / ("m2r_recording_scale_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string p = (dir / "big.jsonl").string();
+  std::vector<Eigen::Isometry3d> T;
+  for (const auto& m : state.modules) T.push_back(m.T_world_module);
+  const std::vector<double> alpha(T.size(), 0.0);
+  auto t0 = std::chrono::steady_clock::now();
+  std::uint64_t bytes = 0;
+  {
+    RecordingWriter w(p, h);
+    for (int k = 0; k < 20; ++k) {
+      for (size_t m = static_cast<size_t>(k % 10); m < T.size(); m += 10) T[m] = T[m] * trans(0, 5e-4, 0);
+      w.frame(k / 10.0, T, alpha);
+    }
+    w.finish(2, "{\"modules\":" + std::to_string(o.modules) + "}");
+    bytes = w.bytesWritten();
+  }
+  const double write_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  t0 = std::chrono::steady_clock::now();
+  const Recording rec = readRecording(p);
+  const double read_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  t0 = std::chrono::steady_clock::now();
+  const RecordingCheck c = checkRecording(rec);
+  const double check_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("%d modules, 20 frames, %.1f MB: write %.3f s, read %.3f s, check %.3f s\n", o.modules, bytes / 1e6,
+              write_s, read_s, check_s);
+  EXPECT_TRUE(c.ok) << c.line << ": " << c.violation;
+  EXPECT_EQ(c.frames, 20);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace m2r::swarm
