@@ -164,6 +164,15 @@ planner::SceneLoadOptions goalOptions(const planner::Scene& scene) {
   return o;
 }
 
+// An InputError from the inline goal's text, with "what: " before its message (its file and line kept).
+[[noreturn]] void rethrowInGoal(const YamlReader& r, const YAML::Node& n, const std::string& what, const InputError& e) {
+  std::string message = e.what();
+  const std::string prefix = e.file() + ":" + (e.line() > 0 ? std::to_string(e.line()) + ":" : std::string()) + " ";
+  if (!e.file().empty() && message.rfind(prefix, 0) == 0) message = message.substr(prefix.size());
+  if (e.line() > 0) throw InputError(e.file(), e.line(), what + ": " + message);
+  r.fail(n, what + ": " + message);
+}
+
 // An InputError from a goal file, named at the world's `goal` line (as a scene names a bad assembly file).
 [[noreturn]] void failInGoal(const YamlReader& r, const YAML::Node& n, const std::string& what, const InputError& e) {
   r.fail(n, what + ": " + e.what());
@@ -199,11 +208,7 @@ void readCopies(const YamlReader& r, const YAML::Node& n, const planner::Scene& 
     try {
       g.assembly = detail::parseAssemblyNode(r, a, name, aopt);
     } catch (const InputError& e) {
-      if (e.line() > 0) throw;
-      const std::string prefix = r.source() + ": ";
-      std::string message = e.what();
-      if (message.rfind(prefix, 0) == 0) message = message.substr(prefix.size());
-      r.fail(a, "goal.assembly: " + message);
+      rethrowInGoal(r, a, "goal.assembly", e);
     }
     g.source = r.source();
   }
@@ -218,7 +223,7 @@ void readCopies(const YamlReader& r, const YAML::Node& n, const planner::Scene& 
     const long c = r.toInt(n["count"], "goal.count");
     if (c < 1) r.fail(n["count"], "goal.count: expected an integer >= 1, got " + YamlReader::describe(n["count"]));
     if (c > n_modules / size)
-      r.fail(n["count"], "goal.count: " + std::to_string(c) + " copies of the " + std::to_string(size) +
+      r.fail(n["count"], "goal.count: " + std::to_string(c) + (c == 1 ? " copy" : " copies") + " of the " + std::to_string(size) +
                              "-module assembly '" + messageValue(g.assembly.name) + "' need " +
                              std::to_string(static_cast<long long>(c) * size) + " modules, but the scene has " +
                              std::to_string(n_modules));
@@ -251,11 +256,7 @@ void readGoal(const YamlReader& r, const std::string& text, const YAML::Node& ro
     try {
       g.scene = planner::parseScene(nodeText(text, n, {root}), r.source(), goalOptions(scene));
     } catch (const InputError& e) {
-      if (e.line() > 0) throw;
-      const std::string prefix = r.source() + ": ";
-      std::string message = e.what();
-      if (message.rfind(prefix, 0) == 0) message = message.substr(prefix.size());
-      r.fail(n, "goal: " + message);
+      rethrowInGoal(r, n, "goal", e);
     }
     g.source = r.source();
     g.kind = GoalSpec::Kind::Scene;
