@@ -9,7 +9,8 @@
 // Collision follows the planner's replay: every collision box of a module shrinks by the module file's
 // collision_margin on every side (faces that touch, docked or not, are no collision), the two frames of one
 // module never count against each other, obstacles keep their full size. Two modules docked to each other
-// are not checked against each other.
+// are not checked against each other; instead their dock must hold (faces back to back within the latch's
+// tolerances) at every frame.
 #include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
 #include <fcl/geometry/shape/box.h>
 #include <fcl/narrowphase/collision.h>
@@ -147,6 +148,7 @@ class Checker {
         first = false;
         std::fill(to_check.begin(), to_check.end(), 0);
         if (auto what = collisions(check)) return violation(out, f.t, f.line, *what);
+        if (auto what = docksHold(check)) return violation(out, f.t, f.line, *what);
       } else {
         const RecordedEvent& e = events[ei++];
         ++out.events;
@@ -294,29 +296,54 @@ class Checker {
       return what + ": the face is already taken by " + id(it->second);
     // Misalignment of the active face with the ideal docked pose on the passive face (docking.hpp:
     // T_activeFace_passiveFace is P in A when docked, so the ideal A is P * inverse).
-    const int c0 = spec_.activeFace();
     const auto [Ta, alpha_a] = stateAt(a, e.t, next_frame);
     const auto [Tp, alpha_p] = stateAt(p, e.t, next_frame);
+    if (auto why = misaligned(Ta, alpha_a, Tp, alpha_p, face, e.orientation))
+      return what + ": the faces are not back to back within the latch tolerances: " + *why;
+    addDock({a, p, face, e.orientation, e.line});
+    return std::nullopt;
+  }
+
+  // How far C0 of a module at (Ta, alpha_a) is from its ideal docked frame on face `face` of a module at
+  // (Tp, alpha_p) with orientation N, when beyond the latch's tolerances; nothing when within.
+  std::optional<std::string> misaligned(const Eigen::Isometry3d& Ta, double alpha_a, const Eigen::Isometry3d& Tp,
+                                        double alpha_p, int face, int orientation) const {
     auto facePose = [&](const Eigen::Isometry3d& T, double alpha, int f) {
       const FaceSpec& fs = spec_.face(f);
       const Eigen::Isometry3d Tf = fs.frame == 0 ? T : T * expRevolute(spec_.joint.axis, spec_.joint.point, alpha);
       return Tf * fs.T_frame_face;
     };
-    const Eigen::Isometry3d T_world_A = facePose(Ta, alpha_a, c0);
+    const Eigen::Isometry3d T_world_A = facePose(Ta, alpha_a, spec_.activeFace());
     const Eigen::Isometry3d T_world_P = facePose(Tp, alpha_p, face);
-    const Eigen::Isometry3d T_world_ideal = T_world_P * T_activeFace_passiveFace(spec_, e.orientation).inverse();
+    const Eigen::Isometry3d T_world_ideal = T_world_P * T_activeFace_passiveFace(spec_, orientation).inverse();
     const Eigen::Isometry3d D = T_world_ideal.inverse() * T_world_A;
     const double lateral = D.translation().head<2>().norm();
-    const double gap = D.translation().z();
+    const double gap = -D.translation().z();  // C0's normal points into the partner: positive is apart
     const double angular = Eigen::AngleAxisd(D.linear()).angle();
     const LatchSpec& latch = spec_.latch;
     const double gap_limit = spec_.sensors.micro_switch.travel + latch.lateral_tolerance;
-    if (!(lateral <= latch.lateral_tolerance) || !(angular <= latch.angular_tolerance) || !(std::abs(gap) <= gap_limit))
-      return what + ": the faces are not back to back within the latch tolerances: lateral " +
-             formatNumber(lateral * 1e3, 3) + " mm (at most " + formatNumber(latch.lateral_tolerance * 1e3, 3) +
-             "), angular " + formatNumber(angular, 4) + " rad (at most " + formatNumber(latch.angular_tolerance, 4) +
-             "), gap " + formatNumber(gap * 1e3, 3) + " mm (at most " + formatNumber(gap_limit * 1e3, 3) + ")";
-    addDock({a, p, face, e.orientation, e.line});
+    if (lateral <= latch.lateral_tolerance && angular <= latch.angular_tolerance && std::abs(gap) <= gap_limit)
+      return std::nullopt;
+    return "lateral " + formatNumber(lateral * 1e3, 3) + " mm (at most " + formatNumber(latch.lateral_tolerance * 1e3, 3) +
+           "), angular " + formatNumber(angular, 4) + " rad (at most " + formatNumber(latch.angular_tolerance, 4) +
+           "), gap " + formatNumber(gap * 1e3, 3) + " mm (at most " + formatNumber(gap_limit * 1e3, 3) + ")";
+  }
+
+  // A locked dock holds (the latch self-locks): its faces stay back to back within the latch's tolerances at
+  // every frame that moves one of its modules.
+  std::optional<std::string> docksHold(const std::vector<int>& modules) const {
+    for (int m : modules) {
+      std::vector<const Connection*> mine;
+      if (const int k = active_dock_[static_cast<size_t>(m)]; k >= 0) mine.push_back(&docks_[static_cast<size_t>(k)]);
+      for (auto it = face_taken_.lower_bound({m, -1}); it != face_taken_.end() && it->first.first == m; ++it)
+        mine.push_back(&docks_[static_cast<size_t>(active_dock_[static_cast<size_t>(it->second)])]);
+      for (const Connection* c : mine)
+        if (auto why = misaligned(T_[static_cast<size_t>(c->active)], alpha_[static_cast<size_t>(c->active)],
+                                  T_[static_cast<size_t>(c->passive)], alpha_[static_cast<size_t>(c->passive)], c->face,
+                                  c->orientation))
+          return "the dock of " + id(c->active) + " onto face " + spec_.face(c->face).name + " of " + id(c->passive) +
+                 " no longer holds: " + *why;
+    }
     return std::nullopt;
   }
 

@@ -414,6 +414,13 @@ TEST_F(RecordingFiles, ForgedOverlapsAreCaughtAtTheirLine) {
   EXPECT_FALSE(r.ok);
   EXPECT_EQ(r.line, dock_line);
   EXPECT_NE(r.violation.find("modules b and a overlap"), std::string::npos) << r.violation;
+  // A locked dock holds: a backing 2 cm away from b while docked breaks it.
+  const int after = lineOf(run, "{\"t\":1.6,");
+  r = checkWithLine(dir_, run, after, "{\"t\":1.55,\"m\":[" + sample(1, docked_a_ * trans(0, -0.02, 0)) + "]}");
+  EXPECT_FALSE(r.ok);
+  EXPECT_EQ(r.line, after);
+  EXPECT_NE(r.violation.find("the dock of a onto face C2 of b no longer holds"), std::string::npos) << r.violation;
+  EXPECT_NE(r.violation.find("gap 20 mm"), std::string::npos) << r.violation;
 }
 
 TEST_F(RecordingFiles, IllegalDocksAreCaughtAtTheirLine) {
