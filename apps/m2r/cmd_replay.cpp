@@ -81,10 +81,12 @@ void addReplayCommand(CLI::App& app, int& exit_code) {
                   "rad between samples of a set_joints path (default 0.01; 1e-5 to 1)")
       ->check(numberInRange(1e-5, 1.0));
   sub->add_flag("--json", args->json, "Print the verdict as JSON");
-  sub->callback([args, &exit_code] {
+  sub->callback([args, sub, &exit_code] {
     if (!args->recording.empty()) {
-      if (!args->start.empty() || !args->plan.empty() || !args->module_file.empty())
-        throw InputError("--recording REC takes no START, PLAN or --module (the recording holds its start)");
+      if (!args->start.empty() || !args->plan.empty() || !args->module_file.empty() ||
+          sub->count("--drive-resolution") > 0 || sub->count("--joint-resolution") > 0)
+        throw InputError("--recording REC takes no START, PLAN, --module or resolutions (the recording holds its "
+                         "start and its own samples)");
       exit_code = replayRecording(*args);
       return;
     }

@@ -172,6 +172,8 @@ TEST(CliWorld, ReplayRecording) {
   EXPECT_NE(r.err.find("not an m2r recording"), std::string::npos) << r.err;
   r = runM2r("replay examples/scenes/six-free.yaml --recording " + q(good));
   EXPECT_EQ(r.exit_code, 2);
+  r = runM2r("replay --recording " + q(good) + " --drive-resolution 0.01");
+  EXPECT_EQ(r.exit_code, 2);
   r = runM2r("replay --recording ''");
   EXPECT_EQ(r.exit_code, 2);
   r = runM2r("replay");

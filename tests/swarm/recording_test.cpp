@@ -293,6 +293,47 @@ TEST_F(RecordingFiles, TruncatedAtRandomOffsetsIsRefused) {
   EXPECT_NO_THROW(readRecording(cut));
 }
 
+TEST_F(RecordingFiles, MutatedRecordingsAreReadOrRefusedAndCheckedWithoutThrowing) {
+  // Seeded byte mutations of the synthetic run: readRecording gives a recording or an InputError naming the
+  // file; a recording that reads is checked without any exception (a violation or not).
+  const std::string path = (dir_ / "run.jsonl").string();
+  writeRun(path);
+  const std::string full = readFile(path);
+  const size_t body = full.find('\n') + 1;  // mutate the frames, events and end (the header is the scene reader's)
+  const std::uint64_t seed = 515;
+  std::mt19937_64 rng(seed);
+  const std::string alphabet = "{}[],:\"0123456789.-eE amt";
+  const std::string bad = (dir_ / "mutated.jsonl").string();
+  int read = 0, refused = 0, violations = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    std::string t = full;
+    for (int e = 0; e < 1 + trial % 3; ++e) {
+      const size_t pos = std::uniform_int_distribution<size_t>(body, t.size() - 2)(rng);
+      const char c = alphabet[std::uniform_int_distribution<size_t>(0, alphabet.size() - 1)(rng)];
+      switch (rng() % 3) {
+        case 0: t.erase(pos, 1); break;
+        case 1: t.insert(pos, 1, c); break;
+        default: t[pos] = c; break;
+      }
+    }
+    writeFile(bad, t);
+    try {
+      const Recording rec = readRecording(bad);
+      ++read;
+      const RecordingCheck c = checkRecording(rec);
+      if (!c.ok) ++violations;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), bad) << "seed " << seed << " trial " << trial << ": " << e.what();
+      ++refused;
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "seed " << seed << " trial " << trial << ": " << e.what() << "\n" << t;
+    }
+  }
+  std::printf("400 mutations: %d read (%d with a violation), %d refused\n", read, violations, refused);
+  EXPECT_GT(read, 5);
+  EXPECT_GT(refused, 100);
+}
+
 struct BadLine {
   std::string name;
   int replace;       ///< line (1-based) replaced by `text`; 0: `text` inserted before the end line
