@@ -224,8 +224,12 @@ class Checker {
     Hit h{t1->module, t1->box, t2->module, t2->box};
     if (h.b != kObstacle && h.a > h.b) h = {h.b, h.box_b, h.a, h.box_a};
     d->hits->push_back(h);
-    return false;
+    return d->hits->size() >= kMaxHits;  // enough to name one: FCL's traversal order is deterministic
   }
+
+  /// Overlaps collected in one frame before the search stops (a recording of 30 000 modules piled on one spot
+  /// must not collect 10^9 pairs); the violation names the least of them.
+  static constexpr size_t kMaxHits = 64;
 
   std::optional<std::string> collisions(const std::vector<int>& modules) {
     std::vector<Hit> hits;
@@ -234,11 +238,12 @@ class Checker {
       manager_.collide(&cd, callback);
     } else {
       for (int m : modules)
-        for (int b = 0; b < per_; ++b) manager_.collide(objects_[static_cast<size_t>(m * per_ + b)].get(), &cd, callback);
+        for (int b = 0; b < per_ && hits.size() < kMaxHits; ++b)
+          manager_.collide(objects_[static_cast<size_t>(m * per_ + b)].get(), &cd, callback);
     }
     if (!obstacle_objects_.empty())
       for (int m : modules)
-        for (int b = 0; b < per_; ++b)
+        for (int b = 0; b < per_ && hits.size() < kMaxHits; ++b)
           obstacle_manager_.collide(objects_[static_cast<size_t>(m * per_ + b)].get(), &cd, callback);
     if (hits.empty()) return std::nullopt;
     const Hit& h = *std::min_element(hits.begin(), hits.end());

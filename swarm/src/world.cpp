@@ -295,7 +295,7 @@ World parseWorld(const std::string& text, const std::string& source, const plann
   w.scene = planner::parseScene(text, source, sopt);
   const YamlReader r(source);
   const YAML::Node root = r.parse(text);
-  if (root["simulation"].IsDefined()) readSimulation(r, root["simulation"], w.simulation);
+  if (root["simulation"].IsDefined() && !root["simulation"].IsNull()) readSimulation(r, root["simulation"], w.simulation);
   if (root["noise"].IsDefined() && !root["noise"].IsNull()) readNoise(r, root["noise"], w.noise);
   if (root["faults"].IsDefined() && !root["faults"].IsNull()) readFaults(r, root["faults"], w.scene, w.faults);
   if (root["goal"].IsDefined()) readGoal(r, text, root, w.scene, w.goal);

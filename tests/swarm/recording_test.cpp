@@ -693,3 +693,48 @@ TEST(RecordingScale, ALargeRecordingIsReadAndChecked) {
 
 }  // namespace
 }  // namespace m2r::swarm
+
+namespace m2r::swarm {
+namespace {
+
+TEST(RecordingScale, ModulesPiledOnOneSpotAreReportedQuickly) {
+  // 3000 modules all moved onto the origin in one frame: 4.5 million overlapping pairs; the check names one
+  // (the least it collected) without collecting them all.
+  RandomWorldOptions o;
+  o.modules = 3000;
+  o.seed = 4;
+  const World world = randomWorld(o);
+  RecordingHeader h;
+  h.physics = "planar";
+  h.time_step = 0.01;
+  h.record_period = 0.1;
+  h.scene = world.scene;
+  const planner::WorldState state = planner::worldFromScene(world.scene);
+  for (const auto& m : state.modules) h.modules.push_back(m.id);
+  const fs::path dir = fs::temp_directory_path() / ("m2r_recording_pile_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string p = (dir / "pile.jsonl").string();
+  {
+    RecordingWriter w(p, h);
+    std::vector<Eigen::Isometry3d> T;
+    for (const auto& m : state.modules) T.push_back(m.T_world_module);
+    const std::vector<double> alpha(T.size(), 0.0);
+    w.frame(0, T, alpha);
+    for (auto& t : T) t.translation().head<2>().setZero();
+    w.frame(0.1, T, alpha);
+    w.finish(0.1, R"({"modules":3000})");
+  }
+  const Recording rec = readRecording(p);
+  const auto t0 = std::chrono::steady_clock::now();
+  const RecordingCheck c = checkRecording(rec);
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("3000 modules piled up: violation found in %.3f s: %s\n", s, c.violation.c_str());
+  EXPECT_FALSE(c.ok);
+  EXPECT_EQ(c.line, 3);
+  EXPECT_NE(c.violation.find("overlap"), std::string::npos);
+  EXPECT_LT(s, 20.0);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace m2r::swarm
