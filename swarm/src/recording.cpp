@@ -2,8 +2,8 @@
 // line with nlohmann::json (yaml-cpp is far too slow for files of millions of lines).
 //
 // Byte-identical output for identical input: every number is printed by std::to_chars (locale-independent),
-// positions rounded to 1e-6 m, quaternions (w >= 0) to 1e-7 and angles to 1e-6 rad, times in the shortest
-// text that reads back to the same double; strings and the end object by nlohmann::json's dump.
+// positions rounded to 1e-6 m, quaternions (w >= 0) to 1e-7, angles to 1e-6 rad and times to 1e-9 s; the
+// header by nlohmann::json's dump (shortest round-trip numbers), as are strings and the end object.
 #include "m2r/swarm/recording.hpp"
 
 #include <cerrno>
@@ -43,13 +43,6 @@ void appendFixed(std::string& out, double v, int decimals) {
   }
   if (s == "-0") s = "0";
   out += s;
-}
-
-/// The shortest text that reads back to `v`.
-void appendShortest(std::string& out, double v) {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v + 0.0);
-  out.append(buf, static_cast<size_t>(r.ptr - buf));
 }
 
 std::string jsonString(const std::string& s) {
@@ -128,7 +121,7 @@ void RecordingWriter::frame(double t, const std::vector<Eigen::Isometry3d>& T_wo
   }
   std::string& out = s.line;
   out.assign("{\"t\":");
-  appendShortest(out, t);
+  appendFixed(out, t, 9);
   out += ",\"m\":[";
   bool any = false;
   for (size_t i = 0; i < s.modules; ++i) {
@@ -168,7 +161,7 @@ void RecordingWriter::event(const RecordedEvent& e) {
   Impl& s = *impl_;
   if (s.finished) throw std::logic_error("RecordingWriter::event after finish()");
   std::string out = "{\"t\":";
-  appendShortest(out, e.t);
+  appendFixed(out, e.t, 9);
   out += ",\"event\":" + jsonString(e.type);
   for (const auto& [key, value] : {std::pair{"active", &e.active}, std::pair{"passive", &e.passive},
                                    std::pair{"face", &e.face}, std::pair{"module", &e.module}})
@@ -187,7 +180,7 @@ void RecordingWriter::finish(double t, const std::string& end_json) {
   if (end.is_discarded() || !end.is_object())
     throw std::invalid_argument("RecordingWriter::finish: the end is not a JSON object: " + end_json.substr(0, 80));
   std::string out = "{\"t\":";
-  appendShortest(out, t);
+  appendFixed(out, t, 9);
   out += ",\"end\":" + end.dump(-1, ' ', false, Json::error_handler_t::replace) + "}\n";
   s.write(out);
   s.finished = true;
