@@ -14,12 +14,14 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
 #include <stdexcept>
 
 #include "m2r/planner/world_state.hpp"
 #include "m2r/topology/errors.hpp"
 #include "m2r/topology/input_file.hpp"
+#include "m2r/topology/se3.hpp"
 #include "m2r/topology/text.hpp"
 
 namespace m2r::swarm {
@@ -231,6 +233,135 @@ struct LineReader {
   }
 };
 
+// The header's scene without the scene reader's YAML pass (yaml-cpp needs seconds for the scene of 30 000
+// modules): built from the JSON directly when it has exactly the shape sceneToJson writes, then validated
+// by finalizeScene as parseScene would. Anything else (another shape, a name parseScene would refuse) gives
+// nothing, and the caller reads it with parseScene, which names the problem.
+std::optional<planner::Scene> sceneFromJson(const Json& j, const std::string& source,
+                                            const std::shared_ptr<const ModuleSpec>& spec) {
+  auto keysIn = [](const Json& o, std::initializer_list<const char*> keys) {
+    if (!o.is_object()) return false;
+    for (const auto& kv : o.items()) {
+      bool ok = false;
+      for (const char* k : keys) ok = ok || kv.key() == k;
+      if (!ok) return false;
+    }
+    return true;
+  };
+  auto numbers = [](const Json& a, size_t n, double* out) {
+    if (!a.is_array() || a.size() != n) return false;
+    for (size_t i = 0; i < n; ++i) {
+      if (!a[i].is_number()) return false;
+      out[i] = a[i].get<double>();
+    }
+    return true;
+  };
+  auto name = [](const Json& v, std::string& out) {
+    if (!v.is_string()) return false;
+    out = v.get<std::string>();
+    return !out.empty() && !nameProblem(out);
+  };
+  if (!keysIn(j, {"name", "floor", "obstacles", "assemblies"})) return std::nullopt;
+  planner::Scene s;
+  s.source = source;
+  s.spec = spec;
+  if (j.contains("name")) {
+    if (!name(j["name"], s.name)) return std::nullopt;
+  } else {  // as parseScene names a scene without a name
+    const std::string stem = std::filesystem::path(source).stem().string();
+    s.name = stem.empty() ? "scene" : nameProblem(stem) ? printable(stem) : stem;
+  }
+  if (j.contains("floor")) {
+    double size[2];
+    if (!keysIn(j["floor"], {"size"}) || !j["floor"].contains("size") || !numbers(j["floor"]["size"], 2, size))
+      return std::nullopt;
+    s.floor.size_x = size[0];
+    s.floor.size_y = size[1];
+  }
+  if (j.contains("obstacles")) {
+    if (!j["obstacles"].is_array()) return std::nullopt;
+    for (const Json& o : j["obstacles"]) {
+      planner::Obstacle ob;
+      double c[3], z[3];
+      if (!keysIn(o, {"name", "center", "size", "yaw"}) || !o.contains("name") || !name(o["name"], ob.name) ||
+          !o.contains("center") || !numbers(o["center"], 3, c) || !o.contains("size") || !numbers(o["size"], 3, z) ||
+          !o.contains("yaw") || !o["yaw"].is_number())
+        return std::nullopt;
+      ob.center = Eigen::Vector3d(c[0], c[1], c[2]);
+      ob.size = Eigen::Vector3d(z[0], z[1], z[2]);
+      ob.yaw = o["yaw"].get<double>();
+      s.obstacles.push_back(ob);
+    }
+  }
+  if (!j.contains("assemblies") || !j["assemblies"].is_array()) return std::nullopt;
+  for (const Json& e : j["assemblies"]) {
+    if (!keysIn(e, {"assembly", "pose", "joints"}) || !e.contains("assembly") || !e.contains("pose") ||
+        !e.contains("joints"))
+      return std::nullopt;
+    const Json& a = e["assembly"];
+    if (!keysIn(a, {"name", "modules", "base", "base_pose", "connections"}) || !a.contains("modules") ||
+        !a["modules"].is_array() || a["modules"].empty() || !a.contains("base") || !a.contains("base_pose") ||
+        !a.contains("connections") || !a["connections"].is_array())
+      return std::nullopt;
+    planner::PlacedAssembly pa;
+    Assembly& as = pa.assembly;
+    as.source = source;
+    as.spec = spec;
+    if (!a.contains("name") || !name(a["name"], as.name)) return std::nullopt;
+    std::map<std::string, int> index;
+    for (const Json& id : a["modules"]) {
+      std::string text;
+      if (!name(id, text) || !index.emplace(text, as.size()).second) return std::nullopt;
+      as.ids.push_back(text);
+    }
+    std::string base;
+    if (!name(a["base"], base) || !index.count(base)) return std::nullopt;
+    as.base = index[base];
+    double xyz[3], rpy[3];
+    if (!keysIn(a["base_pose"], {"xyz", "rpy"}) || !a["base_pose"].contains("xyz") || !a["base_pose"].contains("rpy") ||
+        !numbers(a["base_pose"]["xyz"], 3, xyz) || !numbers(a["base_pose"]["rpy"], 3, rpy))
+      return std::nullopt;
+    as.T_world_base = poseFromXyzRpy(Eigen::Vector3d(xyz[0], xyz[1], xyz[2]), Eigen::Vector3d(rpy[0], rpy[1], rpy[2]));
+    for (const Json& c : a["connections"]) {
+      std::string active, passive, face;
+      if (!keysIn(c, {"active", "passive", "face", "orientation"}) || !c.contains("active") || !c.contains("passive") ||
+          !c.contains("face") || !c.contains("orientation") || !name(c["active"], active) ||
+          !name(c["passive"], passive) || !name(c["face"], face) || !c["orientation"].is_number_integer() ||
+          !index.count(active) || !index.count(passive))
+        return std::nullopt;
+      Connection con;
+      con.active = index[active];
+      con.passive = index[passive];
+      con.face = spec->faceIndex(face);
+      con.orientation = c["orientation"].get<int>();
+      if (con.face < 0 || spec->face(con.face).role != FaceRole::Passive || con.active == con.passive) return std::nullopt;
+      as.connections.push_back(con);
+    }
+    double pose[3];
+    const Json& p = e["pose"];
+    if (!keysIn(p, {"x", "y", "yaw"}) || !p.contains("x") || !p.contains("y") || !p.contains("yaw")) return std::nullopt;
+    if (!numbers(Json::array({p["x"], p["y"], p["yaw"]}), 3, pose)) return std::nullopt;
+    pa.x = pose[0];
+    pa.y = pose[1];
+    pa.yaw = pose[2];
+    if (!e["joints"].is_array() || e["joints"].size() != as.ids.size()) return std::nullopt;
+    pa.alpha.resize(static_cast<Eigen::Index>(as.ids.size()));
+    for (size_t i = 0; i < as.ids.size(); ++i) {
+      if (!e["joints"][i].is_number()) return std::nullopt;
+      pa.alpha[static_cast<Eigen::Index>(i)] = e["joints"][i].get<double>();
+    }
+    try {
+      finalizeAssembly(as);
+    } catch (const InputError&) {
+      return std::nullopt;
+    }
+    s.assemblies.push_back(std::move(pa));
+  }
+  if (s.assemblies.empty()) return std::nullopt;
+  planner::finalizeScene(s);  // the scene's own checks; its InputErrors stand
+  return s;
+}
+
 }  // namespace
 
 Recording readRecording(const std::string& path) {
@@ -304,7 +435,11 @@ Recording readRecording(const std::string& path) {
       const Json& scene = r.require(j, "scene", "header");
       if (!scene.is_object()) r.fail("header.scene: expected a scene object");
       try {
-        h.scene = planner::parseScene(scene.dump(), path, opt);
+        const std::shared_ptr<const ModuleSpec> spec =
+            opt.default_spec ? opt.default_spec
+                             : std::shared_ptr<const ModuleSpec>(&defaultModuleSpec(), [](const ModuleSpec*) {});
+        std::optional<planner::Scene> fast = sceneFromJson(scene, path, spec);
+        h.scene = fast ? std::move(*fast) : planner::parseScene(scene.dump(), path, opt);
       } catch (const InputError& e) {
         if (e.line() > 0) throw;
         r.fail(std::string("header.scene: ") + e.what());

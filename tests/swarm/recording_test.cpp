@@ -555,6 +555,50 @@ TEST_F(RecordingFiles, DocksOfTheHeaderSceneAndTheModuleCount) {
   }
 }
 
+TEST_F(RecordingFiles, HeaderScenesReadBackAsTheSceneReaderReadsThem) {
+  // The reader builds the header's scene from its JSON without the scene reader's YAML pass; the oracle is
+  // parseScene of the same JSON: the same scene text and the same module poses, bit for bit. A header scene
+  // of another shape (joints as a mapping, no name) goes through parseScene itself.
+  for (const char* f : {"six-free", "caterpillar", "obstacles"}) {
+    RecordingHeader h = header_;
+    h.scene = planner::loadScene(std::string(M2R_SOURCE_DIR) + "/examples/scenes/" + f + ".yaml");
+    const planner::WorldState world = planner::worldFromScene(h.scene);
+    h.modules.clear();
+    std::vector<Eigen::Isometry3d> T;
+    for (const auto& m : world.modules) {
+      h.modules.push_back(m.id);
+      T.push_back(m.T_world_module);
+    }
+    const std::string p = (dir_ / (std::string(f) + ".jsonl")).string();
+    {
+      RecordingWriter w(p, h);
+      w.frame(0, T, std::vector<double>(T.size(), 0.0));
+      w.finish(0, "{\"modules\":" + std::to_string(T.size()) + "}");
+    }
+    const Recording rec = readRecording(p);
+    const planner::Scene oracle = planner::parseScene(planner::sceneToJson(h.scene), p);
+    EXPECT_EQ(planner::sceneToYaml(rec.header.scene), planner::sceneToYaml(oracle)) << f;
+    const planner::WorldState a = planner::worldFromScene(rec.header.scene), b = planner::worldFromScene(oracle);
+    ASSERT_EQ(a.size(), b.size());
+    for (int i = 0; i < a.size(); ++i)
+      EXPECT_TRUE(a.modules[static_cast<size_t>(i)].T_world_module.matrix() == b.modules[static_cast<size_t>(i)].T_world_module.matrix())
+          << f << " module " << i;
+    EXPECT_EQ(a.connections.size(), b.connections.size()) << f;
+  }
+  const std::string path = (dir_ / "run.jsonl").string();
+  writeRun(path);
+  std::vector<std::string> ls = lines(readFile(path));
+  const std::string from = "\"joints\":[0.0]}", to = "\"joints\":{\"a\":0.0}}";
+  const size_t at = ls[0].find(from, ls[0].find("\"modules\":[\"a\"]"));
+  ASSERT_NE(at, std::string::npos) << ls[0];
+  ls[0].replace(at, from.size(), to);
+  ls[0].replace(ls[0].find("\"name\":\"synthetic\","), 19, "");
+  writeFile((dir_ / "other-shape.jsonl").string(), joinLines(ls));
+  const Recording rec = readRecording((dir_ / "other-shape.jsonl").string());
+  EXPECT_EQ(rec.header.scene.name, "other-shape");
+  EXPECT_TRUE(checkRecording(rec).ok);
+}
+
 TEST_F(RecordingFiles, ANonBuiltinModuleTypeTravelsInTheHeader) {
   const std::string module_path = (dir_ / "my-module.yaml").string();
   writeFile(module_path, defaultModuleYaml());
