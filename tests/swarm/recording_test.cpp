@@ -299,16 +299,17 @@ TEST_F(RecordingFiles, MutatedRecordingsAreReadOrRefusedAndCheckedWithoutThrowin
   const std::string path = (dir_ / "run.jsonl").string();
   writeRun(path);
   const std::string full = readFile(path);
-  const size_t body = full.find('\n') + 1;  // mutate the frames, events and end (the header is the scene reader's)
+  const size_t body = full.find('\n') + 1;
   const std::uint64_t seed = 515;
   std::mt19937_64 rng(seed);
   const std::string alphabet = "{}[],:\"0123456789.-eE amt";
   const std::string bad = (dir_ / "mutated.jsonl").string();
   int read = 0, refused = 0, violations = 0;
-  for (int trial = 0; trial < 400; ++trial) {
+  for (int trial = 0; trial < 600; ++trial) {
     std::string t = full;
     for (int e = 0; e < 1 + trial % 3; ++e) {
-      const size_t pos = std::uniform_int_distribution<size_t>(body, t.size() - 2)(rng);
+      // Odd trials mutate the header (the scene) too.
+      const size_t pos = std::uniform_int_distribution<size_t>(trial % 2 ? 0 : body, t.size() - 2)(rng);
       const char c = alphabet[std::uniform_int_distribution<size_t>(0, alphabet.size() - 1)(rng)];
       switch (rng() % 3) {
         case 0: t.erase(pos, 1); break;
@@ -329,7 +330,7 @@ TEST_F(RecordingFiles, MutatedRecordingsAreReadOrRefusedAndCheckedWithoutThrowin
       ADD_FAILURE() << "seed " << seed << " trial " << trial << ": " << e.what() << "\n" << t;
     }
   }
-  std::printf("400 mutations: %d read (%d with a violation), %d refused\n", read, violations, refused);
+  std::printf("600 mutations: %d read (%d with a violation), %d refused\n", read, violations, refused);
   EXPECT_GT(read, 5);
   EXPECT_GT(refused, 100);
 }
