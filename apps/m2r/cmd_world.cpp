@@ -1,12 +1,14 @@
 // m2r world --random N --seed S [--density D] [--group K] [--behaviour idle|wander] -o WORLD.yaml
 // Writes a world file (docs/world-format.md) of N free upright modules m1..mN scattered on a square floor
 // (swarm::randomWorld: no overlaps, D modules per m^2) with a goal of N / K snakes of K modules.
-// Exit 0 when written, 2 for bad flags.
+// Exit 0 when written, 2 for bad flags (also for a world too large for m2r's YAML readers, about 68 000
+// modules).
 #include <charconv>
 #include <iostream>
 
 #include "cli_common.hpp"
 #include "m2r/swarm/world.hpp"
+#include "m2r/topology/input_file.hpp"
 #include "m2r/topology/text.hpp"
 
 namespace m2r::cli {
@@ -59,9 +61,17 @@ void addWorldCommand(CLI::App& app, int& exit_code) {
     o.group = args->group;
     o.behaviour = args->behaviour == "wander" ? swarm::Behaviour::Wander : swarm::Behaviour::Idle;
     const swarm::World w = swarm::randomWorld(o);
-    writeFileAtomic(args->out, "# m2r world --random " + std::to_string(o.modules) + " --seed " + std::to_string(o.seed) +
-                                   " --density " + formatNumber(o.density) + " --group " + std::to_string(o.group) +
-                                   " --behaviour " + args->behaviour + "\n" + swarm::worldToYaml(w));
+    const std::string text = "# m2r world --random " + std::to_string(o.modules) + " --seed " + std::to_string(o.seed) +
+                             " --density " + formatNumber(o.density) + " --group " + std::to_string(o.group) +
+                             " --behaviour " + args->behaviour + "\n" + swarm::worldToYaml(w);
+    // Never write a world that m2r cannot read back (the YAML input limit, docs/assembly-format.md "Limits").
+    if (text.size() > kMaxYamlFileBytes)
+      throw InputError("--random " + std::to_string(o.modules) + ": the world file would have " +
+                       std::to_string(text.size()) + " bytes, more than the " + std::to_string(kMaxYamlFileBytes >> 20) +
+                       " MiB that m2r reads (docs/assembly-format.md, \"Limits\"); at most about " +
+                       std::to_string(static_cast<long long>(kMaxYamlFileBytes / (text.size() / o.modules + 1))) +
+                       " modules fit");
+    writeFileAtomic(args->out, text);
     std::cout << args->out << ": " << o.modules << " free modules on a " << formatNumber(w.scene.floor.size_x, 3)
               << " x " << formatNumber(w.scene.floor.size_y, 3) << " m floor (seed " << o.seed << ")";
     if (w.goal.kind == swarm::GoalSpec::Kind::Copies)
