@@ -11,6 +11,7 @@
 #include <numeric>
 #include <random>
 #include <set>
+#include <string_view>
 #include <yaml-cpp/yaml.h>
 
 #include "assembly_node.hpp"  // topology/src: the assembly schema from a parsed node
@@ -274,6 +275,56 @@ void readGoal(const YamlReader& r, const std::string& text, const YAML::Node& ro
                   " (a goal scene uses every module; {assembly: A, count: K} builds copies from some of them)");
 }
 
+// The world's own sections of a block-style world file, every other byte a blank (newlines kept, so lines,
+// columns and offsets stay those of the file): the scene part, read already by the scene reader, is not
+// parsed a second time (yaml-cpp takes seconds for 30 000 modules). Returns the text unchanged when it is not
+// plainly a block mapping whose top-level keys each start a line (flow style, JSON, complex keys, a line
+// this scan cannot place): then the whole text is parsed.
+std::string worldSections(const std::string& text) {
+  static const std::vector<std::string> kSceneKeys = {"name", "module", "floor", "obstacles", "assemblies"};
+  std::string out(text.size(), ' ');
+  bool keep = false, seen_content = false;
+  size_t start = 0;
+  while (start < text.size()) {
+    size_t end = text.find('\n', start);
+    if (end == std::string::npos) end = text.size();
+    const std::string_view line(text.data() + start, end - start);
+    const char c = line.empty() ? ' ' : line[0];
+    if (c == '{' || c == '[') return text;  // a flow mapping (JSON): parse it all
+    const size_t first = line.find_first_not_of(" \t\r");
+    if (!seen_content && first != std::string_view::npos && line[first] != '#') {
+      seen_content = true;
+      if (first > 0) return text;  // an indented top-level mapping: its keys do not start lines
+    }
+    if (c != ' ' && c != '\t' && c != '\r' && c != '#' && !(c == '-' && (line.size() == 1 || line[1] == ' '))) {
+      // A line at column 0 that is no comment and no entry of a block sequence: a top-level key, or give up.
+      std::string key;
+      size_t i = 0;
+      if (c == '"' || c == '\'') {
+        const size_t close = line.find(c, 1);
+        if (close == std::string_view::npos) return text;
+        key = std::string(line.substr(1, close - 1));
+        i = close + 1;
+      } else {
+        while (i < line.size() && (std::isalnum(static_cast<unsigned char>(line[i])) || line[i] == '_')) ++i;
+        key = std::string(line.substr(0, i));
+      }
+      while (i < line.size() && line[i] == ' ') ++i;
+      if (key.empty() || i >= line.size() || line[i] != ':' ||
+          (i + 1 < line.size() && line[i + 1] != ' ' && line[i + 1] != '\r'))
+        return text;
+      const bool world = std::find(kWorldKeys.begin(), kWorldKeys.end(), key) != kWorldKeys.end();
+      const bool scene = std::find(kSceneKeys.begin(), kSceneKeys.end(), key) != kSceneKeys.end();
+      if (!world && !scene) return text;
+      keep = world;
+    }
+    if (keep) std::copy(line.begin(), line.end(), out.begin() + static_cast<std::ptrdiff_t>(start));
+    if (end < text.size()) out[end] = '\n';
+    start = end + 1;
+  }
+  return out;
+}
+
 }  // namespace
 
 bool isWorldText(const std::string& text) {
@@ -294,11 +345,21 @@ World parseWorld(const std::string& text, const std::string& source, const plann
   w.source = source;
   w.scene = planner::parseScene(text, source, sopt);
   const YamlReader r(source);
-  const YAML::Node root = r.parse(text);
+  std::string sections = worldSections(text);
+  if (sections.find_first_not_of(" \t\r\n") == std::string::npos) return w;  // no world keys: the defaults
+  YAML::Node root;
+  try {
+    root = YAML::Load(sections);
+    if (!root.IsMap()) throw YAML::Exception(YAML::Mark::null_mark(), "not a mapping");
+  } catch (const YAML::Exception&) {  // e.g. an alias of an anchor in the scene part: read the whole text
+    sections = text;
+    root = r.parse(text);
+  }
+  const std::string& text_read = sections;
   if (root["simulation"].IsDefined() && !root["simulation"].IsNull()) readSimulation(r, root["simulation"], w.simulation);
   if (root["noise"].IsDefined() && !root["noise"].IsNull()) readNoise(r, root["noise"], w.noise);
   if (root["faults"].IsDefined() && !root["faults"].IsNull()) readFaults(r, root["faults"], w.scene, w.faults);
-  if (root["goal"].IsDefined()) readGoal(r, text, root, w.scene, w.goal);
+  if (root["goal"].IsDefined()) readGoal(r, text_read, root, w.scene, w.goal);
   return w;
 }
 

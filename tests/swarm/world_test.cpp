@@ -122,6 +122,24 @@ TEST_F(WorldFiles, DefaultsAndGoalForms) {
                               (dir_ / "w.json").string());
   EXPECT_EQ(fl.goal.scene.moduleCount(), 2);
   EXPECT_EQ(fl.simulation.seed, 9u);
+  // Spellings the reader must not miss (it reads the world's sections apart from the scene's): a quoted key,
+  // an indented document, a flow mapping continued at column 0, an alias of an anchor in the scene part, a
+  // complex key.
+  const std::string path = (dir_ / "w.yaml").string();
+  EXPECT_EQ(parseWorld(base + "\"simulation\": {seed: 5}\n", path).simulation.seed, 5u);
+  EXPECT_EQ(parseWorld("  assemblies:\n    - {assembly: {modules: [a]}}\n  simulation: {seed: 6}\n", path).simulation.seed, 6u);
+  EXPECT_EQ(parseWorld(base + "simulation: {seed: 7,\nduration: 5}\n", path).simulation.duration, 5.0);
+  EXPECT_EQ(parseWorld("assemblies:\n  - {assembly: {modules: [a]}, pose: {x: &px 0.5}}\n"
+                       "faults: {deaths: [{module: a, time: *px}]}\n", path).faults.deaths.at(0).time, 0.5);
+  EXPECT_EQ(parseWorld(base + "? simulation\n: {seed: 8}\n", path).simulation.seed, 8u);
+  EXPECT_EQ(parseWorld(base + "# a comment\nsimulation:   # another\n  seed: 10\n", path).simulation.seed, 10u);
+  // The line of a problem in a later section, after a long scene part, is the file's.
+  try {
+    parseWorld(base + "simulation: {seed: 2}\nnoise:\n  ultrasonic: -3\n", path);
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 6) << e.what();
+  }
 }
 
 TEST(World, RoundTripThroughYaml) {
