@@ -328,9 +328,16 @@ std::string worldSections(const std::string& text) {
 }  // namespace
 
 bool isWorldText(const std::string& text) {
-  if (!planner::isSceneText(text)) return false;
+  // As planner::isSceneText, in one parse: without the words (or an escape that could spell them) no keys.
+  if (text.find('\\') == std::string::npos) {
+    if (text.find("assemblies") == std::string::npos) return false;
+    bool any = false;
+    for (const std::string& k : kWorldKeys) any = any || text.find(k) != std::string::npos;
+    if (!any) return false;
+  }
   try {
     const YAML::Node root = YAML::Load(text);
+    if (!root.IsMap() || !root["assemblies"].IsDefined()) return false;
     for (const std::string& k : kWorldKeys)
       if (root[k].IsDefined()) return true;
   } catch (const YAML::Exception&) {
