@@ -225,7 +225,7 @@ void readCopies(const YamlReader& r, const YAML::Node& n, const planner::Scene& 
     if (c < 1) r.fail(n["count"], "goal.count: expected an integer >= 1, got " + YamlReader::describe(n["count"]));
     if (c > n_modules / size)
       r.fail(n["count"], "goal.count: " + std::to_string(c) + (c == 1 ? " copy" : " copies") + " of the " + std::to_string(size) +
-                             "-module assembly '" + messageValue(g.assembly.name) + "' need " +
+                             "-module assembly '" + messageValue(g.assembly.name) + (c == 1 ? "' needs " : "' need ") +
                              std::to_string(static_cast<long long>(c) * size) + " modules, but the scene has " +
                              std::to_string(n_modules));
     g.count = static_cast<int>(c);
