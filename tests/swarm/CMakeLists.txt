@@ -9,3 +9,7 @@ m2r_add_test(swarm_sensors_planar_test SOURCES sensors_planar_test.cpp LIBS m2r:
 include(${PROJECT_SOURCE_DIR}/cmake/M2rPeers.cmake)
 m2r_add_test(swarm_mujoco_physics_test SOURCES mujoco_physics_test.cpp LIBS m2r::swarm m2r_peer_mujoco LABEL unit
              TIMEOUT 10)
+# World files and random worlds (world.hpp, docs/world-format.md).
+m2r_add_test(swarm_world_test SOURCES world_test.cpp LIBS m2r::swarm fcl TIMEOUT 60)
+# Recordings: writer, reader, cursor and the independent re-check (recording.hpp, docs/recording-format.md).
+m2r_add_test(swarm_recording_test SOURCES recording_test.cpp LIBS m2r::swarm fcl TIMEOUT 60)
