@@ -1,0 +1,572 @@
+// The planar physics (swarm/include/m2r/swarm/planar_physics.hpp). Oracles: the closed forms of a
+// differential drive (v(t) = min(a t, v), turn in place at 2 v / track, the circle of radius
+// track/2 (r+l)/(r-l)), the friction limit mu g / 2 of two driven wheels out of four contacts, FCL (the
+// planner's WorldCollisionChecker) for overlaps, the slab method for rays against a box, brute force for
+// modulesNear, forward kinematics for docked poses, the planner's contact statics for the stall.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <random>
+#include <thread>
+
+#include "m2r/dynamics/contact_statics.hpp"
+#include "m2r/dynamics/model.hpp"
+#include "m2r/planner/floor_docking.hpp"
+#include "m2r/planner/world_collision.hpp"
+#include "m2r/swarm/planar_physics.hpp"
+#include "m2r/topology/forward_kinematics.hpp"
+#include "m2r/topology/kinematic_tree.hpp"
+
+namespace m2r::swarm {
+namespace {
+
+using planner::WorldState;
+
+std::shared_ptr<ModuleSpec> specCopy() { return std::make_shared<ModuleSpec>(defaultModuleSpec()); }
+
+WorldState freeWorld(std::shared_ptr<const ModuleSpec> spec, const std::vector<Pose2>& poses, double floor = 4.0,
+                     const std::vector<planner::Obstacle>& obstacles = {}) {
+  WorldState w;
+  w.spec = spec;
+  w.floor.size_x = w.floor.size_y = floor;
+  w.obstacles = obstacles;
+  for (size_t i = 0; i < poses.size(); ++i)
+    w.modules.push_back({"m" + std::to_string(i), planner::uprightPose(*spec, poses[i]), 0.0});
+  return w;
+}
+
+// A chain of n upright modules (each C0 on the previous one's C2, N = 0: a caterpillar) at (x, y, yaw), plus
+// free modules at `free_poses`.
+WorldState chainWorld(std::shared_ptr<const ModuleSpec> spec, int n, const Pose2& pose,
+                      const std::vector<Pose2>& free_poses = {}, const Eigen::VectorXd& alpha = {}) {
+  planner::Scene scene;
+  scene.spec = spec;
+  planner::PlacedAssembly pa;
+  pa.assembly.name = "chain";
+  pa.assembly.spec = spec;
+  for (int i = 0; i < n; ++i) pa.assembly.ids.push_back("c" + std::to_string(i + 1));
+  for (int i = 1; i < n; ++i) pa.assembly.connections.push_back({i, i - 1, spec->faceIndex("C2"), 0, 0});
+  pa.x = pose.x();
+  pa.y = pose.y();
+  pa.yaw = pose.z();
+  pa.alpha = alpha.size() ? alpha : Eigen::VectorXd::Zero(n);
+  scene.assemblies.push_back(pa);
+  for (size_t k = 0; k < free_poses.size(); ++k) {
+    planner::PlacedAssembly f;
+    f.assembly.name = "free" + std::to_string(k);
+    f.assembly.spec = spec;
+    f.assembly.ids = {"f" + std::to_string(k)};
+    f.x = free_poses[k].x();
+    f.y = free_poses[k].y();
+    f.yaw = free_poses[k].z();
+    scene.assemblies.push_back(f);
+  }
+  planner::finalizeScene(scene);
+  return planner::worldFromScene(scene);
+}
+
+// The axle midpoint of the driven wheels of an upright module (M²rBot: (0, 0.025) in its frame).
+Eigen::Vector2d axle(const ModuleSpec& spec, const Eigen::Isometry3d& T) {
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  int n = 0;
+  for (const WheelContact& c : spec.wheels.contacts)
+    if (c.driven) {
+      p += c.point;
+      ++n;
+    }
+  return (T * (p / n)).head<2>();
+}
+
+Eigen::Vector2d forwardOf(double yaw) { return Eigen::Vector2d(-std::sin(yaw), std::cos(yaw)); }
+
+TEST(PlanarPhysics, FreeModulePoseIsThePlannersUprightPose) {
+  auto spec = specCopy();
+  auto physics = makePlanarPhysics(freeWorld(spec, {Pose2(0.3, -0.2, 0.4)}));
+  physics->setWheels(0, {0.05, 0.08});
+  for (int k = 0; k < 50; ++k) physics->step(0.01);
+  const Eigen::Isometry3d T = physics->T_world_module(0);
+  const Eigen::Isometry3d U = planner::uprightPose(*spec, physics->pose2(0));
+  EXPECT_LT((T.matrix() - U.matrix()).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_TRUE(planner::isUpright(T));
+  EXPECT_STREQ(physics->name(), "planar");
+  EXPECT_EQ(physics->moduleCount(), 1);
+}
+
+TEST(PlanarPhysics, StraightDriveFollowsTheAccelerationLimitThenTheCommandedSpeed) {
+  auto spec = specCopy();
+  const double yaw = 0.3, v = 0.1, a = spec->wheels.max_acceleration, dt = 0.01;
+  auto physics = makePlanarPhysics(freeWorld(spec, {Pose2(0, 0, yaw)}));
+  const Eigen::Vector2d start = physics->pose2(0).head<2>();
+  physics->setWheels(0, {v, v});
+  double x_discrete = 0;  // sum of the per-step speeds times dt (the semi-implicit Euler the engine integrates)
+  for (int k = 1; k <= 100; ++k) {
+    physics->step(dt);
+    const double expected = std::min(a * k * dt, v);
+    x_discrete += expected * dt;
+    ASSERT_NEAR(physics->speed(0), expected, 2e-5) << "step " << k;
+  }
+  const Pose2 p = physics->pose2(0);
+  const Eigen::Vector2d d = p.head<2>() - start;
+  const double T = 1.0, x_closed = v * T - v * v / (2 * a);  // integral of min(a t, v)
+  EXPECT_NEAR(d.dot(forwardOf(yaw)), x_discrete, 1e-5);
+  EXPECT_NEAR(d.dot(forwardOf(yaw)), x_closed, 0.5 * a * dt * (v / a) + 1e-5);
+  EXPECT_NEAR(std::abs(d.x() * std::cos(yaw) + d.y() * std::sin(yaw)), 0.0, 1e-6);  // no sideways drift
+  EXPECT_NEAR(p.z(), yaw, 1e-6);
+  // Beyond max_speed the command is clamped.
+  physics->setWheels(0, {1.0, 1.0});
+  for (int k = 0; k < 200; ++k) physics->step(dt);
+  EXPECT_NEAR(physics->speed(0), spec->wheels.max_speed, 2e-5);
+}
+
+TEST(PlanarPhysics, TurnInPlaceTurnsAtTwoVOverTrackAboutTheAxle) {
+  auto spec = specCopy();
+  const double v = 0.05, dt = 0.01, omega = 2 * v / spec->wheels.track;
+  auto physics = makePlanarPhysics(freeWorld(spec, {Pose2(0.5, 0.5, 0)}));
+  const Eigen::Vector2d pivot = axle(*spec, physics->T_world_module(0));
+  physics->setWheels(0, {-v, v});
+  for (int k = 0; k < 50; ++k) physics->step(dt);  // ramp: v / a = 0.1 s
+  double yaw = 0;
+  const double yaw0 = physics->pose2(0).z();
+  for (int k = 0; k < 100; ++k) {
+    physics->step(dt);
+    EXPECT_LT((axle(*spec, physics->T_world_module(0)) - pivot).norm(), 2e-5) << "step " << k;
+  }
+  yaw = planner::angleDiff(physics->pose2(0).z(), yaw0);
+  EXPECT_NEAR(yaw, omega * 1.0, 1e-4 * omega);
+}
+
+TEST(PlanarPhysics, DifferentWheelSpeedsDriveTheClosedFormCircle) {
+  auto spec = specCopy();
+  const double l = 0.05, r = 0.1, dt = 0.01;
+  const double R = spec->wheels.track / 2 * (r + l) / (r - l), omega = (r - l) / spec->wheels.track;
+  auto physics = makePlanarPhysics(freeWorld(spec, {Pose2(0, 0, 0.7)}));
+  physics->setWheels(0, {l, r});
+  for (int k = 0; k < 50; ++k) physics->step(dt);
+  const Eigen::Isometry3d T0 = physics->T_world_module(0);
+  const double yaw0 = physics->pose2(0).z();
+  const Eigen::Vector2d p0 = axle(*spec, T0);
+  // Turning left (r > l): the centre is R to the left of the heading, i.e. at the heading turned +90 deg.
+  const Eigen::Vector2d f0 = forwardOf(yaw0), left(-f0.y(), f0.x());
+  const Eigen::Vector2d centre = p0 + R * left;
+  for (int k = 1; k <= 1000; ++k) {
+    physics->step(dt);
+    const Eigen::Vector2d p = axle(*spec, physics->T_world_module(0));
+    ASSERT_NEAR((p - centre).norm(), R, 2e-4) << "step " << k;
+  }
+  EXPECT_NEAR(planner::angleDiff(physics->pose2(0).z(), yaw0 + omega * 10.0), 0.0, 2e-3);
+}
+
+TEST(PlanarPhysics, AccelerationBeyondTheFrictionLimitIsMuGOverTwo) {
+  for (const double mu : {0.1, 0.8}) {
+    SCOPED_TRACE("friction " + std::to_string(mu));
+    auto spec = specCopy();
+    spec->wheels.friction = mu;
+    spec->wheels.max_acceleration = 50;  // rims far faster than the floor can follow
+    // Two driven contacts of four carry m g / 2: the traction is mu m g / 2, the acceleration mu g / 2.
+    const double a = mu * 9.81 / 2, dt = 0.01, v = 0.15;
+    auto physics = makePlanarPhysics(freeWorld(spec, {Pose2(0, 0, -1.0)}));
+    physics->setWheels(0, {v, v});
+    for (int k = 1; k <= 60; ++k) {
+      physics->step(dt);
+      ASSERT_NEAR(physics->speed(0), std::min(a * k * dt, v), 1e-4) << "step " << k;
+    }
+    // Braking from full speed (command 0) is friction-limited too.
+    physics->setWheels(0, {0, 0});
+    for (int k = 1; k <= 3; ++k) {
+      physics->step(dt);
+      ASSERT_NEAR(physics->speed(0), std::max(v - a * k * dt, 0.0), 1e-4) << "braking step " << k;
+    }
+  }
+}
+
+TEST(PlanarPhysics, HeadOnModulesNeverOverlapAndKeepTheirCentreOfMass) {
+  auto spec = specCopy();
+  auto physics = makePlanarPhysics(freeWorld(spec, {Pose2(0, -0.2, 0), Pose2(0, 0.2, M_PI)}));
+  planner::WorldCollisionChecker checker(*spec, physics->worldState().floor, {});
+  physics->setWheels(0, {0.1, 0.1});
+  physics->setWheels(1, {0.1, 0.1});
+  bool touched = false;
+  for (int k = 0; k < 400; ++k) {
+    physics->step(0.01);
+    const WorldState w = physics->worldState();
+    const auto c = checker.check(w);
+    ASSERT_FALSE(c.collision) << "step " << k << ": " << c.what;
+    const Eigen::Vector2d com = 0.5 * (physics->pose2(0).head<2>() + physics->pose2(1).head<2>());
+    ASSERT_LT(com.norm(), 1e-4) << "step " << k;  // symmetric push: zero total momentum
+    touched = touched || physics->activeFaceContact(0, spec->sensors.micro_switch.travel);
+  }
+  EXPECT_TRUE(touched);
+  // Equal traction against equal traction: both stand, C0 against C0.
+  EXPECT_LT(physics->speed(0), 1e-3);
+  EXPECT_LT(physics->speed(1), 1e-3);
+  const double gap = (physics->pose2(1).head<2>() - physics->pose2(0).head<2>()).norm() - spec->edge;
+  EXPECT_GT(gap, 0.0);
+  EXPECT_LT(gap, spec->sensors.micro_switch.travel);
+}
+
+TEST(PlanarPhysics, AModulePushesALightAssemblyAndStopsAtAHeavyOne) {
+  for (const bool light : {true, false}) {
+    SCOPED_TRACE(light ? "light" : "heavy");
+    auto spec = specCopy();
+    // Light: 2 modules at frame friction 0.05 resist 0.98 N, under the pusher's traction mu m g / 2 = 3.9 N.
+    // Heavy: 6 modules at 0.4 resist 23.5 N.
+    spec->frame_friction = light ? 0.05 : 0.4;
+    const int n = light ? 2 : 6;
+    // The chain runs along -y from c1 at y = 0; the pusher comes from below, its C0 towards +y.
+    const double tail = -(n - 1) * spec->edge;
+    WorldState w = chainWorld(spec, n, Pose2(0, 0, 0), {Pose2(0, tail - 0.25, 0)});
+    auto physics = makePlanarPhysics(w);
+    planner::WorldCollisionChecker checker(*spec, w.floor, {});
+    const int pusher = n;
+    const Eigen::Vector2d chain0 = physics->pose2(0).head<2>();
+    physics->setWheels(pusher, {0.1, 0.1});
+    for (int k = 0; k < 500; ++k) {
+      physics->step(0.01);
+      const auto c = checker.check(physics->worldState());
+      ASSERT_FALSE(c.collision) << "step " << k << ": " << c.what;
+    }
+    const double moved = (physics->pose2(0).head<2>() - chain0).norm();
+    if (light) {
+      // Both move together at the pusher's speed: the friction on the assembly (0.98 N) is within traction.
+      EXPECT_NEAR(physics->speed(0), 0.1, 2e-3);
+      EXPECT_NEAR(physics->speed(pusher), 0.1, 2e-3);
+      EXPECT_GT(moved, 0.2);
+    } else {
+      EXPECT_LT(moved, 1e-3);
+      EXPECT_LT(physics->speed(pusher), 1e-3);
+    }
+  }
+}
+
+TEST(PlanarPhysics, AModuleStopsAtTheFloorsEdgeAndItsMicroSwitchCloses) {
+  auto spec = specCopy();
+  auto physics = makePlanarPhysics(freeWorld(spec, {Pose2(0.3, 1.7, 0)}));  // floor [-2, 2]^2, C0 towards +y
+  const double travel = spec->sensors.micro_switch.travel;
+  EXPECT_FALSE(physics->activeFaceContact(0, travel));
+  physics->setWheels(0, {0.15, 0.15});
+  for (int k = 0; k < 400; ++k) physics->step(0.01);
+  const double front = physics->pose2(0).y() + 0.5 * spec->edge;
+  EXPECT_LE(front, 2.0);
+  EXPECT_GT(front, 2.0 - travel);
+  EXPECT_LT(physics->speed(0), 1e-3);
+  EXPECT_TRUE(physics->activeFaceContact(0, travel));
+  const RayHit h = physics->rayCast(physics->T_world_module(0).translation(), Eigen::Vector3d(0, 1, 0), 1.0, 0);
+  EXPECT_TRUE(h.hit);
+  EXPECT_EQ(h.module, -1);
+  EXPECT_EQ(h.obstacle, -1);
+}
+
+// Slab method: distance along unit u from o to the yawed box, or -1.
+double rayBox(const Eigen::Vector2d& o, const Eigen::Vector2d& u, const planner::Obstacle& b, double range) {
+  const Eigen::Rotation2Dd R(-b.yaw);
+  const Eigen::Vector2d lo = R * (o - b.center.head<2>()), lu = R * u, h = 0.5 * b.size.head<2>();
+  double t0 = 0, t1 = range;
+  for (int i = 0; i < 2; ++i) {
+    if (std::abs(lu[i]) < 1e-15) {
+      if (std::abs(lo[i]) > h[i]) return -1;
+      continue;
+    }
+    double a = (-h[i] - lo[i]) / lu[i], c = (h[i] - lo[i]) / lu[i];
+    if (a > c) std::swap(a, c);
+    t0 = std::max(t0, a);
+    t1 = std::min(t1, c);
+    if (t0 > t1) return -1;
+  }
+  return t0;
+}
+
+TEST(PlanarPhysics, RayCastDistancesMatchTheSlabMethodOnABox) {
+  auto spec = specCopy();
+  planner::Obstacle box;
+  box.name = "box";
+  box.center = Eigen::Vector3d(1.0, 0.0, 0.15);
+  box.size = Eigen::Vector3d(0.2, 0.4, 0.3);
+  box.yaw = 0.5;
+  auto physics = makePlanarPhysics(freeWorld(spec, {Pose2(-1.0, -1.0, 0)}, 4.0, {box}));
+  // Hand geometry: straight at the unturned box's face would be 0.9 m; the turned box computed by hand.
+  RayHit h = physics->rayCast(Eigen::Vector3d(0, 0, 0.05), Eigen::Vector3d(1, 0, 0), 2.0, -1);
+  ASSERT_TRUE(h.hit);
+  EXPECT_EQ(h.obstacle, 0);
+  EXPECT_EQ(h.module, -1);
+  EXPECT_NEAR(h.distance, rayBox({0, 0}, {1, 0}, box, 2.0), 1e-5);
+  // The floor's edge at y = -2.
+  h = physics->rayCast(Eigen::Vector3d(0.5, 0, 0), Eigen::Vector3d(0, -1, 0), 3.0, -1);
+  EXPECT_TRUE(h.hit);
+  EXPECT_NEAR(h.distance, 2.0, 1e-5);
+  EXPECT_EQ(h.module, -1);
+  EXPECT_EQ(h.obstacle, -1);
+  // Out of range: no hit, the range reported.
+  h = physics->rayCast(Eigen::Vector3d(0.5, 0, 0), Eigen::Vector3d(0, -1, 0), 1.0, -1);
+  EXPECT_FALSE(h.hit);
+  EXPECT_EQ(h.distance, 1.0);
+  // The module at (-1, -1): its C2 face (the back, y = -1.05) seen from below, and ignored.
+  h = physics->rayCast(Eigen::Vector3d(-1.0, -1.5, 0), Eigen::Vector3d(0, 1, 0), 3.0, -1);
+  EXPECT_EQ(h.module, 0);
+  EXPECT_NEAR(h.distance, 0.45, 1e-5);
+  h = physics->rayCast(Eigen::Vector3d(-1.0, -1.5, 0), Eigen::Vector3d(0, 1, 0), 4.0, 0);
+  EXPECT_EQ(h.module, -1);
+  EXPECT_NEAR(h.distance, 3.5, 1e-5);
+  // Random rays against the slab method.
+  const std::uint64_t seed = 20261224;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int hits = 0;
+  for (int k = 0; k < 500; ++k) {
+    const Eigen::Vector2d o(1.0 + 0.6 * u(rng), 0.6 * u(rng));
+    const Eigen::Vector2d to = box.center.head<2>() + Eigen::Vector2d(0.15 * u(rng), 0.25 * u(rng));
+    const Eigen::Vector2d d = (to - o).normalized();
+    const double expected = rayBox(o, d, box, 1.5);
+    if (expected <= 0) continue;  // starts inside
+    const RayHit r = physics->rayCast(Eigen::Vector3d(o.x(), o.y(), 0), Eigen::Vector3d(d.x(), d.y(), 0), 1.5, -1);
+    ASSERT_TRUE(r.hit) << "seed " << seed << " ray " << k;
+    ASSERT_EQ(r.obstacle, 0) << "seed " << seed << " ray " << k;
+    ASSERT_NEAR(r.distance, expected, 2e-5) << "seed " << seed << " ray " << k;
+    ++hits;
+  }
+  EXPECT_GT(hits, 100);
+}
+
+TEST(PlanarPhysics, ModulesNearMatchesBruteForce) {
+  auto spec = specCopy();
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> u(-1.8, 1.8), yaw(-M_PI, M_PI), rad(0, 1.0);
+    std::vector<Pose2> poses;
+    for (int i = 0; i < 150; ++i) poses.emplace_back(u(rng), u(rng), yaw(rng));
+    auto physics = makePlanarPhysics(freeWorld(spec, poses));
+    for (int i = 0; i < 150; ++i) physics->setWheels(i, {0.1 * rad(rng), 0.1 * rad(rng)});
+    for (int round = 0; round < 3; ++round) {
+      for (int k = 0; k < 30; ++k) physics->step(0.01);
+      for (int q = 0; q < 100; ++q) {
+        const Eigen::Vector2d c(u(rng), u(rng));
+        const double r = q == 0 ? 0.0 : rad(rng);
+        std::vector<int> brute;
+        for (int i = 0; i < physics->moduleCount(); ++i)
+          if ((physics->T_world_module(i).translation().head<2>() - c).norm() <= r) brute.push_back(i);
+        ASSERT_EQ(physics->modulesNear(c, r), brute) << "seed " << seed << " round " << round << " query " << q;
+      }
+    }
+  }
+}
+
+TEST(PlanarPhysics, LockSnapsToTheDockedPoseAndReleaseKeepsCountAndPoses) {
+  auto spec = specCopy();
+  WorldState w = freeWorld(spec, {Pose2(0, 0, 0.3), Pose2(1, 1, 0)});
+  const int c2 = spec->faceIndex("C2");
+  const auto dock = planner::floorDock(w, 0, c2);
+  ASSERT_TRUE(dock.has_value());
+  // The active module close to the docked pose (1 mm aside, 0.01 rad off, 1 mm short), as after a latch.
+  Pose2 near = dock->docked;
+  near += Pose2(0.001, -0.001, 0.01);
+  w.modules[1].T_world_module = planner::uprightPose(*spec, near);
+  auto physics = makePlanarPhysics(w);
+  const Connection c{1, 0, c2, dock->orientation, 0};
+  physics->lock(c);
+  ASSERT_EQ(physics->connections().size(), 1u);
+  const WorldState locked = physics->worldState();
+  EXPECT_EQ(locked.size(), 2);
+  // To float precision: Box2D keeps the passive module's pose in floats.
+  EXPECT_LT((physics->T_world_module(1).matrix() - dock->T_world_active.matrix()).cwiseAbs().maxCoeff(), 1e-6);
+  // Oracle: forward kinematics of the component's assembly from the passive module.
+  const auto comps = planner::components(locked);
+  ASSERT_EQ(comps.size(), 1u);
+  const KinematicTree tree = buildKinematicTree(planner::componentAssembly(locked, comps[0]));
+  KinematicsData data(tree);
+  forwardKinematics(tree, data, planner::componentAlpha(locked, comps[0]));
+  EXPECT_LT((data.T_world_frame[1][0].matrix() - physics->T_world_module(1).matrix()).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((physics->T_world_module(0).matrix() - w.modules[0].T_world_module.matrix()).cwiseAbs().maxCoeff(), 1e-6);
+  // The pair is one body now: the active module's wheels do nothing.
+  physics->setWheels(1, {0.1, 0.1});
+  for (int k = 0; k < 50; ++k) physics->step(0.01);
+  EXPECT_LT(physics->speed(1), 1e-6);
+  std::vector<Eigen::Isometry3d> before;
+  for (int i = 0; i < 2; ++i) before.push_back(physics->T_world_module(i));
+  physics->release(0);  // not docked by its C0: nothing
+  EXPECT_EQ(physics->connections().size(), 1u);
+  physics->release(1);
+  EXPECT_TRUE(physics->connections().empty());
+  EXPECT_EQ(physics->moduleCount(), 2);
+  EXPECT_EQ(planner::components(physics->worldState()).size(), 2u);
+  for (int i = 0; i < 2; ++i)
+    EXPECT_LT((physics->T_world_module(i).matrix() - before[i].matrix()).cwiseAbs().maxCoeff(), 1e-6) << i;
+  // Free again: the active module backs away (forward would push C0 into the passive module).
+  physics->setWheels(1, {-0.1, -0.1});
+  for (int k = 0; k < 50; ++k) physics->step(0.01);
+  EXPECT_NEAR(physics->speed(1), 0.1, 1e-4);
+  EXPECT_THROW(physics->lock({5, 0, c2, 0, 0}), std::invalid_argument);
+}
+
+TEST(PlanarPhysics, ReleaseInAChainSplitsItIntoItsParts) {
+  auto spec = specCopy();
+  auto physics = makePlanarPhysics(chainWorld(spec, 4, Pose2(0, 0.2, 0)));
+  std::vector<Eigen::Isometry3d> before;
+  for (int i = 0; i < 4; ++i) before.push_back(physics->T_world_module(i));
+  physics->release(2);  // c3 off c2: {c1, c2} and {c3, c4}
+  EXPECT_EQ(physics->connections().size(), 2u);
+  const auto comps = planner::components(physics->worldState());
+  ASSERT_EQ(comps.size(), 2u);
+  EXPECT_EQ(comps[0], (std::vector<int>{0, 1}));
+  EXPECT_EQ(comps[1], (std::vector<int>{2, 3}));
+  for (int i = 0; i < 4; ++i)
+    EXPECT_LT((physics->T_world_module(i).matrix() - before[i].matrix()).cwiseAbs().maxCoeff(), 1e-6) << i;
+  physics->release(3);  // c4 free and upright: it drives
+  physics->setWheels(3, {-0.05, -0.05});
+  for (int k = 0; k < 100; ++k) physics->step(0.01);
+  EXPECT_NEAR(physics->speed(3), 0.05, 1e-4);
+  EXPECT_LT(physics->speed(0), 1e-6);
+}
+
+TEST(PlanarPhysics, AJointOfATwoModuleAssemblyMovesAtJointVelocity) {
+  auto spec = specCopy();
+  WorldState w = chainWorld(spec, 2, Pose2(0, 0, 0));
+  auto physics = makePlanarPhysics(w);
+  const double dt = 0.01, v = spec->joint.velocity, target = -0.5;
+  // c2's U_b (its C2 is free): a light load. (Positive angles put U_b's lower edge under the wheels' plane.)
+  physics->setJointTarget(1, target);
+  for (int k = 1; k <= 80; ++k) {
+    physics->step(dt);
+    const double expected = std::max(-v * k * dt, target);
+    ASSERT_NEAR(physics->alpha(1), expected, 1e-12) << "step " << k;
+    ASSERT_EQ(physics->motorState(1), -v * (k - 1) * dt > target + 1e-12 ? MotorState::Moving : MotorState::Idle) << k;
+  }
+  // Poses: the planner's setComponentJoints on the start at the reached angles (the body has not moved).
+  WorldState oracle = w;
+  planner::setComponentJoints(oracle, {0, 1}, Eigen::Vector2d(0, target));
+  for (int i = 0; i < 2; ++i)
+    EXPECT_LT((physics->T_world_module(i).matrix() - oracle.modules[static_cast<size_t>(i)].T_world_module.matrix())
+                  .cwiseAbs()
+                  .maxCoeff(),
+              1e-6)
+        << i;
+  // Targets are clamped to the joint limits.
+  physics->setJointTarget(1, -10.0);
+  for (int k = 0; k < 200; ++k) physics->step(dt);
+  EXPECT_NEAR(physics->alpha(1), spec->joint.lower, 1e-12);
+  EXPECT_EQ(physics->motorState(1), MotorState::Idle);
+}
+
+TEST(PlanarPhysics, ALoadBeyondTheRatingStallsWhereThePlannersLoadRatioExceedsOne) {
+  // A four-module caterpillar holds its tail (c3, c4) up on c2's joint at -1.5 rad and lowers it towards
+  // -0.5: the tail's lever grows, and the planner's load ratio (dynamics::contactStatics, default rating)
+  // passes 1 on the way (about -1.05 rad), before the angles where the chain would tip. The physics must
+  // stall at the first step whose angles contactStatics() refuses, and nowhere before.
+  auto spec = specCopy();
+  const int n = 4;
+  const double dt = 0.01, v = spec->joint.velocity, start = -1.5, target = -0.5;
+  const WorldState w = chainWorld(spec, n, Pose2(0, 0.2, 0), {}, Eigen::Vector4d(0, start, 0, 0));
+  const dynamics::Model model =
+      dynamics::buildModel(buildKinematicTree(planner::componentAssembly(w, planner::components(w)[0])));
+  dynamics::ContactStaticsData data(model);
+  int expected_stall = -1;  // the first step the planner's function refuses
+  dynamics::ContactStaticsStatus why = dynamics::ContactStaticsStatus::Feasible;
+  for (int k = 1; start + k * v * dt < target; ++k) {
+    const dynamics::ContactStaticsResult r =
+        dynamics::contactStatics(model, data, Eigen::Vector4d(0, start + k * v * dt, 0, 0));
+    if (!r.feasible) {
+      expected_stall = k;
+      why = r.status;
+      break;
+    }
+  }
+  ASSERT_GT(expected_stall, 10);
+  ASSERT_EQ(why, dynamics::ContactStaticsStatus::Overloaded) << "the stall must come from the rating";
+  auto physics = makePlanarPhysics(w);
+  physics->setJointTarget(1, target);
+  for (int k = 1; k < expected_stall; ++k) {
+    physics->step(dt);
+    ASSERT_EQ(physics->motorState(1), MotorState::Moving) << "step " << k;
+  }
+  const double held = physics->alpha(1);
+  EXPECT_NEAR(held, start + (expected_stall - 1) * v * dt, 1e-12);
+  for (int k = 0; k < 20; ++k) {
+    physics->step(dt);
+    ASSERT_EQ(physics->motorState(1), MotorState::Stalled);
+    ASSERT_EQ(physics->alpha(1), held);
+  }
+  // Lifting again (back towards -1.5) the load falls: the motor moves.
+  physics->setJointTarget(1, start);
+  physics->step(dt);
+  EXPECT_EQ(physics->motorState(1), MotorState::Moving);
+  EXPECT_NEAR(physics->alpha(1), held - v * dt, 1e-12);
+}
+
+TEST(PlanarPhysics, ADeadModuleBrakesAndIgnoresCommands) {
+  auto spec = specCopy();
+  auto physics = makePlanarPhysics(freeWorld(spec, {Pose2(0, 0, 0)}));
+  physics->setWheels(0, {0.15, 0.15});
+  for (int k = 0; k < 100; ++k) physics->step(0.01);
+  ASSERT_NEAR(physics->speed(0), 0.15, 1e-4);
+  physics->kill(0);
+  physics->setWheels(0, {0.15, 0.15});
+  physics->setJointTarget(0, 1.0);
+  // Stopped wheels: the floor friction (mu g / 2 = 3.9 m/s^2) stops it within a step.
+  for (int k = 0; k < 5; ++k) physics->step(0.01);
+  EXPECT_LT(physics->speed(0), 1e-6);
+  EXPECT_EQ(physics->alpha(0), 0.0);
+  EXPECT_EQ(physics->motorState(0), MotorState::Idle);
+}
+
+// Random wanderers that turn away from what their forward ray sees.
+std::vector<double> wanderRun(std::uint64_t seed) {
+  auto spec = specCopy();
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1.4, 1.4), yaw(-M_PI, M_PI), s(0.02, 0.12);
+  std::vector<Pose2> poses;
+  for (int i = 0; i < 120; ++i) poses.emplace_back(u(rng), u(rng), yaw(rng));
+  auto physics = makePlanarPhysics(freeWorld(spec, poses, 3.0));
+  std::vector<double> out;
+  for (int k = 0; k < 300; ++k) {
+    for (int i = 0; i < physics->moduleCount(); ++i) {
+      const Pose2 p = physics->pose2(i);
+      const Eigen::Vector2d f = forwardOf(p.z());
+      const Eigen::Vector3d o = physics->T_world_module(i) * Eigen::Vector3d(0, 0.05, 0);
+      const RayHit h = physics->rayCast(o, Eigen::Vector3d(f.x(), f.y(), 0), 0.3, i);
+      if (h.hit && h.distance < 0.1)
+        physics->setWheels(i, {-0.05, 0.05});
+      else if (k % 50 == 0)
+        physics->setWheels(i, {s(rng), s(rng)});
+    }
+    physics->step(0.01);
+  }
+  for (int i = 0; i < physics->moduleCount(); ++i) {
+    const Eigen::Isometry3d T = physics->T_world_module(i);
+    out.insert(out.end(), T.data(), T.data() + 16);
+  }
+  return out;
+}
+
+TEST(PlanarPhysics, TwoRunsAreBitIdentical) {
+  const std::vector<double> a = wanderRun(7), b = wanderRun(7);
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(double)), 0);
+  EXPECT_NE(std::memcmp(a.data(), wanderRun(8).data(), a.size() * sizeof(double)), 0);
+}
+
+TEST(PlanarPhysics, ConcurrentQueriesAgreeWithSerialOnes) {
+  auto spec = specCopy();
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1.8, 1.8), yaw(-M_PI, M_PI);
+  std::vector<Pose2> poses;
+  for (int i = 0; i < 300; ++i) poses.emplace_back(u(rng), u(rng), yaw(rng));
+  auto physics = makePlanarPhysics(freeWorld(spec, poses));
+  auto probe = [&](int i) {
+    const Pose2 p = physics->pose2(i);
+    const RayHit h = physics->rayCast(physics->T_world_module(i).translation(),
+                                      Eigen::Vector3d(-std::sin(p.z()), std::cos(p.z()), 0), 2.0, i);
+    return h.distance + 10 * h.module + static_cast<double>(physics->modulesNear(p.head<2>(), 0.5).size()) +
+           (physics->activeFaceContact(i, 0.002) ? 1000 : 0);
+  };
+  std::vector<double> serial(300), parallel(300);
+  for (int i = 0; i < 300; ++i) serial[static_cast<size_t>(i)] = probe(i);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 4; ++t)
+    threads.emplace_back([&, t] {
+      for (int i = t; i < 300; i += 4) parallel[static_cast<size_t>(i)] = probe(i);
+    });
+  for (auto& th : threads) th.join();
+  EXPECT_EQ(serial, parallel);
+}
+
+}  // namespace
+}  // namespace m2r::swarm
