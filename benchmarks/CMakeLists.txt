@@ -46,3 +46,8 @@ if(M2R_BUILD_TESTS)
   add_test(NAME plan_benchmark_smoke COMMAND m2r_bench_plan --modules 4 --pairs 3 --time-limit 2)
   set_tests_properties(plan_benchmark_smoke PROPERTIES LABELS slow TIMEOUT 120)
 endif()
+
+# The planar swarm physics at scale (docs/performance.md, "Swarm: planar physics"): one Box2D step plus a fan
+# of 5 ultrasonic rays per module, 100 to 30 000 wandering modules.
+add_executable(m2r_bench_swarm_physics bench_swarm_physics.cpp)
+target_link_libraries(m2r_bench_swarm_physics PRIVATE m2r::swarm benchmark::benchmark TBB::tbb)

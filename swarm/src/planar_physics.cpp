@@ -11,8 +11,10 @@
 #include <box2d/box2d.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <numeric>
 #include <stdexcept>
 #include <string>
@@ -139,6 +141,51 @@ struct ModulesInBox : b2QueryCallback {
   }
 };
 
+// The sensor queries' spatial index: every fixture's polygon in world coordinates (m), binned on a uniform
+// grid over the floor and its walls, rebuilt on the first query after the world changed. A ray walks the
+// cells it crosses in order (Amanatides and Woo) and stops at the first cell that ends beyond its nearest
+// hit, so a 2 m ray in a crowd tests a handful of polygons; Box2D's own b2World::RayCast descends its
+// dynamic tree of fattened boxes and was the cost of a step (docs/performance.md, "Swarm: planar physics").
+// The polygons are the fixtures' own vertices under the bodies' own transforms: the same shapes Box2D
+// collides (b2World::RayCast stays as the reference, PlanarPhysicsOptions::query_grid = false; tested equal).
+struct QueryGrid {
+  struct Item {
+    std::uintptr_t tag = 0;
+    int first = 0, count = 0;  // into verts / normals
+  };
+  double x0 = 0, y0 = 0, cell = 0.25;
+  int nx = 1, ny = 1;
+  std::vector<Item> items;
+  std::vector<Eigen::Vector2d> verts, normals;
+  std::vector<int> start, list;                // cell -> items (CSR)
+  std::vector<Eigen::Vector2d> origin;         // module frame origins on the floor
+  std::vector<int> origin_start, origin_list;  // cell -> modules by origin (CSR)
+
+  int cx(double x) const { return std::clamp(static_cast<int>(std::floor((x - x0) / cell)), 0, nx - 1); }
+  int cy(double y) const { return std::clamp(static_cast<int>(std::floor((y - y0) / cell)), 0, ny - 1); }
+
+  // Cyrus-Beck: the entry distance of the ray into the convex polygon within [0, t_max], or -1 (also when
+  // the origin is inside, as Box2D's polygon ray cast).
+  double cast(const Item& it, const Eigen::Vector2d& p, const Eigen::Vector2d& u, double t_max) const {
+    double lo = 0, hi = t_max;
+    bool entered = false;
+    for (int i = 0; i < it.count; ++i) {
+      const Eigen::Vector2d& n = normals[static_cast<size_t>(it.first + i)];
+      const double num = n.dot(verts[static_cast<size_t>(it.first + i)] - p), den = n.dot(u);
+      if (den == 0) {
+        if (num < 0) return -1;
+      } else if (den < 0 && num < lo * den) {
+        lo = num / den;
+        entered = true;
+      } else if (den > 0 && num < hi * den) {
+        hi = num / den;
+      }
+      if (hi < lo) return -1;
+    }
+    return entered ? lo : -1;
+  }
+};
+
 class PlanarPhysics final : public Physics {
  public:
   PlanarPhysics(const planner::WorldState& world, const PlanarPhysicsOptions& options);
@@ -219,6 +266,10 @@ class PlanarPhysics final : public Physics {
   void renumber();
   void stepJoints(Group& g, double dt);
   void driveWheels(Group& g, double dt);
+  void changed() { grid_valid_.store(false, std::memory_order_release); }
+  const QueryGrid& grid() const;
+  void buildGrid() const;
+  RayHit rayCastBox2d(const Eigen::Vector2d& o, const Eigen::Vector2d& u, double max_range, int ignore) const;
 
   std::shared_ptr<const ModuleSpec> spec_;
   PlanarPhysicsOptions options_;
@@ -234,6 +285,9 @@ class PlanarPhysics final : public Physics {
   Eigen::Vector2d axle_ = Eigen::Vector2d::Zero();  ///< m: their midpoint on the floor, module frame
   double reach_ = 0;              ///< m: farthest box corner from a module's origin
   double face_half_width_ = 0;    ///< m: C0's half-width along its x axis
+  mutable std::mutex grid_mutex_;
+  mutable std::atomic<bool> grid_valid_{false};
+  mutable QueryGrid grid_;
 };
 
 PlanarPhysics::PlanarPhysics(const planner::WorldState& world, const PlanarPhysicsOptions& options)
@@ -508,6 +562,7 @@ void PlanarPhysics::kill(int module) {
 
 void PlanarPhysics::lock(const Connection& c) {
   const ModuleSpec& spec = *spec_;
+  changed();
   checked(c.active);
   checked(c.passive);
   if (c.active == c.passive) throw std::invalid_argument("planar physics: lock of module " + std::to_string(c.active) + " onto itself");
@@ -581,6 +636,7 @@ void PlanarPhysics::release(int active) {
   auto it = std::find_if(world_.connections.begin(), world_.connections.end(),
                          [active](const Connection& c) { return c.active == active; });
   if (it == world_.connections.end()) return;
+  changed();
   const int gi = modules_[static_cast<size_t>(active)].group;
   Group& G = *groups_[static_cast<size_t>(gi)];
   syncPoses(G);
@@ -770,18 +826,88 @@ void PlanarPhysics::step(double dt) {
     if (g->driven) driveWheels(*g, dt);
   b2_->Step(static_cast<float>(dt), options_.velocity_iterations, options_.position_iterations);
   time_ += dt;
+  changed();
 }
 
-RayHit PlanarPhysics::rayCast(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double max_range,
-                              int ignore) const {
+const QueryGrid& PlanarPhysics::grid() const {
+  if (!grid_valid_.load(std::memory_order_acquire)) {
+    std::lock_guard<std::mutex> lock(grid_mutex_);
+    if (!grid_valid_.load(std::memory_order_relaxed)) {
+      buildGrid();
+      grid_valid_.store(true, std::memory_order_release);
+    }
+  }
+  return grid_;
+}
+
+void PlanarPhysics::buildGrid() const {
+  QueryGrid& q = grid_;
+  const double hx = 0.5 * world_.floor.size_x + kWallThickness, hy = 0.5 * world_.floor.size_y + kWallThickness;
+  q.x0 = -hx;
+  q.y0 = -hy;
+  q.nx = std::max(1, static_cast<int>(std::ceil(2 * hx / q.cell)));
+  q.ny = std::max(1, static_cast<int>(std::ceil(2 * hy / q.cell)));
+  const size_t cells = static_cast<size_t>(q.nx) * static_cast<size_t>(q.ny);
+  q.items.clear();
+  q.verts.clear();
+  q.normals.clear();
+  std::vector<Eigen::Vector4i> span;  // cell range of each item: x0, x1, y0, y1
+  auto add = [&](b2Fixture* f, const b2Transform& xf) {
+    const auto* poly = static_cast<const b2PolygonShape*>(f->GetShape());
+    QueryGrid::Item it;
+    it.tag = f->GetUserData().pointer;
+    it.first = static_cast<int>(q.verts.size());
+    it.count = poly->m_count;
+    Eigen::Vector2d lo(1e300, 1e300), hi(-1e300, -1e300);
+    for (int i = 0; i < poly->m_count; ++i) {
+      const Eigen::Vector2d v = fromB2(b2Mul(xf, poly->m_vertices[i]));
+      const b2Vec2 n = b2Mul(xf.q, poly->m_normals[i]);
+      q.verts.push_back(v);
+      q.normals.emplace_back(n.x, n.y);
+      lo = lo.cwiseMin(v);
+      hi = hi.cwiseMax(v);
+    }
+    q.items.push_back(it);
+    span.emplace_back(q.cx(lo.x()), q.cx(hi.x()), q.cy(lo.y()), q.cy(hi.y()));
+  };
+  for (b2Fixture* f = ground_->GetFixtureList(); f; f = f->GetNext()) add(f, ground_->GetTransform());
+  for (const auto& g : groups_)
+    for (b2Fixture* f = g->body->GetFixtureList(); f; f = f->GetNext()) add(f, g->body->GetTransform());
+  // Items in fixture order within each cell: deterministic, and the same whatever thread builds it.
+  q.start.assign(cells + 1, 0);
+  for (const auto& sp : span)
+    for (int y = sp[2]; y <= sp[3]; ++y)
+      for (int x = sp[0]; x <= sp[1]; ++x) ++q.start[static_cast<size_t>(y) * q.nx + x + 1];
+  for (size_t c = 0; c < cells; ++c) q.start[c + 1] += q.start[c];
+  q.list.assign(static_cast<size_t>(q.start[cells]), 0);
+  std::vector<int> fill(q.start.begin(), q.start.end() - 1);
+  for (size_t k = 0; k < span.size(); ++k)
+    for (int y = span[k][2]; y <= span[k][3]; ++y)
+      for (int x = span[k][0]; x <= span[k][1]; ++x)
+        q.list[static_cast<size_t>(fill[static_cast<size_t>(y) * q.nx + x]++)] = static_cast<int>(k);
+  // Module origins.
+  const int n = world_.size();
+  q.origin.resize(static_cast<size_t>(n));
+  q.origin_start.assign(cells + 1, 0);
+  std::vector<int> cell_of(static_cast<size_t>(n));
+  for (int m = 0; m < n; ++m) {
+    q.origin[static_cast<size_t>(m)] = T_world_module(m).translation().head<2>();
+    const int c = q.cy(q.origin[static_cast<size_t>(m)].y()) * q.nx + q.cx(q.origin[static_cast<size_t>(m)].x());
+    cell_of[static_cast<size_t>(m)] = c;
+    ++q.origin_start[static_cast<size_t>(c) + 1];
+  }
+  for (size_t c = 0; c < cells; ++c) q.origin_start[c + 1] += q.origin_start[c];
+  q.origin_list.assign(static_cast<size_t>(n), 0);
+  std::vector<int> ofill(q.origin_start.begin(), q.origin_start.end() - 1);
+  for (int m = 0; m < n; ++m) q.origin_list[static_cast<size_t>(ofill[static_cast<size_t>(cell_of[static_cast<size_t>(m)])]++)] = m;
+}
+
+RayHit PlanarPhysics::rayCastBox2d(const Eigen::Vector2d& o, const Eigen::Vector2d& u, double max_range,
+                                   int ignore) const {
   RayHit out;
   out.distance = max_range;
-  const Eigen::Vector2d d = direction.head<2>();
-  if (!(max_range > 0) || d.norm() < 1e-12) return out;
-  const Eigen::Vector2d u = d.normalized();
   RayClosest cb;
   cb.ignore = ignore;
-  const Eigen::Vector2d o = origin.head<2>();
   b2_->RayCast(&cb, toB2(o), toB2(o + max_range * u));
   if (!cb.hit) return out;
   out.hit = true;
@@ -791,21 +917,100 @@ RayHit PlanarPhysics::rayCast(const Eigen::Vector3d& origin, const Eigen::Vector
   return out;
 }
 
+RayHit PlanarPhysics::rayCast(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double max_range,
+                              int ignore) const {
+  RayHit out;
+  out.distance = max_range;
+  const Eigen::Vector2d d = direction.head<2>();
+  if (!(max_range > 0) || !(d.norm() >= 1e-12) || !origin.head<2>().allFinite()) return out;
+  const Eigen::Vector2d u = d.normalized(), p = origin.head<2>();
+  if (!options_.query_grid) return rayCastBox2d(p, u, max_range, ignore);
+  const QueryGrid& q = grid();
+  // The part of the ray inside the grid's rectangle.
+  double t0 = 0, t1 = max_range;
+  const double lo[2] = {q.x0, q.y0}, hi[2] = {q.x0 + q.nx * q.cell, q.y0 + q.ny * q.cell};
+  for (int a = 0; a < 2; ++a) {
+    if (u[a] == 0) {
+      if (p[a] < lo[a] || p[a] > hi[a]) return out;
+      continue;
+    }
+    double ta = (lo[a] - p[a]) / u[a], tb = (hi[a] - p[a]) / u[a];
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+  }
+  if (t0 > t1) return out;
+  const Eigen::Vector2d e = p + t0 * u;
+  int ix = q.cx(e.x()), iy = q.cy(e.y());
+  const int sx = u.x() > 0 ? 1 : -1, sy = u.y() > 0 ? 1 : -1;
+  const double inf = std::numeric_limits<double>::infinity();
+  double tx = u.x() != 0 ? (q.x0 + (ix + (sx > 0 ? 1 : 0)) * q.cell - p.x()) / u.x() : inf;
+  double ty = u.y() != 0 ? (q.y0 + (iy + (sy > 0 ? 1 : 0)) * q.cell - p.y()) / u.y() : inf;
+  const double dx = u.x() != 0 ? q.cell / std::abs(u.x()) : inf, dy = u.y() != 0 ? q.cell / std::abs(u.y()) : inf;
+  double best = inf;
+  std::uintptr_t best_tag = 0;
+  for (;;) {
+    const size_t c = static_cast<size_t>(iy) * static_cast<size_t>(q.nx) + static_cast<size_t>(ix);
+    for (int k = q.start[c]; k < q.start[c + 1]; ++k) {
+      const QueryGrid::Item& it = q.items[static_cast<size_t>(q.list[static_cast<size_t>(k)])];
+      if (tagKind(it.tag) == kModule && tagIndex(it.tag) == ignore) continue;
+      const double t = q.cast(it, p, u, std::min(max_range, best));
+      if (t < 0) continue;
+      if (t < best || (t == best && it.tag < best_tag)) {
+        best = t;
+        best_tag = it.tag;
+      }
+    }
+    const double exit = std::min(tx, ty);
+    if (best <= exit || exit > t1) break;
+    if (tx < ty) {
+      ix += sx;
+      tx += dx;
+      if (ix < 0 || ix >= q.nx) break;
+    } else {
+      iy += sy;
+      ty += dy;
+      if (iy < 0 || iy >= q.ny) break;
+    }
+  }
+  if (best > max_range) return out;
+  out.hit = true;
+  out.distance = best;
+  if (tagKind(best_tag) == kModule) out.module = tagIndex(best_tag);
+  if (tagKind(best_tag) == kObstacle) out.obstacle = tagIndex(best_tag);
+  return out;
+}
+
 std::vector<int> PlanarPhysics::modulesNear(const Eigen::Vector2d& xy, double radius) const {
-  std::vector<int> found;
-  if (!(radius >= 0)) return found;
-  ModulesInBox cb;
-  cb.out = &found;
-  const double r = radius + reach_;
-  b2AABB box;
-  box.lowerBound = toB2(xy - Eigen::Vector2d(r, r));
-  box.upperBound = toB2(xy + Eigen::Vector2d(r, r));
-  b2_->QueryAABB(&cb, box);
-  std::sort(found.begin(), found.end());
-  found.erase(std::unique(found.begin(), found.end()), found.end());
   std::vector<int> out;
-  for (int m : found)
-    if ((T_world_module(m).translation().head<2>() - xy).norm() <= radius) out.push_back(m);
+  if (!(radius >= 0) || !xy.allFinite()) return out;
+  if (!options_.query_grid) {
+    std::vector<int> found;
+    ModulesInBox cb;
+    cb.out = &found;
+    const double r = radius + reach_;
+    b2AABB box;
+    box.lowerBound = toB2(xy - Eigen::Vector2d(r, r));
+    box.upperBound = toB2(xy + Eigen::Vector2d(r, r));
+    b2_->QueryAABB(&cb, box);
+    std::sort(found.begin(), found.end());
+    found.erase(std::unique(found.begin(), found.end()), found.end());
+    for (int m : found)
+      if ((T_world_module(m).translation().head<2>() - xy).norm() <= radius) out.push_back(m);
+    return out;
+  }
+  const QueryGrid& q = grid();
+  const int x0 = q.cx(xy.x() - radius), x1 = q.cx(xy.x() + radius);
+  const int y0 = q.cy(xy.y() - radius), y1 = q.cy(xy.y() + radius);
+  for (int y = y0; y <= y1; ++y)
+    for (int x = x0; x <= x1; ++x) {
+      const size_t c = static_cast<size_t>(y) * static_cast<size_t>(q.nx) + static_cast<size_t>(x);
+      for (int k = q.origin_start[c]; k < q.origin_start[c + 1]; ++k) {
+        const int m = q.origin_list[static_cast<size_t>(k)];
+        if ((q.origin[static_cast<size_t>(m)] - xy).norm() <= radius) out.push_back(m);
+      }
+    }
+  std::sort(out.begin(), out.end());
   return out;
 }
 

@@ -5,6 +5,7 @@
 // modulesNear, forward kinematics for docked poses, the planner's contact statics for the stall.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <random>
@@ -348,6 +349,63 @@ TEST(PlanarPhysics, ModulesNearMatchesBruteForce) {
       }
     }
   }
+}
+
+TEST(PlanarPhysics, GridQueriesEqualBox2dsOwnRayCastAndQueryAabb) {
+  // The same seeded world twice: sensor queries on the grid, and through b2World::RayCast / QueryAABB.
+  auto spec = specCopy();
+  const std::uint64_t seed = 314;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1.8, 1.8), yaw(-M_PI, M_PI), s(0, 0.15);
+  std::vector<Pose2> poses;
+  for (int i = 0; i < 150; ++i) poses.emplace_back(u(rng), u(rng), yaw(rng));
+  planner::Obstacle box;
+  box.center = Eigen::Vector3d(0.4, -0.3, 0.1);
+  box.size = Eigen::Vector3d(0.5, 0.2, 0.2);
+  box.yaw = 0.3;
+  WorldState w = freeWorld(spec, poses, 4.0, {box});
+  w.modules.erase(std::remove_if(w.modules.begin(), w.modules.end(),
+                                 [&](const planner::WorldModule& m) {
+                                   const Eigen::Vector2d d = Eigen::Rotation2Dd(-box.yaw) *
+                                                             (m.T_world_module.translation() - box.center).head<2>();
+                                   return std::abs(d.x()) < 0.35 && std::abs(d.y()) < 0.2;
+                                 }),
+                  w.modules.end());
+  PlanarPhysicsOptions grid_options, box2d_options;
+  box2d_options.query_grid = false;
+  auto grid = makePlanarPhysics(w, grid_options), ref = makePlanarPhysics(w, box2d_options);
+  for (int i = 0; i < grid->moduleCount(); ++i) {
+    const WheelCommand c{s(rng), s(rng)};
+    grid->setWheels(i, c);
+    ref->setWheels(i, c);
+  }
+  int hits = 0;
+  for (int round = 0; round < 3; ++round) {
+    for (int k = 0; k < 40; ++k) {
+      grid->step(0.01);
+      ref->step(0.01);
+    }
+    for (int q = 0; q < 400; ++q) {
+      const Eigen::Vector3d o(u(rng), u(rng), 0);
+      const double a = yaw(rng), range = 3 * s(rng) / 0.15;
+      const int ignore = q % 3 == 0 ? -1 : static_cast<int>(rng() % static_cast<unsigned>(grid->moduleCount()));
+      const RayHit g = grid->rayCast(o, Eigen::Vector3d(std::cos(a), std::sin(a), 0), range, ignore);
+      const RayHit r = ref->rayCast(o, Eigen::Vector3d(std::cos(a), std::sin(a), 0), range, ignore);
+      SCOPED_TRACE("seed " + std::to_string(seed) + " round " + std::to_string(round) + " query " + std::to_string(q));
+      ASSERT_EQ(g.hit, r.hit);
+      ASSERT_NEAR(g.distance, r.distance, 1e-5);
+      if (std::abs(g.distance - r.distance) < 1e-9) {  // not a tie broken differently
+        ASSERT_EQ(g.module, r.module);
+        ASSERT_EQ(g.obstacle, r.obstacle);
+      }
+      hits += g.hit;
+      const Eigen::Vector2d c = o.head<2>();
+      ASSERT_EQ(grid->modulesNear(c, range / 3), ref->modulesNear(c, range / 3));
+    }
+    for (int i = 0; i < grid->moduleCount(); ++i)
+      ASSERT_EQ(grid->activeFaceContact(i, 0.002), ref->activeFaceContact(i, 0.002)) << "module " << i;
+  }
+  EXPECT_GT(hits, 300);
 }
 
 TEST(PlanarPhysics, LockSnapsToTheDockedPoseAndReleaseKeepsCountAndPoses) {

@@ -20,6 +20,9 @@ namespace m2r::swarm {
 struct PlanarPhysicsOptions {
   int velocity_iterations = 8;  ///< Box2D solver iterations per step
   int position_iterations = 3;
+  /// Sensor queries (rayCast, modulesNear, activeFaceContact) on a uniform grid of the fixtures' polygons,
+  /// rebuilt after each change; false: Box2D's b2World::RayCast and QueryAABB (the reference, slower).
+  bool query_grid = true;
 };
 
 std::unique_ptr<Physics> makePlanarPhysics(const planner::WorldState& world, const PlanarPhysicsOptions& options = {});
