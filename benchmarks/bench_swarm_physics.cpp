@@ -1,13 +1,14 @@
 // The planar physics at scale (swarm/include/m2r/swarm/planar_physics.hpp; docs/performance.md, "Swarm:
 // planar physics"): N free modules scattered at 4 modules / m^2 (a jittered 0.5 m grid, random yaws) wander
 // with random wheel commands and turn away when the forward (middle) ray of their ultrasonic fan sees something closer
-// than 0.1 m. One iteration = one physics step of dt = 0.01 s plus, every `ray_every` steps, one fan of 5 rays
+// than 0.1 m. One iteration = one physics step of dt (10 ms unless said) plus, every `ray_every` steps, one fan of 5 rays
 // per module (the ultrasonic cone of the module file: +-15 deg, 2 m), cast on `threads` threads (the
 // queries are const and thread-safe; the step itself is single-threaded). Counters: steps_per_s and
 // realtime_factor (simulated s per wall s), both per wall second.
 //
-// Names: BM_PlanarWander/<N>/<threads>/<ray_every>. ray_every 1 is the fan every step (the benchmark as
-// specified); 5 is the fan at the ultrasonic's 20 Hz rate with dt = 0.01 s.
+// Names: BM_PlanarWander/modules:N/threads:T/ray_every:K/dt_ms:D. K = 1, D = 10 is the benchmark as
+// specified (the fan every 10 ms step); K = 5 casts the fan at the ultrasonic's 20 Hz; D = 50 and 100 are
+// larger physics steps (ARGoS ticks at 100 ms by default).
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
@@ -24,7 +25,6 @@ namespace {
 using namespace m2r;
 using namespace m2r::swarm;
 
-constexpr double kDt = 0.01;
 
 planner::WorldState scatter(int n, std::uint64_t seed) {
   auto spec = std::make_shared<ModuleSpec>(defaultModuleSpec());
@@ -51,6 +51,7 @@ void BM_PlanarWander(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const int threads = static_cast<int>(state.range(1));
   const int ray_every = static_cast<int>(state.range(2));
+  const double kDt = 1e-3 * static_cast<double>(state.range(3));
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<size_t>(threads));
   const planner::WorldState world = scatter(n, 1);
   const ModuleSpec& spec = *world.spec;
@@ -63,18 +64,19 @@ void BM_PlanarWander(benchmark::State& state) {
   std::vector<WheelCommand> command(static_cast<size_t>(n));
   std::vector<int> until(static_cast<size_t>(n), 0);
   std::vector<double> nearest(static_cast<size_t>(n), us.max_range);
+  std::vector<Eigen::Rotation2Dd> fan;  // the rays' offsets from C0's normal
+  for (int k = 0; k < us.rays; ++k) fan.emplace_back(us.half_angle * (2.0 * k / (us.rays - 1) - 1.0));
   long step = 0;
   for (auto _ : state) {
     if (step % ray_every == 0) {
       tbb::parallel_for(tbb::blocked_range<int>(0, n, 256), [&](const tbb::blocked_range<int>& r) {
         for (int i = r.begin(); i != r.end(); ++i) {
           const Eigen::Isometry3d T = physics->T_world_module(i) * c0.T_frame_face;
-          const double yaw = std::atan2(T.linear()(1, 2), T.linear()(0, 2));  // C0's normal on the floor
+          const Eigen::Vector2d normal = T.linear().col(2).head<2>().normalized();  // C0's, on the floor
           double forward = us.max_range;
           for (int k = 0; k < us.rays; ++k) {
-            const double a = yaw + us.half_angle * (2.0 * k / (us.rays - 1) - 1.0);
-            const RayHit h = physics->rayCast(T.translation(), Eigen::Vector3d(std::cos(a), std::sin(a), 0),
-                                              us.max_range, i);
+            const Eigen::Vector2d d = fan[static_cast<size_t>(k)] * normal;
+            const RayHit h = physics->rayCast(T.translation(), Eigen::Vector3d(d.x(), d.y(), 0), us.max_range, i);
             if (k == us.rays / 2) forward = h.distance;
           }
           nearest[static_cast<size_t>(i)] = forward;
@@ -101,9 +103,19 @@ void BM_PlanarWander(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(state.iterations()) * kDt, benchmark::Counter::kIsRate);
 }
 
+void configurations(benchmark::internal::Benchmark* b) {
+  for (const long n : {100, 1000, 10000, 30000}) {
+    b->Args({n, 1, 1, 10});   // as specified: dt 10 ms, the fan every step, one thread
+    b->Args({n, 2, 1, 10});   // the fan on two threads
+    b->Args({n, 2, 5, 10});   // the fan at the ultrasonic's 20 Hz
+    b->Args({n, 2, 1, 50});   // dt 50 ms (the fan at 20 Hz)
+    b->Args({n, 2, 1, 100});  // dt 100 ms, ARGoS's default tick (the fan at 10 Hz)
+  }
+}
+
 BENCHMARK(BM_PlanarWander)
-    ->ArgsProduct({{100, 1000, 10000, 30000}, {1, 2}, {1, 5}})
-    ->ArgNames({"modules", "threads", "ray_every"})
+    ->Apply(configurations)
+    ->ArgNames({"modules", "threads", "ray_every", "dt_ms"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->MinTime(2.0);

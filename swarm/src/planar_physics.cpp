@@ -152,6 +152,8 @@ struct QueryGrid {
   struct Item {
     std::uintptr_t tag = 0;
     int first = 0, count = 0;  // into verts / normals
+    Eigen::Vector2d centre = Eigen::Vector2d::Zero();  // bounding circle, for a quick miss
+    double radius = 0;
   };
   double x0 = 0, y0 = 0, cell = 0.25;
   int nx = 1, ny = 1;
@@ -167,6 +169,9 @@ struct QueryGrid {
   // Cyrus-Beck: the entry distance of the ray into the convex polygon within [0, t_max], or -1 (also when
   // the origin is inside, as Box2D's polygon ray cast).
   double cast(const Item& it, const Eigen::Vector2d& p, const Eigen::Vector2d& u, double t_max) const {
+    const Eigen::Vector2d w = it.centre - p;
+    const double along = w.dot(u), across = u.x() * w.y() - u.y() * w.x();
+    if (std::abs(across) > it.radius || along < -it.radius || along > t_max + it.radius) return -1;
     double lo = 0, hi = t_max;
     bool entered = false;
     for (int i = 0; i < it.count; ++i) {
@@ -791,24 +796,21 @@ void PlanarPhysics::driveWheels(Group& g, double dt) {
   }
   const double v = 0.5 * (s.rim_left + s.rim_right), w = (s.rim_right - s.rim_left) / track_;
   const double theta1 = theta0 + w * dt;
-  auto rot = [](double t, const Eigen::Vector2d& p) {
-    return Eigen::Vector2d(std::cos(t) * p.x() - std::sin(t) * p.y(), std::sin(t) * p.x() + std::cos(t) * p.y());
-  };
+  const double c0s = std::cos(theta0), s0 = std::sin(theta0), c1s = std::cos(theta1), s1 = std::sin(theta1);
+  auto rot0 = [&](const Eigen::Vector2d& p) { return Eigen::Vector2d(c0s * p.x() - s0 * p.y(), s0 * p.x() + c0s * p.y()); };
+  auto rot1 = [&](const Eigen::Vector2d& p) { return Eigen::Vector2d(c1s * p.x() - s1 * p.y(), s1 * p.x() + c1s * p.y()); };
   // The axle midpoint's arc: the integral of v * (-sin, cos)(theta0 + w t) over the step.
   Eigen::Vector2d d;
   if (std::abs(w * dt) > 1e-9)
-    d = v / w * Eigen::Vector2d(std::cos(theta1) - std::cos(theta0), std::sin(theta1) - std::sin(theta0));
+    d = v / w * Eigen::Vector2d(c1s - c0s, s1 - s0);
   else
-    d = v * dt * Eigen::Vector2d(-std::sin(theta0), std::cos(theta0));
-  const Eigen::Vector2d a0 = o0 + rot(theta0, axle_);
-  const Eigen::Vector2d o1 = a0 + d - rot(theta1, axle_);
+    d = v * dt * Eigen::Vector2d(-s0, c0s);
+  const Eigen::Vector2d o1 = o0 + rot0(axle_) + d - rot1(axle_);
   // The joint asks the body ORIGIN for (target - origin) / dt; Box2D then moves the COM by dt times the
   // COM's velocity, which differs from the origin's by w x (c - o) at the start of the step. Aim the origin
   // so that the COM lands where the rigid motion puts it.
-  const Eigen::Vector2d lc = g.com;
-  const Eigen::Vector2d c0 = o0 + rot(theta0, lc), c1 = o1 + rot(theta1, lc);
-  const Eigen::Vector2d rc = c0 - o0;
-  const Eigen::Vector2d v_origin = (c1 - c0) / dt - w * Eigen::Vector2d(-rc.y(), rc.x());
+  const Eigen::Vector2d rc = rot0(g.com);
+  const Eigen::Vector2d v_origin = (o1 + rot1(g.com) - o0 - rc) / dt - w * Eigen::Vector2d(-rc.y(), rc.x());
   drive->SetLinearOffset(toB2(o0 + dt * v_origin));
   drive->SetAngularOffset(static_cast<float>(theta1));
 }
@@ -867,6 +869,8 @@ void PlanarPhysics::buildGrid() const {
       lo = lo.cwiseMin(v);
       hi = hi.cwiseMax(v);
     }
+    it.centre = 0.5 * (lo + hi);
+    it.radius = 0.5 * (hi - lo).norm() + 1e-9;
     q.items.push_back(it);
     span.emplace_back(q.cx(lo.x()), q.cx(hi.x()), q.cy(lo.y()), q.cy(hi.y()));
   };
@@ -891,7 +895,9 @@ void PlanarPhysics::buildGrid() const {
   q.origin_start.assign(cells + 1, 0);
   std::vector<int> cell_of(static_cast<size_t>(n));
   for (int m = 0; m < n; ++m) {
-    q.origin[static_cast<size_t>(m)] = T_world_module(m).translation().head<2>();
+    const Group& g = *groups_[static_cast<size_t>(modules_[static_cast<size_t>(m)].group)];
+    q.origin[static_cast<size_t>(m)] =
+        g.driven ? fromB2(g.body->GetPosition()) : T_world_module(m).translation().head<2>().eval();
     const int c = q.cy(q.origin[static_cast<size_t>(m)].y()) * q.nx + q.cx(q.origin[static_cast<size_t>(m)].x());
     cell_of[static_cast<size_t>(m)] = c;
     ++q.origin_start[static_cast<size_t>(c) + 1];
