@@ -331,6 +331,11 @@ PlanarPhysics::PlanarPhysics(const planner::WorldState& world, const PlanarPhysi
   b2_->SetContinuousPhysics(false);  // 1.5 mm per 10 ms step at full speed: far from tunnelling a 0.1 m module
   b2_->SetAllowSleeping(true);
   b2BodyDef ground_def;
+  // Kinematic (and never moved) rather than static: Box2D does not grow islands across static bodies, so with
+  // a static ground every module would be an island of its own, and Box2D's per-island overhead (three
+  // gettimeofday timers among it) was a quarter of a step; through a kinematic ground every body that has
+  // a drive or friction joint shares one island. The cost: bodies sleep only when all of them are at rest.
+  ground_def.type = b2_kinematicBody;
   ground_ = b2_->CreateBody(&ground_def);
   const double sx = world.floor.size_x, sy = world.floor.size_y, t = kWallThickness;
   const Eigen::Vector4d walls[4] = {{-0.5 * sx - 0.5 * t, 0, 0.5 * t, 0.5 * sy + t},
