@@ -330,6 +330,7 @@ PlanarPhysics::PlanarPhysics(const planner::WorldState& world, const PlanarPhysi
   b2_ = std::make_unique<b2World>(b2Vec2(0.0f, 0.0f));
   b2_->SetContinuousPhysics(false);  // 1.5 mm per 10 ms step at full speed: far from tunnelling a 0.1 m module
   b2_->SetAllowSleeping(true);
+  b2_->SetAutoClearForces(false);  // no forces are applied (the wheels and frames are joints)
   b2BodyDef ground_def;
   // Kinematic (and never moved) rather than static: Box2D does not grow islands across static bodies, so with
   // a static ground every module would be an island of its own, and Box2D's per-island overhead (three
@@ -399,9 +400,11 @@ std::unique_ptr<PlanarPhysics::Group> PlanarPhysics::makeGroup(std::vector<int> 
   def.angle = static_cast<float>(p.z());
   def.allowSleep = true;
   g->body = b2_->CreateBody(&def);
-  const Eigen::Isometry3d T_body_world = planarPose(p.x(), p.y(), static_cast<double>(def.angle)).inverse();
+  // The body frame as Box2D holds it (floats), so that T_world_body * T_body_module gives back the pose.
+  const Eigen::Isometry3d T_body_world = T_world_body(*g).inverse();
   for (int m : g->modules) {
     ModuleState& s = modules_[static_cast<size_t>(m)];
+    if (!g->driven) s.rim_left = s.rim_right = 0;  // its wheels do not drive in an assembly
     s.T_body_module = g->driven ? uprightPoseAt(z_upright_, 0, 0, 0)
                                 : T_body_world * world_.modules[static_cast<size_t>(m)].T_world_module;
   }
