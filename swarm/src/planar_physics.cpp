@@ -159,7 +159,15 @@ struct QueryGrid {
   int nx = 1, ny = 1;
   std::vector<Item> items;
   std::vector<Eigen::Vector2d> verts, normals;
-  std::vector<int> start, list;                // cell -> items (CSR)
+  // A cell's entry: the item's bounding circle and tag copied in, so that a ray walking the cells reads one
+  // contiguous array and touches an item's vertices only when it passes through the circle.
+  struct Entry {
+    double cx = 0, cy = 0, radius = 0;
+    std::uintptr_t tag = 0;
+    int item = 0;
+  };
+  std::vector<int> start;    // cell -> entries (CSR)
+  std::vector<Entry> list;
   std::vector<Eigen::Vector2d> origin;         // module frame origins on the floor
   std::vector<int> origin_start, origin_list;  // cell -> modules by origin (CSR)
 
@@ -168,10 +176,12 @@ struct QueryGrid {
 
   // Cyrus-Beck: the entry distance of the ray into the convex polygon within [0, t_max], or -1 (also when
   // the origin is inside, as Box2D's polygon ray cast).
+  static bool nearCircle(const Entry& e, const Eigen::Vector2d& p, const Eigen::Vector2d& u, double t_max) {
+    const double wx = e.cx - p.x(), wy = e.cy - p.y();
+    const double along = wx * u.x() + wy * u.y(), across = u.x() * wy - u.y() * wx;
+    return std::abs(across) <= e.radius && along >= -e.radius && along <= t_max + e.radius;
+  }
   double cast(const Item& it, const Eigen::Vector2d& p, const Eigen::Vector2d& u, double t_max) const {
-    const Eigen::Vector2d w = it.centre - p;
-    const double along = w.dot(u), across = u.x() * w.y() - u.y() * w.x();
-    if (std::abs(across) > it.radius || along < -it.radius || along > t_max + it.radius) return -1;
     double lo = 0, hi = t_max;
     bool entered = false;
     for (int i = 0; i < it.count; ++i) {
@@ -891,12 +901,14 @@ void PlanarPhysics::buildGrid() const {
     for (int y = sp[2]; y <= sp[3]; ++y)
       for (int x = sp[0]; x <= sp[1]; ++x) ++q.start[static_cast<size_t>(y) * q.nx + x + 1];
   for (size_t c = 0; c < cells; ++c) q.start[c + 1] += q.start[c];
-  q.list.assign(static_cast<size_t>(q.start[cells]), 0);
+  q.list.assign(static_cast<size_t>(q.start[cells]), QueryGrid::Entry{});
   std::vector<int> fill(q.start.begin(), q.start.end() - 1);
-  for (size_t k = 0; k < span.size(); ++k)
+  for (size_t k = 0; k < span.size(); ++k) {
+    const QueryGrid::Item& it = q.items[k];
+    const QueryGrid::Entry e{it.centre.x(), it.centre.y(), it.radius, it.tag, static_cast<int>(k)};
     for (int y = span[k][2]; y <= span[k][3]; ++y)
-      for (int x = span[k][0]; x <= span[k][1]; ++x)
-        q.list[static_cast<size_t>(fill[static_cast<size_t>(y) * q.nx + x]++)] = static_cast<int>(k);
+      for (int x = span[k][0]; x <= span[k][1]; ++x) q.list[static_cast<size_t>(fill[static_cast<size_t>(y) * q.nx + x]++)] = e;
+  }
   // Module origins.
   const int n = world_.size();
   q.origin.resize(static_cast<size_t>(n));
@@ -966,13 +978,15 @@ RayHit PlanarPhysics::rayCast(const Eigen::Vector3d& origin, const Eigen::Vector
   for (;;) {
     const size_t c = static_cast<size_t>(iy) * static_cast<size_t>(q.nx) + static_cast<size_t>(ix);
     for (int k = q.start[c]; k < q.start[c + 1]; ++k) {
-      const QueryGrid::Item& it = q.items[static_cast<size_t>(q.list[static_cast<size_t>(k)])];
-      if (tagKind(it.tag) == kModule && tagIndex(it.tag) == ignore) continue;
-      const double t = q.cast(it, p, u, std::min(max_range, best));
+      const QueryGrid::Entry& e = q.list[static_cast<size_t>(k)];
+      const double reach = std::min(max_range, best);
+      if (!QueryGrid::nearCircle(e, p, u, reach)) continue;
+      if (tagKind(e.tag) == kModule && tagIndex(e.tag) == ignore) continue;
+      const double t = q.cast(q.items[static_cast<size_t>(e.item)], p, u, reach);
       if (t < 0) continue;
-      if (t < best || (t == best && it.tag < best_tag)) {
+      if (t < best || (t == best && e.tag < best_tag)) {
         best = t;
-        best_tag = it.tag;
+        best_tag = e.tag;
       }
     }
     const double exit = std::min(tx, ty);
