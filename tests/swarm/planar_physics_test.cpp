@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstring>
 #include <random>
+#include <string>
 #include <thread>
 
 #include "m2r/dynamics/contact_statics.hpp"
@@ -284,9 +285,21 @@ TEST(PlanarPhysics, RayCastDistancesMatchTheSlabMethodOnABox) {
   box.center = Eigen::Vector3d(1.0, 0.0, 0.15);
   box.size = Eigen::Vector3d(0.2, 0.4, 0.3);
   box.yaw = 0.5;
-  auto physics = makePlanarPhysics(freeWorld(spec, {Pose2(-1.0, -1.0, 0)}, 4.0, {box}));
-  // Hand geometry: straight at the unturned box's face would be 0.9 m; the turned box computed by hand.
-  RayHit h = physics->rayCast(Eigen::Vector3d(0, 0, 0.05), Eigen::Vector3d(1, 0, 0), 2.0, -1);
+  planner::Obstacle square;  // unturned, 0.2 m square at (-1.5, 1)
+  square.name = "square";
+  square.center = Eigen::Vector3d(-1.5, 1.0, 0.1);
+  square.size = Eigen::Vector3d(0.2, 0.2, 0.2);
+  auto physics = makePlanarPhysics(freeWorld(spec, {Pose2(-1.0, -1.0, 0)}, 4.0, {box, square}));
+  // By hand: from (-1.9, 1.0) along +x the square's face x = -1.6 is 0.3 m away; from (-1.5, 0.2) along +y
+  // its face y = 0.9 is 0.7 m away.
+  RayHit h = physics->rayCast(Eigen::Vector3d(-1.9, 1.0, 0), Eigen::Vector3d(1, 0, 0), 2.0, -1);
+  EXPECT_EQ(h.obstacle, 1);
+  EXPECT_NEAR(h.distance, 0.3, 1e-6);
+  h = physics->rayCast(Eigen::Vector3d(-1.5, 0.2, 0), Eigen::Vector3d(0, 1, 0), 2.0, -1);
+  EXPECT_EQ(h.obstacle, 1);
+  EXPECT_NEAR(h.distance, 0.7, 1e-6);
+  // The turned box.
+  h = physics->rayCast(Eigen::Vector3d(0, 0, 0.05), Eigen::Vector3d(1, 0, 0), 2.0, -1);
   ASSERT_TRUE(h.hit);
   EXPECT_EQ(h.obstacle, 0);
   EXPECT_EQ(h.module, -1);
@@ -453,6 +466,15 @@ TEST(PlanarPhysics, LockSnapsToTheDockedPoseAndReleaseKeepsCountAndPoses) {
   for (int k = 0; k < 50; ++k) physics->step(0.01);
   EXPECT_NEAR(physics->speed(1), 0.1, 1e-4);
   EXPECT_THROW(physics->lock({5, 0, c2, 0, 0}), std::invalid_argument);
+  physics->lock(c);
+  try {
+    physics->lock({1, 0, spec->faceIndex("C3"), 0, 0});
+    ADD_FAILURE() << "a second dock of module 1's C0 was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("active face of module 1 is already docked"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(physics->connections().size(), 1u);
+
 }
 
 TEST(PlanarPhysics, ReleaseInAChainSplitsItIntoItsParts) {
@@ -607,8 +629,13 @@ TEST(PlanarPhysics, ConcurrentQueriesAgreeWithSerialOnes) {
   std::uniform_real_distribution<double> u(-1.8, 1.8), yaw(-M_PI, M_PI);
   std::vector<Pose2> poses;
   for (int i = 0; i < 300; ++i) poses.emplace_back(u(rng), u(rng), yaw(rng));
-  auto physics = makePlanarPhysics(freeWorld(spec, poses));
-  auto probe = [&](int i) {
+  const WorldState w = freeWorld(spec, poses);
+  auto serial_physics = makePlanarPhysics(w), parallel_physics = makePlanarPhysics(w);
+  for (auto* p : {serial_physics.get(), parallel_physics.get()}) {
+    for (int i = 0; i < 300; ++i) p->setWheels(i, {0.1, 0.05});
+    for (int k = 0; k < 10; ++k) p->step(0.01);
+  }
+  auto probe = [&](const Physics* physics, int i) {
     const Pose2 p = physics->pose2(i);
     const RayHit h = physics->rayCast(physics->T_world_module(i).translation(),
                                       Eigen::Vector3d(-std::sin(p.z()), std::cos(p.z()), 0), 2.0, i);
@@ -616,11 +643,12 @@ TEST(PlanarPhysics, ConcurrentQueriesAgreeWithSerialOnes) {
            (physics->activeFaceContact(i, 0.002) ? 1000 : 0);
   };
   std::vector<double> serial(300), parallel(300);
-  for (int i = 0; i < 300; ++i) serial[static_cast<size_t>(i)] = probe(i);
+  for (int i = 0; i < 300; ++i) serial[static_cast<size_t>(i)] = probe(serial_physics.get(), i);
+  // The first queries after the step race to build the grid.
   std::vector<std::thread> threads;
   for (int t = 0; t < 4; ++t)
     threads.emplace_back([&, t] {
-      for (int i = t; i < 300; i += 4) parallel[static_cast<size_t>(i)] = probe(i);
+      for (int i = t; i < 300; i += 4) parallel[static_cast<size_t>(i)] = probe(parallel_physics.get(), i);
     });
   for (auto& th : threads) th.join();
   EXPECT_EQ(serial, parallel);
