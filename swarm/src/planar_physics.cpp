@@ -210,6 +210,9 @@ class PlanarPhysics final : public Physics {
   int moduleCount() const override { return world_.size(); }
 
   void setWheels(int module, const WheelCommand& command) override {
+    if (!std::isfinite(command.left) || !std::isfinite(command.right))
+      throw std::invalid_argument("planar physics: wheel command of module " + std::to_string(module) +
+                                  " is not finite");
     state(module).command = command;
   }
   void setJointTarget(int module, double alpha) override;
@@ -770,6 +773,7 @@ void PlanarPhysics::stepJoints(Group& g, double dt) {
   g.driven = driven;
   for (int m : g.modules) {
     ModuleState& s = modules_[static_cast<size_t>(m)];
+    if (!driven) s.rim_left = s.rim_right = 0;
     s.T_body_module = driven ? uprightPoseAt(z_upright_, 0, 0, 0)
                              : T_body_world * world_.modules[static_cast<size_t>(m)].T_world_module;
   }
