@@ -979,6 +979,9 @@ RayHit PlanarPhysics::rayCast(const Eigen::Vector3d& origin, const Eigen::Vector
   const double dx = u.x() != 0 ? q.cell / std::abs(u.x()) : inf, dy = u.y() != 0 ? q.cell / std::abs(u.y()) : inf;
   double best = inf;
   std::uintptr_t best_tag = 0;
+  // An item spans several cells: the last few tested are not tested again (their answer cannot change).
+  int recent[4] = {-1, -1, -1, -1};
+  int next_recent = 0;
   for (;;) {
     const size_t c = static_cast<size_t>(iy) * static_cast<size_t>(q.nx) + static_cast<size_t>(ix);
     for (int k = q.start[c]; k < q.start[c + 1]; ++k) {
@@ -986,6 +989,9 @@ RayHit PlanarPhysics::rayCast(const Eigen::Vector3d& origin, const Eigen::Vector
       const double reach = std::min(max_range, best);
       if (!QueryGrid::nearCircle(e, p, u, reach)) continue;
       if (tagKind(e.tag) == kModule && tagIndex(e.tag) == ignore) continue;
+      if (e.item == recent[0] || e.item == recent[1] || e.item == recent[2] || e.item == recent[3]) continue;
+      recent[next_recent] = e.item;
+      next_recent = (next_recent + 1) & 3;
       const double t = q.cast(q.items[static_cast<size_t>(e.item)], p, u, reach);
       if (t < 0) continue;
       if (t < best || (t == best && e.tag < best_tag)) {
