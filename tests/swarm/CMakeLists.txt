@@ -13,3 +13,5 @@ m2r_add_test(swarm_mujoco_physics_test SOURCES mujoco_physics_test.cpp LIBS m2r:
 m2r_add_test(swarm_world_test SOURCES world_test.cpp LIBS m2r::swarm fcl TIMEOUT 60)
 # Recordings: writer, reader, cursor and the independent re-check (recording.hpp, docs/recording-format.md).
 m2r_add_test(swarm_recording_test SOURCES recording_test.cpp LIBS m2r::swarm fcl TIMEOUT 60)
+# The planar physics (Box2D): drive closed forms, friction, collisions, rays, docks, joints and stall.
+m2r_add_test(swarm_planar_physics_test SOURCES planar_physics_test.cpp LIBS m2r::swarm LABEL unit TIMEOUT 60)
