@@ -8,13 +8,16 @@
 // exporter, topology/src/export_mjcf.cpp, names and places it). The wheels hang from the wheels' frame.
 //
 // Collision classes (contype / conaffinity bits): 1 the world's static geoms (floor, walls, obstacles),
-// 2 the modules' boxes (shrunk by collision_margin on every side, as the planner's collision check does, so
-// that docked faces and neighbours touching face to face make no contact), 4 the wheels and casters (they
-// touch the floor only). Friction: module geoms have priority 1 over the floor and obstacles, so a contact
+// 2 the modules' boxes (shrunk by half the collision_margin on every side, so that docked faces and
+// neighbours touching face to face, collision_margin apart in the model, make no contact, while a module
+// pushing against a module, a wall or an obstacle stops with its boxes shrunk by the whole margin, as
+// swarm/src/recording_check.cpp and the planner check them, still clear of the other's), 4 the wheels and
+// casters (they touch the floor only). Friction: module geoms have priority 1 over the floor and obstacles, so a contact
 // takes the module geom's friction and condim: wheels.friction for the wheels, frame_friction for the boxes,
 // condim 1 (frictionless) for the casters.
-// Ray groups: 0 boxes, 1 wheels and casters, 2 walls and obstacles, 3 the floor plane (excluded; MuJoCo 2.2 casts
-// against planes whatever their group, so rayCast ends a ray that meets the floor as meeting nothing).
+// Ray groups: 0 boxes, 1 wheels and casters, 2 walls and obstacles, 3 the floor plane. rayCast tests the geoms
+// of groups 0-2 itself (mju_rayGeom, module boxes at their full size, distance 0 from inside a box), and a ray
+// that meets the floor plane (z = 0) first meets nothing.
 #include "m2r/swarm/mujoco_physics.hpp"
 
 #include <mujoco/mujoco.h>
@@ -55,6 +58,10 @@ constexpr double kUprightCos = 0.995;        ///< cos of the tilt (0.1 rad) beyo
 constexpr double kWallHeight = 0.3;          ///< m, the floor's edges as walls
 constexpr double kWallThickness = 0.05;      ///< m
 constexpr int kRayGroupBoxes = 0, kRayGroupWheels = 1, kRayGroupStatic = 2, kRayGroupFloor = 3;
+constexpr double kSwitchBack = 0.001;        ///< m behind C0's full face (past the margin) the switch rays start
+
+/// How much a module box of the model is smaller than the module file's on every side (see the top).
+double boxShrink(const ModuleSpec& spec) { return spec.collision_margin; }
 
 /// The docks the model declares a weld for: the world's, then the candidates not already among them.
 std::vector<Connection> declaredDocks(const planner::WorldState& world, const MujocoPhysicsOptions& options) {
@@ -218,7 +225,7 @@ std::string buildMjcf(const planner::WorldState& world, const MujocoPhysicsOptio
   const ModuleSpec& spec = *world.spec;
   const ModelParams p = modelParams(spec);
   const WheelSpec& wheels = spec.wheels;
-  const double margin = spec.collision_margin;
+  const double shrink = boxShrink(spec);
   const int n = world.size();
   const MemorySize size = memorySize(spec, n, static_cast<int>(docks.size()));
   Names names;
@@ -275,11 +282,11 @@ std::string buildMjcf(const planner::WorldState& world, const MujocoPhysicsOptio
          << fullInertia(inertia) << "\"/>\n";
       const FrameSpec& fs = spec.frames[static_cast<size_t>(f)];
       for (const Box& box : fs.boxes) {
-        const Eigen::Vector3d half = (box.size / 2).array() - margin;
+        const Eigen::Vector3d half = (box.size / 2).array() - shrink;
         os << pad << "<geom name=\"" << xmlEscape(names.add(id + "." + fs.name + "." + box.name))
            << "\" type=\"box\" size=\"" << vec(half.cwiseMax(1e-6)) << "\" pos=\"" << vec(box.center) << "\" rgba=\""
            << detail::frameColor({k, f}) << "\" mass=\"0\" friction=\"" << num(spec.frame_friction)
-           << " 0.005 0.0001\" priority=\"1\" " << box_class << "/>\n";
+           << " 0.005 0.0001\" priority=\"1\" margin=\"" << num(shrink) << "\" " << box_class << "/>\n";
       }
       if (f != wheels.frame) return;
       for (int c : p.casters) {
@@ -411,7 +418,7 @@ class MujocoPhysics final : public Physics {
     geom_obstacle_.assign(static_cast<size_t>(m_->ngeom), -1);
     for (size_t i = 0; i < world.obstacles.size(); ++i)
       geom_obstacle_[static_cast<size_t>(lookup(mjOBJ_GEOM, "obstacle:" + std::to_string(i)))] = static_cast<int>(i);
-    floor_geom_ = lookup(mjOBJ_GEOM, "floor");
+    timestep_ = m_->opt.timestep;
     geom_box_.assign(static_cast<size_t>(m_->ngeom), 0);
     for (int g = 0; g < m_->ngeom; ++g) geom_box_[static_cast<size_t>(g)] = m_->geom_group[g] == kRayGroupBoxes;
     refreshDocked();
@@ -501,22 +508,35 @@ class MujocoPhysics final : public Physics {
   }
 
   void step(double dt) override {
-    if (!(dt >= 0) || !std::isfinite(dt))
-      throw std::invalid_argument("mujoco physics: step of " + formatNumber(dt) + " s");
-    const long steps = std::lround(dt / m_->opt.timestep);
-    for (long s = 0; s < steps; ++s) {
-      control(m_->opt.timestep);
+    if (!(dt > 0) || !std::isfinite(dt))
+      throw std::invalid_argument("mujoco physics: step of " + formatNumber(dt) + " s (expected > 0)");
+    // n equal MuJoCo steps of at most the timestep that make dt exactly.
+    const double steps = std::ceil(dt / timestep_ - 1e-9);
+    if (!(steps < 1e9))
+      throw std::invalid_argument("mujoco physics: step of " + formatNumber(dt) + " s is more than 1e9 timesteps");
+    const long n = std::max(1L, static_cast<long>(steps));
+    double h = dt / static_cast<double>(n);
+    if (std::abs(h - timestep_) <= 1e-12 * timestep_) h = timestep_;
+    if (h != m_->opt.timestep) {
+      // The constraints' reference (MuJoCo's solref safety clamp) depends on the timestep: recompute them.
+      m_->opt.timestep = h;
+      mj_step1(m_, d_);
+    }
+    for (long s = 0; s < n; ++s) {
+      control(h);
       mj_step2(m_, d_);
       mj_step1(m_, d_);
       for (int w : {mjWARN_BADQPOS, mjWARN_BADQVEL, mjWARN_BADQACC, mjWARN_CONTACTFULL, mjWARN_CNSTRFULL})
         if (d_->warning[w].number > 0)
           throw std::runtime_error("mujoco physics: MuJoCo warning " + std::to_string(w) +
                                    " at t = " + formatNumber(d_->time) + " s (the simulation diverged or overflowed)");
-      watchMotors(m_->opt.timestep);
+      watchMotors(h);
     }
+    time_ += dt;
+    d_->time = time_;
   }
 
-  double time() const override { return d_->time; }
+  double time() const override { return time_; }
 
   Eigen::Isometry3d T_world_module(int module) const override { return bodyPose(at(module).body[0]); }
   double alpha(int module) const override { return d_->qpos[at(module).qadr]; }
@@ -558,30 +578,31 @@ class MujocoPhysics final : public Physics {
                  int ignore) const override {
     RayHit hit;
     hit.distance = max_range;
-    const mjtByte groups[mjNGROUP] = {1, 1, 1, 0, 0, 0};  // boxes, wheels, walls and obstacles; not the floor
-    const int exclude = ignore >= 0 && ignore < world_.size() ? modules_[static_cast<size_t>(ignore)].body[0] : -1;
-    double travelled = 0;
-    // Past the ignored module's other bodies: cast again from just beyond each of their surfaces.
-    for (int pass = 0; pass < 16; ++pass) {
-      const Eigen::Vector3d p = origin + travelled * direction;
-      int geom = -1;
-      const double d = mj_ray(m_, d_, p.data(), direction.data(), groups, 1, exclude, &geom);
-      // MuJoCo 2.2 casts against planes whatever their group (and may then report geom -1): a ray that
-      // meets the floor plane meets nothing else.
-      if (d < 0 || geom < 0 || geom == floor_geom_ || travelled + d > max_range) return hit;
-      const int module = body_module_[static_cast<size_t>(m_->geom_bodyid[geom])];
-      if (module >= 0 && module == ignore) {
-        travelled += d + 1e-7;
-        continue;
+    if (!(max_range > 0) || !origin.allFinite() || !direction.allFinite() || !(direction.norm() >= 1e-12)) return hit;
+    // The floor plane ends the ray: nothing lies below it.
+    double reach = max_range;
+    if (direction.z() < 0) reach = std::min(reach, origin.z() / -direction.z());
+    double best = std::numeric_limits<double>::infinity();
+    int best_geom = -1;
+    for (int g = 0; g < m_->ngeom; ++g) {
+      const int group = m_->geom_group[g];
+      if (group != kRayGroupBoxes && group != kRayGroupWheels && group != kRayGroupStatic) continue;
+      const int module = body_module_[static_cast<size_t>(m_->geom_bodyid[g])];
+      if (module >= 0 && module == ignore) continue;
+      const double d = m_->geom_type[g] == mjGEOM_BOX
+                           ? boxDistance(g, origin, direction)
+                           : mju_rayGeom(d_->geom_xpos + 3 * g, d_->geom_xmat + 9 * g, m_->geom_size + 3 * g,
+                                         origin.data(), direction.data(), m_->geom_type[g]);
+      if (d >= 0 && d < best) {
+        best = d;
+        best_geom = g;
       }
-      hit.hit = true;
-      hit.module = module;
-      hit.obstacle = geom_obstacle_[static_cast<size_t>(geom)];
-      hit.distance = travelled + d;
-      if (geom_box_[static_cast<size_t>(geom)])
-        hit.distance = std::min(hit.distance, fullBoxDistance(geom, origin, direction));
-      return hit;
     }
+    if (best_geom < 0 || best > reach) return hit;
+    hit.hit = true;
+    hit.module = body_module_[static_cast<size_t>(m_->geom_bodyid[best_geom])];
+    hit.obstacle = geom_obstacle_[static_cast<size_t>(best_geom)];
+    hit.distance = best;
     return hit;
   }
 
@@ -599,13 +620,16 @@ class MujocoPhysics final : public Physics {
     const FaceSpec& c0 = spec.face(spec.activeFace());
     const Eigen::Isometry3d T = bodyPose(at(module).body[static_cast<size_t>(c0.frame)]) * c0.T_frame_face;
     const Eigen::Vector3d normal = T.linear().col(2);
-    // A fan of five rays over the face: its centre and four points a bit inside its edges.
+    // A fan of five rays over the face: its centre and four points a bit inside its edges, each cast from
+    // behind the face (past the collision margin, as the planar physics does): pressed against a body, the
+    // face itself lies inside it (MuJoCo's contacts are soft, and the model's boxes are shrunk).
     const double s = 0.3 * spec.edge;
+    const double back = spec.collision_margin + kSwitchBack;
     const double offsets[5][2] = {{0, 0}, {s, 0}, {-s, 0}, {0, s}, {0, -s}};
     for (const auto& o : offsets) {
-      const Eigen::Vector3d origin = T * Eigen::Vector3d(o[0], o[1], 0);
-      const RayHit h = rayCast(origin, normal, travel, module);
-      if (h.hit && h.distance <= travel) return true;
+      const Eigen::Vector3d origin = T * Eigen::Vector3d(o[0], o[1], 0) - back * normal;
+      const RayHit h = rayCast(origin, normal, back + travel, module);
+      if (h.hit) return true;
     }
     return false;
   }
@@ -705,19 +729,18 @@ class MujocoPhysics final : public Physics {
     }
   }
 
-  /// Distance along the ray to a module box as the module file gives it (the model's is shrunk by the
-  /// collision margin): 0 from inside it.
-  double fullBoxDistance(int geom, const Eigen::Vector3d& origin, const Eigen::Vector3d& direction) const {
-    const double margin = world_.spec->collision_margin;
+  /// Distance along the ray to a box geom, a module's as the module file gives it (the model's is shrunk,
+  /// boxShrink): 0 from inside it, -1 when the ray misses it.
+  double boxDistance(int geom, const Eigen::Vector3d& origin, const Eigen::Vector3d& direction) const {
+    const double grow = geom_box_[static_cast<size_t>(geom)] ? boxShrink(*world_.spec) : 0.0;
     mjtNum size[3];
-    for (int i = 0; i < 3; ++i) size[i] = m_->geom_size[3 * geom + i] + margin;
+    for (int i = 0; i < 3; ++i) size[i] = m_->geom_size[3 * geom + i] + grow;
     const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R(d_->geom_xmat + 9 * geom);
     const Eigen::Map<const Eigen::Vector3d> c(d_->geom_xpos + 3 * geom);
     const Eigen::Vector3d local = R.transpose() * (origin - c);
     if ((local.array().abs() <= Eigen::Array3d(size[0], size[1], size[2])).all()) return 0;
-    const double d = mju_rayGeom(d_->geom_xpos + 3 * geom, d_->geom_xmat + 9 * geom, size, origin.data(),
-                                 direction.data(), mjGEOM_BOX);
-    return d < 0 ? std::numeric_limits<double>::infinity() : d;
+    return mju_rayGeom(d_->geom_xpos + 3 * geom, d_->geom_xmat + 9 * geom, size, origin.data(), direction.data(),
+                       mjGEOM_BOX);
   }
 
   planner::WorldState world_;
@@ -729,7 +752,8 @@ class MujocoPhysics final : public Physics {
   std::vector<int> body_module_;    ///< module of each MuJoCo body, -1 for the world
   std::vector<int> geom_obstacle_;  ///< obstacle index of each geom, -1 otherwise
   std::vector<char> geom_box_;      ///< a module's (shrunk) box
-  int floor_geom_ = -1;
+  double timestep_ = 0;  ///< s, options.timestep
+  double time_ = 0;      ///< s, the sum of the step() calls' dt
 };
 
 }  // namespace

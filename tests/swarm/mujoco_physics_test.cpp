@@ -14,12 +14,14 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <thread>
 
 #include "m2r/dynamics/contact_statics.hpp"
 #include "m2r/dynamics/model.hpp"
 #include "m2r/planner/scene.hpp"
 #include "m2r/planner/world_state.hpp"
+#include "m2r/swarm/recording.hpp"
 #include "m2r/topology/docking.hpp"
 #include "m2r/topology/kinematic_tree.hpp"
 #include "m2r/topology/se3.hpp"
@@ -476,6 +478,143 @@ TEST(MujocoPhysics, ModulesNearIsTheDiscAroundThePoint) {
   EXPECT_EQ(physics->modulesNear({0, 0.15}, 0.31), (std::vector<int>{0, 1, 2, 4}));
   EXPECT_EQ(physics->modulesNear({0.3, -0.15}, 0.01), (std::vector<int>{5}));
   EXPECT_TRUE(physics->modulesNear({1, 1}, 0.1).empty());
+}
+
+// Module f1 (yaw 0, C0 towards +y) drives at 0.05 m/s into what stands 2 cm ahead of its C0 and keeps pushing:
+// the micro-switch stays closed and the ultrasonic's ray from C0 reads no distance, as the planar physics
+// does (swarm/src/planar_physics.cpp, activeFaceContact).
+struct Pushing {
+  int closed_last = 0;       ///< switch closed over the last `last` steps
+  int last = 0;
+  double worst_range = 0;    ///< the largest ray distance from C0 over the last steps (no hit: infinity)
+  double gap = 0;            ///< C0's face to what it pushes at the end, along y, from the poses (m)
+};
+
+Pushing pushInto(const std::string& yaml, double front) {
+  const planner::WorldState world = worldOf(yaml);
+  const ModuleSpec& spec = *world.spec;
+  auto physics = makeMujocoPhysics(world);
+  physics->setWheels(0, {0.05, 0.05});
+  Pushing out;
+  out.last = 100;
+  const int steps = 200;  // 2 s: 0.5 s to cover the 2 cm, then 1.5 s of pushing
+  for (int i = 0; i < steps; ++i) {
+    physics->step(0.01);
+    if (i < steps - out.last) continue;
+    out.closed_last += physics->activeFaceContact(0, spec.sensors.micro_switch.travel);
+    const FaceSpec& c0 = spec.face(spec.activeFace());
+    const Eigen::Isometry3d T_c0 =
+        (c0.frame == 0 ? physics->T_world_module(0) : frameB(*physics, spec, 0)) * c0.T_frame_face;
+    const RayHit h = physics->rayCast(T_c0.translation(), T_c0.linear().col(2), spec.sensors.ultrasonic.max_range, 0);
+    out.worst_range = std::max(out.worst_range, h.hit ? h.distance : std::numeric_limits<double>::infinity());
+    // What it pushes: the obstacle or wall at `front`, or f2's C2 face half an edge behind its origin.
+    const double ahead = world.size() > 1 ? physics->T_world_module(1).translation().y() - spec.edge / 2 : front;
+    out.gap = ahead - T_c0.translation().y();
+  }
+  return out;
+}
+
+TEST(MujocoPhysics, MicroSwitchAndUltrasonicSeeABodyPressedAgainstC0) {
+  // f2 stands 0.12 m ahead (its C2 face at y = 0.07, f1's C0 at y = 0.05); the floor's edge at y = 1 with f1's
+  // C0 at y = 0.97; an obstacle's face at y = 0.07.
+  const struct {
+    const char* what;
+    std::string yaml;
+    double front;
+  } cases[] = {
+      {"module",
+       "assemblies:\n  - {assembly: {modules: [f1]}, pose: {x: 0, y: 0}}\n"
+       "  - {assembly: {modules: [f2]}, pose: {x: 0, y: 0.12}}\n",
+       0.07},
+      {"wall", "floor: {size: [2, 2]}\nassemblies:\n  - {assembly: {modules: [f1]}, pose: {x: 0, y: 0.92}}\n", 1.0},
+      {"obstacle",
+       "obstacles:\n  - {name: crate, center: [0, 0.17, 0.1], size: [0.4, 0.2, 0.2], yaw: 0}\n"
+       "assemblies:\n  - {assembly: {modules: [f1]}, pose: {x: 0, y: 0}}\n",
+       0.07},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.what);
+    const Pushing p = pushInto(c.yaml, c.front);
+    std::printf("pushing into a %s: switch closed %d of the last %d steps, ray from C0 at most %.3g m, C0 %.3g m "
+                "into it\n",
+                c.what, p.closed_last, p.last, p.worst_range, -p.gap);
+    EXPECT_EQ(p.closed_last, p.last);
+    EXPECT_LT(p.worst_range, 1e-3);
+    EXPECT_LT(std::abs(p.gap), 2e-3) << "f1 did not reach it, or went through";
+  }
+}
+
+// A module pushing another and one pushing into an obstacle, recorded as the simulator records a run: the
+// independent re-check (swarm/src/recording_check.cpp, boxes shrunk by the collision margin, obstacles full
+// size) finds no overlap, MuJoCo's soft contacts notwithstanding.
+TEST(MujocoPhysics, ARecordedRunOfPushingContactsPassesTheRecordingCheck) {
+  const std::string text =
+      "floor: {size: [3, 3]}\n"
+      "obstacles:\n  - {name: crate, center: [0.5, 0.17, 0.1], size: [0.3, 0.2, 0.2], yaw: 0}\n"
+      "assemblies:\n  - {assembly: {modules: [a]}, pose: {x: 0, y: 0}}\n"
+      "  - {assembly: {modules: [b]}, pose: {x: 0, y: 0.12}}\n"
+      "  - {assembly: {modules: [c]}, pose: {x: 0.5, y: 0}}\n"
+      "  - {assembly: {modules: [d]}, pose: {x: -0.5, y: 1.42}}\n";
+  const planner::Scene scene = planner::parseScene(text, "<pushing scene>");
+  const planner::WorldState world = planner::worldFromScene(scene);
+  auto physics = makeMujocoPhysics(world);
+  RecordingHeader header;
+  header.physics = "mujoco";
+  header.seed = 1;
+  header.time_step = 0.01;
+  header.record_period = 0.01;
+  for (const auto& m : world.modules) header.modules.push_back(m.id);
+  header.scene = scene;
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("m2r_mujoco_push_" + std::to_string(::getpid()) + ".jsonl")).string();
+  {
+    RecordingWriter w(path, header);
+    for (int k : {0, 2, 3}) physics->setWheels(k, {0.05, 0.05});  // a pushes b, c the crate, d the wall
+    for (int i = 0; i <= 250; ++i) {
+      if (i > 0) physics->step(0.01);
+      std::vector<Eigen::Isometry3d> T;
+      std::vector<double> alpha;
+      for (int k = 0; k < world.size(); ++k) {
+        T.push_back(physics->T_world_module(k));
+        alpha.push_back(physics->alpha(k));
+      }
+      w.frame(physics->time(), T, alpha);
+    }
+    w.finish(physics->time(), "{\"completed\":true,\"modules\":4}");
+  }
+  const Recording rec = readRecording(path);
+  std::filesystem::remove(path);
+  const RecordingCheck check = checkRecording(rec);
+  EXPECT_TRUE(check.ok) << check.violation << " (t = " << check.t << " s, line " << check.line << ")";
+  EXPECT_EQ(check.frames, 251);
+  // They did push: a moved b, c and d stand at the crate and the wall.
+  EXPECT_GT(physics->T_world_module(1).translation().y() - 0.12, 0.01);
+  EXPECT_GT(physics->T_world_module(2).translation().y(), 0.015);
+  EXPECT_GT(physics->T_world_module(3).translation().y(), 1.435);
+}
+
+TEST(MujocoPhysics, StepAdvancesExactlyDtWhateverItsRatioToTheTimestep) {
+  const planner::WorldState world = worldOf("assemblies:\n  - {assembly: {modules: [f1]}, pose: {x: 0, y: 0}}\n");
+  auto physics = makeMujocoPhysics(world);  // timestep 1 ms
+  physics->setWheels(0, {0.1, 0.1});
+  physics->step(0.2);
+  const double y0 = physics->T_world_module(0).translation().y();
+  // Less than a timestep still moves the world on.
+  physics->step(0.0004);
+  EXPECT_NEAR(physics->time(), 0.2004, 1e-12);
+  EXPECT_GT(physics->T_world_module(0).translation().y(), y0);
+  // 1.5 timesteps are 1.5 timesteps, not 2.
+  physics->step(0.0015);
+  EXPECT_NEAR(physics->time(), 0.2019, 1e-12);
+  // The sum of many odd steps is their sum.
+  for (int i = 0; i < 1000; ++i) physics->step(0.00037);
+  EXPECT_NEAR(physics->time(), 0.2019 + 0.37, 1e-9);
+  // The speed it reached moves it by v dt over any dt: 0.1 m/s for 0.37 s, within 2 %.
+  const double y1 = physics->T_world_module(0).translation().y();
+  for (int i = 0; i < 1000; ++i) physics->step(0.00037);
+  EXPECT_NEAR(physics->T_world_module(0).translation().y() - y1, 0.037, 0.02 * 0.037);
+  for (double bad : {0.0, -0.01, std::nan(""), std::numeric_limits<double>::infinity()})
+    EXPECT_THROW(physics->step(bad), std::invalid_argument) << bad;
 }
 
 /// Six free modules driving with different commands for `seconds`: every module pose, bit for bit.
