@@ -617,6 +617,32 @@ TEST(MujocoPhysics, StepAdvancesExactlyDtWhateverItsRatioToTheTimestep) {
     EXPECT_THROW(physics->step(bad), std::invalid_argument) << bad;
 }
 
+// The example assemblies stand on their wheels or boxes: a module box's contact starts at its full size (the
+// model's box, shrunk by the collision margin, keeps that margin as MuJoCo's contact margin), so whatever
+// rests on boxes settles by a fraction of the margin (not by the margin) and then stands still.
+TEST(MujocoPhysics, ExampleAssembliesSettleByLessThanTheMarginAndStandStill) {
+  for (const char* name : {"quadruped", "ring", "two-branch"}) {
+    SCOPED_TRACE(name);
+    const planner::WorldState world = worldOf("assemblies:\n  - file: " + std::string(M2R_SOURCE_DIR) +
+                                              "/examples/assemblies/" + name + ".yaml\n    pose: {x: 0, y: 0}\n");
+    auto physics = makeMujocoPhysics(world);
+    physics->step(0.3);
+    double settle = 0;
+    std::vector<Eigen::Vector3d> p0;
+    for (int k = 0; k < world.size(); ++k) {
+      p0.push_back(physics->T_world_module(k).translation());
+      settle = std::max(settle, (p0.back() - world.modules[k].T_world_module.translation()).norm());
+    }
+    physics->step(1.0);
+    double drift = 0;
+    for (int k = 0; k < world.size(); ++k)
+      drift = std::max(drift, (physics->T_world_module(k).translation() - p0[static_cast<size_t>(k)]).norm());
+    std::printf("%s: settles by %.3g m in 0.3 s, then drifts %.3g m in 1 s\n", name, settle, drift);
+    EXPECT_LT(settle, 3e-4);
+    EXPECT_LT(drift, 2e-4);
+  }
+}
+
 /// Six free modules driving with different commands for `seconds`: every module pose, bit for bit.
 std::vector<Eigen::Matrix4d> driveSix(double seconds, double* wall = nullptr) {
   auto physics = makeMujocoPhysics(exampleWorld("six-free"));
