@@ -8,13 +8,14 @@
 // exporter, topology/src/export_mjcf.cpp, names and places it). The wheels hang from the wheels' frame.
 //
 // Collision classes (contype / conaffinity bits): 1 the world's static geoms (floor, walls, obstacles),
-// 2 the modules' boxes (shrunk by half the collision_margin on every side, so that docked faces and
-// neighbours touching face to face, collision_margin apart in the model, make no contact, while a module
-// pushing against a module, a wall or an obstacle stops with its boxes shrunk by the whole margin, as
-// swarm/src/recording_check.cpp and the planner check them, still clear of the other's), 4 the wheels and
-// casters (they touch the floor only). Friction: module geoms have priority 1 over the floor and obstacles, so a contact
-// takes the module geom's friction and condim: wheels.friction for the wheels, frame_friction for the boxes,
-// condim 1 (frictionless) for the casters.
+// 2 the modules' boxes (shrunk by collision_margin on every side, as the planner and
+// swarm/src/recording_check.cpp check them, with that margin as MuJoCo's geom margin: a contact starts
+// within collision_margin, so a box meets a wall, an obstacle or the floor at its full size and two modules'
+// shrunk boxes stop collision_margin apart, less MuJoCo's soft penetration, clear of the recording check;
+// docked faces and neighbours face to face, 2 collision_margin apart in the model, make no contact),
+// 4 the wheels and casters (they touch the floor only). Friction: module geoms have priority 1 over the floor
+// and obstacles, so a contact takes the module geom's friction and condim: wheels.friction for the wheels,
+// frame_friction for the boxes, condim 1 (frictionless) for the casters.
 // Ray groups: 0 boxes, 1 wheels and casters, 2 walls and obstacles, 3 the floor plane. rayCast tests the geoms
 // of groups 0-2 itself (mju_rayGeom, module boxes at their full size, distance 0 from inside a box), and a ray
 // that meets the floor plane (z = 0) first meets nothing.

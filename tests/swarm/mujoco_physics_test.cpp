@@ -2,7 +2,8 @@
 // against MuJoCo's compiled model, the docked transform of topology/docking.hpp against the welded bodies,
 // the differential drive's kinematics (v = rim speed, omega = 2 v / track), the floor statics' load ratio
 // (dynamics/contact_statics.hpp, as the planner checks joint motions) against the motor's stall, ray
-// distances against hand geometry, and a second run for determinism.
+// distances against hand geometry, the recording's independent re-check (swarm/src/recording_check.cpp) of a
+// run with pushing contacts, the sum of the step() calls' dt against time(), and a second run for determinism.
 #include "m2r/swarm/mujoco_physics.hpp"
 
 #include <gtest/gtest.h>

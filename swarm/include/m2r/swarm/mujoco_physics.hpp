@@ -11,7 +11,8 @@
 namespace m2r::swarm {
 
 struct MujocoPhysicsOptions {
-  double timestep = 0.001;  ///< s, MuJoCo's integrator step; Physics::step(dt) takes dt / timestep of them
+  /// s, MuJoCo's integrator step; Physics::step(dt) takes n = ceil(dt / timestep) equal steps of dt / n
+  double timestep = 0.001;
   int max_modules = 64;     ///< larger worlds are refused (the mujoco physics is for small, faithful scenes)
   /// Docks that may be locked later (besides those of the world): one weld equality is declared for each
   /// (MuJoCo cannot add constraints to a compiled model). lock() of a dock not declared throws.
