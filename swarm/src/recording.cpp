@@ -12,6 +12,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -95,7 +96,12 @@ RecordingWriter::RecordingWriter(const std::string& path, const RecordingHeader&
   h["modules"] = header.modules;
   const ModuleSpec& spec = header.scene.spec ? *header.scene.spec : defaultModuleSpec();
   h["spec"] = spec.name;
-  if (!isBuiltin(spec)) h["module"] = readInputFile(spec.source, "module file", kMaxYamlFileBytes);
+  if (!isBuiltin(spec)) {
+    if (header.module_yaml.empty())
+      throw std::invalid_argument("RecordingWriter: the module type '" + spec.name + "' (from '" + spec.source +
+                                  "') is not the built-in one, and RecordingHeader::module_yaml does not carry its text");
+    h["module"] = header.module_yaml;
+  }
   OrderedJson scene = OrderedJson::parse(planner::sceneToJson(header.scene));
   scene.erase("module");  // a path on the writer's machine: the header carries the text instead
   h["scene"] = std::move(scene);
@@ -224,6 +230,8 @@ struct LineReader {
     return j.get<std::string>();
   }
   long long integer(const Json& j, const std::string& what) const {
+    if (j.is_number_unsigned() && j.get<std::uint64_t>() > static_cast<std::uint64_t>(std::numeric_limits<long long>::max()))
+      fail(what + ": expected an integer below 2^63, got " + messageValue(j.dump()));  // get<long long> would wrap
     if (j.is_number_integer()) return j.get<long long>();
     if (j.is_number_float()) {
       const double v = j.get<double>();
@@ -231,7 +239,17 @@ struct LineReader {
     }
     fail(what + ": expected an integer, got " + messageValue(j.dump()));
   }
+  /// An integer in [lo, hi] (an int field: a larger value is refused, never truncated).
+  int integerIn(const Json& j, const std::string& what, long long lo, long long hi) const {
+    const long long v = integer(j, what);
+    if (v < lo || v > hi)
+      fail(what + ": expected an integer in " + std::to_string(lo) + ".." + std::to_string(hi) + ", got " +
+           messageValue(j.dump()));
+    return static_cast<int>(v);
+  }
 };
+
+constexpr long long kIntMax = std::numeric_limits<int>::max();
 
 // The header's scene without the scene reader's YAML pass (yaml-cpp needs seconds for the scene of 30 000
 // modules): built from the JSON directly when it has exactly the shape sceneToJson writes, then validated
@@ -329,11 +347,16 @@ std::optional<planner::Scene> sceneFromJson(const Json& j, const std::string& so
           !name(c["passive"], passive) || !name(c["face"], face) || !c["orientation"].is_number_integer() ||
           !index.count(active) || !index.count(passive))
         return std::nullopt;
+      const Json& n = c["orientation"];
+      // Outside int (get<int> would truncate it): parseScene names the value.
+      if (n.is_number_unsigned() ? n.get<std::uint64_t>() > static_cast<std::uint64_t>(kIntMax)
+                                 : (n.get<long long>() < std::numeric_limits<int>::min() || n.get<long long>() > kIntMax))
+        return std::nullopt;
       Connection con;
       con.active = index[active];
       con.passive = index[passive];
       con.face = spec->faceIndex(face);
-      con.orientation = c["orientation"].get<int>();
+      con.orientation = n.get<int>();
       if (con.face < 0 || spec->face(con.face).role != FaceRole::Passive || con.active == con.passive) return std::nullopt;
       as.connections.push_back(con);
     }
@@ -425,9 +448,9 @@ Recording readRecording(const std::string& path) {
       n = h.modules.size();
       planner::SceneLoadOptions opt;
       if (const auto m = j.find("module"); m != j.end()) {
-        const std::string yaml = r.text(*m, "header.module");
+        h.module_yaml = r.text(*m, "header.module");
         try {
-          opt.default_spec = std::make_shared<const ModuleSpec>(parseModuleSpec(yaml, path + " (header.module)"));
+          opt.default_spec = std::make_shared<const ModuleSpec>(parseModuleSpec(h.module_yaml, path + " (header.module)"));
         } catch (const InputError& e) {
           r.fail(std::string("header.module: ") + e.what());
         }
@@ -457,7 +480,7 @@ Recording readRecording(const std::string& path) {
     if (const auto e = j.find("end"); e != j.end()) {
       if (!e->is_object()) r.fail("end: expected an object");
       const Json& m = r.require(*e, "modules", "end");
-      rec.end.modules = static_cast<int>(r.integer(m, "end.modules"));
+      rec.end.modules = r.integerIn(m, "end.modules", 0, kIntMax);
       if (const auto c = e->find("completed"); c != e->end()) {
         if (!c->is_boolean()) r.fail("end.completed: expected true or false");
         rec.end.completed = c->get<bool>();
@@ -530,7 +553,7 @@ Recording readRecording(const std::string& path) {
         r.fail("dock: missing key 'face'");
       }
       if (const auto it = j.find("orientation"); it != j.end())
-        e.orientation = static_cast<int>(r.integer(*it, e.type + ".orientation"));
+        e.orientation = r.integerIn(*it, e.type + ".orientation", 0, kIntMax);
       else if (e.type == "dock")
         r.fail("dock: missing key 'orientation'");
       if (const auto it = j.find("detail"); it != j.end()) e.detail = r.text(*it, e.type + ".detail");

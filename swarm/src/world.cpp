@@ -351,6 +351,8 @@ World parseWorld(const std::string& text, const std::string& source, const plann
   World w;
   w.source = source;
   w.scene = planner::parseScene(text, source, sopt);
+  if (w.scene.spec && w.scene.spec != options.default_spec && w.scene.spec.get() != &defaultModuleSpec())
+    w.module_yaml = readInputFile(w.scene.spec->source, "module file", kMaxYamlFileBytes);  // just parsed from it
   const YamlReader r(source);
   std::string sections = worldSections(text);
   if (sections.find_first_not_of(" \t\r\n") == std::string::npos) return w;  // no world keys: the defaults

@@ -368,6 +368,19 @@ TEST_F(RecordingFiles, HostileLinesNameTheirLine) {
        "not a passive face"},
       {"neither frame nor event", 0, R"({"t":2.5,"colour":"red"})", "neither a frame"},
       {"end without modules", end_line, R"({"t":2.5,"end":{"completed":true}})", "end: missing key 'modules'"},
+      // Values beyond int are refused, not truncated (2^32 + 3 would read as 3, the module count).
+      {"end.modules beyond int", end_line, R"({"t":2.5,"end":{"completed":true,"modules":4294967299}})",
+       "end.modules: expected an integer in 0..2147483647, got 4294967299"},
+      {"negative end.modules", end_line, R"({"t":2.5,"end":{"completed":true,"modules":-3}})",
+       "end.modules: expected an integer in 0..2147483647, got -3"},
+      {"orientation beyond int", 0,
+       R"({"t":2.5,"event":"dock","active":"a","passive":"b","face":"C2","orientation":4294967296})",
+       "dock.orientation: expected an integer in 0..2147483647, got 4294967296"},
+      {"negative orientation", 0,
+       R"({"t":2.5,"event":"dock_failed","active":"a","passive":"b","face":"C2","orientation":-1})",
+       "dock_failed.orientation: expected an integer in 0..2147483647, got -1"},
+      {"index beyond long long", 3, R"({"t":0.2,"m":[[18446744073709551615,0,0,0.052,1,0,0,0,0]]})",
+       "expected an integer below 2^63, got 18446744073709551615"},
   };
   for (const BadLine& c : cases) {
     std::vector<std::string> ls = good;
@@ -556,6 +569,43 @@ TEST_F(RecordingFiles, DocksOfTheHeaderSceneAndTheModuleCount) {
   }
 }
 
+TEST_F(RecordingFiles, AHeaderSceneOrientationBeyondIntIsRefused) {
+  // 2^32 in a header scene's connection would read as orientation 0 (allowed) if it were cast to int.
+  planner::Scene s = planner::parseScene(
+      "assemblies:\n  - assembly: {modules: [p, q], connections: [{active: q, passive: p, face: C2, orientation: 0}]}\n",
+      (dir_ / "pair.yaml").string());
+  RecordingHeader h = header_;
+  h.scene = s;
+  h.modules = {"p", "q"};
+  std::vector<Eigen::Isometry3d> T;
+  for (const auto& m : planner::worldFromScene(s).modules) T.push_back(m.T_world_module);
+  const std::string p = (dir_ / "pair.jsonl").string();
+  {
+    RecordingWriter w(p, h);
+    w.frame(0, T, std::vector<double>(2, 0.0));
+    w.finish(1, R"({"completed":true,"modules":2})");
+  }
+  ASSERT_NO_THROW(readRecording(p));
+  std::vector<std::string> ls = lines(readFile(p));
+  const std::string from = "\"orientation\":0";
+  const size_t at = ls[0].find(from);
+  ASSERT_NE(at, std::string::npos) << ls[0];
+  for (const std::string value : {"4294967296", "-4294967296"}) {
+    std::vector<std::string> bad = ls;
+    bad[0].replace(at, from.size(), "\"orientation\":" + value);
+    const std::string q = (dir_ / "forged.jsonl").string();
+    writeFile(q, joinLines(bad));
+    try {
+      readRecording(q);
+      ADD_FAILURE() << "orientation " << value << " was read";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), q) << e.what();
+      EXPECT_EQ(e.line(), 1) << e.what();
+      EXPECT_NE(std::string(e.what()).find(value), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST_F(RecordingFiles, HeaderScenesReadBackAsTheSceneReaderReadsThem) {
   // The reader builds the header's scene from its JSON without the scene reader's YAML pass; the oracle is
   // parseScene of the same JSON: the same scene text and the same module poses, bit for bit. A header scene
@@ -609,16 +659,28 @@ TEST_F(RecordingFiles, ANonBuiltinModuleTypeTravelsInTheHeader) {
   h.scene = planner::parseScene("assemblies:\n  - {assembly: {modules: [a]}}\n", (dir_ / "s.yaml").string(), opt);
   h.modules = {"a"};
   const std::string p = (dir_ / "mod.jsonl").string();
-  {
-    RecordingWriter w(p, h);
-    w.frame(0, {planner::worldFromScene(h.scene).modules[0].T_world_module}, {0.0});
+  auto write = [&](const std::string& path, const RecordingHeader& header) {
+    RecordingWriter w(path, header);
+    w.frame(0, {planner::worldFromScene(header.scene).modules[0].T_world_module}, {0.0});
     w.finish(0, R"({"modules":1})");
-  }
+  };
+  // The writer reads no file: without the text it refuses the header, whatever is on disk.
+  EXPECT_THROW(write(p, h), std::invalid_argument);
+  h.module_yaml = defaultModuleYaml();
+  // The file changes after the run read it: the recording carries the text the run used.
+  writeFile(module_path, "not: the module the run used\n");
+  write(p, h);
   fs::remove(module_path);  // the reader needs only the recording
   const Recording rec = readRecording(p);
   EXPECT_NE(rec.header.scene.spec->source.find("header.module"), std::string::npos) << rec.header.scene.spec->source;
   EXPECT_EQ(rec.header.scene.spec->name, defaultModuleSpec().name);
+  EXPECT_EQ(rec.header.module_yaml, defaultModuleYaml());
   EXPECT_TRUE(checkRecording(rec).ok);
+  // A recording's header is written again as it was read (its spec comes from no file): the same header line.
+  const std::string again = (dir_ / "again.jsonl").string();
+  write(again, rec.header);
+  EXPECT_EQ(lines(readFile(again))[0], lines(readFile(p))[0]);
+  EXPECT_EQ(readRecording(again).header.module_yaml, defaultModuleYaml());
 }
 
 TEST_F(RecordingFiles, BroadphaseAgreesWithBruteForceOnALargerWorld) {

@@ -13,6 +13,7 @@
 
 #include "m2r/planner/world_collision.hpp"
 #include "m2r/planner/world_state.hpp"
+#include "m2r/swarm/recording.hpp"
 #include "m2r/swarm/world.hpp"
 
 namespace m2r::swarm {
@@ -140,6 +141,38 @@ TEST_F(WorldFiles, DefaultsAndGoalForms) {
   } catch (const InputError& e) {
     EXPECT_EQ(e.line(), 6) << e.what();
   }
+}
+
+TEST_F(WorldFiles, TheModuleFileTextTravelsWithTheWorldIntoItsRecording) {
+  const std::string text = "# my module\n" + defaultModuleYaml();
+  write("my-module.yaml", text);
+  const std::string scene = "assemblies:\n  - {assembly: {modules: [a]}}\n";
+  const World w = parseWorld("module: my-module.yaml\n" + scene + "simulation: {seed: 4}\n", (dir_ / "w.yaml").string());
+  EXPECT_EQ(w.module_yaml, text);
+  EXPECT_EQ(parseWorld(scene + "simulation: {}\n", (dir_ / "w.yaml").string()).module_yaml, "");  // the built-in type
+  planner::SceneLoadOptions given;
+  given.default_spec = w.scene.spec;
+  EXPECT_EQ(parseWorld(scene + "simulation: {}\n", (dir_ / "w.yaml").string(), given).module_yaml, "");
+  // The run's recording carries the text the world was read with, though the file has changed since.
+  write("my-module.yaml", "name: not the module of the run\n");
+  RecordingHeader h;
+  h.physics = "planar";
+  h.seed = w.simulation.seed;
+  h.time_step = 0.01;
+  h.record_period = 0.1;
+  h.modules = {"a"};
+  h.scene = w.scene;
+  h.module_yaml = w.module_yaml;
+  const std::string rec = (dir_ / "run.jsonl").string();
+  {
+    RecordingWriter writer(rec, h);
+    writer.frame(0, {planner::worldFromScene(w.scene).modules[0].T_world_module}, {0.0});
+    writer.finish(0, R"({"modules":1})");
+  }
+  fs::remove(dir_ / "my-module.yaml");
+  const Recording r = readRecording(rec);
+  EXPECT_EQ(r.header.module_yaml, text);
+  EXPECT_EQ(r.header.scene.spec->name, defaultModuleSpec().name);
 }
 
 TEST(World, RoundTripThroughYaml) {

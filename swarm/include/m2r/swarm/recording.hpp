@@ -28,6 +28,11 @@ struct RecordingHeader {
   double record_period = 0;
   std::vector<std::string> modules;  ///< ids; a module's index in frames is its position here
   planner::Scene scene;            ///< the start (its docks are the docks at t = 0)
+  /// The YAML text `scene.spec` was parsed from, when it is not the built-in module type (written as the
+  /// header's "module"; readRecording fills it from there). The writer reads no file: a header whose spec is
+  /// not the built-in one and has no text here is refused (std::invalid_argument). World::module_yaml holds
+  /// it for a world read from a file.
+  std::string module_yaml;
 };
 
 struct ModuleSample {

@@ -74,6 +74,10 @@ struct World {
   NoiseSettings noise;
   FaultSettings faults;
   GoalSpec goal;
+  /// The text of the module file the scene names (`module:`), read with the world; empty for the built-in
+  /// module type and for a spec given as SceneLoadOptions::default_spec (its caller holds the text). It is
+  /// what a recording of the run carries (RecordingHeader::module_yaml).
+  std::string module_yaml;
 };
 
 /// Reads and validates a world file (YAML or JSON). Throws InputError naming the file, line and value:
