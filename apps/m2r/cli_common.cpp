@@ -4,6 +4,8 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <charconv>
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -82,6 +84,18 @@ CLI::Validator nonEmptyText() {
   return CLI::Validator(
       [](std::string& text) -> std::string { return text.empty() ? "expected a value, got an empty one" : ""; },
       "TEXT", "non-empty");
+}
+
+CLI::Validator seedNumber() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        std::uint64_t v = 0;
+        const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+        return !text.empty() && ec == std::errc() && end == text.data() + text.size()
+                   ? ""
+                   : "expected an integer in 0..18446744073709551615, got '" + messageValue(text) + "'";
+      },
+      "SEED", "seed");
 }
 
 namespace {

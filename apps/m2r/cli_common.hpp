@@ -58,6 +58,8 @@ CLI::Validator positiveFiniteNumber();
 CLI::Validator numberInRange(double lo, double hi);
 /// A non-empty value: for file and folder options, where an empty value would silently mean "not given".
 CLI::Validator nonEmptyText();
+/// A seed: a decimal integer in 0..2^64-1 (CLI11 alone would wrap "-3" round to 2^64 - 3).
+CLI::Validator seedNumber();
 
 /// Pose as a 4x4 row-major nested array.
 Json poseJson(const Eigen::Isometry3d& T);

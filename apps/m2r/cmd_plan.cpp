@@ -8,7 +8,6 @@
 // m2r docks SCENE [--face ID:FACE] [--standoff M] [-o OUT.svg] [--json]: where a free, upright module can
 // dock onto the scene from the floor (floor_docking.hpp): each face, the N it gives, the pre-dock pose; the
 // picture shows the face normals, the pre-dock poses and (with --face) a free module there and the result.
-#include <charconv>
 #include <filesystem>
 #include <iostream>
 #include <sstream>
@@ -153,19 +152,6 @@ int runPlan(const PlanArgs& args) {
   if (!args.final_out.empty() && planned) std::cout << "final scene: " << args.final_out << "\n";
   if (!report_index.empty()) std::cout << "report: " << report_index << "\n";
   return 0;
-}
-
-// A seed: a decimal integer in 0..2^64-1 (CLI11 alone would wrap "-3" round to 2^64 - 3).
-CLI::Validator seedNumber() {
-  return CLI::Validator(
-      [](std::string& text) -> std::string {
-        std::uint64_t v = 0;
-        const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-        return !text.empty() && ec == std::errc() && end == text.data() + text.size()
-                   ? ""
-                   : "expected an integer in 0..18446744073709551615, got '" + messageValue(text) + "'";
-      },
-      "SEED", "seed");
 }
 
 struct DocksArgs {

@@ -3,7 +3,6 @@
 // (swarm::randomWorld: no overlaps, D modules per m^2) with a goal of N / K snakes of K modules.
 // Exit 0 when written, 2 for bad flags (also for a world too large for m2r's YAML readers, about 68 000
 // modules).
-#include <charconv>
 #include <iostream>
 
 #include "cli_common.hpp"
@@ -24,19 +23,6 @@ struct WorldArgs {
   std::string out;
 };
 
-// A seed: a decimal integer in 0..2^64-1 (CLI11 alone would wrap "-3" round to 2^64 - 3).
-CLI::Validator worldSeed() {
-  return CLI::Validator(
-      [](std::string& text) -> std::string {
-        std::uint64_t v = 0;
-        const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-        return !text.empty() && ec == std::errc() && end == text.data() + text.size()
-                   ? ""
-                   : "expected an integer in 0..18446744073709551615, got '" + messageValue(text) + "'";
-      },
-      "SEED", "seed");
-}
-
 }  // namespace
 
 void addWorldCommand(CLI::App& app, int& exit_code) {
@@ -45,7 +31,7 @@ void addWorldCommand(CLI::App& app, int& exit_code) {
   sub->add_option("--random", args->modules, "N: scatter N free upright modules m1..mN on a square floor")
       ->required()
       ->check(CLI::Range(1, kMaxAssemblyModules));
-  sub->add_option("--seed", args->seed, "Seed of the positions and yaws (default 1)")->check(worldSeed());
+  sub->add_option("--seed", args->seed, "Seed of the positions and yaws (default 1)")->check(seedNumber());
   sub->add_option("--density", args->density, "Modules per m^2 of floor (default 4)")->check(positiveFiniteNumber());
   sub->add_option("--group", args->group, "Modules per snake of the goal (default 5; 0: no goal)")
       ->check(CLI::Range(0, kMaxAssemblyModules));

@@ -7,6 +7,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "assembly_node.hpp"  // topology/src: the assembly schema from a parsed node
+#include "m2r/planner/builtin_spec.hpp"
 #include "m2r/planner/world_collision.hpp"
 #include "m2r/planner/world_state.hpp"
 #include "m2r/topology/floor_contact.hpp"
@@ -45,10 +46,6 @@ std::string assemblyLabel(const Scene& s, size_t k) {
 }
 
 std::string lineNote(int line) { return line > 0 ? " (line " + std::to_string(line) + ")" : std::string(); }
-
-std::shared_ptr<const ModuleSpec> builtinSpec() {
-  return std::shared_ptr<const ModuleSpec>(&defaultModuleSpec(), [](const ModuleSpec*) {});
-}
 
 // Two module types are the same when they come from the same file (or both are the built-in one).
 bool sameModuleFile(const ModuleSpec& a, const ModuleSpec& b) {
@@ -144,7 +141,7 @@ void checkCollisions(const Scene& s) {
 }  // namespace
 
 void finalizeScene(Scene& s) {
-  if (!s.spec) s.spec = !s.assemblies.empty() && s.assemblies[0].assembly.spec ? s.assemblies[0].assembly.spec : builtinSpec();
+  if (!s.spec) s.spec = !s.assemblies.empty() && s.assemblies[0].assembly.spec ? s.assemblies[0].assembly.spec : builtinSpecPtr();
   const ModuleSpec& spec = *s.spec;
   if (!(std::isfinite(s.floor.size_x) && s.floor.size_x > 0 && std::isfinite(s.floor.size_y) && s.floor.size_y > 0))
     fail(s, 0, "floor.size: expected two positive numbers, got [" + formatNumber(s.floor.size_x) + ", " +
@@ -218,7 +215,7 @@ namespace {
 
 std::shared_ptr<const ModuleSpec> readModule(const YamlReader& r, const YAML::Node& root,
                                              const SceneLoadOptions& options) {
-  if (!root["module"].IsDefined()) return options.default_spec ? options.default_spec : builtinSpec();
+  if (!root["module"].IsDefined()) return options.default_spec ? options.default_spec : builtinSpecPtr();
   std::filesystem::path p = r.toString(root["module"], "module");
   if (p.is_relative()) p = std::filesystem::path(r.source()).parent_path() / p;
   try {

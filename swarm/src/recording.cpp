@@ -19,6 +19,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "m2r/planner/builtin_spec.hpp"
 #include "m2r/planner/world_state.hpp"
 #include "m2r/topology/errors.hpp"
 #include "m2r/topology/input_file.hpp"
@@ -459,8 +460,7 @@ Recording readRecording(const std::string& path) {
       if (!scene.is_object()) r.fail("header.scene: expected a scene object");
       try {
         const std::shared_ptr<const ModuleSpec> spec =
-            opt.default_spec ? opt.default_spec
-                             : std::shared_ptr<const ModuleSpec>(&defaultModuleSpec(), [](const ModuleSpec*) {});
+            opt.default_spec ? opt.default_spec : planner::builtinSpecPtr();
         std::optional<planner::Scene> fast = sceneFromJson(scene, path, spec);
         h.scene = fast ? std::move(*fast) : planner::parseScene(scene.dump(), path, opt);
       } catch (const InputError& e) {

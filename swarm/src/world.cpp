@@ -9,12 +9,13 @@
 #include <filesystem>
 #include <map>
 #include <numeric>
-#include <random>
 #include <set>
 #include <string_view>
 #include <yaml-cpp/yaml.h>
 
 #include "assembly_node.hpp"  // topology/src: the assembly schema from a parsed node
+#include "m2r/planner/builtin_spec.hpp"
+#include "m2r/swarm/sensors.hpp"
 #include "m2r/topology/input_file.hpp"
 #include "m2r/topology/text.hpp"
 #include "yaml_reader.hpp"  // topology/src: checked YAML access with file and line
@@ -39,10 +40,6 @@ const std::vector<std::string> kWorldKeys = {"simulation", "noise", "faults", "g
 constexpr double kMaxTimeStep = 0.1;     // s
 constexpr double kMaxRecordRate = 1000;  // Hz
 constexpr double kMaxDuration = 1e7;     // s
-
-std::shared_ptr<const ModuleSpec> builtinSpec() {
-  return std::shared_ptr<const ModuleSpec>(&defaultModuleSpec(), [](const ModuleSpec*) {});
-}
 
 bool sameModuleType(const ModuleSpec& a, const ModuleSpec& b) {
   if (&a == &b || a.source == b.source) return true;
@@ -434,9 +431,6 @@ std::string worldToYaml(const World& w) {
 
 namespace {
 
-// [0, 1) from 53 random bits: the same on every platform (std::uniform_real_distribution is not).
-double unit(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
-
 // Largest distance of a full-size box corner of an upright module at alpha = 0 from its frame origin, in
 // the floor plane: the module's footprint lies in this circle at any yaw.
 double footprintRadius(const ModuleSpec& spec) {
@@ -463,7 +457,7 @@ World randomWorld(const RandomWorldOptions& o) {
   if (o.group < 0 || o.group > o.modules)
     throw InputError("--group: expected 0 (no goal) to the " + std::to_string(o.modules) + " modules, got " +
                      std::to_string(o.group));
-  const std::shared_ptr<const ModuleSpec> spec = builtinSpec();
+  const std::shared_ptr<const ModuleSpec> spec = planner::builtinSpecPtr();
   const int n = o.modules;
   // A jittered grid: k x k cells on a square floor of n / density m^2, n of them chosen at random, each module
   // anywhere in its cell with its footprint circle inside it, so that no two footprints overlap.
@@ -476,11 +470,14 @@ World randomWorld(const RandomWorldOptions& o) {
                      formatNumber(cell * 1e3, 1) + " mm for modules " + formatNumber(2 * radius * 1e3, 1) +
                      " mm across; at most " + formatNumber(1.0 / (4 * radius * radius) * n / (double(k) * k), 2) +
                      " modules per m^2 fit");
-  std::mt19937_64 rng(o.seed);
+  // The layout's own stream: module index -1 is no module's, so that it is none of the sensor streams the
+  // simulator derives from the same seed (w.simulation.seed below). uniform() is [0, 1) from 53 random bits,
+  // the same on every platform.
+  ModuleRng rng(o.seed, -1);
   std::vector<int> cells(static_cast<size_t>(k) * k);
   std::iota(cells.begin(), cells.end(), 0);
   for (int i = 0; i < n; ++i) {  // partial Fisher-Yates: the first n cells are a uniform choice
-    const size_t j = static_cast<size_t>(i) + static_cast<size_t>(unit(rng) * static_cast<double>(cells.size() - i));
+    const size_t j = static_cast<size_t>(i) + static_cast<size_t>(rng.uniform() * static_cast<double>(cells.size() - i));
     std::swap(cells[static_cast<size_t>(i)], cells[std::min(j, cells.size() - 1)]);
   }
   constexpr double kPi = 3.14159265358979323846;
@@ -496,9 +493,9 @@ World randomWorld(const RandomWorldOptions& o) {
     pa.assembly.name = "m" + std::to_string(i + 1);
     pa.assembly.ids = {pa.assembly.name};
     pa.assembly.spec = spec;
-    pa.x = -0.5 * side + (c % k) * cell + radius + free * unit(rng);
-    pa.y = -0.5 * side + (c / k) * cell + radius + free * unit(rng);
-    pa.yaw = -kPi + 2 * kPi * unit(rng);
+    pa.x = -0.5 * side + (c % k) * cell + radius + free * rng.uniform();
+    pa.y = -0.5 * side + (c / k) * cell + radius + free * rng.uniform();
+    pa.yaw = -kPi + 2 * kPi * rng.uniform();
     pa.alpha = Eigen::VectorXd::Zero(1);
     w.scene.assemblies.push_back(std::move(pa));
   }

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <random>
 
+#include "../support/temp_dir_test.hpp"
 #include "m2r/planner/scene.hpp"
 #include "m2r/planner/world_state.hpp"
 #include "m2r/topology/collision.hpp"
@@ -19,21 +20,7 @@ namespace {
 namespace fs = std::filesystem;
 
 // A folder of its own per test, removed afterwards.
-class SceneFiles : public ::testing::Test {
- protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("m2r_scene_test_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string write(const std::string& name, const std::string& text) {
-    const fs::path p = dir_ / name;
-    std::ofstream(p) << text;
-    return p.string();
-  }
-  fs::path dir_;
-};
+class SceneFiles : public m2r::test::TempDirTest {};
 
 const char* kChain3 = R"(name: chain3
 modules: [c1, c2, c3]

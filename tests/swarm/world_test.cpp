@@ -11,6 +11,8 @@
 #include <fstream>
 #include <random>
 
+#include "../support/temp_dir_test.hpp"
+#include "m2r/planner/builtin_spec.hpp"
 #include "m2r/planner/world_collision.hpp"
 #include "m2r/planner/world_state.hpp"
 #include "m2r/swarm/recording.hpp"
@@ -21,21 +23,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class WorldFiles : public ::testing::Test {
- protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("m2r_world_test_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string write(const std::string& name, const std::string& text) {
-    const fs::path p = dir_ / name;
-    std::ofstream(p) << text;
-    return p.string();
-  }
-  fs::path dir_;
-};
+class WorldFiles : public test::TempDirTest {};
 
 std::string example(const std::string& name) { return std::string(M2R_SOURCE_DIR) + "/examples/" + name; }
 
@@ -173,6 +161,19 @@ TEST_F(WorldFiles, TheModuleFileTextTravelsWithTheWorldIntoItsRecording) {
   const Recording r = readRecording(rec);
   EXPECT_EQ(r.header.module_yaml, text);
   EXPECT_EQ(r.header.scene.spec->name, defaultModuleSpec().name);
+}
+
+TEST(World, TheBuiltinModuleTypeIsOneObjectEverywhere) {
+  // planner::builtinSpecPtr() is the one shared pointer to defaultModuleSpec(): the scene reader, randomWorld
+  // and the recording reader all hand it out, so their scenes compare equal module type by pointer.
+  EXPECT_EQ(planner::builtinSpecPtr().get(), &defaultModuleSpec());
+  EXPECT_EQ(planner::parseScene("assemblies:\n  - {assembly: {modules: [a]}}\n", "s.yaml").spec.get(), &defaultModuleSpec());
+  RandomWorldOptions o;
+  o.modules = 3;
+  o.group = 0;
+  const World w = randomWorld(o);
+  EXPECT_EQ(w.scene.spec.get(), &defaultModuleSpec());
+  EXPECT_EQ(w.module_yaml, "");
 }
 
 TEST(World, RoundTripThroughYaml) {
