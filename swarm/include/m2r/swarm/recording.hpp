@@ -3,7 +3,8 @@
 // written as the run goes (streamed to REC.part, renamed to REC when the run ends, interrupted or not).
 //   line 1     header: {"format":"m2r-recording","version":1,"physics":..,"seed":..,"time_step":..,
 //                       "record_period":..,"modules":[ids],"spec":<module type name>,"scene":<start scene>}
-//              plus "module":<the module file's YAML text> when the module type is not the built-in one
+//              plus "module":<the module type's YAML text, RecordingHeader::module_yaml> when the module
+//              type is not the built-in one
 //   frames     {"t":T,"m":[[i,x,y,z,qw,qx,qy,qz,alpha],...]}: the modules whose pose or angle changed by
 //              more than 1e-5 m / 1e-5 rad since they were last written (the first frame lists every module)
 //   events     {"t":T,"event":"dock"|"undock"|"dock_failed"|"switch"|"ir"|"death"|"replan"|"stall",...}
