@@ -3,7 +3,8 @@
 // written as the run goes (streamed to REC.part, renamed to REC when the run ends, interrupted or not).
 //   line 1     header: {"format":"m2r-recording","version":1,"physics":..,"seed":..,"time_step":..,
 //                       "record_period":..,"modules":[ids],"spec":<module type name>,"scene":<start scene>}
-//              plus "module":<the module file's YAML text> when the module type is not the built-in one
+//              plus "module":<the module type's YAML text, RecordingHeader::module_yaml> when the module
+//              type is not the built-in one
 //   frames     {"t":T,"m":[[i,x,y,z,qw,qx,qy,qz,alpha],...]}: the modules whose pose or angle changed by
 //              more than 1e-5 m / 1e-5 rad since they were last written (the first frame lists every module)
 //   events     {"t":T,"event":"dock"|"undock"|"dock_failed"|"switch"|"ir"|"death"|"replan"|"stall",...}
@@ -28,6 +29,11 @@ struct RecordingHeader {
   double record_period = 0;
   std::vector<std::string> modules;  ///< ids; a module's index in frames is its position here
   planner::Scene scene;            ///< the start (its docks are the docks at t = 0)
+  /// The YAML text `scene.spec` was parsed from, when it is not the built-in module type (written as the
+  /// header's "module"; readRecording fills it from there). The writer reads no file: a header whose spec is
+  /// not the built-in one and has no text here is refused (std::invalid_argument). World::module_yaml holds
+  /// it for a world read from a file.
+  std::string module_yaml;
 };
 
 struct ModuleSample {
