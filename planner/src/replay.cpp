@@ -754,23 +754,11 @@ class Replayer {
 
   /// Canonical code of an assembly with its kind ("tree:" or "ring:"), as text for comparisons.
   std::string codeOf(CanonicalForm& canonical, const Assembly& a) const {
-    if (a.isTree()) return "tree:" + slotString(canonical.canonicalCode(treeFromAssembly(a)));
-    if (a.loop_connections.size() > 1)
-      violate(0, "the assembly of " + joinIds(a.ids) + " has " + std::to_string(a.loop_connections.size()) +
-                     " loops; the replay compares trees and single rings only");
-    const Connection& closing = a.connections[static_cast<size_t>(a.loop_connections[0])];
-    std::vector<LabelledDock> docks;
-    for (size_t i = 0; i < a.connections.size(); ++i) {
-      if (static_cast<int>(i) == a.loop_connections[0]) continue;
-      const Connection& c = a.connections[i];
-      docks.push_back({c.active, c.passive, DockLabel{c.face, c.orientation}});
+    try {
+      return configurationCode(canonical, spec_, a);
+    } catch (const std::invalid_argument& e) {
+      violate(0, e.what());
     }
-    std::vector<int> order;
-    RingDescription ring;
-    ring.tree = treeFromDocks(spec_, a.size(), docks, &order);
-    ring.closing_module = static_cast<int>(std::find(order.begin(), order.end(), closing.passive) - order.begin());
-    ring.closing = DockLabel{closing.face, closing.orientation};
-    return "ring:" + slotString(canonical.ringCode(ring));
   }
 
   const ReplayRequest& req_;
@@ -783,6 +771,31 @@ class Replayer {
 };
 
 }  // namespace
+
+std::string configurationCode(CanonicalForm& canonical, const ModuleSpec& spec, const Assembly& a) {
+  if (a.isTree()) return "tree:" + slotString(canonical.canonicalCode(treeFromAssembly(a)));
+  if (a.loop_connections.size() > 1)
+    throw std::invalid_argument("the assembly of " + joinIds(a.ids) + " has " + std::to_string(a.loop_connections.size()) +
+                                " loops; the replay compares trees and single rings only");
+  const Connection& closing = a.connections[static_cast<size_t>(a.loop_connections[0])];
+  std::vector<LabelledDock> docks;
+  for (size_t i = 0; i < a.connections.size(); ++i) {
+    if (static_cast<int>(i) == a.loop_connections[0]) continue;
+    const Connection& c = a.connections[i];
+    docks.push_back({c.active, c.passive, DockLabel{c.face, c.orientation}});
+  }
+  std::vector<int> order;
+  RingDescription ring;
+  ring.tree = treeFromDocks(spec, a.size(), docks, &order);
+  ring.closing_module = static_cast<int>(std::find(order.begin(), order.end(), closing.passive) - order.begin());
+  ring.closing = DockLabel{closing.face, closing.orientation};
+  return "ring:" + slotString(canonical.ringCode(ring));
+}
+
+std::string configurationCode(const ModuleSpec& spec, const Assembly& a) {
+  CanonicalForm canonical(spec, deriveModuleSymmetry(spec));
+  return configurationCode(canonical, spec, a);
+}
 
 ReplayResult replayPlan(const Scene& start, const Plan& plan, const ReplayRequest& request) {
   ReplayResult result;

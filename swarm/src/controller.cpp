@@ -1,1 +1,299 @@
-// Filled in by its header's implementation (swarm/include/m2r/swarm/).
+// The module controller's state machine (controller.hpp; docs/swarm.md, "Controllers").
+//
+// Navigate follows a planner drive path (turn-in-place and straight steps, planner/drive_planner.hpp; poses
+// in the module frame's yaw, travel along C0's normal) with a pose controller: at a waypoint it turns in
+// place to the waypoint's yaw; between waypoints it steers along the segment from the previous waypoint
+// with a cross-track correction (a look-ahead of kLookAhead), forward or backward as the segment goes.
+// The odometry is the controller's only pose estimate (SensorReadings::odometry).
+#include "m2r/swarm/controller.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace m2r::swarm {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kLookAhead = 0.05;      // m: cross-track correction distance
+constexpr double kTurnGain = 4.0;        // rad/s per rad of heading error
+constexpr double kMaxTurnRate = 2.0;     // rad/s commanded at most (under the wheels' turn rate)
+constexpr double kMinTurnRate = 0.15;    // rad/s: a turn in place never crawls slower than this
+constexpr double kDriveWhileTurning = 0.3;  // rad: a larger heading error turns in place first
+constexpr double kBearingGain = 3.0;     // rad/s per rad of infrared bearing in Approach
+// The last part of a path is not blocked by an echo: a path may end close to another module on purpose
+// (a pre-dock pose is the standoff, 5 cm, from the partner's face). m, in stop distances.
+constexpr double kUnblockedEnd = 2.0;
+
+double wrap(double a) { return std::remainder(a, 2 * kPi); }
+
+double turnRate(double error) {
+  const double w = std::clamp(kTurnGain * error, -kMaxTurnRate, kMaxTurnRate);
+  if (std::abs(w) < kMinTurnRate) return error >= 0 ? kMinTurnRate : -kMinTurnRate;
+  return w;
+}
+
+}  // namespace
+
+const char* toString(ControllerState state) {
+  switch (state) {
+    case ControllerState::Idle: return "idle";
+    case ControllerState::Navigate: return "navigate";
+    case ControllerState::Blocked: return "blocked";
+    case ControllerState::Align: return "align";
+    case ControllerState::Approach: return "approach";
+    case ControllerState::Latching: return "latching";
+    case ControllerState::BackOff: return "back_off";
+    case ControllerState::Wander: return "wander";
+    case ControllerState::Done: return "done";
+    case ControllerState::Failed: return "failed";
+    case ControllerState::Dead: return "dead";
+  }
+  return "?";
+}
+
+ModuleController::ModuleController(const ModuleSpec& spec, int module, const ControllerParams& params)
+    : spec_(spec), module_(module), params_(params) {
+  const Eigen::Vector3d n = spec_.face(spec_.activeFace()).T_frame_face.linear().col(2);
+  forward_yaw_ = std::atan2(n.y(), n.x());
+}
+
+void ModuleController::enter(ControllerState state) {
+  state_ = state;
+  state_since_ = now_;
+}
+
+void ModuleController::assign(const Task& task) {
+  if (state_ == ControllerState::Dead) return;
+  task_ = task;
+  retries_ = 0;
+  waypoint_ = 0;
+  segment_set_ = false;
+  turn_dir_ = 0;
+  switch (task.kind) {
+    case Task::Kind::None: enter(ControllerState::Idle); break;
+    case Task::Kind::Drive: enter(task.path.empty() ? ControllerState::Done : ControllerState::Navigate); break;
+    case Task::Kind::Dock: enter(task.path.empty() ? ControllerState::Align : ControllerState::Navigate); break;
+  }
+}
+
+void ModuleController::kill() {
+  enter(ControllerState::Dead);
+}
+
+void ModuleController::latchResult(bool locked) {
+  if (state_ != ControllerState::Latching) return;
+  if (locked) {
+    enter(ControllerState::Done);
+    return;
+  }
+  ++retries_;
+  if (retries_ > params_.max_retries) {
+    enter(ControllerState::Failed);
+    return;
+  }
+  enter(ControllerState::BackOff);
+  segment_set_ = false;  // back_off_from_ is taken at the next update
+}
+
+void ModuleController::newPath(const std::vector<Pose2>& path) {
+  if (state_ != ControllerState::Blocked || path.empty()) return;
+  task_.path = path;
+  waypoint_ = 0;
+  segment_set_ = false;
+  enter(ControllerState::Navigate);
+}
+
+WheelCommand ModuleController::wheels(double v, double omega) const {
+  const double half = spec_.wheels.track / 2;
+  double left = v - omega * half, right = v + omega * half;
+  const double top = std::max(std::abs(left), std::abs(right));
+  const double limit = spec_.wheels.max_speed;
+  if (top > limit && top > 0) {
+    left *= limit / top;
+    right *= limit / top;
+  }
+  return {left, right};
+}
+
+const InfraredSignal* ModuleController::partnerSignal(const SensorReadings& r) const {
+  if (!r.infrared.valid) return nullptr;
+  for (const InfraredSignal& s : r.infrared.signals)
+    if (s.module == task_.passive && s.face == task_.face) return &s;
+  return nullptr;
+}
+
+ControllerOutput ModuleController::update(double t, double /*dt*/, const SensorReadings& readings, Behaviour behaviour,
+                                          ModuleRng* rng) {
+  now_ = t;
+  ControllerOutput out;
+  switch (state_) {
+    case ControllerState::Idle:
+      if (behaviour == Behaviour::Wander && task_.kind == Task::Kind::None) {
+        enter(ControllerState::Wander);
+        return wander(readings, rng);
+      }
+      return out;
+    case ControllerState::Wander:
+      if (behaviour != Behaviour::Wander || task_.kind != Task::Kind::None) {
+        enter(ControllerState::Idle);
+        return out;
+      }
+      return wander(readings, rng);
+    case ControllerState::Navigate: return navigate(readings);
+    case ControllerState::Blocked: {
+      if (readings.ultrasonic.valid && readings.ultrasonic.range >= 1.2 * params_.stop_distance) {
+        enter(ControllerState::Navigate);
+        segment_set_ = false;
+        return navigate(readings);
+      }
+      if (t - state_since_ >= params_.blocked_wait) {
+        out.request_path = true;
+        state_since_ = t;  // asks again after another blocked_wait unless a path comes
+      }
+      return out;
+    }
+    case ControllerState::Align: return align(readings);
+    case ControllerState::Approach: return approach(readings);
+    case ControllerState::Latching: return out;  // stands still while the latch runs
+    case ControllerState::BackOff: {
+      if (!segment_set_) {
+        back_off_from_ = readings.odometry;
+        segment_set_ = true;
+      }
+      const double gone = (readings.odometry.head<2>() - back_off_from_.head<2>()).norm();
+      if (gone >= params_.back_off) {
+        enter(ControllerState::Align);
+        return align(readings);
+      }
+      out.wheels = wheels(-params_.approach_speed, 0);
+      return out;
+    }
+    case ControllerState::Done:
+    case ControllerState::Failed:
+    case ControllerState::Dead: return out;
+  }
+  return out;
+}
+
+ControllerOutput ModuleController::navigate(const SensorReadings& r) {
+  ControllerOutput out;
+  const Pose2& p = r.odometry;
+  if (!segment_set_) {
+    segment_from_ = p;
+    segment_set_ = true;
+  }
+  const Pose2& last = task_.path.back();
+  while (waypoint_ < task_.path.size()) {
+    const Pose2& w = task_.path[waypoint_];
+    const Eigen::Vector2d to_w = w.head<2>() - p.head<2>();
+    const double dist = to_w.norm();
+    Eigen::Vector2d seg = w.head<2>() - segment_from_.head<2>();
+    if (seg.norm() < params_.waypoint_tolerance) seg = to_w;
+    const Eigen::Vector2d u = seg.norm() > 1e-12 ? Eigen::Vector2d(seg.normalized()) : Eigen::Vector2d::Zero();
+    const double along = u.dot(to_w);
+    // Reached in position (or passed, to within the tolerance off the line): turn to the waypoint's yaw.
+    if (dist < params_.waypoint_tolerance || (along < 0 && dist < 3 * params_.waypoint_tolerance) ||
+        u.isZero()) {
+      const double e = planner::angleDiff(w.z(), p.z());
+      if (std::abs(e) < params_.heading_tolerance) {
+        segment_from_ = w;
+        ++waypoint_;
+        continue;
+      }
+      out.wheels = wheels(0, turnRate(e));
+      return out;
+    }
+    // Between waypoints: a forward segment when its direction is along the waypoint's heading.
+    const double seg_heading = std::atan2(u.y(), u.x());
+    const double w_heading = w.z() + forward_yaw_;
+    const bool reverse = std::cos(seg_heading - w_heading) < 0;
+    const Eigen::Vector2d from_w = p.head<2>() - w.head<2>();
+    const double cross = u.x() * from_w.y() - u.y() * from_w.x();  // > 0: left of the line
+    const double travel = seg_heading - std::atan2(cross, kLookAhead);
+    const double body_target = reverse ? travel + kPi : travel;
+    const double e = wrap(body_target - (p.z() + forward_yaw_));
+    if (std::abs(e) > kDriveWhileTurning) {
+      out.wheels = wheels(0, turnRate(e));
+      return out;
+    }
+    const bool near_end = (p.head<2>() - last.head<2>()).norm() < kUnblockedEnd * params_.stop_distance;
+    if (!reverse && !near_end && r.ultrasonic.valid && r.ultrasonic.range < params_.stop_distance) {
+      enter(ControllerState::Blocked);
+      return out;
+    }
+    const double speed = std::clamp(1.5 * along, 0.02, params_.cruise_speed) * std::cos(e);
+    out.wheels = wheels(reverse ? -speed : speed, std::clamp(kTurnGain * e, -kMaxTurnRate, kMaxTurnRate));
+    return out;
+  }
+  // The path's end.
+  if (task_.kind == Task::Kind::Dock) {
+    enter(ControllerState::Align);
+    return align(r);
+  }
+  enter(ControllerState::Done);
+  return out;
+}
+
+// Turns in place until the partner's emitter is straight ahead; without its signal (out of the cone,
+// occluded, a dropout) the odometry's heading error to the docked yaw stands in, so that the turn goes the
+// right way and ends when the module faces the face.
+ControllerOutput ModuleController::align(const SensorReadings& r) {
+  ControllerOutput out;
+  const InfraredSignal* s = partnerSignal(r);
+  const double e = s ? s->bearing : planner::angleDiff(task_.docked.z(), r.odometry.z());
+  const double tolerance = s ? params_.align_tolerance : params_.heading_tolerance;
+  if (std::abs(e) < tolerance) {
+    enter(ControllerState::Approach);
+    return approach(r);
+  }
+  out.wheels = wheels(0, turnRate(e));
+  return out;
+}
+
+// Forward at approach_speed, steering on the partner's bearing (odometry towards the docked pose when the
+// signal is lost), slowing to a third of it in the last 2 cm of ultrasonic range; the micro-switch ends it.
+ControllerOutput ModuleController::approach(const SensorReadings& r) {
+  ControllerOutput out;
+  if (r.micro_switch) {
+    enter(ControllerState::Latching);
+    out.start_latch = true;
+    return out;
+  }
+  double omega = 0;
+  if (const InfraredSignal* s = partnerSignal(r)) {
+    omega = std::clamp(kBearingGain * s->bearing, -kMaxTurnRate, kMaxTurnRate);
+  } else {
+    const Eigen::Vector2d to = task_.docked.head<2>() - r.odometry.head<2>();
+    if (to.norm() > 1e-3) {
+      const double e = wrap(std::atan2(to.y(), to.x()) - (r.odometry.z() + forward_yaw_));
+      omega = std::clamp(kBearingGain * e, -kMaxTurnRate, kMaxTurnRate);
+    }
+  }
+  double v = params_.approach_speed;
+  if (r.ultrasonic.valid) v *= std::clamp(r.ultrasonic.range / 0.02, 1.0 / 3.0, 1.0);
+  out.wheels = wheels(v, omega);
+  return out;
+}
+
+// Straight on at cruise speed; an echo under the stop distance starts a turn in place, left or right at
+// random (the module's stream), kept until the echo is beyond twice the stop distance.
+ControllerOutput ModuleController::wander(const SensorReadings& r, ModuleRng* rng) {
+  ControllerOutput out;
+  const bool close = r.ultrasonic.valid && r.ultrasonic.range < params_.stop_distance;
+  const bool clear = r.ultrasonic.valid && r.ultrasonic.range >= 2 * params_.stop_distance;
+  if (turn_dir_ == 0 && close) {
+    turn_dir_ = (rng && rng->uniform() < 0.5) ? -1 : 1;
+    turn_since_ = now_;
+  } else if (turn_dir_ != 0 && clear && now_ - turn_since_ > 0.2) {
+    turn_dir_ = 0;
+  }
+  if (turn_dir_ != 0) {
+    out.wheels = wheels(0, turn_dir_ * kMaxTurnRate / 2);
+  } else {
+    out.wheels = wheels(params_.cruise_speed, 0);
+  }
+  return out;
+}
+
+}  // namespace m2r::swarm

@@ -1,1 +1,979 @@
-// Filled in by its header's implementation (swarm/include/m2r/swarm/).
+// The simulation loop (simulator.hpp; docs/swarm.md, "Executing a plan", "Self-assembly").
+//
+// Per step: deaths due now; the coordinator's ready actions start; every module with something to do reads
+// its sensors and updates its controller (tbb::parallel_for; each module writes only its own slot and draws
+// only from its own random stream, so the thread count changes nothing); then, in module order, the
+// commands go to the physics, latch strokes, undocks and joint motions that end now take effect, and the
+// physics steps once. A failed action (a controller that gave up, a stalled motor, a dead module, a lock
+// that the physics refused) stops new actions from starting; once the running ones have ended, the planner
+// re-plans from the scene as it stands.
+#include "m2r/swarm/simulator.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <memory>
+#include <set>
+
+#include <nlohmann/json.hpp>
+
+#include "m2r/planner/floor_docking.hpp"
+#include "m2r/planner/replay.hpp"
+#include "m2r/planner/world_collision.hpp"
+#include "m2r/swarm/controller.hpp"
+#include "m2r/swarm/coordinator.hpp"
+#include "m2r/swarm/latch.hpp"
+#include "m2r/swarm/recording.hpp"
+#include "m2r/swarm/sensors.hpp"
+#include "m2r/topology/errors.hpp"
+#include "m2r/topology/text.hpp"
+
+namespace m2r::swarm {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using planner::Action;
+using planner::ActionType;
+using planner::Plan;
+
+constexpr double kStallLimit = 2.0;        // s a motor may stay stalled before its set_joints fails
+constexpr double kJointTolerance = 2e-3;   // rad: a joint waypoint counts as reached
+constexpr double kAtPoseTolerance = 0.01;  // m: a module this close to its pre-dock pose needs no drive
+constexpr double kAtYawTolerance = 0.05;   // rad
+
+double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+std::uint64_t mixSeed(std::uint64_t seed, std::uint64_t k) {
+  std::uint64_t z = seed + 0x9e3779b97f4a7c15ULL * (k + 1);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+std::string mmText(double m) { return formatNumber(m * 1e3, 3) + " mm"; }
+
+// A set_joints, undock or latch stroke the simulator runs itself (controllers only drive).
+struct Running {
+  enum class Kind { Controller, Latch, Undock, Joints } kind = Kind::Controller;
+  int action = -1;
+  int module = -1;                // Controller, Latch, Undock: the module (the active one for a dock)
+  Connection dock;                // Controller (a dock task) and Latch: the dock to lock
+  bool is_dock = false;           // Controller: a dock task (else a drive)
+  double until = 0;               // Latch, Undock: end of the stroke; Controller: the latch stroke's end
+  bool stroking = false;          // Controller: the latch stroke runs
+  std::vector<int> modules;       // Joints: global indices in the action's assembly order
+  std::size_t waypoint = 1;       // Joints: next joint-path waypoint
+  double stalled_since = -1;      // Joints
+  double deadline = 0;            // s: the action fails past it
+};
+
+// The canonical codes of the world's components (planner::configurationCode), one per component.
+std::vector<std::string> componentCodes(const planner::WorldState& world, CanonicalForm& canonical) {
+  std::vector<std::string> codes;
+  for (const auto& comp : planner::components(world))
+    codes.push_back(planner::configurationCode(canonical, *world.spec, planner::componentAssembly(world, comp)));
+  return codes;
+}
+
+// Morton code of a position quantised on the floor: consecutive codes are near each other.
+std::uint64_t mortonCode(double x, double y, const planner::FloorSpec& floor) {
+  const auto q = [](double v, double size) {
+    const double u = std::clamp(v / size + 0.5, 0.0, 1.0);
+    return static_cast<std::uint32_t>(u * 65535.0);
+  };
+  const auto spread = [](std::uint64_t v) {
+    v &= 0xffff;
+    v = (v | (v << 8)) & 0x00ff00ffULL;
+    v = (v | (v << 4)) & 0x0f0f0f0fULL;
+    v = (v | (v << 2)) & 0x33333333ULL;
+    v = (v | (v << 1)) & 0x55555555ULL;
+    return v;
+  };
+  return spread(q(x, floor.size_x)) | (spread(q(y, floor.size_y)) << 1);
+}
+
+class Simulation {
+ public:
+  Simulation(const World& world, const SimulateOptions& options)
+      : world_(world), opt_(options), t0_(Clock::now()) {}
+
+  SimResult run();
+
+ private:
+  // --- set-up and planning ---
+  void resolveGoal();
+  std::optional<Plan> planFromScene(const planner::Scene& scene, std::string& reason);
+  std::optional<Plan> planCopies(std::string& reason);
+  bool adoptPlan(const Plan& plan, std::string& reason);
+  bool replan();
+  // --- actions ---
+  void startAction(int k);
+  void failAction(int k, const std::string& why);
+  void finishAction(int k);
+  std::optional<std::vector<planner::Pose2>> planDriveTo(int m, const planner::Pose2& goal, std::uint64_t salt);
+  void decideLatch(Running& r, double t);
+  void stepRunning(double t);
+  void applyDeaths(double t);
+  // --- record ---
+  void event(RecordedEvent e);
+  void frame(double t);
+  std::string dockText(const Connection& c) const;
+  bool finalMatches();
+
+  const World& world_;
+  const SimulateOptions& opt_;
+  Clock::time_point t0_;
+  std::shared_ptr<const ModuleSpec> spec_;
+  std::uint64_t seed_ = 1;
+  double dt_ = 0.01, duration_ = 600;
+  planner::WorldState start_;
+  std::unique_ptr<Physics> physics_;
+  std::unique_ptr<Sensors> sensors_;
+  std::vector<ModuleController> controllers_;
+  std::vector<ModuleRng> rngs_;
+  std::vector<char> dead_, docked_;
+  std::vector<int> busy_;  // action running on each module, -1 when none
+  std::unique_ptr<RecordingWriter> recorder_;
+  double next_frame_ = 0, record_period_ = 0.1;
+
+  GoalSpec goal_;
+  std::optional<Plan> plan_;
+  std::unique_ptr<Coordinator> coordinator_;
+  std::map<int, Running> running_;  // by action
+  bool ready_dirty_ = true;
+  std::string failure_;  // the last action failure, one sentence
+  std::string no_plan_;  // why the last planning attempt gave nothing
+  std::map<std::string, int> index_;
+  SimResult result_;
+};
+
+std::string Simulation::dockText(const Connection& c) const {
+  return start_.modules[static_cast<size_t>(c.active)].id + " C0 onto " +
+         start_.modules[static_cast<size_t>(c.passive)].id + "." + spec_->face(c.face).name + " N=" +
+         std::to_string(c.orientation);
+}
+
+void Simulation::event(RecordedEvent e) {
+  if (recorder_) recorder_->event(e);
+}
+
+void Simulation::frame(double t) {
+  if (!recorder_) return;
+  const int n = physics_->moduleCount();
+  std::vector<Eigen::Isometry3d> T(static_cast<size_t>(n));
+  std::vector<double> alpha(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    T[static_cast<size_t>(i)] = physics_->T_world_module(i);
+    alpha[static_cast<size_t>(i)] = physics_->alpha(i);
+  }
+  recorder_->frame(t, T, alpha);
+}
+
+void Simulation::resolveGoal() {
+  if (opt_.plan) {
+    goal_.kind = GoalSpec::Kind::Scene;
+    goal_.scene = opt_.plan->goal;
+    goal_.source = opt_.plan->goal.source;
+  } else if (opt_.goal) {
+    goal_ = *opt_.goal;
+  } else {
+    goal_ = world_.goal;
+  }
+}
+
+std::optional<Plan> Simulation::planFromScene(const planner::Scene& scene, std::string& reason) {
+  planner::PlanRequest request = opt_.planning;
+  planner::PlanResult r;
+  try {
+    r = planner::planReconfiguration(scene, goal_.scene, request);
+  } catch (const std::exception& e) {
+    reason = std::string("the planner refused the scene: ") + e.what();
+    return std::nullopt;
+  }
+  if (r.verdict != planner::PlanVerdict::Planned) {
+    reason = std::string("no plan (") + planner::toString(r.verdict) + ")" + (r.reason.empty() ? "" : ": " + r.reason);
+    return std::nullopt;
+  }
+  return r.plan;
+}
+
+// Self-assembly (docs/swarm.md, "Self-assembly"): the components that already are copies of the goal
+// assembly count; the free, living modules are ordered along a Morton curve of their floor positions and cut
+// into groups of the assembly's size, as many as the copies still missing; each group is planned apart in a
+// sub-scene of its own modules (the floor a square around them, moved to the origin so that the planner's
+// parking place, the floor's centre, is the group's centre) and the plans are merged into one, whose groups
+// run concurrently because they share no module.
+std::optional<Plan> Simulation::planCopies(std::string& reason) {
+  const planner::WorldState now = physics_->worldState();
+  CanonicalForm canonical(*spec_, deriveModuleSymmetry(*spec_));
+  const std::string want = planner::configurationCode(canonical, *spec_, goal_.assembly);
+  int complete = 0;
+  for (const std::string& c : componentCodes(now, canonical))
+    if (c == want) ++complete;
+  Plan merged;
+  merged.start = planner::sceneFromWorld(now, "start");
+  merged.start.source = world_.source;
+  merged.goal.spec = spec_;
+  merged.goal.floor = now.floor;
+  merged.seed = opt_.planning.seed;
+  const int k = goal_.assembly.size();
+  int missing = goal_.count - complete;
+  if (missing <= 0 || k <= 0) return merged;
+  std::vector<std::pair<std::uint64_t, int>> free;
+  for (const auto& comp : planner::components(now)) {
+    if (comp.size() != 1) continue;
+    const int m = comp[0];
+    if (dead_[static_cast<size_t>(m)] || !planner::isUpright(now.modules[static_cast<size_t>(m)].T_world_module, 1e-6))
+      continue;
+    const auto& T = now.modules[static_cast<size_t>(m)].T_world_module;
+    free.emplace_back(mortonCode(T.translation().x(), T.translation().y(), now.floor), m);
+  }
+  std::sort(free.begin(), free.end());
+  const int groups = std::min(missing, static_cast<int>(free.size()) / k);
+  if (groups <= 0) {
+    reason = "self-assembly: " + std::to_string(missing) + " more copies of " + std::to_string(k) +
+             "-module assemblies are needed, and only " + std::to_string(free.size()) + " free modules can drive";
+    return std::nullopt;
+  }
+  const planner::Scene whole = planner::sceneFromWorld(now, "now");
+  std::vector<std::optional<planner::PlanResult>> results(static_cast<size_t>(groups));
+  std::vector<Eigen::Vector2d> offsets(static_cast<size_t>(groups));
+  std::vector<std::string> errors(static_cast<size_t>(groups));
+  planner::PlanRequest request = opt_.planning;
+  request.time_limit = std::max(1.0, opt_.planning.time_limit / std::max(1, groups / 2));
+  tbb::parallel_for(0, groups, [&](int g) {
+    planner::Scene sub;
+    sub.name = "group " + std::to_string(g);
+    sub.spec = spec_;
+    Eigen::Vector2d lo(1e300, 1e300), hi(-1e300, -1e300);
+    for (int j = 0; j < k; ++j) {
+      const int m = free[static_cast<size_t>(g * k + j)].second;
+      const Eigen::Vector2d p = now.modules[static_cast<size_t>(m)].T_world_module.translation().head<2>();
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    // A square floor around the group: its extent plus room to build the assembly, within the world's floor.
+    const double assembly_extent = spec_->edge * 2 * k + 0.4;
+    double sx = std::min(now.floor.size_x, (hi.x() - lo.x()) + assembly_extent);
+    double sy = std::min(now.floor.size_y, (hi.y() - lo.y()) + assembly_extent);
+    Eigen::Vector2d c = (lo + hi) / 2;
+    c.x() = std::clamp(c.x(), -now.floor.size_x / 2 + sx / 2, now.floor.size_x / 2 - sx / 2);
+    c.y() = std::clamp(c.y(), -now.floor.size_y / 2 + sy / 2, now.floor.size_y / 2 - sy / 2);
+    offsets[static_cast<size_t>(g)] = c;
+    sub.floor = {sx, sy};
+    for (planner::Obstacle o : now.obstacles) {
+      o.center.x() -= c.x();
+      o.center.y() -= c.y();
+      if (std::abs(o.center.x()) < sx / 2 + o.size.norm() && std::abs(o.center.y()) < sy / 2 + o.size.norm())
+        sub.obstacles.push_back(o);
+    }
+    for (int j = 0; j < k; ++j) {
+      const int m = free[static_cast<size_t>(g * k + j)].second;
+      const auto [ai, mi] = whole.find(now.modules[static_cast<size_t>(m)].id);
+      (void)mi;
+      planner::PlacedAssembly pa = whole.assemblies[static_cast<size_t>(ai)];
+      pa.x -= c.x();
+      pa.y -= c.y();
+      pa.assembly.T_world_base.translation().x() -= c.x();
+      pa.assembly.T_world_base.translation().y() -= c.y();
+      sub.assemblies.push_back(std::move(pa));
+    }
+    planner::Scene goal;
+    goal.name = "copy";
+    goal.spec = spec_;
+    planner::PlacedAssembly ga;
+    ga.assembly = goal_.assembly;
+    goal.assemblies.push_back(ga);
+    planner::PlanRequest rq = request;
+    rq.seed = mixSeed(opt_.planning.seed, static_cast<std::uint64_t>(g));
+    try {
+      planner::finalizeScene(goal);
+      results[static_cast<size_t>(g)] = planner::planReconfiguration(sub, goal, rq);
+    } catch (const std::exception& e) {
+      errors[static_cast<size_t>(g)] = e.what();
+    }
+  });
+  for (int g = 0; g < groups; ++g) {
+    const auto& r = results[static_cast<size_t>(g)];
+    std::string ids;
+    for (int j = 0; j < k; ++j) ids += (j ? ", " : "") + now.modules[static_cast<size_t>(free[static_cast<size_t>(g * k + j)].second)].id;
+    if (!r || r->verdict != planner::PlanVerdict::Planned) {
+      reason = "self-assembly: no plan for the group of " + ids + " (" +
+               (r ? std::string(planner::toString(r->verdict)) + (r->reason.empty() ? "" : ": " + r->reason)
+                  : errors[static_cast<size_t>(g)]) +
+               ")";
+      return std::nullopt;
+    }
+    const Eigen::Vector2d c = offsets[static_cast<size_t>(g)];
+    const std::string prefix = "g" + std::to_string(g) + ".";
+    for (Action a : r->plan.actions) {
+      for (auto& p : a.drive_path) p.head<2>() += c;
+      for (auto& p : a.approach) p.head<2>() += c;
+      merged.actions.push_back(std::move(a));
+    }
+    for (planner::PlacedAssembly pa : r->plan.goal.assemblies) {
+      for (auto& id : pa.assembly.ids) id = prefix + id;
+      merged.goal.assemblies.push_back(std::move(pa));
+    }
+    for (const auto& [from, to] : r->plan.mapping) merged.mapping[from] = prefix + to;
+    merged.docks += r->plan.docks;
+    merged.undocks += r->plan.undocks;
+  }
+  return merged;
+}
+
+// Takes a plan for execution: checks that every module that must act in it can (is alive).
+bool Simulation::adoptPlan(const Plan& plan, std::string& reason) {
+  for (const Action& a : plan.actions) {
+    std::vector<std::string> actors;
+    if (a.type == ActionType::Drive) actors.push_back(a.module);
+    if (a.type == ActionType::Dock || a.type == ActionType::Undock) actors.push_back(a.active);
+    if (a.type == ActionType::SetJoints) actors = a.assembly;
+    for (const std::string& id : actors) {
+      const auto it = index_.find(id);
+      if (it != index_.end() && dead_[static_cast<size_t>(it->second)]) {
+        reason = "the plan needs module " + id + " to " + planner::toString(a.type) + ", and it is dead";
+        return false;
+      }
+    }
+  }
+  plan_ = plan;
+  coordinator_ = std::make_unique<Coordinator>(*plan_, physics_->worldState());
+  ready_dirty_ = true;
+  return true;
+}
+
+bool Simulation::replan() {
+  if (result_.replans >= opt_.max_replans) {
+    no_plan_ = "no re-plan left (at most " + std::to_string(opt_.max_replans) + ")";
+    return false;
+  }
+  ++result_.replans;
+  RecordedEvent e;
+  e.t = physics_->time();
+  e.type = "replan";
+  e.detail = failure_;
+  event(e);
+  std::optional<Plan> plan;
+  std::string reason;
+  if (goal_.kind == GoalSpec::Kind::Copies) {
+    plan = planCopies(reason);
+  } else {
+    planner::Scene now;
+    try {
+      now = planner::sceneFromWorld(physics_->worldState(), "now");
+    } catch (const std::exception& ex) {
+      reason = ex.what();
+    }
+    if (reason.empty()) plan = planFromScene(now, reason);
+  }
+  if (plan && adoptPlan(*plan, reason)) return true;
+  no_plan_ = reason;
+  return false;
+}
+
+std::optional<std::vector<planner::Pose2>> Simulation::planDriveTo(int m, const planner::Pose2& goal,
+                                                                 std::uint64_t salt) {
+  const planner::WorldState world = physics_->worldState();
+  planner::WorldCollisionChecker checker(*spec_, world.floor, world.obstacles);
+  const Eigen::Vector3d n = spec_->face(spec_->activeFace()).T_frame_face.linear().col(2);
+  const double forward_yaw = std::atan2(n.y(), n.x());
+  // planDrive's yaw is the direction of travel; plans use the module frame's yaw (drive_planner.hpp).
+  const auto toDrive = [&](const planner::Pose2& p) { return planner::Pose2(p.x(), p.y(), p.z() + forward_yaw); };
+  const auto fromDrive = [&](const planner::Pose2& p) { return planner::Pose2(p.x(), p.y(), p.z() - forward_yaw); };
+  const double alpha = world.modules[static_cast<size_t>(m)].alpha;
+  const planner::PoseValidityFn valid = [&](const planner::Pose2& p) {
+    return !checker.checkModuleAt(world, planner::uprightPose(*spec_, fromDrive(p)), alpha, {m}).collision;
+  };
+  planner::DriveLimits limits;
+  limits.max_speed = spec_->wheels.max_speed;
+  limits.track = spec_->wheels.track;
+  planner::DriveRequest request = opt_.planning.drive;
+  request.seed = mixSeed(seed_, salt);
+  request.time_limit = std::max(request.time_limit, 0.2);
+  request.bounds = Eigen::Vector4d(-world.floor.size_x / 2, -world.floor.size_y / 2, world.floor.size_x / 2,
+                                   world.floor.size_y / 2);
+  const planner::Pose2 from = physics_->pose2(m);
+  planner::DriveResult r;
+  try {
+    r = planner::planDrive(toDrive(from), toDrive(goal), valid, limits, request);
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+  if (!r.solved) return std::nullopt;
+  std::vector<planner::Pose2> path;
+  for (const auto& p : r.path) path.push_back(fromDrive(p));
+  path.front() = from;
+  path.back() = goal;
+  return path;
+}
+
+void Simulation::failAction(int k, const std::string& why) {
+  const auto it = running_.find(k);
+  if (it != running_.end()) {
+    const Running& r = it->second;
+    if (r.kind == Running::Kind::Joints) {
+      for (int m : r.modules) {
+        physics_->setJointTarget(m, physics_->alpha(m));  // hold where it stands
+        busy_[static_cast<size_t>(m)] = -1;
+      }
+    } else if (r.module >= 0) {
+      busy_[static_cast<size_t>(r.module)] = -1;
+      if (r.kind == Running::Kind::Controller) controllers_[static_cast<size_t>(r.module)].assign(Task{});
+    }
+    running_.erase(it);
+  }
+  coordinator_->finish(k, false);
+  const Action& a = plan_->actions[static_cast<size_t>(k)];
+  failure_ = "action " + std::to_string(k + 1) + " (" + planner::toString(a.type) + ") failed at t = " +
+             formatNumber(physics_->time(), 3) + " s: " + why;
+  ready_dirty_ = true;
+}
+
+void Simulation::finishAction(int k) {
+  const auto it = running_.find(k);
+  if (it != running_.end()) {
+    const Running& r = it->second;
+    for (int m : r.modules) busy_[static_cast<size_t>(m)] = -1;
+    if (r.module >= 0) busy_[static_cast<size_t>(r.module)] = -1;
+    if (r.kind == Running::Kind::Controller && r.module >= 0) controllers_[static_cast<size_t>(r.module)].assign(Task{});
+    running_.erase(it);
+  }
+  coordinator_->finish(k, true);
+  ready_dirty_ = true;
+}
+
+void Simulation::startAction(int k) {
+  const Action& a = plan_->actions[static_cast<size_t>(k)];
+  const double t = physics_->time();
+  coordinator_->start(k);
+  Running r;
+  r.action = k;
+  r.deadline = t + 4 * a.duration + 30;
+  const auto idx = [&](const std::string& id) { return index_.at(id); };
+  switch (a.type) {
+    case ActionType::Drive: {
+      const int m = idx(a.module);
+      if (dead_[static_cast<size_t>(m)]) return failAction(k, "module " + a.module + " is dead");
+      if (docked_[static_cast<size_t>(m)]) return failAction(k, "module " + a.module + " is docked and cannot drive");
+      Task task;
+      task.kind = Task::Kind::Drive;
+      task.action = k;
+      task.path = a.drive_path;
+      controllers_[static_cast<size_t>(m)].assign(task);
+      r.kind = Running::Kind::Controller;
+      r.module = m;
+      break;
+    }
+    case ActionType::Dock: {
+      const int m = idx(a.active), p = idx(a.passive);
+      if (dead_[static_cast<size_t>(m)]) return failAction(k, "module " + a.active + " is dead");
+      r.module = m;
+      r.dock.active = m;
+      r.dock.passive = p;
+      r.dock.face = spec_->faceIndex(a.face);
+      r.dock.orientation = a.orientation;
+      if (a.approach.size() < 2) {  // the faces already touch (the dock that closes a loop): the stroke only
+        r.kind = Running::Kind::Latch;
+        r.until = t + spec_->latch.lock_time;
+        break;
+      }
+      Task task;
+      task.kind = Task::Kind::Dock;
+      task.action = k;
+      task.passive = p;
+      task.face = r.dock.face;
+      task.orientation = a.orientation;
+      task.pre_dock = a.approach.front();
+      task.docked = a.approach.back();
+      const planner::Pose2 here = physics_->pose2(m);
+      if ((here.head<2>() - task.pre_dock.head<2>()).norm() < kAtPoseTolerance &&
+          std::abs(planner::angleDiff(here.z(), task.pre_dock.z())) < kAtYawTolerance) {
+        task.path = {task.pre_dock};
+      } else if (auto path = planDriveTo(m, task.pre_dock, static_cast<std::uint64_t>(k) * 7919 + 1)) {
+        task.path = *path;
+      } else {
+        return failAction(k, "no drive from " + a.active + "'s pose to the pre-dock pose");
+      }
+      controllers_[static_cast<size_t>(m)].assign(task);
+      r.kind = Running::Kind::Controller;
+      r.is_dock = true;
+      break;
+    }
+    case ActionType::Undock: {
+      const int m = idx(a.active);
+      if (dead_[static_cast<size_t>(m)]) return failAction(k, "module " + a.active + " is dead: its latch cannot run");
+      r.kind = Running::Kind::Undock;
+      r.module = m;
+      r.until = t + spec_->latch.lock_time;
+      break;
+    }
+    case ActionType::SetJoints: {
+      r.kind = Running::Kind::Joints;
+      for (const std::string& id : a.assembly) {
+        const int m = idx(id);
+        if (dead_[static_cast<size_t>(m)]) return failAction(k, "module " + id + " is dead: its motor cannot move");
+        r.modules.push_back(m);
+      }
+      if (a.joint_path.size() < 2) {
+        coordinator_->finish(k, true);
+        ready_dirty_ = true;
+        return;
+      }
+      for (size_t j = 0; j < r.modules.size(); ++j)
+        physics_->setJointTarget(r.modules[j], a.joint_path[1][static_cast<Eigen::Index>(j)]);
+      break;
+    }
+  }
+  for (int m : r.modules) busy_[static_cast<size_t>(m)] = k;
+  if (r.module >= 0) busy_[static_cast<size_t>(r.module)] = k;
+  running_[k] = std::move(r);
+}
+
+// The end of a latch stroke: the lock holds when the misalignment at this instant (the physics' true poses)
+// is within the pin-hole tolerances and the dock-failure fault does not strike.
+void Simulation::decideLatch(Running& r, double t) {
+  const Connection& c = r.dock;
+  const Misalignment mis = dockMisalignment(*spec_, physics_->T_world_module(c.active), physics_->alpha(c.active),
+                                            physics_->T_world_module(c.passive), physics_->alpha(c.passive), c.face,
+                                            c.orientation);
+  bool holds = latchHolds(mis, spec_->latch, spec_->sensors.micro_switch.travel);
+  std::string why;
+  if (!holds) {
+    why = "misaligned: lateral " + mmText(mis.lateral) + ", angular " + formatNumber(mis.angular, 4) + " rad, gap " +
+          mmText(mis.gap);
+  } else if (world_.faults.dock_failure > 0 && rngs_[static_cast<size_t>(c.active)].bernoulli(world_.faults.dock_failure)) {
+    holds = false;
+    why = "dock-failure fault";
+  }
+  if (holds) {
+    try {
+      physics_->lock(c);
+    } catch (const std::exception& e) {
+      holds = false;
+      why = std::string("the physics could not lock it: ") + e.what();
+    }
+  }
+  RecordedEvent e;
+  e.t = t;
+  e.active = start_.modules[static_cast<size_t>(c.active)].id;
+  e.passive = start_.modules[static_cast<size_t>(c.passive)].id;
+  e.face = spec_->face(c.face).name;
+  e.orientation = c.orientation;
+  const int k = r.action;
+  const bool controlled = r.kind == Running::Kind::Controller;
+  ModuleController& ctl = controllers_[static_cast<size_t>(c.active)];
+  if (holds) {
+    e.type = "dock";
+    event(e);
+    ++result_.docks;
+    docked_[static_cast<size_t>(c.active)] = docked_[static_cast<size_t>(c.passive)] = 1;
+    if (controlled) ctl.latchResult(true);
+    finishAction(k);
+    return;
+  }
+  e.type = "dock_failed";
+  e.detail = why;
+  event(e);
+  ++result_.dock_failures;
+  if (!controlled) return failAction(k, "the lock of " + dockText(c) + " failed (" + why + ")");
+  r.stroking = false;
+  ctl.latchResult(false);
+  if (ctl.state() == ControllerState::Failed)
+    failAction(k, "the lock of " + dockText(c) + " failed " + std::to_string(ctl.retries()) + " times (last: " + why + ")");
+}
+
+void Simulation::stepRunning(double t) {
+  std::vector<int> keys;
+  for (const auto& [k, r] : running_) keys.push_back(k);
+  for (int k : keys) {
+    auto it = running_.find(k);
+    if (it == running_.end()) continue;
+    Running& r = it->second;
+    const Action& a = plan_->actions[static_cast<size_t>(k)];
+    if (t > r.deadline && !(r.kind == Running::Kind::Controller && r.stroking)) {
+      failAction(k, "not done within " + formatNumber(r.deadline - a.t_start, 3) + " s (4 x its planned " +
+                        formatNumber(a.duration, 3) + " s + 30 s)");
+      continue;
+    }
+    switch (r.kind) {
+      case Running::Kind::Controller: {
+        ModuleController& ctl = controllers_[static_cast<size_t>(r.module)];
+        if (r.stroking) {
+          if (t >= r.until) decideLatch(r, t);
+        } else if (ctl.state() == ControllerState::Done) {
+          finishAction(k);
+        } else if (ctl.state() == ControllerState::Failed) {
+          failAction(k, "the controller of " + start_.modules[static_cast<size_t>(r.module)].id + " gave up");
+        }
+        break;
+      }
+      case Running::Kind::Latch:
+        if (t >= r.until) decideLatch(r, t);
+        break;
+      case Running::Kind::Undock:
+        if (t >= r.until) {
+          RecordedEvent e;
+          e.t = t;
+          e.type = "undock";
+          e.active = a.active;
+          e.passive = a.passive;
+          e.face = a.face;
+          e.orientation = a.orientation;
+          for (const Connection& c : physics_->connections())
+            if (c.active == r.module) {
+              e.passive = start_.modules[static_cast<size_t>(c.passive)].id;
+              e.face = spec_->face(c.face).name;
+              e.orientation = c.orientation;
+            }
+          physics_->release(r.module);
+          event(e);
+          ++result_.undocks;
+          docked_.assign(docked_.size(), 0);
+          for (const Connection& c : physics_->connections())
+            docked_[static_cast<size_t>(c.active)] = docked_[static_cast<size_t>(c.passive)] = 1;
+          finishAction(k);
+        }
+        break;
+      case Running::Kind::Joints: {
+        bool stalled = false, reached = true;
+        const Eigen::VectorXd& target = a.joint_path[r.waypoint];
+        for (size_t j = 0; j < r.modules.size(); ++j) {
+          const int m = r.modules[j];
+          if (physics_->motorState(m) == MotorState::Stalled) stalled = true;
+          if (std::abs(physics_->alpha(m) - target[static_cast<Eigen::Index>(j)]) > kJointTolerance) reached = false;
+        }
+        if (stalled) {
+          if (r.stalled_since < 0) {
+            r.stalled_since = t;
+            RecordedEvent e;
+            e.t = t;
+            e.type = "stall";
+            for (int m : r.modules)
+              if (physics_->motorState(m) == MotorState::Stalled) {
+                e.module = start_.modules[static_cast<size_t>(m)].id;
+                break;
+              }
+            e.detail = "set_joints action " + std::to_string(k + 1);
+            event(e);
+          } else if (t - r.stalled_since > kStallLimit) {
+            failAction(k, "a motor stalled for more than " + formatNumber(kStallLimit) + " s");
+            break;
+          }
+        } else {
+          r.stalled_since = -1;
+        }
+        if (reached) {
+          ++r.waypoint;
+          if (r.waypoint >= a.joint_path.size()) {
+            finishAction(k);
+            break;
+          }
+          for (size_t j = 0; j < r.modules.size(); ++j)
+            physics_->setJointTarget(r.modules[j], a.joint_path[r.waypoint][static_cast<Eigen::Index>(j)]);
+        }
+        break;
+      }
+    }
+  }
+}
+
+void Simulation::applyDeaths(double t) {
+  for (const ModuleDeath& d : world_.faults.deaths) {
+    const auto it = index_.find(d.module);
+    if (it == index_.end() || d.time > t) continue;
+    const int m = it->second;
+    if (dead_[static_cast<size_t>(m)]) continue;
+    dead_[static_cast<size_t>(m)] = 1;
+    controllers_[static_cast<size_t>(m)].kill();
+    physics_->kill(m);
+    physics_->setWheels(m, {});
+    RecordedEvent e;
+    e.t = t;
+    e.type = "death";
+    e.module = d.module;
+    event(e);
+    // An action the dead module takes part in fails (a dead passive module of a dock is only a body).
+    const int k = busy_[static_cast<size_t>(m)];
+    if (k >= 0 && coordinator_) {
+      const Running& r = running_.at(k);
+      const bool passive_only = r.kind != Running::Kind::Joints && r.module != m;
+      if (!passive_only) failAction(k, "module " + d.module + " died at t = " + formatNumber(d.time, 3) + " s");
+    }
+  }
+}
+
+bool Simulation::finalMatches() {
+  const planner::WorldState now = physics_->worldState();
+  CanonicalForm canonical(*spec_, deriveModuleSymmetry(*spec_));
+  std::vector<std::string> have = componentCodes(now, canonical);
+  if (goal_.kind == GoalSpec::Kind::Copies) {
+    const std::string want = planner::configurationCode(canonical, *spec_, goal_.assembly);
+    return std::count(have.begin(), have.end(), want) >= goal_.count;
+  }
+  std::vector<std::string> want;
+  for (const auto& pa : goal_.scene.assemblies)
+    want.push_back(planner::configurationCode(canonical, *spec_, pa.assembly));
+  std::sort(have.begin(), have.end());
+  std::sort(want.begin(), want.end());
+  return have == want;
+}
+
+SimResult Simulation::run() {
+  seed_ = opt_.seed.value_or(world_.simulation.seed);
+  duration_ = opt_.duration.value_or(world_.simulation.duration);
+  dt_ = world_.simulation.time_step;
+  record_period_ = 1.0 / world_.simulation.record_rate;
+  result_.seed = seed_;
+  result_.physics = toString(opt_.physics);
+  start_ = planner::worldFromScene(world_.scene);
+  spec_ = start_.spec;
+  const int n = start_.size();
+  for (int i = 0; i < n; ++i) index_[start_.modules[static_cast<size_t>(i)].id] = i;
+  result_.modules = n;
+
+  if (opt_.plan) {
+    std::set<std::string> plan_ids, world_ids;
+    for (const auto& pa : opt_.plan->start.assemblies) plan_ids.insert(pa.assembly.ids.begin(), pa.assembly.ids.end());
+    for (const auto& m : start_.modules) world_ids.insert(m.id);
+    if (plan_ids != world_ids) {
+      std::string missing;
+      for (const auto& id : plan_ids)
+        if (!world_ids.count(id)) missing += (missing.empty() ? "" : ", ") + id;
+      for (const auto& id : world_ids)
+        if (!plan_ids.count(id)) missing += (missing.empty() ? "" : ", ") + id;
+      throw InputError(opt_.plan->start.source, 0,
+                       "the plan's start modules are not the world's (" + world_.source + "): " + missing +
+                           " in one and not the other");
+    }
+  }
+  resolveGoal();
+  std::vector<Connection> candidates;
+  if (opt_.plan)
+    for (const Action& a : opt_.plan->actions)
+      if (a.type == ActionType::Dock)
+        candidates.push_back({index_.at(a.active), index_.at(a.passive), spec_->faceIndex(a.face), a.orientation, 0});
+  dead_.assign(static_cast<size_t>(n), 0);
+  docked_.assign(static_cast<size_t>(n), 0);
+  busy_.assign(static_cast<size_t>(n), -1);
+  for (const Connection& c : start_.connections)
+    docked_[static_cast<size_t>(c.active)] = docked_[static_cast<size_t>(c.passive)] = 1;
+
+  // Planning before the physics exists needs only the scene (the mujoco physics declares the plan's docks).
+  std::optional<Plan> first = opt_.plan;
+  std::string reason;
+  bool planning_failed = false;
+  if (!first && goal_.kind == GoalSpec::Kind::Scene) {
+    first = planFromScene(world_.scene, reason);
+    if (!first) planning_failed = true;
+    if (first)
+      for (const Action& a : first->actions)
+        if (a.type == ActionType::Dock)
+          candidates.push_back({index_.at(a.active), index_.at(a.passive), spec_->faceIndex(a.face), a.orientation, 0});
+  }
+  physics_ = makePhysics(opt_.physics, start_, candidates);
+  SensorNoise noise = SensorNoise::fromSpec(spec_->sensors);
+  if (world_.noise.ultrasonic) noise.ultrasonic = *world_.noise.ultrasonic;
+  if (world_.noise.infrared_bearing) noise.infrared_bearing = *world_.noise.infrared_bearing;
+  if (world_.noise.infrared_intensity) noise.infrared_intensity = *world_.noise.infrared_intensity;
+  noise.dropout = world_.faults.sensor_dropout;
+  sensors_ = std::make_unique<Sensors>(*spec_, noise);
+  controllers_.reserve(static_cast<size_t>(n));
+  rngs_.reserve(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    controllers_.emplace_back(*spec_, i);
+    rngs_.emplace_back(seed_, i);
+  }
+  if (!opt_.record.empty()) {
+    RecordingHeader h;
+    h.physics = physics_->name();
+    h.seed = seed_;
+    h.time_step = dt_;
+    h.record_period = record_period_;
+    for (const auto& m : start_.modules) h.modules.push_back(m.id);
+    h.scene = world_.scene;
+    recorder_ = std::make_unique<RecordingWriter>(opt_.record, h);
+  }
+  if (goal_.kind == GoalSpec::Kind::Copies) {
+    first = planCopies(reason);
+    if (!first) planning_failed = true;
+  }
+  if (first && !adoptPlan(*first, reason)) planning_failed = true;
+
+  const Behaviour behaviour = world_.simulation.behaviour;
+  std::vector<SensorReadings> readings(static_cast<size_t>(n));
+  std::vector<ControllerOutput> outputs(static_cast<size_t>(n));
+  std::vector<char> active(static_cast<size_t>(n), 0);
+  std::vector<WheelCommand> last(static_cast<size_t>(n));
+  tbb::task_arena arena(opt_.threads > 0 ? opt_.threads : tbb::task_arena::automatic);
+  double next_progress = opt_.progress_period;
+  std::string status, why;
+  frame(0);
+  next_frame_ = record_period_;
+  const auto stepsDone = [&](double t) { return t >= duration_ - 1e-9; };
+  while (true) {
+    const double t = physics_->time();
+    if (planning_failed) {
+      status = "failed";
+      why = reason;
+      break;
+    }
+    if (coordinator_ && coordinator_->done()) {
+      status = "completed";
+      break;
+    }
+    if (opt_.stop.eval()) {
+      status = "stopped";
+      why = "stopped at t = " + formatNumber(t, 3) + " s";
+      break;
+    }
+    if (stepsDone(t)) {
+      status = coordinator_ ? "timeout" : "no_goal";
+      why = coordinator_ ? "the duration limit of " + formatNumber(duration_) + " s was reached" : "";
+      break;
+    }
+    applyDeaths(t);
+    if (coordinator_ && coordinator_->failed() && running_.empty()) {
+      if (!replan()) {
+        status = "failed";
+        why = failure_ + "; " + no_plan_;
+        break;
+      }
+      continue;
+    }
+    if (coordinator_ && ready_dirty_) {
+      ready_dirty_ = false;
+      for (int k : coordinator_->ready())
+        if (!running_.count(k)) startAction(k);
+      if (coordinator_->done()) continue;
+    }
+    // Sense and decide, in parallel: each module only its own slot.
+    for (int i = 0; i < n; ++i) {
+      const auto u = static_cast<size_t>(i);
+      const ControllerState s = controllers_[u].state();
+      const bool resting = s == ControllerState::Idle || s == ControllerState::Done || s == ControllerState::Failed ||
+                           s == ControllerState::Dead;
+      const bool wanders = behaviour == Behaviour::Wander && s == ControllerState::Idle && !docked_[u] && !dead_[u];
+      active[u] = !resting || wanders;
+    }
+    arena.execute([&] {
+      tbb::parallel_for(tbb::blocked_range<int>(0, n, 64), [&](const tbb::blocked_range<int>& range) {
+        for (int i = range.begin(); i < range.end(); ++i) {
+          const auto u = static_cast<size_t>(i);
+          if (!active[u]) continue;
+          readings[u] = sensors_->read(*physics_, i, rngs_[u]);
+          outputs[u] = controllers_[u].update(t, dt_, readings[u], behaviour, &rngs_[u]);
+        }
+      });
+    });
+    // Apply, in module order.
+    for (int i = 0; i < n; ++i) {
+      const auto u = static_cast<size_t>(i);
+      const WheelCommand cmd = active[u] ? outputs[u].wheels : WheelCommand{};
+      if (cmd.left != last[u].left || cmd.right != last[u].right) {
+        physics_->setWheels(i, cmd);
+        last[u] = cmd;
+      }
+      if (!active[u]) continue;
+      ControllerOutput& out = outputs[u];
+      const int k = busy_[u];
+      if (out.start_latch && k >= 0) {
+        Running& r = running_.at(k);
+        r.stroking = true;
+        r.until = t + spec_->latch.lock_time;
+        RecordedEvent e;
+        e.t = t;
+        e.type = "switch";
+        e.module = start_.modules[u].id;
+        event(e);
+      }
+      if (out.request_path) {
+        const Task& task = controllers_[u].task();
+        const planner::Pose2 goal = task.kind == Task::Kind::Dock ? task.pre_dock : task.path.back();
+        if (auto path = planDriveTo(i, goal, static_cast<std::uint64_t>(t / dt_) * 131 + u))
+          controllers_[u].newPath(*path);
+        else
+          controllers_[u].newPath({});
+      }
+      out = ControllerOutput{};
+    }
+    stepRunning(t);
+    physics_->step(dt_);
+    for (int i = 0; i < n; ++i) result_.distance_m += physics_->speed(i) * dt_;
+    const double t1 = physics_->time();
+    if (t1 >= next_frame_ - 1e-9) {
+      frame(t1);
+      next_frame_ += record_period_;
+    }
+    if (opt_.progress && secondsSince(t0_) >= next_progress) {
+      next_progress += opt_.progress_period;
+      SimProgress p;
+      p.sim_seconds = t1;
+      p.wall_seconds = secondsSince(t0_);
+      p.duration = duration_;
+      if (coordinator_) {
+        p.actions_total = static_cast<int>(plan_->actions.size());
+        for (int k = 0; k < p.actions_total; ++k)
+          if (coordinator_->status(k) == ActionStatus::Done) ++p.actions_done;
+      }
+      p.docks = result_.docks;
+      opt_.progress(p);
+    }
+  }
+  result_.status = status;
+  result_.completed = status == "completed";
+  result_.reason = why;
+  result_.sim_seconds = physics_->time();
+  result_.final_scene = planner::sceneFromWorld(physics_->worldState(), "final");
+  result_.final_scene.spec = spec_;
+  result_.modules = physics_->moduleCount();
+  if (goal_.kind != GoalSpec::Kind::None) result_.final_matches_goal = finalMatches();
+  result_.wall_seconds = secondsSince(t0_);
+  if (recorder_) {
+    frame(result_.sim_seconds);
+    // The end line holds the metrics without the wall time, so that a recording depends on the seed, the
+    // world and the physics only (byte-identical whatever the thread count or the machine's load).
+    nlohmann::ordered_json end = nlohmann::ordered_json::parse(resultToJson(result_));
+    end.erase("wall_seconds");
+    recorder_->finish(result_.sim_seconds, end.dump());
+  }
+  return result_;
+}
+
+}  // namespace
+
+SimResult simulate(const World& world, const SimulateOptions& options) {
+  Simulation sim(world, options);
+  return sim.run();
+}
+
+std::string resultToJson(const SimResult& r) {
+  nlohmann::ordered_json j;
+  j["completed"] = r.completed;
+  j["status"] = r.status;
+  j["reason"] = r.reason;
+  j["sim_seconds"] = r.sim_seconds;
+  j["wall_seconds"] = r.wall_seconds;
+  j["modules"] = r.modules;
+  j["docks"] = r.docks;
+  j["undocks"] = r.undocks;
+  j["dock_failures"] = r.dock_failures;
+  j["replans"] = r.replans;
+  j["distance_m"] = r.distance_m;
+  if (r.final_matches_goal) {
+    j["final_matches_goal"] = *r.final_matches_goal;
+  } else {
+    j["final_matches_goal"] = nullptr;
+  }
+  j["physics"] = r.physics;
+  j["seed"] = r.seed;
+  return j.dump();
+}
+
+}  // namespace m2r::swarm

@@ -17,6 +17,7 @@
 #include <string>
 
 #include "m2r/planner/plan.hpp"
+#include "m2r/topology/canonical.hpp"
 
 namespace m2r::planner {
 
@@ -36,5 +37,13 @@ struct ReplayResult {
 };
 
 ReplayResult replayPlan(const Scene& start, const Plan& plan, const ReplayRequest& request = {});
+
+/// The canonical code of an assembly's configuration, "tree:" or "ring:" and the slot string of its canonical
+/// form: two assemblies are the same configuration (isomorphic, up to the module's symmetry) exactly when
+/// their codes are equal. This is how the replay compares the final configuration with the goal (as a
+/// multiset of codes, one per assembly), and how the swarm simulator does. Throws std::invalid_argument for
+/// an assembly of more than one loop. The first overload reuses a CanonicalForm of `spec` (faster in loops).
+std::string configurationCode(CanonicalForm& canonical, const ModuleSpec& spec, const Assembly& assembly);
+std::string configurationCode(const ModuleSpec& spec, const Assembly& assembly);
 
 }  // namespace m2r::planner

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "m2r/swarm/sensors.hpp"
+#include "m2r/swarm/world.hpp"
 
 namespace m2r::swarm {
 
@@ -59,8 +60,10 @@ class ModuleController {
  public:
   ModuleController(const ModuleSpec& spec, int module, const ControllerParams& params = {});
   void assign(const Task& task);
-  /// One control step at time t from this module's readings.
-  ControllerOutput update(double t, double dt, const SensorReadings& readings, Behaviour behaviour);
+  /// One control step at time t from this module's readings. `rng` (the module's own stream) draws Wander's
+  /// turn directions; without one it always turns left.
+  ControllerOutput update(double t, double dt, const SensorReadings& readings, Behaviour behaviour,
+                          ModuleRng* rng = nullptr);
   /// The latch stroke the controller started ended: locked or not.
   void latchResult(bool locked);
   /// A new path after request_path (empty: none found; the controller keeps waiting and asks again).
@@ -82,6 +85,20 @@ class ModuleController {
   std::size_t waypoint_ = 0;
   double state_since_ = 0;
   Pose2 back_off_from_ = Pose2::Zero();
+  Pose2 segment_from_ = Pose2::Zero();  ///< where the current path segment starts
+  bool segment_set_ = false;            ///< segment_from_ is taken from the odometry at the next update
+  double forward_yaw_ = 0;              ///< direction of travel in the module frame (C0's normal), rad
+  int turn_dir_ = 0;                    ///< Wander: +1 left, -1 right, 0 driving straight
+  double turn_since_ = 0;
+  double now_ = 0;
+
+  void enter(ControllerState state);
+  WheelCommand wheels(double v, double omega) const;
+  ControllerOutput navigate(const SensorReadings& r);
+  ControllerOutput align(const SensorReadings& r);
+  ControllerOutput approach(const SensorReadings& r);
+  ControllerOutput wander(const SensorReadings& r, ModuleRng* rng);
+  const InfraredSignal* partnerSignal(const SensorReadings& r) const;
 };
 
 }  // namespace m2r::swarm

@@ -32,13 +32,21 @@ class Coordinator {
   bool done() const;
   /// Some action Failed: the simulator re-plans from the current scene.
   bool failed() const;
-  /// The actions each action waits for (for tests and the report).
+  /// The actions each action waits for, ascending (for tests and the report): every earlier action that
+  /// touches a module it touches.
   const std::vector<std::vector<int>>& dependencies() const { return depends_on_; }
+  /// The global module indices (in `start`) each action touches, ascending.
+  const std::vector<std::vector<int>>& touches() const { return touches_; }
 
  private:
   planner::Plan plan_;
   std::vector<std::vector<int>> depends_on_;
+  std::vector<std::vector<int>> touches_;
+  std::vector<std::vector<int>> dependents_;
+  std::vector<int> pending_;      ///< dependencies not yet Done
   std::vector<ActionStatus> status_;
+  int done_ = 0;
+  int failed_ = 0;
 };
 
 }  // namespace m2r::swarm
