@@ -25,7 +25,8 @@ add_executable(m2r
   enumerate_report.cpp
   enumerate_mpi.cpp
   cmd_replay.cpp
-  cmd_plan.cpp)
+  cmd_plan.cpp
+  cmd_simulate.cpp)
 target_link_libraries(m2r PRIVATE m2r::swarm CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_link_libraries(m2r PRIVATE m2r::report)
 # The version a checkpoint records (m2r enumerate refuses a checkpoint of another version).

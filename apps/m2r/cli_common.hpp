@@ -84,5 +84,7 @@ void addReplayCommand(CLI::App& app, int& exit_code);
 // reconfiguration planning (docs/planner.md): m2r plan, m2r docks (cmd_plan.cpp)
 void addPlanCommand(CLI::App& app, int& exit_code);
 void addDocksCommand(CLI::App& app, int& exit_code);
+// cmd_simulate.cpp: m2r simulate (the swarm simulator).
+void addSimulateCommand(CLI::App& app, int& exit_code);
 
 }  // namespace m2r::cli
