@@ -3,3 +3,5 @@
 include(${PROJECT_SOURCE_DIR}/cmake/M2rPeers.cmake)
 m2r_add_test(swarm_mujoco_physics_test SOURCES mujoco_physics_test.cpp LIBS m2r::swarm m2r_peer_mujoco LABEL unit
              TIMEOUT 60)
+# The controllers, the coordinator and the simulation loop (controller.hpp, coordinator.hpp, simulator.hpp).
+m2r_add_test(swarm_coordinator_test SOURCES coordinator_test.cpp LIBS m2r::swarm LABEL unit TIMEOUT 60)
