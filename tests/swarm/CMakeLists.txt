@@ -5,3 +5,4 @@ m2r_add_test(swarm_mujoco_physics_test SOURCES mujoco_physics_test.cpp LIBS m2r:
              TIMEOUT 60)
 # The controllers, the coordinator and the simulation loop (controller.hpp, coordinator.hpp, simulator.hpp).
 m2r_add_test(swarm_coordinator_test SOURCES coordinator_test.cpp LIBS m2r::swarm LABEL unit TIMEOUT 60)
+m2r_add_test(swarm_controller_test SOURCES controller_test.cpp LIBS m2r::swarm LABEL unit TIMEOUT 30)

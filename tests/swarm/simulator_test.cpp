@@ -1,0 +1,258 @@
+// The simulator end to end with the planar physics (swarm/simulator.hpp): plans from the planner executed by
+// simulated modules to the goal's configuration (and replayed by planner::replayPlan), a misaligned lock
+// that fails and is retried, dock-failure faults recovered from, determinism across thread counts, and
+// count in = count out under faults (deaths, dock failures, dropouts) read back from the recording.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "m2r/planner/replay.hpp"
+#include "m2r/planner/sequence.hpp"
+#include "m2r/swarm/recording.hpp"
+#include "m2r/swarm/simulator.hpp"
+#include "m2r/swarm/world.hpp"
+
+namespace m2r::swarm {
+namespace {
+
+std::string path(const std::string& rel) { return std::string(M2R_SOURCE_DIR) + "/" + rel; }
+
+std::string readFile(const std::string& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string tempPath(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("m2r_simulator_test_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  return (dir / name).string();
+}
+
+const char* kPairWorld = R"(name: pair
+floor: {size: [1.5, 1.5]}
+assemblies:
+  - {assembly: {modules: [a1]}, pose: {x: -0.25, y: 0.1}}
+  - {assembly: {modules: [a2]}, pose: {x: 0.25, y: -0.1, yaw: 0.6}}
+simulation: {time_step: 0.01, seed: 5, duration: 200, record_rate: 10}
+)";
+
+const char* kPairGoal = R"(name: pair-goal
+assemblies:
+  - assembly:
+      name: pair
+      modules: [p1, p2]
+      connections: [{active: p2, passive: p1, face: C2, orientation: 0}]
+)";
+
+planner::Plan planFor(const planner::Scene& start, const planner::Scene& goal) {
+  planner::PlanRequest request;
+  request.seed = 1;
+  request.time_limit = 5;
+  const planner::PlanResult r = planner::planReconfiguration(start, goal, request);
+  EXPECT_EQ(r.verdict, planner::PlanVerdict::Planned) << r.reason;
+  const planner::ReplayResult replay = planner::replayPlan(start, r.plan);
+  EXPECT_TRUE(replay.ok) << "replay: step " << replay.step << ": " << replay.what;
+  return r.plan;
+}
+
+void expectExecuted(const SimResult& r, const std::string& what) {
+  SCOPED_TRACE(what + ": " + resultToJson(r));
+  EXPECT_TRUE(r.completed);
+  EXPECT_EQ(r.status, "completed");
+  ASSERT_TRUE(r.final_matches_goal.has_value());
+  EXPECT_TRUE(*r.final_matches_goal);
+  EXPECT_GT(r.distance_m, 0);
+}
+
+TEST(Simulator, TwoModulePairExecutesThePlannersPlan) {
+  const World world = parseWorld(kPairWorld, "pair.yaml");
+  const planner::Scene goal = planner::parseScene(kPairGoal, "pair-goal.yaml");
+  const planner::Plan plan = planFor(world.scene, goal);
+  SimulateOptions opt;
+  opt.plan = plan;
+  opt.threads = 1;
+  const SimResult r = simulate(world, opt);
+  expectExecuted(r, "pair");
+  EXPECT_EQ(r.docks, plan.docks);
+  EXPECT_EQ(r.undocks, plan.undocks);
+  EXPECT_EQ(r.modules, 2);
+  EXPECT_EQ(r.replans, 0);
+  // Executed, not teleported: it takes at least as long as the plan at the speed limits.
+  EXPECT_GE(r.sim_seconds, plan.duration() * 0.9);
+}
+
+TEST(Simulator, SixFreeModulesBuildTheCaterpillar) {
+  const World world = loadWorld(path("examples/worlds/six-free.yaml"));
+  const planner::Plan plan = planFor(world.scene, world.goal.scene);
+  SimulateOptions opt;
+  opt.plan = plan;
+  opt.threads = 2;
+  const std::string rec = tempPath("six.jsonl");
+  opt.record = rec;
+  const SimResult r = simulate(world, opt);
+  expectExecuted(r, "six-free");
+  EXPECT_EQ(r.docks, plan.docks);
+  // The recording reads back and re-checks (no overlap, every dock legal, count in = count out).
+  const Recording recording = readRecording(rec);
+  const RecordingCheck check = checkRecording(recording);
+  EXPECT_TRUE(check.ok) << "line " << check.line << ", t = " << check.t << ": " << check.violation;
+  EXPECT_EQ(recording.end.modules, 6);
+  int docks = 0;
+  for (const auto& e : recording.events) docks += e.type == "dock";
+  EXPECT_EQ(docks, r.docks);
+}
+
+TEST(Simulator, WorldGoalIsPlannedFirst) {
+  World world = parseWorld(kPairWorld, "pair.yaml");
+  world.goal.kind = GoalSpec::Kind::Scene;
+  world.goal.scene = planner::parseScene(kPairGoal, "pair-goal.yaml");
+  SimulateOptions opt;
+  opt.planning.time_limit = 5;
+  const SimResult r = simulate(world, opt);
+  expectExecuted(r, "pair with the world's goal");
+}
+
+TEST(Simulator, MisalignedLockFailsAndIsRetried) {
+  // Pin holes so tight (1 micrometre) that no approach meets them: each stroke fails as misaligned, the
+  // controller backs off and tries again max_retries times, then the simulator re-plans; at the end the run
+  // says what could not be done.
+  auto spec = std::make_shared<ModuleSpec>(defaultModuleSpec());
+  spec->latch.lateral_tolerance = 1e-6;
+  planner::SceneLoadOptions so;
+  so.default_spec = spec;
+  const World world = parseWorld(kPairWorld, "pair.yaml", so);
+  const planner::Scene goal = planner::parseScene(kPairGoal, "pair-goal.yaml", so);
+  const planner::Plan plan = planFor(world.scene, goal);
+  SimulateOptions opt;
+  opt.plan = plan;
+  opt.max_replans = 1;
+  opt.planning.time_limit = 5;
+  const std::string rec = tempPath("misaligned.jsonl");
+  opt.record = rec;
+  const SimResult r = simulate(world, opt);
+  SCOPED_TRACE(resultToJson(r));
+  EXPECT_FALSE(r.completed);
+  EXPECT_EQ(r.status, "failed");
+  EXPECT_NE(r.reason.find("lock"), std::string::npos) << r.reason;
+  EXPECT_EQ(r.replans, 1);
+  const int attempts = ControllerParams{}.max_retries + 1;
+  EXPECT_EQ(r.dock_failures, attempts * (r.replans + 1));
+  EXPECT_EQ(r.docks, 0);
+  ASSERT_TRUE(r.final_matches_goal.has_value());
+  EXPECT_FALSE(*r.final_matches_goal);
+  const Recording recording = readRecording(rec);
+  int failed = 0, switches = 0, replans = 0;
+  for (const auto& e : recording.events) {
+    if (e.type == "dock_failed") {
+      ++failed;
+      EXPECT_NE(e.detail.find("misaligned"), std::string::npos) << e.detail;
+    }
+    switches += e.type == "switch";
+    replans += e.type == "replan";
+  }
+  EXPECT_EQ(failed, r.dock_failures);
+  EXPECT_EQ(switches, r.dock_failures);  // every failed stroke followed a micro-switch: a real retry
+  EXPECT_EQ(replans, 1);
+}
+
+TEST(Simulator, DockFailureFaultsAreRetriedToTheGoal) {
+  World world = loadWorld(path("examples/worlds/six-free.yaml"));
+  world.faults.dock_failure = 0.4;
+  const planner::Plan plan = planFor(world.scene, world.goal.scene);
+  SimulateOptions opt;
+  opt.plan = plan;
+  opt.seed = 11;
+  opt.planning.time_limit = 5;
+  const SimResult r = simulate(world, opt);
+  SCOPED_TRACE("seed 11: " + resultToJson(r));
+  expectExecuted(r, "six-free with dock failures");
+  EXPECT_GT(r.dock_failures, 0);
+  EXPECT_EQ(r.docks, plan.docks);
+}
+
+TEST(Simulator, SameSeedSameRecordingWhateverTheThreads) {
+  const World world = loadWorld(path("examples/worlds/faults.yaml"));
+  std::string first;
+  for (int threads : {1, 2}) {
+    SimulateOptions opt;
+    opt.threads = threads;
+    opt.duration = 30;
+    opt.planning.time_limit = 5;
+    opt.record = tempPath("det" + std::to_string(threads) + ".jsonl");
+    simulate(world, opt);
+    const std::string text = readFile(opt.record);
+    ASSERT_FALSE(text.empty());
+    if (first.empty()) {
+      first = text;
+    } else {
+      EXPECT_TRUE(text == first) << "the recordings with 1 and 2 threads differ";
+    }
+  }
+}
+
+TEST(Simulator, CountInEqualsCountOutUnderFaults) {
+  World world = loadWorld(path("examples/worlds/faults.yaml"));
+  world.faults.sensor_dropout = 0.2;
+  world.faults.dock_failure = 0.3;
+  world.faults.deaths.push_back({"w1", 1.0, 0});
+  SimulateOptions opt;
+  opt.duration = 60;
+  opt.planning.time_limit = 5;
+  const std::string rec = tempPath("faults.jsonl");
+  opt.record = rec;
+  const SimResult r = simulate(world, opt);
+  SCOPED_TRACE(resultToJson(r));
+  const int n = world.scene.moduleCount();
+  EXPECT_EQ(r.modules, n);
+  EXPECT_EQ(r.final_scene.moduleCount(), n);
+  const Recording recording = readRecording(rec);
+  ASSERT_EQ(static_cast<int>(recording.header.modules.size()), n);
+  ASSERT_FALSE(recording.frames.empty());
+  EXPECT_EQ(static_cast<int>(recording.frames.front().samples.size()), n);  // the first frame lists all
+  RecordingCursor cursor(recording);
+  for (size_t k = 0; k < recording.frames.size(); ++k) {
+    cursor.advanceTo(k);
+    ASSERT_EQ(static_cast<int>(cursor.T_world_module.size()), n) << "frame " << k;
+    for (const auto& T : cursor.T_world_module) ASSERT_TRUE(T.matrix().allFinite()) << "frame " << k;
+  }
+  EXPECT_EQ(recording.end.modules, n);
+  int deaths = 0;
+  for (const auto& e : recording.events) deaths += e.type == "death";
+  EXPECT_EQ(deaths, 3);  // w1 at 1 s, w3 at 20 s, w6 at 45.5 s
+  const RecordingCheck check = checkRecording(recording);
+  EXPECT_TRUE(check.ok) << "line " << check.line << ", t = " << check.t << ": " << check.violation;
+}
+
+TEST(Simulator, StopEndsTheRunWithAFinishedRecording) {
+  const World world = loadWorld(path("examples/worlds/faults.yaml"));
+  SimulateOptions opt;
+  opt.planning.time_limit = 5;
+  opt.stop = TerminationCondition::always();
+  const std::string rec = tempPath("stopped.jsonl");
+  opt.record = rec;
+  const SimResult r = simulate(world, opt);
+  EXPECT_EQ(r.status, "stopped");
+  EXPECT_FALSE(r.completed);
+  const Recording recording = readRecording(rec);  // not truncated: the end line is there
+  EXPECT_EQ(recording.end.modules, world.scene.moduleCount());
+}
+
+TEST(Simulator, ResultJsonHasTheDocumentedKeys) {
+  SimResult r;
+  r.status = "completed";
+  r.completed = true;
+  const auto j = nlohmann::json::parse(resultToJson(r));
+  for (const char* key : {"completed", "status", "reason", "sim_seconds", "wall_seconds", "modules", "docks", "undocks",
+                          "dock_failures", "replans", "distance_m", "final_matches_goal", "physics", "seed"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_TRUE(j["final_matches_goal"].is_null());
+}
+
+}  // namespace
+}  // namespace m2r::swarm
