@@ -6,3 +6,6 @@ m2r_add_test(swarm_mujoco_physics_test SOURCES mujoco_physics_test.cpp LIBS m2r:
 # The controllers, the coordinator and the simulation loop (controller.hpp, coordinator.hpp, simulator.hpp).
 m2r_add_test(swarm_coordinator_test SOURCES coordinator_test.cpp LIBS m2r::swarm LABEL unit TIMEOUT 60)
 m2r_add_test(swarm_controller_test SOURCES controller_test.cpp LIBS m2r::swarm LABEL unit TIMEOUT 30)
+# Sensors and the latch (sensors.hpp, latch.hpp), on a test double of the physics (box_world_physics.hpp).
+m2r_add_test(swarm_sensors_test SOURCES sensors_test.cpp LIBS m2r::swarm LABEL unit TIMEOUT 30)
+m2r_add_test(swarm_latch_test SOURCES latch_test.cpp LIBS m2r::swarm LABEL unit TIMEOUT 30)
