@@ -9,3 +9,7 @@ m2r_add_test(swarm_controller_test SOURCES controller_test.cpp LIBS m2r::swarm L
 # Sensors and the latch (sensors.hpp, latch.hpp), on a test double of the physics (box_world_physics.hpp).
 m2r_add_test(swarm_sensors_test SOURCES sensors_test.cpp LIBS m2r::swarm LABEL unit TIMEOUT 30)
 m2r_add_test(swarm_latch_test SOURCES latch_test.cpp LIBS m2r::swarm LABEL unit TIMEOUT 30)
+# World files and random worlds (world.hpp, docs/world-format.md).
+m2r_add_test(swarm_world_test SOURCES world_test.cpp LIBS m2r::swarm fcl TIMEOUT 60)
+# Recordings: writer, reader, cursor and the independent re-check (recording.hpp, docs/recording-format.md).
+m2r_add_test(swarm_recording_test SOURCES recording_test.cpp LIBS m2r::swarm fcl TIMEOUT 60)
