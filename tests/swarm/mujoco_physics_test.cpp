@@ -9,8 +9,12 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <thread>
+
+#include <unistd.h>
 
 #include "m2r/dynamics/contact_statics.hpp"
 #include "m2r/dynamics/model.hpp"
@@ -112,6 +116,28 @@ TEST(MujocoPhysics, MjcfOfTheExampleScenesCompilesWithTheModuleFilesMassAndPoses
   }
 }
 
+TEST(MujocoPhysics, LockRefusesATakenActiveFaceOrPassiveFace) {
+  const planner::WorldState world = exampleWorld("six-free");
+  const ModuleSpec& spec = *world.spec;
+  const int c2 = spec.faceIndex("C2"), c1 = spec.faceIndex("C1");
+  MujocoPhysicsOptions options;
+  options.candidate_docks = {{.active = 1, .passive = 0, .face = c2}, {.active = 1, .passive = 2, .face = c1},
+                             {.active = 3, .passive = 0, .face = c2}};
+  auto physics = makeMujocoPhysics(world, options);
+  physics->lock(options.candidate_docks[0]);
+  EXPECT_THROW(physics->lock(options.candidate_docks[1]), std::logic_error);  // f2's C0 is docked
+  EXPECT_THROW(physics->lock(options.candidate_docks[2]), std::logic_error);  // f1's C2 is taken
+  EXPECT_EQ(physics->connections().size(), 1u);
+  physics->release(0);  // f1's C0 is not docked: no-op
+  EXPECT_EQ(physics->connections().size(), 1u);
+  physics->release(1);
+  EXPECT_TRUE(physics->connections().empty());
+  options.candidate_docks = {{.active = 1, .passive = 1, .face = c2}};
+  EXPECT_THROW(makeMujocoPhysics(world, options), std::invalid_argument);
+  options.candidate_docks = {{.active = 1, .passive = 0, .face = spec.activeFace()}};
+  EXPECT_THROW(makeMujocoPhysics(world, options), std::invalid_argument);
+}
+
 TEST(MujocoPhysics, RefusesTooManyModules) {
   const planner::WorldState world = exampleWorld("six-free");
   MujocoPhysicsOptions options;
@@ -172,8 +198,12 @@ TEST(MujocoPhysics, TurnsInPlaceAtTwiceTheRimSpeedOverTheTrack) {
   const double v = 0.05;
   physics->setWheels(0, {-v, v});  // left back, right forward: counter-clockwise
   physics->step(0.5);
+  // It turns about the midpoint of its driven wheels.
+  Eigen::Vector3d axle = Eigen::Vector3d::Zero();
+  for (const WheelContact& c : wheels.contacts)
+    if (c.driven) axle += c.point / 2;
   const double yaw1 = yawOf(physics->T_world_module(0));
-  const Eigen::Vector3d p1 = physics->T_world_module(0).translation();
+  const Eigen::Vector3d p1 = physics->T_world_module(0) * axle;
   double turned = 0, last = yaw1;
   for (int i = 0; i < 100; ++i) {
     physics->step(0.01);
@@ -183,7 +213,57 @@ TEST(MujocoPhysics, TurnsInPlaceAtTwiceTheRimSpeedOverTheTrack) {
   }
   const double omega = turned / 1.0;
   EXPECT_NEAR(omega, 2 * v / wheels.track, 0.1 * 2 * v / wheels.track);
-  EXPECT_LT((physics->T_world_module(0).translation() - p1).head<2>().norm(), 0.01);
+  EXPECT_LT((physics->T_world_module(0) * axle - p1).head<2>().norm(), 0.005);
+}
+
+TEST(MujocoPhysics, KilledModuleStopsForGood) {
+  const planner::WorldState world = worldOf(
+      "assemblies:\n  - {assembly: {modules: [f1]}, pose: {x: 0, y: -0.5}}\n"
+      "  - {assembly: {modules: [f2]}, pose: {x: 0.5, y: -0.5}}\n");
+  auto physics = makeMujocoPhysics(world);
+  for (int k = 0; k < 2; ++k) physics->setWheels(k, {0.1, 0.1});
+  physics->setJointTarget(0, -0.5);  // lifts U_b's base off the floor side (+0.5 would tip it onto U_b)
+  physics->step(0.4);
+  ASSERT_GT(physics->speed(0), 0.05);
+  const double alpha = physics->alpha(0);
+  physics->kill(0);
+  physics->setWheels(0, {0.1, 0.1});  // ignored from now on
+  physics->setJointTarget(0, -1.0);
+  physics->step(0.5);
+  EXPECT_LT(physics->speed(0), 1e-3);
+  EXPECT_NEAR(physics->alpha(0), alpha, 0.02);
+  const Eigen::Vector3d p = physics->T_world_module(0).translation();
+  physics->step(1.0);
+  EXPECT_LT((physics->T_world_module(0).translation() - p).norm(), 1e-3);
+  EXPECT_NEAR(physics->speed(1), 0.1, 0.005);  // the other one drives on
+  EXPECT_THROW(physics->setWheels(1, {std::nan(""), 0}), std::invalid_argument);
+  EXPECT_THROW(physics->setJointTarget(1, std::nan("")), std::invalid_argument);
+}
+
+TEST(MujocoPhysics, RayCastsFromSeveralThreadsAgreeWithOneThread) {
+  auto physics = makeMujocoPhysics(exampleWorld("six-free"));
+  physics->step(0.1);
+  std::vector<RayHit> serial(64), parallel(64);
+  auto cast = [&](int i) {
+    const double a = 2 * M_PI * i / 64;
+    return physics->rayCast({0, 0, 0.05}, {std::cos(a), std::sin(a), 0}, 3.0, -1);
+  };
+  for (int i = 0; i < 64; ++i) serial[i] = cast(i);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 4; ++t)
+    threads.emplace_back([&, t] {
+      for (int i = t; i < 64; i += 4) parallel[i] = cast(i);
+    });
+  for (std::thread& t : threads) t.join();
+  int modules = 0;
+  for (int i = 0; i < 64; ++i) {
+    EXPECT_EQ(serial[i].hit, parallel[i].hit) << i;
+    EXPECT_EQ(serial[i].distance, parallel[i].distance) << i;
+    EXPECT_EQ(serial[i].module, parallel[i].module) << i;
+    modules += serial[i].module >= 0;
+    EXPECT_TRUE(serial[i].hit) << "ray " << i << " left a walled floor";
+  }
+  EXPECT_GT(modules, 0);
 }
 
 // Two modules face to face as a dock would leave them: f2's C0 on f1's C2.
@@ -215,6 +295,8 @@ TEST(MujocoPhysics, LockedWeldKeepsTheDockedTransformAndReleaseLetsGo) {
   }
 
   physics->lock(dock);
+  ASSERT_EQ(physics->connections().size(), 1u);
+  physics->lock(dock);  // again: no change
   ASSERT_EQ(physics->connections().size(), 1u);
   // f2 may not drive while docked.
   physics->setWheels(1, {0.1, 0.1});
@@ -257,6 +339,8 @@ double worstLoadRatio(const planner::WorldState& world, int module, double targe
   for (int i = 0; i <= 20; ++i) {
     q[j] = target * i / 20.0;
     const dynamics::ContactStaticsResult r = dynamics::contactStatics(model, data, q);
+    if (std::getenv("M2R_TEST_VERBOSE"))
+      std::printf("  q %.3f: %s, load ratio %.3f\n", q[j], dynamics::toString(r.status), r.load_ratio);
     worst = std::max(worst, r.load_ratio);
   }
   return worst;
@@ -273,18 +357,18 @@ TEST(MujocoPhysics, JointWithinItsRatingReachesTheTargetAndOverloadedStalls) {
       "assemblies:\n"
       "  - assembly: {modules: [p1, p2], connections: [{active: p2, passive: p1, face: C2, orientation: 0}]}\n"
       "    pose: {x: 0, y: 0.05}\n";
-  const std::string snake =
-      "assemblies:\n"
-      "  - assembly:\n"
-      "      modules: [s1, s2, s3, s4, s5, s6]\n"
-      "      connections:\n"
-      "        - {active: s2, passive: s1, face: C2, orientation: 0}\n"
-      "        - {active: s3, passive: s2, face: C2, orientation: 0}\n"
-      "        - {active: s4, passive: s3, face: C2, orientation: 0}\n"
-      "        - {active: s5, passive: s4, face: C2, orientation: 0}\n"
-      "        - {active: s6, passive: s5, face: C2, orientation: 0}\n"
-      "    pose: {x: 0, y: 0.25}\n";
-  const Case cases[] = {{"pair lifts p2's U_b", pair, 1, 0.8}, {"snake bends s3", snake, 2, 0.6}};
+  auto snake = [](int n) {
+    std::string yaml = "assemblies:\n  - assembly:\n      modules: [s1";
+    for (int i = 2; i <= n; ++i) yaml += ", s" + std::to_string(i);
+    yaml += "]\n      connections:\n";
+    for (int i = 2; i <= n; ++i)
+      yaml += "        - {active: s" + std::to_string(i) + ", passive: s" + std::to_string(i - 1) + ", face: C2, orientation: 0}\n";
+    return yaml + "    pose: {x: 0, y: " + std::to_string(0.05 * (n - 1)) + "}\n";
+  };
+  // Negative angles lift what hangs behind the module's U_b (positive ones would push it into the floor).
+  const Case cases[] = {{"pair lifts p2's U_b", pair, 1, -0.8},
+                        {"three-module snake lifts s2's U_b and s3", snake(3), 1, -0.5},
+                        {"six-module snake lifts three modules behind s4", snake(6), 3, -0.6}};
   for (const Case& c : cases) {
     SCOPED_TRACE(c.what);
     const planner::WorldState world = worldOf(c.yaml);
@@ -349,7 +433,7 @@ TEST(MujocoPhysics, RayCastMeetsModulesObstaclesAndWallsWhereHandGeometryPutsThe
   EXPECT_FALSE(h.hit);
   EXPECT_EQ(h.distance, 0.3);
   h = physics->rayCast(Eigen::Vector3d(1, 1, 0.5), -Eigen::Vector3d::UnitZ(), 1.0, -1);
-  EXPECT_FALSE(h.hit);
+  EXPECT_FALSE(h.hit) << h.distance << " " << h.module << " " << h.obstacle;
   EXPECT_FALSE(physics->activeFaceContact(0, spec.sensors.micro_switch.travel));
 }
 
