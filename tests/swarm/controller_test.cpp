@@ -257,6 +257,28 @@ TEST(Controller, WanderTurnsAwayFromAnEcho) {
   EXPECT_EQ(c.state(), ControllerState::Idle);
 }
 
+TEST(Controller, WanderTurnDirectionComesFromTheModulesStream) {
+  // Left and right both occur over modules, and each module's choice is its stream's: the same stream
+  // state gives the same turn.
+  int left = 0, right = 0;
+  for (int module = 0; module < 40; ++module) {
+    int first = 0;
+    for (int run = 0; run < 2; ++run) {
+      ModuleRng rng(99, module);
+      ModuleController c(spec(), module);
+      SensorReadings r = clearReadings(0, Pose2::Zero());
+      r.ultrasonic.range = 0.03;
+      const ControllerOutput out = c.update(0, kDt, r, Behaviour::Wander, &rng);
+      const int dir = out.wheels.right > out.wheels.left ? 1 : -1;
+      if (run == 0) first = dir;
+      EXPECT_EQ(dir, first) << "module " << module << ", seed 99";
+    }
+    (first > 0 ? left : right) += 1;
+  }
+  EXPECT_GT(left, 5);
+  EXPECT_GT(right, 5);
+}
+
 TEST(Controller, DeadStaysDead) {
   ModuleController c(spec(), 0);
   Task task;
