@@ -67,6 +67,48 @@ if $m2r plan --help >/dev/null 2>&1; then
   plan_pair caterpillar-to-quadruped examples/scenes/caterpillar.yaml examples/assemblies/quadruped.yaml
 fi
 
+# The swarm simulator (docs/swarm.md): every plan above executed by simulated modules with the planar
+# physics (Box2D), writing simulation.json (the metrics), recording.jsonl and final.yaml beside the plan,
+# and the recording re-checked by m2r replay --recording; one small plan also with the MuJoCo physics.
+simulated=()
+if $m2r simulate --help >/dev/null 2>&1; then
+  echo "== swarm simulation of the plans: planar physics, recordings re-checked (docs/swarm.md)"
+  simulate_plan() {  # simulate_plan NAME START [PHYSICS SUFFIX]
+    local name=$1 start=$2 physics=${3:-planar} suffix=${4:-} dir=out/plans/$1 world
+    [[ -f $dir/plan.json ]] || { echo "-- $name: no plan, not simulated"; return; }
+    # The world: a scene file is one (every world key is optional); an assembly file is placed as the planner
+    # places it (at the origin, yaw 0, on the default floor) by a world that names it.
+    if grep -q '^assemblies:' "$start"; then
+      world=$start
+    else
+      world=$dir/world.yaml
+      printf 'name: %s\nassemblies:\n  - file: %s\n' "$name" "$here/$start" > "$world"
+    fi
+    echo "-- $name ($physics): $world with $dir/plan.json"
+    local json
+    if json=$($m2r simulate "$world" --plan "$dir/plan.json" --physics "$physics" --seed 1 --duration 900 \
+                --record "$dir/recording$suffix.jsonl" --final "$dir/final$suffix.yaml" --json); then
+      printf '%s\n' "$json" > "$dir/simulation$suffix.json.tmp" && mv "$dir/simulation$suffix.json.tmp" "$dir/simulation$suffix.json"
+      echo "   $json"
+      local checked
+      if checked=$($m2r replay --recording "$dir/recording$suffix.jsonl"); then
+        echo "   recording: $checked"
+      else
+        echo "   RECORDING CHECK FAILED: $checked"
+      fi
+      simulated+=("$dir/simulation$suffix.json")
+    else
+      echo "   SIMULATION FAILED (exit $?)"
+    fi
+  }
+  simulate_plan snake-to-quadruped examples/assemblies/snake.yaml
+  simulate_plan quadruped-to-two-branch examples/assemblies/quadruped.yaml
+  simulate_plan six-free-to-quadruped examples/scenes/six-free.yaml
+  simulate_plan caterpillar-to-quadruped examples/scenes/caterpillar.yaml
+  # MuJoCo (fidelity, small scenes): the six free modules' plan.
+  simulate_plan six-free-to-quadruped examples/scenes/six-free.yaml mujoco -mujoco
+fi
+
 echo
 echo "Results for the two-branch robot are in $here/$out:"
 ls -1 "$out" | sed 's/^/  /'
@@ -77,4 +119,8 @@ echo "The paper reproduction (CSV and plots like Fig. 7-11, claims checked) is i
 if ((${#planned_pairs[@]})); then
   echo "The reconfiguration plans (verdicts above; plan.json, final.yaml and a report per pair) are in $here/out/plans:"
   for r in "${planned_pairs[@]}"; do echo "  $here/$r"; done
+fi
+if ((${#simulated[@]})); then
+  echo "The simulations of the plans (metrics, recordings re-checked by m2r replay --recording, final scenes):"
+  for r in "${simulated[@]}"; do echo "  $here/$r"; done
 fi
