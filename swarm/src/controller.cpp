@@ -20,7 +20,9 @@ constexpr double kTurnGain = 4.0;        // rad/s per rad of heading error
 constexpr double kMaxTurnRate = 2.0;     // rad/s commanded at most (under the wheels' turn rate)
 constexpr double kMinTurnRate = 0.15;    // rad/s: a turn in place never crawls slower than this
 constexpr double kDriveWhileTurning = 0.3;  // rad: a larger heading error turns in place first
-constexpr double kBearingGain = 3.0;     // rad/s per rad of infrared bearing in Approach
+constexpr double kBearingGain = 6.0;     // rad/s per rad of heading error in Approach
+constexpr double kApproachLookAhead = 0.1;  // m: Approach nulls its offset from the docked axis over this
+constexpr double kFinalTolerance = 0.3;  // of waypoint_tolerance: a dock path's last place is reached closer
 // The last part of a path is not blocked by an echo: a path may end close to another module on purpose
 // (a pre-dock pose is the standoff, 5 cm, from the partner's face). m, in stop distances.
 constexpr double kUnblockedEnd = 2.0;
@@ -56,6 +58,13 @@ ModuleController::ModuleController(const ModuleSpec& spec, int module, const Con
     : spec_(spec), module_(module), params_(params) {
   const Eigen::Vector3d n = spec_.face(spec_.activeFace()).T_frame_face.linear().col(2);
   forward_yaw_ = std::atan2(n.y(), n.x());
+  int driven = 0;
+  for (const WheelContact& w : spec_.wheels.contacts)
+    if (w.driven) {
+      axle_ += w.point.head<2>();
+      ++driven;
+    }
+  if (driven > 0) axle_ /= driven;
 }
 
 void ModuleController::enter(ControllerState state) {
@@ -176,25 +185,55 @@ ControllerOutput ModuleController::update(double t, double /*dt*/, const SensorR
   return out;
 }
 
+// A differential drive turns in place about its axle midpoint, not about the module frame's origin (for
+// M²rBot 2.5 cm apart), so the planner's turns in place (the origin fixed) are not exactly executable. The
+// controller follows the path with the axle point instead: each place of the path becomes the axle point's
+// position at the yaw the path has there when it leaves that place; the axle point drives from place to place
+// and turns in place at each to its yaw. At every place, and exactly at the end, the frame origin is then
+// where the path puts it; in between it strays from the planned turns by at most the axle offset.
+void ModuleController::setTargets() {
+  targets_.clear();
+  for (const Pose2& w : task_.path) {
+    const Eigen::Vector2d place = w.head<2>();
+    Pose2 q;
+    const Eigen::Rotation2Dd R(w.z());
+    q.head<2>() = place + R * axle_;
+    q.z() = w.z();
+    if (!targets_.empty()) {
+      const Pose2& prev = targets_.back();
+      const Eigen::Vector2d prev_origin = prev.head<2>() - Eigen::Rotation2Dd(prev.z()) * axle_;
+      if ((prev_origin - place).norm() < 1e-6) {  // the same place: a turn in place, keep the last yaw
+        targets_.back() = q;
+        continue;
+      }
+    }
+    targets_.push_back(q);
+  }
+}
+
 ControllerOutput ModuleController::navigate(const SensorReadings& r) {
   ControllerOutput out;
   const Pose2& p = r.odometry;
+  const Eigen::Vector2d axle = p.head<2>() + Eigen::Rotation2Dd(p.z()) * axle_;
   if (!segment_set_) {
-    segment_from_ = p;
+    setTargets();
+    segment_from_ = Pose2(axle.x(), axle.y(), p.z());
     segment_set_ = true;
   }
-  const Pose2& last = task_.path.back();
-  while (waypoint_ < task_.path.size()) {
-    const Pose2& w = task_.path[waypoint_];
-    const Eigen::Vector2d to_w = w.head<2>() - p.head<2>();
+  const double body_heading = p.z() + forward_yaw_;
+  while (waypoint_ < targets_.size()) {
+    const Pose2& w = targets_[waypoint_];
+    const Eigen::Vector2d to_w = w.head<2>() - axle;
     const double dist = to_w.norm();
     Eigen::Vector2d seg = w.head<2>() - segment_from_.head<2>();
     if (seg.norm() < params_.waypoint_tolerance) seg = to_w;
     const Eigen::Vector2d u = seg.norm() > 1e-12 ? Eigen::Vector2d(seg.normalized()) : Eigen::Vector2d::Zero();
     const double along = u.dot(to_w);
-    // Reached in position (or passed, to within the tolerance off the line): turn to the waypoint's yaw.
-    if (dist < params_.waypoint_tolerance || (along < 0 && dist < 3 * params_.waypoint_tolerance) ||
-        u.isZero()) {
+    // At the place (or past it, within the tolerance off the line): turn in place to its yaw. A dock path's
+    // last place, the pre-dock pose, is reached closer: the approach starts from there.
+    const bool final_dock = task_.kind == Task::Kind::Dock && waypoint_ + 1 == targets_.size();
+    const double tolerance = params_.waypoint_tolerance * (final_dock ? kFinalTolerance : 1.0);
+    if (dist < tolerance || (along < 0 && dist < 3 * tolerance) || u.isZero()) {
       const double e = planner::angleDiff(w.z(), p.z());
       if (std::abs(e) < params_.heading_tolerance) {
         segment_from_ = w;
@@ -204,19 +243,20 @@ ControllerOutput ModuleController::navigate(const SensorReadings& r) {
       out.wheels = wheels(0, turnRate(e));
       return out;
     }
-    // Between waypoints: a forward segment when its direction is along the waypoint's heading.
+    // Towards the place along the segment from the last one, forward or backward whichever the module
+    // faces (the planner's retreats are backward segments).
     const double seg_heading = std::atan2(u.y(), u.x());
-    const double w_heading = w.z() + forward_yaw_;
-    const bool reverse = std::cos(seg_heading - w_heading) < 0;
-    const Eigen::Vector2d from_w = p.head<2>() - w.head<2>();
+    const bool reverse = std::cos(seg_heading - body_heading) < 0;
+    const Eigen::Vector2d from_w = axle - w.head<2>();
     const double cross = u.x() * from_w.y() - u.y() * from_w.x();  // > 0: left of the line
     const double travel = seg_heading - std::atan2(cross, kLookAhead);
     const double body_target = reverse ? travel + kPi : travel;
-    const double e = wrap(body_target - (p.z() + forward_yaw_));
+    const double e = wrap(body_target - body_heading);
     if (std::abs(e) > kDriveWhileTurning) {
       out.wheels = wheels(0, turnRate(e));
       return out;
     }
+    const Pose2& last = task_.path.back();
     const bool near_end = (p.head<2>() - last.head<2>()).norm() < kUnblockedEnd * params_.stop_distance;
     if (!reverse && !near_end && r.ultrasonic.valid && r.ultrasonic.range < params_.stop_distance) {
       enter(ControllerState::Blocked);
@@ -251,8 +291,13 @@ ControllerOutput ModuleController::align(const SensorReadings& r) {
   return out;
 }
 
-// Forward at approach_speed, steering on the partner's bearing (odometry towards the docked pose when the
-// signal is lost), slowing to a third of it in the last 2 cm of ultrasonic range; the micro-switch ends it.
+// Forward at approach_speed onto the docked pose's axis: the partner's emitter is seen at the infrared
+// bearing, at the ultrasonic range, so its offset across the docked axis (the docked yaw from the task, the
+// module's heading from its odometry) is range * sin(bearing + heading error); the module steers to null
+// that offset over kApproachLookAhead while turning onto the docked heading, so that at contact both the
+// lateral and the angular misalignment are small. Without the partner's signal the offset comes from the
+// odometry and the task's docked pose. Slows to a third of the speed in the last 2 cm of range; the
+// micro-switch ends it.
 ControllerOutput ModuleController::approach(const SensorReadings& r) {
   ControllerOutput out;
   if (r.micro_switch) {
@@ -260,16 +305,24 @@ ControllerOutput ModuleController::approach(const SensorReadings& r) {
     out.start_latch = true;
     return out;
   }
-  double omega = 0;
-  if (const InfraredSignal* s = partnerSignal(r)) {
-    omega = std::clamp(kBearingGain * s->bearing, -kMaxTurnRate, kMaxTurnRate);
+  const double docked_heading = task_.docked.z() + forward_yaw_;
+  const double body_heading = r.odometry.z() + forward_yaw_;
+  const double heading_error = wrap(body_heading - docked_heading);
+  double offset = 0;  // the docked axis through the partner's face, left of the module: > 0
+  const double min_range = spec_.sensors.ultrasonic.min_range;
+  const bool touching = r.ultrasonic.valid && r.ultrasonic.range <= 1.25 * min_range;
+  if (touching) {
+    offset = 0;  // at the range's lower clamp the bearing is ill-conditioned: hold the docked heading
+  } else if (const InfraredSignal* s = partnerSignal(r)) {
+    const double range = r.ultrasonic.valid ? r.ultrasonic.range : 0.05;
+    offset = range * std::sin(s->bearing + heading_error);
   } else {
     const Eigen::Vector2d to = task_.docked.head<2>() - r.odometry.head<2>();
-    if (to.norm() > 1e-3) {
-      const double e = wrap(std::atan2(to.y(), to.x()) - (r.odometry.z() + forward_yaw_));
-      omega = std::clamp(kBearingGain * e, -kMaxTurnRate, kMaxTurnRate);
-    }
+    const Eigen::Vector2d axis(std::cos(docked_heading), std::sin(docked_heading));
+    offset = axis.x() * to.y() - axis.y() * to.x();
   }
+  const double target = docked_heading + std::atan2(offset, kApproachLookAhead);
+  const double omega = std::clamp(kBearingGain * wrap(target - body_heading), -kMaxTurnRate, kMaxTurnRate);
   double v = params_.approach_speed;
   if (r.ultrasonic.valid) v *= std::clamp(r.ultrasonic.range / 0.02, 1.0 / 3.0, 1.0);
   out.wheels = wheels(v, omega);

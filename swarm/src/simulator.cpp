@@ -19,6 +19,8 @@
 #include <map>
 #include <memory>
 #include <set>
+#include <cstdio>
+#include <cstdlib>
 
 #include <nlohmann/json.hpp>
 
@@ -882,6 +884,11 @@ SimResult Simulation::run() {
       }
       if (!active[u]) continue;
       ControllerOutput& out = outputs[u];
+      if (std::getenv("M2R_SIM_DEBUG") && static_cast<int>(t / dt_) % 10 == 0)
+        fprintf(stderr, "t=%.2f m%d %s pose %.4f %.4f %.4f us %d %.3f wheels %.3f %.3f\n", t, i,
+                toString(controllers_[u].state()), readings[u].odometry.x(), readings[u].odometry.y(),
+                readings[u].odometry.z(), readings[u].ultrasonic.valid, readings[u].ultrasonic.range, out.wheels.left,
+                out.wheels.right);
       const int k = busy_[u];
       if (out.start_latch && k >= 0) {
         Running& r = running_.at(k);

@@ -15,14 +15,26 @@ constexpr double kDt = 0.01;
 
 const ModuleSpec& spec() { return defaultModuleSpec(); }
 
-// The unicycle: module-frame yaw, travel along (-sin yaw, cos yaw) (M²rBot's C0 normal is its +y).
+// The unicycle: module-frame yaw, travel along (-sin yaw, cos yaw) (M²rBot's C0 normal is its +y), turning
+// about the driven wheels' axle midpoint (as a differential drive does), not about the frame origin.
+Eigen::Vector2d axleOffset() {
+  Eigen::Vector2d c = Eigen::Vector2d::Zero();
+  int n = 0;
+  for (const auto& w : spec().wheels.contacts)
+    if (w.driven) {
+      c += w.point.head<2>();
+      ++n;
+    }
+  return c / n;
+}
 struct Kinematic {
   Pose2 pose = Pose2::Zero();
   void step(const WheelCommand& w) {
     const double v = (w.left + w.right) / 2, omega = (w.right - w.left) / spec().wheels.track;
-    pose.x() += -std::sin(pose.z()) * v * kDt;
-    pose.y() += std::cos(pose.z()) * v * kDt;
+    Eigen::Vector2d axle = pose.head<2>() + Eigen::Rotation2Dd(pose.z()) * axleOffset();
+    axle += Eigen::Vector2d(-std::sin(pose.z()), std::cos(pose.z())) * v * kDt;
     pose.z() += omega * kDt;
+    pose.head<2>() = axle - Eigen::Rotation2Dd(pose.z()) * axleOffset();
   }
 };
 
@@ -157,7 +169,8 @@ struct DockScene {
       other.bearing = bearing + 0.3;
       r.infrared.signals = {other, s};
     }
-    r.micro_switch = dist < spec().sensors.micro_switch.travel + 0.001;
+    // The face: a plane across +y at the emitter, 5 cm wide each side; the switch closes on touching it.
+    r.micro_switch = pose.y() >= emitter.y() - spec().sensors.micro_switch.travel && std::abs(pose.x() - emitter.x()) < 0.05;
     return r;
   }
 };
@@ -181,7 +194,9 @@ TEST(Controller, DockSequenceAlignsOnTheBearingApproachesAndLatches) {
   k.pose = Pose2(0.004, 0, 0.15);  // a little off and turned: Align must turn it back
   double t = runWhile(c, k, 0, 30, scene, {ControllerState::Navigate, ControllerState::Align, ControllerState::Approach});
   ASSERT_EQ(c.state(), ControllerState::Latching) << "at " << k.pose.transpose();
-  EXPECT_LT((k.pose.head<2>() - scene.emitter).norm(), 0.004);
+  // Docked within the latch's tolerances: lateral offset and angle at contact.
+  EXPECT_LT(std::abs(k.pose.x() - scene.emitter.x()), spec().latch.lateral_tolerance) << k.pose.transpose();
+  EXPECT_LT(std::abs(k.pose.z()), spec().latch.angular_tolerance) << k.pose.transpose();
   // The latch fails: back off by back_off, align and approach again.
   c.latchResult(false);
   EXPECT_EQ(c.state(), ControllerState::BackOff);
@@ -191,7 +206,9 @@ TEST(Controller, DockSequenceAlignsOnTheBearingApproachesAndLatches) {
   EXPECT_EQ(c.state(), ControllerState::Approach);
   EXPECT_NEAR((k.pose.head<2>() - before.head<2>()).norm(), ControllerParams{}.back_off, 0.005);
   t = runWhile(c, k, t, 10, scene, {ControllerState::Align, ControllerState::Approach});
-  ASSERT_EQ(c.state(), ControllerState::Latching);
+  ASSERT_EQ(c.state(), ControllerState::Latching) << "at " << k.pose.transpose();
+  EXPECT_LT(std::abs(k.pose.x() - scene.emitter.x()), spec().latch.lateral_tolerance) << k.pose.transpose();
+  EXPECT_LT(std::abs(k.pose.z()), spec().latch.angular_tolerance) << k.pose.transpose();
   c.latchResult(true);
   EXPECT_EQ(c.state(), ControllerState::Done);
 }

@@ -12,6 +12,7 @@
 
 #include "m2r/planner/replay.hpp"
 #include "m2r/planner/sequence.hpp"
+#include "m2r/swarm/controller.hpp"
 #include "m2r/swarm/recording.hpp"
 #include "m2r/swarm/simulator.hpp"
 #include "m2r/swarm/world.hpp"

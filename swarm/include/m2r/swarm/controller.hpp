@@ -88,6 +88,12 @@ class ModuleController {
   Pose2 segment_from_ = Pose2::Zero();  ///< where the current path segment starts
   bool segment_set_ = false;            ///< segment_from_ is taken from the odometry at the next update
   double forward_yaw_ = 0;              ///< direction of travel in the module frame (C0's normal), rad
+  /// The driven wheels' axle midpoint in the module frame (x, y), m: the point a turn in place turns about.
+  Eigen::Vector2d axle_ = Eigen::Vector2d::Zero();
+  /// The path as the axle point should follow it: one (x, y, yaw) per place of the path (consecutive poses
+  /// at the same place merged, the last yaw kept), x, y the axle point's position at that yaw.
+  std::vector<Pose2> targets_;
+  void setTargets();
   int turn_dir_ = 0;                    ///< Wander: +1 left, -1 right, 0 driving straight
   double turn_since_ = 0;
   double now_ = 0;
