@@ -19,8 +19,6 @@
 #include <map>
 #include <memory>
 #include <set>
-#include <cstdio>
-#include <cstdlib>
 
 #include <nlohmann/json.hpp>
 
@@ -140,6 +138,7 @@ class Simulation {
   std::vector<ModuleController> controllers_;
   std::vector<ModuleRng> rngs_;
   std::vector<char> dead_, docked_;
+  std::vector<char> reserved_;  // the module acts in the current plan: it does not wander meanwhile
   std::vector<int> busy_;  // action running on each module, -1 when none
   std::unique_ptr<RecordingWriter> recorder_;
   double next_frame_ = 0, record_period_ = 0.1;
@@ -347,6 +346,9 @@ bool Simulation::adoptPlan(const Plan& plan, std::string& reason) {
   }
   plan_ = plan;
   coordinator_ = std::make_unique<Coordinator>(*plan_, physics_->worldState());
+  reserved_.assign(static_cast<size_t>(physics_->moduleCount()), 0);
+  for (const auto& touched : coordinator_->touches())
+    for (int m : touched) reserved_[static_cast<size_t>(m)] = 1;
   ready_dirty_ = true;
   return true;
 }
@@ -468,6 +470,16 @@ void Simulation::startAction(int k) {
       task.kind = Task::Kind::Drive;
       task.action = k;
       task.path = a.drive_path;
+      // A module that is not where the plan's drive starts (it was pushed, or the plan was made for another
+      // moment) gets a drive planned from where it stands to the same end.
+      const planner::Pose2 here = physics_->pose2(m);
+      if (!task.path.empty() && ((here.head<2>() - task.path.front().head<2>()).norm() > 2 * kAtPoseTolerance ||
+                                 std::abs(planner::angleDiff(here.z(), task.path.front().z())) > 2 * kAtYawTolerance)) {
+        if (auto path = planDriveTo(m, task.path.back(), static_cast<std::uint64_t>(k) * 7919 + 2))
+          task.path = *path;
+        else
+          return failAction(k, "no drive from " + a.module + "'s pose to the end of its planned drive");
+      }
       controllers_[static_cast<size_t>(m)].assign(task);
       r.kind = Running::Kind::Controller;
       r.module = m;
@@ -600,7 +612,7 @@ void Simulation::stepRunning(double t) {
     Running& r = it->second;
     const Action& a = plan_->actions[static_cast<size_t>(k)];
     if (t > r.deadline && !(r.kind == Running::Kind::Controller && r.stroking)) {
-      failAction(k, "not done within " + formatNumber(r.deadline - a.t_start, 3) + " s (4 x its planned " +
+      failAction(k, "not done within " + formatNumber(4 * a.duration + 30, 3) + " s (4 x its planned " +
                         formatNumber(a.duration, 3) + " s + 30 s)");
       continue;
     }
@@ -861,7 +873,8 @@ SimResult Simulation::run() {
       const ControllerState s = controllers_[u].state();
       const bool resting = s == ControllerState::Idle || s == ControllerState::Done || s == ControllerState::Failed ||
                            s == ControllerState::Dead;
-      const bool wanders = behaviour == Behaviour::Wander && s == ControllerState::Idle && !docked_[u] && !dead_[u];
+      const bool wanders = behaviour == Behaviour::Wander && s == ControllerState::Idle && !docked_[u] && !dead_[u] &&
+                           (reserved_.empty() || !reserved_[u]);
       active[u] = !resting || wanders;
     }
     arena.execute([&] {
@@ -884,11 +897,6 @@ SimResult Simulation::run() {
       }
       if (!active[u]) continue;
       ControllerOutput& out = outputs[u];
-      if (std::getenv("M2R_SIM_DEBUG") && static_cast<int>(t / dt_) % 10 == 0)
-        fprintf(stderr, "t=%.2f m%d %s pose %.4f %.4f %.4f us %d %.3f wheels %.3f %.3f\n", t, i,
-                toString(controllers_[u].state()), readings[u].odometry.x(), readings[u].odometry.y(),
-                readings[u].odometry.z(), readings[u].ultrasonic.valid, readings[u].ultrasonic.range, out.wheels.left,
-                out.wheels.right);
       const int k = busy_[u];
       if (out.start_latch && k >= 0) {
         Running& r = running_.at(k);

@@ -51,6 +51,24 @@ assemblies:
       connections: [{active: p2, passive: p1, face: C2, orientation: 0}]
 )";
 
+// examples/worlds/faults.yaml with a goal that stands on the floor: its own goal, snakes of three with N = 1,
+// tips (the planner's verdict: goal infeasible), so the tests build copies of a three-module caterpillar.
+World faultsWorld() {
+  World world = loadWorld(path("examples/worlds/faults.yaml"));
+  const planner::Scene goal = planner::parseScene(R"(assemblies:
+  - assembly:
+      name: caterpillar3
+      modules: [c1, c2, c3]
+      connections:
+        - {active: c2, passive: c1, face: C2, orientation: 0}
+        - {active: c3, passive: c2, face: C2, orientation: 0}
+)", "caterpillar3.yaml");
+  world.goal.kind = GoalSpec::Kind::Copies;
+  world.goal.assembly = goal.assemblies[0].assembly;
+  world.goal.count = 2;
+  return world;
+}
+
 planner::Plan planFor(const planner::Scene& start, const planner::Scene& goal) {
   planner::PlanRequest request;
   request.seed = 1;
@@ -178,7 +196,7 @@ TEST(Simulator, DockFailureFaultsAreRetriedToTheGoal) {
 }
 
 TEST(Simulator, SameSeedSameRecordingWhateverTheThreads) {
-  const World world = loadWorld(path("examples/worlds/faults.yaml"));
+  const World world = faultsWorld();
   std::string first;
   for (int threads : {1, 2}) {
     SimulateOptions opt;
@@ -186,7 +204,8 @@ TEST(Simulator, SameSeedSameRecordingWhateverTheThreads) {
     opt.duration = 30;
     opt.planning.time_limit = 5;
     opt.record = tempPath("det" + std::to_string(threads) + ".jsonl");
-    simulate(world, opt);
+    const SimResult r = simulate(world, opt);
+    EXPECT_GT(r.distance_m, 0.5) << resultToJson(r);  // the run did something: wandering, driving, docking
     const std::string text = readFile(opt.record);
     ASSERT_FALSE(text.empty());
     if (first.empty()) {
@@ -198,7 +217,7 @@ TEST(Simulator, SameSeedSameRecordingWhateverTheThreads) {
 }
 
 TEST(Simulator, CountInEqualsCountOutUnderFaults) {
-  World world = loadWorld(path("examples/worlds/faults.yaml"));
+  World world = faultsWorld();
   world.faults.sensor_dropout = 0.2;
   world.faults.dock_failure = 0.3;
   world.faults.deaths.push_back({"w1", 1.0, 0});
@@ -231,7 +250,7 @@ TEST(Simulator, CountInEqualsCountOutUnderFaults) {
 }
 
 TEST(Simulator, StopEndsTheRunWithAFinishedRecording) {
-  const World world = loadWorld(path("examples/worlds/faults.yaml"));
+  const World world = faultsWorld();
   SimulateOptions opt;
   opt.planning.time_limit = 5;
   opt.stop = TerminationCondition::always();
