@@ -227,13 +227,21 @@ ControllerOutput ModuleController::navigate(const SensorReadings& r) {
     const double dist = to_w.norm();
     Eigen::Vector2d seg = w.head<2>() - segment_from_.head<2>();
     if (seg.norm() < params_.waypoint_tolerance) seg = to_w;
-    const Eigen::Vector2d u = seg.norm() > 1e-12 ? Eigen::Vector2d(seg.normalized()) : Eigen::Vector2d::Zero();
-    const double along = u.dot(to_w);
+    Eigen::Vector2d u = seg.norm() > 1e-12 ? Eigen::Vector2d(seg.normalized()) : Eigen::Vector2d::Zero();
+    double along = u.dot(to_w);
     // At the place (or past it, within the tolerance off the line): turn in place to its yaw. A dock path's
     // last place, the pre-dock pose, is reached closer: the approach starts from there.
     const bool final_dock = task_.kind == Task::Kind::Dock && waypoint_ + 1 == targets_.size();
     const double tolerance = params_.waypoint_tolerance * (final_dock ? kFinalTolerance : 1.0);
-    if (dist < tolerance || (along < 0 && dist < 3 * tolerance) || u.isZero()) {
+    // The path's first place is where the module stands: only its yaw is taken (turning about the axle).
+    const bool start_place = waypoint_ == 0 && targets_.size() > 1;
+    if (along < 0 && dist >= 3 * tolerance && !start_place) {
+      // Past the place and off it: aim at it afresh from here (backwards if it is behind).
+      segment_from_ = Pose2(axle.x(), axle.y(), p.z());
+      u = to_w / dist;
+      along = dist;
+    }
+    if (start_place || dist < tolerance || (along < 0 && dist < 3 * tolerance) || u.isZero()) {
       const double e = planner::angleDiff(w.z(), p.z());
       if (std::abs(e) < params_.heading_tolerance) {
         segment_from_ = w;

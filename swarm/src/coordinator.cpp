@@ -1,7 +1,8 @@
 // The plan's dependency graph and the bookkeeping of its execution (coordinator.hpp).
 //
 // The plan's graph is simulated along its actions (docks added, undocks removed; poses are not needed:
-// membership only), and each action touches the modules of the components it acts on just before it.
+// membership only), and each action touches the modules of the components it acts on just before it; a
+// drive to a dock touches what the dock touches (coordinator.hpp).
 // Action i depends on every earlier action that touches one of its modules; found per module (the last
 // actions that touched it), so the cost is the sum of the dependency lists, not actions squared.
 #include "m2r/swarm/coordinator.hpp"
@@ -102,6 +103,20 @@ Coordinator::Coordinator(const planner::Plan& plan, const planner::WorldState& s
         break;
       }
       case planner::ActionType::Drive: touches_[k] = {index(k, a.module, "module")}; break;
+    }
+  }
+  // A drive that brings its module to its next action, a dock, ends at the pre-dock pose beside the partner's
+  // assembly: it touches what the dock touches, so that it waits for the actions on that assembly (another
+  // module docking there, the assembly moving its joints) instead of parking in their way.
+  for (size_t k = 0; k < n_actions; ++k) {
+    const planner::Action& a = plan_.actions[k];
+    if (a.type != planner::ActionType::Drive) continue;
+    const int m = touches_[k][0];
+    for (size_t j = k + 1; j < n_actions; ++j) {
+      if (!std::binary_search(touches_[j].begin(), touches_[j].end(), m)) continue;
+      const planner::Action& next = plan_.actions[j];
+      if (next.type == planner::ActionType::Dock && start.indexOf(next.active) == m) touches_[k] = touches_[j];
+      break;
     }
   }
   // Dependencies: per module, every earlier action that touched it.

@@ -612,8 +612,15 @@ void Simulation::stepRunning(double t) {
     Running& r = it->second;
     const Action& a = plan_->actions[static_cast<size_t>(k)];
     if (t > r.deadline && !(r.kind == Running::Kind::Controller && r.stroking)) {
+      std::string state;
+      if (r.kind == Running::Kind::Controller) {
+        const ModuleController& ctl = controllers_[static_cast<size_t>(r.module)];
+        const planner::Pose2 p = physics_->pose2(r.module);
+        state = "; " + start_.modules[static_cast<size_t>(r.module)].id + " is " + toString(ctl.state()) + " at (" +
+                formatNumber(p.x(), 3) + ", " + formatNumber(p.y(), 3) + ", " + formatNumber(p.z(), 3) + ")";
+      }
       failAction(k, "not done within " + formatNumber(4 * a.duration + 30, 3) + " s (4 x its planned " +
-                        formatNumber(a.duration, 3) + " s + 30 s)");
+                        formatNumber(a.duration, 3) + " s + 30 s)" + state);
       continue;
     }
     switch (r.kind) {

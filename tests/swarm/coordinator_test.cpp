@@ -72,6 +72,17 @@ std::vector<std::set<int>> bruteTouches(const planner::Plan& plan, planner::Worl
     }
     out.push_back(t);
   }
+  // A drive whose module's next action is a dock of its C0 touches what that dock touches.
+  for (size_t k = 0; k < plan.actions.size(); ++k) {
+    const planner::Action& a = plan.actions[k];
+    if (a.type != planner::ActionType::Drive) continue;
+    const int m = world.indexOf(a.module);
+    for (size_t j = k + 1; j < plan.actions.size(); ++j) {
+      if (!out[j].count(m)) continue;
+      if (plan.actions[j].type == planner::ActionType::Dock && plan.actions[j].active == a.module) out[k] = out[j];
+      break;
+    }
+  }
   return out;
 }
 

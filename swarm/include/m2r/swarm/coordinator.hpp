@@ -5,7 +5,9 @@
 //
 // Two actions depend on each other when they touch a common module, where an action touches every module of
 // the components it acts on as the plan's world stands just before it (set_joints: its assembly; undock: the
-// assembly it splits; dock: both parts; drive: the module). Each action waits for the earlier actions it
+// assembly it splits; dock: both parts; drive: the module, and when the module's next action is a dock of its
+// C0, what that dock touches: the drive ends at the pre-dock pose beside the partner's assembly, which must
+// be finished there first). Each action waits for the earlier actions it
 // depends on; the others run in parallel. Drives that meet are resolved by the controllers (Blocked, a new
 // path).
 #include <vector>
