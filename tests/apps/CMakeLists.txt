@@ -29,3 +29,6 @@ add_dependencies(cli_plan_test m2r)
 # m2r validate on scenes (planner scenes, docs/scene-format.md).
 m2r_add_test(cli_scene_test SOURCES cli_scene_test.cpp LIBS m2r::planner nlohmann_json::nlohmann_json)
 add_dependencies(cli_scene_test m2r)
+# m2r simulate (the swarm simulator's command): plans executed, recordings and final scenes read back.
+m2r_add_test(cli_simulate_test SOURCES cli_simulate_test.cpp LIBS nlohmann_json::nlohmann_json)
+add_dependencies(cli_simulate_test m2r)

@@ -127,6 +127,27 @@ TEST(Simulator, SixFreeModulesBuildTheCaterpillar) {
   EXPECT_EQ(docks, r.docks);
 }
 
+TEST(Simulator, SixFreeModulesBuildTheQuadruped) {
+  // The six free modules of examples/scenes/six-free.yaml into examples/assemblies/quadruped.yaml: the body
+  // module with four legs and a head, each leg docked from the floor.
+  const World world = loadWorld(path("examples/worlds/six-free.yaml"));
+  const planner::Scene goal = planner::loadSceneOrAssembly(path("examples/assemblies/quadruped.yaml"));
+  const planner::Plan plan = planFor(world.scene, goal);
+  SimulateOptions opt;
+  opt.plan = plan;
+  opt.planning.time_limit = 5;
+  const std::string rec = tempPath("quadruped.jsonl");
+  opt.record = rec;
+  const SimResult r = simulate(world, opt);
+  expectExecuted(r, "six-free to quadruped");
+  EXPECT_EQ(r.docks - r.undocks, plan.docks - plan.undocks);
+  const RecordingCheck check = checkRecording(readRecording(rec));
+  EXPECT_TRUE(check.ok) << "line " << check.line << ", t = " << check.t << ": " << check.violation;
+  // The final scene is a valid scene in the planner's schema (what --final writes; m2r validate reads it).
+  const planner::Scene reread = planner::parseScene(planner::sceneToYaml(r.final_scene), "final.yaml");
+  EXPECT_EQ(reread.moduleCount(), 6);
+}
+
 TEST(Simulator, WorldGoalIsPlannedFirst) {
   World world = parseWorld(kPairWorld, "pair.yaml");
   world.goal.kind = GoalSpec::Kind::Scene;
