@@ -7,8 +7,11 @@ m2r_add_test(swarm_mujoco_physics_test SOURCES mujoco_physics_test.cpp LIBS m2r:
 m2r_add_test(swarm_coordinator_test SOURCES coordinator_test.cpp LIBS m2r::swarm LABEL unit TIMEOUT 60)
 m2r_add_test(swarm_controller_test SOURCES controller_test.cpp LIBS m2r::swarm LABEL unit TIMEOUT 30)
 # Sensors and the latch (sensors.hpp, latch.hpp), on a test double of the physics (box_world_physics.hpp).
-m2r_add_test(swarm_sensors_test SOURCES sensors_test.cpp LIBS m2r::swarm LABEL unit TIMEOUT 30)
-m2r_add_test(swarm_latch_test SOURCES latch_test.cpp LIBS m2r::swarm LABEL unit TIMEOUT 30)
+# Each runs in about 0.1 s in Release; 10 s leaves room for the sanitizer build.
+m2r_add_test(swarm_sensors_test SOURCES sensors_test.cpp LIBS m2r::swarm LABEL unit TIMEOUT 10)
+m2r_add_test(swarm_latch_test SOURCES latch_test.cpp LIBS m2r::swarm LABEL unit TIMEOUT 10)
+# The sensors on the real planar physics (needs planar_physics.cpp's makePlanarPhysics).
+m2r_add_test(swarm_sensors_planar_test SOURCES sensors_planar_test.cpp LIBS m2r::swarm LABEL unit TIMEOUT 10)
 # World files and random worlds (world.hpp, docs/world-format.md).
 m2r_add_test(swarm_world_test SOURCES world_test.cpp LIBS m2r::swarm fcl TIMEOUT 60)
 # Recordings: writer, reader, cursor and the independent re-check (recording.hpp, docs/recording-format.md).
