@@ -293,6 +293,48 @@ TEST_F(RecordingFiles, TruncatedAtRandomOffsetsIsRefused) {
   EXPECT_NO_THROW(readRecording(cut));
 }
 
+TEST_F(RecordingFiles, MutatedRecordingsAreReadOrRefusedAndCheckedWithoutThrowing) {
+  // Seeded byte mutations of the synthetic run: readRecording gives a recording or an InputError naming the
+  // file; a recording that reads is checked without any exception (a violation or not).
+  const std::string path = (dir_ / "run.jsonl").string();
+  writeRun(path);
+  const std::string full = readFile(path);
+  const size_t body = full.find('\n') + 1;
+  const std::uint64_t seed = 515;
+  std::mt19937_64 rng(seed);
+  const std::string alphabet = "{}[],:\"0123456789.-eE amt";
+  const std::string bad = (dir_ / "mutated.jsonl").string();
+  int read = 0, refused = 0, violations = 0;
+  for (int trial = 0; trial < 600; ++trial) {
+    std::string t = full;
+    for (int e = 0; e < 1 + trial % 3; ++e) {
+      // Odd trials mutate the header (the scene) too.
+      const size_t pos = std::uniform_int_distribution<size_t>(trial % 2 ? 0 : body, t.size() - 2)(rng);
+      const char c = alphabet[std::uniform_int_distribution<size_t>(0, alphabet.size() - 1)(rng)];
+      switch (rng() % 3) {
+        case 0: t.erase(pos, 1); break;
+        case 1: t.insert(pos, 1, c); break;
+        default: t[pos] = c; break;
+      }
+    }
+    writeFile(bad, t);
+    try {
+      const Recording rec = readRecording(bad);
+      ++read;
+      const RecordingCheck c = checkRecording(rec);
+      if (!c.ok) ++violations;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), bad) << "seed " << seed << " trial " << trial << ": " << e.what();
+      ++refused;
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "seed " << seed << " trial " << trial << ": " << e.what() << "\n" << t;
+    }
+  }
+  std::printf("600 mutations: %d read (%d with a violation), %d refused\n", read, violations, refused);
+  EXPECT_GT(read, 5);
+  EXPECT_GT(refused, 100);
+}
+
 struct BadLine {
   std::string name;
   int replace;       ///< line (1-based) replaced by `text`; 0: `text` inserted before the end line
@@ -414,6 +456,13 @@ TEST_F(RecordingFiles, ForgedOverlapsAreCaughtAtTheirLine) {
   EXPECT_FALSE(r.ok);
   EXPECT_EQ(r.line, dock_line);
   EXPECT_NE(r.violation.find("modules b and a overlap"), std::string::npos) << r.violation;
+  // A locked dock holds: a backing 2 cm away from b while docked breaks it.
+  const int after = lineOf(run, "{\"t\":1.6,");
+  r = checkWithLine(dir_, run, after, "{\"t\":1.55,\"m\":[" + sample(1, docked_a_ * trans(0, -0.02, 0)) + "]}");
+  EXPECT_FALSE(r.ok);
+  EXPECT_EQ(r.line, after);
+  EXPECT_NE(r.violation.find("the dock of a onto face C2 of b no longer holds"), std::string::npos) << r.violation;
+  EXPECT_NE(r.violation.find("gap 20 mm"), std::string::npos) << r.violation;
 }
 
 TEST_F(RecordingFiles, IllegalDocksAreCaughtAtTheirLine) {
@@ -507,6 +556,50 @@ TEST_F(RecordingFiles, DocksOfTheHeaderSceneAndTheModuleCount) {
   }
 }
 
+TEST_F(RecordingFiles, HeaderScenesReadBackAsTheSceneReaderReadsThem) {
+  // The reader builds the header's scene from its JSON without the scene reader's YAML pass; the oracle is
+  // parseScene of the same JSON: the same scene text and the same module poses, bit for bit. A header scene
+  // of another shape (joints as a mapping, no name) goes through parseScene itself.
+  for (const char* f : {"six-free", "caterpillar", "obstacles"}) {
+    RecordingHeader h = header_;
+    h.scene = planner::loadScene(std::string(M2R_SOURCE_DIR) + "/examples/scenes/" + f + ".yaml");
+    const planner::WorldState world = planner::worldFromScene(h.scene);
+    h.modules.clear();
+    std::vector<Eigen::Isometry3d> T;
+    for (const auto& m : world.modules) {
+      h.modules.push_back(m.id);
+      T.push_back(m.T_world_module);
+    }
+    const std::string p = (dir_ / (std::string(f) + ".jsonl")).string();
+    {
+      RecordingWriter w(p, h);
+      w.frame(0, T, std::vector<double>(T.size(), 0.0));
+      w.finish(0, "{\"modules\":" + std::to_string(T.size()) + "}");
+    }
+    const Recording rec = readRecording(p);
+    const planner::Scene oracle = planner::parseScene(planner::sceneToJson(h.scene), p);
+    EXPECT_EQ(planner::sceneToYaml(rec.header.scene), planner::sceneToYaml(oracle)) << f;
+    const planner::WorldState a = planner::worldFromScene(rec.header.scene), b = planner::worldFromScene(oracle);
+    ASSERT_EQ(a.size(), b.size());
+    for (int i = 0; i < a.size(); ++i)
+      EXPECT_TRUE(a.modules[static_cast<size_t>(i)].T_world_module.matrix() == b.modules[static_cast<size_t>(i)].T_world_module.matrix())
+          << f << " module " << i;
+    EXPECT_EQ(a.connections.size(), b.connections.size()) << f;
+  }
+  const std::string path = (dir_ / "run.jsonl").string();
+  writeRun(path);
+  std::vector<std::string> ls = lines(readFile(path));
+  const std::string from = "\"joints\":[0.0]}", to = "\"joints\":{\"a\":0.0}}";
+  const size_t at = ls[0].find(from, ls[0].find("\"modules\":[\"a\"]"));
+  ASSERT_NE(at, std::string::npos) << ls[0];
+  ls[0].replace(at, from.size(), to);
+  ls[0].replace(ls[0].find("\"name\":\"synthetic\","), 19, "");
+  writeFile((dir_ / "other-shape.jsonl").string(), joinLines(ls));
+  const Recording rec = readRecording((dir_ / "other-shape.jsonl").string());
+  EXPECT_EQ(rec.header.scene.name, "other-shape");
+  EXPECT_TRUE(checkRecording(rec).ok);
+}
+
 TEST_F(RecordingFiles, ANonBuiltinModuleTypeTravelsInTheHeader) {
   const std::string module_path = (dir_ / "my-module.yaml").string();
   writeFile(module_path, defaultModuleYaml());
@@ -587,6 +680,105 @@ TEST_F(RecordingFiles, BroadphaseAgreesWithBruteForceOnALargerWorld) {
     EXPECT_EQ(c.line, expected_line) << "seed " << seed << ": " << c.violation;
     EXPECT_DOUBLE_EQ(c.t, expected_t);
   }
+}
+
+}  // namespace
+}  // namespace m2r::swarm
+
+namespace m2r::swarm {
+namespace {
+
+TEST(RecordingScale, ALargeRecordingIsReadAndChecked) {
+  // A random world of M2R_RECORDING_SCALE_MODULES modules (default 5000), 20 frames in which a tenth of them
+  // drive 0.5 mm along their heading: written, read and checked, with the times printed (docs/performance.md).
+  const char* env = std::getenv("M2R_RECORDING_SCALE_MODULES");
+  RandomWorldOptions o;
+  o.modules = env ? std::atoi(env) : 5000;
+  o.seed = 12;
+  o.density = 4;
+  const World world = randomWorld(o);
+  RecordingHeader h;
+  h.physics = "planar";
+  h.seed = 12;
+  h.time_step = 0.01;
+  h.record_period = 0.1;
+  h.scene = world.scene;
+  const planner::WorldState state = planner::worldFromScene(world.scene);
+  for (const auto& m : state.modules) h.modules.push_back(m.id);
+  const fs::path dir = fs::temp_directory_path() / ("m2r_recording_scale_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string p = (dir / "big.jsonl").string();
+  std::vector<Eigen::Isometry3d> T;
+  for (const auto& m : state.modules) T.push_back(m.T_world_module);
+  const std::vector<double> alpha(T.size(), 0.0);
+  auto t0 = std::chrono::steady_clock::now();
+  std::uint64_t bytes = 0;
+  {
+    RecordingWriter w(p, h);
+    for (int k = 0; k < 20; ++k) {
+      for (size_t m = static_cast<size_t>(k % 10); m < T.size(); m += 10) T[m] = T[m] * trans(0, 5e-4, 0);
+      w.frame(k / 10.0, T, alpha);
+    }
+    w.finish(2, "{\"modules\":" + std::to_string(o.modules) + "}");
+    bytes = w.bytesWritten();
+  }
+  const double write_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  t0 = std::chrono::steady_clock::now();
+  const Recording rec = readRecording(p);
+  const double read_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  t0 = std::chrono::steady_clock::now();
+  const RecordingCheck c = checkRecording(rec);
+  const double check_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("%d modules, 20 frames, %.1f MB: write %.3f s, read %.3f s, check %.3f s\n", o.modules, bytes / 1e6,
+              write_s, read_s, check_s);
+  EXPECT_TRUE(c.ok) << c.line << ": " << c.violation;
+  EXPECT_EQ(c.frames, 20);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace m2r::swarm
+
+namespace m2r::swarm {
+namespace {
+
+TEST(RecordingScale, ModulesPiledOnOneSpotAreReportedQuickly) {
+  // 3000 modules all moved onto the origin in one frame: 4.5 million overlapping pairs; the check names one
+  // (the least it collected) without collecting them all.
+  RandomWorldOptions o;
+  o.modules = 3000;
+  o.seed = 4;
+  const World world = randomWorld(o);
+  RecordingHeader h;
+  h.physics = "planar";
+  h.time_step = 0.01;
+  h.record_period = 0.1;
+  h.scene = world.scene;
+  const planner::WorldState state = planner::worldFromScene(world.scene);
+  for (const auto& m : state.modules) h.modules.push_back(m.id);
+  const fs::path dir = fs::temp_directory_path() / ("m2r_recording_pile_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string p = (dir / "pile.jsonl").string();
+  {
+    RecordingWriter w(p, h);
+    std::vector<Eigen::Isometry3d> T;
+    for (const auto& m : state.modules) T.push_back(m.T_world_module);
+    const std::vector<double> alpha(T.size(), 0.0);
+    w.frame(0, T, alpha);
+    for (auto& t : T) t.translation().head<2>().setZero();
+    w.frame(0.1, T, alpha);
+    w.finish(0.1, R"({"modules":3000})");
+  }
+  const Recording rec = readRecording(p);
+  const auto t0 = std::chrono::steady_clock::now();
+  const RecordingCheck c = checkRecording(rec);
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("3000 modules piled up: violation found in %.3f s: %s\n", s, c.violation.c_str());
+  EXPECT_FALSE(c.ok);
+  EXPECT_EQ(c.line, 3);
+  EXPECT_NE(c.violation.find("overlap"), std::string::npos);
+  EXPECT_LT(s, 20.0);
+  fs::remove_all(dir);
 }
 
 }  // namespace
