@@ -2,7 +2,7 @@
 # The MuJoCo physics (mujoco_physics.hpp); the test also compiles the MJCF text with MuJoCo on its own.
 include(${PROJECT_SOURCE_DIR}/cmake/M2rPeers.cmake)
 m2r_add_test(swarm_mujoco_physics_test SOURCES mujoco_physics_test.cpp LIBS m2r::swarm m2r_peer_mujoco LABEL unit
-             TIMEOUT 60)
+             TIMEOUT 10)
 # The controllers, the coordinator and the simulation loop (controller.hpp, coordinator.hpp, simulator.hpp).
 m2r_add_test(swarm_coordinator_test SOURCES coordinator_test.cpp LIBS m2r::swarm LABEL unit TIMEOUT 60)
 m2r_add_test(swarm_controller_test SOURCES controller_test.cpp LIBS m2r::swarm LABEL unit TIMEOUT 30)
