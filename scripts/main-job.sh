@@ -68,7 +68,8 @@ if $m2r plan --help >/dev/null 2>&1; then
 fi
 
 # The swarm simulator (docs/swarm.md): every plan above executed by simulated modules with the planar
-# physics (Box2D), writing simulation.json (the metrics), recording.jsonl and final.yaml beside the plan,
+# physics (Box2D), writing simulation.json (the metrics), recording.jsonl and simulation-final.yaml (the
+# scene the simulation ends in; final.yaml is the planner's) beside the plan,
 # and the recording re-checked by m2r replay --recording; one small plan also with the MuJoCo physics.
 simulated=()
 if $m2r simulate --help >/dev/null 2>&1; then
@@ -87,7 +88,7 @@ if $m2r simulate --help >/dev/null 2>&1; then
     echo "-- $name ($physics): $world with $dir/plan.json"
     local json
     if json=$($m2r simulate "$world" --plan "$dir/plan.json" --physics "$physics" --seed 1 --duration 900 \
-                --record "$dir/recording$suffix.jsonl" --final "$dir/final$suffix.yaml" --json); then
+                --record "$dir/recording$suffix.jsonl" --final "$dir/simulation-final$suffix.yaml" --json); then
       printf '%s\n' "$json" > "$dir/simulation$suffix.json.tmp" && mv "$dir/simulation$suffix.json.tmp" "$dir/simulation$suffix.json"
       echo "   $json"
       local checked
