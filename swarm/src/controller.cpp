@@ -22,10 +22,13 @@ constexpr double kMinTurnRate = 0.15;    // rad/s: a turn in place never crawls 
 constexpr double kDriveWhileTurning = 0.3;  // rad: a larger heading error turns in place first
 constexpr double kBearingGain = 6.0;     // rad/s per rad of heading error in Approach
 constexpr double kApproachLookAhead = 0.1;  // m: Approach nulls its offset from the docked axis over this
-constexpr double kFinalTolerance = 0.3;  // of waypoint_tolerance: a dock path's last place is reached closer
+constexpr double kFinalTolerance = 0.3;  // of waypoint_tolerance: a path's last place is reached closer
 // The last part of a path is not blocked by an echo: a path may end close to another module on purpose
 // (a pre-dock pose is the standoff, 5 cm, from the partner's face). m, in stop distances.
 constexpr double kUnblockedEnd = 2.0;
+// Navigate without progress (5 mm, 0.05 rad) for this long is stuck (e.g. pressed sideways against a body
+// the ultrasonic cone does not see): it asks for a new path as when blocked. s.
+constexpr double kStuckTime = 3.0;
 
 double wrap(double a) { return std::remainder(a, 2 * kPi); }
 
@@ -75,6 +78,7 @@ void ModuleController::enter(ControllerState state) {
 void ModuleController::assign(const Task& task) {
   if (state_ == ControllerState::Dead) return;
   task_ = task;
+  stuck_ = false;
   retries_ = 0;
   waypoint_ = 0;
   segment_set_ = false;
@@ -107,6 +111,7 @@ void ModuleController::latchResult(bool locked) {
 
 void ModuleController::newPath(const std::vector<Pose2>& path) {
   if (state_ != ControllerState::Blocked || path.empty()) return;
+  stuck_ = false;
   task_.path = path;
   waypoint_ = 0;
   segment_set_ = false;
@@ -151,7 +156,7 @@ ControllerOutput ModuleController::update(double t, double /*dt*/, const SensorR
       return wander(readings, rng);
     case ControllerState::Navigate: return navigate(readings);
     case ControllerState::Blocked: {
-      if (readings.ultrasonic.valid && readings.ultrasonic.range >= 1.2 * params_.stop_distance) {
+      if (!stuck_ && readings.ultrasonic.valid && readings.ultrasonic.range >= 1.2 * params_.stop_distance) {
         enter(ControllerState::Navigate);
         segment_set_ = false;
         return navigate(readings);
@@ -219,6 +224,18 @@ ControllerOutput ModuleController::navigate(const SensorReadings& r) {
     setTargets();
     segment_from_ = Pose2(axle.x(), axle.y(), p.z());
     segment_set_ = true;
+    progress_pose_ = p;
+    progress_since_ = now_;
+  }
+  if ((p.head<2>() - progress_pose_.head<2>()).norm() > 0.005 ||
+      std::abs(planner::angleDiff(p.z(), progress_pose_.z())) > 0.05) {
+    progress_pose_ = p;
+    progress_since_ = now_;
+  } else if (now_ - progress_since_ > kStuckTime) {
+    stuck_ = true;
+    enter(ControllerState::Blocked);
+    state_since_ = now_ - params_.blocked_wait;  // asks for a path at once
+    return out;
   }
   const double body_heading = p.z() + forward_yaw_;
   while (waypoint_ < targets_.size()) {
@@ -229,10 +246,10 @@ ControllerOutput ModuleController::navigate(const SensorReadings& r) {
     if (seg.norm() < params_.waypoint_tolerance) seg = to_w;
     Eigen::Vector2d u = seg.norm() > 1e-12 ? Eigen::Vector2d(seg.normalized()) : Eigen::Vector2d::Zero();
     double along = u.dot(to_w);
-    // At the place (or past it, within the tolerance off the line): turn in place to its yaw. A dock path's
-    // last place, the pre-dock pose, is reached closer: the approach starts from there.
-    const bool final_dock = task_.kind == Task::Kind::Dock && waypoint_ + 1 == targets_.size();
-    const double tolerance = params_.waypoint_tolerance * (final_dock ? kFinalTolerance : 1.0);
+    // At the place (or past it, within the tolerance off the line): turn in place to its yaw. A path's last
+    // place is reached closer: a dock's approach starts from there, and a parked module is a later partner.
+    const bool final_place = waypoint_ + 1 == targets_.size();
+    const double tolerance = params_.waypoint_tolerance * (final_place ? kFinalTolerance : 1.0);
     // The path's first place is where the module stands: only its yaw is taken (turning about the axle).
     const bool start_place = waypoint_ == 0 && targets_.size() > 1;
     if (along < 0 && dist >= 3 * tolerance && !start_place) {

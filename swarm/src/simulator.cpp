@@ -150,6 +150,7 @@ class Simulation {
   bool ready_dirty_ = true;
   std::string failure_;  // the last action failure, one sentence
   std::string no_plan_;  // why the last planning attempt gave nothing
+  std::string copies_note_;  // self-assembly: what the last planning could not cover (groups without a plan)
   std::map<std::string, int> index_;
   SimResult result_;
 };
@@ -293,6 +294,10 @@ std::optional<Plan> Simulation::planCopies(std::string& reason) {
     goal.assemblies.push_back(ga);
     planner::PlanRequest rq = request;
     rq.seed = mixSeed(opt_.planning.seed, static_cast<std::uint64_t>(g));
+    if (opt_.stop.eval()) {
+      errors[static_cast<size_t>(g)] = "stopped before it was planned";
+      return;
+    }
     try {
       planner::finalizeScene(goal);
       results[static_cast<size_t>(g)] = planner::planReconfiguration(sub, goal, rq);
@@ -300,16 +305,21 @@ std::optional<Plan> Simulation::planCopies(std::string& reason) {
       errors[static_cast<size_t>(g)] = e.what();
     }
   });
+  int unplanned = 0;
+  std::string first_unplanned;
   for (int g = 0; g < groups; ++g) {
     const auto& r = results[static_cast<size_t>(g)];
     std::string ids;
     for (int j = 0; j < k; ++j) ids += (j ? ", " : "") + now.modules[static_cast<size_t>(free[static_cast<size_t>(g * k + j)].second)].id;
     if (!r || r->verdict != planner::PlanVerdict::Planned) {
-      reason = "self-assembly: no plan for the group of " + ids + " (" +
-               (r ? std::string(planner::toString(r->verdict)) + (r->reason.empty() ? "" : ": " + r->reason)
-                  : errors[static_cast<size_t>(g)]) +
-               ")";
-      return std::nullopt;
+      // The other groups go on; the run says which could not be planned (copies_note_).
+      ++unplanned;
+      if (first_unplanned.empty())
+        first_unplanned = "the group of " + ids + " (" +
+                          (r ? std::string(planner::toString(r->verdict)) + (r->reason.empty() ? "" : ": " + r->reason)
+                             : errors[static_cast<size_t>(g)]) +
+                          ")";
+      continue;
     }
     const Eigen::Vector2d c = offsets[static_cast<size_t>(g)];
     const std::string prefix = "g" + std::to_string(g) + ".";
@@ -326,6 +336,19 @@ std::optional<Plan> Simulation::planCopies(std::string& reason) {
     merged.docks += r->plan.docks;
     merged.undocks += r->plan.undocks;
   }
+  copies_note_.clear();
+  if (unplanned > 0) {
+    copies_note_ = "self-assembly: " + std::to_string(unplanned) + " of " + std::to_string(groups) +
+                   " groups could not be planned, first " + first_unplanned;
+    if (unplanned == groups) {
+      reason = copies_note_;
+      return std::nullopt;
+    }
+  }
+  if (groups < missing)
+    copies_note_ += std::string(copies_note_.empty() ? "" : "; ") + "self-assembly: " + std::to_string(free.size()) +
+                    " free modules make " + std::to_string(groups) + " groups of " + std::to_string(k) + " for " +
+                    std::to_string(missing) + " missing copies";
   return merged;
 }
 
@@ -506,6 +529,15 @@ void Simulation::startAction(int k) {
       task.orientation = a.orientation;
       task.pre_dock = a.approach.front();
       task.docked = a.approach.back();
+      // The approach as the partner stands now (it may have been pushed, or parked within its drive's
+      // tolerance): the planner's floor dock of that face in the world as it stands, when it still gives the
+      // plan's N; else the plan's poses.
+      if (const auto fd = planner::floorDock(physics_->worldState(), p, r.dock.face,
+                                             (a.approach.front() - a.approach.back()).head<2>().norm(), 1e-3);
+          fd && fd->orientation == a.orientation) {
+        task.pre_dock = fd->pre_dock;
+        task.docked = fd->docked;
+      }
       const planner::Pose2 here = physics_->pose2(m);
       if ((here.head<2>() - task.pre_dock.head<2>()).norm() < kAtPoseTolerance &&
           std::abs(planner::angleDiff(here.z(), task.pre_dock.z())) < kAtYawTolerance) {
@@ -840,7 +872,7 @@ SimResult Simulation::run() {
   const auto stepsDone = [&](double t) { return t >= duration_ - 1e-9; };
   while (true) {
     const double t = physics_->time();
-    if (planning_failed) {
+    if (planning_failed && !opt_.stop.eval()) {
       status = "failed";
       why = reason;
       break;
@@ -951,6 +983,7 @@ SimResult Simulation::run() {
   result_.status = status;
   result_.completed = status == "completed";
   result_.reason = why;
+  if (!copies_note_.empty()) result_.reason += (result_.reason.empty() ? "" : "; ") + copies_note_;
   result_.sim_seconds = physics_->time();
   result_.final_scene = planner::sceneFromWorld(physics_->worldState(), "final");
   result_.final_scene.spec = spec_;

@@ -128,6 +128,28 @@ TEST(Controller, EchoAheadBlocksThenAsksForAPathAndResumes) {
   EXPECT_NEAR(k.pose.x(), -0.2, 0.03);
 }
 
+TEST(Controller, NoProgressCountsAsBlocked) {
+  // Pressed sideways against something the ultrasonic cone does not see, the module does not move: after
+  // a few seconds it asks for a new path, and a clear echo alone does not send it on along the old one.
+  Task task;
+  task.kind = Task::Kind::Drive;
+  task.path = {Pose2(0, 0, 0), Pose2(0, 1.0, 0)};
+  ModuleController c(spec(), 0);
+  c.assign(task);
+  double first_request = -1;
+  for (double t = 0; t < 10 && first_request < 0; t += kDt) {
+    const ControllerOutput out = c.update(t, kDt, clearReadings(t, Pose2::Zero()), Behaviour::Idle);
+    if (out.request_path) first_request = t;
+  }
+  EXPECT_EQ(c.state(), ControllerState::Blocked);
+  EXPECT_GT(first_request, 2.5);
+  EXPECT_LT(first_request, 4.0);
+  c.update(first_request + kDt, kDt, clearReadings(first_request, Pose2::Zero()), Behaviour::Idle);
+  EXPECT_EQ(c.state(), ControllerState::Blocked);
+  c.newPath({Pose2::Zero(), Pose2(0.3, 0, 0)});
+  EXPECT_EQ(c.state(), ControllerState::Navigate);
+}
+
 TEST(Controller, NoBlockingNearThePathsEnd) {
   // A pre-dock pose is 5 cm from the partner's face: the echo there must not block.
   Task task;

@@ -97,6 +97,9 @@ class ModuleController {
   int turn_dir_ = 0;                    ///< Wander: +1 left, -1 right, 0 driving straight
   double turn_since_ = 0;
   double now_ = 0;
+  Pose2 progress_pose_ = Pose2::Zero();  ///< Navigate: the pose when it last made progress
+  double progress_since_ = 0;
+  bool stuck_ = false;                  ///< Blocked because Navigate made no progress (not an echo ahead)
 
   void enter(ControllerState state);
   WheelCommand wheels(double v, double omega) const;
