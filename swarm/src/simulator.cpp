@@ -870,6 +870,13 @@ SimResult Simulation::run() {
   frame(0);
   next_frame_ = record_period_;
   const auto stepsDone = [&](double t) { return t >= duration_ - 1e-9; };
+  const auto periodOf = [&](double rate) {
+    return std::max<std::int64_t>(1, std::llround(1.0 / (rate * dt_)));
+  };
+  const std::int64_t us_period = periodOf(spec_->sensors.ultrasonic.rate);
+  const std::int64_t ir_period = periodOf(spec_->sensors.infrared.rate);
+  std::vector<std::int64_t> next_us(static_cast<size_t>(n), 0), next_ir(static_cast<size_t>(n), 0);
+  std::int64_t step = 0;
   while (true) {
     const double t = physics_->time();
     if (planning_failed && !opt_.stop.eval()) {
@@ -921,8 +928,29 @@ SimResult Simulation::run() {
         for (int i = range.begin(); i < range.end(); ++i) {
           const auto u = static_cast<size_t>(i);
           if (!active[u]) continue;
-          readings[u] = sensors_->read(*physics_, i, rngs_[u]);
-          outputs[u] = controllers_[u].update(t, dt_, readings[u], behaviour, &rngs_[u]);
+          // Each sensor at its own rate (SensorSpec: ultrasonic.rate, infrared.rate), the modules' reading
+          // instants staggered by their index; between readings the last one holds. The infrared receiver
+          // is read only while docking (the controller uses it nowhere else), the micro-switch only in the
+          // approach; the odometry every step.
+          SensorReadings& rd = readings[u];
+          const ControllerState s = controllers_[u].state();
+          rd.t = t;
+          rd.odometry = physics_->pose2(i);
+          if (step + i >= next_us[u]) {
+            rd.ultrasonic = sensors_->ultrasonic(*physics_, i, rngs_[u]);
+            next_us[u] = step + i - (step + i) % us_period + us_period;
+          }
+          const bool docking = s == ControllerState::Align || s == ControllerState::Approach ||
+                               s == ControllerState::BackOff || s == ControllerState::Latching;
+          if (!docking) {
+            rd.infrared = InfraredReading{};
+            next_ir[u] = 0;
+          } else if (step + i >= next_ir[u]) {
+            rd.infrared = sensors_->infrared(*physics_, i, rngs_[u]);
+            next_ir[u] = step + i - (step + i) % ir_period + ir_period;
+          }
+          rd.micro_switch = s == ControllerState::Approach && sensors_->microSwitch(*physics_, i);
+          outputs[u] = controllers_[u].update(t, dt_, rd, behaviour, &rngs_[u]);
         }
       });
     });
@@ -959,6 +987,7 @@ SimResult Simulation::run() {
     }
     stepRunning(t);
     physics_->step(dt_);
+    ++step;
     for (int i = 0; i < n; ++i) result_.distance_m += physics_->speed(i) * dt_;
     const double t1 = physics_->time();
     if (t1 >= next_frame_ - 1e-9) {
