@@ -46,6 +46,7 @@ constexpr double kStallLimit = 2.0;        // s a motor may stay stalled before 
 constexpr double kJointTolerance = 2e-3;   // rad: a joint waypoint counts as reached
 constexpr double kAtPoseTolerance = 0.01;  // m: a module this close to its pre-dock pose needs no drive
 constexpr double kAtYawTolerance = 0.05;   // rad
+constexpr int kAllDocksUpTo = 12;          // modules: the mujoco physics declares every possible dock
 
 double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
@@ -830,6 +831,19 @@ SimResult Simulation::run() {
         if (a.type == ActionType::Dock)
           candidates.push_back({index_.at(a.active), index_.at(a.passive), spec_->faceIndex(a.face), a.orientation, 0});
   }
+  // MuJoCo cannot add a weld to a compiled model, so a re-plan's new docks must be declared now: in a small
+  // world every dock there could be (12 modules: 1 584 welds, all inactive until locked), else the plan's.
+  if (opt_.physics == PhysicsKind::Mujoco && n <= kAllDocksUpTo) {
+    candidates.clear();
+    for (int a = 0; a < n; ++a)
+      for (int p = 0; p < n; ++p) {
+        if (a == p) continue;
+        for (int f = 0; f < static_cast<int>(spec_->faces.size()); ++f) {
+          if (spec_->face(f).role != FaceRole::Passive) continue;
+          for (int o : spec_->face(f).orientations) candidates.push_back({a, p, f, o, 0});
+        }
+      }
+  }
   physics_ = makePhysics(opt_.physics, start_, candidates);
   SensorNoise noise = SensorNoise::fromSpec(spec_->sensors);
   if (world_.noise.ultrasonic) noise.ultrasonic = *world_.noise.ultrasonic;
@@ -1017,7 +1031,15 @@ SimResult Simulation::run() {
   result_.final_scene = planner::sceneFromWorld(physics_->worldState(), "final");
   result_.final_scene.spec = spec_;
   result_.modules = physics_->moduleCount();
-  if (goal_.kind != GoalSpec::Kind::None) result_.final_matches_goal = finalMatches();
+  if (goal_.kind != GoalSpec::Kind::None) {
+    try {
+      result_.final_matches_goal = finalMatches();
+    } catch (const std::invalid_argument& e) {  // a configuration the canonical form does not cover
+      result_.final_matches_goal = false;
+      result_.reason += std::string(result_.reason.empty() ? "" : "; ") + "the final configuration cannot be compared: " +
+                        e.what();
+    }
+  }
   result_.wall_seconds = secondsSince(t0_);
   if (recorder_) {
     frame(result_.sim_seconds);
