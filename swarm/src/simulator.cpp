@@ -1026,7 +1026,8 @@ SimResult Simulation::run() {
   result_.status = status;
   result_.completed = status == "completed";
   result_.reason = why;
-  if (!copies_note_.empty()) result_.reason += (result_.reason.empty() ? "" : "; ") + copies_note_;
+  if (!copies_note_.empty() && result_.reason.find(copies_note_) == std::string::npos)
+    result_.reason += (result_.reason.empty() ? "" : "; ") + copies_note_;
   result_.sim_seconds = physics_->time();
   result_.final_scene = planner::sceneFromWorld(physics_->worldState(), "final");
   result_.final_scene.spec = spec_;
