@@ -117,7 +117,9 @@ class Simulation {
   void startAction(int k);
   void failAction(int k, const std::string& why);
   void finishAction(int k);
-  std::optional<std::vector<planner::Pose2>> planDriveTo(int m, const planner::Pose2& goal, std::uint64_t salt);
+  std::optional<std::vector<planner::Pose2>> planDriveTo(int m, const planner::Pose2& goal, std::uint64_t salt,
+                                                         const std::optional<planner::Pose2>& from = std::nullopt);
+  std::optional<std::vector<planner::Pose2>> planEscapeTo(int m, const planner::Pose2& goal, std::uint64_t salt);
   void decideLatch(Running& r, double t);
   void stepRunning(double t);
   void applyDeaths(double t);
@@ -228,20 +230,55 @@ std::optional<Plan> Simulation::planCopies(std::string& reason) {
   const int k = goal_.assembly.size();
   int missing = goal_.count - complete;
   if (missing <= 0 || k <= 0) return merged;
-  std::vector<std::pair<std::uint64_t, int>> free;
-  for (const auto& comp : planner::components(now)) {
-    if (comp.size() != 1) continue;
-    const int m = comp[0];
-    if (dead_[static_cast<size_t>(m)] || !planner::isUpright(now.modules[static_cast<size_t>(m)].T_world_module, 1e-6))
-      continue;
-    const auto& T = now.modules[static_cast<size_t>(m)].T_world_module;
-    free.emplace_back(mortonCode(T.translation().x(), T.translation().y(), now.floor), m);
+  // The units a copy can be built from: free upright modules and partly built assemblies (components that
+  // are not copies, no larger than a copy), none with a dead module; in Morton order of their first
+  // module's position, gathered greedily into groups of exactly |A| modules.
+  const std::vector<std::vector<int>> comps = planner::components(now);
+  const std::vector<std::string> codes = componentCodes(now, canonical);
+  std::vector<std::pair<std::uint64_t, int>> units;  // (Morton code, component index)
+  int unit_modules = 0;
+  for (size_t ci = 0; ci < comps.size(); ++ci) {
+    const auto& comp = comps[ci];
+    if (codes[ci] == want || static_cast<int>(comp.size()) > k) continue;
+    bool usable = true;
+    for (int m : comp) usable = usable && !dead_[static_cast<size_t>(m)];
+    if (comp.size() == 1)
+      usable = usable && planner::isUpright(now.modules[static_cast<size_t>(comp[0])].T_world_module, 1e-6);
+    if (!usable) continue;
+    const auto& T = now.modules[static_cast<size_t>(comp[0])].T_world_module;
+    units.emplace_back(mortonCode(T.translation().x(), T.translation().y(), now.floor), static_cast<int>(ci));
+    unit_modules += static_cast<int>(comp.size());
   }
-  std::sort(free.begin(), free.end());
-  const int groups = std::min(missing, static_cast<int>(free.size()) / k);
+  std::sort(units.begin(), units.end());
+  std::vector<std::vector<int>> group_comps;  // component indices per group
+  {
+    std::vector<int> open;
+    int open_size = 0;
+    std::vector<char> used(units.size(), 0);
+    for (size_t u = 0; u < units.size() && static_cast<int>(group_comps.size()) < missing; ++u) {
+      if (used[u]) continue;
+      open = {units[u].second};
+      open_size = static_cast<int>(comps[static_cast<size_t>(units[u].second)].size());
+      used[u] = 1;
+      for (size_t v = u + 1; v < units.size() && open_size < k; ++v) {
+        const int sz = static_cast<int>(comps[static_cast<size_t>(units[v].second)].size());
+        if (used[v] || open_size + sz > k) continue;
+        open.push_back(units[v].second);
+        open_size += sz;
+        used[v] = 1;
+      }
+      if (open_size == k) group_comps.push_back(open);
+    }
+  }
+  const int groups = static_cast<int>(group_comps.size());
+  std::vector<std::vector<int>> group_modules(static_cast<size_t>(groups));
+  for (int g = 0; g < groups; ++g)
+    for (int ci : group_comps[static_cast<size_t>(g)])
+      for (int m : comps[static_cast<size_t>(ci)]) group_modules[static_cast<size_t>(g)].push_back(m);
   if (groups <= 0) {
     reason = "self-assembly: " + std::to_string(missing) + " more copies of " + std::to_string(k) +
-             "-module assemblies are needed, and only " + std::to_string(free.size()) + " free modules can drive";
+             "-module assemblies are needed, and the free or partly built units hold " + std::to_string(unit_modules) +
+             " living modules that make no group of " + std::to_string(k);
     return std::nullopt;
   }
   const planner::Scene whole = planner::sceneFromWorld(now, "now");
@@ -255,8 +292,7 @@ std::optional<Plan> Simulation::planCopies(std::string& reason) {
     sub.name = "group " + std::to_string(g);
     sub.spec = spec_;
     Eigen::Vector2d lo(1e300, 1e300), hi(-1e300, -1e300);
-    for (int j = 0; j < k; ++j) {
-      const int m = free[static_cast<size_t>(g * k + j)].second;
+    for (int m : group_modules[static_cast<size_t>(g)]) {
       const Eigen::Vector2d p = now.modules[static_cast<size_t>(m)].T_world_module.translation().head<2>();
       lo = lo.cwiseMin(p);
       hi = hi.cwiseMax(p);
@@ -276,11 +312,30 @@ std::optional<Plan> Simulation::planCopies(std::string& reason) {
       if (std::abs(o.center.x()) < sx / 2 + o.size.norm() && std::abs(o.center.y()) < sy / 2 + o.size.norm())
         sub.obstacles.push_back(o);
     }
-    for (int j = 0; j < k; ++j) {
-      const int m = free[static_cast<size_t>(g * k + j)].second;
-      const auto [ai, mi] = whole.find(now.modules[static_cast<size_t>(m)].id);
-      (void)mi;
-      planner::PlacedAssembly pa = whole.assemblies[static_cast<size_t>(ai)];
+    // The modules of the world outside the group, on its floor, are obstacles of its plan (a module's cube,
+    // edge l, about its frame origin), except those within 0.12 m of one of the group's: a box touching
+    // the group would make its start invalid; the controllers resolve those.
+    const auto& members = group_modules[static_cast<size_t>(g)];
+    for (int m = 0; m < now.size(); ++m) {
+      if (std::find(members.begin(), members.end(), m) != members.end()) continue;
+      const auto& T = now.modules[static_cast<size_t>(m)].T_world_module;
+      const Eigen::Vector2d p = T.translation().head<2>() - c;
+      if (std::abs(p.x()) > sx / 2 + spec_->edge || std::abs(p.y()) > sy / 2 + spec_->edge) continue;
+      bool near = false;
+      for (int q : members)
+        near = near || (now.modules[static_cast<size_t>(q)].T_world_module.translation().head<2>() -
+                        T.translation().head<2>()).norm() < 0.12;
+      if (near) continue;
+      planner::Obstacle o;
+      o.name = "module " + now.modules[static_cast<size_t>(m)].id;
+      const double e = 0.98 * spec_->edge;
+      o.center = Eigen::Vector3d(p.x(), p.y(), T.translation().z());
+      o.size = Eigen::Vector3d(e, e, e);
+      o.yaw = planner::floorPose(T).z();
+      sub.obstacles.push_back(o);
+    }
+    for (int ci : group_comps[static_cast<size_t>(g)]) {
+      planner::PlacedAssembly pa = whole.assemblies[static_cast<size_t>(ci)];  // sceneFromWorld: components() order
       pa.x -= c.x();
       pa.y -= c.y();
       pa.assembly.T_world_base.translation().x() -= c.x();
@@ -311,7 +366,7 @@ std::optional<Plan> Simulation::planCopies(std::string& reason) {
   for (int g = 0; g < groups; ++g) {
     const auto& r = results[static_cast<size_t>(g)];
     std::string ids;
-    for (int j = 0; j < k; ++j) ids += (j ? ", " : "") + now.modules[static_cast<size_t>(free[static_cast<size_t>(g * k + j)].second)].id;
+    for (int m : group_modules[static_cast<size_t>(g)]) ids += (ids.empty() ? "" : ", ") + now.modules[static_cast<size_t>(m)].id;
     if (!r || r->verdict != planner::PlanVerdict::Planned) {
       // The other groups go on; the run says which could not be planned (copies_note_).
       ++unplanned;
@@ -347,9 +402,9 @@ std::optional<Plan> Simulation::planCopies(std::string& reason) {
     }
   }
   if (groups < missing)
-    copies_note_ += std::string(copies_note_.empty() ? "" : "; ") + "self-assembly: " + std::to_string(free.size()) +
-                    " free modules make " + std::to_string(groups) + " groups of " + std::to_string(k) + " for " +
-                    std::to_string(missing) + " missing copies";
+    copies_note_ += std::string(copies_note_.empty() ? "" : "; ") + "self-assembly: " + std::to_string(unit_modules) +
+                    " living modules in free or partly built units make " + std::to_string(groups) + " groups of " +
+                    std::to_string(k) + " for " + std::to_string(missing) + " missing copies";
   return merged;
 }
 
@@ -406,8 +461,31 @@ bool Simulation::replan() {
   return false;
 }
 
+// A module pressed against a body (its pose in collision, so planDrive refuses the start) first backs off
+// straight, or moves forward, by a few centimetres, and plans from there: the path is that straight step
+// (not collision-checked: the physics resolves the contact it leaves) and the drive planned after it.
+std::optional<std::vector<planner::Pose2>> Simulation::planEscapeTo(int m, const planner::Pose2& goal,
+                                                                  std::uint64_t salt) {
+  if (auto path = planDriveTo(m, goal, salt)) return path;
+  const planner::Pose2 here = physics_->pose2(m);
+  const Eigen::Vector3d n = spec_->face(spec_->activeFace()).T_frame_face.linear().col(2);
+  const double heading = here.z() + std::atan2(n.y(), n.x());
+  const Eigen::Vector2d forward(std::cos(heading), std::sin(heading));
+  for (const double step : {-0.03, -0.06, 0.03}) {
+    planner::Pose2 from = here;
+    from.head<2>() += step * forward;
+    if (auto rest = planDriveTo(m, goal, salt + 1, from)) {
+      std::vector<planner::Pose2> path = {here};
+      path.insert(path.end(), rest->begin(), rest->end());
+      return path;
+    }
+  }
+  return std::nullopt;
+}
+
 std::optional<std::vector<planner::Pose2>> Simulation::planDriveTo(int m, const planner::Pose2& goal,
-                                                                 std::uint64_t salt) {
+                                                                 std::uint64_t salt,
+                                                                 const std::optional<planner::Pose2>& start) {
   const planner::WorldState world = physics_->worldState();
   planner::WorldCollisionChecker checker(*spec_, world.floor, world.obstacles);
   const Eigen::Vector3d n = spec_->face(spec_->activeFace()).T_frame_face.linear().col(2);
@@ -427,7 +505,7 @@ std::optional<std::vector<planner::Pose2>> Simulation::planDriveTo(int m, const 
   request.time_limit = std::max(request.time_limit, 0.2);
   request.bounds = Eigen::Vector4d(-world.floor.size_x / 2, -world.floor.size_y / 2, world.floor.size_x / 2,
                                    world.floor.size_y / 2);
-  const planner::Pose2 from = physics_->pose2(m);
+  const planner::Pose2 from = start ? *start : physics_->pose2(m);
   planner::DriveResult r;
   try {
     r = planner::planDrive(toDrive(from), toDrive(goal), valid, limits, request);
@@ -992,7 +1070,7 @@ SimResult Simulation::run() {
       if (out.request_path) {
         const Task& task = controllers_[u].task();
         const planner::Pose2 goal = task.kind == Task::Kind::Dock ? task.pre_dock : task.path.back();
-        if (auto path = planDriveTo(i, goal, static_cast<std::uint64_t>(t / dt_) * 131 + u))
+        if (auto path = planEscapeTo(i, goal, static_cast<std::uint64_t>(t / dt_) * 131 + u))
           controllers_[u].newPath(*path);
         else
           controllers_[u].newPath({});

@@ -270,6 +270,33 @@ TEST(Simulator, CountInEqualsCountOutUnderFaults) {
   EXPECT_TRUE(check.ok) << "line " << check.line << ", t = " << check.t << ": " << check.violation;
 }
 
+TEST(Simulator, SelfAssemblyBuildsTheCopiesDespiteFaults) {
+  // Eight modules, two of which die while the copies are built (one of them in a group: its group is
+  // re-planned around it), one latch stroke in ten failing and one reading in fifty lost (the faults of
+  // examples/worlds/faults.yaml): two three-module caterpillars are built all the same. The modules stand
+  // idle until their actions (with the file's wandering, one can corner itself against the floor's edges,
+  // where no drive out is found: docs/swarm.md, "Self-assembly").
+  World world = faultsWorld();
+  world.simulation.behaviour = Behaviour::Idle;
+  SimulateOptions opt;
+  opt.planning.time_limit = 5;
+  const std::string rec = tempPath("copies.jsonl");
+  opt.record = rec;
+  const SimResult r = simulate(world, opt);
+  SCOPED_TRACE(resultToJson(r));
+  EXPECT_TRUE(r.completed);
+  ASSERT_TRUE(r.final_matches_goal.has_value());
+  EXPECT_TRUE(*r.final_matches_goal);
+  EXPECT_GE(r.docks, 4);
+  // The copies in the final scene: components of three modules, none with a module that died before the
+  // plan that built it was made (dead modules never join a group).
+  int copies = 0;
+  for (const auto& pa : r.final_scene.assemblies) copies += pa.assembly.size() == 3;
+  EXPECT_GE(copies, 2);
+  const RecordingCheck check = checkRecording(readRecording(rec));
+  EXPECT_TRUE(check.ok) << "line " << check.line << ", t = " << check.t << ": " << check.violation;
+}
+
 TEST(Simulator, StopEndsTheRunWithAFinishedRecording) {
   const World world = faultsWorld();
   SimulateOptions opt;
