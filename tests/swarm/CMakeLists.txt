@@ -4,7 +4,9 @@ include(${PROJECT_SOURCE_DIR}/cmake/M2rPeers.cmake)
 m2r_add_test(swarm_mujoco_physics_test SOURCES mujoco_physics_test.cpp LIBS m2r::swarm m2r_peer_mujoco LABEL unit
              TIMEOUT 10)
 # The controllers, the coordinator and the simulation loop (controller.hpp, coordinator.hpp, simulator.hpp).
-m2r_add_test(swarm_coordinator_test SOURCES coordinator_test.cpp LIBS m2r::swarm LABEL unit TIMEOUT 60)
+# Each runs in well under 2 s in Release (the simulator test: 11 runs in about 1 s); 30 s leaves room for the
+# sanitizer build.
+m2r_add_test(swarm_coordinator_test SOURCES coordinator_test.cpp LIBS m2r::swarm LABEL unit TIMEOUT 30)
 m2r_add_test(swarm_controller_test SOURCES controller_test.cpp LIBS m2r::swarm LABEL unit TIMEOUT 30)
 # Sensors and the latch (sensors.hpp, latch.hpp), on a test double of the physics (box_world_physics.hpp).
 # Each runs in about 0.1 s in Release; 10 s leaves room for the sanitizer build.
@@ -18,4 +20,4 @@ m2r_add_test(swarm_world_test SOURCES world_test.cpp LIBS m2r::swarm fcl TIMEOUT
 m2r_add_test(swarm_recording_test SOURCES recording_test.cpp LIBS m2r::swarm fcl TIMEOUT 60)
 # The planar physics (Box2D): drive closed forms, friction, collisions, rays, docks, joints and stall.
 m2r_add_test(swarm_planar_physics_test SOURCES planar_physics_test.cpp LIBS m2r::swarm LABEL unit TIMEOUT 60)
-m2r_add_test(swarm_simulator_test SOURCES simulator_test.cpp LIBS m2r::swarm LABEL unit TIMEOUT 120)
+m2r_add_test(swarm_simulator_test SOURCES simulator_test.cpp LIBS m2r::swarm LABEL unit TIMEOUT 30)
