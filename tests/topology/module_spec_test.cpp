@@ -467,6 +467,13 @@ TEST(ModuleSpecErrors, BadSensorValues) {
       {"rays: 5", "rays: 2.5", {"sensors\\.ultrasonic\\.rays", "integer", "'2\\.5'"}},
       {"noise: 0.003", "noise: -0.001", {"sensors\\.ultrasonic\\.noise", ">= 0", "'-0\\.001'"}},
       {"rate: 20", "rate: 0", {"sensors\\.ultrasonic\\.rate", "positive", "'0'"}},
+      // Upper bounds: 100 m for a range, 1000 Hz for a rate (topology/src/module_spec.cpp, kMaxSensorRange).
+      {"max_range: 2.0", "max_range: 100.5", {"sensors\\.ultrasonic\\.max_range", "at most 100 m", "'100\\.5'"}},
+      {"max_range: 2.0", "max_range: 1e9", {"sensors\\.ultrasonic\\.max_range", "at most 100 m", "'1e9'"}},
+      {"min_range: 0.02", "min_range: 200", {"sensors\\.ultrasonic\\.min_range", "at most 100 m", "'200'"}},
+      {"rate: 20", "rate: 1000.5", {"sensors\\.ultrasonic\\.rate", "at most 1000 Hz", "'1000\\.5'"}},
+      {"max_range: 1.0", "max_range: 101", {"sensors\\.infrared\\.max_range", "at most 100 m", "'101'"}},
+      {"rate: 20                   # [Hz]", "rate: 5000", {"sensors\\.infrared\\.rate", "at most 1000 Hz", "'5000'"}},
       {"receiver_half_angle: 0.5236", "receiver_half_angle: 2",
        {"sensors\\.infrared\\.receiver_half_angle", "pi/2", "'2'"}},
       {"emitter_half_angle: 1.0472", "emitter_half_angle: 0",
@@ -494,6 +501,17 @@ TEST(ModuleSpecErrors, BadSensorValues) {
     if (std::string(c.to).find("force") != std::string::npos) ++v.line;
     expectBadModule(v, v.line, c.patterns);
   }
+}
+
+// The bounds themselves are accepted.
+TEST(ModuleSpec, SensorRangesAndRatesAtTheirBoundsAreRead) {
+  std::string text = variant("rate: 20", "rate: 1000").text;
+  const auto at = text.find("max_range: 2.0");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 14, "max_range: 100");
+  const ModuleSpec s = parseModuleSpec(text, "bounds.yaml");
+  EXPECT_EQ(s.sensors.ultrasonic.max_range, 100.0);
+  EXPECT_EQ(s.sensors.ultrasonic.rate, 1000.0);
 }
 
 TEST(ModuleSpecErrors, SensorSectionsThatAreNotMappings) {

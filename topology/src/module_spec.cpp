@@ -122,6 +122,25 @@ double halfAngle(const detail::YamlReader& r, const YAML::Node& n, const std::st
 }
 
 // `sensors` (docs/module-model.md, "Sensors"): every key optional, absent keys keep SensorSpec's defaults.
+// Sensor ranges and rates beyond any real sensor of a module this size: a value past them is a typo (a range
+// in mm, a period for a rate), and a range sets how far the simulator's rays walk.
+constexpr double kMaxSensorRange = 100.0;  // m
+constexpr double kMaxSensorRate = 1000.0;  // Hz
+
+double boundedPositive(const detail::YamlReader& r, const YAML::Node& n, const std::string& what, double max,
+                       const char* unit) {
+  const double v = r.positive(n, what);
+  if (v > max)
+    r.fail(n, what + ": expected at most " + formatNumber(max) + " " + unit + ", got " + detail::YamlReader::describe(n));
+  return v;
+}
+double sensorRange(const detail::YamlReader& r, const YAML::Node& n, const std::string& what) {
+  return boundedPositive(r, n, what, kMaxSensorRange, "m");
+}
+double sensorRate(const detail::YamlReader& r, const YAML::Node& n, const std::string& what) {
+  return boundedPositive(r, n, what, kMaxSensorRate, "Hz");
+}
+
 void readSensors(const detail::YamlReader& r, const YAML::Node& root, SensorSpec& s) {
   const YAML::Node sensors = root["sensors"];
   if (!sensors.IsDefined()) return;
@@ -131,8 +150,8 @@ void readSensors(const detail::YamlReader& r, const YAML::Node& root, SensorSpec
     r.checkKeys(u, w, {"half_angle", "min_range", "max_range", "rays", "noise", "rate"});
     UltrasonicSpec& us = s.ultrasonic;
     optionalKey(u, "half_angle", [&](const YAML::Node& n) { us.half_angle = halfAngle(r, n, w + ".half_angle"); });
-    optionalKey(u, "min_range", [&](const YAML::Node& n) { us.min_range = r.positive(n, w + ".min_range"); });
-    optionalKey(u, "max_range", [&](const YAML::Node& n) { us.max_range = r.positive(n, w + ".max_range"); });
+    optionalKey(u, "min_range", [&](const YAML::Node& n) { us.min_range = sensorRange(r, n, w + ".min_range"); });
+    optionalKey(u, "max_range", [&](const YAML::Node& n) { us.max_range = sensorRange(r, n, w + ".max_range"); });
     optionalKey(u, "rays", [&](const YAML::Node& n) {
       const long rays = r.toInt(n, w + ".rays");
       if (rays < 1 || rays > 63 || rays % 2 == 0)
@@ -141,7 +160,7 @@ void readSensors(const detail::YamlReader& r, const YAML::Node& root, SensorSpec
       us.rays = static_cast<int>(rays);
     });
     optionalKey(u, "noise", [&](const YAML::Node& n) { us.noise = r.nonNegative(n, w + ".noise"); });
-    optionalKey(u, "rate", [&](const YAML::Node& n) { us.rate = r.positive(n, w + ".rate"); });
+    optionalKey(u, "rate", [&](const YAML::Node& n) { us.rate = sensorRate(r, n, w + ".rate"); });
     if (!(us.min_range < us.max_range)) {
       const YAML::Node at = u["max_range"].IsDefined() ? u["max_range"] : u["min_range"];
       r.fail(at, w + ": expected min_range < max_range, got min_range " + formatNumber(us.min_range) +
@@ -157,11 +176,11 @@ void readSensors(const detail::YamlReader& r, const YAML::Node& root, SensorSpec
                 [&](const YAML::Node& n) { is.receiver_half_angle = halfAngle(r, n, w + ".receiver_half_angle"); });
     optionalKey(i, "emitter_half_angle",
                 [&](const YAML::Node& n) { is.emitter_half_angle = halfAngle(r, n, w + ".emitter_half_angle"); });
-    optionalKey(i, "max_range", [&](const YAML::Node& n) { is.max_range = r.positive(n, w + ".max_range"); });
+    optionalKey(i, "max_range", [&](const YAML::Node& n) { is.max_range = sensorRange(r, n, w + ".max_range"); });
     optionalKey(i, "bearing_noise", [&](const YAML::Node& n) { is.bearing_noise = r.nonNegative(n, w + ".bearing_noise"); });
     optionalKey(i, "intensity_noise",
                 [&](const YAML::Node& n) { is.intensity_noise = r.nonNegative(n, w + ".intensity_noise"); });
-    optionalKey(i, "rate", [&](const YAML::Node& n) { is.rate = r.positive(n, w + ".rate"); });
+    optionalKey(i, "rate", [&](const YAML::Node& n) { is.rate = sensorRate(r, n, w + ".rate"); });
   }
   if (const YAML::Node m = sensors["micro_switch"]; m.IsDefined()) {
     r.checkKeys(m, "sensors.micro_switch", {"travel"});
