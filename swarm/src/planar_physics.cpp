@@ -16,6 +16,7 @@
 #include <limits>
 #include <mutex>
 #include <numeric>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -24,7 +25,9 @@
 #include "m2r/planner/floor_docking.hpp"
 #include "m2r/topology/docking.hpp"
 #include "m2r/topology/kinematic_tree.hpp"
+#include "m2r/topology/errors.hpp"
 #include "m2r/topology/se3.hpp"
+#include "module_frames.hpp"
 
 namespace m2r::swarm {
 namespace {
@@ -35,6 +38,12 @@ using planner::WorldModule;
 constexpr double kScale = 20.0;      // Box2D length units per metre
 constexpr double kGravity = 9.81;    // m/s^2, along -z (docs/conventions.md)
 constexpr double kWallThickness = 0.2;  // m: the static boxes just outside the floor's edges
+// Box2D holds positions in floats. Within 2^15 of its units of the origin (kMaxCoordinate = 1638.4 m) a float
+// rounds to within 2^-9 units = 0.1 mm, well under the 0.25 mm slop; a floor, obstacle or pose farther out is
+// refused (docs/swarm.md, "Planar physics").
+constexpr double kMaxCoordinate = 32768.0 / kScale;  // m
+// The sensor grid's cells: kCell, grown so that a grid has at most a bounded number of cells.
+constexpr double kCell = 0.25;  // m
 
 // What a fixture belongs to, in its user data: (index << 2) | kind.
 enum FixtureKind : std::uintptr_t { kModule = 1, kObstacle = 2, kWall = 3 };
@@ -155,7 +164,7 @@ struct QueryGrid {
     Eigen::Vector2d centre = Eigen::Vector2d::Zero();  // bounding circle, for a quick miss
     double radius = 0;
   };
-  double x0 = 0, y0 = 0, cell = 0.25;
+  double x0 = 0, y0 = 0, cell = kCell;
   int nx = 1, ny = 1;
   std::vector<Item> items;
   std::vector<Eigen::Vector2d> verts, normals;
@@ -171,8 +180,85 @@ struct QueryGrid {
   std::vector<Eigen::Vector2d> origin;         // module frame origins on the floor
   std::vector<int> origin_start, origin_list;  // cell -> modules by origin (CSR)
 
-  int cx(double x) const { return std::clamp(static_cast<int>(std::floor((x - x0) / cell)), 0, nx - 1); }
-  int cy(double y) const { return std::clamp(static_cast<int>(std::floor((y - y0) / cell)), 0, ny - 1); }
+  // The cell column / row of a coordinate, clamped to the grid (in double: a far coordinate or an infinite
+  // one is no int).
+  int cx(double x) const { return static_cast<int>(std::clamp(std::floor((x - x0) / cell), 0.0, nx - 1.0)); }
+  int cy(double y) const { return static_cast<int>(std::clamp(std::floor((y - y0) / cell), 0.0, ny - 1.0)); }
+
+  // The grid over the rectangle lo..hi: cells of kCell, or larger so that there are at most max_cells.
+  void frame(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi, double max_cells) {
+    const double w = std::max(hi.x() - lo.x(), kCell), h = std::max(hi.y() - lo.y(), kCell);
+    cell = std::max(kCell, std::sqrt(w * h / max_cells));
+    for (;;) {
+      const double fx = std::ceil(w / cell), fy = std::ceil(h / cell);
+      if (fx * fy <= max_cells) {
+        nx = std::max(1, static_cast<int>(fx));
+        ny = std::max(1, static_cast<int>(fy));
+        break;
+      }
+      cell *= 1.25;
+    }
+    x0 = lo.x();
+    y0 = lo.y();
+  }
+  // The items binned by their vertices' bounding boxes, in item order within each cell.
+  void bin() {
+    const size_t cells = static_cast<size_t>(nx) * static_cast<size_t>(ny);
+    std::vector<Eigen::Vector4i> span(items.size());  // cell range of each item: x0, x1, y0, y1
+    for (size_t k = 0; k < items.size(); ++k) {
+      const Item& it = items[k];
+      Eigen::Vector2d lo = verts[static_cast<size_t>(it.first)], hi = lo;
+      for (int i = 1; i < it.count; ++i) {
+        lo = lo.cwiseMin(verts[static_cast<size_t>(it.first + i)]);
+        hi = hi.cwiseMax(verts[static_cast<size_t>(it.first + i)]);
+      }
+      span[k] = Eigen::Vector4i(cx(lo.x()), cx(hi.x()), cy(lo.y()), cy(hi.y()));
+    }
+    start.assign(cells + 1, 0);
+    for (const auto& sp : span)
+      for (int y = sp[2]; y <= sp[3]; ++y)
+        for (int x = sp[0]; x <= sp[1]; ++x) ++start[static_cast<size_t>(y) * static_cast<size_t>(nx) + static_cast<size_t>(x) + 1];
+    for (size_t c = 0; c < cells; ++c) start[c + 1] += start[c];
+    list.assign(static_cast<size_t>(start[cells]), Entry{});
+    std::vector<int> fill(start.begin(), start.end() - 1);
+    for (size_t k = 0; k < span.size(); ++k) {
+      const Item& it = items[k];
+      const Entry e{it.centre.x(), it.centre.y(), it.radius, it.tag, static_cast<int>(k)};
+      for (int y = span[k][2]; y <= span[k][3]; ++y)
+        for (int x = span[k][0]; x <= span[k][1]; ++x)
+          list[static_cast<size_t>(fill[static_cast<size_t>(y) * static_cast<size_t>(nx) + static_cast<size_t>(x)]++)] = e;
+    }
+  }
+  // Adds a fixture's polygon (Box2D units under xf) as an item; returns its bounding box (m).
+  std::pair<Eigen::Vector2d, Eigen::Vector2d> add(b2Fixture* f, const b2Transform& xf) {
+    const auto* poly = static_cast<const b2PolygonShape*>(f->GetShape());
+    Item it;
+    it.tag = f->GetUserData().pointer;
+    it.first = static_cast<int>(verts.size());
+    it.count = poly->m_count;
+    Eigen::Vector2d lo(1e300, 1e300), hi(-1e300, -1e300);
+    for (int i = 0; i < poly->m_count; ++i) {
+      const Eigen::Vector2d v = fromB2(b2Mul(xf, poly->m_vertices[i]));
+      const b2Vec2 n = b2Mul(xf.q, poly->m_normals[i]);
+      verts.push_back(v);
+      normals.emplace_back(n.x, n.y);
+      lo = lo.cwiseMin(v);
+      hi = hi.cwiseMax(v);
+    }
+    it.centre = 0.5 * (lo + hi);
+    it.radius = 0.5 * (hi - lo).norm() + 1e-9;
+    items.push_back(it);
+    return {lo, hi};
+  }
+  void clear() {
+    items.clear();
+    verts.clear();
+    normals.clear();
+  }
+  // The nearest item the ray p + t u, 0 <= t <= max_range, enters (ties: the smaller tag) if nearer than
+  // `best` (or as near with a smaller tag): updates best and best_tag.
+  void walk(const Eigen::Vector2d& p, const Eigen::Vector2d& u, double max_range, int ignore, double& best,
+            std::uintptr_t& best_tag) const;
 
   // Cyrus-Beck: the entry distance of the ray into the convex polygon within [0, t_max], or -1 (also when
   // the origin is inside, as Box2D's polygon ray cast).
@@ -305,7 +391,8 @@ class PlanarPhysics final : public Physics {
   double face_half_width_ = 0;    ///< m: C0's half-width along its x axis
   mutable std::mutex grid_mutex_;
   mutable std::atomic<bool> grid_valid_{false};
-  mutable QueryGrid grid_;
+  mutable QueryGrid grid_;         ///< the modules' fixtures and origins
+  mutable QueryGrid ground_grid_;  ///< the walls and obstacles, built on the first query
 };
 
 PlanarPhysics::PlanarPhysics(const planner::WorldState& world, const PlanarPhysicsOptions& options)
@@ -338,6 +425,31 @@ PlanarPhysics::PlanarPhysics(const planner::WorldState& world, const PlanarPhysi
     const Eigen::Vector3d d = (c0.T_frame_face.translation() - b.center).cwiseAbs() - 0.5 * b.size;
     if (d.maxCoeff() > 1e-6 || d.maxCoeff() < -1e-6) continue;
     face_half_width_ = 0.5 * c0.T_frame_face.linear().col(0).cwiseAbs().dot(b.size);
+  }
+
+  // Box2D's float positions: a floor, obstacle or module beyond kMaxCoordinate from the origin is refused.
+  auto far = [](double extent) { return !(extent <= kMaxCoordinate); };  // NaN too
+  const auto fmt = [](double v) {
+    std::ostringstream os;
+    os << v;
+    return os.str();
+  };
+  const std::string limit = " (Box2D holds positions in floats, to within 0.1 mm up to " + fmt(kMaxCoordinate) +
+                            " m from the origin)";
+  if (far(0.5 * world.floor.size_x + kWallThickness) || far(0.5 * world.floor.size_y + kWallThickness))
+    throw InputError("planar physics: a floor of " + fmt(world.floor.size_x) + " x " + fmt(world.floor.size_y) +
+                     " m reaches beyond " + fmt(kMaxCoordinate) + " m" + limit);
+  for (size_t k = 0; k < world.obstacles.size(); ++k) {
+    const Obstacle& o = world.obstacles[k];
+    if (far(o.center.head<2>().cwiseAbs().maxCoeff() + 0.5 * o.size.head<2>().norm()))
+      throw InputError("planar physics: obstacle " + std::to_string(k) + " at (" + fmt(o.center.x()) + ", " +
+                       fmt(o.center.y()) + ") m reaches beyond " + fmt(kMaxCoordinate) + " m" + limit);
+  }
+  for (const WorldModule& m : world.modules) {
+    const Eigen::Vector3d& t = m.T_world_module.translation();
+    if (far(t.head<2>().cwiseAbs().maxCoeff() + reach_))
+      throw InputError("planar physics: module '" + m.id + "' at (" + fmt(t.x()) + ", " + fmt(t.y()) +
+                       ") m reaches beyond " + fmt(kMaxCoordinate) + " m" + limit);
   }
 
   b2_ = std::make_unique<b2World>(b2Vec2(0.0f, 0.0f));
@@ -621,9 +733,8 @@ void PlanarPhysics::lock(const Connection& c) {
   // The active group moves rigidly so that the active module sits exactly in the docked pose (the latch's
   // shafts pull it in): the pose floor_docking.cpp gives for the face and N.
   const WorldModule& wp = world_.modules[static_cast<size_t>(c.passive)];
-  const FaceSpec& pf = spec.face(c.face);
   const FaceSpec& af = spec.face(spec.activeFace());
-  const Eigen::Isometry3d T_world_face = wp.T_world_module * T_module_frame(wp, pf.frame) * pf.T_frame_face;
+  const Eigen::Isometry3d T_world_face = detail::T_world_face(spec, wp.T_world_module, wp.alpha, c.face);
   const Eigen::Isometry3d T_world_activeFrame =
       T_world_face * T_activeFace_passiveFace(spec, c.orientation).inverse() * af.T_frame_face.inverse();
   const WorldModule& wa = world_.modules[static_cast<size_t>(c.active)];
@@ -692,16 +803,18 @@ void PlanarPhysics::release(int active) {
     }
     parts[static_cast<size_t>(slot[static_cast<size_t>(r)])].push_back(G.modules[k]);
   }
-  // Each part keeps its pose and the velocity the group had at its first module's origin.
+  // Each part keeps its pose and the group's velocity field: its angular velocity, and at its centre of mass
+  // the velocity the group had there (so that the momentum and the angular momentum are kept).
   const double w = G.body->GetAngularVelocity();
-  std::vector<Eigen::Vector2d> v;
-  for (const auto& part : parts) {
-    const Eigen::Vector2d o = world_.modules[static_cast<size_t>(part.front())].T_world_module.translation().head<2>();
-    v.push_back(fromB2(G.body->GetLinearVelocityFromWorldPoint(toB2(o))));
+  std::vector<std::unique_ptr<Group>> made;
+  for (auto& part : parts) {
+    made.push_back(makeGroup(std::move(part), Eigen::Vector2d::Zero(), w));
+    b2Body* body = made.back()->body;
+    body->SetLinearVelocity(G.body->GetLinearVelocityFromWorldPoint(body->GetWorldCenter()));
   }
   destroyGroup(G);
   groups_.erase(groups_.begin() + gi);
-  for (size_t k = 0; k < parts.size(); ++k) groups_.push_back(makeGroup(parts[k], v[k], w));
+  for (auto& g : made) groups_.push_back(std::move(g));
   std::sort(groups_.begin(), groups_.end(),
             [](const auto& a, const auto& b) { return a->modules.front() < b->modules.front(); });
   renumber();
@@ -864,64 +977,49 @@ const QueryGrid& PlanarPhysics::grid() const {
   return grid_;
 }
 
+// Two grids: the ground's walls and obstacles, binned once over the floor and its walls; the modules'
+// fixtures and origins, rebuilt after each change over their bounding box. Each has at most a bounded number
+// of cells (larger cells on a large floor or a spread-out swarm), so that the cost of a rebuild follows the
+// number of modules, not the floor's area. Items in fixture order within each cell: deterministic, and the
+// same whatever thread builds it.
 void PlanarPhysics::buildGrid() const {
-  QueryGrid& q = grid_;
-  const double hx = 0.5 * world_.floor.size_x + kWallThickness, hy = 0.5 * world_.floor.size_y + kWallThickness;
-  q.x0 = -hx;
-  q.y0 = -hy;
-  q.nx = std::max(1, static_cast<int>(std::ceil(2 * hx / q.cell)));
-  q.ny = std::max(1, static_cast<int>(std::ceil(2 * hy / q.cell)));
-  const size_t cells = static_cast<size_t>(q.nx) * static_cast<size_t>(q.ny);
-  q.items.clear();
-  q.verts.clear();
-  q.normals.clear();
-  std::vector<Eigen::Vector4i> span;  // cell range of each item: x0, x1, y0, y1
-  auto add = [&](b2Fixture* f, const b2Transform& xf) {
-    const auto* poly = static_cast<const b2PolygonShape*>(f->GetShape());
-    QueryGrid::Item it;
-    it.tag = f->GetUserData().pointer;
-    it.first = static_cast<int>(q.verts.size());
-    it.count = poly->m_count;
+  if (ground_grid_.items.empty()) {
+    QueryGrid& q = ground_grid_;
     Eigen::Vector2d lo(1e300, 1e300), hi(-1e300, -1e300);
-    for (int i = 0; i < poly->m_count; ++i) {
-      const Eigen::Vector2d v = fromB2(b2Mul(xf, poly->m_vertices[i]));
-      const b2Vec2 n = b2Mul(xf.q, poly->m_normals[i]);
-      q.verts.push_back(v);
-      q.normals.emplace_back(n.x, n.y);
-      lo = lo.cwiseMin(v);
-      hi = hi.cwiseMax(v);
+    for (b2Fixture* f = ground_->GetFixtureList(); f; f = f->GetNext()) {
+      const auto box = q.add(f, ground_->GetTransform());
+      lo = lo.cwiseMin(box.first);
+      hi = hi.cwiseMax(box.second);
     }
-    it.centre = 0.5 * (lo + hi);
-    it.radius = 0.5 * (hi - lo).norm() + 1e-9;
-    q.items.push_back(it);
-    span.emplace_back(q.cx(lo.x()), q.cx(hi.x()), q.cy(lo.y()), q.cy(hi.y()));
-  };
-  for (b2Fixture* f = ground_->GetFixtureList(); f; f = f->GetNext()) add(f, ground_->GetTransform());
-  for (const auto& g : groups_)
-    for (b2Fixture* f = g->body->GetFixtureList(); f; f = f->GetNext()) add(f, g->body->GetTransform());
-  // Items in fixture order within each cell: deterministic, and the same whatever thread builds it.
-  q.start.assign(cells + 1, 0);
-  for (const auto& sp : span)
-    for (int y = sp[2]; y <= sp[3]; ++y)
-      for (int x = sp[0]; x <= sp[1]; ++x) ++q.start[static_cast<size_t>(y) * q.nx + x + 1];
-  for (size_t c = 0; c < cells; ++c) q.start[c + 1] += q.start[c];
-  q.list.assign(static_cast<size_t>(q.start[cells]), QueryGrid::Entry{});
-  std::vector<int> fill(q.start.begin(), q.start.end() - 1);
-  for (size_t k = 0; k < span.size(); ++k) {
-    const QueryGrid::Item& it = q.items[k];
-    const QueryGrid::Entry e{it.centre.x(), it.centre.y(), it.radius, it.tag, static_cast<int>(k)};
-    for (int y = span[k][2]; y <= span[k][3]; ++y)
-      for (int x = span[k][0]; x <= span[k][1]; ++x) q.list[static_cast<size_t>(fill[static_cast<size_t>(y) * q.nx + x]++)] = e;
+    q.frame(lo, hi, 1 << 18);
+    q.bin();
   }
-  // Module origins.
+  QueryGrid& q = grid_;
+  q.clear();
   const int n = world_.size();
   q.origin.resize(static_cast<size_t>(n));
-  q.origin_start.assign(cells + 1, 0);
-  std::vector<int> cell_of(static_cast<size_t>(n));
+  Eigen::Vector2d lo(1e300, 1e300), hi(-1e300, -1e300);
   for (int m = 0; m < n; ++m) {
     const Group& g = *groups_[static_cast<size_t>(modules_[static_cast<size_t>(m)].group)];
     q.origin[static_cast<size_t>(m)] =
         g.driven ? fromB2(g.body->GetPosition()) : T_world_module(m).translation().head<2>().eval();
+    lo = lo.cwiseMin(q.origin[static_cast<size_t>(m)]);
+    hi = hi.cwiseMax(q.origin[static_cast<size_t>(m)]);
+  }
+  for (const auto& g : groups_)
+    for (b2Fixture* f = g->body->GetFixtureList(); f; f = f->GetNext()) {
+      const auto box = q.add(f, g->body->GetTransform());
+      lo = lo.cwiseMin(box.first);
+      hi = hi.cwiseMax(box.second);
+    }
+  if (!(lo.x() <= hi.x())) lo = hi = Eigen::Vector2d::Zero();  // no modules
+  q.frame(lo, hi, std::clamp(16.0 * static_cast<double>(q.items.size() + static_cast<size_t>(n)), 1024.0, 1048576.0));
+  q.bin();
+  // Module origins.
+  const size_t cells = static_cast<size_t>(q.nx) * static_cast<size_t>(q.ny);
+  q.origin_start.assign(cells + 1, 0);
+  std::vector<int> cell_of(static_cast<size_t>(n));
+  for (int m = 0; m < n; ++m) {
     const int c = q.cy(q.origin[static_cast<size_t>(m)].y()) * q.nx + q.cx(q.origin[static_cast<size_t>(m)].x());
     cell_of[static_cast<size_t>(m)] = c;
     ++q.origin_start[static_cast<size_t>(c) + 1];
@@ -932,16 +1030,90 @@ void PlanarPhysics::buildGrid() const {
   for (int m = 0; m < n; ++m) q.origin_list[static_cast<size_t>(ofill[static_cast<size_t>(cell_of[static_cast<size_t>(m)])]++)] = m;
 }
 
+void QueryGrid::walk(const Eigen::Vector2d& p, const Eigen::Vector2d& u, double max_range, int ignore, double& best,
+                     std::uintptr_t& best_tag) const {
+  // The part of the ray inside the grid's rectangle.
+  double t0 = 0, t1 = max_range;
+  const double lo[2] = {x0, y0}, hi[2] = {x0 + nx * cell, y0 + ny * cell};
+  for (int a = 0; a < 2; ++a) {
+    if (u[a] == 0) {
+      if (p[a] < lo[a] || p[a] > hi[a]) return;
+      continue;
+    }
+    double ta = (lo[a] - p[a]) / u[a], tb = (hi[a] - p[a]) / u[a];
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+  }
+  if (t0 > t1) return;
+  const Eigen::Vector2d e = p + t0 * u;
+  int ix = cx(e.x()), iy = cy(e.y());
+  const int sx = u.x() > 0 ? 1 : -1, sy = u.y() > 0 ? 1 : -1;
+  const double inf = std::numeric_limits<double>::infinity();
+  double tx = u.x() != 0 ? (x0 + (ix + (sx > 0 ? 1 : 0)) * cell - p.x()) / u.x() : inf;
+  double ty = u.y() != 0 ? (y0 + (iy + (sy > 0 ? 1 : 0)) * cell - p.y()) / u.y() : inf;
+  const double dx = u.x() != 0 ? cell / std::abs(u.x()) : inf, dy = u.y() != 0 ? cell / std::abs(u.y()) : inf;
+  // An item spans several cells: the last few tested are not tested again (their answer cannot change).
+  int recent[4] = {-1, -1, -1, -1};
+  int next_recent = 0;
+  for (;;) {
+    const size_t c = static_cast<size_t>(iy) * static_cast<size_t>(nx) + static_cast<size_t>(ix);
+    for (int k = start[c]; k < start[c + 1]; ++k) {
+      const QueryGrid::Entry& e = list[static_cast<size_t>(k)];
+      const double reach = std::min(max_range, best);
+      if (!nearCircle(e, p, u, reach)) continue;
+      if (tagKind(e.tag) == kModule && tagIndex(e.tag) == ignore) continue;
+      if (e.item == recent[0] || e.item == recent[1] || e.item == recent[2] || e.item == recent[3]) continue;
+      recent[next_recent] = e.item;
+      next_recent = (next_recent + 1) & 3;
+      const double t = cast(items[static_cast<size_t>(e.item)], p, u, reach);
+      if (t < 0) continue;
+      if (t < best || (t == best && e.tag < best_tag)) {
+        best = t;
+        best_tag = e.tag;
+      }
+    }
+    const double exit = std::min(tx, ty);
+    if (best <= exit || exit > t1) break;
+    if (tx < ty) {
+      ix += sx;
+      tx += dx;
+      if (ix < 0 || ix >= nx) break;
+    } else {
+      iy += sy;
+      ty += dy;
+      if (iy < 0 || iy >= ny) break;
+    }
+  }
+}
+
 RayHit PlanarPhysics::rayCastBox2d(const Eigen::Vector2d& o, const Eigen::Vector2d& u, double max_range,
                                    int ignore) const {
   RayHit out;
   out.distance = max_range;
   RayClosest cb;
   cb.ignore = ignore;
-  b2_->RayCast(&cb, toB2(o), toB2(o + max_range * u));
+  // Box2D takes the segment in floats: a ray that starts or reaches beyond where any fixture can be (an
+  // infinite max_range) is first clipped to the square of +-2 kMaxCoordinate.
+  double t0 = 0, t1 = max_range;
+  const double bound = 2 * kMaxCoordinate;
+  if (max_range > bound || o.cwiseAbs().maxCoeff() > bound) {
+    for (int a = 0; a < 2; ++a) {
+      if (u[a] == 0) {
+        if (std::abs(o[a]) > bound) return out;
+        continue;
+      }
+      double ta = (-bound - o[a]) / u[a], tb = (bound - o[a]) / u[a];
+      if (ta > tb) std::swap(ta, tb);
+      t0 = std::max(t0, ta);
+      t1 = std::min(t1, tb);
+    }
+    if (!(t0 < t1)) return out;
+  }
+  b2_->RayCast(&cb, toB2(o + t0 * u), toB2(o + t1 * u));
   if (!cb.hit) return out;
   out.hit = true;
-  out.distance = static_cast<double>(cb.fraction) * max_range;
+  out.distance = t0 + static_cast<double>(cb.fraction) * (t1 - t0);
   if (tagKind(cb.tag) == kModule) out.module = tagIndex(cb.tag);
   if (tagKind(cb.tag) == kObstacle) out.obstacle = tagIndex(cb.tag);
   return out;
@@ -955,62 +1127,11 @@ RayHit PlanarPhysics::rayCast(const Eigen::Vector3d& origin, const Eigen::Vector
   if (!(max_range > 0) || !(d.norm() >= 1e-12) || !origin.head<2>().allFinite()) return out;
   const Eigen::Vector2d u = d.normalized(), p = origin.head<2>();
   if (!options_.query_grid) return rayCastBox2d(p, u, max_range, ignore);
-  const QueryGrid& q = grid();
-  // The part of the ray inside the grid's rectangle.
-  double t0 = 0, t1 = max_range;
-  const double lo[2] = {q.x0, q.y0}, hi[2] = {q.x0 + q.nx * q.cell, q.y0 + q.ny * q.cell};
-  for (int a = 0; a < 2; ++a) {
-    if (u[a] == 0) {
-      if (p[a] < lo[a] || p[a] > hi[a]) return out;
-      continue;
-    }
-    double ta = (lo[a] - p[a]) / u[a], tb = (hi[a] - p[a]) / u[a];
-    if (ta > tb) std::swap(ta, tb);
-    t0 = std::max(t0, ta);
-    t1 = std::min(t1, tb);
-  }
-  if (t0 > t1) return out;
-  const Eigen::Vector2d e = p + t0 * u;
-  int ix = q.cx(e.x()), iy = q.cy(e.y());
-  const int sx = u.x() > 0 ? 1 : -1, sy = u.y() > 0 ? 1 : -1;
-  const double inf = std::numeric_limits<double>::infinity();
-  double tx = u.x() != 0 ? (q.x0 + (ix + (sx > 0 ? 1 : 0)) * q.cell - p.x()) / u.x() : inf;
-  double ty = u.y() != 0 ? (q.y0 + (iy + (sy > 0 ? 1 : 0)) * q.cell - p.y()) / u.y() : inf;
-  const double dx = u.x() != 0 ? q.cell / std::abs(u.x()) : inf, dy = u.y() != 0 ? q.cell / std::abs(u.y()) : inf;
-  double best = inf;
+  double best = std::numeric_limits<double>::infinity();
   std::uintptr_t best_tag = 0;
-  // An item spans several cells: the last few tested are not tested again (their answer cannot change).
-  int recent[4] = {-1, -1, -1, -1};
-  int next_recent = 0;
-  for (;;) {
-    const size_t c = static_cast<size_t>(iy) * static_cast<size_t>(q.nx) + static_cast<size_t>(ix);
-    for (int k = q.start[c]; k < q.start[c + 1]; ++k) {
-      const QueryGrid::Entry& e = q.list[static_cast<size_t>(k)];
-      const double reach = std::min(max_range, best);
-      if (!QueryGrid::nearCircle(e, p, u, reach)) continue;
-      if (tagKind(e.tag) == kModule && tagIndex(e.tag) == ignore) continue;
-      if (e.item == recent[0] || e.item == recent[1] || e.item == recent[2] || e.item == recent[3]) continue;
-      recent[next_recent] = e.item;
-      next_recent = (next_recent + 1) & 3;
-      const double t = q.cast(q.items[static_cast<size_t>(e.item)], p, u, reach);
-      if (t < 0) continue;
-      if (t < best || (t == best && e.tag < best_tag)) {
-        best = t;
-        best_tag = e.tag;
-      }
-    }
-    const double exit = std::min(tx, ty);
-    if (best <= exit || exit > t1) break;
-    if (tx < ty) {
-      ix += sx;
-      tx += dx;
-      if (ix < 0 || ix >= q.nx) break;
-    } else {
-      iy += sy;
-      ty += dy;
-      if (iy < 0 || iy >= q.ny) break;
-    }
-  }
+  const QueryGrid& q = grid();
+  q.walk(p, u, max_range, ignore, best, best_tag);
+  ground_grid_.walk(p, u, max_range, ignore, best, best_tag);
   if (best > max_range) return out;
   out.hit = true;
   out.distance = best;
@@ -1026,10 +1147,15 @@ std::vector<int> PlanarPhysics::modulesNear(const Eigen::Vector2d& xy, double ra
     std::vector<int> found;
     ModulesInBox cb;
     cb.out = &found;
-    const double r = radius + reach_;
+    // Every fixture lies within kMaxCoordinate of the origin: the box is clipped to the square of twice that
+    // (Box2D takes it in floats; an infinite radius is that square).
+    const double r = radius + reach_, bound = 2 * kMaxCoordinate;
+    const Eigen::Vector2d lo = (xy - Eigen::Vector2d(r, r)).cwiseMax(-bound);
+    const Eigen::Vector2d hi = (xy + Eigen::Vector2d(r, r)).cwiseMin(bound);
+    if (!(lo.x() <= hi.x() && lo.y() <= hi.y())) return out;
     b2AABB box;
-    box.lowerBound = toB2(xy - Eigen::Vector2d(r, r));
-    box.upperBound = toB2(xy + Eigen::Vector2d(r, r));
+    box.lowerBound = toB2(lo);
+    box.upperBound = toB2(hi);
     b2_->QueryAABB(&cb, box);
     std::sort(found.begin(), found.end());
     found.erase(std::unique(found.begin(), found.end()), found.end());
@@ -1057,10 +1183,7 @@ std::vector<int> PlanarPhysics::modulesNear(const Eigen::Vector2d& xy, double ra
 bool PlanarPhysics::activeFaceContact(int module, double travel) const {
   const ModuleSpec& spec = *spec_;
   const WorldModule& wm = world_.modules[checked(module)];
-  const FaceSpec& c0 = spec.face(spec.activeFace());
-  WorldModule now = wm;
-  now.T_world_module = T_world_module(module);
-  const Eigen::Isometry3d T_world_face = now.T_world_module * T_module_frame(now, c0.frame) * c0.T_frame_face;
+  const Eigen::Isometry3d T_world_face = detail::T_world_face(spec, T_world_module(module), wm.alpha, spec.activeFace());
   const Eigen::Vector2d n = T_world_face.linear().col(2).head<2>();
   const Eigen::Vector2d x = T_world_face.linear().col(0).head<2>();
   if (n.norm() < 0.5) return false;  // C0 faces up or down: nothing ahead on the floor plane

@@ -7,7 +7,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <chrono>
 #include <cstring>
+#include <limits>
+#include <numeric>
 #include <random>
 #include <string>
 #include <thread>
@@ -17,6 +20,7 @@
 #include "m2r/planner/floor_docking.hpp"
 #include "m2r/planner/world_collision.hpp"
 #include "m2r/swarm/planar_physics.hpp"
+#include "m2r/topology/errors.hpp"
 #include "m2r/topology/forward_kinematics.hpp"
 #include "m2r/topology/kinematic_tree.hpp"
 
@@ -475,6 +479,142 @@ TEST(PlanarPhysics, LockSnapsToTheDockedPoseAndReleaseKeepsCountAndPoses) {
   }
   EXPECT_EQ(physics->connections().size(), 1u);
 
+}
+
+// The sensor grid follows the modules, not the floor: on a 2000 m floor a step and its queries cost what they
+// cost on a small one (a grid of 0.25 m cells over the floor was 64 million cells rebuilt each step). Oracle
+// for the rays: the walls' planes at +-(size / 2), and Box2D's own b2World::RayCast.
+TEST(PlanarPhysics, ALargeFloorCostsWhatTheModulesCostAndAFloorBeyondFloatPrecisionIsRefused) {
+  auto spec = specCopy();
+  const double floor = 2000;
+  const WorldState w = freeWorld(spec, {Pose2(0, 0, 0), Pose2(900, 0, 0.5), Pose2(-900, 900, -1)}, floor);
+  PlanarPhysicsOptions box2d;
+  box2d.query_grid = false;
+  auto physics = makePlanarPhysics(w), ref = makePlanarPhysics(w, box2d);
+  const double inf = std::numeric_limits<double>::infinity();
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int k = 0; k < 20; ++k) {
+    physics->setWheels(0, {0.1, 0.1});
+    physics->step(0.01);
+    // From beside module 0 towards +x (module 1 is at y = 0: pass above it), -y, and -x.
+    const RayHit east = physics->rayCast(Eigen::Vector3d(0.5, 5, 0), Eigen::Vector3d(1, 0, 0), inf, -1);
+    ASSERT_TRUE(east.hit) << "step " << k;
+    EXPECT_EQ(east.module, -1);
+    EXPECT_EQ(east.obstacle, -1);
+    EXPECT_NEAR(east.distance, 0.5 * floor - 0.5, 1e-3) << "step " << k;
+    ASSERT_EQ(physics->modulesNear(Eigen::Vector2d(0, 0), inf), (std::vector<int>{0, 1, 2})) << "step " << k;
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_LT(seconds, 1.0) << "20 steps and their queries on a " << floor << " m floor";
+  for (const Eigen::Vector3d& d : {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, -1, 0), Eigen::Vector3d(-1, 0, 0),
+                                   Eigen::Vector3d(0.6, 0.8, 0)})
+    for (double range : {inf, 1e30, 3000.0, 999.0}) {
+      const Eigen::Vector3d o(0.5, 5, 0);
+      const RayHit g = physics->rayCast(o, d, range, -1), r = ref->rayCast(o, d, range, -1);
+      SCOPED_TRACE("direction " + std::to_string(d.x()) + " " + std::to_string(d.y()) + " range " + std::to_string(range));
+      ASSERT_EQ(g.hit, r.hit);
+      if (!g.hit) {
+        EXPECT_EQ(g.distance, range);
+        EXPECT_EQ(r.distance, range);
+        continue;
+      }
+      EXPECT_NEAR(g.distance, r.distance, 1e-3);
+      // The wall's plane the ray meets first.
+      const double tx = d.x() != 0 ? (std::copysign(0.5 * floor, d.x()) - o.x()) / d.x() : inf;
+      const double ty = d.y() != 0 ? (std::copysign(0.5 * floor, d.y()) - o.y()) / d.y() : inf;
+      EXPECT_NEAR(g.distance, std::min(tx, ty), 1e-3);
+    }
+  // Far floors, obstacles and modules: refused (Box2D would hold their positions to millimetres, and a grid
+  // over them did not fit in memory).
+  auto refused = [](const WorldState& bad, const std::string& what) {
+    try {
+      makePlanarPhysics(bad);
+      ADD_FAILURE() << what << " accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("1638.4 m"), std::string::npos) << e.what();
+    }
+  };
+  refused(freeWorld(spec, {Pose2(0, 0, 0)}, 20000), "a 20000 m floor");
+  refused(freeWorld(spec, {Pose2(0, 0, 0)}, 3300), "a 3300 m floor");
+  planner::Obstacle far_box;
+  far_box.center = Eigen::Vector3d(1638, 0, 0.1);
+  far_box.size = Eigen::Vector3d(1, 1, 0.2);
+  refused(freeWorld(spec, {Pose2(0, 0, 0)}, 4, {far_box}), "an obstacle at 1638 m");
+  refused(freeWorld(spec, {Pose2(0, 1e6, 0)}, 4), "a module at 1e6 m");
+  EXPECT_NO_THROW(makePlanarPhysics(freeWorld(spec, {Pose2(1600, -1600, 0)}, 3270)));
+}
+
+// A radius of 1e9 or infinity finds every module (the cell range was converted to int before its clamp);
+// a ray of infinite range is the ray of a range that reaches the walls. Oracle: brute force, both query paths.
+TEST(PlanarPhysics, HugeAndInfiniteRadiiAndRangesAnswerAsLargeFiniteOnes) {
+  auto spec = specCopy();
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1.8, 1.8), yaw(-M_PI, M_PI);
+  std::vector<Pose2> poses;
+  for (int i = 0; i < 40; ++i) poses.emplace_back(u(rng), u(rng), yaw(rng));
+  const WorldState w = freeWorld(spec, poses);
+  PlanarPhysicsOptions box2d;
+  box2d.query_grid = false;
+  std::vector<int> all(40);
+  std::iota(all.begin(), all.end(), 0);
+  const double inf = std::numeric_limits<double>::infinity();
+  for (const PlanarPhysicsOptions& options : {PlanarPhysicsOptions{}, box2d}) {
+    auto physics = makePlanarPhysics(w, options);
+    SCOPED_TRACE(options.query_grid ? "grid" : "box2d");
+    for (double r : {10.0, 1e9, 1e300, inf}) {
+      EXPECT_EQ(physics->modulesNear(Eigen::Vector2d(0.3, -0.2), r), all) << "radius " << r;
+      EXPECT_EQ(physics->modulesNear(Eigen::Vector2d(1e8, -1e8), r).size(), r > 1e8 ? 40u : 0u) << "radius " << r;
+    }
+    EXPECT_TRUE(physics->modulesNear(Eigen::Vector2d(0.3, -0.2), -inf).empty());
+    for (int q = 0; q < 100; ++q) {
+      const Eigen::Vector3d o(u(rng), u(rng), 0);
+      const double a = yaw(rng);
+      const Eigen::Vector3d d(std::cos(a), std::sin(a), 0);
+      const RayHit finite = physics->rayCast(o, d, 10.0, q % 40), infinite = physics->rayCast(o, d, inf, q % 40);
+      SCOPED_TRACE("seed 5 query " + std::to_string(q));
+      ASSERT_TRUE(finite.hit);  // the walls are within 10 m
+      ASSERT_TRUE(infinite.hit);
+      EXPECT_NEAR(infinite.distance, finite.distance, 1e-6);
+      EXPECT_EQ(infinite.module, finite.module);
+      EXPECT_EQ(infinite.obstacle, finite.obstacle);
+    }
+  }
+}
+
+// A release keeps the group's velocity field: each part moves on as the group did at its points (each part
+// had the velocity at its first module's origin as its centre-of-mass velocity, off by w x (com - origin)).
+// A turning module docks on the end of a four-module chain, so the five spin together; releasing the middle
+// leaves {c1, c2} and {c3, c4, free}: the speed at every module's origin, two per part (which fixes a rigid
+// part's velocity and angular velocity), is what it was.
+TEST(PlanarPhysics, ReleaseOfASpinningAssemblyKeepsEachPartsVelocityField) {
+  auto spec = specCopy();
+  const int c2 = spec->faceIndex("C2");
+  WorldState w = chainWorld(spec, 4, Pose2(0, 0.2, 0), {Pose2(1.2, -1, 0)});
+  auto dock = planner::floorDock(w, 3, c2);
+  ASSERT_TRUE(dock.has_value());
+  auto physics = makePlanarPhysics(w);
+  physics->setWheels(4, {-0.1, 0.1});  // turn in place
+  for (int k = 0; k < 40; ++k) physics->step(0.01);
+  physics->lock({4, 3, c2, dock->orientation, 0});
+  ASSERT_EQ(planner::components(physics->worldState()).size(), 1u);
+  std::vector<double> before(5);
+  for (int i = 0; i < 5; ++i) before[static_cast<size_t>(i)] = physics->speed(i);
+  // Spinning: the speeds differ along the chain.
+  const auto [lo, hi] = std::minmax_element(before.begin(), before.end());
+  ASSERT_GT(*hi - *lo, 1e-3) << "speeds " << before[0] << " .. " << before[4];
+  physics->release(2);
+  ASSERT_EQ(planner::components(physics->worldState()).size(), 2u);
+  for (int i = 0; i < 5; ++i)
+    EXPECT_NEAR(physics->speed(i), before[static_cast<size_t>(i)], 1e-6 + 1e-5 * before[static_cast<size_t>(i)])
+        << "module " << i;
+  // And again from the five-module part down to single modules.
+  physics->release(3);
+  physics->release(4);
+  std::vector<double> mid(5);
+  for (int i = 0; i < 5; ++i) mid[static_cast<size_t>(i)] = physics->speed(i);
+  for (int i = 0; i < 5; ++i)
+    EXPECT_NEAR(mid[static_cast<size_t>(i)], before[static_cast<size_t>(i)], 1e-6 + 1e-5 * before[static_cast<size_t>(i)])
+        << "module " << i << " after all releases";
 }
 
 TEST(PlanarPhysics, ReleaseInAChainSplitsItIntoItsParts) {
