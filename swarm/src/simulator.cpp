@@ -943,6 +943,7 @@ SimResult Simulation::run() {
     h.record_period = record_period_;
     for (const auto& m : start_.modules) h.modules.push_back(m.id);
     h.scene = world_.scene;
+    h.module_yaml = world_.module_yaml;
     recorder_ = std::make_unique<RecordingWriter>(opt_.record, h);
   }
   if (goal_.kind == GoalSpec::Kind::Copies) {

@@ -162,11 +162,16 @@ TEST(Simulator, MisalignedLockFailsAndIsRetried) {
   // Pin holes so tight (1 micrometre) that no approach meets them: each stroke fails as misaligned, the
   // controller backs off and tries again max_retries times, then the simulator re-plans; at the end the run
   // says what could not be done.
-  auto spec = std::make_shared<ModuleSpec>(defaultModuleSpec());
-  spec->latch.lateral_tolerance = 1e-6;
+  std::string yaml = defaultModuleYaml();
+  const auto at = yaml.find("lateral_tolerance: 0.004");
+  ASSERT_NE(at, std::string::npos) << "modules/m2rbot.yaml's latch.lateral_tolerance";
+  yaml.replace(at, std::string("lateral_tolerance: 0.004").size(), "lateral_tolerance: 0.000001");
+  auto spec = std::make_shared<const ModuleSpec>(parseModuleSpec(yaml, "tight-latch.yaml"));
+  ASSERT_EQ(spec->latch.lateral_tolerance, 1e-6);
   planner::SceneLoadOptions so;
   so.default_spec = spec;
-  const World world = parseWorld(kPairWorld, "pair.yaml", so);
+  World world = parseWorld(kPairWorld, "pair.yaml", so);
+  world.module_yaml = yaml;  // what the recording carries for a module type that is not the built-in one
   const planner::Scene goal = planner::parseScene(kPairGoal, "pair-goal.yaml", so);
   const planner::Plan plan = planFor(world.scene, goal);
   SimulateOptions opt;
