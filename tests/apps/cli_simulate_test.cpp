@@ -67,6 +67,30 @@ TEST(CliSimulate, SameSeedSameRecordingWhateverTheThreads) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(CliSimulate, SigintStopsTheRunCleanly) {
+  // 300 wandering modules for 1000 s, interrupted after 2 s: exit 0, status "stopped", and the recording
+  // finished (its end line there, m2r replay --recording reads it).
+  const auto dir = tempDir("cli_simulate_sigint");
+  const std::string world = (dir / "wander.yaml").string(), rec = (dir / "rec.jsonl").string(),
+                    out = (dir / "out.json").string();
+  ASSERT_EQ(runM2r("world --random 300 --seed 4 --group 0 --behaviour wander -o '" + world + "'").exit_code, 0);
+  const std::string cmd = std::string("cd '") + M2R_SOURCE_DIR + "' && timeout --preserve-status -s INT 2 '" +
+                          M2R_BINARY_DIR + "/bin/m2r' simulate '" + world + "' --duration 1000 --record '" + rec +
+                          "' --json > '" + out + "' 2>/dev/null < /dev/null";
+  const int status = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  const json j = json::parse(readText(out));
+  EXPECT_EQ(j["status"], "stopped") << j.dump();
+  EXPECT_FALSE(j["completed"].get<bool>());
+  EXPECT_GT(j["sim_seconds"].get<double>(), 0);
+  EXPECT_LT(j["sim_seconds"].get<double>(), 1000);
+  EXPECT_EQ(j["modules"], 300);
+  const CliResult replayed = runM2r("replay --recording '" + rec + "'");
+  EXPECT_EQ(replayed.exit_code, 0) << replayed.out << replayed.err;
+  std::filesystem::remove_all(dir);
+}
+
 TEST(CliSimulate, BadInputIsExitTwo) {
   const auto dir = tempDir("cli_simulate_bad");
   // A plan for other modules than the world's.
