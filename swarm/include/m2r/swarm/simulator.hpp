@@ -3,9 +3,9 @@
 // and controller, the coordinator executing a plan, the recording. `m2r simulate` is a thin layer over
 // simulate().
 //
-// One step: sensors are read and controllers updated for every module in parallel (each module has its own
-// random stream, so the result is independent of the thread count), then the commands are applied in module
-// order and the physics steps once, single-threaded. Latch strokes, joint motions and undocks run for their
+// One step: sensors are read (each at its module-file rate) and controllers updated for every module with
+// something to do, in parallel (each module has its own random stream, so the result is independent of the
+// thread count), then the commands are applied in module order and the physics steps once, single-threaded. Latch strokes, joint motions and undocks run for their
 // durations; dock and undock take effect in the physics at the end of the stroke.
 #include <functional>
 #include <optional>
