@@ -118,7 +118,7 @@ void addSimulateCommand(CLI::App& app, int& exit_code) {
   sub->add_option("--goal", args->goal, "Plan towards this goal (a scene or assembly file), then execute it")
       ->check(nonEmptyText());
   sub->add_option("--physics", args->physics, "planar (default, Box2D) or mujoco")->check(nonEmptyText());
-  sub->add_option("--seed", args->seed, "Seed of the run (default: the world's simulation.seed)")->check(nonEmptyText());
+  sub->add_option("--seed", args->seed, "Seed of the run (default: the world's simulation.seed)")->check(seedNumber());
   sub->add_option("--duration", args->duration, "Simulated seconds at most (default: the world's simulation.duration)")
       ->check(positiveFiniteNumber());
   sub->add_option("--record", args->record, "Write the recording here (JSON Lines, docs/recording-format.md)")
