@@ -86,6 +86,8 @@ void addReplayCommand(CLI::App& app, int& exit_code);
 // reconfiguration planning (docs/planner.md): m2r plan, m2r docks (cmd_plan.cpp)
 void addPlanCommand(CLI::App& app, int& exit_code);
 void addDocksCommand(CLI::App& app, int& exit_code);
+// cmd_simulate.cpp: m2r simulate (the swarm simulator).
+void addSimulateCommand(CLI::App& app, int& exit_code);
 // the swarm simulator's world files (docs/world-format.md): m2r world (cmd_world.cpp)
 void addWorldCommand(CLI::App& app, int& exit_code);
 

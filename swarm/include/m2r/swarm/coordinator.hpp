@@ -5,7 +5,9 @@
 //
 // Two actions depend on each other when they touch a common module, where an action touches every module of
 // the components it acts on as the plan's world stands just before it (set_joints: its assembly; undock: the
-// assembly it splits; dock: both parts; drive: the module). Each action waits for the earlier actions it
+// assembly it splits; dock: both parts; drive: the module, and when the module's next action is a dock of its
+// C0, what that dock touches: the drive ends at the pre-dock pose beside the partner's assembly, which must
+// be finished there first). Each action waits for the earlier actions it
 // depends on; the others run in parallel. Drives that meet are resolved by the controllers (Blocked, a new
 // path).
 #include <vector>
@@ -32,13 +34,21 @@ class Coordinator {
   bool done() const;
   /// Some action Failed: the simulator re-plans from the current scene.
   bool failed() const;
-  /// The actions each action waits for (for tests and the report).
+  /// The actions each action waits for, ascending (for tests and the report): every earlier action that
+  /// touches a module it touches.
   const std::vector<std::vector<int>>& dependencies() const { return depends_on_; }
+  /// The global module indices (in `start`) each action touches, ascending.
+  const std::vector<std::vector<int>>& touches() const { return touches_; }
 
  private:
   planner::Plan plan_;
   std::vector<std::vector<int>> depends_on_;
+  std::vector<std::vector<int>> touches_;
+  std::vector<std::vector<int>> dependents_;
+  std::vector<int> pending_;      ///< dependencies not yet Done
   std::vector<ActionStatus> status_;
+  int done_ = 0;
+  int failed_ = 0;
 };
 
 }  // namespace m2r::swarm
