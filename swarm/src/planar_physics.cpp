@@ -393,6 +393,8 @@ class PlanarPhysics final : public Physics {
   mutable std::atomic<bool> grid_valid_{false};
   mutable QueryGrid grid_;         ///< the modules' fixtures and origins
   mutable QueryGrid ground_grid_;  ///< the walls and obstacles, built on the first query
+  /// m: a rectangle no wall or obstacle reaches into (the floor without obstacles; else empty)
+  Eigen::Vector2d free_lo_ = Eigen::Vector2d::Zero(), free_hi_ = Eigen::Vector2d::Zero();
 };
 
 PlanarPhysics::PlanarPhysics(const planner::WorldState& world, const PlanarPhysicsOptions& options)
@@ -477,6 +479,10 @@ PlanarPhysics::PlanarPhysics(const planner::WorldState& world, const PlanarPhysi
     fd.friction = static_cast<float>(spec.frame_friction);
     fd.userData.pointer = fixtureTag(kWall, k);
     ground_->CreateFixture(&fd);
+  }
+  if (world.obstacles.empty()) {
+    free_hi_ = Eigen::Vector2d(0.5 * sx, 0.5 * sy);
+    free_lo_ = -free_hi_;
   }
   for (size_t k = 0; k < world.obstacles.size(); ++k) {
     const Obstacle& o = world.obstacles[k];
@@ -991,7 +997,8 @@ void PlanarPhysics::buildGrid() const {
       lo = lo.cwiseMin(box.first);
       hi = hi.cwiseMax(box.second);
     }
-    q.frame(lo, hi, 1 << 18);
+    // Coarse cells: a ray crosses few of them, and most hold nothing (the walls lie in the border ones).
+    q.frame(lo, hi, std::clamp(16.0 * static_cast<double>(q.items.size()), 64.0, 262144.0));
     q.bin();
   }
   QueryGrid& q = grid_;
@@ -1131,7 +1138,12 @@ RayHit PlanarPhysics::rayCast(const Eigen::Vector3d& origin, const Eigen::Vector
   std::uintptr_t best_tag = 0;
   const QueryGrid& q = grid();
   q.walk(p, u, max_range, ignore, best, best_tag);
-  ground_grid_.walk(p, u, max_range, ignore, best, best_tag);
+  // The walls and obstacles, unless the ray up to its hit (or its range) stays inside a rectangle that holds
+  // none of them (the floor's, when there are no obstacles).
+  const Eigen::Vector2d end = p + std::min(max_range, best) * u;
+  const bool inside = (p.array() > free_lo_.array()).all() && (p.array() < free_hi_.array()).all() &&
+                      (end.array() > free_lo_.array()).all() && (end.array() < free_hi_.array()).all();
+  if (!inside) ground_grid_.walk(p, u, max_range, ignore, best, best_tag);
   if (best > max_range) return out;
   out.hit = true;
   out.distance = best;

@@ -579,6 +579,23 @@ TEST(PlanarPhysics, HugeAndInfiniteRadiiAndRangesAnswerAsLargeFiniteOnes) {
       EXPECT_EQ(infinite.obstacle, finite.obstacle);
     }
   }
+  // Without obstacles the grid skips the walls for a ray that stays inside the floor: the same answers as
+  // Box2D's own ray cast, near the walls too.
+  auto grid = makePlanarPhysics(w), ref = makePlanarPhysics(w, box2d);
+  std::uniform_real_distribution<double> edge(1.7, 2.0), range(0.01, 0.6);
+  int walls = 0;
+  for (int q = 0; q < 400; ++q) {
+    const Eigen::Vector3d o(q % 2 ? u(rng) : std::copysign(edge(rng), u(rng)), q % 2 ? std::copysign(edge(rng), u(rng)) : u(rng), 0);
+    const double a = yaw(rng), r = range(rng);
+    const Eigen::Vector3d d(std::cos(a), std::sin(a), 0);
+    const RayHit g = grid->rayCast(o, d, r, -1), b = ref->rayCast(o, d, r, -1);
+    SCOPED_TRACE("seed 5 wall query " + std::to_string(q));
+    ASSERT_EQ(g.hit, b.hit);
+    ASSERT_NEAR(g.distance, b.distance, 1e-5);
+    ASSERT_EQ(g.module, b.module);
+    walls += g.hit && g.module < 0;
+  }
+  EXPECT_GT(walls, 50);
 }
 
 // A release keeps the group's velocity field: each part moves on as the group did at its points (each part
