@@ -20,11 +20,14 @@ namespace m2r::swarm {
 struct PlanarPhysicsOptions {
   int velocity_iterations = 8;  ///< Box2D solver iterations per step
   int position_iterations = 3;
-  /// Sensor queries (rayCast, modulesNear, activeFaceContact) on a uniform grid of the fixtures' polygons,
-  /// rebuilt after each change; false: Box2D's b2World::RayCast and QueryAABB (the reference, slower).
+  /// Sensor queries (rayCast, modulesNear, activeFaceContact) on uniform grids of the fixtures' polygons (the
+  /// modules' rebuilt after each change over their bounding box, the walls' and obstacles' built once);
+  /// false: Box2D's b2World::RayCast and QueryAABB (the reference, slower).
   bool query_grid = true;
 };
 
+/// Throws m2r::InputError for a floor, obstacle or module farther than 1638.4 m from the origin (Box2D's
+/// float positions would be coarser than 0.1 mm; docs/swarm.md, "Planar physics").
 std::unique_ptr<Physics> makePlanarPhysics(const planner::WorldState& world, const PlanarPhysicsOptions& options = {});
 
 }  // namespace m2r::swarm
