@@ -480,8 +480,8 @@ PlanarPhysics::PlanarPhysics(const planner::WorldState& world, const PlanarPhysi
     fd.userData.pointer = fixtureTag(kWall, k);
     ground_->CreateFixture(&fd);
   }
-  if (world.obstacles.empty()) {
-    free_hi_ = Eigen::Vector2d(0.5 * sx, 0.5 * sy);
+  if (world.obstacles.empty()) {  // 1 mm in from the walls' faces, beyond their fixtures' float rounding
+    free_hi_ = Eigen::Vector2d(0.5 * sx - 1e-3, 0.5 * sy - 1e-3);
     free_lo_ = -free_hi_;
   }
   for (size_t k = 0; k < world.obstacles.size(); ++k) {
