@@ -1,6 +1,6 @@
 // m2r world --random N --seed S [--density D] [--group K] [--behaviour idle|wander] -o WORLD.yaml
 // Writes a world file (docs/world-format.md) of N free upright modules m1..mN scattered on a square floor
-// (swarm::randomWorld: no overlaps, D modules per m^2) with a goal of N / K snakes of K modules.
+// (swarm::randomWorld: no overlaps, D modules per m^2) with a goal of N / K caterpillars of K modules.
 // Exit 0 when written, 2 for bad flags (also for a world too large for m2r's YAML readers, about 68 000
 // modules).
 #include <iostream>
@@ -33,7 +33,7 @@ void addWorldCommand(CLI::App& app, int& exit_code) {
       ->check(CLI::Range(1, kMaxAssemblyModules));
   sub->add_option("--seed", args->seed, "Seed of the positions and yaws (default 1)")->check(seedNumber());
   sub->add_option("--density", args->density, "Modules per m^2 of floor (default 4)")->check(positiveFiniteNumber());
-  sub->add_option("--group", args->group, "Modules per snake of the goal (default 5; 0: no goal)")
+  sub->add_option("--group", args->group, "Modules per caterpillar of the goal (default 5; 0: no goal)")
       ->check(CLI::Range(0, kMaxAssemblyModules));
   sub->add_option("--behaviour", args->behaviour, "What a module without a task does: idle (default) or wander")
       ->check(CLI::IsMember({"idle", "wander"}));
@@ -61,7 +61,7 @@ void addWorldCommand(CLI::App& app, int& exit_code) {
     std::cout << args->out << ": " << o.modules << " free modules on a " << formatNumber(w.scene.floor.size_x, 3)
               << " x " << formatNumber(w.scene.floor.size_y, 3) << " m floor (seed " << o.seed << ")";
     if (w.goal.kind == swarm::GoalSpec::Kind::Copies)
-      std::cout << ", goal: " << w.goal.count << " snake" << (w.goal.count == 1 ? "" : "s") << " of " << o.group
+      std::cout << ", goal: " << w.goal.count << " caterpillar" << (w.goal.count == 1 ? "" : "s") << " of " << o.group
                 << " modules";
     std::cout << "\n";
     exit_code = 0;

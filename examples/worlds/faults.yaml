@@ -24,9 +24,9 @@ faults:
     - {module: w6, time: 45.5}
 goal:
   assembly:                    # inline, in the schema of docs/assembly-format.md (or a file name)
-    name: snake3
+    name: caterpillar3
     modules: [s1, s2, s3]
     connections:
-      - {active: s2, passive: s1, face: C2, orientation: 1}
-      - {active: s3, passive: s2, face: C2, orientation: 1}
+      - {active: s2, passive: s1, face: C2, orientation: 0}
+      - {active: s3, passive: s2, face: C2, orientation: 0}
   count: 2                     # copies to build; without it, as many as the modules allow

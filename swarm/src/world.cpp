@@ -503,13 +503,16 @@ World randomWorld(const RandomWorldOptions& o) {
   w.simulation.seed = o.seed;
   w.simulation.behaviour = o.behaviour;
   if (o.group > 0) {
+    // A caterpillar, as examples/scenes/caterpillar.yaml: each C0 on the previous module's C2 with
+    // orientation 0, so every module stands on its wheels and free modules docking from the floor build it
+    // (the snake of examples/assemblies/snake.yaml, orientation 1, has modules on their sides: it cannot
+    // be built from the floor, docs/planner.md "Docking from the floor").
     Assembly snake;
-    snake.name = "snake" + std::to_string(o.group);
+    snake.name = "caterpillar" + std::to_string(o.group);
     snake.spec = spec;
     const int c2 = spec->faceIndex("C2");
     for (int i = 0; i < o.group; ++i) snake.ids.push_back("s" + std::to_string(i + 1));
-    // As examples/assemblies/snake.yaml: each C0 on the previous module's C2, orientation 1.
-    for (int i = 1; i < o.group; ++i) snake.connections.push_back({i, i - 1, c2, 1, 0});
+    for (int i = 1; i < o.group; ++i) snake.connections.push_back({i, i - 1, c2, 0, 0});
     finalizeAssembly(snake);
     w.goal.kind = GoalSpec::Kind::Copies;
     w.goal.assembly = std::move(snake);

@@ -23,7 +23,7 @@ TEST(CliWorld, RandomWorldIsWrittenValidAndDeterministic) {
   const auto r = runM2r("world --random 20 --seed 4 --group 5 --behaviour wander -o " + q(dir / "w.yaml"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("20 free modules"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("4 snakes of 5 modules"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("4 caterpillars of 5 modules"), std::string::npos) << r.out;
   auto v = runM2r("validate --json " + q(dir / "w.yaml"));
   ASSERT_EQ(v.exit_code, 0) << v.err;
   const auto j = nlohmann::json::parse(v.out);
@@ -36,7 +36,7 @@ TEST(CliWorld, RandomWorldIsWrittenValidAndDeterministic) {
   v = runM2r("validate " + q(dir / "w.yaml"));
   EXPECT_EQ(v.exit_code, 0) << v.err;
   EXPECT_NE(v.out.find("valid world"), std::string::npos) << v.out;
-  EXPECT_NE(v.out.find("goal:        4 copies of 'snake5'"), std::string::npos) << v.out;
+  EXPECT_NE(v.out.find("goal:        4 copies of 'caterpillar5'"), std::string::npos) << v.out;
   // The same flags write the same bytes; another seed another world.
   ASSERT_EQ(runM2r("world --random 20 --seed 4 --group 5 --behaviour wander -o " + q(dir / "again.yaml")).exit_code, 0);
   EXPECT_EQ(readText((dir / "w.yaml").string()), readText((dir / "again.yaml").string()));

@@ -51,21 +51,11 @@ assemblies:
       connections: [{active: p2, passive: p1, face: C2, orientation: 0}]
 )";
 
-// examples/worlds/faults.yaml with a goal that stands on the floor: its own goal, snakes of three with N = 1,
-// tips (the planner's verdict: goal infeasible), so the tests build copies of a three-module caterpillar.
+// examples/worlds/faults.yaml as it is: its goal is two three-module caterpillars (upright chains, N = 0).
 World faultsWorld() {
   World world = loadWorld(path("examples/worlds/faults.yaml"));
-  const planner::Scene goal = planner::parseScene(R"(assemblies:
-  - assembly:
-      name: caterpillar3
-      modules: [c1, c2, c3]
-      connections:
-        - {active: c2, passive: c1, face: C2, orientation: 0}
-        - {active: c3, passive: c2, face: C2, orientation: 0}
-)", "caterpillar3.yaml");
-  world.goal.kind = GoalSpec::Kind::Copies;
-  world.goal.assembly = goal.assemblies[0].assembly;
-  world.goal.count = 2;
+  EXPECT_EQ(world.goal.kind, GoalSpec::Kind::Copies);
+  EXPECT_EQ(world.goal.count, 2);
   return world;
 }
 

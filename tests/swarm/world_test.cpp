@@ -1,6 +1,6 @@
 // World files (swarm/include/m2r/swarm/world.hpp, docs/world-format.md): the shipped examples, the round trip
 // through worldToYaml, every kind of bad input with its file and line, seeded byte mutations, and
-// randomWorld (no overlaps by brute force and by FCL, deterministic per seed, the snake goal).
+// randomWorld (no overlaps by brute force and by FCL, deterministic per seed, the caterpillar goal).
 #include <gtest/gtest.h>
 
 #include <fcl/geometry/shape/box.h>
@@ -386,15 +386,15 @@ TEST(World, RandomWorldIsDeterministicAndLargeOnesDoNotOverlap) {
   EXPECT_NE(worldToYaml(randomWorld(o)), first);
 }
 
-TEST(World, RandomWorldGoalIsAStraightSnake) {
+TEST(World, RandomWorldGoalIsAStraightCaterpillar) {
   RandomWorldOptions o;
   o.modules = 17;
   o.group = 6;
   const World w = randomWorld(o);
   ASSERT_EQ(w.goal.kind, GoalSpec::Kind::Copies);
   EXPECT_EQ(w.goal.count, 2);
-  // The same assembly as examples/assemblies/snake.yaml (six modules, each C0 on the previous C2, N = 1).
-  const Assembly snake = loadAssembly(example("assemblies/snake.yaml"));
+  // The same assembly as examples/scenes/caterpillar.yaml (six modules, each C0 on the previous C2, N = 0).
+  const Assembly snake = planner::loadScene(example("scenes/caterpillar.yaml")).assemblies.at(0).assembly;
   ASSERT_EQ(w.goal.assembly.size(), snake.size());
   ASSERT_EQ(w.goal.assembly.connections.size(), snake.connections.size());
   for (size_t k = 0; k < snake.connections.size(); ++k) {

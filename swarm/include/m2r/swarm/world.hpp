@@ -95,12 +95,13 @@ bool isWorldText(const std::string& text);
 std::string worldToYaml(const World& world);
 
 /// `m2r world --random N`: N free modules scattered on a square floor with random positions and yaws
-/// (no overlaps, `density` modules per m^2), and a goal of N / group snakes of `group` modules (copies).
+/// (no overlaps, `density` modules per m^2), and a goal of N / group caterpillars of `group` modules
+/// (copies; straight chains of upright modules, each C0 on the previous module's C2 with N = 0).
 struct RandomWorldOptions {
   int modules = 10;
   std::uint64_t seed = 1;
   double density = 4.0;  ///< modules per m^2 of floor
-  int group = 5;         ///< modules per snake of the goal (0: no goal)
+  int group = 5;         ///< modules per caterpillar of the goal (0: no goal)
   Behaviour behaviour = Behaviour::Idle;
 };
 World randomWorld(const RandomWorldOptions& options);
