@@ -65,50 +65,66 @@ if $m2r plan --help >/dev/null 2>&1; then
   plan_pair quadruped-to-two-branch examples/assemblies/quadruped.yaml examples/assemblies/two-branch.yaml
   plan_pair six-free-to-quadruped examples/scenes/six-free.yaml examples/assemblies/quadruped.yaml
   plan_pair caterpillar-to-quadruped examples/scenes/caterpillar.yaml examples/assemblies/quadruped.yaml
+  plan_pair twelve-free-to-two-branch-12 examples/scenes/twelve-free.yaml examples/assemblies/two-branch-12.yaml
 fi
 
 # The swarm simulator (docs/swarm.md): every plan above executed by simulated modules with the planar
 # physics (Box2D), writing simulation.json (the metrics), recording.jsonl and simulation-final.yaml (the
-# scene the simulation ends in; final.yaml is the planner's) beside the plan,
-# and the recording re-checked by m2r replay --recording; one small plan also with the MuJoCo physics.
+# scene the simulation ends in; final.yaml is the planner's) beside the plan, and the recording re-checked by
+# m2r replay --recording; the twelve-module plan also with the MuJoCo physics (files with a -mujoco suffix);
+# then a self-assembly: 60 scattered free modules build 20 three-module caterpillars (out/swarm/).
+# A simulation that does not complete and match its goal, or a recording that fails its check, fails the job.
 simulated=()
-if $m2r simulate --help >/dev/null 2>&1; then
-  echo "== swarm simulation of the plans: planar physics, recordings re-checked (docs/swarm.md)"
-  simulate_plan() {  # simulate_plan NAME START [PHYSICS SUFFIX]
-    local name=$1 start=$2 physics=${3:-planar} suffix=${4:-} dir=out/plans/$1 world
-    [[ -f $dir/plan.json ]] || { echo "-- $name: no plan, not simulated"; return; }
-    # The world: a scene file is one (every world key is optional); an assembly file is placed as the planner
-    # places it (at the origin, yaw 0, on the default floor) by a world that names it.
-    if grep -q '^assemblies:' "$start"; then
-      world=$start
-    else
-      world=$dir/world.yaml
-      printf 'name: %s\nassemblies:\n  - file: %s\n' "$name" "$here/$start" > "$world"
-    fi
-    echo "-- $name ($physics): $world with $dir/plan.json"
-    local json
-    if json=$($m2r simulate "$world" --plan "$dir/plan.json" --physics "$physics" --seed 1 --duration 900 \
-                --record "$dir/recording$suffix.jsonl" --final "$dir/simulation-final$suffix.yaml" --json); then
-      printf '%s\n' "$json" > "$dir/simulation$suffix.json.tmp" && mv "$dir/simulation$suffix.json.tmp" "$dir/simulation$suffix.json"
-      echo "   $json"
-      local checked
-      if checked=$($m2r replay --recording "$dir/recording$suffix.jsonl"); then
-        echo "   recording: $checked"
-      else
-        echo "   RECORDING CHECK FAILED: $checked"
-      fi
-      simulated+=("$dir/simulation$suffix.json")
-    else
-      echo "   SIMULATION FAILED (exit $?)"
-    fi
-  }
-  simulate_plan snake-to-quadruped examples/assemblies/snake.yaml
-  simulate_plan quadruped-to-two-branch examples/assemblies/quadruped.yaml
-  simulate_plan six-free-to-quadruped examples/scenes/six-free.yaml
-  simulate_plan caterpillar-to-quadruped examples/scenes/caterpillar.yaml
-  # MuJoCo (fidelity, small scenes): the six free modules' plan.
-  simulate_plan six-free-to-quadruped examples/scenes/six-free.yaml mujoco -mujoco
-fi
+failures=0
+echo "== swarm simulation of the plans: planar physics, recordings re-checked (docs/swarm.md)"
+check_run() {  # check_run JSON RECORDING: the run completed, matches its goal, and its recording holds
+  local json=$1 rec=$2 checked
+  if [[ $json != *'"completed":true'* || $json != *'"final_matches_goal":true'* ]]; then
+    echo "   SIMULATION DID NOT REACH ITS GOAL"; failures=$((failures + 1))
+  fi
+  if checked=$($m2r replay --recording "$rec"); then
+    echo "   recording: $checked"
+  else
+    echo "   RECORDING CHECK FAILED: $checked"; failures=$((failures + 1))
+  fi
+}
+simulate_plan() {  # simulate_plan NAME START [PHYSICS SUFFIX]
+  local name=$1 start=$2 physics=${3:-planar} suffix=${4:-} dir=out/plans/$1 world
+  [[ -f $dir/plan.json ]] || { echo "-- $name: no plan, not simulated"; return; }
+  # The world: a scene file is one (every world key is optional); an assembly file is placed as the planner
+  # places it (at the origin, yaw 0, on the default floor) by a world that names it.
+  if grep -q '^assemblies:' "$start"; then
+    world=$start
+  else
+    world=$dir/world.yaml
+    printf 'name: %s\nassemblies:\n  - file: %s\n' "$name" "$here/$start" > "$world"
+  fi
+  echo "-- $name ($physics): $world with $dir/plan.json"
+  local json
+  json=$($m2r simulate "$world" --plan "$dir/plan.json" --physics "$physics" --seed 1 --duration 900 \
+           --record "$dir/recording$suffix.jsonl" --final "$dir/simulation-final$suffix.yaml" --json)
+  printf '%s\n' "$json" > "$dir/simulation$suffix.json.tmp" && mv "$dir/simulation$suffix.json.tmp" "$dir/simulation$suffix.json"
+  echo "   $json"
+  check_run "$json" "$dir/recording$suffix.jsonl"
+  simulated+=("$dir/simulation$suffix.json")
+}
+simulate_plan snake-to-quadruped examples/assemblies/snake.yaml
+simulate_plan quadruped-to-two-branch examples/assemblies/quadruped.yaml
+simulate_plan six-free-to-quadruped examples/scenes/six-free.yaml
+simulate_plan caterpillar-to-quadruped examples/scenes/caterpillar.yaml
+simulate_plan twelve-free-to-two-branch-12 examples/scenes/twelve-free.yaml
+# MuJoCo (fidelity, small scenes): the twelve-module plan, its wall-time ratio in simulation-mujoco.json.
+simulate_plan twelve-free-to-two-branch-12 examples/scenes/twelve-free.yaml mujoco -mujoco
+
+echo "== self-assembly: 60 scattered free modules build 20 three-module caterpillars (docs/swarm.md)"
+mkdir -p out/swarm
+$m2r world --random 60 --group 3 --seed 1 -o out/swarm/world.yaml
+json=$($m2r simulate out/swarm/world.yaml --seed 1 --duration 900 --record out/swarm/recording.jsonl \
+         --final out/swarm/final.yaml --json)
+printf '%s\n' "$json" > out/swarm/simulation.json.tmp && mv out/swarm/simulation.json.tmp out/swarm/simulation.json
+echo "   $json"
+check_run "$json" out/swarm/recording.jsonl
+simulated+=(out/swarm/simulation.json)
 
 echo
 echo "Results for the two-branch robot are in $here/$out:"
@@ -124,4 +140,8 @@ fi
 if ((${#simulated[@]})); then
   echo "The simulations of the plans (metrics, recordings re-checked by m2r replay --recording, final scenes):"
   for r in "${simulated[@]}"; do echo "  $here/$r"; done
+fi
+if ((failures)); then
+  echo "main job: $failures simulation check(s) failed (above)" >&2
+  exit 1
 fi

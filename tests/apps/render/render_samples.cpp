@@ -1,5 +1,6 @@
 // m2r_render_samples OUT_DIR: writes a plot, a histogram and an HTML report (table, plots, a gallery of
 // the example assemblies) made with m2r::report, for the render test to open in a browser.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -65,9 +66,13 @@ int main(int argc, char** argv) {
   page.heading("Counts").table(table);
   page.heading("Plots").figure(plot_svg, "torques").figure(hist_svg, "margins");
   std::vector<HtmlFigure> gallery;
-  for (const char* name : {"two-branch", "quadruped", "snake", "ring"}) {
-    const fs::path file = fs::path(M2R_SOURCE_DIR) / "examples" / "assemblies" / (std::string(name) + ".yaml");
-    if (!fs::exists(file)) continue;
+  // Every example assembly, in name order (render_test.sh expects one picture per file).
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(fs::path(M2R_SOURCE_DIR) / "examples" / "assemblies"))
+    if (e.path().extension() == ".yaml") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  for (const fs::path& file : files) {
+    const std::string name = file.stem().string();
     const Assembly a = loadAssembly(file.string());
     const KinematicTree tree = buildKinematicTree(a);
     KinematicsData data(tree);
