@@ -285,9 +285,12 @@ std::optional<Plan> Simulation::planCopies(std::string& reason) {
   std::vector<std::optional<planner::PlanResult>> results(static_cast<size_t>(groups));
   std::vector<Eigen::Vector2d> offsets(static_cast<size_t>(groups));
   std::vector<std::string> errors(static_cast<size_t>(groups));
-  planner::PlanRequest request = opt_.planning;
-  request.time_limit = std::max(1.0, opt_.planning.time_limit / std::max(1, groups / 2));
-  tbb::parallel_for(0, groups, [&](int g) {
+  // The groups are planned one after the other, each with the whole planning time limit: the planner's OMPL
+  // calls are serialised process-wide (planner/src/ompl_support.hpp), so groups planned in parallel spent
+  // their wall-clock limits waiting for one another and timed out (52 of 85 groups of a 1 000-module run);
+  // one at a time a group of ten free modules plans in a few hundredths of a second.
+  const planner::PlanRequest request = opt_.planning;
+  for (int g = 0; g < groups; ++g) {
     planner::Scene sub;
     sub.name = "group " + std::to_string(g);
     sub.spec = spec_;
@@ -352,7 +355,7 @@ std::optional<Plan> Simulation::planCopies(std::string& reason) {
     rq.seed = mixSeed(opt_.planning.seed, static_cast<std::uint64_t>(g));
     if (opt_.stop.eval()) {
       errors[static_cast<size_t>(g)] = "stopped before it was planned";
-      return;
+      continue;
     }
     try {
       planner::finalizeScene(goal);
@@ -360,7 +363,7 @@ std::optional<Plan> Simulation::planCopies(std::string& reason) {
     } catch (const std::exception& e) {
       errors[static_cast<size_t>(g)] = e.what();
     }
-  });
+  }
   int unplanned = 0;
   std::string first_unplanned;
   for (int g = 0; g < groups; ++g) {

@@ -8,6 +8,7 @@
 #include <random>
 
 #include "../support/temp_dir_test.hpp"
+#include "../support/mutate_text.hpp"
 #include "m2r/planner/scene.hpp"
 #include "m2r/planner/world_state.hpp"
 #include "m2r/topology/collision.hpp"
@@ -286,16 +287,7 @@ TEST(Scene, MutatedScenesAreValidOrInputErrors) {
   int loaded = 0, refused = 0;
   for (int trial = 0; trial < 1500; ++trial) {
     std::string t = texts[trial % texts.size()];
-    const int edits = 1 + trial % 4;
-    for (int e = 0; e < edits && !t.empty(); ++e) {
-      std::uniform_int_distribution<size_t> pos(0, t.size() - 1);
-      std::uniform_int_distribution<size_t> ch(0, alphabet.size() - 1);
-      switch (rng() % 3) {
-        case 0: t.erase(pos(rng), 1); break;
-        case 1: t.insert(pos(rng), 1, alphabet[ch(rng)]); break;
-        default: t[pos(rng)] = alphabet[ch(rng)]; break;
-      }
-    }
+    test::mutateText(t, 1 + trial % 4, alphabet, rng);
     try {
       const Scene s = parseScene(t, source);
       EXPECT_GT(s.moduleCount(), 0);

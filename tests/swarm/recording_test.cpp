@@ -5,6 +5,8 @@
 // oracle on a larger world.
 #include <gtest/gtest.h>
 
+#include "../support/mutate_text.hpp"
+
 #include <chrono>
 #include <clocale>
 #include <filesystem>
@@ -307,16 +309,8 @@ TEST_F(RecordingFiles, MutatedRecordingsAreReadOrRefusedAndCheckedWithoutThrowin
   int read = 0, refused = 0, violations = 0;
   for (int trial = 0; trial < 600; ++trial) {
     std::string t = full;
-    for (int e = 0; e < 1 + trial % 3; ++e) {
-      // Odd trials mutate the header (the scene) too.
-      const size_t pos = std::uniform_int_distribution<size_t>(trial % 2 ? 0 : body, t.size() - 2)(rng);
-      const char c = alphabet[std::uniform_int_distribution<size_t>(0, alphabet.size() - 1)(rng)];
-      switch (rng() % 3) {
-        case 0: t.erase(pos, 1); break;
-        case 1: t.insert(pos, 1, c); break;
-        default: t[pos] = c; break;
-      }
-    }
+    // Odd trials mutate the header (the scene) too; the final newline stays.
+    test::mutateText(t, 1 + trial % 3, alphabet, rng, trial % 2 ? 0 : body, 1);
     writeFile(bad, t);
     try {
       const Recording rec = readRecording(bad);
