@@ -243,11 +243,12 @@ JointPlanResult planJointPath(const Eigen::VectorXd& lower, const Eigen::VectorX
     result.planner = planner->getName();
     setup.setPlanner(planner);
     setup.setup();
-    const ob::PlannerStatus status = setup.solve(ob::timedPlannerTerminationCondition(request.time_limit));
+    const ob::PlannerStatus status = setup.solve(detail::solveCondition(request.time_limit, request.max_iterations));
     if (status != ob::PlannerStatus::EXACT_SOLUTION || !setup.haveExactSolutionPath()) {
       result.status = JointPlanStatus::Timeout;
       result.reason = "OMPL's " + result.planner + " found no path within " + std::to_string(request.time_limit) +
-                      " s (" + status.asString() + ")";
+                      " s" + (request.max_iterations ? " or " + std::to_string(request.max_iterations) + " iterations" : "") +
+                      " (" + status.asString() + ")";
       return finish();
     }
     og::PathGeometric path = setup.getSolutionPath();

@@ -3,12 +3,14 @@
 // problem's setup as the drive benchmark needs it (benchmarks/drive_planner_benchmark.cpp). Private to
 // src/ and benchmarks/: OMPL's headers never reach m2r's public headers.
 #include <cstdint>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include <ompl/base/Planner.h>
+#include <ompl/base/PlannerTerminationCondition.h>
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/geometric/PathSimplifier.h>
@@ -27,6 +29,18 @@ namespace m2r::planner::detail {
 inline std::mutex& omplMutex() {
   static std::mutex mutex;
   return mutex;
+}
+
+/// The termination condition of a solve: time_limit seconds, or also `max_iterations` calls when > 0
+/// (DriveRequest::max_iterations, JointPlanRequest::max_iterations: a budget independent of the machine's load).
+/// OMPL 1.5 has no iteration condition of its own (IterationTerminationCondition came later), so the calls
+/// are counted here; a planner polls its condition about once per iteration, from the solving thread.
+inline ompl::base::PlannerTerminationCondition solveCondition(double time_limit, unsigned max_iterations) {
+  ompl::base::PlannerTerminationCondition timed = ompl::base::timedPlannerTerminationCondition(time_limit);
+  if (max_iterations == 0) return timed;
+  auto calls = std::make_shared<unsigned>(0);
+  ompl::base::PlannerTerminationCondition counted([calls, max_iterations] { return ++*calls > max_iterations; });
+  return ompl::base::plannerOrTerminationCondition(timed, counted);
 }
 
 /// OMPL's seed for a request's 64-bit seed: OMPL's seed generator keeps 31 bits and rejects 0, so the seed

@@ -99,10 +99,32 @@ std::uint64_t mortonCode(double x, double y, const planner::FloorSpec& floor) {
   return spread(q(x, floor.size_x)) | (spread(q(y, floor.size_y)) << 1);
 }
 
+// The plans made during a run (a goal planned first, re-plans, self-assembly groups, drives around a
+// blockage) must not depend on how busy the machine is, or the same seed would not give the same recording:
+// the OMPL calls get iteration budgets (DriveRequest::max_iterations, JointPlanRequest::max_iterations)
+// where the caller set none, and their time limits become a safety net well above what the budget takes.
+// 5 000 iterations: a drive that no path allows gives up after about 0.04 s of RRTConnect with a trivial
+// validity check and a few times that with the scene's FCL checks, close to the planner's default 0.1 s per
+// call (Release, one core; docs/swarm.md, "Determinism").
+constexpr unsigned kPlanningIterations = 5000;
+constexpr double kPlanningSafetySeconds = 5.0;
+
+SimulateOptions deterministicPlanning(SimulateOptions o) {
+  if (o.planning.drive.max_iterations == 0) {
+    o.planning.drive.max_iterations = kPlanningIterations;
+    o.planning.drive.time_limit = std::max(o.planning.drive.time_limit, kPlanningSafetySeconds);
+  }
+  if (o.planning.joints.max_iterations == 0) {
+    o.planning.joints.max_iterations = kPlanningIterations;
+    o.planning.joints.time_limit = std::max(o.planning.joints.time_limit, kPlanningSafetySeconds);
+  }
+  return o;
+}
+
 class Simulation {
  public:
   Simulation(const World& world, const SimulateOptions& options)
-      : world_(world), opt_(options), t0_(Clock::now()) {}
+      : world_(world), opt_(deterministicPlanning(options)), t0_(Clock::now()) {}
 
   SimResult run();
 
@@ -130,7 +152,7 @@ class Simulation {
   bool finalMatches();
 
   const World& world_;
-  const SimulateOptions& opt_;
+  const SimulateOptions opt_;  // a copy: deterministicPlanning() adjusts the planning budgets
   Clock::time_point t0_;
   std::shared_ptr<const ModuleSpec> spec_;
   std::uint64_t seed_ = 1;

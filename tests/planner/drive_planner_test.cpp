@@ -330,6 +330,30 @@ TEST(DrivePlanner, EnclosedGoalTimesOut) {
   }
 }
 
+TEST(DrivePlanner, AnIterationBudgetEndsTheSolveWhateverTheClock) {
+  // The enclosed goal again: with a 30 s time limit and a budget of 300 iterations the solve ends on the
+  // budget, long before the clock, and says so.
+  const Floor room{
+      {Box{0.8, 0.8, 1.2, 0.85}, Box{0.8, 1.15, 1.2, 1.2}, Box{0.8, 0.8, 0.85, 1.2}, Box{1.15, 0.8, 1.2, 1.2}}};
+  DriveRequest request{.seed = 3, .time_limit = 30, .planner = "RRTConnect"};
+  request.max_iterations = 300;
+  const auto t0 = std::chrono::steady_clock::now();
+  const DriveResult stuck =
+      planDrive(Pose2(0, 0, 0), Pose2(1, 1, 0), plannerView(room, request), DriveLimits{}, request);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(stuck.status, DriveStatus::Timeout);
+  EXPECT_LT(seconds, 10.0) << "the budget, not the 30 s clock, must end the solve";
+  EXPECT_NE(stuck.reason.find("300 iterations"), std::string::npos) << stuck.reason;
+  // Around the wall a budget that suffices gives the same path on every call.
+  const Floor floor = wallFloor();
+  request.max_iterations = 20000;
+  const DriveResult a = planDrive(Pose2(0, 0, 0), Pose2(1, 0.1, kPi / 2), plannerView(floor, request), DriveLimits{}, request);
+  const DriveResult b = planDrive(Pose2(0, 0, 0), Pose2(1, 0.1, kPi / 2), plannerView(floor, request), DriveLimits{}, request);
+  ASSERT_TRUE(a.solved) << a.reason;
+  ASSERT_EQ(a.path.size(), b.path.size());
+  for (size_t k = 0; k < a.path.size(); ++k) EXPECT_EQ(a.path[k], b.path[k]) << "pose " << k;
+}
+
 TEST(DrivePlanner, InvalidStartAndGoal) {
   const Floor floor = wallFloor();
   const DriveResult start_in_wall =

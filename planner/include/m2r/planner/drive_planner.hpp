@@ -40,6 +40,11 @@ struct DriveRequest {
   /// The floor rectangle the module frame's origin must stay in, m (x_min, y_min, x_max, y_max).
   Eigen::Vector4d bounds = Eigen::Vector4d(-2, -2, 2, 2);
   bool simplify = true;          ///< OMPL's PathSimplifier before the conversion to turn + segment
+  /// > 0: the OMPL solve also ends after this many calls of its termination condition (about one per
+  /// planner iteration; ompl::base::IterationTerminationCondition). Unlike time_limit, this budget does not
+  /// depend on the machine's speed or load, so a request answers the same on a busy machine (the swarm
+  /// simulator's plans: byte-identical recordings). time_limit still ends a solve that runs past it.
+  unsigned max_iterations = 0;
 };
 
 enum class DriveStatus {

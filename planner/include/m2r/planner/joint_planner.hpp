@@ -21,6 +21,11 @@ struct JointPlanRequest {
   /// Largest step between two checked states, rad (max-norm over joints).
   double resolution = 0.02;
   bool simplify = true;                ///< OMPL's PathSimplifier (shortcutting), re-checked at the resolution
+  /// > 0: the OMPL solve also ends after this many calls of its termination condition (about one per
+  /// planner iteration; ompl::base::IterationTerminationCondition). Unlike time_limit, this budget does not
+  /// depend on the machine's speed or load, so a request answers the same on a busy machine (the swarm
+  /// simulator's plans: byte-identical recordings). time_limit still ends a solve that runs past it.
+  unsigned max_iterations = 0;
 };
 
 enum class JointPlanStatus { Solved, StartInvalid, GoalInvalid, Timeout };
