@@ -275,32 +275,14 @@ TEST(Scene, ShippedExamplesLoad) {
 TEST(Scene, MutatedScenesAreValidOrInputErrors) {
   // A cheap in-tree fuzz: seeded byte mutations of the shipped scenes either load or raise InputError naming
   // the file; nothing else escapes (no yaml-cpp exception, no std::invalid_argument, no crash).
-  const std::uint64_t seed = 777;
-  std::mt19937_64 rng(seed);
   std::vector<std::string> texts;
   for (const char* f : {"six-free", "caterpillar", "obstacles"}) {
     std::ifstream in(std::string(M2R_SOURCE_DIR) + "/examples/scenes/" + f + ".yaml");
     texts.emplace_back(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   }
-  const std::string alphabet = "{}[]:,-#'\" \n0123456789.eE+xyzabc_";
   const std::string source = std::string(M2R_SOURCE_DIR) + "/examples/scenes/fuzz-input.yaml";
-  int loaded = 0, refused = 0;
-  for (int trial = 0; trial < 1500; ++trial) {
-    std::string t = texts[trial % texts.size()];
-    test::mutateText(t, 1 + trial % 4, alphabet, rng);
-    try {
-      const Scene s = parseScene(t, source);
-      EXPECT_GT(s.moduleCount(), 0);
-      ++loaded;
-    } catch (const InputError& e) {
-      EXPECT_EQ(e.file(), source) << "seed " << seed << " trial " << trial << ": " << e.what();
-      ++refused;
-    } catch (const std::exception& e) {
-      ADD_FAILURE() << "seed " << seed << " trial " << trial << ": " << e.what() << "\n" << t;
-    }
-  }
-  EXPECT_GT(loaded, 50);
-  EXPECT_GT(refused, 50);
+  test::expectMutationsLoadOrRefuse(texts, "{}[]:,-#'\" \n0123456789.eE+xyzabc_", source, 777, 1500,
+                                    [&](const std::string& t) { return parseScene(t, source).moduleCount(); });
 }
 
 struct BadCase {

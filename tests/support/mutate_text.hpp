@@ -23,3 +23,40 @@ inline void mutateText(std::string& text, int edits, const std::string& alphabet
 }
 
 }  // namespace m2r::test
+
+#include <functional>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "m2r/topology/errors.hpp"
+
+namespace m2r::test {
+
+/// The in-tree fuzz of a reader: `trials` seeded mutations (1 to 4 edits each) of `texts`, each given to
+/// `parse` (which returns the module count it read) under the name `source`: every mutation either loads
+/// (more than 0 modules) or raises InputError naming `source`; anything else fails with the seed, the trial
+/// and the text. Expects both outcomes more than 50 times.
+inline void expectMutationsLoadOrRefuse(const std::vector<std::string>& texts, const std::string& alphabet,
+                                        const std::string& source, std::uint64_t seed, int trials,
+                                        const std::function<int(const std::string&)>& parse) {
+  std::mt19937_64 rng(seed);
+  int loaded = 0, refused = 0;
+  for (int trial = 0; trial < trials; ++trial) {
+    std::string t = texts[static_cast<std::size_t>(trial) % texts.size()];
+    mutateText(t, 1 + trial % 4, alphabet, rng);
+    try {
+      EXPECT_GT(parse(t), 0) << "seed " << seed << " trial " << trial;
+      ++loaded;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), source) << "seed " << seed << " trial " << trial << ": " << e.what();
+      ++refused;
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "seed " << seed << " trial " << trial << ": " << e.what() << "\n" << t;
+    }
+  }
+  EXPECT_GT(loaded, 50);
+  EXPECT_GT(refused, 50);
+}
+
+}  // namespace m2r::test

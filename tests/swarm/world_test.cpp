@@ -281,28 +281,10 @@ TEST_F(WorldFiles, BadInputNamesFileLineAndValue) {
 TEST(World, MutatedWorldsAreValidOrInputErrors) {
   // Seeded byte mutations of the shipped worlds either load or raise InputError naming the world file (or, for
   // the goal, the world file with the goal file inside the message); nothing else escapes.
-  const std::uint64_t seed = 4242;
-  std::mt19937_64 rng(seed);
   const std::vector<std::string> texts = {readFile(example("worlds/six-free.yaml")), readFile(example("worlds/faults.yaml"))};
-  const std::string alphabet = "{}[]:,-#'\" \n0123456789.eE+xyzabcw_";
   const std::string source = example("worlds/fuzz-input.yaml");
-  int loaded = 0, refused = 0;
-  for (int trial = 0; trial < 1200; ++trial) {
-    std::string t = texts[static_cast<size_t>(trial) % texts.size()];
-    test::mutateText(t, 1 + trial % 4, alphabet, rng);
-    try {
-      const World w = parseWorld(t, source);
-      EXPECT_GT(w.scene.moduleCount(), 0);
-      ++loaded;
-    } catch (const InputError& e) {
-      EXPECT_EQ(e.file(), source) << "seed " << seed << " trial " << trial << ": " << e.what();
-      ++refused;
-    } catch (const std::exception& e) {
-      ADD_FAILURE() << "seed " << seed << " trial " << trial << ": " << e.what() << "\n" << t;
-    }
-  }
-  EXPECT_GT(loaded, 50);
-  EXPECT_GT(refused, 50);
+  test::expectMutationsLoadOrRefuse(texts, "{}[]:,-#'\" \n0123456789.eE+xyzabcw_", source, 4242, 1200,
+                                    [&](const std::string& t) { return parseWorld(t, source).scene.moduleCount(); });
 }
 
 // Brute force: every pair of modules, every pair of their (margin-shrunk) boxes, FCL narrow phase.
