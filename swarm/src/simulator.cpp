@@ -103,10 +103,10 @@ std::uint64_t mortonCode(double x, double y, const planner::FloorSpec& floor) {
 // blockage) must not depend on how busy the machine is, or the same seed would not give the same recording:
 // the OMPL calls get iteration budgets (DriveRequest::max_iterations, JointPlanRequest::max_iterations)
 // where the caller set none, and their time limits become a safety net well above what the budget takes.
-// 5 000 iterations: a drive that no path allows gives up after about 0.04 s of RRTConnect with a trivial
-// validity check and a few times that with the scene's FCL checks, close to the planner's default 0.1 s per
-// call (Release, one core; docs/swarm.md, "Determinism").
-constexpr unsigned kPlanningIterations = 5000;
+// 1 000 iterations: a drive that no path allows gives up after about 0.01 s of RRTConnect with a trivial
+// validity check, several times that among the FCL boxes of a crowded floor (Release, one core;
+// docs/swarm.md, "Determinism"); a drive an open floor allows needs a few dozen.
+constexpr unsigned kPlanningIterations = 1000;
 constexpr double kPlanningSafetySeconds = 5.0;
 
 SimulateOptions deterministicPlanning(SimulateOptions o) {
@@ -528,9 +528,14 @@ std::optional<std::vector<planner::Pose2>> Simulation::planDriveTo(int m, const 
   planner::DriveRequest request = opt_.planning.drive;
   request.seed = mixSeed(seed_, salt);
   request.time_limit = std::max(request.time_limit, 0.2);
-  request.bounds = Eigen::Vector4d(-world.floor.size_x / 2, -world.floor.size_y / 2, world.floor.size_x / 2,
-                                   world.floor.size_y / 2);
   const planner::Pose2 from = start ? *start : physics_->pose2(m);
+  // A detour around a blockage stays near the way: the box of start and goal grown by 1 m, within the floor.
+  // On a crowded floor the whole floor would let RRTConnect spend its budget far away.
+  const double hx = world.floor.size_x / 2, hy = world.floor.size_y / 2;
+  request.bounds = Eigen::Vector4d(std::max(-hx, std::min(from.x(), goal.x()) - 1.0),
+                                   std::max(-hy, std::min(from.y(), goal.y()) - 1.0),
+                                   std::min(hx, std::max(from.x(), goal.x()) + 1.0),
+                                   std::min(hy, std::max(from.y(), goal.y()) + 1.0));
   planner::DriveResult r;
   try {
     r = planner::planDrive(toDrive(from), toDrive(goal), valid, limits, request);
