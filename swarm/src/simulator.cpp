@@ -511,16 +511,47 @@ std::optional<std::vector<planner::Pose2>> Simulation::planEscapeTo(int m, const
 std::optional<std::vector<planner::Pose2>> Simulation::planDriveTo(int m, const planner::Pose2& goal,
                                                                  std::uint64_t salt,
                                                                  const std::optional<planner::Pose2>& start) {
-  const planner::WorldState world = physics_->worldState();
+  const planner::WorldState whole = physics_->worldState();
+  const planner::Pose2 from = start ? *start : physics_->pose2(m);
+  // A detour around a blockage stays near the way: the box of start and goal grown by 1 m, within the floor.
+  // On a crowded floor the whole floor would let RRTConnect spend its budget far away.
+  const double hx = whole.floor.size_x / 2, hy = whole.floor.size_y / 2;
+  const Eigen::Vector4d bounds(std::max(-hx, std::min(from.x(), goal.x()) - 1.0),
+                               std::max(-hy, std::min(from.y(), goal.y()) - 1.0),
+                               std::min(hx, std::max(from.x(), goal.x()) + 1.0),
+                               std::min(hy, std::max(from.y(), goal.y()) + 1.0));
+  // The collision world of the drive: the modules whose frame origin lies within 0.3 m of that box (a module
+  // reaches less than 0.1 m from its origin, so none farther can touch the driving one), in their order, with
+  // the docks among them. Every check of the drive then costs what the neighbourhood costs, not the swarm.
+  planner::WorldState world;
+  world.spec = whole.spec;
+  world.floor = whole.floor;
+  world.obstacles = whole.obstacles;
+  std::vector<int> local(whole.modules.size(), -1);
+  for (int k = 0; k < whole.size(); ++k) {
+    const Eigen::Vector3d p = whole.modules[static_cast<size_t>(k)].T_world_module.translation();
+    if (k != m && (p.x() < bounds[0] - 0.3 || p.y() < bounds[1] - 0.3 || p.x() > bounds[2] + 0.3 ||
+                   p.y() > bounds[3] + 0.3))
+      continue;
+    local[static_cast<size_t>(k)] = world.size();
+    world.modules.push_back(whole.modules[static_cast<size_t>(k)]);
+  }
+  for (Connection c : whole.connections) {
+    if (local[static_cast<size_t>(c.active)] < 0 || local[static_cast<size_t>(c.passive)] < 0) continue;
+    c.active = local[static_cast<size_t>(c.active)];
+    c.passive = local[static_cast<size_t>(c.passive)];
+    world.connections.push_back(c);
+  }
+  const int me = local[static_cast<size_t>(m)];
   planner::WorldCollisionChecker checker(*spec_, world.floor, world.obstacles);
   const Eigen::Vector3d n = spec_->face(spec_->activeFace()).T_frame_face.linear().col(2);
   const double forward_yaw = std::atan2(n.y(), n.x());
   // planDrive's yaw is the direction of travel; plans use the module frame's yaw (drive_planner.hpp).
   const auto toDrive = [&](const planner::Pose2& p) { return planner::Pose2(p.x(), p.y(), p.z() + forward_yaw); };
   const auto fromDrive = [&](const planner::Pose2& p) { return planner::Pose2(p.x(), p.y(), p.z() - forward_yaw); };
-  const double alpha = world.modules[static_cast<size_t>(m)].alpha;
+  const double alpha = world.modules[static_cast<size_t>(me)].alpha;
   const planner::PoseValidityFn valid = [&](const planner::Pose2& p) {
-    return !checker.checkModuleAt(world, planner::uprightPose(*spec_, fromDrive(p)), alpha, {m}).collision;
+    return !checker.checkModuleAt(world, planner::uprightPose(*spec_, fromDrive(p)), alpha, {me}).collision;
   };
   planner::DriveLimits limits;
   limits.max_speed = spec_->wheels.max_speed;
@@ -528,14 +559,7 @@ std::optional<std::vector<planner::Pose2>> Simulation::planDriveTo(int m, const 
   planner::DriveRequest request = opt_.planning.drive;
   request.seed = mixSeed(seed_, salt);
   request.time_limit = std::max(request.time_limit, 0.2);
-  const planner::Pose2 from = start ? *start : physics_->pose2(m);
-  // A detour around a blockage stays near the way: the box of start and goal grown by 1 m, within the floor.
-  // On a crowded floor the whole floor would let RRTConnect spend its budget far away.
-  const double hx = world.floor.size_x / 2, hy = world.floor.size_y / 2;
-  request.bounds = Eigen::Vector4d(std::max(-hx, std::min(from.x(), goal.x()) - 1.0),
-                                   std::max(-hy, std::min(from.y(), goal.y()) - 1.0),
-                                   std::min(hx, std::max(from.x(), goal.x()) + 1.0),
-                                   std::min(hy, std::max(from.y(), goal.y()) + 1.0));
+  request.bounds = bounds;
   planner::DriveResult r;
   try {
     r = planner::planDrive(toDrive(from), toDrive(goal), valid, limits, request);
