@@ -179,7 +179,9 @@ TEST(DockMapping, OneDockChangesTheBoundByAtMostOne) {
     EXPECT_TRUE(with == without || with == without + 1) << with << " " << without;
     // One connected group: an undock never adds to it; a single module leaving takes at most one dock.
     EXPECT_LE(connected_without, connected_with);
-    if (leaf) EXPECT_LE(connected_with, connected_without + 1);
+    if (leaf) {
+      EXPECT_LE(connected_with, connected_without + 1);
+    }
   }
 }
 
