@@ -7,6 +7,7 @@
 
 #include "cli_common.hpp"
 #include "floor_cli.hpp"
+#include "m2r/planner/builtin_spec.hpp"
 #include "m2r/dynamics/contact_statics.hpp"
 #include "m2r/report/svg_assembly.hpp"
 #include "m2r/topology/collision.hpp"
@@ -65,7 +66,7 @@ Assembly singleModule(const AssemblyArgs& args) {
   if (!args.module_file.empty()) {
     a.spec = std::make_shared<const ModuleSpec>(loadModuleSpec(args.module_file));
   } else {
-    a.spec = std::shared_ptr<const ModuleSpec>(&defaultModuleSpec(), [](const ModuleSpec*) {});
+    a.spec = planner::builtinSpecPtr();
   }
   a.name = a.spec->name + " module";
   a.ids = {a.spec->name};

@@ -27,6 +27,7 @@
 #include "enumerate_io.hpp"
 #include "enumerate_mpi.hpp"
 #include "enumerate_report.hpp"
+#include "m2r/planner/builtin_spec.hpp"
 #include "m2r/dynamics/contact_statics.hpp"
 #include "m2r/dynamics/data.hpp"
 #include "m2r/dynamics/model.hpp"
@@ -555,7 +556,7 @@ int runEnumerate(const EnumerateArgs& args) {
     spec = std::make_shared<const ModuleSpec>(loadModuleSpec(args.module_file));
     module_content = readFileBytes(args.module_file);
   } else {
-    spec = std::shared_ptr<const ModuleSpec>(&defaultModuleSpec(), [](const ModuleSpec*) {});
+    spec = planner::builtinSpecPtr();
     module_content = defaultModuleYaml();
   }
   // The report folder is made now (a path that cannot be made fails at once) and removed again, when this

@@ -47,16 +47,6 @@ std::string assemblyLabel(const Scene& s, size_t k) {
 
 std::string lineNote(int line) { return line > 0 ? " (line " + std::to_string(line) + ")" : std::string(); }
 
-// Two module types are the same when they come from the same file (or both are the built-in one).
-bool sameModuleFile(const ModuleSpec& a, const ModuleSpec& b) {
-  if (&a == &b) return true;
-  if (a.source == b.source) return true;
-  std::error_code ea, eb;
-  const auto pa = std::filesystem::weakly_canonical(a.source, ea);
-  const auto pb = std::filesystem::weakly_canonical(b.source, eb);
-  return !ea && !eb && pa == pb;
-}
-
 // Puts one assembly at its scene pose and rests it on the floor: T_world_base = Trans(x, y, z_rest) *
 // Rz(yaw) * R_file with the joints at alpha. The assembly is validated (finalizeAssembly) at Trans(x, y, 0)
 // first, so that one built in code gets its derived fields before its kinematic tree is built.

@@ -39,15 +39,6 @@ const std::vector<std::string> kWorldKeys = {"simulation", "noise", "faults", "g
 // Limits of the settings (docs/world-format.md, "Keys").
 constexpr double kMaxTimeStep = 0.1;     // s
 constexpr double kMaxRecordRate = 1000;  // Hz
-constexpr double kMaxDuration = 1e7;     // s
-
-bool sameModuleType(const ModuleSpec& a, const ModuleSpec& b) {
-  if (&a == &b || a.source == b.source) return true;
-  std::error_code ea, eb;
-  const auto pa = std::filesystem::weakly_canonical(a.source, ea);
-  const auto pb = std::filesystem::weakly_canonical(b.source, eb);
-  return !ea && !eb && pa == pb;
-}
 
 // The text of `node` alone, at its own line and column: every byte of `text` outside the node's extent
 // becomes a blank (newlines kept), so that a reader of the result names the world file's lines. A flow node
@@ -116,7 +107,7 @@ void readSimulation(const YamlReader& r, const YAML::Node& n, SimSettings& s) {
   r.checkKeys(n, "simulation", {"time_step", "seed", "duration", "record_rate", "behaviour"});
   if (n["time_step"].IsDefined()) s.time_step = inRange(r, n["time_step"], "simulation.time_step", 0, true, kMaxTimeStep);
   if (n["seed"].IsDefined()) s.seed = toSeed(r, n["seed"], "simulation.seed");
-  if (n["duration"].IsDefined()) s.duration = inRange(r, n["duration"], "simulation.duration", 0, true, kMaxDuration);
+  if (n["duration"].IsDefined()) s.duration = inRange(r, n["duration"], "simulation.duration", 0, true, kMaxSimDuration);
   if (n["record_rate"].IsDefined())
     s.record_rate = inRange(r, n["record_rate"], "simulation.record_rate", 0, true, kMaxRecordRate);
   if (n["behaviour"].IsDefined()) s.behaviour = toBehaviour(r, n["behaviour"], "simulation.behaviour");
@@ -151,7 +142,7 @@ void readFaults(const YamlReader& r, const YAML::Node& n, const planner::Scene& 
     if (const auto [it, inserted] = seen.emplace(d.module, d.line); !inserted)
       r.fail(e["module"], what + ".module: module '" + messageValue(d.module) + "' already dies (line " +
                               std::to_string(it->second) + ")");
-    d.time = inRange(r, r.require(e, "time", what), what + ".time", 0, false, kMaxDuration);
+    d.time = inRange(r, r.require(e, "time", what), what + ".time", 0, false, kMaxSimDuration);
     f.deaths.push_back(d);
   }
 }
@@ -178,7 +169,7 @@ planner::SceneLoadOptions goalOptions(const planner::Scene& scene) {
 
 void checkGoalSpec(const YamlReader& r, const YAML::Node& n, const std::string& what, const ModuleSpec& goal_spec,
                    const planner::Scene& scene) {
-  if (!sameModuleType(goal_spec, *scene.spec))
+  if (!planner::sameModuleFile(goal_spec, *scene.spec))
     r.fail(n, what + ": module type '" + messageValue(goal_spec.name) + "' from '" + messageValue(goal_spec.source) +
                   "', but the world's modules are '" + messageValue(scene.spec->name) + "' from '" +
                   messageValue(scene.spec->source) + "'");
