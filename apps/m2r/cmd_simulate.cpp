@@ -120,7 +120,8 @@ void addSimulateCommand(CLI::App& app, int& exit_code) {
   sub->add_option("--physics", args->physics, "planar (default, Box2D) or mujoco")->check(nonEmptyText());
   sub->add_option("--seed", args->seed, "Seed of the run (default: the world's simulation.seed)")->check(seedNumber());
   sub->add_option("--duration", args->duration, "Simulated seconds at most (default: the world's simulation.duration)")
-      ->check(positiveFiniteNumber());
+      ->check(positiveFiniteNumber())
+      ->check(numberInRange(0, swarm::kMaxSimDuration));
   sub->add_option("--record", args->record, "Write the recording here (JSON Lines, docs/recording-format.md)")
       ->check(nonEmptyText());
   sub->add_option("--threads", args->threads, "Threads for the sensors and controllers (default 0: every CPU)")

@@ -109,6 +109,10 @@ TEST(CliSimulate, BadInputIsExitTwo) {
   EXPECT_EQ(r.exit_code, 2) << r.err;
   r = runM2r("simulate " + kWorld + " --duration 0");
   EXPECT_EQ(r.exit_code, 2) << r.err;
+  // Longer than a world file may ask for (swarm::kMaxSimDuration): with no goal it would never end.
+  r = runM2r("simulate " + kWorld + " --duration 1e300");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("--duration"), std::string::npos) << r.err;
   r = runM2r("simulate no-such-world.yaml");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("no-such-world.yaml"), std::string::npos) << r.err;

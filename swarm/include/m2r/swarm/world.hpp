@@ -25,6 +25,9 @@ enum class Behaviour {
 };
 const char* toString(Behaviour behaviour);
 
+/// The longest run a world file or `m2r simulate --duration` may ask for, s (about 116 days simulated).
+inline constexpr double kMaxSimDuration = 1e7;
+
 struct SimSettings {
   double time_step = 0.01;     ///< s per physics step
   std::uint64_t seed = 1;      ///< every random stream of the run derives from it
