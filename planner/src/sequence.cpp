@@ -1,3 +1,4 @@
+#include "m2r/planner/seeds.hpp"
 #include "m2r/planner/sequence.hpp"
 
 #include <algorithm>
@@ -37,15 +38,6 @@ void appendInt(std::string& out, long long v) {
 }
 
 double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
-// SplitMix64: the per-step seeds of drives and joint paths, from the request's seed and the step.
-std::uint64_t mixSeed(std::uint64_t seed, std::uint64_t step) {
-  std::uint64_t z = seed + 0x9e3779b97f4a7c15ULL * (step + 1);
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  z = z ^ (z >> 31);
-  return z == 0 ? 1 : z;
-}
 
 std::vector<LabelledDock> labelledDocks(const std::vector<Connection>& connections) {
   std::vector<LabelledDock> out;

@@ -7,6 +7,7 @@
 // physics steps once. A failed action (a controller that gave up, a stalled motor, a dead module, a lock
 // that the physics refused) stops new actions from starting; once the running ones have ended, the planner
 // re-plans from the scene as it stands.
+#include "m2r/planner/seeds.hpp"
 #include "m2r/swarm/simulator.hpp"
 
 #include <tbb/blocked_range.h>
@@ -39,6 +40,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 using planner::Action;
+using planner::mixSeed;
 using planner::ActionType;
 using planner::Plan;
 
@@ -49,13 +51,6 @@ constexpr double kAtYawTolerance = 0.05;   // rad
 constexpr int kAllDocksUpTo = 12;          // modules: the mujoco physics declares every possible dock
 
 double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
-std::uint64_t mixSeed(std::uint64_t seed, std::uint64_t k) {
-  std::uint64_t z = seed + 0x9e3779b97f4a7c15ULL * (k + 1);
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
 
 std::string mmText(double m) { return formatNumber(m * 1e3, 3) + " mm"; }
 
