@@ -30,7 +30,6 @@ constexpr double kUnblockedEnd = 2.0;
 // the ultrasonic cone does not see): it asks for a new path as when blocked. s.
 constexpr double kStuckTime = 3.0;
 
-double wrap(double a) { return std::remainder(a, 2 * kPi); }
 
 double turnRate(double error) {
   const double w = std::clamp(kTurnGain * error, -kMaxTurnRate, kMaxTurnRate);
@@ -276,7 +275,7 @@ ControllerOutput ModuleController::navigate(const SensorReadings& r) {
     const double cross = u.x() * from_w.y() - u.y() * from_w.x();  // > 0: left of the line
     const double travel = seg_heading - std::atan2(cross, kLookAhead);
     const double body_target = reverse ? travel + kPi : travel;
-    const double e = wrap(body_target - body_heading);
+    const double e = planner::angleDiff(body_target, body_heading);
     if (std::abs(e) > kDriveWhileTurning) {
       out.wheels = wheels(0, turnRate(e));
       return out;
@@ -332,7 +331,7 @@ ControllerOutput ModuleController::approach(const SensorReadings& r) {
   }
   const double docked_heading = task_.docked.z() + forward_yaw_;
   const double body_heading = r.odometry.z() + forward_yaw_;
-  const double heading_error = wrap(body_heading - docked_heading);
+  const double heading_error = planner::angleDiff(body_heading, docked_heading);
   double offset = 0;  // the docked axis through the partner's face, left of the module: > 0
   const double min_range = spec_.sensors.ultrasonic.min_range;
   const bool touching = r.ultrasonic.valid && r.ultrasonic.range <= 1.25 * min_range;
@@ -347,7 +346,7 @@ ControllerOutput ModuleController::approach(const SensorReadings& r) {
     offset = axis.x() * to.y() - axis.y() * to.x();
   }
   const double target = docked_heading + std::atan2(offset, kApproachLookAhead);
-  const double omega = std::clamp(kBearingGain * wrap(target - body_heading), -kMaxTurnRate, kMaxTurnRate);
+  const double omega = std::clamp(kBearingGain * planner::angleDiff(target, body_heading), -kMaxTurnRate, kMaxTurnRate);
   double v = params_.approach_speed;
   if (r.ultrasonic.valid) v *= std::clamp(r.ultrasonic.range / 0.02, 1.0 / 3.0, 1.0);
   out.wheels = wheels(v, omega);
