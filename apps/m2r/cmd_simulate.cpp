@@ -5,7 +5,7 @@
 #include <unistd.h>
 
 #include <atomic>
-#include <charconv>
+#include <optional>
 #include <csignal>
 #include <iomanip>
 #include <iostream>
@@ -25,7 +25,7 @@ extern "C" void onSimulateInterrupt(int) { g_simulate_stop.store(true); }
 
 struct SimulateArgs {
   std::string world, plan, goal, physics = "planar", record, final_out;
-  std::string seed;
+  std::optional<std::uint64_t> seed;  // checked by seedNumber()
   double duration = 0;
   double time_limit = 10;
   int threads = 0;
@@ -33,14 +33,6 @@ struct SimulateArgs {
   bool json = false;
   bool no_progress = false;
 };
-
-std::uint64_t parseSeed(const std::string& text) {
-  std::uint64_t v = 0;
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-  if (text.empty() || ec != std::errc() || end != text.data() + text.size())
-    throw InputError("--seed: expected an integer in 0..18446744073709551615, got '" + messageValue(text) + "'");
-  return v;
-}
 
 int runSimulate(const SimulateArgs& args) {
   if (!args.record.empty()) checkOutputPath(args.record, "--record");
@@ -53,7 +45,7 @@ int runSimulate(const SimulateArgs& args) {
     throw InputError(std::string("--physics: ") + e.what());
   }
   const swarm::World world = swarm::loadWorld(args.world);
-  if (!args.seed.empty()) opt.seed = parseSeed(args.seed);
+  opt.seed = args.seed;
   if (args.duration > 0) opt.duration = args.duration;
   opt.threads = args.threads;
   opt.record = args.record;
