@@ -477,9 +477,8 @@ DriveResult planDrive(const Pose2& start, const Pose2& goal, const PoseValidityF
     const ob::PlannerStatus status = setup->solve(detail::solveCondition(request.time_limit, request.max_iterations));
     if (status != ob::PlannerStatus::EXACT_SOLUTION || !setup->haveExactSolutionPath()) {
       result.status = DriveStatus::Timeout;
-      result.reason = "OMPL's " + result.planner + " found no path within " + std::to_string(request.time_limit) +
-                      " s" + (request.max_iterations ? " or " + std::to_string(request.max_iterations) + " iterations" : "") +
-                      " (" + status.asString() + ")";
+      result.reason = "OMPL's " + result.planner + " found no path " +
+                      detail::budgetText(request.time_limit, request.max_iterations) + " (" + status.asString() + ")";
       return finish(result);
     }
     path = detail::executableDrive(setup->getSpaceInformation(), setup->getSolutionPath(), start, goal, valid, request,

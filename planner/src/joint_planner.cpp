@@ -246,9 +246,8 @@ JointPlanResult planJointPath(const Eigen::VectorXd& lower, const Eigen::VectorX
     const ob::PlannerStatus status = setup.solve(detail::solveCondition(request.time_limit, request.max_iterations));
     if (status != ob::PlannerStatus::EXACT_SOLUTION || !setup.haveExactSolutionPath()) {
       result.status = JointPlanStatus::Timeout;
-      result.reason = "OMPL's " + result.planner + " found no path within " + std::to_string(request.time_limit) +
-                      " s" + (request.max_iterations ? " or " + std::to_string(request.max_iterations) + " iterations" : "") +
-                      " (" + status.asString() + ")";
+      result.reason = "OMPL's " + result.planner + " found no path " +
+                      detail::budgetText(request.time_limit, request.max_iterations) + " (" + status.asString() + ")";
       return finish();
     }
     og::PathGeometric path = setup.getSolutionPath();

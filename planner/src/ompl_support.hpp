@@ -43,6 +43,12 @@ inline ompl::base::PlannerTerminationCondition solveCondition(double time_limit,
   return ompl::base::plannerOrTerminationCondition(timed, counted);
 }
 
+/// "within T s (or N iterations)": the budget of a solve for a Timeout's reason.
+inline std::string budgetText(double time_limit, unsigned max_iterations) {
+  return "within " + std::to_string(time_limit) + " s" +
+         (max_iterations ? " or " + std::to_string(max_iterations) + " iterations" : "");
+}
+
 /// OMPL's seed for a request's 64-bit seed: OMPL's seed generator keeps 31 bits and rejects 0, so the seed
 /// is reduced to 1 .. 2147483562 (one-to-one below 2147483562).
 inline std::uint_fast32_t omplSeed(std::uint64_t seed) {

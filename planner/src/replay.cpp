@@ -776,7 +776,7 @@ std::string configurationCode(CanonicalForm& canonical, const ModuleSpec& spec, 
   if (a.isTree()) return "tree:" + slotString(canonical.canonicalCode(treeFromAssembly(a)));
   if (a.loop_connections.size() > 1)
     throw std::invalid_argument("the assembly of " + joinIds(a.ids) + " has " + std::to_string(a.loop_connections.size()) +
-                                " loops; the replay compares trees and single rings only");
+                                " loops; configuration codes cover trees and single rings only");
   const Connection& closing = a.connections[static_cast<size_t>(a.loop_connections[0])];
   std::vector<LabelledDock> docks;
   for (size_t i = 0; i < a.connections.size(); ++i) {
