@@ -2,8 +2,15 @@
 // Seeded byte mutations of a text, for the reader tests that feed damaged files to a parser (scenes, worlds,
 // recordings): each edit erases, inserts or replaces one character at a random position.
 #include <cstddef>
+#include <cstdint>
+#include <functional>
 #include <random>
 #include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "m2r/topology/errors.hpp"
 
 namespace m2r::test {
 
@@ -22,16 +29,6 @@ inline void mutateText(std::string& text, int edits, const std::string& alphabet
   }
 }
 
-}  // namespace m2r::test
-
-#include <functional>
-#include <vector>
-
-#include <gtest/gtest.h>
-
-#include "m2r/topology/errors.hpp"
-
-namespace m2r::test {
 
 /// The in-tree fuzz of a reader: `trials` seeded mutations (1 to 4 edits each) of `texts`, each given to
 /// `parse` (which returns the module count it read) under the name `source`: every mutation either loads
