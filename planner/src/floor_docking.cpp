@@ -57,6 +57,11 @@ Eigen::Isometry3d uprightPose(const ModuleSpec& spec, const Pose2& pose) {
   return T;
 }
 
+double forwardYaw(const ModuleSpec& spec) {
+  const Eigen::Vector3d n = spec.face(spec.activeFace()).T_frame_face.linear().col(2);
+  return std::atan2(n.y(), n.x());
+}
+
 Pose2 floorPose(const Eigen::Isometry3d& T_world_module) {
   const Eigen::Matrix3d& R = T_world_module.linear();
   return Pose2(T_world_module.translation().x(), T_world_module.translation().y(), std::atan2(R(1, 0), R(0, 0)));

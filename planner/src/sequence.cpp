@@ -905,8 +905,7 @@ PlanResult Search::run() {
   limits_.max_speed = spec_.wheels.max_speed;
   limits_.track = spec_.wheels.track;
   {
-    const Eigen::Vector3d n = spec_.face(spec_.activeFace()).T_frame_face.linear().col(2);
-    forward_yaw_ = std::atan2(n.y(), n.x());
+    forward_yaw_ = forwardYaw(spec_);
   }
   h0_ = uprightActiveFaceHeight(spec_);
   z_upright_ = uprightPose(spec_, Pose2::Zero()).translation().z();

@@ -6,6 +6,7 @@
 // with a cross-track correction (a look-ahead of kLookAhead), forward or backward as the segment goes.
 // The odometry is the controller's only pose estimate (SensorReadings::odometry).
 #include "m2r/swarm/controller.hpp"
+#include "m2r/planner/floor_docking.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -58,8 +59,7 @@ const char* toString(ControllerState state) {
 
 ModuleController::ModuleController(const ModuleSpec& spec, int module, const ControllerParams& params)
     : spec_(spec), module_(module), params_(params) {
-  const Eigen::Vector3d n = spec_.face(spec_.activeFace()).T_frame_face.linear().col(2);
-  forward_yaw_ = std::atan2(n.y(), n.x());
+  forward_yaw_ = planner::forwardYaw(spec_);
   int driven = 0;
   for (const WheelContact& w : spec_.wheels.contacts)
     if (w.driven) {

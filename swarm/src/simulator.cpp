@@ -488,8 +488,7 @@ std::optional<std::vector<planner::Pose2>> Simulation::planEscapeTo(int m, const
                                                                   std::uint64_t salt) {
   if (auto path = planDriveTo(m, goal, salt)) return path;
   const planner::Pose2 here = physics_->pose2(m);
-  const Eigen::Vector3d n = spec_->face(spec_->activeFace()).T_frame_face.linear().col(2);
-  const double heading = here.z() + std::atan2(n.y(), n.x());
+  const double heading = here.z() + planner::forwardYaw(*spec_);
   const Eigen::Vector2d forward(std::cos(heading), std::sin(heading));
   for (const double step : {-0.03, -0.06, 0.03}) {
     planner::Pose2 from = here;
@@ -539,8 +538,7 @@ std::optional<std::vector<planner::Pose2>> Simulation::planDriveTo(int m, const 
   }
   const int me = local[static_cast<size_t>(m)];
   planner::WorldCollisionChecker checker(*spec_, world.floor, world.obstacles);
-  const Eigen::Vector3d n = spec_->face(spec_->activeFace()).T_frame_face.linear().col(2);
-  const double forward_yaw = std::atan2(n.y(), n.x());
+  const double forward_yaw = planner::forwardYaw(*spec_);
   // planDrive's yaw is the direction of travel; plans use the module frame's yaw (drive_planner.hpp).
   const auto toDrive = [&](const planner::Pose2& p) { return planner::Pose2(p.x(), p.y(), p.z() + forward_yaw); };
   const auto fromDrive = [&](const planner::Pose2& p) { return planner::Pose2(p.x(), p.y(), p.z() - forward_yaw); };

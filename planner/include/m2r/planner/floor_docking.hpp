@@ -32,6 +32,9 @@ bool isUpright(const Eigen::Isometry3d& T_world_module, double tol = 1e-9);
 Eigen::Isometry3d uprightPose(const ModuleSpec& spec, const Pose2& pose);
 /// The floor pose (x, y, yaw) of an upright module's frame 0.
 Pose2 floorPose(const Eigen::Isometry3d& T_world_module);
+/// The angle from the module frame's x axis to its drive direction, C0's outward normal, about z (pi/2 for
+/// M²rBot, which drives along +y): a drive path's yaw (drive_planner.hpp) is the module frame's yaw plus it.
+double forwardYaw(const ModuleSpec& spec);
 
 /// The dock onto face `face` of global module `passive` as the world stands, if the face is free, its normal
 /// horizontal and its centre at uprightActiveFaceHeight() (to `tol`), and some allowed N makes the docked
