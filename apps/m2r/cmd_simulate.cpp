@@ -121,7 +121,7 @@ void addSimulateCommand(CLI::App& app, int& exit_code) {
   sub->add_option("--final", args->final_out, "Write the final scene here (YAML, readable by m2r validate)")
       ->check(nonEmptyText());
   sub->add_option("--time-limit", args->time_limit, "Seconds for each planning (default 10)")->check(positiveFiniteNumber());
-  sub->add_option("--max-replans", args->max_replans, "Re-plans after failures at most (default 5)")->check(CLI::Range(0, 1000));
+  sub->add_option("--max-replans", args->max_replans, "Re-plans after failures at most (default 5; in self-assembly, per module)")->check(CLI::Range(0, 1000));
   sub->add_flag("--no-progress", args->no_progress, "No progress line (it is shown only when stderr is a terminal)");
   sub->add_flag("--json", args->json,
                 "Print {completed, status, reason, sim_seconds, wall_seconds, modules, docks, undocks, dock_failures, "

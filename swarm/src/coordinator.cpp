@@ -142,7 +142,7 @@ Coordinator::Coordinator(const planner::Plan& plan, const planner::WorldState& s
 
 std::vector<int> Coordinator::ready() const {
   std::vector<int> out;
-  if (failed_ > 0) return out;  // after a failure nothing new starts: the simulator re-plans
+  if (failed_ > 0 && !local_failures_) return out;  // after a failure nothing new starts: the simulator re-plans
   for (size_t k = 0; k < status_.size(); ++k)
     if (status_[k] == ActionStatus::Waiting && pending_[k] == 0) out.push_back(static_cast<int>(k));
   return out;

@@ -127,8 +127,11 @@ class Simulation {
   // --- set-up and planning ---
   void resolveGoal();
   std::optional<Plan> planFromScene(const planner::Scene& scene, std::string& reason);
-  std::optional<Plan> planCopies(std::string& reason);
+  std::optional<Plan> planCopies(std::string& reason, std::vector<int>& action_groups,
+                                 const std::set<int>& dropping = {});
   bool adoptPlan(const Plan& plan, std::string& reason);
+  void repairGroups();
+  bool topUpCopies();
   bool replan();
   // --- actions ---
   void startAction(int k);
@@ -166,6 +169,20 @@ class Simulation {
   GoalSpec goal_;
   std::optional<Plan> plan_;
   std::unique_ptr<Coordinator> coordinator_;
+  // Self-assembly (docs/swarm.md, "Self-assembly"): the merged plan's groups share no module, so a failure
+  // re-plans its own group only (repairGroups) while the others go on.
+  bool local_repair_ = false;
+  std::vector<int> action_group_;   // group of every action of plan_
+  // A serial number of every action of plan_, kept when a repair renumbers the plan: the seeds of the drives
+  // an action plans derive from it, so that one group's repair does not change another group's drives.
+  std::vector<std::uint64_t> action_serial_;
+  std::uint64_t next_serial_ = 0;
+  std::uint64_t planning_pass_ = 0;  // planCopies calls so far (the group plans' seeds)
+  std::set<int> failed_groups_;     // groups with a failed action, waiting for their running actions to end
+  std::vector<int> module_replans_; // per module: re-plans of the groups it failed in
+  int next_group_ = 0;              // id of the next group planned
+  int topups_ = 0;                  // re-plans of the modules left over when every action was done
+  int actions_done_before_ = 0;     // actions done under the plans replaced so far (the progress line)
   std::map<int, Running> running_;  // by action
   bool ready_dirty_ = true;
   std::string failure_;  // the last action failure, one sentence
@@ -231,13 +248,33 @@ std::optional<Plan> Simulation::planFromScene(const planner::Scene& scene, std::
 // sub-scene of its own modules (the floor a square around them, moved to the origin so that the planner's
 // parking place, the floor's centre, is the group's centre) and the plans are merged into one, whose groups
 // run concurrently because they share no module.
-std::optional<Plan> Simulation::planCopies(std::string& reason) {
+//
+// While a merged plan runs (a repair or a top-up), the modules its other groups still act on are not
+// available and those groups count as copies in progress; `dropping` are the groups being re-planned, and as
+// many groups are planned in their place.
+// A module whose groups failed more than max_replans times is left out for good.
+std::optional<Plan> Simulation::planCopies(std::string& reason, std::vector<int>& action_groups,
+                                          const std::set<int>& dropping) {
   const planner::WorldState now = physics_->worldState();
   CanonicalForm canonical(*spec_, deriveModuleSymmetry(*spec_));
   const std::string want = planner::configurationCode(canonical, *spec_, goal_.assembly);
   int complete = 0;
   for (const std::string& c : componentCodes(now, canonical))
     if (c == want) ++complete;
+  std::vector<char> unavailable(static_cast<size_t>(now.size()), 0);
+  std::set<int> in_progress;
+  if (coordinator_)
+    for (size_t a = 0; a < plan_->actions.size(); ++a) {
+      const int g = action_group_[a];
+      if (coordinator_->status(static_cast<int>(a)) == ActionStatus::Done || dropping.count(g)) continue;
+      in_progress.insert(g);
+      for (int m : coordinator_->touches()[a]) unavailable[static_cast<size_t>(m)] = 1;
+    }
+  for (int m = 0; m < now.size(); ++m)
+    if (!module_replans_.empty() && module_replans_[static_cast<size_t>(m)] > opt_.max_replans)
+      unavailable[static_cast<size_t>(m)] = 1;
+  action_groups.clear();
+  const std::uint64_t pass = planning_pass_++;
   Plan merged;
   merged.start = planner::sceneFromWorld(now, "start");
   merged.start.source = world_.source;
@@ -245,7 +282,10 @@ std::optional<Plan> Simulation::planCopies(std::string& reason) {
   merged.goal.floor = now.floor;
   merged.seed = opt_.planning.seed;
   const int k = goal_.assembly.size();
-  int missing = goal_.count - complete;
+  int missing = goal_.count - complete - static_cast<int>(in_progress.size());
+  // A repair plans as many groups as it drops: the units left over from earlier plannings (groups without a
+  // plan) wait for the top-up at the end instead of costing their planning time again at every repair.
+  if (!dropping.empty()) missing = std::min(missing, static_cast<int>(dropping.size()));
   if (missing <= 0 || k <= 0) return merged;
   // The units a copy can be built from: free upright modules and partly built assemblies (components that
   // are not copies, no larger than a copy), none with a dead module; in Morton order of their first
@@ -258,7 +298,7 @@ std::optional<Plan> Simulation::planCopies(std::string& reason) {
     const auto& comp = comps[ci];
     if (codes[ci] == want || static_cast<int>(comp.size()) > k) continue;
     bool usable = true;
-    for (int m : comp) usable = usable && !dead_[static_cast<size_t>(m)];
+    for (int m : comp) usable = usable && !dead_[static_cast<size_t>(m)] && !unavailable[static_cast<size_t>(m)];
     if (comp.size() == 1)
       usable = usable && planner::isUpright(now.modules[static_cast<size_t>(comp[0])].T_world_module, 1e-6);
     if (!usable) continue;
@@ -369,7 +409,7 @@ std::optional<Plan> Simulation::planCopies(std::string& reason) {
     ga.assembly = goal_.assembly;
     goal.assemblies.push_back(ga);
     planner::PlanRequest rq = request;
-    rq.seed = mixSeed(opt_.planning.seed, static_cast<std::uint64_t>(g));
+    rq.seed = mixSeed(opt_.planning.seed, pass * 1000003 + static_cast<std::uint64_t>(g));
     if (opt_.stop.eval()) {
       errors[static_cast<size_t>(g)] = "stopped before it was planned";
       continue;
@@ -398,11 +438,13 @@ std::optional<Plan> Simulation::planCopies(std::string& reason) {
       continue;
     }
     const Eigen::Vector2d c = offsets[static_cast<size_t>(g)];
-    const std::string prefix = "g" + std::to_string(g) + ".";
+    const int id = next_group_++;
+    const std::string prefix = "g" + std::to_string(id) + ".";
     for (Action a : r->plan.actions) {
       for (auto& p : a.drive_path) p.head<2>() += c;
       for (auto& p : a.approach) p.head<2>() += c;
       merged.actions.push_back(std::move(a));
+      action_groups.push_back(id);
     }
     for (planner::PlacedAssembly pa : r->plan.goal.assemblies) {
       for (auto& id : pa.assembly.ids) id = prefix + id;
@@ -443,13 +485,142 @@ bool Simulation::adoptPlan(const Plan& plan, std::string& reason) {
       }
     }
   }
+  if (coordinator_)
+    for (int k = 0; k < static_cast<int>(plan_->actions.size()); ++k)
+      actions_done_before_ += coordinator_->status(k) == ActionStatus::Done;
   plan_ = plan;
   coordinator_ = std::make_unique<Coordinator>(*plan_, physics_->worldState());
+  coordinator_->setLocalFailures(local_repair_);
+  if (action_group_.size() != plan_->actions.size()) action_group_.assign(plan_->actions.size(), 0);
+  action_serial_.clear();
+  for (size_t k = 0; k < plan_->actions.size(); ++k) action_serial_.push_back(next_serial_++);
+  failed_groups_.clear();
   reserved_.assign(static_cast<size_t>(physics_->moduleCount()), 0);
   for (const auto& touched : coordinator_->touches())
     for (int m : touched) reserved_[static_cast<size_t>(m)] = 1;
   ready_dirty_ = true;
   return true;
+}
+
+// Self-assembly's local repair: every failed group whose actions have all stopped is dropped from the plan
+// and its modules (with any left over) are planned again into groups, while the other groups' actions, the
+// running ones included, carry on. The plan is rebuilt from the actions not yet done and the new groups'
+// actions, and so is the coordinator (from the world as it stands: the running actions have not changed the
+// graph yet, the done ones have); the running actions keep running under their new indices.
+void Simulation::repairGroups() {
+  std::set<int> still_running;
+  for (const auto& [k, r] : running_) still_running.insert(action_group_[static_cast<size_t>(k)]);
+  std::set<int> dropping;
+  for (int g : failed_groups_)
+    if (!still_running.count(g)) dropping.insert(g);
+  if (dropping.empty()) return;
+  ++result_.replans;
+  RecordedEvent e;
+  e.t = physics_->time();
+  e.type = "replan";
+  e.detail = failure_;
+  event(e);
+  // Every module the dropped groups acted on counts one more failed re-plan.
+  if (module_replans_.empty()) module_replans_.assign(static_cast<size_t>(physics_->moduleCount()), 0);
+  std::set<int> failed_modules;
+  for (size_t a = 0; a < plan_->actions.size(); ++a)
+    if (dropping.count(action_group_[a]))
+      for (int m : coordinator_->touches()[a]) failed_modules.insert(m);
+  for (int m : failed_modules) ++module_replans_[static_cast<size_t>(m)];
+
+  std::vector<int> fresh_groups;
+  std::string reason;
+  std::optional<Plan> fresh = planCopies(reason, fresh_groups, dropping);
+  Plan next;
+  next.start = plan_->start;
+  next.goal = plan_->goal;
+  next.goal.assemblies.clear();
+  next.seed = plan_->seed;
+  std::vector<int> groups;
+  std::vector<std::uint64_t> serials;
+  std::map<int, int> renumbered;  // old action index -> new, for the actions kept
+  for (size_t a = 0; a < plan_->actions.size(); ++a) {
+    const auto k = static_cast<int>(a);
+    const ActionStatus st = coordinator_->status(k);
+    actions_done_before_ += st == ActionStatus::Done;
+    if (st == ActionStatus::Done || st == ActionStatus::Failed || dropping.count(action_group_[a])) continue;
+    renumbered[k] = static_cast<int>(next.actions.size());
+    next.actions.push_back(plan_->actions[a]);
+    groups.push_back(action_group_[a]);
+    serials.push_back(action_serial_[a]);
+  }
+  // The goal copies and the mapping of the groups kept ("g<id>." prefixes), then the new ones.
+  const auto groupOf = [](const std::string& goal_id) {
+    return goal_id.size() > 1 && goal_id[0] == 'g' ? std::atoi(goal_id.c_str() + 1) : -1;
+  };
+  for (const auto& pa : plan_->goal.assemblies)
+    if (!pa.assembly.ids.empty() && !dropping.count(groupOf(pa.assembly.ids.front()))) next.goal.assemblies.push_back(pa);
+  for (const auto& [from, to] : plan_->mapping)
+    if (!dropping.count(groupOf(to))) next.mapping[from] = to;
+  if (fresh) {
+    for (const Action& a : fresh->actions) {
+      next.actions.push_back(a);
+      serials.push_back(next_serial_++);
+    }
+    groups.insert(groups.end(), fresh_groups.begin(), fresh_groups.end());
+    for (const auto& pa : fresh->goal.assemblies) next.goal.assemblies.push_back(pa);
+    for (const auto& [from, to] : fresh->mapping) next.mapping[from] = to;
+  } else {
+    no_plan_ = reason;
+  }
+  for (const Action& a : next.actions) {
+    next.docks += a.type == ActionType::Dock;
+    next.undocks += a.type == ActionType::Undock;
+  }
+  // Running actions keep their state under their new index.
+  std::map<int, Running> running;
+  for (auto& [k, r] : running_) {
+    const int nk = renumbered.at(k);
+    r.action = nk;
+    running[nk] = std::move(r);
+  }
+  for (int& b : busy_)
+    if (b >= 0) {
+      const auto it = renumbered.find(b);
+      b = it == renumbered.end() ? -1 : it->second;
+    }
+  running_ = std::move(running);
+  const std::set<int> still_failed = [&] {
+    std::set<int> f;
+    for (int g : failed_groups_)
+      if (!dropping.count(g)) f.insert(g);
+    return f;
+  }();
+  action_group_ = std::move(groups);
+  action_serial_ = std::move(serials);
+  plan_ = std::move(next);
+  coordinator_ = std::make_unique<Coordinator>(*plan_, physics_->worldState());
+  coordinator_->setLocalFailures(true);
+  for (const auto& [k, r] : running_) coordinator_->start(k);
+  failed_groups_ = still_failed;
+  reserved_.assign(static_cast<size_t>(physics_->moduleCount()), 0);
+  for (const auto& touched : coordinator_->touches())
+    for (int m : touched) reserved_[static_cast<size_t>(m)] = 1;
+  ready_dirty_ = true;
+}
+
+// Self-assembly, every action done and copies still missing: the modules left over (groups that could not
+// be planned, or dropped) are planned again, at most max_replans times. True when a new plan runs.
+bool Simulation::topUpCopies() {
+  if (topups_ >= opt_.max_replans || finalMatches()) return false;
+  ++topups_;
+  std::vector<int> fresh_groups;
+  std::string reason;
+  std::optional<Plan> fresh = planCopies(reason, fresh_groups);
+  if (!fresh || fresh->actions.empty()) return false;
+  ++result_.replans;
+  RecordedEvent e;
+  e.t = physics_->time();
+  e.type = "replan";
+  e.detail = "every action done and copies still missing: the modules left over are planned again";
+  event(e);
+  action_group_ = fresh_groups;
+  return adoptPlan(*fresh, reason);
 }
 
 bool Simulation::replan() {
@@ -466,7 +637,9 @@ bool Simulation::replan() {
   std::optional<Plan> plan;
   std::string reason;
   if (goal_.kind == GoalSpec::Kind::Copies) {
-    plan = planCopies(reason);
+    std::vector<int> groups;
+    plan = planCopies(reason, groups);
+    action_group_ = groups;
   } else {
     planner::Scene now;
     try {
@@ -583,6 +756,7 @@ void Simulation::failAction(int k, const std::string& why) {
     running_.erase(it);
   }
   coordinator_->finish(k, false);
+  failed_groups_.insert(action_group_[static_cast<size_t>(k)]);
   const Action& a = plan_->actions[static_cast<size_t>(k)];
   failure_ = "action " + std::to_string(k + 1) + " (" + planner::toString(a.type) + ") failed at t = " +
              formatNumber(physics_->time(), 3) + " s: " + why;
@@ -624,7 +798,7 @@ void Simulation::startAction(int k) {
       const planner::Pose2 here = physics_->pose2(m);
       if (!task.path.empty() && ((here.head<2>() - task.path.front().head<2>()).norm() > 2 * kAtPoseTolerance ||
                                  std::abs(planner::angleDiff(here.z(), task.path.front().z())) > 2 * kAtYawTolerance)) {
-        if (auto path = planDriveTo(m, task.path.back(), static_cast<std::uint64_t>(k) * 7919 + 2))
+        if (auto path = planDriveTo(m, task.path.back(), action_serial_[static_cast<size_t>(k)] * 7919 + 2))
           task.path = *path;
         else
           return failAction(k, "no drive from " + a.module + "'s pose to the end of its planned drive");
@@ -668,7 +842,7 @@ void Simulation::startAction(int k) {
       if ((here.head<2>() - task.pre_dock.head<2>()).norm() < kAtPoseTolerance &&
           std::abs(planner::angleDiff(here.z(), task.pre_dock.z())) < kAtYawTolerance) {
         task.path = {task.pre_dock};
-      } else if (auto path = planDriveTo(m, task.pre_dock, static_cast<std::uint64_t>(k) * 7919 + 1)) {
+      } else if (auto path = planDriveTo(m, task.pre_dock, action_serial_[static_cast<size_t>(k)] * 7919 + 1)) {
         task.path = *path;
       } else {
         return failAction(k, "no drive from " + a.active + "'s pose to the pre-dock pose");
@@ -994,7 +1168,10 @@ SimResult Simulation::run() {
     recorder_ = std::make_unique<RecordingWriter>(opt_.record, h);
   }
   if (goal_.kind == GoalSpec::Kind::Copies) {
-    first = planCopies(reason);
+    local_repair_ = true;
+    std::vector<int> groups;
+    first = planCopies(reason, groups);
+    action_group_ = groups;
     if (!first) planning_failed = true;
   }
   if (first && !adoptPlan(*first, reason)) planning_failed = true;
@@ -1025,6 +1202,7 @@ SimResult Simulation::run() {
       break;
     }
     if (coordinator_ && coordinator_->done()) {
+      if (local_repair_ && topUpCopies()) continue;
       status = "completed";
       break;
     }
@@ -1039,7 +1217,9 @@ SimResult Simulation::run() {
       break;
     }
     applyDeaths(t);
-    if (coordinator_ && coordinator_->failed() && running_.empty()) {
+    if (local_repair_ && coordinator_ && !failed_groups_.empty()) {
+      repairGroups();
+    } else if (coordinator_ && coordinator_->failed() && running_.empty()) {
       if (!replan()) {
         status = "failed";
         why = failure_ + "; " + no_plan_;
@@ -1050,7 +1230,7 @@ SimResult Simulation::run() {
     if (coordinator_ && ready_dirty_) {
       ready_dirty_ = false;
       for (int k : coordinator_->ready())
-        if (!running_.count(k)) startAction(k);
+        if (!running_.count(k) && !failed_groups_.count(action_group_[static_cast<size_t>(k)])) startAction(k);
       if (coordinator_->done()) continue;
     }
     // Sense and decide, in parallel: each module only its own slot.
@@ -1141,8 +1321,9 @@ SimResult Simulation::run() {
       p.wall_seconds = secondsSince(t0_);
       p.duration = duration_;
       if (coordinator_) {
-        p.actions_total = static_cast<int>(plan_->actions.size());
-        for (int k = 0; k < p.actions_total; ++k)
+        p.actions_done = p.actions_total = actions_done_before_;
+        p.actions_total += static_cast<int>(plan_->actions.size());
+        for (int k = 0; k < static_cast<int>(plan_->actions.size()); ++k)
           if (coordinator_->status(k) == ActionStatus::Done) ++p.actions_done;
       }
       p.docks = result_.docks;

@@ -171,6 +171,40 @@ TEST(Coordinator, FailureStopsNewActions) {
   EXPECT_TRUE(c.ready().empty());
 }
 
+// Local failures (self-assembly's groups): after a failure the actions independent of it still become
+// ready, in the same order as without the failure, and no action that depends on it, directly or through
+// others, ever does (brute force over the dependency lists).
+TEST(Coordinator, LocalFailureStopsOnlyWhatDependsOnIt) {
+  const planner::Plan plan = planOf("examples/scenes/six-free.yaml", "examples/scenes/caterpillar.yaml");
+  const planner::WorldState world = planner::worldFromScene(plan.start);
+  const int n = static_cast<int>(plan.actions.size());
+  for (int failing = 0; failing < n; ++failing) {
+    SCOPED_TRACE("action " + std::to_string(failing + 1) + " fails");
+    Coordinator c(plan, world);
+    c.setLocalFailures(true);
+    std::vector<char> blocked(static_cast<size_t>(n), 0);  // the failed action and everything after it
+    blocked[static_cast<size_t>(failing)] = 1;
+    for (int k = failing + 1; k < n; ++k)
+      for (int d : c.dependencies()[static_cast<size_t>(k)]) blocked[static_cast<size_t>(k)] |= blocked[static_cast<size_t>(d)];
+    // Run everything that can run, in order; the failing action fails when it runs.
+    for (int round = 0; round < n + 1; ++round) {
+      const std::vector<int> ready = c.ready();
+      if (ready.empty()) break;
+      for (int k : ready) {
+        ASSERT_FALSE(blocked[static_cast<size_t>(k)] && k != failing) << "action " << k + 1 << " depends on the failure";
+        c.start(k);
+        c.finish(k, k != failing);
+      }
+    }
+    for (int k = 0; k < n; ++k)
+      EXPECT_EQ(c.status(k), k == failing ? ActionStatus::Failed
+                             : blocked[static_cast<size_t>(k)] ? ActionStatus::Waiting : ActionStatus::Done)
+          << "action " << k + 1;
+    EXPECT_TRUE(c.failed());
+    EXPECT_FALSE(c.done());
+  }
+}
+
 TEST(Coordinator, UnknownModuleIsInputError) {
   planner::Plan plan = planOf("examples/scenes/six-free.yaml", "examples/scenes/caterpillar.yaml");
   ASSERT_FALSE(plan.actions.empty());

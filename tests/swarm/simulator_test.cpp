@@ -292,6 +292,80 @@ TEST(Simulator, SelfAssemblyBuildsTheCopiesDespiteFaults) {
   EXPECT_TRUE(check.ok) << "line " << check.line << ", t = " << check.t << ": " << check.violation;
 }
 
+// Two groups far apart on the floor (the modules of one out of the other's sensor range: 2.8 m): group A
+// (a1..a3) and group B (b1, b2, b4 by the Morton order of the grouping; b3 and b5 spare). Two of B's modules
+// die before B's first dock, so an action of B fails. Self-assembly re-plans group B alone, from b2 and the
+// spares, while A goes on: A's docks happen at the same instants as in the run without the deaths, although
+// B's re-plan came before A's last dock. (When every failure stopped the whole plan until a global re-plan,
+// A's later docks came later.)
+const char* kTwoGroupsWorld = R"(name: two-groups
+floor: {size: [5, 4]}
+assemblies:
+  - {assembly: {modules: [a1]}, pose: {x: -1.6, y: 0.4}}
+  - {assembly: {modules: [a2]}, pose: {x: -1.6, y: 0.8, yaw: 0.5}}
+  - {assembly: {modules: [a3]}, pose: {x: -1.6, y: 1.2, yaw: -0.4}}
+  - {assembly: {modules: [b1]}, pose: {x: 1.2, y: 0.4}}
+  - {assembly: {modules: [b2]}, pose: {x: 1.2, y: 0.8, yaw: 0.3}}
+  - {assembly: {modules: [b3]}, pose: {x: 1.2, y: 1.2}}
+  - {assembly: {modules: [b4]}, pose: {x: 1.7, y: 0.4, yaw: 1.0}}
+  - {assembly: {modules: [b5]}, pose: {x: 1.7, y: 0.8}}
+simulation: {time_step: 0.01, seed: 11, duration: 400, record_rate: 10}
+goal:
+  count: 2
+  assembly:
+    name: caterpillar3
+    modules: [s1, s2, s3]
+    connections:
+      - {active: s2, passive: s1, face: C2, orientation: 0}
+      - {active: s3, passive: s2, face: C2, orientation: 0}
+)";
+
+TEST(Simulator, SelfAssemblyRepairsOnlyTheFailedGroup) {
+  const auto run = [](bool deaths, const std::string& rec) {
+    World world = parseWorld(kTwoGroupsWorld, "two-groups.yaml");
+    if (deaths) {
+      world.faults.deaths.push_back({"b1", 0.5, 0});
+      world.faults.deaths.push_back({"b4", 0.5, 0});
+    }
+    SimulateOptions opt;
+    opt.planning.time_limit = 5;
+    opt.threads = 1;
+    opt.record = rec;
+    const SimResult r = simulate(world, opt);
+    EXPECT_TRUE(r.completed) << resultToJson(r);
+    EXPECT_TRUE(r.final_matches_goal.value_or(false)) << resultToJson(r);
+    return readRecording(rec);
+  };
+  const Recording calm = run(false, tempPath("two-groups-calm.jsonl"));
+  const Recording hit = run(true, tempPath("two-groups-deaths.jsonl"));
+  const auto docksOfA = [](const Recording& r) {
+    std::vector<std::pair<double, std::string>> out;
+    for (const auto& e : r.events)
+      if (e.type == "dock" && e.active[0] == 'a') out.emplace_back(e.t, e.active + " onto " + e.passive + "." + e.face);
+    return out;
+  };
+  const auto a_calm = docksOfA(calm), a_hit = docksOfA(hit);
+  ASSERT_EQ(a_calm.size(), 2u);
+  ASSERT_EQ(a_hit.size(), 2u);
+  for (size_t i = 0; i < a_calm.size(); ++i) {
+    EXPECT_EQ(a_hit[i].second, a_calm[i].second);
+    EXPECT_NEAR(a_hit[i].first, a_calm[i].first, 1e-9) << a_calm[i].second;
+  }
+  double first_replan = -1;
+  int b_docks = 0;
+  for (const auto& e : hit.events) {
+    if (e.type == "replan" && first_replan < 0) first_replan = e.t;
+    b_docks += e.type == "dock" && e.active[0] == 'b';
+  }
+  ASSERT_GE(first_replan, 0) << "no re-plan: the deaths did not make B fail";
+  EXPECT_LT(first_replan, a_calm.back().first) << "B failed after A had finished: the test shows nothing";
+  EXPECT_EQ(b_docks, 2);
+  for (const auto& e : hit.events) {
+    if (e.type != "dock") continue;
+    EXPECT_TRUE(e.active != "b1" && e.active != "b4" && e.passive != "b1" && e.passive != "b4") << e.active << " onto " << e.passive;
+  }
+}
+
 TEST(Simulator, StopEndsTheRunWithAFinishedRecording) {
   const World world = faultsWorld();
   SimulateOptions opt;

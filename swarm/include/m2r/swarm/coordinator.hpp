@@ -24,8 +24,13 @@ class Coordinator {
   /// `start`: the world the plan starts from (its module ids are the plan's). Throws InputError when an
   /// action names a module the world does not have.
   Coordinator(const planner::Plan& plan, const planner::WorldState& start);
-  /// Actions whose dependencies are all Done and that have not started, ascending.
+  /// Actions whose dependencies are all Done and that have not started, ascending. After a failure: none,
+  /// unless failures are local (setLocalFailures), when only the actions that wait for the failed one (and
+  /// so never become ready) stop; the caller keeps the failed action's independent part from starting.
   std::vector<int> ready() const;
+  /// Local failures (self-assembly: the groups of a merged plan share no module, so one group's failure need
+  /// not stop the others). Default off: the first failure stops every start.
+  void setLocalFailures(bool on) { local_failures_ = on; }
   void start(int action);
   void finish(int action, bool ok);
   ActionStatus status(int action) const;
@@ -49,6 +54,7 @@ class Coordinator {
   std::vector<ActionStatus> status_;
   int done_ = 0;
   int failed_ = 0;
+  bool local_failures_ = false;
 };
 
 }  // namespace m2r::swarm
