@@ -74,7 +74,9 @@ int runSimulate(const SimulateArgs& args) {
          << " s sim, " << p.wall_seconds << " s wall (" << std::setprecision(1)
          << (p.wall_seconds > 0 ? p.sim_seconds / p.wall_seconds : 0.0) << "x)";
       if (p.actions_total > 0) os << ", actions " << p.actions_done << "/" << p.actions_total;
-      os << ", docks " << p.docks << "   ";
+      os << ", docks " << p.docks;
+      if (!p.planning.empty()) os << ", planning " << p.planning;
+      os << "\033[K";  // erase what a longer line left
       std::cerr << os.str() << std::flush;
       shown = true;
     };

@@ -165,6 +165,7 @@ class Search {
   std::unordered_map<std::string, StaticsVerdict> statics_cache_;
   std::set<std::string> failed_joint_plans_;
   int evaluated_ = 0;
+  int evaluations_ = 0;  // evaluate() calls: evaluated_ plus the second, OMPL passes (PlanRequest::max_evaluations)
   // planJoints: straight lines only (the first evaluation of a node); set when such a line failed where OMPL
   // could still plan (the node is then deferred, see Node::ompl_pass).
   bool straight_only_ = false;
@@ -973,11 +974,19 @@ PlanResult Search::run() {
                       std::to_string(expanded_) + " states expanded)";
       break;
     }
+    if (req_.max_evaluations > 0 && evaluations_ >= req_.max_evaluations) {
+      timed_out = true;
+      result.verdict = PlanVerdict::NoPlanInTime;
+      result.reason = "no plan within the budget of " + std::to_string(req_.max_evaluations) +
+                      " evaluated successors (" + std::to_string(expanded_) + " states expanded)";
+      break;
+    }
     const OpenEntry top = open_.top();
     open_.pop();
     Node& node = nodes_[static_cast<size_t>(top.node)];
     if (!node.evaluated) {
       if (!node.ompl_pass) ++evaluated_;
+      ++evaluations_;
       const Node& parent = nodes_[static_cast<size_t>(node.parent)];
       straight_only_ = !node.ompl_pass;
       straight_failed_ = false;
@@ -1021,6 +1030,7 @@ PlanResult Search::run() {
                     " successors (those that failed their geometric checks included) before no state was left";
   }
   result.expanded = expanded_;
+  result.evaluated = evaluations_;
   result.planning_seconds = secondsSince(t0_);
   result.plan.planning_seconds = result.planning_seconds;
   return result;

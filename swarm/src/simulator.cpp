@@ -131,6 +131,8 @@ class Simulation {
                                  const std::set<int>& dropping = {});
   bool adoptPlan(const Plan& plan, std::string& reason);
   void repairGroups();
+  // Calls the progress callback when its period has passed: the simulation at `t`, and what is being planned.
+  void progress(double t, const std::string& planning = "");
   bool topUpCopies();
   bool replan();
   // --- actions ---
@@ -183,6 +185,7 @@ class Simulation {
   int next_group_ = 0;              // id of the next group planned
   int topups_ = 0;                  // re-plans of the modules left over when every action was done
   int actions_done_before_ = 0;     // actions done under the plans replaced so far (the progress line)
+  double next_progress_ = 0;        // wall seconds of the next progress call
   std::map<int, Running> running_;  // by action
   bool ready_dirty_ = true;
   std::string failure_;  // the last action failure, one sentence
@@ -410,10 +413,17 @@ std::optional<Plan> Simulation::planCopies(std::string& reason, std::vector<int>
     goal.assemblies.push_back(ga);
     planner::PlanRequest rq = request;
     rq.seed = mixSeed(opt_.planning.seed, pass * 1000003 + static_cast<std::uint64_t>(g));
+    // A budget of evaluated successors (PlanRequest::max_evaluations), unless the caller set one: a group
+    // of |A| free modules that plans at all mostly needs about |A| evaluations (each dock one), and a group
+    // that fails would spend the whole time limit while the simulation waits. 4 |A| at first, four times
+    // more at each top-up, when the floor has cleared (docs/swarm.md, "Self-assembly").
+    if (rq.max_evaluations <= 0)
+      rq.max_evaluations = static_cast<int>(std::min<std::int64_t>(std::int64_t{4} * k << (2 * std::min(topups_, 8)), 1000000));
     if (opt_.stop.eval()) {
       errors[static_cast<size_t>(g)] = "stopped before it was planned";
       continue;
     }
+    progress(physics_->time(), "group " + std::to_string(g + 1) + " of " + std::to_string(groups));
     try {
       planner::finalizeScene(goal);
       results[static_cast<size_t>(g)] = planner::planReconfiguration(sub, goal, rq);
@@ -500,6 +510,24 @@ bool Simulation::adoptPlan(const Plan& plan, std::string& reason) {
     for (int m : touched) reserved_[static_cast<size_t>(m)] = 1;
   ready_dirty_ = true;
   return true;
+}
+
+void Simulation::progress(double t, const std::string& planning) {
+  if (!opt_.progress || secondsSince(t0_) < next_progress_) return;
+  next_progress_ = secondsSince(t0_) + opt_.progress_period;
+  SimProgress p;
+  p.sim_seconds = t;
+  p.wall_seconds = secondsSince(t0_);
+  p.duration = duration_;
+  if (coordinator_) {
+    p.actions_done = p.actions_total = actions_done_before_;
+    p.actions_total += static_cast<int>(plan_->actions.size());
+    for (int k = 0; k < static_cast<int>(plan_->actions.size()); ++k)
+      if (coordinator_->status(k) == ActionStatus::Done) ++p.actions_done;
+  }
+  p.docks = result_.docks;
+  p.planning = planning;
+  opt_.progress(p);
 }
 
 // Self-assembly's local repair: every failed group whose actions have all stopped is dropped from the plan
@@ -1182,7 +1210,6 @@ SimResult Simulation::run() {
   std::vector<char> active(static_cast<size_t>(n), 0);
   std::vector<WheelCommand> last(static_cast<size_t>(n));
   tbb::task_arena arena(opt_.threads > 0 ? opt_.threads : tbb::task_arena::automatic);
-  double next_progress = opt_.progress_period;
   std::string status, why;
   frame(0);
   next_frame_ = record_period_;
@@ -1314,21 +1341,7 @@ SimResult Simulation::run() {
       frame(t1);
       next_frame_ += record_period_;
     }
-    if (opt_.progress && secondsSince(t0_) >= next_progress) {
-      next_progress += opt_.progress_period;
-      SimProgress p;
-      p.sim_seconds = t1;
-      p.wall_seconds = secondsSince(t0_);
-      p.duration = duration_;
-      if (coordinator_) {
-        p.actions_done = p.actions_total = actions_done_before_;
-        p.actions_total += static_cast<int>(plan_->actions.size());
-        for (int k = 0; k < static_cast<int>(plan_->actions.size()); ++k)
-          if (coordinator_->status(k) == ActionStatus::Done) ++p.actions_done;
-      }
-      p.docks = result_.docks;
-      opt_.progress(p);
-    }
+    progress(t1);
   }
   result_.status = status;
   result_.completed = status == "completed";

@@ -62,6 +62,33 @@ TEST(Sequence, SixFreeModulesBuildTheQuadrupedWithFiveDocks) {
   expectReplays(start, r, "six free -> quadruped");
 }
 
+// The evaluation budget ends the search at a count, not a time: the same search with a budget at or above
+// what it needs returns the same plan; one evaluation short of it, no plan, and the reason names the budget.
+TEST(Sequence, EvaluationBudgetStopsTheSearchAtACount) {
+  const Scene start = freeModules(6);
+  const Scene goal = oneAssembly(example("quadruped.yaml"), "quadruped");
+  const PlanResult free = planReconfiguration(start, goal, quickRequest(1));
+  ASSERT_EQ(free.verdict, PlanVerdict::Planned) << free.reason;
+  ASSERT_GT(free.evaluated, 1);
+  PlanRequest enough = quickRequest(1);
+  enough.max_evaluations = free.evaluated;
+  const PlanResult same = planReconfiguration(start, goal, enough);
+  ASSERT_EQ(same.verdict, PlanVerdict::Planned) << same.reason;
+  EXPECT_EQ(same.evaluated, free.evaluated);
+  ASSERT_EQ(same.plan.actions.size(), free.plan.actions.size());
+  for (size_t i = 0; i < free.plan.actions.size(); ++i) {
+    EXPECT_EQ(same.plan.actions[i].type, free.plan.actions[i].type) << "action " << i + 1;
+    EXPECT_EQ(same.plan.actions[i].module + same.plan.actions[i].active, free.plan.actions[i].module + free.plan.actions[i].active);
+  }
+  PlanRequest short_one = quickRequest(1);
+  short_one.max_evaluations = free.evaluated - 1;
+  const PlanResult cut = planReconfiguration(start, goal, short_one);
+  EXPECT_EQ(cut.verdict, PlanVerdict::NoPlanInTime);
+  EXPECT_EQ(cut.evaluated, free.evaluated - 1);
+  EXPECT_NE(cut.reason.find("budget of " + std::to_string(free.evaluated - 1) + " evaluated successors"), std::string::npos)
+      << cut.reason;
+}
+
 TEST(Sequence, ModuleCountMismatch) {
   const PlanResult r = planReconfiguration(freeModules(5), oneAssembly(example("quadruped.yaml"), "quadruped"));
   EXPECT_EQ(r.verdict, PlanVerdict::Mismatch);

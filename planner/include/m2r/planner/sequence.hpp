@@ -28,6 +28,11 @@ R withTimeLimit(R r, double seconds) {
 struct PlanRequest {
   std::uint64_t seed = 1;
   double time_limit = 10;          ///< s for the whole search; past it the best plan so far is returned
+  /// Evaluations of successors the search may run (their geometric checks, the search's cost: a successor
+  /// whose straight joint lines failed is evaluated a second time with OMPL), 0 for no limit. Past
+  /// it the search ends as past the time limit (NoPlanInTime), but at the same point on every machine: the
+  /// swarm simulator bounds its self-assembly groups this way (docs/swarm.md, "Determinism").
+  int max_evaluations = 0;
   /// Up to this many modules the search is exhaustive up to the bound (proven minimal); beyond, weighted A*
   /// (anytime) with the bound and gap reported.
   int exact_max_modules = 8;
@@ -62,6 +67,7 @@ struct PlanResult {
   int lower_bound = 0;          ///< proven lower bound on docks + undocks
   bool optimal = false;
   int expanded = 0;             ///< search states expanded
+  int evaluated = 0;            ///< evaluations of successors run (PlanRequest::max_evaluations)
   double planning_seconds = 0;
   Scene final_scene;            ///< the scene the plan ends in (Planned only)
 };

@@ -23,9 +23,10 @@ struct SimProgress {
   double sim_seconds = 0;
   double wall_seconds = 0;
   double duration = 0;       ///< the run's limit, s
-  int actions_done = 0;
+  int actions_done = 0;   ///< over every plan of the run (a re-plan adds its actions to the total)
   int actions_total = 0;
   int docks = 0;
+  std::string planning;      ///< what is being planned now ("group 3 of 20"); empty while the simulation steps
 };
 
 struct SimulateOptions {
