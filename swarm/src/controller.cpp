@@ -27,8 +27,9 @@ constexpr double kFinalTolerance = 0.3;  // of waypoint_tolerance: a path's last
 // The last part of a path is not blocked by an echo: a path may end close to another module on purpose
 // (a pre-dock pose is the standoff, 5 cm, from the partner's face). m, in stop distances.
 constexpr double kUnblockedEnd = 2.0;
-// Navigate without progress (5 mm, 0.05 rad) for this long is stuck (e.g. pressed sideways against a body
-// the ultrasonic cone does not see): it asks for a new path as when blocked. s.
+// Navigate without progress towards its waypoint (5 mm closer, or 0.05 rad closer to its yaw) for this long
+// is stuck (e.g. pressed sideways against a body the ultrasonic cone does not see, or jittering while a turn
+// rubs a neighbour): it asks for a new path as when blocked. s.
 constexpr double kStuckTime = 3.0;
 
 
@@ -223,14 +224,23 @@ ControllerOutput ModuleController::navigate(const SensorReadings& r) {
     setTargets();
     segment_from_ = Pose2(axle.x(), axle.y(), p.z());
     segment_set_ = true;
-    progress_pose_ = p;
-    progress_since_ = now_;
+    progress_waypoint_ = targets_.size();  // none yet: the first check below starts the clock
   }
-  if ((p.head<2>() - progress_pose_.head<2>()).norm() > 0.005 ||
-      std::abs(planner::angleDiff(p.z(), progress_pose_.z())) > 0.05) {
-    progress_pose_ = p;
-    progress_since_ = now_;
-  } else if (now_ - progress_since_ > kStuckTime) {
+  // Progress is getting closer to the current waypoint (5 mm) or to its yaw (0.05 rad), not any motion: a
+  // module pressed against a body while it turns jitters back and forth without getting anywhere.
+  if (waypoint_ < targets_.size()) {
+    const Pose2& w = targets_[waypoint_];
+    const double distance = (w.head<2>() - axle).norm();
+    const double yaw_error = std::abs(planner::angleDiff(w.z(), p.z()));
+    if (waypoint_ != progress_waypoint_ || distance < best_distance_ - 0.005 || yaw_error < best_yaw_error_ - 0.05) {
+      const bool fresh = waypoint_ != progress_waypoint_;
+      best_distance_ = fresh ? distance : std::min(best_distance_, distance);
+      best_yaw_error_ = fresh ? yaw_error : std::min(best_yaw_error_, yaw_error);
+      progress_waypoint_ = waypoint_;
+      progress_since_ = now_;
+    }
+  }
+  if (now_ - progress_since_ > kStuckTime) {
     stuck_ = true;
     enter(ControllerState::Blocked);
     state_since_ = now_ - params_.blocked_wait;  // asks for a path at once

@@ -97,7 +97,10 @@ class ModuleController {
   int turn_dir_ = 0;                    ///< Wander: +1 left, -1 right, 0 driving straight
   double turn_since_ = 0;
   double now_ = 0;
-  Pose2 progress_pose_ = Pose2::Zero();  ///< Navigate: the pose when it last made progress
+  // Navigate's progress towards its current waypoint: the waypoint, the closest distance and the smallest
+  // yaw error to it so far, and since when neither improved.
+  std::size_t progress_waypoint_ = 0;
+  double best_distance_ = 0, best_yaw_error_ = 0;
   double progress_since_ = 0;
   bool stuck_ = false;                  ///< Blocked because Navigate made no progress (not an echo ahead)
 
