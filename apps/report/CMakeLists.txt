@@ -11,9 +11,12 @@ add_library(m2r_report
   src/svg_plot.cpp
   src/svg_scene.cpp
   src/plan_report.cpp
-  src/html_report.cpp)
+  src/html_report.cpp
+  src/viewer_data.cpp)
 add_library(m2r::report ALIAS m2r_report)
 target_include_directories(m2r_report PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 # The plan report (plan_report.hpp) reads plans and recomputes torques: planner and dynamics.
 target_link_libraries(m2r_report PUBLIC m2r::topology m2r::planner)
+# The viewer's data (viewer_data.hpp) reads swarm recordings and is JSON.
+target_link_libraries(m2r_report PUBLIC m2r::swarm nlohmann_json::nlohmann_json)

@@ -190,6 +190,13 @@ void applyActionForView(WorldState& w, const Action& a) {
   }
 }
 
+std::vector<Eigen::VectorXd> setJointsPath(const WorldState& w, const Action& a, std::vector<int>& component) {
+  component.clear();
+  if (a.type != ActionType::SetJoints || a.assembly.empty()) return {};
+  component = componentHolding(w, moduleIndex(w, a.assembly.front()));
+  return pathInComponentOrder(w, component, a);
+}
+
 JointLoadCurve jointLoadAlong(const WorldState& before, const Action& a, const PlanReportOptions& options) {
   JointLoadCurve out;
   if (a.type != ActionType::SetJoints || a.assembly.empty() || a.joint_path.empty()) return out;

@@ -43,6 +43,12 @@ std::string describeAction(const planner::Action& action);
 /// type does not have.
 void applyActionForView(planner::WorldState& world, const planner::Action& action);
 
+/// The component of `world` that a set_joints action moves (sorted module indices, componentAssembly()
+/// order) and the action's waypoints in that order (modules the action does not list keep their angle).
+/// Throws std::invalid_argument like applyActionForView, or on a waypoint of the wrong width.
+std::vector<Eigen::VectorXd> setJointsPath(const planner::WorldState& world, const planner::Action& action,
+                                           std::vector<int>& component);
+
 /// Load |τ_i| / rating_i of every joint of an assembly along a set_joints path (rested on the floor at each
 /// sample, contact statics): the assembly is the component of world `before` holding the action's modules.
 struct JointLoadCurve {
