@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Installs every Debian package m2r needs to build, test and benchmark. Idempotent; run as root.
-# Only what is missing is installed, so a second run costs a few seconds.
+# Installs every Debian package m2r needs to build, test and benchmark, and the npm packages of the 3-D viewer
+# (apps/viewer/package-lock.json). Idempotent; run as root. Only what is missing is installed, so a second run
+# costs a few seconds.
 set -euo pipefail
 
 PACKAGES=(
@@ -40,4 +41,30 @@ if ((${#missing[@]})); then
   apt-get install -y -qq --no-install-recommends "${missing[@]}"
 else
   echo "setup-deps: all ${#PACKAGES[@]} packages present"
+fi
+
+# node and npm for the 3-D viewer (apps/viewer): node bundles three.js at build time and drives Chromium in
+# its tests. Any node >= 18 with its npm will do (a node from elsewhere may ship npm itself): Debian's nodejs
+# and npm are installed only when a command is missing.
+if ! command -v node >/dev/null || ! command -v npm >/dev/null; then
+  if [[ $(id -u) -ne 0 ]]; then
+    echo "setup-deps: node or npm missing; run this script as root" >&2
+    exit 2
+  fi
+  echo "setup-deps: installing nodejs npm"
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends nodejs npm
+fi
+
+# The viewer's npm packages, exactly as the lock file pins them: `npm ci` when node_modules is missing or older
+# than the lock file (npm ci writes node_modules/.package-lock.json, whose time stamps the install).
+viewer="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)/apps/viewer"
+stamp="$viewer/node_modules/.package-lock.json"
+if [[ ! -e $stamp || $viewer/package-lock.json -nt $stamp ]]; then
+  echo "setup-deps: npm ci in apps/viewer"
+  (cd "$viewer" && npm ci --no-audit --no-fund --loglevel=error >/dev/null)
+  touch "$stamp"
+else
+  echo "setup-deps: apps/viewer/node_modules up to date"
 fi
