@@ -27,9 +27,12 @@ add_executable(m2r
   cmd_replay.cpp
   cmd_plan.cpp
   cmd_simulate.cpp
-  cmd_world.cpp)
+  cmd_world.cpp
+  cmd_view.cpp)
 target_link_libraries(m2r PRIVATE m2r::swarm CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_link_libraries(m2r PRIVATE m2r::report)
+# m2r view tells the kind of its FILE from the parsed YAML/JSON (cmd_view.cpp).
+target_link_libraries(m2r PRIVATE yaml-cpp)
 # The version a checkpoint records (m2r enumerate refuses a checkpoint of another version).
 target_compile_definitions(m2r PRIVATE M2R_VERSION="${PROJECT_VERSION}")
 

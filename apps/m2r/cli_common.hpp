@@ -90,5 +90,7 @@ void addDocksCommand(CLI::App& app, int& exit_code);
 void addSimulateCommand(CLI::App& app, int& exit_code);
 // the swarm simulator's world files (docs/world-format.md): m2r world (cmd_world.cpp)
 void addWorldCommand(CLI::App& app, int& exit_code);
+// the 3-D viewer's page (docs/viewer.md): m2r view (cmd_view.cpp)
+void addViewCommand(CLI::App& app, int& exit_code);
 
 }  // namespace m2r::cli

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   m2r::cli::addDocksCommand(app, exit_code);
   m2r::cli::addSimulateCommand(app, exit_code);
   m2r::cli::addWorldCommand(app, exit_code);
+  m2r::cli::addViewCommand(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
