@@ -13,6 +13,10 @@ m2r_add_test(cli_large_input_test SOURCES cli_large_input_test.cpp LIBS nlohmann
 add_dependencies(cli_large_input_test m2r)
 m2r_add_test(cli_floor_test SOURCES cli_floor_test.cpp LIBS m2r::dynamics nlohmann_json::nlohmann_json)
 add_dependencies(cli_floor_test m2r)
+# m2r view (apps/m2r/cmd_view.cpp): the pages' data against forward kinematics, the plan's world states and
+# the recording's frames; bad inputs (docs/viewer.md).
+m2r_add_test(cli_view_test SOURCES cli_view_test.cpp LIBS m2r::report nlohmann_json::nlohmann_json)
+add_dependencies(cli_view_test m2r)
 add_subdirectory(render)  # m2r::report unit, CLI and render tests (tests/apps/render/CMakeLists.txt)
 # The time grid at its limit is 10^6 contact-statics LPs on the floor (22 s in Release, 470 s under ASan):
 # label slow, so it runs in the Release pass only.
