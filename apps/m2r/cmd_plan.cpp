@@ -20,6 +20,8 @@
 #include "m2r/report/plan_report.hpp"
 #include "m2r/report/svg_assembly.hpp"
 #include "m2r/report/svg_scene.hpp"
+#include "m2r/report/viewer_data.hpp"
+#include "m2r/report/viewer_page.hpp"
 #include "m2r/topology/errors.hpp"
 #include "m2r/topology/text.hpp"
 
@@ -64,7 +66,7 @@ int runPlan(const PlanArgs& args) {
   // Output paths before any work (cli_common.hpp).
   if (!args.plan_out.empty()) checkOutputPath(args.plan_out, "-o");
   if (!args.final_out.empty()) checkOutputPath(args.final_out, "--final");
-  if (!args.report_dir.empty()) checkOutputFolder(args.report_dir, "--report", {"index.html", "plan.json", "final.yaml"});
+  if (!args.report_dir.empty()) checkOutputFolder(args.report_dir, "--report", {"index.html", "plan.json", "final.yaml", "view.html"});
 
   const planner::SceneLoadOptions opt = sceneOptions(args.module_file);
   const planner::Scene start = planner::loadSceneOrAssembly(args.start, opt);
@@ -98,6 +100,11 @@ int runPlan(const PlanArgs& args) {
       writeFileAtomic((fs::path(args.report_dir) / "final.yaml").string(), planner::sceneToYaml(result.final_scene));
       in.files = {{"plan.json", "plan.json (the plan, docs/planner.md \"PLAN.json\")"},
                   {"final.yaml", "final.yaml (the scene the plan ends in)"}};
+      // The plan's 3-D viewer beside the report (docs/viewer.md); each step's figure links to its end.
+      const report::ViewerJson view = report::planViewerData(plan, "plan.json", planner::toString(result.verdict));
+      writeFileAtomic((fs::path(args.report_dir) / "view.html").string(),
+                      report::viewerPageHtml(view["title"].get<std::string>(), view.dump()));
+      in.viewer = "view.html";
     }
     report_index = (fs::path(args.report_dir) / "index.html").string();
     writeFileAtomic(report_index, report::planReportHtml(in));
@@ -344,7 +351,7 @@ void addPlanCommand(CLI::App& app, int& exit_code) {
       ->check(positiveFiniteNumber());
   sub->add_option("-o,--output", args->plan_out, "Write the plan here (PLAN.json, docs/planner.md)")->check(nonEmptyText());
   sub->add_option("--final", args->final_out, "Write the scene the plan ends in here (YAML, readable by m2r validate)")->check(nonEmptyText());
-  sub->add_option("--report", args->report_dir, "Write an HTML report (index.html, plan.json, final.yaml) into this folder")->check(nonEmptyText());
+  sub->add_option("--report", args->report_dir, "Write an HTML report (index.html, plan.json, final.yaml, view.html: the 3-D viewer) into this folder")->check(nonEmptyText());
   sub->add_option("--module", args->module_file, "Module file for files that name none (default: the built-in M2rBot)")
       ->check(nonEmptyText());
   sub->add_flag("--no-replay", args->no_replay, "Do not replay the plan for the report");

@@ -8,12 +8,18 @@
 #include "m2r/report/svg_assembly.hpp"
 #include "m2r/report/svg_common.hpp"
 #include "m2r/report/svg_plot.hpp"
+#include "m2r/report/viewer_data.hpp"
+#include "m2r/report/viewer_page.hpp"
 
 namespace m2r::cli::enumerate {
 
 namespace {
 
 std::string num(std::uint64_t v) { return std::to_string(v); }
+
+// The viewer's slider step for the pictured assemblies: 15° (13 samples over ±90°) keeps the page of many
+// assemblies small (docs/viewer.md, "Sizes").
+constexpr double kViewerJointStep = 15 * M_PI / 180;
 
 std::string picture(const Assembly& a, const std::string& title) {
   const KinematicTree tree = buildKinematicTree(a);
@@ -73,6 +79,13 @@ std::string writeReport(const std::string& dir, const ReportInput& in) {
   const bool feasible = in.level == EnumerationLevel::Feasible;
   const bool noniso = in.level >= EnumerationLevel::NonIsomorphic;
   const int N = in.runs.empty() ? 0 : in.runs.back().modules;
+  // The pictured assemblies in order, rested on the floor at zero angles: picture K links to view.html#K,
+  // one viewer page for them all (written at the end).
+  std::vector<report::ViewerAssembly> viewer;
+  const auto viewed = [&viewer](const Assembly& a, const std::string& name) {
+    viewer.push_back({a, Eigen::VectorXd::Zero(a.size()), AssemblySupport::Floor, name});
+    return "view.html#" + std::to_string(viewer.size() - 1);
+  };
 
   // ---- data files
   Json counts = Json::array();
@@ -259,8 +272,9 @@ std::string writeReport(const std::string& dir, const ReportInput& in) {
       if (r.modules < 2 || !r.result.stats.best) continue;
       for (const auto& [tag, note] : {std::pair{"best", *r.result.stats.best}, std::pair{"worst", *r.result.stats.worst}}) {
         const Assembly a = notableAssembly(in.spec, in.group, note, "n" + std::to_string(r.modules) + "-" + tag);
-        figs.push_back({picture(a, ""), std::string(tag) + ", n = " + std::to_string(r.modules) + ": margin " +
-                                            report::formatNumber(note.margin, 3) + ", base m" + std::to_string(note.base + 1)});
+        const std::string caption = std::string(tag) + ", n = " + std::to_string(r.modules) + ": margin " +
+                                    report::formatNumber(note.margin, 3) + ", base m" + std::to_string(note.base + 1);
+        figs.push_back({picture(a, ""), caption, viewed(a, caption)});
       }
     }
     if (!figs.empty()) page.gallery(figs, "notable");
@@ -276,11 +290,19 @@ std::string writeReport(const std::string& dir, const ReportInput& in) {
         std::string caption = f.slots;
         if (f.kind == FoundAssembly::Kind::Ring) caption += " (ring)";
         if (feasible) caption += " · base " + f.assembly.ids[f.assembly.base] + " · margin " + report::formatNumber(f.margin, 3);
-        figs.push_back({picture(f.assembly, ""), caption});
+        figs.push_back({picture(f.assembly, ""), caption, viewed(f.assembly, "n = " + std::to_string(n) + ": " + caption)});
       }
       page.gallery(figs, "gallery-n" + std::to_string(n));
       page.link("gallery-n" + std::to_string(n) + ".jsonl", "gallery-n" + std::to_string(n) + ".jsonl (assembly JSON, one per line)");
     }
+  }
+  // One viewer page for every pictured assembly (the viewer's script is inlined once, not per picture).
+  if (!viewer.empty()) {
+    report::ViewerOptions opt;
+    opt.title = "Enumeration: the pictured configurations";
+    opt.joint_step = kViewerJointStep;
+    const report::ViewerJson view = report::assemblyViewerData(viewer, "index.html", opt);
+    writeFileAtomic((fs::path(dir) / "view.html").string(), report::viewerPageHtml(opt.title, view.dump()));
   }
   const std::string path = (fs::path(dir) / "index.html").string();
   writeFileAtomic(path, page.str());

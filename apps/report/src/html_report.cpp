@@ -37,6 +37,15 @@ bool looksNumeric(const std::string& s) {
 
 }  // namespace
 
+std::string viewerLink(std::string_view href) {
+  const std::string h(href);
+  const auto colon = h.find(':');
+  const auto slash = h.find('/');
+  if (h.empty() || h.rfind("//", 0) == 0 || (colon != std::string::npos && (slash == std::string::npos || colon < slash)))
+    throw std::invalid_argument("viewerLink: expected a relative path, got '" + h + "'");
+  return "<a class=\"viewer\" href=\"" + xmlEscape(h) + "\">3-D view</a>";
+}
+
 std::string inlineSvg(std::string_view svg) {
   const size_t at = svg.find("<svg");
   return std::string(at == std::string_view::npos ? svg : svg.substr(at));
@@ -99,16 +108,18 @@ HtmlReport& HtmlReport::table(const HtmlTable& t) {
   return *this;
 }
 
-HtmlReport& HtmlReport::figure(std::string_view svg, std::string_view caption) {
+HtmlReport& HtmlReport::figure(std::string_view svg, std::string_view caption, std::string_view href) {
   body_ += "<figure>\n" + inlineSvg(svg);
-  if (!caption.empty()) body_ += "<figcaption>" + xmlEscape(caption) + "</figcaption>\n";
+  if (!caption.empty() || !href.empty())
+    body_ += "<figcaption>" + xmlEscape(caption) +
+             (href.empty() ? std::string() : std::string(caption.empty() ? "" : " ") + viewerLink(href)) + "</figcaption>\n";
   body_ += "</figure>\n";
   return *this;
 }
 
 HtmlReport& HtmlReport::gallery(const std::vector<HtmlFigure>& figures, std::string_view id) {
   body_ += "<div class=\"gallery\"" + (id.empty() ? std::string() : " id=\"" + xmlEscape(id) + "\"") + ">\n";
-  for (const HtmlFigure& f : figures) figure(f.svg, f.caption);
+  for (const HtmlFigure& f : figures) figure(f.svg, f.caption, f.href);
   body_ += "</div>\n";
   return *this;
 }

@@ -109,11 +109,14 @@ std::string componentPicture(const WorldState& w, const std::vector<int>& compon
   return drawAssemblySvg(tree, data, opt);
 }
 
-std::string stepFigure(int k, const Action& a, const std::vector<std::string>& svgs, const std::string& caption) {
+std::string stepFigure(int k, const Action& a, const std::vector<std::string>& svgs, const std::string& caption,
+                       const std::string& viewer) {
   std::string s = "<figure class=\"step\" id=\"step-" + std::to_string(k + 1) + "\" data-step=\"" + std::to_string(k + 1) +
                   "\" data-type=\"" + planner::toString(a.type) + "\">\n<div class=\"panels\">\n";
   for (const std::string& svg : svgs) s += inlineSvg(svg);
-  s += "</div>\n<figcaption>" + xmlEscape(caption) + "</figcaption>\n</figure>";
+  s += "</div>\n<figcaption>" + xmlEscape(caption);
+  if (!viewer.empty()) s += " " + viewerLink(viewer + "#t=" + formatNumber(a.t_start + a.duration, 6));
+  s += "</figcaption>\n</figure>";
   return s;
 }
 
@@ -263,6 +266,7 @@ std::string planReportHtml(const PlanReportInput& in, const PlanReportOptions& o
   if (!in.command.empty()) kv.push_back({"command", in.command});
   page.keyValues(kv);
   for (const auto& [href, text] : in.files) page.link(href, text);
+  if (!in.viewer.empty()) page.link(in.viewer, in.viewer + " (the plan in 3-D: every step animated, docs/viewer.md)");
 
   page.heading("Start and goal", 2, "scenes");
   {
@@ -346,7 +350,7 @@ std::string planReportHtml(const PlanReportInput& in, const PlanReportOptions& o
     if (!load.t.empty())
       caption += " Largest load ratio along the path: " + (std::isfinite(load.worst) ? num(load.worst, 3) : std::string("no equilibrium")) +
                  (load.unstable ? ", " + std::to_string(load.unstable) + " samples not standing" : "") + ".";
-    page.html(stepFigure(static_cast<int>(k), a, svgs, caption));
+    page.html(stepFigure(static_cast<int>(k), a, svgs, caption, in.viewer));
 
     if (!load.t.empty()) {
       LinePlot plot;

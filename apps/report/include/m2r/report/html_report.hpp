@@ -21,6 +21,7 @@ struct HtmlTable {
 struct HtmlFigure {
   std::string svg;
   std::string caption;
+  std::string href;  ///< "" or a relative link shown after the caption (class="viewer": the 3-D viewer, docs/viewer.md)
 };
 
 /// Builds the page in order of the calls; str() returns the document. Text arguments are plain text
@@ -34,7 +35,7 @@ class HtmlReport {
   /// A definition list of key/value pairs (run parameters, versions, seeds).
   HtmlReport& keyValues(const std::vector<std::pair<std::string, std::string>>& items);
   HtmlReport& table(const HtmlTable& table);
-  HtmlReport& figure(std::string_view svg, std::string_view caption = {});
+  HtmlReport& figure(std::string_view svg, std::string_view caption = {}, std::string_view href = {});
   /// Small figures in a wrapping grid (e.g. one picture per configuration).
   HtmlReport& gallery(const std::vector<HtmlFigure>& figures, std::string_view id = {});
   /// A link to a file beside the report (relative path) or an anchor; absolute URLs are refused
@@ -54,5 +55,9 @@ class HtmlReport {
 
 /// `svg` made ready to inline into HTML: any XML declaration or DOCTYPE before <svg> removed.
 std::string inlineSvg(std::string_view svg);
+
+/// `<a class="viewer" href="HREF">3-D view</a>`: the link of a picture to its 3-D viewer page (docs/viewer.md,
+/// "Links": view.html#K, view.html#t=SECONDS). HREF must be relative (std::invalid_argument otherwise).
+std::string viewerLink(std::string_view href);
 
 }  // namespace m2r::report

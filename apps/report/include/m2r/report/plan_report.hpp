@@ -25,6 +25,9 @@ struct PlanReportInput {
   std::string command;        ///< the command line, shown in the header ("" = none)
   std::string replay;         ///< the replay's verdict in one sentence ("" = not replayed)
   std::vector<std::pair<std::string, std::string>> files;  ///< (relative path, text) links beside the page
+  /// "" or the plan's 3-D viewer page beside the report (relative, "view.html"): linked at the top, and
+  /// each step's figure links to VIEWER#t=<the step's end, s> (docs/viewer.md, "Links").
+  std::string viewer;
 };
 
 struct PlanReportOptions {
