@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <functional>
 #include <limits>
@@ -605,6 +606,63 @@ TEST(CliEnumerate, ReportEnumeratesEachSmallerNOnce) {
   EXPECT_EQ(lines((dir3 / "gallery-n3.jsonl").string()).size(), libraryCounts(3, EnumerationLevel::Feasible).feasible);
   fs::remove_all(dir);
   fs::remove_all(dir3);
+}
+
+// --report writes one viewer page (view.html, docs/viewer.md) of every pictured assembly; picture K links to
+// view.html#K, in page order, and the gallery's assemblies there are the gallery files' (docks, module count).
+TEST(CliEnumerate, ReportPicturesLinkToTheirAssemblyInOneViewerPage) {
+  const auto dir = test::tempDir("enum_report_view");
+  ASSERT_EQ(runM2r("enumerate --modules 4 --report '" + dir.string() + "'").exit_code, 0);
+  const std::string html = test::readText((dir / "index.html").string());
+  std::vector<std::string> hrefs;
+  const std::string mark = "class=\"viewer\" href=\"";
+  for (size_t at = html.find(mark); at != std::string::npos; at = html.find(mark, at + 1)) {
+    const size_t from = at + mark.size();
+    hrefs.push_back(html.substr(from, html.find('"', from) - from));
+  }
+  ASSERT_FALSE(hrefs.empty());
+  // every <figure> of a gallery carries its link
+  size_t gallery_figures = 0;
+  for (size_t at = html.find("<div class=\"gallery\""); at != std::string::npos; at = html.find("<div class=\"gallery\"", at + 1)) {
+    const size_t end = html.find("</div>", at);
+    for (size_t f = html.find("<figure>", at); f != std::string::npos && f < end; f = html.find("<figure>", f + 1)) ++gallery_figures;
+  }
+  EXPECT_EQ(hrefs.size(), gallery_figures);
+  for (size_t k = 0; k < hrefs.size(); ++k) EXPECT_EQ(hrefs[k], "view.html#" + std::to_string(k));
+  ASSERT_TRUE(fs::exists(dir / "view.html"));
+  const std::string page = test::readText((dir / "view.html").string());
+  const std::string open = "<script type=\"application/json\" id=\"m2r-data\">";
+  const size_t a = page.find(open);
+  ASSERT_NE(a, std::string::npos);
+  const json d = json::parse(page.substr(a + open.size(), page.find("</script>", a) - a - open.size()));
+  EXPECT_EQ(d["kind"], "assembly");
+  const json& assemblies = d["assemblies"];
+  ASSERT_EQ(assemblies.size(), hrefs.size());
+  // The gallery of n = 3 against gallery-n3.jsonl, in order.
+  std::vector<json> n3;
+  for (const json& e : assemblies)
+    if (e["name"].get<std::string>().rfind("n = 3: ", 0) == 0) n3.push_back(e);
+  std::ifstream in(dir / "gallery-n3.jsonl");
+  size_t k = 0;
+  for (std::string line; std::getline(in, line); ++k) {
+    ASSERT_LT(k, n3.size());
+    const json g = json::parse(line);
+    const auto ids = g["modules"].get<std::vector<std::string>>();
+    EXPECT_EQ(n3[k]["modules"].size(), ids.size());
+    EXPECT_EQ(n3[k]["rest"]["poses"].size(), 14 * ids.size());
+    ASSERT_EQ(n3[k]["docks"].size(), g["connections"].size());
+    for (size_t c = 0; c < ids.size() - 1 && c < g["connections"].size(); ++c) {
+      const json& gc = g["connections"][c];
+      const json& vc = n3[k]["docks"][c];
+      EXPECT_EQ(ids[vc["active"].get<size_t>()], gc["active"]);
+      EXPECT_EQ(ids[vc["passive"].get<size_t>()], gc["passive"]);
+      EXPECT_EQ(vc["face"], gc["face"]);
+      EXPECT_EQ(vc["orientation"], gc["orientation"]);
+    }
+  }
+  EXPECT_EQ(k, n3.size());
+  EXPECT_GT(k, 0u);
+  fs::remove_all(dir);
 }
 
 TEST(CliEnumerate, ThreadCountsGiveTheSameOutput) {

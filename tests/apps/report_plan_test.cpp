@@ -11,6 +11,8 @@
 #include <fstream>
 #include <numbers>
 
+#include <nlohmann/json.hpp>
+
 #include "cli_run.hpp"
 #include "m2r/planner/floor_docking.hpp"
 #include "m2r/planner/joint_planner.hpp"
@@ -245,6 +247,60 @@ TEST(PlanReport, OneFigurePerActionInOrderAndATorquePlotPerSetJoints) {
     }
   EXPECT_EQ(root->all("script").size(), 0u);
   EXPECT_NE(html.find("the plan holds"), std::string::npos);
+}
+
+// With a viewer page beside it, every step's figure links to the viewer at the step's end time.
+TEST(PlanReport, StepFiguresLinkToTheViewerAtTheirEnd) {
+  const HandPlan h = handPlan();
+  PlanReportInput in;
+  in.result = &h.result;
+  in.viewer = "view.html";
+  const auto root = page(planReportHtml(in));
+  const auto steps = root->withClass("figure", "step");
+  const auto& actions = h.result.plan.actions;
+  ASSERT_EQ(steps.size(), actions.size());
+  for (size_t k = 0; k < actions.size(); ++k) {
+    const auto links = steps[k]->withClass("a", "viewer");
+    ASSERT_EQ(links.size(), 1u) << "step " << k + 1;
+    const std::string href = links[0]->attr("href");
+    ASSERT_EQ(href.rfind("view.html#t=", 0), 0u) << href;
+    EXPECT_NEAR(std::stod(href.substr(12)), actions[k].t_start + actions[k].duration, 1e-6) << href;
+  }
+  bool top = false;
+  for (const auto* e : root->all("a")) top = top || (e->attr("href") == "view.html" && !e->hasClass("viewer"));
+  EXPECT_TRUE(top) << "a link to the viewer page at the top";
+  // Without one, no links.
+  in.viewer.clear();
+  EXPECT_TRUE(page(planReportHtml(in))->withClass("a", "viewer").empty());
+}
+
+// m2r plan --report DIR writes DIR/view.html, the plan's viewer, and each step's link is a time of its track.
+TEST(PlanReport, CliReportWritesTheViewerPageItLinks) {
+  const auto dir = test::tempDir("report_plan_view");
+  const auto r = test::runM2r("plan examples/scenes/six-free.yaml examples/scenes/caterpillar.yaml --time-limit 5 --report '" +
+                              dir.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_TRUE(std::filesystem::exists(dir / "view.html"));
+  const std::string view = test::readText((dir / "view.html").string());
+  const std::string open = "<script type=\"application/json\" id=\"m2r-data\">";
+  const size_t a = view.find(open);
+  ASSERT_NE(a, std::string::npos);
+  const auto d = nlohmann::json::parse(view.substr(a + open.size(), view.find("</script>", a) - a - open.size()));
+  EXPECT_EQ(d["kind"], "plan");
+  const auto t = d["track"]["t"].get<std::vector<double>>();
+  const auto root = page(test::readText((dir / "index.html").string()));
+  const auto steps = root->withClass("figure", "step");
+  ASSERT_EQ(steps.size(), d["plan"]["actions"].size());
+  for (size_t k = 0; k < steps.size(); ++k) {
+    const auto links = steps[k]->withClass("a", "viewer");
+    ASSERT_EQ(links.size(), 1u);
+    const double at = std::stod(links[0]->attr("href").substr(12));
+    const nlohmann::json& act = d["plan"]["actions"][k];
+    EXPECT_NEAR(at, act["t_start"].get<double>() + act["duration"].get<double>(), 1e-6);
+    EXPECT_TRUE(std::any_of(t.begin(), t.end(), [&](double x) { return std::abs(x - at) <= 1e-6; }))
+        << "step " << k + 1 << ": no frame of the viewer's track at t = " << at;
+  }
+  std::filesystem::remove_all(dir);
 }
 
 TEST(PlanReport, AVerdictWithoutPlanShowsTheReasonAndTheScenes) {

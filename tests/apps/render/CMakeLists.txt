@@ -11,6 +11,7 @@ m2r_add_test(report_svg_scene_test SOURCES ${M2R_REPORT_TESTS}/report_svg_scene_
 # The plan report on a hand-made plan; its Chromium case is label render.
 m2r_add_test(report_plan_test SOURCES ${M2R_REPORT_TESTS}/report_plan_test.cpp LIBS m2r::report
              GROUP "*Chromium*" render 60)
+add_dependencies(report_plan_test m2r)  # its CLI case runs m2r plan --report
 m2r_add_test(report_html_test SOURCES ${M2R_REPORT_TESTS}/report_html_test.cpp LIBS m2r::report)
 m2r_add_test(report_draw_cli_test SOURCES ${M2R_REPORT_TESTS}/report_draw_cli_test.cpp LIBS m2r::report nlohmann_json::nlohmann_json
              LABEL cli TIMEOUT 60)
