@@ -36,6 +36,8 @@ $m2r check "$robot" --support base --A 0.1,0.1,0.1,0,-0.1,-0.1 --B 0.25,0.25,0.2
 echo "== on the floor: contact statics at rest and its picture with the contact forces (docs/statics.md)"
 $m2r check "$robot" --support floor --json > "$out/check-floor.json.tmp" && mv "$out/check-floor.json.tmp" "$out/check-floor.json"
 $m2r draw "$robot" --support floor -o "$out/floor.svg"
+echo "== the 3-D viewer: the robot on the floor with joint sliders and contact forces (docs/viewer.md)"
+$m2r view "$robot" -o "$out/view.html"
 $m2r paper --out out/paper
 
 # Reconfiguration planning (docs/planner.md): the paper's shapes into one another, then reachable plans from
@@ -106,6 +108,8 @@ simulate_plan() {  # simulate_plan NAME START [PHYSICS SUFFIX]
   printf '%s\n' "$json" > "$dir/simulation$suffix.json.tmp" && mv "$dir/simulation$suffix.json.tmp" "$dir/simulation$suffix.json"
   echo "   $json"
   check_run "$json" "$dir/recording$suffix.jsonl"
+  # The recording in the 3-D viewer (docs/viewer.md), beside the plan's viewer (view.html, from m2r plan).
+  $m2r view "$dir/recording$suffix.jsonl" -o "$dir/recording$suffix-view.html" | sed 's/^/   /'
   simulated+=("$dir/simulation$suffix.json")
 }
 simulate_plan snake-to-quadruped examples/assemblies/snake.yaml
@@ -124,6 +128,7 @@ json=$($m2r simulate out/swarm/world.yaml --seed 1 --duration 900 --record out/s
 printf '%s\n' "$json" > out/swarm/simulation.json.tmp && mv out/swarm/simulation.json.tmp out/swarm/simulation.json
 echo "   $json"
 check_run "$json" out/swarm/recording.jsonl
+$m2r view out/swarm/recording.jsonl -o out/swarm/view.html | sed 's/^/   /'
 simulated+=(out/swarm/simulation.json)
 
 echo
@@ -134,9 +139,10 @@ if [[ -f out/enumeration/index.html ]]; then
 fi
 echo "The paper reproduction (CSV and plots like Fig. 7-11, claims checked) is in $here/out/paper"
 if ((${#planned_pairs[@]})); then
-  echo "The reconfiguration plans (verdicts above; plan.json, final.yaml and a report per pair) are in $here/out/plans:"
+  echo "The reconfiguration plans (verdicts above; plan.json, final.yaml, a report and its 3-D viewer view.html per pair) are in $here/out/plans:"
   for r in "${planned_pairs[@]}"; do echo "  $here/$r"; done
 fi
+echo "The 3-D viewer of the two-branch robot is $here/$out/view.html; each recording's is beside it (recording-view.html, out/swarm/view.html)"
 if ((${#simulated[@]})); then
   echo "The simulations of the plans (metrics, recordings re-checked by m2r replay --recording, final scenes):"
   for r in "${simulated[@]}"; do echo "  $here/$r"; done

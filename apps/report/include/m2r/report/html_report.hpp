@@ -21,7 +21,7 @@ struct HtmlTable {
 struct HtmlFigure {
   std::string svg;
   std::string caption;
-  std::string href;  ///< "" or a relative link shown after the caption (class="viewer": the 3-D viewer, docs/viewer.md)
+  std::string href = "";  ///< "" or a relative link shown after the caption (class="viewer": the 3-D viewer, docs/viewer.md)
 };
 
 /// Builds the page in order of the calls; str() returns the document. Text arguments are plain text
