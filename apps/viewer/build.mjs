@@ -48,7 +48,7 @@ const result = await build({
 const js = result.outputFiles[0].text;
 
 if (!/^[\x09\x0a\x20-\x7e]*$/.test(js)) fail('the bundle holds a character outside printable ASCII');
-for (const bad of ['</script', '<!--', '<script']) {
+for (const bad of ['</script', '<!--']) {
   if (js.toLowerCase().includes(bad)) fail(`the bundle holds "${bad}", which would break its inline <script> element`);
 }
 

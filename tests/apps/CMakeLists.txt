@@ -14,6 +14,7 @@ add_dependencies(cli_large_input_test m2r)
 m2r_add_test(cli_floor_test SOURCES cli_floor_test.cpp LIBS m2r::dynamics nlohmann_json::nlohmann_json)
 add_dependencies(cli_floor_test m2r)
 add_subdirectory(render)  # m2r::report unit, CLI and render tests (tests/apps/render/CMakeLists.txt)
+add_subdirectory(viewer)  # the 3-D viewer's page in headless Chromium (tests/apps/viewer/CMakeLists.txt)
 # The time grid at its limit is 10^6 contact-statics LPs on the floor (22 s in Release, 470 s under ASan):
 # label slow, so it runs in the Release pass only.
 m2r_add_test(cli_hostile_test SOURCES cli_hostile_test.cpp LIBS m2r::topology nlohmann_json::nlohmann_json

@@ -1,0 +1,383 @@
+// The 3-D scene: renderer, cameras and orbit controls, the floor, obstacles, and the modules as instanced
+// boxes placed at the body poses of the data (docs/viewer.md). Nothing here computes kinematics.
+import * as THREE from 'three';
+import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
+import { frameIndex } from './data.js';
+
+const DEAD = new THREE.Color('#8a8a8a');
+const _m = new THREE.Matrix4(), _m2 = new THREE.Matrix4(), _q = new THREE.Quaternion(), _p = new THREE.Vector3();
+const _s = new THREE.Vector3();
+
+function poseMatrix(a, o, out) {
+  _q.set(a[o + 3], a[o + 4], a[o + 5], a[o + 6]);
+  _p.set(a[o], a[o + 1], a[o + 2]);
+  _s.set(1, 1, 1);
+  return out.compose(_p, _q, _s);
+}
+
+function localMatrix(pose7) {
+  return poseMatrix(pose7, 0, new THREE.Matrix4());
+}
+
+function boxLocal(b) {
+  return new THREE.Matrix4().compose(new THREE.Vector3(...b.center), new THREE.Quaternion(), new THREE.Vector3(...b.size));
+}
+
+function labelSprite(text) {
+  const c = document.createElement('canvas');
+  c.width = 64;
+  c.height = 32;
+  const g = c.getContext('2d');
+  g.fillStyle = 'rgba(255,255,255,0.85)';
+  g.fillRect(0, 0, 64, 32);
+  g.fillStyle = '#111';
+  g.font = 'bold 22px sans-serif';
+  g.textAlign = 'center';
+  g.textBaseline = 'middle';
+  g.fillText(text, 32, 17);
+  const tex = new THREE.CanvasTexture(c);
+  tex.colorSpace = THREE.SRGBColorSpace;
+  const s = new THREE.Sprite(new THREE.SpriteMaterial({ map: tex, depthTest: false }));
+  s.renderOrder = 10;
+  return s;
+}
+
+export const MAX_LABELLED_MODULES = 200;
+
+export class Scene3D {
+  constructor(container, data) {
+    this.data = data;
+    this.n = data.modules.length;
+    this.renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+    this.renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
+    this.renderer.setClearColor('#f4f5f7');
+    container.appendChild(this.renderer.domElement);
+    this.scene = new THREE.Scene();
+    this.scene.add(new THREE.HemisphereLight('#ffffff', '#777788', 1.6));
+    const sun = new THREE.DirectionalLight('#ffffff', 1.6);
+    sun.position.set(0.4, 0.6, 1);
+    this.scene.add(sun);
+    this.persp = new THREE.PerspectiveCamera(45, 1, 0.005, 1000);
+    this.persp.up.set(0, 0, 1);
+    this.ortho = new THREE.OrthographicCamera(-1, 1, 1, -1, -1000, 1000);
+    this.ortho.up.set(0, 1, 0);
+    this.camera = this.persp;
+    this.controls = new OrbitControls(this.camera, this.renderer.domElement);
+    this.controls.addEventListener('change', () => this.requestRender());
+    this.flat = false;
+    this.groups = {};
+    this.poses = new Float32Array(14 * this.n);
+    this.dead = new Uint8Array(this.n);
+    this.buildStatic();
+    this.buildModules();
+    this.needsRender = true;
+    this.continuous = false;
+    this.onFrame = null;
+    this.frameCount = 0;
+    this.resize();
+    window.addEventListener('resize', () => this.resize());
+  }
+
+  group(name, visible = true) {
+    if (!this.groups[name]) {
+      const g = new THREE.Group();
+      g.visible = visible;
+      this.scene.add(g);
+      this.groups[name] = g;
+    }
+    return this.groups[name];
+  }
+
+  buildStatic() {
+    const d = this.data;
+    const size = d.floor ? d.floor.size : null;
+    if (size) {
+      const sx = size[0], sy = size[1];
+      const floor = new THREE.Mesh(new THREE.PlaneGeometry(sx, sy), new THREE.MeshBasicMaterial({ color: '#e6e8ec' }));
+      floor.position.z = -0.0005;
+      this.group('floor').add(floor);
+      const step = sx > 20 || sy > 20 ? 1 : 0.1;
+      const pts = [];
+      for (let x = -sx / 2; x <= sx / 2 + 1e-9; x += step) pts.push(x, -sy / 2, 0, x, sy / 2, 0);
+      for (let y = -sy / 2; y <= sy / 2 + 1e-9; y += step) pts.push(-sx / 2, y, 0, sx / 2, y, 0);
+      const g = new THREE.BufferGeometry();
+      g.setAttribute('position', new THREE.Float32BufferAttribute(pts, 3));
+      this.group('floor').add(new THREE.LineSegments(g, new THREE.LineBasicMaterial({ color: '#c4c8d0' })));
+    }
+    const obsMat = new THREE.MeshLambertMaterial({ color: '#9aa3ad' });
+    for (const o of d.obstacles || []) {
+      const m = new THREE.Mesh(new THREE.BoxGeometry(...o.size), obsMat);
+      m.position.set(...o.center);
+      m.rotation.z = o.yaw || 0;
+      this.group('obstacles').add(m);
+    }
+  }
+
+  buildModules() {
+    const mt = this.data.module_type;
+    const n = this.n;
+    const unit = new THREE.BoxGeometry(1, 1, 1);
+    this.meshes = [];
+    this.litMat = new THREE.MeshLambertMaterial({ color: '#ffffff' });
+    this.flatMat = new THREE.MeshBasicMaterial({ color: '#ffffff' });
+    const colA = this.data.modules.map((m) => new THREE.Color(m.color_a));
+    const colB = this.data.modules.map((m) => new THREE.Color(m.color_b));
+    this.colors = [colA, colB];
+    mt.frames.forEach((fr, f) => {
+      for (const b of fr.boxes) {
+        const mesh = new THREE.InstancedMesh(unit, this.litMat, n);
+        mesh.frustumCulled = false;
+        mesh.userData = { frame: f, local: boxLocal(b) };
+        for (let i = 0; i < n; ++i) mesh.setColorAt(i, this.colors[f][i]);
+        this.group('modules').add(mesh);
+        this.meshes.push(mesh);
+      }
+    });
+    this.faceLocal = mt.faces.map((fc) => ({ name: fc.name, frame: frameIndex(fc.frame, 'face'), T: localMatrix(fc.pose), role: fc.role }));
+    // Sensor cones: along C0's outward normal (face z) from its centre.
+    const c0 = this.faceLocal.find((f) => f.name === 'C0');
+    const us = mt.sensors && mt.sensors.ultrasonic;
+    if (c0 && us && us.max_range > 0) {
+      const r = us.max_range, rad = r * Math.tan(us.half_angle);
+      const cone = new THREE.ConeGeometry(rad, r, 24, 1, true);
+      // Apex at the face centre, opening along +z.
+      cone.rotateX(-Math.PI / 2);
+      cone.translate(0, 0, r / 2);
+      const mat = new THREE.MeshBasicMaterial({ color: '#3b82f6', transparent: true, opacity: 0.12, side: THREE.DoubleSide, depthWrite: false });
+      this.cones = new THREE.InstancedMesh(cone, mat, n);
+      this.cones.frustumCulled = false;
+      this.cones.userData = { frame: c0.frame, local: c0.T };
+      this.group('sensors', false).add(this.cones);
+    }
+  }
+
+  /// Shows `poses` (7 per body): every box, cone, label and dock marker moves there.
+  setPoses(poses) {
+    this.poses.set(poses);
+    const n = this.n;
+    const world = [new Array(n), new Array(n)];
+    for (const mesh of this.meshes.concat(this.cones ? [this.cones] : [])) {
+      if (mesh === this.cones && !this.groups.sensors.visible) continue;
+      const { frame, local } = mesh.userData;
+      const arr = mesh.instanceMatrix.array;
+      for (let i = 0; i < n; ++i) {
+        poseMatrix(this.poses, (2 * i + frame) * 7, _m);
+        _m2.multiplyMatrices(_m, local);
+        _m2.toArray(arr, 16 * i);
+      }
+      mesh.instanceMatrix.needsUpdate = true;
+    }
+    void world;
+    this.updateLabels();
+    this.updateDockMarkers();
+    this.requestRender();
+  }
+
+  faceWorld(module, faceName, out) {
+    const f = this.faceLocal.find((x) => x.name === faceName);
+    if (!f) return null;
+    poseMatrix(this.poses, (2 * module + f.frame) * 7, _m);
+    return out.multiplyMatrices(_m, f.T);
+  }
+
+  setDead(deadFlags) {
+    let changed = false;
+    for (let i = 0; i < this.n; ++i) if (this.dead[i] !== deadFlags[i]) { this.dead[i] = deadFlags[i]; changed = true; }
+    if (!changed) return;
+    for (const mesh of this.meshes) {
+      const f = mesh.userData.frame;
+      for (let i = 0; i < this.n; ++i) mesh.setColorAt(i, this.dead[i] ? DEAD : this.colors[f][i]);
+      mesh.instanceColor.needsUpdate = true;
+    }
+    this.requestRender();
+  }
+
+  setFlat(on) {
+    this.flat = on;
+    for (const mesh of this.meshes) mesh.material = on ? this.flatMat : this.litMat;
+    this.requestRender();
+  }
+
+  // Face labels C0..C3: a sprite per face and module, made on first use; only for scenes of at most
+  // MAX_LABELLED_MODULES modules (thousands of sprites would make the page unusable).
+  setLabels(on) {
+    if (on && this.n > MAX_LABELLED_MODULES) return false;
+    const g = this.group('labels', false);
+    if (on && g.children.length === 0) {
+      for (let i = 0; i < this.n; ++i)
+        for (const f of this.faceLocal) {
+          const s = labelSprite(f.name);
+          s.userData = { module: i, face: f.name };
+          s.scale.set(0.03, 0.015, 1);
+          g.add(s);
+        }
+    }
+    g.visible = on;
+    this.updateLabels();
+    this.requestRender();
+    return true;
+  }
+
+  updateLabels() {
+    const g = this.groups.labels;
+    if (!g || !g.visible) return;
+    const edge = this.data.module_type.edge || 0.1;
+    for (const s of g.children) {
+      this.faceWorld(s.userData.module, s.userData.face, _m2);
+      s.position.setFromMatrixPosition(_m2);
+      // A little outside the face, along its normal.
+      const nz = new THREE.Vector3().setFromMatrixColumn(_m2, 2).multiplyScalar(0.12 * edge);
+      s.position.add(nz);
+    }
+  }
+
+  /// The docks shown: a marker on each passive face.
+  setDocks(docks) {
+    this.docks = docks;
+    this.updateDockMarkers();
+  }
+
+  updateDockMarkers() {
+    const g = this.group('docks');
+    const docks = this.docks || [];
+    if (!this.dockMesh || this.dockMesh.count < docks.length) {
+      if (this.dockMesh) g.remove(this.dockMesh);
+      const edge = this.data.module_type.edge || 0.1;
+      const geo = new THREE.CylinderGeometry(0.3 * edge, 0.3 * edge, 0.04 * edge, 20);
+      geo.rotateX(Math.PI / 2);
+      this.dockMesh = new THREE.InstancedMesh(geo, new THREE.MeshBasicMaterial({ color: '#111827' }), Math.max(16, docks.length * 2));
+      this.dockMesh.frustumCulled = false;
+      g.add(this.dockMesh);
+    }
+    let c = 0;
+    for (const k of docks) {
+      if (!this.faceWorld(k.passive, k.face, _m2)) continue;
+      this.dockMesh.setMatrixAt(c++, _m2);
+    }
+    this.dockMesh.count = c;
+    this.dockMesh.instanceMatrix.needsUpdate = true;
+    this.requestRender();
+  }
+
+  /// Contact points and forces (kind assembly): a dot at each point, an arrow of 0.01 m per N.
+  setContacts(contacts) {
+    const g = this.group('contacts');
+    for (const ch of [...g.children]) {
+      g.remove(ch);
+      if (ch.dispose) ch.dispose();
+    }
+    const dot = new THREE.SphereGeometry(0.004, 10, 8);
+    const mat = new THREE.MeshBasicMaterial({ color: '#dc2626' });
+    for (const c of contacts || []) {
+      const p = new THREE.Vector3(...c.point);
+      const s = new THREE.Mesh(dot, mat);
+      s.position.copy(p);
+      g.add(s);
+      const f = new THREE.Vector3(...c.force);
+      const len = f.length() * 0.01;
+      if (len > 1e-4) g.add(new THREE.ArrowHelper(f.clone().normalize(), p, len, 0xdc2626, Math.min(0.02, 0.3 * len), Math.min(0.01, 0.15 * len)));
+    }
+    this.requestRender();
+  }
+
+  /// World bounds of the modules at the current poses, the obstacles and (when small) the floor.
+  bounds() {
+    const box = new THREE.Box3();
+    const n = this.n;
+    for (let b = 0; b < 2 * n; ++b) box.expandByPoint(_p.set(this.poses[7 * b], this.poses[7 * b + 1], this.poses[7 * b + 2]));
+    const e = this.data.module_type.edge || 0.1;
+    box.expandByScalar(0.75 * e);
+    for (const o of this.data.obstacles || []) box.expandByPoint(new THREE.Vector3(...o.center));
+    return box;
+  }
+
+  /// Aims the camera at the whole scene: 'iso' (perspective, from the front left above), or 'top'
+  /// (orthographic, straight down, +y up on the screen). Returns the pixels per metre of 'top'.
+  fit(view = 'iso') {
+    const box = this.bounds();
+    const c = box.getCenter(new THREE.Vector3());
+    const sz = box.getSize(new THREE.Vector3());
+    const w = this.renderer.domElement.clientWidth || 800, h = this.renderer.domElement.clientHeight || 600;
+    const aspect = w / h;
+    let ppm = 0;
+    if (view === 'top') {
+      const halfH = 0.55 * Math.max(sz.y, sz.x / aspect, 1e-3);
+      this.ortho.left = -halfH * aspect;
+      this.ortho.right = halfH * aspect;
+      this.ortho.top = halfH;
+      this.ortho.bottom = -halfH;
+      this.ortho.zoom = 1;
+      this.ortho.position.set(c.x, c.y, c.z + 100);
+      this.ortho.up.set(0, 1, 0);
+      this.ortho.lookAt(c);
+      this.ortho.updateProjectionMatrix();
+      this.useCamera(this.ortho, c);
+      ppm = h / (2 * halfH);
+    } else {
+      const r = Math.max(0.5 * sz.length(), 0.05);
+      const dist = r / Math.sin((this.persp.fov * Math.PI) / 360) * 1.05;
+      const dir = new THREE.Vector3(-0.55, -1, 0.75).normalize();
+      this.persp.position.copy(c).addScaledVector(dir, dist);
+      this.persp.near = dist / 100;
+      this.persp.far = dist * 100;
+      this.persp.updateProjectionMatrix();
+      this.useCamera(this.persp, c);
+    }
+    this.requestRender();
+    return ppm;
+  }
+
+  useCamera(cam, target) {
+    this.camera = cam;
+    this.controls.object = cam;
+    this.controls.target.copy(target);
+    this.controls.update();
+  }
+
+  resize() {
+    const el = this.renderer.domElement.parentElement;
+    const w = el.clientWidth || 800, h = el.clientHeight || 600;
+    this.renderer.setSize(w, h);
+    this.persp.aspect = w / h;
+    this.persp.updateProjectionMatrix();
+    const halfH = (this.ortho.top - this.ortho.bottom) / 2;
+    const cx = (this.ortho.left + this.ortho.right) / 2;
+    this.ortho.left = cx - halfH * (w / h);
+    this.ortho.right = cx + halfH * (w / h);
+    this.ortho.updateProjectionMatrix();
+    this.requestRender();
+  }
+
+  requestRender() {
+    this.needsRender = true;
+  }
+
+  /// The render loop: draws when something changed, or every frame while `continuous`.
+  start(onFirstFrame) {
+    const loop = (now) => {
+      requestAnimationFrame(loop);
+      if (this.onFrame) this.onFrame(now);
+      if (this.needsRender || this.continuous) {
+        this.needsRender = false;
+        this.renderer.render(this.scene, this.camera);
+        this.frameCount++;
+        if (onFirstFrame) {
+          const f = onFirstFrame;
+          onFirstFrame = null;
+          f();
+        }
+      }
+    };
+    requestAnimationFrame(loop);
+  }
+
+  savePng(name) {
+    this.renderer.render(this.scene, this.camera);
+    const a = document.createElement('a');
+    a.download = name;
+    a.href = this.renderer.domElement.toDataURL('image/png');
+    document.body.appendChild(a);
+    a.click();
+    a.remove();
+  }
+}
