@@ -2,6 +2,7 @@
 // boxes placed at the body poses of the data (docs/viewer.md). Nothing here computes kinematics.
 import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
+import { mergeGeometries } from 'three/examples/jsm/utils/BufferGeometryUtils.js';
 import { frameIndex } from './data.js';
 
 const DEAD = new THREE.Color('#8a8a8a');
@@ -19,8 +20,24 @@ function localMatrix(pose7) {
   return poseMatrix(pose7, 0, new THREE.Matrix4());
 }
 
-function boxLocal(b) {
-  return new THREE.Matrix4().compose(new THREE.Vector3(...b.center), new THREE.Quaternion(), new THREE.Vector3(...b.size));
+// One geometry per frame: its boxes merged, in the frame's axes (one instanced draw call per frame).
+function frameGeometry(boxes) {
+  const parts = boxes.map((b) => {
+    const g = new THREE.BoxGeometry(...b.size);
+    g.translate(...b.center);
+    return g;
+  });
+  return parts.length === 1 ? parts[0] : mergeGeometries(parts);
+}
+
+/// Rendering options from the page's query string: ?aa=0|1 (antialiasing; default on below
+/// AA_MAX_MODULES modules), ?pr=X (pixel ratio; default the screen's, at most 2).
+export const AA_MAX_MODULES = 2000;
+function quality(n) {
+  const q = new URLSearchParams(location.search);
+  const aa = q.has('aa') ? q.get('aa') !== '0' : n <= AA_MAX_MODULES;
+  const pr = q.has('pr') ? Number(q.get('pr')) : Math.min(window.devicePixelRatio || 1, 2);
+  return { aa, pr: pr > 0 ? pr : 1 };
 }
 
 function labelSprite(text) {
@@ -48,8 +65,9 @@ export class Scene3D {
   constructor(container, data) {
     this.data = data;
     this.n = data.modules.length;
-    this.renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
-    this.renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
+    const q = quality(this.n);
+    this.renderer = new THREE.WebGLRenderer({ antialias: q.aa, preserveDrawingBuffer: true });
+    this.renderer.setPixelRatio(q.pr);
     this.renderer.setClearColor('#f4f5f7');
     container.appendChild(this.renderer.domElement);
     this.scene = new THREE.Scene();
@@ -116,7 +134,6 @@ export class Scene3D {
   buildModules() {
     const mt = this.data.module_type;
     const n = this.n;
-    const unit = new THREE.BoxGeometry(1, 1, 1);
     this.meshes = [];
     this.litMat = new THREE.MeshLambertMaterial({ color: '#ffffff' });
     this.flatMat = new THREE.MeshBasicMaterial({ color: '#ffffff' });
@@ -124,14 +141,13 @@ export class Scene3D {
     const colB = this.data.modules.map((m) => new THREE.Color(m.color_b));
     this.colors = [colA, colB];
     mt.frames.forEach((fr, f) => {
-      for (const b of fr.boxes) {
-        const mesh = new THREE.InstancedMesh(unit, this.litMat, n);
-        mesh.frustumCulled = false;
-        mesh.userData = { frame: f, local: boxLocal(b) };
-        for (let i = 0; i < n; ++i) mesh.setColorAt(i, this.colors[f][i]);
-        this.group('modules').add(mesh);
-        this.meshes.push(mesh);
-      }
+      if (fr.boxes.length === 0) return;
+      const mesh = new THREE.InstancedMesh(frameGeometry(fr.boxes), this.litMat, n);
+      mesh.frustumCulled = false;
+      mesh.userData = { frame: f, local: null };
+      for (let i = 0; i < n; ++i) mesh.setColorAt(i, this.colors[f][i]);
+      this.group('modules').add(mesh);
+      this.meshes.push(mesh);
     });
     this.faceLocal = mt.faces.map((fc) => ({ name: fc.name, frame: frameIndex(fc.frame, 'face'), T: localMatrix(fc.pose), role: fc.role }));
     // Sensor cones: along C0's outward normal (face z) from its centre.
@@ -155,19 +171,17 @@ export class Scene3D {
   setPoses(poses) {
     this.poses.set(poses);
     const n = this.n;
-    const world = [new Array(n), new Array(n)];
     for (const mesh of this.meshes.concat(this.cones ? [this.cones] : [])) {
       if (mesh === this.cones && !this.groups.sensors.visible) continue;
       const { frame, local } = mesh.userData;
       const arr = mesh.instanceMatrix.array;
       for (let i = 0; i < n; ++i) {
         poseMatrix(this.poses, (2 * i + frame) * 7, _m);
-        _m2.multiplyMatrices(_m, local);
-        _m2.toArray(arr, 16 * i);
+        if (local) _m2.multiplyMatrices(_m, local).toArray(arr, 16 * i);
+        else _m.toArray(arr, 16 * i);
       }
       mesh.instanceMatrix.needsUpdate = true;
     }
-    void world;
     this.updateLabels();
     this.updateDockMarkers();
     this.requestRender();

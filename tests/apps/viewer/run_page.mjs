@@ -12,6 +12,7 @@
 //   --colours             every module's two colours are visible in the 3-D view (flat colours).
 //   --move joint:J:K      setJoint(J, K) must change the picture; --move seek:T  likewise for seek(T).
 //   --fps SECONDS         play the track at 1x and log measureFps(SECONDS) (logged, never a failure).
+//   --query Q             open PAGE.html?Q (the page's rendering options, docs/viewer.md).
 // Screenshots (the WebGL canvas as the page's "Save PNG" gets it) stay in OUT_DIR.
 import { createRequire } from 'node:module';
 import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
@@ -37,6 +38,7 @@ for (let i = 2; i < argv.length; ++i) {
   else if (a === '--colours') checks.colours = true;
   else if (a === '--move') checks.moves.push(argv[++i]);
   else if (a === '--fps') checks.fps = Number(argv[++i]);
+  else if (a === '--query') checks.query = argv[++i];
   else {
     console.error(`run_page: unknown argument ${a}`);
     process.exit(2);
@@ -63,7 +65,7 @@ let exitCode = 0;
 try {
   const page = await browser.newPage();
   await page.setViewport({ width: W, height: H, deviceScaleFactor: 1 });
-  const url = pathToFileURL(resolve(pagePath)).href;
+  const url = pathToFileURL(resolve(pagePath)).href + (checks.query ? `?${checks.query}` : '');
   const blocked = [];
   await page.setRequestInterception(true);
   page.on('request', (req) => {
@@ -122,13 +124,31 @@ try {
     const colours = [];
     data.modules.forEach((m, i) => colours.push({ hex: m.color_a, module: i, frame: 0 }, { hex: m.color_b, module: i, frame: 1 }));
     if (checks.colours) {
-      await page.evaluate(() => window.m2rViewer.toggle('flat', true));
+      await page.evaluate(hideOverlays);
       const flat = await canvasPng(`${name}-flat.png`);
       const counts = countNear(flat, colours.map((c) => c.hex), 3);
       const missing = colours.filter((c, k) => counts[k] < 30);
       log(`3-D view, flat colours: every module colour has >= 30 px: ${missing.length === 0} (min ${Math.min(...counts)} px)`);
       if (missing.length) fail(`colours not visible: ${missing.map((c) => `module ${c.module} frame ${c.frame} ${c.hex}`).join(', ')}`);
       await page.evaluate(() => window.m2rViewer.toggle('flat', false));
+    }
+    if (data.kind === 'recording' && (data.recording.deaths || []).length) {
+      // Dead modules are drawn grey (#8a8a8a): none at the start, some once every death has happened.
+      const grey = async (t, file) => {
+        await page.evaluate((s) => {
+          window.m2rViewer.toggle('flat', true);
+          window.m2rViewer.seek(s);
+        }, t);
+        return countNear(await canvasPng(file), ['#8a8a8a'], 2)[0];
+      };
+      const g0 = await grey(0, `${name}-alive.png`);
+      const g1 = await grey(Math.max(...data.recording.deaths.map((x) => x.t)), `${name}-dead.png`);
+      log(`grey (dead) pixels: ${g0} at the start, ${g1} after the deaths`);
+      if (g0 !== 0 || g1 < 5) fail(`dead modules: expected no grey pixel at the start and some after the deaths, got ${g0} and ${g1}`);
+      await page.evaluate(() => {
+        window.m2rViewer.toggle('flat', false);
+        window.m2rViewer.seek(0);
+      });
     }
     if (checks.topAreas) topAreas(data, colours, await topView(page, canvasPng));
     for (const mv of checks.moves) {
@@ -168,6 +188,19 @@ if (failures) exitCode = 1;
 log(failures ? `${failures} failure(s); screenshots in ${outDir}` : `all checks passed; screenshots in ${outDir}`);
 process.exit(exitCode);
 
+// Flat colours, and everything but the modules' boxes hidden (markers, cones, paths, labels, the floor).
+function hideOverlays() {
+  const v = window.m2rViewer;
+  for (const t of ['floor', 'docks', 'labels', 'contacts', 'events', 'paths', 'sensors']) {
+    try {
+      v.toggle(t, false);
+    } catch (e) {
+      /* a toggle this kind of page lacks */
+    }
+  }
+  v.toggle('flat', true);
+}
+
 function stats(img) {
   const { data, width, height } = img;
   const bg = [data[0], data[1], data[2]];
@@ -206,18 +239,8 @@ function diffFraction(a, b) {
 }
 
 async function topView(page, canvasPng) {
-  const ppm = await page.evaluate(() => {
-    const v = window.m2rViewer;
-    for (const t of ['floor', 'docks', 'labels', 'contacts', 'events', 'paths', 'sensors']) {
-      try {
-        v.toggle(t, false);
-      } catch (e) {
-        /* a toggle this kind of page lacks */
-      }
-    }
-    v.toggle('flat', true);
-    return v.view('top');
-  });
+  await page.evaluate(hideOverlays);
+  const ppm = await page.evaluate(() => window.m2rViewer.view('top'));
   return { ppm, img: await canvasPng(`${name}-top.png`) };
 }
 

@@ -1,16 +1,14 @@
 #!/usr/bin/env bash
-# Browser tests of the 3-D viewer's page (registered with CTest as viewer_page_chromium and viewer_fps_10000):
-#   viewer_test.sh [--fps] NODE VIEW_PAGE_BIN OUT_DIR
+# Browser tests of the 3-D viewer's page (registered with CTest as viewer_page_* and viewer_fps_10000):
+#   viewer_test.sh NODE VIEW_PAGE_BIN OUT_DIR CASE      CASE: assembly, plan, recording, bad or fps
 # Writes viewer data with make_data.mjs, pages with m2r_view_page (viewerPageHtml), and opens each with
 # run_page.mjs in headless Chromium (no network): every kind of page becomes ready, is not blank, shows
 # each module colour over the area of its boxes seen from above (free modules on a grid), changes when a
 # slider moves (setJoint, seek), logs no console error; pages of bad data are refused with a message.
-# --fps: the frame-rate probe instead, 10 000 instanced modules playing (logged, docs/performance.md).
+# fps: the frame-rate probe, 10 000 instanced modules playing (logged, never a failure; docs/performance.md).
 # Run from the repository root. Screenshots stay in OUT_DIR.
 set -uo pipefail
-fps=0
-if [[ ${1:-} == --fps ]]; then fps=1; shift; fi
-node=$1 page=$2 out=$3
+node=$1 page=$2 out=$3 case=$4
 here=$(dirname "${BASH_SOURCE[0]}")
 rm -rf "$out" && mkdir -p "$out"
 failures=0
@@ -27,16 +25,18 @@ run() {  # run NAME CHECKS...
   "$node" "$here/run_page.mjs" "$out/$name.html" "$out" "$@" || failures=$((failures + 1))
 }
 
-if ((fps)); then
-  make_page fps10000 recording 10000 --frames 5 --spacing 0.15 && run fps10000 --fps 4
-else
-  make_page assembly4 assembly 4 && run assembly4 --top-areas --colours --move joint:1:6 --move joint:2:0
-  make_page plan4 plan 4 && run plan4 --top-areas --colours --move seek:3.5
-  make_page recording6 recording 6 --frames 30 && run recording6 --top-areas --colours --move seek:2.5
-  make_page recording400 recording 400 --frames 30 && run recording400 --move seek:2.5
-  make_page badversion bad-version 2 && run badversion --expect-error "version"
-  make_page badtrack bad-track 3 && run badtrack --expect-error "truncated"
-fi
+case $case in
+  assembly) make_page assembly4 assembly 4 && run assembly4 --top-areas --colours --move joint:1:6 --move joint:2:0 ;;
+  plan) make_page plan4 plan 4 && run plan4 --top-areas --colours --move seek:3.5 ;;
+  recording)
+    make_page recording6 recording 6 --frames 30 && run recording6 --top-areas --colours --move seek:2.5
+    make_page recording400 recording 400 --frames 30 && run recording400 --move seek:2.5 ;;
+  bad)
+    make_page badversion bad-version 2 && run badversion --expect-error "version"
+    make_page badtrack bad-track 3 && run badtrack --expect-error "truncated" ;;
+  fps) make_page fps10000 recording 10000 --frames 5 --spacing 0.15 && run fps10000 --fps 4 ;;
+  *) echo "viewer_test: unknown CASE $case"; exit 2 ;;
+esac
 if ((failures)); then
   echo "viewer_test: $failures page(s) failed; screenshots in $out"
   exit 1
