@@ -257,7 +257,12 @@ ViewerJson assemblyViewerData(const std::vector<ViewerAssembly>& list, const std
   const std::string title = !opt.title.empty() ? opt.title
                             : list.size() == 1 ? list.front().assembly.name
                                                : std::to_string(list.size()) + " assemblies";
-  ViewerJson j = common("assembly", title, source, spec, list.front().assembly.ids);
+  // The top-level modules: the largest assembly's (colours go by index, so every assembly's own list is a
+  // prefix of it in colour).
+  const ViewerAssembly* largest = &list.front();
+  for (const ViewerAssembly& va : list)
+    if (va.assembly.size() > largest->assembly.size()) largest = &va;
+  ViewerJson j = common("assembly", title, source, spec, largest->assembly.ids);
   bool any_floor = false;
   Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
   ViewerJson assemblies = ViewerJson::array();

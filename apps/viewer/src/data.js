@@ -74,23 +74,26 @@ export function checkData(d) {
       if (!Number.isInteger(k.passive) || k.passive < 0 || k.passive >= n) fail(`${what}[${i}].passive: not a module index: ${JSON.stringify(k.passive)}`);
     });
   checkDocks(d.docks, 'docks');
-  const checkState = (s, what) => {
-    if (!s || !Array.isArray(s.poses) || s.poses.length !== 14 * n || !s.poses.every(isNum))
-      fail(`${what}.poses: expected ${14 * n} numbers (7 per body, 2 bodies per module)`);
+  const checkState = (s, what, na = n) => {
+    if (!s || !Array.isArray(s.poses) || s.poses.length !== 14 * na || !s.poses.every(isNum))
+      fail(`${what}.poses: expected ${14 * na} numbers (7 per body, 2 bodies per module)`);
   };
   if (d.kind === 'assembly') {
     if (!Array.isArray(d.assemblies) || d.assemblies.length === 0) fail('assemblies: expected a non-empty list');
     d.assemblies.forEach((a, ai) => {
       const w = `assemblies[${ai}]`;
+      // An assembly's own modules (docs/viewer.md): at most the top-level list, the largest assembly's.
+      const na = Array.isArray(a.modules) ? a.modules.length : n;
+      if (na < 1 || na > n) fail(`${w}.modules: expected 1 to ${n} modules, got ${na}`);
       checkDocks(a.docks, `${w}.docks`);
-      checkState(a.rest, `${w}.rest`);
+      checkState(a.rest, `${w}.rest`, na);
       if (!Array.isArray(a.joints) || !Array.isArray(a.table) || a.table.length !== a.joints.length)
         fail(`${w}: expected one table row per joint`);
       a.joints.forEach((j, ji) => {
         if (!Array.isArray(j.samples) || j.samples.length === 0 || !j.samples.every(isNum)) fail(`${w}.joints[${ji}].samples: expected numbers`);
         if (!Array.isArray(a.table[ji]) || a.table[ji].length !== j.samples.length)
           fail(`${w}.table[${ji}]: expected ${j.samples.length} states, one per sample`);
-        a.table[ji].forEach((s, k) => checkState(s, `${w}.table[${ji}][${k}]`));
+        a.table[ji].forEach((s, k) => checkState(s, `${w}.table[${ji}][${k}]`, na));
       });
     });
   } else {

@@ -116,6 +116,7 @@ class Viewer {
       this.side.append(el('div', { class: 'm2r-joint' }, el('span', {}, `${this.data.modules[j.module] ? this.data.modules[j.module].id : j.module}`), input, out));
       return { input, out, rest };
     });
+    this.scene.setShown(Array.isArray(a.modules) ? a.modules.length : this.data.modules.length);
     this.scene.setDocks(a.docks || this.data.docks || []);
     this.showState(a.rest, 'rest');
     this.scene.fit(this.scene.camera === this.scene.ortho ? 'top' : 'iso');

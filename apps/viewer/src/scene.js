@@ -167,6 +167,14 @@ export class Scene3D {
     }
   }
 
+  /// Draws modules 0 .. k-1 only (an assembly page's assembly of fewer modules than the largest).
+  setShown(k) {
+    this.shown = k;
+    for (const mesh of this.meshes.concat(this.cones ? [this.cones] : [])) mesh.count = k;
+    this.updateLabels();
+    this.requestRender();
+  }
+
   /// Shows `poses` (7 per body): every box, cone, label and dock marker moves there.
   setPoses(poses) {
     this.poses.set(poses);
@@ -236,7 +244,9 @@ export class Scene3D {
     const g = this.groups.labels;
     if (!g || !g.visible) return;
     const edge = this.data.module_type.edge || 0.1;
+    const shown = this.shown ?? this.n;
     for (const s of g.children) {
+      s.visible = s.userData.module < shown;
       this.faceWorld(s.userData.module, s.userData.face, _m2);
       s.position.setFromMatrixPosition(_m2);
       // A little outside the face, along its normal.
@@ -297,7 +307,7 @@ export class Scene3D {
   /// World bounds of the modules at the current poses, the obstacles and (when small) the floor.
   bounds() {
     const box = new THREE.Box3();
-    const n = this.n;
+    const n = this.shown ?? this.n;
     for (let b = 0; b < 2 * n; ++b) box.expandByPoint(_p.set(this.poses[7 * b], this.poses[7 * b + 1], this.poses[7 * b + 2]));
     const e = this.data.module_type.edge || 0.1;
     box.expandByScalar(0.75 * e);
