@@ -82,8 +82,7 @@ ViewKind detectKind(const std::string& path) {
   if (root["modules"]) return ViewKind::Assembly;
   std::string keys;
   for (const auto& kv : root) keys += (keys.empty() ? "" : ", ") + messageValue(kv.first.as<std::string>(""));
-  what("none of them (top-level keys: " + keys + ")", 1);
-  return ViewKind::Assembly;
+  throw InputError(path, 1, "not an assembly file, a plan or a recording (top-level keys: " + keys + "): " + kTakes);
 }
 
 // -o must name a file in an existing folder: the page is one file, and a mistyped folder is refused rather

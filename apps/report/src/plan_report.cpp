@@ -15,6 +15,7 @@
 #include "m2r/report/svg_common.hpp"
 #include "m2r/report/svg_plot.hpp"
 #include "m2r/report/svg_scene.hpp"
+#include "m2r/topology/module_pose.hpp"
 
 namespace m2r::report {
 
@@ -77,14 +78,13 @@ SceneTopView topView(const WorldState& w, const std::vector<int>& highlight) {
   v.floor_x = w.floor.size_x;
   v.floor_y = w.floor.size_y;
   for (const planner::Obstacle& o : w.obstacles) v.obstacles.push_back({o.name, o.center, o.size, o.yaw});
-  const JointSpec& j = w.spec->joint;
   for (int i = 0; i < w.size(); ++i) {
     const planner::WorldModule& m = w.modules[static_cast<size_t>(i)];
     TopViewModule t;
     t.id = m.id;
     t.color = i;
     t.T_world_frame[0] = m.T_world_module;
-    t.T_world_frame[1] = m.T_world_module * expRevolute(j.axis, j.point, m.alpha);
+    t.T_world_frame[1] = moduleFramePose(*w.spec, m.T_world_module, m.alpha, 1);
     t.highlight = std::find(highlight.begin(), highlight.end(), i) != highlight.end();
     v.modules.push_back(t);
   }
