@@ -638,6 +638,14 @@ TEST(CliEnumerate, ReportPicturesLinkToTheirAssemblyInOneViewerPage) {
   EXPECT_EQ(d["kind"], "assembly");
   const json& assemblies = d["assemblies"];
   ASSERT_EQ(assemblies.size(), hrefs.size());
+  // assemblies of 1 to 4 modules on one page: the top-level modules are the largest one's, each its own
+  size_t largest = 0;
+  for (const json& e : assemblies) {
+    largest = std::max(largest, e["modules"].size());
+    EXPECT_EQ(e["rest"]["poses"].size(), 14 * e["modules"].size());
+  }
+  EXPECT_EQ(d["modules"].size(), largest);
+  EXPECT_EQ(largest, 4u);
   // The gallery of n = 3 against gallery-n3.jsonl, in order.
   std::vector<json> n3;
   for (const json& e : assemblies)
