@@ -21,7 +21,6 @@
 #include "m2r/report/svg_assembly.hpp"
 #include "m2r/report/svg_scene.hpp"
 #include "m2r/report/viewer_data.hpp"
-#include "m2r/report/viewer_page.hpp"
 #include "m2r/topology/errors.hpp"
 #include "m2r/topology/text.hpp"
 
@@ -102,8 +101,7 @@ int runPlan(const PlanArgs& args) {
                   {"final.yaml", "final.yaml (the scene the plan ends in)"}};
       // The plan's 3-D viewer beside the report (docs/viewer.md); each step's figure links to its end.
       const report::ViewerJson view = report::planViewerData(plan, "plan.json", planner::toString(result.verdict));
-      writeFileAtomic((fs::path(args.report_dir) / "view.html").string(),
-                      report::viewerPageHtml(view["title"].get<std::string>(), view.dump()));
+      writeFileAtomic((fs::path(args.report_dir) / "view.html").string(), report::viewerPage(view));
       in.viewer = "view.html";
     }
     report_index = (fs::path(args.report_dir) / "index.html").string();

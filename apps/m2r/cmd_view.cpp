@@ -12,7 +12,6 @@
 #include "floor_cli.hpp"
 #include "m2r/planner/plan.hpp"
 #include "m2r/report/viewer_data.hpp"
-#include "m2r/report/viewer_page.hpp"
 #include "m2r/swarm/recording.hpp"
 #include "m2r/topology/errors.hpp"
 #include "m2r/topology/text.hpp"
@@ -165,7 +164,7 @@ void addViewCommand(CLI::App& app, int& exit_code) {
         break;
       }
     }
-    const std::string page = report::viewerPageHtml(data["title"].get<std::string>(), data.dump());
+    const std::string page = report::viewerPage(data);
     writeFileAtomic(v->output, page);
     if (v->json) {
       printJson(Json{{"kind", kind_name}, {"modules", modules}, {"frames", frames}, {"bytes", page.size()},

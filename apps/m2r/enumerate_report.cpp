@@ -9,7 +9,6 @@
 #include "m2r/report/svg_common.hpp"
 #include "m2r/report/svg_plot.hpp"
 #include "m2r/report/viewer_data.hpp"
-#include "m2r/report/viewer_page.hpp"
 
 namespace m2r::cli::enumerate {
 
@@ -302,7 +301,7 @@ std::string writeReport(const std::string& dir, const ReportInput& in) {
     opt.title = "Enumeration: the pictured configurations";
     opt.joint_step = kViewerJointStep;
     const report::ViewerJson view = report::assemblyViewerData(viewer, "index.html", opt);
-    writeFileAtomic((fs::path(dir) / "view.html").string(), report::viewerPageHtml(opt.title, view.dump()));
+    writeFileAtomic((fs::path(dir) / "view.html").string(), report::viewerPage(view));
   }
   const std::string path = (fs::path(dir) / "index.html").string();
   writeFileAtomic(path, page.str());

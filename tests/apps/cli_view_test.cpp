@@ -274,6 +274,17 @@ TEST(CliView, AssemblyOnItsBaseHasNoFloorAndNoContacts) {
   expectPoses(row.back()["poses"].get<std::vector<double>>(), bodiesOf(data), 1e-6, 1e-6, "base, joint 0 at upper");
 }
 
+// A file name that is not UTF-8 (any byte string is a Linux file name) still gives a page: the name is
+// written with U+FFFD in the data.
+TEST(CliView, AFileNameThatIsNotUtf8IsShown) {
+  const fs::path dir = tempDir("cli_view");
+  const std::string file = (dir / "two-branch-\xff.yaml").string(), out = (dir / "v.html").string();
+  fs::copy_file("examples/assemblies/two-branch.yaml", file);
+  const CliResult r = view("'" + file + "' -o '" + out + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(pageData(out)["source"].get<std::string>().find("two-branch-\xEF\xBF\xBD.yaml"), std::string::npos);
+}
+
 // ---- Plans --------------------------------------------------------------------------------------------
 
 std::shared_ptr<const ModuleSpec> spec() { return std::make_shared<const ModuleSpec>(defaultModuleSpec()); }

@@ -18,6 +18,7 @@
 #include "m2r/report/plan_report.hpp"
 #include "m2r/report/svg_assembly.hpp"
 #include "m2r/report/svg_common.hpp"
+#include "m2r/report/viewer_page.hpp"
 #include "m2r/topology/errors.hpp"
 #include "m2r/topology/floor_contact.hpp"
 #include "m2r/topology/forward_kinematics.hpp"
@@ -556,6 +557,12 @@ ViewerJson recordingViewerData(const swarm::Recording& rec, const ViewerOptions&
                     {"deaths", deaths},
                     {"end", end}};
   return j;
+}
+
+std::string viewerPage(const ViewerJson& data) {
+  const std::string json = data.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  const auto title = data.find("title");
+  return viewerPageHtml(title != data.end() && title->is_string() ? title->get<std::string>() : "", json);
 }
 
 // ---- Tracks ------------------------------------------------------------------------------------------

@@ -54,6 +54,10 @@ ViewerJson planViewerData(const planner::Plan& plan, const std::string& source, 
 /// kind "recording".
 ViewerJson recordingViewerData(const swarm::Recording& recording, const ViewerOptions& options = {});
 
+/// The page of `data` (viewer_page.hpp): its title, the data as JSON text (invalid UTF-8 in a file name
+/// replaced by U+FFFD rather than refused).
+std::string viewerPage(const ViewerJson& data);
+
 /// A track (docs/viewer.md "tracks") being built: frames of every body's pose; each frame keeps only the
 /// bodies whose float32 pose changed, and a frame becomes a key frame (every body) when the entries written
 /// since the last key frame reach `key_every` times the body count (frame 0 is always a key frame).
