@@ -67,6 +67,11 @@ class Viewer {
       s.requestRender();
     });
     this.addToggle('flat', 'flat colours', false, (on) => s.setFlat(on));
+    if (s.points)
+      this.addToggle('boxes', 'boxes when far', false, (on) => {
+        s.forceBoxes = on;
+        s.requestRender();
+      });
     this.addToggle('floor', 'floor', true, (on) => {
       s.group('floor').visible = on;
       s.requestRender();

@@ -60,6 +60,11 @@ function labelSprite(text) {
 }
 
 export const MAX_LABELLED_MODULES = 200;
+/// Scenes of more than POINTS_MIN_MODULES modules draw each body as one square point instead of its boxes
+/// while a module's edge spans fewer than POINTS_MAX_PIXELS pixels on screen (a far view of a swarm): the
+/// boxes' vertex work would dominate software renderers, and a box that small shows nothing more.
+export const POINTS_MIN_MODULES = 2000;
+export const POINTS_MAX_PIXELS = 8;
 
 export class Scene3D {
   constructor(container, data) {
@@ -150,6 +155,29 @@ export class Scene3D {
       this.meshes.push(mesh);
     });
     this.faceLocal = mt.faces.map((fc) => ({ name: fc.name, frame: frameIndex(fc.frame, 'face'), T: localMatrix(fc.pose), role: fc.role }));
+    if (n > POINTS_MIN_MODULES) {
+      const geo = new THREE.BufferGeometry();
+      geo.setAttribute('position', new THREE.BufferAttribute(new Float32Array(6 * n), 3));
+      const col = new Float32Array(6 * n);
+      for (let i = 0; i < n; ++i) for (let f = 0; f < 2; ++f) this.colors[f][i].toArray(col, 3 * (2 * i + f));
+      geo.setAttribute('color', new THREE.BufferAttribute(col, 3));
+      const edge = mt.edge || 0.1;
+      this.points = new THREE.Points(geo, new THREE.PointsMaterial({ size: 0.7 * edge, vertexColors: true, sizeAttenuation: true }));
+      this.points.frustumCulled = false;
+      this.points.visible = false;
+      // Each body's point: the centre of its frame's boxes' volume.
+      this.pointLocal = mt.frames.map((fr) => {
+        const c = new THREE.Vector3();
+        let v = 0;
+        for (const b of fr.boxes) {
+          const w = b.size[0] * b.size[1] * b.size[2];
+          c.addScaledVector(new THREE.Vector3(...b.center), w);
+          v += w;
+        }
+        return v > 0 ? c.divideScalar(v) : c;
+      });
+      this.group('modules').add(this.points);
+    }
     // Sensor cones: along C0's outward normal (face z) from its centre.
     const c0 = this.faceLocal.find((f) => f.name === 'C0');
     const us = mt.sensors && mt.sensors.ultrasonic;
@@ -182,9 +210,34 @@ export class Scene3D {
       }
       mesh.instanceMatrix.needsUpdate = true;
     }
+    if (this.points) {
+      const arr = this.points.geometry.attributes.position.array;
+      for (let b = 0; b < 2 * n; ++b) {
+        poseMatrix(this.poses, 7 * b, _m);
+        _p.copy(this.pointLocal[b & 1]).applyMatrix4(_m).toArray(arr, 3 * b);
+      }
+      this.points.geometry.attributes.position.needsUpdate = true;
+    }
     this.updateLabels();
     this.updateDockMarkers();
     this.requestRender();
+  }
+
+  /// Screen pixels per metre at the orbit target.
+  pixelsPerMetre() {
+    const h = this.renderer.domElement.clientHeight || 600;
+    if (this.camera === this.ortho) return (h * this.ortho.zoom) / (this.ortho.top - this.ortho.bottom);
+    const dist = this.camera.position.distanceTo(this.controls.target);
+    return h / (2 * dist * Math.tan((this.persp.fov * Math.PI) / 360));
+  }
+
+  // Points or boxes (POINTS_MIN_MODULES), decided before each frame is drawn.
+  chooseDetail() {
+    if (!this.points) return;
+    const far = !this.forceBoxes && (this.data.module_type.edge || 0.1) * this.pixelsPerMetre() < POINTS_MAX_PIXELS;
+    if (far === this.points.visible) return;
+    this.points.visible = far;
+    for (const m of this.meshes) m.visible = !far;
   }
 
   faceWorld(module, faceName, out) {
@@ -202,6 +255,11 @@ export class Scene3D {
       const f = mesh.userData.frame;
       for (let i = 0; i < this.n; ++i) mesh.setColorAt(i, this.dead[i] ? DEAD : this.colors[f][i]);
       mesh.instanceColor.needsUpdate = true;
+    }
+    if (this.points) {
+      const col = this.points.geometry.attributes.color;
+      for (let i = 0; i < this.n; ++i) for (let f = 0; f < 2; ++f) (this.dead[i] ? DEAD : this.colors[f][i]).toArray(col.array, 3 * (2 * i + f));
+      col.needsUpdate = true;
     }
     this.requestRender();
   }
@@ -373,6 +431,7 @@ export class Scene3D {
       if (this.onFrame) this.onFrame(now);
       if (this.needsRender || this.continuous) {
         this.needsRender = false;
+        this.chooseDetail();
         this.renderer.render(this.scene, this.camera);
         this.frameCount++;
         if (onFirstFrame) {
@@ -386,6 +445,7 @@ export class Scene3D {
   }
 
   savePng(name) {
+    this.chooseDetail();
     this.renderer.render(this.scene, this.camera);
     const a = document.createElement('a');
     a.download = name;
