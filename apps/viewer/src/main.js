@@ -85,11 +85,18 @@ class Viewer {
     this.bar.append(this.status);
   }
 
+  // The side panel; the 3-D view keeps the rest of the window.
+  addSide() {
+    this.side = el('div', { id: 'm2r-side' });
+    document.getElementById('m2r-root').append(this.side);
+    this.view.style.right = '340px';
+    this.scene.resize();
+  }
+
   // kind "assembly": a selector of assemblies and one slider per joint, playing the sampled table.
   buildAssembly() {
     const d = this.data;
-    this.side = el('div', { id: 'm2r-side' });
-    document.getElementById('m2r-root').append(this.side);
+    this.addSide();
     this.addToggle('contacts', 'contacts and forces', true, (on) => {
       this.scene.group('contacts').visible = on;
       this.scene.requestRender();
@@ -200,11 +207,10 @@ class Viewer {
 
   buildPlanPanel() {
     const p = this.data.plan;
-    this.side = el('div', { id: 'm2r-side' });
-    document.getElementById('m2r-root').append(this.side);
+    this.addSide();
     this.actionNow = el('div', { id: 'm2r-action' });
     this.side.append(el('h2', {}, `plan: ${p.verdict || 'planned'}, ${(p.duration || this.duration).toFixed(2)} s`), this.actionNow, el('h2', {}, 'joint load'));
-    this.plot = new TorquePlot(this.side, p.torque, this.duration);
+    this.plot = new TorquePlot(this.side, p.torque, p.actions);
     this.side.append(el('h2', {}, 'actions'));
     const ol = el('ol', { id: 'm2r-actions' });
     this.actionItems = p.actions.map((a) => {

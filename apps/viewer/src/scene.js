@@ -119,7 +119,9 @@ export class Scene3D {
       const floor = new THREE.Mesh(new THREE.PlaneGeometry(sx, sy), new THREE.MeshBasicMaterial({ color: '#e6e8ec' }));
       floor.position.z = -0.0005;
       this.group('floor').add(floor);
-      const step = sx > 20 || sy > 20 ? 1 : 0.1;
+      // Lines every edge (the lattice pitch) times a power of 10: at most 60 lines a side.
+      let step = d.module_type.edge || 0.1;
+      while (Math.max(sx, sy) / step > 60) step *= 10;
       const pts = [];
       for (let x = -sx / 2; x <= sx / 2 + 1e-9; x += step) pts.push(x, -sy / 2, 0, x, sy / 2, 0);
       for (let y = -sy / 2; y <= sy / 2 + 1e-9; y += step) pts.push(-sx / 2, y, 0, sx / 2, y, 0);
@@ -162,7 +164,10 @@ export class Scene3D {
       for (let i = 0; i < n; ++i) for (let f = 0; f < 2; ++f) this.colors[f][i].toArray(col, 3 * (2 * i + f));
       geo.setAttribute('color', new THREE.BufferAttribute(col, 3));
       const edge = mt.edge || 0.1;
-      this.points = new THREE.Points(geo, new THREE.PointsMaterial({ size: 0.7 * edge, vertexColors: true, sizeAttenuation: true }));
+      // three.js attenuates a point's size as size * (viewport height / 2) / depth: divided by tan(fov / 2),
+      // a point spans about 0.7 edge at any distance, like the module it stands for.
+      const size = (0.7 * edge) / Math.tan((this.persp.fov * Math.PI) / 360);
+      this.points = new THREE.Points(geo, new THREE.PointsMaterial({ size, vertexColors: true, sizeAttenuation: true }));
       this.points.frustumCulled = false;
       this.points.visible = false;
       // Each body's point: the centre of its frame's boxes' volume.
@@ -235,6 +240,8 @@ export class Scene3D {
   chooseDetail() {
     if (!this.points) return;
     const far = !this.forceBoxes && (this.data.module_type.edge || 0.1) * this.pixelsPerMetre() < POINTS_MAX_PIXELS;
+    if (far && this.camera === this.ortho) this.points.material.size = 0.7 * (this.data.module_type.edge || 0.1) * this.pixelsPerMetre();
+    else if (far) this.points.material.size = (0.7 * (this.data.module_type.edge || 0.1)) / Math.tan((this.persp.fov * Math.PI) / 360);
     if (far === this.points.visible) return;
     this.points.visible = far;
     for (const m of this.meshes) m.visible = !far;

@@ -30,42 +30,65 @@ export const CSS = `
  color:#7f1d1d;font-size:15px;z-index:5;white-space:pre-wrap}
 `;
 
-/// The torque-margin plot: every joint's |tau| / rating over the plan time of set_joints actions, a
-/// dashed line at 1 (the rating), and a vertical line at the current time.
+/// The torque-margin plot of one set_joints action at a time (the one under way, else the last one before the
+/// current time, else the first): each joint's |tau| / rating over the action's plan time, a dashed line
+/// at 1 (the rating), and a vertical line at the current time. `null` loads (no equilibrium) leave gaps.
 export class TorquePlot {
-  constructor(parent, torque, duration) {
-    this.torque = torque || [];
-    this.duration = Math.max(duration, 1e-9);
+  constructor(parent, torque, actions) {
+    this.torque = (torque || []).filter((a) => Array.isArray(a.t) && a.t.length > 1);
+    this.actions = actions || [];
+    this.title = el('div', { id: 'm2r-torque-title' });
     this.canvas = el('canvas', { width: 320, height: 170, id: 'm2r-torque' });
-    parent.append(this.canvas);
-    let ymax = 1.1;
-    for (const a of this.torque) for (const row of a.load || []) for (const v of row || []) if (v !== null && v > ymax) ymax = v;
-    this.ymax = Math.min(ymax * 1.05, 10);
+    this.legend = el('div', { id: 'm2r-torque-legend', style: 'font-size:11px' });
+    parent.append(this.title, this.canvas, this.legend);
     this.t = 0;
-    this.draw();
+    this.current = -1;
+    this.setTime(0);
+  }
+
+  pick(t) {
+    let best = this.torque.length ? 0 : -1;
+    this.torque.forEach((a, i) => {
+      if (a.t[0] <= t + 1e-9) best = i;
+    });
+    return best;
   }
 
   setTime(t) {
     this.t = t;
+    const k = this.pick(t);
+    if (k !== this.current) {
+      this.current = k;
+      const a = this.torque[k];
+      const act = a ? this.actions[a.action] : null;
+      this.title.textContent = a ? `action ${a.action + 1}${act ? `: ${act.text || act.type}` : ''}` : 'no set_joints action in this plan';
+      this.legend.replaceChildren(...(a ? a.joints.map((j, i) => el('span', { style: `color:${PALETTE[i % PALETTE.length]};margin-right:8px` }, `\u25a0 ${j}`)) : []));
+    }
     this.draw();
   }
 
   draw() {
     const c = this.canvas, g = c.getContext('2d');
     const W = c.width, H = c.height, L = 34, R = 6, T = 8, B = 20;
-    const X = (t) => L + ((W - L - R) * t) / this.duration;
-    const Y = (v) => H - B - ((H - T - B) * Math.min(v, this.ymax)) / this.ymax;
-    g.clearRect(0, 0, W, H);
     g.fillStyle = '#fff';
     g.fillRect(0, 0, W, H);
+    const a = this.torque[this.current];
+    if (!a) return;
+    const t0 = a.t[0], t1 = a.t[a.t.length - 1];
+    let ymax = 1.1;
+    for (const row of a.load || []) for (const v of row || []) if (v !== null && v > ymax) ymax = v;
+    ymax = Math.min(ymax * 1.05, 10);
+    const X = (t) => L + ((W - L - R) * (t - t0)) / Math.max(t1 - t0, 1e-9);
+    const Y = (v) => H - B - ((H - T - B) * Math.min(v, ymax)) / ymax;
     g.strokeStyle = '#999';
     g.strokeRect(L, T, W - L - R, H - T - B);
     g.fillStyle = '#333';
     g.font = '10px sans-serif';
     g.fillText('0', L - 10, H - B + 3);
-    g.fillText(this.ymax.toFixed(1), 2, T + 8);
+    g.fillText(ymax.toFixed(1), 2, T + 8);
     g.fillText('1', L - 10, Y(1) + 3);
-    g.fillText(`${this.duration.toFixed(1)} s`, W - 40, H - 5);
+    g.fillText(`${t0.toFixed(2)} s`, L, H - 5);
+    g.fillText(`${t1.toFixed(2)} s`, W - 44, H - 5);
     g.fillText('|\u03c4| / rating', L + 4, T + 10);
     g.setLineDash([4, 3]);
     g.strokeStyle = '#b91c1c';
@@ -74,29 +97,29 @@ export class TorquePlot {
     g.lineTo(W - R, Y(1));
     g.stroke();
     g.setLineDash([]);
-    const palette = ['#1f77b4', '#ff7f0e', '#2ca02c', '#d62728', '#9467bd', '#8c564b', '#e377c2', '#7f7f7f', '#bcbd22', '#17becf'];
-    for (const a of this.torque) {
-      (a.load || []).forEach((row, j) => {
-        g.strokeStyle = palette[j % palette.length];
-        g.beginPath();
-        let pen = false;
-        (row || []).forEach((v, k) => {
-          if (v === null || v === undefined) {
-            pen = false;
-            return;
-          }
-          const x = X(a.t[k]), y = Y(v);
-          if (pen) g.lineTo(x, y);
-          else g.moveTo(x, y);
-          pen = true;
-        });
-        g.stroke();
+    (a.load || []).forEach((row, j) => {
+      g.strokeStyle = PALETTE[j % PALETTE.length];
+      g.beginPath();
+      let pen = false;
+      (row || []).forEach((v, k) => {
+        if (v === null || v === undefined) {
+          pen = false;
+          return;
+        }
+        if (pen) g.lineTo(X(a.t[k]), Y(v));
+        else g.moveTo(X(a.t[k]), Y(v));
+        pen = true;
       });
+      g.stroke();
+    });
+    if (this.t >= t0 && this.t <= t1) {
+      g.strokeStyle = '#111';
+      g.beginPath();
+      g.moveTo(X(this.t), T);
+      g.lineTo(X(this.t), H - B);
+      g.stroke();
     }
-    g.strokeStyle = '#111';
-    g.beginPath();
-    g.moveTo(X(this.t), T);
-    g.lineTo(X(this.t), H - B);
-    g.stroke();
   }
 }
+
+const PALETTE = ['#1f77b4', '#ff7f0e', '#2ca02c', '#d62728', '#9467bd', '#8c564b', '#e377c2', '#7f7f7f', '#bcbd22', '#17becf'];

@@ -163,15 +163,30 @@ try {
       if (!(d > 0.001)) fail(`${mv} changed only ${(100 * d).toFixed(3)}% of the picture`);
     }
     if (checks.fps) {
-      const fps = await page.evaluate(async (s) => {
-        window.m2rViewer.setSpeed(1);
-        window.m2rViewer.play();
-        const f = await window.m2rViewer.measureFps(s);
-        window.m2rViewer.pause();
-        return f;
-      }, checks.fps);
+      const measure = (s, boxes) =>
+        page.evaluate(
+          async (sec, b) => {
+            const v = window.m2rViewer;
+            if (b !== null) v.toggle('boxes', b);
+            v.setSpeed(1);
+            v.seek(0);
+            v.play();
+            const f = await v.measureFps(sec);
+            v.pause();
+            return f;
+          },
+          s,
+          boxes,
+        );
       const n = data.modules.length;
-      log(`frame rate: ${fps.toFixed(1)} fps with ${n} modules playing (${W}x${H}, measureFps over ${checks.fps} s)`);
+      const hasBoxesToggle = await page.evaluate(() => !!document.getElementById('m2r-toggle-boxes'));
+      const fps = await measure(checks.fps, hasBoxesToggle ? false : null);
+      log(`frame rate: ${fps.toFixed(1)} fps with ${n} modules playing, default view (${W}x${H}, measureFps over ${checks.fps} s)`);
+      if (hasBoxesToggle) {
+        const fpsBoxes = await measure(checks.fps, true);
+        log(`frame rate: ${fpsBoxes.toFixed(1)} fps with ${n} modules playing as instanced boxes ("boxes when far" on)`);
+        await page.evaluate(() => window.m2rViewer.toggle('boxes', false));
+      }
       const after = stats(await canvasPng(`${name}-after-play.png`));
       if (after.unique < 40) fail('blank after playing');
     }
