@@ -80,7 +80,7 @@ class Viewer {
     viewSel.addEventListener('change', () => s.fit(viewSel.value));
     this.bar.append(viewSel);
     this.bar.append(el('button', { id: 'm2r-fit', onclick: () => s.fit(viewSel.value) }, 'fit'));
-    this.bar.append(el('button', { id: 'm2r-save', onclick: () => s.savePng(`${(this.data.title || 'm2r-view').replace(/[^\w.-]+/g, '_')}.png`) }, 'Save PNG'));
+    this.bar.append(el('button', { id: 'm2r-save', onclick: () => s.savePng(`${(this.data.title || 'm2r-view').replace(/[^\w.-]+/g, '_').replace(/^_+|_+$/g, '')}.png`) }, 'Save PNG'));
     this.status = el('span', { id: 'm2r-status' });
     this.bar.append(this.status);
   }
@@ -348,6 +348,7 @@ function start() {
     kind: data.kind,
     setJoint: (j, k) => viewer.setJoint(j, k),
     selectAssembly: (k) => viewer.selectAssembly(k),
+    assembly: () => viewer.assembly,
     seek: (t) => viewer.seek(t),
     play: () => viewer.play(),
     pause: () => viewer.pause(),

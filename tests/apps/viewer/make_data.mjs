@@ -4,7 +4,8 @@
 //   node make_data.mjs KIND N OUT.json [--frames F] [--spacing S]
 // KIND: assembly (one assembly, a slider table rotating each module's U_b), plan (each module drives
 // forward, then turns its joint), recording (N modules driving in circles, a few dock events and deaths),
-// bad-version, bad-track (a recording whose track data is truncated).
+// bad-version, bad-format, bad-track (a recording whose track data is truncated), bad-body (a track entry
+// naming a body that does not exist).
 import { writeFileSync } from 'node:fs';
 
 const [kind, nArg, out, ...rest] = process.argv.slice(2);
@@ -161,7 +162,7 @@ if (kind === 'assembly') {
     ],
     paths: modules.map((_, i) => ({ action: 0, points: [[...home(i), 0], [home(i)[0], home(i)[1] + 0.1, 0]] })),
     torque: [{ action: 1, joints: modules.map((m) => m.id), t: tt, load: modules.map(() => tt.map((t) => 0.2 + 0.3 * (t - 2) / 2)) }] } };
-} else if (kind === 'recording' || kind === 'bad-track') {
+} else if (kind === 'recording' || kind === 'bad-track' || kind === 'bad-body') {
   const times = Array.from({ length: frames }, (_, k) => k * 0.1);
   const poseAt = (t) => {
     const p = [];
@@ -174,6 +175,12 @@ if (kind === 'assembly') {
   };
   const tr = track(poseAt, times);
   if (kind === 'bad-track') tr.data = tr.data.slice(0, tr.data.length - 8 * 12); // cut in the last frame
+  if (kind === 'bad-body') {
+    // The last entry names body 2n, one past the last body.
+    const buf = Buffer.from(tr.data, 'base64');
+    buf.writeFloatLE(2 * n, buf.length - 32);
+    tr.data = buf.toString('base64');
+  }
   const tEnd = times[times.length - 1];
   data = { ...base, kind: 'recording', track: tr,
     events: [{ t: tEnd / 2, type: 'dock', active: 0, passive: Math.min(1, n - 1), face: 'C2', orientation: 0, at: [...home(0), Z] },
@@ -181,6 +188,8 @@ if (kind === 'assembly') {
     recording: { physics: 'kinematic', seed: 1, duration: tEnd, deaths: Array.from({ length: Math.max(1, Math.floor(n / 50)) }, (_, k) => ({ t: tEnd / 2, module: n - 1 - k })), end: { result: 'ok' } } };
 } else if (kind === 'bad-version') {
   data = { ...base, kind: 'assembly', version: 2, assemblies: [] };
+} else if (kind === 'bad-format') {
+  data = { ...base, kind: 'assembly', format: 'm2r-scene', assemblies: [] };
 } else {
   console.error(`make_data.mjs: unknown KIND ${kind}`);
   process.exit(2);

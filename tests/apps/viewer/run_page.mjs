@@ -13,9 +13,13 @@
 //   --move joint:J:K      setJoint(J, K) must change the picture; --move seek:T  likewise for seek(T).
 //   --fps SECONDS         play the track at 1x and log measureFps(SECONDS) (logged, never a failure).
 //   --query Q             open PAGE.html?Q (the page's rendering options, docs/viewer.md).
+//   --fragment F          open PAGE.html#F (#K: assembly K; #t=SECONDS: a plan or recording at that time), and
+//   --expect assembly:K | time:T   the page opened there (m2rViewer.assembly() / time()).
+//   --save-png            the "Save PNG" button downloads a PNG of the canvas's size.
+// A move may also be assembly:K (selectAssembly(K)).
 // Screenshots (the WebGL canvas as the page's "Save PNG" gets it) stay in OUT_DIR.
 import { createRequire } from 'node:module';
-import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
+import { mkdirSync, readFileSync, readdirSync, writeFileSync } from 'node:fs';
 import { dirname, join, resolve, basename } from 'node:path';
 import { fileURLToPath, pathToFileURL } from 'node:url';
 
@@ -39,6 +43,9 @@ for (let i = 2; i < argv.length; ++i) {
   else if (a === '--move') checks.moves.push(argv[++i]);
   else if (a === '--fps') checks.fps = Number(argv[++i]);
   else if (a === '--query') checks.query = argv[++i];
+  else if (a === '--fragment') checks.fragment = argv[++i];
+  else if (a === '--expect') checks.expect = argv[++i];
+  else if (a === '--save-png') checks.savePng = true;
   else {
     console.error(`run_page: unknown argument ${a}`);
     process.exit(2);
@@ -65,11 +72,12 @@ let exitCode = 0;
 try {
   const page = await browser.newPage();
   await page.setViewport({ width: W, height: H, deviceScaleFactor: 1 });
-  const url = pathToFileURL(resolve(pagePath)).href + (checks.query ? `?${checks.query}` : '');
+  const fileUrl = pathToFileURL(resolve(pagePath)).href;
+  const url = fileUrl + (checks.query ? `?${checks.query}` : '') + (checks.fragment ? `#${checks.fragment}` : '');
   const blocked = [];
   await page.setRequestInterception(true);
   page.on('request', (req) => {
-    if (req.url() === url && req.isNavigationRequest()) req.continue();
+    if (req.url().split(/[?#]/)[0] === fileUrl && req.isNavigationRequest()) req.continue();
     else {
       blocked.push(req.url().slice(0, 120));
       req.abort();
@@ -121,6 +129,32 @@ try {
     if (st.unique < 40) fail(`only ${st.unique} colours: blank or flat`);
     if (!(st.content > 0.01)) fail(`only ${(100 * st.content).toFixed(2)}% of the picture differs from the background`);
 
+    if (checks.expect) {
+      const [what, v] = checks.expect.split(':');
+      const got = await page.evaluate((w) => (w === 'assembly' ? window.m2rViewer.assembly() : window.m2rViewer.time()), what);
+      log(`opened at ${what} ${got} (fragment ${JSON.stringify(checks.fragment || '')})`);
+      if (Math.abs(got - Number(v)) > 1e-9) fail(`expected the page to open at ${what} ${v}, got ${got}`);
+    }
+    if (checks.savePng) {
+      const dir = join(resolve(outDir), `${name}-download`);
+      mkdirSync(dir, { recursive: true });
+      const cdp = await page.createCDPSession();
+      await cdp.send('Browser.setDownloadBehavior', { behavior: 'allow', downloadPath: dir });
+      await page.click('#m2r-save');
+      let files = [];
+      for (let k = 0; k < 50 && !files.some((f) => f.endsWith('.png')); ++k) {
+        await new Promise((r) => setTimeout(r, 100));
+        files = readdirSync(dir);
+      }
+      const png = files.find((f) => f.endsWith('.png'));
+      if (!png) fail(`"Save PNG" downloaded nothing (${JSON.stringify(files)})`);
+      else {
+        const img = PNG.sync.read(readFileSync(join(dir, png)));
+        const cw = await page.evaluate(() => document.querySelector('#m2r-view canvas').width);
+        log(`"Save PNG" downloaded ${png}: ${img.width}x${img.height}, ${stats(img).unique} colours`);
+        if (img.width !== cw || stats(img).unique < 40) fail(`"Save PNG" wrote a ${img.width}-px-wide picture of ${stats(img).unique} colours (canvas ${cw} px)`);
+      }
+    }
     const colours = [];
     data.modules.forEach((m, i) => colours.push({ hex: m.color_a, module: i, frame: 0 }, { hex: m.color_b, module: i, frame: 1 }));
     if (checks.colours) {
@@ -156,6 +190,7 @@ try {
       const [what, a, b] = mv.split(':');
       if (what === 'joint') await page.evaluate((j, k) => window.m2rViewer.setJoint(j, k), Number(a), Number(b));
       else if (what === 'seek') await page.evaluate((t) => window.m2rViewer.seek(t), Number(a));
+      else if (what === 'assembly') await page.evaluate((k) => window.m2rViewer.selectAssembly(k), Number(a));
       else fail(`unknown move ${mv}`);
       const after = await canvasPng(`${name}-after-${mv.replace(/[^\w.]/g, '_')}.png`);
       const d = diffFraction(before, after);

@@ -26,14 +26,21 @@ run() {  # run NAME CHECKS...
 }
 
 case $case in
-  assembly) make_page assembly4 assembly 4 && run assembly4 --top-areas --colours --move joint:1:6 --move joint:2:0 ;;
-  plan) make_page plan4 plan 4 && run plan4 --top-areas --colours --move seek:3.5 ;;
+  assembly)
+    make_page assembly4 assembly 4 &&
+      run assembly4 --top-areas --colours --save-png --move joint:1:6 --move joint:2:0 --move assembly:1 &&
+      run assembly4 --fragment 1 --expect assembly:1 ;;
+  plan)
+    make_page plan4 plan 4 && run plan4 --top-areas --colours --move seek:3.5 &&
+      run plan4 --fragment t=2.5 --expect time:2.5 ;;
   recording)
     make_page recording6 recording 6 --frames 30 && run recording6 --top-areas --colours --move seek:2.5
     make_page recording400 recording 400 --frames 30 && run recording400 --move seek:2.5 ;;
   bad)
     make_page badversion bad-version 2 && run badversion --expect-error "version"
-    make_page badtrack bad-track 3 && run badtrack --expect-error "truncated" ;;
+    make_page badformat bad-format 2 && run badformat --expect-error 'format: expected "m2r-view"'
+    make_page badtrack bad-track 3 && run badtrack --expect-error "truncated"
+    make_page badbody bad-body 3 && run badbody --expect-error "names body 6, not one of 0..5" ;;
   fps) make_page fps10000 recording 10000 --frames 5 --spacing 0.15 && run fps10000 --fps 4 ;;
   *) echo "viewer_test: unknown CASE $case"; exit 2 ;;
 esac
