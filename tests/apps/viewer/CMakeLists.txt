@@ -1,6 +1,8 @@
 # The 3-D viewer's page (docs/viewer.md) in headless Chromium: pages written by viewerPageHtml from data of
 # make_data.mjs, opened by run_page.mjs (puppeteer-core from apps/viewer/node_modules). Label render; each
 # case takes 3-8 s (the frame-rate probe 10 s).
+m2r_add_test(viewer_page_test SOURCES viewer_page_test.cpp LIBS m2r::report nlohmann_json::nlohmann_json
+             LABEL unit TIMEOUT 30)
 add_executable(m2r_view_page view_page.cpp)
 target_link_libraries(m2r_view_page PRIVATE m2r::report)
 set_target_properties(m2r_view_page PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
