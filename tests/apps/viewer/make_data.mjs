@@ -183,8 +183,9 @@ if (kind === 'assembly') {
   }
   const tEnd = times[times.length - 1];
   data = { ...base, kind: 'recording', track: tr,
-    events: [{ t: tEnd / 2, type: 'dock', active: 0, passive: Math.min(1, n - 1), face: 'C2', orientation: 0, at: [...home(0), Z] },
-      { t: tEnd * 0.75, type: 'dock_failed', active: Math.min(2, n - 1), passive: -1, face: '', orientation: 0, at: [...home(Math.min(2, n - 1)), Z] }],
+    // Events at the module's side, a little outside its box (the markers are spheres of 0.012 m).
+    events: [{ t: tEnd / 2, type: 'dock', active: 0, passive: Math.min(1, n - 1), face: 'C2', orientation: 0, at: [home(0)[0], home(0)[1] - 0.09, Z] },
+      { t: tEnd * 0.75, type: 'dock_failed', active: Math.min(2, n - 1), passive: -1, face: '', orientation: 0, at: [home(Math.min(2, n - 1))[0], home(Math.min(2, n - 1))[1] - 0.09, Z] }],
     recording: { physics: 'kinematic', seed: 1, duration: tEnd, deaths: Array.from({ length: Math.max(1, Math.floor(n / 50)) }, (_, k) => ({ t: tEnd / 2, module: n - 1 - k })), end: { result: 'ok' } } };
 } else if (kind === 'bad-version') {
   data = { ...base, kind: 'assembly', version: 2, assemblies: [] };

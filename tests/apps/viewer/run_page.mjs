@@ -10,13 +10,14 @@
 //                         and markers hidden) each module colour covers the area of its boxes' projections;
 //                         valid when no two boxes overlap seen from above (free upright modules on a grid).
 //   --colours             every module's two colours are visible in the 3-D view (flat colours).
-//   --move joint:J:K      setJoint(J, K) must change the picture; --move seek:T  likewise for seek(T).
+//   --move joint:J:K      setJoint(J, K) must change >= 100 pixels; --move seek:T  likewise for seek(T).
 //   --fps SECONDS         play the track at 1x and log measureFps(SECONDS) (logged, never a failure).
 //   --query Q             open PAGE.html?Q (the page's rendering options, docs/viewer.md).
 //   --fragment F          open PAGE.html#F (#K: assembly K; #t=SECONDS: a plan or recording at that time), and
 //   --expect assembly:K | time:T   the page opened there (m2rViewer.assembly() / time()).
 //   --save-png            the "Save PNG" button downloads a PNG of the canvas's size.
-// A move may also be assembly:K (selectAssembly(K)).
+// A move may also be assembly:K (selectAssembly(K)) or toggle:NAME:0|1 (toggle(NAME, on)).
+//   --text T:SELECTOR:TEXT  after seek(T), the element SELECTOR's text contains TEXT (e.g. the current action).
 // Screenshots (the WebGL canvas as the page's "Save PNG" gets it) stay in OUT_DIR.
 import { createRequire } from 'node:module';
 import { mkdirSync, readFileSync, readdirSync, writeFileSync } from 'node:fs';
@@ -46,6 +47,7 @@ for (let i = 2; i < argv.length; ++i) {
   else if (a === '--fragment') checks.fragment = argv[++i];
   else if (a === '--expect') checks.expect = argv[++i];
   else if (a === '--save-png') checks.savePng = true;
+  else if (a === '--text') (checks.texts = checks.texts || []).push(argv[++i]);
   else {
     console.error(`run_page: unknown argument ${a}`);
     process.exit(2);
@@ -155,6 +157,39 @@ try {
         if (img.width !== cw || stats(img).unique < 40) fail(`"Save PNG" wrote a ${img.width}-px-wide picture of ${stats(img).unique} colours (canvas ${cw} px)`);
       }
     }
+    // Moves and texts first, in the default 3-D view with every overlay as the page starts.
+    for (const mv of checks.moves) {
+      const before = await canvasPng(`${name}-before-${mv.replace(/[^\w.]/g, '_')}.png`);
+      const [what, a, b] = mv.split(':');
+      if (what === 'joint') await page.evaluate((j, k) => window.m2rViewer.setJoint(j, k), Number(a), Number(b));
+      else if (what === 'seek') await page.evaluate((t) => window.m2rViewer.seek(t), Number(a));
+      else if (what === 'assembly') await page.evaluate((k) => window.m2rViewer.selectAssembly(k), Number(a));
+      else if (what === 'toggle') await page.evaluate((t, on) => window.m2rViewer.toggle(t, on), a, b === '1');
+      else fail(`unknown move ${mv}`);
+      const after = await canvasPng(`${name}-after-${mv.replace(/[^\w.]/g, '_')}.png`);
+      // The page draws deterministically (an unchanged scene gives the same pixels), so any change counts;
+      // 100 pixels is a fraction of the smallest overlay here (the contact dots, a drive path).
+      const d = diffFraction(before, after), px = Math.round(d * before.width * before.height);
+      log(`${mv}: ${px} px (${(100 * d).toFixed(2)}%) changed`);
+      if (!(px >= 100)) fail(`${mv} changed only ${px} pixels of the picture`);
+    }
+    for (const spec of checks.texts || []) {
+      const [t, sel, ...rest] = spec.split(':');
+      const want = rest.join(':');
+      const got = await page.evaluate(
+        (s, q) => {
+          window.m2rViewer.seek(s);
+          const e = document.querySelector(q);
+          return e ? e.textContent : null;
+        },
+        Number(t),
+        sel,
+      );
+      log(`at ${t} s, ${sel}: ${JSON.stringify(got)}`);
+      if (got === null || !got.includes(want)) fail(`at ${t} s, ${sel} holds ${JSON.stringify(got)}, not ${JSON.stringify(want)}`);
+    }
+    // Back to the state the oracles expect: the first assembly at rest, or a track's frame 0.
+    await page.evaluate((kind) => (kind === 'assembly' ? window.m2rViewer.selectAssembly(0) : window.m2rViewer.seek(0)), data.kind);
     const colours = [];
     data.modules.forEach((m, i) => colours.push({ hex: m.color_a, module: i, frame: 0 }, { hex: m.color_b, module: i, frame: 1 }));
     if (checks.colours) {
@@ -185,18 +220,6 @@ try {
       });
     }
     if (checks.topAreas) topAreas(data, colours, await topView(page, canvasPng));
-    for (const mv of checks.moves) {
-      const before = await canvasPng(`${name}-before-${mv.replace(/[^\w.]/g, '_')}.png`);
-      const [what, a, b] = mv.split(':');
-      if (what === 'joint') await page.evaluate((j, k) => window.m2rViewer.setJoint(j, k), Number(a), Number(b));
-      else if (what === 'seek') await page.evaluate((t) => window.m2rViewer.seek(t), Number(a));
-      else if (what === 'assembly') await page.evaluate((k) => window.m2rViewer.selectAssembly(k), Number(a));
-      else fail(`unknown move ${mv}`);
-      const after = await canvasPng(`${name}-after-${mv.replace(/[^\w.]/g, '_')}.png`);
-      const d = diffFraction(before, after);
-      log(`${mv}: ${(100 * d).toFixed(2)}% of the pixels changed`);
-      if (!(d > 0.001)) fail(`${mv} changed only ${(100 * d).toFixed(3)}% of the picture`);
-    }
     if (checks.fps) {
       const measure = (s, boxes) =>
         page.evaluate(

@@ -28,13 +28,17 @@ run() {  # run NAME CHECKS...
 case $case in
   assembly)
     make_page assembly4 assembly 4 &&
-      run assembly4 --top-areas --colours --save-png --move joint:1:6 --move joint:2:0 --move assembly:1 &&
+      run assembly4 --top-areas --colours --save-png --move joint:1:6 --move joint:2:0 --move toggle:labels:1 \
+        --move toggle:contacts:0 --move assembly:1 &&
       run assembly4 --fragment 1 --expect assembly:1 ;;
   plan)
-    make_page plan4 plan 4 && run plan4 --top-areas --colours --move seek:3.5 &&
+    make_page plan4 plan 4 && run plan4 --top-areas --colours --move seek:3.5 --move toggle:paths:0 \
+      --text "1:#m2r-action:every module drives" --text "3:#m2r-action:every joint turns" \
+      --text "3:#m2r-torque-title:action 2" --text "3:#m2r-actions li.current:every joint turns" &&
       run plan4 --fragment t=2.5 --expect time:2.5 ;;
   recording)
-    make_page recording6 recording 6 --frames 30 && run recording6 --top-areas --colours --move seek:2.5
+    make_page recording6 recording 6 --frames 30 &&
+      run recording6 --top-areas --colours --move seek:2.5 --move toggle:sensors:0 --move toggle:events:0
     make_page recording400 recording 400 --frames 30 && run recording400 --move seek:2.5 ;;
   bad)
     make_page badversion bad-version 2 && run badversion --expect-error "version"
