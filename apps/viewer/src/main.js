@@ -186,8 +186,37 @@ class Viewer {
     } else {
       this.buildPlanPanel();
     }
+    // Keys: space plays or pauses, the arrows step one frame back or forth (as a video player).
+    document.addEventListener('keydown', (e) => {
+      if (e.target instanceof HTMLInputElement && e.target.type !== 'range') return;
+      if (e.key === ' ') {
+        e.preventDefault();
+        if (this.playing) this.pause();
+        else this.play();
+      } else if (e.key === 'ArrowRight' || e.key === 'ArrowLeft') {
+        e.preventDefault();
+        this.stepFrame(e.key === 'ArrowRight' ? 1 : -1);
+      }
+    });
     const m = /^#t=([0-9.eE+-]+)$/.exec(location.hash);
     this.seek(m ? Number(m[1]) : 0);
+  }
+
+  /// One track frame forward (+1) or back (-1) from the one shown.
+  stepFrame(dir) {
+    const t = this.data.decodedTrack.t;
+    const k = Math.min(Math.max(this.frame + dir, 0), t.length - 1);
+    this.pause();
+    this.seek(t[k]);
+  }
+
+  /// The plan's next (+1) or previous (-1) action start.
+  stepAction(dir) {
+    const starts = this.data.plan.actions.map((a) => a.t_start);
+    const t = this.time;
+    const next = dir > 0 ? starts.find((s) => s > t + 1e-6) : [...starts].reverse().find((s) => s < t - 1e-6);
+    this.pause();
+    this.seek(next === undefined ? (dir > 0 ? this.duration : 0) : next);
   }
 
   buildEventMarkers() {
@@ -211,7 +240,12 @@ class Viewer {
     this.actionNow = el('div', { id: 'm2r-action' });
     this.side.append(el('h2', {}, `plan: ${p.verdict || 'planned'}, ${(p.duration || this.duration).toFixed(2)} s`), this.actionNow, el('h2', {}, 'joint load'));
     this.plot = new TorquePlot(this.side, p.torque, p.actions);
-    this.side.append(el('h2', {}, 'actions'));
+    this.side.append(
+      el('h2', {}, 'actions '),
+      el('button', { id: 'm2r-prev-action', onclick: () => this.stepAction(-1) }, '\u25c0 previous'),
+      ' ',
+      el('button', { id: 'm2r-next-action', onclick: () => this.stepAction(1) }, 'next \u25b6'),
+    );
     const ol = el('ol', { id: 'm2r-actions' });
     this.actionItems = p.actions.map((a) => {
       const li = el('li', { onclick: () => this.seek(a.t_start) }, `${a.t_start.toFixed(2)} s: ${a.text || a.type}`);
@@ -350,6 +384,8 @@ function start() {
     selectAssembly: (k) => viewer.selectAssembly(k),
     assembly: () => viewer.assembly,
     seek: (t) => viewer.seek(t),
+    stepFrame: (d) => viewer.stepFrame(d),
+    stepAction: (d) => viewer.stepAction(d),
     play: () => viewer.play(),
     pause: () => viewer.pause(),
     setSpeed: (x) => viewer.setSpeed(x),

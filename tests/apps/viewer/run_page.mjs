@@ -16,7 +16,7 @@
 //   --fragment F          open PAGE.html#F (#K: assembly K; #t=SECONDS: a plan or recording at that time), and
 //   --expect assembly:K | time:T   the page opened there (m2rViewer.assembly() / time()).
 //   --save-png            the "Save PNG" button downloads a PNG of the canvas's size.
-// A move may also be assembly:K (selectAssembly(K)) or toggle:NAME:0|1 (toggle(NAME, on)).
+// A move may also be assembly:K (selectAssembly(K)), toggle:NAME:0|1 (toggle(NAME, on)) or step-action:±1.
 //   --text T:SELECTOR:TEXT  after seek(T), the element SELECTOR's text contains TEXT (e.g. the current action).
 // Screenshots (the WebGL canvas as the page's "Save PNG" gets it) stay in OUT_DIR.
 import { createRequire } from 'node:module';
@@ -164,6 +164,7 @@ try {
       if (what === 'joint') await page.evaluate((j, k) => window.m2rViewer.setJoint(j, k), Number(a), Number(b));
       else if (what === 'seek') await page.evaluate((t) => window.m2rViewer.seek(t), Number(a));
       else if (what === 'assembly') await page.evaluate((k) => window.m2rViewer.selectAssembly(k), Number(a));
+      else if (what === 'step-action') await page.evaluate((d) => window.m2rViewer.stepAction(d), Number(a));
       else if (what === 'toggle') await page.evaluate((t, on) => window.m2rViewer.toggle(t, on), a, b === '1');
       else fail(`unknown move ${mv}`);
       const after = await canvasPng(`${name}-after-${mv.replace(/[^\w.]/g, '_')}.png`);
