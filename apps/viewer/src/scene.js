@@ -322,9 +322,12 @@ export class Scene3D {
     if (!this.dockMesh || this.dockMesh.count < docks.length) {
       if (this.dockMesh) g.remove(this.dockMesh);
       const edge = this.data.module_type.edge || 0.1;
-      const geo = new THREE.CylinderGeometry(0.3 * edge, 0.3 * edge, 0.04 * edge, 20);
-      geo.rotateX(Math.PI / 2);
-      this.dockMesh = new THREE.InstancedMesh(geo, new THREE.MeshBasicMaterial({ color: '#111827' }), Math.max(16, docks.length * 2));
+      // A ring in the face's plane, drawn over everything: a docked face is pressed against its
+      // partner's, where any marker would be hidden inside the boxes.
+      const geo = new THREE.TorusGeometry(0.22 * edge, 0.035 * edge, 8, 24);
+      const mat = new THREE.MeshBasicMaterial({ color: '#111827', depthTest: false, transparent: true, opacity: 0.8 });
+      this.dockMesh = new THREE.InstancedMesh(geo, mat, Math.max(16, docks.length * 2));
+      this.dockMesh.renderOrder = 5;
       this.dockMesh.frustumCulled = false;
       g.add(this.dockMesh);
     }
