@@ -42,7 +42,8 @@ export class TorquePlot {
     this.legend = el('div', { id: 'm2r-torque-legend', style: 'font-size:11px' });
     parent.append(this.title, this.canvas, this.legend);
     this.t = 0;
-    this.current = -1;
+    this.current = -2; // none shown yet (-1: the plan has no set_joints action)
+    if (this.torque.length === 0) this.canvas.style.display = 'none';
     this.setTime(0);
   }
 
