@@ -177,7 +177,7 @@ class Viewer {
     });
     this.buildEventMarkers();
     if (d.kind === 'recording') {
-      this.addToggle('sensors', 'sensor cones', this.scene.n <= 200, (on) => {
+      this.addToggle('sensors', 'sensor cones', false, (on) => {
         this.scene.group('sensors', false).visible = on;
         if (on) this.scene.setPoses(this.poses);
         this.scene.requestRender();

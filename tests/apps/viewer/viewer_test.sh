@@ -39,7 +39,7 @@ case $case in
       run plan4 --fragment t=2.5 --expect time:2.5 ;;
   recording)
     make_page recording6 recording 6 --frames 30 &&
-      run recording6 --top-areas --colours --move seek:2.5 --move toggle:sensors:0 --move toggle:events:0
+      run recording6 --top-areas --colours --move seek:2.5 --move toggle:sensors:1 --move toggle:sensors:0 --move toggle:events:0
     make_page recording400 recording 400 --frames 30 && run recording400 --move seek:2.5 ;;
   bad)
     make_page badversion bad-version 2 && run badversion --expect-error "version"
