@@ -54,8 +54,8 @@ function labelSprite(text) {
   g.fillText(text, 32, 17);
   const tex = new THREE.CanvasTexture(c);
   tex.colorSpace = THREE.SRGBColorSpace;
-  const s = new THREE.Sprite(new THREE.SpriteMaterial({ map: tex, depthTest: false }));
-  s.renderOrder = 10;
+  // Hidden behind boxes like the faces they name (a docked face's label is inside the pair).
+  const s = new THREE.Sprite(new THREE.SpriteMaterial({ map: tex }));
   return s;
 }
 
@@ -142,14 +142,17 @@ export class Scene3D {
     const mt = this.data.module_type;
     const n = this.n;
     this.meshes = [];
-    this.litMat = new THREE.MeshLambertMaterial({ color: '#ffffff' });
-    this.flatMat = new THREE.MeshBasicMaterial({ color: '#ffffff' });
+    // One lit and one flat material per frame; U_b's pushed back by a polygon offset, so that where the two
+    // frames' boxes share a plane (the top and bottom of an M2rBot at alpha = 0) U_a shows, not a flicker.
+    const offset = (f) => (f ? { polygonOffset: true, polygonOffsetFactor: 1, polygonOffsetUnits: 1 } : {});
+    this.litMats = [0, 1].map((f) => new THREE.MeshLambertMaterial({ color: '#ffffff', ...offset(f) }));
+    this.flatMats = [0, 1].map((f) => new THREE.MeshBasicMaterial({ color: '#ffffff', ...offset(f) }));
     const colA = this.data.modules.map((m) => new THREE.Color(m.color_a));
     const colB = this.data.modules.map((m) => new THREE.Color(m.color_b));
     this.colors = [colA, colB];
     mt.frames.forEach((fr, f) => {
       if (fr.boxes.length === 0) return;
-      const mesh = new THREE.InstancedMesh(frameGeometry(fr.boxes), this.litMat, n);
+      const mesh = new THREE.InstancedMesh(frameGeometry(fr.boxes), this.litMats[f], n);
       mesh.frustumCulled = false;
       mesh.userData = { frame: f, local: null };
       for (let i = 0; i < n; ++i) mesh.setColorAt(i, this.colors[f][i]);
@@ -273,7 +276,7 @@ export class Scene3D {
 
   setFlat(on) {
     this.flat = on;
-    for (const mesh of this.meshes) mesh.material = on ? this.flatMat : this.litMat;
+    for (const mesh of this.meshes) mesh.material = (on ? this.flatMats : this.litMats)[mesh.userData.frame];
     this.requestRender();
   }
 
