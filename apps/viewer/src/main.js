@@ -188,7 +188,9 @@ class Viewer {
     }
     // Keys: space plays or pauses, the arrows step one frame back or forth (as a video player).
     document.addEventListener('keydown', (e) => {
-      if (e.target instanceof HTMLInputElement && e.target.type !== 'range') return;
+      // Controls keep their own keys (a checkbox's space, a list's arrows), except the time slider.
+      const tag = e.target && e.target.tagName;
+      if (['INPUT', 'SELECT', 'BUTTON', 'TEXTAREA'].includes(tag) && e.target !== this.slider) return;
       if (e.key === ' ') {
         e.preventDefault();
         if (this.playing) this.pause();

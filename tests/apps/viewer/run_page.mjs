@@ -16,6 +16,7 @@
 //   --fragment F          open PAGE.html#F (#K: assembly K; #t=SECONDS: a plan or recording at that time), and
 //   --expect assembly:K | time:T   the page opened there (m2rViewer.assembly() / time()).
 //   --save-png            the "Save PNG" button downloads a PNG of the canvas's size.
+//   --keys                (plan, recording) -> -> steps to frame 2, <- back to frame 1, space plays, space pauses.
 // A move may also be assembly:K (selectAssembly(K)), toggle:NAME:0|1 (toggle(NAME, on)) or step-action:±1.
 //   --text T:SELECTOR:TEXT  after seek(T), the element SELECTOR's text contains TEXT (e.g. the current action).
 // Screenshots (the WebGL canvas as the page's "Save PNG" gets it) stay in OUT_DIR.
@@ -47,6 +48,7 @@ for (let i = 2; i < argv.length; ++i) {
   else if (a === '--fragment') checks.fragment = argv[++i];
   else if (a === '--expect') checks.expect = argv[++i];
   else if (a === '--save-png') checks.savePng = true;
+  else if (a === '--keys') checks.keys = true;
   else if (a === '--text') (checks.texts = checks.texts || []).push(argv[++i]);
   else {
     console.error(`run_page: unknown argument ${a}`);
@@ -136,6 +138,25 @@ try {
       const got = await page.evaluate((w) => (w === 'assembly' ? window.m2rViewer.assembly() : window.m2rViewer.time()), what);
       log(`opened at ${what} ${got} (fragment ${JSON.stringify(checks.fragment || '')})`);
       if (Math.abs(got - Number(v)) > 1e-9) fail(`expected the page to open at ${what} ${v}, got ${got}`);
+    }
+    if (checks.keys) {
+      const t = data.track.t, time = () => page.evaluate(() => window.m2rViewer.time());
+      await page.evaluate(() => window.m2rViewer.seek(0));
+      await page.keyboard.press('ArrowRight');
+      await page.keyboard.press('ArrowRight');
+      const t2 = await time();
+      await page.keyboard.press('ArrowLeft');
+      const t1 = await time();
+      await page.keyboard.press(' ');
+      await new Promise((r) => setTimeout(r, 500));
+      await page.keyboard.press(' ');
+      const tp = await time();
+      await new Promise((r) => setTimeout(r, 300));
+      const tq = await time();
+      log(`keys: -> -> ${t2} s, <- ${t1} s, space 0.5 s space: ${tp.toFixed(3)} s, then ${tq.toFixed(3)} s`);
+      if (t2 !== t[2] || t1 !== t[1]) fail(`arrow keys: expected frames 2 and 1 (${t[2]} s, ${t[1]} s), got ${t2} s and ${t1} s`);
+      if (!(tp > t1) || tq !== tp) fail(`space: expected playing, then paused; time ${t1} -> ${tp} -> ${tq}`);
+      await page.evaluate(() => window.m2rViewer.seek(0));
     }
     if (checks.savePng) {
       const dir = join(resolve(outDir), `${name}-download`);

@@ -35,7 +35,7 @@ case $case in
     make_page plan4 plan 4 && run plan4 --top-areas --colours --move seek:3.5 --move toggle:paths:0 \
       --text "1:#m2r-action:every module drives" --text "3:#m2r-action:every joint turns" \
       --text "3:#m2r-torque-title:action 2" --text "3:#m2r-actions li.current:every joint turns" \
-      --move step-action:-1 &&
+      --move step-action:-1 --keys &&
       run plan4 --fragment t=2.5 --expect time:2.5 ;;
   recording)
     make_page recording6 recording 6 --frames 30 &&
