@@ -108,9 +108,13 @@ class Viewer {
       this.assemblySelect = sel;
       this.bar.insertBefore(sel, this.bar.children[1]);
     }
-    const m = /^#(\d+)$/.exec(location.hash);
-    const k = m ? Number(m[1]) : 0;
-    this.selectAssembly(k < d.assemblies.length ? k : 0);
+    const fromHash = () => {
+      const m = /^#(\d+)$/.exec(location.hash);
+      const k = m ? Number(m[1]) : 0;
+      return k < d.assemblies.length ? k : 0;
+    };
+    window.addEventListener('hashchange', () => this.selectAssembly(fromHash()));
+    this.selectAssembly(fromHash());
   }
 
   selectAssembly(k) {
@@ -200,8 +204,12 @@ class Viewer {
         this.stepFrame(e.key === 'ArrowRight' ? 1 : -1);
       }
     });
-    const m = /^#t=([0-9.eE+-]+)$/.exec(location.hash);
-    this.seek(m ? Number(m[1]) : 0);
+    const fromHash = () => {
+      const m = /^#t=([0-9.eE+-]+)$/.exec(location.hash);
+      return m && Number.isFinite(Number(m[1])) ? Number(m[1]) : 0;
+    };
+    window.addEventListener('hashchange', () => this.seek(fromHash()));
+    this.seek(fromHash());
   }
 
   /// One track frame forward (+1) or back (-1) from the one shown.
