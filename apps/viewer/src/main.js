@@ -67,6 +67,11 @@ class Viewer {
       s.requestRender();
     });
     this.addToggle('flat', 'flat colours', false, (on) => s.setFlat(on));
+    if (s.points)
+      this.addToggle('boxes', 'boxes when far', false, (on) => {
+        s.forceBoxes = on;
+        s.requestRender();
+      });
     this.addToggle('floor', 'floor', true, (on) => {
       s.group('floor').visible = on;
       s.requestRender();
@@ -75,16 +80,23 @@ class Viewer {
     viewSel.addEventListener('change', () => s.fit(viewSel.value));
     this.bar.append(viewSel);
     this.bar.append(el('button', { id: 'm2r-fit', onclick: () => s.fit(viewSel.value) }, 'fit'));
-    this.bar.append(el('button', { id: 'm2r-save', onclick: () => s.savePng(`${(this.data.title || 'm2r-view').replace(/[^\w.-]+/g, '_')}.png`) }, 'Save PNG'));
+    this.bar.append(el('button', { id: 'm2r-save', onclick: () => s.savePng(`${(this.data.title || 'm2r-view').replace(/[^\w.-]+/g, '_').replace(/^_+|_+$/g, '')}.png`) }, 'Save PNG'));
     this.status = el('span', { id: 'm2r-status' });
     this.bar.append(this.status);
+  }
+
+  // The side panel; the 3-D view keeps the rest of the window.
+  addSide() {
+    this.side = el('div', { id: 'm2r-side' });
+    document.getElementById('m2r-root').append(this.side);
+    this.view.style.right = '340px';
+    this.scene.resize();
   }
 
   // kind "assembly": a selector of assemblies and one slider per joint, playing the sampled table.
   buildAssembly() {
     const d = this.data;
-    this.side = el('div', { id: 'm2r-side' });
-    document.getElementById('m2r-root').append(this.side);
+    this.addSide();
     this.addToggle('contacts', 'contacts and forces', true, (on) => {
       this.scene.group('contacts').visible = on;
       this.scene.requestRender();
@@ -96,9 +108,13 @@ class Viewer {
       this.assemblySelect = sel;
       this.bar.insertBefore(sel, this.bar.children[1]);
     }
-    const m = /^#(\d+)$/.exec(location.hash);
-    const k = m ? Number(m[1]) : 0;
-    this.selectAssembly(k < d.assemblies.length ? k : 0);
+    const fromHash = () => {
+      const m = /^#(\d+)$/.exec(location.hash);
+      const k = m ? Number(m[1]) : 0;
+      return k < d.assemblies.length ? k : 0;
+    };
+    window.addEventListener('hashchange', () => this.selectAssembly(fromHash()));
+    this.selectAssembly(fromHash());
   }
 
   selectAssembly(k) {
@@ -166,7 +182,7 @@ class Viewer {
     });
     this.buildEventMarkers();
     if (d.kind === 'recording') {
-      this.addToggle('sensors', 'sensor cones', this.scene.n <= 200, (on) => {
+      this.addToggle('sensors', 'sensor cones', false, (on) => {
         this.scene.group('sensors', false).visible = on;
         if (on) this.scene.setPoses(this.poses);
         this.scene.requestRender();
@@ -175,8 +191,43 @@ class Viewer {
     } else {
       this.buildPlanPanel();
     }
-    const m = /^#t=([0-9.eE+-]+)$/.exec(location.hash);
-    this.seek(m ? Number(m[1]) : 0);
+    // Keys: space plays or pauses, the arrows step one frame back or forth (as a video player).
+    document.addEventListener('keydown', (e) => {
+      // Controls keep their own keys (a checkbox's space, a list's arrows), except the time slider.
+      const tag = e.target && e.target.tagName;
+      if (['INPUT', 'SELECT', 'BUTTON', 'TEXTAREA'].includes(tag) && e.target !== this.slider) return;
+      if (e.key === ' ') {
+        e.preventDefault();
+        if (this.playing) this.pause();
+        else this.play();
+      } else if (e.key === 'ArrowRight' || e.key === 'ArrowLeft') {
+        e.preventDefault();
+        this.stepFrame(e.key === 'ArrowRight' ? 1 : -1);
+      }
+    });
+    const fromHash = () => {
+      const m = /^#t=([0-9.eE+-]+)$/.exec(location.hash);
+      return m && Number.isFinite(Number(m[1])) ? Number(m[1]) : 0;
+    };
+    window.addEventListener('hashchange', () => this.seek(fromHash()));
+    this.seek(fromHash());
+  }
+
+  /// One track frame forward (+1) or back (-1) from the one shown.
+  stepFrame(dir) {
+    const t = this.data.decodedTrack.t;
+    const k = Math.min(Math.max(this.frame + dir, 0), t.length - 1);
+    this.pause();
+    this.seek(t[k]);
+  }
+
+  /// The plan's next (+1) or previous (-1) action start.
+  stepAction(dir) {
+    const starts = this.data.plan.actions.map((a) => a.t_start);
+    const t = this.time;
+    const next = dir > 0 ? starts.find((s) => s > t + 1e-6) : [...starts].reverse().find((s) => s < t - 1e-6);
+    this.pause();
+    this.seek(next === undefined ? (dir > 0 ? this.duration : 0) : next);
   }
 
   buildEventMarkers() {
@@ -196,12 +247,16 @@ class Viewer {
 
   buildPlanPanel() {
     const p = this.data.plan;
-    this.side = el('div', { id: 'm2r-side' });
-    document.getElementById('m2r-root').append(this.side);
+    this.addSide();
     this.actionNow = el('div', { id: 'm2r-action' });
     this.side.append(el('h2', {}, `plan: ${p.verdict || 'planned'}, ${(p.duration || this.duration).toFixed(2)} s`), this.actionNow, el('h2', {}, 'joint load'));
-    this.plot = new TorquePlot(this.side, p.torque, this.duration);
-    this.side.append(el('h2', {}, 'actions'));
+    this.plot = new TorquePlot(this.side, p.torque, p.actions);
+    this.side.append(
+      el('h2', {}, 'actions '),
+      el('button', { id: 'm2r-prev-action', onclick: () => this.stepAction(-1) }, '\u25c0 previous'),
+      ' ',
+      el('button', { id: 'm2r-next-action', onclick: () => this.stepAction(1) }, 'next \u25b6'),
+    );
     const ol = el('ol', { id: 'm2r-actions' });
     this.actionItems = p.actions.map((a) => {
       const li = el('li', { onclick: () => this.seek(a.t_start) }, `${a.t_start.toFixed(2)} s: ${a.text || a.type}`);
@@ -338,7 +393,10 @@ function start() {
     kind: data.kind,
     setJoint: (j, k) => viewer.setJoint(j, k),
     selectAssembly: (k) => viewer.selectAssembly(k),
+    assembly: () => viewer.assembly,
     seek: (t) => viewer.seek(t),
+    stepFrame: (d) => viewer.stepFrame(d),
+    stepAction: (d) => viewer.stepAction(d),
     play: () => viewer.play(),
     pause: () => viewer.pause(),
     setSpeed: (x) => viewer.setSpeed(x),

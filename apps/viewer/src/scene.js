@@ -54,12 +54,17 @@ function labelSprite(text) {
   g.fillText(text, 32, 17);
   const tex = new THREE.CanvasTexture(c);
   tex.colorSpace = THREE.SRGBColorSpace;
-  const s = new THREE.Sprite(new THREE.SpriteMaterial({ map: tex, depthTest: false }));
-  s.renderOrder = 10;
+  // Hidden behind boxes like the faces they name (a docked face's label is inside the pair).
+  const s = new THREE.Sprite(new THREE.SpriteMaterial({ map: tex }));
   return s;
 }
 
 export const MAX_LABELLED_MODULES = 200;
+/// Scenes of more than POINTS_MIN_MODULES modules draw each body as one square point instead of its boxes
+/// while a module's edge spans fewer than POINTS_MAX_PIXELS pixels on screen (a far view of a swarm): the
+/// boxes' vertex work would dominate software renderers, and a box that small shows nothing more.
+export const POINTS_MIN_MODULES = 2000;
+export const POINTS_MAX_PIXELS = 8;
 
 export class Scene3D {
   constructor(container, data) {
@@ -114,7 +119,9 @@ export class Scene3D {
       const floor = new THREE.Mesh(new THREE.PlaneGeometry(sx, sy), new THREE.MeshBasicMaterial({ color: '#e6e8ec' }));
       floor.position.z = -0.0005;
       this.group('floor').add(floor);
-      const step = sx > 20 || sy > 20 ? 1 : 0.1;
+      // Lines every edge (the lattice pitch) times a power of 10: at most 60 lines a side.
+      let step = d.module_type.edge || 0.1;
+      while (Math.max(sx, sy) / step > 60) step *= 10;
       const pts = [];
       for (let x = -sx / 2; x <= sx / 2 + 1e-9; x += step) pts.push(x, -sy / 2, 0, x, sy / 2, 0);
       for (let y = -sy / 2; y <= sy / 2 + 1e-9; y += step) pts.push(-sx / 2, y, 0, sx / 2, y, 0);
@@ -135,14 +142,17 @@ export class Scene3D {
     const mt = this.data.module_type;
     const n = this.n;
     this.meshes = [];
-    this.litMat = new THREE.MeshLambertMaterial({ color: '#ffffff' });
-    this.flatMat = new THREE.MeshBasicMaterial({ color: '#ffffff' });
+    // One lit and one flat material per frame; U_b's pushed back by a polygon offset, so that where the two
+    // frames' boxes share a plane (the top and bottom of an M2rBot at alpha = 0) U_a shows, not a flicker.
+    const offset = (f) => (f ? { polygonOffset: true, polygonOffsetFactor: 1, polygonOffsetUnits: 1 } : {});
+    this.litMats = [0, 1].map((f) => new THREE.MeshLambertMaterial({ color: '#ffffff', ...offset(f) }));
+    this.flatMats = [0, 1].map((f) => new THREE.MeshBasicMaterial({ color: '#ffffff', ...offset(f) }));
     const colA = this.data.modules.map((m) => new THREE.Color(m.color_a));
     const colB = this.data.modules.map((m) => new THREE.Color(m.color_b));
     this.colors = [colA, colB];
     mt.frames.forEach((fr, f) => {
       if (fr.boxes.length === 0) return;
-      const mesh = new THREE.InstancedMesh(frameGeometry(fr.boxes), this.litMat, n);
+      const mesh = new THREE.InstancedMesh(frameGeometry(fr.boxes), this.litMats[f], n);
       mesh.frustumCulled = false;
       mesh.userData = { frame: f, local: null };
       for (let i = 0; i < n; ++i) mesh.setColorAt(i, this.colors[f][i]);
@@ -150,6 +160,32 @@ export class Scene3D {
       this.meshes.push(mesh);
     });
     this.faceLocal = mt.faces.map((fc) => ({ name: fc.name, frame: frameIndex(fc.frame, 'face'), T: localMatrix(fc.pose), role: fc.role }));
+    if (n > POINTS_MIN_MODULES) {
+      const geo = new THREE.BufferGeometry();
+      geo.setAttribute('position', new THREE.BufferAttribute(new Float32Array(6 * n), 3));
+      const col = new Float32Array(6 * n);
+      for (let i = 0; i < n; ++i) for (let f = 0; f < 2; ++f) this.colors[f][i].toArray(col, 3 * (2 * i + f));
+      geo.setAttribute('color', new THREE.BufferAttribute(col, 3));
+      const edge = mt.edge || 0.1;
+      // three.js attenuates a point's size as size * (viewport height / 2) / depth: divided by tan(fov / 2),
+      // a point spans about 0.7 edge at any distance, like the module it stands for.
+      const size = (0.7 * edge) / Math.tan((this.persp.fov * Math.PI) / 360);
+      this.points = new THREE.Points(geo, new THREE.PointsMaterial({ size, vertexColors: true, sizeAttenuation: true }));
+      this.points.frustumCulled = false;
+      this.points.visible = false;
+      // Each body's point: the centre of its frame's boxes' volume.
+      this.pointLocal = mt.frames.map((fr) => {
+        const c = new THREE.Vector3();
+        let v = 0;
+        for (const b of fr.boxes) {
+          const w = b.size[0] * b.size[1] * b.size[2];
+          c.addScaledVector(new THREE.Vector3(...b.center), w);
+          v += w;
+        }
+        return v > 0 ? c.divideScalar(v) : c;
+      });
+      this.group('modules').add(this.points);
+    }
     // Sensor cones: along C0's outward normal (face z) from its centre.
     const c0 = this.faceLocal.find((f) => f.name === 'C0');
     const us = mt.sensors && mt.sensors.ultrasonic;
@@ -190,9 +226,36 @@ export class Scene3D {
       }
       mesh.instanceMatrix.needsUpdate = true;
     }
+    if (this.points) {
+      const arr = this.points.geometry.attributes.position.array;
+      for (let b = 0; b < 2 * n; ++b) {
+        poseMatrix(this.poses, 7 * b, _m);
+        _p.copy(this.pointLocal[b & 1]).applyMatrix4(_m).toArray(arr, 3 * b);
+      }
+      this.points.geometry.attributes.position.needsUpdate = true;
+    }
     this.updateLabels();
     this.updateDockMarkers();
     this.requestRender();
+  }
+
+  /// Screen pixels per metre at the orbit target.
+  pixelsPerMetre() {
+    const h = this.renderer.domElement.clientHeight || 600;
+    if (this.camera === this.ortho) return (h * this.ortho.zoom) / (this.ortho.top - this.ortho.bottom);
+    const dist = this.camera.position.distanceTo(this.controls.target);
+    return h / (2 * dist * Math.tan((this.persp.fov * Math.PI) / 360));
+  }
+
+  // Points or boxes (POINTS_MIN_MODULES), decided before each frame is drawn.
+  chooseDetail() {
+    if (!this.points) return;
+    const far = !this.forceBoxes && (this.data.module_type.edge || 0.1) * this.pixelsPerMetre() < POINTS_MAX_PIXELS;
+    if (far && this.camera === this.ortho) this.points.material.size = 0.7 * (this.data.module_type.edge || 0.1) * this.pixelsPerMetre();
+    else if (far) this.points.material.size = (0.7 * (this.data.module_type.edge || 0.1)) / Math.tan((this.persp.fov * Math.PI) / 360);
+    if (far === this.points.visible) return;
+    this.points.visible = far;
+    for (const m of this.meshes) m.visible = !far;
   }
 
   faceWorld(module, faceName, out) {
@@ -211,12 +274,17 @@ export class Scene3D {
       for (let i = 0; i < this.n; ++i) mesh.setColorAt(i, this.dead[i] ? DEAD : this.colors[f][i]);
       mesh.instanceColor.needsUpdate = true;
     }
+    if (this.points) {
+      const col = this.points.geometry.attributes.color;
+      for (let i = 0; i < this.n; ++i) for (let f = 0; f < 2; ++f) (this.dead[i] ? DEAD : this.colors[f][i]).toArray(col.array, 3 * (2 * i + f));
+      col.needsUpdate = true;
+    }
     this.requestRender();
   }
 
   setFlat(on) {
     this.flat = on;
-    for (const mesh of this.meshes) mesh.material = on ? this.flatMat : this.litMat;
+    for (const mesh of this.meshes) mesh.material = (on ? this.flatMats : this.litMats)[mesh.userData.frame];
     this.requestRender();
   }
 
@@ -267,9 +335,12 @@ export class Scene3D {
     if (!this.dockMesh || this.dockMesh.count < docks.length) {
       if (this.dockMesh) g.remove(this.dockMesh);
       const edge = this.data.module_type.edge || 0.1;
-      const geo = new THREE.CylinderGeometry(0.3 * edge, 0.3 * edge, 0.04 * edge, 20);
-      geo.rotateX(Math.PI / 2);
-      this.dockMesh = new THREE.InstancedMesh(geo, new THREE.MeshBasicMaterial({ color: '#111827' }), Math.max(16, docks.length * 2));
+      // A ring in the face's plane, drawn over everything: a docked face is pressed against its
+      // partner's, where any marker would be hidden inside the boxes.
+      const geo = new THREE.TorusGeometry(0.22 * edge, 0.035 * edge, 8, 24);
+      const mat = new THREE.MeshBasicMaterial({ color: '#111827', depthTest: false, transparent: true, opacity: 0.8 });
+      this.dockMesh = new THREE.InstancedMesh(geo, mat, Math.max(16, docks.length * 2));
+      this.dockMesh.renderOrder = 5;
       this.dockMesh.frustumCulled = false;
       g.add(this.dockMesh);
     }
@@ -383,6 +454,7 @@ export class Scene3D {
       if (this.onFrame) this.onFrame(now);
       if (this.needsRender || this.continuous) {
         this.needsRender = false;
+        this.chooseDetail();
         this.renderer.render(this.scene, this.camera);
         this.frameCount++;
         if (onFirstFrame) {
@@ -396,6 +468,7 @@ export class Scene3D {
   }
 
   savePng(name) {
+    this.chooseDetail();
     this.renderer.render(this.scene, this.camera);
     const a = document.createElement('a');
     a.download = name;

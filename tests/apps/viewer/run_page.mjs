@@ -10,12 +10,18 @@
 //                         and markers hidden) each module colour covers the area of its boxes' projections;
 //                         valid when no two boxes overlap seen from above (free upright modules on a grid).
 //   --colours             every module's two colours are visible in the 3-D view (flat colours).
-//   --move joint:J:K      setJoint(J, K) must change the picture; --move seek:T  likewise for seek(T).
+//   --move joint:J:K      setJoint(J, K) must change >= 100 pixels; --move seek:T  likewise for seek(T).
 //   --fps SECONDS         play the track at 1x and log measureFps(SECONDS) (logged, never a failure).
 //   --query Q             open PAGE.html?Q (the page's rendering options, docs/viewer.md).
+//   --fragment F          open PAGE.html#F (#K: assembly K; #t=SECONDS: a plan or recording at that time), and
+//   --expect assembly:K | time:T   the page opened there (m2rViewer.assembly() / time()).
+//   --save-png            the "Save PNG" button downloads a PNG of the canvas's size.
+//   --keys                (plan, recording) -> -> steps to frame 2, <- back to frame 1, space plays, space pauses.
+// A move may also be assembly:K (selectAssembly(K)), toggle:NAME:0|1 (toggle(NAME, on)) or step-action:±1.
+//   --text T:SELECTOR:TEXT  after seek(T), the element SELECTOR's text contains TEXT (e.g. the current action).
 // Screenshots (the WebGL canvas as the page's "Save PNG" gets it) stay in OUT_DIR.
 import { createRequire } from 'node:module';
-import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
+import { mkdirSync, readFileSync, readdirSync, writeFileSync } from 'node:fs';
 import { dirname, join, resolve, basename } from 'node:path';
 import { fileURLToPath, pathToFileURL } from 'node:url';
 
@@ -39,6 +45,11 @@ for (let i = 2; i < argv.length; ++i) {
   else if (a === '--move') checks.moves.push(argv[++i]);
   else if (a === '--fps') checks.fps = Number(argv[++i]);
   else if (a === '--query') checks.query = argv[++i];
+  else if (a === '--fragment') checks.fragment = argv[++i];
+  else if (a === '--expect') checks.expect = argv[++i];
+  else if (a === '--save-png') checks.savePng = true;
+  else if (a === '--keys') checks.keys = true;
+  else if (a === '--text') (checks.texts = checks.texts || []).push(argv[++i]);
   else {
     console.error(`run_page: unknown argument ${a}`);
     process.exit(2);
@@ -65,11 +76,12 @@ let exitCode = 0;
 try {
   const page = await browser.newPage();
   await page.setViewport({ width: W, height: H, deviceScaleFactor: 1 });
-  const url = pathToFileURL(resolve(pagePath)).href + (checks.query ? `?${checks.query}` : '');
+  const fileUrl = pathToFileURL(resolve(pagePath)).href;
+  const url = fileUrl + (checks.query ? `?${checks.query}` : '') + (checks.fragment ? `#${checks.fragment}` : '');
   const blocked = [];
   await page.setRequestInterception(true);
   page.on('request', (req) => {
-    if (req.url() === url && req.isNavigationRequest()) req.continue();
+    if (req.url().split(/[?#]/)[0] === fileUrl && req.isNavigationRequest()) req.continue();
     else {
       blocked.push(req.url().slice(0, 120));
       req.abort();
@@ -121,6 +133,85 @@ try {
     if (st.unique < 40) fail(`only ${st.unique} colours: blank or flat`);
     if (!(st.content > 0.01)) fail(`only ${(100 * st.content).toFixed(2)}% of the picture differs from the background`);
 
+    if (checks.expect) {
+      const [what, v] = checks.expect.split(':');
+      const got = await page.evaluate((w) => (w === 'assembly' ? window.m2rViewer.assembly() : window.m2rViewer.time()), what);
+      log(`opened at ${what} ${got} (fragment ${JSON.stringify(checks.fragment || '')})`);
+      if (Math.abs(got - Number(v)) > 1e-9) fail(`expected the page to open at ${what} ${v}, got ${got}`);
+    }
+    if (checks.keys) {
+      const t = data.track.t, time = () => page.evaluate(() => window.m2rViewer.time());
+      await page.evaluate(() => window.m2rViewer.seek(0));
+      await page.keyboard.press('ArrowRight');
+      await page.keyboard.press('ArrowRight');
+      const t2 = await time();
+      await page.keyboard.press('ArrowLeft');
+      const t1 = await time();
+      await page.keyboard.press(' ');
+      await new Promise((r) => setTimeout(r, 500));
+      await page.keyboard.press(' ');
+      const tp = await time();
+      await new Promise((r) => setTimeout(r, 300));
+      const tq = await time();
+      log(`keys: -> -> ${t2} s, <- ${t1} s, space 0.5 s space: ${tp.toFixed(3)} s, then ${tq.toFixed(3)} s`);
+      if (t2 !== t[2] || t1 !== t[1]) fail(`arrow keys: expected frames 2 and 1 (${t[2]} s, ${t[1]} s), got ${t2} s and ${t1} s`);
+      if (!(tp > t1) || tq !== tp) fail(`space: expected playing, then paused; time ${t1} -> ${tp} -> ${tq}`);
+      await page.evaluate(() => window.m2rViewer.seek(0));
+    }
+    if (checks.savePng) {
+      const dir = join(resolve(outDir), `${name}-download`);
+      mkdirSync(dir, { recursive: true });
+      const cdp = await page.createCDPSession();
+      await cdp.send('Browser.setDownloadBehavior', { behavior: 'allow', downloadPath: dir });
+      await page.click('#m2r-save');
+      let files = [];
+      for (let k = 0; k < 50 && !files.some((f) => f.endsWith('.png')); ++k) {
+        await new Promise((r) => setTimeout(r, 100));
+        files = readdirSync(dir);
+      }
+      const png = files.find((f) => f.endsWith('.png'));
+      if (!png) fail(`"Save PNG" downloaded nothing (${JSON.stringify(files)})`);
+      else {
+        const img = PNG.sync.read(readFileSync(join(dir, png)));
+        const cw = await page.evaluate(() => document.querySelector('#m2r-view canvas').width);
+        log(`"Save PNG" downloaded ${png}: ${img.width}x${img.height}, ${stats(img).unique} colours`);
+        if (img.width !== cw || stats(img).unique < 40) fail(`"Save PNG" wrote a ${img.width}-px-wide picture of ${stats(img).unique} colours (canvas ${cw} px)`);
+      }
+    }
+    // Moves and texts first, in the default 3-D view with every overlay as the page starts.
+    for (const mv of checks.moves) {
+      const before = await canvasPng(`${name}-before-${mv.replace(/[^\w.]/g, '_')}.png`);
+      const [what, a, b] = mv.split(':');
+      if (what === 'joint') await page.evaluate((j, k) => window.m2rViewer.setJoint(j, k), Number(a), Number(b));
+      else if (what === 'seek') await page.evaluate((t) => window.m2rViewer.seek(t), Number(a));
+      else if (what === 'assembly') await page.evaluate((k) => window.m2rViewer.selectAssembly(k), Number(a));
+      else if (what === 'step-action') await page.evaluate((d) => window.m2rViewer.stepAction(d), Number(a));
+      else if (what === 'toggle') await page.evaluate((t, on) => window.m2rViewer.toggle(t, on), a, b === '1');
+      else fail(`unknown move ${mv}`);
+      const after = await canvasPng(`${name}-after-${mv.replace(/[^\w.]/g, '_')}.png`);
+      // The page draws deterministically (an unchanged scene gives the same pixels), so any change counts;
+      // 100 pixels is a fraction of the smallest overlay here (the contact dots, a drive path).
+      const d = diffFraction(before, after), px = Math.round(d * before.width * before.height);
+      log(`${mv}: ${px} px (${(100 * d).toFixed(2)}%) changed`);
+      if (!(px >= 100)) fail(`${mv} changed only ${px} pixels of the picture`);
+    }
+    for (const spec of checks.texts || []) {
+      const [t, sel, ...rest] = spec.split(':');
+      const want = rest.join(':');
+      const got = await page.evaluate(
+        (s, q) => {
+          window.m2rViewer.seek(s);
+          const e = document.querySelector(q);
+          return e ? e.textContent : null;
+        },
+        Number(t),
+        sel,
+      );
+      log(`at ${t} s, ${sel}: ${JSON.stringify(got)}`);
+      if (got === null || !got.includes(want)) fail(`at ${t} s, ${sel} holds ${JSON.stringify(got)}, not ${JSON.stringify(want)}`);
+    }
+    // Back to the state the oracles expect: the first assembly at rest, or a track's frame 0.
+    await page.evaluate((kind) => (kind === 'assembly' ? window.m2rViewer.selectAssembly(0) : window.m2rViewer.seek(0)), data.kind);
     const colours = [];
     data.modules.forEach((m, i) => colours.push({ hex: m.color_a, module: i, frame: 0 }, { hex: m.color_b, module: i, frame: 1 }));
     if (checks.colours) {
@@ -151,27 +242,31 @@ try {
       });
     }
     if (checks.topAreas) topAreas(data, colours, await topView(page, canvasPng));
-    for (const mv of checks.moves) {
-      const before = await canvasPng(`${name}-before-${mv.replace(/[^\w.]/g, '_')}.png`);
-      const [what, a, b] = mv.split(':');
-      if (what === 'joint') await page.evaluate((j, k) => window.m2rViewer.setJoint(j, k), Number(a), Number(b));
-      else if (what === 'seek') await page.evaluate((t) => window.m2rViewer.seek(t), Number(a));
-      else fail(`unknown move ${mv}`);
-      const after = await canvasPng(`${name}-after-${mv.replace(/[^\w.]/g, '_')}.png`);
-      const d = diffFraction(before, after);
-      log(`${mv}: ${(100 * d).toFixed(2)}% of the pixels changed`);
-      if (!(d > 0.001)) fail(`${mv} changed only ${(100 * d).toFixed(3)}% of the picture`);
-    }
     if (checks.fps) {
-      const fps = await page.evaluate(async (s) => {
-        window.m2rViewer.setSpeed(1);
-        window.m2rViewer.play();
-        const f = await window.m2rViewer.measureFps(s);
-        window.m2rViewer.pause();
-        return f;
-      }, checks.fps);
+      const measure = (s, boxes) =>
+        page.evaluate(
+          async (sec, b) => {
+            const v = window.m2rViewer;
+            if (b !== null) v.toggle('boxes', b);
+            v.setSpeed(1);
+            v.seek(0);
+            v.play();
+            const f = await v.measureFps(sec);
+            v.pause();
+            return f;
+          },
+          s,
+          boxes,
+        );
       const n = data.modules.length;
-      log(`frame rate: ${fps.toFixed(1)} fps with ${n} modules playing (${W}x${H}, measureFps over ${checks.fps} s)`);
+      const hasBoxesToggle = await page.evaluate(() => !!document.getElementById('m2r-toggle-boxes'));
+      const fps = await measure(checks.fps, hasBoxesToggle ? false : null);
+      log(`frame rate: ${fps.toFixed(1)} fps with ${n} modules playing, default view (${W}x${H}, measureFps over ${checks.fps} s)`);
+      if (hasBoxesToggle) {
+        const fpsBoxes = await measure(checks.fps, true);
+        log(`frame rate: ${fpsBoxes.toFixed(1)} fps with ${n} modules playing as instanced boxes ("boxes when far" on)`);
+        await page.evaluate(() => window.m2rViewer.toggle('boxes', false));
+      }
       const after = stats(await canvasPng(`${name}-after-play.png`));
       if (after.unique < 40) fail('blank after playing');
     }
