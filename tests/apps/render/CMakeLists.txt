@@ -13,6 +13,8 @@ m2r_add_test(report_plan_test SOURCES ${M2R_REPORT_TESTS}/report_plan_test.cpp L
              GROUP "*Chromium*" render 60)
 add_dependencies(report_plan_test m2r)  # its CLI case runs m2r plan --report
 m2r_add_test(report_html_test SOURCES ${M2R_REPORT_TESTS}/report_html_test.cpp LIBS m2r::report)
+# The viewer's track encoding (viewer_data.hpp).
+m2r_add_test(report_viewer_data_test SOURCES ${M2R_REPORT_TESTS}/report_viewer_data_test.cpp LIBS m2r::report)
 m2r_add_test(report_draw_cli_test SOURCES ${M2R_REPORT_TESTS}/report_draw_cli_test.cpp LIBS m2r::report nlohmann_json::nlohmann_json
              LABEL cli TIMEOUT 60)
 add_dependencies(report_draw_cli_test m2r)

@@ -1,0 +1,80 @@
+// The viewer's track encoding (apps/report/src/viewer_data.cpp, docs/viewer.md "tracks"): base64 of
+// little-endian float32 against hand-computed bytes and a seeded round trip; TrackBuilder's frames played
+// back by trackPosesAt equal the poses fed in at every frame, frames list only changed bodies, and the
+// key-frame rule (entries since the last key >= 4 x bodies) holds.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "m2r/report/viewer_data.hpp"
+
+namespace m2r::report {
+namespace {
+
+TEST(ViewerData, Float32Base64IsLittleEndianRfc4648) {
+  // 1.0f = 0x3f800000: bytes 00 00 80 3f; -2.0f = 0xc0000000: bytes 00 00 00 c0.
+  EXPECT_EQ(encodeFloat32({1.0f}), "AACAPw==");
+  EXPECT_EQ(encodeFloat32({1.0f, -2.0f}), "AACAPwAAAMA=");
+  EXPECT_EQ(encodeFloat32({}), "");
+  const std::uint32_t seed = 11;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(-1e6f, 1e6f);
+  for (int n = 0; n < 40; ++n) {
+    std::vector<float> v(static_cast<size_t>(n));
+    for (float& x : v) x = u(rng);
+    EXPECT_EQ(decodeFloat32(encodeFloat32(v)), v) << "n = " << n << " (seed " << seed << ")";
+  }
+  EXPECT_THROW(decodeFloat32("AAC"), std::invalid_argument);
+  EXPECT_THROW(decodeFloat32("AA*A"), std::invalid_argument);
+}
+
+TEST(ViewerData, TrackPlaysBackWhatWasFedAndKeysFollowTheRule) {
+  const std::uint32_t seed = 5;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const int bodies = 3;
+  TrackBuilder track(bodies);
+  std::vector<Eigen::Isometry3d> T(bodies, Eigen::Isometry3d::Identity());
+  std::vector<std::vector<Eigen::Isometry3d>> fed;
+  for (int k = 0; k < 40; ++k) {
+    // body 0 moves every frame, body 1 every third, body 2 never
+    T[0].translation() = Eigen::Vector3d(u(rng), u(rng), u(rng));
+    if (k % 3 == 0) T[1].linear() = Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized().toRotationMatrix();
+    track.add(0.1 * k, T);
+    fed.push_back(T);
+  }
+  const ViewerJson j = track.json();
+  const auto keys = j["keys"].get<std::vector<int>>();
+  const auto offsets = j["offsets"].get<std::vector<long long>>();
+  ASSERT_EQ(offsets.size(), 40u);
+  ASSERT_EQ(keys.front(), 0);
+  long long since = 0;
+  for (int k = 0; k < 40; ++k) {
+    const bool key = std::find(keys.begin(), keys.end(), k) != keys.end();
+    const long long end = k + 1 < 40 ? offsets[static_cast<size_t>(k) + 1]
+                                     : static_cast<long long>(decodeFloat32(j["data"].get<std::string>()).size());
+    const long long entries = (end - offsets[static_cast<size_t>(k)]) / 8;
+    if (k > 0) {
+      EXPECT_EQ(key, since >= 4 * bodies) << "frame " << k << " (seed " << seed << ")";
+    }
+    if (key) {
+      EXPECT_EQ(entries, bodies) << "frame " << k;
+      since = 0;
+    } else {
+      // body 0 and, every third frame, body 1 (at float32 precision a random change is a change)
+      EXPECT_EQ(entries, k % 3 == 0 ? 2 : 1) << "frame " << k;
+      since += entries;
+    }
+    const std::vector<float> p = trackPosesAt(j, bodies, k);
+    for (int b = 0; b < bodies; ++b) {
+      const Eigen::Isometry3d& X = fed[static_cast<size_t>(k)][static_cast<size_t>(b)];
+      const Eigen::Quaterniond q(X.rotation());
+      const double want[7] = {X.translation().x(), X.translation().y(), X.translation().z(), q.x(), q.y(), q.z(), q.w()};
+      for (int c = 0; c < 7; ++c) EXPECT_NEAR(p[static_cast<size_t>(7 * b + c)], want[c], 1e-6) << "frame " << k << " body " << b;
+    }
+  }
+  EXPECT_GE(keys.size(), 2u);
+}
+
+}  // namespace
+}  // namespace m2r::report
