@@ -127,6 +127,9 @@ void addViewCommand(CLI::App& app, int& exit_code) {
     if (kind != ViewKind::Assembly && support->count() > 0)
       throw InputError("--support: applies to an assembly file; '" + messageValue(file) + "' is a " +
                        (kind == ViewKind::Plan ? "plan" : "recording"));
+    if (kind != ViewKind::Assembly && !v->assembly.module_file.empty())
+      throw InputError("--module: applies to an assembly file; '" + messageValue(file) + "' is a " +
+                       (kind == ViewKind::Plan ? "plan" : "recording") + ", which holds its module type");
     if (kind != ViewKind::Recording && v->rate > 0)
       throw InputError("--rate: applies to a recording; '" + messageValue(file) + "' is " +
                        (kind == ViewKind::Plan ? "a plan" : "an assembly file"));

@@ -558,6 +558,7 @@ TEST(CliView, BadInputExitsTwoNamingWhatItGot) {
       {"'" + rec + "' -o '" + out + "' --rate=-2", "--rate"},
       {"examples/assemblies/two-branch.yaml -o '" + out + "' --rate 5", "--rate"},
       {"'" + plan + "' -o '" + out + "' --support floor", "--support"},
+      {"'" + rec + "' -o '" + out + "' --module modules/m2rbot.yaml", "--module"},
   };
   for (const Case& c : cases) {
     const CliResult r = view(c.args);
