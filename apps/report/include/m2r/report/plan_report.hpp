@@ -25,6 +25,9 @@ struct PlanReportInput {
   std::string command;        ///< the command line, shown in the header ("" = none)
   std::string replay;         ///< the replay's verdict in one sentence ("" = not replayed)
   std::vector<std::pair<std::string, std::string>> files;  ///< (relative path, text) links beside the page
+  /// "" or the plan's 3-D viewer page beside the report (relative, "view.html"): linked at the top, and
+  /// each step's figure links to VIEWER#t=<the step's end, s> (docs/viewer.md, "Links").
+  std::string viewer;
 };
 
 struct PlanReportOptions {
@@ -42,6 +45,12 @@ std::string describeAction(const planner::Action& action);
 /// std::invalid_argument when the action names a module that is not in the world or a face the module
 /// type does not have.
 void applyActionForView(planner::WorldState& world, const planner::Action& action);
+
+/// The component of `world` that a set_joints action moves (sorted module indices, componentAssembly()
+/// order) and the action's waypoints in that order (modules the action does not list keep their angle).
+/// Throws std::invalid_argument like applyActionForView, or on a waypoint of the wrong width.
+std::vector<Eigen::VectorXd> setJointsPath(const planner::WorldState& world, const planner::Action& action,
+                                           std::vector<int>& component);
 
 /// Load |τ_i| / rating_i of every joint of an assembly along a set_joints path (rested on the floor at each
 /// sample, contact statics): the assembly is the component of world `before` holding the action's modules.
