@@ -131,6 +131,7 @@ class Simulation {
                                  const std::set<int>& dropping = {});
   bool adoptPlan(const Plan& plan, std::string& reason);
   void repairGroups();
+  void recordReplan(const std::string& why);  // counts a re-plan and records its event
   // Calls the progress callback when its period has passed: the simulation at `t`, and what is being planned.
   void progress(double t, const std::string& planning = "");
   bool topUpCopies();
@@ -512,6 +513,15 @@ bool Simulation::adoptPlan(const Plan& plan, std::string& reason) {
   return true;
 }
 
+void Simulation::recordReplan(const std::string& why) {
+  ++result_.replans;
+  RecordedEvent e;
+  e.t = physics_->time();
+  e.type = "replan";
+  e.detail = why;
+  event(e);
+}
+
 void Simulation::progress(double t, const std::string& planning) {
   if (!opt_.progress || secondsSince(t0_) < next_progress_) return;
   next_progress_ = secondsSince(t0_) + opt_.progress_period;
@@ -542,12 +552,7 @@ void Simulation::repairGroups() {
   for (int g : failed_groups_)
     if (!still_running.count(g)) dropping.insert(g);
   if (dropping.empty()) return;
-  ++result_.replans;
-  RecordedEvent e;
-  e.t = physics_->time();
-  e.type = "replan";
-  e.detail = failure_;
-  event(e);
+  recordReplan(failure_);
   // Every module the dropped groups acted on counts one more failed re-plan.
   if (module_replans_.empty()) module_replans_.assign(static_cast<size_t>(physics_->moduleCount()), 0);
   std::set<int> failed_modules;
@@ -641,12 +646,7 @@ bool Simulation::topUpCopies() {
   std::string reason;
   std::optional<Plan> fresh = planCopies(reason, fresh_groups);
   if (!fresh || fresh->actions.empty()) return false;
-  ++result_.replans;
-  RecordedEvent e;
-  e.t = physics_->time();
-  e.type = "replan";
-  e.detail = "every action done and copies still missing: the modules left over are planned again";
-  event(e);
+  recordReplan("every action done and copies still missing: the modules left over are planned again");
   action_group_ = fresh_groups;
   return adoptPlan(*fresh, reason);
 }
@@ -656,12 +656,7 @@ bool Simulation::replan() {
     no_plan_ = "no re-plan left (at most " + std::to_string(opt_.max_replans) + ")";
     return false;
   }
-  ++result_.replans;
-  RecordedEvent e;
-  e.t = physics_->time();
-  e.type = "replan";
-  e.detail = failure_;
-  event(e);
+  recordReplan(failure_);
   std::optional<Plan> plan;
   std::string reason;
   if (goal_.kind == GoalSpec::Kind::Copies) {
