@@ -23,7 +23,9 @@ planner::Plan planOf(const std::string& start, const std::string& goal) {
   if (hit != cache.end()) return hit->second;
   planner::PlanRequest request;
   request.seed = 1;
-  request.time_limit = 3;
+  // A limit far above the plan's need (0.1 s in Release, 2 s under AddressSanitizer on a busy machine): the
+  // test checks the coordinator, not the planner's speed.
+  request.time_limit = 60;
   const planner::PlanResult r =
       planner::planReconfiguration(planner::loadSceneOrAssembly(path(start)), planner::loadSceneOrAssembly(path(goal)), request);
   EXPECT_EQ(r.verdict, planner::PlanVerdict::Planned) << start << " -> " << goal << ": " << r.reason;
