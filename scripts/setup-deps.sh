@@ -20,6 +20,8 @@ PACKAGES=(
   chromium libpng-dev
   # fuzzing (scripts/fuzz.sh): clang and its libFuzzer runtime (libclang_rt.fuzzer in libclang-rt-14-dev)
   clang libclang-rt-14-dev
+  # the Python module (apps/python, built against Debian's /usr/bin/python3) and its tests and example
+  python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib
 )
 
 missing=()

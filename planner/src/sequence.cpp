@@ -504,7 +504,7 @@ bool Search::evalUndock(Node& node, const WorldState& before, std::uint64_t step
     for (double v : req_.joint_grid) {
       const Eigen::VectorXd alpha0 = componentAlpha(before, comp);
       if (std::abs(alpha0[static_cast<Eigen::Index>(k)] - v) < 1e-9) continue;
-      if (secondsSince(t0_) > req_.time_limit) return false;
+      if (secondsSince(t0_) > req_.time_limit || req_.stop.eval()) return false;
       Eigen::VectorXd target = alpha0;
       target[static_cast<Eigen::Index>(k)] = v;
       WorldState probe = before;
@@ -966,6 +966,12 @@ PlanResult Search::run() {
 
   bool timed_out = false;
   while (!open_.empty()) {
+    if (req_.stop.eval()) {
+      timed_out = true;
+      result.verdict = PlanVerdict::NoPlanInTime;
+      result.reason = "stopped before a plan was found (" + std::to_string(expanded_) + " states expanded)";
+      break;
+    }
     if (secondsSince(t0_) > req_.time_limit) {
       timed_out = true;
       result.verdict = PlanVerdict::NoPlanInTime;

@@ -35,3 +35,7 @@ add_dependencies(cli_simulate_test m2r)
 # m2r world, m2r validate on worlds, m2r replay --recording (docs/world-format.md, docs/recording-format.md).
 m2r_add_test(cli_world_test SOURCES cli_world_test.cpp LIBS m2r::swarm nlohmann_json::nlohmann_json)
 add_dependencies(cli_world_test m2r)
+# The Python module (apps/python): pytest files, label python (tests/apps/python/CMakeLists.txt).
+if(M2R_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()

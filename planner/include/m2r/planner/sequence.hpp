@@ -13,6 +13,7 @@
 
 #include "m2r/planner/joint_planner.hpp"
 #include "m2r/planner/plan.hpp"
+#include "m2r/topology/termination.hpp"
 
 namespace m2r::planner {
 
@@ -42,6 +43,9 @@ struct PlanRequest {
   DriveRequest drive = detail::withTimeLimit(DriveRequest{}, 0.1);
   /// Per joint path, likewise (0.1 s).
   JointPlanRequest joints = detail::withTimeLimit(JointPlanRequest{}, 0.1);
+  /// Polled with the time limit (before every expanded state and every grid probe): once true, the search
+  /// ends as at its time limit (verdict NoPlanInTime, reason "stopped ..."). The Python module's Ctrl-C.
+  TerminationCondition stop;
 
 };
 
