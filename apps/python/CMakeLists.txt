@@ -56,6 +56,11 @@ pybind11_add_module(m2r_python MODULE
   src/bind_report.cpp)
 target_link_libraries(m2r_python PRIVATE m2r::swarm m2r::report nlohmann_json::nlohmann_json)
 target_compile_definitions(m2r_python PRIVATE M2R_VERSION="${PROJECT_VERSION}")
+# pybind11 links with -flto; -flto=auto runs its link-time jobs in parallel (and without lto-wrapper's note
+# about serial compilation).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_link_options(m2r_python PRIVATE -flto=auto)
+endif()
 set_target_properties(m2r_python PROPERTIES OUTPUT_NAME _m2r LIBRARY_OUTPUT_DIRECTORY ${M2R_PYTHON_DIR})
 # The pure-Python half of the package and its type stubs, copied next to the extension.
 set(_m2r_py_files __init__.py __init__.pyi _m2r.pyi py.typed)

@@ -9,6 +9,7 @@ tests/apps/python/test_stubs.py checks that the committed stub equals this scrip
 public name of the module.
 """
 import inspect
+import os
 import re
 import sys
 
@@ -29,6 +30,7 @@ def map_type(t: str, default_none: bool = False) -> str:
     t = re.sub(r"\bhandle\b", "ArrayLike", t)
     t = re.sub(r"\bobject\b", "Any", t)
     t = re.sub(r"\bfunction\b", "Any", t)
+    t = re.sub(r"\b\w+(::\w+)+", "Any", t)  # a C++ type pybind11 had no Python name for
     if default_none and t != "Any" and not t.startswith("Optional["):
         t = "Optional[" + t + "]"
     return t
@@ -53,7 +55,7 @@ def split_args(s: str):
 
 def parse_signature(line: str):
     """'name(a: T = d, ...) -> R' -> (name, [(arg, type, default)], ret)."""
-    m = re.match(r"^(\w+)\((.*)\)\s*->\s*(.+)$", line.strip())
+    m = re.match(r"^(\w*)\((.*)\)\s*->\s*(.+)$", line.strip())
     if not m:
         return None
     name, args, ret = m.groups()
@@ -136,6 +138,8 @@ def stub_class(name, cls):
             continue
         if isinstance(value, property):
             sigs, desc = signatures(value.fget.__doc__)
+            if not desc and value.__doc__ and value.__doc__ != value.fget.__doc__:
+                desc = signatures(value.__doc__)[1]
             ret = map_type(sigs[0][2]) if sigs else "Any"
             lines.append("    @property")
             lines.append(f"    def {attr}(self) -> {ret}:" + (" ..." if not desc else ""))
@@ -159,6 +163,10 @@ def stub_class(name, cls):
 
 
 def main():
+    # This script's folder holds the package's sources (apps/python/m2r, without the compiled module): import
+    # the built package from PYTHONPATH instead.
+    here = os.path.dirname(os.path.abspath(__file__))
+    sys.path[:] = [p for p in sys.path if os.path.abspath(p or os.curdir) != here]
     import m2r._m2r as ext
     out = [HEADER.rstrip("\n"), ""]
     names = sorted(n for n in dir(ext) if not n.startswith("_"))

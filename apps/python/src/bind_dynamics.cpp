@@ -136,10 +136,10 @@ dynamics::ContactStaticsRequest contactRequest(const Model& model, const py::han
 void bindDynamics(py::module_& m) {
   m.attr("STANDARD_GRAVITY") = toNumpy(Eigen::VectorXd(dynamics::kStandardGravity));
 
-  py::class_<Model, std::shared_ptr<Model>>(m, "Model",
+  py::class_<Model, std::shared_ptr<Model>> model_class(m, "Model",
       "The dynamic model of an assembly (dynamics/model.hpp): immutable. Joint-space vectors are in module "
-      "order (the assembly file's), motor angles in rad.")
-      .def_readonly("nq", &Model::nq)
+      "order (the assembly file's), motor angles in rad.");
+  model_class.def_readonly("nq", &Model::nq)
       .def_readonly("nbodies", &Model::nbodies)
       .def_readonly("joint_names", &Model::joint_names, "module ids")
       .def_property_readonly("effort", [](const Model& md) { return toNumpy(md.effort); }, "rated torque per joint, N m")
@@ -154,7 +154,6 @@ void bindDynamics(py::module_& m) {
       .def_property_readonly("T_world_root", [](const Model& md) { return poseToNumpy(md.T_world_root); })
       .def_property_readonly("num_loops", [](const Model& md) { return static_cast<int>(md.loops.size()); })
       .def("total_mass", &Model::totalMass, "kg")
-      .def("create_data", [](const Model& md) { return Data(md); }, "A Data sized for this model.")
       .def("__repr__", [](const Model& md) {
         return "<m2r.Model nq=" + std::to_string(md.nq) + " nbodies=" + std::to_string(md.nbodies) +
                " loops=" + std::to_string(md.loops.size()) + ">";
@@ -178,6 +177,7 @@ void bindDynamics(py::module_& m) {
       .def_property_readonly("base_wrench", [](const Data& d) { return toNumpy(Eigen::VectorXd(d.F[0])); },
                              "after rnea(): the wrench [f; n] the world applies to the root, root frame (N, N m)")
       .def_property_readonly("T_parent_body", [](const Data& d) { return posesToNumpy(d.T_parent_body); });
+  model_class.def("create_data", [](const Model& md) { return Data(md); }, "A Data sized for this model.");
 
   // The hot path: no keyword-dictionary work beyond pybind11's, arguments mapped without copies.
   m.def("rnea", [](const Model& md, Data& d, const py::handle& q, const py::handle& v, const py::handle& a,

@@ -82,8 +82,8 @@ struct Representative {
 };
 
 Representative representative(const FoundAssembly& f) {
-  return {f.kind == FoundAssembly::Kind::Ring ? "ring" : "tree", f.slots,
-          AssemblyHandle{std::make_shared<const Assembly>(f.assembly)}, f.margin};
+  return Representative{f.kind == FoundAssembly::Kind::Ring ? "ring" : "tree", f.slots,
+                        AssemblyHandle(std::make_shared<const Assembly>(f.assembly)), f.margin};
 }
 
 py::dict requiredDict(const RequiredTorque& r) {
@@ -91,7 +91,8 @@ py::dict requiredDict(const RequiredTorque& r) {
                   "required"_a = r.load_ratio * r.rating, "base"_a = r.base, "stable"_a = r.stable);
 }
 
-// Runs a whole enumeration with the GIL released; Ctrl-C stops it (KeyboardInterrupt).
+// Runs a whole enumeration (the prelude and every shard) with the GIL released; Ctrl-C stops it
+// (KeyboardInterrupt).
 ShardResult runAll(const Enumerator& e, int threads) {
   InterruptGuard guard;
   ShardResult total;
@@ -148,8 +149,7 @@ void bindEnumeration(py::module_& m) {
                                int threads) {
     auto spec = specArg(module);
     const Enumerator e(spec, makeRequest(n, level, load_case, false, false));
-    const ShardResult shards = runAll(e, threads);
-    return countsDict(mergeResults({&e.prelude(), &shards}).counts);
+    return countsDict(runAll(e, threads).counts);
   }, "n"_a, "level"_a = "feasible", "load_case"_a = "floor", "module"_a = py::none(), "threads"_a = 0,
         "Counts per level for n modules (as `m2r enumerate --modules N --json`): descriptions, collision_free, "
         "non_isomorphic, feasible, rings, feasible_rings (0 for levels not computed). Releases the GIL; Ctrl-C "
@@ -158,8 +158,7 @@ void bindEnumeration(py::module_& m) {
   m.def("required_torques", [](int n, const std::string& load_case, const py::object& module, int threads) {
     auto spec = specArg(module);
     const Enumerator e(spec, makeRequest(n, "feasible", load_case, false, true));
-    const ShardResult shards = runAll(e, threads);
-    const ShardResult total = mergeResults({&e.prelude(), &shards});
+    const ShardResult total = runAll(e, threads);
     py::list out;
     for (const RequiredTorque& r : total.required) out.append(requiredDict(r));
     return out;

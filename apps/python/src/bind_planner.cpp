@@ -30,7 +30,7 @@ std::shared_ptr<const planner::Scene> sceneArg(const py::handle& obj, const char
 
 py::array_t<double> poses2(const std::vector<planner::Pose2>& ps) {
   Eigen::MatrixXd m(static_cast<Eigen::Index>(ps.size()), 3);
-  for (size_t k = 0; k < ps.size(); ++k) m.row(static_cast<Eigen::Index>(k)) << ps[k].x, ps[k].y, ps[k].yaw;
+  for (size_t k = 0; k < ps.size(); ++k) m.row(static_cast<Eigen::Index>(k)) = ps[k].transpose();
   return toNumpy(m);
 }
 

@@ -9,6 +9,7 @@ namespace m2r::python {
 
 /// m2r.Assembly: a validated assembly (immutable) and its kinematic tree, built on first use.
 struct AssemblyHandle {
+  explicit AssemblyHandle(std::shared_ptr<const Assembly> a) : assembly(std::move(a)) {}
   std::shared_ptr<const Assembly> assembly;
   std::shared_ptr<const KinematicTree> tree() const {
     if (!tree_) tree_ = std::make_shared<const KinematicTree>(buildKinematicTree(assembly));

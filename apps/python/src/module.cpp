@@ -21,7 +21,7 @@ PYBIND11_MODULE(_m2r, m) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const m2r::InputError& e) {
-      py::object instance = input_error(e.what());
+      py::object instance = py::handle(input_error.ptr())(e.what());
       instance.attr("file") = e.file();
       instance.attr("line") = e.line();
       PyErr_SetObject(input_error.ptr(), instance.ptr());

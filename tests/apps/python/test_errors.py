@@ -33,7 +33,7 @@ def test_bad_assemblies_raise_the_cli_message(path, m2r_cli):
 
 def test_missing_file_and_folder(m2r_cli, tmp_path):
     for path in (tmp_path / "nothere.yaml", tmp_path):
-        expected = cli_error(m2r_cli, "validate", path)
+        expected = cli_error(m2r_cli, "kinematics", path)  # a command that reads an assembly only
         with pytest.raises(m2r.InputError) as e:
             m2r.load_assembly(str(path))
         assert str(e.value) == expected

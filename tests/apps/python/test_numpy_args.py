@@ -120,7 +120,7 @@ def test_each_argument_is_named(md):
 
 def test_a_data_of_another_size_is_refused(md):
     model, _ = md
-    other = m2r.build_model(m2r.load_assembly(examples("assemblies", "snake.yaml")))
+    other = m2r.build_model(m2r.load_assembly(examples("assemblies", "two-branch-12.yaml")))
     assert other.nq != model.nq
     z = np.zeros(model.nq)
     with pytest.raises(ValueError, match="rnea"):
