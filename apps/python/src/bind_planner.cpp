@@ -40,13 +40,14 @@ struct PlanHandle {
 };
 
 py::dict actionDict(const planner::Action& a) {
-  py::dict d("type"_a = planner::toString(a.type), "t_start"_a = a.t_start, "duration"_a = a.duration);
+  // The keys and values of PLAN.json's actions (docs/planner.md), paths as arrays.
+  py::dict d("type"_a = planner::toString(a.type), "t"_a = a.t_start, "duration"_a = a.duration);
   switch (a.type) {
     case planner::ActionType::SetJoints: {
       d["assembly"] = a.assembly;
       Eigen::MatrixXd path(static_cast<Eigen::Index>(a.joint_path.size()), static_cast<Eigen::Index>(a.assembly.size()));
       for (size_t k = 0; k < a.joint_path.size(); ++k) path.row(static_cast<Eigen::Index>(k)) = a.joint_path[k].transpose();
-      d["joint_path"] = toNumpy(path);
+      d["path"] = toNumpy(path);
       d["planner"] = a.planner;
       break;
     }
@@ -60,7 +61,7 @@ py::dict actionDict(const planner::Action& a) {
       break;
     case planner::ActionType::Drive:
       d["module"] = a.module;
-      d["drive_path"] = poses2(a.drive_path);
+      d["path"] = poses2(a.drive_path);
       d["planner"] = a.planner;
       break;
   }
@@ -124,7 +125,8 @@ void bindPlanner(py::module_& m) {
         py::list out;
         for (const planner::Action& a : p.plan->actions) out.append(actionDict(a));
         return out;
-      }, "list of dicts: type ('set_joints', 'undock', 'drive', 'dock'), t_start, duration, and the type's fields")
+      }, "list of dicts with the keys of PLAN.json's actions: type ('set_joints', 'undock', 'drive', 'dock'), t, "
+                             "duration, and the type's fields (paths as arrays: set_joints (k, joints), drive (k, 3) x, y, yaw)")
       .def_property_readonly("mapping", [](const PlanHandle& p) { return p.plan->mapping; },
                              "start module id -> goal module id")
       .def_property_readonly("docks", [](const PlanHandle& p) { return p.plan->docks; })

@@ -157,8 +157,9 @@ py::array viewOf(const Eigen::MatrixXd& m, const py::handle& owner) {
 }
 
 py::object jsonLoads(const std::string& text) {
-  static py::object loads = py::module_::import("json").attr("loads");
-  return loads(py::str(text));
+  // Never destroyed: a static py::object would be released after the interpreter finalized.
+  static py::object* loads = new py::object(py::module_::import("json").attr("loads"));
+  return (*loads)(py::str(text));
 }
 
 namespace {

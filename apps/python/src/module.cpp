@@ -13,7 +13,8 @@ PYBIND11_MODULE(_m2r, m) {
 #endif
   // m2r::InputError -> m2r.InputError with the same message as the CLI's "m2r: error: ..." line (without the
   // prefix) and the file and line as attributes.
-  static py::exception<m2r::InputError> input_error(m, "InputError", PyExc_Exception);
+  // Never destroyed (a static py::object would be released after the interpreter finalized).
+  static auto& input_error = *new py::exception<m2r::InputError>(m, "InputError", PyExc_Exception);
   input_error.doc() =
       "Bad user input (a file, a value): str(e) is the CLI's message, 'FILE:LINE: message'; e.file and e.line "
       "(0 when unknown) name where.";

@@ -55,10 +55,12 @@ def test_plan_agrees_with_the_cli(files, m2r_cli, cli_json):
     plan_json = json.loads(out.read_text())
     for a, ja in zip(r.actions, plan_json["actions"]):
         assert a["type"] == ja["type"]
-        assert a["t_start"] == pytest.approx(ja["t_start"])
+        assert set(a) == set(ja), a["type"]
+        assert a["t"] == ja["t"] and a["duration"] == ja["duration"]
+        if a["type"] in ("drive", "set_joints"):
+            np.testing.assert_array_equal(a["path"], np.array(ja["path"]))
         if a["type"] == "drive":
-            assert a["module"] == ja["module"]
-            assert a["drive_path"].shape[1] == 3
+            assert a["module"] == ja["module"] and a["path"].shape[1] == 3
     assert {a["type"] for a in r.actions} >= {"dock"}
     # The plan replays, in Python and in the CLI.
     rp = m2r.replay(str(start), r.plan)

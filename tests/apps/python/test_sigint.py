@@ -76,6 +76,7 @@ def test_simulation_stops_on_sigint(python_env, m2r_cli, tmp_path):
 
 
 def test_planning_stops_on_sigint(python_env):
-    setup = (f"start = m2r.load_scene({examples('scenes', 'twelve-free.yaml')!r}); "
-             f"goal = m2r.load_scene_or_assembly({examples('assemblies', 'two-branch-12.yaml')!r})")
+    # Six free modules towards the snake: the search runs to its time limit (no plan within 10 s here).
+    setup = (f"start = m2r.load_scene({examples('scenes', 'six-free.yaml')!r}); "
+             f"goal = m2r.load_scene_or_assembly({examples('assemblies', 'snake.yaml')!r})")
     run_interrupted(python_env, setup, "m2r.plan(start, goal, time_limit=300)", wait=1.5)
