@@ -16,6 +16,7 @@ import os
 import pathlib
 import subprocess
 import sys
+import tempfile
 import timeit
 
 import numpy as np
@@ -58,10 +59,13 @@ def python_times(number, repeat):
 def cpp_time(bench):
     if not bench or not pathlib.Path(bench).exists():
         return None
-    r = subprocess.run([bench, "--benchmark_filter=^Rnea/two-branch$", "--benchmark_format=json",
-                        "--benchmark_repetitions=5", "--benchmark_report_aggregates_only=true"],
-                       capture_output=True, text=True, check=True)
-    runs = json.loads(r.stdout)["benchmarks"]
+    # --benchmark_out: the peers' setup (DART) prints on stdout.
+    with tempfile.NamedTemporaryFile(suffix=".json") as out:
+        subprocess.run([bench, "--benchmark_filter=^Rnea/two-branch$", f"--benchmark_out={out.name}",
+                        "--benchmark_out_format=json", "--benchmark_repetitions=5",
+                        "--benchmark_report_aggregates_only=true"], capture_output=True, text=True, check=True)
+        report = json.load(open(out.name))
+    runs = report["benchmarks"]
     med = [b for b in runs if b.get("aggregate_name") == "median"]
     b = med[0] if med else runs[0]
     scale = {"ns": 1e-9, "us": 1e-6, "ms": 1e-3}[b["time_unit"]]

@@ -65,6 +65,19 @@ py::array asFloatArray(const py::handle& obj, const char* name, const std::vecto
 }  // namespace
 
 ConstVecMap vectorArg(const py::handle& obj, const char* name, Eigen::Index n, py::object& keep) {
+  // The fast path (the call overhead of rnea(), docs/performance.md): a 1-D float64 ndarray in native byte
+  // order of the right length with a positive element stride is mapped as it is, read through the numpy
+  // structs without a Python call. `obj` is borrowed from the caller's arguments and outlives the map.
+  const auto& api = py::detail::npy_api::get();
+  if (api.PyArray_Check_(obj.ptr())) {
+    const auto* a = py::detail::array_proxy(obj.ptr());
+    const auto* d = py::detail::array_descriptor_proxy(a->descr);
+    if (a->nd == 1 && d->type_num == py::detail::npy_api::NPY_DOUBLE_ && d->byteorder != '>' &&
+        (n < 0 || a->dimensions[0] == n) && a->strides[0] > 0 &&
+        a->strides[0] % static_cast<py::ssize_t>(sizeof(double)) == 0)
+      return ConstVecMap(reinterpret_cast<const double*>(a->data), static_cast<Eigen::Index>(a->dimensions[0]),
+                         Eigen::InnerStride<>(a->dimensions[0] > 1 ? a->strides[0] / static_cast<py::ssize_t>(sizeof(double)) : 1));
+  }
   const std::vector<Eigen::Index> expected{n};
   py::array a = asFloatArray(obj, name, expected);
   if (a.ndim() != 1 || (n >= 0 && a.shape(0) != n)) wrong(name, expected, a);
@@ -115,9 +128,15 @@ Eigen::Isometry3d poseArg(const py::handle& obj, const char* name) {
 }
 
 py::array_t<double> toNumpy(const Eigen::VectorXd& v) {
-  py::array_t<double> a(static_cast<py::ssize_t>(v.size()));
-  if (v.size()) std::copy(v.data(), v.data() + v.size(), a.mutable_data());
-  return a;
+  // Straight through numpy's C API: pybind11's array_t constructor builds shape and stride vectors on the
+  // heap, a measurable part of a sub-microsecond call.
+  const auto& api = py::detail::npy_api::get();
+  py::ssize_t dims[1] = {static_cast<py::ssize_t>(v.size())};
+  PyObject* a = api.PyArray_NewFromDescr_(api.PyArray_Type_, api.PyArray_DescrFromType_(py::detail::npy_api::NPY_DOUBLE_),
+                                          1, dims, nullptr, nullptr, 0, nullptr);
+  if (!a) throw py::error_already_set();
+  if (v.size()) std::copy(v.data(), v.data() + v.size(), reinterpret_cast<double*>(py::detail::array_proxy(a)->data));
+  return py::reinterpret_steal<py::array_t<double>>(a);
 }
 
 py::array_t<double> toNumpy(const Eigen::MatrixXd& m) {
