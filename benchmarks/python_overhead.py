@@ -2,8 +2,8 @@
 """The overhead of one m2r.rnea call from Python against the C++ call (docs/performance.md, "Python: call
 overhead").
 
-Times m2r.rnea(model, data, q, v, a) on the paper's two-branch robot with timeit (the best of --repeat runs of
---number calls, 32 seeded states in turn, as the C++ benchmark), then runs the C++ benchmark of the same call
+Times m2r.rnea(model, data, q, v, a) on the paper's two-branch robot with timeit in CPU time (the best of
+--repeat runs of --number calls, 32 seeded states in turn, as the C++ benchmark), then runs the C++ benchmark of the same call
 (build/bin/m2r_bench_dynamics, Rnea/two-branch: the same library, the same robot, the same kind of
 states) and prints both and their difference: what the binding adds per call (argument checks, zero-copy maps
 of the three arrays, the result array).
@@ -17,6 +17,7 @@ import pathlib
 import subprocess
 import sys
 import tempfile
+import time
 import timeit
 
 import numpy as np
@@ -24,6 +25,9 @@ import numpy as np
 import m2r
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
+# CPU time of this process, as Google Benchmark's cpu_time: on a shared machine wall time counts the other
+# processes' turns too.
+CPU = time.process_time
 
 
 def python_times(number, repeat):
@@ -36,7 +40,7 @@ def python_times(number, repeat):
     q, v, a = states[0]
     out = {}
     # One state (the inner loop of a script), and the 32 states in turn.
-    out["rnea"] = min(timeit.repeat(lambda: rnea(model, data, q, v, a), number=number, repeat=repeat)) / number
+    out["rnea"] = min(timeit.repeat(lambda: rnea(model, data, q, v, a), number=number, repeat=repeat, timer=CPU)) / number
     it = iter(states * (number // 32 + 1))
 
     def cycle():
@@ -46,13 +50,13 @@ def python_times(number, repeat):
     def cycled():
         nonlocal it
         it = iter(states * (number // 32 + 1))
-        return min(timeit.repeat(cycle, number=number, repeat=1)) / number
+        return min(timeit.repeat(cycle, number=number, repeat=1, timer=CPU)) / number
 
     out["rnea_32_states"] = min(cycled() for _ in range(repeat))
     # The cost of a Python call of a lambda alone (timeit's own loop adds it to each figure above).
-    out["empty_lambda"] = min(timeit.repeat(lambda: None, number=number, repeat=repeat)) / number
+    out["empty_lambda"] = min(timeit.repeat(lambda: None, number=number, repeat=repeat, timer=CPU)) / number
     # The smallest pybind11 call into the module, for scale.
-    out["model_nq"] = min(timeit.repeat(lambda: model.nq, number=number, repeat=repeat)) / number
+    out["model_nq"] = min(timeit.repeat(lambda: model.nq, number=number, repeat=repeat, timer=CPU)) / number
     return out
 
 

@@ -2,7 +2,8 @@
 # Built against Debian's /usr/bin/python3 (the interpreter Debian's python3-numpy and python3-pytest serve;
 # another python3 may come first on PATH). The package lands in build/python/m2r, so that
 # `PYTHONPATH=build/python /usr/bin/python3 -c "import m2r"` works from the build tree; `cmake --install`
-# puts it in <prefix>/lib/python3/dist-packages/m2r (M2R_PYTHON_INSTALL_DIR).
+# puts it in <prefix>/lib/python3.X/dist-packages/m2r (M2R_PYTHON_INSTALL_DIR; on Debian's sys.path for the
+# prefix /usr/local).
 #
 # Option M2R_BUILD_PYTHON: ON by default when the Python 3 headers (python3-dev) and pybind11 (pybind11-dev)
 # are found; OFF with a message saying what is missing otherwise. Not built with M2R_SANITIZE (the extension
@@ -75,8 +76,9 @@ add_dependencies(m2r_python m2r_python_files)
 # `m2r_python_package`: the whole package (extension and files), what the tests need.
 add_custom_target(m2r_python_package DEPENDS m2r_python m2r_python_files)
 
-set(M2R_PYTHON_INSTALL_DIR "lib/python3/dist-packages" CACHE STRING
-    "Where `cmake --install` puts the Python package m2r, relative to the prefix (Debian's layout)")
+# Debian's interpreter searches <prefix>/lib/python3.X/dist-packages for prefix /usr/local.
+set(M2R_PYTHON_INSTALL_DIR "lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages" CACHE STRING
+    "Where `cmake --install` puts the Python package m2r, relative to the prefix")
 install(TARGETS m2r_python LIBRARY DESTINATION ${M2R_PYTHON_INSTALL_DIR}/m2r)
 foreach(f ${_m2r_py_files})
   install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/m2r/${f} DESTINATION ${M2R_PYTHON_INSTALL_DIR}/m2r)
