@@ -549,6 +549,10 @@ def check_trajectory(model: Model, t: ArrayLike, q: ArrayLike, qd: Optional[Arra
     """A sampled trajectory: t (k,), q, qd, qdd (k, nq) (m2r check --trajectory)."""
     ...
 
+def check_trajectory_on_floor(model: Model, t: ArrayLike, q: ArrayLike, qd: Optional[ArrayLike] = None, qdd: Optional[ArrayLike] = None, dynamic: bool = ..., rating: Optional[ArrayLike] = None, gravity: Optional[ArrayLike] = None) -> dict:
+    """The floor's contact statics (dynamic: with the motion's inertial terms) at every sample of a trajectory, the assembly rested anew at each (m2r check --support floor along a trajectory): feasible, worst_load_ratio, worst_sample, first_infeasible, worst (a ContactStaticsResult), load_ratio and stable per sample."""
+    ...
+
 def closed_form_descriptions(n: int, p: int = ..., a: int = ...) -> int:
     """Number of tree descriptions of n modules: C(pn, n)/((p-1)n+1) a^(n-1)."""
     ...

@@ -329,6 +329,25 @@ void bindDynamics(py::module_& m) {
   }, "model"_a, "q"_a, "v"_a, "a"_a, "rating"_a = py::none(), "gravity"_a = py::none(),
         "The same LP with the motion's inertial terms (base at rest on the floor).");
 
+  m.def("check_trajectory_on_floor", [](const Model& md, const py::handle& t, const py::handle& q, const py::handle& qd,
+                                        const py::handle& qdd, bool dynamic, const py::handle& rating,
+                                        const py::handle& gravity) {
+    const dynamics::JointTrajectory traj = trajectoryArg(md, t, q, qd, qdd);
+    dynamics::ContactStaticsData csd(md);
+    const dynamics::FloorTrajectoryResult r =
+        dynamics::checkTrajectoryOnFloor(md, csd, traj, dynamic, contactRequest(md, rating, gravity));
+    Eigen::VectorXd ratio = Eigen::Map<const Eigen::VectorXd>(r.load_ratio.data(), static_cast<Eigen::Index>(r.load_ratio.size()));
+    std::vector<bool> stable(r.stable.begin(), r.stable.end());
+    return py::dict("feasible"_a = r.feasible, "worst_load_ratio"_a = r.worst_load_ratio, "worst_sample"_a = r.worst_sample,
+                    "first_infeasible"_a = r.first_infeasible, "worst"_a = contactOut(md, r.worst),
+                    "load_ratio"_a = toNumpy(ratio), "stable"_a = stable);
+  }, "model"_a, "t"_a, "q"_a, "qd"_a = py::none(), "qdd"_a = py::none(), "dynamic"_a = true, "rating"_a = py::none(),
+        "gravity"_a = py::none(),
+        "The floor's contact statics (dynamic: with the motion's inertial terms) at every sample of a trajectory, "
+        "the assembly rested anew at each (m2r check --support floor along a trajectory): feasible, "
+        "worst_load_ratio, worst_sample, first_infeasible, worst (a ContactStaticsResult), load_ratio and "
+        "stable per sample.");
+
   // ---- Loop constraints (dynamics/loop_constraints.hpp) ----
   m.def("loop_residual", [](const Model& md, const py::handle& q) {
     py::object k1;

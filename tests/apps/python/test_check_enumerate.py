@@ -130,3 +130,39 @@ def test_enumeration_errors():
         m2r.enumerate_counts(3, level="nope")
     with pytest.raises(m2r.InputError):
         m2r.enumerate_counts(16)
+
+
+def sinusoid(A, B, t):
+    w = B * np.pi
+    return ((np.pi / 2) * A * np.sin(np.outer(t, w)), (np.pi / 2) * A * w * np.cos(np.outer(t, w)),
+            -(np.pi / 2) * A * w**2 * np.sin(np.outer(t, w)))
+
+
+@pytest.mark.parametrize("amplitude", [0.0, 0.02])
+def test_floor_trajectory_agrees_with_the_cli(amplitude, cli_json, tmp_path):
+    # The configuration of 4 the enumeration found feasible on the floor (upright at its best base) that
+    # stands with the widest margin, as a file. At rest it stands; the small motion lifts it onto one point.
+    reps = [r for r in m2r.representatives(4, level="feasible") if r.kind == "tree"]
+    rep = max(reps, key=lambda r: m2r.contact_statics(m2r.build_model(r.assembly)).rest_margin)
+    path = tmp_path / "feasible.yaml"
+    path.write_text(rep.assembly.to_yaml())
+    model = m2r.build_model(m2r.load_assembly(str(path)))
+    A, B = np.full(model.nq, amplitude), np.full(model.nq, 0.25)
+    j = cli_json("check", path, "--support", "floor", "--A", csv(A), "--B", csv(B), "--t-end", "8", "--dt", "0.5",
+                 "--json")
+    t = np.arange(17) * 0.5
+    r = m2r.check_trajectory_on_floor(model, t, *sinusoid(A, B, t), dynamic=True)
+    assert r["feasible"] == j["feasible"]
+    assert all(r["stable"]) == j["stable"]
+    assert r["load_ratio"].shape == (17,) and len(r["stable"]) == 17
+    if j["load_ratio"] is None:
+        assert not np.isfinite(r["worst_load_ratio"]) and r["first_infeasible"] >= 0
+        return
+    assert j["feasible"] and r["first_infeasible"] == -1
+    assert r["worst_load_ratio"] == pytest.approx(j["load_ratio"], rel=1e-9)
+    assert r["worst_sample"] * 0.5 == pytest.approx(j["t"])
+    # At rest every instant is contact_statics, and contact_dynamics with zero rates.
+    rs = m2r.contact_statics(model)
+    np.testing.assert_allclose(r["load_ratio"], rs.load_ratio, rtol=1e-12)
+    z = np.zeros(model.nq)
+    assert m2r.contact_dynamics(model, z, z, z).load_ratio == pytest.approx(rs.load_ratio, rel=1e-12)
