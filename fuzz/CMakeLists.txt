@@ -12,6 +12,7 @@ endif()
 set(M2R_BUILD_TESTS OFF CACHE BOOL "" FORCE)
 set(M2R_BUILD_BENCHMARKS OFF CACHE BOOL "" FORCE)
 set(M2R_SANITIZE OFF CACHE BOOL "" FORCE)
+set(M2R_BUILD_PYTHON OFF CACHE BOOL "" FORCE)  # the Python module (apps/python) is not fuzzed
 add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
                     -fno-omit-frame-pointer)
 add_link_options(-fsanitize=address,undefined)
