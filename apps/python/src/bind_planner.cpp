@@ -34,11 +34,6 @@ py::array_t<double> poses2(const std::vector<planner::Pose2>& ps) {
   return toNumpy(m);
 }
 
-/// m2r.Plan: a plan (immutable) and its actions.
-struct PlanHandle {
-  std::shared_ptr<const planner::Plan> plan;
-};
-
 py::dict actionDict(const planner::Action& a) {
   // The keys and values of PLAN.json's actions (docs/planner.md), paths as arrays.
   py::dict d("type"_a = planner::toString(a.type), "t"_a = a.t_start, "duration"_a = a.duration);

@@ -12,14 +12,6 @@ using namespace pybind11::literals;
 
 namespace {
 
-struct WorldHandle {
-  std::shared_ptr<const swarm::World> world;
-};
-
-struct RecordingHandle {
-  std::shared_ptr<const swarm::Recording> recording;
-};
-
 py::dict eventDict(const swarm::RecordedEvent& e) {
   return py::dict("t"_a = e.t, "type"_a = e.type, "active"_a = e.active, "passive"_a = e.passive, "face"_a = e.face,
                   "orientation"_a = e.orientation, "module"_a = e.module, "detail"_a = e.detail, "line"_a = e.line);
