@@ -91,6 +91,13 @@ py::dict requiredDict(const RequiredTorque& r) {
                   "required"_a = r.load_ratio * r.rating, "base"_a = r.base, "stable"_a = r.stable);
 }
 
+// The search for a request, planned (its prelude run) with the GIL released: for large n the prelude takes
+// a while. The request's functions call no Python.
+std::unique_ptr<Enumerator> makeEnumerator(std::shared_ptr<const ModuleSpec> spec, EnumerationRequest req) {
+  py::gil_scoped_release release;
+  return std::make_unique<Enumerator>(std::move(spec), std::move(req));
+}
+
 // Runs a whole enumeration (the prelude and every shard) with the GIL released; Ctrl-C stops it
 // (KeyboardInterrupt).
 ShardResult runAll(const Enumerator& e, int threads) {
@@ -111,7 +118,7 @@ ShardResult runAll(const Enumerator& e, int threads) {
 class RepresentativeIterator {
  public:
   RepresentativeIterator(std::shared_ptr<const ModuleSpec> spec, EnumerationRequest req)
-      : enumerator_(std::make_shared<Enumerator>(std::move(spec), std::move(req))) {
+      : enumerator_(makeEnumerator(std::move(spec), std::move(req))) {
     for (const FoundAssembly& f : enumerator_->prelude().found) buffer_.push_back(f);
   }
   Representative next() {
@@ -148,8 +155,8 @@ void bindEnumeration(py::module_& m) {
   m.def("enumerate_counts", [](int n, const std::string& level, const std::string& load_case, const py::object& module,
                                int threads) {
     auto spec = specArg(module);
-    const Enumerator e(spec, makeRequest(n, level, load_case, false, false));
-    return countsDict(runAll(e, threads).counts);
+    const auto e = makeEnumerator(spec, makeRequest(n, level, load_case, false, false));
+    return countsDict(runAll(*e, threads).counts);
   }, "n"_a, "level"_a = "feasible", "load_case"_a = "floor", "module"_a = py::none(), "threads"_a = 0,
         "Counts per level for n modules (as `m2r enumerate --modules N --json`): descriptions, collision_free, "
         "non_isomorphic, feasible, rings, feasible_rings (0 for levels not computed). Releases the GIL; Ctrl-C "
@@ -157,8 +164,8 @@ void bindEnumeration(py::module_& m) {
 
   m.def("required_torques", [](int n, const std::string& load_case, const py::object& module, int threads) {
     auto spec = specArg(module);
-    const Enumerator e(spec, makeRequest(n, "feasible", load_case, false, true));
-    const ShardResult total = runAll(e, threads);
+    const auto e = makeEnumerator(spec, makeRequest(n, "feasible", load_case, false, true));
+    const ShardResult total = runAll(*e, threads);
     py::list out;
     for (const RequiredTorque& r : total.required) out.append(requiredDict(r));
     return out;
