@@ -388,6 +388,10 @@ class PlanResult:
     @property
     def actions(self) -> Any: ...
     @property
+    def evaluated(self) -> int:
+        """evaluations of successors run (max_evaluations)"""
+        ...
+    @property
     def expanded(self) -> int: ...
     @property
     def feasible(self) -> bool: ...
@@ -667,8 +671,8 @@ def parse_assembly(text: str, source: str = ...) -> Assembly:
 
 def parse_plan_json(text: str, source: str = ...) -> Plan: ...
 
-def plan(start: Any, goal: Any, seed: int = ..., time_limit: float = ..., module: Any = None) -> PlanResult:
-    """Plans the reconfiguration from start to goal (m2r.Scene objects or paths of scene/assembly files), as `m2r plan`. Releases the GIL; Ctrl-C raises KeyboardInterrupt."""
+def plan(start: Any, goal: Any, seed: int = ..., time_limit: float = ..., max_evaluations: int = ..., module: Any = None) -> PlanResult:
+    """Plans the reconfiguration from start to goal (m2r.Scene objects or paths of scene/assembly files), as `m2r plan`. max_evaluations: a budget of successor evaluations (0: none), the same on every machine. Releases the GIL; Ctrl-C raises KeyboardInterrupt."""
     ...
 
 def project_onto_loops(model: Model, q: ArrayLike, v: Optional[ArrayLike] = None) -> dict:

@@ -67,7 +67,7 @@ py::dict actionDict(const planner::Action& a) {
 struct PlanOut {
   std::string verdict, reason;
   bool feasible = false, optimal = false;
-  int lower_bound = 0, expanded = 0;
+  int lower_bound = 0, expanded = 0, evaluated = 0;
   double planning_seconds = 0;
   std::uint64_t seed = 1;
   py::object plan;         // PlanHandle or None
@@ -148,6 +148,7 @@ void bindPlanner(py::module_& m) {
       .def_readonly("lower_bound", &PlanOut::lower_bound)
       .def_readonly("optimal", &PlanOut::optimal)
       .def_readonly("expanded", &PlanOut::expanded)
+      .def_readonly("evaluated", &PlanOut::evaluated, "evaluations of successors run (max_evaluations)")
       .def_readonly("planning_seconds", &PlanOut::planning_seconds)
       .def_readonly("seed", &PlanOut::seed)
       .def_readonly("plan", &PlanOut::plan, "m2r.Plan, or None without a plan")
@@ -163,13 +164,15 @@ void bindPlanner(py::module_& m) {
       .def("__bool__", [](const PlanOut& r) { return r.feasible; });
 
   m.def("plan", [](const py::object& start, const py::object& goal, std::uint64_t seed, double time_limit,
-                   const py::object& module) {
+                   int max_evaluations, const py::object& module) {
     if (!(time_limit > 0) || !std::isfinite(time_limit)) throw py::value_error("time_limit: expected a positive finite number of seconds");
     const auto s = sceneArg(start, "start", module);
     const auto g = sceneArg(goal, "goal", module);
     planner::PlanRequest req;
     req.seed = seed;
     req.time_limit = time_limit;
+    if (max_evaluations < 0) throw py::value_error("max_evaluations: expected 0 (no limit) or a positive count");
+    req.max_evaluations = max_evaluations;
     InterruptGuard guard;
     req.stop = guard.condition();
     planner::PlanResult r;
@@ -185,15 +188,17 @@ void bindPlanner(py::module_& m) {
     o.optimal = r.optimal;
     o.lower_bound = r.lower_bound;
     o.expanded = r.expanded;
+    o.evaluated = r.evaluated;
     o.planning_seconds = r.planning_seconds;
     o.seed = seed;
     const bool planned = r.verdict == planner::PlanVerdict::Planned;
     o.plan = planned ? py::cast(PlanHandle{std::make_shared<const planner::Plan>(std::move(r.plan))}) : py::none();
     o.final_scene = planned ? py::cast(SceneHandle{std::make_shared<const planner::Scene>(std::move(r.final_scene))}) : py::none();
     return o;
-  }, "start"_a, "goal"_a, "seed"_a = 1, "time_limit"_a = 10.0, "module"_a = py::none(),
+  }, "start"_a, "goal"_a, "seed"_a = 1, "time_limit"_a = 10.0, "max_evaluations"_a = 0, "module"_a = py::none(),
         "Plans the reconfiguration from start to goal (m2r.Scene objects or paths of scene/assembly files), as "
-        "`m2r plan`. Releases the GIL; Ctrl-C raises KeyboardInterrupt.");
+        "`m2r plan`. max_evaluations: a budget of successor evaluations (0: none), the same on every machine. "
+        "Releases the GIL; Ctrl-C raises KeyboardInterrupt.");
 
   m.def("replay", [](const py::object& start, const PlanHandle& p, const py::object& module) {
     const auto s = sceneArg(start, "start", module);

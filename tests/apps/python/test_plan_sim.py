@@ -126,3 +126,16 @@ def test_simulate_a_plan_object(tmp_path):
     assert s["completed"] and s["final_matches_goal"] and s["docks"] == 5
     with pytest.raises(ValueError, match="physics"):
         m2r.simulate(m2r.load_world(world), physics="nope")
+
+
+def test_plan_evaluation_budget():
+    # Six free modules towards the snake run to the time limit without a budget (test_sigint.py); a budget
+    # of successor evaluations ends the search at the same point on every machine, whatever the clock.
+    start, goal = examples("scenes", "six-free.yaml"), examples("assemblies", "snake.yaml")
+    runs = [m2r.plan(start, goal, time_limit=60, max_evaluations=30) for _ in range(2)]
+    for r in runs:
+        assert r.verdict == "no plan in time" and not r.feasible and r.plan is None
+        assert 0 < r.evaluated <= 30
+    assert runs[0].expanded == runs[1].expanded and runs[0].evaluated == runs[1].evaluated
+    with pytest.raises(ValueError, match="max_evaluations"):
+        m2r.plan(start, goal, max_evaluations=-1)
