@@ -15,6 +15,7 @@
 #include "m2r/report/svg_common.hpp"
 #include "m2r/report/svg_plot.hpp"
 #include "m2r/report/svg_scene.hpp"
+#include "m2r/topology/module_pose.hpp"
 
 namespace m2r::report {
 
@@ -77,14 +78,13 @@ SceneTopView topView(const WorldState& w, const std::vector<int>& highlight) {
   v.floor_x = w.floor.size_x;
   v.floor_y = w.floor.size_y;
   for (const planner::Obstacle& o : w.obstacles) v.obstacles.push_back({o.name, o.center, o.size, o.yaw});
-  const JointSpec& j = w.spec->joint;
   for (int i = 0; i < w.size(); ++i) {
     const planner::WorldModule& m = w.modules[static_cast<size_t>(i)];
     TopViewModule t;
     t.id = m.id;
     t.color = i;
     t.T_world_frame[0] = m.T_world_module;
-    t.T_world_frame[1] = m.T_world_module * expRevolute(j.axis, j.point, m.alpha);
+    t.T_world_frame[1] = moduleFramePose(*w.spec, m.T_world_module, m.alpha, 1);
     t.highlight = std::find(highlight.begin(), highlight.end(), i) != highlight.end();
     v.modules.push_back(t);
   }
@@ -109,11 +109,14 @@ std::string componentPicture(const WorldState& w, const std::vector<int>& compon
   return drawAssemblySvg(tree, data, opt);
 }
 
-std::string stepFigure(int k, const Action& a, const std::vector<std::string>& svgs, const std::string& caption) {
+std::string stepFigure(int k, const Action& a, const std::vector<std::string>& svgs, const std::string& caption,
+                       const std::string& viewer) {
   std::string s = "<figure class=\"step\" id=\"step-" + std::to_string(k + 1) + "\" data-step=\"" + std::to_string(k + 1) +
                   "\" data-type=\"" + planner::toString(a.type) + "\">\n<div class=\"panels\">\n";
   for (const std::string& svg : svgs) s += inlineSvg(svg);
-  s += "</div>\n<figcaption>" + xmlEscape(caption) + "</figcaption>\n</figure>";
+  s += "</div>\n<figcaption>" + xmlEscape(caption);
+  if (!viewer.empty()) s += " " + viewerLink(viewer + "#t=" + formatNumber(a.t_start + a.duration, 6));
+  s += "</figcaption>\n</figure>";
   return s;
 }
 
@@ -190,6 +193,13 @@ void applyActionForView(WorldState& w, const Action& a) {
   }
 }
 
+std::vector<Eigen::VectorXd> setJointsPath(const WorldState& w, const Action& a, std::vector<int>& component) {
+  component.clear();
+  if (a.type != ActionType::SetJoints || a.assembly.empty()) return {};
+  component = componentHolding(w, moduleIndex(w, a.assembly.front()));
+  return pathInComponentOrder(w, component, a);
+}
+
 JointLoadCurve jointLoadAlong(const WorldState& before, const Action& a, const PlanReportOptions& options) {
   JointLoadCurve out;
   if (a.type != ActionType::SetJoints || a.assembly.empty() || a.joint_path.empty()) return out;
@@ -256,6 +266,7 @@ std::string planReportHtml(const PlanReportInput& in, const PlanReportOptions& o
   if (!in.command.empty()) kv.push_back({"command", in.command});
   page.keyValues(kv);
   for (const auto& [href, text] : in.files) page.link(href, text);
+  if (!in.viewer.empty()) page.link(in.viewer, in.viewer + " (the plan in 3-D: every step animated, docs/viewer.md)");
 
   page.heading("Start and goal", 2, "scenes");
   {
@@ -339,7 +350,7 @@ std::string planReportHtml(const PlanReportInput& in, const PlanReportOptions& o
     if (!load.t.empty())
       caption += " Largest load ratio along the path: " + (std::isfinite(load.worst) ? num(load.worst, 3) : std::string("no equilibrium")) +
                  (load.unstable ? ", " + std::to_string(load.unstable) + " samples not standing" : "") + ".";
-    page.html(stepFigure(static_cast<int>(k), a, svgs, caption));
+    page.html(stepFigure(static_cast<int>(k), a, svgs, caption, in.viewer));
 
     if (!load.t.empty()) {
       LinePlot plot;
