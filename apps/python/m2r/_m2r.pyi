@@ -710,3 +710,23 @@ def simulate(world: World, physics: str = ..., seed: Any = None, duration: Any =
 def static_holding_torques(model: Model, data: Data, q: ArrayLike, gravity: Optional[ArrayLike] = None) -> NDArray[numpy.float64]:
     """Torques that hold the assembly still at q (N m)."""
     ...
+
+def viewer_data_assembly(assemblies: Any, q: Any = None, support: Any = None, source: str = ..., title: str = ...) -> Any:
+    """The viewer's data (kind 'assembly', docs/viewer.md) of one m2r.Assembly or a list of them: poses at q (default zeros) and the sampled joint table, resting on the floor or at the base pose (support: 'floor' or 'base', default the file's), as `m2r view ASSEMBLY`."""
+    ...
+
+def viewer_data_plan(plan: Plan, source: str = ..., verdict: str = ..., title: str = ...) -> Any:
+    """The viewer's data (kind 'plan') of an m2r.Plan, as `m2r view PLAN.json`."""
+    ...
+
+def viewer_data_recording(recording: Recording, rate: float = ..., title: str = ...) -> Any:
+    """The viewer's data (kind 'recording') of an m2r.Recording, frames kept at `rate` Hz (0: the default), as `m2r view REC --rate`."""
+    ...
+
+def viewer_page(data: ArrayLike) -> str:
+    """The self-contained HTML page of the viewer's data (a dict or JSON text), the page `m2r view` writes."""
+    ...
+
+def viewer_page_html(title: str, data: ArrayLike) -> str:
+    """The page with an explicit title (report::viewerPageHtml)."""
+    ...

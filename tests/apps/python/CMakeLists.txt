@@ -10,7 +10,8 @@ set(_m2r_pytests
   test_plan_sim.py:30           # 0.6 s
   test_refcount.py:30           # 1.1 s (10 000 calls per case)
   test_sigint.py:60             # 5.9 s (four children, each interrupted after 1-1.5 s)
-  test_example.py:30)           # 1.5 s
+  test_example.py:30            # 1.5 s
+  test_viewer.py:30)            # pages of m2r view, compared byte for byte
 foreach(entry ${_m2r_pytests})
   string(REPLACE ":" ";" parts ${entry})
   list(GET parts 0 file)

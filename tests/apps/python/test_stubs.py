@@ -24,12 +24,15 @@ def test_every_public_name_is_in_the_stub():
             top[node.name] = node
         elif isinstance(node, ast.AnnAssign):
             top[node.target.id] = node
+    for node in stub_tree("__init__.pyi").body:  # what the package adds in Python (m2r.view)
+        if isinstance(node, ast.FunctionDef):
+            top[node.name] = node
     public = [n for n in dir(m2r) if not n.startswith("_")]
     assert public, "m2r exports nothing"
     missing = [n for n in public if n not in top and n != "_m2r"]
     assert not missing, f"not in _m2r.pyi: {missing}"
     for n in public:
-        obj = getattr(ext, n, None)
+        obj = getattr(ext, n, None)  # None for the package's own (m2r.view)
         if inspect.isclass(obj) and not issubclass(obj, BaseException):
             members = {b.name for b in top[n].body if isinstance(b, ast.FunctionDef)}
             wanted = {a for a in obj.__dict__ if not a.startswith("_")}
