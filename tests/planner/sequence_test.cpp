@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <memory>
 #include <random>
 #include <stdexcept>
 
@@ -87,6 +88,26 @@ TEST(Sequence, EvaluationBudgetStopsTheSearchAtACount) {
   EXPECT_EQ(cut.evaluated, free.evaluated - 1);
   EXPECT_NE(cut.reason.find("budget of " + std::to_string(free.evaluated - 1) + " evaluated successors"), std::string::npos)
       << cut.reason;
+}
+
+// PlanRequest::stop ends the search as its time limit would: already true, no state is expanded; set after
+// a few evaluations (as Ctrl-C in the Python module), the search ends there without a plan.
+TEST(Sequence, StopConditionEndsTheSearch) {
+  const Scene start = freeModules(6);
+  const Scene goal = oneAssembly(example("quadruped.yaml"), "quadruped");
+  PlanRequest now = quickRequest(1);
+  now.stop = TerminationCondition::always();
+  const PlanResult stopped = planReconfiguration(start, goal, now);
+  EXPECT_EQ(stopped.verdict, PlanVerdict::NoPlanInTime);
+  EXPECT_EQ(stopped.expanded, 0);
+  EXPECT_NE(stopped.reason.find("stopped"), std::string::npos) << stopped.reason;
+  PlanRequest later = quickRequest(1);
+  auto polls = std::make_shared<int>(0);
+  later.stop = TerminationCondition([polls] { return ++*polls > 3; });
+  const PlanResult cut = planReconfiguration(start, goal, later);
+  EXPECT_EQ(cut.verdict, PlanVerdict::NoPlanInTime) << cut.reason;
+  EXPECT_GT(*polls, 3);
+  EXPECT_NE(cut.reason.find("stopped"), std::string::npos) << cut.reason;
 }
 
 TEST(Sequence, ModuleCountMismatch) {
