@@ -1,5 +1,6 @@
 // Argument conversion and results of the Python module (bindings.hpp).
 #include <cmath>
+#include <cstring>
 #include <sstream>
 #include <thread>
 
@@ -102,7 +103,7 @@ Eigen::MatrixXd matrixArg(const py::handle& obj, const char* name, Eigen::Index 
   const auto* base = static_cast<const char*>(a.data());
   for (Eigen::Index i = 0; i < r; ++i)
     for (Eigen::Index j = 0; j < c; ++j)
-      m(i, j) = *reinterpret_cast<const double*>(base + i * a.strides(0) + j * a.strides(1));
+      std::memcpy(&m(i, j), base + i * a.strides(0) + j * a.strides(1), sizeof(double));  // may be unaligned
   return m;
 }
 

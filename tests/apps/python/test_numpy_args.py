@@ -146,3 +146,17 @@ def test_results_are_fresh_float64_arrays(md):
     view = data.tau
     m2r.rnea(model, data, z + 0.2, z, z)
     np.testing.assert_array_equal(view, data.tau)
+
+
+def test_unaligned_and_reversed_matrices(md):
+    model, _ = md
+    T = model.T_world_root
+    q = np.zeros(model.nq)
+    ref = m2r.floating_configuration(model, T, q)
+    raw = np.zeros(16 * 8 + 1, dtype=np.uint8)
+    unaligned = raw[1:].view(np.float64).reshape(4, 4)
+    unaligned[:] = T
+    assert not unaligned.flags.aligned
+    np.testing.assert_array_equal(m2r.floating_configuration(model, unaligned, q), ref)
+    flipped = np.ascontiguousarray(T[::-1, ::-1])
+    np.testing.assert_array_equal(m2r.floating_configuration(model, flipped[::-1, ::-1], q), ref)
