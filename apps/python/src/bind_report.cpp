@@ -1,5 +1,7 @@
 // The 3-D viewer (docs/viewer.md): its data (report/viewer_data.hpp) as Python dicts, and its page
 // (report/viewer_page.hpp) as HTML text, the page `m2r view` writes.
+#include <cmath>
+
 #include "bindings.hpp"
 #include "handles.hpp"
 #include "scene_handle.hpp"
