@@ -20,8 +20,9 @@ namespace m2r::python {
 
 namespace py = pybind11;
 
-/// A read-only float64 vector argument: a numpy float64 array of shape (n,) (any strides, zero-copy when
-/// contiguous), or a list/tuple of numbers. Anything else raises ValueError naming `name` and the expected
+/// A read-only float64 vector argument: a numpy float64 array of shape (n,) (any strides; zero-copy into the
+/// library's Eigen::Ref when contiguous, else Eigen copies it into the Ref's temporary), or a list/tuple of
+/// numbers. Anything else raises ValueError naming `name` and the expected
 /// shape. n < 0 accepts any length.
 using ConstVecMap = Eigen::Map<const Eigen::VectorXd, 0, Eigen::InnerStride<>>;
 ConstVecMap vectorArg(const py::handle& obj, const char* name, Eigen::Index n, py::object& keep);
