@@ -425,7 +425,7 @@ class Recording:
     """A simulation recording (docs/recording-format.md)."""
     def __len__(self) -> int: ...
     @property
-    def end(self) -> Any:
+    def end(self) -> dict:
         """the end line's metrics (dict)"""
         ...
     @property
@@ -711,15 +711,15 @@ def static_holding_torques(model: Model, data: Data, q: ArrayLike, gravity: Opti
     """Torques that hold the assembly still at q (N m)."""
     ...
 
-def viewer_data_assembly(assemblies: Any, q: Any = None, support: Any = None, source: str = ..., title: str = ...) -> Any:
+def viewer_data_assembly(assemblies: Any, q: Any = None, support: Any = None, source: str = ..., title: str = ...) -> dict:
     """The viewer's data (kind 'assembly', docs/viewer.md) of one m2r.Assembly or a list of them: poses at q (default zeros) and the sampled joint table, resting on the floor or at the base pose (support: 'floor' or 'base', default the file's), as `m2r view ASSEMBLY`."""
     ...
 
-def viewer_data_plan(plan: Plan, source: str = ..., verdict: str = ..., title: str = ...) -> Any:
+def viewer_data_plan(plan: Plan, source: str = ..., verdict: str = ..., title: str = ...) -> dict:
     """The viewer's data (kind 'plan') of an m2r.Plan, as `m2r view PLAN.json`."""
     ...
 
-def viewer_data_recording(recording: Recording, rate: float = ..., title: str = ...) -> Any:
+def viewer_data_recording(recording: Recording, rate: float = ..., title: str = ...) -> dict:
     """The viewer's data (kind 'recording') of an m2r.Recording, frames kept at `rate` Hz (0: the default), as `m2r view REC --rate`."""
     ...
 

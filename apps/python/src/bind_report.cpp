@@ -22,7 +22,7 @@ report::ViewerOptions viewerOptions(const std::string& title, double rate) {
   return o;
 }
 
-py::object toDict(const report::ViewerJson& j) { return jsonLoads(j.dump()); }
+py::dict toDict(const report::ViewerJson& j) { return jsonLoads(j.dump()).cast<py::dict>(); }
 
 // A dict (or its JSON text) in the schema of docs/viewer.md.
 report::ViewerJson dataArg(const py::handle& data) {

@@ -120,7 +120,7 @@ void bindSwarm(py::module_& m) {
         for (const swarm::RecordedEvent& e : r.recording->events) out.append(eventDict(e));
         return out;
       })
-      .def_property_readonly("end", [](const RecordingHandle& r) { return jsonLoads(r.recording->end.json); },
+      .def_property_readonly("end", [](const RecordingHandle& r) { return jsonLoads(r.recording->end.json).cast<py::dict>(); },
                              "the end line's metrics (dict)")
       .def("state_at", [](const RecordingHandle& r, py::ssize_t frame) {
         const auto n = static_cast<py::ssize_t>(r.recording->frames.size());
