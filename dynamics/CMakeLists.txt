@@ -25,7 +25,8 @@ add_library(m2r_dynamics
   src/constrained_simulation.cpp
   src/constrained_min_max_torque.cpp
   src/torque_lp.cpp
-  src/contact_statics.cpp)
+  src/contact_statics.cpp
+  src/enumeration_verdicts.cpp)
 add_library(m2r::dynamics ALIAS m2r_dynamics)
 target_include_directories(m2r_dynamics PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)

@@ -28,10 +28,7 @@
 #include "enumerate_mpi.hpp"
 #include "enumerate_report.hpp"
 #include "m2r/planner/builtin_spec.hpp"
-#include "m2r/dynamics/contact_statics.hpp"
-#include "m2r/dynamics/data.hpp"
-#include "m2r/dynamics/model.hpp"
-#include "m2r/dynamics/static_holding.hpp"
+#include "m2r/dynamics/enumeration_verdicts.hpp"
 #include "m2r/topology/cpus.hpp"
 #include "m2r/topology/errors.hpp"
 
@@ -60,83 +57,6 @@ struct EnumerateArgs {
 
 std::atomic<bool> g_stop{false};
 extern "C" void onInterrupt(int) { g_stop.store(true); }
-
-// The automatic model's static holding torques at zero angles (m2r::dynamics), one model per call, and the
-// gravity they apply (the enumeration's static screen predicts them with it).
-void useDynamics(EnumerationRequest& req) {
-  const Eigen::Vector3d g = dynamics::kStandardGravity;
-  req.gravity = g;
-  req.static_torques = [g](const KinematicTree& tree, Eigen::VectorXd& tau) {
-    const dynamics::Model model = dynamics::buildModel(tree);
-    dynamics::Data data(model);
-    tau = dynamics::staticHoldingTorques(model, data, Eigen::VectorXd::Zero(model.nq), g);
-  };
-}
-
-// The standard motion of the motion load case (docs/enumeration.md §5.3): the paper's sinusoid family
-// q_i = (π/2) A sin(B π t) with A = 0.02 (1.8°; the paper example's 0.1 swings the corners of U_b's base box
-// below the wheels) and the paper example's B = 0.25 1/s on every joint, over one period (8 s) sampled every
-// 0.5 s (17 instants), judged dynamically on the floor.
-constexpr double kMotionA = 0.02, kMotionB = 0.25, kMotionEnd = 8.0, kMotionDt = 0.5;
-
-dynamics::JointTrajectory standardMotion(int joints) {
-  dynamics::SinusoidTrajectory traj;
-  traj.A = Eigen::VectorXd::Constant(joints, kMotionA);
-  traj.B = Eigen::VectorXd::Constant(joints, kMotionB);
-  traj.t_end = kMotionEnd;
-  traj.dt = kMotionDt;
-  return dynamics::sample(traj);
-}
-
-// The contact-statics workspaces of one search (one shard), per model size: docs/statics.md ("Workspace")
-// allows one for every model with the same joints and bodies, and the LP then starts from the previous
-// basis. Kept in the search's workspace slot, so that every shard starts afresh (FloorVerdictFn).
-dynamics::ContactStaticsData& searchWorkspace(const dynamics::Model& model, std::shared_ptr<void>& slot) {
-  using Cache = std::map<std::pair<int, int>, std::unique_ptr<dynamics::ContactStaticsData>>;
-  if (!slot) slot = std::make_shared<Cache>();
-  auto& w = (*static_cast<Cache*>(slot.get()))[{model.nq, model.nbodies}];
-  if (!w) w = std::make_unique<dynamics::ContactStaticsData>(model);
-  return *w;
-}
-
-// The floor verdicts: contact statics at zero angles (floor) or along the standard motion (motion), one
-// model per call and one LP workspace per shard and model size, under the gravity the floor screen assumes.
-void useFloor(EnumerationRequest& req, LoadCase load_case) {
-  const Eigen::Vector3d g = dynamics::kStandardGravity;
-  req.gravity = g;
-  req.load_case = load_case;
-  dynamics::ContactStaticsRequest r;
-  r.gravity = g;
-  r.rest = req.rest;
-  if (load_case == LoadCase::Floor) {
-    req.floor_verdict = [r](const KinematicTree& tree, std::shared_ptr<void>& slot) {
-      const dynamics::Model model = dynamics::buildModel(tree);
-      const dynamics::ContactStaticsResult res =
-          dynamics::contactStatics(model, searchWorkspace(model, slot), Eigen::VectorXd::Zero(model.nq), r);
-      return FloorVerdict{res.stable, res.load_ratio};
-    };
-  } else {
-    req.floor_verdict = [r](const KinematicTree& tree, std::shared_ptr<void>& slot) {
-      const dynamics::Model model = dynamics::buildModel(tree);
-      const dynamics::FloorTrajectoryResult res =
-          dynamics::checkTrajectoryOnFloor(model, searchWorkspace(model, slot), standardMotion(model.nq), true, r);
-      const bool stable = std::all_of(res.stable.begin(), res.stable.end(), [](bool b) { return b; });
-      return FloorVerdict{stable, res.worst_load_ratio};
-    };
-  }
-}
-
-// Level feasible in the given load case; `exact`: every configuration's exact s* (floor, motion).
-void useLoadCase(EnumerationRequest& req, LoadCase load_case, bool exact) {
-  if (req.level != EnumerationLevel::Feasible) return;
-  if (load_case == LoadCase::Cantilever) {
-    useDynamics(req);
-    req.load_case = LoadCase::Cantilever;
-  } else {
-    useFloor(req, load_case);
-    req.exact_load_ratio = exact;
-  }
-}
 
 // Whether a run needs every exact load ratio: the required-torque CSV, the report's curves and margins,
 // the list's margins. A plain count decides each configuration with as few LP calls as it can.
@@ -243,7 +163,7 @@ Outcome runModules(const EnumerateArgs& args, std::shared_ptr<const ModuleSpec> 
   req.list = to_file || keep;
   req.shard_modules = args.shard_modules;
   req.required_torque = to_csv;
-  useLoadCase(req, load_case, needsExact(args));
+  dynamics::useLoadCase(req, load_case, needsExact(args));
   Enumerator e(spec, req);
   const int rank = comm.rank(), size = comm.size();
   const int threads = threadCount(args, comm.localSize());
@@ -443,7 +363,7 @@ RunSummary runLocal(std::shared_ptr<const ModuleSpec> spec, int n, EnumerationLe
   req.modules = n;
   req.level = level;
   req.list = found != nullptr;
-  useLoadCase(req, load_case, true);
+  dynamics::useLoadCase(req, load_case, true);
   Enumerator e(spec, req);
   RunOptions opt;
   opt.threads = threads;

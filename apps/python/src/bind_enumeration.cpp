@@ -1,14 +1,12 @@
 // Enumeration (topology/enumeration.hpp) as `m2r enumerate`: counts per level, and an iterator over the
-// representatives that runs the search shard by shard. The feasible level's load cases are wired to
-// m2r::dynamics here as apps/m2r/cmd_enumerate.cpp wires them (static holding torques for the cantilever,
-// the contact statics LP at zero angles for the floor).
+// representatives that runs the search shard by shard. The feasible level's load cases (floor, cantilever,
+// motion) are set up by m2r::dynamics::useLoadCase, as for `m2r enumerate`.
 #include <deque>
 #include <map>
 
 #include "bindings.hpp"
 #include "handles.hpp"
-#include "m2r/dynamics/contact_statics.hpp"
-#include "m2r/dynamics/static_holding.hpp"
+#include "m2r/dynamics/enumeration_verdicts.hpp"
 #include "m2r/topology/enumeration.hpp"
 
 namespace m2r::python {
@@ -17,15 +15,6 @@ using namespace pybind11::literals;
 
 namespace {
 
-// One contact-statics workspace per model size, kept in the search's workspace slot (as cmd_enumerate.cpp).
-dynamics::ContactStaticsData& searchWorkspace(const dynamics::Model& model, std::shared_ptr<void>& slot) {
-  using Cache = std::map<std::pair<int, int>, std::unique_ptr<dynamics::ContactStaticsData>>;
-  if (!slot) slot = std::make_shared<Cache>();
-  auto& w = (*static_cast<Cache*>(slot.get()))[{model.nq, model.nbodies}];
-  if (!w) w = std::make_unique<dynamics::ContactStaticsData>(model);
-  return *w;
-}
-
 EnumerationRequest makeRequest(int modules, const std::string& level, const std::string& load_case, bool list,
                                bool required_torque) {
   EnumerationRequest req;
@@ -33,32 +22,9 @@ EnumerationRequest makeRequest(int modules, const std::string& level, const std:
   req.level = parseLevel(level);
   req.list = list;
   req.required_torque = required_torque;
-  if (req.level != EnumerationLevel::Feasible) return req;
-  const Eigen::Vector3d g = dynamics::kStandardGravity;
-  req.gravity = g;
-  req.load_case = parseLoadCase(load_case);
-  if (req.load_case == LoadCase::Cantilever) {
-    req.static_torques = [g](const KinematicTree& tree, Eigen::VectorXd& tau) {
-      const dynamics::Model model = dynamics::buildModel(tree);
-      dynamics::Data data(model);
-      tau = dynamics::staticHoldingTorques(model, data, Eigen::VectorXd::Zero(model.nq), g);
-    };
-  } else if (req.load_case == LoadCase::Floor) {
-    dynamics::ContactStaticsRequest r;
-    r.gravity = g;
-    r.rest = req.rest;
-    req.floor_verdict = [r](const KinematicTree& tree, std::shared_ptr<void>& slot) {
-      const dynamics::Model model = dynamics::buildModel(tree);
-      const dynamics::ContactStaticsResult res =
-          dynamics::contactStatics(model, searchWorkspace(model, slot), Eigen::VectorXd::Zero(model.nq), r);
-      return FloorVerdict{res.stable, res.load_ratio};
-    };
-    // The required-torque records and the list's margins need every exact s*; a count does not.
-    req.exact_load_ratio = required_torque || list;
-  } else {
-    throw InputError("load case 'motion' is not offered by the Python module (use floor or cantilever, or "
-                     "`m2r enumerate --load-case motion`)");
-  }
+  // The same set-up as `m2r enumerate` (dynamics/enumeration_verdicts.hpp); the required-torque records and
+  // the list's margins need every exact load ratio, a count does not.
+  dynamics::useLoadCase(req, parseLoadCase(load_case), required_torque || list);
   return req;
 }
 

@@ -88,6 +88,8 @@ def test_enumeration_counts_agree_with_the_cli(n, cli_json):
     assert m2r.enumerate_counts(n, load_case="cantilever")["feasible"] == jc["feasible"]
     jn = cli_json("enumerate", "--modules", n, "--level", "non_isomorphic", "--json", "--no-progress")
     assert m2r.enumerate_counts(n, level="non_isomorphic")["non_isomorphic"] == jn["non_isomorphic"]
+    jm = cli_json("enumerate", "--modules", n, "--load-case", "motion", "--json", "--no-progress")
+    assert m2r.enumerate_counts(n, load_case="motion")["feasible"] == jm["feasible"]
 
 
 @pytest.mark.parametrize("n,level", [(3, "non_isomorphic"), (4, "non_isomorphic"), (4, "feasible"), (3, "collision_free")])
