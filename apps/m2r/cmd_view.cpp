@@ -14,6 +14,7 @@
 #include "m2r/report/viewer_data.hpp"
 #include "m2r/swarm/recording.hpp"
 #include "m2r/topology/errors.hpp"
+#include "m2r/topology/input_file.hpp"
 #include "m2r/topology/text.hpp"
 
 namespace m2r::cli {
@@ -47,13 +48,16 @@ ViewKind detectKind(const std::string& path) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw InputError(path, 0, "no such file (" + std::string(kTakes) + ")");
   if (!fs::is_regular_file(path, ec)) throw InputError(path, 0, "not a regular file (" + std::string(kTakes) + ")");
-  const std::string head = readHead(path, 4096);
-  if (head.find("\"m2r-recording\"") != std::string::npos) return ViewKind::Recording;
+  // A recording (JSON lines, of any size: readRecording streams it); anything else is read whole, within
+  // the limit of the assembly and plan readers, before YAML holds it (about 75 bytes per byte of text,
+  // topology/input_file.hpp).
+  if (readHead(path, 4096).find("\"m2r-recording\"") != std::string::npos) return ViewKind::Recording;
+  const std::string text = readInputFile(path, "assembly file or plan", kMaxYamlFileBytes);
   YAML::Node root;
   try {
-    root = YAML::LoadFile(path);
+    root = YAML::Load(text);
   } catch (const YAML::Exception&) {
-    if (head.find("\"m2r-plan\"") != std::string::npos) return ViewKind::Plan;
+    if (text.find("\"m2r-plan\"") != std::string::npos) return ViewKind::Plan;
     return ViewKind::Assembly;  // loadAssembly reports the syntax error with its line
   }
   if (!root.IsMap())

@@ -6,6 +6,9 @@
 // the decoded poses of every kept frame are the RecordingCursor's state there; key frames list every body.
 // Bad inputs exit 2 naming the file or flag.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstring>
@@ -23,6 +26,7 @@
 #include "m2r/swarm/recording.hpp"
 #include "m2r/topology/floor_contact.hpp"
 #include "m2r/topology/forward_kinematics.hpp"
+#include "m2r/topology/input_file.hpp"
 #include "m2r/topology/module_spec.hpp"
 #include "m2r/topology/se3.hpp"
 
@@ -519,6 +523,59 @@ TEST(CliView, RecordingTrackIsTheCursorsStateAtEveryKeptFrame) {
     EXPECT_EQ(d["recording"]["end"], json::parse(recording.end.json));
     EXPECT_EQ(d["recording"]["seed"], recording.header.seed);
   }
+}
+
+// ---- Detecting the kind --------------------------------------------------------------------------------
+
+// `m2r view ARGS` run as runM2r does, also giving the peak resident memory of that process (wait4).
+struct MeasuredRun {
+  CliResult r;
+  long max_rss_kb = -1;
+};
+MeasuredRun measuredView(const std::string& args, const fs::path& dir) {
+  const std::string out = (dir / "run.out").string(), err = (dir / "run.err").string();
+  const std::string cmd = std::string("cd '") + M2R_SOURCE_DIR + "' && exec '" + M2R_BINARY_DIR + "/bin/m2r' view " + args +
+                          " > '" + out + "' 2> '" + err + "' < /dev/null";
+  MeasuredRun m;
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  int status = 0;
+  struct rusage ru {};
+  if (pid > 0 && ::wait4(pid, &status, 0, &ru) == pid) {
+    m.r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    m.max_rss_kb = ru.ru_maxrss;
+  }
+  m.r.out = readText(out);
+  m.r.err = readText(err);
+  return m;
+}
+
+// A YAML file one byte over the reader's limit is refused before YAML holds it: yaml-cpp would take about
+// 150 bytes per byte of this flow list (2.6 GB here, and bad_alloc for larger files).
+TEST(CliView, AYamlFileOverTheLimitIsRefusedBeforeItIsParsed) {
+  const fs::path dir = tempDir("cli_view");
+  const std::string file = (dir / "big.yaml").string(), out = (dir / "v.html").string();
+  {
+    std::ofstream f(file);
+    f << "modules: [";
+    std::size_t written = 10;
+    while (written + 3 <= kMaxYamlFileBytes) {
+      f << "m, ";
+      written += 3;
+    }
+    f << "m, m]\n";
+  }
+  ASSERT_GT(fs::file_size(file), kMaxYamlFileBytes);
+  ASSERT_LT(fs::file_size(file), kMaxYamlFileBytes + 16);
+  const MeasuredRun m = measuredView("'" + file + "' -o '" + out + "'", dir);
+  EXPECT_EQ(m.r.exit_code, 2) << m.r.err;
+  EXPECT_NE(m.r.err.find(file), std::string::npos) << m.r.err;
+  EXPECT_NE(m.r.err.find("16 MiB"), std::string::npos) << m.r.err;
+  EXPECT_LT(m.max_rss_kb, 400'000) << "peak memory " << m.max_rss_kb << " kB: the file was parsed before the size check";
+  EXPECT_FALSE(fs::exists(out));
 }
 
 // ---- Bad input ----------------------------------------------------------------------------------------
