@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <nlohmann/json.hpp>
+#include <string_view>
 
 #include "cli_common.hpp"
 #include "floor_cli.hpp"
@@ -33,12 +35,71 @@ enum class ViewKind { Assembly, Plan, Recording };
 const char* kTakes = "m2r view takes an assembly file (YAML or JSON), a plan (PLAN.json of m2r plan) or a recording "
                      "(m2r simulate --record)";
 
-std::string readHead(const std::string& path, std::size_t bytes) {
+// The file's first line, at most `max_bytes` of it (a recording's header is one JSON line).
+std::string readFirstLine(const std::string& path, std::size_t max_bytes) {
   std::ifstream in(path, std::ios::binary);
-  std::string s(bytes, '\0');
-  in.read(s.data(), static_cast<std::streamsize>(bytes));
-  s.resize(static_cast<std::size_t>(in.gcount()));
+  std::string s;
+  char buf[65536];
+  while (s.size() < max_bytes && in.read(buf, sizeof buf).gcount() > 0) {
+    const std::string_view chunk(buf, static_cast<std::size_t>(in.gcount()));
+    const std::size_t nl = chunk.find('\n');
+    s.append(chunk.substr(0, std::min(nl, max_bytes - s.size())));
+    if (nl != std::string_view::npos) break;
+  }
   return s;
+}
+
+// A recording's header line as RecordingWriter writes it begins so; a file whose first line is not JSON
+// (a header cut short) but begins so is given to readRecording, which names the line.
+constexpr std::string_view kRecordingStart = "{\"format\":\"m2r-recording\"";
+
+// Whether `first_line` is one JSON object whose top-level "format" is "m2r-recording": parsed (SAX, nothing
+// kept) as a whole, so a plan or an assembly that merely mentions the word is not one.
+bool isRecording(const std::string& first_line) {
+  struct Sax : nlohmann::json_sax<nlohmann::json> {
+    int depth = 0;
+    bool top_object = false, at_format = false, recording = false;
+    bool value() {
+      at_format = false;
+      return true;
+    }
+    bool null() override { return value(); }
+    bool boolean(bool) override { return value(); }
+    bool number_integer(number_integer_t) override { return value(); }
+    bool number_unsigned(number_unsigned_t) override { return value(); }
+    bool number_float(number_float_t, const string_t&) override { return value(); }
+    bool string(string_t& v) override {
+      if (at_format) recording = v == "m2r-recording";
+      return value();
+    }
+    bool binary(binary_t&) override { return value(); }
+    bool start_object(std::size_t) override {
+      if (depth == 0) top_object = true;
+      at_format = false;
+      ++depth;
+      return true;
+    }
+    bool key(string_t& k) override {
+      at_format = depth == 1 && k == "format";
+      return true;
+    }
+    bool end_object() override {
+      --depth;
+      return true;
+    }
+    bool start_array(std::size_t) override {
+      at_format = false;
+      ++depth;
+      return true;
+    }
+    bool end_array() override {
+      --depth;
+      return true;
+    }
+    bool parse_error(std::size_t, const std::string&, const nlohmann::json::exception&) override { return false; }
+  } sax;
+  if (!nlohmann::json::sax_parse(first_line, &sax)) return first_line.starts_with(kRecordingStart);
+  return sax.top_object && sax.recording;
 }
 
 // What the file is, from its content. A file that does not parse is given to the reader its first bytes
@@ -48,10 +109,10 @@ ViewKind detectKind(const std::string& path) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw InputError(path, 0, "no such file (" + std::string(kTakes) + ")");
   if (!fs::is_regular_file(path, ec)) throw InputError(path, 0, "not a regular file (" + std::string(kTakes) + ")");
-  // A recording (JSON lines, of any size: readRecording streams it); anything else is read whole, within
-  // the limit of the assembly and plan readers, before YAML holds it (about 75 bytes per byte of text,
-  // topology/input_file.hpp).
-  if (readHead(path, 4096).find("\"m2r-recording\"") != std::string::npos) return ViewKind::Recording;
+  // A recording (JSON lines, of any size: readRecording streams it) by its first line; anything else is
+  // read whole, within the limit of the assembly and plan readers, before YAML holds it (about 75 bytes
+  // per byte of text, topology/input_file.hpp).
+  if (isRecording(readFirstLine(path, kMaxInputFileBytes))) return ViewKind::Recording;
   const std::string text = readInputFile(path, "assembly file or plan", kMaxYamlFileBytes);
   YAML::Node root;
   try {

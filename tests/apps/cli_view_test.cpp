@@ -578,6 +578,41 @@ TEST(CliView, AYamlFileOverTheLimitIsRefusedBeforeItIsParsed) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+// Only a file whose first line is one JSON object of format "m2r-recording" is a recording: a plan whose
+// scene has that name, and an assembly with it in a comment, are shown as what they are.
+TEST(CliView, TheWordM2rRecordingInAPlanOrAnAssemblyDoesNotMakeItARecording) {
+  const fs::path dir = tempDir("cli_view");
+  planner::Plan p = handPlan();
+  p.start.name = "m2r-recording";
+  p.goal.name = "m2r-recording";
+  const std::string plan = (dir / "named.plan.json").string();
+  std::ofstream(plan) << planner::planToJson(p);
+  ASSERT_NE(readText(plan).substr(0, 4096).find("\"m2r-recording\""), std::string::npos) << "the case is not made";
+  CliResult r = view("'" + plan + "' -o '" + (dir / "p.html").string() + "' --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(json::parse(r.out)["kind"], "plan");
+
+  const std::string assembly = (dir / "commented.yaml").string();
+  std::ofstream(assembly) << "# not \"m2r-recording\" output\n" << readText("examples/assemblies/two-branch.yaml");
+  r = view("'" + assembly + "' -o '" + (dir / "a.html").string() + "' --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(json::parse(r.out)["kind"], "assembly");
+
+  // a one-line JSON object with the word as a nested format is not a recording either (it is refused as
+  // what it is), and a header cut short is still read as a recording (truncated, with its line)
+  const std::string nested = (dir / "nested.json").string();
+  std::ofstream(nested) << "{\"modules\": [\"m1\"], \"x\": {\"format\": \"m2r-recording\"}}\n";
+  r = view("'" + nested + "' -o '" + (dir / "n.html").string() + "'");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_EQ(r.err.find("recording:"), std::string::npos) << r.err;
+  const std::string cut = (dir / "cut.jsonl").string();
+  std::ofstream(cut) << "{\"format\":\"m2r-recording\",\"version\":1,\"phys";
+  r = view("'" + cut + "' -o '" + (dir / "c.html").string() + "'");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find(cut + ":1:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("truncated"), std::string::npos) << r.err;
+}
+
 // ---- Bad input ----------------------------------------------------------------------------------------
 
 TEST(CliView, BadInputExitsTwoNamingWhatItGot) {
