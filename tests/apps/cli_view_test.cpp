@@ -160,6 +160,33 @@ std::vector<Eigen::Isometry3d> bodiesOf(const planner::WorldState& w) {
 
 CliResult view(const std::string& args) { return runM2r("view " + args); }
 
+// `m2r view ARGS` run as runM2r does, also giving the peak resident memory of that process (wait4).
+struct MeasuredRun {
+  CliResult r;
+  long max_rss_kb = -1;
+};
+// A run that does not end within `timeout_s` is killed (exit code 124).
+MeasuredRun measuredView(const std::string& args, const fs::path& dir, int timeout_s = 60) {
+  const std::string out = (dir / "run.out").string(), err = (dir / "run.err").string();
+  const std::string cmd = std::string("cd '") + M2R_SOURCE_DIR + "' && exec timeout " + std::to_string(timeout_s) + " '" +
+                          M2R_BINARY_DIR + "/bin/m2r' view " + args + " > '" + out + "' 2> '" + err + "' < /dev/null";
+  MeasuredRun m;
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  int status = 0;
+  struct rusage ru {};
+  if (pid > 0 && ::wait4(pid, &status, 0, &ru) == pid) {
+    m.r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    m.max_rss_kb = ru.ru_maxrss;
+  }
+  m.r.out = readText(out);
+  m.r.err = readText(err);
+  return m;
+}
+
 // ---- Assemblies ---------------------------------------------------------------------------------------
 
 TEST(CliView, AssemblyStatesAreRestedForwardKinematicsWithBalancedContacts) {
@@ -287,6 +314,41 @@ TEST(CliView, AFileNameThatIsNotUtf8IsShown) {
   const CliResult r = view("'" + file + "' -o '" + out + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(pageData(out)["source"].get<std::string>().find("two-branch-\xEF\xBF\xBD.yaml"), std::string::npos);
+}
+
+// Joint limits of +-1e20 rad (a module file's, --module): the slider step is coarsened to (upper - lower) /
+// 72, so every joint has at most 73 multiples plus its limits and value (before, k += 1 stopped changing k
+// near 1e20 / 0.087 and the sampling never ended).
+TEST(CliView, WideJointLimitsGiveABoundedSlider) {
+  const fs::path dir = tempDir("cli_view");
+  std::string module = readText("modules/m2rbot.yaml");
+  for (const std::string key : {"lower: ", "upper: "}) {
+    const size_t at = module.find("  " + key);
+    ASSERT_NE(at, std::string::npos);
+    const size_t end = module.find('\n', at);
+    module.replace(at, end - at, "  " + key + (key == "lower: " ? "-1e20" : "1e20"));
+  }
+  const std::string wide = (dir / "wide.yaml").string(), out = (dir / "v.html").string();
+  std::ofstream(wide) << module;
+  const MeasuredRun m = measuredView("examples/assemblies/two-branch.yaml --module '" + wide + "' -o '" + out + "' --json", dir, 20);
+  ASSERT_EQ(m.r.exit_code, 0) << m.r.err;
+  const json d = pageData(out);
+  const json& joints = d["assemblies"][0]["joints"];
+  ASSERT_FALSE(joints.empty());
+  for (const json& j : joints) {
+    EXPECT_EQ(j["lower"], -1e20);
+    EXPECT_EQ(j["upper"], 1e20);
+    const auto samples = j["samples"].get<std::vector<double>>();
+    EXPECT_LE(samples.size(), 76u) << j["module"];
+    EXPECT_GE(samples.size(), 73u) << j["module"];
+    EXPECT_EQ(samples.front(), -1e20);
+    EXPECT_EQ(samples.back(), 1e20);
+    EXPECT_NE(std::find(samples.begin(), samples.end(), j["value"].get<double>()), samples.end());
+    for (size_t k = 1; k < samples.size(); ++k) {
+      EXPECT_GT(samples[k], samples[k - 1]);
+      EXPECT_LE(samples[k] - samples[k - 1], 2e20 / 72 * (1 + 1e-9));
+    }
+  }
 }
 
 // ---- Plans --------------------------------------------------------------------------------------------
@@ -526,32 +588,6 @@ TEST(CliView, RecordingTrackIsTheCursorsStateAtEveryKeptFrame) {
 }
 
 // ---- Detecting the kind --------------------------------------------------------------------------------
-
-// `m2r view ARGS` run as runM2r does, also giving the peak resident memory of that process (wait4).
-struct MeasuredRun {
-  CliResult r;
-  long max_rss_kb = -1;
-};
-MeasuredRun measuredView(const std::string& args, const fs::path& dir) {
-  const std::string out = (dir / "run.out").string(), err = (dir / "run.err").string();
-  const std::string cmd = std::string("cd '") + M2R_SOURCE_DIR + "' && exec '" + M2R_BINARY_DIR + "/bin/m2r' view " + args +
-                          " > '" + out + "' 2> '" + err + "' < /dev/null";
-  MeasuredRun m;
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
-  int status = 0;
-  struct rusage ru {};
-  if (pid > 0 && ::wait4(pid, &status, 0, &ru) == pid) {
-    m.r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    m.max_rss_kb = ru.ru_maxrss;
-  }
-  m.r.out = readText(out);
-  m.r.err = readText(err);
-  return m;
-}
 
 // A YAML file one byte over the reader's limit is refused before YAML holds it: yaml-cpp would take about
 // 150 bytes per byte of this flow list (2.6 GB here, and bad_alloc for larger files).

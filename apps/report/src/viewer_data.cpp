@@ -37,6 +37,9 @@ namespace {
 // anything drawn, and the page stays small (nlohmann writes the shortest text that reads back exactly).
 double r7(double v) { return std::isfinite(v) ? std::round(v * 1e7) / 1e7 : v; }
 ViewerJson numberOrNull(double v) { return std::isfinite(v) ? ViewerJson(r7(v)) : ViewerJson(nullptr); }
+// Most multiples of the step an assembly's slider holds (docs/viewer.md "Sampling"): a full turn at 5 degrees.
+constexpr double kMaxJointMultiples = 73;
+
 ViewerJson vec3(const Eigen::Vector3d& v) { return ViewerJson::array({r7(v.x()), r7(v.y()), r7(v.z())}); }
 
 ViewerJson modulesJson(const std::vector<std::string>& ids) {
@@ -159,15 +162,25 @@ class AssemblyStates {
   std::unique_ptr<dynamics::ContactStaticsData> statics_;
 };
 
-// The slider's angles: the multiples of `step` inside [lower, upper], the limits and the value. A loop's
-// joints are coupled (one joint alone does not keep its docks closed): its slider holds the value only.
+// The slider's angles: the multiples of `step` inside [lower, upper], the limits and the value; `step` is
+// coarsened to (upper - lower) / (max_multiples - 1) when the limits are wider than that (a module file's
+// limits of +-1e20 rad give 73 samples, not 1e21). A loop's joints are coupled (one joint alone does not keep
+// its docks closed): its slider holds the value only.
 std::vector<double> jointSamples(const JointSpec& j, double value, double step, bool loop) {
   std::vector<double> s = {value};
   if (!loop) {
     s.push_back(j.lower);
     s.push_back(j.upper);
-    for (double k = std::ceil(j.lower / step - 1e-9); k * step <= j.upper + 1e-12; k += 1)
-      s.push_back(std::clamp(k * step, j.lower, j.upper));
+    const double range = j.upper - j.lower;
+    const double coarse = range / (kMaxJointMultiples - 1);
+    if (coarse > step * (1 + 1e-9)) step = coarse;
+    if (std::isfinite(step)) {
+      // The multiples k * step, k0 <= k <= k1; their count is bounded by the coarsening above (and taken in
+      // double: k0 may be beyond any integer type when the limits are far from 0 and close together).
+      const double k0 = std::ceil(j.lower / step - 1e-9), k1 = std::floor((j.upper + 1e-12) / step);
+      const int count = k1 >= k0 ? static_cast<int>(std::min(k1 - k0 + 1, kMaxJointMultiples + 2.0)) : 0;
+      for (int i = 0; i < count; ++i) s.push_back(std::clamp((k0 + i) * step, j.lower, j.upper));
+    }
   }
   std::sort(s.begin(), s.end());
   std::vector<double> out;
