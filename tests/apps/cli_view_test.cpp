@@ -351,6 +351,27 @@ TEST(CliView, WideJointLimitsGiveABoundedSlider) {
   }
 }
 
+// A 300-module snake: its slider table (300 rows of states of 300 modules) would not fit the budget even at
+// the coarsest slider, so it is refused at once naming the module count and the budget (before, 200
+// modules wrote a 199 MB page in 43 s). The cutting itself: report_viewer_data_test.
+TEST(CliView, ALongSnakeOverTheTableBudgetIsRefused) {
+  const fs::path dir = tempDir("cli_view");
+  const int n = 300;
+  std::string text = "name: long snake\nmodules: [";
+  for (int i = 1; i <= n; ++i) text += (i > 1 ? ", s" : "s") + std::to_string(i);
+  text += "]\nbase: s1\nconnections:\n";
+  for (int i = 1; i < n; ++i)
+    text += "  - {active: s" + std::to_string(i + 1) + ", passive: s" + std::to_string(i) + ", face: C2, orientation: 1}\n";
+  const std::string file = (dir / "snake300.yaml").string(), out = (dir / "v.html").string();
+  std::ofstream(file) << text;
+  const MeasuredRun m = measuredView("'" + file + "' -o '" + out + "'", dir, 20);
+  EXPECT_EQ(m.r.exit_code, 2) << m.r.err;
+  EXPECT_NE(m.r.err.find(file), std::string::npos) << m.r.err;
+  EXPECT_NE(m.r.err.find("300 modules"), std::string::npos) << m.r.err;
+  EXPECT_NE(m.r.err.find("budget of 50 MB"), std::string::npos) << m.r.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
 // ---- Plans --------------------------------------------------------------------------------------------
 
 std::shared_ptr<const ModuleSpec> spec() { return std::make_shared<const ModuleSpec>(defaultModuleSpec()); }

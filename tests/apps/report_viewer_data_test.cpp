@@ -4,7 +4,10 @@
 // key-frame rule (entries since the last key >= 4 x bodies) holds.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
+
+#include "m2r/topology/errors.hpp"
 
 #include "m2r/report/viewer_data.hpp"
 
@@ -74,6 +77,62 @@ TEST(ViewerData, TrackPlaysBackWhatWasFedAndKeysFollowTheRule) {
     }
   }
   EXPECT_GE(keys.size(), 2u);
+}
+
+// A snake of n modules, each C0 on the previous one's C2 (examples/assemblies/snake.yaml, longer).
+Assembly snake(int n) {
+  std::string text = "name: snake\nmodules: [";
+  for (int i = 1; i <= n; ++i) text += (i > 1 ? ", s" : "s") + std::to_string(i);
+  text += "]\nbase: s1\nconnections:\n";
+  for (int i = 1; i < n; ++i)
+    text += "  - {active: s" + std::to_string(i + 1) + ", passive: s" + std::to_string(i) + ", face: C2, orientation: 1}\n";
+  return parseAssembly(text, "snake" + std::to_string(n) + ".yaml");
+}
+
+// The slider table's byte budget: with the default budget a 12-module snake keeps 37 samples per joint
+// (every 5 degrees over +-90); with a budget a quarter of its table, every joint's samples are cut alike,
+// evenly spaced, the limits and the value kept, and the table fits the budget; with a budget below the
+// coarsest slider (5 steps over the joint range, at most 8 states) the assembly is refused naming its module count and the budget.
+TEST(ViewerData, AssemblyTableIsCutToItsByteBudgetOrRefused) {
+  ViewerAssembly va;
+  va.assembly = snake(12);
+  const ViewerJson full = assemblyViewerData({va}, "snake12.yaml");
+  const auto tableBytes = [](const ViewerJson& j) { return j["assemblies"][0]["table"].dump().size(); };
+  const std::size_t full_bytes = tableBytes(full);
+  for (const ViewerJson& jj : full["assemblies"][0]["joints"]) EXPECT_EQ(jj["samples"].size(), 37u);
+
+  ViewerOptions opt;
+  opt.max_table_bytes = full_bytes / 4;
+  const ViewerJson cut = assemblyViewerData({va}, "snake12.yaml", opt);
+  EXPECT_LE(tableBytes(cut), opt.max_table_bytes * 1.05) << "the estimate is the rest state's size";
+  const std::size_t count = cut["assemblies"][0]["joints"][0]["samples"].size();
+  EXPECT_GE(count, 5u);
+  EXPECT_LT(count, 37u / 4 + 4);
+  const double lower = va.assembly.spec->joint.lower, upper = va.assembly.spec->joint.upper;
+  for (const ViewerJson& jj : cut["assemblies"][0]["joints"]) {
+    const auto v = jj["samples"].get<std::vector<double>>();
+    ASSERT_EQ(v.size(), count) << jj["module"];
+    EXPECT_EQ(v.front(), lower);
+    EXPECT_EQ(v.back(), upper);
+    EXPECT_NE(std::find(v.begin(), v.end(), 0.0), v.end());
+    // multiples of one step, at most count - 3 of them (and the limits and the value)
+    double max_gap = 0;
+    for (size_t k = 1; k < v.size(); ++k) max_gap = std::max(max_gap, v[k] - v[k - 1]);
+    EXPECT_LE(max_gap, (upper - lower) / static_cast<double>(count - 3) + 1e-9) << jj["module"];
+  }
+  for (size_t i = 0; i < cut["assemblies"][0]["table"].size(); ++i)
+    EXPECT_EQ(cut["assemblies"][0]["table"][i].size(), count);
+
+  opt.max_table_bytes = full_bytes / 37 * 7;  // 7 states per joint, 4 steps
+  try {
+    assemblyViewerData({va}, "snake12.yaml", opt);
+    ADD_FAILURE() << "a table over the budget at the coarsest slider was not refused";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("snake12.yaml"), std::string::npos) << m;
+    EXPECT_NE(m.find("12 modules"), std::string::npos) << m;
+    EXPECT_NE(m.find("budget"), std::string::npos) << m;
+  }
 }
 
 }  // namespace

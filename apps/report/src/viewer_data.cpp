@@ -37,8 +37,10 @@ namespace {
 // anything drawn, and the page stays small (nlohmann writes the shortest text that reads back exactly).
 double r7(double v) { return std::isfinite(v) ? std::round(v * 1e7) / 1e7 : v; }
 ViewerJson numberOrNull(double v) { return std::isfinite(v) ? ViewerJson(r7(v)) : ViewerJson(nullptr); }
-// Most multiples of the step an assembly's slider holds (docs/viewer.md "Sampling"): a full turn at 5 degrees.
+// Most multiples of the step an assembly's slider holds (docs/viewer.md "Sampling"): a full turn at 5
+// degrees; and the fewest the table's byte budget may coarsen it to before the assembly is refused.
 constexpr double kMaxJointMultiples = 73;
+constexpr double kMinJointMultiples = 5;
 
 ViewerJson vec3(const Eigen::Vector3d& v) { return ViewerJson::array({r7(v.x()), r7(v.y()), r7(v.z())}); }
 
@@ -162,23 +164,23 @@ class AssemblyStates {
   std::unique_ptr<dynamics::ContactStaticsData> statics_;
 };
 
-// The slider's angles: the multiples of `step` inside [lower, upper], the limits and the value; `step` is
-// coarsened to (upper - lower) / (max_multiples - 1) when the limits are wider than that (a module file's
-// limits of +-1e20 rad give 73 samples, not 1e21). A loop's joints are coupled (one joint alone does not keep
+// The slider's angles: the multiples of `step` inside [lower, upper], the limits and the value (at most
+// max_multiples + 3 angles); `step` is coarsened to (upper - lower) / (max_multiples - 1) when the limits
+// are wider than that (a module file's limits of +-1e20 rad give 73 multiples, not 1e21). A loop's joints are coupled (one joint alone does not keep
 // its docks closed): its slider holds the value only.
-std::vector<double> jointSamples(const JointSpec& j, double value, double step, bool loop) {
+std::vector<double> jointSamples(const JointSpec& j, double value, double step, bool loop, double max_multiples) {
   std::vector<double> s = {value};
   if (!loop) {
     s.push_back(j.lower);
     s.push_back(j.upper);
     const double range = j.upper - j.lower;
-    const double coarse = range / (kMaxJointMultiples - 1);
+    const double coarse = range / (max_multiples - 1);
     if (coarse > step * (1 + 1e-9)) step = coarse;
     if (std::isfinite(step)) {
       // The multiples k * step, k0 <= k <= k1; their count is bounded by the coarsening above (and taken in
       // double: k0 may be beyond any integer type when the limits are far from 0 and close together).
       const double k0 = std::ceil(j.lower / step - 1e-9), k1 = std::floor((j.upper + 1e-12) / step);
-      const int count = k1 >= k0 ? static_cast<int>(std::min(k1 - k0 + 1, kMaxJointMultiples + 2.0)) : 0;
+      const int count = k1 >= k0 ? static_cast<int>(std::min(k1 - k0 + 1, max_multiples + 2)) : 0;
       for (int i = 0; i < count; ++i) s.push_back(std::clamp((k0 + i) * step, j.lower, j.upper));
     }
   }
@@ -299,10 +301,30 @@ ViewerJson assemblyViewerData(const std::vector<ViewerAssembly>& list, const std
     e["support"] = floor ? "floor" : "base";
     e["modules"] = modulesJson(a.ids);
     e["docks"] = docksJson(*a.spec, a.connections);
+    const ViewerJson rest = states.state(q);
+    // The table is n rows of states of n modules: its size grows as n^2 x samples. The slider's multiples
+    // are cut (every joint alike) until the table's estimate (each state as large as the rest state) fits
+    // the budget; below kMinJointMultiples, or for a loop (one state per joint), the assembly is refused.
+    const double state_bytes = static_cast<double>(rest.dump().size() + 1);
+    const bool loop = !a.isTree();
+    const double budget = static_cast<double>(opt.max_table_bytes);
+    double multiples = std::min(kMaxJointMultiples, std::floor((joint.upper - joint.lower) / opt.joint_step + 1e-9) + 1);
+    if (loop ? n * state_bytes > budget : n * (multiples + 3) * state_bytes > budget) {
+      multiples = std::floor(budget / (n * state_bytes)) - 3;
+      if (loop || multiples < kMinJointMultiples) {
+        const double need = n * (loop ? 1 : kMinJointMultiples + 3) * state_bytes;
+        throw InputError(a.source, 0, "the assembly of " + std::to_string(n) + " modules is too large to view: its slider "
+                                      "table would take about " + std::to_string(static_cast<long long>(need / 1e6)) +
+                                      " MB " + (loop ? std::string("at one state per joint (a loop)") : "even at the coarsest slider (" +
+                                      std::to_string(static_cast<int>(kMinJointMultiples)) + " steps over the joint range)") +
+                                      ", more than the budget of " + std::to_string(opt.max_table_bytes / 1000000) +
+                                      " MB (docs/viewer.md, \"Sizes\")");
+      }
+    }
     ViewerJson joints = ViewerJson::array();
     std::vector<std::vector<double>> samples;
     for (int i = 0; i < n; ++i) {
-      samples.push_back(jointSamples(joint, q[i], opt.joint_step, !a.isTree()));
+      samples.push_back(jointSamples(joint, q[i], opt.joint_step, loop, multiples));
       ViewerJson s = ViewerJson::array();
       for (const double v : samples.back()) s.push_back(v);
       joints.push_back({{"module", a.ids[static_cast<size_t>(i)]},
@@ -312,7 +334,7 @@ ViewerJson assemblyViewerData(const std::vector<ViewerAssembly>& list, const std
                         {"samples", s}});
     }
     e["joints"] = joints;
-    e["rest"] = states.state(q);
+    e["rest"] = rest;
     ViewerJson table = ViewerJson::array();
     for (int i = 0; i < n; ++i) {
       ViewerJson row = ViewerJson::array();

@@ -29,6 +29,7 @@ struct ViewerOptions {
   double rate = 0;                     ///< Hz of a recording's kept frames; 0 = the default (below)
   double default_rate = 10;            ///< Hz when rate = 0 (at most the recording's own rate) ...
   std::uint64_t max_track_bytes = 50'000'000;  ///< ... halved until the track's base64 data fits this
+  std::uint64_t max_table_bytes = 50'000'000;  ///< an assembly's slider table: its samples cut to fit, or refused
 };
 
 /// One assembly to show: its joint vector `q` (empty: zeros) and its support.
@@ -45,7 +46,8 @@ ViewerJson moduleTypeJson(const ModuleSpec& spec);
 ViewerJson poseJson7(const Eigen::Isometry3d& T);
 
 /// kind "assembly". Every assembly has the module type of the first. Throws InputError when a joint
-/// value is outside the joint limits.
+/// value is outside the joint limits, or when an assembly's slider table does not fit max_table_bytes at
+/// the fewest samples (docs/viewer.md "Sizes").
 ViewerJson assemblyViewerData(const std::vector<ViewerAssembly>& assemblies, const std::string& source,
                               const ViewerOptions& options = {});
 /// kind "plan". `verdict` is shown in the page ("" = "planned").
