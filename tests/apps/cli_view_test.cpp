@@ -689,6 +689,9 @@ TEST(CliView, BadInputExitsTwoNamingWhatItGot) {
     const std::string p = readText(plan);
     std::ofstream(dir / "truncated.plan.json") << p.substr(0, p.size() / 2);
     std::ofstream(dir / "file") << "x";
+    // the header and the end line, no frame
+    const std::string header = text.substr(0, text.find('\n') + 1), full = readText(rec);
+    std::ofstream(dir / "no-frame.jsonl") << header << full.substr(full.rfind('\n', full.size() - 2) + 1);
   }
   const std::string trec = (dir / "truncated.jsonl").string(), tplan = (dir / "truncated.plan.json").string();
   const std::vector<Case> cases = {
@@ -697,6 +700,7 @@ TEST(CliView, BadInputExitsTwoNamingWhatItGot) {
       {"modules/m2rbot.yaml -o '" + out + "'", "a module file"},
       {"'" + trec + "' -o '" + out + "'", "truncated"},
       {"'" + tplan + "' -o '" + out + "'", tplan},
+      {"'" + (dir / "no-frame.jsonl").string() + "' -o '" + out + "'", (dir / "no-frame.jsonl").string() + ":2: the recording has no frame"},
       {"'" + (dir / "missing.yaml").string() + "' -o '" + out + "'", "no such file"},
       {"examples/assemblies/two-branch.yaml -o ''", "-o"},
       {"examples/assemblies/two-branch.yaml -o '" + (dir / "file" / "v.html").string() + "'", "not a folder"},

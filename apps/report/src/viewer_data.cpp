@@ -501,6 +501,11 @@ ViewerJson planViewerData(const planner::Plan& plan, const std::string& source, 
 ViewerJson recordingViewerData(const swarm::Recording& rec, const ViewerOptions& opt) {
   const swarm::RecordingHeader& h = rec.header;
   if (!h.scene.spec) throw std::invalid_argument("recordingViewerData: the recording's scene has no module type");
+  // Nothing to play (the page refuses an empty track): the end line, after the header and the events, is
+  // where a frame was expected.
+  if (rec.frames.empty())
+    throw InputError(rec.source, static_cast<int>(2 + rec.events.size()),
+                     "the recording has no frame (no line with \"m\" before the end line): nothing to view");
   const WorldState world = planner::worldFromScene(h.scene);
   const ModuleSpec& spec = *world.spec;
   const int n = static_cast<int>(h.modules.size());
