@@ -363,6 +363,9 @@ Plan parsePlanJson(const std::string& text, const std::string& source) {
     if (a.t_start < previous)
       r.fail(actions[i]["t"], what + ".t: times must not decrease, got " + formatNumber(a.t_start) + " s after " +
                                   formatNumber(previous) + " s");
+    if (!std::isfinite(a.t_start + a.duration))
+      r.fail(actions[i]["duration"], what + ": t + duration is not a finite time, got " + formatNumber(a.t_start) + " s + " +
+                                         formatNumber(a.duration) + " s");
     previous = a.t_start;
     plan.actions.push_back(std::move(a));
   }

@@ -556,6 +556,35 @@ TEST(CliView, PlanTrackHoldsTheViewersWorldAtEveryActionsEnd) {
   EXPECT_FALSE(d["plan"]["paths"].empty());
 }
 
+// Actions that overlap (one starts before the previous one's end) or end at no finite time would make the
+// track's time go back or be null, which the page refuses: m2r view refuses them naming the action.
+TEST(CliView, APlanWhoseActionsOverlapOrEndAtNoFiniteTimeIsRefused) {
+  const fs::path dir = tempDir("cli_view");
+  const std::string out = (dir / "v.html").string();
+  planner::Plan overlap = handPlan();
+  ASSERT_GT(overlap.actions[0].duration, 0.5);
+  overlap.actions[1].t_start -= 0.5;  // still after action 0's start
+  const std::string file = (dir / "overlap.plan.json").string();
+  std::ofstream(file) << planner::planToJson(overlap);
+  CliResult r = view("'" + file + "' -o '" + out + "'");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find(file + ": plan.actions[1]: starts at"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("before the previous action's end"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+
+  planner::Plan endless = handPlan();
+  endless.actions.back().t_start = 1e308;
+  endless.actions.back().duration = 1e308;  // each finite, their sum not
+  const std::string file2 = (dir / "endless.plan.json").string();
+  std::ofstream(file2) << planner::planToJson(endless);
+  r = view("'" + file2 + "' -o '" + out + "'");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  const std::string last = "plan.actions[" + std::to_string(endless.actions.size() - 1) + "]";
+  EXPECT_NE(r.err.find(last + ": t + duration is not a finite time"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(file2 + ":"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
 // ---- Recordings ---------------------------------------------------------------------------------------
 
 TEST(CliView, RecordingTrackIsTheCursorsStateAtEveryKeptFrame) {

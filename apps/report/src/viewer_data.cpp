@@ -384,9 +384,20 @@ ViewerJson planViewerData(const planner::Plan& plan, const std::string& source, 
              torque = ViewerJson::array();
   const planner::DriveLimits limits{spec.wheels.max_speed, spec.wheels.track};
   const double v_joint = spec.joint.velocity;
+  // The track's time must not go back (the page refuses it): actions run one after another, as the
+  // replay checker requires (planner/src/replay.cpp).
+  double previous_end = -std::numeric_limits<double>::infinity();
   for (size_t k = 0; k < plan.actions.size(); ++k) {
     const Action& a = plan.actions[k];
     const double t_end = a.t_start + a.duration;
+    const std::string what = "plan.actions[" + std::to_string(k) + "]";
+    if (!std::isfinite(a.t_start) || !(a.duration >= 0) || !std::isfinite(t_end))
+      throw InputError(source, 0, what + ": t " + formatNumber(a.t_start) + " s and duration " + formatNumber(a.duration) +
+                                      " s do not end at a finite time");
+    if (a.t_start < previous_end)
+      throw InputError(source, 0, what + ": starts at " + formatNumber(a.t_start) + " s, before the previous action's end at " +
+                                      formatNumber(previous_end) + " s (the viewer plays actions one after another)");
+    previous_end = t_end;
     ViewerJson moved = ViewerJson::array();
     switch (a.type) {
       case ActionType::SetJoints: {
