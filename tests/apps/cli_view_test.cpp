@@ -585,6 +585,38 @@ TEST(CliView, APlanWhoseActionsOverlapOrEndAtNoFiniteTimeIsRefused) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+// A drive of 2 km and an approach of 1e12 m: the samples are coarsened to at most 1000 per action (before,
+// the drive made 200 000 frames at 1 cm and the approach's step count overflowed an int), the track still
+// ends each action at the viewer's world there (checkPlanPage) and its times do not go back.
+TEST(CliView, LongDrivesAndApproachesAreSampledAtMostAThousandTimes) {
+  const fs::path dir = tempDir("cli_view");
+  planner::Plan p = handPlan();
+  // action 1 drives m2 out 2 km along x and back to where it drove before; action 2's approach starts 1e12 m away
+  planner::Action& drive = p.actions[1];
+  const planner::Pose2 from = drive.drive_path.front(), to = drive.drive_path.back();
+  drive.drive_path = {from, planner::Pose2(from.x(), from.y(), 0), planner::Pose2(2000, from.y(), 0),
+                      planner::Pose2(2000, from.y(), M_PI), planner::Pose2(to.x(), to.y(), M_PI), to};
+  drive.duration = 4000 / planner::DriveLimits{}.max_speed + 10;
+  planner::Action& dock = p.actions[2];
+  dock.t_start = drive.t_start + drive.duration;
+  dock.approach.front() = planner::Pose2(1e12, dock.approach.back().y(), dock.approach.back().z());
+  for (size_t k = 3; k < p.actions.size(); ++k) p.actions[k].t_start = p.actions[k - 1].t_start + p.actions[k - 1].duration;
+  const std::string file = (dir / "far.plan.json").string(), out = (dir / "far.html").string();
+  std::ofstream(file) << planner::planToJson(p);
+  checkPlanPage(file, out);
+  const json d = pageData(out);
+  const std::vector<double> t = d["track"]["t"].get<std::vector<double>>();
+  const auto framesIn = [&](double a, double b) {
+    return std::count_if(t.begin(), t.end(), [&](double x) { return x > a && x <= b; });
+  };
+  const double drive_end = drive.t_start + drive.duration, dock_end = dock.t_start + dock.duration;
+  EXPECT_LE(framesIn(drive.t_start, drive_end), 1000 + 6) << "the drive's frames";
+  EXPECT_GE(framesIn(drive.t_start, drive_end), 900) << "the drive's frames";
+  // the approach: the cap of 1000 steps (each 1e9 m) over the whole action (it cannot end its approach
+  // within the duration), the last step being the action's end frame
+  EXPECT_EQ(framesIn(dock.t_start, dock_end), 1000) << "the approach's frames";
+}
+
 // ---- Recordings ---------------------------------------------------------------------------------------
 
 TEST(CliView, RecordingTrackIsTheCursorsStateAtEveryKeptFrame) {

@@ -35,12 +35,15 @@ namespace {
 
 // Numbers written as JSON text are rounded to 1e-7 (0.1 µm, 1e-7 of a quaternion component): far below
 // anything drawn, and the page stays small (nlohmann writes the shortest text that reads back exactly).
-double r7(double v) { return std::isfinite(v) ? std::round(v * 1e7) / 1e7 : v; }
+// Beyond 1e15 the rounding would overflow (v * 1e7) or change nothing a double holds: v is kept.
+double r7(double v) { return std::isfinite(v) && std::abs(v) <= 1e15 ? std::round(v * 1e7) / 1e7 : v; }
 ViewerJson numberOrNull(double v) { return std::isfinite(v) ? ViewerJson(r7(v)) : ViewerJson(nullptr); }
 // Most multiples of the step an assembly's slider holds (docs/viewer.md "Sampling"): a full turn at 5
 // degrees; and the fewest the table's byte budget may coarsen it to before the assembly is refused.
 constexpr double kMaxJointMultiples = 73;
 constexpr double kMinJointMultiples = 5;
+// m: a drive's turn counts as this times its angle in sampleDrive's steps (kTurnRadius, planner/src/drive_planner.cpp).
+constexpr double kTurnRadius = 0.05;
 
 ViewerJson vec3(const Eigen::Vector3d& v) { return ViewerJson::array({r7(v.x()), r7(v.y()), r7(v.z())}); }
 
@@ -435,7 +438,17 @@ ViewerJson planViewerData(const planner::Plan& plan, const std::string& source, 
         const int i = indexIn(world, a.module);
         moved.push_back(i);
         if (a.drive_path.size() < 2) break;
-        const std::vector<planner::Pose2> samples = planner::sampleDrive(a.drive_path, opt.drive_resolution);
+        // The resolution is coarsened so that the drive has about max_drive_samples samples at most (a
+        // drive of 2 km at 1 cm would be 200 000 frames); the reach counts a turn as kTurnRadius x its angle,
+        // as sampleDrive does (planner/src/drive_planner.cpp).
+        double reach = 0;
+        for (size_t s = 1; s < a.drive_path.size(); ++s)
+          reach += std::max((a.drive_path[s].head<2>() - a.drive_path[s - 1].head<2>()).norm(),
+                            kTurnRadius * std::abs(planner::angleDiff(a.drive_path[s].z(), a.drive_path[s - 1].z())));
+        if (!std::isfinite(reach))
+          throw InputError(source, 0, what + ": the drive path's length is not finite");
+        const double resolution = std::max(opt.drive_resolution, reach / std::max(1, opt.max_drive_samples));
+        const std::vector<planner::Pose2> samples = planner::sampleDrive(a.drive_path, resolution);
         std::vector<double> dt;
         for (size_t s = 1; s < samples.size(); ++s) {
           const double d = (samples[s].head<2>() - samples[s - 1].head<2>()).norm();
@@ -458,8 +471,11 @@ ViewerJson planViewerData(const planner::Plan& plan, const std::string& source, 
         if (a.approach.size() >= 2) {
           const planner::Pose2 from = a.approach.front(), to = a.approach.back();
           const double dist = (to.head<2>() - from.head<2>()).norm();
+          if (!std::isfinite(dist)) throw InputError(source, 0, what + ": the approach's length is not finite");
           const double approach_time = std::min(a.duration, dist / limits.max_speed);
-          const int steps = std::max(1, static_cast<int>(std::ceil(dist / opt.drive_resolution)));
+          // Counted in double, at most max_drive_samples (an approach of 1e12 m at 1 cm: 1e14 steps).
+          const int steps = static_cast<int>(
+              std::clamp(std::ceil(dist / opt.drive_resolution), 1.0, static_cast<double>(std::max(1, opt.max_drive_samples))));
           WorldState scratch = world;
           for (int s = 1; s <= steps; ++s) {
             const double f = static_cast<double>(s) / steps;

@@ -26,6 +26,7 @@ struct ViewerOptions {
   double joint_resolution = 0.02;      ///< rad (max-norm) between a plan's set_joints samples
   int max_joint_samples = 400;         ///< per set_joints action; the resolution is coarsened to stay below
   double drive_resolution = 0.01;      ///< m between a drive's or an approach's samples (and this / 0.05 m rad of turn)
+  int max_drive_samples = 1000;        ///< per drive or approach; the resolution is coarsened to stay below
   double rate = 0;                     ///< Hz of a recording's kept frames; 0 = the default (below)
   double default_rate = 10;            ///< Hz when rate = 0 (at most the recording's own rate) ...
   std::uint64_t max_track_bytes = 50'000'000;  ///< ... halved until the track's base64 data fits this
