@@ -18,6 +18,8 @@
 #include "m2r/planner/joint_planner.hpp"
 #include "m2r/report/plan_report.hpp"
 #include "m2r/report/svg_scene.hpp"
+#include "m2r/report/viewer_data.hpp"
+#include "m2r/topology/text.hpp"
 #include "report_test_xml.hpp"
 
 namespace m2r::report {
@@ -259,12 +261,24 @@ TEST(PlanReport, StepFiguresLinkToTheViewerAtTheirEnd) {
   const auto steps = root->withClass("figure", "step");
   const auto& actions = h.result.plan.actions;
   ASSERT_EQ(steps.size(), actions.size());
+  const ViewerJson full_track = planViewerData(h.result.plan, "full")["track"];
   for (size_t k = 0; k < actions.size(); ++k) {
     const auto links = steps[k]->withClass("a", "viewer");
     ASSERT_EQ(links.size(), 1u) << "step " << k + 1;
     const std::string href = links[0]->attr("href");
     ASSERT_EQ(href.rfind("view.html#t=", 0), 0u) << href;
-    EXPECT_NEAR(std::stod(href.substr(12)), actions[k].t_start + actions[k].duration, 1e-6) << href;
+    // The page seeks to the last frame at or before the link's time: that is the step's end frame, the last
+    // frame of the track of the plan cut after this step (a prefix of the whole track).
+    const double t_link = std::strtod(href.c_str() + 12, nullptr);
+    planner::Plan prefix = h.result.plan;
+    prefix.actions.resize(k + 1);
+    const size_t end_frame = planViewerData(prefix, "prefix")["track"]["t"].size() - 1;
+    const auto t = full_track["t"].get<std::vector<double>>();
+    size_t seek = 0;
+    for (size_t f = 0; f < t.size(); ++f)
+      if (t[f] <= t_link) seek = f;
+    EXPECT_EQ(seek, end_frame) << "step " << k + 1 << ": " << href << " (t_end " << m2r::formatNumber(actions[k].t_start + actions[k].duration)
+                               << ") seeks frame " << seek << " at t " << m2r::formatNumber(t[seek]);
   }
   bool top = false;
   for (const auto* e : root->all("a")) top = top || (e->attr("href") == "view.html" && !e->hasClass("viewer"));

@@ -115,7 +115,8 @@ std::string stepFigure(int k, const Action& a, const std::vector<std::string>& s
                   "\" data-type=\"" + planner::toString(a.type) + "\">\n<div class=\"panels\">\n";
   for (const std::string& svg : svgs) s += inlineSvg(svg);
   s += "</div>\n<figcaption>" + xmlEscape(caption);
-  if (!viewer.empty()) s += " " + viewerLink(viewer + "#t=" + formatNumber(a.t_start + a.duration, 6));
+  if (!viewer.empty()) s += " " + viewerLink(viewer + "#t=" + formatNumber(a.t_start + a.duration));  // reads back exactly: the
+                                                                                             // frame at the step's end
   s += "</figcaption>\n</figure>";
   return s;
 }
