@@ -184,7 +184,7 @@ void addViewCommand(CLI::App& app, int& exit_code) {
   CLI::Option* support = addSupportArg(
       sub, v->support, "An assembly's support: floor (rested on z = 0, contact forces) or base (at the file's base pose); "
                        "default: the file's support key");
-  sub->add_flag("--json", v->json, "Print a summary {kind, modules, frames, bytes} as JSON");
+  sub->add_flag("--json", v->json, "Print a summary {kind, modules, frames, bytes, output} as JSON");
   sub->callback([v, &exit_code, support] {
     checkViewOutput(v->output);
     const std::string& file = v->assembly.file;

@@ -780,6 +780,9 @@ TEST(CliView, BadInputExitsTwoNamingWhatItGot) {
     EXPECT_NE(r.err.find(c.expect), std::string::npos) << c.args << ": expected '" << c.expect << "' in: " << r.err;
     EXPECT_FALSE(fs::exists(out)) << c.args << ": wrote the page anyway";
   }
+  // --help names every key --json prints
+  const CliResult help = view("--help");
+  EXPECT_NE(help.out.find("{kind, modules, frames, bytes, output}"), std::string::npos) << help.out;
   // the truncated files name their line
   const CliResult r = view("'" + trec + "' -o '" + out + "'");
   EXPECT_NE(r.err.find(trec), std::string::npos) << r.err;

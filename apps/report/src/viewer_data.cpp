@@ -169,8 +169,9 @@ class AssemblyStates {
 
 // The slider's angles: the multiples of `step` inside [lower, upper], the limits and the value (at most
 // max_multiples + 3 angles); `step` is coarsened to (upper - lower) / (max_multiples - 1) when the limits
-// are wider than that (a module file's limits of +-1e20 rad give 73 multiples, not 1e21). A loop's joints are coupled (one joint alone does not keep
-// its docks closed): its slider holds the value only.
+// are wider than that (a module file's limits of +-1e20 rad give 73 multiples, not 1e21). `loop`: the
+// assembly has a loop anywhere (!isTree()); its joints are coupled (one joint alone does not keep the docks
+// closed), so every slider of it holds the value only.
 std::vector<double> jointSamples(const JointSpec& j, double value, double step, bool loop, double max_multiples) {
   std::vector<double> s = {value};
   if (!loop) {
