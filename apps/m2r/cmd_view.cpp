@@ -188,6 +188,12 @@ void addViewCommand(CLI::App& app, int& exit_code) {
   sub->callback([v, &exit_code, support] {
     checkViewOutput(v->output);
     const std::string& file = v->assembly.file;
+    {
+      std::error_code ec;
+      if (std::filesystem::equivalent(v->output, file, ec) && !ec)
+        throw InputError("-o: '" + messageValue(v->output) + "' is the input file '" + messageValue(file) +
+                         "' (m2r view does not write over what it reads)");
+    }
     const ViewKind kind = detectKind(file);
     if (kind != ViewKind::Assembly && support->count() > 0)
       throw InputError("--support: applies to an assembly file; '" + messageValue(file) + "' is a " +

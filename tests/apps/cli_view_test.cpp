@@ -783,9 +783,36 @@ TEST(CliView, BadInputExitsTwoNamingWhatItGot) {
   // --help names every key --json prints
   const CliResult help = view("--help");
   EXPECT_NE(help.out.find("{kind, modules, frames, bytes, output}"), std::string::npos) << help.out;
-  // the truncated files name their line
-  const CliResult r = view("'" + trec + "' -o '" + out + "'");
-  EXPECT_NE(r.err.find(trec), std::string::npos) << r.err;
+  // the truncated files name their line: the recording its last line (no end line after it), the plan the
+  // line where its JSON stops
+  const std::string rec_text = readText(trec);
+  const long lines = std::count(rec_text.begin(), rec_text.end(), '\n');
+  CliResult r = view("'" + trec + "' -o '" + out + "'");
+  EXPECT_NE(r.err.find(trec + ":" + std::to_string(lines) + ": truncated"), std::string::npos) << r.err;
+  r = view("'" + tplan + "' -o '" + out + "'");
+  const size_t at = r.err.find(tplan + ":");
+  ASSERT_NE(at, std::string::npos) << r.err;
+  const std::string rest = r.err.substr(at + tplan.size() + 1);
+  const size_t digits = rest.find_first_not_of("0123456789");
+  EXPECT_GT(digits, 0u) << r.err;
+  EXPECT_EQ(rest.substr(digits, 1), ":") << r.err;
+  EXPECT_GE(std::atol(rest.c_str()), 1) << r.err;
+}
+
+// -o naming the input itself (by another spelling or a link) is refused: the page would replace the file.
+TEST(CliView, OutputOverTheInputIsRefused) {
+  const fs::path dir = tempDir("cli_view");
+  const std::string file = (dir / "a.yaml").string(), link = (dir / "link.yaml").string();
+  fs::copy_file("examples/assemblies/two-branch.yaml", file);
+  fs::create_symlink(file, link);
+  const std::string text = readText(file);
+  for (const std::string& o : {file, (dir / "." / "a.yaml").string(), link}) {
+    const CliResult r = view("'" + file + "' -o '" + o + "'");
+    EXPECT_EQ(r.exit_code, 2) << o << ": " << r.err;
+    EXPECT_NE(r.err.find("-o"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("is the input"), std::string::npos) << r.err;
+    EXPECT_EQ(readText(file), text) << o;
+  }
 }
 
 }  // namespace
