@@ -6,6 +6,9 @@
 // the decoded poses of every kept frame are the RecordingCursor's state there; key frames list every body.
 // Bad inputs exit 2 naming the file or flag.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstring>
@@ -23,6 +26,7 @@
 #include "m2r/swarm/recording.hpp"
 #include "m2r/topology/floor_contact.hpp"
 #include "m2r/topology/forward_kinematics.hpp"
+#include "m2r/topology/input_file.hpp"
 #include "m2r/topology/module_spec.hpp"
 #include "m2r/topology/se3.hpp"
 
@@ -156,6 +160,33 @@ std::vector<Eigen::Isometry3d> bodiesOf(const planner::WorldState& w) {
 
 CliResult view(const std::string& args) { return runM2r("view " + args); }
 
+// `m2r view ARGS` run as runM2r does, also giving the peak resident memory of that process (wait4).
+struct MeasuredRun {
+  CliResult r;
+  long max_rss_kb = -1;
+};
+// A run that does not end within `timeout_s` is killed (exit code 124).
+MeasuredRun measuredView(const std::string& args, const fs::path& dir, int timeout_s = 60) {
+  const std::string out = (dir / "run.out").string(), err = (dir / "run.err").string();
+  const std::string cmd = std::string("cd '") + M2R_SOURCE_DIR + "' && exec timeout " + std::to_string(timeout_s) + " '" +
+                          M2R_BINARY_DIR + "/bin/m2r' view " + args + " > '" + out + "' 2> '" + err + "' < /dev/null";
+  MeasuredRun m;
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  int status = 0;
+  struct rusage ru {};
+  if (pid > 0 && ::wait4(pid, &status, 0, &ru) == pid) {
+    m.r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    m.max_rss_kb = ru.ru_maxrss;
+  }
+  m.r.out = readText(out);
+  m.r.err = readText(err);
+  return m;
+}
+
 // ---- Assemblies ---------------------------------------------------------------------------------------
 
 TEST(CliView, AssemblyStatesAreRestedForwardKinematicsWithBalancedContacts) {
@@ -283,6 +314,62 @@ TEST(CliView, AFileNameThatIsNotUtf8IsShown) {
   const CliResult r = view("'" + file + "' -o '" + out + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(pageData(out)["source"].get<std::string>().find("two-branch-\xEF\xBF\xBD.yaml"), std::string::npos);
+}
+
+// Joint limits of +-1e20 rad (a module file's, --module): the slider step is coarsened to (upper - lower) /
+// 72, so every joint has at most 73 multiples plus its limits and value (before, k += 1 stopped changing k
+// near 1e20 / 0.087 and the sampling never ended).
+TEST(CliView, WideJointLimitsGiveABoundedSlider) {
+  const fs::path dir = tempDir("cli_view");
+  std::string module = readText("modules/m2rbot.yaml");
+  for (const std::string key : {"lower: ", "upper: "}) {
+    const size_t at = module.find("  " + key);
+    ASSERT_NE(at, std::string::npos);
+    const size_t end = module.find('\n', at);
+    module.replace(at, end - at, "  " + key + (key == "lower: " ? "-1e20" : "1e20"));
+  }
+  const std::string wide = (dir / "wide.yaml").string(), out = (dir / "v.html").string();
+  std::ofstream(wide) << module;
+  const MeasuredRun m = measuredView("examples/assemblies/two-branch.yaml --module '" + wide + "' -o '" + out + "' --json", dir, 20);
+  ASSERT_EQ(m.r.exit_code, 0) << m.r.err;
+  const json d = pageData(out);
+  const json& joints = d["assemblies"][0]["joints"];
+  ASSERT_FALSE(joints.empty());
+  for (const json& j : joints) {
+    EXPECT_EQ(j["lower"], -1e20);
+    EXPECT_EQ(j["upper"], 1e20);
+    const auto samples = j["samples"].get<std::vector<double>>();
+    EXPECT_LE(samples.size(), 76u) << j["module"];
+    EXPECT_GE(samples.size(), 73u) << j["module"];
+    EXPECT_EQ(samples.front(), -1e20);
+    EXPECT_EQ(samples.back(), 1e20);
+    EXPECT_NE(std::find(samples.begin(), samples.end(), j["value"].get<double>()), samples.end());
+    for (size_t k = 1; k < samples.size(); ++k) {
+      EXPECT_GT(samples[k], samples[k - 1]);
+      EXPECT_LE(samples[k] - samples[k - 1], 2e20 / 72 * (1 + 1e-9));
+    }
+  }
+}
+
+// A 300-module snake: its slider table (300 rows of states of 300 modules) would not fit the budget even at
+// the coarsest slider, so it is refused at once naming the module count and the budget (before, 200
+// modules wrote a 199 MB page in 43 s). The cutting itself: report_viewer_data_test.
+TEST(CliView, ALongSnakeOverTheTableBudgetIsRefused) {
+  const fs::path dir = tempDir("cli_view");
+  const int n = 300;
+  std::string text = "name: long snake\nmodules: [";
+  for (int i = 1; i <= n; ++i) text += (i > 1 ? ", s" : "s") + std::to_string(i);
+  text += "]\nbase: s1\nconnections:\n";
+  for (int i = 1; i < n; ++i)
+    text += "  - {active: s" + std::to_string(i + 1) + ", passive: s" + std::to_string(i) + ", face: C2, orientation: 1}\n";
+  const std::string file = (dir / "snake300.yaml").string(), out = (dir / "v.html").string();
+  std::ofstream(file) << text;
+  const MeasuredRun m = measuredView("'" + file + "' -o '" + out + "'", dir, 20);
+  EXPECT_EQ(m.r.exit_code, 2) << m.r.err;
+  EXPECT_NE(m.r.err.find(file), std::string::npos) << m.r.err;
+  EXPECT_NE(m.r.err.find("300 modules"), std::string::npos) << m.r.err;
+  EXPECT_NE(m.r.err.find("budget of 50 MB"), std::string::npos) << m.r.err;
+  EXPECT_FALSE(fs::exists(out));
 }
 
 // ---- Plans --------------------------------------------------------------------------------------------
@@ -469,6 +556,67 @@ TEST(CliView, PlanTrackHoldsTheViewersWorldAtEveryActionsEnd) {
   EXPECT_FALSE(d["plan"]["paths"].empty());
 }
 
+// Actions that overlap (one starts before the previous one's end) or end at no finite time would make the
+// track's time go back or be null, which the page refuses: m2r view refuses them naming the action.
+TEST(CliView, APlanWhoseActionsOverlapOrEndAtNoFiniteTimeIsRefused) {
+  const fs::path dir = tempDir("cli_view");
+  const std::string out = (dir / "v.html").string();
+  planner::Plan overlap = handPlan();
+  ASSERT_GT(overlap.actions[0].duration, 0.5);
+  overlap.actions[1].t_start -= 0.5;  // still after action 0's start
+  const std::string file = (dir / "overlap.plan.json").string();
+  std::ofstream(file) << planner::planToJson(overlap);
+  CliResult r = view("'" + file + "' -o '" + out + "'");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find(file + ": plan.actions[1]: starts at"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("before the previous action's end"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+
+  planner::Plan endless = handPlan();
+  endless.actions.back().t_start = 1e308;
+  endless.actions.back().duration = 1e308;  // each finite, their sum not
+  const std::string file2 = (dir / "endless.plan.json").string();
+  std::ofstream(file2) << planner::planToJson(endless);
+  r = view("'" + file2 + "' -o '" + out + "'");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  const std::string last = "plan.actions[" + std::to_string(endless.actions.size() - 1) + "]";
+  EXPECT_NE(r.err.find(last + ": t + duration is not a finite time"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(file2 + ":"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+// A drive of 2 km and an approach of 1e12 m: the samples are coarsened to at most 1000 per action (before,
+// the drive made 200 000 frames at 1 cm and the approach's step count overflowed an int), the track still
+// ends each action at the viewer's world there (checkPlanPage) and its times do not go back.
+TEST(CliView, LongDrivesAndApproachesAreSampledAtMostAThousandTimes) {
+  const fs::path dir = tempDir("cli_view");
+  planner::Plan p = handPlan();
+  // action 1 drives m2 out 2 km along x and back to where it drove before; action 2's approach starts 1e12 m away
+  planner::Action& drive = p.actions[1];
+  const planner::Pose2 from = drive.drive_path.front(), to = drive.drive_path.back();
+  drive.drive_path = {from, planner::Pose2(from.x(), from.y(), 0), planner::Pose2(2000, from.y(), 0),
+                      planner::Pose2(2000, from.y(), M_PI), planner::Pose2(to.x(), to.y(), M_PI), to};
+  drive.duration = 4000 / planner::DriveLimits{}.max_speed + 10;
+  planner::Action& dock = p.actions[2];
+  dock.t_start = drive.t_start + drive.duration;
+  dock.approach.front() = planner::Pose2(1e12, dock.approach.back().y(), dock.approach.back().z());
+  for (size_t k = 3; k < p.actions.size(); ++k) p.actions[k].t_start = p.actions[k - 1].t_start + p.actions[k - 1].duration;
+  const std::string file = (dir / "far.plan.json").string(), out = (dir / "far.html").string();
+  std::ofstream(file) << planner::planToJson(p);
+  checkPlanPage(file, out);
+  const json d = pageData(out);
+  const std::vector<double> t = d["track"]["t"].get<std::vector<double>>();
+  const auto framesIn = [&](double a, double b) {
+    return std::count_if(t.begin(), t.end(), [&](double x) { return x > a && x <= b; });
+  };
+  const double drive_end = drive.t_start + drive.duration, dock_end = dock.t_start + dock.duration;
+  EXPECT_LE(framesIn(drive.t_start, drive_end), 1000 + 6) << "the drive's frames";
+  EXPECT_GE(framesIn(drive.t_start, drive_end), 900) << "the drive's frames";
+  // the approach: the cap of 1000 steps (each 1e9 m) over the whole action (it cannot end its approach
+  // within the duration), the last step being the action's end frame
+  EXPECT_EQ(framesIn(dock.t_start, dock_end), 1000) << "the approach's frames";
+}
+
 // ---- Recordings ---------------------------------------------------------------------------------------
 
 TEST(CliView, RecordingTrackIsTheCursorsStateAtEveryKeptFrame) {
@@ -521,6 +669,68 @@ TEST(CliView, RecordingTrackIsTheCursorsStateAtEveryKeptFrame) {
   }
 }
 
+// ---- Detecting the kind --------------------------------------------------------------------------------
+
+// A YAML file one byte over the reader's limit is refused before YAML holds it: yaml-cpp would take about
+// 150 bytes per byte of this flow list (2.6 GB here, and bad_alloc for larger files).
+TEST(CliView, AYamlFileOverTheLimitIsRefusedBeforeItIsParsed) {
+  const fs::path dir = tempDir("cli_view");
+  const std::string file = (dir / "big.yaml").string(), out = (dir / "v.html").string();
+  {
+    std::ofstream f(file);
+    f << "modules: [";
+    std::size_t written = 10;
+    while (written + 3 <= kMaxYamlFileBytes) {
+      f << "m, ";
+      written += 3;
+    }
+    f << "m, m]\n";
+  }
+  ASSERT_GT(fs::file_size(file), kMaxYamlFileBytes);
+  ASSERT_LT(fs::file_size(file), kMaxYamlFileBytes + 16);
+  const MeasuredRun m = measuredView("'" + file + "' -o '" + out + "'", dir);
+  EXPECT_EQ(m.r.exit_code, 2) << m.r.err;
+  EXPECT_NE(m.r.err.find(file), std::string::npos) << m.r.err;
+  EXPECT_NE(m.r.err.find("16 MiB"), std::string::npos) << m.r.err;
+  EXPECT_LT(m.max_rss_kb, 400'000) << "peak memory " << m.max_rss_kb << " kB: the file was parsed before the size check";
+  EXPECT_FALSE(fs::exists(out));
+}
+
+// Only a file whose first line is one JSON object of format "m2r-recording" is a recording: a plan whose
+// scene has that name, and an assembly with it in a comment, are shown as what they are.
+TEST(CliView, TheWordM2rRecordingInAPlanOrAnAssemblyDoesNotMakeItARecording) {
+  const fs::path dir = tempDir("cli_view");
+  planner::Plan p = handPlan();
+  p.start.name = "m2r-recording";
+  p.goal.name = "m2r-recording";
+  const std::string plan = (dir / "named.plan.json").string();
+  std::ofstream(plan) << planner::planToJson(p);
+  ASSERT_NE(readText(plan).substr(0, 4096).find("\"m2r-recording\""), std::string::npos) << "the case is not made";
+  CliResult r = view("'" + plan + "' -o '" + (dir / "p.html").string() + "' --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(json::parse(r.out)["kind"], "plan");
+
+  const std::string assembly = (dir / "commented.yaml").string();
+  std::ofstream(assembly) << "# not \"m2r-recording\" output\n" << readText("examples/assemblies/two-branch.yaml");
+  r = view("'" + assembly + "' -o '" + (dir / "a.html").string() + "' --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(json::parse(r.out)["kind"], "assembly");
+
+  // a one-line JSON object with the word as a nested format is not a recording either (it is refused as
+  // what it is), and a header cut short is still read as a recording (truncated, with its line)
+  const std::string nested = (dir / "nested.json").string();
+  std::ofstream(nested) << "{\"modules\": [\"m1\"], \"x\": {\"format\": \"m2r-recording\"}}\n";
+  r = view("'" + nested + "' -o '" + (dir / "n.html").string() + "'");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_EQ(r.err.find("recording:"), std::string::npos) << r.err;
+  const std::string cut = (dir / "cut.jsonl").string();
+  std::ofstream(cut) << "{\"format\":\"m2r-recording\",\"version\":1,\"phys";
+  r = view("'" + cut + "' -o '" + (dir / "c.html").string() + "'");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find(cut + ":1:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("truncated"), std::string::npos) << r.err;
+}
+
 // ---- Bad input ----------------------------------------------------------------------------------------
 
 TEST(CliView, BadInputExitsTwoNamingWhatItGot) {
@@ -540,6 +750,9 @@ TEST(CliView, BadInputExitsTwoNamingWhatItGot) {
     const std::string p = readText(plan);
     std::ofstream(dir / "truncated.plan.json") << p.substr(0, p.size() / 2);
     std::ofstream(dir / "file") << "x";
+    // the header and the end line, no frame
+    const std::string header = text.substr(0, text.find('\n') + 1), full = readText(rec);
+    std::ofstream(dir / "no-frame.jsonl") << header << full.substr(full.rfind('\n', full.size() - 2) + 1);
   }
   const std::string trec = (dir / "truncated.jsonl").string(), tplan = (dir / "truncated.plan.json").string();
   const std::vector<Case> cases = {
@@ -548,6 +761,7 @@ TEST(CliView, BadInputExitsTwoNamingWhatItGot) {
       {"modules/m2rbot.yaml -o '" + out + "'", "a module file"},
       {"'" + trec + "' -o '" + out + "'", "truncated"},
       {"'" + tplan + "' -o '" + out + "'", tplan},
+      {"'" + (dir / "no-frame.jsonl").string() + "' -o '" + out + "'", (dir / "no-frame.jsonl").string() + ":2: the recording has no frame"},
       {"'" + (dir / "missing.yaml").string() + "' -o '" + out + "'", "no such file"},
       {"examples/assemblies/two-branch.yaml -o ''", "-o"},
       {"examples/assemblies/two-branch.yaml -o '" + (dir / "file" / "v.html").string() + "'", "not a folder"},
@@ -566,9 +780,39 @@ TEST(CliView, BadInputExitsTwoNamingWhatItGot) {
     EXPECT_NE(r.err.find(c.expect), std::string::npos) << c.args << ": expected '" << c.expect << "' in: " << r.err;
     EXPECT_FALSE(fs::exists(out)) << c.args << ": wrote the page anyway";
   }
-  // the truncated files name their line
-  const CliResult r = view("'" + trec + "' -o '" + out + "'");
-  EXPECT_NE(r.err.find(trec), std::string::npos) << r.err;
+  // --help names every key --json prints
+  const CliResult help = view("--help");
+  EXPECT_NE(help.out.find("{kind, modules, frames, bytes, output}"), std::string::npos) << help.out;
+  // the truncated files name their line: the recording its last line (no end line after it), the plan the
+  // line where its JSON stops
+  const std::string rec_text = readText(trec);
+  const long lines = std::count(rec_text.begin(), rec_text.end(), '\n');
+  CliResult r = view("'" + trec + "' -o '" + out + "'");
+  EXPECT_NE(r.err.find(trec + ":" + std::to_string(lines) + ": truncated"), std::string::npos) << r.err;
+  r = view("'" + tplan + "' -o '" + out + "'");
+  const size_t at = r.err.find(tplan + ":");
+  ASSERT_NE(at, std::string::npos) << r.err;
+  const std::string rest = r.err.substr(at + tplan.size() + 1);
+  const size_t digits = rest.find_first_not_of("0123456789");
+  EXPECT_GT(digits, 0u) << r.err;
+  EXPECT_EQ(rest.substr(digits, 1), ":") << r.err;
+  EXPECT_GE(std::atol(rest.c_str()), 1) << r.err;
+}
+
+// -o naming the input itself (by another spelling or a link) is refused: the page would replace the file.
+TEST(CliView, OutputOverTheInputIsRefused) {
+  const fs::path dir = tempDir("cli_view");
+  const std::string file = (dir / "a.yaml").string(), link = (dir / "link.yaml").string();
+  fs::copy_file("examples/assemblies/two-branch.yaml", file);
+  fs::create_symlink(file, link);
+  const std::string text = readText(file);
+  for (const std::string& o : {file, (dir / "." / "a.yaml").string(), link}) {
+    const CliResult r = view("'" + file + "' -o '" + o + "'");
+    EXPECT_EQ(r.exit_code, 2) << o << ": " << r.err;
+    EXPECT_NE(r.err.find("-o"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("is the input"), std::string::npos) << r.err;
+    EXPECT_EQ(readText(file), text) << o;
+  }
 }
 
 }  // namespace

@@ -35,8 +35,16 @@ namespace {
 
 // Numbers written as JSON text are rounded to 1e-7 (0.1 µm, 1e-7 of a quaternion component): far below
 // anything drawn, and the page stays small (nlohmann writes the shortest text that reads back exactly).
-double r7(double v) { return std::isfinite(v) ? std::round(v * 1e7) / 1e7 : v; }
+// Beyond 1e15 the rounding would overflow (v * 1e7) or change nothing a double holds: v is kept.
+double r7(double v) { return std::isfinite(v) && std::abs(v) <= 1e15 ? std::round(v * 1e7) / 1e7 : v; }
 ViewerJson numberOrNull(double v) { return std::isfinite(v) ? ViewerJson(r7(v)) : ViewerJson(nullptr); }
+// Most multiples of the step an assembly's slider holds (docs/viewer.md "Sampling"): a full turn at 5
+// degrees; and the fewest the table's byte budget may coarsen it to before the assembly is refused.
+constexpr double kMaxJointMultiples = 73;
+constexpr double kMinJointMultiples = 5;
+// m: a drive's turn counts as this times its angle in sampleDrive's steps (kTurnRadius, planner/src/drive_planner.cpp).
+constexpr double kTurnRadius = 0.05;
+
 ViewerJson vec3(const Eigen::Vector3d& v) { return ViewerJson::array({r7(v.x()), r7(v.y()), r7(v.z())}); }
 
 ViewerJson modulesJson(const std::vector<std::string>& ids) {
@@ -159,15 +167,26 @@ class AssemblyStates {
   std::unique_ptr<dynamics::ContactStaticsData> statics_;
 };
 
-// The slider's angles: the multiples of `step` inside [lower, upper], the limits and the value. A loop's
-// joints are coupled (one joint alone does not keep its docks closed): its slider holds the value only.
-std::vector<double> jointSamples(const JointSpec& j, double value, double step, bool loop) {
+// The slider's angles: the multiples of `step` inside [lower, upper], the limits and the value (at most
+// max_multiples + 3 angles); `step` is coarsened to (upper - lower) / (max_multiples - 1) when the limits
+// are wider than that (a module file's limits of +-1e20 rad give 73 multiples, not 1e21). `loop`: the
+// assembly has a loop anywhere (!isTree()); its joints are coupled (one joint alone does not keep the docks
+// closed), so every slider of it holds the value only.
+std::vector<double> jointSamples(const JointSpec& j, double value, double step, bool loop, double max_multiples) {
   std::vector<double> s = {value};
   if (!loop) {
     s.push_back(j.lower);
     s.push_back(j.upper);
-    for (double k = std::ceil(j.lower / step - 1e-9); k * step <= j.upper + 1e-12; k += 1)
-      s.push_back(std::clamp(k * step, j.lower, j.upper));
+    const double range = j.upper - j.lower;
+    const double coarse = range / (max_multiples - 1);
+    if (coarse > step * (1 + 1e-9)) step = coarse;
+    if (std::isfinite(step)) {
+      // The multiples k * step, k0 <= k <= k1; their count is bounded by the coarsening above (and taken in
+      // double: k0 may be beyond any integer type when the limits are far from 0 and close together).
+      const double k0 = std::ceil(j.lower / step - 1e-9), k1 = std::floor((j.upper + 1e-12) / step);
+      const int count = k1 >= k0 ? static_cast<int>(std::min(k1 - k0 + 1, max_multiples + 2)) : 0;
+      for (int i = 0; i < count; ++i) s.push_back(std::clamp((k0 + i) * step, j.lower, j.upper));
+    }
   }
   std::sort(s.begin(), s.end());
   std::vector<double> out;
@@ -286,10 +305,30 @@ ViewerJson assemblyViewerData(const std::vector<ViewerAssembly>& list, const std
     e["support"] = floor ? "floor" : "base";
     e["modules"] = modulesJson(a.ids);
     e["docks"] = docksJson(*a.spec, a.connections);
+    const ViewerJson rest = states.state(q);
+    // The table is n rows of states of n modules: its size grows as n^2 x samples. The slider's multiples
+    // are cut (every joint alike) until the table's estimate (each state as large as the rest state) fits
+    // the budget; below kMinJointMultiples, or for a loop (one state per joint), the assembly is refused.
+    const double state_bytes = static_cast<double>(rest.dump().size() + 1);
+    const bool loop = !a.isTree();
+    const double budget = static_cast<double>(opt.max_table_bytes);
+    double multiples = std::min(kMaxJointMultiples, std::floor((joint.upper - joint.lower) / opt.joint_step + 1e-9) + 1);
+    if (loop ? n * state_bytes > budget : n * (multiples + 3) * state_bytes > budget) {
+      multiples = std::floor(budget / (n * state_bytes)) - 3;
+      if (loop || multiples < kMinJointMultiples) {
+        const double need = n * (loop ? 1 : kMinJointMultiples + 3) * state_bytes;
+        throw InputError(a.source, 0, "the assembly of " + std::to_string(n) + " modules is too large to view: its slider "
+                                      "table would take about " + std::to_string(static_cast<long long>(need / 1e6)) +
+                                      " MB " + (loop ? std::string("at one state per joint (a loop)") : "even at the coarsest slider (" +
+                                      std::to_string(static_cast<int>(kMinJointMultiples)) + " steps over the joint range)") +
+                                      ", more than the budget of " + std::to_string(opt.max_table_bytes / 1000000) +
+                                      " MB (docs/viewer.md, \"Sizes\")");
+      }
+    }
     ViewerJson joints = ViewerJson::array();
     std::vector<std::vector<double>> samples;
     for (int i = 0; i < n; ++i) {
-      samples.push_back(jointSamples(joint, q[i], opt.joint_step, !a.isTree()));
+      samples.push_back(jointSamples(joint, q[i], opt.joint_step, loop, multiples));
       ViewerJson s = ViewerJson::array();
       for (const double v : samples.back()) s.push_back(v);
       joints.push_back({{"module", a.ids[static_cast<size_t>(i)]},
@@ -299,7 +338,7 @@ ViewerJson assemblyViewerData(const std::vector<ViewerAssembly>& list, const std
                         {"samples", s}});
     }
     e["joints"] = joints;
-    e["rest"] = states.state(q);
+    e["rest"] = rest;
     ViewerJson table = ViewerJson::array();
     for (int i = 0; i < n; ++i) {
       ViewerJson row = ViewerJson::array();
@@ -349,9 +388,20 @@ ViewerJson planViewerData(const planner::Plan& plan, const std::string& source, 
              torque = ViewerJson::array();
   const planner::DriveLimits limits{spec.wheels.max_speed, spec.wheels.track};
   const double v_joint = spec.joint.velocity;
+  // The track's time must not go back (the page refuses it): actions run one after another, as the
+  // replay checker requires (planner/src/replay.cpp).
+  double previous_end = -std::numeric_limits<double>::infinity();
   for (size_t k = 0; k < plan.actions.size(); ++k) {
     const Action& a = plan.actions[k];
     const double t_end = a.t_start + a.duration;
+    const std::string what = "plan.actions[" + std::to_string(k) + "]";
+    if (!std::isfinite(a.t_start) || !(a.duration >= 0) || !std::isfinite(t_end))
+      throw InputError(source, 0, what + ": t " + formatNumber(a.t_start) + " s and duration " + formatNumber(a.duration) +
+                                      " s do not end at a finite time");
+    if (a.t_start < previous_end)
+      throw InputError(source, 0, what + ": starts at " + formatNumber(a.t_start) + " s, before the previous action's end at " +
+                                      formatNumber(previous_end) + " s (the viewer plays actions one after another)");
+    previous_end = t_end;
     ViewerJson moved = ViewerJson::array();
     switch (a.type) {
       case ActionType::SetJoints: {
@@ -389,7 +439,17 @@ ViewerJson planViewerData(const planner::Plan& plan, const std::string& source, 
         const int i = indexIn(world, a.module);
         moved.push_back(i);
         if (a.drive_path.size() < 2) break;
-        const std::vector<planner::Pose2> samples = planner::sampleDrive(a.drive_path, opt.drive_resolution);
+        // The resolution is coarsened so that the drive has about max_drive_samples samples at most (a
+        // drive of 2 km at 1 cm would be 200 000 frames); the reach counts a turn as kTurnRadius x its angle,
+        // as sampleDrive does (planner/src/drive_planner.cpp).
+        double reach = 0;
+        for (size_t s = 1; s < a.drive_path.size(); ++s)
+          reach += std::max((a.drive_path[s].head<2>() - a.drive_path[s - 1].head<2>()).norm(),
+                            kTurnRadius * std::abs(planner::angleDiff(a.drive_path[s].z(), a.drive_path[s - 1].z())));
+        if (!std::isfinite(reach))
+          throw InputError(source, 0, what + ": the drive path's length is not finite");
+        const double resolution = std::max(opt.drive_resolution, reach / std::max(1, opt.max_drive_samples));
+        const std::vector<planner::Pose2> samples = planner::sampleDrive(a.drive_path, resolution);
         std::vector<double> dt;
         for (size_t s = 1; s < samples.size(); ++s) {
           const double d = (samples[s].head<2>() - samples[s - 1].head<2>()).norm();
@@ -412,8 +472,11 @@ ViewerJson planViewerData(const planner::Plan& plan, const std::string& source, 
         if (a.approach.size() >= 2) {
           const planner::Pose2 from = a.approach.front(), to = a.approach.back();
           const double dist = (to.head<2>() - from.head<2>()).norm();
+          if (!std::isfinite(dist)) throw InputError(source, 0, what + ": the approach's length is not finite");
           const double approach_time = std::min(a.duration, dist / limits.max_speed);
-          const int steps = std::max(1, static_cast<int>(std::ceil(dist / opt.drive_resolution)));
+          // Counted in double, at most max_drive_samples (an approach of 1e12 m at 1 cm: 1e14 steps).
+          const int steps = static_cast<int>(
+              std::clamp(std::ceil(dist / opt.drive_resolution), 1.0, static_cast<double>(std::max(1, opt.max_drive_samples))));
           WorldState scratch = world;
           for (int s = 1; s <= steps; ++s) {
             const double f = static_cast<double>(s) / steps;
@@ -466,6 +529,11 @@ ViewerJson planViewerData(const planner::Plan& plan, const std::string& source, 
 ViewerJson recordingViewerData(const swarm::Recording& rec, const ViewerOptions& opt) {
   const swarm::RecordingHeader& h = rec.header;
   if (!h.scene.spec) throw std::invalid_argument("recordingViewerData: the recording's scene has no module type");
+  // Nothing to play (the page refuses an empty track): the end line, after the header and the events, is
+  // where a frame was expected.
+  if (rec.frames.empty())
+    throw InputError(rec.source, static_cast<int>(2 + rec.events.size()),
+                     "the recording has no frame (no line with \"m\" before the end line): nothing to view");
   const WorldState world = planner::worldFromScene(h.scene);
   const ModuleSpec& spec = *world.spec;
   const int n = static_cast<int>(h.modules.size());
