@@ -13,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "../support/free_module.hpp"
 #include "cli_run.hpp"
 #include "m2r/planner/floor_docking.hpp"
 #include "m2r/planner/joint_planner.hpp"
@@ -29,19 +30,8 @@ using planner::Action;
 using planner::ActionType;
 using planner::Pose2;
 
-std::shared_ptr<const ModuleSpec> spec() { return std::make_shared<const ModuleSpec>(defaultModuleSpec()); }
-
-planner::PlacedAssembly freeModule(const std::string& id, double x, double y, double yaw) {
-  planner::PlacedAssembly pa;
-  pa.assembly.name = id;
-  pa.assembly.spec = spec();
-  pa.assembly.ids = {id};
-  finalizeAssembly(pa.assembly);
-  pa.x = x;
-  pa.y = y;
-  pa.yaw = yaw;
-  return pa;
-}
+std::shared_ptr<const ModuleSpec> spec() { return test::builtinModuleSpec(); }
+using test::freeModule;
 
 planner::Scene twoFree() {
   planner::Scene s;
