@@ -32,15 +32,22 @@ for p in "${PACKAGES[@]}"; do
   fi
 done
 
-if ((${#missing[@]})); then
+# apt_install WHAT PACKAGE...: installs the packages (as root; else exit 2 saying WHAT is missing).
+apt_install() {
+  local what=$1
+  shift
   if [[ $(id -u) -ne 0 ]]; then
-    echo "setup-deps: missing packages: ${missing[*]}; run this script as root" >&2
+    echo "setup-deps: $what missing; run this script as root" >&2
     exit 2
   fi
-  echo "setup-deps: installing ${missing[*]}"
+  echo "setup-deps: installing $*"
   export DEBIAN_FRONTEND=noninteractive
   apt-get update -qq
-  apt-get install -y -qq --no-install-recommends "${missing[@]}"
+  apt-get install -y -qq --no-install-recommends "$@"
+}
+
+if ((${#missing[@]})); then
+  apt_install "packages ${missing[*]}" "${missing[@]}"
 else
   echo "setup-deps: all ${#PACKAGES[@]} packages present"
 fi
@@ -49,14 +56,7 @@ fi
 # its tests. Any node >= 18 with its npm will do (a node from elsewhere may ship npm itself): Debian's nodejs
 # and npm are installed only when a command is missing.
 if ! command -v node >/dev/null || ! command -v npm >/dev/null; then
-  if [[ $(id -u) -ne 0 ]]; then
-    echo "setup-deps: node or npm missing; run this script as root" >&2
-    exit 2
-  fi
-  echo "setup-deps: installing nodejs npm"
-  export DEBIAN_FRONTEND=noninteractive
-  apt-get update -qq
-  apt-get install -y -qq --no-install-recommends nodejs npm
+  apt_install "node or npm" nodejs npm
 fi
 
 # The viewer's npm packages, exactly as the lock file pins them: `npm ci` when node_modules is missing or older
