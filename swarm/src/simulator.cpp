@@ -129,7 +129,10 @@ class Simulation {
   std::optional<Plan> planFromScene(const planner::Scene& scene, std::string& reason);
   std::optional<Plan> planCopies(std::string& reason, std::vector<int>& action_groups,
                                  const std::set<int>& dropping = {});
-  bool adoptPlan(const Plan& plan, std::string& reason);
+  // `groups`: the group of every action (planCopies); empty for a plan that is one whole (group 0).
+  bool adoptPlan(const Plan& plan, std::string& reason, std::vector<int> groups = {});
+  // A coordinator for plan_ from the world as it stands, and the modules it reserves.
+  void installCoordinator();
   void repairGroups();
   void recordReplan(const std::string& why);  // counts a re-plan and records its event
   // Calls the progress callback when its period has passed: the simulation at `t`, and what is being planned.
@@ -482,7 +485,7 @@ std::optional<Plan> Simulation::planCopies(std::string& reason, std::vector<int>
 }
 
 // Takes a plan for execution: checks that every module that must act in it can (is alive).
-bool Simulation::adoptPlan(const Plan& plan, std::string& reason) {
+bool Simulation::adoptPlan(const Plan& plan, std::string& reason, std::vector<int> groups) {
   for (const Action& a : plan.actions) {
     std::vector<std::string> actors;
     if (a.type == ActionType::Drive) actors.push_back(a.module);
@@ -500,17 +503,22 @@ bool Simulation::adoptPlan(const Plan& plan, std::string& reason) {
     for (int k = 0; k < static_cast<int>(plan_->actions.size()); ++k)
       actions_done_before_ += coordinator_->status(k) == ActionStatus::Done;
   plan_ = plan;
-  coordinator_ = std::make_unique<Coordinator>(*plan_, physics_->worldState());
-  coordinator_->setLocalFailures(local_repair_);
-  if (action_group_.size() != plan_->actions.size()) action_group_.assign(plan_->actions.size(), 0);
+  if (groups.empty()) groups.assign(plan_->actions.size(), 0);
+  action_group_ = std::move(groups);
   action_serial_.clear();
   for (size_t k = 0; k < plan_->actions.size(); ++k) action_serial_.push_back(next_serial_++);
   failed_groups_.clear();
+  installCoordinator();
+  return true;
+}
+
+void Simulation::installCoordinator() {
+  coordinator_ = std::make_unique<Coordinator>(*plan_, physics_->worldState());
+  coordinator_->setLocalFailures(local_repair_);
   reserved_.assign(static_cast<size_t>(physics_->moduleCount()), 0);
   for (const auto& touched : coordinator_->touches())
     for (int m : touched) reserved_[static_cast<size_t>(m)] = 1;
   ready_dirty_ = true;
-  return true;
 }
 
 void Simulation::recordReplan(const std::string& why) {
@@ -618,23 +626,12 @@ void Simulation::repairGroups() {
       b = it == renumbered.end() ? -1 : it->second;
     }
   running_ = std::move(running);
-  const std::set<int> still_failed = [&] {
-    std::set<int> f;
-    for (int g : failed_groups_)
-      if (!dropping.count(g)) f.insert(g);
-    return f;
-  }();
+  for (int g : dropping) failed_groups_.erase(g);
   action_group_ = std::move(groups);
   action_serial_ = std::move(serials);
   plan_ = std::move(next);
-  coordinator_ = std::make_unique<Coordinator>(*plan_, physics_->worldState());
-  coordinator_->setLocalFailures(true);
+  installCoordinator();
   for (const auto& [k, r] : running_) coordinator_->start(k);
-  failed_groups_ = still_failed;
-  reserved_.assign(static_cast<size_t>(physics_->moduleCount()), 0);
-  for (const auto& touched : coordinator_->touches())
-    for (int m : touched) reserved_[static_cast<size_t>(m)] = 1;
-  ready_dirty_ = true;
 }
 
 // Self-assembly, every action done and copies still missing: the modules left over (groups that could not
@@ -647,8 +644,7 @@ bool Simulation::topUpCopies() {
   std::optional<Plan> fresh = planCopies(reason, fresh_groups);
   if (!fresh || fresh->actions.empty()) return false;
   recordReplan("every action done and copies still missing: the modules left over are planned again");
-  action_group_ = fresh_groups;
-  return adoptPlan(*fresh, reason);
+  return adoptPlan(*fresh, reason, fresh_groups);
 }
 
 bool Simulation::replan() {
@@ -657,21 +653,16 @@ bool Simulation::replan() {
     return false;
   }
   recordReplan(failure_);
+  // A plan that is one whole (self-assembly re-plans its groups in repairGroups).
   std::optional<Plan> plan;
   std::string reason;
-  if (goal_.kind == GoalSpec::Kind::Copies) {
-    std::vector<int> groups;
-    plan = planCopies(reason, groups);
-    action_group_ = groups;
-  } else {
-    planner::Scene now;
-    try {
-      now = planner::sceneFromWorld(physics_->worldState(), "now");
-    } catch (const std::exception& ex) {
-      reason = ex.what();
-    }
-    if (reason.empty()) plan = planFromScene(now, reason);
+  planner::Scene now;
+  try {
+    now = planner::sceneFromWorld(physics_->worldState(), "now");
+  } catch (const std::exception& ex) {
+    reason = ex.what();
   }
+  if (reason.empty()) plan = planFromScene(now, reason);
   if (plan && adoptPlan(*plan, reason)) return true;
   no_plan_ = reason;
   return false;
@@ -1190,14 +1181,13 @@ SimResult Simulation::run() {
     h.module_yaml = world_.module_yaml;
     recorder_ = std::make_unique<RecordingWriter>(opt_.record, h);
   }
+  std::vector<int> first_groups;
   if (goal_.kind == GoalSpec::Kind::Copies) {
     local_repair_ = true;
-    std::vector<int> groups;
-    first = planCopies(reason, groups);
-    action_group_ = groups;
+    first = planCopies(reason, first_groups);
     if (!first) planning_failed = true;
   }
-  if (first && !adoptPlan(*first, reason)) planning_failed = true;
+  if (first && !adoptPlan(*first, reason, first_groups)) planning_failed = true;
 
   const Behaviour behaviour = world_.simulation.behaviour;
   std::vector<SensorReadings> readings(static_cast<size_t>(n));
