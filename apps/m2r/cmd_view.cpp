@@ -15,6 +15,7 @@
 #include "m2r/planner/plan.hpp"
 #include "m2r/report/viewer_data.hpp"
 #include "m2r/swarm/recording.hpp"
+#include "m2r/swarm/world.hpp"
 #include "m2r/topology/errors.hpp"
 #include "m2r/topology/input_file.hpp"
 #include "m2r/topology/text.hpp"
@@ -53,53 +54,12 @@ std::string readFirstLine(const std::string& path, std::size_t max_bytes) {
 // (a header cut short) but begins so is given to readRecording, which names the line.
 constexpr std::string_view kRecordingStart = "{\"format\":\"m2r-recording\"";
 
-// Whether `first_line` is one JSON object whose top-level "format" is "m2r-recording": parsed (SAX, nothing
-// kept) as a whole, so a plan or an assembly that merely mentions the word is not one.
+// Whether `first_line` is one JSON object whose top-level "format" is "m2r-recording" (as readRecording
+// requires of the header), so a plan or an assembly that merely mentions the word is not one.
 bool isRecording(const std::string& first_line) {
-  struct Sax : nlohmann::json_sax<nlohmann::json> {
-    int depth = 0;
-    bool top_object = false, at_format = false, recording = false;
-    bool value() {
-      at_format = false;
-      return true;
-    }
-    bool null() override { return value(); }
-    bool boolean(bool) override { return value(); }
-    bool number_integer(number_integer_t) override { return value(); }
-    bool number_unsigned(number_unsigned_t) override { return value(); }
-    bool number_float(number_float_t, const string_t&) override { return value(); }
-    bool string(string_t& v) override {
-      if (at_format) recording = v == "m2r-recording";
-      return value();
-    }
-    bool binary(binary_t&) override { return value(); }
-    bool start_object(std::size_t) override {
-      if (depth == 0) top_object = true;
-      at_format = false;
-      ++depth;
-      return true;
-    }
-    bool key(string_t& k) override {
-      at_format = depth == 1 && k == "format";
-      return true;
-    }
-    bool end_object() override {
-      --depth;
-      return true;
-    }
-    bool start_array(std::size_t) override {
-      at_format = false;
-      ++depth;
-      return true;
-    }
-    bool end_array() override {
-      --depth;
-      return true;
-    }
-    bool parse_error(std::size_t, const std::string&, const nlohmann::json::exception&) override { return false; }
-  } sax;
-  if (!nlohmann::json::sax_parse(first_line, &sax)) return first_line.starts_with(kRecordingStart);
-  return sax.top_object && sax.recording;
+  const nlohmann::json header = nlohmann::json::parse(first_line, nullptr, /*allow_exceptions=*/false);
+  if (header.is_discarded()) return first_line.starts_with(kRecordingStart);
+  return header.is_object() && header.contains("format") && header["format"] == "m2r-recording";
 }
 
 // What the file is, from its content. A file that does not parse is given to the reader its first bytes
@@ -135,7 +95,7 @@ ViewKind detectKind(const std::string& path) {
     what("a file of format '" + messageValue(format) + "'", root["format"].Mark().line + 1);
   }
   if (root["assemblies"]) {
-    const bool world = root["simulation"] || root["goal"] || root["noise"] || root["faults"];
+    const bool world = swarm::isWorldText(text);
     what(world ? "a world file (docs/world-format.md; simulate it with m2r simulate --record REC and view REC)"
                : "a scene file (docs/scene-format.md; plan it with m2r plan and view PLAN.json)",
          root["assemblies"].Mark().line + 1);
