@@ -164,6 +164,8 @@ void addViewCommand(CLI::App& app, int& exit_code) {
     if (kind != ViewKind::Recording && v->rate > 0)
       throw InputError("--rate: applies to a recording; '" + messageValue(file) + "' is " +
                        (kind == ViewKind::Plan ? "a plan" : "an assembly file"));
+    if (const auto why = nameProblem(v->title); why && !v->title.empty())
+      throw InputError("--title: expected printable UTF-8 text, got '" + messageValue(v->title) + "' (" + *why + ")");
     report::ViewerOptions opt;
     opt.title = v->title;
     opt.rate = v->rate;

@@ -763,6 +763,8 @@ TEST(CliView, BadInputExitsTwoNamingWhatItGot) {
       {"examples/assemblies/two-branch.yaml -o '" + out + "' --rate 5", "--rate"},
       {"'" + plan + "' -o '" + out + "' --support floor", "--support"},
       {"'" + rec + "' -o '" + out + "' --module modules/m2rbot.yaml", "--module"},
+      {"examples/assemblies/two-branch.yaml -o '" + out + "' --title \"$(printf 'bad\\377')\"", "--title: expected printable UTF-8"},
+      {"examples/assemblies/two-branch.yaml -o '" + out + "' --title \"$(printf 'tab\\there')\"", "--title: expected printable UTF-8"},
   };
   for (const Case& c : cases) {
     const CliResult r = view(c.args);
