@@ -147,6 +147,9 @@ class Search {
   double forward_yaw_ = 0;  // direction of travel in the module frame (towards C0), rad
   double h0_ = 0;           // uprightActiveFaceHeight(spec), m
   double z_upright_ = 0;    // height of an upright module's frame origin, m
+  double goal_spread_ = 0;  // largest floor distance between two module origins of a goal assembly, m (stage)
+  std::vector<char> inert_;  // by module index: PlanRequest::inert
+  bool inert(int m) const { return !inert_.empty() && inert_[static_cast<size_t>(m)]; }
   Eigen::Isometry3d upright(const Pose2& p) const {
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
     T.linear() = Eigen::AngleAxisd(p.z(), Eigen::Vector3d::UnitZ()).toRotationMatrix();
@@ -435,7 +438,7 @@ bool Search::undockAfter(Node& node, WorldState& world, std::uint64_t step) {
   // Single parts drive away: the active one backs straight off its partner first.
   int k = 0;
   for (const std::vector<int>* part : {&pa, &pp}) {
-    if (part->size() != 1) continue;
+    if (part->size() != 1 || inert((*part)[0])) continue;  // an inert module stays where it is released
     const int m = (*part)[0];
     Pose2 pose = floorPose(world.modules[static_cast<size_t>(m)].T_world_module);
     if (m == c.active) {
@@ -502,6 +505,7 @@ bool Search::evalUndock(Node& node, const WorldState& before, std::uint64_t step
   const auto comps = components(before);
   const std::vector<int> comp = comps[static_cast<size_t>(componentOf(before)[static_cast<size_t>(c.active)])];
   for (size_t k = 0; k < comp.size(); ++k) {
+    if (inert(comp[k])) continue;  // its motor does not turn
     for (double v : req_.joint_grid) {
       const Eigen::VectorXd alpha0 = componentAlpha(before, comp);
       if (std::abs(alpha0[static_cast<Eigen::Index>(k)] - v) < 1e-9) continue;
@@ -524,34 +528,79 @@ bool Search::evalUndock(Node& node, const WorldState& before, std::uint64_t step
   return false;
 }
 
-// Drives the free module `m` to the free pose nearest to the floor's centre (a grid 0.15 m apart, 0.3 m in
-// from the edges, its yaw kept, at least 0.3 m from every other module and touching nothing) when that pose
-// is more than 0.05 m nearer to the centre than where it stands; true (with the drive in `action` and `world`
-// updated) when it moved.
+// Drives the free module `m` to the free pose nearest to the build site (PlanRequest::build_site, by default
+// the floor's centre; a grid 0.15 m apart, 0.3 m in from the edges, its yaw kept, at least 0.3 m from every
+// other module and touching nothing) when that pose is more than 0.05 m nearer to the site than where it
+// stands; true (with the drive in `action` and `world` updated) when it moved.
+//
+// A pose with room for the goal comes first (the goal's spread around it clear, see roomy below), since an
+// assembly grows from the module it starts at and one started beside a wall of other bodies could not be
+// finished (a crowded floor: the simulator's self-assembly,
+// docs/swarm.md). Where it already stands with that room and no pose with room is 0.05 m nearer the site,
+// it stays; where no pose has the room, the rule above applies alone.
 bool Search::stage(WorldState& world, int m, std::uint64_t step, Action& action) {
   const double inset = 0.3, pitch = 0.15, clearance = 0.3;
   const double hx = world.floor.size_x / 2 - inset, hy = world.floor.size_y / 2 - inset;
   if (hx < 0 || hy < 0) return false;
   const Pose2 here = floorPose(world.modules[static_cast<size_t>(m)].T_world_module);
-  const double here_d = here.head<2>().norm();
+  const Eigen::Vector2d site = req_.build_site;
+  const double here_d = (here.head<2>() - site).norm();
+  const std::vector<int> comp_of = componentOf(world);
+  std::vector<int> comp_size(static_cast<size_t>(world.size()), 0);
+  for (int c : comp_of) ++comp_size[static_cast<size_t>(c)];
+  const double fx = world.floor.size_x / 2, fy = world.floor.size_y / 2;
+  // Room for the goal at pose p: the floor within the goal's spread (plus an edge) of p is inside the floor
+  // and clear of obstacles and of the modules of assemblies (free modules drive away: they are the ones that
+  // dock), so the goal fits whichever of its modules p becomes and whichever way it grows, with room to
+  // drive round it. (Room only for the goal's own footprint, tried as a second grade, packed the copies of
+  // a crowded floor so close that their later approaches were blocked: 234 of 270 docks of the
+  // 300-module run of docs/swarm.md against 265.)
+  const double room = goal_spread_ + spec_.edge;
+  const auto roomy = [&](const Pose2& p) {
+    if (std::abs(p.x()) > fx - room || std::abs(p.y()) > fy - room) return false;
+    for (const Obstacle& o : world.obstacles)
+      if ((o.center.head<2>() - p.head<2>()).norm() - 0.5 * o.size.head<2>().norm() < room) return false;
+    for (int k = 0; k < world.size(); ++k)
+      if (k != m && comp_size[static_cast<size_t>(comp_of[static_cast<size_t>(k)])] > 1 &&
+          (world.modules[static_cast<size_t>(k)].T_world_module.translation().head<2>() - p.head<2>()).norm() < room)
+        return false;
+    return true;
+  };
   std::vector<Pose2> slots;
   for (double x = -std::floor(hx / pitch) * pitch; x <= hx + 1e-9; x += pitch)
     for (double y = -std::floor(hy / pitch) * pitch; y <= hy + 1e-9; y += pitch) slots.emplace_back(x, y, here.z());
-  std::sort(slots.begin(), slots.end(), [](const Pose2& a, const Pose2& b) {
-    const double da = a.head<2>().squaredNorm(), db = b.head<2>().squaredNorm();
+  std::sort(slots.begin(), slots.end(), [&site](const Pose2& a, const Pose2& b) {
+    const double da = (a.head<2>() - site).squaredNorm(), db = (b.head<2>() - site).squaredNorm();
     if (da != db) return da < db;
     return std::tie(a.x(), a.y()) < std::tie(b.x(), b.y());
   });
-  for (const Pose2& s : slots) {
-    if (s.head<2>().norm() > here_d - 0.05) return false;
-    bool clear = true;
-    for (int k = 0; k < world.size() && clear; ++k)
-      clear = k == m || (world.modules[static_cast<size_t>(k)].T_world_module.translation().head<2>() - s.head<2>()).norm() >= clearance;
-    if (!clear) continue;
-    if (checker_.checkModuleAt(world, upright(s), world.modules[static_cast<size_t>(m)].alpha, {m}).collision) continue;
+  const auto usable = [&](const Pose2& s) {
+    for (int k = 0; k < world.size(); ++k)
+      if (k != m && (world.modules[static_cast<size_t>(k)].T_world_module.translation().head<2>() - s.head<2>()).norm() < clearance)
+        return false;
+    return !checker_.checkModuleAt(world, upright(s), world.modules[static_cast<size_t>(m)].alpha, {m}).collision;
+  };
+  const auto driveTo = [&](const Pose2& s) {
     if (!drive(world, m, here, s, step, action)) return false;
     world.modules[static_cast<size_t>(m)].T_world_module = upright(s);
     return true;
+  };
+  // The nearest pose with room, unless the module has room where it stands and no such pose is 0.05 m
+  // nearer the site; when no pose has room (or the drive to it fails) and the module has none where it
+  // stands, the rule without room.
+  const bool here_roomy = roomy(here);
+  for (const Pose2& s : slots) {
+    if (!roomy(s)) continue;
+    if (here_roomy && (s.head<2>() - site).norm() > here_d - 0.05) return false;
+    if (!usable(s)) continue;
+    if (driveTo(s)) return true;
+    break;
+  }
+  if (here_roomy) return false;
+  for (const Pose2& s : slots) {
+    if ((s.head<2>() - site).norm() > here_d - 0.05) return false;
+    if (!usable(s)) continue;
+    return driveTo(s);
   }
   return false;
 }
@@ -560,10 +609,10 @@ bool Search::evalDock(Node& node, const WorldState& given, std::uint64_t step) {
   const auto comps = components(given);
   const std::vector<int> cof = componentOf(given);
   const std::vector<int> target_comp = comps[static_cast<size_t>(cof[static_cast<size_t>(node.move.passive)])];
-  // A free target (the first dock of a new assembly) first drives towards the floor's centre, where the
+  // A free target (the first dock of a new assembly) first drives towards the build site, where the
   // assembly has room to grow (an assembly started at the border runs off the floor; docs/planner.md).
   WorldState before = given;
-  if (target_comp.size() == 1) {
+  if (target_comp.size() == 1 && !inert(node.move.passive)) {
     Action go;
     if (stage(before, node.move.passive, step * 4 + 3, go)) node.actions.push_back(go);
   }
@@ -572,7 +621,7 @@ bool Search::evalDock(Node& node, const WorldState& given, std::uint64_t step) {
   const auto freeNearest = [&](const WorldState& w, const Pose2& pre_dock) {
     std::vector<std::pair<double, int>> free;
     for (const auto& comp : comps) {
-      if (comp.size() != 1 || comp[0] == node.move.passive) continue;
+      if (comp.size() != 1 || comp[0] == node.move.passive || inert(comp[0])) continue;
       const WorldModule& m = w.modules[static_cast<size_t>(comp[0])];
       if (!isUpright(m.T_world_module, kPoseTol)) continue;
       free.push_back({(m.T_world_module.translation().head<2>() - pre_dock.head<2>()).norm(), comp[0]});
@@ -750,6 +799,7 @@ void Search::expand(int index) {
   std::vector<Node> out;
   // Undocks.
   for (size_t c = 0; c < world.connections.size(); ++c) {
+    if (inert(world.connections[c].active)) continue;  // its latch cannot run
     Node n;
     n.parent = index;
     n.move.kind = Move::Undock;
@@ -759,10 +809,11 @@ void Search::expand(int index) {
   }
   // Docks: only when some free module is there to drive.
   int free_count = 0;
-  for (const auto& comp : comps) free_count += comp.size() == 1 ? 1 : 0;
+  for (const auto& comp : comps) free_count += comp.size() == 1 && !inert(comp[0]) ? 1 : 0;
   if (free_count > 0) {
     for (const FloorDock& d : floorDocks(world, req_.standoff)) {
-      if (comps[static_cast<size_t>(cof[static_cast<size_t>(d.passive)])].size() == 1 && free_count < 2) continue;
+      // A free target needs another free module to drive to it (one that can act: an inert target needs one).
+      if (comps[static_cast<size_t>(cof[static_cast<size_t>(d.passive)])].size() == 1 && !inert(d.passive) && free_count < 2) continue;
       Node n;
       n.parent = index;
       n.move.kind = Move::Dock;
@@ -775,7 +826,7 @@ void Search::expand(int index) {
     // The same with the target module's joint turned to a grid value first: other faces, other N.
     for (int p = 0; p < world.size(); ++p) {
       const std::vector<int>& comp = comps[static_cast<size_t>(cof[static_cast<size_t>(p)])];
-      if (comp.size() == 1 && free_count < 2) continue;
+      if ((comp.size() == 1 && free_count < 2) || inert(p)) continue;
       for (double v : req_.joint_grid) {
         if (std::abs(world.modules[static_cast<size_t>(p)].alpha - v) < 1e-9) continue;
         WorldState probe = world;
@@ -810,7 +861,7 @@ void Search::expand(int index) {
   std::vector<char> c0_used(static_cast<size_t>(world.size()), 0);
   for (const Connection& c : world.connections) c0_used[static_cast<size_t>(c.active)] = 1;
   for (int a = 0; a < world.size(); ++a) {
-    if (c0_used[static_cast<size_t>(a)] || comps[static_cast<size_t>(cof[static_cast<size_t>(a)])].size() < 3) continue;
+    if (c0_used[static_cast<size_t>(a)] || comps[static_cast<size_t>(cof[static_cast<size_t>(a)])].size() < 3 || inert(a)) continue;
     const Eigen::Isometry3d T_c0 = world.modules[static_cast<size_t>(a)].T_world_module * spec_.face(active_face).T_frame_face;
     for (int p : comps[static_cast<size_t>(cof[static_cast<size_t>(a)])]) {
       if (p == a) continue;
@@ -949,6 +1000,11 @@ PlanResult Search::run() {
     }
   }
   goal_world_ = worldFromScene(goal_);
+  for (const auto& comp : components(goal_world_))
+    for (int a : comp)
+      for (int b : comp)
+        goal_spread_ = std::max(goal_spread_, (goal_world_.modules[static_cast<size_t>(a)].T_world_module.translation().head<2>() -
+                                               goal_world_.modules[static_cast<size_t>(b)].T_world_module.translation().head<2>()).norm());
   goal_docks_ = labelledDocks(goal_world_.connections);
   mapper_ = std::make_unique<DockMapper>(group_, static_cast<int>(spec_.faces.size()), n, goal_docks_);
   const bool exact = n <= req_.exact_max_modules;
@@ -956,6 +1012,11 @@ PlanResult Search::run() {
 
   Node root;
   root.world = worldFromScene(start_);
+  if (!req_.inert.empty()) {
+    inert_.assign(static_cast<size_t>(root.world.size()), 0);
+    for (const std::string& id : req_.inert)
+      if (const int m = root.world.indexOf(id); m >= 0) inert_[static_cast<size_t>(m)] = 1;
+  }
   root.evaluated = true;
   std::vector<double> alpha;
   for (const WorldModule& m : root.world.modules) alpha.push_back(m.alpha);

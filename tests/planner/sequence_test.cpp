@@ -134,6 +134,98 @@ TEST(Sequence, OverloadedGoalIsRejectedNamingTheJoint) {
   EXPECT_EQ(r.expanded, 0);
 }
 
+// Where a new assembly starts (PlanRequest::build_site, Search::stage): its first module drives to the free
+// pose nearest the site where the goal fits around it. Three free modules in a corner build a three-module
+// caterpillar; four boxes stand round the floor's centre, 0.12 m from it, so a module fits at the centre but
+// a second one docked to it, whichever way, would not: the module that starts the copy stops farther out,
+// with the whole caterpillar's floor clear (before, it stopped at the centre and no dock fitted there).
+// With the site set elsewhere it stops within a slot (0.15 m grid) of it.
+TEST(Sequence, NewAssemblyStartsWhereTheGoalHasRoom) {
+  const auto spec = test::stockSpec();
+  Scene start = test::sceneOf(spec, "corner", 3.0);
+  test::place(start, test::single(spec, "f1"), -1.1, -1.1, 0.0);
+  test::place(start, test::single(spec, "f2"), -0.8, -1.1, 0.0);
+  test::place(start, test::single(spec, "f3"), -1.1, -0.8, 0.0);
+  for (const Eigen::Vector2d& c : {Eigen::Vector2d(0.22, 0), Eigen::Vector2d(-0.22, 0), Eigen::Vector2d(0, 0.22),
+                                   Eigen::Vector2d(0, -0.22)}) {
+    Obstacle box;
+    box.name = "box " + std::to_string(start.obstacles.size() + 1);
+    box.center = Eigen::Vector3d(c.x(), c.y(), 0.05);
+    box.size = Eigen::Vector3d(0.2, 0.2, 0.1);
+    start.obstacles.push_back(box);
+  }
+  finalizeScene(start);
+  const Scene goal = oneAssembly(test::assembly({"s1", "s2", "s3"}, {{1, 0, "C2"}, {2, 1, "C2"}}), "caterpillar3");
+  // The module the copy starts from: the first dock's passive one, where the plan ends.
+  const auto startedAt = [&](const PlanResult& r) -> Eigen::Vector2d {
+    for (const Action& a : r.plan.actions)
+      if (a.type == ActionType::Dock) {
+        const WorldState end = worldFromScene(r.final_scene);
+        return end.modules[static_cast<size_t>(end.indexOf(a.passive))].T_world_module.translation().head<2>();
+      }
+    ADD_FAILURE() << "no dock in the plan";
+    return Eigen::Vector2d::Zero();
+  };
+  const PlanResult centred = planReconfiguration(start, goal, quickRequest(3));
+  ASSERT_NO_FATAL_FAILURE(expectOptimalPlan(centred, 2, 0, 2));
+  expectReplays(start, centred, "round the boxes");
+  const Eigen::Vector2d p = startedAt(centred);
+  EXPECT_GT(p.norm(), 0.3) << "started at (" << p.transpose() << "), among the boxes";
+  EXPECT_LT(p.norm(), 0.9) << "started at (" << p.transpose() << "): not the room nearest the centre";
+
+  PlanRequest there = quickRequest(3);
+  there.build_site = Eigen::Vector2d(0.6, -0.7);
+  const PlanResult sited = planReconfiguration(start, goal, there);
+  ASSERT_NO_FATAL_FAILURE(expectOptimalPlan(sited, 2, 0, 2));
+  expectReplays(start, sited, "at the site");
+  const Eigen::Vector2d q = startedAt(sited);
+  EXPECT_LT((q - there.build_site).norm(), 0.15 * std::sqrt(0.5) + 1e-9) << "started at (" << q.transpose() << ")";
+}
+
+// PlanRequest::inert: a pair (p2's C0 on p1's C2) taken apart to two free modules. With p1 inert, p2 undocks
+// and drives off, p1 stays where it was released (no action moves it); with p2 inert, nothing can release the
+// dock (p2's latch would have to run), so no plan exists; nor can an inert free module dock.
+TEST(Sequence, InertModulesNeverAct) {
+  const auto spec = test::stockSpec();
+  Scene pair = test::sceneOf(spec, "pair", 2.0);
+  Assembly a = test::assembly({"p1", "p2"}, {{1, 0, "C2"}});
+  test::place(pair, a, 0.0, 0.3, 0.0);
+  finalizeScene(pair);
+  Scene two = test::sceneOf(spec, "two free", 2.0);
+  test::place(two, test::single(spec, "f1"), -0.5, 0.0, 0.0);
+  test::place(two, test::single(spec, "f2"), 0.5, 0.0, 0.0);
+  finalizeScene(two);
+
+  PlanRequest p1_inert = quickRequest(1);
+  p1_inert.inert = {"p1"};
+  const PlanResult apart = planReconfiguration(pair, two, p1_inert);
+  ASSERT_NO_FATAL_FAILURE(expectOptimalPlan(apart, 0, 1, 1));
+  expectReplays(pair, apart, "p1 inert");
+  for (const Action& act : apart.plan.actions) {
+    EXPECT_NE(act.module, "p1") << "the inert p1 drives";
+    EXPECT_NE(act.active, "p1") << "the inert p1's latch runs";
+  }
+  const WorldState before = worldFromScene(pair), after = worldFromScene(apart.final_scene);
+  EXPECT_LT((after.modules[static_cast<size_t>(after.indexOf("p1"))].T_world_module.translation() -
+             before.modules[static_cast<size_t>(before.indexOf("p1"))].T_world_module.translation()).norm(), 1e-9);
+
+  PlanRequest p2_inert = quickRequest(1);
+  p2_inert.inert = {"p2"};
+  const PlanResult stuck = planReconfiguration(pair, two, p2_inert);
+  EXPECT_EQ(stuck.verdict, PlanVerdict::Unreachable) << stuck.reason;
+
+  // Two free modules to the pair: the one inert can only be docked onto, so the other docks.
+  PlanRequest f1_inert = quickRequest(1);
+  f1_inert.inert = {"f1"};
+  const PlanResult built = planReconfiguration(two, pair, f1_inert);
+  ASSERT_NO_FATAL_FAILURE(expectOptimalPlan(built, 1, 0, 1));
+  expectReplays(two, built, "f1 inert");
+  for (const Action& act : built.plan.actions) {
+    EXPECT_NE(act.module, "f1") << "the inert f1 drives";
+    EXPECT_NE(act.active, "f1") << "the inert f1 docks";
+  }
+}
+
 TEST(Sequence, IdenticalStartAndGoalNeedNothing) {
   const Scene start = oneAssembly(example("quadruped.yaml"), "quadruped");
   const PlanResult r = planReconfiguration(start, start, quickRequest(1));

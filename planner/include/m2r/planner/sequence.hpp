@@ -34,6 +34,14 @@ struct PlanRequest {
   /// it the search ends as past the time limit (NoPlanInTime), but at the same point on every machine: the
   /// swarm simulator bounds its self-assembly groups this way (docs/swarm.md, "Determinism").
   int max_evaluations = 0;
+  /// Where a new assembly is started (scene frame, m): the first free module of each new assembly drives
+  /// to the free pose nearest this point, preferring one with room for the goal (docs/planner.md,
+  /// "Where an assembly is built"). The floor's centre unless set.
+  Eigen::Vector2d build_site = Eigen::Vector2d::Zero();
+  /// Modules (start ids) that cannot act: no latch (never the active side of a dock or an undock), no
+  /// wheels (never driven), no motor (their joints stay). The swarm simulator's dead modules, whose living
+  /// partners it frees (docs/swarm.md, "Self-assembly").
+  std::vector<std::string> inert;
   /// Up to this many modules the search is exhaustive up to the bound (proven minimal); beyond, weighted A*
   /// (anytime) with the bound and gap reported.
   int exact_max_modules = 8;
