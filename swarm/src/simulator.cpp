@@ -94,6 +94,81 @@ std::uint64_t mortonCode(double x, double y, const planner::FloorSpec& floor) {
   return spread(q(x, floor.size_x)) | (spread(q(y, floor.size_y)) << 1);
 }
 
+// Self-assembly's build sites: the world's floor as cells 0.15 m apart, each counting the bodies (modules,
+// obstacles, the floor other groups' copies claim) nearer than `room` to its centre, so that a free cell is a
+// place where the goal assembly fits around its first module whatever way it grows (planner::PlanRequest::
+// build_site; docs/swarm.md, "Self-assembly").
+class SiteGrid {
+ public:
+  SiteGrid(const planner::FloorSpec& floor, double room) : room_(room), hx_(floor.size_x / 2), hy_(floor.size_y / 2) {
+    nx_ = std::max(1, static_cast<int>(std::floor(floor.size_x / kPitch)));
+    ny_ = std::max(1, static_cast<int>(std::floor(floor.size_y / kPitch)));
+    count_.assign(static_cast<size_t>(nx_) * static_cast<size_t>(ny_), 0);
+  }
+  // A body of radius r at p, `tag` naming it for mostOpen (a module's index, or -1).
+  void add(const Eigen::Vector2d& p, double r, int tag = -1) {
+    bodies_.push_back({p, r, tag});
+    count(p, r, 1);
+  }
+  // `delta` on every cell within room + r of p (a body added, or, -1, left out for a while).
+  void count(const Eigen::Vector2d& p, double r, int delta) {
+    const double reach = room_ + r;
+    const int i0 = std::max(0, static_cast<int>(std::floor((p.x() - reach + hx_) / kPitch)));
+    const int i1 = std::min(nx_ - 1, static_cast<int>(std::floor((p.x() + reach + hx_) / kPitch)));
+    const int j0 = std::max(0, static_cast<int>(std::floor((p.y() - reach + hy_) / kPitch)));
+    const int j1 = std::min(ny_ - 1, static_cast<int>(std::floor((p.y() + reach + hy_) / kPitch)));
+    for (int i = i0; i <= i1; ++i)
+      for (int j = j0; j <= j1; ++j)
+        if ((centre(i, j) - p).norm() < reach) count_[index(i, j)] += delta;
+  }
+  // With no free cell: the cell whose clearance (distance to the nearest body, less its radius; the bodies
+  // tagged in `skip` left out) less a tenth of its distance to p is largest, at least 0.3 m in from the
+  // floor's edges: the most open floor near p.
+  Eigen::Vector2d mostOpen(const Eigen::Vector2d& p, const std::vector<int>& skip) const {
+    Eigen::Vector2d best = p;
+    double best_score = -1e300;
+    for (int i = 0; i < nx_; ++i)
+      for (int j = 0; j < ny_; ++j) {
+        const Eigen::Vector2d q = centre(i, j);
+        if (std::abs(q.x()) > hx_ - 0.3 || std::abs(q.y()) > hy_ - 0.3) continue;
+        double clear = std::min(hx_ - std::abs(q.x()), hy_ - std::abs(q.y()));
+        for (const Body& b : bodies_)
+          if (b.tag < 0 || std::find(skip.begin(), skip.end(), b.tag) == skip.end())
+            clear = std::min(clear, (b.p - q).norm() - b.r);
+        const double score = clear - 0.1 * (q - p).norm();
+        if (score > best_score) best_score = score, best = q;
+      }
+    return best;
+  }
+  // The free cell nearest to p at least `room` in from the floor's edges, if any.
+  std::optional<Eigen::Vector2d> nearestFree(const Eigen::Vector2d& p) const {
+    std::optional<Eigen::Vector2d> best;
+    double best_d = 1e300;
+    for (int i = 0; i < nx_; ++i)
+      for (int j = 0; j < ny_; ++j) {
+        const Eigen::Vector2d q = centre(i, j);
+        if (count_[index(i, j)] != 0 || std::abs(q.x()) > hx_ - room_ || std::abs(q.y()) > hy_ - room_) continue;
+        const double d = (q - p).squaredNorm();
+        if (d < best_d) best_d = d, best = q;
+      }
+    return best;
+  }
+
+ private:
+  static constexpr double kPitch = 0.15;
+  Eigen::Vector2d centre(int i, int j) const { return {-hx_ + (i + 0.5) * kPitch, -hy_ + (j + 0.5) * kPitch}; }
+  size_t index(int i, int j) const { return static_cast<size_t>(i) * static_cast<size_t>(ny_) + static_cast<size_t>(j); }
+  struct Body {
+    Eigen::Vector2d p;
+    double r;
+    int tag;
+  };
+  double room_, hx_, hy_;
+  int nx_ = 1, ny_ = 1;
+  std::vector<int> count_;
+  std::vector<Body> bodies_;
+};
+
 // The plans made during a run (a goal planned first, re-plans, self-assembly groups, drives around a
 // blockage) must not depend on how busy the machine is, or the same seed would not give the same recording:
 // the OMPL calls get iteration budgets (DriveRequest::max_iterations, JointPlanRequest::max_iterations)
@@ -187,6 +262,10 @@ class Simulation {
   std::set<int> failed_groups_;     // groups with a failed action, waiting for their running actions to end
   std::vector<int> module_replans_; // per module: re-plans of the groups it failed in
   int next_group_ = 0;              // id of the next group planned
+  // Self-assembly: the floor each planned group's copy will stand on (its modules' cubes in the pose its plan
+  // ends in, world frame), by group id; the groups planned later keep off it (planCopies).
+  std::map<int, std::vector<Eigen::Vector4d>> claims_;  // (x, y, z, yaw) per module
+  std::set<int> disband_groups_;  // groups that take a partly built assembly apart (planCopies)
   int topups_ = 0;                  // re-plans of the modules left over when every action was done
   int actions_done_before_ = 0;     // actions done under the plans replaced so far (the progress line)
   double next_progress_ = 0;        // wall seconds of the next progress call
@@ -195,6 +274,7 @@ class Simulation {
   std::string failure_;  // the last action failure, one sentence
   std::string no_plan_;  // why the last planning attempt gave nothing
   std::string copies_note_;  // self-assembly: what the last planning could not cover (groups without a plan)
+  int unplanned_groups_ = 0;  // self-assembly: groups the last planCopies formed and could not plan
   std::map<std::string, int> index_;
   SimResult result_;
 };
@@ -274,7 +354,7 @@ std::optional<Plan> Simulation::planCopies(std::string& reason, std::vector<int>
     for (size_t a = 0; a < plan_->actions.size(); ++a) {
       const int g = action_group_[a];
       if (coordinator_->status(static_cast<int>(a)) == ActionStatus::Done || dropping.count(g)) continue;
-      in_progress.insert(g);
+      if (!disband_groups_.count(g)) in_progress.insert(g);
       for (int m : coordinator_->touches()[a]) unavailable[static_cast<size_t>(m)] = 1;
     }
   for (int m = 0; m < now.size(); ++m)
@@ -293,7 +373,8 @@ std::optional<Plan> Simulation::planCopies(std::string& reason, std::vector<int>
   // A repair plans as many groups as it drops: the units left over from earlier plannings (groups without a
   // plan) wait for the top-up at the end instead of costing their planning time again at every repair.
   if (!dropping.empty()) missing = std::min(missing, static_cast<int>(dropping.size()));
-  if (missing <= 0 || k <= 0) return merged;
+  unplanned_groups_ = 0;
+  if (k <= 0) return merged;
   // The units a copy can be built from: free upright modules and partly built assemblies (components that
   // are not copies, no larger than a copy), none with a dead module; in Morton order of their first
   // module's position, gathered greedily into groups of exactly |A| modules.
@@ -301,7 +382,23 @@ std::optional<Plan> Simulation::planCopies(std::string& reason, std::vector<int>
   const std::vector<std::string> codes = componentCodes(now, canonical);
   std::vector<std::pair<std::uint64_t, int>> units;  // (Morton code, component index)
   int unit_modules = 0;
+  // Assemblies (not copies) with a dead module and a living one whose latch could release it: their
+  // living modules are freed by a plan of their own (the dead ones inert: PlanRequest::inert).
+  std::vector<int> dead_partials;
   for (size_t ci = 0; ci < comps.size(); ++ci) {
+    const auto& comp = comps[ci];
+    if (codes[ci] == want || comp.size() < 2) continue;
+    bool any_dead = false, busy = false;
+    for (int m : comp) {
+      any_dead = any_dead || dead_[static_cast<size_t>(m)];
+      busy = busy || unavailable[static_cast<size_t>(m)];
+    }
+    bool releasable = false;
+    for (const Connection& cn : now.connections)
+      releasable = releasable || (std::find(comp.begin(), comp.end(), cn.active) != comp.end() && !dead_[static_cast<size_t>(cn.active)]);
+    if (any_dead && !busy && releasable) dead_partials.push_back(static_cast<int>(ci));
+  }
+  for (size_t ci = 0; ci < comps.size() && missing > 0; ++ci) {
     const auto& comp = comps[ci];
     if (codes[ci] == want || static_cast<int>(comp.size()) > k) continue;
     bool usable = true;
@@ -339,7 +436,8 @@ std::optional<Plan> Simulation::planCopies(std::string& reason, std::vector<int>
   for (int g = 0; g < groups; ++g)
     for (int ci : group_comps[static_cast<size_t>(g)])
       for (int m : comps[static_cast<size_t>(ci)]) group_modules[static_cast<size_t>(g)].push_back(m);
-  if (groups <= 0) {
+  if (missing <= 0 && dead_partials.empty()) return merged;
+  if (groups <= 0 && dead_partials.empty()) {
     reason = "self-assembly: " + std::to_string(missing) + " more copies of " + std::to_string(k) +
              "-module assemblies are needed, and the free or partly built units hold " + std::to_string(unit_modules) +
              " living modules that make no group of " + std::to_string(k);
@@ -349,23 +447,115 @@ std::optional<Plan> Simulation::planCopies(std::string& reason, std::vector<int>
   std::vector<std::optional<planner::PlanResult>> results(static_cast<size_t>(groups));
   std::vector<Eigen::Vector2d> offsets(static_cast<size_t>(groups));
   std::vector<std::string> errors(static_cast<size_t>(groups));
+  // Per group of this pass: (x, y, z, yaw) of its modules where its plan ends, world frame (claims_).
+  std::vector<std::vector<Eigen::Vector4d>> pass_claims(static_cast<size_t>(groups));
   // The groups are planned one after the other, each with the whole planning time limit: the planner's OMPL
   // calls are serialised process-wide (planner/src/ompl_support.hpp), so groups planned in parallel spent
   // their wall-clock limits waiting for one another and timed out (52 of 85 groups of a 1 000-module run);
   // one at a time a group of ten free modules plans in a few hundredths of a second.
   const planner::PlanRequest request = opt_.planning;
-  for (int g = 0; g < groups; ++g) {
+  planner::Scene goal;
+  goal.name = "copy";
+  goal.spec = spec_;
+  {
+    planner::PlacedAssembly ga;
+    ga.assembly = goal_.assembly;
+    goal.assemblies.push_back(ga);
+  }
+  double spread = 0;
+  try {
+    planner::finalizeScene(goal);
+    const planner::WorldState gw = planner::worldFromScene(goal);
+    for (const auto& a : gw.modules)
+      for (const auto& b : gw.modules)
+        spread = std::max(spread, (a.T_world_module.translation().head<2>() - b.T_world_module.translation().head<2>()).norm());
+  } catch (const std::exception&) {
+    // The planner reports the goal's problem for every group below.
+  }
+  // Build sites (SiteGrid): a group of free modules starts its copy at the free cell nearest its centroid.
+  const double body_radius = spec_->edge / std::sqrt(2.0);
+  SiteGrid sites(now.floor, spread + spec_->edge);
+  for (int m = 0; m < now.size(); ++m)
+    sites.add(now.modules[static_cast<size_t>(m)].T_world_module.translation().head<2>(), body_radius, m);
+  for (const planner::Obstacle& o : now.obstacles) sites.add(o.center.head<2>(), 0.5 * o.size.head<2>().norm());
+  for (int h : in_progress)
+    if (const auto it = claims_.find(h); it != claims_.end())
+      for (const Eigen::Vector4d& q : it->second) sites.add(q.head<2>(), body_radius);
+  // A top-up group with a partly built assembly that finds no plan: the assembly may have been walled in
+  // where it grows (by finished copies, or bodies pushed there), which no plan of a few docks gets out of.
+  // It is taken apart instead (a plan of the planner's undocks to free modules, a group of its own that
+  // builds no copy), and its modules, free again, are grouped at the next top-up like any other.
+  std::vector<char> disband(static_cast<size_t>(groups), 0);
+  // What taking the assembly of `members` apart leaves: every dock whose active module is alive undone
+  // (the parts that dead latches hold stay assemblies), side by side on a floor of their own.
+  const auto apartGoal = [&](const std::vector<int>& members) {
+    planner::WorldState w = now;
+    std::vector<Connection> kept;
+    for (const Connection& cn : w.connections)
+      if (std::find(members.begin(), members.end(), cn.active) == members.end() || dead_[static_cast<size_t>(cn.active)])
+        kept.push_back(cn);
+    w.connections = kept;
+    planner::Scene f;
+    f.name = "taken apart";
+    f.spec = spec_;
+    double x = 0;
+    for (const auto& part : planner::components(w)) {
+      if (std::find(members.begin(), members.end(), part[0]) == members.end()) continue;
+      planner::PlacedAssembly pa;
+      pa.assembly = planner::componentAssembly(w, part);
+      pa.x = x;
+      pa.alpha = planner::componentAlpha(w, part);
+      x += 2 * spec_->edge * static_cast<double>(part.size()) + 0.5;
+      f.assemblies.push_back(std::move(pa));
+    }
+    f.floor = {2 * x + 2, 2 * x + 2};
+    for (auto& pa : f.assemblies) pa.x -= x / 2;
+    planner::finalizeScene(f);
+    return f;
+  };
+  for (int ci : dead_partials) {
+    group_comps.push_back({ci});
+    group_modules.push_back(comps[static_cast<size_t>(ci)]);
+    disband.push_back(1);
+  }
+  for (int g = 0; g < static_cast<int>(group_comps.size()); ++g) {
+    if (g >= groups) {
+      results.emplace_back();
+      offsets.emplace_back(Eigen::Vector2d::Zero());
+      errors.emplace_back();
+      pass_claims.emplace_back();
+    }
     planner::Scene sub;
     sub.name = "group " + std::to_string(g);
     sub.spec = spec_;
-    Eigen::Vector2d lo(1e300, 1e300), hi(-1e300, -1e300);
+    Eigen::Vector2d lo(1e300, 1e300), hi(-1e300, -1e300), centroid = Eigen::Vector2d::Zero();
     for (int m : group_modules[static_cast<size_t>(g)]) {
       const Eigen::Vector2d p = now.modules[static_cast<size_t>(m)].T_world_module.translation().head<2>();
       lo = lo.cwiseMin(p);
       hi = hi.cwiseMax(p);
+      centroid += p / static_cast<double>(group_modules[static_cast<size_t>(g)].size());
     }
-    // A square floor around the group: its extent plus room to build the assembly, within the world's floor.
-    const double assembly_extent = spec_->edge * 2 * k + 0.4;
+    // A group of free modules only (a partly built unit grows where it stands): its build site, with room
+    // for the copy, in its floor.
+    std::optional<Eigen::Vector2d> site;
+    if (group_comps[static_cast<size_t>(g)].size() == group_modules[static_cast<size_t>(g)].size()) {
+      for (int m : group_modules[static_cast<size_t>(g)])
+        sites.count(now.modules[static_cast<size_t>(m)].T_world_module.translation().head<2>(), body_radius, -1);
+      site = sites.nearestFree(centroid);
+      for (int m : group_modules[static_cast<size_t>(g)])
+        sites.count(now.modules[static_cast<size_t>(m)].T_world_module.translation().head<2>(), body_radius, +1);
+      // No cell with room all round (a crowded floor): the most open floor near the centroid, where the
+      // planner starts the copy as near as it can.
+      if (!site) site = sites.mostOpen(centroid, group_modules[static_cast<size_t>(g)]);
+      if (site) {
+        const double r = spread + spec_->edge + 0.3;
+        lo = lo.cwiseMin(*site - Eigen::Vector2d(r, r));
+        hi = hi.cwiseMax(*site + Eigen::Vector2d(r, r));
+      }
+    }
+    // A square floor around the group: its extent plus room to build the assembly (or, taking one apart,
+    // room to park its modules at the border: planner/src/sequence.cpp, parkingPose), within the world's floor.
+    const double assembly_extent = spec_->edge * 2 * k + (disband[static_cast<size_t>(g)] ? 1.6 : 0.4);
     double sx = std::min(now.floor.size_x, (hi.x() - lo.x()) + assembly_extent);
     double sy = std::min(now.floor.size_y, (hi.y() - lo.y()) + assembly_extent);
     Eigen::Vector2d c = (lo + hi) / 2;
@@ -401,6 +591,32 @@ std::optional<Plan> Simulation::planCopies(std::string& reason, std::vector<int>
       o.yaw = planner::floorPose(T).z();
       sub.obstacles.push_back(o);
     }
+    // The floor the other groups' copies will stand on (claims_ of the groups in progress, and of the groups
+    // planned before this one in this pass): the same cubes, so that no copy is planned where another will
+    // grow (without them the copies planned one after the other each took the nearest free floor, and a later
+    // copy, or a partly built one, found the end it grows from walled in by a finished one).
+    const auto claim = [&](const std::vector<Eigen::Vector4d>& cubes, const std::string& whose) {
+      for (const Eigen::Vector4d& q : cubes) {
+        const Eigen::Vector2d p = q.head<2>() - c;
+        if (std::abs(p.x()) > sx / 2 + spec_->edge || std::abs(p.y()) > sy / 2 + spec_->edge) continue;
+        bool near = false;
+        for (int m : members)
+          near = near || (now.modules[static_cast<size_t>(m)].T_world_module.translation().head<2>() - q.head<2>()).norm() < 0.12;
+        if (near) continue;
+        planner::Obstacle o;
+        o.name = "the floor of " + whose + "'s copy, " + std::to_string(sub.obstacles.size() + 1);
+        const double e = 0.98 * spec_->edge;
+        o.center = Eigen::Vector3d(p.x(), p.y(), q.z());
+        o.size = Eigen::Vector3d(e, e, e);
+        o.yaw = q.w();
+        sub.obstacles.push_back(o);
+      }
+    };
+    for (int h : in_progress) {
+      const auto it = claims_.find(h);
+      if (it != claims_.end()) claim(it->second, "group " + std::to_string(h));
+    }
+    for (int h = 0; h < g; ++h) claim(pass_claims[static_cast<size_t>(h)], "group " + std::to_string(h) + " of this planning");
     for (int ci : group_comps[static_cast<size_t>(g)]) {
       planner::PlacedAssembly pa = whole.assemblies[static_cast<size_t>(ci)];  // sceneFromWorld: components() order
       pa.x -= c.x();
@@ -409,13 +625,11 @@ std::optional<Plan> Simulation::planCopies(std::string& reason, std::vector<int>
       pa.assembly.T_world_base.translation().y() -= c.y();
       sub.assemblies.push_back(std::move(pa));
     }
-    planner::Scene goal;
-    goal.name = "copy";
-    goal.spec = spec_;
-    planner::PlacedAssembly ga;
-    ga.assembly = goal_.assembly;
-    goal.assemblies.push_back(ga);
     planner::PlanRequest rq = request;
+    if (site) rq.build_site = *site - c;
+    const bool apart = disband[static_cast<size_t>(g)] != 0;
+    for (int m : group_modules[static_cast<size_t>(g)])
+      if (dead_[static_cast<size_t>(m)]) rq.inert.push_back(now.modules[static_cast<size_t>(m)].id);
     rq.seed = mixSeed(opt_.planning.seed, pass * 1000003 + static_cast<std::uint64_t>(g));
     // A budget of evaluated successors (PlanRequest::max_evaluations), unless the caller set one: a group
     // of |A| free modules that plans at all mostly needs about |A| evaluations (each dock one), and a group
@@ -427,18 +641,47 @@ std::optional<Plan> Simulation::planCopies(std::string& reason, std::vector<int>
       errors[static_cast<size_t>(g)] = "stopped before it was planned";
       continue;
     }
-    progress(physics_->time(), "group " + std::to_string(g + 1) + " of " + std::to_string(groups));
+    progress(physics_->time(), apart ? "taking a partly built assembly apart"
+                                     : "group " + std::to_string(g + 1) + " of " + std::to_string(groups));
     try {
-      planner::finalizeScene(goal);
-      results[static_cast<size_t>(g)] = planner::planReconfiguration(sub, goal, rq);
+      results[static_cast<size_t>(g)] =
+          apart ? planner::planReconfiguration(sub, apartGoal(group_modules[static_cast<size_t>(g)]), rq)
+                : planner::planReconfiguration(sub, goal, rq);
+      const auto& r = results[static_cast<size_t>(g)];
+      if (r && r->verdict == planner::PlanVerdict::Planned)
+        for (const planner::WorldModule& m : planner::worldFromScene(r->final_scene).modules) {
+          const planner::Pose2 f = planner::floorPose(m.T_world_module);
+          pass_claims[static_cast<size_t>(g)].emplace_back(f.x() + c.x(), f.y() + c.y(), m.T_world_module.translation().z(), f.z());
+          sites.add(pass_claims[static_cast<size_t>(g)].back().head<2>(), body_radius);
+        }
+      // ... and where its docking modules stand before their final approach (a copy finished there would
+      // leave the face it was to dock onto out of reach).
+      if (r && r->verdict == planner::PlanVerdict::Planned && !pass_claims[static_cast<size_t>(g)].empty())
+        for (const Action& a : r->plan.actions)
+          if (a.type == ActionType::Dock && !a.approach.empty()) {
+            const planner::Pose2& p = a.approach.front();
+            pass_claims[static_cast<size_t>(g)].emplace_back(p.x() + c.x(), p.y() + c.y(),
+                                                             pass_claims[static_cast<size_t>(g)].front().z(), p.z());
+            sites.add(pass_claims[static_cast<size_t>(g)].back().head<2>(), body_radius);
+          }
     } catch (const std::exception& e) {
       errors[static_cast<size_t>(g)] = e.what();
     }
+    const auto& r = results[static_cast<size_t>(g)];
+    if (g < groups && topups_ > 0 && (!r || r->verdict != planner::PlanVerdict::Planned))
+      for (int ci : std::vector<int>(group_comps[static_cast<size_t>(g)]))  // a copy: the list grows
+        if (comps[static_cast<size_t>(ci)].size() > 1) {
+          group_comps.push_back({ci});
+          group_modules.push_back(comps[static_cast<size_t>(ci)]);
+          disband.push_back(1);
+        }
   }
   int unplanned = 0;
   std::string first_unplanned;
-  for (int g = 0; g < groups; ++g) {
+  for (int g = 0; g < static_cast<int>(group_comps.size()); ++g) {
     const auto& r = results[static_cast<size_t>(g)];
+    const bool apart = disband[static_cast<size_t>(g)] != 0;
+    if (apart && (!r || r->verdict != planner::PlanVerdict::Planned)) continue;  // it stays as it is
     std::string ids;
     for (int m : group_modules[static_cast<size_t>(g)]) ids += (ids.empty() ? "" : ", ") + now.modules[static_cast<size_t>(m)].id;
     if (!r || r->verdict != planner::PlanVerdict::Planned) {
@@ -453,6 +696,19 @@ std::optional<Plan> Simulation::planCopies(std::string& reason, std::vector<int>
     }
     const Eigen::Vector2d c = offsets[static_cast<size_t>(g)];
     const int id = next_group_++;
+    if (apart) {
+      disband_groups_.insert(id);
+      for (Action a : r->plan.actions) {
+        for (auto& p : a.drive_path) p.head<2>() += c;
+        for (auto& p : a.approach) p.head<2>() += c;
+        merged.actions.push_back(std::move(a));
+        action_groups.push_back(id);
+      }
+      merged.undocks += r->plan.undocks;
+      merged.docks += r->plan.docks;
+      continue;
+    }
+    claims_[id] = pass_claims[static_cast<size_t>(g)];
     const std::string prefix = "g" + std::to_string(id) + ".";
     for (Action a : r->plan.actions) {
       for (auto& p : a.drive_path) p.head<2>() += c;
@@ -469,10 +725,11 @@ std::optional<Plan> Simulation::planCopies(std::string& reason, std::vector<int>
     merged.undocks += r->plan.undocks;
   }
   copies_note_.clear();
+  unplanned_groups_ = unplanned;
   if (unplanned > 0) {
     copies_note_ = "self-assembly: " + std::to_string(unplanned) + " of " + std::to_string(groups) +
                    " groups could not be planned, first " + first_unplanned;
-    if (unplanned == groups) {
+    if (unplanned == groups && merged.actions.empty()) {
       reason = copies_note_;
       return std::nullopt;
     }
@@ -642,7 +899,11 @@ bool Simulation::topUpCopies() {
   std::vector<int> fresh_groups;
   std::string reason;
   std::optional<Plan> fresh = planCopies(reason, fresh_groups);
-  if (!fresh || fresh->actions.empty()) return false;
+  if (!fresh || fresh->actions.empty()) {
+    // The run ends here: it says why (a planning that formed no group leaves its reason only here).
+    if (copies_note_.empty()) copies_note_ = reason;
+    return false;
+  }
   recordReplan("every action done and copies still missing: the modules left over are planned again");
   return adoptPlan(*fresh, reason, fresh_groups);
 }
@@ -1185,6 +1446,13 @@ SimResult Simulation::run() {
   if (goal_.kind == GoalSpec::Kind::Copies) {
     local_repair_ = true;
     first = planCopies(reason, first_groups);
+    // No group planned within its first budget of evaluations: planned again with the top-ups' larger
+    // budgets before the run is given up.
+    while (!first && unplanned_groups_ > 0 && topups_ < opt_.max_replans && !opt_.stop.eval()) {
+      ++topups_;
+      recordReplan("no group could be planned within its budget: planned again with a larger one");
+      first = planCopies(reason, first_groups);
+    }
     if (!first) planning_failed = true;
   }
   if (first && !adoptPlan(*first, reason, first_groups)) planning_failed = true;

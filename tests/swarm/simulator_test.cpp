@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <map>
 #include <fstream>
 #include <sstream>
 
@@ -12,6 +13,7 @@
 
 #include "m2r/planner/replay.hpp"
 #include "m2r/planner/sequence.hpp"
+#include "m2r/planner/world_state.hpp"
 #include "m2r/swarm/controller.hpp"
 #include "m2r/swarm/recording.hpp"
 #include "m2r/swarm/simulator.hpp"
@@ -266,13 +268,19 @@ TEST(Simulator, CountInEqualsCountOutUnderFaults) {
 }
 
 TEST(Simulator, SelfAssemblyBuildsTheCopiesDespiteFaults) {
-  // Eight modules, two of which die while the copies are built (one of them in a group: its group is
-  // re-planned around it), one latch stroke in ten failing and one reading in fifty lost (the faults of
-  // examples/worlds/faults.yaml): two three-module caterpillars are built all the same. The modules stand
-  // idle until their actions (with the file's wandering, one can corner itself against the floor's edges,
-  // where no drive out is found: docs/swarm.md, "Self-assembly").
+  // Eight modules, two of which die while the copies are built, one latch stroke in ten failing and one
+  // reading in fifty lost (the faults of examples/worlds/faults.yaml, w6 dying at 30 s instead of 45.5 s):
+  // two three-module caterpillars are built all the same. w3 dies just after w5 has docked onto it, and w6
+  // dies on its way to dock onto w5: the group is re-planned, and w5, whose latch still works, is first
+  // released from the dead w3 (PlanRequest::inert) to join the second copy. (With w6 dying at 45.5 s it dies
+  // at the pre-dock pose right behind w5, which then can neither back off nor take a module at its C2: the
+  // second copy cannot be built.) The modules stand idle until their actions (with the file's wandering, one
+  // can corner itself against the floor's edges, where no drive out is found: docs/swarm.md, "Self-assembly").
   World world = faultsWorld();
   world.simulation.behaviour = Behaviour::Idle;
+  ASSERT_EQ(world.faults.deaths.size(), 2u);
+  ASSERT_EQ(world.faults.deaths[1].module, "w6");
+  world.faults.deaths[1].time = 30;
   SimulateOptions opt;
   opt.planning.time_limit = 5;
   const std::string rec = tempPath("copies.jsonl");
@@ -288,7 +296,11 @@ TEST(Simulator, SelfAssemblyBuildsTheCopiesDespiteFaults) {
   int copies = 0;
   for (const auto& pa : r.final_scene.assemblies) copies += pa.assembly.size() == 3;
   EXPECT_GE(copies, 2);
-  const RecordingCheck check = checkRecording(readRecording(rec));
+  const Recording recording = readRecording(rec);
+  bool released = false;
+  for (const auto& e : recording.events) released = released || (e.type == "undock" && e.active == "w5" && e.passive == "w3");
+  EXPECT_TRUE(released) << "w5 was not released from the dead w3";
+  const RecordingCheck check = checkRecording(recording);
   EXPECT_TRUE(check.ok) << "line " << check.line << ", t = " << check.t << ": " << check.violation;
 }
 
@@ -364,6 +376,122 @@ TEST(Simulator, SelfAssemblyRepairsOnlyTheFailedGroup) {
     if (e.type != "dock") continue;
     EXPECT_TRUE(e.active != "b1" && e.active != "b4" && e.passive != "b1" && e.passive != "b4") << e.active << " onto " << e.passive;
   }
+}
+
+// Six free modules in a tight cluster asked for two three-module caterpillars: both groups have the same
+// centre. Each copy starts at a build site with room for it (docs/swarm.md, "Self-assembly"), and the copy
+// planned second keeps off the floor the first one's plan ends on: the module each copy starts from (the
+// first dock's passive module) ends with no module of the other copy nearer than the room the planner asks
+// for (the goal's spread, 0.2 m, plus an edge, 0.1 m, from the other copy's cubes, whose half-diagonal is
+// 0.07 m; 0.35 m allows for the executed drives). Before, both copies were started where their modules stood,
+// 0.3 m apart, the second one's modules obstacles of the first one's plan and nothing more.
+const char* kClusterWorld = R"(name: six-in-a-cluster
+floor: {size: [4, 4]}
+assemblies:
+  - {assembly: {modules: [a1]}, pose: {x: -0.3, y: -0.15}}
+  - {assembly: {modules: [a2]}, pose: {x: 0.0, y: -0.15, yaw: 0.5}}
+  - {assembly: {modules: [a3]}, pose: {x: 0.3, y: -0.15, yaw: -0.4}}
+  - {assembly: {modules: [a4]}, pose: {x: -0.3, y: 0.15, yaw: 1.2}}
+  - {assembly: {modules: [a5]}, pose: {x: 0.0, y: 0.15, yaw: 0.3}}
+  - {assembly: {modules: [a6]}, pose: {x: 0.3, y: 0.15, yaw: 2.0}}
+simulation: {time_step: 0.01, seed: 11, duration: 400, record_rate: 10}
+goal:
+  count: 2
+  assembly:
+    name: caterpillar3
+    modules: [s1, s2, s3]
+    connections:
+      - {active: s2, passive: s1, face: C2, orientation: 0}
+      - {active: s3, passive: s2, face: C2, orientation: 0}
+)";
+
+TEST(Simulator, SelfAssemblyCopiesStartWithRoomApart) {
+  const World world = parseWorld(kClusterWorld, "six-in-a-cluster.yaml");
+  SimulateOptions opt;
+  opt.threads = 1;
+  const std::string rec = tempPath("cluster.jsonl");
+  opt.record = rec;
+  const SimResult r = simulate(world, opt);
+  SCOPED_TRACE(resultToJson(r));
+  ASSERT_TRUE(r.completed);
+  ASSERT_TRUE(r.final_matches_goal.value_or(false));
+  const planner::WorldState end = planner::worldFromScene(r.final_scene);
+  const std::vector<int> comp_of = planner::componentOf(end);
+  // The first dock of each copy: its passive module started the copy.
+  std::map<int, std::string> seed_of;  // component -> module id
+  const Recording recording = readRecording(rec);
+  for (const auto& e : recording.events)
+    if (e.type == "dock") seed_of.emplace(comp_of[static_cast<size_t>(end.indexOf(e.passive))], e.passive);
+  ASSERT_EQ(seed_of.size(), 2u);
+  for (const auto& [comp, seed] : seed_of) {
+    const Eigen::Vector2d p = end.modules[static_cast<size_t>(end.indexOf(seed))].T_world_module.translation().head<2>();
+    for (int m = 0; m < end.size(); ++m) {
+      if (comp_of[static_cast<size_t>(m)] == comp) continue;
+      const double d = (end.modules[static_cast<size_t>(m)].T_world_module.translation().head<2>() - p).norm();
+      EXPECT_GE(d, 0.35) << seed << " started a copy " << d << " m from " << end.modules[static_cast<size_t>(m)].id
+                         << " of the other copy";
+    }
+  }
+  const RecordingCheck check = checkRecording(recording);
+  EXPECT_TRUE(check.ok) << "line " << check.line << ", t = " << check.t << ": " << check.violation;
+}
+
+// A nine-module caterpillar walled in where it grows (a box right beyond its last module's C2) and one free
+// module, asked for one ten-module caterpillar: no plan of a few docks finishes it (it needs 8 undocks and 9
+// docks against a bound of 1), so the group finds none within its budgets; self-assembly then takes the
+// walled-in assembly apart (the planner's plan to ten free modules) and builds the copy from the free
+// modules elsewhere. Before, the run ended failed at its first planning.
+const char* kWalledInWorld = R"(name: walled-in
+floor: {size: [5, 3]}
+assemblies:
+  - assembly:
+      name: chain9
+      modules: [c1, c2, c3, c4, c5, c6, c7, c8, c9]
+      connections:
+      - {active: c2, passive: c1, face: C2, orientation: 0}
+      - {active: c3, passive: c2, face: C2, orientation: 0}
+      - {active: c4, passive: c3, face: C2, orientation: 0}
+      - {active: c5, passive: c4, face: C2, orientation: 0}
+      - {active: c6, passive: c5, face: C2, orientation: 0}
+      - {active: c7, passive: c6, face: C2, orientation: 0}
+      - {active: c8, passive: c7, face: C2, orientation: 0}
+      - {active: c9, passive: c8, face: C2, orientation: 0}
+    pose: {x: -1.0, y: 0.0, yaw: 0}
+  - {assembly: {modules: [f1]}, pose: {x: 1.5, y: 1.0, yaw: 0.3}}
+obstacles:
+  - {name: wall, center: [-1.0, -0.97, 0.05], size: [0.4, 0.08, 0.1]}
+simulation: {time_step: 0.01, seed: 3, duration: 1500, record_rate: 10}
+goal:
+  count: 1
+  assembly:
+    name: caterpillar10
+    modules: [s1, s2, s3, s4, s5, s6, s7, s8, s9, s10]
+    connections:
+      - {active: s2, passive: s1, face: C2, orientation: 0}
+      - {active: s3, passive: s2, face: C2, orientation: 0}
+      - {active: s4, passive: s3, face: C2, orientation: 0}
+      - {active: s5, passive: s4, face: C2, orientation: 0}
+      - {active: s6, passive: s5, face: C2, orientation: 0}
+      - {active: s7, passive: s6, face: C2, orientation: 0}
+      - {active: s8, passive: s7, face: C2, orientation: 0}
+      - {active: s9, passive: s8, face: C2, orientation: 0}
+      - {active: s10, passive: s9, face: C2, orientation: 0}
+)";
+
+TEST(Simulator, SelfAssemblyTakesAWalledInAssemblyApart) {
+  const World world = parseWorld(kWalledInWorld, "walled-in.yaml");
+  SimulateOptions opt;
+  opt.threads = 1;
+  const std::string rec = tempPath("walled-in.jsonl");
+  opt.record = rec;
+  const SimResult r = simulate(world, opt);
+  SCOPED_TRACE(resultToJson(r));
+  EXPECT_TRUE(r.completed);
+  ASSERT_TRUE(r.final_matches_goal.value_or(false));
+  EXPECT_EQ(r.undocks, 8);  // taken apart to the last dock
+  EXPECT_GE(r.docks, 9);
+  const RecordingCheck check = checkRecording(readRecording(rec));
+  EXPECT_TRUE(check.ok) << "line " << check.line << ", t = " << check.t << ": " << check.violation;
 }
 
 TEST(Simulator, StopEndsTheRunWithAFinishedRecording) {
