@@ -150,6 +150,11 @@ class Search {
   double goal_spread_ = 0;  // largest floor distance between two module origins of a goal assembly, m (stage)
   std::vector<char> inert_;  // by module index: PlanRequest::inert
   bool inert(int m) const { return !inert_.empty() && inert_[static_cast<size_t>(m)]; }
+  // A component with an inert module: no joint of it moves (a set_joints action names the whole component,
+  // and an inert motor holds its angle).
+  bool holdsInert(const std::vector<int>& comp) const {
+    return std::any_of(comp.begin(), comp.end(), [this](int m) { return inert(m); });
+  }
   Eigen::Isometry3d upright(const Pose2& p) const {
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
     T.linear() = Eigen::AngleAxisd(p.z(), Eigen::Vector3d::UnitZ()).toRotationMatrix();
@@ -504,8 +509,7 @@ bool Search::evalUndock(Node& node, const WorldState& before, std::uint64_t step
   const Connection c = before.connections[static_cast<size_t>(node.move.connection)];
   const auto comps = components(before);
   const std::vector<int> comp = comps[static_cast<size_t>(componentOf(before)[static_cast<size_t>(c.active)])];
-  for (size_t k = 0; k < comp.size(); ++k) {
-    if (inert(comp[k])) continue;  // its motor does not turn
+  for (size_t k = 0; k < comp.size() && !holdsInert(comp); ++k) {
     for (double v : req_.joint_grid) {
       const Eigen::VectorXd alpha0 = componentAlpha(before, comp);
       if (std::abs(alpha0[static_cast<Eigen::Index>(k)] - v) < 1e-9) continue;
@@ -586,15 +590,13 @@ bool Search::stage(WorldState& world, int m, std::uint64_t step, Action& action)
     return true;
   };
   // The nearest pose with room, unless the module has room where it stands and no such pose is 0.05 m
-  // nearer the site; when no pose has room (or the drive to it fails) and the module has none where it
-  // stands, the rule without room.
+  // nearer the site; when no pose has room and the module has none where it stands, the rule without room.
   const bool here_roomy = roomy(here);
   for (const Pose2& s : slots) {
     if (!roomy(s)) continue;
     if (here_roomy && (s.head<2>() - site).norm() > here_d - 0.05) return false;
     if (!usable(s)) continue;
-    if (driveTo(s)) return true;
-    break;
+    return driveTo(s);  // a failed drive: docked where it stands
   }
   if (here_roomy) return false;
   for (const Pose2& s : slots) {
@@ -826,7 +828,7 @@ void Search::expand(int index) {
     // The same with the target module's joint turned to a grid value first: other faces, other N.
     for (int p = 0; p < world.size(); ++p) {
       const std::vector<int>& comp = comps[static_cast<size_t>(cof[static_cast<size_t>(p)])];
-      if ((comp.size() == 1 && free_count < 2) || inert(p)) continue;
+      if ((comp.size() == 1 && free_count < 2) || holdsInert(comp)) continue;
       for (double v : req_.joint_grid) {
         if (std::abs(world.modules[static_cast<size_t>(p)].alpha - v) < 1e-9) continue;
         WorldState probe = world;
@@ -914,7 +916,7 @@ bool Search::finish(int index, PlanResult& result) {
     }
     const Eigen::VectorXd current = componentAlpha(world, comp);
     if ((current - target).cwiseAbs().maxCoeff() < 1e-9) continue;
-    if (comp.size() == 1) return false;  // a free module's joint is not part of the search
+    if (comp.size() == 1 || holdsInert(comp)) return false;  // a free module's joint is not part of the search
     Action joints;
     WorldState moved;
     if (!planJoints(world, comp, target, node.seq * 64 + 63, joints, moved)) return false;

@@ -94,10 +94,10 @@ std::uint64_t mortonCode(double x, double y, const planner::FloorSpec& floor) {
   return spread(q(x, floor.size_x)) | (spread(q(y, floor.size_y)) << 1);
 }
 
-// Self-assembly's build sites: the world's floor as cells 0.15 m apart, each counting the bodies (modules,
-// obstacles, the floor other groups' copies claim) nearer than `room` to its centre, so that a free cell is a
-// place where the goal assembly fits around its first module whatever way it grows (planner::PlanRequest::
-// build_site; docs/swarm.md, "Self-assembly").
+// Self-assembly's build sites: the world's floor as cells 0.15 m apart (centred on the floor's centre), each
+// counting the bodies (modules, obstacles, the floor other groups' copies claim) whose centre is nearer than
+// `room` plus the body's radius, so that a free cell is a place where the goal assembly fits around its
+// first module whatever way it grows (planner::PlanRequest::build_site; docs/swarm.md, "Self-assembly").
 class SiteGrid {
  public:
   SiteGrid(const planner::FloorSpec& floor, double room) : room_(room), hx_(floor.size_x / 2), hy_(floor.size_y / 2) {
@@ -113,28 +113,47 @@ class SiteGrid {
   // `delta` on every cell within room + r of p (a body added, or, -1, left out for a while).
   void count(const Eigen::Vector2d& p, double r, int delta) {
     const double reach = room_ + r;
-    const int i0 = std::max(0, static_cast<int>(std::floor((p.x() - reach + hx_) / kPitch)));
-    const int i1 = std::min(nx_ - 1, static_cast<int>(std::floor((p.x() + reach + hx_) / kPitch)));
-    const int j0 = std::max(0, static_cast<int>(std::floor((p.y() - reach + hy_) / kPitch)));
-    const int j1 = std::min(ny_ - 1, static_cast<int>(std::floor((p.y() + reach + hy_) / kPitch)));
+    const int i0 = std::max(0, cellOf(p.x() - reach, nx_)), i1 = std::min(nx_ - 1, cellOf(p.x() + reach, nx_) + 1);
+    const int j0 = std::max(0, cellOf(p.y() - reach, ny_)), j1 = std::min(ny_ - 1, cellOf(p.y() + reach, ny_) + 1);
     for (int i = i0; i <= i1; ++i)
       for (int j = j0; j <= j1; ++j)
         if ((centre(i, j) - p).norm() < reach) count_[index(i, j)] += delta;
   }
-  // With no free cell: the cell whose clearance (distance to the nearest body, less its radius; the bodies
-  // tagged in `skip` left out) less a tenth of its distance to p is largest, at least 0.3 m in from the
-  // floor's edges: the most open floor near p.
+  // With no free cell: the cell whose clearance (distance to the nearest body less its radius, at most
+  // kOpen; the bodies tagged in `skip` left out; the floor's edges count) less a tenth of its distance to p
+  // is largest, at least 0.3 m in from the floor's edges: the most open floor near p. The bodies are
+  // binned in squares of kOpen, so each cell looks at the nine squares around it.
   Eigen::Vector2d mostOpen(const Eigen::Vector2d& p, const std::vector<int>& skip) const {
+    const int bx = std::max(1, static_cast<int>(std::ceil(2 * hx_ / kOpen))), by = std::max(1, static_cast<int>(std::ceil(2 * hy_ / kOpen)));
+    const auto bin = [&](const Eigen::Vector2d& q) {
+      return std::make_pair(std::clamp(static_cast<int>(std::floor((q.x() + hx_) / kOpen)), 0, bx - 1),
+                            std::clamp(static_cast<int>(std::floor((q.y() + hy_) / kOpen)), 0, by - 1));
+    };
+    std::vector<std::vector<size_t>> bins(static_cast<size_t>(bx) * static_cast<size_t>(by));
+    double r_max = 0;
+    for (size_t k = 0; k < bodies_.size(); ++k) {
+      const Body& b = bodies_[k];
+      if (b.tag >= 0 && std::find(skip.begin(), skip.end(), b.tag) != skip.end()) continue;
+      const auto [u, v] = bin(b.p);
+      bins[static_cast<size_t>(u) * static_cast<size_t>(by) + static_cast<size_t>(v)].push_back(k);
+      r_max = std::max(r_max, b.r);
+    }
+    const int reach = 1 + static_cast<int>(std::ceil(r_max / kOpen));  // squares a body's surface can be within kOpen from
     Eigen::Vector2d best = p;
     double best_score = -1e300;
     for (int i = 0; i < nx_; ++i)
       for (int j = 0; j < ny_; ++j) {
         const Eigen::Vector2d q = centre(i, j);
         if (std::abs(q.x()) > hx_ - 0.3 || std::abs(q.y()) > hy_ - 0.3) continue;
-        double clear = std::min(hx_ - std::abs(q.x()), hy_ - std::abs(q.y()));
-        for (const Body& b : bodies_)
-          if (b.tag < 0 || std::find(skip.begin(), skip.end(), b.tag) == skip.end())
-            clear = std::min(clear, (b.p - q).norm() - b.r);
+        double clear = std::min({kOpen, hx_ - std::abs(q.x()), hy_ - std::abs(q.y())});
+        const auto [u, v] = bin(q);
+        for (int du = -reach; du <= reach; ++du)
+          for (int dv = -reach; dv <= reach; ++dv) {
+            const int uu = u + du, vv = v + dv;
+            if (uu < 0 || vv < 0 || uu >= bx || vv >= by) continue;
+            for (size_t k : bins[static_cast<size_t>(uu) * static_cast<size_t>(by) + static_cast<size_t>(vv)])
+              clear = std::min(clear, (bodies_[k].p - q).norm() - bodies_[k].r);
+          }
         const double score = clear - 0.1 * (q - p).norm();
         if (score > best_score) best_score = score, best = q;
       }
@@ -156,7 +175,12 @@ class SiteGrid {
 
  private:
   static constexpr double kPitch = 0.15;
-  Eigen::Vector2d centre(int i, int j) const { return {-hx_ + (i + 0.5) * kPitch, -hy_ + (j + 0.5) * kPitch}; }
+  static constexpr double kOpen = 1.5;  // m: clearance beyond this counts as open floor (mostOpen)
+  // Cell i's centre is (i - (n - 1) / 2) pitch: the cells are centred on the floor's centre.
+  static int cellOf(double x, int n) { return static_cast<int>(std::floor(x / kPitch + 0.5 * (n - 1))); }
+  Eigen::Vector2d centre(int i, int j) const {
+    return {(i - 0.5 * (nx_ - 1)) * kPitch, (j - 0.5 * (ny_ - 1)) * kPitch};
+  }
   size_t index(int i, int j) const { return static_cast<size_t>(i) * static_cast<size_t>(ny_) + static_cast<size_t>(j); }
   struct Body {
     Eigen::Vector2d p;
@@ -202,10 +226,14 @@ class Simulation {
   // --- set-up and planning ---
   void resolveGoal();
   std::optional<Plan> planFromScene(const planner::Scene& scene, std::string& reason);
+  // `top_up`: every action is done (topUpCopies, and the first planning's retries): partly built
+  // assemblies that find no plan are taken apart.
   std::optional<Plan> planCopies(std::string& reason, std::vector<int>& action_groups,
-                                 const std::set<int>& dropping = {});
+                                 const std::set<int>& dropping = {}, bool top_up = false);
   // `groups`: the group of every action (planCopies); empty for a plan that is one whole (group 0).
   bool adoptPlan(const Plan& plan, std::string& reason, std::vector<int> groups = {});
+  // The first module `a` needs to act (drive, latch, motor) that is dead, if any.
+  std::optional<std::string> deadActor(const Action& a) const;
   // A coordinator for plan_ from the world as it stands, and the modules it reserves.
   void installCoordinator();
   void repairGroups();
@@ -275,6 +303,8 @@ class Simulation {
   std::string no_plan_;  // why the last planning attempt gave nothing
   std::string copies_note_;  // self-assembly: what the last planning could not cover (groups without a plan)
   int unplanned_groups_ = 0;  // self-assembly: groups the last planCopies formed and could not plan
+  int over_budget_groups_ = 0;  // ... of which past their budget of evaluations (a larger one may plan them)
+  std::set<std::vector<int>> failed_apart_;  // assemblies (sorted modules) whose taking apart found no plan
   std::map<std::string, int> index_;
   SimResult result_;
 };
@@ -332,16 +362,20 @@ std::optional<Plan> Simulation::planFromScene(const planner::Scene& scene, std::
 // Self-assembly (docs/swarm.md, "Self-assembly"): the components that already are copies of the goal
 // assembly count; the free, living modules are ordered along a Morton curve of their floor positions and cut
 // into groups of the assembly's size, as many as the copies still missing; each group is planned apart in a
-// sub-scene of its own modules (the floor a square around them, moved to the origin so that the planner's
-// parking place, the floor's centre, is the group's centre) and the plans are merged into one, whose groups
-// run concurrently because they share no module.
+// sub-scene of its own modules (the floor a rectangle around them and their build site, moved to the
+// origin; the other modules, and the floor claimed by the copies planned before, its obstacles) and the
+// plans are merged into one, whose groups run concurrently because they share no module. Assemblies that
+// cannot become copies as they stand (walled in, held by dead modules) are taken apart by groups of their own.
 //
 // While a merged plan runs (a repair or a top-up), the modules its other groups still act on are not
 // available and those groups count as copies in progress; `dropping` are the groups being re-planned, and as
 // many groups are planned in their place.
 // A module whose groups failed more than max_replans times is left out for good.
 std::optional<Plan> Simulation::planCopies(std::string& reason, std::vector<int>& action_groups,
-                                          const std::set<int>& dropping) {
+                                          const std::set<int>& dropping, bool top_up) {
+  copies_note_.clear();
+  unplanned_groups_ = 0;
+  over_budget_groups_ = 0;
   const planner::WorldState now = physics_->worldState();
   CanonicalForm canonical(*spec_, deriveModuleSymmetry(*spec_));
   const std::string want = planner::configurationCode(canonical, *spec_, goal_.assembly);
@@ -372,8 +406,11 @@ std::optional<Plan> Simulation::planCopies(std::string& reason, std::vector<int>
   int missing = goal_.count - complete - static_cast<int>(in_progress.size());
   // A repair plans as many groups as it drops: the units left over from earlier plannings (groups without a
   // plan) wait for the top-up at the end instead of costing their planning time again at every repair.
-  if (!dropping.empty()) missing = std::min(missing, static_cast<int>(dropping.size()));
-  unplanned_groups_ = 0;
+  if (!dropping.empty()) {
+    int copies_dropped = 0;
+    for (int g : dropping) copies_dropped += disband_groups_.count(g) ? 0 : 1;
+    missing = std::min(missing, copies_dropped);
+  }
   if (k <= 0) return merged;
   // The units a copy can be built from: free upright modules and partly built assemblies (components that
   // are not copies, no larger than a copy), none with a dead module; in Morton order of their first
@@ -396,7 +433,9 @@ std::optional<Plan> Simulation::planCopies(std::string& reason, std::vector<int>
     bool releasable = false;
     for (const Connection& cn : now.connections)
       releasable = releasable || (std::find(comp.begin(), comp.end(), cn.active) != comp.end() && !dead_[static_cast<size_t>(cn.active)]);
-    if (any_dead && !busy && releasable) dead_partials.push_back(static_cast<int>(ci));
+    std::vector<int> key = comp;
+    std::sort(key.begin(), key.end());
+    if (any_dead && !busy && releasable && !failed_apart_.count(key)) dead_partials.push_back(static_cast<int>(ci));
   }
   for (size_t ci = 0; ci < comps.size() && missing > 0; ++ci) {
     const auto& comp = comps[ci];
@@ -473,6 +512,7 @@ std::optional<Plan> Simulation::planCopies(std::string& reason, std::vector<int>
     // The planner reports the goal's problem for every group below.
   }
   // Build sites (SiteGrid): a group of free modules starts its copy at the free cell nearest its centroid.
+  const double upright_z = planner::uprightPose(*spec_, planner::Pose2::Zero()).translation().z();
   const double body_radius = spec_->edge / std::sqrt(2.0);
   SiteGrid sites(now.floor, spread + spec_->edge);
   for (int m = 0; m < now.size(); ++m)
@@ -599,9 +639,12 @@ std::optional<Plan> Simulation::planCopies(std::string& reason, std::vector<int>
       for (const Eigen::Vector4d& q : cubes) {
         const Eigen::Vector2d p = q.head<2>() - c;
         if (std::abs(p.x()) > sx / 2 + spec_->edge || std::abs(p.y()) > sy / 2 + spec_->edge) continue;
+        // A claim is where bodies will be, not where they are: one that a module of the group could touch
+        // (cube against cube, turned: centres up to an edge times the square root of 2 apart) is left out.
         bool near = false;
         for (int m : members)
-          near = near || (now.modules[static_cast<size_t>(m)].T_world_module.translation().head<2>() - q.head<2>()).norm() < 0.12;
+          near = near || (now.modules[static_cast<size_t>(m)].T_world_module.translation().head<2>() - q.head<2>()).norm() <
+                             spec_->edge * std::sqrt(2.0) + 0.01;
         if (near) continue;
         planner::Obstacle o;
         o.name = "the floor of " + whose + "'s copy, " + std::to_string(sub.obstacles.size() + 1);
@@ -660,15 +703,14 @@ std::optional<Plan> Simulation::planCopies(std::string& reason, std::vector<int>
         for (const Action& a : r->plan.actions)
           if (a.type == ActionType::Dock && !a.approach.empty()) {
             const planner::Pose2& p = a.approach.front();
-            pass_claims[static_cast<size_t>(g)].emplace_back(p.x() + c.x(), p.y() + c.y(),
-                                                             pass_claims[static_cast<size_t>(g)].front().z(), p.z());
+            pass_claims[static_cast<size_t>(g)].emplace_back(p.x() + c.x(), p.y() + c.y(), upright_z, p.z());
             sites.add(pass_claims[static_cast<size_t>(g)].back().head<2>(), body_radius);
           }
     } catch (const std::exception& e) {
       errors[static_cast<size_t>(g)] = e.what();
     }
     const auto& r = results[static_cast<size_t>(g)];
-    if (g < groups && topups_ > 0 && (!r || r->verdict != planner::PlanVerdict::Planned))
+    if (g < groups && top_up && (!r || r->verdict != planner::PlanVerdict::Planned))
       for (int ci : std::vector<int>(group_comps[static_cast<size_t>(g)]))  // a copy: the list grows
         if (comps[static_cast<size_t>(ci)].size() > 1) {
           group_comps.push_back({ci});
@@ -681,12 +723,22 @@ std::optional<Plan> Simulation::planCopies(std::string& reason, std::vector<int>
   for (int g = 0; g < static_cast<int>(group_comps.size()); ++g) {
     const auto& r = results[static_cast<size_t>(g)];
     const bool apart = disband[static_cast<size_t>(g)] != 0;
-    if (apart && (!r || r->verdict != planner::PlanVerdict::Planned)) continue;  // it stays as it is
+    if (apart) {
+      bool usable = r && r->verdict == planner::PlanVerdict::Planned;
+      for (size_t a = 0; usable && a < r->plan.actions.size(); ++a) usable = !deadActor(r->plan.actions[a]);
+      if (!usable) {  // it stays as it is, and is not tried again
+        std::vector<int> key = group_modules[static_cast<size_t>(g)];
+        std::sort(key.begin(), key.end());
+        failed_apart_.insert(key);
+        continue;
+      }
+    }
     std::string ids;
     for (int m : group_modules[static_cast<size_t>(g)]) ids += (ids.empty() ? "" : ", ") + now.modules[static_cast<size_t>(m)].id;
     if (!r || r->verdict != planner::PlanVerdict::Planned) {
       // The other groups go on; the run says which could not be planned (copies_note_).
       ++unplanned;
+      if (r && r->verdict == planner::PlanVerdict::NoPlanInTime) ++over_budget_groups_;
       if (first_unplanned.empty())
         first_unplanned = "the group of " + ids + " (" +
                           (r ? std::string(planner::toString(r->verdict)) + (r->reason.empty() ? "" : ": " + r->reason)
@@ -724,7 +776,6 @@ std::optional<Plan> Simulation::planCopies(std::string& reason, std::vector<int>
     merged.docks += r->plan.docks;
     merged.undocks += r->plan.undocks;
   }
-  copies_note_.clear();
   unplanned_groups_ = unplanned;
   if (unplanned > 0) {
     copies_note_ = "self-assembly: " + std::to_string(unplanned) + " of " + std::to_string(groups) +
@@ -742,20 +793,24 @@ std::optional<Plan> Simulation::planCopies(std::string& reason, std::vector<int>
 }
 
 // Takes a plan for execution: checks that every module that must act in it can (is alive).
-bool Simulation::adoptPlan(const Plan& plan, std::string& reason, std::vector<int> groups) {
-  for (const Action& a : plan.actions) {
-    std::vector<std::string> actors;
-    if (a.type == ActionType::Drive) actors.push_back(a.module);
-    if (a.type == ActionType::Dock || a.type == ActionType::Undock) actors.push_back(a.active);
-    if (a.type == ActionType::SetJoints) actors = a.assembly;
-    for (const std::string& id : actors) {
-      const auto it = index_.find(id);
-      if (it != index_.end() && dead_[static_cast<size_t>(it->second)]) {
-        reason = "the plan needs module " + id + " to " + planner::toString(a.type) + ", and it is dead";
-        return false;
-      }
-    }
+std::optional<std::string> Simulation::deadActor(const Action& a) const {
+  std::vector<std::string> actors;
+  if (a.type == ActionType::Drive) actors.push_back(a.module);
+  if (a.type == ActionType::Dock || a.type == ActionType::Undock) actors.push_back(a.active);
+  if (a.type == ActionType::SetJoints) actors = a.assembly;
+  for (const std::string& id : actors) {
+    const auto it = index_.find(id);
+    if (it != index_.end() && dead_[static_cast<size_t>(it->second)]) return id;
   }
+  return std::nullopt;
+}
+
+bool Simulation::adoptPlan(const Plan& plan, std::string& reason, std::vector<int> groups) {
+  for (const Action& a : plan.actions)
+    if (const auto id = deadActor(a)) {
+      reason = "the plan needs module " + *id + " to " + planner::toString(a.type) + ", and it is dead";
+      return false;
+    }
   if (coordinator_)
     for (int k = 0; k < static_cast<int>(plan_->actions.size()); ++k)
       actions_done_before_ += coordinator_->status(k) == ActionStatus::Done;
@@ -898,7 +953,7 @@ bool Simulation::topUpCopies() {
   ++topups_;
   std::vector<int> fresh_groups;
   std::string reason;
-  std::optional<Plan> fresh = planCopies(reason, fresh_groups);
+  std::optional<Plan> fresh = planCopies(reason, fresh_groups, {}, true);
   if (!fresh || fresh->actions.empty()) {
     // The run ends here: it says why (a planning that formed no group leaves its reason only here).
     if (copies_note_.empty()) copies_note_ = reason;
@@ -1448,10 +1503,11 @@ SimResult Simulation::run() {
     first = planCopies(reason, first_groups);
     // No group planned within its first budget of evaluations: planned again with the top-ups' larger
     // budgets before the run is given up.
-    while (!first && unplanned_groups_ > 0 && topups_ < opt_.max_replans && !opt_.stop.eval()) {
+    while (!first && over_budget_groups_ > 0 && opt_.planning.max_evaluations <= 0 && topups_ < opt_.max_replans &&
+           !opt_.stop.eval()) {
       ++topups_;
       recordReplan("no group could be planned within its budget: planned again with a larger one");
-      first = planCopies(reason, first_groups);
+      first = planCopies(reason, first_groups, {}, true);
     }
     if (!first) planning_failed = true;
   }
