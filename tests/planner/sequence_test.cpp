@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 #include <random>
@@ -196,34 +197,34 @@ TEST(Sequence, InertModulesNeverAct) {
   test::place(two, test::single(spec, "f2"), 0.5, 0.0, 0.0);
   finalizeScene(two);
 
-  PlanRequest p1_inert = quickRequest(1);
-  p1_inert.inert = {"p1"};
-  const PlanResult apart = planReconfiguration(pair, two, p1_inert);
+  const auto expectNeverActs = [](const PlanResult& r, const std::string& id) {
+    for (const Action& act : r.plan.actions) {
+      EXPECT_NE(act.module, id) << "the inert " << id << " drives";
+      EXPECT_NE(act.active, id) << "the inert " << id << "'s latch runs";
+      EXPECT_EQ(std::count(act.assembly.begin(), act.assembly.end(), id), 0) << "the inert " << id << "'s motor turns";
+    }
+  };
+  const auto planWithInert = [](const Scene& from, const Scene& to, const std::string& id) {
+    PlanRequest req = quickRequest(1);
+    req.inert = {id};
+    return planReconfiguration(from, to, req);
+  };
+  const PlanResult apart = planWithInert(pair, two, "p1");
   ASSERT_NO_FATAL_FAILURE(expectOptimalPlan(apart, 0, 1, 1));
   expectReplays(pair, apart, "p1 inert");
-  for (const Action& act : apart.plan.actions) {
-    EXPECT_NE(act.module, "p1") << "the inert p1 drives";
-    EXPECT_NE(act.active, "p1") << "the inert p1's latch runs";
-  }
+  expectNeverActs(apart, "p1");
   const WorldState before = worldFromScene(pair), after = worldFromScene(apart.final_scene);
   EXPECT_LT((after.modules[static_cast<size_t>(after.indexOf("p1"))].T_world_module.translation() -
              before.modules[static_cast<size_t>(before.indexOf("p1"))].T_world_module.translation()).norm(), 1e-9);
 
-  PlanRequest p2_inert = quickRequest(1);
-  p2_inert.inert = {"p2"};
-  const PlanResult stuck = planReconfiguration(pair, two, p2_inert);
+  const PlanResult stuck = planWithInert(pair, two, "p2");
   EXPECT_EQ(stuck.verdict, PlanVerdict::Unreachable) << stuck.reason;
 
   // Two free modules to the pair: the one inert can only be docked onto, so the other docks.
-  PlanRequest f1_inert = quickRequest(1);
-  f1_inert.inert = {"f1"};
-  const PlanResult built = planReconfiguration(two, pair, f1_inert);
+  const PlanResult built = planWithInert(two, pair, "f1");
   ASSERT_NO_FATAL_FAILURE(expectOptimalPlan(built, 1, 0, 1));
   expectReplays(two, built, "f1 inert");
-  for (const Action& act : built.plan.actions) {
-    EXPECT_NE(act.module, "f1") << "the inert f1 drives";
-    EXPECT_NE(act.active, "f1") << "the inert f1 docks";
-  }
+  expectNeverActs(built, "f1");
 }
 
 TEST(Sequence, IdenticalStartAndGoalNeedNothing) {

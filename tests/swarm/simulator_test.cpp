@@ -310,7 +310,18 @@ TEST(Simulator, SelfAssemblyBuildsTheCopiesDespiteFaults) {
 // spares, while A goes on: A's docks happen at the same instants as in the run without the deaths, although
 // B's re-plan came before A's last dock. (When every failure stopped the whole plan until a global re-plan,
 // A's later docks came later.)
-const char* kTwoGroupsWorld = R"(name: two-groups
+// The goal of the two-group worlds below: two three-module caterpillars.
+const std::string kTwoCaterpillars = R"(goal:
+  count: 2
+  assembly:
+    name: caterpillar3
+    modules: [s1, s2, s3]
+    connections:
+      - {active: s2, passive: s1, face: C2, orientation: 0}
+      - {active: s3, passive: s2, face: C2, orientation: 0}
+)";
+
+const std::string kTwoGroupsWorld = R"(name: two-groups
 floor: {size: [5, 4]}
 assemblies:
   - {assembly: {modules: [a1]}, pose: {x: -1.6, y: 0.4}}
@@ -322,15 +333,7 @@ assemblies:
   - {assembly: {modules: [b4]}, pose: {x: 1.7, y: 0.4, yaw: 1.0}}
   - {assembly: {modules: [b5]}, pose: {x: 1.7, y: 0.8}}
 simulation: {time_step: 0.01, seed: 11, duration: 400, record_rate: 10}
-goal:
-  count: 2
-  assembly:
-    name: caterpillar3
-    modules: [s1, s2, s3]
-    connections:
-      - {active: s2, passive: s1, face: C2, orientation: 0}
-      - {active: s3, passive: s2, face: C2, orientation: 0}
-)";
+)" + kTwoCaterpillars;
 
 TEST(Simulator, SelfAssemblyRepairsOnlyTheFailedGroup) {
   const auto run = [](bool deaths, const std::string& rec) {
@@ -385,7 +388,7 @@ TEST(Simulator, SelfAssemblyRepairsOnlyTheFailedGroup) {
 // for (the goal's spread, 0.2 m, plus an edge, 0.1 m, from the other copy's cubes, whose half-diagonal is
 // 0.07 m; 0.35 m allows for the executed drives). Before, both copies were started where their modules stood,
 // 0.3 m apart, the second one's modules obstacles of the first one's plan and nothing more.
-const char* kClusterWorld = R"(name: six-in-a-cluster
+const std::string kClusterWorld = R"(name: six-in-a-cluster
 floor: {size: [4, 4]}
 assemblies:
   - {assembly: {modules: [a1]}, pose: {x: -0.3, y: -0.15}}
@@ -395,23 +398,28 @@ assemblies:
   - {assembly: {modules: [a5]}, pose: {x: 0.0, y: 0.15, yaw: 0.3}}
   - {assembly: {modules: [a6]}, pose: {x: 0.3, y: 0.15, yaw: 2.0}}
 simulation: {time_step: 0.01, seed: 11, duration: 400, record_rate: 10}
-goal:
-  count: 2
-  assembly:
-    name: caterpillar3
-    modules: [s1, s2, s3]
-    connections:
-      - {active: s2, passive: s1, face: C2, orientation: 0}
-      - {active: s3, passive: s2, face: C2, orientation: 0}
-)";
+)" + kTwoCaterpillars;
 
-TEST(Simulator, SelfAssemblyCopiesStartWithRoomApart) {
-  const World world = parseWorld(kClusterWorld, "six-in-a-cluster.yaml");
+// A world run on one thread with its recording, read back; the recording must pass m2r replay --recording.
+struct RecordedRun {
+  SimResult result;
+  Recording recording;
+};
+RecordedRun runRecorded(const World& world, const std::string& name) {
   SimulateOptions opt;
   opt.threads = 1;
-  const std::string rec = tempPath("cluster.jsonl");
-  opt.record = rec;
-  const SimResult r = simulate(world, opt);
+  opt.record = tempPath(name + ".jsonl");
+  RecordedRun run;
+  run.result = simulate(world, opt);
+  run.recording = readRecording(opt.record);
+  const RecordingCheck check = checkRecording(run.recording);
+  EXPECT_TRUE(check.ok) << name << ": line " << check.line << ", t = " << check.t << ": " << check.violation;
+  return run;
+}
+
+TEST(Simulator, SelfAssemblyCopiesStartWithRoomApart) {
+  const RecordedRun run = runRecorded(parseWorld(kClusterWorld, "six-in-a-cluster.yaml"), "cluster");
+  const SimResult& r = run.result;
   SCOPED_TRACE(resultToJson(r));
   ASSERT_TRUE(r.completed);
   ASSERT_TRUE(r.final_matches_goal.value_or(false));
@@ -419,8 +427,7 @@ TEST(Simulator, SelfAssemblyCopiesStartWithRoomApart) {
   const std::vector<int> comp_of = planner::componentOf(end);
   // The first dock of each copy: its passive module started the copy.
   std::map<int, std::string> seed_of;  // component -> module id
-  const Recording recording = readRecording(rec);
-  for (const auto& e : recording.events)
+  for (const auto& e : run.recording.events)
     if (e.type == "dock") seed_of.emplace(comp_of[static_cast<size_t>(end.indexOf(e.passive))], e.passive);
   ASSERT_EQ(seed_of.size(), 2u);
   for (const auto& [comp, seed] : seed_of) {
@@ -432,8 +439,6 @@ TEST(Simulator, SelfAssemblyCopiesStartWithRoomApart) {
                          << " of the other copy";
     }
   }
-  const RecordingCheck check = checkRecording(recording);
-  EXPECT_TRUE(check.ok) << "line " << check.line << ", t = " << check.t << ": " << check.violation;
 }
 
 // A nine-module caterpillar walled in where it grows (a box right beyond its last module's C2) and one free
@@ -479,19 +484,12 @@ goal:
 )";
 
 TEST(Simulator, SelfAssemblyTakesAWalledInAssemblyApart) {
-  const World world = parseWorld(kWalledInWorld, "walled-in.yaml");
-  SimulateOptions opt;
-  opt.threads = 1;
-  const std::string rec = tempPath("walled-in.jsonl");
-  opt.record = rec;
-  const SimResult r = simulate(world, opt);
+  const SimResult r = runRecorded(parseWorld(kWalledInWorld, "walled-in.yaml"), "walled-in").result;
   SCOPED_TRACE(resultToJson(r));
   EXPECT_TRUE(r.completed);
   ASSERT_TRUE(r.final_matches_goal.value_or(false));
   EXPECT_EQ(r.undocks, 8);  // taken apart to the last dock
   EXPECT_GE(r.docks, 9);
-  const RecordingCheck check = checkRecording(readRecording(rec));
-  EXPECT_TRUE(check.ok) << "line " << check.line << ", t = " << check.t << ": " << check.violation;
 }
 
 TEST(Simulator, StopEndsTheRunWithAFinishedRecording) {
