@@ -554,9 +554,10 @@ bool Search::stage(WorldState& world, int m, std::uint64_t step, Action& action)
   for (int c : comp_of) ++comp_size[static_cast<size_t>(c)];
   const double fx = world.floor.size_x / 2, fy = world.floor.size_y / 2;
   // Room for the goal at pose p: the floor within the goal's spread (plus an edge) of p is inside the floor
-  // and clear of obstacles and of the modules of assemblies (free modules drive away: they are the ones that
-  // dock), so the goal fits whichever of its modules p becomes and whichever way it grows, with room to
-  // drive round it. (Room only for the goal's own footprint, tried as a second grade, packed the copies of
+  // and clear of obstacles and of every other module, so the goal fits whichever of its modules p becomes
+  // and whichever way it grows, with room to drive round it. Free modules count: they leave only to dock,
+  // so one that stands where the assembly grows walls it in (ten free modules in a cluster around their
+  // build site found no plan at any budget; counted, the copy is started beside the cluster). (Room only for the goal's own footprint, tried as a second grade, packed the copies of
   // a crowded floor so close that their later approaches were blocked: 234 of 270 docks of the
   // 300-module run of docs/swarm.md against 265.)
   const double room = goal_spread_ + spec_.edge;
@@ -565,8 +566,7 @@ bool Search::stage(WorldState& world, int m, std::uint64_t step, Action& action)
     for (const Obstacle& o : world.obstacles)
       if ((o.center.head<2>() - p.head<2>()).norm() - 0.5 * o.size.head<2>().norm() < room) return false;
     for (int k = 0; k < world.size(); ++k)
-      if (k != m && comp_size[static_cast<size_t>(comp_of[static_cast<size_t>(k)])] > 1 &&
-          (world.modules[static_cast<size_t>(k)].T_world_module.translation().head<2>() - p.head<2>()).norm() < room)
+      if (k != m && (world.modules[static_cast<size_t>(k)].T_world_module.translation().head<2>() - p.head<2>()).norm() < room)
         return false;
     return true;
   };

@@ -1,3 +1,4 @@
+#include <fstream>
 // The simulation loop (simulator.hpp; docs/swarm.md, "Executing a plan", "Self-assembly").
 //
 // Per step: deaths due now; the coordinator's ready actions start; every module with something to do reads
@@ -105,25 +106,21 @@ class SiteGrid {
     ny_ = std::max(1, static_cast<int>(std::floor(floor.size_y / kPitch)));
     count_.assign(static_cast<size_t>(nx_) * static_cast<size_t>(ny_), 0);
   }
-  // A body of radius r at p, `tag` naming it for mostOpen (a module's index, or -1).
-  void add(const Eigen::Vector2d& p, double r, int tag = -1) {
-    bodies_.push_back({p, r, tag});
-    count(p, r, 1);
-  }
-  // `delta` on every cell within room + r of p (a body added, or, -1, left out for a while).
-  void count(const Eigen::Vector2d& p, double r, int delta) {
+  // A body of radius r at p: +1 on every cell within room + r of it.
+  void add(const Eigen::Vector2d& p, double r) {
+    bodies_.push_back({p, r});
     const double reach = room_ + r;
     const int i0 = std::max(0, cellOf(p.x() - reach, nx_)), i1 = std::min(nx_ - 1, cellOf(p.x() + reach, nx_) + 1);
     const int j0 = std::max(0, cellOf(p.y() - reach, ny_)), j1 = std::min(ny_ - 1, cellOf(p.y() + reach, ny_) + 1);
     for (int i = i0; i <= i1; ++i)
       for (int j = j0; j <= j1; ++j)
-        if ((centre(i, j) - p).norm() < reach) count_[index(i, j)] += delta;
+        if ((centre(i, j) - p).norm() < reach) ++count_[index(i, j)];
   }
   // With no free cell: the cell whose clearance (distance to the nearest body less its radius, at most
-  // kOpen; the bodies tagged in `skip` left out; the floor's edges count) less a tenth of its distance to p
-  // is largest, at least 0.3 m in from the floor's edges: the most open floor near p. The bodies are
-  // binned in squares of kOpen, so each cell looks at the nine squares around it.
-  Eigen::Vector2d mostOpen(const Eigen::Vector2d& p, const std::vector<int>& skip) const {
+  // kOpen; the floor's edges count) less a tenth of its distance to p is largest, at least 0.3 m in from
+  // the floor's edges: the most open floor near p. The bodies are binned in squares of kOpen, so each cell
+  // looks at the squares around it.
+  Eigen::Vector2d mostOpen(const Eigen::Vector2d& p) const {
     const int bx = std::max(1, static_cast<int>(std::ceil(2 * hx_ / kOpen))), by = std::max(1, static_cast<int>(std::ceil(2 * hy_ / kOpen)));
     const auto bin = [&](const Eigen::Vector2d& q) {
       return std::make_pair(std::clamp(static_cast<int>(std::floor((q.x() + hx_) / kOpen)), 0, bx - 1),
@@ -133,7 +130,6 @@ class SiteGrid {
     double r_max = 0;
     for (size_t k = 0; k < bodies_.size(); ++k) {
       const Body& b = bodies_[k];
-      if (b.tag >= 0 && std::find(skip.begin(), skip.end(), b.tag) != skip.end()) continue;
       const auto [u, v] = bin(b.p);
       bins[static_cast<size_t>(u) * static_cast<size_t>(by) + static_cast<size_t>(v)].push_back(k);
       r_max = std::max(r_max, b.r);
@@ -185,7 +181,6 @@ class SiteGrid {
   struct Body {
     Eigen::Vector2d p;
     double r;
-    int tag;
   };
   double room_, hx_, hy_;
   int nx_ = 1, ny_ = 1;
@@ -513,10 +508,12 @@ std::optional<Plan> Simulation::planCopies(std::string& reason, std::vector<int>
   }
   // Build sites (SiteGrid): a group of free modules starts its copy at the free cell nearest its centroid.
   const double upright_z = planner::uprightPose(*spec_, planner::Pose2::Zero()).translation().z();
+  // Two modules (or a module and a module's cube) whose centres are nearer than this may touch: cube against
+  // cube, turned, an edge times the square root of 2, and a centimetre for the wheels and the physics.
+  const double touching = spec_->edge * std::sqrt(2.0) + 0.01;
   const double body_radius = spec_->edge / std::sqrt(2.0);
   SiteGrid sites(now.floor, spread + spec_->edge);
-  for (int m = 0; m < now.size(); ++m)
-    sites.add(now.modules[static_cast<size_t>(m)].T_world_module.translation().head<2>(), body_radius, m);
+  for (const auto& m : now.modules) sites.add(m.T_world_module.translation().head<2>(), body_radius);
   for (const planner::Obstacle& o : now.obstacles) sites.add(o.center.head<2>(), 0.5 * o.size.head<2>().norm());
   for (int h : in_progress)
     if (const auto it = claims_.find(h); it != claims_.end())
@@ -579,15 +576,12 @@ std::optional<Plan> Simulation::planCopies(std::string& reason, std::vector<int>
     // for the copy, in its floor.
     std::optional<Eigen::Vector2d> site;
     if (group_comps[static_cast<size_t>(g)].size() == group_modules[static_cast<size_t>(g)].size()) {
-      for (int m : group_modules[static_cast<size_t>(g)])
-        sites.count(now.modules[static_cast<size_t>(m)].T_world_module.translation().head<2>(), body_radius, -1);
+      // The group's own modules count as bodies: they leave only to dock (planner/src/sequence.cpp, stage).
       site = sites.nearestFree(centroid);
-      for (int m : group_modules[static_cast<size_t>(g)])
-        sites.count(now.modules[static_cast<size_t>(m)].T_world_module.translation().head<2>(), body_radius, +1);
       // No cell with room all round (a crowded floor): the most open floor near the centroid, where the
       // planner starts the copy as near as it can.
-      if (!site) site = sites.mostOpen(centroid, group_modules[static_cast<size_t>(g)]);
-      if (site) {
+      if (!site) site = sites.mostOpen(centroid);
+      {
         const double r = spread + spec_->edge + 0.3;
         lo = lo.cwiseMin(*site - Eigen::Vector2d(r, r));
         hi = hi.cwiseMax(*site + Eigen::Vector2d(r, r));
@@ -610,8 +604,9 @@ std::optional<Plan> Simulation::planCopies(std::string& reason, std::vector<int>
         sub.obstacles.push_back(o);
     }
     // The modules of the world outside the group, on its floor, are obstacles of its plan (a module's cube,
-    // edge l, about its frame origin), except those within 0.12 m of one of the group's: a box touching
-    // the group would make its start invalid; the controllers resolve those.
+    // edge l, about its frame origin), except those that could touch one of the group's (centres nearer than
+    // touching, below): a box touching the group would make its start invalid, and every drive of that
+    // module with it; the controllers resolve those.
     const auto& members = group_modules[static_cast<size_t>(g)];
     for (int m = 0; m < now.size(); ++m) {
       if (std::find(members.begin(), members.end(), m) != members.end()) continue;
@@ -621,7 +616,7 @@ std::optional<Plan> Simulation::planCopies(std::string& reason, std::vector<int>
       bool near = false;
       for (int q : members)
         near = near || (now.modules[static_cast<size_t>(q)].T_world_module.translation().head<2>() -
-                        T.translation().head<2>()).norm() < 0.12;
+                        T.translation().head<2>()).norm() < touching;
       if (near) continue;
       planner::Obstacle o;
       o.name = "module " + now.modules[static_cast<size_t>(m)].id;
@@ -643,8 +638,7 @@ std::optional<Plan> Simulation::planCopies(std::string& reason, std::vector<int>
         // (cube against cube, turned: centres up to an edge times the square root of 2 apart) is left out.
         bool near = false;
         for (int m : members)
-          near = near || (now.modules[static_cast<size_t>(m)].T_world_module.translation().head<2>() - q.head<2>()).norm() <
-                             spec_->edge * std::sqrt(2.0) + 0.01;
+          near = near || (now.modules[static_cast<size_t>(m)].T_world_module.translation().head<2>() - q.head<2>()).norm() < touching;
         if (near) continue;
         planner::Obstacle o;
         o.name = "the floor of " + whose + "'s copy, " + std::to_string(sub.obstacles.size() + 1);
@@ -686,6 +680,10 @@ std::optional<Plan> Simulation::planCopies(std::string& reason, std::vector<int>
     }
     progress(physics_->time(), apart ? "taking a partly built assembly apart"
                                      : "group " + std::to_string(g + 1) + " of " + std::to_string(groups));
+    if (const char* dump = std::getenv("M2R_DUMP_GROUPS")) {  // TEMP-DEBUG
+      std::ofstream(std::string(dump) + "/group-" + std::to_string(pass) + "-" + std::to_string(g) + ".yaml") << planner::sceneToYaml(sub);
+      std::ofstream(std::string(dump) + "/site-" + std::to_string(pass) + "-" + std::to_string(g) + ".txt") << rq.build_site.transpose() << "\n";
+    }
     try {
       results[static_cast<size_t>(g)] =
           apart ? planner::planReconfiguration(sub, apartGoal(group_modules[static_cast<size_t>(g)]), rq)
@@ -949,18 +947,23 @@ void Simulation::repairGroups() {
 // Self-assembly, every action done and copies still missing: the modules left over (groups that could not
 // be planned, or dropped) are planned again, at most max_replans times. True when a new plan runs.
 bool Simulation::topUpCopies() {
-  if (topups_ >= opt_.max_replans || finalMatches()) return false;
-  ++topups_;
-  std::vector<int> fresh_groups;
   std::string reason;
-  std::optional<Plan> fresh = planCopies(reason, fresh_groups, {}, true);
-  if (!fresh || fresh->actions.empty()) {
-    // The run ends here: it says why (a planning that formed no group leaves its reason only here).
-    if (copies_note_.empty()) copies_note_ = reason;
-    return false;
+  // A planning whose groups all ran past their budgets of evaluations is tried again at once with the next,
+  // larger budget (each try is a top-up).
+  while (topups_ < opt_.max_replans && !finalMatches() && !opt_.stop.eval()) {
+    ++topups_;
+    std::vector<int> fresh_groups;
+    reason.clear();
+    std::optional<Plan> fresh = planCopies(reason, fresh_groups, {}, true);
+    if (fresh && !fresh->actions.empty()) {
+      recordReplan("every action done and copies still missing: the modules left over are planned again");
+      return adoptPlan(*fresh, reason, fresh_groups);
+    }
+    if (over_budget_groups_ == 0 || opt_.planning.max_evaluations > 0) break;
   }
-  recordReplan("every action done and copies still missing: the modules left over are planned again");
-  return adoptPlan(*fresh, reason, fresh_groups);
+  // The run ends here: it says why (a planning that formed no group leaves its reason only here).
+  if (copies_note_.empty()) copies_note_ = reason;
+  return false;
 }
 
 bool Simulation::replan() {
