@@ -441,27 +441,30 @@ TEST(Simulator, SelfAssemblyCopiesStartWithRoomApart) {
   }
 }
 
+// The YAML lines of a chain's docks: each of prefix2..prefixN with its C0 on the previous module's C2, N = 0.
+std::string chainDocks(const std::string& prefix, int n) {
+  std::string out;
+  for (int i = 2; i <= n; ++i)
+    out += "      - {active: " + prefix + std::to_string(i) + ", passive: " + prefix + std::to_string(i - 1) +
+           ", face: C2, orientation: 0}\n";
+  return out;
+}
+
 // A nine-module caterpillar walled in where it grows (a box right beyond its last module's C2) and one free
 // module, asked for one ten-module caterpillar: no plan of a few docks finishes it (it needs 8 undocks and 9
 // docks against a bound of 1), so the group finds none within its budgets; self-assembly then takes the
 // walled-in assembly apart (the planner's plan to ten free modules) and builds the copy from the free
 // modules elsewhere. Before, the run ended failed at its first planning.
-const char* kWalledInWorld = R"(name: walled-in
+std::string walledInWorld() {
+  return R"(name: walled-in
 floor: {size: [5, 3]}
 assemblies:
   - assembly:
       name: chain9
       modules: [c1, c2, c3, c4, c5, c6, c7, c8, c9]
       connections:
-      - {active: c2, passive: c1, face: C2, orientation: 0}
-      - {active: c3, passive: c2, face: C2, orientation: 0}
-      - {active: c4, passive: c3, face: C2, orientation: 0}
-      - {active: c5, passive: c4, face: C2, orientation: 0}
-      - {active: c6, passive: c5, face: C2, orientation: 0}
-      - {active: c7, passive: c6, face: C2, orientation: 0}
-      - {active: c8, passive: c7, face: C2, orientation: 0}
-      - {active: c9, passive: c8, face: C2, orientation: 0}
-    pose: {x: -1.0, y: 0.0, yaw: 0}
+)" + chainDocks("c", 9) +
+         R"(    pose: {x: -1.0, y: 0.0, yaw: 0}
   - {assembly: {modules: [f1]}, pose: {x: 1.5, y: 1.0, yaw: 0.3}}
 obstacles:
   - {name: wall, center: [-1.0, -0.97, 0.05], size: [0.4, 0.08, 0.1]}
@@ -472,19 +475,11 @@ goal:
     name: caterpillar10
     modules: [s1, s2, s3, s4, s5, s6, s7, s8, s9, s10]
     connections:
-      - {active: s2, passive: s1, face: C2, orientation: 0}
-      - {active: s3, passive: s2, face: C2, orientation: 0}
-      - {active: s4, passive: s3, face: C2, orientation: 0}
-      - {active: s5, passive: s4, face: C2, orientation: 0}
-      - {active: s6, passive: s5, face: C2, orientation: 0}
-      - {active: s7, passive: s6, face: C2, orientation: 0}
-      - {active: s8, passive: s7, face: C2, orientation: 0}
-      - {active: s9, passive: s8, face: C2, orientation: 0}
-      - {active: s10, passive: s9, face: C2, orientation: 0}
-)";
+)" + chainDocks("s", 10);
+}
 
 TEST(Simulator, SelfAssemblyTakesAWalledInAssemblyApart) {
-  const SimResult r = runRecorded(parseWorld(kWalledInWorld, "walled-in.yaml"), "walled-in").result;
+  const SimResult r = runRecorded(parseWorld(walledInWorld(), "walled-in.yaml"), "walled-in").result;
   SCOPED_TRACE(resultToJson(r));
   EXPECT_TRUE(r.completed);
   ASSERT_TRUE(r.final_matches_goal.value_or(false));
