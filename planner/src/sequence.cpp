@@ -549,17 +549,15 @@ bool Search::stage(WorldState& world, int m, std::uint64_t step, Action& action)
   const Pose2 here = floorPose(world.modules[static_cast<size_t>(m)].T_world_module);
   const Eigen::Vector2d site = req_.build_site;
   const double here_d = (here.head<2>() - site).norm();
-  const std::vector<int> comp_of = componentOf(world);
-  std::vector<int> comp_size(static_cast<size_t>(world.size()), 0);
-  for (int c : comp_of) ++comp_size[static_cast<size_t>(c)];
   const double fx = world.floor.size_x / 2, fy = world.floor.size_y / 2;
   // Room for the goal at pose p: the floor within the goal's spread (plus an edge) of p is inside the floor
   // and clear of obstacles and of every other module, so the goal fits whichever of its modules p becomes
   // and whichever way it grows, with room to drive round it. Free modules count: they leave only to dock,
   // so one that stands where the assembly grows walls it in (ten free modules in a cluster around their
-  // build site found no plan at any budget; counted, the copy is started beside the cluster). (Room only for the goal's own footprint, tried as a second grade, packed the copies of
-  // a crowded floor so close that their later approaches were blocked: 234 of 270 docks of the
-  // 300-module run of docs/swarm.md against 265.)
+  // build site found no plan at any budget; counted, the copy is started beside the cluster). Room only
+  // for the goal's own footprint, tried as a second grade, packed the copies of a crowded floor so close
+  // that their later approaches were blocked (234 of 270 docks of the 300-module run of docs/performance.md
+  // against 265).
   const double room = goal_spread_ + spec_.edge;
   const auto roomy = [&](const Pose2& p) {
     if (std::abs(p.x()) > fx - room || std::abs(p.y()) > fy - room) return false;

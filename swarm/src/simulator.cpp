@@ -1,4 +1,3 @@
-#include <fstream>
 // The simulation loop (simulator.hpp; docs/swarm.md, "Executing a plan", "Self-assembly").
 //
 // Per step: deaths due now; the coordinator's ready actions start; every module with something to do reads
@@ -555,6 +554,13 @@ std::optional<Plan> Simulation::planCopies(std::string& reason, std::vector<int>
     group_modules.push_back(comps[static_cast<size_t>(ci)]);
     disband.push_back(1);
   }
+  // A budget of evaluated successors (PlanRequest::max_evaluations), unless the caller set one: a group of
+  // |A| free modules that plans at all mostly needs about |A| evaluations (each dock one), and a group that
+  // fails would spend the whole time limit while the simulation waits. 4 |A| at first, four times more at
+  // each top-up (docs/swarm.md, "Self-assembly").
+  const int budget = opt_.planning.max_evaluations > 0
+                         ? opt_.planning.max_evaluations
+                         : static_cast<int>(std::min<std::int64_t>(std::int64_t{4} * k << (2 * std::min(topups_, 8)), 1000000));
   for (int g = 0; g < static_cast<int>(group_comps.size()); ++g) {
     if (g >= groups) {
       results.emplace_back();
@@ -581,11 +587,9 @@ std::optional<Plan> Simulation::planCopies(std::string& reason, std::vector<int>
       // No cell with room all round (a crowded floor): the most open floor near the centroid, where the
       // planner starts the copy as near as it can.
       if (!site) site = sites.mostOpen(centroid);
-      {
-        const double r = spread + spec_->edge + 0.3;
-        lo = lo.cwiseMin(*site - Eigen::Vector2d(r, r));
-        hi = hi.cwiseMax(*site + Eigen::Vector2d(r, r));
-      }
+      const double r = spread + spec_->edge + 0.3;
+      lo = lo.cwiseMin(*site - Eigen::Vector2d(r, r));
+      hi = hi.cwiseMax(*site + Eigen::Vector2d(r, r));
     }
     // A square floor around the group: its extent plus room to build the assembly (or, taking one apart,
     // room to park its modules at the border: planner/src/sequence.cpp, parkingPose), within the world's floor.
@@ -668,22 +672,13 @@ std::optional<Plan> Simulation::planCopies(std::string& reason, std::vector<int>
     for (int m : group_modules[static_cast<size_t>(g)])
       if (dead_[static_cast<size_t>(m)]) rq.inert.push_back(now.modules[static_cast<size_t>(m)].id);
     rq.seed = mixSeed(opt_.planning.seed, pass * 1000003 + static_cast<std::uint64_t>(g));
-    // A budget of evaluated successors (PlanRequest::max_evaluations), unless the caller set one: a group
-    // of |A| free modules that plans at all mostly needs about |A| evaluations (each dock one), and a group
-    // that fails would spend the whole time limit while the simulation waits. 4 |A| at first, four times
-    // more at each top-up, when the floor has cleared (docs/swarm.md, "Self-assembly").
-    if (rq.max_evaluations <= 0)
-      rq.max_evaluations = static_cast<int>(std::min<std::int64_t>(std::int64_t{4} * k << (2 * std::min(topups_, 8)), 1000000));
+    rq.max_evaluations = budget;
     if (opt_.stop.eval()) {
       errors[static_cast<size_t>(g)] = "stopped before it was planned";
       continue;
     }
     progress(physics_->time(), apart ? "taking a partly built assembly apart"
                                      : "group " + std::to_string(g + 1) + " of " + std::to_string(groups));
-    if (const char* dump = std::getenv("M2R_DUMP_GROUPS")) {  // TEMP-DEBUG
-      std::ofstream(std::string(dump) + "/group-" + std::to_string(pass) + "-" + std::to_string(g) + ".yaml") << planner::sceneToYaml(sub);
-      std::ofstream(std::string(dump) + "/site-" + std::to_string(pass) + "-" + std::to_string(g) + ".txt") << rq.build_site.transpose() << "\n";
-    }
     try {
       results[static_cast<size_t>(g)] =
           apart ? planner::planReconfiguration(sub, apartGoal(group_modules[static_cast<size_t>(g)]), rq)
@@ -736,7 +731,9 @@ std::optional<Plan> Simulation::planCopies(std::string& reason, std::vector<int>
     if (!r || r->verdict != planner::PlanVerdict::Planned) {
       // The other groups go on; the run says which could not be planned (copies_note_).
       ++unplanned;
-      if (r && r->verdict == planner::PlanVerdict::NoPlanInTime) ++over_budget_groups_;
+      // Past its budget of evaluations, not its time limit: a larger budget may plan it (the time limit
+      // depends on the machine's load, the budget does not).
+      if (r && r->verdict == planner::PlanVerdict::NoPlanInTime && r->evaluated >= budget) ++over_budget_groups_;
       if (first_unplanned.empty())
         first_unplanned = "the group of " + ids + " (" +
                           (r ? std::string(planner::toString(r->verdict)) + (r->reason.empty() ? "" : ": " + r->reason)
@@ -948,8 +945,8 @@ void Simulation::repairGroups() {
 // be planned, or dropped) are planned again, at most max_replans times. True when a new plan runs.
 bool Simulation::topUpCopies() {
   std::string reason;
-  // A planning whose groups all ran past their budgets of evaluations is tried again at once with the next,
-  // larger budget (each try is a top-up).
+  // A planning that planned nothing, some of its groups past their budgets of evaluations, is tried again at
+  // once with the next, larger budget (each try is a top-up).
   while (topups_ < opt_.max_replans && !finalMatches() && !opt_.stop.eval()) {
     ++topups_;
     std::vector<int> fresh_groups;

@@ -508,9 +508,10 @@ World randomWorld(const RandomWorldOptions& o) {
     w.goal.kind = GoalSpec::Kind::Copies;
     w.goal.assembly = std::move(snake);
     w.goal.count = n / o.group;
-    // Time enough to build them: self-assembly runs take about 200 simulated seconds per metre of the
-    // floor's side (docs/performance.md, "Swarm: the whole simulator"); the limit is twice that.
-    w.simulation.duration = std::max(w.simulation.duration, std::ceil(400 * side));
+    // Time enough to build them: self-assembly into ten-module caterpillars takes about 200 simulated
+    // seconds per metre of the floor's side (docs/performance.md, "Swarm: the whole simulator"; five-module
+    // ones far less); the limit is twice that, within what a world file may say.
+    w.simulation.duration = std::min(kMaxSimDuration, std::max(w.simulation.duration, std::ceil(400 * side)));
   }
   return w;
 }

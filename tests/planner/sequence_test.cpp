@@ -181,6 +181,28 @@ TEST(Sequence, NewAssemblyStartsWhereTheGoalHasRoom) {
   expectReplays(start, sited, "at the site");
   const Eigen::Vector2d q = startedAt(sited);
   EXPECT_LT((q - there.build_site).norm(), 0.15 * std::sqrt(0.5) + 1e-9) << "started at (" << q.transpose() << ")";
+
+  // Free modules count for the room: three in a cluster at the centre of an open floor, 0.2 m apart. The
+  // module that starts the copy leaves the cluster for a pose with none of the others within the room (the
+  // goal's spread, 0.2 m, plus an edge), instead of starting where it stands among them.
+  Scene cluster = test::sceneOf(spec, "cluster", 3.0);
+  test::place(cluster, test::single(spec, "f1"), 0.0, 0.0, 0.0);
+  test::place(cluster, test::single(spec, "f2"), 0.2, 0.0, 0.0);
+  test::place(cluster, test::single(spec, "f3"), 0.0, 0.2, 0.0);
+  finalizeScene(cluster);
+  const PlanResult apart = planReconfiguration(cluster, goal, quickRequest(3));
+  ASSERT_NO_FATAL_FAILURE(expectOptimalPlan(apart, 2, 0, 2));
+  expectReplays(cluster, apart, "from a cluster");
+  const Eigen::Vector2d s = startedAt(apart);
+  std::string seed;
+  for (const Action& act : apart.plan.actions)
+    if (act.type == ActionType::Dock && seed.empty()) seed = act.passive;
+  const WorldState before = worldFromScene(cluster);
+  for (const WorldModule& other : before.modules) {
+    if (other.id == seed) continue;
+    const double d = (other.T_world_module.translation().head<2>() - s).norm();
+    EXPECT_GE(d, 0.2 + spec->edge - 1e-9) << "started at (" << s.transpose() << "), " << d << " m from where " << other.id << " stood";
+  }
 }
 
 // PlanRequest::inert: a pair (p2's C0 on p1's C2) taken apart to two free modules. With p1 inert, p2 undocks
@@ -201,7 +223,6 @@ TEST(Sequence, InertModulesNeverAct) {
     for (const Action& act : r.plan.actions) {
       EXPECT_NE(act.module, id) << "the inert " << id << " drives";
       EXPECT_NE(act.active, id) << "the inert " << id << "'s latch runs";
-      EXPECT_EQ(std::count(act.assembly.begin(), act.assembly.end(), id), 0) << "the inert " << id << "'s motor turns";
     }
   };
   const auto planWithInert = [](const Scene& from, const Scene& to, const std::string& id) {

@@ -441,7 +441,8 @@ TEST(Simulator, SelfAssemblyCopiesStartWithRoomApart) {
   }
 }
 
-// The YAML lines of a chain's docks: each of prefix2..prefixN with its C0 on the previous module's C2, N = 0.
+// The YAML lines of a chain's docks: each of prefix2..prefix<n> with its C0 on the previous module's C2,
+// orientation 0.
 std::string chainDocks(const std::string& prefix, int n) {
   std::string out;
   for (int i = 2; i <= n; ++i)

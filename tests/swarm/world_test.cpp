@@ -381,6 +381,29 @@ TEST(World, RandomWorldGoalIsAStraightCaterpillar) {
   EXPECT_EQ(randomWorld(o).goal.kind, GoalSpec::Kind::None);
 }
 
+// With a goal, the world allows 400 simulated seconds per metre of the floor's side (at least the default,
+// at most what a world file may say); without one, the default. The floor's side is sqrt(N / density)
+// rounded up to the millimetre: 1 000 modules at 4 per m^2, 15.812 m, 6 325 s; 60, 3.873 m, 1 550 s; a
+// density of 1e-6, a 31.6 km floor, the file limit.
+TEST(World, RandomWorldDurationFitsItsGoal) {
+  RandomWorldOptions o;
+  o.modules = 1000;
+  o.group = 10;
+  EXPECT_DOUBLE_EQ(randomWorld(o).simulation.duration, 6325);
+  o.modules = 60;
+  o.group = 3;
+  EXPECT_DOUBLE_EQ(randomWorld(o).simulation.duration, 1550);
+  o.modules = 4;
+  o.group = 2;
+  EXPECT_DOUBLE_EQ(randomWorld(o).simulation.duration, SimSettings{}.duration);  // 1 m floor: the default
+  o.group = 0;
+  o.modules = 1000;
+  EXPECT_DOUBLE_EQ(randomWorld(o).simulation.duration, SimSettings{}.duration);
+  o.group = 10;
+  o.density = 1e-6;
+  EXPECT_DOUBLE_EQ(randomWorld(o).simulation.duration, kMaxSimDuration);
+}
+
 TEST(World, RandomWorldRefusesBadOptions) {
   RandomWorldOptions o;
   o.modules = 0;
