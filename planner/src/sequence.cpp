@@ -1000,11 +1000,7 @@ PlanResult Search::run() {
     }
   }
   goal_world_ = worldFromScene(goal_);
-  for (const auto& comp : components(goal_world_))
-    for (int a : comp)
-      for (int b : comp)
-        goal_spread_ = std::max(goal_spread_, (goal_world_.modules[static_cast<size_t>(a)].T_world_module.translation().head<2>() -
-                                               goal_world_.modules[static_cast<size_t>(b)].T_world_module.translation().head<2>()).norm());
+  goal_spread_ = floorSpread(goal_world_);
   goal_docks_ = labelledDocks(goal_world_.connections);
   mapper_ = std::make_unique<DockMapper>(group_, static_cast<int>(spec_.faces.size()), n, goal_docks_);
   const bool exact = n <= req_.exact_max_modules;

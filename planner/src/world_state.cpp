@@ -41,6 +41,16 @@ WorldState worldFromScene(const Scene& scene) {
   return w;
 }
 
+double floorSpread(const WorldState& world) {
+  double spread = 0;
+  for (const auto& comp : components(world))
+    for (int a : comp)
+      for (int b : comp)
+        spread = std::max(spread, (world.modules[static_cast<size_t>(a)].T_world_module.translation().head<2>() -
+                                   world.modules[static_cast<size_t>(b)].T_world_module.translation().head<2>()).norm());
+  return spread;
+}
+
 std::vector<std::vector<int>> components(const WorldState& world) {
   // Union-find over the docks; components come out ordered by their smallest member because modules are
   // visited in index order.

@@ -498,10 +498,7 @@ std::optional<Plan> Simulation::planCopies(std::string& reason, std::vector<int>
   double spread = 0;
   try {
     planner::finalizeScene(goal);
-    const planner::WorldState gw = planner::worldFromScene(goal);
-    for (const auto& a : gw.modules)
-      for (const auto& b : gw.modules)
-        spread = std::max(spread, (a.T_world_module.translation().head<2>() - b.T_world_module.translation().head<2>()).norm());
+    spread = planner::floorSpread(planner::worldFromScene(goal));
   } catch (const std::exception&) {
     // The planner reports the goal's problem for every group below.
   }
@@ -607,51 +604,41 @@ std::optional<Plan> Simulation::planCopies(std::string& reason, std::vector<int>
       if (std::abs(o.center.x()) < sx / 2 + o.size.norm() && std::abs(o.center.y()) < sy / 2 + o.size.norm())
         sub.obstacles.push_back(o);
     }
-    // The modules of the world outside the group, on its floor, are obstacles of its plan (a module's cube,
-    // edge l, about its frame origin), except those that could touch one of the group's (centres nearer than
-    // touching, below): a box touching the group would make its start invalid, and every drive of that
-    // module with it; the controllers resolve those.
+    // A module's cube (edge l about its frame origin) at world pose (x, y, z, yaw) as an obstacle of the
+    // group's plan, unless it lies off the group's floor or could touch one of the group's modules (centres
+    // nearer than `touching`): a box touching the group would make its start invalid, and every drive of
+    // that module with it.
     const auto& members = group_modules[static_cast<size_t>(g)];
+    const auto addCube = [&](const Eigen::Vector4d& q, std::string name) {
+      const Eigen::Vector2d p = q.head<2>() - c;
+      if (std::abs(p.x()) > sx / 2 + spec_->edge || std::abs(p.y()) > sy / 2 + spec_->edge) return;
+      for (int m : members)
+        if ((now.modules[static_cast<size_t>(m)].T_world_module.translation().head<2>() - q.head<2>()).norm() < touching)
+          return;
+      planner::Obstacle o;
+      o.name = std::move(name);
+      const double e = 0.98 * spec_->edge;
+      o.center = Eigen::Vector3d(p.x(), p.y(), q.z());
+      o.size = Eigen::Vector3d(e, e, e);
+      o.yaw = q.w();
+      sub.obstacles.push_back(o);
+    };
+    // The modules of the world outside the group, on its floor, where they stand (the controllers resolve
+    // the contacts of those left out).
     for (int m = 0; m < now.size(); ++m) {
       if (std::find(members.begin(), members.end(), m) != members.end()) continue;
       const auto& T = now.modules[static_cast<size_t>(m)].T_world_module;
-      const Eigen::Vector2d p = T.translation().head<2>() - c;
-      if (std::abs(p.x()) > sx / 2 + spec_->edge || std::abs(p.y()) > sy / 2 + spec_->edge) continue;
-      bool near = false;
-      for (int q : members)
-        near = near || (now.modules[static_cast<size_t>(q)].T_world_module.translation().head<2>() -
-                        T.translation().head<2>()).norm() < touching;
-      if (near) continue;
-      planner::Obstacle o;
-      o.name = "module " + now.modules[static_cast<size_t>(m)].id;
-      const double e = 0.98 * spec_->edge;
-      o.center = Eigen::Vector3d(p.x(), p.y(), T.translation().z());
-      o.size = Eigen::Vector3d(e, e, e);
-      o.yaw = planner::floorPose(T).z();
-      sub.obstacles.push_back(o);
+      addCube({T.translation().x(), T.translation().y(), T.translation().z(), planner::floorPose(T).z()},
+              "module " + now.modules[static_cast<size_t>(m)].id);
     }
     // The floor the other groups' copies will stand on (claims_ of the groups in progress, and of the groups
     // planned before this one in this pass): the same cubes, so that no copy is planned where another will
     // grow (without them the copies planned one after the other each took the nearest free floor, and a later
-    // copy, or a partly built one, found the end it grows from walled in by a finished one).
+    // copy, or a partly built one, found the end it grows from walled in by a finished one). A claim is where
+    // bodies will be, not where they are, so one a module of the group could touch is left out the same way.
     const auto claim = [&](const std::vector<Eigen::Vector4d>& cubes, const std::string& whose) {
-      for (const Eigen::Vector4d& q : cubes) {
-        const Eigen::Vector2d p = q.head<2>() - c;
-        if (std::abs(p.x()) > sx / 2 + spec_->edge || std::abs(p.y()) > sy / 2 + spec_->edge) continue;
-        // A claim is where bodies will be, not where they are: one that a module of the group could touch
-        // (cube against cube, turned: centres up to an edge times the square root of 2 apart) is left out.
-        bool near = false;
-        for (int m : members)
-          near = near || (now.modules[static_cast<size_t>(m)].T_world_module.translation().head<2>() - q.head<2>()).norm() < touching;
-        if (near) continue;
-        planner::Obstacle o;
-        o.name = "the floor of " + whose + "'s copy, " + std::to_string(sub.obstacles.size() + 1);
-        const double e = 0.98 * spec_->edge;
-        o.center = Eigen::Vector3d(p.x(), p.y(), q.z());
-        o.size = Eigen::Vector3d(e, e, e);
-        o.yaw = q.w();
-        sub.obstacles.push_back(o);
-      }
+      for (const Eigen::Vector4d& q : cubes)
+        addCube(q, "the floor of " + whose + "'s copy, " + std::to_string(sub.obstacles.size() + 1));
     };
     for (int h : in_progress) {
       const auto it = claims_.find(h);
@@ -743,33 +730,25 @@ std::optional<Plan> Simulation::planCopies(std::string& reason, std::vector<int>
     }
     const Eigen::Vector2d c = offsets[static_cast<size_t>(g)];
     const int id = next_group_++;
-    if (apart) {
-      disband_groups_.insert(id);
-      for (Action a : r->plan.actions) {
-        for (auto& p : a.drive_path) p.head<2>() += c;
-        for (auto& p : a.approach) p.head<2>() += c;
-        merged.actions.push_back(std::move(a));
-        action_groups.push_back(id);
-      }
-      merged.undocks += r->plan.undocks;
-      merged.docks += r->plan.docks;
-      continue;
-    }
-    claims_[id] = pass_claims[static_cast<size_t>(g)];
-    const std::string prefix = "g" + std::to_string(id) + ".";
     for (Action a : r->plan.actions) {
       for (auto& p : a.drive_path) p.head<2>() += c;
       for (auto& p : a.approach) p.head<2>() += c;
       merged.actions.push_back(std::move(a));
       action_groups.push_back(id);
     }
+    merged.docks += r->plan.docks;
+    merged.undocks += r->plan.undocks;
+    if (apart) {  // builds no copy: no goal assembly, no mapping, no claim
+      disband_groups_.insert(id);
+      continue;
+    }
+    claims_[id] = pass_claims[static_cast<size_t>(g)];
+    const std::string prefix = "g" + std::to_string(id) + ".";
     for (planner::PlacedAssembly pa : r->plan.goal.assemblies) {
       for (auto& id : pa.assembly.ids) id = prefix + id;
       merged.goal.assemblies.push_back(std::move(pa));
     }
     for (const auto& [from, to] : r->plan.mapping) merged.mapping[from] = prefix + to;
-    merged.docks += r->plan.docks;
-    merged.undocks += r->plan.undocks;
   }
   unplanned_groups_ = unplanned;
   if (unplanned > 0) {

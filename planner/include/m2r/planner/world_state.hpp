@@ -46,6 +46,9 @@ std::vector<int> componentOf(const WorldState& world);
 Assembly componentAssembly(const WorldState& world, const std::vector<int>& component);
 /// Motor angles of a component in componentAssembly() order.
 Eigen::VectorXd componentAlpha(const WorldState& world, const std::vector<int>& component);
+/// The largest floor (x, y) distance between the frame origins of two modules of one component, m: how far
+/// an assembly reaches from any of its modules (where one is built, docs/planner.md, "Dock").
+double floorSpread(const WorldState& world);
 
 /// Sets the component's motor angles and rests it on the floor: forward kinematics from its base
 /// (component[0], attitude and x, y kept), then the vertical drop of restOnFloor. Updates every
