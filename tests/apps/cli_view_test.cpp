@@ -375,21 +375,13 @@ TEST(CliView, ALongSnakeOverTheTableBudgetIsRefused) {
 
 // ---- Plans --------------------------------------------------------------------------------------------
 
-std::shared_ptr<const ModuleSpec> spec() { return test::builtinModuleSpec(); }
-using test::freeModule;
-
 double turnTime(double a, double b) { return std::abs(planner::angleDiff(a, b)) / planner::DriveLimits{}.turnRate(); }
 
 // Every action type (as tests/apps/report_plan_test.cpp's hand plan): m1 turns its joint there and back, m2
 // drives to the pre-dock pose of m1's first floor dock and docks, the pair turns its joints, m2 undocks.
 planner::Plan handPlan() {
   planner::Plan p;
-  planner::Scene s;
-  s.name = "two free modules";
-  s.spec = spec();
-  s.floor = {2.0, 2.0};
-  s.assemblies = {freeModule("m1", 0, 0, 0), freeModule("m2", 0.4, 0.3, 0.5)};
-  planner::finalizeScene(s);
+  const planner::Scene s = test::twoFreeModules();
   p.start = s;
   p.goal = s;
   const planner::WorldState w0 = planner::worldFromScene(p.start);

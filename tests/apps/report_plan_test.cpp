@@ -30,19 +30,6 @@ using planner::Action;
 using planner::ActionType;
 using planner::Pose2;
 
-std::shared_ptr<const ModuleSpec> spec() { return test::builtinModuleSpec(); }
-using test::freeModule;
-
-planner::Scene twoFree() {
-  planner::Scene s;
-  s.name = "two free modules";
-  s.spec = spec();
-  s.floor = {2.0, 2.0};
-  s.assemblies = {freeModule("m1", 0, 0, 0), freeModule("m2", 0.4, 0.3, 0.5)};
-  planner::finalizeScene(s);
-  return s;
-}
-
 double turnTime(double a, double b) { return std::abs(planner::angleDiff(a, b)) / planner::DriveLimits{}.turnRate(); }
 
 // The plan: turn m1's joint there and back, drive m2 to the pre-dock pose of m1's first floor dock (turn,
@@ -55,7 +42,7 @@ struct HandPlan {
 HandPlan handPlan() {
   HandPlan h;
   planner::Plan& p = h.result.plan;
-  p.start = twoFree();
+  p.start = test::twoFreeModules();
   p.goal = p.start;
   const planner::WorldState w0 = planner::worldFromScene(p.start);
   const auto docks = planner::floorDocks(w0);
@@ -311,7 +298,7 @@ TEST(PlanReport, AVerdictWithoutPlanShowsTheReasonAndTheScenes) {
   planner::PlanResult r;
   r.verdict = planner::PlanVerdict::GoalInfeasible;
   r.reason = "the goal overloads m3's joint: load ratio 1.42";
-  const planner::Scene s = twoFree();
+  const planner::Scene s = test::twoFreeModules();
   PlanReportInput in;
   in.result = &r;
   in.start = &s;

@@ -26,4 +26,15 @@ inline planner::PlacedAssembly freeModule(const std::string& id, double x, doubl
   return pa;
 }
 
+/// The hand-made plans' scene: free modules m1 at (0, 0, 0) and m2 at (0.4, 0.3, 0.5) on a 2 x 2 m floor.
+inline planner::Scene twoFreeModules() {
+  planner::Scene s;
+  s.name = "two free modules";
+  s.spec = builtinModuleSpec();
+  s.floor = {2.0, 2.0};
+  s.assemblies = {freeModule("m1", 0, 0, 0), freeModule("m2", 0.4, 0.3, 0.5)};
+  planner::finalizeScene(s);
+  return s;
+}
+
 }  // namespace m2r::test

@@ -18,25 +18,30 @@ def cli_error(m2r_cli, *args):
     return lines[0][len("m2r: error: "):]
 
 
+def raises_cli_message(m2r_cli, load, path, *cli_args):
+    """load(str(path)) raises m2r.InputError whose text is the CLI's message for `m2r *cli_args`
+    (default: validate path); returns the error."""
+    expected = cli_error(m2r_cli, *(cli_args or ("validate", path)))
+    with pytest.raises(m2r.InputError) as e:
+        load(str(path))
+    assert str(e.value) == expected
+    return e.value
+
+
 @pytest.mark.parametrize("path", BAD, ids=[p.name for p in BAD])
 def test_bad_assemblies_raise_the_cli_message(path, m2r_cli):
-    expected = cli_error(m2r_cli, "validate", path)
-    with pytest.raises(m2r.InputError) as e:
-        m2r.load_assembly(str(path))
-    assert str(e.value) == expected
-    assert isinstance(e.value, Exception) and not isinstance(e.value, ValueError)
-    if e.value.file:
-        assert str(e.value).startswith(e.value.file + ":")
-    if e.value.line > 0:
-        assert f":{e.value.line}:" in str(e.value)
+    err = raises_cli_message(m2r_cli, m2r.load_assembly, path)
+    assert isinstance(err, Exception) and not isinstance(err, ValueError)
+    if err.file:
+        assert str(err).startswith(err.file + ":")
+    if err.line > 0:
+        assert f":{err.line}:" in str(err)
 
 
 def test_missing_file_and_folder(m2r_cli, tmp_path):
     for path in (tmp_path / "nothere.yaml", tmp_path):
-        expected = cli_error(m2r_cli, "kinematics", path)  # a command that reads an assembly only
-        with pytest.raises(m2r.InputError) as e:
-            m2r.load_assembly(str(path))
-        assert str(e.value) == expected
+        # kinematics: a command that reads an assembly only
+        raises_cli_message(m2r_cli, m2r.load_assembly, path, "kinematics", path)
 
 
 def test_bad_module_file(m2r_cli, tmp_path, source_dir):
@@ -47,29 +52,19 @@ def test_bad_module_file(m2r_cli, tmp_path, source_dir):
     bad.write_text(text.replace("    mass: 0.5 ", "    mass: -0.5 ", 1))
     asm = tmp_path / "one.yaml"
     asm.write_text("name: one\nmodules: [m1]\n")
-    expected = cli_error(m2r_cli, "validate", asm, "--module", bad)
-    with pytest.raises(m2r.InputError) as e:
-        m2r.load_module(str(bad))
-    assert str(e.value) == expected
-    assert e.value.file == str(bad) and e.value.line > 0
+    err = raises_cli_message(m2r_cli, m2r.load_module, bad, "validate", asm, "--module", bad)
+    assert err.file == str(bad) and err.line > 0
 
 
 def test_bad_scene_and_world(m2r_cli, tmp_path):
     scene = tmp_path / "scene.yaml"
     scene.write_text("name: s\nfloor: {size: [2, 2]}\nassemblies:\n  - assembly: {name: a, modules: [m1]}\n"
                      "    pose: {x: 5, y: 0, yaw: 0}\n")
-    expected = cli_error(m2r_cli, "validate", scene)
-    with pytest.raises(m2r.InputError) as e:
-        m2r.load_scene(str(scene))
-    assert str(e.value) == expected
+    raises_cli_message(m2r_cli, m2r.load_scene, scene)
     world = tmp_path / "world.yaml"
     world.write_text("floor: {size: [2, 2]}\nassemblies:\n  - assembly: {name: a, modules: [m1]}\n"
                      "    pose: {x: 0, y: 0, yaw: 0}\nsimulation: {time_step: -1}\n")
-    expected = cli_error(m2r_cli, "validate", world)
-    with pytest.raises(m2r.InputError) as e:
-        m2r.load_world(str(world))
-    assert str(e.value) == expected
-    assert e.value.line == 5
+    assert raises_cli_message(m2r_cli, m2r.load_world, world).line == 5
 
 
 def test_bad_recording_and_plan(tmp_path):
