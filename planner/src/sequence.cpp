@@ -509,7 +509,8 @@ bool Search::evalUndock(Node& node, const WorldState& before, std::uint64_t step
   const Connection c = before.connections[static_cast<size_t>(node.move.connection)];
   const auto comps = components(before);
   const std::vector<int> comp = comps[static_cast<size_t>(componentOf(before)[static_cast<size_t>(c.active)])];
-  for (size_t k = 0; k < comp.size() && !holdsInert(comp); ++k) {
+  const size_t turnable = holdsInert(comp) ? 0 : comp.size();  // no joint of an assembly with an inert module
+  for (size_t k = 0; k < turnable; ++k) {
     for (double v : req_.joint_grid) {
       const Eigen::VectorXd alpha0 = componentAlpha(before, comp);
       if (std::abs(alpha0[static_cast<Eigen::Index>(k)] - v) < 1e-9) continue;
@@ -539,9 +540,9 @@ bool Search::evalUndock(Node& node, const WorldState& before, std::uint64_t step
 //
 // A pose with room for the goal comes first (the goal's spread around it clear, see roomy below), since an
 // assembly grows from the module it starts at and one started beside a wall of other bodies could not be
-// finished (a crowded floor: the simulator's self-assembly,
-// docs/swarm.md). Where it already stands with that room and no pose with room is 0.05 m nearer the site,
-// it stays; where no pose has the room, the rule above applies alone.
+// finished (a crowded floor: the simulator's self-assembly, docs/swarm.md). Where it already stands with
+// that room and no pose with room is 0.05 m nearer the site, it stays; where no pose has the room, the rule
+// above applies alone.
 bool Search::stage(WorldState& world, int m, std::uint64_t step, Action& action) {
   const double inset = 0.3, pitch = 0.15, clearance = 0.3;
   const double hx = world.floor.size_x / 2 - inset, hy = world.floor.size_y / 2 - inset;

@@ -298,7 +298,7 @@ class Simulation {
   std::string copies_note_;  // self-assembly: what the last planning could not cover (groups without a plan)
   int unplanned_groups_ = 0;  // self-assembly: groups the last planCopies formed and could not plan
   int over_budget_groups_ = 0;  // ... of which past their budget of evaluations (a larger one may plan them)
-  std::set<std::vector<int>> failed_apart_;  // assemblies (sorted modules) whose taking apart found no plan
+  std::set<std::vector<int>> failed_apart_;  // assemblies (components(): sorted modules) whose taking apart found no plan
   std::map<std::string, int> index_;
   SimResult result_;
 };
@@ -416,20 +416,21 @@ std::optional<Plan> Simulation::planCopies(std::string& reason, std::vector<int>
   // Assemblies (not copies) with a dead module and a living one whose latch could release it: their
   // living modules are freed by a plan of their own (the dead ones inert: PlanRequest::inert).
   std::vector<int> dead_partials;
-  for (size_t ci = 0; ci < comps.size(); ++ci) {
-    const auto& comp = comps[ci];
-    if (codes[ci] == want || comp.size() < 2) continue;
-    bool any_dead = false, busy = false;
-    for (int m : comp) {
-      any_dead = any_dead || dead_[static_cast<size_t>(m)];
-      busy = busy || unavailable[static_cast<size_t>(m)];
-    }
-    bool releasable = false;
+  {
+    const std::vector<int> comp_of = planner::componentOf(now);
+    std::vector<char> living_latch(comps.size(), 0);  // by component: a dock whose active module is alive
     for (const Connection& cn : now.connections)
-      releasable = releasable || (std::find(comp.begin(), comp.end(), cn.active) != comp.end() && !dead_[static_cast<size_t>(cn.active)]);
-    std::vector<int> key = comp;
-    std::sort(key.begin(), key.end());
-    if (any_dead && !busy && releasable && !failed_apart_.count(key)) dead_partials.push_back(static_cast<int>(ci));
+      if (!dead_[static_cast<size_t>(cn.active)]) living_latch[static_cast<size_t>(comp_of[static_cast<size_t>(cn.active)])] = 1;
+    for (size_t ci = 0; ci < comps.size(); ++ci) {
+      const auto& comp = comps[ci];  // sorted: the key of failed_apart_
+      if (codes[ci] == want || !living_latch[ci] || failed_apart_.count(comp)) continue;
+      bool any_dead = false, busy = false;
+      for (int m : comp) {
+        any_dead = any_dead || dead_[static_cast<size_t>(m)];
+        busy = busy || unavailable[static_cast<size_t>(m)];
+      }
+      if (any_dead && !busy) dead_partials.push_back(static_cast<int>(ci));
+    }
   }
   for (size_t ci = 0; ci < comps.size() && missing > 0; ++ci) {
     const auto& comp = comps[ci];
@@ -707,9 +708,7 @@ std::optional<Plan> Simulation::planCopies(std::string& reason, std::vector<int>
       bool usable = r && r->verdict == planner::PlanVerdict::Planned;
       for (size_t a = 0; usable && a < r->plan.actions.size(); ++a) usable = !deadActor(r->plan.actions[a]);
       if (!usable) {  // it stays as it is, and is not tried again
-        std::vector<int> key = group_modules[static_cast<size_t>(g)];
-        std::sort(key.begin(), key.end());
-        failed_apart_.insert(key);
+        failed_apart_.insert(group_modules[static_cast<size_t>(g)]);  // one component, sorted
         continue;
       }
     }
