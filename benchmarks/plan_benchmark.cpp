@@ -53,11 +53,7 @@ using namespace m2r;
 std::shared_ptr<const ModuleSpec> builtin() { return std::make_shared<const ModuleSpec>(defaultModuleSpec()); }
 
 // Contact statics at zero angles, the floor load case's verdict (apps/m2r/cmd_enumerate.cpp, useFloor).
-dynamics::ContactStaticsResult floorVerdict(const KinematicTree& tree) {
-  const dynamics::Model model = dynamics::buildModel(tree);
-  dynamics::ContactStaticsData data(model);
-  return dynamics::contactStatics(model, data, Eigen::VectorXd::Zero(model.nq));
-}
+using planner::test::floorVerdict;
 
 // Every module stands on its wheels when the assembly rests on the floor at zero angles (--upright).
 bool everyModuleUpright(const Assembly& a) {
@@ -73,51 +69,19 @@ bool everyModuleUpright(const Assembly& a) {
 // `count` feasible trees of n modules drawn uniformly from the enumeration (reservoir sampling, seeded);
 // with `upright`, from those whose every module stands on its wheels.
 std::vector<Assembly> drawFromEnumeration(int n, int count, std::uint64_t seed, bool upright) {
-  EnumerationRequest req;
-  req.modules = n;
-  req.level = EnumerationLevel::Feasible;
-  req.list = true;
-  req.load_case = LoadCase::Floor;
-  req.exact_load_ratio = false;
-  req.gravity = dynamics::kStandardGravity;
-  req.floor_verdict = [](const KinematicTree& tree, std::shared_ptr<void>&) {
-    const dynamics::ContactStaticsResult r = floorVerdict(tree);
-    return FloorVerdict{r.stable, r.load_ratio};
-  };
-  const Enumerator e(builtin(), req);
   std::mt19937_64 rng(seed);
   std::vector<Assembly> sample;
   std::uint64_t seen = 0;
-  auto offer = [&](const FoundAssembly& f) {
-    if (f.kind != FoundAssembly::Kind::Tree) return;
-    if (upright && !everyModuleUpright(f.assembly)) return;
+  planner::test::forEachFeasibleTree(n, [&](const Assembly& a) {
+    if (upright && !everyModuleUpright(a)) return;
     ++seen;
     if (sample.size() < static_cast<size_t>(count)) {
-      sample.push_back(f.assembly);
+      sample.push_back(a);
     } else {
       const std::uint64_t j = std::uniform_int_distribution<std::uint64_t>(0, seen - 1)(rng);
-      if (j < static_cast<std::uint64_t>(count)) sample[j] = f.assembly;
+      if (j < static_cast<std::uint64_t>(count)) sample[j] = a;
     }
-  };
-  for (const FoundAssembly& f : e.prelude().found) offer(f);
-  std::vector<int> shards(static_cast<size_t>(e.numShards()));
-  for (int i = 0; i < e.numShards(); ++i) shards[static_cast<size_t>(i)] = i;
-  RunOptions opt;
-  opt.threads = 1;
-  opt.keep_found = false;
-  // Shards finish in any order; their assemblies are offered in shard order so that the draw is the same
-  // for a seed whatever the timing.
-  std::map<int, std::vector<FoundAssembly>> pending;
-  int next = 0;
-  EnumerationCallbacks cb;
-  cb.on_shard_done = [&](int shard, const ShardResult& r) {
-    pending[shard] = r.found;
-    while (pending.count(next)) {
-      for (const FoundAssembly& f : pending[next]) offer(f);
-      pending.erase(next++);
-    }
-  };
-  runEnumeration(e, shards, opt, cb);
+  });
   std::shuffle(sample.begin(), sample.end(), rng);
   std::cerr << "plan_benchmark: n = " << n << ": " << count << " of " << seen << " feasible trees of the enumeration\n";
   return sample;
@@ -231,6 +195,7 @@ int main(int argc, char** argv) {
   int pairs = 50, enumerate_max = 8;
   std::uint64_t seed = 1;
   double time_limit = 10;
+  double relaxed_time_limit = planner::PlanRequest{}.relaxed_time_limit;
   std::string log_path;
   bool free_start = false, upright = false;
   app.add_flag("--upright", upright, "Draw only configurations whose every module stands on its wheels on the floor");
@@ -241,6 +206,9 @@ int main(int argc, char** argv) {
   app.add_option("--time-limit", time_limit, "Seconds per plan (default 10)")->check(CLI::PositiveNumber);
   app.add_option("--log", log_path, "Write one JSON line per run here");
   app.add_option("--enumerate-max", enumerate_max, "Draw from the enumeration up to this n, random trees beyond (default 8)");
+  app.add_option("--relaxed-time-limit", relaxed_time_limit,
+                 "Seconds of the relaxed search before the full one, 0 for none (default: PlanRequest's)")
+      ->check(CLI::NonNegativeNumber);
   CLI11_PARSE(app, argc, argv);
 
   std::ofstream log;
@@ -276,6 +244,7 @@ int main(int argc, char** argv) {
       planner::PlanRequest req;
       req.seed = seed + static_cast<std::uint64_t>(p);
       req.time_limit = time_limit;
+      req.relaxed_time_limit = relaxed_time_limit;
       const auto t0 = std::chrono::steady_clock::now();
       const planner::PlanResult res = planner::planReconfiguration(start, goal, req);
       r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

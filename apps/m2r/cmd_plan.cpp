@@ -117,6 +117,13 @@ int runPlan(const PlanArgs& args) {
     j["docks"] = plan.docks;
     j["undocks"] = plan.undocks;
     j["lower_bound"] = result.lower_bound;
+    // The relaxed search's cheapest cost (docs/planner.md, "The relaxed search"), part of lower_bound; null
+    // where it did not finish.
+    if (result.relaxed_bound >= 0) {
+      j["relaxed_bound"] = result.relaxed_bound;
+    } else {
+      j["relaxed_bound"] = nullptr;
+    }
     // How far the plan may be from the minimum: docks + undocks - the proven lower bound (0 when the count
     // is proven minimal by the bound; without a plan, null).
     if (planned) {
@@ -354,7 +361,7 @@ void addPlanCommand(CLI::App& app, int& exit_code) {
       ->check(nonEmptyText());
   sub->add_flag("--no-replay", args->no_replay, "Do not replay the plan for the report");
   sub->add_flag("--json", args->json,
-                "Print {feasible, verdict, reason, steps, docks, undocks, lower_bound, gap, optimal, planning_seconds, duration_s, expanded, seed}");
+                "Print {feasible, verdict, reason, steps, docks, undocks, lower_bound, relaxed_bound, gap, optimal, planning_seconds, duration_s, expanded, seed}");
   sub->callback([args, &exit_code] { exit_code = runPlan(*args); });
 }
 

@@ -29,6 +29,8 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 constexpr double kPoseTol = 1e-6;
+// Cheapest plans the relaxed search hands to the full one to follow (Search::followGuide).
+constexpr int kRelaxedPlans = 8;
 
 void appendInt(std::string& out, long long v) {
   char buf[24];
@@ -51,8 +53,11 @@ struct Move {
   enum Kind { Root, Undock, Dock, Close } kind = Root;
   int connection = -1;                  // Undock: index into the parent's connections
   int passive = -1, face = -1, orientation = 0;  // Dock, Close
-  int active = -1;                      // Close: the module whose C0 closes the ring
-  int joint_module = -1;                // Dock: the target's joint turned first (-1: none)
+  int active = -1;                      // Close: the module whose C0 closes the ring; Dock (the relaxed search
+                                        // and its guides): the free module that docks (-1: the nearest)
+  int joint_module = -1;                // Dock: the target's joint turned first; Undock (the relaxed search and
+                                        // the guides it gives): the component's joint turned first (-1: the
+                                        // full search tries the plain undock, then each joint)
   double joint_value = 0;
 };
 
@@ -94,12 +99,16 @@ struct OpenEntry {
 
 class Search {
  public:
-  Search(const Scene& start, const Scene& goal, const PlanRequest& request, bool use_heuristic)
-      : start_(start), goal_(goal), req_(request), use_h_(use_heuristic), t0_(Clock::now()),
+  Search(const Scene& start, const Scene& goal, const PlanRequest& request, bool use_heuristic, bool relaxed = false)
+      : start_(start), goal_(goal), req_(request), use_h_(use_heuristic), relaxed_(relaxed), t0_(Clock::now()),
         spec_(*start.spec), group_(deriveModuleSymmetry(*start.spec)),
         checker_(*start.spec, start.floor, start.obstacles) {}
 
   PlanResult run();
+  /// The relaxed search's cheapest plans, as moves (relaxed searches only; the first is the one run() found).
+  const std::vector<std::vector<Move>>& relaxedPlans() const { return relaxed_plans_; }
+  /// Move sequences the full search follows, with every check, before it searches (followGuide).
+  void setGuides(std::vector<std::vector<Move>> guides) { guides_ = std::move(guides); }
 
  private:
   // --- the geometric layer -------------------------------------------------------------------------------
@@ -117,6 +126,12 @@ class Search {
   std::optional<Pose2> parkingPose(const WorldState& world, int module);
   bool drive(const WorldState& world, int module, const Pose2& from, const Pose2& to, std::uint64_t step, Action& action);
   bool evaluate(Node& node, const Node& parent);
+  bool evaluateRelaxed(Node& node, const WorldState& before);
+  bool prepare(PlanResult& result);
+  bool relaxedGoal(const Node& node);
+  // The relaxed search's collision checks: one assembly alone on an unbounded floor.
+  WorldCollisionChecker& intrinsicChecker();
+  std::unique_ptr<WorldCollisionChecker> intrinsic_checker_;
   bool splitRests(const WorldState& before, int connection);
   bool evalUndock(Node& node, const WorldState& before, std::uint64_t step);
   bool undockAfter(Node& node, WorldState& world, std::uint64_t step);
@@ -126,21 +141,40 @@ class Search {
 
   // --- the combinatorial layer ---------------------------------------------------------------------------
   std::string stateKey(const std::vector<Connection>& connections, const std::vector<double>& alpha) const;
+  std::string nodeKey(const WorldState& world) const;
   int heuristic(const std::vector<Connection>& connections);
   void expand(int index);
   void push(Node node);
   bool finish(int index, PlanResult& result);
+  bool followGuide(const std::vector<Move>& moves, PlanResult& result);
+  std::vector<Move> movesTo(int index) const;
+  std::vector<std::vector<Move>> relaxed_plans_;
+  std::vector<std::vector<Move>> guides_;
+  // Set while a guide is followed: an undock that names no joint is the plain undock only.
+  bool exact_moves_ = false;
+  // Set while a guide's dock is followed: the motor angle of the free module the guide docks.
+  double guide_alpha_ = std::nan("");
+  struct RelaxedAnswer {
+    enum Status { Solved, DeadEnd, Unknown } status = Unknown;
+    int distance = 0;  // Solved: the fewest docks + undocks of a relaxed plan
+  };
+  RelaxedAnswer relaxedSearch();
 
   const Scene& start_;
   const Scene& goal_;
   PlanRequest req_;
   bool use_h_;
+  // The relaxed search (PlanRequest::relaxed_time_limit, evaluateRelaxed): the same moves with only the
+  // checks that depend on the assemblies involved alone; every joint variant of an undock and every kind of
+  // free module of a dock is a successor of its own, and the state key holds every module's attitude.
+  bool relaxed_;
   Clock::time_point t0_;
   const ModuleSpec& spec_;
   ModuleSymmetryGroup group_;
   WorldCollisionChecker checker_;
   std::unique_ptr<DockMapper> mapper_;
   WorldState goal_world_;
+  WorldState start_world_;
   std::vector<LabelledDock> goal_docks_;
   double weight_ = 1.0;
   DriveLimits limits_;
@@ -194,6 +228,23 @@ std::string Search::stateKey(const std::vector<Connection>& connections, const s
   key += '|';
   // The joint grid (and any start angle) to 1e-6 rad.
   for (double a : alpha) appendInt(key, std::llround(a * 1e6));
+  return key;
+}
+
+// The key of an evaluated state. The relaxed search adds every module's attitude up to its yaw (world up in
+// the module frame): without it two states of the same docks and angles whose assemblies rest in different
+// attitudes would be one, and a state the full search reaches could be missed.
+std::string Search::nodeKey(const WorldState& world) const {
+  std::vector<double> a;
+  for (const WorldModule& m : world.modules) a.push_back(m.alpha);
+  std::string key = stateKey(world.connections, a);
+  if (relaxed_) {
+    key += '^';
+    for (const WorldModule& m : world.modules) {
+      const Eigen::Vector3d up = m.T_world_module.linear().transpose().col(2);
+      for (int i = 0; i < 3; ++i) appendInt(key, std::llround(up[i] * 1e6));
+    }
+  }
   return key;
 }
 
@@ -496,7 +547,7 @@ bool Search::splitRests(const WorldState& before, int ci) {
 }
 
 bool Search::evalUndock(Node& node, const WorldState& before, std::uint64_t step) {
-  {
+  if (node.move.joint_module < 0) {
     WorldState world = before;
     const size_t mark = node.actions.size();
     if (undockAfter(node, world, step)) {
@@ -504,6 +555,7 @@ bool Search::evalUndock(Node& node, const WorldState& before, std::uint64_t step
       return true;
     }
     node.actions.resize(mark);
+    if (exact_moves_) return false;
   }
   // One joint of the component to a grid value first (e.g. to bring a leaf upright onto the floor).
   const Connection c = before.connections[static_cast<size_t>(node.move.connection)];
@@ -514,6 +566,9 @@ bool Search::evalUndock(Node& node, const WorldState& before, std::uint64_t step
     for (double v : req_.joint_grid) {
       const Eigen::VectorXd alpha0 = componentAlpha(before, comp);
       if (std::abs(alpha0[static_cast<Eigen::Index>(k)] - v) < 1e-9) continue;
+      // A move that names its joint (a relaxed plan followed, followGuide) turns that one only.
+      if (node.move.joint_module >= 0 && (comp[k] != node.move.joint_module || std::abs(node.move.joint_value - v) > 1e-9))
+        continue;
       if (secondsSince(t0_) > req_.time_limit || req_.stop.eval()) return false;
       Eigen::VectorXd target = alpha0;
       target[static_cast<Eigen::Index>(k)] = v;
@@ -544,6 +599,8 @@ bool Search::evalUndock(Node& node, const WorldState& before, std::uint64_t step
 // that room and no pose with room is 0.05 m nearer the site, it stays; where no pose has the room, the rule
 // above applies alone.
 bool Search::stage(WorldState& world, int m, std::uint64_t step, Action& action) {
+  // Only a module on its wheels drives (one lying on a side is docked where it lies).
+  if (!isUpright(world.modules[static_cast<size_t>(m)].T_world_module, kPoseTol)) return false;
   const double inset = 0.3, pitch = 0.15, clearance = 0.3;
   const double hx = world.floor.size_x / 2 - inset, hy = world.floor.size_y / 2 - inset;
   if (hx < 0 || hy < 0) return false;
@@ -623,6 +680,9 @@ bool Search::evalDock(Node& node, const WorldState& given, std::uint64_t step) {
     std::vector<std::pair<double, int>> free;
     for (const auto& comp : comps) {
       if (comp.size() != 1 || comp[0] == node.move.passive || inert(comp[0])) continue;
+      if (node.move.active >= 0 && comp[0] != node.move.active) continue;  // a move that names its module
+      if (!std::isnan(guide_alpha_) && std::abs(w.modules[static_cast<size_t>(comp[0])].alpha - guide_alpha_) > 1e-9)
+        continue;  // a followed guide: a module of the guide's kind (followGuide)
       const WorldModule& m = w.modules[static_cast<size_t>(comp[0])];
       if (!isUpright(m.T_world_module, kPoseTol)) continue;
       free.push_back({(m.T_world_module.translation().head<2>() - pre_dock.head<2>()).norm(), comp[0]});
@@ -728,6 +788,115 @@ bool Search::evalClose(Node& node, const WorldState& before) {
   return true;
 }
 
+// The relaxed search's evaluation: the world after the move with the checks of the full evaluation
+// (evalUndock, evalDock, evalClose) that depend on the assemblies involved alone, each at the move's end:
+// the joint turned first, the component rested anew (attitude of its base kept, dropped) stable, within
+// the ratings and clear of itself and the floor; a released single module upright at the floor; the face
+// dockable from the floor at the move's N, the docking module clear of the target's assembly at the
+// pre-dock pose, along the approach and docked, the merged assembly within the ratings; a closed ring
+// within the ratings. What depends on where things stand on the floor (other assemblies, obstacles, the
+// floor's edge, drives, parking) and the joint paths between the ends are not checked.
+bool Search::evaluateRelaxed(Node& node, const WorldState& before) {
+  WorldState world = before;
+  const Move& mv = node.move;
+  const auto comps0 = components(world);
+  const std::vector<int> cof0 = componentOf(world);
+  const auto holds = [&](const WorldState& w, const std::vector<int>& comp, const RestOnFloorResult& rest) {
+    if (!rest.stable) return false;
+    if (comp.size() > 1 && !statics(w, comp).ok) return false;
+    return !intrinsicChecker().check(componentWorld(w, comp)).collision;
+  };
+  if (mv.kind != Move::Close && mv.joint_module >= 0) {
+    const std::vector<int>& comp = comps0[static_cast<size_t>(cof0[static_cast<size_t>(mv.joint_module)])];
+    Eigen::VectorXd target = componentAlpha(world, comp);
+    target[std::find(comp.begin(), comp.end(), mv.joint_module) - comp.begin()] = mv.joint_value;
+    // A lone module's one joint has the straight line as its only path (planJoints): checked as the full
+    // search checks it, at the joint planner's resolution; a larger component only at the path's end.
+    std::vector<Eigen::VectorXd> line = {target};
+    if (comp.size() == 1) line = sampleJointPath({componentAlpha(world, comp), target}, req_.joints.resolution);
+    for (const Eigen::VectorXd& q : line) {
+      RestOnFloorResult rest;
+      try {
+        rest = setComponentJoints(world, comp, q);
+      } catch (const std::exception&) {
+        return false;
+      }
+      if (!holds(world, comp, rest)) return false;
+    }
+  }
+  if (mv.kind == Move::Undock) {
+    const Connection c = world.connections[static_cast<size_t>(mv.connection)];
+    world.connections.erase(world.connections.begin() + mv.connection);
+    const auto comps = components(world);
+    const std::vector<int> cof = componentOf(world);
+    for (int end : {c.active, c.passive}) {
+      const std::vector<int>& part = comps[static_cast<size_t>(cof[static_cast<size_t>(end)])];
+      if (part.size() == 1) {
+        const WorldModule& m = world.modules[static_cast<size_t>(part[0])];
+        if (!isUpright(m.T_world_module, kPoseTol) || std::abs(m.T_world_module.translation().z() - z_upright_) > kPoseTol)
+          return false;
+        continue;
+      }
+      RestOnFloorResult rest;
+      try {
+        rest = setComponentJoints(world, part, componentAlpha(world, part));
+      } catch (const std::exception&) {
+        return false;
+      }
+      if (!holds(world, part, rest)) return false;
+    }
+  } else if (mv.kind == Move::Dock) {
+    const auto fd = floorDockAtHeight(world, mv.passive, mv.face, h0_, req_.standoff);
+    if (!fd || fd->orientation != mv.orientation) return false;
+    std::vector<int> target = comps0[static_cast<size_t>(cof0[static_cast<size_t>(mv.passive)])];
+    const WorldState alone = componentWorld(world, target);
+    const double alpha = world.modules[static_cast<size_t>(mv.active)].alpha;
+    const int steps = std::max(1, static_cast<int>(std::ceil(req_.standoff / 0.005)));
+    for (int k = 0; k <= steps; ++k) {
+      const Pose2 p = fd->pre_dock + (fd->docked - fd->pre_dock) * (static_cast<double>(k) / steps);
+      const Eigen::Isometry3d T = k == steps ? fd->T_world_active : upright(p);
+      if (intrinsicChecker().checkModuleAt(alone, T, alpha, {}).collision) return false;
+    }
+    world.modules[static_cast<size_t>(mv.active)].T_world_module = fd->T_world_active;
+    world.connections.push_back({mv.active, mv.passive, mv.face, mv.orientation});
+    target.push_back(mv.active);
+    std::sort(target.begin(), target.end());
+    if (!statics(world, target).ok) return false;
+  } else if (mv.kind == Move::Close) {
+    world.connections.push_back({mv.active, mv.passive, mv.face, mv.orientation});
+    const std::vector<int>& comp = comps0[static_cast<size_t>(cof0[static_cast<size_t>(mv.active)])];
+    if (!statics(world, comp).ok) return false;
+  }
+  node.world = std::move(world);
+  return true;
+}
+
+// The relaxed search's goal test: the configuration is the goal's, and where the goal's angles differ, a
+// component that can move its joints (more than one module, none inert) holds them.
+bool Search::relaxedGoal(const Node& node) {
+  const auto iso = findIsomorphism(group_, static_cast<int>(spec_.faces.size()), node.world.size(),
+                                   labelledDocks(node.world.connections), goal_docks_);
+  if (!iso) return false;
+  for (const auto& comp : components(node.world)) {
+    if (comp.size() > 1 && !holdsInert(comp)) continue;
+    for (int u : comp) {
+      const double want = group_.elements[static_cast<size_t>(iso->element[static_cast<size_t>(u)])].axis_sign *
+                          goal_world_.modules[static_cast<size_t>(iso->goal_of[static_cast<size_t>(u)])].alpha;
+      if (std::abs(node.world.modules[static_cast<size_t>(u)].alpha - want) >= 1e-9) return false;
+    }
+  }
+  return true;
+}
+
+WorldCollisionChecker& Search::intrinsicChecker() {
+  if (!intrinsic_checker_) {
+    FloorSpec unbounded;
+    unbounded.size_x = unbounded.size_y = 1e6;
+    intrinsic_checker_ = std::make_unique<WorldCollisionChecker>(spec_, unbounded, std::vector<Obstacle>{});
+  }
+  return *intrinsic_checker_;
+}
+
 bool Search::evaluate(Node& node, const Node& parent) {
   const std::uint64_t step = node.seq;
   switch (node.move.kind) {
@@ -781,9 +950,13 @@ void Search::push(Node node) {
   } else {
     node.h = heuristic(conns);
   }
-  const std::string pkey = stateKey(conns, alpha);
-  if (auto it = best_open_g_.find(pkey); it != best_open_g_.end() && it->second <= node.g) return;
-  best_open_g_[pkey] = node.g;
+  // The relaxed search keys states by attitude too (nodeKey), which the move alone does not predict: its
+  // duplicates are dropped once evaluated (closed_).
+  if (!relaxed_) {
+    const std::string pkey = stateKey(conns, alpha);
+    if (auto it = best_open_g_.find(pkey); it != best_open_g_.end() && it->second <= node.g) return;
+    best_open_g_[pkey] = node.g;
+  }
   node.seq = ++seq_;
   const double f = node.g + weight_ * node.h;
   nodes_.push_back(std::move(node));
@@ -806,7 +979,19 @@ void Search::expand(int index) {
     n.move.kind = Move::Undock;
     n.move.connection = static_cast<int>(c);
     n.g = g + 1;
-    out.push_back(std::move(n));
+    out.push_back(n);
+    // The relaxed search: each joint the full search may turn before this undock (evalUndock), a successor
+    // of its own, since the full search takes whichever variant its geometry allows first.
+    if (!relaxed_) continue;
+    const std::vector<int>& comp = comps[static_cast<size_t>(cof[static_cast<size_t>(world.connections[c].active)])];
+    if (holdsInert(comp)) continue;
+    for (int m : comp)
+      for (double v : req_.joint_grid) {
+        if (std::abs(world.modules[static_cast<size_t>(m)].alpha - v) < 1e-9) continue;
+        n.move.joint_module = m;
+        n.move.joint_value = v;
+        out.push_back(n);
+      }
   }
   // Docks: only when some free module is there to drive.
   int free_count = 0;
@@ -893,7 +1078,90 @@ void Search::expand(int index) {
       }
     }
   }
+  // The relaxed search docks every free upright module in turn, where the full search takes the nearest
+  // that can drive. Free modules are not alike even at one motor angle: a component rests with the attitude
+  // of its lowest-indexed module kept (setComponentJoints), so which index docks decides which part stays
+  // put at every later joint turn.
+  if (relaxed_) {
+    std::vector<Node> docks;
+    for (Node& n : out) {
+      if (n.move.kind != Move::Dock) {
+        docks.push_back(std::move(n));
+        continue;
+      }
+      for (const auto& comp : comps) {
+        if (comp.size() != 1 || comp[0] == n.move.passive || inert(comp[0])) continue;
+        if (!isUpright(world.modules[static_cast<size_t>(comp[0])].T_world_module, kPoseTol)) continue;
+        Node d = n;
+        d.move.active = comp[0];
+        docks.push_back(std::move(d));
+      }
+    }
+    out = std::move(docks);
+  }
   for (Node& n : out) push(std::move(n));
+}
+
+// The moves from the root to node `index`.
+std::vector<Move> Search::movesTo(int index) const {
+  std::vector<Move> moves;
+  for (int i = index; i > 0; i = nodes_[static_cast<size_t>(i)].parent) moves.push_back(nodes_[static_cast<size_t>(i)].move);
+  std::reverse(moves.begin(), moves.end());
+  return moves;
+}
+
+// Follows `moves` from the root with the full evaluation of each (OMPL included) and the goal test at the
+// end: a relaxed plan (relaxedPlans) made real. False at the first move that fails, or when the end is not
+// the goal; the followed nodes stay out of the open list.
+bool Search::followGuide(const std::vector<Move>& given, PlanResult& result) {
+  std::vector<Move> moves = given;
+  int at = 0;
+  struct Following {  // exact_moves_ and guide_alpha_ hold only while the guide is followed
+    Search& s;
+    explicit Following(Search& search) : s(search) { s.exact_moves_ = true; }
+    ~Following() {
+      s.exact_moves_ = false;
+      s.guide_alpha_ = std::nan("");
+    }
+  } following(*this);
+  for (size_t i = 0; i < moves.size(); ++i) {
+    Move mv = moves[i];
+    if (secondsSince(t0_) > req_.time_limit || req_.stop.eval() ||
+        (req_.max_evaluations > 0 && evaluations_ >= req_.max_evaluations))
+      return false;
+    // A dock is made by the nearest free module of the guide's kind (its motor angle), as the search
+    // would: free modules of one angle are alike to the relaxed search, so the rest of the guide swaps
+    // the two modules' indices.
+    const int guided = mv.kind == Move::Dock ? mv.active : -1;
+    if (guided >= 0) {
+      guide_alpha_ = nodes_[static_cast<size_t>(at)].world.modules[static_cast<size_t>(guided)].alpha;
+      mv.active = -1;
+    }
+    Node n;
+    n.parent = at;
+    n.move = mv;
+    n.g = nodes_[static_cast<size_t>(at)].g + 1;
+    n.seq = ++seq_;
+    ++evaluated_;
+    ++evaluations_;
+    const bool ok = evaluate(n, nodes_[static_cast<size_t>(at)]);
+    guide_alpha_ = std::nan("");
+    if (!ok) return false;
+    if (guided >= 0) {
+      const int used = n.world.connections.back().active;
+      const auto swap = [&](int& m) { m = m == used ? guided : m == guided ? used : m; };
+      for (size_t j = i + 1; j < moves.size(); ++j) {
+        swap(moves[j].passive);
+        swap(moves[j].active);
+        swap(moves[j].joint_module);
+      }
+    }
+    n.evaluated = true;
+    n.key = nodeKey(n.world);
+    nodes_.push_back(std::move(n));
+    at = static_cast<int>(nodes_.size()) - 1;
+  }
+  return nodes_[static_cast<size_t>(at)].world.connections.size() == goal_docks_.size() && finish(at, result);
 }
 
 bool Search::finish(int index, PlanResult& result) {
@@ -952,8 +1220,52 @@ bool Search::finish(int index, PlanResult& result) {
   return true;
 }
 
-PlanResult Search::run() {
-  PlanResult result;
+// The relaxed search's A* from the start (relaxed_ only): weight 1 and the same consistent heuristic, so
+// the first goal popped is a cheapest relaxed plan; the loop goes on through the entries of that f for
+// other plans of the same cost (up to kRelaxedPlans), which the full search follows in turn.
+Search::RelaxedAnswer Search::relaxedSearch() {
+  Node root;
+  root.world = start_world_;
+  root.evaluated = true;
+  root.key = nodeKey(root.world);
+  root.h = heuristic(root.world.connections);
+  nodes_.push_back(std::move(root));
+  open_.push({static_cast<double>(nodes_[0].h), 0, 0, 0, 0, false});
+  RelaxedAnswer answer;
+  answer.status = RelaxedAnswer::DeadEnd;
+  while (!open_.empty()) {
+    const OpenEntry top = open_.top();
+    if (answer.status == RelaxedAnswer::Solved && top.f > answer.distance) break;  // no other plan this cheap
+    if ((req_.max_evaluations > 0 && evaluations_ >= req_.max_evaluations) || secondsSince(t0_) > req_.time_limit ||
+        req_.stop.eval()) {
+      if (answer.status != RelaxedAnswer::Solved) answer.status = RelaxedAnswer::Unknown;
+      break;
+    }
+    open_.pop();
+    Node& node = nodes_[static_cast<size_t>(top.node)];
+    if (!node.evaluated) {
+      ++evaluations_;
+      if (!evaluateRelaxed(node, nodes_[static_cast<size_t>(node.parent)].world)) continue;
+      node.evaluated = true;
+      node.key = nodeKey(node.world);
+    }
+    if (auto it = closed_.find(node.key); it != closed_.end() && it->second <= node.g) continue;
+    closed_[node.key] = node.g;
+    if (node.world.connections.size() == goal_docks_.size() && relaxedGoal(node)) {
+      answer.status = RelaxedAnswer::Solved;
+      answer.distance = node.g;
+      relaxed_plans_.push_back(movesTo(top.node));
+      if (static_cast<int>(relaxed_plans_.size()) >= kRelaxedPlans) break;
+      continue;
+    }
+    expand(top.node);
+  }
+  return answer;
+}
+
+// What every search needs before its first state: the module's constants, the start and goal checked
+// (Mismatch, GoalInfeasible: false with the verdict in `result`), the goal's docks, the bound, the weight.
+bool Search::prepare(PlanResult& result) {
   const int n = start_.moduleCount();
   limits_.max_speed = spec_.wheels.max_speed;
   limits_.track = spec_.wheels.track;
@@ -967,7 +1279,7 @@ PlanResult Search::run() {
     result.verdict = PlanVerdict::Mismatch;
     result.reason = "the start has " + std::to_string(n) + " modules, the goal " + std::to_string(goal_.moduleCount());
     result.planning_seconds = secondsSince(t0_);
-    return result;
+    return false;
   }
   const ModuleSpec& gs = *goal_.spec;
   if (gs.name != spec_.name || gs.mass() != spec_.mass() || gs.edge != spec_.edge || gs.faces.size() != spec_.faces.size() ||
@@ -976,7 +1288,7 @@ PlanResult Search::run() {
     result.reason = "the start's modules are " + spec_.name + " (" + spec_.source + "), the goal's " + gs.name + " (" +
                     gs.source + ")";
     result.planning_seconds = secondsSince(t0_);
-    return result;
+    return false;
   }
   // The goal on the floor, assembly by assembly: the automatic model and contact statics.
   for (const PlacedAssembly& pa : goal_.assemblies) {
@@ -997,7 +1309,7 @@ PlanResult Search::run() {
       }
       result.reason = why.str();
       result.planning_seconds = secondsSince(t0_);
-      return result;
+      return false;
     }
   }
   goal_world_ = worldFromScene(goal_);
@@ -1005,23 +1317,70 @@ PlanResult Search::run() {
   goal_docks_ = labelledDocks(goal_world_.connections);
   mapper_ = std::make_unique<DockMapper>(group_, static_cast<int>(spec_.faces.size()), n, goal_docks_);
   const bool exact = n <= req_.exact_max_modules;
-  weight_ = (exact || !use_h_) ? 1.0 : req_.anytime_weight;
+  weight_ = (exact || !use_h_ || relaxed_) ? 1.0 : req_.anytime_weight;
+  start_world_ = worldFromScene(start_);
+  if (!req_.inert.empty()) {
+    inert_.assign(static_cast<size_t>(start_world_.size()), 0);
+    for (const std::string& id : req_.inert)
+      if (const int m = start_world_.indexOf(id); m >= 0) inert_[static_cast<size_t>(m)] = 1;
+  }
+  return true;
+}
+
+PlanResult Search::run() {
+  PlanResult result;
+  if (!prepare(result)) return result;
+  if (relaxed_) {
+    // The relaxed search from the start: its cheapest plans (up to kRelaxedPlans) for the full search to
+    // follow, or the proof that there is none.
+    const RelaxedAnswer a = relaxedSearch();
+    result.expanded = expanded_;
+    result.evaluated = evaluations_;
+    result.planning_seconds = secondsSince(t0_);
+    if (a.status == RelaxedAnswer::Solved) {
+      // Read by planReconfigurationWith for its bound and guides, never returned: there is no plan.
+      result.verdict = PlanVerdict::Planned;
+      result.feasible = true;
+      result.optimal = true;
+      result.lower_bound = a.distance;
+    } else if (a.status == RelaxedAnswer::DeadEnd) {
+      result.verdict = PlanVerdict::Unreachable;
+      result.reason = "no sequence of the planner's actions reaches the goal, even without the checks that depend on "
+                      "where assemblies stand: the relaxed search expanded " + std::to_string(expanded_) +
+                      " states and checked " + std::to_string(evaluations_) + " successors before no state was left";
+    } else {
+      result.verdict = PlanVerdict::NoPlanInTime;
+      result.reason = "the relaxed search ended at its budget (" + std::to_string(expanded_) + " states expanded)";
+    }
+    return result;
+  }
 
   Node root;
-  root.world = worldFromScene(start_);
-  if (!req_.inert.empty()) {
-    inert_.assign(static_cast<size_t>(root.world.size()), 0);
-    for (const std::string& id : req_.inert)
-      if (const int m = root.world.indexOf(id); m >= 0) inert_[static_cast<size_t>(m)] = 1;
-  }
+  root.world = start_world_;
   root.evaluated = true;
-  std::vector<double> alpha;
-  for (const WorldModule& m : root.world.modules) alpha.push_back(m.alpha);
-  root.key = stateKey(root.world.connections, alpha);
+  root.key = nodeKey(root.world);
   root.h = mapper_->lowerBound(labelledDocks(root.world.connections));
   result.lower_bound = root.h;
   nodes_.push_back(std::move(root));
   open_.push({static_cast<double>(nodes_[0].h), 0, 0, 0, 0, false});
+
+  for (const std::vector<Move>& guide : guides_) {
+    if (followGuide(guide, result)) {
+      result.verdict = PlanVerdict::Planned;
+      result.feasible = true;
+      const int cost = result.plan.docks + result.plan.undocks;
+      result.optimal = cost == result.lower_bound;
+      result.plan.lower_bound = result.lower_bound;
+      result.plan.optimal = result.optimal;
+      result.reason = std::to_string(cost) + " docks + undocks (lower bound " + std::to_string(result.lower_bound) + ")";
+      result.expanded = expanded_;
+      result.evaluated = evaluations_;
+      result.planning_seconds = secondsSince(t0_);
+      result.plan.planning_seconds = result.planning_seconds;
+      return result;
+    }
+    result.plan = Plan{};
+  }
 
   bool timed_out = false;
   while (!open_.empty()) {
@@ -1068,9 +1427,7 @@ PlanResult Search::run() {
         continue;
       }
       node.evaluated = true;
-      std::vector<double> a;
-      for (const WorldModule& m : node.world.modules) a.push_back(m.alpha);
-      node.key = stateKey(node.world.connections, a);
+      node.key = nodeKey(node.world);
     }
     if (auto it = closed_.find(node.key); it != closed_.end() && it->second <= node.g) continue;
     closed_[node.key] = node.g;
@@ -1105,8 +1462,48 @@ PlanResult Search::run() {
 PlanResult detail::planReconfigurationWith(const Scene& start, const Scene& goal, const PlanRequest& request,
                                            bool use_heuristic) {
   if (!start.spec || !goal.spec) throw std::invalid_argument("planReconfiguration: a scene has no module spec");
-  Search search(start, goal, request, use_heuristic);
-  return search.run();
+  // The relaxed search first (docs/planner.md, "The relaxed search"): every plan of the full search is one
+  // of its plans, so where it finds none the goal is unreachable, and its cheapest cost bounds every plan.
+  // Its cheapest plans are followed first.
+  PlanResult relaxed;
+  std::unique_ptr<Search> relaxed_search;
+  // Not with a budget of evaluations: a search bounded by a count must end at the same point on every
+  // machine, and the relaxed search usually ends by its time.
+  if (use_heuristic && request.relaxed_time_limit > 0 && request.max_evaluations <= 0) {
+    PlanRequest rr = request;
+    rr.time_limit = std::min(request.relaxed_time_limit, request.time_limit / 4);
+    rr.max_evaluations = request.relaxed_max_evaluations;
+    relaxed_search = std::make_unique<Search>(start, goal, rr, true, true);
+    relaxed = relaxed_search->run();
+    if (relaxed.verdict == PlanVerdict::Unreachable || relaxed.verdict == PlanVerdict::GoalInfeasible ||
+        relaxed.verdict == PlanVerdict::Mismatch) {
+      relaxed.plan.planning_seconds = relaxed.planning_seconds;
+      return relaxed;
+    }
+    if (relaxed.verdict != PlanVerdict::Planned) relaxed_search.reset();  // ended at its budget
+  }
+  PlanRequest full = request;
+  full.time_limit = std::max(0.0, request.time_limit - relaxed.planning_seconds);
+  Search search(start, goal, full, use_heuristic);
+  if (relaxed_search) search.setGuides(relaxed_search->relaxedPlans());
+  PlanResult r = search.run();
+  r.planning_seconds += relaxed.planning_seconds;
+  r.plan.planning_seconds = r.planning_seconds;
+  r.relaxed_bound = relaxed.verdict == PlanVerdict::Planned ? relaxed.lower_bound : -1;
+  if (r.relaxed_bound >= r.lower_bound) {
+    r.lower_bound = r.relaxed_bound;
+    if (r.feasible) {
+      const int cost = r.plan.docks + r.plan.undocks;
+      // Every plan is a relaxed plan, so the bound cannot exceed a plan's cost; if it ever did (a check of
+      // evaluateRelaxed stricter than the full one), the plan's cost is what is proven.
+      r.lower_bound = std::min(r.lower_bound, cost);
+      r.optimal = r.optimal || cost == r.lower_bound;
+      r.plan.lower_bound = r.lower_bound;
+      r.plan.optimal = r.optimal;
+      r.reason = std::to_string(cost) + " docks + undocks (lower bound " + std::to_string(r.lower_bound) + ")";
+    }
+  }
+  return r;
 }
 
 PlanResult planReconfiguration(const Scene& start, const Scene& goal, const PlanRequest& request) {

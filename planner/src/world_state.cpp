@@ -123,6 +123,25 @@ Eigen::VectorXd componentAlpha(const WorldState& world, const std::vector<int>& 
   return alpha;
 }
 
+WorldState componentWorld(const WorldState& world, const std::vector<int>& component) {
+  WorldState out;
+  out.spec = world.spec;
+  out.floor = world.floor;
+  out.obstacles = world.obstacles;
+  std::vector<int> local(world.modules.size(), -1);
+  for (size_t k = 0; k < component.size(); ++k) {
+    local[static_cast<size_t>(component[k])] = static_cast<int>(k);
+    out.modules.push_back(world.modules[static_cast<size_t>(component[k])]);
+  }
+  for (Connection c : world.connections) {
+    if (local[static_cast<size_t>(c.active)] < 0 || local[static_cast<size_t>(c.passive)] < 0) continue;
+    c.active = local[static_cast<size_t>(c.active)];
+    c.passive = local[static_cast<size_t>(c.passive)];
+    out.connections.push_back(c);
+  }
+  return out;
+}
+
 RestOnFloorResult setComponentJoints(WorldState& world, const std::vector<int>& component,
                                      const Eigen::VectorXd& alpha) {
   if (alpha.size() != static_cast<Eigen::Index>(component.size()))

@@ -198,6 +198,9 @@ constexpr unsigned kPlanningIterations = 1000;
 constexpr double kPlanningSafetySeconds = 5.0;
 
 SimulateOptions deterministicPlanning(SimulateOptions o) {
+  // No relaxed search before a plan (PlanRequest::relaxed_time_limit): its guides change which plan is
+  // found, and the recordings of docs/swarm.md were made without it.
+  o.planning.relaxed_time_limit = 0;
   if (o.planning.drive.max_iterations == 0) {
     o.planning.drive.max_iterations = kPlanningIterations;
     o.planning.drive.time_limit = std::max(o.planning.drive.time_limit, kPlanningSafetySeconds);

@@ -66,9 +66,12 @@ json parseJson(const std::string& out) {
 }
 
 void expectPlanKeys(const json& j) {
-  for (const char* k : {"feasible", "verdict", "reason", "steps", "docks", "undocks", "lower_bound", "gap",
-                        "optimal", "planning_seconds", "duration_s", "expanded", "seed"})
+  for (const char* k : {"feasible", "verdict", "reason", "steps", "docks", "undocks", "lower_bound", "relaxed_bound",
+                        "gap", "optimal", "planning_seconds", "duration_s", "expanded", "seed"})
     EXPECT_TRUE(j.contains(k)) << k << " missing in " << j.dump();
+  // The relaxed search's bound is part of lower_bound (null where it did not finish).
+  if (j.contains("relaxed_bound") && !j["relaxed_bound"].is_null() && j.contains("lower_bound"))
+    EXPECT_LE(j["relaxed_bound"].get<int>(), j["lower_bound"].get<int>()) << j.dump();
 }
 
 // Plans START -> GOAL, checks the JSON and the files, replays the plan; returns the --json object.
@@ -124,6 +127,7 @@ TEST(CliPlan, MovingADockToAnotherFaceTakesAnUndockAndADock) {
   const json j = planAndReplay(f, "pair.yaml", "pair-side.yaml", "move");
   EXPECT_EQ(j["docks"].get<int>() + j["undocks"].get<int>(), 2);
   EXPECT_EQ(j["lower_bound"], 2);
+  EXPECT_EQ(j["relaxed_bound"], 2);  // the relaxed search found the same cheapest count
   EXPECT_TRUE(j["optimal"].get<bool>());
   std::filesystem::remove_all(f.dir);
 }

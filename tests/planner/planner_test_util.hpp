@@ -10,10 +10,15 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <functional>
+#include <map>
 #include <utility>
 #include <vector>
 
+#include "m2r/dynamics/contact_statics.hpp"
+#include "m2r/dynamics/model.hpp"
 #include "m2r/planner/scene.hpp"
+#include "m2r/topology/enumeration.hpp"
 #include "m2r/topology/canonical.hpp"
 
 namespace m2r::planner::test {
@@ -145,6 +150,51 @@ inline std::optional<Assembly> randomUprightTree(int n, std::mt19937_64& rng, co
     }
   }
   return std::nullopt;
+}
+
+// Contact statics of a tree resting on the floor at zero angles (the enumeration's floor load case).
+inline dynamics::ContactStaticsResult floorVerdict(const KinematicTree& tree) {
+  const dynamics::Model model = dynamics::buildModel(tree);
+  dynamics::ContactStaticsData data(model);
+  return dynamics::contactStatics(model, data, Eigen::VectorXd::Zero(model.nq));
+}
+
+// Every feasible tree of n built-in modules in the floor load case, in the enumeration's order whatever
+// the timing of its shards: what `m2r enumerate --modules n --list` lists (collision-free, non-isomorphic,
+// resting on its best base with s* <= 1), each named "n<n>-tree:<slot string>".
+inline void forEachFeasibleTree(int n, const std::function<void(const Assembly&)>& visit) {
+  EnumerationRequest req;
+  req.modules = n;
+  req.level = EnumerationLevel::Feasible;
+  req.list = true;
+  req.load_case = LoadCase::Floor;
+  req.exact_load_ratio = false;
+  req.gravity = dynamics::kStandardGravity;
+  req.floor_verdict = [](const KinematicTree& tree, std::shared_ptr<void>&) {
+    const dynamics::ContactStaticsResult r = floorVerdict(tree);
+    return FloorVerdict{r.stable, r.load_ratio};
+  };
+  const Enumerator e(std::make_shared<const ModuleSpec>(defaultModuleSpec()), req);
+  const auto offer = [&](const FoundAssembly& f) {
+    if (f.kind == FoundAssembly::Kind::Tree) visit(f.assembly);
+  };
+  for (const FoundAssembly& f : e.prelude().found) offer(f);
+  std::vector<int> shards(static_cast<size_t>(e.numShards()));
+  for (int i = 0; i < e.numShards(); ++i) shards[static_cast<size_t>(i)] = i;
+  RunOptions opt;
+  opt.threads = 1;
+  opt.keep_found = false;
+  std::map<int, std::vector<FoundAssembly>> pending;
+  int next = 0;
+  EnumerationCallbacks cb;
+  cb.on_shard_done = [&](int shard, const ShardResult& r) {
+    pending[shard] = r.found;
+    while (pending.count(next)) {
+      for (const FoundAssembly& f : pending[next]) offer(f);
+      pending.erase(next++);
+    }
+  };
+  runEnumeration(e, shards, opt, cb);
 }
 
 }  // namespace m2r::planner::test

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <map>
 #include <memory>
 #include <random>
 #include <stdexcept>
@@ -291,6 +292,7 @@ PlanResult compareWithBruteForce(const Scene& start, const Scene& goal, const Pl
   const int ca = astar.plan.docks + astar.plan.undocks, cb = brute.plan.docks + brute.plan.undocks;
   EXPECT_EQ(ca, cb) << what;
   EXPECT_LE(astar.lower_bound, ca) << what;
+  if (astar.relaxed_bound >= 0) EXPECT_LE(astar.relaxed_bound, cb) << what << ": the relaxed search's bound";
   EXPECT_TRUE(astar.optimal) << what;
   EXPECT_LE(astar.expanded, brute.expanded) << what;
   std::printf("  %s: cost %d, bound %d, expanded A* %d brute %d (%.2f s / %.2f s)\n", what.c_str(), ca,
@@ -340,10 +342,65 @@ TEST(Sequence, AStarAboveTheBoundEqualsBruteForce) {
   const auto g = randomUprightTree(4, rng, "g");
   ASSERT_TRUE(g.has_value());
   const Scene start = oneAssembly(*a, "start"), goal = oneAssembly(*g, "goal");
-  const PlanResult r = compareWithBruteForce(start, goal, quickRequest(seed), "seed 20 n=4");
+  // Without the relaxed search the bound is the mapping's, 2, and exhaustive A* proves the 4.
+  PlanRequest req = quickRequest(seed);
+  req.relaxed_time_limit = 0;
+  const PlanResult r = compareWithBruteForce(start, goal, req, "seed 20 n=4, no relaxed search");
   ASSERT_EQ(r.verdict, PlanVerdict::Planned) << r.reason;
-  EXPECT_GT(r.plan.docks + r.plan.undocks, r.lower_bound);
+  const int cost = r.plan.docks + r.plan.undocks;
+  EXPECT_GT(cost, r.lower_bound);
   EXPECT_TRUE(r.optimal);  // n <= exact_max_modules: proven by the search, not by the bound
+  EXPECT_EQ(r.relaxed_bound, -1);
+  // With it, the relaxed search's cheapest cost is the 4: the bound proves it, and the full search follows
+  // the relaxed plan without expanding a state.
+  const PlanResult q = compareWithBruteForce(start, goal, quickRequest(seed), "seed 20 n=4");
+  ASSERT_EQ(q.verdict, PlanVerdict::Planned) << q.reason;
+  EXPECT_EQ(q.relaxed_bound, cost);
+  EXPECT_EQ(q.lower_bound, cost);
+  EXPECT_EQ(q.plan.lower_bound, cost);
+  EXPECT_TRUE(q.optimal);
+  EXPECT_EQ(q.expanded, 0);
+}
+
+// Four-module trees of the enumeration (what `m2r enumerate --modules 4 --list` lists), by name.
+const Assembly& enumeratedTree(const std::string& name) {
+  static const std::map<std::string, Assembly> trees = [] {
+    std::map<std::string, Assembly> m;
+    test::forEachFeasibleTree(4, [&m](const Assembly& a) { m.emplace(a.name, a); });
+    return m;
+  }();
+  const auto it = trees.find(name);
+  if (it == trees.end()) throw std::runtime_error("no feasible four-module tree " + name);
+  return it->second;
+}
+
+// Pairs of the planning benchmark (docs/performance.md) that the relaxed search proves unreachable: a
+// rolled module that no joint of the grid brings onto its wheels, a dock no upright approach makes. The
+// uniform-cost search without it, over every successor and with every check, must agree; the last pair
+// took the full search 2 s to prove.
+TEST(Sequence, RelaxedSearchProvesUnreachableAsTheBruteForceDoes) {
+  const std::vector<std::pair<std::string, std::string>> pairs = {
+      {"n4-tree:--01---1----", "n4-tree:--0--0--0---"},
+      {"n4-tree:--1--0-1----", "n4-tree:-1-0---0----"},
+      {"n4-tree:-1-1---1----", "n4-tree:--100-------"},
+      {"n4-tree:-11----1----", "n4-tree:--1--0-1----"},
+      {"n4-tree:-1-0---0----", "n4-tree:--000-------"},
+  };
+  for (const auto& [from, to] : pairs) {
+    SCOPED_TRACE(from + " -> " + to);
+    const Scene start = oneAssembly(enumeratedTree(from), "start", {}, 4.0);
+    const Scene goal = oneAssembly(enumeratedTree(to), "goal", {}, 4.0);
+    PlanRequest req = quickRequest(1);
+    req.time_limit = 60;
+    req.relaxed_time_limit = 15;  // a quarter of the 60 s: room for its 20 000 evaluations on a slow machine
+    const PlanResult r = planReconfiguration(start, goal, req);
+    EXPECT_EQ(r.verdict, PlanVerdict::Unreachable) << r.reason;
+    EXPECT_NE(r.reason.find("relaxed search"), std::string::npos) << r.reason;
+    const PlanResult brute = detail::planReconfigurationWith(start, goal, req, false);
+    EXPECT_EQ(brute.verdict, PlanVerdict::Unreachable) << brute.reason;
+    std::printf("  %s -> %s: relaxed %.3f s (%d states), uniform cost %.3f s (%d states)\n", from.c_str(), to.c_str(),
+                r.planning_seconds, r.expanded, brute.planning_seconds, brute.expanded);
+  }
 }
 
 // The snake of examples/ rolls every other module a quarter turn about the chain: such a module can

@@ -45,6 +45,18 @@ struct PlanRequest {
   /// Up to this many modules the search is exhaustive up to the bound (proven minimal); beyond, weighted A*
   /// (anytime) with the bound and gap reported.
   int exact_max_modules = 8;
+  /// Seconds of the relaxed search run before the full one (0: none), at most a quarter of time_limit and
+  /// counted in it. It makes the same moves with only the checks that depend on the assemblies involved
+  /// alone (no other assembly, obstacle, floor edge, drive or joint path between the ends): where it finds
+  /// no plan the verdict is Unreachable at once, its cheapest cost is a lower bound on every plan
+  /// (PlanResult::relaxed_bound), and the full search first follows its cheapest plans (docs/planner.md,
+  /// "The relaxed search").
+  double relaxed_time_limit = 0.25;
+  /// Its budget of evaluated successors (0: no limit but the time), like max_evaluations; it ends at the
+  /// budget or the time, whichever comes first (on the 2-core machine of docs/performance.md 20 000
+  /// evaluations take about 1 s for four modules, longer for more, so the time usually ends it). It does not
+  /// run when max_evaluations > 0: a search bounded by a count ends at the same point on every machine.
+  int relaxed_max_evaluations = 20000;
   double anytime_weight = 2.0;     ///< heuristic weight beyond exact_max_modules
   /// Motor angles the search may set a joint to before a dock or an undock, rad.
   std::vector<double> joint_grid = {-1.5707963267948966, 0.0, 1.5707963267948966};
@@ -77,8 +89,9 @@ struct PlanResult {
   std::string reason;           ///< one sentence (for GoalInfeasible: the joint and its load ratio)
   Plan plan;                    ///< the actions (empty unless Planned)
   int lower_bound = 0;          ///< proven lower bound on docks + undocks
+  int relaxed_bound = -1;       ///< the relaxed search's cheapest cost (-1: it did not finish or did not run)
   bool optimal = false;
-  int expanded = 0;             ///< search states expanded
+  int expanded = 0;             ///< search states expanded (the relaxed search's not counted)
   int evaluated = 0;            ///< evaluations of successors run (PlanRequest::max_evaluations)
   double planning_seconds = 0;
   Scene final_scene;            ///< the scene the plan ends in (Planned only)

@@ -44,6 +44,10 @@ std::vector<int> componentOf(const WorldState& world);
 /// The assembly of one component: ids and docks from the world, base = component[0], T_world_base its
 /// pose, validated with finalizeAssembly(). Module i of the assembly is component[i].
 Assembly componentAssembly(const WorldState& world, const std::vector<int>& component);
+/// The world of one component alone: its modules in component order (module i is component[i]), their poses
+/// and angles, the docks between them re-indexed; floor and obstacles copied (a checker built with another
+/// floor, as the relaxed search's, ignores them).
+WorldState componentWorld(const WorldState& world, const std::vector<int>& component);
 /// Motor angles of a component in componentAssembly() order.
 Eigen::VectorXd componentAlpha(const WorldState& world, const std::vector<int>& component);
 /// The largest floor (x, y) distance between the frame origins of two modules of one component, m: how far
