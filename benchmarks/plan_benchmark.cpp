@@ -21,7 +21,7 @@
 // side, which the planner's action model cannot release or right.
 //
 //   m2r_bench_plan [--modules 4,6,8,10,12] [--pairs 50] [--seed 1] [--time-limit 10] [--log FILE.jsonl]
-//                  [--enumerate-max 8] [--free-start] [--upright]
+//                  [--enumerate-max 8] [--free-start] [--upright] [--relaxed-time-limit S]
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 #include <unistd.h>
