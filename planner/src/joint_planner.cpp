@@ -12,6 +12,7 @@
 #include <ompl/base/MotionValidator.h>
 #include <ompl/base/PlannerTerminationCondition.h>
 #include <ompl/base/ScopedState.h>
+#include <ompl/base/spaces/RealVectorStateProjections.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/geometric/PathSimplifier.h>
@@ -56,6 +57,21 @@ bool segmentValid(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const Join
   }
   return true;
 }
+
+// The joint box. Its default projection keeps the first (at most two) joints instead of OMPL's random
+// projection of a space of more than two dimensions: RRTConnect and PRM use no projection, and the random
+// one costs an SVD (Eigen's JacobiSVD compiled into libompl) and random draws at every setup. Under the
+// sanitizers that SVD is not even safe: libompl's Eigen template code binds to the instrumented copy in
+// our binaries and frees memory the other one allocated (AddressSanitizer: bad-free).
+class JointBoxSpace : public ob::RealVectorStateSpace {
+ public:
+  using ob::RealVectorStateSpace::RealVectorStateSpace;
+  void registerProjections() override {
+    std::vector<unsigned int> kept = {0};
+    if (getDimension() > 1) kept.push_back(1);
+    registerDefaultProjection(std::make_shared<ob::RealVectorOrthogonalProjectionEvaluator>(this, kept));
+  }
+};
 
 Eigen::VectorXd toVector(const ob::State* state, unsigned n) {
   const auto* rv = state->as<ob::RealVectorStateSpace::StateType>();
@@ -222,7 +238,7 @@ JointPlanResult planJointPath(const Eigen::VectorXd& lower, const Eigen::VectorX
     detail::silenceOmpl();
     ompl::RNG::setSeed(detail::omplSeed(request.seed));
     const auto dims = static_cast<unsigned>(n);
-    auto space = std::make_shared<ob::RealVectorStateSpace>(dims);
+    auto space = std::make_shared<JointBoxSpace>(dims);
     ob::RealVectorBounds bounds(dims);
     for (unsigned i = 0; i < dims; ++i) {
       bounds.setLow(i, lower[i]);
