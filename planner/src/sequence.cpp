@@ -109,6 +109,14 @@ class Search {
   const std::vector<std::vector<Move>>& relaxedPlans() const { return relaxed_plans_; }
   /// Move sequences the full search follows, with every check, before it searches (followGuide).
   void setGuides(std::vector<std::vector<Move>> guides) { guides_ = std::move(guides); }
+  /// The bound of "The bound" (docs/planner.md) at the start: the most docks a mapping can keep.
+  int mappingBound() const {
+    const int n = start_.moduleCount();
+    if (n != goal_.moduleCount()) return 0;
+    const WorldState s = worldFromScene(start_), g = worldFromScene(goal_);
+    return DockMapper(group_, static_cast<int>(spec_.faces.size()), n, labelledDocks(g.connections))
+        .lowerBound(labelledDocks(s.connections));
+  }
 
  private:
   // --- the geometric layer -------------------------------------------------------------------------------
@@ -1485,7 +1493,11 @@ PlanResult detail::planReconfigurationWith(const Scene& start, const Scene& goal
   PlanRequest full = request;
   full.time_limit = std::max(0.0, request.time_limit - relaxed.planning_seconds);
   Search search(start, goal, full, use_heuristic);
-  if (relaxed_search) search.setGuides(relaxed_search->relaxedPlans());
+  // Its plans are followed only where its bound is above the mapping's: there the search would first have
+  // to exhaust the f-layers below it. Where the two agree (a build from free modules, most upright pairs)
+  // the search finds its own plan as fast, and that one is kept (a followed plan may order the same docks
+  // otherwise, e.g. grow two branches in turn).
+  if (relaxed_search && relaxed.lower_bound > search.mappingBound()) search.setGuides(relaxed_search->relaxedPlans());
   PlanResult r = search.run();
   r.planning_seconds += relaxed.planning_seconds;
   r.plan.planning_seconds = r.planning_seconds;
