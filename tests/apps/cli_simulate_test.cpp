@@ -93,12 +93,14 @@ TEST(CliSimulate, SigintStopsTheRunCleanly) {
 
 TEST(CliSimulate, BadInputIsExitTwo) {
   const auto dir = tempDir("cli_simulate_bad");
-  // A plan for other modules than the world's.
+  // A plan for other modules than the world's (0.12 s in Release, about 3.5 s under the sanitizers: the
+  // time limit leaves room for a loaded machine).
   const std::string plan = (dir / "plan.json").string();
-  ASSERT_EQ(runM2r("plan examples/scenes/caterpillar.yaml examples/assemblies/quadruped.yaml --time-limit 5 -o '" +
+  ASSERT_EQ(runM2r("plan examples/scenes/caterpillar.yaml examples/assemblies/quadruped.yaml --time-limit 30 -o '" +
                    plan + "'")
                 .exit_code,
             0);
+  ASSERT_TRUE(std::filesystem::exists(plan)) << "m2r plan found no plan within its time limit";
   CliResult r = runM2r("simulate " + kWorld + " --plan '" + plan + "'");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("not the world's"), std::string::npos) << r.err;
