@@ -48,6 +48,18 @@ std::vector<LabelledDock> labelledDocks(const std::vector<Connection>& connectio
   return out;
 }
 
+// A plan in result.plan (finish): the verdict, its optimality (`proven` by the search, or by the bound)
+// and the reason.
+void markPlanned(PlanResult& result, bool proven) {
+  const int cost = result.plan.docks + result.plan.undocks;
+  result.verdict = PlanVerdict::Planned;
+  result.feasible = true;
+  result.optimal = proven || cost == result.lower_bound;
+  result.plan.lower_bound = result.lower_bound;
+  result.plan.optimal = result.optimal;
+  result.reason = std::to_string(cost) + " docks + undocks (lower bound " + std::to_string(result.lower_bound) + ")";
+}
+
 // A move of the combinatorial layer; its geometry is worked out when the state is popped (lazy evaluation).
 struct Move {
   enum Kind { Root, Undock, Dock, Close } kind = Root;
@@ -107,15 +119,14 @@ class Search {
   PlanResult run();
   /// The relaxed search's cheapest plans, as moves (relaxed searches only; the first is the one run() found).
   const std::vector<std::vector<Move>>& relaxedPlans() const { return relaxed_plans_; }
-  /// Move sequences the full search follows, with every check, before it searches (followGuide).
-  void setGuides(std::vector<std::vector<Move>> guides) { guides_ = std::move(guides); }
-  /// The bound of "The bound" (docs/planner.md) at the start: the most docks a mapping can keep.
-  int mappingBound() const {
-    const int n = start_.moduleCount();
-    if (n != goal_.moduleCount()) return 0;
-    const WorldState s = worldFromScene(start_), g = worldFromScene(goal_);
-    return DockMapper(group_, static_cast<int>(spec_.faces.size()), n, labelledDocks(g.connections))
-        .lowerBound(labelledDocks(s.connections));
+  /// Move sequences of cost `bound` (the relaxed search's plans) that the full search follows, with every
+  /// check, before it searches (followGuide), where `bound` is above its own bound at the start: there it
+  /// would first have to exhaust the f-layers below it. Where the two agree (a build from free modules, most
+  /// upright pairs) it finds its own plan as fast, and that one is kept (a followed plan may order the same
+  /// docks otherwise, e.g. grow two branches in turn).
+  void setGuides(std::vector<std::vector<Move>> guides, int bound) {
+    guides_ = std::move(guides);
+    guide_bound_ = bound;
   }
 
  private:
@@ -158,6 +169,7 @@ class Search {
   std::vector<Move> movesTo(int index) const;
   std::vector<std::vector<Move>> relaxed_plans_;
   std::vector<std::vector<Move>> guides_;
+  int guide_bound_ = -1;
   // Set while a guide is followed: an undock that names no joint is the plain undock only.
   bool exact_moves_ = false;
   // Set while a guide's dock is followed: the motor angle of the free module the guide docks.
@@ -196,6 +208,22 @@ class Search {
   // and an inert motor holds its angle).
   bool holdsInert(const std::vector<int>& comp) const {
     return std::any_of(comp.begin(), comp.end(), [this](int m) { return inert(m); });
+  }
+  // A single module released where it is: on its wheels at the floor (it is not dropped).
+  bool standsOnWheels(const WorldModule& m) const {
+    return isUpright(m.T_world_module, kPoseTol) && std::abs(m.T_world_module.translation().z() - z_upright_) <= kPoseTol;
+  }
+  // Module `alpha` touches something of `world` (but `ignore`) at the pre-dock pose of `fd`, along the
+  // straight approach (every 5 mm) or docked.
+  bool approachCollides(WorldCollisionChecker& checker, const WorldState& world, const FloorDock& fd, double alpha,
+                        const std::vector<int>& ignore) const {
+    if (checker.checkModuleAt(world, fd.T_world_active, alpha, ignore).collision) return true;
+    const int steps = std::max(1, static_cast<int>(std::ceil(req_.standoff / 0.005)));
+    for (int s = 0; s < steps; ++s) {
+      const Pose2 p = fd.pre_dock + (fd.docked - fd.pre_dock) * (static_cast<double>(s) / steps);
+      if (checker.checkModuleAt(world, upright(p), alpha, ignore).collision) return true;
+    }
+    return false;
   }
   Eigen::Isometry3d upright(const Pose2& p) const {
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
@@ -484,10 +512,7 @@ bool Search::undockAfter(Node& node, WorldState& world, std::uint64_t step) {
   for (const std::vector<int>* part : {&pa, &pp}) {
     if (part->size() == 1) {
       // One module: it stands on its wheels where it is (it is not dropped: the floor must already carry it).
-      const WorldModule& m = world.modules[static_cast<size_t>((*part)[0])];
-      if (!isUpright(m.T_world_module, kPoseTol)) return false;
-      if (std::abs(m.T_world_module.translation().z() - z_upright_) > kPoseTol)
-        return false;
+      if (!standsOnWheels(world.modules[static_cast<size_t>((*part)[0])])) return false;
     } else if (!restedValid(world, *part, componentAlpha(world, *part), false)) {
       return false;
     }
@@ -543,10 +568,7 @@ bool Search::splitRests(const WorldState& before, int ci) {
   for (int end : {c.active, c.passive}) {
     const std::vector<int>& part = comps[static_cast<size_t>(comp_of[static_cast<size_t>(end)])];
     if (part.size() == 1) {
-      const WorldModule& m = world.modules[static_cast<size_t>(part[0])];
-      if (!isUpright(m.T_world_module, kPoseTol) ||
-          std::abs(m.T_world_module.translation().z() - z_upright_) > kPoseTol)
-        return false;
+      if (!standsOnWheels(world.modules[static_cast<size_t>(part[0])])) return false;
     } else if (!restedValid(world, part, componentAlpha(world, part), false)) {
       return false;
     }
@@ -714,14 +736,7 @@ bool Search::evalDock(Node& node, const WorldState& given, std::uint64_t step) {
   // (checked at 5 mm), and the merged assembly holds (contact statics). Only a's joint angle and which module
   // is left out of the collision depend on a.
   const auto dockFits = [&](const WorldState& w, const FloorDock& fd, int a) {
-    const double alpha = w.modules[static_cast<size_t>(a)].alpha;
-    if (checker_.checkModuleAt(w, fd.T_world_active, alpha, {a}).collision) return false;
-    if (checker_.checkModuleAt(w, upright(fd.pre_dock), alpha, {a}).collision) return false;
-    const int steps = std::max(1, static_cast<int>(std::ceil(req_.standoff / 0.005)));
-    for (int s = 1; s < steps; ++s) {
-      const Pose2 p = fd.pre_dock + (fd.docked - fd.pre_dock) * (static_cast<double>(s) / steps);
-      if (checker_.checkModuleAt(w, upright(p), alpha, {a}).collision) return false;
-    }
+    if (approachCollides(checker_, w, fd, w.modules[static_cast<size_t>(a)].alpha, {a})) return false;
     const WorldState docked = dockedWorld(w, fd, a);
     std::vector<int> merged = target_comp;
     merged.push_back(a);
@@ -840,9 +855,7 @@ bool Search::evaluateRelaxed(Node& node, const WorldState& before) {
     for (int end : {c.active, c.passive}) {
       const std::vector<int>& part = comps[static_cast<size_t>(cof[static_cast<size_t>(end)])];
       if (part.size() == 1) {
-        const WorldModule& m = world.modules[static_cast<size_t>(part[0])];
-        if (!isUpright(m.T_world_module, kPoseTol) || std::abs(m.T_world_module.translation().z() - z_upright_) > kPoseTol)
-          return false;
+        if (!standsOnWheels(world.modules[static_cast<size_t>(part[0])])) return false;
         continue;
       }
       RestOnFloorResult rest;
@@ -857,14 +870,9 @@ bool Search::evaluateRelaxed(Node& node, const WorldState& before) {
     const auto fd = floorDockAtHeight(world, mv.passive, mv.face, h0_, req_.standoff);
     if (!fd || fd->orientation != mv.orientation) return false;
     std::vector<int> target = comps0[static_cast<size_t>(cof0[static_cast<size_t>(mv.passive)])];
-    const WorldState alone = componentWorld(world, target);
-    const double alpha = world.modules[static_cast<size_t>(mv.active)].alpha;
-    const int steps = std::max(1, static_cast<int>(std::ceil(req_.standoff / 0.005)));
-    for (int k = 0; k <= steps; ++k) {
-      const Pose2 p = fd->pre_dock + (fd->docked - fd->pre_dock) * (static_cast<double>(k) / steps);
-      const Eigen::Isometry3d T = k == steps ? fd->T_world_active : upright(p);
-      if (intrinsicChecker().checkModuleAt(alone, T, alpha, {}).collision) return false;
-    }
+    if (approachCollides(intrinsicChecker(), componentWorld(world, target), *fd,
+                         world.modules[static_cast<size_t>(mv.active)].alpha, {}))
+      return false;
     world.modules[static_cast<size_t>(mv.active)].T_world_module = fd->T_world_active;
     world.connections.push_back({mv.active, mv.passive, mv.face, mv.orientation});
     target.push_back(mv.active);
@@ -1372,23 +1380,17 @@ PlanResult Search::run() {
   nodes_.push_back(std::move(root));
   open_.push({static_cast<double>(nodes_[0].h), 0, 0, 0, 0, false});
 
-  for (const std::vector<Move>& guide : guides_) {
-    if (followGuide(guide, result)) {
-      result.verdict = PlanVerdict::Planned;
-      result.feasible = true;
-      const int cost = result.plan.docks + result.plan.undocks;
-      result.optimal = cost == result.lower_bound;
-      result.plan.lower_bound = result.lower_bound;
-      result.plan.optimal = result.optimal;
-      result.reason = std::to_string(cost) + " docks + undocks (lower bound " + std::to_string(result.lower_bound) + ")";
+  // The relaxed plans, where their cost is above this bound (setGuides).
+  if (guide_bound_ > result.lower_bound)
+    for (const std::vector<Move>& guide : guides_) {
+      if (!followGuide(guide, result)) continue;
+      markPlanned(result, false);
       result.expanded = expanded_;
       result.evaluated = evaluations_;
       result.planning_seconds = secondsSince(t0_);
       result.plan.planning_seconds = result.planning_seconds;
       return result;
     }
-    result.plan = Plan{};
-  }
 
   bool timed_out = false;
   while (!open_.empty()) {
@@ -1440,14 +1442,8 @@ PlanResult Search::run() {
     if (auto it = closed_.find(node.key); it != closed_.end() && it->second <= node.g) continue;
     closed_[node.key] = node.g;
     if (node.world.connections.size() == goal_docks_.size() && finish(top.node, result)) {
-      result.verdict = PlanVerdict::Planned;
-      result.feasible = true;
-      const int cost = result.plan.docks + result.plan.undocks;
       // Weight 1 with a consistent heuristic (or none): the first goal popped is a cheapest one.
-      result.optimal = weight_ == 1.0 || cost == result.lower_bound;
-      result.plan.lower_bound = result.lower_bound;
-      result.plan.optimal = result.optimal;
-      result.reason = std::to_string(cost) + " docks + undocks (lower bound " + std::to_string(result.lower_bound) + ")";
+      markPlanned(result, weight_ == 1.0);
       break;
     }
     expand(top.node);
@@ -1493,11 +1489,7 @@ PlanResult detail::planReconfigurationWith(const Scene& start, const Scene& goal
   PlanRequest full = request;
   full.time_limit = std::max(0.0, request.time_limit - relaxed.planning_seconds);
   Search search(start, goal, full, use_heuristic);
-  // Its plans are followed only where its bound is above the mapping's: there the search would first have
-  // to exhaust the f-layers below it. Where the two agree (a build from free modules, most upright pairs)
-  // the search finds its own plan as fast, and that one is kept (a followed plan may order the same docks
-  // otherwise, e.g. grow two branches in turn).
-  if (relaxed_search && relaxed.lower_bound > search.mappingBound()) search.setGuides(relaxed_search->relaxedPlans());
+  if (relaxed_search) search.setGuides(relaxed_search->relaxedPlans(), relaxed.lower_bound);
   PlanResult r = search.run();
   r.planning_seconds += relaxed.planning_seconds;
   r.plan.planning_seconds = r.planning_seconds;
@@ -1509,10 +1501,7 @@ PlanResult detail::planReconfigurationWith(const Scene& start, const Scene& goal
       // Every plan is a relaxed plan, so the bound cannot exceed a plan's cost; if it ever did (a check of
       // evaluateRelaxed stricter than the full one), the plan's cost is what is proven.
       r.lower_bound = std::min(r.lower_bound, cost);
-      r.optimal = r.optimal || cost == r.lower_bound;
-      r.plan.lower_bound = r.lower_bound;
-      r.plan.optimal = r.optimal;
-      r.reason = std::to_string(cost) + " docks + undocks (lower bound " + std::to_string(r.lower_bound) + ")";
+      markPlanned(r, r.optimal);
     }
   }
   return r;
