@@ -45,6 +45,12 @@ if(M2R_BUILD_TESTS)
   # A smoke run: three pairs of four modules, every plan replayed (exit 1 if one does not replay).
   add_test(NAME plan_benchmark_smoke COMMAND m2r_bench_plan --modules 4 --pairs 3 --time-limit 2)
   set_tests_properties(plan_benchmark_smoke PROPERTIES LABELS slow TIMEOUT 120)
+  # Bad flags and an unwritable log exit 2 with a message, before any planning.
+  add_test(NAME plan_benchmark_bad_input
+           COMMAND sh -c "for a in '--relaxed-time-limit nan' '--time-limit nan' '--relaxed-time-limit -1' '--log /dev/null/x'; do \
+                          $<TARGET_FILE:m2r_bench_plan> --modules 2 --pairs 1 $a 2>&1 | grep -q 'm2r_bench_plan: error: --' || exit 1; \
+                          $<TARGET_FILE:m2r_bench_plan> --modules 2 --pairs 1 $a >/dev/null 2>&1; [ $? -eq 2 ] || exit 1; done")
+  set_tests_properties(plan_benchmark_bad_input PROPERTIES LABELS cli TIMEOUT 60)
 endif()
 
 # The planar swarm physics at scale (docs/performance.md, "Swarm: planar physics"): one Box2D step plus a fan

@@ -209,10 +209,31 @@ int main(int argc, char** argv) {
   app.add_option("--relaxed-time-limit", relaxed_time_limit,
                  "Seconds of the relaxed search before the full one, 0 for none (default: PlanRequest's)")
       ->check(CLI::NonNegativeNumber);
-  CLI11_PARSE(app, argc, argv);
+  // Bad flags exit 2 with the message, as m2r's do (CLI11_PARSE would exit 105); NaN passes CLI11's range
+  // checks, so the seconds are checked here.
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "m2r_bench_plan: error: " << e.what() << "\n";
+    return 2;
+  }
+  for (const auto& [flag, value] : {std::pair<const char*, double>{"--time-limit", time_limit},
+                                    std::pair<const char*, double>{"--relaxed-time-limit", relaxed_time_limit}})
+    if (!std::isfinite(value)) {
+      std::cerr << "m2r_bench_plan: error: " << flag << ": expected a finite number of seconds, got " << value << "\n";
+      return 2;
+    }
 
   std::ofstream log;
-  if (!log_path.empty()) log.open(log_path);
+  if (!log_path.empty()) {
+    log.open(log_path);
+    if (!log) {
+      std::cerr << "m2r_bench_plan: error: --log: cannot write " << log_path << "\n";
+      return 2;
+    }
+  }
   char host[256] = {0};
   gethostname(host, sizeof host - 1);
   nlohmann::ordered_json header = {{"benchmark", "m2r_bench_plan"}, {"host", host},       {"seed", seed},
