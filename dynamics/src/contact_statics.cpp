@@ -187,8 +187,11 @@ ContactStaticsResult solveOnFloor(const Model& model, ContactStaticsData& data,
   }
 
   // τ0 and the root wrench without contacts: RNEA with the base at rest.
-  rnea(model, data.dynamics, q, qd, qdd, request.gravity);
+  // RNEA reads gravity in the root frame the model was built with (model.T_world_root); a settled rest
+  // (RestOnFloorRequest::max_settle_tilt) turned the root, so gravity is given as the built root sees it.
   const Eigen::Isometry3d& T_wr = kin.T_world_body[0];
+  const Eigen::Vector3d g_model = model.T_world_root.linear() * T_wr.linear().transpose() * request.gravity;
+  rnea(model, data.dynamics, q, qd, qdd, g_model);
   const Eigen::Vector3d o = T_wr.translation();  // moments about the rested root origin, world axes
   const Eigen::Matrix3d R_wr = T_wr.linear();
   Vector6d root;

@@ -700,5 +700,45 @@ TEST(ContactStaticsProperty, TwoThreadsGiveTheSerialAnswers) {
   }
 }
 
+
+// A settled rest (RestOnFloorRequest::max_settle_tilt) turns the root away from where the model was built:
+// the statics must read gravity in the turned root. Oracles: the independent equilibrium residual in the
+// world, and the same LP on a model built at the settled base pose without settling.
+TEST(ContactStatics, SettledRestIsTheRestOfAModelBuiltThere) {
+  int compared = 0;
+  for (std::uint64_t seed = 1; seed <= 120; ++seed) {
+    std::mt19937_64 rng(seed * 7907);
+    RandomAssemblyRequest rq;
+    rq.modules = 2 + static_cast<int>(seed % 4);
+    rq.seed = seed;
+    Assembly a = randomTreeAssembly(rq);
+    std::uniform_real_distribution<double> u(-1, 1);
+    a.T_world_base.linear() = Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized().toRotationMatrix();
+    Eigen::VectorXd q(a.size());
+    for (int i = 0; i < a.size(); ++i) q(i) = u(rng) * M_PI / 2;
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const Built here(a);
+    ContactStaticsData data(here.model);
+    ContactStaticsRequest request;
+    request.rest.max_settle_tilt = M_PI / 2;
+    const ContactStaticsResult r = contactStatics(here.model, data, q, request);
+    if (!r.stable || r.rest.tilt == 0 || r.tau.size() != here.model.nq || !std::isfinite(r.load_ratio)) continue;
+    ++compared;
+    std::string why;
+    EXPECT_LT(independentResidual(here.model, data, r, request.gravity, &why), 1e-6) << why;
+    Assembly settled = a;
+    settled.T_world_base = r.rest.T_world_base;
+    const Built there(settled);
+    ContactStaticsData data2(there.model);
+    const ContactStaticsResult r2 = contactStatics(there.model, data2, q);
+    ASSERT_TRUE(r2.stable);
+    EXPECT_NEAR(r2.rest.drop, 0, 1e-9);
+    EXPECT_EQ(r2.feasible, r.feasible);
+    EXPECT_NEAR(r2.load_ratio, r.load_ratio, 1e-6 * std::max(1.0, r.load_ratio));
+  }
+  std::cout << "settled rests compared: " << compared << "\n";
+  EXPECT_GT(compared, 20);
+}
+
 }  // namespace
 }  // namespace m2r::dynamics

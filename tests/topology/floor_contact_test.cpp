@@ -6,8 +6,10 @@
 
 #include <algorithm>
 #include <iostream>
+#include <limits>
 #include <optional>
 #include <random>
+#include <sstream>
 
 #include "m2r/topology/random_assembly.hpp"
 #include "topology_test_util.hpp"
@@ -403,6 +405,129 @@ TEST(RestOnFloorProperty, RandomTreesAgainstBruteForce) {
   EXPECT_GT(tips, 20);
   EXPECT_GT(degenerate, 20);
   EXPECT_GT(many, 20);
+}
+
+
+// ---- settling (RestOnFloorRequest::max_settle_tilt) -------------------------------------------------
+
+RestOnFloorRequest settling(double max_tilt) {
+  RestOnFloorRequest r;
+  r.max_settle_tilt = max_tilt;
+  return r;
+}
+
+// Balanced exactly on a box edge, the COM over the edge: no way down, so it stays as it is (a verdict).
+TEST(RestOnFloorSettle, BalancedOnAnEdgeHasNoWayDown) {
+  const Assembly a = assemblyFromYaml(single("[0.7853981633974483, 0, 0]"));
+  const KinematicTree tree = buildKinematicTree(a);
+  KinematicsData d(tree);
+  const RestOnFloorResult r = restOnFloor(tree, d, Eigen::VectorXd::Zero(1), settling(M_PI / 2));
+  EXPECT_EQ(r.status, FloorStatus::Collinear) << r.reason;
+  EXPECT_EQ(r.tilt, 0);
+}
+
+// Upright at alpha = 45 deg the plate edge alone touches (UprightAt45DegreesRestsOnThePlateEdge) and the COM
+// is beside it: the module rocks about that edge, the way the COM goes down, until U_a's block comes down on
+// its own bottom edge. Both edges lie 0.05 sqrt(2) from the joint axis, so it stops where the fold is shared
+// evenly: a turn of 45 / 2 deg, standing on two edges (2 corners of each frame).
+TEST(RestOnFloorSettle, UprightAt45DegreesRocksOntoBothEdges) {
+  const Assembly a = assemblyFromYaml(single("[0, 0, 0]"));
+  const KinematicTree tree = buildKinematicTree(a);
+  KinematicsData d(tree);
+  const RestOnFloorResult r = restOnFloor(tree, d, Eigen::VectorXd::Constant(1, M_PI / 4), settling(M_PI / 4));
+  ASSERT_TRUE(r.stable) << r.reason;
+  EXPECT_NEAR(r.tilt, M_PI / 8, 1e-9);
+  EXPECT_EQ(count(r, FloorFeature::BoxCorner, 0), 2);
+  EXPECT_EQ(count(r, FloorFeature::BoxCorner, 1), 2);
+  EXPECT_EQ(r.contacts.size(), 4u);
+  // Off (max_settle_tilt = 0) and too small a budget: the drop alone, as before.
+  KinematicsData d0(tree);
+  EXPECT_EQ(restOnFloor(tree, d0, Eigen::VectorXd::Constant(1, M_PI / 4)).status, FloorStatus::Collinear);
+  EXPECT_EQ(restOnFloor(tree, d0, Eigen::VectorXd::Constant(1, M_PI / 4), settling(r.tilt * 0.99)).status,
+            FloorStatus::Collinear);
+}
+
+TEST(RestOnFloorSettle, MisuseThrows) {
+  const Assembly a = assemblyFromYaml(single("[0, 0, 0]"));
+  const KinematicTree tree = buildKinematicTree(a);
+  KinematicsData d(tree);
+  for (double bad : {-0.1, std::nan(""), std::numeric_limits<double>::infinity()})
+    EXPECT_THROW(restOnFloor(tree, d, Eigen::VectorXd::Zero(1), settling(bad)), std::invalid_argument) << bad;
+}
+
+// Seeded random trees in random attitudes and angles, settled with a budget of 90 deg: what stands after the
+// drop is left alone; what settles moved rigidly (every wheel point and box vertex by one rigid motion),
+// keeps everything at or above the floor, and an independent rest from the settled base pose without
+// settling finds it resting there (no drop) with the same verdict and margin, checked by the brute force.
+TEST(RestOnFloorSettle, RandomTreesRockRigidlyOntoASupport) {
+  int settled = 0, stood = 0, unchanged = 0;
+  for (std::uint64_t seed = 1; seed <= 300; ++seed) {
+    std::mt19937_64 rng(seed * 104729);
+    RandomAssemblyRequest req;
+    req.modules = 1 + static_cast<int>(seed % 6);
+    req.seed = seed;
+    Assembly a = randomTreeAssembly(req);
+    std::uniform_real_distribution<double> u(-1, 1);
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized().toRotationMatrix();
+    if (seed % 2) T.linear() = latticeRotations()[rng() % 24];
+    T.translation() = Eigen::Vector3d(u(rng), u(rng), 1 + u(rng));
+    a.T_world_base = T;
+    Eigen::VectorXd alpha(a.size());
+    for (int i = 0; i < a.size(); ++i) alpha(i) = u(rng) * M_PI / 2;
+    std::ostringstream where;
+    where << "seed " << seed << ", alpha " << alpha.transpose();
+    SCOPED_TRACE(where.str());
+
+    const KinematicTree tree = buildKinematicTree(a);
+    KinematicsData d0(tree), d1(tree);
+    const RestOnFloorResult r0 = restOnFloor(tree, d0, alpha);
+    const RestOnFloorResult r1 = restOnFloor(tree, d1, alpha, settling(M_PI / 2));
+    EXPECT_LE(r1.tilt, M_PI / 2 + 1e-12);
+    if (r0.stable) {
+      ++unchanged;
+      EXPECT_EQ(r1.tilt, 0);
+      EXPECT_LT((r1.T_world_base.matrix() - r0.T_world_base.matrix()).norm(), 1e-12);
+      continue;
+    }
+    if (r1.tilt == 0) continue;
+    ++settled;
+    stood += r1.stable;
+    // One rigid motion takes the dropped geometry to the settled geometry.
+    const Eigen::Isometry3d M = r1.T_world_base * r0.T_world_base.inverse();
+    const auto g0 = allGeometry(tree, d0), g1 = allGeometry(tree, d1);
+    ASSERT_EQ(g0.size(), g1.size());
+    double z_min = 1e300;
+    for (size_t i = 0; i < g0.size(); ++i) {
+      EXPECT_LT((M * g0[i] - g1[i]).norm(), 1e-9);
+      z_min = std::min(z_min, g1[i].z());
+    }
+    EXPECT_NEAR(z_min, 0, 1e-12);
+    // The turns compose to at most their sum (the geodesic distance on SO(3) obeys the triangle inequality).
+    EXPECT_LE(Eigen::AngleAxisd(M.linear()).angle(), r1.tilt + 1e-9);
+    // Rested anew from there without settling: already resting, same verdict.
+    Assembly there = a;
+    there.T_world_base = r1.T_world_base;
+    const KinematicTree tree2 = buildKinematicTree(there);
+    KinematicsData d2(tree2);
+    const RestOnFloorResult r2 = restOnFloor(tree2, d2, alpha);
+    EXPECT_NEAR(r2.drop, 0, 1e-9);
+    EXPECT_EQ(r2.stable, r1.stable);
+    EXPECT_NEAR(r2.margin, r1.margin, 1e-9);
+    if (r1.stable) {
+      std::vector<Eigen::Vector2d> p;
+      for (const auto& c : r1.contacts) p.push_back(c.p_world.head<2>());
+      const auto brute = bruteMargin(p, r1.p_world_com.head<2>());
+      ASSERT_TRUE(brute.has_value());
+      EXPECT_NEAR(r1.margin, *brute, 1e-9);
+      EXPECT_GT(*brute, 0);
+    }
+  }
+  std::cout << "settling: " << unchanged << " stood after the drop, " << settled << " settled (" << stood
+            << " onto a support)\n";
+  EXPECT_GT(unchanged, 10);
+  EXPECT_GT(settled, 50);
+  EXPECT_GT(stood, 30);
 }
 
 }  // namespace

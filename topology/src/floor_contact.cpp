@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -127,55 +128,13 @@ std::string xy(const Eigen::Vector3d& p) {
 
 }  // namespace
 
-RestOnFloorResult restOnFloor(const KinematicTree& tree, KinematicsData& data, const Eigen::VectorXd& alpha,
-                              const RestOnFloorRequest& request) {
-  if (!(request.contact_tolerance >= 0 && std::isfinite(request.contact_tolerance)) ||
-      !(request.margin_tolerance >= 0 && std::isfinite(request.margin_tolerance)))
-    throw std::invalid_argument("restOnFloor: expected finite tolerances >= 0, got contact_tolerance " +
-                                std::to_string(request.contact_tolerance) + " and margin_tolerance " +
-                                std::to_string(request.margin_tolerance));
-  forwardKinematics(tree, data, alpha);
-  const ModuleSpec& spec = tree.spec();
-  RestOnFloorResult res;
-  const std::array<std::vector<FloorContact>, 2> local = {frameFloorFeatures(spec, 0), frameFloorFeatures(spec, 1)};
+namespace {
 
-  // Every candidate in the world at the file's base pose, and the lowest height.
-  std::vector<FloorContact> all;
-  double z_min = std::numeric_limits<double>::infinity();
-  for (int m = 0; m < tree.assembly->size(); ++m) {
-    for (int f = 0; f < 2; ++f) {
-      const Eigen::Isometry3d& T = data.T_world_frame[static_cast<size_t>(m)][static_cast<size_t>(f)];
-      for (FloorContact c : local[static_cast<size_t>(f)]) {
-        c.module = m;
-        c.body = tree.body_of_frame[static_cast<size_t>(m)][static_cast<size_t>(f)];
-        c.p_world = T * c.p_world;
-        z_min = std::min(z_min, c.p_world.z());
-        all.push_back(c);
-      }
-    }
-  }
-  res.T_world_base = tree.assembly->T_world_base;
-  if (!all.empty() && !std::isfinite(z_min))
-    throw std::invalid_argument("restOnFloor: the assembly's poses are not finite (base pose or angles overflowed)");
-  if (all.empty()) {
-    res.p_world_com = p_world_com(tree, data);
-    res.reason = "the module type has no wheel contacts and no collision boxes: nothing can touch the floor";
-    return res;
-  }
+constexpr int kMaxSettleSteps = 8;  // turns about successive pivots; an assembly that needs more falls
 
-  // Drop: move everything by -z_min along z.
-  res.drop = z_min;
-  res.T_world_base.translation().z() -= z_min;
-  for (auto& T : data.T_world_body) T.translation().z() -= z_min;
-  for (auto& Ts : data.T_world_frame)
-    for (auto& T : Ts) T.translation().z() -= z_min;
-  for (auto& p : data.p_world_com) p.z() -= z_min;
-  for (FloorContact& c : all) {
-    c.p_world.z() -= z_min;
-    if (c.p_world.z() <= request.contact_tolerance) res.contacts.push_back(c);
-  }
-  res.p_world_com = p_world_com(tree, data);
-
+// The support polygon of res.contacts against res.p_world_com: status, hull, margin, edge and reason.
+void judge(const RestOnFloorRequest& request, RestOnFloorResult& res) {
+  if (res.contacts.empty()) return;
   // Support polygon in the floor plane.
   const double tol = request.margin_tolerance;
   std::vector<Vec2> p;
@@ -192,7 +151,7 @@ RestOnFloorResult restOnFloor(const KinematicTree& tree, KinematicsData& data, c
     res.margin = -(com - p[0]).norm();
     res.reason = "the assembly touches the floor at a single point " + xy(res.contacts[0].p_world) +
                  ": it cannot stand";
-    return res;
+    return;
   }
   const Vec2 dir = (p[far] - p[0]).normalized();
   double off_line = 0;
@@ -210,7 +169,7 @@ RestOnFloorResult restOnFloor(const KinematicTree& tree, KinematicsData& data, c
     res.reason = "the " + std::to_string(p.size()) + " floor contacts lie on one line from " +
                  xy(res.contacts[lo].p_world) + " to " + xy(res.contacts[hi].p_world) +
                  ": no support area, it tips about that line";
-    return res;
+    return;
   }
 
   res.hull = convexHull(p, tol);
@@ -254,6 +213,127 @@ RestOnFloorResult restOnFloor(const KinematicTree& tree, KinematicsData& data, c
     res.status = FloorStatus::Tips;
     res.reason = "the centre of mass projects " + mm(-res.margin) + (res.margin < 0 ? " outside" : " inside") +
                  " the support polygon, not strictly inside: it tips about the edge from " + edge_text;
+  }
+}
+
+// Moves everything down by the lowest candidate's height (res.drop grows by it), collects the contacts and
+// judges the support polygon.
+void dropAndJudge(const KinematicTree& tree, KinematicsData& data, std::vector<FloorContact>& all,
+                  const RestOnFloorRequest& request, RestOnFloorResult& res) {
+  double z_min = std::numeric_limits<double>::infinity();
+  for (const FloorContact& c : all) z_min = std::min(z_min, c.p_world.z());
+  res.drop += z_min;
+  res.T_world_base.translation().z() -= z_min;
+  for (auto& T : data.T_world_body) T.translation().z() -= z_min;
+  for (auto& Ts : data.T_world_frame)
+    for (auto& T : Ts) T.translation().z() -= z_min;
+  for (auto& p : data.p_world_com) p.z() -= z_min;
+  res.contacts.clear();
+  res.hull.clear();
+  res.status = FloorStatus::NoGeometry;
+  res.stable = false;
+  for (FloorContact& c : all) {
+    c.p_world.z() -= z_min;
+    if (c.p_world.z() <= request.contact_tolerance) res.contacts.push_back(c);
+  }
+  res.p_world_com = p_world_com(tree, data);
+  judge(request, res);
+}
+
+// The rotation that settles an assembly which does not stand (OnePoint, Collinear, Tips) onto its next
+// contact: about the line it tips about (the support line, the tipping edge, or through the single point
+// across the COM's direction), the way the COM goes down, by the smallest angle that brings another
+// candidate to the floor. Nothing when the COM is over the pivot (no way down) or no candidate comes down.
+std::optional<Eigen::Isometry3d> settleStep(const std::vector<FloorContact>& all, const RestOnFloorResult& res,
+                                            double& angle) {
+  Eigen::Vector3d p, u;
+  if (res.status == FloorStatus::OnePoint) {
+    p = res.contacts[0].p_world;
+    Eigen::Vector3d d = res.p_world_com - p;
+    d.z() = 0;
+    if (d.norm() < 1e-9) return std::nullopt;
+    u = Eigen::Vector3d::UnitZ().cross(d).normalized();
+  } else {
+    p = res.contacts[static_cast<size_t>(res.edge[0])].p_world;
+    u = res.contacts[static_cast<size_t>(res.edge[1])].p_world - p;
+    u.z() = 0;
+    if (u.norm() < 1e-12) return std::nullopt;
+    u.normalize();
+  }
+  p.z() = 0;
+  // Turning by θ about u takes a point at r from the axis (r ⟂ u) to height r_z cos θ + (u × r)_z sin θ.
+  const double com_rate = u.cross(res.p_world_com - p).z();
+  if (std::abs(com_rate) < 1e-12) return std::nullopt;  // the COM is over the axis
+  if (com_rate > 0) u = -u;
+  double best = std::numeric_limits<double>::infinity();
+  for (const FloorContact& c : all) {
+    Eigen::Vector3d r = c.p_world - p;
+    r -= r.dot(u) * u;
+    const double height = r.z(), rate = u.cross(r).z();
+    if (rate >= -1e-12) continue;  // on the axis or going up
+    if (height <= 1e-12) {
+      if (r.norm() > 1e-9) return std::nullopt;  // a contact off the axis would go through the floor
+      continue;
+    }
+    best = std::min(best, std::atan2(height, -rate));
+  }
+  if (!std::isfinite(best)) return std::nullopt;
+  angle = best;
+  return Eigen::Translation3d(p) * Eigen::AngleAxisd(best, u) * Eigen::Translation3d(-p);
+}
+
+}  // namespace
+
+RestOnFloorResult restOnFloor(const KinematicTree& tree, KinematicsData& data, const Eigen::VectorXd& alpha,
+                              const RestOnFloorRequest& request) {
+  if (!(request.contact_tolerance >= 0 && std::isfinite(request.contact_tolerance)) ||
+      !(request.margin_tolerance >= 0 && std::isfinite(request.margin_tolerance)) ||
+      !(request.max_settle_tilt >= 0 && std::isfinite(request.max_settle_tilt)))
+    throw std::invalid_argument("restOnFloor: expected finite tolerances >= 0 and max_settle_tilt >= 0, got contact_tolerance " +
+                                std::to_string(request.contact_tolerance) + ", margin_tolerance " +
+                                std::to_string(request.margin_tolerance) + " and max_settle_tilt " +
+                                std::to_string(request.max_settle_tilt));
+  forwardKinematics(tree, data, alpha);
+  const ModuleSpec& spec = tree.spec();
+  RestOnFloorResult res;
+  const std::array<std::vector<FloorContact>, 2> local = {frameFloorFeatures(spec, 0), frameFloorFeatures(spec, 1)};
+
+  // Every candidate in the world at the file's base pose.
+  std::vector<FloorContact> all;
+  for (int m = 0; m < tree.assembly->size(); ++m) {
+    for (int f = 0; f < 2; ++f) {
+      const Eigen::Isometry3d& T = data.T_world_frame[static_cast<size_t>(m)][static_cast<size_t>(f)];
+      for (FloorContact c : local[static_cast<size_t>(f)]) {
+        c.module = m;
+        c.body = tree.body_of_frame[static_cast<size_t>(m)][static_cast<size_t>(f)];
+        c.p_world = T * c.p_world;
+        if (!c.p_world.allFinite())
+          throw std::invalid_argument("restOnFloor: the assembly's poses are not finite (base pose or angles overflowed)");
+        all.push_back(c);
+      }
+    }
+  }
+  res.T_world_base = tree.assembly->T_world_base;
+  if (all.empty()) {
+    res.p_world_com = p_world_com(tree, data);
+    res.reason = "the module type has no wheel contacts and no collision boxes: nothing can touch the floor";
+    return res;
+  }
+  dropAndJudge(tree, data, all, request, res);
+
+  // Settling: turn about what it tips on until it stands, at most max_settle_tilt in all.
+  for (int step = 0; step < kMaxSettleSteps && !res.stable && request.max_settle_tilt > 0; ++step) {
+    double angle = 0;
+    const std::optional<Eigen::Isometry3d> R = settleStep(all, res, angle);
+    if (!R || res.tilt + angle > request.max_settle_tilt) break;
+    res.tilt += angle;
+    res.T_world_base = *R * res.T_world_base;
+    for (auto& T : data.T_world_body) T = *R * T;
+    for (auto& Ts : data.T_world_frame)
+      for (auto& T : Ts) T = *R * T;
+    for (auto& p : data.p_world_com) p = *R * p;
+    for (FloorContact& c : all) c.p_world = *R * c.p_world;
+    dropAndJudge(tree, data, all, request, res);
   }
   return res;
 }

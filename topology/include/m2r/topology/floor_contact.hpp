@@ -44,15 +44,23 @@ struct RestOnFloorRequest {
   double contact_tolerance = 1e-6;
   /// Stable needs margin > this, m; also the distance within which contacts count as collinear.
   double margin_tolerance = 1e-9;
+  /// Settling, rad (0: off, the base attitude is kept). An assembly that does not stand after the drop is
+  /// turned about what it tips on (its support line, the tipping edge, or its single point) the way its
+  /// centre of mass goes down, until the next candidate touches the floor, and judged again; up to 8 such
+  /// turns whose angles add up to at most this. What a joint turn does to a robot lying on the floor: the
+  /// part that would go through the floor lifts the assembly onto an edge, and it rocks onto its next
+  /// support (docs/statics.md, "Settling").
+  double max_settle_tilt = 0;
 };
 
 struct RestOnFloorResult {
   FloorStatus status = FloorStatus::NoGeometry;
   bool stable = false;                                   ///< status == Stable
   std::string reason;                                    ///< one sentence for a user, for every status
-  /// The base's frame 0 after resting: the assembly's T_world_base lowered by `drop`.
+  /// The base's frame 0 after resting: the assembly's T_world_base lowered by `drop` (and turned by the settling).
   Eigen::Isometry3d T_world_base = Eigen::Isometry3d::Identity();
   double drop = 0;                                       ///< how far the assembly moved down, m (< 0: up)
+  double tilt = 0;                                       ///< the settling turns' angles added up, rad
   /// Module order, frame a before b, within a frame its wheel points before its box corners.
   std::vector<FloorContact> contacts;
   /// Support polygon: indices into `contacts`, counter-clockwise seen from above, no repeated or collinear
@@ -71,7 +79,7 @@ struct RestOnFloorResult {
 
 /// Rests the assembly of `tree` on the floor at motor angles `alpha` (rad, assembly order): forward
 /// kinematics with the assembly's base attitude, then a vertical translation so that the lowest wheel point
-/// or box vertex is at z = 0. `data` holds the rested poses afterwards (every pose and COM moved by
+/// or box vertex is at z = 0, then (request.max_settle_tilt > 0) the settling turns. `data` holds the rested poses afterwards (every pose and COM moved by
 /// -drop along z). Expected outcomes (tipping, degenerate support) are statuses, never exceptions.
 /// Throws std::invalid_argument when alpha has the wrong size, a tolerance is negative or not finite, or the
 /// poses are not finite (an overflowing base pose: callers with user input check that first).
