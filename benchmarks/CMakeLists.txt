@@ -37,7 +37,7 @@ target_link_libraries(m2r_plan_search_profile PRIVATE m2r::planner)
 target_include_directories(m2r_plan_search_profile PRIVATE ${PROJECT_SOURCE_DIR}/tests/planner)
 
 # Reconfiguration planning over seeded random start/goal pairs (docs/performance.md, "Reconfiguration
-# planning"): m2r_bench_plan [--modules 4,6,8,10,12] [--pairs 50] [--seed 1] [--time-limit 10] [--log F].
+# planning"): m2r_bench_plan [--modules 4,6,8,10,12] [--pairs 50] [--seed 1] [--time-limit 10] [--log F] [--dump DIR].
 add_executable(m2r_bench_plan plan_benchmark.cpp)
 target_link_libraries(m2r_bench_plan PRIVATE m2r::planner CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_include_directories(m2r_bench_plan PRIVATE ${PROJECT_SOURCE_DIR}/tests/planner)  # --upright's trees
@@ -45,9 +45,10 @@ if(M2R_BUILD_TESTS)
   # A smoke run: three pairs of four modules, every plan replayed (exit 1 if one does not replay).
   add_test(NAME plan_benchmark_smoke COMMAND m2r_bench_plan --modules 4 --pairs 3 --time-limit 2)
   set_tests_properties(plan_benchmark_smoke PROPERTIES LABELS slow TIMEOUT 120)
-  # Bad flags and an unwritable log exit 2 with a message, before any planning.
+  # Bad flags, an unwritable log and a --dump directory that cannot be made exit 2 with a message, before
+  # any planning.
   add_test(NAME plan_benchmark_bad_input
-           COMMAND sh -c "for a in '--relaxed-time-limit nan' '--time-limit nan' '--relaxed-time-limit -1' '--log /dev/null/x'; do \
+           COMMAND sh -c "for a in '--relaxed-time-limit nan' '--time-limit nan' '--relaxed-time-limit -1' '--log /dev/null/x' '--dump /dev/null/x'; do \
                           $<TARGET_FILE:m2r_bench_plan> --modules 2 --pairs 1 $a 2>&1 | grep -q 'm2r_bench_plan: error: --' || exit 1; \
                           $<TARGET_FILE:m2r_bench_plan> --modules 2 --pairs 1 $a >/dev/null 2>&1; [ $? -eq 2 ] || exit 1; done")
   set_tests_properties(plan_benchmark_bad_input PROPERTIES LABELS cli TIMEOUT 60)

@@ -29,6 +29,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -160,6 +161,19 @@ int docksOf(const planner::Scene& s) {
   return e;
 }
 
+// Written to a temporary file beside it and renamed: a reader never sees half a scene.
+bool writeText(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp);
+    out << text;
+    if (!out.flush()) return false;
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  return !ec;
+}
+
 struct Run {
   int naive = 0;  ///< take everything apart, rebuild: the start's docks + the goal's (2 (n - 1) for two trees)
   int n = 0, pair = 0;
@@ -196,7 +210,7 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 1;
   double time_limit = 10;
   double relaxed_time_limit = planner::PlanRequest{}.relaxed_time_limit;
-  std::string log_path;
+  std::string log_path, dump_dir;
   bool free_start = false, upright = false;
   app.add_flag("--upright", upright, "Draw only configurations whose every module stands on its wheels on the floor");
   app.add_flag("--free-start", free_start, "Start from n free modules in a grid (0.3 m apart) instead of a drawn configuration");
@@ -205,6 +219,8 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "Seed of the draw and of the planner (default 1)");
   app.add_option("--time-limit", time_limit, "Seconds per plan (default 10)")->check(CLI::PositiveNumber);
   app.add_option("--log", log_path, "Write one JSON line per run here");
+  app.add_option("--dump", dump_dir,
+                 "Write each pair's start and goal scenes here (n<n>-pair<p>-start.yaml, -goal.yaml) for m2r plan");
   app.add_option("--enumerate-max", enumerate_max, "Draw from the enumeration up to this n, random trees beyond (default 8)");
   app.add_option("--relaxed-time-limit", relaxed_time_limit,
                  "Seconds of the relaxed search before the full one, 0 for none (default: PlanRequest's)")
@@ -231,6 +247,14 @@ int main(int argc, char** argv) {
     log.open(log_path);
     if (!log) {
       std::cerr << "m2r_bench_plan: error: --log: cannot write " << log_path << "\n";
+      return 2;
+    }
+  }
+  if (!dump_dir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(dump_dir, ec);
+    if (ec || !std::filesystem::is_directory(dump_dir)) {
+      std::cerr << "m2r_bench_plan: error: --dump: cannot create the directory " << dump_dir << "\n";
       return 2;
     }
   }
@@ -262,6 +286,14 @@ int main(int argc, char** argv) {
       r.goal = B.name;
       const planner::Scene start = free_start ? freeModules(n, A.spec) : sceneOf(A, "start"), goal = sceneOf(B, "goal");
       r.naive = docksOf(start) + docksOf(goal);
+      if (!dump_dir.empty()) {
+        const std::string stem = dump_dir + "/n" + std::to_string(n) + "-pair" + std::to_string(p);
+        if (!writeText(stem + "-start.yaml", planner::sceneToYaml(start)) ||
+            !writeText(stem + "-goal.yaml", planner::sceneToYaml(goal))) {
+          std::cerr << "m2r_bench_plan: error: --dump: cannot write " << stem << "-start.yaml\n";
+          return 2;
+        }
+      }
       planner::PlanRequest req;
       req.seed = seed + static_cast<std::uint64_t>(p);
       req.time_limit = time_limit;
