@@ -433,13 +433,17 @@ class Replayer {
   }
 
   /// Rests the component at motor angles q (component order), writes the rested poses and angles into the
-  /// world and checks the floor statics (stable, load ratio <= 1). Returns the statics result.
+  /// world and checks the floor statics (stable, load ratio <= 1). Returns the statics result. A joint turn
+  /// (`joint_turn`, r built where it began) settles the component as it rocks onto a new support
+  /// (jointTurnRest(), docs/planner.md, "Moving joints on the floor").
   dynamics::ContactStaticsResult restAndCheck(Rest& r, const std::vector<int>& comp, const Eigen::VectorXd& q,
-                                              double offset, const std::string& context) {
+                                              double offset, const std::string& context, bool joint_turn = false) {
     ++checks_;
     dynamics::ContactStaticsResult s;
+    dynamics::ContactStaticsRequest request;
+    if (joint_turn && req_.settle) request.rest = jointTurnRest();
     try {
-      s = dynamics::contactStatics(*r.model, *r.data, q);
+      s = dynamics::contactStatics(*r.model, *r.data, q, request);
     } catch (const InputError& e) {
       violate(offset, context + ": " + e.what());
     }
@@ -734,8 +738,21 @@ class Replayer {
     const double scale = total > 0 ? a.duration / total : 0;
 
     Rest r = restModel(comp, 0);
+    // The settling must be a rocking: the rested attitude turns by at most kJointTurnMaxJump per
+    // kJointTurnSample of joint motion (world_state.hpp); a larger jump between two samples is a fall.
+    const double max_jump = kJointTurnMaxJump * req_.joint_resolution / kJointTurnSample;
+    std::optional<Eigen::Matrix3d> R_before;
     auto sample = [&](const Eigen::VectorXd& q, double offset) {
-      restAndCheck(r, comp, q, offset, context);
+      restAndCheck(r, comp, q, offset, context, true);
+      const Eigen::Matrix3d R_now = world_.modules[static_cast<size_t>(comp[0])].T_world_module.linear();
+      if (R_before) {
+        const double jump = Eigen::AngleAxisd(R_before->transpose() * R_now).angle();
+        if (jump > max_jump)
+          violate(offset, context + ": the assembly of " + joinIds(idsOf(comp)) + " falls onto another support: its " +
+                              "attitude turns " + num(jump) + " rad between two samples (a rocking turns at most " +
+                              num(max_jump) + ")");
+      }
+      R_before = R_now;
       collisionCheck(comp, offset, context);
     };
     sample(path[0], 0);

@@ -5,6 +5,7 @@
 #include <charconv>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <map>
 #include <memory>
 #include <queue>
@@ -138,7 +139,10 @@ class Search {
   };
   std::string staticsKey(const WorldState& world, const std::vector<int>& comp) const;
   StaticsVerdict statics(const WorldState& world, const std::vector<int>& comp, const dynamics::Model* prebuilt = nullptr);
-  bool restedValid(WorldState& world, const std::vector<int>& comp, const Eigen::VectorXd& alpha, bool check_collision);
+  /// The component at `alpha`, rested anew (settling where `joint_turn`: its joints turned to get there), is
+  /// stable, within the ratings and, with check_collision, touches nothing.
+  bool restedValid(WorldState& world, const std::vector<int>& comp, const Eigen::VectorXd& alpha, bool check_collision,
+                   bool joint_turn);
   bool collisionFree(const WorldState& world, const std::vector<int>& moving);
   bool planJoints(const WorldState& world, const std::vector<int>& comp, const Eigen::VectorXd& target,
                   std::uint64_t step, Action& action, WorldState& out);
@@ -160,6 +164,8 @@ class Search {
 
   // --- the combinatorial layer ---------------------------------------------------------------------------
   std::string stateKey(const std::vector<Connection>& connections, const std::vector<double>& alpha) const;
+  std::string labelledKey(const std::vector<Connection>& connections, const std::vector<double>& alpha) const;
+  std::string relabelledKey(const std::vector<Connection>& connections, const std::vector<double>& alpha) const;
   std::string nodeKey(const WorldState& world) const;
   int heuristic(const std::vector<Connection>& connections);
   void expand(int index);
@@ -252,6 +258,10 @@ class Search {
 };
 
 std::string Search::stateKey(const std::vector<Connection>& connections, const std::vector<double>& alpha) const {
+  return relaxed_ ? labelledKey(connections, alpha) : relabelledKey(connections, alpha);
+}
+
+std::string Search::labelledKey(const std::vector<Connection>& connections, const std::vector<double>& alpha) const {
   std::vector<std::array<int, 4>> docks;
   for (const Connection& c : connections) docks.push_back({c.active, c.passive, c.face, c.orientation});
   std::sort(docks.begin(), docks.end());
@@ -264,6 +274,64 @@ std::string Search::stateKey(const std::vector<Connection>& connections, const s
   key += '|';
   // The joint grid (and any start angle) to 1e-6 rad.
   for (double a : alpha) appendInt(key, std::llround(a * 1e6));
+  return key;
+}
+
+// Each tree written from its root (the one module whose C0 is free) down, a module as its angle (and 'i' when
+// inert) followed by what is docked at each of its passive faces in face order (face, N, the child's text):
+// modules are identical, so two states that differ only in which module is where get one text. A dock's
+// predicted child (active -1, any free module) is '?'. A component with a cycle (a ring: every C0 is used,
+// so there is no root) is written with its module indices, as labelledKey() writes everything. The module's
+// symmetry group is not applied: mirror images stay two keys, which costs search but never a plan.
+std::string Search::relabelledKey(const std::vector<Connection>& connections, const std::vector<double>& alpha) const {
+  const int n = static_cast<int>(alpha.size());
+  const int nf = static_cast<int>(spec_.faces.size());
+  std::vector<int> child(static_cast<size_t>(n * nf), -2), orientation(static_cast<size_t>(n * nf), 0);
+  std::vector<char> c0_used(static_cast<size_t>(n), 0), written(static_cast<size_t>(n), 0);
+  for (const Connection& c : connections) {
+    const size_t slot = static_cast<size_t>(c.passive * nf + c.face);
+    child[slot] = c.active;
+    orientation[slot] = c.orientation;
+    if (c.active >= 0) c0_used[static_cast<size_t>(c.active)] = 1;
+  }
+  const std::function<void(int, std::string&)> write = [&](int u, std::string& out) {
+    written[static_cast<size_t>(u)] = 1;
+    out += '(';
+    appendInt(out, std::llround(alpha[static_cast<size_t>(u)] * 1e6));
+    if (inert(u)) out += 'i';
+    for (int f = 0; f < nf; ++f) {
+      const size_t slot = static_cast<size_t>(u * nf + f);
+      if (child[slot] == -2) continue;
+      out += 'f';
+      appendInt(out, f);
+      appendInt(out, orientation[slot]);
+      if (child[slot] < 0) {
+        out += "?";
+      } else {
+        write(child[slot], out);
+      }
+    }
+    out += ')';
+  };
+  std::vector<std::string> trees;
+  for (int u = 0; u < n; ++u) {
+    if (c0_used[static_cast<size_t>(u)]) continue;
+    trees.emplace_back();
+    write(u, trees.back());
+  }
+  std::sort(trees.begin(), trees.end());
+  std::string key;
+  for (const std::string& t : trees) key += t;
+  // The rings' modules, if any, by index.
+  std::vector<Connection> rest;
+  for (const Connection& c : connections)
+    if (!written[static_cast<size_t>(c.passive)]) rest.push_back(c);
+  if (!rest.empty()) {
+    std::vector<double> ring_alpha;
+    for (int u = 0; u < n; ++u) ring_alpha.push_back(written[static_cast<size_t>(u)] ? 0.0 : alpha[static_cast<size_t>(u)]);
+    key += '#';
+    key += labelledKey(rest, ring_alpha);
+  }
   return key;
 }
 
@@ -318,7 +386,11 @@ Search::StaticsVerdict Search::statics(const WorldState& world, const std::vecto
     const dynamics::Model& model = prebuilt ? *prebuilt : *built;
     auto& data = statics_data_[{model.nq, model.nbodies}];
     if (!data) data = std::make_unique<dynamics::ContactStaticsData>(model);
-    const dynamics::ContactStaticsResult r = dynamics::contactStatics(model, *data, componentAlpha(world, comp));
+    // A prebuilt model is planJoints': rested as the joint turn rests it, from its base (where the turn
+    // began), settling; a model built here is built where the component already rests.
+    dynamics::ContactStaticsRequest request;
+    if (prebuilt) request.rest = jointTurnRest();
+    const dynamics::ContactStaticsResult r = dynamics::contactStatics(model, *data, componentAlpha(world, comp), request);
     v.ok = r.feasible;
     v.load_ratio = r.load_ratio;
     v.binding = r.binding_joint >= 0 ? comp[static_cast<size_t>(r.binding_joint)] : -1;
@@ -335,12 +407,13 @@ bool Search::collisionFree(const WorldState& world, const std::vector<int>& movi
   return !checker_.check(world, r).collision;
 }
 
-// Rests `comp` at `alpha` in `world` (base attitude kept) and checks it stands, holds and touches nothing.
+// Rests `comp` at `alpha` in `world` (base attitude kept, then settled after a joint turn) and checks it
+// stands, holds and touches nothing.
 bool Search::restedValid(WorldState& world, const std::vector<int>& comp, const Eigen::VectorXd& alpha,
-                         bool check_collision) {
+                         bool check_collision, bool joint_turn) {
   RestOnFloorResult rest;
   try {
-    rest = setComponentJoints(world, comp, alpha);
+    rest = setComponentJoints(world, comp, alpha, joint_turn ? jointTurnRest() : RestOnFloorRequest{});
   } catch (const std::exception&) {
     return false;
   }
@@ -367,9 +440,13 @@ bool Search::planJoints(const WorldState& world, const std::vector<int>& comp, c
     return false;
   }
   KinematicsData kin(*tree);
+  Eigen::Matrix3d R_world_base = Eigen::Matrix3d::Identity();  // of the last state checked that stands
+  bool settled = false;                                          // some state checked stands only settled
   const JointValidityFn valid = [&](const Eigen::VectorXd& q) {
-    const RestOnFloorResult rest = restOnFloor(*tree, kin, q);
+    const RestOnFloorResult rest = restOnFloor(*tree, kin, q, jointTurnRest());
     if (!rest.stable) return false;
+    R_world_base = rest.T_world_base.linear();
+    settled = settled || rest.tilt > 0;
     for (size_t k = 0; k < comp.size(); ++k) {
       WorldModule& m = scratch.modules[static_cast<size_t>(comp[k])];
       m.T_world_module = kin.T_world_frame[k][0];
@@ -377,6 +454,23 @@ bool Search::planJoints(const WorldState& world, const std::vector<int>& comp, c
     }
     if (!collisionFree(scratch, comp)) return false;
     return comp.size() == 1 || statics(scratch, comp, model.get()).ok;
+  };
+  // The path sampled `resolution` apart, every state valid and the settling continuous: the rested base
+  // attitude turns by at most kJointTurnMaxJump per kJointTurnSample of joint motion (more is a fall onto
+  // another support). A path along which the assembly settles is checked again at kJointTurnSample, as the
+  // replay checks it: a fall can hide between two samples of the coarser resolution. Without settling
+  // the resolution's guarantee holds as before (docs/planner.md, "Moving joints", "Resolution and what it guarantees").
+  const auto rocksSmoothly = [&](const std::vector<Eigen::VectorXd>& path, double resolution) {
+    const double max_jump = kJointTurnMaxJump * resolution / kJointTurnSample;
+    Eigen::Matrix3d R_before = Eigen::Matrix3d::Identity();
+    bool first = true;
+    for (const Eigen::VectorXd& q : sampleJointPath(path, resolution)) {
+      if (!valid(q)) return false;
+      if (!first && Eigen::AngleAxisd(R_before.transpose() * R_world_base).angle() > max_jump) return false;
+      R_before = R_world_base;
+      first = false;
+    }
+    return true;
   };
   // A failed attempt is not repeated: the same component, angles, attitude and target fail again.
   std::string key = staticsKey(world, comp) + '>';
@@ -390,17 +484,19 @@ bool Search::planJoints(const WorldState& world, const std::vector<int>& comp, c
   try {
     if (n == 1 || straight_only_) {
       // One joint: the straight line is the only path, no sampling planner can do better. Several joints in
-      // a node's first evaluation: the straight line (what planJointPath tries first, at the same
-      // resolution); OMPL waits for the node's second evaluation.
-      const std::vector<Eigen::VectorXd> line = sampleJointPath({start, target}, jr.resolution);
-      r.solved = std::all_of(line.begin(), line.end(), valid);
+      // a node's first evaluation: the straight line (checked as every path found is, below); OMPL waits
+      // for the node's second evaluation.
       r.path = {start, target};
+      settled = false;
+      r.solved = rocksSmoothly(r.path, jr.resolution) && (!settled || rocksSmoothly(r.path, kJointTurnSample));
       if (!r.solved && n > 1) {
         straight_failed_ = true;
         return false;  // not a failed joint plan: OMPL has not run
       }
     } else {
       r = planJointPath(lower, upper, start, target, valid, jr);
+      settled = false;
+      r.solved = r.solved && rocksSmoothly(r.path, jr.resolution) && (!settled || rocksSmoothly(r.path, kJointTurnSample));
     }
   } catch (const std::exception&) {
     r.solved = false;
@@ -416,7 +512,7 @@ bool Search::planJoints(const WorldState& world, const std::vector<int>& comp, c
   action.planner = r.planner;
   action.duration = jointPathDuration(r.path, Eigen::VectorXd::Constant(n, spec_.joint.velocity));
   out = world;
-  return restedValid(out, comp, target, false);
+  return restedValid(out, comp, target, false, true);
 }
 
 // The nearest free slot of the floor's border (0.15 m in from the edge, slots 0.15 m apart, facing inwards)
@@ -513,7 +609,7 @@ bool Search::undockAfter(Node& node, WorldState& world, std::uint64_t step) {
     if (part->size() == 1) {
       // One module: it stands on its wheels where it is (it is not dropped: the floor must already carry it).
       if (!standsOnWheels(world.modules[static_cast<size_t>((*part)[0])])) return false;
-    } else if (!restedValid(world, *part, componentAlpha(world, *part), false)) {
+    } else if (!restedValid(world, *part, componentAlpha(world, *part), false, false)) {
       return false;
     }
     moved.insert(moved.end(), part->begin(), part->end());
@@ -569,7 +665,7 @@ bool Search::splitRests(const WorldState& before, int ci) {
     const std::vector<int>& part = comps[static_cast<size_t>(comp_of[static_cast<size_t>(end)])];
     if (part.size() == 1) {
       if (!standsOnWheels(world.modules[static_cast<size_t>(part[0])])) return false;
-    } else if (!restedValid(world, part, componentAlpha(world, part), false)) {
+    } else if (!restedValid(world, part, componentAlpha(world, part), false, false)) {
       return false;
     }
   }
@@ -603,7 +699,7 @@ bool Search::evalUndock(Node& node, const WorldState& before, std::uint64_t step
       Eigen::VectorXd target = alpha0;
       target[static_cast<Eigen::Index>(k)] = v;
       WorldState probe = before;
-      if (!restedValid(probe, comp, target, true) || !splitRests(probe, node.move.connection)) continue;
+      if (!restedValid(probe, comp, target, true, true) || !splitRests(probe, node.move.connection)) continue;
       Action joints;
       WorldState moved;
       if (!planJoints(before, comp, target, step * 64 + k * 4 + 1, joints, moved)) continue;
@@ -752,7 +848,7 @@ bool Search::evalDock(Node& node, const WorldState& given, std::uint64_t step) {
     // the joint path's goal check), give the face at the move's N, and take the nearest free module docked
     // (the first candidate's checks of the loop below). The same checks, made before the path is planned.
     WorldState probe = before;
-    if (!restedValid(probe, target_comp, target, true)) return false;
+    if (!restedValid(probe, target_comp, target, true, true)) return false;
     const auto pfd = floorDockAtHeight(probe, node.move.passive, node.move.face, h0_, req_.standoff);
     if (!pfd || pfd->orientation != node.move.orientation) return false;
     const auto free = freeNearest(probe, pfd->pre_dock);
@@ -833,14 +929,17 @@ bool Search::evaluateRelaxed(Node& node, const WorldState& before) {
     const std::vector<int>& comp = comps0[static_cast<size_t>(cof0[static_cast<size_t>(mv.joint_module)])];
     Eigen::VectorXd target = componentAlpha(world, comp);
     target[std::find(comp.begin(), comp.end(), mv.joint_module) - comp.begin()] = mv.joint_value;
-    // A lone module's one joint has the straight line as its only path (planJoints): checked as the full
-    // search checks it, at the joint planner's resolution; a larger component only at the path's end.
+    // A lone module's one joint has the straight line as its only path (planJoints): checked at the joint
+    // planner's resolution, coarser than the full search's (which also checks that it rocks smoothly), each
+    // state rested from where the turn began as there; a larger component only at the path's end.
     std::vector<Eigen::VectorXd> line = {target};
     if (comp.size() == 1) line = sampleJointPath({componentAlpha(world, comp), target}, req_.joints.resolution);
+    const WorldState began = world;
     for (const Eigen::VectorXd& q : line) {
+      world = began;
       RestOnFloorResult rest;
       try {
-        rest = setComponentJoints(world, comp, q);
+        rest = setComponentJoints(world, comp, q, jointTurnRest());
       } catch (const std::exception&) {
         return false;
       }
@@ -1036,7 +1135,7 @@ void Search::expand(int index) {
         target[std::find(comp.begin(), comp.end(), p) - comp.begin()] = v;
         RestOnFloorResult rest;
         try {
-          rest = setComponentJoints(probe, comp, target);
+          rest = setComponentJoints(probe, comp, target, jointTurnRest());
         } catch (const std::exception&) {
           continue;
         }

@@ -142,15 +142,21 @@ WorldState componentWorld(const WorldState& world, const std::vector<int>& compo
   return out;
 }
 
+RestOnFloorRequest jointTurnRest() {
+  RestOnFloorRequest r;
+  r.max_settle_tilt = kJointTurnTilt;
+  return r;
+}
+
 RestOnFloorResult setComponentJoints(WorldState& world, const std::vector<int>& component,
-                                     const Eigen::VectorXd& alpha) {
+                                     const Eigen::VectorXd& alpha, const RestOnFloorRequest& rest_request) {
   if (alpha.size() != static_cast<Eigen::Index>(component.size()))
     throw std::invalid_argument("setComponentJoints: expected " + std::to_string(component.size()) +
                                 " joint angles (one per module of the component), got " +
                                 std::to_string(alpha.size()));
   const KinematicTree tree = buildKinematicTree(componentAssembly(world, component));
   KinematicsData data(tree);
-  RestOnFloorResult rest = restOnFloor(tree, data, alpha);
+  RestOnFloorResult rest = restOnFloor(tree, data, alpha, rest_request);
   for (size_t k = 0; k < component.size(); ++k) {
     WorldModule& m = world.modules[component[k]];
     m.T_world_module = data.T_world_frame[k][0];

@@ -403,6 +403,39 @@ TEST(Sequence, RelaxedSearchProvesUnreachableAsTheBruteForceDoes) {
   }
 }
 
+// Pairs from the enumeration whose joint turns only work because the assembly rocks onto a new support as
+// it turns (restOnFloor's settling, docs/planner.md, "Moving joints on the floor"): each is planned, proven
+// minimal and replays clean, and the replay that keeps the base's attitude (ReplayRequest::settle = false,
+// the model before settling) rejects the same plan at a set_joints, where the assembly would balance on
+// an edge. Without settling neither is planned: the first is unreachable in that model, the second runs
+// out of time.
+TEST(Sequence, JointTurnsRockTheAssemblyOntoItsNextSupport) {
+  const std::vector<std::pair<std::string, std::string>> pairs = {
+      {"n4-tree:--1-01------", "n4-tree:1----11-----"},
+      {"n4-tree:-1--00------", "n4-tree:-1--01------"},
+  };
+  for (const auto& [from, to] : pairs) {
+    SCOPED_TRACE(from + " -> " + to);
+    const Scene start = oneAssembly(enumeratedTree(from), "start", {}, 4.0);
+    const Scene goal = oneAssembly(enumeratedTree(to), "goal", {}, 4.0);
+    PlanRequest req = quickRequest(1);
+    req.max_evaluations = 2000;  // machine-independent; both plan within a few hundred
+    const PlanResult r = planReconfiguration(start, goal, req);
+    expectReplays(start, r, from + " -> " + to);
+    EXPECT_TRUE(r.optimal);
+    ReplayRequest kept;
+    kept.settle = false;
+    const ReplayResult rr = replayPlan(start, r.plan, kept);
+    EXPECT_FALSE(rr.ok) << "the plan holds without settling";
+    ASSERT_GE(rr.step, 0);
+    ASSERT_LT(rr.step, static_cast<int>(r.plan.actions.size()));
+    EXPECT_EQ(r.plan.actions[static_cast<size_t>(rr.step)].type, ActionType::SetJoints) << rr.what;
+    EXPECT_NE(rr.what.find("does not stand"), std::string::npos) << rr.what;
+    std::printf("  %s -> %s: %d docks + %d undocks, %.3f s; without settling the replay fails: %s\n", from.c_str(),
+                to.c_str(), r.plan.docks, r.plan.undocks, r.planning_seconds, rr.what.c_str());
+  }
+}
+
 // The snake of examples/ rolls every other module a quarter turn about the chain: such a module can
 // neither drive away alone nor be re-docked upright. The verdict is reported, not a crash.
 TEST(Sequence, SnakeToQuadrupedVerdict) {

@@ -165,7 +165,7 @@ void applyActionForView(WorldState& w, const Action& a) {
     case ActionType::SetJoints: {
       if (a.assembly.empty() || a.joint_path.empty()) return;
       const std::vector<int> comp = componentHolding(w, moduleIndex(w, a.assembly.front()));
-      planner::setComponentJoints(w, comp, pathInComponentOrder(w, comp, a).back());
+      planner::setComponentJoints(w, comp, pathInComponentOrder(w, comp, a).back(), planner::jointTurnRest());
       return;
     }
     case ActionType::Undock: {
@@ -215,6 +215,9 @@ JointLoadCurve jointLoadAlong(const WorldState& before, const Action& a, const P
   const Assembly assembly = planner::componentAssembly(before, comp);
   const dynamics::Model model = dynamics::buildModel(buildKinematicTree(assembly));
   dynamics::ContactStaticsData data(model);
+  // Rested as the planner and the replay rest a joint turn: from where it began, settling.
+  dynamics::ContactStaticsRequest settling;
+  settling.rest = planner::jointTurnRest();
   const double v_max = before.spec->joint.velocity;
   out.load.assign(comp.size(), {});
   double t = a.t_start;
@@ -224,7 +227,7 @@ JointLoadCurve jointLoadAlong(const WorldState& before, const Action& a, const P
     dynamics::ContactStaticsResult r;
     bool solved = true;
     try {
-      r = dynamics::contactStatics(model, data, samples[s]);
+      r = dynamics::contactStatics(model, data, samples[s], settling);
     } catch (const InputError&) {
       solved = false;  // a loop that the sampled angles do not close: no state of the assembly
     }

@@ -417,10 +417,11 @@ ViewerJson planViewerData(const planner::Plan& plan, const std::string& source, 
         for (size_t s = 1; s < samples.size(); ++s)
           dt.push_back((samples[s] - samples[s - 1]).cwiseAbs().maxCoeff() / (v_joint > 0 ? v_joint : 1.0));
         const std::vector<double> t = sampleTimes(a.t_start, a.duration, dt);
-        WorldState scratch = world;
-        // The samples between the ends (the last is the action's end state, below).
+        // The samples between the ends (the last is the action's end state, below), each rested from where
+        // the turn began and settled, as the planner and the replay rest it.
         for (size_t s = 1; s + 1 < samples.size(); ++s) {
-          planner::setComponentJoints(scratch, comp, samples[s]);
+          WorldState scratch = world;
+          planner::setComponentJoints(scratch, comp, samples[s], planner::jointTurnRest());
           track.add(t[s - 1], worldBodies(scratch));
         }
         const JointLoadCurve load = jointLoadAlong(world, a, {opt.joint_resolution, opt.max_joint_samples});

@@ -26,6 +26,9 @@ struct ReplayRequest {
   double joint_resolution = 0.01;   ///< rad between samples of a set_joints path
   double pose_tolerance = 1e-6;     ///< m / rad: path continuity, faces back to back
   double time_tolerance = 1e-6;     ///< s: a duration may be this much shorter than the limits allow
+  /// set_joints states rested as the planner rests them, settling (jointTurnRest(), world_state.hpp); false:
+  /// the drop alone, the base attitude kept (the planner's model before settling; the tests compare).
+  bool settle = true;
 };
 
 struct ReplayResult {

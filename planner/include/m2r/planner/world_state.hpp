@@ -54,10 +54,21 @@ Eigen::VectorXd componentAlpha(const WorldState& world, const std::vector<int>& 
 /// an assembly reaches from any of its modules (where one is built, docs/planner.md, "Dock").
 double floorSpread(const WorldState& world);
 
+/// How the planner, its replay and its pictures rest an assembly whose joints turn on the floor: the vertical
+/// drop, then restOnFloor's settling, up to kJointTurnTilt in all from the attitude the turn began in
+/// (docs/planner.md, "Moving joints on the floor").
+constexpr double kJointTurnTilt = 0.7853981633974483;  // 45°
+RestOnFloorRequest jointTurnRest();
+/// A joint path rocks its assembly smoothly when, sampled kJointTurnSample rad apart (max-norm; the
+/// replay's default resolution), the rested base attitude turns by at most kJointTurnMaxJump rad from one
+/// sample to the next: more is a fall onto another support, not a rocking.
+constexpr double kJointTurnSample = 0.01;
+constexpr double kJointTurnMaxJump = 0.05;
+
 /// Sets the component's motor angles and rests it on the floor: forward kinematics from its base
-/// (component[0], attitude and x, y kept), then the vertical drop of restOnFloor. Updates every
-/// T_world_module and alpha of the component; returns the rest result (stability, contacts).
+/// (component[0], attitude and x, y kept), then restOnFloor with `rest` (jointTurnRest() after a joint turn:
+/// the settling). Updates every T_world_module and alpha of the component; returns the rest result.
 RestOnFloorResult setComponentJoints(WorldState& world, const std::vector<int>& component,
-                                     const Eigen::VectorXd& alpha);
+                                     const Eigen::VectorXd& alpha, const RestOnFloorRequest& rest = {});
 
 }  // namespace m2r::planner
