@@ -480,23 +480,27 @@ bool Search::planJoints(const WorldState& world, const std::vector<int>& comp, c
   jr.seed = mixSeed(req_.seed, 2 * step + 1);
   const double left = req_.time_limit - secondsSince(t0_);
   jr.time_limit = std::max(0.01, std::min(jr.time_limit, left));
+  // A path found (a straight line or OMPL's): it rocks smoothly at the planner's resolution and, where it
+  // settles, at the replay's.
+  const auto pathHolds = [&](const std::vector<Eigen::VectorXd>& path) {
+    settled = false;
+    return rocksSmoothly(path, jr.resolution) && (!settled || rocksSmoothly(path, kJointTurnSample));
+  };
   JointPlanResult r;
   try {
     if (n == 1 || straight_only_) {
       // One joint: the straight line is the only path, no sampling planner can do better. Several joints in
-      // a node's first evaluation: the straight line (checked as every path found is, below); OMPL waits
+      // a node's first evaluation: the straight line (checked by pathHolds, as every path found is); OMPL waits
       // for the node's second evaluation.
       r.path = {start, target};
-      settled = false;
-      r.solved = rocksSmoothly(r.path, jr.resolution) && (!settled || rocksSmoothly(r.path, kJointTurnSample));
+      r.solved = pathHolds(r.path);
       if (!r.solved && n > 1) {
         straight_failed_ = true;
         return false;  // not a failed joint plan: OMPL has not run
       }
     } else {
       r = planJointPath(lower, upper, start, target, valid, jr);
-      settled = false;
-      r.solved = r.solved && rocksSmoothly(r.path, jr.resolution) && (!settled || rocksSmoothly(r.path, kJointTurnSample));
+      r.solved = r.solved && pathHolds(r.path);
     }
   } catch (const std::exception&) {
     r.solved = false;

@@ -573,10 +573,7 @@ TEST(ContactStaticsProperty, RandomAssembliesAgainstAnIndependentLp) {
   int with_equilibrium = 0, without = 0, binding_nonzero = 0;
   for (std::uint64_t seed = 1; seed <= 400; ++seed) {
     std::mt19937_64 rng(seed * 104729);
-    RandomAssemblyRequest req;
-    req.modules = 1 + static_cast<int>(seed % 10);
-    req.seed = seed;
-    Assembly a = randomTreeAssembly(req);
+    Assembly a = randomTreeAssembly({.modules = 1 + static_cast<int>(seed % 10), .seed = seed});
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
     T.linear() = rots[rng() % 24];
     std::uniform_real_distribution<double> u(-1, 1);
@@ -650,10 +647,7 @@ TEST(ContactStaticsProperty, OneDataForManyModelsOfTheSameSize) {
   std::unique_ptr<ContactStaticsData> shared;
   int compared = 0;
   for (std::uint64_t seed = 1; seed <= 60; ++seed) {
-    RandomAssemblyRequest req;
-    req.modules = 6;
-    req.seed = seed;
-    const Assembly a = randomTreeAssembly(req);
+    const Assembly a = randomTreeAssembly({.modules = 6, .seed = seed});
     const Built s(a);
     if (!shared) shared = std::make_unique<ContactStaticsData>(s.model);
     ContactStaticsData fresh(s.model);
@@ -676,10 +670,7 @@ TEST(ContactStaticsProperty, OneDataForManyModelsOfTheSameSize) {
 TEST(ContactStaticsProperty, TwoThreadsGiveTheSerialAnswers) {
   std::vector<Model> models;
   for (std::uint64_t seed = 1; seed <= 40; ++seed) {
-    RandomAssemblyRequest req;
-    req.modules = 1 + static_cast<int>(seed % 8);
-    req.seed = seed;
-    models.push_back(Built(randomTreeAssembly(req)).model);
+    models.push_back(Built(randomTreeAssembly({.modules = 1 + static_cast<int>(seed % 8), .seed = seed})).model);
   }
   auto run = [&](std::vector<double>& out) {
     for (const Model& m : models) {
@@ -708,10 +699,7 @@ TEST(ContactStatics, SettledRestIsTheRestOfAModelBuiltThere) {
   int compared = 0;
   for (std::uint64_t seed = 1; seed <= 120; ++seed) {
     std::mt19937_64 rng(seed * 7907);
-    RandomAssemblyRequest rq;
-    rq.modules = 2 + static_cast<int>(seed % 4);
-    rq.seed = seed;
-    Assembly a = randomTreeAssembly(rq);
+    Assembly a = randomTreeAssembly({.modules = 2 + static_cast<int>(seed % 4), .seed = seed});
     std::uniform_real_distribution<double> u(-1, 1);
     a.T_world_base.linear() = Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized().toRotationMatrix();
     Eigen::VectorXd q(a.size());

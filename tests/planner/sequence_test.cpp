@@ -374,6 +374,11 @@ const Assembly& enumeratedTree(const std::string& name) {
   return it->second;
 }
 
+// One of them alone at the origin of the benchmark's 4 × 4 m floor (docs/performance.md).
+Scene enumeratedScene(const std::string& tree, const std::string& scene_name) {
+  return oneAssembly(enumeratedTree(tree), scene_name, {}, 4.0);
+}
+
 // Pairs of the planning benchmark (docs/performance.md) that the relaxed search proves unreachable: a
 // rolled module that no joint of the grid brings onto its wheels, a dock no upright approach makes. The
 // uniform-cost search without it, over every successor and with every check, must agree; the last pair
@@ -388,8 +393,7 @@ TEST(Sequence, RelaxedSearchProvesUnreachableAsTheBruteForceDoes) {
   };
   for (const auto& [from, to] : pairs) {
     SCOPED_TRACE(from + " -> " + to);
-    const Scene start = oneAssembly(enumeratedTree(from), "start", {}, 4.0);
-    const Scene goal = oneAssembly(enumeratedTree(to), "goal", {}, 4.0);
+    const Scene start = enumeratedScene(from, "start"), goal = enumeratedScene(to, "goal");
     PlanRequest req = quickRequest(1);
     req.time_limit = 60;
     req.relaxed_time_limit = 15;  // a quarter of the 60 s: room for its 20 000 evaluations on a slow machine
@@ -416,8 +420,7 @@ TEST(Sequence, JointTurnsRockTheAssemblyOntoItsNextSupport) {
   };
   for (const auto& [from, to] : pairs) {
     SCOPED_TRACE(from + " -> " + to);
-    const Scene start = oneAssembly(enumeratedTree(from), "start", {}, 4.0);
-    const Scene goal = oneAssembly(enumeratedTree(to), "goal", {}, 4.0);
+    const Scene start = enumeratedScene(from, "start"), goal = enumeratedScene(to, "goal");
     PlanRequest req = quickRequest(1);
     req.max_evaluations = 2000;  // machine-independent; both plan within a few hundred
     const PlanResult r = planReconfiguration(start, goal, req);

@@ -303,10 +303,7 @@ TEST(RestOnFloorProperty, RandomTreesAgainstBruteForce) {
   for (std::uint64_t seed = 1; seed <= 300; ++seed) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     std::mt19937_64 rng(seed * 7919);
-    RandomAssemblyRequest req;
-    req.modules = 1 + static_cast<int>(seed % 8);
-    req.seed = seed;
-    Assembly a = randomTreeAssembly(req);
+    Assembly a = randomTreeAssembly({.modules = 1 + static_cast<int>(seed % 8), .seed = seed});
     // A third: lattice attitude, zero angles (flat faces, many contacts); a third: lattice attitude, random
     // angles; a third: any attitude, random angles.
     const int kind = static_cast<int>(seed % 3);
@@ -463,10 +460,7 @@ TEST(RestOnFloorSettle, RandomTreesRockRigidlyOntoASupport) {
   int settled = 0, stood = 0, unchanged = 0;
   for (std::uint64_t seed = 1; seed <= 300; ++seed) {
     std::mt19937_64 rng(seed * 104729);
-    RandomAssemblyRequest req;
-    req.modules = 1 + static_cast<int>(seed % 6);
-    req.seed = seed;
-    Assembly a = randomTreeAssembly(req);
+    Assembly a = randomTreeAssembly({.modules = 1 + static_cast<int>(seed % 6), .seed = seed});
     std::uniform_real_distribution<double> u(-1, 1);
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
     T.linear() = Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized().toRotationMatrix();

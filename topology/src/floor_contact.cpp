@@ -216,6 +216,19 @@ void judge(const RestOnFloorRequest& request, RestOnFloorResult& res) {
   }
 }
 
+// Moves the whole assembly rigidly by M (world frame): every pose and body COM in `data`, every candidate
+// and the rested base pose. The drop's M is a translation (exact: only z changes), a settling turn's a
+// rotation about a floor line.
+void moveRigidly(const Eigen::Isometry3d& M, KinematicsData& data, std::vector<FloorContact>& all,
+                 RestOnFloorResult& res) {
+  res.T_world_base = M * res.T_world_base;
+  for (auto& T : data.T_world_body) T = M * T;
+  for (auto& Ts : data.T_world_frame)
+    for (auto& T : Ts) T = M * T;
+  for (auto& p : data.p_world_com) p = M * p;
+  for (FloorContact& c : all) c.p_world = M * c.p_world;
+}
+
 // Moves everything down by the lowest candidate's height (res.drop grows by it), collects the contacts and
 // judges the support polygon.
 void dropAndJudge(const KinematicTree& tree, KinematicsData& data, std::vector<FloorContact>& all,
@@ -223,19 +236,13 @@ void dropAndJudge(const KinematicTree& tree, KinematicsData& data, std::vector<F
   double z_min = std::numeric_limits<double>::infinity();
   for (const FloorContact& c : all) z_min = std::min(z_min, c.p_world.z());
   res.drop += z_min;
-  res.T_world_base.translation().z() -= z_min;
-  for (auto& T : data.T_world_body) T.translation().z() -= z_min;
-  for (auto& Ts : data.T_world_frame)
-    for (auto& T : Ts) T.translation().z() -= z_min;
-  for (auto& p : data.p_world_com) p.z() -= z_min;
+  moveRigidly(Eigen::Isometry3d(Eigen::Translation3d(0, 0, -z_min)), data, all, res);
   res.contacts.clear();
   res.hull.clear();
   res.status = FloorStatus::NoGeometry;
   res.stable = false;
-  for (FloorContact& c : all) {
-    c.p_world.z() -= z_min;
+  for (const FloorContact& c : all)
     if (c.p_world.z() <= request.contact_tolerance) res.contacts.push_back(c);
-  }
   res.p_world_com = p_world_com(tree, data);
   judge(request, res);
 }
@@ -327,12 +334,7 @@ RestOnFloorResult restOnFloor(const KinematicTree& tree, KinematicsData& data, c
     const std::optional<Eigen::Isometry3d> R = settleStep(all, res, angle);
     if (!R || res.tilt + angle > request.max_settle_tilt) break;
     res.tilt += angle;
-    res.T_world_base = *R * res.T_world_base;
-    for (auto& T : data.T_world_body) T = *R * T;
-    for (auto& Ts : data.T_world_frame)
-      for (auto& T : Ts) T = *R * T;
-    for (auto& p : data.p_world_com) p = *R * p;
-    for (FloorContact& c : all) c.p_world = *R * c.p_world;
+    moveRigidly(*R, data, all, res);
     dropAndJudge(tree, data, all, request, res);
   }
   return res;
