@@ -45,12 +45,15 @@ if(M2R_BUILD_TESTS)
   # A smoke run: three pairs of four modules, every plan replayed (exit 1 if one does not replay).
   add_test(NAME plan_benchmark_smoke COMMAND m2r_bench_plan --modules 4 --pairs 3 --time-limit 2)
   set_tests_properties(plan_benchmark_smoke PROPERTIES LABELS slow TIMEOUT 120)
-  # Bad flags, an unwritable log and a --dump directory that cannot be made exit 2 with a message, before
-  # any planning.
+  # Bad flags, an unwritable log, a --dump directory that cannot be made and an empty --log or --dump path
+  # exit 2 with a message, before any planning.
   add_test(NAME plan_benchmark_bad_input
-           COMMAND sh -c "for a in '--relaxed-time-limit nan' '--time-limit nan' '--relaxed-time-limit -1' '--log /dev/null/x' '--dump /dev/null/x'; do \
+           COMMAND sh -c "for a in '--relaxed-time-limit nan' '--time-limit nan' '--relaxed-time-limit -1' '--log /dev/null/x' '--dump /dev/null/x' '--dump /etc/passwd'; do \
                           $<TARGET_FILE:m2r_bench_plan> --modules 2 --pairs 1 $a 2>&1 | grep -q 'm2r_bench_plan: error: --' || exit 1; \
-                          $<TARGET_FILE:m2r_bench_plan> --modules 2 --pairs 1 $a >/dev/null 2>&1; [ $? -eq 2 ] || exit 1; done")
+                          $<TARGET_FILE:m2r_bench_plan> --modules 2 --pairs 1 $a >/dev/null 2>&1; [ $? -eq 2 ] || exit 1; done; \
+                          for f in --log --dump; do \
+                          $<TARGET_FILE:m2r_bench_plan> --modules 2 --pairs 1 $f '' 2>&1 | grep -q \"error: $f: expected a path\" || exit 1; \
+                          $<TARGET_FILE:m2r_bench_plan> --modules 2 --pairs 1 $f '' >/dev/null 2>&1; [ $? -eq 2 ] || exit 1; done")
   set_tests_properties(plan_benchmark_bad_input PROPERTIES LABELS cli TIMEOUT 60)
 endif()
 

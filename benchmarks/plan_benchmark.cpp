@@ -36,6 +36,7 @@
 #include <mutex>
 #include <random>
 #include <sstream>
+#include <utility>
 
 #include "m2r/dynamics/contact_statics.hpp"
 #include "m2r/dynamics/model.hpp"
@@ -242,6 +243,13 @@ int main(int argc, char** argv) {
       return 2;
     }
 
+  // An empty path is a mistake (a variable that expanded to nothing), not a request for no output.
+  for (const auto& [flag, path] : {std::pair<const char*, const std::string*>{"--log", &log_path},
+                                   std::pair<const char*, const std::string*>{"--dump", &dump_dir}})
+    if (app.count(flag) > 0 && path->empty()) {
+      std::cerr << "m2r_bench_plan: error: " << flag << ": expected a path, got an empty one\n";
+      return 2;
+    }
   std::ofstream log;
   if (!log_path.empty()) {
     log.open(log_path);
