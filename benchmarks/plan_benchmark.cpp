@@ -52,8 +52,6 @@ namespace {
 
 using namespace m2r;
 
-std::shared_ptr<const ModuleSpec> builtin() { return std::make_shared<const ModuleSpec>(defaultModuleSpec()); }
-
 // Contact statics at zero angles, the floor load case's verdict (apps/m2r/cmd_enumerate.cpp, useFloor).
 using planner::test::floorVerdict;
 

@@ -42,18 +42,22 @@ int subSteps(const Eigen::VectorXd& a, const Eigen::VectorXd& b, double resoluti
   return std::max(1, static_cast<int>(std::ceil(span / resolution - 1e-12)));
 }
 
-/// Every state of the straight line a -> b at the resolution, a itself only when `check_first`.
-bool segmentValid(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const JointValidityFn& valid, double resolution,
-                  bool check_first, int* last_valid_step = nullptr, int* steps = nullptr) {
+/// Every state of the straight line a -> b at the resolution, a itself only when `check_first`, and the step
+/// between every two consecutive ones when `step` is set.
+bool segmentValid(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const JointValidityFn& valid,
+                  const JointStepFn& step, double resolution, bool check_first, int* last_valid_step = nullptr,
+                  int* steps = nullptr) {
   if (check_first && !valid(a)) return false;
   const int n = subSteps(a, b, resolution);
   if (steps) *steps = n;
+  Eigen::VectorXd before = a;
   for (int i = 1; i <= n; ++i) {
-    const Eigen::VectorXd q = i == n ? b : Eigen::VectorXd(a + (static_cast<double>(i) / n) * (b - a));
-    if (!valid(q)) {
+    Eigen::VectorXd q = i == n ? b : Eigen::VectorXd(a + (static_cast<double>(i) / n) * (b - a));
+    if (!valid(q) || (step && !step(before, q))) {
       if (last_valid_step) *last_valid_step = i - 1;
       return false;
     }
+    before = std::move(q);
   }
   return true;
 }
@@ -85,14 +89,15 @@ void fromVector(const Eigen::VectorXd& q, ob::State* state) {
   for (Eigen::Index i = 0; i < q.size(); ++i) rv->values[i] = q[i];
 }
 
-/// OMPL's motion check = the straight line at the max-norm resolution (segmentValid).
+/// OMPL's motion check = the straight line at the max-norm resolution, with its steps (segmentValid).
 class JointMotionValidator : public ob::MotionValidator {
  public:
-  JointMotionValidator(ob::SpaceInformation* si, JointValidityFn valid, double resolution, unsigned n)
-      : ob::MotionValidator(si), valid_fn_(std::move(valid)), resolution_(resolution), n_(n) {}
+  JointMotionValidator(ob::SpaceInformation* si, JointValidityFn valid, JointStepFn step, double resolution,
+                       unsigned n)
+      : ob::MotionValidator(si), valid_fn_(std::move(valid)), step_fn_(std::move(step)), resolution_(resolution), n_(n) {}
 
   bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
-    const bool ok = segmentValid(toVector(s1, n_), toVector(s2, n_), valid_fn_, resolution_, false);
+    const bool ok = segmentValid(toVector(s1, n_), toVector(s2, n_), valid_fn_, step_fn_, resolution_, false);
     (ok ? valid_ : invalid_)++;
     return ok;
   }
@@ -102,7 +107,7 @@ class JointMotionValidator : public ob::MotionValidator {
     const Eigen::VectorXd b = toVector(s2, n_);
     int last = 0;
     int n = 1;
-    if (segmentValid(a, b, valid_fn_, resolution_, false, &last, &n)) {
+    if (segmentValid(a, b, valid_fn_, step_fn_, resolution_, false, &last, &n)) {
       ++valid_;
       return true;
     }
@@ -115,6 +120,7 @@ class JointMotionValidator : public ob::MotionValidator {
 
  private:
   JointValidityFn valid_fn_;
+  JointStepFn step_fn_;
   double resolution_;
   unsigned n_;
 };
@@ -225,7 +231,7 @@ JointPlanResult planJointPath(const Eigen::VectorXd& lower, const Eigen::VectorX
     result.reason = "the goal " + vectorText(goal) + " is invalid";
     return finish();
   }
-  if (n == 0 || segmentValid(start, goal, counted, request.resolution, false)) {
+  if (n == 0 || segmentValid(start, goal, counted, request.step_valid, request.resolution, false)) {
     result.status = JointPlanStatus::Solved;
     result.solved = true;
     result.path = {start, goal};
@@ -250,7 +256,8 @@ JointPlanResult planJointPath(const Eigen::VectorXd& lower, const Eigen::VectorX
     og::SimpleSetup setup(space);
     setup.setStateValidityChecker([&counted, dims](const ob::State* state) { return counted(toVector(state, dims)); });
     const ob::SpaceInformationPtr& si = setup.getSpaceInformation();
-    si->setMotionValidator(std::make_shared<JointMotionValidator>(si.get(), counted, request.resolution, dims));
+    si->setMotionValidator(
+        std::make_shared<JointMotionValidator>(si.get(), counted, request.step_valid, request.resolution, dims));
     ob::ScopedState<> s(space), g(space);
     fromVector(start, s.get());
     fromVector(goal, g.get());
@@ -272,8 +279,8 @@ JointPlanResult planJointPath(const Eigen::VectorXd& lower, const Eigen::VectorX
       detail::simplifyChecked(simplifier, path, [&](og::PathGeometric& trial) {
         const std::vector<ob::State*>& states = trial.getStates();
         for (std::size_t k = 0; k + 1 < states.size(); ++k)
-          if (!segmentValid(toVector(states[k], dims), toVector(states[k + 1], dims), counted, request.resolution,
-                            false))
+          if (!segmentValid(toVector(states[k], dims), toVector(states[k + 1], dims), counted, request.step_valid,
+                            request.resolution, false))
             return false;
         return true;
       });
@@ -286,7 +293,7 @@ JointPlanResult planJointPath(const Eigen::VectorXd& lower, const Eigen::VectorX
   if ((waypoints.back() - goal).cwiseAbs().maxCoeff() > 0.0) waypoints.push_back(goal);
   waypoints.back() = goal;
   for (std::size_t k = 0; k + 1 < waypoints.size(); ++k) {
-    if (!segmentValid(waypoints[k], waypoints[k + 1], counted, request.resolution, k == 0)) {
+    if (!segmentValid(waypoints[k], waypoints[k + 1], counted, request.step_valid, request.resolution, k == 0)) {
       result.status = JointPlanStatus::Timeout;
       result.reason = "the simplified OMPL path is invalid between " + vectorText(waypoints[k]) + " and " +
                       vectorText(waypoints[k + 1]) + " when checked again";

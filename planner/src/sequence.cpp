@@ -442,11 +442,21 @@ bool Search::planJoints(const WorldState& world, const std::vector<int>& comp, c
   KinematicsData kin(*tree);
   Eigen::Matrix3d R_world_base = Eigen::Matrix3d::Identity();  // of the last state checked that stands
   bool settled = false;                                          // some state checked stands only settled
+  // The rested attitude of every state checked that stands (OMPL's tree nodes among them), by its bits.
+  struct Rested {
+    Eigen::Matrix3d R;
+    bool settled;
+  };
+  std::unordered_map<std::string, Rested> rested;
+  const auto bitsOf = [](const Eigen::VectorXd& q) {
+    return std::string(reinterpret_cast<const char*>(q.data()), sizeof(double) * static_cast<size_t>(q.size()));
+  };
   const JointValidityFn valid = [&](const Eigen::VectorXd& q) {
     const RestOnFloorResult rest = restOnFloor(*tree, kin, q, jointTurnRest());
     if (!rest.stable) return false;
     R_world_base = rest.T_world_base.linear();
     settled = settled || rest.tilt > 0;
+    rested[bitsOf(q)] = {R_world_base, rest.tilt > 0};
     for (size_t k = 0; k < comp.size(); ++k) {
       WorldModule& m = scratch.modules[static_cast<size_t>(comp[k])];
       m.T_world_module = kin.T_world_frame[k][0];
@@ -454,6 +464,40 @@ bool Search::planJoints(const WorldState& world, const std::vector<int>& comp, c
     }
     if (!collisionFree(scratch, comp)) return false;
     return comp.size() == 1 || statics(scratch, comp, model.get()).ok;
+  };
+  const double step_resolution = req_.joints.resolution;
+  const auto turn = [](const Eigen::Matrix3d& Ra, const Eigen::Matrix3d& Rb) {
+    return Eigen::AngleAxisd(Ra.transpose() * Rb).angle();
+  };
+  // The joint planner's step check: two consecutive states of a motion, both valid, rock smoothly, as
+  // rocksSmoothly below checks a whole path: the attitude turns by at most kJointTurnMaxJump per
+  // kJointTurnSample of joint motion, and where either state stands settled, the states between them
+  // kJointTurnSample apart do too. OMPL then searches among paths that rock rather than fall.
+  const JointStepFn step_valid = [&](const Eigen::VectorXd& from, const Eigen::VectorXd& to) {
+    auto a = rested.find(bitsOf(from));
+    if (a == rested.end()) {
+      if (!valid(from)) return false;
+      a = rested.find(bitsOf(from));
+    }
+    const Rested ra = a->second;
+    const auto b = rested.find(bitsOf(to));
+    if (b == rested.end()) return false;  // `to` was checked just before and did not stand
+    const Rested rb = b->second;
+    if (turn(ra.R, rb.R) > kJointTurnMaxJump * step_resolution / kJointTurnSample) return false;
+    if (!ra.settled && !rb.settled) return true;
+    const double span = (to - from).cwiseAbs().maxCoeff();
+    const int n = std::max(1, static_cast<int>(std::ceil(span / kJointTurnSample - 1e-12)));
+    Eigen::Matrix3d R_before = ra.R;
+    for (int i = 1; i <= n; ++i) {
+      Eigen::Matrix3d R_here = rb.R;
+      if (i < n) {
+        if (!valid(Eigen::VectorXd(from + (static_cast<double>(i) / n) * (to - from)))) return false;
+        R_here = R_world_base;
+      }
+      if (turn(R_before, R_here) > kJointTurnMaxJump) return false;
+      R_before = R_here;
+    }
+    return true;
   };
   // The path sampled `resolution` apart, every state valid and the settling continuous: the rested base
   // attitude turns by at most kJointTurnMaxJump per kJointTurnSample of joint motion (more is a fall onto
@@ -466,7 +510,7 @@ bool Search::planJoints(const WorldState& world, const std::vector<int>& comp, c
     bool first = true;
     for (const Eigen::VectorXd& q : sampleJointPath(path, resolution)) {
       if (!valid(q)) return false;
-      if (!first && Eigen::AngleAxisd(R_before.transpose() * R_world_base).angle() > max_jump) return false;
+      if (!first && turn(R_before, R_world_base) > max_jump) return false;
       R_before = R_world_base;
       first = false;
     }
@@ -478,6 +522,7 @@ bool Search::planJoints(const WorldState& world, const std::vector<int>& comp, c
   if (failed_joint_plans_.count(key)) return false;
   JointPlanRequest jr = req_.joints;
   jr.seed = mixSeed(req_.seed, 2 * step + 1);
+  jr.step_valid = step_valid;
   const double left = req_.time_limit - secondsSince(t0_);
   jr.time_limit = std::max(0.01, std::min(jr.time_limit, left));
   // A path found (a straight line or OMPL's): it rocks smoothly at the planner's resolution and, where it

@@ -151,6 +151,57 @@ TEST(JointPlanner, FourJointsThroughAWindow) {
   }
 }
 
+// A rule on motions rather than states (JointPlanRequest::step_valid; in the planner, an assembly that must
+// rock rather than fall): every state is valid, but a step may cross the line q0 = 0 only where q1 > 1 (a
+// ridge passable at one end). The straight line crosses at q1 near 0; the planner must go round by q1 > 1,
+// and every step it checked, hence every step of the returned path at the resolution, obeys the rule.
+TEST(JointPlanner, StepRuleShapesThePath) {
+  const auto crossesBelow = [](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+    return (a[0] < 0) != (b[0] < 0) && !(a[1] > 1.0 && b[1] > 1.0);
+  };
+  const Eigen::VectorXd start = Eigen::Vector2d(-1.0, 0.0);
+  const Eigen::VectorXd goal = Eigen::Vector2d(1.0, 0.1);
+  const JointValidityFn everywhere = avoiding({}, 0.0);
+  const JointPlanResult free = planJointPath(kLower, kUpper, start, goal, everywhere, JointPlanRequest{});
+  ASSERT_TRUE(free.solved);
+  ASSERT_EQ(free.path.size(), 2u);  // without the rule the straight line holds
+  for (const char* name : {"RRTConnect", "PRM"}) {
+    for (std::uint64_t seed : {1u, 2u, 3u}) {
+      SCOPED_TRACE(::testing::Message() << name << " seed " << seed);
+      double longest = 0;
+      JointPlanRequest request{.seed = seed, .time_limit = 1.0, .planner = name};
+      request.step_valid = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+        longest = std::max(longest, (b - a).cwiseAbs().maxCoeff());
+        return !crossesBelow(a, b);
+      };
+      const JointPlanResult result = planJointPath(kLower, kUpper, start, goal, everywhere, request);
+      ASSERT_TRUE(result.solved) << result.reason;
+      EXPECT_EQ(result.planner, name);
+      EXPECT_EQ(result.path.front(), start);
+      EXPECT_EQ(result.path.back(), goal);
+      EXPECT_LE(longest, request.resolution + 1e-12);  // the rule sees steps at the resolution
+      const std::vector<Eigen::VectorXd> steps = sampleJointPath(result.path, request.resolution);
+      for (std::size_t k = 1; k < steps.size(); ++k)
+        ASSERT_FALSE(crossesBelow(steps[k - 1], steps[k])) << steps[k - 1].transpose() << " -> " << steps[k].transpose();
+      // Independently, at a twentieth of the resolution: the path crosses q0 = 0 only above q1 = 1.
+      const std::vector<Eigen::VectorXd> fine = sampleJointPath(result.path, request.resolution / 20);
+      int crossings = 0;
+      for (std::size_t k = 1; k < fine.size(); ++k)
+        if ((fine[k - 1][0] < 0) != (fine[k][0] < 0)) {
+          ++crossings;
+          EXPECT_GT(std::min(fine[k - 1][1], fine[k][1]), 1.0) << fine[k].transpose();
+        }
+      EXPECT_GE(crossings, 1);
+    }
+  }
+  // A rule no step across q0 = 0 obeys: no path, whatever the planner tries.
+  JointPlanRequest wall{.seed = 4, .time_limit = 0.2};
+  wall.step_valid = [](const Eigen::VectorXd& a, const Eigen::VectorXd& b) { return (a[0] < 0) == (b[0] < 0); };
+  const JointPlanResult none = planJointPath(kLower, kUpper, start, goal, everywhere, wall);
+  EXPECT_FALSE(none.solved);
+  EXPECT_EQ(none.status, JointPlanStatus::Timeout);
+}
+
 TEST(JointPlanner, InvalidStartGoalAndTimeout) {
   const std::vector<JointBox> boxes{{Eigen::Vector2d(-0.3, -1.2), Eigen::Vector2d(0.3, 1.2)}};
   const JointValidityFn valid = avoiding(boxes, 0.02);

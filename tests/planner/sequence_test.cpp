@@ -292,7 +292,9 @@ PlanResult compareWithBruteForce(const Scene& start, const Scene& goal, const Pl
   const int ca = astar.plan.docks + astar.plan.undocks, cb = brute.plan.docks + brute.plan.undocks;
   EXPECT_EQ(ca, cb) << what;
   EXPECT_LE(astar.lower_bound, ca) << what;
-  if (astar.relaxed_bound >= 0) EXPECT_LE(astar.relaxed_bound, cb) << what << ": the relaxed search's bound";
+  if (astar.relaxed_bound >= 0) {
+    EXPECT_LE(astar.relaxed_bound, cb) << what << ": the relaxed search's bound";
+  }
   EXPECT_TRUE(astar.optimal) << what;
   EXPECT_LE(astar.expanded, brute.expanded) << what;
   std::printf("  %s: cost %d, bound %d, expanded A* %d brute %d (%.2f s / %.2f s)\n", what.c_str(), ca,
@@ -436,6 +438,33 @@ TEST(Sequence, JointTurnsRockTheAssemblyOntoItsNextSupport) {
     EXPECT_NE(rr.what.find("does not stand"), std::string::npos) << rr.what;
     std::printf("  %s -> %s: %d docks + %d undocks, %.3f s; without settling the replay fails: %s\n", from.c_str(),
                 to.c_str(), r.plan.docks, r.plan.undocks, r.planning_seconds, rr.what.c_str());
+  }
+}
+
+// Joint paths planned by OMPL among motions that rock (JointPlanRequest::step_valid): on these four-module
+// enumeration pairs the shortest sequence turns several joints of an assembly lying on the floor, and the
+// paths OMPL found without the step rule let the assembly fall between two samples, so they failed the
+// check afterwards and the pairs ended at the time limit. Each plan is proven minimal, replays clean and
+// has a set_joints of OMPL's.
+TEST(Sequence, JointPathsAreSearchedAmongMotionsThatRock) {
+  const std::vector<std::pair<std::string, std::string>> pairs = {
+      {"n4-tree:--0-01------", "n4-tree:--1-01------"},
+      {"n4-tree:--0--1-1----", "n4-tree:--100-------"},
+  };
+  for (const auto& [from, to] : pairs) {
+    SCOPED_TRACE(from + " -> " + to);
+    const Scene start = enumeratedScene(from, "start"), goal = enumeratedScene(to, "goal");
+    PlanRequest req = quickRequest(1);
+    req.time_limit = 30;
+    const PlanResult r = planReconfiguration(start, goal, req);
+    ASSERT_EQ(r.verdict, PlanVerdict::Planned) << r.reason;
+    expectReplays(start, r, from + " -> " + to);
+    EXPECT_TRUE(r.optimal);
+    int by_ompl = 0;
+    for (const Action& a : r.plan.actions) by_ompl += a.type == ActionType::SetJoints && !a.planner.empty();
+    EXPECT_GE(by_ompl, 1);
+    std::printf("  %s -> %s: %d docks + %d undocks (bound %d), %d set_joints by OMPL, %.3f s\n", from.c_str(),
+                to.c_str(), r.plan.docks, r.plan.undocks, r.lower_bound, by_ompl, r.planning_seconds);
   }
 }
 

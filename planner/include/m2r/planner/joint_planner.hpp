@@ -14,6 +14,12 @@ namespace m2r::planner {
 /// True when the assembly at these motor angles (rad, assembly order) is valid.
 using JointValidityFn = std::function<bool(const Eigen::VectorXd&)>;
 
+/// True when the motion from one state to the next is valid, both states valid and at most the resolution
+/// apart on a straight line the planner checks (e.g. a rested attitude that turns continuously rather than
+/// falling onto another support). Called for every two consecutive states of every motion checked, the
+/// later one right after it passed the validity function.
+using JointStepFn = std::function<bool(const Eigen::VectorXd& from, const Eigen::VectorXd& to)>;
+
 struct JointPlanRequest {
   std::uint64_t seed = 1;
   double time_limit = 1.0;             ///< s, PlannerTerminationCondition
@@ -26,6 +32,10 @@ struct JointPlanRequest {
   /// depend on the machine's speed or load, so a request answers the same on a busy machine (the swarm
   /// simulator's plans: byte-identical recordings). time_limit still ends a solve that runs past it.
   unsigned max_iterations = 0;
+  /// Checked between consecutive states of every motion (OMPL's motion validator, the straight line, the
+  /// simplified path), so the planner searches only among motions that pass it; empty: every motion whose
+  /// states are valid is valid.
+  JointStepFn step_valid = {};
 };
 
 enum class JointPlanStatus { Solved, StartInvalid, GoalInvalid, Timeout };
