@@ -466,8 +466,9 @@ bool Search::planJoints(const WorldState& world, const std::vector<int>& comp, c
     return comp.size() == 1 || statics(scratch, comp, model.get()).ok;
   };
   const double step_resolution = req_.joints.resolution;
-  const auto turn = [](const Eigen::Matrix3d& Ra, const Eigen::Matrix3d& Rb) {
-    return Eigen::AngleAxisd(Ra.transpose() * Rb).angle();
+  // Whether the rotation from Ra to Rb is by more than `angle` (< π): its cosine, (trace - 1) / 2, is less.
+  const auto turnsMore = [](const Eigen::Matrix3d& Ra, const Eigen::Matrix3d& Rb, double angle) {
+    return 0.5 * ((Ra.transpose() * Rb).trace() - 1.0) < std::cos(angle);
   };
   // The joint planner's step check: two consecutive states of a motion, both valid, rock smoothly, as
   // rocksSmoothly below checks a whole path: the attitude turns by at most kJointTurnMaxJump per
@@ -483,7 +484,7 @@ bool Search::planJoints(const WorldState& world, const std::vector<int>& comp, c
     const auto b = rested.find(bitsOf(to));
     if (b == rested.end()) return false;  // `to` was checked just before and did not stand
     const Rested rb = b->second;
-    if (turn(ra.R, rb.R) > kJointTurnMaxJump * step_resolution / kJointTurnSample) return false;
+    if (turnsMore(ra.R, rb.R, kJointTurnMaxJump * step_resolution / kJointTurnSample)) return false;
     if (!ra.settled && !rb.settled) return true;
     const double span = (to - from).cwiseAbs().maxCoeff();
     const int n = std::max(1, static_cast<int>(std::ceil(span / kJointTurnSample - 1e-12)));
@@ -494,7 +495,7 @@ bool Search::planJoints(const WorldState& world, const std::vector<int>& comp, c
         if (!valid(Eigen::VectorXd(from + (static_cast<double>(i) / n) * (to - from)))) return false;
         R_here = R_world_base;
       }
-      if (turn(R_before, R_here) > kJointTurnMaxJump) return false;
+      if (turnsMore(R_before, R_here, kJointTurnMaxJump)) return false;
       R_before = R_here;
     }
     return true;
@@ -510,7 +511,7 @@ bool Search::planJoints(const WorldState& world, const std::vector<int>& comp, c
     bool first = true;
     for (const Eigen::VectorXd& q : sampleJointPath(path, resolution)) {
       if (!valid(q)) return false;
-      if (!first && turn(R_before, R_world_base) > max_jump) return false;
+      if (!first && turnsMore(R_before, R_world_base, max_jump)) return false;
       R_before = R_world_base;
       first = false;
     }

@@ -272,6 +272,7 @@ std::optional<Eigen::Isometry3d> settleStep(const std::vector<FloorContact>& all
   const double com_rate = u.cross(res.p_world_com - p).z();
   if (std::abs(com_rate) < 1e-12) return std::nullopt;  // the COM is over the axis
   if (com_rate > 0) u = -u;
+  // The smallest turn atan(height / -rate) over the candidates, compared by its tangent (atan is monotonic).
   double best = std::numeric_limits<double>::infinity();
   for (const FloorContact& c : all) {
     Eigen::Vector3d r = c.p_world - p;
@@ -282,9 +283,10 @@ std::optional<Eigen::Isometry3d> settleStep(const std::vector<FloorContact>& all
       if (r.norm() > 1e-9) return std::nullopt;  // a contact off the axis would go through the floor
       continue;
     }
-    best = std::min(best, std::atan2(height, -rate));
+    best = std::min(best, height / -rate);
   }
   if (!std::isfinite(best)) return std::nullopt;
+  best = std::atan(best);
   angle = best;
   return Eigen::Translation3d(p) * Eigen::AngleAxisd(best, u) * Eigen::Translation3d(-p);
 }
