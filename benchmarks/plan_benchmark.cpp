@@ -21,7 +21,7 @@
 // side, which the planner's action model cannot release or right.
 //
 //   m2r_bench_plan [--modules 4,6,8,10,12] [--pairs 50] [--seed 1] [--time-limit 10] [--log FILE.jsonl]
-//                  [--enumerate-max 8] [--free-start] [--upright] [--relaxed-time-limit S]
+//                  [--enumerate-max 8] [--free-start] [--upright] [--every-undock-variant] [--relaxed-time-limit S]
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 #include <unistd.h>
@@ -210,7 +210,7 @@ int main(int argc, char** argv) {
   double time_limit = 10;
   double relaxed_time_limit = planner::PlanRequest{}.relaxed_time_limit;
   std::string log_path, dump_dir;
-  bool free_start = false, upright = false;
+  bool free_start = false, upright = false, every_undock_variant = false;
   app.add_flag("--upright", upright, "Draw only configurations whose every module stands on its wheels on the floor");
   app.add_flag("--free-start", free_start, "Start from n free modules in a grid (0.3 m apart) instead of a drawn configuration");
   app.add_option("--modules", sizes, "Module counts n")->delimiter(',');
@@ -221,6 +221,8 @@ int main(int argc, char** argv) {
   app.add_option("--dump", dump_dir,
                  "Write each pair's start and goal scenes here (n<n>-pair<p>-start.yaml, -goal.yaml) for m2r plan");
   app.add_option("--enumerate-max", enumerate_max, "Draw from the enumeration up to this n, random trees beyond (default 8)");
+  app.add_flag("--every-undock-variant", every_undock_variant,
+               "Each joint an undock may turn first is a move of its own (PlanRequest::every_undock_variant)");
   app.add_option("--relaxed-time-limit", relaxed_time_limit,
                  "Seconds of the relaxed search before the full one, 0 for none (default: PlanRequest's)")
       ->check(CLI::NonNegativeNumber);
@@ -268,7 +270,8 @@ int main(int argc, char** argv) {
   gethostname(host, sizeof host - 1);
   nlohmann::ordered_json header = {{"benchmark", "m2r_bench_plan"}, {"host", host},       {"seed", seed},
                                    {"pairs", pairs},                 {"time_limit", time_limit}, {"enumerate_max", enumerate_max},
-                                   {"free_start", free_start}, {"upright", upright}};
+                                   {"free_start", free_start}, {"upright", upright},
+                                   {"every_undock_variant", every_undock_variant}};
   if (log) log << header.dump() << "\n";
   std::cout << "m2r_bench_plan: host " << host << ", seed " << seed << ", " << pairs << " pairs per n, time limit " << time_limit
             << " s per plan" << (free_start ? ", starts: n free modules" : "")
@@ -304,6 +307,7 @@ int main(int argc, char** argv) {
       req.seed = seed + static_cast<std::uint64_t>(p);
       req.time_limit = time_limit;
       req.relaxed_time_limit = relaxed_time_limit;
+      req.every_undock_variant = every_undock_variant;
       const auto t0 = std::chrono::steady_clock::now();
       const planner::PlanResult res = planner::planReconfiguration(start, goal, req);
       r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

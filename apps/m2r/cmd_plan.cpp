@@ -35,6 +35,7 @@ struct PlanArgs {
   std::string plan_out, final_out, report_dir;
   bool json = false;
   bool no_replay = false;
+  bool every_undock_variant = false;
 };
 
 planner::SceneLoadOptions sceneOptions(const std::string& module_file) {
@@ -74,6 +75,7 @@ int runPlan(const PlanArgs& args) {
   planner::PlanRequest request;
   request.seed = args.seed;
   request.time_limit = args.time_limit;
+  request.every_undock_variant = args.every_undock_variant;
   const planner::PlanResult result = planner::planReconfiguration(start, goal, request);
   const planner::Plan& plan = result.plan;
   const bool planned = result.verdict == planner::PlanVerdict::Planned;
@@ -360,6 +362,8 @@ void addPlanCommand(CLI::App& app, int& exit_code) {
   sub->add_option("--module", args->module_file, "Module file for files that name none (default: the built-in M2rBot)")
       ->check(nonEmptyText());
   sub->add_flag("--no-replay", args->no_replay, "Do not replay the plan for the report");
+  sub->add_flag("--every-undock-variant", args->every_undock_variant,
+                "Search each joint an undock may turn first as a move of its own (a minimum over more plans, a slower search)");
   sub->add_flag("--json", args->json,
                 "Print {feasible, verdict, reason, steps, docks, undocks, lower_bound, relaxed_bound, gap, optimal, planning_seconds, duration_s, expanded, seed}");
   sub->callback([args, &exit_code] { exit_code = runPlan(*args); });

@@ -177,7 +177,7 @@ class Search {
   std::vector<std::vector<Move>> guides_;
   int guide_bound_ = -1;
   // Set while a guide is followed: an undock that names no joint is the plain undock only.
-  bool exact_moves_ = false;
+  bool guided_ = false;
   // Set while a guide's dock is followed: the motor angle of the free module the guide docks.
   double guide_alpha_ = std::nan("");
   struct RelaxedAnswer {
@@ -731,9 +731,10 @@ bool Search::evalUndock(Node& node, const WorldState& before, std::uint64_t step
       return true;
     }
     node.actions.resize(mark);
-    if (exact_moves_) return false;
+    if (relaxed_ || guided_ || req_.every_undock_variant) return false;  // the joint variants are moves of their own
   }
-  // One joint of the component to a grid value first (e.g. to bring a leaf upright onto the floor).
+  // One joint of the component to a grid value first (e.g. to bring a leaf upright onto the floor): the
+  // move's joint where it names one, else the first that works.
   const Connection c = before.connections[static_cast<size_t>(node.move.connection)];
   const auto comps = components(before);
   const std::vector<int> comp = comps[static_cast<size_t>(componentOf(before)[static_cast<size_t>(c.active)])];
@@ -742,7 +743,6 @@ bool Search::evalUndock(Node& node, const WorldState& before, std::uint64_t step
     for (double v : req_.joint_grid) {
       const Eigen::VectorXd alpha0 = componentAlpha(before, comp);
       if (std::abs(alpha0[static_cast<Eigen::Index>(k)] - v) < 1e-9) continue;
-      // A move that names its joint (a relaxed plan followed, followGuide) turns that one only.
       if (node.move.joint_module >= 0 && (comp[k] != node.move.joint_module || std::abs(node.move.joint_value - v) > 1e-9))
         continue;
       if (secondsSince(t0_) > req_.time_limit || req_.stop.eval()) return false;
@@ -1089,7 +1089,6 @@ void Search::push(Node node) {
     c.face = node.move.face;
     c.orientation = node.move.orientation;
     conns.push_back(c);
-    if (node.move.joint_module >= 0) alpha[static_cast<size_t>(node.move.joint_module)] = node.move.joint_value;
   } else if (node.move.kind == Move::Close) {
     Connection c;
     c.active = node.move.active;
@@ -1098,6 +1097,7 @@ void Search::push(Node node) {
     c.orientation = node.move.orientation;
     conns.push_back(c);
   }
+  if (node.move.joint_module >= 0) alpha[static_cast<size_t>(node.move.joint_module)] = node.move.joint_value;
   // For the heuristic a dock's active module is one of the free ones: any will do for K (free modules
   // keep no dock), so the first free module stands for it.
   if (node.move.kind == Move::Dock) {
@@ -1125,7 +1125,7 @@ void Search::push(Node node) {
   node.seq = ++seq_;
   const double f = node.g + weight_ * node.h;
   nodes_.push_back(std::move(node));
-  const int rank = nodes_.back().move.kind == Move::Dock && nodes_.back().move.joint_module >= 0 ? 1 : 0;
+  const int rank = nodes_.back().move.joint_module >= 0 ? 1 : 0;
   open_.push({f, nodes_.back().g, rank, nodes_.back().seq, static_cast<int>(nodes_.size()) - 1, false});
 }
 
@@ -1145,9 +1145,11 @@ void Search::expand(int index) {
     n.move.connection = static_cast<int>(c);
     n.g = g + 1;
     out.push_back(n);
-    // The relaxed search: each joint the full search may turn before this undock (evalUndock), a successor
-    // of its own, since the full search takes whichever variant its geometry allows first.
-    if (!relaxed_) continue;
+    // Each joint that may be turned to a grid value before this undock: a successor of its own in the
+    // relaxed search (which must offer every alternative the full search may take) and, with
+    // every_undock_variant, in the full search. Otherwise the undock turns the first joint that works
+    // when the plain undock fails (evalUndock).
+    if (!relaxed_ && !req_.every_undock_variant) continue;
     const std::vector<int>& comp = comps[static_cast<size_t>(cof[static_cast<size_t>(world.connections[c].active)])];
     if (holdsInert(comp)) continue;
     for (int m : comp)
@@ -1281,11 +1283,11 @@ std::vector<Move> Search::movesTo(int index) const {
 bool Search::followGuide(const std::vector<Move>& given, PlanResult& result) {
   std::vector<Move> moves = given;
   int at = 0;
-  struct Following {  // exact_moves_ and guide_alpha_ hold only while the guide is followed
+  struct Following {  // guided_ and guide_alpha_ hold only while the guide is followed
     Search& s;
-    explicit Following(Search& search) : s(search) { s.exact_moves_ = true; }
+    explicit Following(Search& search) : s(search) { s.guided_ = true; }
     ~Following() {
-      s.exact_moves_ = false;
+      s.guided_ = false;
       s.guide_alpha_ = std::nan("");
     }
   } following(*this);

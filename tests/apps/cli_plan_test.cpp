@@ -70,15 +70,17 @@ void expectPlanKeys(const json& j) {
                         "gap", "optimal", "planning_seconds", "duration_s", "expanded", "seed"})
     EXPECT_TRUE(j.contains(k)) << k << " missing in " << j.dump();
   // The relaxed search's bound is part of lower_bound (null where it did not finish).
-  if (j.contains("relaxed_bound") && !j["relaxed_bound"].is_null() && j.contains("lower_bound"))
+  if (j.contains("relaxed_bound") && !j["relaxed_bound"].is_null() && j.contains("lower_bound")) {
     EXPECT_LE(j["relaxed_bound"].get<int>(), j["lower_bound"].get<int>()) << j.dump();
+  }
 }
 
 // Plans START -> GOAL, checks the JSON and the files, replays the plan; returns the --json object.
-json planAndReplay(const Files& f, const std::string& start, const std::string& goal, const std::string& tag) {
+json planAndReplay(const Files& f, const std::string& start, const std::string& goal, const std::string& tag,
+                   const std::string& flags = "") {
   const std::string plan = f.path(tag + ".plan.json"), fin = f.path(tag + ".final.yaml");
   const auto r = runM2r("plan '" + f.path(start) + "' '" + f.path(goal) + "' --seed 3 --time-limit 20 -o '" + plan +
-                        "' --final '" + fin + "' --json");
+                        "' --final '" + fin + "' --json" + flags);
   EXPECT_EQ(r.exit_code, 0) << r.err;
   const json j = parseJson(r.out);
   expectPlanKeys(j);
@@ -128,6 +130,16 @@ TEST(CliPlan, MovingADockToAnotherFaceTakesAnUndockAndADock) {
   EXPECT_EQ(j["docks"].get<int>() + j["undocks"].get<int>(), 2);
   EXPECT_EQ(j["lower_bound"], 2);
   EXPECT_EQ(j["relaxed_bound"], 2);  // the relaxed search found the same cheapest count
+  EXPECT_TRUE(j["optimal"].get<bool>());
+  std::filesystem::remove_all(f.dir);
+}
+
+// --every-undock-variant (PlanRequest::every_undock_variant; its effect on the minimum is
+// Sequence.JointPathsAreSearchedAmongMotionsThatRock): the same cheapest plan here, replayed.
+TEST(CliPlan, EveryUndockVariantPlansTheSameMinimumHere) {
+  const Files f = makeFiles();
+  const json j = planAndReplay(f, "pair.yaml", "pair-side.yaml", "variants", " --every-undock-variant");
+  EXPECT_EQ(j["docks"].get<int>() + j["undocks"].get<int>(), 2);
   EXPECT_TRUE(j["optimal"].get<bool>());
   std::filesystem::remove_all(f.dir);
 }

@@ -442,29 +442,49 @@ TEST(Sequence, JointTurnsRockTheAssemblyOntoItsNextSupport) {
 }
 
 // Joint paths planned by OMPL among motions that rock (JointPlanRequest::step_valid): on these four-module
-// enumeration pairs the shortest sequence turns several joints of an assembly lying on the floor, and the
+// enumeration pairs the cheapest sequences turn several joints of an assembly lying on the floor, and the
 // paths OMPL found without the step rule let the assembly fall between two samples, so they failed the
-// check afterwards and the pairs ended at the time limit. Each plan is proven minimal, replays clean and
-// has a set_joints of OMPL's.
+// check afterwards (without the rule, checked by removing it: the second pair is not planned within the
+// budget, and no plan of the first has a joint path of OMPL's). Each plan is proven minimal, replays clean
+// and has a set_joints of OMPL's.
+//
+// The same pairs with every_undock_variant (each joint an undock may turn first a move of its own): the
+// search is exhaustive over more plans, so its minimum can only be lower or equal; on the first pair it is
+// lower (4 against 6: the undock that turns the first joint that works is not the one of the cheapest plan).
 TEST(Sequence, JointPathsAreSearchedAmongMotionsThatRock) {
-  const std::vector<std::pair<std::string, std::string>> pairs = {
-      {"n4-tree:--0-01------", "n4-tree:--1-01------"},
-      {"n4-tree:--0--1-1----", "n4-tree:--100-------"},
+  struct Case {
+    std::string from, to;
+    int ops, ops_every_variant;
   };
-  for (const auto& [from, to] : pairs) {
-    SCOPED_TRACE(from + " -> " + to);
-    const Scene start = enumeratedScene(from, "start"), goal = enumeratedScene(to, "goal");
-    PlanRequest req = quickRequest(1);
-    req.time_limit = 30;
-    const PlanResult r = planReconfiguration(start, goal, req);
-    ASSERT_EQ(r.verdict, PlanVerdict::Planned) << r.reason;
-    expectReplays(start, r, from + " -> " + to);
-    EXPECT_TRUE(r.optimal);
-    int by_ompl = 0;
-    for (const Action& a : r.plan.actions) by_ompl += a.type == ActionType::SetJoints && !a.planner.empty();
-    EXPECT_GE(by_ompl, 1);
-    std::printf("  %s -> %s: %d docks + %d undocks (bound %d), %d set_joints by OMPL, %.3f s\n", from.c_str(),
-                to.c_str(), r.plan.docks, r.plan.undocks, r.lower_bound, by_ompl, r.planning_seconds);
+  const std::vector<Case> cases = {
+      {"n4-tree:--0-01------", "n4-tree:--1-01------", 6, 4},
+      {"n4-tree:--0--1-1----", "n4-tree:--100-------", 6, 6},
+  };
+  for (const Case& c : cases) {
+    for (const bool every : {false, true}) {
+      const std::string what = c.from + " -> " + c.to + (every ? ", every undock variant" : "");
+      SCOPED_TRACE(what);
+      const Scene start = enumeratedScene(c.from, "start"), goal = enumeratedScene(c.to, "goal");
+      // Budgets of counts, not seconds, so the same plan is found on every machine and under the
+      // sanitizers (the time limits are a safety net): the search's evaluations, each OMPL call's iterations.
+      PlanRequest req = quickRequest(1);
+      req.time_limit = 600;
+      req.max_evaluations = 3000;
+      req.joints.max_iterations = 100;
+      req.drive.max_iterations = 1000;
+      req.joints.time_limit = req.drive.time_limit = 60;
+      req.every_undock_variant = every;
+      const PlanResult r = planReconfiguration(start, goal, req);
+      ASSERT_EQ(r.verdict, PlanVerdict::Planned) << r.reason;
+      expectReplays(start, r, what);
+      EXPECT_TRUE(r.optimal);
+      EXPECT_EQ(r.plan.docks + r.plan.undocks, every ? c.ops_every_variant : c.ops);
+      int by_ompl = 0;
+      for (const Action& a : r.plan.actions) by_ompl += a.type == ActionType::SetJoints && !a.planner.empty();
+      EXPECT_GE(by_ompl, 1);
+      std::printf("  %s: %d docks + %d undocks (bound %d), %d set_joints by OMPL, %d evaluated, %.3f s\n",
+                  what.c_str(), r.plan.docks, r.plan.undocks, r.lower_bound, by_ompl, r.evaluated, r.planning_seconds);
+    }
   }
 }
 

@@ -58,6 +58,11 @@ struct PlanRequest {
   /// run when max_evaluations > 0: a search bounded by a count ends at the same point on every machine.
   int relaxed_max_evaluations = 20000;
   double anytime_weight = 2.0;     ///< heuristic weight beyond exact_max_modules
+  /// An undock whose plain release fails turns one joint of its assembly to a grid value first. false: the
+  /// first joint and value that work (one successor per undock). true: each joint and value is a successor
+  /// of its own, so the search is exhaustive over every variant and its minimum is over a larger set of
+  /// plans, at the price of many more successors (docs/planner.md, "What the action model allows").
+  bool every_undock_variant = false;
   /// Motor angles the search may set a joint to before a dock or an undock, rad.
   std::vector<double> joint_grid = {-1.5707963267948966, 0.0, 1.5707963267948966};
   double standoff = 0.05;          ///< m from the pre-dock pose to the docked pose
