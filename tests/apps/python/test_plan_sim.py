@@ -75,6 +75,16 @@ def test_plan_agrees_with_the_cli(files, m2r_cli, cli_json):
     assert r.final_scene.module_count == 2
 
 
+def test_every_undock_variant_is_the_cli_flag(files, m2r_cli, cli_json):
+    start, goal = files / "two-free.yaml", files / "pair.yaml"
+    out = files / "variants.json"
+    j = cli_json("plan", start, goal, "--seed", 3, "--time-limit", 20, "--every-undock-variant", "-o", out, "--json")
+    r = m2r.plan(str(start), str(goal), seed=3, time_limit=20, every_undock_variant=True)
+    assert r.verdict == j["verdict"] == "planned" and r.optimal == j["optimal"]
+    assert without_timing(r.to_json()) == without_timing(out.read_text())
+    assert m2r.replay(str(start), r.plan)["ok"]
+
+
 def test_plan_without_a_plan(files):
     r = m2r.plan(str(files / "pair.yaml"), str(files / "two-free.yaml"), time_limit=0.001)
     if not r.feasible:
