@@ -177,7 +177,7 @@ class Search {
   std::vector<std::vector<Move>> guides_;
   int guide_bound_ = -1;
   // Set while a guide is followed: an undock that names no joint is the plain undock only.
-  bool guided_ = false;
+  bool exact_moves_ = false;
   // Set while a guide's dock is followed: the motor angle of the free module the guide docks.
   double guide_alpha_ = std::nan("");
   struct RelaxedAnswer {
@@ -486,19 +486,14 @@ bool Search::planJoints(const WorldState& world, const std::vector<int>& comp, c
     const Rested rb = b->second;
     if (turnsMore(ra.R, rb.R, kJointTurnMaxJump * step_resolution / kJointTurnSample)) return false;
     if (!ra.settled && !rb.settled) return true;
-    const double span = (to - from).cwiseAbs().maxCoeff();
-    const int n = std::max(1, static_cast<int>(std::ceil(span / kJointTurnSample - 1e-12)));
+    // The states between, as the replay samples them (sampleJointPath); the ends' attitudes are known.
+    const std::vector<Eigen::VectorXd> fine = sampleJointPath({from, to}, kJointTurnSample);
     Eigen::Matrix3d R_before = ra.R;
-    for (int i = 1; i <= n; ++i) {
-      Eigen::Matrix3d R_here = rb.R;
-      if (i < n) {
-        if (!valid(Eigen::VectorXd(from + (static_cast<double>(i) / n) * (to - from)))) return false;
-        R_here = R_world_base;
-      }
-      if (turnsMore(R_before, R_here, kJointTurnMaxJump)) return false;
-      R_before = R_here;
+    for (size_t i = 1; i + 1 < fine.size(); ++i) {
+      if (!valid(fine[i]) || turnsMore(R_before, R_world_base, kJointTurnMaxJump)) return false;
+      R_before = R_world_base;
     }
-    return true;
+    return !turnsMore(R_before, rb.R, kJointTurnMaxJump);
   };
   // The path sampled `resolution` apart, every state valid and the settling continuous: the rested base
   // attitude turns by at most kJointTurnMaxJump per kJointTurnSample of joint motion (more is a fall onto
@@ -731,7 +726,7 @@ bool Search::evalUndock(Node& node, const WorldState& before, std::uint64_t step
       return true;
     }
     node.actions.resize(mark);
-    if (relaxed_ || guided_ || req_.every_undock_variant) return false;  // the joint variants are moves of their own
+    if (exact_moves_ || req_.every_undock_variant) return false;  // the joint variants are moves of their own
   }
   // One joint of the component to a grid value first (e.g. to bring a leaf upright onto the floor): the
   // move's joint where it names one, else the first that works.
@@ -1283,11 +1278,11 @@ std::vector<Move> Search::movesTo(int index) const {
 bool Search::followGuide(const std::vector<Move>& given, PlanResult& result) {
   std::vector<Move> moves = given;
   int at = 0;
-  struct Following {  // guided_ and guide_alpha_ hold only while the guide is followed
+  struct Following {  // exact_moves_ and guide_alpha_ hold only while the guide is followed
     Search& s;
-    explicit Following(Search& search) : s(search) { s.guided_ = true; }
+    explicit Following(Search& search) : s(search) { s.exact_moves_ = true; }
     ~Following() {
-      s.guided_ = false;
+      s.exact_moves_ = false;
       s.guide_alpha_ = std::nan("");
     }
   } following(*this);
