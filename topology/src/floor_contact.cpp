@@ -219,8 +219,8 @@ void judge(const RestOnFloorRequest& request, RestOnFloorResult& res) {
 // Moves the whole assembly rigidly by M (world frame): every pose and body COM in `data`, every candidate
 // and the rested base pose. The drop's M is a translation (exact: only z changes), a settling turn's a
 // rotation about a floor line.
-void moveRigidly(const Eigen::Isometry3d& M, KinematicsData& data, std::vector<FloorContact>& all,
-                 RestOnFloorResult& res) {
+template <class Motion>
+void moveRigidly(const Motion& M, KinematicsData& data, std::vector<FloorContact>& all, RestOnFloorResult& res) {
   res.T_world_base = M * res.T_world_base;
   for (auto& T : data.T_world_body) T = M * T;
   for (auto& Ts : data.T_world_frame)
@@ -236,7 +236,7 @@ void dropAndJudge(const KinematicTree& tree, KinematicsData& data, std::vector<F
   double z_min = std::numeric_limits<double>::infinity();
   for (const FloorContact& c : all) z_min = std::min(z_min, c.p_world.z());
   res.drop += z_min;
-  moveRigidly(Eigen::Isometry3d(Eigen::Translation3d(0, 0, -z_min)), data, all, res);
+  moveRigidly(Eigen::Translation3d(0, 0, -z_min), data, all, res);
   res.contacts.clear();
   res.hull.clear();
   res.status = FloorStatus::NoGeometry;
@@ -286,9 +286,8 @@ std::optional<Eigen::Isometry3d> settleStep(const std::vector<FloorContact>& all
     best = std::min(best, height / -rate);
   }
   if (!std::isfinite(best)) return std::nullopt;
-  best = std::atan(best);
-  angle = best;
-  return Eigen::Translation3d(p) * Eigen::AngleAxisd(best, u) * Eigen::Translation3d(-p);
+  angle = std::atan(best);
+  return Eigen::Translation3d(p) * Eigen::AngleAxisd(angle, u) * Eigen::Translation3d(-p);
 }
 
 }  // namespace
