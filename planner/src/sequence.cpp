@@ -223,11 +223,12 @@ class Search {
   // straight approach (every 5 mm) or docked.
   bool approachCollides(WorldCollisionChecker& checker, const WorldState& world, const FloorDock& fd, double alpha,
                         const std::vector<int>& ignore) const {
-    if (checker.checkModuleAt(world, fd.T_world_active, alpha, ignore).collision) return true;
+    const auto probe = checker.probeModule(world, alpha, ignore);
+    if (probe.check(fd.T_world_active).collision) return true;
     const int steps = std::max(1, static_cast<int>(std::ceil(req_.standoff / 0.005)));
     for (int s = 0; s < steps; ++s) {
       const Pose2 p = fd.pre_dock + (fd.docked - fd.pre_dock) * (static_cast<double>(s) / steps);
-      if (checker.checkModuleAt(world, upright(p), alpha, ignore).collision) return true;
+      if (probe.check(upright(p)).collision) return true;
     }
     return false;
   }
@@ -581,6 +582,7 @@ std::optional<Pose2> Search::parkingPose(const WorldState& world, int module) {
     if (da != db) return da < db;
     return std::tie(a.x(), a.y()) < std::tie(b.x(), b.y());
   });
+  const auto probe = checker_.probeModule(world, world.modules[static_cast<size_t>(module)].alpha, {module});
   for (const Pose2& s : slots) {
     bool clear = true;
     for (int m = 0; m < world.size() && clear; ++m) {
@@ -588,9 +590,7 @@ std::optional<Pose2> Search::parkingPose(const WorldState& world, int module) {
       clear = (world.modules[static_cast<size_t>(m)].T_world_module.translation().head<2>() - s.head<2>()).norm() >= clearance;
     }
     if (!clear) continue;
-    if (checker_.checkModuleAt(world, upright(s), world.modules[static_cast<size_t>(module)].alpha, {module})
-            .collision)
-      continue;
+    if (probe.check(upright(s)).collision) continue;
     return s;
   }
   return std::nullopt;
@@ -604,9 +604,8 @@ bool Search::drive(const WorldState& world, int module, const Pose2& from, const
   // C0. The two differ by forward_yaw_; converted here, at the one call.
   const auto toDrive = [&](const Pose2& p) { return Pose2(p.x(), p.y(), p.z() + forward_yaw_); };
   const auto fromDrive = [&](const Pose2& p) { return Pose2(p.x(), p.y(), p.z() - forward_yaw_); };
-  const PoseValidityFn valid = [&](const Pose2& p) {
-    return !checker_.checkModuleAt(world, upright(fromDrive(p)), alpha, {module}).collision;
-  };
+  const auto probe = checker_.probeModule(world, alpha, {module});
+  const PoseValidityFn valid = [&](const Pose2& p) { return !probe.check(upright(fromDrive(p))).collision; };
   DriveRequest dr = req_.drive;
   dr.seed = mixSeed(req_.seed, 2 * step);
   dr.bounds = Eigen::Vector4d(-world.floor.size_x / 2, -world.floor.size_y / 2, world.floor.size_x / 2,
@@ -674,11 +673,9 @@ bool Search::undockAfter(Node& node, WorldState& world, std::uint64_t step) {
     if (m == c.active) {
       const Pose2 back(pose.x() + std::sin(pose.z()) * req_.standoff, pose.y() - std::cos(pose.z()) * req_.standoff,
                        pose.z());
-      for (int i = 1; i <= 10; ++i) {
-        const Pose2 p = pose + (back - pose) * (i / 10.0);
-        if (checker_.checkModuleAt(world, upright(p), world.modules[static_cast<size_t>(m)].alpha, {m}).collision)
-          return false;
-      }
+      const auto probe = checker_.probeModule(world, world.modules[static_cast<size_t>(m)].alpha, {m});
+      for (int i = 1; i <= 10; ++i)
+        if (probe.check(upright(pose + (back - pose) * (i / 10.0))).collision) return false;
       Action retreat;
       retreat.type = ActionType::Drive;
       retreat.module = world.modules[static_cast<size_t>(m)].id;
@@ -805,11 +802,12 @@ bool Search::stage(WorldState& world, int m, std::uint64_t step, Action& action)
     if (da != db) return da < db;
     return std::tie(a.x(), a.y()) < std::tie(b.x(), b.y());
   });
+  const auto probe = checker_.probeModule(world, world.modules[static_cast<size_t>(m)].alpha, {m});
   const auto usable = [&](const Pose2& s) {
     for (int k = 0; k < world.size(); ++k)
       if (k != m && (world.modules[static_cast<size_t>(k)].T_world_module.translation().head<2>() - s.head<2>()).norm() < clearance)
         return false;
-    return !checker_.checkModuleAt(world, upright(s), world.modules[static_cast<size_t>(m)].alpha, {m}).collision;
+    return !probe.check(upright(s)).collision;
   };
   const auto driveTo = [&](const Pose2& s) {
     if (!drive(world, m, here, s, step, action)) return false;

@@ -96,8 +96,14 @@ struct WorldCollisionChecker::Impl {
     WorldCollisionResult* result = nullptr;
   };
   static bool collideCallback(fcl::CollisionObjectd* o1, fcl::CollisionObjectd* o2, void* cdata);
+  /// Points below z = -tolerance (`below`), then box vertices outside the floor rectangle (`outside`).
   bool floorCheck(const WorldState& world, const std::vector<int>& ignore, int module,
-                  const std::array<Eigen::Isometry3d, 2>& T_frames, double tolerance, WorldCollisionResult& out) const;
+                  const std::array<Eigen::Isometry3d, 2>& T_frames, double tolerance, WorldCollisionResult& out,
+                  bool below = true, bool outside = true) const;
+  /// Fills `out` for a collision of boxes t1 and t2 (the world's module with the lower index named first,
+  /// then the probe, then an obstacle).
+  void record(const WorldState& world, const std::vector<int>& ignore, const Tag* t1, const Tag* t2,
+              WorldCollisionResult& out) const;
 };
 
 void WorldCollisionChecker::Impl::sync(const WorldState& world) {
@@ -150,30 +156,57 @@ void WorldCollisionChecker::Impl::sync(const WorldState& world) {
 
 bool WorldCollisionChecker::Impl::floorCheck(const WorldState& world, const std::vector<int>& ignore, int module,
                                              const std::array<Eigen::Isometry3d, 2>& T_frames, double tolerance,
-                                             WorldCollisionResult& out) const {
+                                             WorldCollisionResult& out, bool below, bool outside) const {
   const double hx = 0.5 * floor.size_x + tolerance, hy = 0.5 * floor.size_y + tolerance;
-  for (int f = 0; f < 2; ++f) {
+  for (int f = 0; f < 2 && below; ++f) {
     for (size_t i = 0; i < floor_points[f].size(); ++i) {
-      const Eigen::Vector3d p = T_frames[f] * floor_points[f][i].first;
-      const std::string& label = floor_points[f][i].second;
-      if (p.z() < -tolerance) {
+      const double z = T_frames[f].matrix().row(2).head<3>().dot(floor_points[f][i].first) + T_frames[f].translation().z();
+      if (z < -tolerance) {
         out.collision = true;
         out.contact = WorldContact::BelowFloor;
         out.module = module >= 0 ? module : -1;
-        out.what = moduleName(world, ignore, module) + (is_box_vertex[f][i] ? "." : " ") + label + " " +
-                   millimetres(-p.z()) + " below the floor";
+        out.what = moduleName(world, ignore, module) + (is_box_vertex[f][i] ? "." : " ") + floor_points[f][i].second +
+                   " " + millimetres(-z) + " below the floor";
         return true;
       }
-      if (is_box_vertex[f][i] && (std::abs(p.x()) > hx || std::abs(p.y()) > hy)) {
+    }
+  }
+  for (int f = 0; f < 2 && outside; ++f) {
+    for (size_t i = 0; i < floor_points[f].size(); ++i) {
+      if (!is_box_vertex[f][i]) continue;
+      const Eigen::Vector3d p = T_frames[f] * floor_points[f][i].first;
+      if (std::abs(p.x()) > hx || std::abs(p.y()) > hy) {
         out.collision = true;
         out.contact = WorldContact::OutsideFloor;
         out.module = module >= 0 ? module : -1;
-        out.what = moduleName(world, ignore, module) + "." + label + " outside the floor";
+        out.what = moduleName(world, ignore, module) + "." + floor_points[f][i].second + " outside the floor";
         return true;
       }
     }
   }
   return false;
+}
+
+void WorldCollisionChecker::Impl::record(const WorldState& world, const std::vector<int>& ignore, const Tag* t1,
+                                         const Tag* t2, WorldCollisionResult& out) const {
+  auto rank = [](const Tag* t) {
+    return t->module >= 0 ? t->module : t->module == kProbe ? std::numeric_limits<int>::max() - 1
+                                                            : std::numeric_limits<int>::max();
+  };
+  const bool swap = rank(t1) > rank(t2);
+  const Tag* a = swap ? t2 : t1;
+  const Tag* b = swap ? t1 : t2;
+  out.collision = true;
+  if (b->module == kObstacle) {
+    out.contact = WorldContact::Obstacle;
+    out.module = std::max(a->module, -1);
+    out.other = b->box;
+  } else {
+    out.contact = WorldContact::Modules;
+    out.module = std::max(a->module, -1);
+    out.other = std::max(b->module, -1);
+  }
+  out.what = boxName(world, ignore, *a) + " and " + boxName(world, ignore, *b);
 }
 
 WorldCollisionChecker::WorldCollisionChecker(const ModuleSpec& spec, const FloorSpec& floor,
@@ -242,26 +275,7 @@ bool WorldCollisionChecker::Impl::collideCallback(fcl::CollisionObjectd* o1, fcl
   fcl::CollisionResultd res;
   fcl::collide(o1, o2, req, res);
   if (!res.isCollision()) return false;
-  // Name the world's module with the lower index first, then the probe, then an obstacle.
-  auto rank = [](const Tag* t) {
-    return t->module >= 0 ? t->module : t->module == kProbe ? std::numeric_limits<int>::max() - 1
-                                                            : std::numeric_limits<int>::max();
-  };
-  const bool swap = rank(t1) > rank(t2);
-  const Tag* a = swap ? t2 : t1;
-  const Tag* b = swap ? t1 : t2;
-  d->result->collision = true;
-  if (b->module == kObstacle) {
-    d->result->contact = WorldContact::Obstacle;
-    d->result->module = std::max(a->module, -1);
-    d->result->other = b->box;
-  } else {
-    d->result->contact = WorldContact::Modules;
-    d->result->module = std::max(a->module, -1);
-    d->result->other = std::max(b->module, -1);
-  }
-  d->result->what =
-      d->impl->boxName(*d->world, *d->ignore, *a) + " and " + d->impl->boxName(*d->world, *d->ignore, *b);
+  d->impl->record(*d->world, *d->ignore, t1, t2, *d->result);
   return true;
 }
 
@@ -308,6 +322,48 @@ WorldCollisionResult WorldCollisionChecker::check(const WorldState& world, const
 WorldCollisionResult WorldCollisionChecker::checkModuleAt(const WorldState& world,
                                                           const Eigen::Isometry3d& T_world_module, double alpha,
                                                           const std::vector<int>& ignore) {
+  return probeModule(world, alpha, ignore).check(T_world_module);
+}
+
+struct WorldCollisionChecker::ModuleProbe::Data {
+  const Impl* impl = nullptr;
+  const WorldState* world = nullptr;
+  std::vector<int> ignore;
+  Eigen::Isometry3d T_a_b = Eigen::Isometry3d::Identity();  ///< frame b in frame a at the probe's alpha
+  /// The module's boxes in its own frame (frame a), with their half sizes as FCL has them (shrunk).
+  struct Own {
+    const BoxGeometry* geometry = nullptr;
+    const Tag* tag = nullptr;
+    Eigen::Isometry3d T_module_box = Eigen::Isometry3d::Identity();
+    Eigen::Vector3d half = Eigen::Vector3d::Zero();
+  };
+  std::vector<Own> own;
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();  ///< of a sphere round every box, in the module frame
+  double radius = 0;
+  /// Every box the module can touch: the obstacles, then the modules not ignored (index order), each with
+  /// its world pose and axis-aligned bounds.
+  struct Other {
+    const fcl::CollisionGeometryd* shape = nullptr;
+    fcl::Transform3d T_world_box;
+    Eigen::Vector3d lo, hi;
+    Tag tag;
+  };
+  std::vector<Other> others;
+  // The floor test below z = 0 of the last pose: it depends on the last row of T_world_module only.
+  mutable bool below_known = false;
+  mutable Eigen::Matrix<double, 1, 4> below_row;
+  mutable WorldCollisionResult below;
+  mutable std::vector<Eigen::Vector3d> own_lo, own_hi;  // per pose: the own boxes' world bounds
+  mutable std::vector<fcl::Transform3d> own_T;
+};
+
+WorldCollisionChecker::ModuleProbe::ModuleProbe(std::unique_ptr<Data> data) : data_(std::move(data)) {}
+WorldCollisionChecker::ModuleProbe::ModuleProbe(ModuleProbe&&) noexcept = default;
+WorldCollisionChecker::ModuleProbe& WorldCollisionChecker::ModuleProbe::operator=(ModuleProbe&&) noexcept = default;
+WorldCollisionChecker::ModuleProbe::~ModuleProbe() = default;
+
+WorldCollisionChecker::ModuleProbe WorldCollisionChecker::probeModule(const WorldState& world, double alpha,
+                                                                      const std::vector<int>& ignore) {
   Impl& s = *impl_;
   std::vector<char> ignored(world.modules.size(), 0);
   for (int m : ignore) {
@@ -317,15 +373,87 @@ WorldCollisionResult WorldCollisionChecker::checkModuleAt(const WorldState& worl
     ignored[m] = 1;
   }
   s.sync(world);
+  auto d = std::make_unique<ModuleProbe::Data>();
+  d->impl = &s;
+  d->world = &world;
+  d->ignore = ignore;
+  d->T_a_b = expRevolute(s.spec.joint.axis, s.spec.joint.point, alpha);
+  for (size_t b = 0; b < s.boxes.size(); ++b) {
+    const BoxGeometry& g = s.boxes[b];
+    ModuleProbe::Data::Own o;
+    o.geometry = &g;
+    o.tag = &s.probe_tags[b];
+    o.T_module_box = (g.frame == 0 ? Eigen::Isometry3d::Identity() : d->T_a_b) * g.T_frame_box;
+    o.half = 0.5 * Eigen::Vector3d(g.shape->side);
+    d->centre += o.T_module_box.translation();
+    d->own.push_back(o);
+  }
+  if (!d->own.empty()) d->centre /= static_cast<double>(d->own.size());
+  for (const auto& o : d->own)
+    d->radius = std::max(d->radius, (o.T_module_box.translation() - d->centre).norm() + o.half.norm());
+  const auto add = [&](const fcl::CollisionObjectd& object, const Tag& tag) {
+    ModuleProbe::Data::Other o;
+    o.shape = object.collisionGeometry().get();
+    o.T_world_box = object.getTransform();
+    o.lo = object.getAABB().min_;
+    o.hi = object.getAABB().max_;
+    o.tag = tag;
+    d->others.push_back(o);
+  };
+  for (size_t k = 0; k < s.obstacle_objects.size(); ++k) add(*s.obstacle_objects[k], s.obstacle_tags[k]);
+  for (size_t k = 0; k < s.objects.size(); ++k)
+    if (!ignored[static_cast<size_t>(s.tags[k].module)]) add(*s.objects[k], s.tags[k]);
+  d->own_lo.resize(d->own.size());
+  d->own_hi.resize(d->own.size());
+  d->own_T.resize(d->own.size());
+  return ModuleProbe(std::move(d));
+}
+
+WorldCollisionResult WorldCollisionChecker::ModuleProbe::check(const Eigen::Isometry3d& T_world_module) const {
+  const Data& d = *data_;
+  const Impl& s = *d.impl;
+  const double tolerance = WorldCollisionRequest{}.floor_tolerance;
+  const std::array<Eigen::Isometry3d, 2> T_frames{T_world_module, T_world_module * d.T_a_b};
+  if (!d.below_known || T_world_module.matrix().row(2) != d.below_row) {
+    d.below = WorldCollisionResult{};
+    s.floorCheck(*d.world, d.ignore, kProbe, T_frames, tolerance, d.below, true, false);
+    d.below_row = T_world_module.matrix().row(2);
+    d.below_known = true;
+  }
+  if (d.below.collision) return d.below;
   WorldCollisionResult result;
-  const auto T = s.framePoses(T_world_module, alpha);
-  if (s.floorCheck(world, ignore, kProbe, T, WorldCollisionRequest{}.floor_tolerance, result)) return result;
-  for (size_t b = 0; b < s.boxes.size(); ++b) s.place(*s.probe_objects[b], s.boxes[b], T);
-  Impl::CallbackData cd{&s, &world, &ignore, &ignored, &result};
-  for (size_t b = 0; b < s.probe_objects.size() && !result.collision; ++b)
-    s.obstacle_manager.collide(s.probe_objects[b].get(), &cd, Impl::collideCallback);
-  for (size_t b = 0; b < s.probe_objects.size() && !result.collision; ++b)
-    s.manager.collide(s.probe_objects[b].get(), &cd, Impl::collideCallback);
+  const Eigen::Vector3d c = T_world_module * d.centre;
+  // Every box vertex lies within the sphere, so a sphere inside the rectangle has none outside it.
+  if (std::abs(c.x()) + d.radius > 0.5 * s.floor.size_x || std::abs(c.y()) + d.radius > 0.5 * s.floor.size_y)
+    if (s.floorCheck(*d.world, d.ignore, kProbe, T_frames, tolerance, result, false, true)) return result;
+  const Eigen::Vector3d sphere_lo = c.array() - d.radius, sphere_hi = c.array() + d.radius;
+  const auto overlap = [](const Eigen::Vector3d& lo1, const Eigen::Vector3d& hi1, const Eigen::Vector3d& lo2,
+                          const Eigen::Vector3d& hi2) {
+    return (lo1.array() <= hi2.array()).all() && (lo2.array() <= hi1.array()).all();
+  };
+  bool placed = false;
+  for (const Data::Other& o : d.others) {
+    if (!overlap(sphere_lo, sphere_hi, o.lo, o.hi)) continue;
+    if (!placed) {
+      for (size_t b = 0; b < d.own.size(); ++b) {
+        const Eigen::Isometry3d T = T_world_module * d.own[b].T_module_box;
+        const Eigen::Vector3d extent = T.linear().cwiseAbs() * d.own[b].half;
+        d.own_lo[b] = T.translation() - extent;
+        d.own_hi[b] = T.translation() + extent;
+        d.own_T[b] = fcl::Transform3d(T.matrix());
+      }
+      placed = true;
+    }
+    for (size_t b = 0; b < d.own.size(); ++b) {
+      if (!overlap(d.own_lo[b], d.own_hi[b], o.lo, o.hi)) continue;
+      fcl::CollisionRequestd req;
+      fcl::CollisionResultd res;
+      fcl::collide(d.own[b].geometry->shape.get(), d.own_T[b], o.shape, o.T_world_box, req, res);
+      if (!res.isCollision()) continue;
+      s.record(*d.world, d.ignore, d.own[b].tag, &o.tag, result);
+      return result;
+    }
+  }
   return result;
 }
 

@@ -1027,8 +1027,9 @@ std::optional<std::vector<planner::Pose2>> Simulation::planDriveTo(int m, const 
   const auto toDrive = [&](const planner::Pose2& p) { return planner::Pose2(p.x(), p.y(), p.z() + forward_yaw); };
   const auto fromDrive = [&](const planner::Pose2& p) { return planner::Pose2(p.x(), p.y(), p.z() - forward_yaw); };
   const double alpha = world.modules[static_cast<size_t>(me)].alpha;
+  const auto probe = checker.probeModule(world, alpha, {me});
   const planner::PoseValidityFn valid = [&](const planner::Pose2& p) {
-    return !checker.checkModuleAt(world, planner::uprightPose(*spec_, fromDrive(p)), alpha, {me}).collision;
+    return !probe.check(planner::uprightPose(*spec_, fromDrive(p))).collision;
   };
   planner::DriveLimits limits;
   limits.max_speed = spec_->wheels.max_speed;

@@ -1,10 +1,11 @@
 // Collision of a world state (planner/include/m2r/planner/world_collision.hpp): hand cases with the
 // module file's geometry (modules/m2rbot.yaml: the arms reach x = +-0.05 m, boxes shrink by 0.5 mm), the
-// broadphase against the pairs taken one at a time, and checkModuleAt against check() of the world with
-// that module added.
+// broadphase against the pairs taken one at a time, and checkModuleAt (one pose) and a ModuleProbe (many
+// poses) against check() of the world with that module added.
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <map>
 #include <random>
 
 #include "m2r/planner/world_collision.hpp"
@@ -220,6 +221,58 @@ TEST(WorldCollision, CheckModuleAtEqualsCheckOfTheWorldWithThatModule) {
   }
   EXPECT_GT(collisions, 100);
   EXPECT_GT(clear, 100);
+}
+
+// One probe answers for many poses (a drive's validity checker): its floor test below z = 0 is kept between
+// poses of one height and tilt, and its world boxes are gathered once. Runs of upright poses (some across the
+// floor's edge) are interleaved with lowered and tilted ones, so the kept test is reused and invalidated;
+// each answer is compared with check() of the world with the module added.
+TEST(WorldCollision, OneProbeAnswersAsCheckAtEveryPose) {
+  const std::uint64_t seed = 4242;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1, 1);
+  Obstacle pillar;
+  pillar.name = "pillar";
+  pillar.center = Eigen::Vector3d(0.25, -0.2, 0.1);
+  pillar.size = Eigen::Vector3d(0.12, 0.08, 0.2);
+  std::map<WorldContact, int> seen;
+  for (int trial = 0; trial < 30; ++trial) {
+    WorldState w = randomWorld(5, rng, 0.4);
+    w.obstacles = {pillar};
+    WorldCollisionChecker checker(*w.spec, w.floor, w.obstacles);
+    WorldCollisionChecker reference(*w.spec, w.floor, w.obstacles);
+    const double alpha = 0.5 * M_PI * u(rng);
+    std::vector<int> ignore;
+    for (int i = 0; i < w.size(); ++i)
+      if (u(rng) > 0.5) ignore.push_back(i);
+    std::vector<int> keep;
+    for (int i = 0; i < w.size(); ++i)
+      if (std::find(ignore.begin(), ignore.end(), i) == ignore.end()) keep.push_back(i);
+    const WorldCollisionChecker::ModuleProbe probe = checker.probeModule(w, alpha, ignore);
+    for (int q = 0; q < 200; ++q) {
+      SCOPED_TRACE("seed " + std::to_string(seed) + " trial " + std::to_string(trial) + " pose " + std::to_string(q));
+      // Up to 0.65 m from the centre of the 1.2 m floor: some poses reach over its edge.
+      Eigen::Isometry3d T = upright(0.65 * u(rng), 0.65 * u(rng), M_PI * u(rng));
+      const int kind = (q / 20) % 4;  // runs of 20: upright, lowered, upright, tilted
+      if (kind == 1) T.translation().z() -= 0.003 * (1 + u(rng));
+      if (kind == 3) {
+        T.linear() = Eigen::AngleAxisd(0.3 * u(rng), Eigen::Vector3d(u(rng), u(rng), 0).normalized()).toRotationMatrix() *
+                     T.linear();
+        T.translation().z() += 0.02;
+      }
+      const WorldCollisionResult r = probe.check(T);
+      WorldState with = subWorld(w, keep);
+      with.modules.push_back({"probe", T, alpha});
+      const WorldCollisionResult e = reference.check(with, {.moving = {with.size() - 1}});
+      ASSERT_EQ(r.collision, e.collision) << "probe: " << r.what << " | check: " << e.what;
+      EXPECT_EQ(r.contact, e.contact) << "probe: " << r.what << " | check: " << e.what;
+      ++seen[r.contact];
+    }
+  }
+  // Every kind of answer occurs.
+  for (WorldContact c : {WorldContact::None, WorldContact::Modules, WorldContact::Obstacle, WorldContact::BelowFloor,
+                         WorldContact::OutsideFloor})
+    EXPECT_GT(seen[c], 20) << "contact kind " << static_cast<int>(c);
 }
 
 TEST(WorldCollision, FiftyModulesQuickly) {

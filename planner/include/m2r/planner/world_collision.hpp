@@ -58,9 +58,37 @@ class WorldCollisionChecker {
   WorldCollisionResult checkModuleAt(const WorldState& world, const Eigen::Isometry3d& T_world_module, double alpha,
                                      const std::vector<int>& ignore);
 
+  class ModuleProbe;
+  /// checkModuleAt's query prepared once for many poses of the module (a drive's validity checker, the
+  /// slots of a parking search): see ModuleProbe. `world` must outlive the probe and not change while it is
+  /// used.
+  ModuleProbe probeModule(const WorldState& world, double alpha, const std::vector<int>& ignore);
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
+};
+
+/// One module at one motor angle against one world: its other modules (those not ignored), its obstacles
+/// and the floor, at any pose. check(T) equals checkModuleAt(world, T, alpha, ignore) at every pose
+/// (tests/planner/world_collision_test.cpp), and is what checkModuleAt runs. The world's boxes are placed
+/// once, with their axis-aligned bounds; at a pose, a world box is tested (FCL's narrow phase, box against
+/// box) only where its bounds reach the module's bounding sphere and the bounds of one of the module's
+/// boxes, so a module in open floor costs a few comparisons per world box instead of a broadphase query
+/// per box of its own. The floor test below z = 0 is kept for the last pose's height and tilt (a drive
+/// changes only x, y and yaw). Not thread-safe (one probe per thread).
+class WorldCollisionChecker::ModuleProbe {
+ public:
+  ModuleProbe(ModuleProbe&&) noexcept;
+  ModuleProbe& operator=(ModuleProbe&&) noexcept;
+  ~ModuleProbe();
+  WorldCollisionResult check(const Eigen::Isometry3d& T_world_module) const;
+
+ private:
+  friend class WorldCollisionChecker;
+  struct Data;
+  explicit ModuleProbe(std::unique_ptr<Data> data);
+  std::unique_ptr<Data> data_;
 };
 
 }  // namespace m2r::planner
