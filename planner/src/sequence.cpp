@@ -443,28 +443,45 @@ bool Search::planJoints(const WorldState& world, const std::vector<int>& comp, c
   KinematicsData kin(*tree);
   Eigen::Matrix3d R_world_base = Eigen::Matrix3d::Identity();  // of the last state checked that stands
   bool settled = false;                                          // some state checked stands only settled
-  // The rested attitude of every state checked that stands (OMPL's tree nodes among them), by its bits.
-  struct Rested {
-    Eigen::Matrix3d R;
-    bool settled;
+  // Every state checked, by its bits: whether it is valid and, where it stands, its rested attitude. OMPL's
+  // validity checker, its motion validator, the simplifier, the final check and pathHolds ask for many
+  // states more than once (about a third of the calls on a six-module search); each is worked out once.
+  struct Checked {
+    bool valid = false;
+    bool stands = false;
+    Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+    bool settled = false;
   };
-  std::unordered_map<std::string, Rested> rested;
+  std::unordered_map<std::string, Checked> checked;
   const auto bitsOf = [](const Eigen::VectorXd& q) {
     return std::string(reinterpret_cast<const char*>(q.data()), sizeof(double) * static_cast<size_t>(q.size()));
   };
   const JointValidityFn valid = [&](const Eigen::VectorXd& q) {
-    const RestOnFloorResult rest = restOnFloor(*tree, kin, q, jointTurnRest());
-    if (!rest.stable) return false;
-    R_world_base = rest.T_world_base.linear();
-    settled = settled || rest.tilt > 0;
-    rested[bitsOf(q)] = {R_world_base, rest.tilt > 0};
-    for (size_t k = 0; k < comp.size(); ++k) {
-      WorldModule& m = scratch.modules[static_cast<size_t>(comp[k])];
-      m.T_world_module = kin.T_world_frame[k][0];
-      m.alpha = q[static_cast<Eigen::Index>(k)];
+    std::string bits = bitsOf(q);
+    if (const auto it = checked.find(bits); it != checked.end()) {
+      if (it->second.stands) {
+        R_world_base = it->second.R;
+        settled = settled || it->second.settled;
+      }
+      return it->second.valid;
     }
-    if (!collisionFree(scratch, comp)) return false;
-    return comp.size() == 1 || statics(scratch, comp, model.get()).ok;
+    Checked c;
+    const RestOnFloorResult rest = restOnFloor(*tree, kin, q, jointTurnRest());
+    if (rest.stable) {
+      c.stands = true;
+      c.R = rest.T_world_base.linear();
+      c.settled = rest.tilt > 0;
+      R_world_base = c.R;
+      settled = settled || c.settled;
+      for (size_t k = 0; k < comp.size(); ++k) {
+        WorldModule& m = scratch.modules[static_cast<size_t>(comp[k])];
+        m.T_world_module = kin.T_world_frame[k][0];
+        m.alpha = q[static_cast<Eigen::Index>(k)];
+      }
+      c.valid = collisionFree(scratch, comp) && (comp.size() == 1 || statics(scratch, comp, model.get()).ok);
+    }
+    checked.emplace(std::move(bits), c);
+    return c.valid;
   };
   const double step_resolution = req_.joints.resolution;
   // Whether the rotation from Ra to Rb is by more than `angle` (< π): its cosine, (trace - 1) / 2, is less.
@@ -476,15 +493,11 @@ bool Search::planJoints(const WorldState& world, const std::vector<int>& comp, c
   // kJointTurnSample of joint motion, and where either state stands settled, the states between them
   // kJointTurnSample apart do too. OMPL then searches among paths that rock rather than fall.
   const JointStepFn step_valid = [&](const Eigen::VectorXd& from, const Eigen::VectorXd& to) {
-    auto a = rested.find(bitsOf(from));
-    if (a == rested.end()) {
-      if (!valid(from)) return false;
-      a = rested.find(bitsOf(from));
-    }
-    const Rested ra = a->second;
-    const auto b = rested.find(bitsOf(to));
-    if (b == rested.end()) return false;  // `to` was checked just before and did not stand
-    const Rested rb = b->second;
+    if (!valid(from)) return false;
+    const Checked ra = checked.find(bitsOf(from))->second;
+    const auto b = checked.find(bitsOf(to));
+    if (b == checked.end() || !b->second.stands) return false;  // `to` was checked just before and did not stand
+    const Checked rb = b->second;
     if (turnsMore(ra.R, rb.R, kJointTurnMaxJump * step_resolution / kJointTurnSample)) return false;
     if (!ra.settled && !rb.settled) return true;
     // The states between, as the replay samples them (sampleJointPath); the ends' attitudes are known.
