@@ -441,6 +441,8 @@ bool Search::planJoints(const WorldState& world, const std::vector<int>& comp, c
     return false;
   }
   KinematicsData kin(*tree);
+  // collisionFree(scratch, comp) at every state, the rest of the world gathered once (world_collision.hpp).
+  const WorldCollisionChecker::GroupProbe group_probe = checker_.probeGroup(scratch, comp);
   Eigen::Matrix3d R_world_base = Eigen::Matrix3d::Identity();  // of the last state checked that stands
   bool settled = false;                                          // some state checked stands only settled
   // Every state checked, by its bits: whether it is valid and, where it stands, its rested attitude. OMPL's
@@ -478,7 +480,7 @@ bool Search::planJoints(const WorldState& world, const std::vector<int>& comp, c
         m.T_world_module = kin.T_world_frame[k][0];
         m.alpha = q[static_cast<Eigen::Index>(k)];
       }
-      c.valid = collisionFree(scratch, comp) && (comp.size() == 1 || statics(scratch, comp, model.get()).ok);
+      c.valid = !group_probe.check(scratch).collision && (comp.size() == 1 || statics(scratch, comp, model.get()).ok);
     }
     checked.emplace(std::move(bits), c);
     return c.valid;

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -34,6 +35,37 @@ struct BoxGeometry {
   Eigen::Isometry3d T_frame_box = Eigen::Isometry3d::Identity();
   std::shared_ptr<fcl::Boxd> shape;
 };
+
+// A box as placed in the world: FCL geometry, pose and axis-aligned bounds (FCL's computeAABB), and what it is.
+struct PlacedBox {
+  const fcl::CollisionGeometryd* shape = nullptr;
+  fcl::Transform3d T_world_box;
+  Eigen::Vector3d lo, hi;
+  Tag tag;
+};
+
+PlacedBox placedBox(const fcl::CollisionObjectd& object, const Tag& tag) {
+  PlacedBox o;
+  o.shape = object.collisionGeometry().get();
+  o.T_world_box = object.getTransform();
+  o.lo = object.getAABB().min_;
+  o.hi = object.getAABB().max_;
+  o.tag = tag;
+  return o;
+}
+
+bool overlap(const Eigen::Vector3d& lo1, const Eigen::Vector3d& hi1, const Eigen::Vector3d& lo2, const Eigen::Vector3d& hi2) {
+  return (lo1.array() <= hi2.array()).all() && (lo2.array() <= hi1.array()).all();
+}
+
+// FCL's narrow phase for two placed boxes.
+bool boxesCollide(const fcl::CollisionGeometryd* a, const fcl::Transform3d& T_a, const fcl::CollisionGeometryd* b,
+                  const fcl::Transform3d& T_b) {
+  fcl::CollisionRequestd req;
+  fcl::CollisionResultd res;
+  fcl::collide(a, T_a, b, T_b, req, res);
+  return res.isCollision();
+}
 
 std::string millimetres(double metres) {
   std::ostringstream os;
@@ -342,13 +374,7 @@ struct WorldCollisionChecker::ModuleProbe::Data {
   double radius = 0;
   /// Every box the module can touch: the obstacles, then the modules not ignored (index order), each with
   /// its world pose and axis-aligned bounds.
-  struct Other {
-    const fcl::CollisionGeometryd* shape = nullptr;
-    fcl::Transform3d T_world_box;
-    Eigen::Vector3d lo, hi;
-    Tag tag;
-  };
-  std::vector<Other> others;
+  std::vector<PlacedBox> others;
   // The floor test below z = 0 of the last pose: it depends on the last row of T_world_module only.
   mutable bool below_known = false;
   mutable Eigen::Matrix<double, 1, 4> below_row;
@@ -391,18 +417,10 @@ WorldCollisionChecker::ModuleProbe WorldCollisionChecker::probeModule(const Worl
   if (!d->own.empty()) d->centre /= static_cast<double>(d->own.size());
   for (const auto& o : d->own)
     d->radius = std::max(d->radius, (o.T_module_box.translation() - d->centre).norm() + o.half.norm());
-  const auto add = [&](const fcl::CollisionObjectd& object, const Tag& tag) {
-    ModuleProbe::Data::Other o;
-    o.shape = object.collisionGeometry().get();
-    o.T_world_box = object.getTransform();
-    o.lo = object.getAABB().min_;
-    o.hi = object.getAABB().max_;
-    o.tag = tag;
-    d->others.push_back(o);
-  };
-  for (size_t k = 0; k < s.obstacle_objects.size(); ++k) add(*s.obstacle_objects[k], s.obstacle_tags[k]);
+  for (size_t k = 0; k < s.obstacle_objects.size(); ++k)
+    d->others.push_back(placedBox(*s.obstacle_objects[k], s.obstacle_tags[k]));
   for (size_t k = 0; k < s.objects.size(); ++k)
-    if (!ignored[static_cast<size_t>(s.tags[k].module)]) add(*s.objects[k], s.tags[k]);
+    if (!ignored[static_cast<size_t>(s.tags[k].module)]) d->others.push_back(placedBox(*s.objects[k], s.tags[k]));
   d->own_lo.resize(d->own.size());
   d->own_hi.resize(d->own.size());
   d->own_T.resize(d->own.size());
@@ -427,12 +445,8 @@ WorldCollisionResult WorldCollisionChecker::ModuleProbe::check(const Eigen::Isom
   if (std::abs(c.x()) + d.radius > 0.5 * s.floor.size_x || std::abs(c.y()) + d.radius > 0.5 * s.floor.size_y)
     if (s.floorCheck(*d.world, d.ignore, kProbe, T_frames, tolerance, result, false, true)) return result;
   const Eigen::Vector3d sphere_lo = c.array() - d.radius, sphere_hi = c.array() + d.radius;
-  const auto overlap = [](const Eigen::Vector3d& lo1, const Eigen::Vector3d& hi1, const Eigen::Vector3d& lo2,
-                          const Eigen::Vector3d& hi2) {
-    return (lo1.array() <= hi2.array()).all() && (lo2.array() <= hi1.array()).all();
-  };
   bool placed = false;
-  for (const Data::Other& o : d.others) {
+  for (const PlacedBox& o : d.others) {
     if (!overlap(sphere_lo, sphere_hi, o.lo, o.hi)) continue;
     if (!placed) {
       for (size_t b = 0; b < d.own.size(); ++b) {
@@ -446,13 +460,131 @@ WorldCollisionResult WorldCollisionChecker::ModuleProbe::check(const Eigen::Isom
     }
     for (size_t b = 0; b < d.own.size(); ++b) {
       if (!overlap(d.own_lo[b], d.own_hi[b], o.lo, o.hi)) continue;
-      fcl::CollisionRequestd req;
-      fcl::CollisionResultd res;
-      fcl::collide(d.own[b].geometry->shape.get(), d.own_T[b], o.shape, o.T_world_box, req, res);
-      if (!res.isCollision()) continue;
+      if (!boxesCollide(d.own[b].geometry->shape.get(), d.own_T[b], o.shape, o.T_world_box)) continue;
       s.record(*d.world, d.ignore, d.own[b].tag, &o.tag, result);
       return result;
     }
+  }
+  return result;
+}
+
+struct WorldCollisionChecker::GroupProbe::Data {
+  const Impl* impl = nullptr;
+  std::vector<int> group;
+  /// The group's boxes, module-major in `group` order and `boxes` order; placed anew at each check.
+  std::vector<Tag> tags;
+  mutable std::vector<PlacedBox> placed;
+  /// Pairs of the group's boxes (indices into `tags`) of two modules whose frames are not held rigidly
+  /// together by docks: only these move relative to each other.
+  std::vector<std::pair<int, int>> moving_pairs;
+  /// The boxes that stand still: obstacles, then the modules outside the group.
+  std::vector<PlacedBox> still;
+  /// A pair held rigidly together that collides: then it does at every state (found when the probe is made).
+  std::optional<std::pair<Tag, Tag>> rigid_collision;
+};
+
+WorldCollisionChecker::GroupProbe::GroupProbe(std::unique_ptr<Data> data) : data_(std::move(data)) {}
+WorldCollisionChecker::GroupProbe::GroupProbe(GroupProbe&&) noexcept = default;
+WorldCollisionChecker::GroupProbe& WorldCollisionChecker::GroupProbe::operator=(GroupProbe&&) noexcept = default;
+WorldCollisionChecker::GroupProbe::~GroupProbe() = default;
+
+WorldCollisionChecker::GroupProbe WorldCollisionChecker::probeGroup(const WorldState& world,
+                                                                    const std::vector<int>& group) {
+  Impl& s = *impl_;
+  std::vector<int> slot(world.modules.size(), -1);  // module -> place in `group`
+  for (size_t k = 0; k < group.size(); ++k) {
+    const int m = group[k];
+    if (m < 0 || m >= world.size() || slot[static_cast<size_t>(m)] >= 0)
+      throw std::invalid_argument("WorldCollisionChecker::probeGroup: module " + std::to_string(m) +
+                                  (m < 0 || m >= world.size() ? " out of range (the world has " + std::to_string(world.size()) + " modules)"
+                                                              : " given twice"));
+    slot[static_cast<size_t>(m)] = static_cast<int>(k);
+  }
+  s.sync(world);
+  auto d = std::make_unique<GroupProbe::Data>();
+  d->impl = &s;
+  d->group = group;
+  const size_t per = s.boxes.size();
+  // Frames held rigidly together: a dock joins the active module's C0 frame to the passive face's frame.
+  std::vector<int> rigid(2 * group.size());
+  for (size_t i = 0; i < rigid.size(); ++i) rigid[i] = static_cast<int>(i);
+  const auto root = [&rigid](int i) {
+    while (rigid[static_cast<size_t>(i)] != i) i = rigid[static_cast<size_t>(i)] = rigid[static_cast<size_t>(rigid[static_cast<size_t>(i)])];
+    return i;
+  };
+  const int active_frame = s.spec.face(s.spec.activeFace()).frame;
+  for (const Connection& c : world.connections) {
+    const int ka = slot[static_cast<size_t>(c.active)], kp = slot[static_cast<size_t>(c.passive)];
+    if (ka < 0 || kp < 0) continue;
+    rigid[static_cast<size_t>(root(2 * ka + active_frame))] = root(2 * kp + s.spec.face(c.face).frame);
+  }
+  for (size_t k = 0; k < group.size(); ++k)
+    for (size_t b = 0; b < per; ++b) d->tags.push_back(s.tags[static_cast<size_t>(group[k]) * per + b]);
+  d->placed.resize(d->tags.size());
+  for (size_t i = 0; i < d->tags.size(); ++i)
+    d->placed[i] = placedBox(*s.objects[static_cast<size_t>(group[i / per]) * per + i % per], d->tags[i]);
+  for (size_t i = 0; i < d->tags.size(); ++i)
+    for (size_t j = i + 1; j < d->tags.size(); ++j) {
+      const size_t ki = i / per, kj = j / per;
+      if (ki == kj) continue;  // the two frames of one module
+      const int fi = 2 * static_cast<int>(ki) + d->tags[i].frame, fj = 2 * static_cast<int>(kj) + d->tags[j].frame;
+      if (root(fi) != root(fj)) {
+        d->moving_pairs.emplace_back(static_cast<int>(i), static_cast<int>(j));
+        continue;
+      }
+      const PlacedBox& a = d->placed[i];
+      const PlacedBox& b = d->placed[j];
+      if (!d->rigid_collision && overlap(a.lo, a.hi, b.lo, b.hi) && boxesCollide(a.shape, a.T_world_box, b.shape, b.T_world_box))
+        d->rigid_collision = std::make_pair(a.tag, b.tag);
+    }
+  for (size_t k = 0; k < s.obstacle_objects.size(); ++k)
+    d->still.push_back(placedBox(*s.obstacle_objects[k], s.obstacle_tags[k]));
+  for (size_t k = 0; k < s.objects.size(); ++k)
+    if (slot[static_cast<size_t>(s.tags[k].module)] < 0) d->still.push_back(placedBox(*s.objects[k], s.tags[k]));
+  return GroupProbe(std::move(d));
+}
+
+WorldCollisionResult WorldCollisionChecker::GroupProbe::check(const WorldState& world) const {
+  const Data& d = *data_;
+  const Impl& s = *d.impl;
+  static const std::vector<int> kNone;
+  WorldCollisionResult result;
+  const double tolerance = WorldCollisionRequest{}.floor_tolerance;
+  const size_t per = s.boxes.size();
+  // As check(world, {.moving = group}): the floor, then the obstacles, then other modules' boxes.
+  for (size_t k = 0; k < d.group.size(); ++k) {
+    const WorldModule& wm = world.modules[static_cast<size_t>(d.group[k])];
+    const auto T = s.framePoses(wm.T_world_module, wm.alpha);
+    if (s.floorCheck(world, kNone, d.group[k], T, tolerance, result)) return result;
+    for (size_t b = 0; b < per; ++b) {
+      PlacedBox& p = d.placed[k * per + b];
+      const Eigen::Isometry3d T_box = T[static_cast<size_t>(s.boxes[b].frame)] * s.boxes[b].T_frame_box;
+      const Eigen::Vector3d half = 0.5 * Eigen::Vector3d(s.boxes[b].shape->side);
+      const Eigen::Vector3d extent = T_box.linear().cwiseAbs() * half;
+      p.lo = T_box.translation() - extent;
+      p.hi = T_box.translation() + extent;
+      p.T_world_box = fcl::Transform3d(T_box.matrix());
+    }
+  }
+  const size_t obstacles = s.obstacle_objects.size();
+  for (int pass = 0; pass < 2; ++pass)
+    for (const PlacedBox& p : d.placed)
+      for (size_t o = pass == 0 ? 0 : obstacles; o < (pass == 0 ? obstacles : d.still.size()); ++o) {
+        const PlacedBox& q = d.still[o];
+        if (!overlap(p.lo, p.hi, q.lo, q.hi) || !boxesCollide(p.shape, p.T_world_box, q.shape, q.T_world_box)) continue;
+        s.record(world, kNone, &p.tag, &q.tag, result);
+        return result;
+      }
+  if (d.rigid_collision) {
+    s.record(world, kNone, &d.rigid_collision->first, &d.rigid_collision->second, result);
+    return result;
+  }
+  for (const auto& [i, j] : d.moving_pairs) {
+    const PlacedBox& a = d.placed[static_cast<size_t>(i)];
+    const PlacedBox& b = d.placed[static_cast<size_t>(j)];
+    if (!overlap(a.lo, a.hi, b.lo, b.hi) || !boxesCollide(a.shape, a.T_world_box, b.shape, b.T_world_box)) continue;
+    s.record(world, kNone, &a.tag, &b.tag, result);
+    return result;
   }
   return result;
 }

@@ -1,7 +1,8 @@
 // Collision of a world state (planner/include/m2r/planner/world_collision.hpp): hand cases with the
 // module file's geometry (modules/m2rbot.yaml: the arms reach x = +-0.05 m, boxes shrink by 0.5 mm), the
-// broadphase against the pairs taken one at a time, and checkModuleAt (one pose) and a ModuleProbe (many
-// poses) against check() of the world with that module added.
+// broadphase against the pairs taken one at a time, checkModuleAt (one pose) and a ModuleProbe (many
+// poses) against check() of the world with that module added, and a GroupProbe against check() of the
+// world with the group moving.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -9,6 +10,9 @@
 #include <random>
 
 #include "m2r/planner/world_collision.hpp"
+#include "m2r/topology/docking.hpp"
+#include "m2r/topology/forward_kinematics.hpp"
+#include "m2r/topology/module_pose.hpp"
 #include "m2r/topology/random_assembly.hpp"
 #include "planner_test_util.hpp"
 
@@ -273,6 +277,112 @@ TEST(WorldCollision, OneProbeAnswersAsCheckAtEveryPose) {
   for (WorldContact c : {WorldContact::None, WorldContact::Modules, WorldContact::Obstacle, WorldContact::BelowFloor,
                          WorldContact::OutsideFloor})
     EXPECT_GT(seen[c], 20) << "contact kind " << static_cast<int>(c);
+}
+
+// A group probe (a joint path's validity checker) against check() of the world with the group moving: a
+// random tree assembly at random motor angles and base poses (upright or tumbled, some over the floor's edge,
+// some into the floor) among free modules and an obstacle, its docks holding some frames rigidly together.
+TEST(WorldCollision, GroupProbeAnswersAsCheckOfTheMovingGroup) {
+  const std::uint64_t seed = 777;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1, 1);
+  Obstacle pillar;
+  pillar.name = "pillar";
+  pillar.center = Eigen::Vector3d(0.3, 0.25, 0.1);
+  pillar.size = Eigen::Vector3d(0.1, 0.1, 0.2);
+  std::map<WorldContact, int> seen;
+  int self = 0;  // collisions within the group
+  for (int trial = 0; trial < 24; ++trial) {
+    RandomAssemblyRequest rq;
+    rq.modules = 3 + trial % 5;
+    rq.seed = seed + static_cast<std::uint64_t>(trial);
+    const Assembly a = randomTreeAssembly(rq);
+    const KinematicTree tree = buildKinematicTree(a);
+    KinematicsData kin(tree);
+    WorldState w = randomWorld(4, rng, 0.45);  // the free modules
+    w.obstacles = {pillar};
+    std::vector<int> group;
+    for (size_t k = 0; k < a.ids.size(); ++k) {
+      group.push_back(w.size());
+      w.modules.push_back({a.ids[k], Eigen::Isometry3d::Identity(), 0.0});
+    }
+    for (Connection c : a.connections) {
+      c.active = group[static_cast<size_t>(c.active)];
+      c.passive = group[static_cast<size_t>(c.passive)];
+      w.connections.push_back(c);
+    }
+    const auto pose = [&]() {
+      Eigen::Isometry3d D = Eigen::Isometry3d::Identity();
+      D.linear() = Eigen::AngleAxisd(M_PI * u(rng), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      if (u(rng) > 0.6) D.linear() = Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized().toRotationMatrix();
+      D.translation() = Eigen::Vector3d(0.55 * u(rng), 0.55 * u(rng), 0.03 * u(rng) + (u(rng) > 0 ? 0.0 : 0.1));
+      Eigen::VectorXd alpha(static_cast<Eigen::Index>(group.size()));
+      for (Eigen::Index k = 0; k < alpha.size(); ++k) alpha[k] = 0.5 * M_PI * u(rng);
+      forwardKinematics(tree, kin, alpha);
+      for (size_t k = 0; k < group.size(); ++k) {
+        w.modules[static_cast<size_t>(group[k])].T_world_module = D * kin.T_world_frame[k][0];
+        w.modules[static_cast<size_t>(group[k])].alpha = alpha[static_cast<Eigen::Index>(k)];
+      }
+    };
+    pose();
+    WorldCollisionChecker checker(*w.spec, w.floor, w.obstacles);
+    WorldCollisionChecker reference(*w.spec, w.floor, w.obstacles);
+    const WorldCollisionChecker::GroupProbe probe = checker.probeGroup(w, group);
+    for (int q = 0; q < 60; ++q) {
+      SCOPED_TRACE("seed " + std::to_string(seed) + " trial " + std::to_string(trial) + " state " + std::to_string(q));
+      pose();
+      const WorldCollisionResult r = probe.check(w);
+      const WorldCollisionResult e = reference.check(w, {.moving = group});
+      ASSERT_EQ(r.collision, e.collision) << "probe: " << r.what << " | check: " << e.what;
+      EXPECT_EQ(r.contact, e.contact) << "probe: " << r.what << " | check: " << e.what;
+      ++seen[r.contact];
+      if (r.contact == WorldContact::Modules && r.other >= group.front() && r.module >= group.front()) ++self;
+    }
+  }
+  for (WorldContact c : {WorldContact::None, WorldContact::Modules, WorldContact::Obstacle, WorldContact::BelowFloor,
+                         WorldContact::OutsideFloor})
+    EXPECT_GT(seen[c], 10) << "contact kind " << static_cast<int>(c);
+  EXPECT_GT(self, 10);
+}
+
+// A dock whose frames overlap: the pair held rigidly together collides at every state, and the probe, which
+// tests it once, says so at every state as check() does.
+TEST(WorldCollision, GroupProbeKeepsARigidPairThatCollides) {
+  const auto spec = builtinSpec();
+  WorldState w = freeModules({upright(0, 0), upright(0, 0)});
+  const int c2 = spec->faceIndex("C2");
+  w.connections.push_back({1, 0, c2, 0, 0});
+  // Module 1 docked onto module 0's C2 (the base of its frame b), then pushed 1 cm into it along the face's
+  // normal: module 1's body overlaps module 0's base, a pair the dock holds rigidly together; module 1's own
+  // frame b lies beyond its body, away from module 0, so no other pair meets at any angle.
+  const Eigen::Isometry3d T_b0_c2 = spec->face(c2).T_frame_face;
+  const Eigen::Isometry3d T_b0_c0 = T_b0_c2 * T_activeFace_passiveFace(*spec, 0).inverse();
+  Eigen::Isometry3d X = T_b0_c0 * spec->face(spec->activeFace()).T_frame_face.inverse();
+  X.pretranslate(-0.01 * T_b0_c2.linear().col(2));  // z of a face frame: its outward normal
+  std::mt19937_64 rng(99);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const auto pose = [&](double alpha, double x, double y, double yaw) {
+    w.modules[0].T_world_module = upright(x, y, yaw);
+    w.modules[0].T_world_module.translation().z() += 0.05;  // above the floor: only the two modules meet
+    w.modules[0].alpha = alpha;
+    w.modules[1].T_world_module = w.modules[0].T_world_module * expRevolute(spec->joint.axis, spec->joint.point, alpha) * X;
+    w.modules[1].alpha = 0.5 * M_PI * u(rng);
+  };
+  pose(0, 0, 0, 0);
+  WorldCollisionChecker checker(*w.spec, w.floor, w.obstacles);
+  WorldCollisionChecker reference(*w.spec, w.floor, w.obstacles);
+  const auto probe = checker.probeGroup(w, {0, 1});
+  int modules = 0;
+  for (int q = 0; q < 50; ++q) {
+    pose(0.5 * M_PI * u(rng), 0.3 * u(rng), 0.3 * u(rng), M_PI * u(rng));
+    const WorldCollisionResult e = reference.check(w, {.moving = {0, 1}});
+    const WorldCollisionResult r = probe.check(w);
+    ASSERT_TRUE(e.collision) << "state " << q;
+    ASSERT_TRUE(r.collision) << "state " << q << ": check says " << e.what;
+    EXPECT_EQ(r.contact, e.contact) << "state " << q << ": probe " << r.what << " | check " << e.what;
+    modules += r.contact == WorldContact::Modules;
+  }
+  EXPECT_GT(modules, 25);
 }
 
 TEST(WorldCollision, FiftyModulesQuickly) {

@@ -63,6 +63,11 @@ class WorldCollisionChecker {
   /// slots of a parking search): see ModuleProbe. `world` must outlive the probe and not change while it is
   /// used.
   ModuleProbe probeModule(const WorldState& world, double alpha, const std::vector<int>& ignore);
+  class GroupProbe;
+  /// check(world, {.moving = group}) prepared once for many states of `group` while the rest of `world`
+  /// stands still (a joint path's validity checker): see GroupProbe. The group's docks are read from
+  /// `world`; they and the other modules must not change while the probe is used.
+  GroupProbe probeGroup(const WorldState& world, const std::vector<int>& group);
 
  private:
   struct Impl;
@@ -88,6 +93,29 @@ class WorldCollisionChecker::ModuleProbe {
   friend class WorldCollisionChecker;
   struct Data;
   explicit ModuleProbe(std::unique_ptr<Data> data);
+  std::unique_ptr<Data> data_;
+};
+
+/// A group of modules (one assembly whose joints turn) against itself, the world's other modules, its
+/// obstacles and the floor: check(world) equals check(world, {.moving = group}) for every pose and motor
+/// angle of the group's modules in `world` (tests/planner/world_collision_test.cpp), the others as they stood
+/// when the probe was made. What it saves over check(): the still boxes are placed once (no broadphase tree
+/// to update), each pair of the group's boxes is tested once (check() meets it from both sides), and a pair
+/// whose frames docks hold rigidly together (the active module's C0 frame and the passive face's frame, and
+/// whatever else those docks join) is tested once, when the probe is made: its relative pose never changes,
+/// so neither does its answer. Those are the pairs of docked neighbours, whose boxes lie a millimetre apart
+/// face to face and so always reach FCL's narrow phase in check(). Not thread-safe (one probe per thread).
+class WorldCollisionChecker::GroupProbe {
+ public:
+  GroupProbe(GroupProbe&&) noexcept;
+  GroupProbe& operator=(GroupProbe&&) noexcept;
+  ~GroupProbe();
+  WorldCollisionResult check(const WorldState& world) const;
+
+ private:
+  friend class WorldCollisionChecker;
+  struct Data;
+  explicit GroupProbe(std::unique_ptr<Data> data);
   std::unique_ptr<Data> data_;
 };
 
