@@ -488,6 +488,52 @@ TEST(Sequence, JointPathsAreSearchedAmongMotionsThatRock) {
   }
 }
 
+// Joint paths whose straight line passes a state at which the assembly cannot stand get a share of OMPL's
+// budget (PlanRequest::toppling_budget). On these four-module pairs (count budgets: the same search on
+// every machine) the rule cuts some queries, and the search evaluates the same successors and returns
+// plans of the same cost with and without it: OMPL solved none of the cut queries with the whole budget.
+TEST(Sequence, ToppledStraightLinesGetAShareOfTheJointBudget) {
+  for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
+           {"n4-tree:--0-01------", "n4-tree:--1-01------"}, {"n4-tree:-00----1----", "n4-tree:--10--1-----"}}) {
+    SCOPED_TRACE(from + " -> " + to);
+    const Scene start = enumeratedScene(from, "start"), goal = enumeratedScene(to, "goal");
+    PlanRequest req = quickRequest(1);
+    req.time_limit = 600;
+    req.max_evaluations = 3000;
+    req.joints.max_iterations = 100;
+    req.drive.max_iterations = 1000;
+    req.joints.time_limit = req.drive.time_limit = 60;
+    std::vector<PlanResult> results;
+    for (const double share : {1.0, 0.1}) {
+      req.toppling_budget = share;
+      results.push_back(planReconfiguration(start, goal, req));
+      const PlanResult& r = results.back();
+      ASSERT_EQ(r.verdict, PlanVerdict::Planned) << r.reason;
+      expectReplays(start, r, from + " -> " + to);
+      std::printf("  %s -> %s, toppling_budget %.1f: %d docks + %d undocks, %d evaluated, %d toppling joint queries, "
+                  "%.3f s\n", from.c_str(), to.c_str(), share, r.plan.docks, r.plan.undocks, r.evaluated,
+                  r.toppling_queries, r.planning_seconds);
+    }
+    EXPECT_EQ(results[0].toppling_queries, 0);  // the whole budget: the rule does not run
+    EXPECT_GT(results[1].toppling_queries, 0);
+    EXPECT_EQ(results[1].plan.docks + results[1].plan.undocks, results[0].plan.docks + results[0].plan.undocks);
+    EXPECT_EQ(results[1].optimal, results[0].optimal);
+    EXPECT_EQ(results[1].evaluated, results[0].evaluated);
+  }
+  // A share outside [0, 1] is refused, naming the field.
+  const Scene start = enumeratedScene("n4-tree:--0-01------", "start"), goal = enumeratedScene("n4-tree:--1-01------", "goal");
+  for (const double bad : {-0.1, 1.5, std::nan("")}) {
+    PlanRequest req = quickRequest(1);
+    req.toppling_budget = bad;
+    try {
+      (void)planReconfiguration(start, goal, req);
+      ADD_FAILURE() << "toppling_budget " << bad << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("toppling_budget"), std::string::npos) << e.what();
+    }
+  }
+}
+
 // The snake of examples/ rolls every other module a quarter turn about the chain: such a module can
 // neither drive away alone nor be re-docked upright. The verdict is reported, not a crash.
 TEST(Sequence, SnakeToQuadrupedVerdict) {

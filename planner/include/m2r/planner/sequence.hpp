@@ -73,6 +73,11 @@ struct PlanRequest {
   DriveRequest drive = detail::withTimeLimit(DriveRequest{}, 0.1);
   /// Per joint path, likewise (0.1 s).
   JointPlanRequest joints = detail::withTimeLimit(JointPlanRequest{}, 0.1);
+  /// The share of `joints`' budget (time_limit and max_iterations) OMPL gets for a joint path whose straight
+  /// line passes a state at which the component cannot stand on the floor (1: the whole budget, 0: OMPL
+  /// all but skipped). In the benchmark of docs/performance.md OMPL solved none of 437 such queries at the
+  /// whole budget, and 160 of the 554 others (docs/planner.md, "Where the straight line topples").
+  double toppling_budget = 0.1;
   /// Polled with the time limit (before every expanded state and every grid probe): once true, the search
   /// ends as at its time limit (verdict NoPlanInTime, reason "stopped ..."). The Python module's Ctrl-C.
   TerminationCondition stop;
@@ -98,6 +103,8 @@ struct PlanResult {
   bool optimal = false;
   int expanded = 0;             ///< search states expanded (the relaxed search's not counted)
   int evaluated = 0;            ///< evaluations of successors run (PlanRequest::max_evaluations)
+  /// Joint paths whose straight line topples, given PlanRequest::toppling_budget of OMPL's budget.
+  int toppling_queries = 0;
   double planning_seconds = 0;
   Scene final_scene;            ///< the scene the plan ends in (Planned only)
 };
