@@ -430,6 +430,10 @@ bool Search::planJoints(const WorldState& world, const std::vector<int>& comp, c
   const Eigen::Index n = start.size();
   const Eigen::VectorXd lower = Eigen::VectorXd::Constant(n, spec_.joint.lower);
   const Eigen::VectorXd upper = Eigen::VectorXd::Constant(n, spec_.joint.upper);
+  // A failed attempt is not repeated: the same component, angles, attitude and target fail again.
+  std::string key = staticsKey(world, comp) + '>';
+  for (Eigen::Index i = 0; i < n; ++i) appendInt(key, std::llround(target[i] * 1e6));
+  if (failed_joint_plans_.count(key)) return false;
   // The component's tree and model built once for every state the joint planner checks.
   WorldState scratch = world;
   std::shared_ptr<const KinematicTree> tree;
@@ -529,10 +533,6 @@ bool Search::planJoints(const WorldState& world, const std::vector<int>& comp, c
     }
     return true;
   };
-  // A failed attempt is not repeated: the same component, angles, attitude and target fail again.
-  std::string key = staticsKey(world, comp) + '>';
-  for (Eigen::Index i = 0; i < n; ++i) appendInt(key, std::llround(target[i] * 1e6));
-  if (failed_joint_plans_.count(key)) return false;
   JointPlanRequest jr = req_.joints;
   jr.seed = mixSeed(req_.seed, 2 * step + 1);
   jr.step_valid = step_valid;

@@ -370,12 +370,14 @@ struct WorldCollisionChecker::ModuleProbe::Data {
     Eigen::Vector3d half = Eigen::Vector3d::Zero();
   };
   std::vector<Own> own;
-  Eigen::Vector3d centre = Eigen::Vector3d::Zero();  ///< of a sphere round every box, in the module frame
-  double radius = 0;
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();  ///< of two spheres, in the module frame:
+  double radius = 0;        ///< round every box as FCL has it (shrunk): the narrow phase's pre-filter
+  double vertex_radius = 0;  ///< round every full-size box vertex the floor test checks against the rectangle
   /// Every box the module can touch: the obstacles, then the modules not ignored (index order), each with
   /// its world pose and axis-aligned bounds.
   std::vector<PlacedBox> others;
-  // The floor test below z = 0 of the last pose: it depends on the last row of T_world_module only.
+  // The floor test below z = 0 of the last pose: it depends on the z row of T_world_module only (row 2 of
+  // the matrix: a point's height), the joint's transform being fixed.
   mutable bool below_known = false;
   mutable Eigen::Matrix<double, 1, 4> below_row;
   mutable WorldCollisionResult below;
@@ -394,7 +396,7 @@ WorldCollisionChecker::ModuleProbe WorldCollisionChecker::probeModule(const Worl
   std::vector<char> ignored(world.modules.size(), 0);
   for (int m : ignore) {
     if (m < 0 || m >= world.size())
-      throw std::invalid_argument("WorldCollisionChecker::checkModuleAt: ignored module " + std::to_string(m) +
+      throw std::invalid_argument("WorldCollisionChecker::probeModule: ignored module " + std::to_string(m) +
                                   " out of range (the world has " + std::to_string(world.size()) + " modules)");
     ignored[m] = 1;
   }
@@ -417,6 +419,12 @@ WorldCollisionChecker::ModuleProbe WorldCollisionChecker::probeModule(const Worl
   if (!d->own.empty()) d->centre /= static_cast<double>(d->own.size());
   for (const auto& o : d->own)
     d->radius = std::max(d->radius, (o.T_module_box.translation() - d->centre).norm() + o.half.norm());
+  for (int f = 0; f < 2; ++f)
+    for (size_t i = 0; i < s.floor_points[f].size(); ++i)
+      if (s.is_box_vertex[f][i])
+        d->vertex_radius = std::max(
+            d->vertex_radius,
+            ((f == 0 ? Eigen::Isometry3d::Identity() : d->T_a_b) * s.floor_points[f][i].first - d->centre).norm());
   for (size_t k = 0; k < s.obstacle_objects.size(); ++k)
     d->others.push_back(placedBox(*s.obstacle_objects[k], s.obstacle_tags[k]));
   for (size_t k = 0; k < s.objects.size(); ++k)
@@ -441,8 +449,9 @@ WorldCollisionResult WorldCollisionChecker::ModuleProbe::check(const Eigen::Isom
   if (d.below.collision) return d.below;
   WorldCollisionResult result;
   const Eigen::Vector3d c = T_world_module * d.centre;
-  // Every box vertex lies within the sphere, so a sphere inside the rectangle has none outside it.
-  if (std::abs(c.x()) + d.radius > 0.5 * s.floor.size_x || std::abs(c.y()) + d.radius > 0.5 * s.floor.size_y)
+  // Every box vertex the floor test checks lies within vertex_radius: a sphere inside the rectangle has none
+  // outside it.
+  if (std::abs(c.x()) + d.vertex_radius > 0.5 * s.floor.size_x || std::abs(c.y()) + d.vertex_radius > 0.5 * s.floor.size_y)
     if (s.floorCheck(*d.world, d.ignore, kProbe, T_frames, tolerance, result, false, true)) return result;
   const Eigen::Vector3d sphere_lo = c.array() - d.radius, sphere_hi = c.array() + d.radius;
   bool placed = false;

@@ -97,9 +97,10 @@ class WorldCollisionChecker::ModuleProbe {
 };
 
 /// A group of modules (one assembly whose joints turn) against itself, the world's other modules, its
-/// obstacles and the floor: check(world) equals check(world, {.moving = group}) for every pose and motor
-/// angle of the group's modules in `world` (tests/planner/world_collision_test.cpp), the others as they stood
-/// when the probe was made. What it saves over check(): the still boxes are placed once (no broadphase tree
+/// obstacles and the floor: check(world) equals check(world, {.moving = group}) for every state of the group
+/// that its docks allow (the group's modules placed by forward kinematics at any motor angles, moved as one
+/// rigid body: docked frames keep their relative pose), the others as they stood when the probe was made
+/// (tests/planner/world_collision_test.cpp). What it saves over check(): the still boxes are placed once (no broadphase tree
 /// to update), each pair of the group's boxes is tested once (check() meets it from both sides), and a pair
 /// whose frames docks hold rigidly together (the active module's C0 frame and the passive face's frame, and
 /// whatever else those docks join) is tested once, when the probe is made: its relative pose never changes,
