@@ -21,7 +21,7 @@
 // side, which the planner's action model cannot release or right.
 //
 //   m2r_bench_plan [--modules 4,6,8,10,12] [--pairs 50] [--seed 1] [--time-limit 10] [--log FILE.jsonl]
-//                  [--enumerate-max 8] [--free-start] [--upright] [--every-undock-variant] [--relaxed-time-limit S]
+//                  [--enumerate-max 8] [--free-start] [--upright] [--every-undock-variant] [--toppling-budget F] [--relaxed-time-limit S]
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 #include <unistd.h>
@@ -209,6 +209,7 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 1;
   double time_limit = 10;
   double relaxed_time_limit = planner::PlanRequest{}.relaxed_time_limit;
+  double toppling_budget = planner::PlanRequest{}.toppling_budget;
   std::string log_path, dump_dir;
   bool free_start = false, upright = false, every_undock_variant = false;
   app.add_flag("--upright", upright, "Draw only configurations whose every module stands on its wheels on the floor");
@@ -226,6 +227,9 @@ int main(int argc, char** argv) {
   app.add_option("--relaxed-time-limit", relaxed_time_limit,
                  "Seconds of the relaxed search before the full one, 0 for none (default: PlanRequest's)")
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--toppling-budget", toppling_budget,
+                 "Share of OMPL's joint budget where the straight line topples (PlanRequest::toppling_budget)")
+      ->check(CLI::Range(0.0, 1.0));
   // Bad flags exit 2 with the message, as m2r's do (CLI11_PARSE would exit 105); NaN passes CLI11's range
   // checks, so the seconds are checked here.
   try {
@@ -242,6 +246,10 @@ int main(int argc, char** argv) {
       std::cerr << "m2r_bench_plan: error: " << flag << ": expected a finite number of seconds, got " << value << "\n";
       return 2;
     }
+  if (!(toppling_budget >= 0 && toppling_budget <= 1)) {
+    std::cerr << "m2r_bench_plan: error: --toppling-budget: expected a share in [0, 1], got " << toppling_budget << "\n";
+    return 2;
+  }
 
   // An empty path is a mistake (a variable that expanded to nothing), not a request for no output.
   for (const auto& [flag, path] : {std::pair<const char*, const std::string*>{"--log", &log_path},
@@ -271,7 +279,7 @@ int main(int argc, char** argv) {
   nlohmann::ordered_json header = {{"benchmark", "m2r_bench_plan"}, {"host", host},       {"seed", seed},
                                    {"pairs", pairs},                 {"time_limit", time_limit}, {"enumerate_max", enumerate_max},
                                    {"free_start", free_start}, {"upright", upright},
-                                   {"every_undock_variant", every_undock_variant}};
+                                   {"every_undock_variant", every_undock_variant}, {"toppling_budget", toppling_budget}};
   if (log) log << header.dump() << "\n";
   std::cout << "m2r_bench_plan: host " << host << ", seed " << seed << ", " << pairs << " pairs per n, time limit " << time_limit
             << " s per plan" << (free_start ? ", starts: n free modules" : "")
@@ -308,6 +316,7 @@ int main(int argc, char** argv) {
       req.time_limit = time_limit;
       req.relaxed_time_limit = relaxed_time_limit;
       req.every_undock_variant = every_undock_variant;
+      req.toppling_budget = toppling_budget;
       const auto t0 = std::chrono::steady_clock::now();
       const planner::PlanResult res = planner::planReconfiguration(start, goal, req);
       r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -36,6 +36,7 @@ struct PlanArgs {
   bool json = false;
   bool no_replay = false;
   bool every_undock_variant = false;
+  double toppling_budget = planner::PlanRequest{}.toppling_budget;
 };
 
 planner::SceneLoadOptions sceneOptions(const std::string& module_file) {
@@ -58,6 +59,8 @@ std::string commandLine(const PlanArgs& a) {
   if (!a.plan_out.empty()) s += " -o " + a.plan_out;
   if (!a.final_out.empty()) s += " --final " + a.final_out;
   if (!a.report_dir.empty()) s += " --report " + a.report_dir;
+  if (a.every_undock_variant) s += " --every-undock-variant";
+  if (a.toppling_budget != planner::PlanRequest{}.toppling_budget) s += " --toppling-budget " + formatNumber(a.toppling_budget);
   return s;
 }
 
@@ -76,6 +79,7 @@ int runPlan(const PlanArgs& args) {
   request.seed = args.seed;
   request.time_limit = args.time_limit;
   request.every_undock_variant = args.every_undock_variant;
+  request.toppling_budget = args.toppling_budget;
   const planner::PlanResult result = planner::planReconfiguration(start, goal, request);
   const planner::Plan& plan = result.plan;
   const bool planned = result.verdict == planner::PlanVerdict::Planned;
@@ -364,6 +368,9 @@ void addPlanCommand(CLI::App& app, int& exit_code) {
   sub->add_flag("--no-replay", args->no_replay, "Do not replay the plan for the report");
   sub->add_flag("--every-undock-variant", args->every_undock_variant,
                 "Search each joint an undock may turn first as a move of its own (a minimum over more plans, a slower search)");
+  sub->add_option("--toppling-budget", args->toppling_budget,
+                  "Share in [0, 1] of OMPL's budget for a joint path whose straight line topples (default 0.1; 1: the whole budget)")
+      ->check(numberInRange(0.0, 1.0));
   sub->add_flag("--json", args->json,
                 "Print {feasible, verdict, reason, steps, docks, undocks, lower_bound, relaxed_bound, gap, optimal, planning_seconds, duration_s, expanded, seed}");
   sub->callback([args, &exit_code] { exit_code = runPlan(*args); });

@@ -144,6 +144,18 @@ TEST(CliPlan, EveryUndockVariantPlansTheSameMinimumHere) {
   std::filesystem::remove_all(f.dir);
 }
 
+// --toppling-budget (PlanRequest::toppling_budget; its effect is Sequence.ToppledStraightLinesGetAShareOfTheJointBudget):
+// the whole budget plans the same minimum here, replayed.
+TEST(CliPlan, TopplingBudgetIsAShareOfTheJointBudget) {
+  const Files f = makeFiles();
+  for (const std::string share : {"1", "0"}) {
+    const json j = planAndReplay(f, "pair.yaml", "pair-side.yaml", "toppling" + share, " --toppling-budget " + share);
+    EXPECT_EQ(j["docks"].get<int>() + j["undocks"].get<int>(), 2) << share;
+    EXPECT_TRUE(j["optimal"].get<bool>()) << share;
+  }
+  std::filesystem::remove_all(f.dir);
+}
+
 TEST(CliPlan, StartEqualToGoalIsAnEmptyPlan) {
   const Files f = makeFiles();
   const auto r = runM2r("plan '" + f.path("pair.yaml") + "' '" + f.path("pair.yaml") + "' --json");
@@ -242,7 +254,8 @@ TEST(CliPlan, BadInputExitsTwoNamingTheFileAndLine) {
   // Bad flags.
   // Empty file and folder values would otherwise read as "not given": refused, naming the flag.
   for (const std::string flags : {"--time-limit -1", "--time-limit 0", "--time-limit nan", "--seed abc", "--seed -3",
-                                  "-o ''", "--final ''", "--report ''", "--module ''"}) {
+                                  "-o ''", "--final ''", "--report ''", "--module ''", "--toppling-budget 1.5",
+                                  "--toppling-budget -0.1", "--toppling-budget nan", "--toppling-budget x"}) {
     r = runM2r("plan '" + f.path("two-free.yaml") + "' '" + f.path("pair.yaml") + "' " + flags);
     EXPECT_EQ(r.exit_code, 2) << flags << ": " << r.out;
     EXPECT_NE(r.err.find(flags.substr(0, flags.find(' '))), std::string::npos) << flags << ": " << r.err;

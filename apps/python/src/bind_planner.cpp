@@ -164,7 +164,7 @@ void bindPlanner(py::module_& m) {
       .def("__bool__", [](const PlanOut& r) { return r.feasible; });
 
   m.def("plan", [](const py::object& start, const py::object& goal, std::uint64_t seed, double time_limit,
-                   int max_evaluations, const py::object& module, bool every_undock_variant) {
+                   int max_evaluations, const py::object& module, bool every_undock_variant, double toppling_budget) {
     if (!(time_limit > 0) || !std::isfinite(time_limit)) throw py::value_error("time_limit: expected a positive finite number of seconds");
     const auto s = sceneArg(start, "start", module);
     const auto g = sceneArg(goal, "goal", module);
@@ -174,6 +174,9 @@ void bindPlanner(py::module_& m) {
     if (max_evaluations < 0) throw py::value_error("max_evaluations: expected 0 (no limit) or a positive count");
     req.max_evaluations = max_evaluations;
     req.every_undock_variant = every_undock_variant;
+    if (!(toppling_budget >= 0 && toppling_budget <= 1))
+      throw py::value_error("toppling_budget: expected a share in [0, 1], got " + std::to_string(toppling_budget));
+    req.toppling_budget = toppling_budget;
     InterruptGuard guard;
     req.stop = guard.condition();
     planner::PlanResult r;
@@ -197,11 +200,12 @@ void bindPlanner(py::module_& m) {
     o.final_scene = planned ? py::cast(SceneHandle{std::make_shared<const planner::Scene>(std::move(r.final_scene))}) : py::none();
     return o;
   }, "start"_a, "goal"_a, "seed"_a = 1, "time_limit"_a = 10.0, "max_evaluations"_a = 0, "module"_a = py::none(),
-        "every_undock_variant"_a = false,
+        "every_undock_variant"_a = false, "toppling_budget"_a = planner::PlanRequest{}.toppling_budget,
         "Plans the reconfiguration from start to goal (m2r.Scene objects or paths of scene/assembly files), as "
         "`m2r plan`. max_evaluations: a budget of successor evaluations (0: none), the same on every machine. "
         "every_undock_variant: each joint an undock may turn first is a move of its own (`m2r plan "
-        "--every-undock-variant`). Releases the GIL; Ctrl-C raises KeyboardInterrupt.");
+        "--every-undock-variant`). toppling_budget: the share of OMPL's budget for a joint path whose straight "
+        "line topples (`m2r plan --toppling-budget`). Releases the GIL; Ctrl-C raises KeyboardInterrupt.");
 
   m.def("replay", [](const py::object& start, const PlanHandle& p, const py::object& module) {
     const auto s = sceneArg(start, "start", module);

@@ -85,6 +85,18 @@ def test_every_undock_variant_is_the_cli_flag(files, m2r_cli, cli_json):
     assert m2r.replay(str(start), r.plan)["ok"]
 
 
+def test_toppling_budget_is_the_cli_flag(files, cli_json):
+    start, goal = files / "two-free.yaml", files / "pair.yaml"
+    out = files / "toppling.json"
+    j = cli_json("plan", start, goal, "--seed", 3, "--time-limit", 20, "--toppling-budget", 1, "-o", out, "--json")
+    r = m2r.plan(str(start), str(goal), seed=3, time_limit=20, toppling_budget=1.0)
+    assert r.verdict == j["verdict"] == "planned" and r.optimal == j["optimal"]
+    assert without_timing(r.to_json()) == without_timing(out.read_text())
+    for bad in (-0.5, 2.0, float("nan")):
+        with pytest.raises(ValueError, match="toppling_budget"):
+            m2r.plan(str(start), str(goal), toppling_budget=bad)
+
+
 def test_plan_without_a_plan(files):
     r = m2r.plan(str(files / "pair.yaml"), str(files / "two-free.yaml"), time_limit=0.001)
     if not r.feasible:
