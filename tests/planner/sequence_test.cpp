@@ -441,6 +441,18 @@ TEST(Sequence, JointTurnsRockTheAssemblyOntoItsNextSupport) {
   }
 }
 
+// Budgets of counts, not seconds, so the same plan is found on every machine and under the sanitizers (the
+// time limits are a safety net): the search's evaluations, each OMPL call's iterations.
+PlanRequest countBudgetedRequest() {
+  PlanRequest req = quickRequest(1);
+  req.time_limit = 600;
+  req.max_evaluations = 3000;
+  req.joints.max_iterations = 100;
+  req.drive.max_iterations = 1000;
+  req.joints.time_limit = req.drive.time_limit = 60;
+  return req;
+}
+
 // Joint paths planned by OMPL among motions that rock (JointPlanRequest::step_valid): on these four-module
 // enumeration pairs the cheapest sequences turn several joints of an assembly lying on the floor, and the
 // paths OMPL found without the step rule let the assembly fall between two samples, so they failed the
@@ -465,14 +477,7 @@ TEST(Sequence, JointPathsAreSearchedAmongMotionsThatRock) {
       const std::string what = c.from + " -> " + c.to + (every ? ", every undock variant" : "");
       SCOPED_TRACE(what);
       const Scene start = enumeratedScene(c.from, "start"), goal = enumeratedScene(c.to, "goal");
-      // Budgets of counts, not seconds, so the same plan is found on every machine and under the
-      // sanitizers (the time limits are a safety net): the search's evaluations, each OMPL call's iterations.
-      PlanRequest req = quickRequest(1);
-      req.time_limit = 600;
-      req.max_evaluations = 3000;
-      req.joints.max_iterations = 100;
-      req.drive.max_iterations = 1000;
-      req.joints.time_limit = req.drive.time_limit = 60;
+      PlanRequest req = countBudgetedRequest();
       req.every_undock_variant = every;
       const PlanResult r = planReconfiguration(start, goal, req);
       ASSERT_EQ(r.verdict, PlanVerdict::Planned) << r.reason;
@@ -497,12 +502,7 @@ TEST(Sequence, ToppledStraightLinesGetAShareOfTheJointBudget) {
            {"n4-tree:--0-01------", "n4-tree:--1-01------"}, {"n4-tree:-00----1----", "n4-tree:--10--1-----"}}) {
     SCOPED_TRACE(from + " -> " + to);
     const Scene start = enumeratedScene(from, "start"), goal = enumeratedScene(to, "goal");
-    PlanRequest req = quickRequest(1);
-    req.time_limit = 600;
-    req.max_evaluations = 3000;
-    req.joints.max_iterations = 100;
-    req.drive.max_iterations = 1000;
-    req.joints.time_limit = req.drive.time_limit = 60;
+    PlanRequest req = countBudgetedRequest();
     std::vector<PlanResult> results;
     for (const double share : {1.0, 0.1}) {
       req.toppling_budget = share;

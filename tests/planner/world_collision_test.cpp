@@ -134,6 +134,14 @@ WorldState randomWorld(int n, std::mt19937_64& rng, double spread) {
   return w;
 }
 
+Obstacle pillarAt(const Eigen::Vector3d& center, const Eigen::Vector3d& size) {
+  Obstacle pillar;
+  pillar.name = "pillar";
+  pillar.center = center;
+  pillar.size = size;
+  return pillar;
+}
+
 WorldState subWorld(const WorldState& w, const std::vector<int>& keep) {
   WorldState s = w;
   s.modules.clear();
@@ -183,10 +191,7 @@ TEST(WorldCollision, CheckModuleAtEqualsCheckOfTheWorldWithThatModule) {
   const std::uint64_t seed = 31337;
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(-1, 1);
-  Obstacle pillar;
-  pillar.name = "pillar";
-  pillar.center = Eigen::Vector3d(-0.2, 0.2, 0.15);
-  pillar.size = Eigen::Vector3d(0.1, 0.1, 0.3);
+  const Obstacle pillar = pillarAt(Eigen::Vector3d(-0.2, 0.2, 0.15), Eigen::Vector3d(0.1, 0.1, 0.3));
   int collisions = 0, clear = 0;
   for (int trial = 0; trial < 40; ++trial) {
     WorldState w = randomWorld(6, rng, 0.4);
@@ -235,10 +240,7 @@ TEST(WorldCollision, OneProbeAnswersAsCheckAtEveryPose) {
   const std::uint64_t seed = 4242;
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(-1, 1);
-  Obstacle pillar;
-  pillar.name = "pillar";
-  pillar.center = Eigen::Vector3d(0.25, -0.2, 0.1);
-  pillar.size = Eigen::Vector3d(0.12, 0.08, 0.2);
+  const Obstacle pillar = pillarAt(Eigen::Vector3d(0.25, -0.2, 0.1), Eigen::Vector3d(0.12, 0.08, 0.2));
   std::map<WorldContact, int> seen;
   for (int trial = 0; trial < 30; ++trial) {
     WorldState w = randomWorld(5, rng, 0.4);
@@ -286,10 +288,7 @@ TEST(WorldCollision, GroupProbeAnswersAsCheckOfTheMovingGroup) {
   const std::uint64_t seed = 777;
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(-1, 1);
-  Obstacle pillar;
-  pillar.name = "pillar";
-  pillar.center = Eigen::Vector3d(0.3, 0.25, 0.1);
-  pillar.size = Eigen::Vector3d(0.1, 0.1, 0.2);
+  const Obstacle pillar = pillarAt(Eigen::Vector3d(0.3, 0.25, 0.1), Eigen::Vector3d(0.1, 0.1, 0.2));
   std::map<WorldContact, int> seen;
   int self = 0;  // collisions within the group
   for (int trial = 0; trial < 24; ++trial) {
