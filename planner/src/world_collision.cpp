@@ -39,8 +39,8 @@ struct BoxGeometry {
 // A box as placed in the world: FCL geometry, pose and axis-aligned bounds (FCL's computeAABB), and what it is.
 struct PlacedBox {
   const fcl::CollisionGeometryd* shape = nullptr;
-  fcl::Transform3d T_world_box;
-  Eigen::Vector3d lo, hi;
+  fcl::Transform3d T_world_box = fcl::Transform3d::Identity();
+  Eigen::Vector3d lo = Eigen::Vector3d::Zero(), hi = Eigen::Vector3d::Zero();
   Tag tag;
 };
 
@@ -54,16 +54,24 @@ PlacedBox placedBox(const fcl::CollisionObjectd& object, const Tag& tag) {
   return o;
 }
 
+// The box of half sizes `half` (FCL's, shrunk) moved to T_world_box, with its exact axis-aligned bounds.
+void placeAt(PlacedBox& p, const Eigen::Isometry3d& T_world_box, const Eigen::Vector3d& half) {
+  const Eigen::Vector3d extent = T_world_box.linear().cwiseAbs() * half;
+  p.lo = T_world_box.translation() - extent;
+  p.hi = T_world_box.translation() + extent;
+  p.T_world_box = fcl::Transform3d(T_world_box.matrix());
+}
+
 bool overlap(const Eigen::Vector3d& lo1, const Eigen::Vector3d& hi1, const Eigen::Vector3d& lo2, const Eigen::Vector3d& hi2) {
   return (lo1.array() <= hi2.array()).all() && (lo2.array() <= hi1.array()).all();
 }
 
-// FCL's narrow phase for two placed boxes.
-bool boxesCollide(const fcl::CollisionGeometryd* a, const fcl::Transform3d& T_a, const fcl::CollisionGeometryd* b,
-                  const fcl::Transform3d& T_b) {
+// Two placed boxes collide: their bounds meet (a conservative filter) and FCL's narrow phase says so.
+bool collide(const PlacedBox& a, const PlacedBox& b) {
+  if (!overlap(a.lo, a.hi, b.lo, b.hi)) return false;
   fcl::CollisionRequestd req;
   fcl::CollisionResultd res;
-  fcl::collide(a, T_a, b, T_b, req, res);
+  fcl::collide(a.shape, a.T_world_box, b.shape, b.T_world_box, req, res);
   return res.isCollision();
 }
 
@@ -97,8 +105,7 @@ struct WorldCollisionChecker::Impl {
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> obstacle_objects;
   fcl::DynamicAABBTreeCollisionManagerd obstacle_manager;
 
-  std::vector<Tag> probe_tags;
-  std::vector<std::unique_ptr<fcl::CollisionObjectd>> probe_objects;
+  std::vector<Tag> probe_tags;  ///< a probe's boxes (module kProbe), `boxes` order
 
   std::array<Eigen::Isometry3d, 2> framePoses(const Eigen::Isometry3d& T_world_module, double alpha) const {
     return {T_world_module, T_world_module * expRevolute(spec.joint.axis, spec.joint.point, alpha)};
@@ -123,10 +130,11 @@ struct WorldCollisionChecker::Impl {
   struct CallbackData {
     const Impl* impl = nullptr;
     const WorldState* world = nullptr;
-    const std::vector<int>* ignore = nullptr;
-    const std::vector<char>* ignored = nullptr;  ///< per world module: skip it (checkModuleAt)
     WorldCollisionResult* result = nullptr;
   };
+  /// The boxes that stand still for a probe: the obstacles, then the boxes of the modules not skipped
+  /// (index order), as last synchronised.
+  std::vector<PlacedBox> stillBoxes(const std::vector<char>& skip) const;
   static bool collideCallback(fcl::CollisionObjectd* o1, fcl::CollisionObjectd* o2, void* cdata);
   /// Points below z = -tolerance (`below`), then box vertices outside the floor rectangle (`outside`).
   bool floorCheck(const WorldState& world, const std::vector<int>& ignore, int module,
@@ -241,6 +249,14 @@ void WorldCollisionChecker::Impl::record(const WorldState& world, const std::vec
   out.what = boxName(world, ignore, *a) + " and " + boxName(world, ignore, *b);
 }
 
+std::vector<PlacedBox> WorldCollisionChecker::Impl::stillBoxes(const std::vector<char>& skip) const {
+  std::vector<PlacedBox> still;
+  for (size_t k = 0; k < obstacle_objects.size(); ++k) still.push_back(placedBox(*obstacle_objects[k], obstacle_tags[k]));
+  for (size_t k = 0; k < objects.size(); ++k)
+    if (!skip[static_cast<size_t>(tags[k].module)]) still.push_back(placedBox(*objects[k], tags[k]));
+  return still;
+}
+
 WorldCollisionChecker::WorldCollisionChecker(const ModuleSpec& spec, const FloorSpec& floor,
                                              const std::vector<Obstacle>& obstacles)
     : impl_(std::make_unique<Impl>()) {
@@ -284,12 +300,7 @@ WorldCollisionChecker::WorldCollisionChecker(const ModuleSpec& spec, const Floor
   }
   s.obstacle_manager.registerObjects(raw);
   s.obstacle_manager.setup();
-  s.probe_tags.reserve(s.boxes.size());
-  for (const BoxGeometry& g : s.boxes) {
-    s.probe_tags.push_back({kProbe, g.frame, g.box});
-    s.probe_objects.push_back(std::make_unique<fcl::CollisionObjectd>(g.shape));
-  }
-  for (size_t i = 0; i < s.probe_objects.size(); ++i) s.probe_objects[i]->setUserData(&s.probe_tags[i]);
+  for (const BoxGeometry& g : s.boxes) s.probe_tags.push_back({kProbe, g.frame, g.box});
 }
 
 WorldCollisionChecker::~WorldCollisionChecker() = default;
@@ -301,13 +312,12 @@ bool WorldCollisionChecker::Impl::collideCallback(fcl::CollisionObjectd* o1, fcl
   const Tag* t1 = static_cast<const Tag*>(o1->getUserData());
   const Tag* t2 = static_cast<const Tag*>(o2->getUserData());
   if (t1->module == t2->module && t1->module != kObstacle) return false;  // the two frames of one module
-  for (const Tag* t : {t1, t2})
-    if (t->module >= 0 && d->ignored && (*d->ignored)[t->module]) return false;
   fcl::CollisionRequestd req;
   fcl::CollisionResultd res;
   fcl::collide(o1, o2, req, res);
   if (!res.isCollision()) return false;
-  d->impl->record(*d->world, *d->ignore, t1, t2, *d->result);
+  static const std::vector<int> kNone;
+  d->impl->record(*d->world, kNone, t1, t2, *d->result);
   return true;
 }
 
@@ -333,7 +343,7 @@ WorldCollisionResult WorldCollisionChecker::check(const WorldState& world, const
     if (s.floorCheck(world, kNone, m, s.framePoses(world.modules[m].T_world_module, world.modules[m].alpha),
                      request.floor_tolerance, result))
       return result;
-  Impl::CallbackData cd{&s, &world, &kNone, nullptr, &result};
+  Impl::CallbackData cd{&s, &world, &result};
   const size_t per = s.boxes.size();
   if (!s.obstacle_objects.empty()) {
     for (int m : *which)
@@ -364,12 +374,11 @@ struct WorldCollisionChecker::ModuleProbe::Data {
   Eigen::Isometry3d T_a_b = Eigen::Isometry3d::Identity();  ///< frame b in frame a at the probe's alpha
   /// The module's boxes in its own frame (frame a), with their half sizes as FCL has them (shrunk).
   struct Own {
-    const BoxGeometry* geometry = nullptr;
-    const Tag* tag = nullptr;
     Eigen::Isometry3d T_module_box = Eigen::Isometry3d::Identity();
     Eigen::Vector3d half = Eigen::Vector3d::Zero();
   };
   std::vector<Own> own;
+  mutable std::vector<PlacedBox> placed;  ///< the same boxes at the pose checked last (placed where needed)
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();  ///< of two spheres, in the module frame:
   double radius = 0;        ///< round every box as FCL has it (shrunk): the narrow phase's pre-filter
   double vertex_radius = 0;  ///< round every full-size box vertex the floor test checks against the rectangle
@@ -381,8 +390,6 @@ struct WorldCollisionChecker::ModuleProbe::Data {
   mutable bool below_known = false;
   mutable Eigen::Matrix<double, 1, 4> below_row;
   mutable WorldCollisionResult below;
-  mutable std::vector<Eigen::Vector3d> own_lo, own_hi;  // per pose: the own boxes' world bounds
-  mutable std::vector<fcl::Transform3d> own_T;
 };
 
 WorldCollisionChecker::ModuleProbe::ModuleProbe(std::unique_ptr<Data> data) : data_(std::move(data)) {}
@@ -409,12 +416,14 @@ WorldCollisionChecker::ModuleProbe WorldCollisionChecker::probeModule(const Worl
   for (size_t b = 0; b < s.boxes.size(); ++b) {
     const BoxGeometry& g = s.boxes[b];
     ModuleProbe::Data::Own o;
-    o.geometry = &g;
-    o.tag = &s.probe_tags[b];
     o.T_module_box = (g.frame == 0 ? Eigen::Isometry3d::Identity() : d->T_a_b) * g.T_frame_box;
     o.half = 0.5 * Eigen::Vector3d(g.shape->side);
     d->centre += o.T_module_box.translation();
     d->own.push_back(o);
+    PlacedBox p;
+    p.shape = g.shape.get();
+    p.tag = s.probe_tags[b];
+    d->placed.push_back(p);
   }
   if (!d->own.empty()) d->centre /= static_cast<double>(d->own.size());
   for (const auto& o : d->own)
@@ -425,13 +434,7 @@ WorldCollisionChecker::ModuleProbe WorldCollisionChecker::probeModule(const Worl
         d->vertex_radius = std::max(
             d->vertex_radius,
             ((f == 0 ? Eigen::Isometry3d::Identity() : d->T_a_b) * s.floor_points[f][i].first - d->centre).norm());
-  for (size_t k = 0; k < s.obstacle_objects.size(); ++k)
-    d->others.push_back(placedBox(*s.obstacle_objects[k], s.obstacle_tags[k]));
-  for (size_t k = 0; k < s.objects.size(); ++k)
-    if (!ignored[static_cast<size_t>(s.tags[k].module)]) d->others.push_back(placedBox(*s.objects[k], s.tags[k]));
-  d->own_lo.resize(d->own.size());
-  d->own_hi.resize(d->own.size());
-  d->own_T.resize(d->own.size());
+  d->others = s.stillBoxes(ignored);
   return ModuleProbe(std::move(d));
 }
 
@@ -458,19 +461,12 @@ WorldCollisionResult WorldCollisionChecker::ModuleProbe::check(const Eigen::Isom
   for (const PlacedBox& o : d.others) {
     if (!overlap(sphere_lo, sphere_hi, o.lo, o.hi)) continue;
     if (!placed) {
-      for (size_t b = 0; b < d.own.size(); ++b) {
-        const Eigen::Isometry3d T = T_world_module * d.own[b].T_module_box;
-        const Eigen::Vector3d extent = T.linear().cwiseAbs() * d.own[b].half;
-        d.own_lo[b] = T.translation() - extent;
-        d.own_hi[b] = T.translation() + extent;
-        d.own_T[b] = fcl::Transform3d(T.matrix());
-      }
+      for (size_t b = 0; b < d.own.size(); ++b) placeAt(d.placed[b], T_world_module * d.own[b].T_module_box, d.own[b].half);
       placed = true;
     }
-    for (size_t b = 0; b < d.own.size(); ++b) {
-      if (!overlap(d.own_lo[b], d.own_hi[b], o.lo, o.hi)) continue;
-      if (!boxesCollide(d.own[b].geometry->shape.get(), d.own_T[b], o.shape, o.T_world_box)) continue;
-      s.record(*d.world, d.ignore, d.own[b].tag, &o.tag, result);
+    for (const PlacedBox& p : d.placed) {
+      if (!collide(p, o)) continue;
+      s.record(*d.world, d.ignore, &p.tag, &o.tag, result);
       return result;
     }
   }
@@ -541,15 +537,12 @@ WorldCollisionChecker::GroupProbe WorldCollisionChecker::probeGroup(const WorldS
         d->moving_pairs.emplace_back(static_cast<int>(i), static_cast<int>(j));
         continue;
       }
-      const PlacedBox& a = d->placed[i];
-      const PlacedBox& b = d->placed[j];
-      if (!d->rigid_collision && overlap(a.lo, a.hi, b.lo, b.hi) && boxesCollide(a.shape, a.T_world_box, b.shape, b.T_world_box))
-        d->rigid_collision = std::make_pair(a.tag, b.tag);
+      if (!d->rigid_collision && collide(d->placed[i], d->placed[j]))
+        d->rigid_collision = std::make_pair(d->placed[i].tag, d->placed[j].tag);
     }
-  for (size_t k = 0; k < s.obstacle_objects.size(); ++k)
-    d->still.push_back(placedBox(*s.obstacle_objects[k], s.obstacle_tags[k]));
-  for (size_t k = 0; k < s.objects.size(); ++k)
-    if (slot[static_cast<size_t>(s.tags[k].module)] < 0) d->still.push_back(placedBox(*s.objects[k], s.tags[k]));
+  std::vector<char> in_group(world.modules.size(), 0);
+  for (int m : group) in_group[static_cast<size_t>(m)] = 1;
+  d->still = s.stillBoxes(in_group);
   return GroupProbe(std::move(d));
 }
 
@@ -565,34 +558,23 @@ WorldCollisionResult WorldCollisionChecker::GroupProbe::check(const WorldState& 
     const WorldModule& wm = world.modules[static_cast<size_t>(d.group[k])];
     const auto T = s.framePoses(wm.T_world_module, wm.alpha);
     if (s.floorCheck(world, kNone, d.group[k], T, tolerance, result)) return result;
-    for (size_t b = 0; b < per; ++b) {
-      PlacedBox& p = d.placed[k * per + b];
-      const Eigen::Isometry3d T_box = T[static_cast<size_t>(s.boxes[b].frame)] * s.boxes[b].T_frame_box;
-      const Eigen::Vector3d half = 0.5 * Eigen::Vector3d(s.boxes[b].shape->side);
-      const Eigen::Vector3d extent = T_box.linear().cwiseAbs() * half;
-      p.lo = T_box.translation() - extent;
-      p.hi = T_box.translation() + extent;
-      p.T_world_box = fcl::Transform3d(T_box.matrix());
-    }
+    for (size_t b = 0; b < per; ++b)
+      placeAt(d.placed[k * per + b], T[static_cast<size_t>(s.boxes[b].frame)] * s.boxes[b].T_frame_box,
+              0.5 * Eigen::Vector3d(s.boxes[b].shape->side));
   }
-  const size_t obstacles = s.obstacle_objects.size();
-  for (int pass = 0; pass < 2; ++pass)
-    for (const PlacedBox& p : d.placed)
-      for (size_t o = pass == 0 ? 0 : obstacles; o < (pass == 0 ? obstacles : d.still.size()); ++o) {
-        const PlacedBox& q = d.still[o];
-        if (!overlap(p.lo, p.hi, q.lo, q.hi) || !boxesCollide(p.shape, p.T_world_box, q.shape, q.T_world_box)) continue;
-        s.record(world, kNone, &p.tag, &q.tag, result);
-        return result;
-      }
+  for (const PlacedBox& q : d.still)  // obstacles first
+    for (const PlacedBox& p : d.placed) {
+      if (!collide(p, q)) continue;
+      s.record(world, kNone, &p.tag, &q.tag, result);
+      return result;
+    }
   if (d.rigid_collision) {
     s.record(world, kNone, &d.rigid_collision->first, &d.rigid_collision->second, result);
     return result;
   }
   for (const auto& [i, j] : d.moving_pairs) {
-    const PlacedBox& a = d.placed[static_cast<size_t>(i)];
-    const PlacedBox& b = d.placed[static_cast<size_t>(j)];
-    if (!overlap(a.lo, a.hi, b.lo, b.hi) || !boxesCollide(a.shape, a.T_world_box, b.shape, b.T_world_box)) continue;
-    s.record(world, kNone, &a.tag, &b.tag, result);
+    if (!collide(d.placed[static_cast<size_t>(i)], d.placed[static_cast<size_t>(j)])) continue;
+    s.record(world, kNone, &d.placed[static_cast<size_t>(i)].tag, &d.placed[static_cast<size_t>(j)].tag, result);
     return result;
   }
   return result;
