@@ -174,9 +174,7 @@ void bindPlanner(py::module_& m) {
     if (max_evaluations < 0) throw py::value_error("max_evaluations: expected 0 (no limit) or a positive count");
     req.max_evaluations = max_evaluations;
     req.every_undock_variant = every_undock_variant;
-    if (!(toppling_budget >= 0 && toppling_budget <= 1))
-      throw py::value_error("toppling_budget: expected a share in [0, 1], got " + std::to_string(toppling_budget));
-    req.toppling_budget = toppling_budget;
+    req.toppling_budget = toppling_budget;  // planReconfiguration refuses a share outside [0, 1] (ValueError)
     InterruptGuard guard;
     req.stop = guard.condition();
     planner::PlanResult r;
