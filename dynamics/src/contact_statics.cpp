@@ -41,6 +41,7 @@ struct ContactStaticsData::Solver {
   std::vector<int> used;         ///< contacts that get LP columns (supportingContacts())
   std::vector<int> group;        ///< scratch of supportingContacts()
   std::vector<int> hull;         ///< scratch of supportingContacts()
+  Eigen::VectorXd x, tau;        ///< the equilibrium tried before the LP (certifyFeasible())
 };
 
 ContactStaticsData::ContactStaticsData(const Model& model)
@@ -131,6 +132,39 @@ void supportingContacts(const std::vector<FloorContact>& contacts, std::vector<i
     first = last;
   }
   std::sort(used.begin(), used.end());
+}
+
+/// The equilibrium tried before the LP when only the verdict matters (ContactStaticsRequest::verdict_only):
+/// vertical forces at the supporting contacts, f_u = a + b y_u + c x_u (the least-squares, minimum-norm
+/// split of the weight and its moments about x and y: a linear pressure field, as under a rigid plate), each
+/// as equal weights on its pyramid's four rays, and zero loop wrenches. It is admissible when every f_u >= 0
+/// and it balances every row of E x = e (horizontal forces and the moment about z included) to
+/// kCertificateTolerance; then τ = τ0 + A x is a torque the joints may carry, and max |τ_i| / r_i <= 1 proves
+/// s* <= 1 without the LP. False (nothing changed but x) when it is not admissible or overloads a joint.
+constexpr double kCertificateTolerance = 1e-9;
+
+bool certifyFeasible(const detail::TorqueLpProblem& P, const std::vector<FloorContact>& contacts,
+                     const std::vector<int>& used, const Eigen::Vector3d& o, Eigen::VectorXd& x,
+                     Eigen::VectorXd& tau) {
+  const int nu = static_cast<int>(used.size());
+  if (nu == 0) return false;
+  // Rows of the vertical force f at p (about o): f_z = f, m_x = p_y f, m_y = -p_x f.
+  Eigen::Matrix3Xd M(3, nu);
+  for (int u = 0; u < nu; ++u) {
+    const Eigen::Vector3d p = contacts[static_cast<size_t>(used[static_cast<size_t>(u)])].p_world - o;
+    M.col(u) << 1.0, p.y(), -p.x();
+  }
+  const Eigen::Vector3d b(P.e[2], P.e[3], P.e[4]);
+  const Eigen::Vector3d y = (M * M.transpose()).ldlt().solve(b);
+  if (!y.allFinite()) return false;
+  const Eigen::VectorXd f = M.transpose() * y;
+  if ((f.array() < 0.0).any()) return false;
+  x.setZero(P.A.cols());
+  for (int u = 0; u < nu; ++u) x.segment<kRays>(kRays * u).setConstant(0.25 * f[u]);
+  if ((P.E * x - P.e).cwiseAbs().maxCoeff() > kCertificateTolerance) return false;
+  tau.noalias() = P.A * x;
+  tau += P.tau0;
+  return (tau.cwiseAbs().array() <= P.rating.array()).all();
 }
 
 std::string vectorText(const Eigen::VectorXd& v) {
@@ -256,15 +290,17 @@ ContactStaticsResult solveOnFloor(const Model& model, ContactStaticsData& data,
     for (int b = 1; b < model.nbodies; ++b) W.mark[b] = 0;
   }
 
-  const detail::TorqueLpSolution& sol = W.lp.solve(P);
   res.forces.resize(static_cast<size_t>(nc));
   for (int k = 0; k < nc; ++k) res.forces[static_cast<size_t>(k)].contact = res.rest.contacts[static_cast<size_t>(k)];
   res.loop_wrenches.assign(static_cast<size_t>(nl), Vector6d::Zero());
-  if (sol.status == detail::TorqueLpStatus::Failed) {
+  res.certified = request.verdict_only && res.stable && certifyFeasible(P, res.rest.contacts, W.used, o, W.x, W.tau);
+  const detail::TorqueLpSolution& sol = res.certified ? W.lp.solution() : W.lp.solve(P);
+  const Eigen::VectorXd& x = res.certified ? W.x : sol.x;
+  if (!res.certified && sol.status == detail::TorqueLpStatus::Failed) {
     throw std::runtime_error(std::string(function) + ": the LP solver (CLP) stopped without a verdict for '" +
                              tree.assembly->name + "' at q = [" + vectorText(W.q) + "]");
   }
-  if (sol.status == detail::TorqueLpStatus::Infeasible) {
+  if (!res.certified && sol.status == detail::TorqueLpStatus::Infeasible) {
     res.status = res.stable ? ContactStaticsStatus::NoEquilibrium : ContactStaticsStatus::Unstable;
     return res;
   }
@@ -274,11 +310,11 @@ ContactStaticsResult solveOnFloor(const Model& model, ContactStaticsData& data,
     const int k = W.used[static_cast<size_t>(u)];
     Eigen::Vector3d f = Eigen::Vector3d::Zero();
     const double mu = res.rest.contacts[static_cast<size_t>(k)].mu;
-    for (int j = 0; j < kRays; ++j) f += sol.x[kRays * u + j] * ray(mu, j);
+    for (int j = 0; j < kRays; ++j) f += x[kRays * u + j] * ray(mu, j);
     res.forces[static_cast<size_t>(k)].force_world = f;
   }
-  for (int l = 0; l < nl; ++l) res.loop_wrenches[static_cast<size_t>(l)] = sol.x.segment<6>(kRays * nu + 6 * l);
-  res.tau = sol.tau;
+  for (int l = 0; l < nl; ++l) res.loop_wrenches[static_cast<size_t>(l)] = x.segment<6>(kRays * nu + 6 * l);
+  res.tau = res.certified ? W.tau : sol.tau;
   res.margin = res.rating - res.tau.cwiseAbs();
   // Several joints may sit at s* at the optimal vertex while only some of them hold it there: the binding
   // joint is the one with the largest weight in the LP's dual (the bound that limits s* most); when no
@@ -287,7 +323,7 @@ ContactStaticsResult solveOnFloor(const Model& model, ContactStaticsData& data,
   res.binding_joint = model.nq > 0 ? 0 : -1;
   for (int i = 0; i < model.nq; ++i) res.load_ratio = std::max(res.load_ratio, std::abs(res.tau[i]) / res.rating[i]);
   double best_weight = 0;
-  for (int i = 0; i < model.nq; ++i)
+  for (int i = 0; i < model.nq && !res.certified; ++i)
     if (sol.weight[i] > best_weight) {
       best_weight = sol.weight[i];
       res.binding_joint = i;

@@ -132,13 +132,9 @@ class Search {
 
  private:
   // --- the geometric layer -------------------------------------------------------------------------------
-  struct StaticsVerdict {
-    bool ok = false;
-    double load_ratio = 0;
-    int binding = -1;
-  };
   std::string staticsKey(const WorldState& world, const std::vector<int>& comp) const;
-  StaticsVerdict statics(const WorldState& world, const std::vector<int>& comp, const dynamics::Model* prebuilt = nullptr);
+  /// Whether `comp` stands on the floor within its motors' ratings (contact statics; cached by staticsKey).
+  bool statics(const WorldState& world, const std::vector<int>& comp, const dynamics::Model* prebuilt = nullptr);
   /// The component at `alpha`, rested anew (settling where `joint_turn`: its joints turned to get there), is
   /// stable, within the ratings and, with check_collision, touches nothing.
   bool restedValid(WorldState& world, const std::vector<int>& comp, const Eigen::VectorXd& alpha, bool check_collision,
@@ -247,7 +243,7 @@ class Search {
   int expanded_ = 0;
 
   std::map<std::pair<int, int>, std::unique_ptr<dynamics::ContactStaticsData>> statics_data_;
-  std::unordered_map<std::string, StaticsVerdict> statics_cache_;
+  std::unordered_map<std::string, bool> statics_cache_;
   std::set<std::string> failed_joint_plans_;
   int evaluated_ = 0;
   int evaluations_ = 0;  // evaluate() calls: evaluated_ plus the second, OMPL passes (PlanRequest::max_evaluations)
@@ -377,11 +373,10 @@ std::string Search::staticsKey(const WorldState& world, const std::vector<int>& 
   return key;
 }
 
-Search::StaticsVerdict Search::statics(const WorldState& world, const std::vector<int>& comp,
-                                       const dynamics::Model* prebuilt) {
+bool Search::statics(const WorldState& world, const std::vector<int>& comp, const dynamics::Model* prebuilt) {
   const std::string k = staticsKey(world, comp);
   if (auto it = statics_cache_.find(k); it != statics_cache_.end()) return it->second;
-  StaticsVerdict v;
+  bool ok = false;
   try {
     std::unique_ptr<dynamics::Model> built;
     if (!prebuilt) built = std::make_unique<dynamics::Model>(dynamics::buildModel(buildKinematicTree(componentAssembly(world, comp))));
@@ -392,15 +387,16 @@ Search::StaticsVerdict Search::statics(const WorldState& world, const std::vecto
     // began), settling; a model built here is built where the component already rests.
     dynamics::ContactStaticsRequest request;
     if (prebuilt) request.rest = jointTurnRest();
+    // Only the verdict is used: most states are proven feasible without the LP (docs/statics.md,
+    // "A certificate before the LP").
+    request.verdict_only = true;
     const dynamics::ContactStaticsResult r = dynamics::contactStatics(model, *data, componentAlpha(world, comp), request);
-    v.ok = r.feasible;
-    v.load_ratio = r.load_ratio;
-    v.binding = r.binding_joint >= 0 ? comp[static_cast<size_t>(r.binding_joint)] : -1;
+    ok = r.feasible;
   } catch (const std::exception&) {
-    v.ok = false;  // an assembly the model rejects (cells overlapping at zero angles, an open loop)
+    ok = false;  // an assembly the model rejects (cells overlapping at zero angles, an open loop)
   }
-  statics_cache_.emplace(k, v);
-  return v;
+  statics_cache_.emplace(k, ok);
+  return ok;
 }
 
 bool Search::collisionFree(const WorldState& world, const std::vector<int>& moving) {
@@ -420,7 +416,7 @@ bool Search::restedValid(WorldState& world, const std::vector<int>& comp, const 
     return false;
   }
   if (!rest.stable) return false;
-  if (comp.size() > 1 && !statics(world, comp).ok) return false;
+  if (comp.size() > 1 && !statics(world, comp)) return false;
   return !check_collision || collisionFree(world, comp);
 }
 
@@ -485,7 +481,7 @@ bool Search::planJoints(const WorldState& world, const std::vector<int>& comp, c
         m.T_world_module = kin.T_world_frame[k][0];
         m.alpha = q[static_cast<Eigen::Index>(k)];
       }
-      c.valid = !group_probe.check(scratch).collision && (comp.size() == 1 || statics(scratch, comp, model.get()).ok);
+      c.valid = !group_probe.check(scratch).collision && (comp.size() == 1 || statics(scratch, comp, model.get()));
     }
     checked.emplace(std::move(bits), c);
     return c.valid;
@@ -911,7 +907,7 @@ bool Search::evalDock(Node& node, const WorldState& given, std::uint64_t step) {
     std::vector<int> merged = target_comp;
     merged.push_back(a);
     std::sort(merged.begin(), merged.end());
-    return statics(docked, merged).ok;
+    return statics(docked, merged);
   };
   if (node.move.joint_module >= 0) {
     Eigen::VectorXd target = componentAlpha(before, target_comp);
@@ -968,7 +964,7 @@ bool Search::evalClose(Node& node, const WorldState& before) {
   world.connections.push_back(c);
   const auto comps = components(world);
   const std::vector<int> comp = comps[static_cast<size_t>(componentOf(world)[static_cast<size_t>(c.active)])];
-  if (!statics(world, comp).ok) return false;
+  if (!statics(world, comp)) return false;
   Action dock;
   dock.type = ActionType::Dock;
   dock.active = world.modules[static_cast<size_t>(c.active)].id;
@@ -996,7 +992,7 @@ bool Search::evaluateRelaxed(Node& node, const WorldState& before) {
   const std::vector<int> cof0 = componentOf(world);
   const auto holds = [&](const WorldState& w, const std::vector<int>& comp, const RestOnFloorResult& rest) {
     if (!rest.stable) return false;
-    if (comp.size() > 1 && !statics(w, comp).ok) return false;
+    if (comp.size() > 1 && !statics(w, comp)) return false;
     return !intrinsicChecker().check(componentWorld(w, comp)).collision;
   };
   if (mv.kind != Move::Close && mv.joint_module >= 0) {
@@ -1050,11 +1046,11 @@ bool Search::evaluateRelaxed(Node& node, const WorldState& before) {
     world.connections.push_back({mv.active, mv.passive, mv.face, mv.orientation});
     target.push_back(mv.active);
     std::sort(target.begin(), target.end());
-    if (!statics(world, target).ok) return false;
+    if (!statics(world, target)) return false;
   } else if (mv.kind == Move::Close) {
     world.connections.push_back({mv.active, mv.passive, mv.face, mv.orientation});
     const std::vector<int>& comp = comps0[static_cast<size_t>(cof0[static_cast<size_t>(mv.active)])];
-    if (!statics(world, comp).ok) return false;
+    if (!statics(world, comp)) return false;
   }
   node.world = std::move(world);
   return true;

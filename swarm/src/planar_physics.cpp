@@ -857,7 +857,9 @@ void PlanarPhysics::stepJoints(Group& g, double dt) {
             dynamics::buildModel(buildKinematicTree(planner::componentAssembly(world_, g.modules))));
         g.statics = std::make_unique<dynamics::ContactStaticsData>(*g.model);
       }
-      ok = dynamics::contactStatics(*g.model, *g.statics, alpha).feasible;
+      dynamics::ContactStaticsRequest request;
+      request.verdict_only = true;  // only the verdict is used (docs/statics.md, "A certificate before the LP")
+      ok = dynamics::contactStatics(*g.model, *g.statics, alpha, request).feasible;
     } catch (const std::exception&) {
       ok = false;  // a model the dynamics refuses (e.g. a loop these angles do not close)
     }

@@ -641,6 +641,91 @@ TEST(ContactStaticsProperty, RingsInEveryLatticeAttitudeAgainstAnIndependentLp) 
   EXPECT_GE(with_equilibrium, 24);
 }
 
+// ContactStaticsRequest::verdict_only: the verdict is the LP's on every case (the random trees above in
+// lattice attitudes, at ratings that make some overloaded, and the rings); where the equilibrium tried first
+// decided it, that equilibrium is real (the independent residual), its forces sit in their pyramids, its
+// torques are within the ratings, and its load ratio is at least the LP's s* and at most 1. Both ways of
+// answering are exercised: certified cases, and feasible cases the LP had to decide.
+TEST(ContactStaticsProperty, VerdictOnlyGivesTheLpsVerdict) {
+  const auto rots = latticeRotations();
+  int certified = 0, above_optimum = 0, lp_feasible = 0, not_feasible = 0;
+  const auto compare = [&](const Model& model, const Eigen::VectorXd& q, const Eigen::VectorXd& rating,
+                           const std::string& label) {
+    ContactStaticsRequest exact;
+    exact.rating = rating;
+    ContactStaticsRequest verdict = exact;
+    verdict.verdict_only = true;
+    ContactStaticsData d1(model), d2(model);
+    const ContactStaticsResult r = contactStatics(model, d1, q, exact);
+    const ContactStaticsResult v = contactStatics(model, d2, q, verdict);
+    ASSERT_EQ(v.status, r.status) << label << toString(r.status) << " against " << toString(v.status);
+    ASSERT_EQ(v.feasible, r.feasible) << label;
+    EXPECT_FALSE(r.certified) << label;
+    if (!v.feasible) {
+      EXPECT_FALSE(v.certified) << label;
+      ++not_feasible;
+      return;
+    }
+    if (!v.certified) {
+      ++lp_feasible;
+      EXPECT_EQ(v.load_ratio, r.load_ratio) << label;
+      return;
+    }
+    ++certified;
+    EXPECT_LE(v.load_ratio, 1.0) << label;
+    EXPECT_GE(v.load_ratio, r.load_ratio - 1e-9) << label;
+    if (v.load_ratio > r.load_ratio + 1e-6) ++above_optimum;
+    EXPECT_LE(v.residual, 1e-9) << label;
+    std::string why;
+    EXPECT_LE(independentResidual(model, d2, v, kStandardGravity, &why), 1e-9) << label << why;
+    for (const ContactForce& f : v.forces) {
+      EXPECT_GE(f.force_world.z(), 0.0) << label;
+      EXPECT_LE(std::abs(f.force_world.x()), f.contact.mu * f.force_world.z() + 1e-12) << label;
+      EXPECT_LE(std::abs(f.force_world.y()), f.contact.mu * f.force_world.z() + 1e-12) << label;
+    }
+    ASSERT_EQ(v.tau.size(), model.nq) << label;
+    EXPECT_TRUE((v.tau.cwiseAbs().array() <= v.rating.array()).all()) << label << "tau " << test::vec(v.tau);
+    EXPECT_DOUBLE_EQ(v.load_ratio, (v.tau.cwiseAbs().array() / v.rating.array()).maxCoeff()) << label;
+    ASSERT_GE(v.binding_joint, 0) << label;
+    EXPECT_DOUBLE_EQ(std::abs(v.tau[v.binding_joint]) / v.rating[v.binding_joint], v.load_ratio) << label;
+  };
+  for (std::uint64_t seed = 1; seed <= 400; ++seed) {
+    std::mt19937_64 rng(seed * 7919);
+    Assembly a = randomTreeAssembly({.modules = 1 + static_cast<int>(seed % 10), .seed = seed});
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = rots[rng() % 24];
+    std::uniform_real_distribution<double> u(-1, 1);
+    T.translation() = Eigen::Vector3d(u(rng), u(rng), 1);
+    a.T_world_base = T;
+    Eigen::VectorXd q = Eigen::VectorXd::Zero(a.size());
+    const int kind = static_cast<int>(seed % 3);
+    for (int i = 0; i < a.size(); ++i) {
+      if (kind == 1) q[i] = (static_cast<int>(rng() % 3) - 1) * M_PI / 2;
+      if (kind == 2) q[i] = 0.3 * u(rng);
+    }
+    const Built s(a);
+    // Ratings from the module file's down to a tenth of it: near the bound the certificate often fails.
+    const double scale = std::vector<double>{1.0, 0.5, 0.2, 0.1}[seed % 4];
+    const Eigen::VectorXd rating = scale * s.model.effort;
+    ASSERT_NO_FATAL_FAILURE(compare(s.model, q, rating, describe(seed, a, q) + "rating x " + std::to_string(scale) + "\n"));
+  }
+  for (const char* file : {"/examples/assemblies/ring.yaml", "/tests/data/ring4.yaml"}) {
+    Assembly a = loadAssembly(std::string(M2R_SOURCE_DIR) + file);
+    for (size_t k = 0; k < rots.size(); ++k) {
+      a.T_world_base.linear() = rots[k];
+      const Eigen::VectorXd q = Eigen::VectorXd::Zero(a.size());
+      const Built s(a);
+      ASSERT_NO_FATAL_FAILURE(compare(s.model, q, s.model.effort, std::string(file) + " attitude " + std::to_string(k) + "\n"));
+    }
+  }
+  std::cout << "verdict only: " << certified << " certified (" << above_optimum << " above s* by more than 1e-6), "
+            << lp_feasible << " feasible by the LP, " << not_feasible << " not feasible\n";
+  EXPECT_GE(certified, 50);
+  EXPECT_GE(above_optimum, 10);
+  EXPECT_GE(lp_feasible, 20);
+  EXPECT_GE(not_feasible, 50);
+}
+
 // One ContactStaticsData serves every model of the same size (a sweep over assemblies): the warm start from
 // another assembly's basis changes no answer.
 TEST(ContactStaticsProperty, OneDataForManyModelsOfTheSameSize) {

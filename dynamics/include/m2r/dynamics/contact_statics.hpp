@@ -25,6 +25,12 @@ struct ContactStaticsRequest {
   RestOnFloorRequest rest;                     ///< contact tolerance and stability margin
   /// Motor rating per module, N m; empty: model.effort.
   Eigen::VectorXd rating;
+  /// When only the verdict matters: a stable rest whose joints carry, within their ratings, the torques of
+  /// one admissible equilibrium tried first (vertical forces spread linearly over the supporting contacts,
+  /// docs/statics.md, "A certificate before the LP") is Feasible without the LP. `load_ratio`, `tau`,
+  /// `forces` and `binding_joint` are then that equilibrium's: a load ratio <= 1 that may exceed s*.
+  /// Every other answer is the LP's, exactly as without it.
+  bool verdict_only = false;
 };
 
 enum class ContactStaticsStatus {
@@ -65,6 +71,9 @@ struct ContactStaticsResult {
   /// Largest absolute entry of the equilibrium residual of the reported forces: RNEA rerun with them as
   /// external wrenches, max(|root wrench|, |τ_RNEA - tau|), N / N m. 0 without equilibrium.
   double residual = 0;
+  /// The verdict came from the equilibrium tried before the LP (ContactStaticsRequest::verdict_only):
+  /// load_ratio is then that equilibrium's, not s*.
+  bool certified = false;
 };
 
 /// Workspace: the dynamics Data, the kinematics data and the LP solver, reused across calls (one per thread).
