@@ -53,6 +53,7 @@ std::string poseText(const Pose2& pose) {
   return out.str();
 }
 
+double stepLength(const Pose2& a, const Pose2& b) { return (b.head<2>() - a.head<2>()).norm(); }
 bool samePosition(const Pose2& a, const Pose2& b) { return (b.head<2>() - a.head<2>()).norm() <= kTol; }
 bool sameYaw(double a, double b) { return std::abs(angleDiff(a, b)) <= kTol; }
 
@@ -107,22 +108,49 @@ Pose2 interpolate(const Pose2& a, const Pose2& b, double t) {
   return pose;
 }
 
+/// The validity of a pose and, optionally, its clearance (DriveRequest::clearance, clearance_reach).
+struct PoseCheck {
+  PoseValidityFn valid;
+  PoseClearanceFn clearance;  ///< empty: every sample is checked
+  double reach = 0;
+};
+
+/// The first invalid sample of the step a -> b in n sub-steps, sample i being b for i = n and
+/// interpolate(a, b, i / n) before; n + 1 when all are valid. With a clearance, a sample checked valid (a
+/// itself when `a_valid`) vouches for the samples after it that lie within its clearance: from it to
+/// sample j no point of the module moves farther than (j - i) times the step's bound per sample (travel
+/// plus reach times turn, interpolate being linear in x, y and yaw), and those samples are not checked. The
+/// answer is the same as checking every sample.
+int firstInvalid(const Pose2& a, const Pose2& b, int n, const PoseCheck& check, bool a_valid) {
+  const double per_sample = check.clearance ? (stepLength(a, b) + check.reach * std::abs(angleDiff(b.z(), a.z()))) / n : 0.0;
+  int vouching = 0;  // the sample whose clearance holds
+  double clear = a_valid && check.clearance ? check.clearance(a) : 0.0;
+  for (int i = 1; i <= n; ++i) {
+    if (check.clearance && (i - vouching) * per_sample < clear) continue;
+    const Pose2 pose = i == n ? b : interpolate(a, b, static_cast<double>(i) / n);
+    if (!check.valid(pose)) return i;
+    if (check.clearance) {
+      vouching = i;
+      clear = check.clearance(pose);
+    }
+  }
+  return n + 1;
+}
+
 /// Checks every pose of the motion at the resolution; the first pose only when `check_first`.
-bool motionValid(const std::vector<Pose2>& poses, const PoseValidityFn& valid, double resolution, bool check_first) {
-  if (check_first && !valid(poses.front())) return false;
+bool motionValid(const std::vector<Pose2>& poses, const PoseCheck& check, double resolution, bool check_first) {
+  if (check_first && !check.valid(poses.front())) return false;
   for (std::size_t k = 0; k + 1 < poses.size(); ++k) {
     const int n = subSteps(poses[k], poses[k + 1], resolution);
-    for (int i = 1; i <= n; ++i) {
-      const Pose2 pose = i == n ? poses[k + 1] : interpolate(poses[k], poses[k + 1], static_cast<double>(i) / n);
-      if (!valid(pose)) return false;
-    }
+    // poses[k] was checked as the last sample of the step before (or the first pose, when checked).
+    if (firstInvalid(poses[k], poses[k + 1], n, check, k > 0 || check_first) <= n) return false;
   }
   return true;
 }
 
 /// The first valid turn-drive-turn motion a -> b (the one that turns less first, then the other); a is
 /// assumed valid. Empty when both collide.
-std::optional<std::vector<Pose2>> driveEdge(const Pose2& a, const Pose2& b, const PoseValidityFn& valid,
+std::optional<std::vector<Pose2>> driveEdge(const Pose2& a, const Pose2& b, const PoseCheck& valid,
                                             double resolution) {
   if (samePosition(a, b)) {
     std::vector<Pose2> poses = turnDriveTurn(a, b, 0.0);
@@ -151,11 +179,11 @@ void fromPose(const Pose2& pose, ob::State* state) {
 /// OMPL's motion check = the turn-drive-turn motion of driveEdge() at the resolution.
 class DriveMotionValidator : public ob::MotionValidator {
  public:
-  DriveMotionValidator(ob::SpaceInformation* si, PoseValidityFn valid, double resolution)
-      : ob::MotionValidator(si), valid_fn_(std::move(valid)), resolution_(resolution) {}
+  DriveMotionValidator(ob::SpaceInformation* si, PoseCheck check, double resolution)
+      : ob::MotionValidator(si), check_(std::move(check)), resolution_(resolution) {}
 
   bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
-    const bool ok = driveEdge(toPose(s1), toPose(s2), valid_fn_, resolution_).has_value();
+    const bool ok = driveEdge(toPose(s1), toPose(s2), check_, resolution_).has_value();
     (ok ? valid_ : invalid_)++;
     return ok;
   }
@@ -165,7 +193,7 @@ class DriveMotionValidator : public ob::MotionValidator {
   bool checkMotion(const ob::State* s1, const ob::State* s2, std::pair<ob::State*, double>& last_valid) const override {
     const Pose2 a = toPose(s1);
     const Pose2 b = toPose(s2);
-    if (driveEdge(a, b, valid_fn_, resolution_)) {
+    if (driveEdge(a, b, check_, resolution_)) {
       ++valid_;
       return true;
     }
@@ -176,20 +204,13 @@ class DriveMotionValidator : public ob::MotionValidator {
     for (std::size_t k = 0; k + 1 < poses.size(); ++k) {
       const bool straight = !samePosition(poses[k], poses[k + 1]);
       const int n = subSteps(poses[k], poses[k + 1], resolution_);
-      bool failed = false;
-      for (int i = 1; i <= n; ++i) {
-        const double t = static_cast<double>(i) / n;
-        const Pose2 pose = interpolate(poses[k], poses[k + 1], t);
-        if (!valid_fn_(pose)) {
-          failed = true;
-          break;
-        }
-        if (straight) {
-          last = pose;
-          fraction = t;
-        }
+      const int invalid = firstInvalid(poses[k], poses[k + 1], n, check_, k > 0);
+      // Every sample before the first invalid one is valid; the last of them on the straight part counts.
+      if (straight && invalid > 1) {
+        fraction = static_cast<double>(invalid - 1) / n;
+        last = interpolate(poses[k], poses[k + 1], fraction);
       }
-      if (failed) break;
+      if (invalid <= n) break;
     }
     if (last_valid.first != nullptr) fromPose(last, last_valid.first);
     last_valid.second = fraction;
@@ -197,7 +218,7 @@ class DriveMotionValidator : public ob::MotionValidator {
   }
 
  private:
-  PoseValidityFn valid_fn_;
+  PoseCheck check_;
   double resolution_;
 };
 
@@ -220,14 +241,23 @@ void checkRequest(const Pose2& start, const Pose2& goal, const DriveRequest& req
   }
 }
 
-/// `valid` restricted to the bounds of the request.
-PoseValidityFn withinBounds(const PoseValidityFn& valid, const Eigen::Vector4d& b) {
-  return [valid, b](const Pose2& pose) {
+/// `valid` restricted to the bounds of the request, with the request's clearance (DriveRequest::clearance)
+/// capped by the distance of the pose's point to the bounds' edges (a point the turns do not move).
+PoseCheck withinBounds(const PoseValidityFn& valid, const DriveRequest& request) {
+  const Eigen::Vector4d b = request.bounds;
+  PoseCheck check;
+  check.valid = [valid, b](const Pose2& pose) {
     return pose.x() >= b[0] && pose.x() <= b[2] && pose.y() >= b[1] && pose.y() <= b[3] && valid(pose);
   };
+  if (request.clearance) {
+    check.clearance = [clearance = request.clearance, b](const Pose2& pose) {
+      const double edge = std::min({pose.x() - b[0], b[2] - pose.x(), pose.y() - b[1], b[3] - pose.y()});
+      return std::max(0.0, std::min(edge, clearance(pose)));
+    };
+    check.reach = request.clearance_reach;
+  }
+  return check;
 }
-
-double stepLength(const Pose2& a, const Pose2& b) { return (b.head<2>() - a.head<2>()).norm(); }
 
 /// True when b lies on the ray of the straight step from a along its heading direction and c extends it.
 bool collinearSameWay(const Pose2& a, const Pose2& b, const Pose2& c) {
@@ -240,7 +270,7 @@ bool collinearSameWay(const Pose2& a, const Pose2& b, const Pose2& c) {
 
 /// The executable path through the OMPL waypoints: each edge's validated turn-drive-turn motion, the two
 /// turns at a waypoint merged into one when that turn is valid, consecutive segments along one line joined.
-std::optional<std::vector<Pose2>> convert(const std::vector<Pose2>& waypoints, const PoseValidityFn& valid,
+std::optional<std::vector<Pose2>> convert(const std::vector<Pose2>& waypoints, const PoseCheck& valid,
                                           double resolution, std::string& reason) {
   std::vector<Pose2> path{waypoints.front()};
   for (std::size_t i = 0; i + 1 < waypoints.size(); ++i) {
@@ -338,6 +368,19 @@ std::vector<Pose2> sampleDrive(const std::vector<Pose2>& path, double resolution
   return samples;
 }
 
+bool drivePathValid(const std::vector<Pose2>& path, const PoseValidityFn& valid, double resolution,
+                    const PoseClearanceFn& clearance, double clearance_reach) {
+  if (!(resolution > 0.0) || !std::isfinite(resolution))
+    throw std::invalid_argument("drivePathValid: resolution must be a positive number of m, got " +
+                                std::to_string(resolution));
+  for (std::size_t k = 0; k < path.size(); ++k)
+    if (!finite(path[k]))
+      throw std::invalid_argument("drivePathValid: pose " + std::to_string(k) + " is not finite: " + poseText(path[k]));
+  if (path.empty()) return true;
+  if (path.size() == 1) return valid(path[0]);
+  return motionValid(path, PoseCheck{valid, clearance, clearance_reach}, resolution, true);
+}
+
 namespace detail {
 
 ompl::base::PlannerPtr makePlanner(const std::string& name, const ompl::base::SpaceInformationPtr& si) {
@@ -364,8 +407,8 @@ ompl::geometric::SimpleSetupPtr makeDriveSetup(const Pose2& start, const Pose2& 
   // same step as the checks.
   space->setLongestValidSegmentFraction(std::min(1.0, request.resolution / space->getMaximumExtent()));
   auto setup = std::make_shared<og::SimpleSetup>(space);
-  const PoseValidityFn inside = withinBounds(valid, request.bounds);
-  setup->setStateValidityChecker([inside](const ob::State* state) { return inside(toPose(state)); });
+  const PoseCheck inside = withinBounds(valid, request);
+  setup->setStateValidityChecker([inside](const ob::State* state) { return inside.valid(toPose(state)); });
   const ob::SpaceInformationPtr& si = setup->getSpaceInformation();
   si->setMotionValidator(std::make_shared<DriveMotionValidator>(si.get(), inside, request.resolution));
   ob::ScopedState<ob::SE2StateSpace> s(space), g(space);
@@ -379,7 +422,7 @@ std::optional<std::vector<Pose2>> executableDrive(const ompl::base::SpaceInforma
                                                   ompl::geometric::PathGeometric path, const Pose2& start,
                                                   const Pose2& goal, const PoseValidityFn& valid,
                                                   const DriveRequest& request, std::string& reason) {
-  const PoseValidityFn inside = withinBounds(valid, request.bounds);
+  const PoseCheck inside = withinBounds(valid, request);
   if (request.simplify) {
     og::PathSimplifier simplifier(si);
     simplifyChecked(simplifier, path, [&](og::PathGeometric& trial) {
@@ -427,7 +470,7 @@ DriveResult planDrive(const Pose2& start, const Pose2& goal, const PoseValidityF
       request.planner != "KPIECE1")
     throw std::invalid_argument("planDrive: unknown planner '" + request.planner +
                                 "'; expected RRTConnect, PRM, RRTstar or KPIECE1");
-  const PoseValidityFn inside = withinBounds(valid, request.bounds);
+  const PoseCheck inside = withinBounds(valid, request);
 
   DriveResult result;
   const auto finish = [&](DriveResult& r) -> DriveResult {
@@ -448,12 +491,12 @@ DriveResult planDrive(const Pose2& start, const Pose2& goal, const PoseValidityF
     result.path = std::move(path);
   };
 
-  if (!inside(start)) {
+  if (!inside.valid(start)) {
     result.status = DriveStatus::StartInvalid;
     result.reason = "the start pose " + poseText(start) + " is in collision";
     return finish(result);
   }
-  if (!inside(goal)) {
+  if (!inside.valid(goal)) {
     result.status = DriveStatus::GoalInvalid;
     result.reason = "the goal pose " + poseText(goal) + " is in collision";
     return finish(result);

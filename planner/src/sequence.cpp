@@ -633,7 +633,11 @@ bool Search::drive(const WorldState& world, int module, const Pose2& from, const
   const auto fromDrive = [&](const Pose2& p) { return Pose2(p.x(), p.y(), p.z() - forward_yaw_); };
   const auto probe = checker_.probeModule(world, alpha, {module});
   const PoseValidityFn valid = [&](const Pose2& p) { return !probe.check(upright(fromDrive(p))).collision; };
+  // The probe's clearance lets the checks skip the samples of open floor (drive_planner.hpp); same answers.
+  const PoseClearanceFn clearance = [&](const Pose2& p) { return probe.clearance(upright(fromDrive(p))); };
   DriveRequest dr = req_.drive;
+  dr.clearance = clearance;
+  dr.clearance_reach = probe.reach();
   dr.seed = mixSeed(req_.seed, 2 * step);
   dr.bounds = Eigen::Vector4d(-world.floor.size_x / 2, -world.floor.size_y / 2, world.floor.size_x / 2,
                               world.floor.size_y / 2);
@@ -651,8 +655,7 @@ bool Search::drive(const WorldState& world, int module, const Pose2& from, const
   // the planner's samples fails the plan there (seen on a 10-module pair: a turn sweeping an arm past a
   // docked module). So the path is checked once more here at the replay's resolution.
   try {
-    for (const Pose2& p : sampleDrive(r.path, ReplayRequest{}.drive_resolution))
-      if (!valid(p)) return false;
+    if (!drivePathValid(r.path, valid, ReplayRequest{}.drive_resolution, clearance, probe.reach())) return false;
   } catch (const std::exception&) {
     return false;
   }

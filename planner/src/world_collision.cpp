@@ -473,6 +473,32 @@ WorldCollisionResult WorldCollisionChecker::ModuleProbe::check(const Eigen::Isom
   return result;
 }
 
+double WorldCollisionChecker::ModuleProbe::clearance(const Eigen::Isometry3d& T_world_module) const {
+  const Data& d = *data_;
+  const Impl& s = *d.impl;
+  const Eigen::Vector3d c = T_world_module * d.centre;
+  // The floor rectangle as the vertex test sees it (its tolerance included); vertices lie within vertex_radius.
+  const double tolerance = WorldCollisionRequest{}.floor_tolerance;
+  double gap = std::min(0.5 * s.floor.size_x + tolerance - std::abs(c.x()), 0.5 * s.floor.size_y + tolerance - std::abs(c.y())) -
+               d.vertex_radius;
+  // Every box of the module (as FCL has it) lies within `radius` of c: it meets no box whose bounds are
+  // farther from c than that.
+  for (const PlacedBox& o : d.others) {
+    if (gap <= 0) break;
+    const Eigen::Vector3d outside = (o.lo - c).cwiseMax(c - o.hi).cwiseMax(0.0);
+    gap = std::min(gap, outside.norm() - d.radius);
+  }
+  // Less a nanometre for the rounding of the poses it is applied to.
+  return std::max(0.0, gap - 1e-9);
+}
+
+double WorldCollisionChecker::ModuleProbe::reach() const {
+  const Data& d = *data_;
+  // The boxes and vertices move with the spheres' centre: only its motion counts, and a turn about any axis
+  // through the frame's origin moves it by at most its distance from the origin times the angle.
+  return d.centre.norm();
+}
+
 struct WorldCollisionChecker::GroupProbe::Data {
   const Impl* impl = nullptr;
   std::vector<int> group;

@@ -1038,6 +1038,9 @@ std::optional<std::vector<planner::Pose2>> Simulation::planDriveTo(int m, const 
   request.seed = mixSeed(seed_, salt);
   request.time_limit = std::max(request.time_limit, 0.2);
   request.bounds = bounds;
+  // The probe's clearance skips the checks of open floor; the answers, and so the paths, are the same.
+  request.clearance = [&](const planner::Pose2& p) { return probe.clearance(planner::uprightPose(*spec_, fromDrive(p))); };
+  request.clearance_reach = probe.reach();
   planner::DriveResult r;
   try {
     r = planner::planDrive(toDrive(from), toDrive(goal), valid, limits, request);

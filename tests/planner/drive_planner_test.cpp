@@ -7,9 +7,11 @@
 // straight segment along the heading with tolerance code of this file.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
 #include <stdexcept>
@@ -422,6 +424,121 @@ TEST(DrivePlanner, RandomClutteredFloors) {
     expectFreeAt1mm(result.path, floor);
   }
   EXPECT_GE(solved, 4);
+}
+
+/// The footprint's clearance on `floor` at a free pose: the distance from its centre to the nearest grown
+/// box less its circumradius (reach 0: the footprint turns about its centre). Written here from the box
+/// geometry alone, not from the library's probe.
+PoseClearanceFn footprintClearance(const Floor& floor, double grow) {
+  return [&floor, grow](const Pose2& pose) {
+    double c = std::numeric_limits<double>::infinity();
+    for (const Box& b : floor.boxes) {
+      const double dx = std::max({b.x0 - grow - pose.x(), 0.0, pose.x() - b.x1 - grow});
+      const double dy = std::max({b.y0 - grow - pose.y(), 0.0, pose.y() - b.y1 - grow});
+      c = std::min(c, std::hypot(dx, dy) - std::hypot(test::kHalfLong, test::kHalfWide));
+    }
+    return std::max(0.0, c - 1e-9);
+  };
+}
+
+Floor clutteredFloor(std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> pos(-0.8, 0.8), size(0.05, 0.3);
+  Floor floor;
+  while (floor.boxes.size() < 8) {
+    const double x = pos(rng), y = pos(rng), w = size(rng), h = size(rng);
+    const Box box{x - w / 2, y - h / 2, x + w / 2, y + h / 2};
+    Floor one{{box}};
+    if (!one.free(Pose2(-0.9, -0.9, 0.0), 0.1) || !one.free(Pose2(0.9, 0.9, 0.0), 0.1)) continue;
+    floor.boxes.push_back(box);
+  }
+  return floor;
+}
+
+// DriveRequest::clearance changes which samples are checked, never an answer: on seeded cluttered floors,
+// with an iteration budget (so that both runs make the same OMPL iterations) and the planners whose runs
+// repeat (PRM is left out: it grows its roadmap in a thread of its own, so its iterations depend on the
+// machine's load), the result with the clearance is the result without it (status, planner, every pose of
+// the path), with fewer validity calls.
+TEST(DrivePlanner, AClearanceSkipsChecksAndChangesNoPath) {
+  long with_calls = 0, without_calls = 0;
+  int solved = 0, compared = 0;
+  for (std::uint32_t seed = 1; seed <= 6; ++seed) {
+    const Floor floor = clutteredFloor(seed);
+    for (const char* planner : {"RRTConnect", "RRTstar", "KPIECE1"}) {
+      SCOPED_TRACE(::testing::Message() << "floor seed " << seed << ", " << planner);
+      DriveRequest request{.seed = seed, .time_limit = 30.0, .planner = planner, .bounds = Eigen::Vector4d(-1, -1, 1, 1),
+                           .max_iterations = 400};
+      long calls = 0;
+      const PoseValidityFn view = plannerView(floor, request);
+      const PoseValidityFn counted = [&](const Pose2& p) {
+        ++calls;
+        return view(p);
+      };
+      const Pose2 start(-0.9, -0.9, 0.0), goal(0.9, 0.9, kPi);
+      const DriveResult plain = planDrive(start, goal, counted, DriveLimits{}, request);
+      without_calls += calls;
+      calls = 0;
+      request.clearance = footprintClearance(floor, request.resolution);
+      request.clearance_reach = 0.0;
+      const DriveResult fast = planDrive(start, goal, counted, DriveLimits{}, request);
+      with_calls += calls;
+      ++compared;
+      ASSERT_EQ(fast.status, plain.status);
+      EXPECT_EQ(fast.planner, plain.planner);
+      ASSERT_EQ(fast.path.size(), plain.path.size());
+      for (size_t k = 0; k < plain.path.size(); ++k) EXPECT_EQ(fast.path[k], plain.path[k]) << "pose " << k;
+      if (!fast.solved) continue;
+      ++solved;
+      expectFreeAt1mm(fast.path, floor);
+    }
+  }
+  std::cout << compared << " drives, " << solved << " solved: " << without_calls << " validity calls without the clearance, "
+            << with_calls << " with it\n";
+  EXPECT_GE(solved, 9);
+  EXPECT_LT(2 * with_calls, without_calls);
+}
+
+// drivePathValid() against checking every pose of sampleDrive(): turn-drive-turn paths through seeded
+// cluttered floors, with and without a clearance (and with a reach, the footprint's centre taken 2 cm off
+// the pose's point), free and colliding ones.
+TEST(DrivePlanner, DrivePathValidIsEverySampleValid) {
+  int free_paths = 0, colliding = 0;
+  for (std::uint32_t seed = 1; seed <= 6; ++seed) {
+    const Floor floor = clutteredFloor(seed);
+    std::mt19937 rng(seed + 100);
+    std::uniform_real_distribution<double> pos(-0.95, 0.95), yaw(-kPi, kPi);
+    const PoseValidityFn valid = [&floor](const Pose2& p) { return floor.free(p, 0.0); };
+    const PoseClearanceFn clearance = footprintClearance(floor, 0.0);
+    // The same floor seen by a footprint whose centre is 2 cm ahead of the pose's point.
+    const auto ahead = [](const Pose2& p) { return Pose2(p.x() + 0.02 * std::cos(p.z()), p.y() + 0.02 * std::sin(p.z()), p.z()); };
+    const PoseValidityFn valid_ahead = [&](const Pose2& p) { return valid(ahead(p)); };
+    const PoseClearanceFn clearance_ahead = [&](const Pose2& p) { return clearance(ahead(p)); };
+    for (int trial = 0; trial < 60; ++trial) {
+      SCOPED_TRACE(::testing::Message() << "floor seed " << seed << " path " << trial);
+      std::vector<Pose2> path{Pose2(pos(rng), pos(rng), yaw(rng))};
+      for (int leg = 0; leg < 3; ++leg) {
+        const Pose2 last = path.back();
+        const double heading = yaw(rng), length = 0.3 * (1 + pos(rng));
+        path.emplace_back(last.x(), last.y(), heading);
+        path.emplace_back(last.x() + length * std::cos(heading), last.y() + length * std::sin(heading), heading);
+      }
+      for (const double resolution : {0.002, 0.005}) {
+        bool every = true, every_ahead = true;
+        for (const Pose2& p : sampleDrive(path, resolution)) {
+          every = every && valid(p);
+          every_ahead = every_ahead && valid_ahead(p);
+        }
+        EXPECT_EQ(drivePathValid(path, valid, resolution), every);
+        EXPECT_EQ(drivePathValid(path, valid, resolution, clearance, 0.0), every);
+        EXPECT_EQ(drivePathValid(path, valid_ahead, resolution, clearance_ahead, 0.02), every_ahead);
+        (every ? free_paths : colliding)++;
+      }
+    }
+  }
+  std::cout << free_paths << " free, " << colliding << " colliding\n";
+  EXPECT_GE(free_paths, 50);
+  EXPECT_GE(colliding, 50);
 }
 
 }  // namespace

@@ -281,6 +281,68 @@ TEST(WorldCollision, OneProbeAnswersAsCheckAtEveryPose) {
     EXPECT_GT(seen[c], 20) << "contact kind " << static_cast<int>(c);
 }
 
+// ModuleProbe::clearance is a lower bound: from a pose where check() finds nothing, every motion in the floor
+// plane (a turn about the vertical through the module frame's origin and a horizontal shift) that moves no
+// point farther than the clearance (shift + reach() × turn) finds nothing either, upright or tilted, near
+// modules, the pillar and the floor's edge; where check() finds something the clearance is 0. It is not
+// vacuous: many poses get a clearance of several centimetres.
+TEST(WorldCollision, ProbeClearanceIsALowerBoundOfTheFreeMotion) {
+  const std::uint64_t seed = 9191;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const Obstacle pillar = pillarAt(Eigen::Vector3d(0.25, -0.2, 0.1), Eigen::Vector3d(0.12, 0.08, 0.2));
+  int free_poses = 0, wide = 0, motions = 0;
+  double max_reach = 0;
+  for (int trial = 0; trial < 30; ++trial) {
+    WorldState w = randomWorld(5, rng, 0.4);
+    w.obstacles = {pillar};
+    WorldCollisionChecker checker(*w.spec, w.floor, w.obstacles);
+    const double alpha = 0.5 * M_PI * u(rng);
+    const WorldCollisionChecker::ModuleProbe probe = checker.probeModule(w, alpha, {});
+    const double reach = probe.reach();
+    ASSERT_GT(reach, 0.0);
+    max_reach = std::max(max_reach, reach);
+    for (int q = 0; q < 100; ++q) {
+      SCOPED_TRACE("seed " + std::to_string(seed) + " trial " + std::to_string(trial) + " pose " + std::to_string(q));
+      Eigen::Isometry3d T = upright(0.65 * u(rng), 0.65 * u(rng), M_PI * u(rng));
+      if (q % 2 == 1) {
+        T.linear() = Eigen::AngleAxisd(0.3 * u(rng), Eigen::Vector3d(u(rng), u(rng), 0).normalized()).toRotationMatrix() *
+                     T.linear();
+        T.translation().z() += 0.02;
+      }
+      const double c = probe.clearance(T);
+      ASSERT_GE(c, 0.0);
+      if (const WorldCollisionResult r = probe.check(T); r.collision) {
+        // Below the floor is a matter of height and tilt, which these motions keep: no promise there.
+        if (r.contact != WorldContact::BelowFloor) EXPECT_EQ(c, 0.0) << r.what;
+        continue;
+      }
+      ++free_poses;
+      if (c > 0.05) ++wide;
+      for (int k = 0; k < 20 && c > 0; ++k) {
+        // A share of the clearance as a turn, the rest as a shift in a random direction, the last ones to the
+        // very bound.
+        const double share = 0.5 * (1 + u(rng));
+        const double scale = k < 15 ? 0.5 * (1 + u(rng)) : 1.0;
+        const double turn = (u(rng) > 0 ? 1 : -1) * scale * share * c / reach;
+        const double dir = M_PI * u(rng);
+        const Eigen::Vector3d shift = scale * (1 - share) * c * Eigen::Vector3d(std::cos(dir), std::sin(dir), 0);
+        Eigen::Isometry3d M = Eigen::Isometry3d::Identity();
+        M.linear() = Eigen::AngleAxisd(turn, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+        M.translation() = T.translation() + shift - M.linear() * T.translation();  // the turn about T's origin
+        const WorldCollisionResult r = probe.check(M * T);
+        EXPECT_FALSE(r.collision) << "clearance " << c << " m, turn " << turn << " rad, shift " << shift.norm()
+                                  << " m: " << r.what;
+        ++motions;
+      }
+    }
+  }
+  std::cout << "clearance: reach up to " << max_reach << " m; " << free_poses << " free poses, " << wide << " with more than 5 cm, " << motions
+            << " motions checked\n";
+  EXPECT_GE(free_poses, 500);
+  EXPECT_GE(wide, 100);
+}
+
 // A group probe (a joint path's validity checker) against check() of the world with the group moving: a
 // random tree assembly at random motor angles and base poses (upright or tumbled, some over the floor's edge,
 // some into the floor) among free modules and an obstacle, its docks holding some frames rigidly together.

@@ -23,6 +23,10 @@ using Pose2 = Eigen::Vector3d;
 
 /// True when the module placed at the pose touches nothing (the caller's collision check).
 using PoseValidityFn = std::function<bool(const Pose2&)>;
+/// At a valid pose p, a distance c(p) >= 0 (m) such that every pose reached from p by a motion in the floor
+/// plane that moves a point of the module (fixed in its frame, at most DriveRequest::clearance_reach from the
+/// pose's point) by at most c(p) is valid too (0: no such promise).
+using PoseClearanceFn = std::function<double(const Pose2&)>;
 
 struct DriveLimits {
   double max_speed = 0.15;  ///< m/s at the wheel rim (wheels.max_speed)
@@ -45,6 +49,14 @@ struct DriveRequest {
   /// depend on the machine's speed or load, so a request answers the same on a busy machine (the swarm
   /// simulator's plans: byte-identical recordings). time_limit still ends a solve that runs past it.
   unsigned max_iterations = 0;
+  /// Optional (with clearance_reach): the validity function's clearance, e.g.
+  /// WorldCollisionChecker::ModuleProbe::clearance. The checks along a motion then skip the samples that a
+  /// valid sample's clearance vouches for: every check answers as if each sample had been checked, so the
+  /// paths are the same, with fewer calls of the validity function (docs/planner.md, "Driving").
+  PoseClearanceFn clearance = {};
+  /// m: the distance of the point whose motion the clearance bounds from the pose's point (x, y), so that a
+  /// step of travel d and turn θ moves it by at most d + clearance_reach · |θ|.
+  double clearance_reach = 0;
 };
 
 enum class DriveStatus {
@@ -78,6 +90,12 @@ double driveDuration(const std::vector<Pose2>& path, const DriveLimits& limits);
 
 /// Every pose along an executable path at most `resolution` m (and resolution / 0.05 m rad) apart, ends included.
 std::vector<Pose2> sampleDrive(const std::vector<Pose2>& path, double resolution);
+
+/// Whether every pose of sampleDrive(path, resolution) is valid; with a clearance (DriveRequest::clearance,
+/// clearance_reach) the samples a valid one vouches for are not checked. Throws std::invalid_argument as
+/// sampleDrive() does.
+bool drivePathValid(const std::vector<Pose2>& path, const PoseValidityFn& valid, double resolution,
+                    const PoseClearanceFn& clearance = {}, double clearance_reach = 0);
 
 /// The smallest signed angle a - b, in (-pi, pi].
 double angleDiff(double a, double b);

@@ -88,6 +88,17 @@ class WorldCollisionChecker::ModuleProbe {
   ModuleProbe& operator=(ModuleProbe&&) noexcept;
   ~ModuleProbe();
   WorldCollisionResult check(const Eigen::Isometry3d& T_world_module) const;
+  /// m, at a pose where check() finds nothing: by a motion in the floor plane (turns about the vertical and
+  /// horizontal shifts, which keep the height and tilt the test below the floor depends on) that moves the
+  /// centre of the module's bounding spheres by at most this, check() still finds nothing. A lower bound: the
+  /// gap between the sphere round the module's boxes and the bounds of every world box, and between the
+  /// sphere round its box vertices and the floor rectangle's edges; 0 where they touch. A drive's checks skip
+  /// the samples it vouches for (DriveRequest::clearance).
+  double clearance(const Eigen::Isometry3d& T_world_module) const;
+  /// m: the distance of those spheres' centre from the module frame's origin, so that a shift by d and a
+  /// turn by θ about a vertical through the origin move the centre by at most d + reach() · |θ|
+  /// (DriveRequest::clearance_reach, for drive poses (x, y, yaw) that place the frame's origin at (x, y)).
+  double reach() const;
 
  private:
   friend class WorldCollisionChecker;
