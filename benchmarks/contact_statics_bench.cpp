@@ -4,7 +4,8 @@
 //
 // Names: <variant>/<case>. Variants: Warm = one ContactStaticsData per assembly, the same call repeated (the
 // LP starts from its own optimal basis: the solver's fixed cost); Motion = the same with the angles
-// changing from call to call (what a trajectory check does); Shared = one ContactStaticsData for all the
+// changing from call to call (what a trajectory check does); Verdict = Motion with verdict_only (the
+// certificate before the LP); Shared = one ContactStaticsData for all the
 // case's assemblies (same sizes: what a sweep over assemblies does); Cold = a fresh ContactStaticsData per
 // call (includes its construction); MakeData = that construction alone. Cases: tree10 = 16 seeded random 10-module trees, upright base at zero angles, that
 // have an equilibrium on the floor, cycled; snake10 = a straight 10-module snake upright on its wheels;
@@ -138,7 +139,7 @@ void BM_Shared(benchmark::State& state, const std::string& name) {
 /// (seeded), each turning a random third of the joints by up to ±0.3 rad, kept only if the assembly still has
 /// an equilibrium on the floor there (most such changes tip an upright assembly; the ones kept mostly turn
 /// joints with vertical axes). The warm start as a trajectory check uses it, with a changing LP.
-void BM_Motion(benchmark::State& state, const std::string& name) {
+void motion(benchmark::State& state, const std::string& name, bool verdict_only) {
   Case& c = getCase(name);
   std::vector<ContactStaticsData> data;
   std::vector<std::vector<Eigen::VectorXd>> qs(c.models.size());
@@ -161,12 +162,16 @@ void BM_Motion(benchmark::State& state, const std::string& name) {
     }
     if (qs[m].empty()) qs[m].push_back(Eigen::VectorXd::Zero(n));
   }
+  ContactStaticsRequest request;
+  request.verdict_only = verdict_only;
   size_t i = 0, k = 0;
-  double sink = 0;
+  double sink = 0, calls = 0, certified = 0;
   for (auto _ : state) {
-    const ContactStaticsResult r = contactStatics(c.models[i], data[i], qs[i][k]);
+    const ContactStaticsResult r = contactStatics(c.models[i], data[i], qs[i][k], request);
     sink += r.load_ratio;
     benchmark::DoNotOptimize(sink);
+    calls += 1;
+    certified += r.certified;
     if (++k == qs[i].size()) {
       k = 0;
       i = (i + 1) % c.models.size();
@@ -175,7 +180,14 @@ void BM_Motion(benchmark::State& state, const std::string& name) {
   tag(state, c);
   state.counters["instants"] = instants;
   state.counters["s_changed"] = instants > 0 ? changed / instants : 0;  // share whose s* differs from q = 0
+  if (verdict_only) state.counters["certified"] = calls > 0 ? certified / calls : 0;  // share without the LP
 }
+
+void BM_Motion(benchmark::State& state, const std::string& name) { motion(state, name, false); }
+
+/// Motion with ContactStaticsRequest::verdict_only: the certificate tried before the LP (docs/statics.md,
+/// "A certificate before the LP"); `certified` = the share of calls it decided.
+void BM_Verdict(benchmark::State& state, const std::string& name) { motion(state, name, true); }
 
 /// Only the construction of a ContactStaticsData (part of every cold call).
 void BM_MakeData(benchmark::State& state, const std::string& name) {
@@ -198,9 +210,11 @@ M2R_CONTACT_BENCH(Warm, tree10);
 M2R_CONTACT_BENCH(Cold, tree10);
 M2R_CONTACT_BENCH(Shared, tree10);
 M2R_CONTACT_BENCH(Motion, tree10);
+M2R_CONTACT_BENCH(Verdict, tree10);
 M2R_CONTACT_BENCH(MakeData, tree10);
 M2R_CONTACT_BENCH(Warm, snake10);
 M2R_CONTACT_BENCH(Motion, snake10);
+M2R_CONTACT_BENCH(Verdict, snake10);
 M2R_CONTACT_BENCH(Warm, snake10_flat);
 M2R_CONTACT_BENCH(Cold, snake10_flat);
 M2R_CONTACT_BENCH(Warm, ring);

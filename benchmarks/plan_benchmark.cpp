@@ -21,7 +21,7 @@
 // side, which the planner's action model cannot release or right.
 //
 //   m2r_bench_plan [--modules 4,6,8,10,12] [--pairs 50] [--seed 1] [--time-limit 10] [--log FILE.jsonl]
-//                  [--enumerate-max 8] [--free-start] [--upright] [--every-undock-variant] [--toppling-budget F] [--relaxed-time-limit S]
+//                  [--enumerate-max 8] [--free-start] [--upright] [--every-undock-variant] [--toppling-budget F] [--full-budget-joints N] [--relaxed-time-limit S]
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 #include <unistd.h>
@@ -210,6 +210,7 @@ int main(int argc, char** argv) {
   double time_limit = 10;
   double relaxed_time_limit = planner::PlanRequest{}.relaxed_time_limit;
   double toppling_budget = planner::PlanRequest{}.toppling_budget;
+  int full_budget_joints = planner::PlanRequest{}.full_budget_joints;
   std::string log_path, dump_dir;
   bool free_start = false, upright = false, every_undock_variant = false;
   app.add_flag("--upright", upright, "Draw only configurations whose every module stands on its wheels on the floor");
@@ -230,6 +231,9 @@ int main(int argc, char** argv) {
   app.add_option("--toppling-budget", toppling_budget,
                  "Share of OMPL's joint budget where the straight line topples (PlanRequest::toppling_budget)")
       ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--full-budget-joints", full_budget_joints,
+                 "Joint paths of assemblies with more joints get the toppling share too (PlanRequest::full_budget_joints)")
+      ->check(CLI::NonNegativeNumber);
   // Bad flags exit 2 with the message, as m2r's do (CLI11_PARSE would exit 105); NaN passes CLI11's range
   // checks, so the seconds are checked here.
   try {
@@ -279,7 +283,8 @@ int main(int argc, char** argv) {
   nlohmann::ordered_json header = {{"benchmark", "m2r_bench_plan"}, {"host", host},       {"seed", seed},
                                    {"pairs", pairs},                 {"time_limit", time_limit}, {"enumerate_max", enumerate_max},
                                    {"free_start", free_start}, {"upright", upright},
-                                   {"every_undock_variant", every_undock_variant}, {"toppling_budget", toppling_budget}};
+                                   {"every_undock_variant", every_undock_variant}, {"toppling_budget", toppling_budget},
+                                   {"full_budget_joints", full_budget_joints}};
   if (log) log << header.dump() << "\n";
   std::cout << "m2r_bench_plan: host " << host << ", seed " << seed << ", " << pairs << " pairs per n, time limit " << time_limit
             << " s per plan" << (free_start ? ", starts: n free modules" : "")
@@ -317,6 +322,7 @@ int main(int argc, char** argv) {
       req.relaxed_time_limit = relaxed_time_limit;
       req.every_undock_variant = every_undock_variant;
       req.toppling_budget = toppling_budget;
+      req.full_budget_joints = full_budget_joints;
       const auto t0 = std::chrono::steady_clock::now();
       const planner::PlanResult res = planner::planReconfiguration(start, goal, req);
       r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -37,6 +37,7 @@ struct PlanArgs {
   bool no_replay = false;
   bool every_undock_variant = false;
   double toppling_budget = planner::PlanRequest{}.toppling_budget;
+  int full_budget_joints = planner::PlanRequest{}.full_budget_joints;
 };
 
 planner::SceneLoadOptions sceneOptions(const std::string& module_file) {
@@ -61,6 +62,8 @@ std::string commandLine(const PlanArgs& a) {
   if (!a.report_dir.empty()) s += " --report " + a.report_dir;
   if (a.every_undock_variant) s += " --every-undock-variant";
   if (a.toppling_budget != planner::PlanRequest{}.toppling_budget) s += " --toppling-budget " + formatNumber(a.toppling_budget);
+  if (a.full_budget_joints != planner::PlanRequest{}.full_budget_joints)
+    s += " --full-budget-joints " + std::to_string(a.full_budget_joints);
   return s;
 }
 
@@ -80,6 +83,7 @@ int runPlan(const PlanArgs& args) {
   request.time_limit = args.time_limit;
   request.every_undock_variant = args.every_undock_variant;
   request.toppling_budget = args.toppling_budget;
+  request.full_budget_joints = args.full_budget_joints;
   const planner::PlanResult result = planner::planReconfiguration(start, goal, request);
   const planner::Plan& plan = result.plan;
   const bool planned = result.verdict == planner::PlanVerdict::Planned;
@@ -371,6 +375,9 @@ void addPlanCommand(CLI::App& app, int& exit_code) {
   sub->add_option("--toppling-budget", args->toppling_budget,
                   "Share in [0, 1] of OMPL's budget for a joint path whose straight line topples (default 0.1; 1: the whole budget)")
       ->check(numberInRange(0.0, 1.0));
+  sub->add_option("--full-budget-joints", args->full_budget_joints,
+                  "Joint paths of assemblies with more joints get the --toppling-budget share too (default 6)")
+      ->check(CLI::NonNegativeNumber);
   sub->add_flag("--json", args->json,
                 "Print {feasible, verdict, reason, steps, docks, undocks, lower_bound, relaxed_bound, gap, optimal, planning_seconds, duration_s, expanded, seed}");
   sub->callback([args, &exit_code] { exit_code = runPlan(*args); });

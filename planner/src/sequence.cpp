@@ -253,6 +253,7 @@ class Search {
   bool straight_failed_ = false;
   int deferred_ = 0;
   int toppling_queries_ = 0;  // PlanResult::toppling_queries
+  int wide_queries_ = 0;      // PlanResult::wide_queries
 };
 
 std::string Search::stateKey(const std::vector<Connection>& connections, const std::vector<double>& alpha) const {
@@ -553,16 +554,23 @@ bool Search::planJoints(const WorldState& world, const std::vector<int>& comp, c
         return false;  // not a failed joint plan: OMPL has not run
       }
     } else {
-      // Where the straight line passes a state at which the component cannot stand, OMPL gets
-      // PlanRequest::toppling_budget of its budget (docs/planner.md, "Where the straight line topples").
+      // Where the component has more than PlanRequest::full_budget_joints joints, or the straight line passes
+      // a state at which it cannot stand, OMPL gets PlanRequest::toppling_budget of its budget (docs/planner.md,
+      // "Where the straight line topples", "Where OMPL seldom succeeds").
       if (req_.toppling_budget < 1.0) {
         const auto stands = [&](const Eigen::VectorXd& q) {
           if (const auto it = checked.find(bitsOf(q)); it != checked.end()) return it->second.stands;
           return restOnFloor(*tree, kin, q, jointTurnRest()).stable;
         };
-        const std::vector<Eigen::VectorXd> line = sampleJointPath({start, target}, jr.resolution);
-        if (!std::all_of(line.begin(), line.end(), stands)) {
-          ++toppling_queries_;
+        bool cut = n > req_.full_budget_joints;
+        if (cut) {
+          ++wide_queries_;
+        } else {
+          const std::vector<Eigen::VectorXd> line = sampleJointPath({start, target}, jr.resolution);
+          cut = !std::all_of(line.begin(), line.end(), stands);
+          toppling_queries_ += cut ? 1 : 0;
+        }
+        if (cut) {
           jr.time_limit = std::max(1e-3, jr.time_limit * req_.toppling_budget);
           if (jr.max_iterations > 0)
             jr.max_iterations = std::max(1u, static_cast<unsigned>(std::lround(jr.max_iterations * req_.toppling_budget)));
@@ -1562,6 +1570,7 @@ PlanResult Search::run() {
       result.expanded = expanded_;
       result.evaluated = evaluations_;
       result.toppling_queries = toppling_queries_;
+      result.wide_queries = wide_queries_;
       result.planning_seconds = secondsSince(t0_);
       result.plan.planning_seconds = result.planning_seconds;
       return result;
@@ -1632,6 +1641,7 @@ PlanResult Search::run() {
   result.expanded = expanded_;
   result.evaluated = evaluations_;
   result.toppling_queries = toppling_queries_;
+  result.wide_queries = wide_queries_;
   result.planning_seconds = secondsSince(t0_);
   result.plan.planning_seconds = result.planning_seconds;
   return result;
@@ -1645,6 +1655,9 @@ PlanResult detail::planReconfigurationWith(const Scene& start, const Scene& goal
   if (!(request.toppling_budget >= 0.0 && request.toppling_budget <= 1.0))
     throw std::invalid_argument("planReconfiguration: toppling_budget must be in [0, 1], got " +
                                 std::to_string(request.toppling_budget));
+  if (request.full_budget_joints < 0)
+    throw std::invalid_argument("planReconfiguration: full_budget_joints must be >= 0, got " +
+                                std::to_string(request.full_budget_joints));
   // The relaxed search first (docs/planner.md, "The relaxed search"): every plan of the full search is one
   // of its plans, so where it finds none the goal is unreachable, and its cheapest cost bounds every plan.
   // Its cheapest plans are followed first.

@@ -153,6 +153,10 @@ TEST(CliPlan, TopplingBudgetIsAShareOfTheJointBudget) {
     EXPECT_EQ(j["docks"].get<int>() + j["undocks"].get<int>(), 2) << share;
     EXPECT_TRUE(j["optimal"].get<bool>()) << share;
   }
+  // --full-budget-joints 0: every OMPL joint query gets the share (Sequence.WideJointQueriesGetAShareOfTheJointBudget).
+  const json j = planAndReplay(f, "pair.yaml", "pair-side.yaml", "wide0", " --full-budget-joints 0");
+  EXPECT_EQ(j["docks"].get<int>() + j["undocks"].get<int>(), 2);
+  EXPECT_TRUE(j["optimal"].get<bool>());
   std::filesystem::remove_all(f.dir);
 }
 
@@ -255,7 +259,8 @@ TEST(CliPlan, BadInputExitsTwoNamingTheFileAndLine) {
   // Empty file and folder values would otherwise read as "not given": refused, naming the flag.
   for (const std::string flags : {"--time-limit -1", "--time-limit 0", "--time-limit nan", "--seed abc", "--seed -3",
                                   "-o ''", "--final ''", "--report ''", "--module ''", "--toppling-budget 1.5",
-                                  "--toppling-budget -0.1", "--toppling-budget nan", "--toppling-budget x"}) {
+                                  "--toppling-budget -0.1", "--toppling-budget nan", "--toppling-budget x",
+                                  "--full-budget-joints -1", "--full-budget-joints 1.5", "--full-budget-joints x"}) {
     r = runM2r("plan '" + f.path("two-free.yaml") + "' '" + f.path("pair.yaml") + "' " + flags);
     EXPECT_EQ(r.exit_code, 2) << flags << ": " << r.out;
     EXPECT_NE(r.err.find(flags.substr(0, flags.find(' '))), std::string::npos) << flags << ": " << r.err;

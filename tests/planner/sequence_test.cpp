@@ -534,6 +534,43 @@ TEST(Sequence, ToppledStraightLinesGetAShareOfTheJointBudget) {
   }
 }
 
+// Joint paths of components with more than PlanRequest::full_budget_joints joints get toppling_budget of
+// OMPL's budget too. On the pairs above (count budgets), with the bound at 2 every OMPL query of the three-
+// and four-joint components is cut and counted, with it at 100 none; both plan, the plans replay, and the
+// cut budget never gives a cheaper plan. A negative bound is refused, naming the field.
+TEST(Sequence, WideJointQueriesGetAShareOfTheJointBudget) {
+  for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
+           {"n4-tree:--0-01------", "n4-tree:--1-01------"}, {"n4-tree:-00----1----", "n4-tree:--10--1-----"}}) {
+    SCOPED_TRACE(from + " -> " + to);
+    const Scene start = enumeratedScene(from, "start"), goal = enumeratedScene(to, "goal");
+    PlanRequest req = countBudgetedRequest();
+    std::vector<PlanResult> results;
+    for (const int joints : {100, 2}) {
+      req.full_budget_joints = joints;
+      results.push_back(planReconfiguration(start, goal, req));
+      const PlanResult& r = results.back();
+      ASSERT_EQ(r.verdict, PlanVerdict::Planned) << r.reason;
+      expectReplays(start, r, from + " -> " + to);
+      std::printf("  %s -> %s, full_budget_joints %d: %d docks + %d undocks, %d evaluated, %d wide and %d toppling "
+                  "joint queries\n", from.c_str(), to.c_str(), joints, r.plan.docks, r.plan.undocks, r.evaluated,
+                  r.wide_queries, r.toppling_queries);
+    }
+    EXPECT_EQ(results[0].wide_queries, 0);
+    EXPECT_GT(results[0].toppling_queries, 0);
+    EXPECT_GT(results[1].wide_queries, 0);
+    EXPECT_GE(results[1].plan.docks + results[1].plan.undocks, results[0].plan.docks + results[0].plan.undocks);
+  }
+  const Scene start = enumeratedScene("n4-tree:--0-01------", "start"), goal = enumeratedScene("n4-tree:--1-01------", "goal");
+  PlanRequest req = quickRequest(1);
+  req.full_budget_joints = -1;
+  try {
+    (void)planReconfiguration(start, goal, req);
+    ADD_FAILURE() << "full_budget_joints -1 accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("full_budget_joints"), std::string::npos) << e.what();
+  }
+}
+
 // The snake of examples/ rolls every other module a quarter turn about the chain: such a module can
 // neither drive away alone nor be re-docked upright. The verdict is reported, not a crash.
 TEST(Sequence, SnakeToQuadrupedVerdict) {

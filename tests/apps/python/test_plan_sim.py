@@ -95,6 +95,13 @@ def test_toppling_budget_is_the_cli_flag(files, cli_json):
     for bad in (-0.5, 2.0, float("nan")):
         with pytest.raises(ValueError, match="toppling_budget"):
             m2r.plan(str(start), str(goal), toppling_budget=bad)
+    out0 = files / "wide.json"
+    j = cli_json("plan", start, goal, "--seed", 3, "--time-limit", 20, "--full-budget-joints", 0, "-o", out0, "--json")
+    r = m2r.plan(str(start), str(goal), seed=3, time_limit=20, full_budget_joints=0)
+    assert r.verdict == j["verdict"] == "planned" and r.optimal == j["optimal"]
+    assert without_timing(r.to_json()) == without_timing(out0.read_text())
+    with pytest.raises(ValueError, match="full_budget_joints"):
+        m2r.plan(str(start), str(goal), full_budget_joints=-1)
 
 
 def test_plan_without_a_plan(files):

@@ -78,6 +78,11 @@ struct PlanRequest {
   /// all but skipped). In the benchmark of docs/performance.md OMPL solved none of 437 such queries at the
   /// whole budget, and 160 of the 554 others (docs/planner.md, "Where the straight line topples").
   double toppling_budget = 0.1;
+  /// Joint paths of a component with more joints than this get toppling_budget of the budget too, their
+  /// straight line standing or not: in that many dimensions OMPL seldom finds a path within its budget (in
+  /// the benchmark of docs/performance.md 12 of 176 queries of seven to ten joints, against 98 of 253 of
+  /// three to six; docs/planner.md, "Where OMPL seldom succeeds"). A large value: none.
+  int full_budget_joints = 6;
   /// Polled with the time limit (before every expanded state and every grid probe): once true, the search
   /// ends as at its time limit (verdict NoPlanInTime, reason "stopped ..."). The Python module's Ctrl-C.
   TerminationCondition stop;
@@ -105,6 +110,9 @@ struct PlanResult {
   int evaluated = 0;            ///< evaluations of successors run (PlanRequest::max_evaluations)
   /// Joint paths whose straight line topples, given PlanRequest::toppling_budget of OMPL's budget.
   int toppling_queries = 0;
+  /// Joint paths of more than PlanRequest::full_budget_joints joints (and a straight line that stands),
+  /// given toppling_budget of OMPL's budget.
+  int wide_queries = 0;
   double planning_seconds = 0;
   Scene final_scene;            ///< the scene the plan ends in (Planned only)
 };
