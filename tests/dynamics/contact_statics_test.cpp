@@ -565,6 +565,26 @@ std::string describe(std::uint64_t seed, const Assembly& a, const Eigen::VectorX
   return "seed " + std::to_string(seed) + "\n--- assembly\n" + assemblyToYaml(a) + "\n--- q = " + test::vec(q) + "\n";
 }
 
+/// A seeded random tree of 1-10 modules (seed % 10 + 1) with its base in a lattice attitude, 1 m up, and
+/// motor angles by seed % 3: zero (flat, many contacts), quarter turns, or small random angles.
+std::pair<Assembly, Eigen::VectorXd> latticeCase(std::uint64_t seed, std::uint64_t rng_seed,
+                                                 const std::vector<Eigen::Matrix3d>& rots) {
+  std::mt19937_64 rng(rng_seed);
+  Assembly a = randomTreeAssembly({.modules = 1 + static_cast<int>(seed % 10), .seed = seed});
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = rots[rng() % 24];
+  std::uniform_real_distribution<double> u(-1, 1);
+  T.translation() = Eigen::Vector3d(u(rng), u(rng), 1);
+  a.T_world_base = T;
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(a.size());
+  const int kind = static_cast<int>(seed % 3);
+  for (int i = 0; i < a.size(); ++i) {
+    if (kind == 1) q[i] = (static_cast<int>(rng() % 3) - 1) * M_PI / 2;
+    if (kind == 2) q[i] = 0.3 * u(rng);
+  }
+  return {std::move(a), std::move(q)};
+}
+
 // s* against the independent formulation on seeded random trees of 1-10 modules in lattice attitudes:
 // zero angles (flat, many contacts), quarter turns, and small random angles. Every equilibrium the library
 // reports also passes the independent equilibrium check; the two LPs agree on whether one exists.
@@ -572,19 +592,7 @@ TEST(ContactStaticsProperty, RandomAssembliesAgainstAnIndependentLp) {
   const auto rots = latticeRotations();
   int with_equilibrium = 0, without = 0, binding_nonzero = 0;
   for (std::uint64_t seed = 1; seed <= 400; ++seed) {
-    std::mt19937_64 rng(seed * 104729);
-    Assembly a = randomTreeAssembly({.modules = 1 + static_cast<int>(seed % 10), .seed = seed});
-    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-    T.linear() = rots[rng() % 24];
-    std::uniform_real_distribution<double> u(-1, 1);
-    T.translation() = Eigen::Vector3d(u(rng), u(rng), 1);
-    a.T_world_base = T;
-    Eigen::VectorXd q = Eigen::VectorXd::Zero(a.size());
-    const int kind = static_cast<int>(seed % 3);
-    for (int i = 0; i < a.size(); ++i) {
-      if (kind == 1) q[i] = (static_cast<int>(rng() % 3) - 1) * M_PI / 2;
-      if (kind == 2) q[i] = 0.3 * u(rng);
-    }
+    auto [a, q] = latticeCase(seed, seed * 104729, rots);
     const std::string label = describe(seed, a, q);
     const Built s(a);
     ContactStaticsData data(s.model);
@@ -690,19 +698,7 @@ TEST(ContactStaticsProperty, VerdictOnlyGivesTheLpsVerdict) {
     EXPECT_DOUBLE_EQ(std::abs(v.tau[v.binding_joint]) / v.rating[v.binding_joint], v.load_ratio) << label;
   };
   for (std::uint64_t seed = 1; seed <= 400; ++seed) {
-    std::mt19937_64 rng(seed * 7919);
-    Assembly a = randomTreeAssembly({.modules = 1 + static_cast<int>(seed % 10), .seed = seed});
-    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-    T.linear() = rots[rng() % 24];
-    std::uniform_real_distribution<double> u(-1, 1);
-    T.translation() = Eigen::Vector3d(u(rng), u(rng), 1);
-    a.T_world_base = T;
-    Eigen::VectorXd q = Eigen::VectorXd::Zero(a.size());
-    const int kind = static_cast<int>(seed % 3);
-    for (int i = 0; i < a.size(); ++i) {
-      if (kind == 1) q[i] = (static_cast<int>(rng() % 3) - 1) * M_PI / 2;
-      if (kind == 2) q[i] = 0.3 * u(rng);
-    }
+    auto [a, q] = latticeCase(seed, seed * 7919, rots);
     const Built s(a);
     // Ratings from the module file's down to a tenth of it: near the bound the certificate often fails.
     const double scale = std::vector<double>{1.0, 0.5, 0.2, 0.1}[seed % 4];

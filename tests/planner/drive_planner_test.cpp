@@ -386,23 +386,44 @@ TEST(DrivePlanner, BadInputsThrow) {
   EXPECT_THROW(sampleDrive({Pose2(0, 0, 0)}, 0.0), std::invalid_argument);
 }
 
+/// The footprint's clearance on `floor` at a free pose: the distance from its centre to the nearest grown
+/// box less its circumradius (reach 0: the footprint turns about its centre). Written here from the box
+/// geometry alone, not from the library's probe.
+PoseClearanceFn footprintClearance(const Floor& floor, double grow) {
+  return [&floor, grow](const Pose2& pose) {
+    double c = std::numeric_limits<double>::infinity();
+    for (const Box& b : floor.boxes) {
+      const double dx = std::max({b.x0 - grow - pose.x(), 0.0, pose.x() - b.x1 - grow});
+      const double dy = std::max({b.y0 - grow - pose.y(), 0.0, pose.y() - b.y1 - grow});
+      c = std::min(c, std::hypot(dx, dy) - std::hypot(test::kHalfLong, test::kHalfWide));
+    }
+    return std::max(0.0, c - 1e-9);
+  };
+}
+
+/// Eight seeded random boxes on the 2 m floor, the start and goal corners (-0.9, -0.9) and (0.9, 0.9) kept
+/// free.
+Floor clutteredFloor(std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> pos(-0.8, 0.8), size(0.05, 0.3);
+  Floor floor;
+  while (floor.boxes.size() < 8) {
+    const double x = pos(rng), y = pos(rng), w = size(rng), h = size(rng);
+    const Box box{x - w / 2, y - h / 2, x + w / 2, y + h / 2};
+    Floor one{{box}};
+    if (!one.free(Pose2(-0.9, -0.9, 0.0), 0.1) || !one.free(Pose2(0.9, 0.9, 0.0), 0.1)) continue;
+    floor.boxes.push_back(box);
+  }
+  return floor;
+}
+
 TEST(DrivePlanner, RandomClutteredFloors) {
   // Seeded random floors of eight boxes; every solved path is executable and free at 1 mm. A floor may wall
   // the goal off (its map is printed then), but most leave a way round.
   int solved = 0;
   for (std::uint32_t seed = 1; seed <= 6; ++seed) {
     SCOPED_TRACE(::testing::Message() << "floor seed " << seed);
-    std::mt19937 rng(seed);
-    std::uniform_real_distribution<double> pos(-0.8, 0.8), size(0.05, 0.3);
-    Floor floor;
-    while (floor.boxes.size() < 8) {
-      const double x = pos(rng), y = pos(rng), w = size(rng), h = size(rng);
-      const Box box{x - w / 2, y - h / 2, x + w / 2, y + h / 2};
-      Floor one{{box}};
-      // keep the start and goal corners free
-      if (!one.free(Pose2(-0.9, -0.9, 0.0), 0.1) || !one.free(Pose2(0.9, 0.9, 0.0), 0.1)) continue;
-      floor.boxes.push_back(box);
-    }
+    const Floor floor = clutteredFloor(seed);
     DriveRequest request{.seed = seed, .time_limit = 1.0, .bounds = Eigen::Vector4d(-1, -1, 1, 1)};
     const Pose2 start(-0.9, -0.9, 0.0);
     const Pose2 goal(0.9, 0.9, kPi);
@@ -424,35 +445,6 @@ TEST(DrivePlanner, RandomClutteredFloors) {
     expectFreeAt1mm(result.path, floor);
   }
   EXPECT_GE(solved, 4);
-}
-
-/// The footprint's clearance on `floor` at a free pose: the distance from its centre to the nearest grown
-/// box less its circumradius (reach 0: the footprint turns about its centre). Written here from the box
-/// geometry alone, not from the library's probe.
-PoseClearanceFn footprintClearance(const Floor& floor, double grow) {
-  return [&floor, grow](const Pose2& pose) {
-    double c = std::numeric_limits<double>::infinity();
-    for (const Box& b : floor.boxes) {
-      const double dx = std::max({b.x0 - grow - pose.x(), 0.0, pose.x() - b.x1 - grow});
-      const double dy = std::max({b.y0 - grow - pose.y(), 0.0, pose.y() - b.y1 - grow});
-      c = std::min(c, std::hypot(dx, dy) - std::hypot(test::kHalfLong, test::kHalfWide));
-    }
-    return std::max(0.0, c - 1e-9);
-  };
-}
-
-Floor clutteredFloor(std::uint32_t seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> pos(-0.8, 0.8), size(0.05, 0.3);
-  Floor floor;
-  while (floor.boxes.size() < 8) {
-    const double x = pos(rng), y = pos(rng), w = size(rng), h = size(rng);
-    const Box box{x - w / 2, y - h / 2, x + w / 2, y + h / 2};
-    Floor one{{box}};
-    if (!one.free(Pose2(-0.9, -0.9, 0.0), 0.1) || !one.free(Pose2(0.9, 0.9, 0.0), 0.1)) continue;
-    floor.boxes.push_back(box);
-  }
-  return floor;
 }
 
 // DriveRequest::clearance changes which samples are checked, never an answer: on seeded cluttered floors,

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <functional>
 #include <map>
 #include <memory>
 #include <random>
@@ -493,27 +494,40 @@ TEST(Sequence, JointPathsAreSearchedAmongMotionsThatRock) {
   }
 }
 
+// The two four-module pairs of the joint-budget tests below.
+const std::vector<std::pair<std::string, std::string>> kBudgetPairs = {
+    {"n4-tree:--0-01------", "n4-tree:--1-01------"}, {"n4-tree:-00----1----", "n4-tree:--10--1-----"}};
+
+/// One pair planned on count budgets (countBudgetedRequest) once per setting, in order; each plan replayed.
+std::vector<PlanResult> planWithSettings(const std::string& from, const std::string& to,
+                                         const std::vector<std::pair<std::string, std::function<void(PlanRequest&)>>>& settings) {
+  const Scene start = enumeratedScene(from, "start"), goal = enumeratedScene(to, "goal");
+  std::vector<PlanResult> results;
+  for (const auto& [what, set] : settings) {
+    PlanRequest req = countBudgetedRequest();
+    set(req);
+    results.push_back(planReconfiguration(start, goal, req));
+    const PlanResult& r = results.back();
+    EXPECT_EQ(r.verdict, PlanVerdict::Planned) << what << ": " << r.reason;
+    if (r.verdict == PlanVerdict::Planned) expectReplays(start, r, from + " -> " + to);
+    std::printf("  %s -> %s, %s: %d docks + %d undocks, %d evaluated, %d toppling and %d wide joint queries, %.3f s\n",
+                from.c_str(), to.c_str(), what.c_str(), r.plan.docks, r.plan.undocks, r.evaluated, r.toppling_queries,
+                r.wide_queries, r.planning_seconds);
+  }
+  return results;
+}
+
 // Joint paths whose straight line passes a state at which the assembly cannot stand get a share of OMPL's
 // budget (PlanRequest::toppling_budget). On these four-module pairs (count budgets: the same search on
 // every machine) the rule cuts some queries, and the search evaluates the same successors and returns
 // plans of the same cost with and without it: OMPL solved none of the cut queries with the whole budget.
 TEST(Sequence, ToppledStraightLinesGetAShareOfTheJointBudget) {
-  for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
-           {"n4-tree:--0-01------", "n4-tree:--1-01------"}, {"n4-tree:-00----1----", "n4-tree:--10--1-----"}}) {
+  for (const auto& [from, to] : kBudgetPairs) {
     SCOPED_TRACE(from + " -> " + to);
-    const Scene start = enumeratedScene(from, "start"), goal = enumeratedScene(to, "goal");
-    PlanRequest req = countBudgetedRequest();
-    std::vector<PlanResult> results;
-    for (const double share : {1.0, 0.1}) {
-      req.toppling_budget = share;
-      results.push_back(planReconfiguration(start, goal, req));
-      const PlanResult& r = results.back();
-      ASSERT_EQ(r.verdict, PlanVerdict::Planned) << r.reason;
-      expectReplays(start, r, from + " -> " + to);
-      std::printf("  %s -> %s, toppling_budget %.1f: %d docks + %d undocks, %d evaluated, %d toppling joint queries, "
-                  "%.3f s\n", from.c_str(), to.c_str(), share, r.plan.docks, r.plan.undocks, r.evaluated,
-                  r.toppling_queries, r.planning_seconds);
-    }
+    const std::vector<PlanResult> results = planWithSettings(
+        from, to, {{"toppling_budget 1", [](PlanRequest& r) { r.toppling_budget = 1.0; }},
+                   {"toppling_budget 0.1", [](PlanRequest& r) { r.toppling_budget = 0.1; }}});
+    ASSERT_TRUE(results[0].feasible && results[1].feasible);
     EXPECT_EQ(results[0].toppling_queries, 0);  // the whole budget: the rule does not run
     EXPECT_GT(results[1].toppling_queries, 0);
     EXPECT_EQ(results[1].plan.docks + results[1].plan.undocks, results[0].plan.docks + results[0].plan.undocks);
@@ -539,22 +553,12 @@ TEST(Sequence, ToppledStraightLinesGetAShareOfTheJointBudget) {
 // and four-joint components is cut and counted, with it at 100 none; both plan, the plans replay, and the
 // cut budget never gives a cheaper plan. A negative bound is refused, naming the field.
 TEST(Sequence, WideJointQueriesGetAShareOfTheJointBudget) {
-  for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
-           {"n4-tree:--0-01------", "n4-tree:--1-01------"}, {"n4-tree:-00----1----", "n4-tree:--10--1-----"}}) {
+  for (const auto& [from, to] : kBudgetPairs) {
     SCOPED_TRACE(from + " -> " + to);
-    const Scene start = enumeratedScene(from, "start"), goal = enumeratedScene(to, "goal");
-    PlanRequest req = countBudgetedRequest();
-    std::vector<PlanResult> results;
-    for (const int joints : {100, 2}) {
-      req.full_budget_joints = joints;
-      results.push_back(planReconfiguration(start, goal, req));
-      const PlanResult& r = results.back();
-      ASSERT_EQ(r.verdict, PlanVerdict::Planned) << r.reason;
-      expectReplays(start, r, from + " -> " + to);
-      std::printf("  %s -> %s, full_budget_joints %d: %d docks + %d undocks, %d evaluated, %d wide and %d toppling "
-                  "joint queries\n", from.c_str(), to.c_str(), joints, r.plan.docks, r.plan.undocks, r.evaluated,
-                  r.wide_queries, r.toppling_queries);
-    }
+    const std::vector<PlanResult> results = planWithSettings(
+        from, to, {{"full_budget_joints 100", [](PlanRequest& r) { r.full_budget_joints = 100; }},
+                   {"full_budget_joints 2", [](PlanRequest& r) { r.full_budget_joints = 2; }}});
+    ASSERT_TRUE(results[0].feasible && results[1].feasible);
     EXPECT_EQ(results[0].wide_queries, 0);
     EXPECT_GT(results[0].toppling_queries, 0);
     EXPECT_GT(results[1].wide_queries, 0);
