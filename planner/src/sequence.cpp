@@ -558,14 +558,14 @@ bool Search::planJoints(const WorldState& world, const std::vector<int>& comp, c
       // a state at which it cannot stand, OMPL gets PlanRequest::toppling_budget of its budget (docs/planner.md,
       // "Where the straight line topples", "Where OMPL seldom succeeds").
       if (req_.toppling_budget < 1.0) {
-        const auto stands = [&](const Eigen::VectorXd& q) {
-          if (const auto it = checked.find(bitsOf(q)); it != checked.end()) return it->second.stands;
-          return restOnFloor(*tree, kin, q, jointTurnRest()).stable;
-        };
         bool cut = n > req_.full_budget_joints;
         if (cut) {
           ++wide_queries_;
         } else {
+          const auto stands = [&](const Eigen::VectorXd& q) {
+            if (const auto it = checked.find(bitsOf(q)); it != checked.end()) return it->second.stands;
+            return restOnFloor(*tree, kin, q, jointTurnRest()).stable;
+          };
           const std::vector<Eigen::VectorXd> line = sampleJointPath({start, target}, jr.resolution);
           cut = !std::all_of(line.begin(), line.end(), stands);
           toppling_queries_ += cut ? 1 : 0;
@@ -1528,6 +1528,15 @@ bool Search::prepare(PlanResult& result) {
 PlanResult Search::run() {
   PlanResult result;
   if (!prepare(result)) return result;
+  // The search's counts and time, as every answer of the full search reports them.
+  const auto report = [&] {
+    result.expanded = expanded_;
+    result.evaluated = evaluations_;
+    result.toppling_queries = toppling_queries_;
+    result.wide_queries = wide_queries_;
+    result.planning_seconds = secondsSince(t0_);
+    result.plan.planning_seconds = result.planning_seconds;
+  };
   if (relaxed_) {
     // The relaxed search from the start: its cheapest plans (up to kRelaxedPlans) for the full search to
     // follow, or the proof that there is none.
@@ -1567,12 +1576,7 @@ PlanResult Search::run() {
     for (const std::vector<Move>& guide : guides_) {
       if (!followGuide(guide, result)) continue;
       markPlanned(result, false);
-      result.expanded = expanded_;
-      result.evaluated = evaluations_;
-      result.toppling_queries = toppling_queries_;
-      result.wide_queries = wide_queries_;
-      result.planning_seconds = secondsSince(t0_);
-      result.plan.planning_seconds = result.planning_seconds;
+      report();
       return result;
     }
 
@@ -1638,12 +1642,7 @@ PlanResult Search::run() {
                     std::to_string(expanded_) + " states and checked " + std::to_string(evaluated_) +
                     " successors (those that failed their geometric checks included) before no state was left";
   }
-  result.expanded = expanded_;
-  result.evaluated = evaluations_;
-  result.toppling_queries = toppling_queries_;
-  result.wide_queries = wide_queries_;
-  result.planning_seconds = secondsSince(t0_);
-  result.plan.planning_seconds = result.planning_seconds;
+  report();
   return result;
 }
 

@@ -110,8 +110,8 @@ struct PlanResult {
   int evaluated = 0;            ///< evaluations of successors run (PlanRequest::max_evaluations)
   /// Joint paths whose straight line topples, given PlanRequest::toppling_budget of OMPL's budget.
   int toppling_queries = 0;
-  /// Joint paths of more than PlanRequest::full_budget_joints joints (and a straight line that stands),
-  /// given toppling_budget of OMPL's budget.
+  /// Joint paths of more than PlanRequest::full_budget_joints joints, given toppling_budget of OMPL's budget
+  /// (their straight line is not sampled, so they are not among toppling_queries).
   int wide_queries = 0;
   double planning_seconds = 0;
   Scene final_scene;            ///< the scene the plan ends in (Planned only)
