@@ -43,6 +43,7 @@
 #include "m2r/planner/floor_docking.hpp"
 #include "m2r/planner/replay.hpp"
 #include "m2r/planner/sequence.hpp"
+#include "m2r/topology/assembly.hpp"
 #include "m2r/topology/collision.hpp"
 #include "m2r/topology/enumeration.hpp"
 #include "m2r/topology/random_assembly.hpp"
@@ -233,7 +234,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 1.0));
   app.add_option("--full-budget-joints", full_budget_joints,
                  "Joint paths of assemblies with more joints get the toppling share too (PlanRequest::full_budget_joints)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0, kMaxAssemblyModules));  // more joints than any assembly has: none
   // Bad flags exit 2 with the message, as m2r's do (CLI11_PARSE would exit 105); NaN passes CLI11's range
   // checks, so the seconds are checked here.
   try {

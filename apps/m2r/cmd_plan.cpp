@@ -16,6 +16,7 @@
 #include "m2r/planner/floor_docking.hpp"
 #include "m2r/planner/replay.hpp"
 #include "m2r/planner/sequence.hpp"
+#include "m2r/topology/assembly.hpp"
 #include "m2r/report/html_report.hpp"
 #include "m2r/report/plan_report.hpp"
 #include "m2r/report/svg_assembly.hpp"
@@ -377,7 +378,7 @@ void addPlanCommand(CLI::App& app, int& exit_code) {
       ->check(numberInRange(0.0, 1.0));
   sub->add_option("--full-budget-joints", args->full_budget_joints,
                   "Joint paths of assemblies with more joints get the --toppling-budget share too (default 6)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0, kMaxAssemblyModules));  // more joints than any assembly has: none
   sub->add_flag("--json", args->json,
                 "Print {feasible, verdict, reason, steps, docks, undocks, lower_bound, relaxed_bound, gap, optimal, planning_seconds, duration_s, expanded, seed}");
   sub->callback([args, &exit_code] { exit_code = runPlan(*args); });
