@@ -1,0 +1,249 @@
+// The search's state keys (planner/state_key.hpp) against a brute force over every relabelling and every
+// re-description of the modules by the symmetry group.
+#include "m2r/planner/state_key.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <random>
+#include <sstream>
+
+#include "planner_test_util.hpp"
+
+namespace m2r::planner {
+namespace {
+
+constexpr double kQuarter = 1.5707963267948966;
+const std::vector<double> kGrid = {-kQuarter, 0.0, kQuarter};
+
+// A labelled state: docks, motor angles, inert marks.
+struct State {
+  std::vector<LabelledDock> docks;
+  std::vector<double> alpha;
+  std::vector<char> inert;
+};
+
+std::vector<Connection> connectionsOf(const std::vector<LabelledDock>& docks) {
+  std::vector<Connection> out;
+  for (const LabelledDock& d : docks) out.push_back(connectionOf(d));
+  return out;
+}
+
+std::string keyOf(const StateKey& keys, const State& s) {
+  return keys.relabelled(connectionsOf(s.docks), s.alpha, s.inert);
+}
+
+std::string text(const State& s) {
+  std::ostringstream out;
+  for (const LabelledDock& d : s.docks) out << d.active << "->" << d.passive << " f" << d.label.face << " N" << d.label.orientation << "; ";
+  out << "alpha:";
+  for (double a : s.alpha) out << ' ' << a;
+  out << " inert:";
+  for (char i : s.inert) out << ' ' << static_cast<int>(i);
+  return out.str();
+}
+
+// A random state of n modules: a random forest, angles from `values`, each module inert with probability 1/6.
+State randomState(const ModuleSpec& spec, int n, const std::vector<double>& values, std::mt19937_64& rng) {
+  State s;
+  s.docks = test::randomForest(spec, n, 0.8, rng);
+  for (int u = 0; u < n; ++u) {
+    s.alpha.push_back(values[std::uniform_int_distribution<size_t>(0, values.size() - 1)(rng)]);
+    s.inert.push_back(std::uniform_int_distribution<int>(0, 5)(rng) == 0 ? 1 : 0);
+  }
+  return s;
+}
+
+// `s` relabelled and re-described at random (module u becomes perm[u] under element[u], its angle read
+// through the element's axis sign).
+State scrambled(const ModuleSymmetryGroup& group, const State& s, std::mt19937_64& rng) {
+  const int n = static_cast<int>(s.alpha.size());
+  const test::Scrambled sc = test::scramble(group, n, s.docks, rng);
+  State out;
+  out.docks = sc.docks;
+  out.alpha.assign(static_cast<size_t>(n), 0.0);
+  out.inert.assign(static_cast<size_t>(n), 0);
+  for (int u = 0; u < n; ++u) {
+    const size_t v = static_cast<size_t>(sc.perm[static_cast<size_t>(u)]);
+    out.alpha[v] = group.elements[static_cast<size_t>(sc.element[static_cast<size_t>(u)])].axis_sign * s.alpha[static_cast<size_t>(u)];
+    out.inert[v] = s.inert[static_cast<size_t>(u)];
+  }
+  return out;
+}
+
+// Brute force: some permutation and some assignment of the allowed elements maps a onto b (docks as sets,
+// angles through the axis signs, inert marks).
+bool equivalent(const ModuleSymmetryGroup& group, const std::vector<int>& elements, const State& a, const State& b) {
+  const int n = static_cast<int>(a.alpha.size());
+  if (a.docks.size() != b.docks.size()) return false;
+  const auto sorted = [](std::vector<LabelledDock> d) {
+    std::sort(d.begin(), d.end(), [](const LabelledDock& x, const LabelledDock& y) {
+      return std::tie(x.active, x.passive, x.label.face, x.label.orientation) <
+             std::tie(y.active, y.passive, y.label.face, y.label.orientation);
+    });
+    return d;
+  };
+  const std::vector<LabelledDock> want = sorted(b.docks);
+  std::vector<int> perm(static_cast<size_t>(n));
+  std::iota(perm.begin(), perm.end(), 0);
+  do {
+    bool labels = true;
+    for (int u = 0; u < n && labels; ++u)
+      labels = a.inert[static_cast<size_t>(u)] == b.inert[static_cast<size_t>(perm[static_cast<size_t>(u)])];
+    if (!labels) continue;
+    std::vector<int> pick(static_cast<size_t>(n), 0);  // index into `elements` per module
+    while (true) {
+      std::vector<int> g(static_cast<size_t>(n));
+      bool angles = true;
+      for (int u = 0; u < n; ++u) {
+        g[static_cast<size_t>(u)] = elements[static_cast<size_t>(pick[static_cast<size_t>(u)])];
+        const double read = group.elements[static_cast<size_t>(g[static_cast<size_t>(u)])].axis_sign * a.alpha[static_cast<size_t>(u)];
+        angles = angles && std::abs(read - b.alpha[static_cast<size_t>(perm[static_cast<size_t>(u)])]) < 1e-9;
+      }
+      if (angles) {
+        std::vector<LabelledDock> mapped = applySymmetries(group, a.docks, g);
+        for (LabelledDock& d : mapped) {
+          d.active = perm[static_cast<size_t>(d.active)];
+          d.passive = perm[static_cast<size_t>(d.passive)];
+        }
+        mapped = sorted(mapped);
+        bool same = true;
+        for (size_t i = 0; i < mapped.size() && same; ++i)
+          same = mapped[i].active == want[i].active && mapped[i].passive == want[i].passive && mapped[i].label == want[i].label;
+        if (same) return true;
+      }
+      int u = 0;
+      while (u < n && ++pick[static_cast<size_t>(u)] == static_cast<int>(elements.size())) pick[static_cast<size_t>(u++)] = 0;
+      if (u == n) break;
+    }
+  } while (std::next_permutation(perm.begin(), perm.end()));
+  return false;
+}
+
+// A near miss of `s`: one angle negated or changed, one dock moved to another face or N, or a mark flipped;
+// about half of them are still the same state up to symmetry, which the brute force decides.
+State nearMiss(const ModuleSpec& spec, const State& s, std::mt19937_64& rng) {
+  State t = s;
+  const int n = static_cast<int>(s.alpha.size());
+  const int u = std::uniform_int_distribution<int>(0, n - 1)(rng);
+  switch (std::uniform_int_distribution<int>(0, 3)(rng)) {
+    case 0: t.alpha[static_cast<size_t>(u)] = -t.alpha[static_cast<size_t>(u)]; break;
+    case 1: t.alpha[static_cast<size_t>(u)] = kGrid[std::uniform_int_distribution<size_t>(0, 2)(rng)]; break;
+    case 2:
+      if (!t.docks.empty()) {
+        LabelledDock& d = t.docks[std::uniform_int_distribution<size_t>(0, t.docks.size() - 1)(rng)];
+        const std::vector<int> passive = passiveFaces(spec);
+        const int f = passive[std::uniform_int_distribution<size_t>(0, passive.size() - 1)(rng)];
+        bool used = false;
+        for (const LabelledDock& e : t.docks) used = used || (e.passive == d.passive && e.label.face == f && &e != &d);
+        if (!used) {
+          const auto& ns = spec.face(f).orientations;
+          d.label = {f, ns[std::uniform_int_distribution<size_t>(0, ns.size() - 1)(rng)]};
+        }
+      }
+      break;
+    default: t.inert[static_cast<size_t>(u)] = t.inert[static_cast<size_t>(u)] ? 0 : 1; break;
+  }
+  return t;
+}
+
+TEST(StateKey, RelabelledAndRedescribedStatesShareTheirKey) {
+  const ModuleSpec& spec = defaultModuleSpec();
+  const ModuleSymmetryGroup group = deriveModuleSymmetry(spec);
+  const StateKey keys(spec, group, kGrid);
+  ASSERT_EQ(keys.elements().size(), static_cast<size_t>(group.order())) << "M²rBot's half turn applies on the symmetric grid";
+  const unsigned seed = 20261225;
+  std::mt19937_64 rng(seed);
+  // Off-grid start angles too: a state keeps its start angles until a joint turns.
+  const std::vector<double> values = {-kQuarter, 0.0, kQuarter, 0.3, -0.7};
+  for (int trial = 0; trial < 600; ++trial) {
+    const int n = 1 + trial % 10;
+    const State s = randomState(spec, n, values, rng);
+    const State t = scrambled(group, s, rng);
+    EXPECT_EQ(keyOf(keys, s), keyOf(keys, t)) << "seed " << seed << " trial " << trial << "\n  " << text(s) << "\n  " << text(t);
+  }
+}
+
+TEST(StateKey, EqualKeysExactlyForStatesEquivalentByBruteForce) {
+  const ModuleSpec& spec = defaultModuleSpec();
+  const ModuleSymmetryGroup group = deriveModuleSymmetry(spec);
+  const StateKey keys(spec, group, kGrid);
+  const unsigned seed = 7;
+  std::mt19937_64 rng(seed);
+  int same = 0, different = 0;
+  for (int trial = 0; trial < 600; ++trial) {
+    const int n = 2 + trial % 4;  // 2..5 modules: 5! · 2⁵ mappings at most
+    const State a = randomState(spec, n, kGrid, rng);
+    // A scrambled near miss: equivalent about half of the time, rarely by construction.
+    const State b = scrambled(group, trial % 3 == 0 ? a : nearMiss(spec, a, rng), rng);
+    const bool brute = equivalent(group, keys.elements(), a, b);
+    (brute ? same : different)++;
+    EXPECT_EQ(keyOf(keys, a) == keyOf(keys, b), brute)
+        << "seed " << seed << " trial " << trial << " brute force says " << (brute ? "equivalent" : "different") << "\n  "
+        << text(a) << "\n  " << text(b);
+  }
+  // Both outcomes must be well represented for the comparison to mean something.
+  EXPECT_GT(same, 250);
+  EXPECT_GT(different, 100);
+}
+
+TEST(StateKey, RedescriptionsStayApartWhereTheGridIsNotSymmetric) {
+  const ModuleSpec& spec = defaultModuleSpec();
+  const ModuleSymmetryGroup group = deriveModuleSymmetry(spec);
+  int half_turn = -1;
+  for (int g = 0; g < group.order(); ++g)
+    if (group.elements[static_cast<size_t>(g)].axis_sign < 0) half_turn = g;
+  ASSERT_GE(half_turn, 0) << "M²rBot's group has an element that reads the motor angle as -alpha";
+  // Module 1 on C1 of module 0 at +90°, and its re-description by the half turn.
+  State s;
+  s.docks = {{1, 0, {spec.faceIndex("C1"), 0}}};
+  s.alpha = {kQuarter, 0.0};
+  s.inert = {0, 0};
+  State t = s;
+  t.docks = applySymmetries(group, s.docks, {half_turn, 0});
+  t.alpha = {-kQuarter, 0.0};
+  ASSERT_NE(t.docks[0].label, s.docks[0].label);
+  EXPECT_EQ(keyOf(StateKey(spec, group, kGrid), s), keyOf(StateKey(spec, group, kGrid), t));
+  // A grid of 0 and +90° only: at t, the grid's +90° is the physical -90°, so t has other moves than s.
+  const StateKey one_sided(spec, group, {0.0, kQuarter});
+  EXPECT_EQ(one_sided.elements(), std::vector<int>{0});
+  EXPECT_NE(keyOf(one_sided, s), keyOf(one_sided, t));
+  // The same for a joint range that is not symmetric about 0.
+  ModuleSpec lopsided = spec;
+  lopsided.joint.lower = -1.0;
+  const StateKey lopsided_keys(lopsided, group, kGrid);
+  EXPECT_EQ(lopsided_keys.elements(), std::vector<int>{0});
+  EXPECT_NE(keyOf(lopsided_keys, s), keyOf(lopsided_keys, t));
+}
+
+TEST(StateKey, PredictedDocksOntoFacesTheHalfTurnSwapsShareTheirKey) {
+  // A dock whose free module is not chosen yet (active -1) onto a lone module: on C1 with N, and on the
+  // face and N the half turn of the target makes of it, are one predicted state; on C2 it is another.
+  const ModuleSpec& spec = defaultModuleSpec();
+  const ModuleSymmetryGroup group = deriveModuleSymmetry(spec);
+  const StateKey keys(spec, group, kGrid);
+  int half_turn = -1;
+  for (int g = 0; g < group.order(); ++g)
+    if (group.elements[static_cast<size_t>(g)].axis_sign < 0) half_turn = g;
+  ASSERT_GE(half_turn, 0);
+  const auto predicted = [&](int face, int N) {
+    Connection c;
+    c.active = -1;
+    c.passive = 0;
+    c.face = face;
+    c.orientation = N;
+    return keys.relabelled({c}, {0.0, 0.0});
+  };
+  const int c1 = spec.faceIndex("C1");
+  for (int N : spec.face(c1).orientations) {
+    const DockLabel mirrored = group.act(0, half_turn, {c1, N});
+    ASSERT_NE(mirrored.face, c1);
+    EXPECT_EQ(predicted(c1, N), predicted(mirrored.face, mirrored.orientation)) << "C1, N = " << N;
+    EXPECT_NE(predicted(c1, N), predicted(spec.faceIndex("C2"), N)) << "C1 and C2, N = " << N;
+  }
+}
+
+}  // namespace
+}  // namespace m2r::planner
