@@ -256,27 +256,22 @@ class Search {
   int wide_queries_ = 0;      // PlanResult::wide_queries
 };
 
-// The full search merges states up to relabelling and re-description; the relaxed search keys by module index
-// (and attitude, nodeKey), since which index docks decides which part stays put at a later rest.
+// The full search's key: up to relabelling and re-description (state_key.hpp).
 std::string Search::stateKey(const std::vector<Connection>& connections, const std::vector<double>& alpha) const {
-  return relaxed_ ? keys_.labelled(connections, alpha) : keys_.relabelled(connections, alpha, inert_);
+  return keys_.relabelled(connections, alpha, inert_);
 }
 
-// The key of an evaluated state. The relaxed search adds every module's attitude up to its yaw (world up in
-// the module frame): without it two states of the same docks and angles whose assemblies rest in different
-// attitudes would be one, and a state the full search reaches could be missed.
+// The key of an evaluated state. The relaxed search keeps module indices (which index docks decides which
+// part stays put at a later rest) and adds every module's attitude up to its yaw (world up in the module
+// frame): without it two states of the same docks and angles whose assemblies rest in different attitudes
+// would be one, and a state the full search reaches could be missed. Both merge re-described states.
 std::string Search::nodeKey(const WorldState& world) const {
   std::vector<double> a;
   for (const WorldModule& m : world.modules) a.push_back(m.alpha);
-  std::string key = stateKey(world.connections, a);
-  if (relaxed_) {
-    key += '^';
-    for (const WorldModule& m : world.modules) {
-      const Eigen::Vector3d up = m.T_world_module.linear().transpose().col(2);
-      for (int i = 0; i < 3; ++i) appendInt(key, std::llround(up[i] * 1e6));
-    }
-  }
-  return key;
+  if (!relaxed_) return stateKey(world.connections, a);
+  std::vector<Eigen::Vector3d> up;
+  for (const WorldModule& m : world.modules) up.push_back(m.T_world_module.linear().transpose().col(2));
+  return keys_.redescribed(world.connections, a, up);
 }
 
 int Search::heuristic(const std::vector<Connection>& connections) {

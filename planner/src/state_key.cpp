@@ -7,6 +7,8 @@
 #include <functional>
 #include <utility>
 
+#include "m2r/topology/symmetry.hpp"
+
 namespace m2r::planner {
 namespace {
 
@@ -54,6 +56,40 @@ std::string StateKey::labelled(const std::vector<Connection>& connections, const
 
 std::string StateKey::relabelled(const std::vector<Connection>& connections, const std::vector<double>& alpha,
                                  const std::vector<char>& inert) const {
+  return write(connections, alpha, [&](std::string& out, int u, int g) {
+    appendInt(out, group_.elements[static_cast<size_t>(g)].axis_sign * micro(alpha[static_cast<size_t>(u)]));
+    if (!inert.empty() && inert[static_cast<size_t>(u)]) out += 'i';
+  }, [&](std::string& key, const std::vector<Connection>& ring, const std::vector<double>& ring_alpha, const std::vector<char>&) {
+    key += labelled(ring, ring_alpha);
+  });
+}
+
+std::string StateKey::redescribed(const std::vector<Connection>& connections, const std::vector<double>& alpha,
+                                  const std::vector<Eigen::Vector3d>& up) const {
+  // Up in the frame M·G is G^T·up.
+  const auto upText = [&](std::string& out, const Eigen::Vector3d& v, int g) {
+    const Eigen::Vector3d w =
+        latticeRotations()[static_cast<size_t>(group_.elements[static_cast<size_t>(g)].rotation)].cast<double>().transpose() * v;
+    for (int i = 0; i < 3; ++i) appendInt(out, micro(w[i]));
+  };
+  return write(connections, alpha, [&](std::string& out, int u, int g) {
+    out += 'm';
+    appendInt(out, u);
+    appendInt(out, group_.elements[static_cast<size_t>(g)].axis_sign * micro(alpha[static_cast<size_t>(u)]));
+    upText(out, up[static_cast<size_t>(u)], g);
+  }, [&](std::string& key, const std::vector<Connection>& ring, const std::vector<double>& ring_alpha,
+         const std::vector<char>& in_ring) {
+    key += labelled(ring, ring_alpha);
+    key += '^';
+    for (size_t u = 0; u < in_ring.size(); ++u)
+      if (in_ring[u]) upText(key, up[u], 0);
+  });
+}
+
+std::string StateKey::write(const std::vector<Connection>& connections, const std::vector<double>& alpha,
+                            const std::function<void(std::string&, int, int)>& module,
+                            const std::function<void(std::string&, const std::vector<Connection>&,
+                                                     const std::vector<double>&, const std::vector<char>&)>& rings) const {
   const int n = static_cast<int>(alpha.size());
   const int nf = num_faces_;
   const int ng = static_cast<int>(elements_.size());
@@ -76,8 +112,7 @@ std::string StateKey::relabelled(const std::vector<Connection>& connections, con
     written[static_cast<size_t>(u)] = 1;
     const int g = elements_[static_cast<size_t>(k)];
     std::string out = "(";
-    appendInt(out, group_.elements[static_cast<size_t>(g)].axis_sign * micro(alpha[static_cast<size_t>(u)]));
-    if (!inert.empty() && inert[static_cast<size_t>(u)]) out += 'i';
+    module(out, u, g);
     std::vector<std::pair<int, std::string>> docked;  // (face under g, its best text)
     for (int f = 0; f < nf; ++f) {
       const size_t slot = static_cast<size_t>(u * nf + f);
@@ -124,9 +159,13 @@ std::string StateKey::relabelled(const std::vector<Connection>& connections, con
     if (!written[static_cast<size_t>(c.passive)]) rest.push_back(c);
   if (!rest.empty()) {
     std::vector<double> ring_alpha;
-    for (int u = 0; u < n; ++u) ring_alpha.push_back(written[static_cast<size_t>(u)] ? 0.0 : alpha[static_cast<size_t>(u)]);
+    std::vector<char> in_ring(static_cast<size_t>(n), 0);
+    for (int u = 0; u < n; ++u) {
+      in_ring[static_cast<size_t>(u)] = written[static_cast<size_t>(u)] ? 0 : 1;
+      ring_alpha.push_back(written[static_cast<size_t>(u)] ? 0.0 : alpha[static_cast<size_t>(u)]);
+    }
     key += '#';
-    key += labelled(rest, ring_alpha);
+    rings(key, rest, ring_alpha, in_ring);
   }
   return key;
 }

@@ -1,5 +1,5 @@
 // The search's state keys (planner/state_key.hpp) against a brute force over every relabelling and every
-// re-description of the modules by the symmetry group.
+// re-description of the modules by the symmetry group, and the relaxed search's over every re-description.
 #include "m2r/planner/state_key.hpp"
 
 #include <gtest/gtest.h>
@@ -243,6 +243,84 @@ TEST(StateKey, PredictedDocksOntoFacesTheHalfTurnSwapsShareTheirKey) {
     EXPECT_EQ(predicted(c1, N), predicted(mirrored.face, mirrored.orientation)) << "C1, N = " << N;
     EXPECT_NE(predicted(c1, N), predicted(spec.faceIndex("C2"), N)) << "C1 and C2, N = " << N;
   }
+}
+
+// The relaxed search's key (module indices kept, attitudes read in the re-described frame) against a brute
+// force over every assignment of elements to the modules.
+Eigen::Vector3d upIn(const ModuleSymmetryGroup& group, int g, const Eigen::Vector3d& up) {
+  return latticeRotations()[static_cast<size_t>(group.elements[static_cast<size_t>(g)].rotation)].cast<double>().transpose() * up;
+}
+
+bool sameUpToElements(const ModuleSymmetryGroup& group, const std::vector<int>& elements, const State& a,
+                      const std::vector<Eigen::Vector3d>& up_a, const State& b, const std::vector<Eigen::Vector3d>& up_b) {
+  const int n = static_cast<int>(a.alpha.size());
+  std::vector<int> pick(static_cast<size_t>(n), 0);
+  while (true) {
+    std::vector<int> g(static_cast<size_t>(n));
+    bool same = a.docks.size() == b.docks.size();
+    for (int u = 0; u < n && same; ++u) {
+      g[static_cast<size_t>(u)] = elements[static_cast<size_t>(pick[static_cast<size_t>(u)])];
+      const int e = g[static_cast<size_t>(u)];
+      same = std::abs(group.elements[static_cast<size_t>(e)].axis_sign * a.alpha[static_cast<size_t>(u)] - b.alpha[static_cast<size_t>(u)]) < 1e-9 &&
+             (upIn(group, e, up_a[static_cast<size_t>(u)]) - up_b[static_cast<size_t>(u)]).norm() < 1e-9;
+    }
+    if (same) {
+      const std::vector<LabelledDock> mapped = applySymmetries(group, a.docks, g);
+      for (const LabelledDock& d : mapped) {
+        bool found = false;
+        for (const LabelledDock& e : b.docks) found = found || (e.active == d.active && e.passive == d.passive && e.label == d.label);
+        same = same && found;
+      }
+      if (same) return true;
+    }
+    int u = 0;
+    while (u < n && ++pick[static_cast<size_t>(u)] == static_cast<int>(elements.size())) pick[static_cast<size_t>(u++)] = 0;
+    if (u == n) return false;
+  }
+}
+
+TEST(StateKey, RelaxedKeyMergesExactlyTheRedescribedStates) {
+  const ModuleSpec& spec = defaultModuleSpec();
+  const ModuleSymmetryGroup group = deriveModuleSymmetry(spec);
+  const StateKey keys(spec, group, kGrid);
+  const unsigned seed = 11;
+  std::mt19937_64 rng(seed);
+  // Attitudes: the lattice's six directions and a tilted one (a settled rest).
+  const std::vector<Eigen::Vector3d> ups = {Eigen::Vector3d::UnitX(), -Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(),
+                                            -Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ(), -Eigen::Vector3d::UnitZ(),
+                                            Eigen::Vector3d(0.0, std::sin(0.2), std::cos(0.2))};
+  int same = 0, different = 0;
+  for (int trial = 0; trial < 600; ++trial) {
+    const int n = 1 + trial % 7;
+    const State a = randomState(spec, n, kGrid, rng);
+    std::vector<Eigen::Vector3d> up_a;
+    for (int u = 0; u < n; ++u) up_a.push_back(ups[std::uniform_int_distribution<size_t>(0, ups.size() - 1)(rng)]);
+    // b: a near miss (or a itself, or a's attitude of one module changed), re-described at random.
+    State b = trial % 3 == 0 ? a : nearMiss(spec, a, rng);
+    std::vector<Eigen::Vector3d> up_b = up_a;
+    if (trial % 5 == 1) up_b[std::uniform_int_distribution<size_t>(0, static_cast<size_t>(n - 1))(rng)] = ups[std::uniform_int_distribution<size_t>(0, ups.size() - 1)(rng)];
+    std::vector<int> g(static_cast<size_t>(n));
+    for (int& e : g) e = std::uniform_int_distribution<int>(0, group.order() - 1)(rng);
+    State c = b;
+    c.docks = applySymmetries(group, b.docks, g);
+    std::vector<Eigen::Vector3d> up_c(static_cast<size_t>(n));
+    for (int u = 0; u < n; ++u) {
+      c.alpha[static_cast<size_t>(u)] = group.elements[static_cast<size_t>(g[static_cast<size_t>(u)])].axis_sign * b.alpha[static_cast<size_t>(u)];
+      up_c[static_cast<size_t>(u)] = upIn(group, g[static_cast<size_t>(u)], up_b[static_cast<size_t>(u)]);
+    }
+    std::shuffle(c.docks.begin(), c.docks.end(), rng);
+    const bool brute = sameUpToElements(group, keys.elements(), a, up_a, c, up_c);
+    (brute ? same : different)++;
+    const bool keyed = keys.redescribed(connectionsOf(a.docks), a.alpha, up_a) == keys.redescribed(connectionsOf(c.docks), c.alpha, up_c);
+    EXPECT_EQ(keyed, brute) << "seed " << seed << " trial " << trial << " brute force says " << (brute ? "the same" : "different")
+                            << "\n  " << text(a) << "\n  " << text(c);
+  }
+  EXPECT_GT(same, 250);
+  EXPECT_GT(different, 100);
+  // Indices are kept: two free modules lying differently, swapped, are another relaxed state.
+  const std::vector<double> zero = {0.0, 0.0};
+  EXPECT_NE(keys.redescribed({}, zero, {Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX()}),
+            keys.redescribed({}, zero, {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitZ()}));
 }
 
 }  // namespace

@@ -314,7 +314,9 @@ TEST(WorldCollision, ProbeClearanceIsALowerBoundOfTheFreeMotion) {
       ASSERT_GE(c, 0.0);
       if (const WorldCollisionResult r = probe.check(T); r.collision) {
         // Below the floor is a matter of height and tilt, which these motions keep: no promise there.
-        if (r.contact != WorldContact::BelowFloor) EXPECT_EQ(c, 0.0) << r.what;
+        if (r.contact != WorldContact::BelowFloor) {
+          EXPECT_EQ(c, 0.0) << r.what;
+        }
         continue;
       }
       ++free_poses;

@@ -11,8 +11,11 @@
 // of dock structure alone; these texts also carry a motor angle and an inert mark per module, forests of
 // several trees and docks whose free module is not chosen yet ('?', a predicted key), which is why they are
 // written here.
+#include <functional>
 #include <string>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "m2r/topology/assembly.hpp"
 #include "m2r/topology/symmetry.hpp"
@@ -41,10 +44,24 @@ class StateKey {
   std::string relabelled(const std::vector<Connection>& connections, const std::vector<double>& alpha,
                          const std::vector<char>& inert = {}) const;
 
-  /// The group elements relabelled() applies (indices into the group's elements; 0, the identity, first).
+  /// Up to re-description only, module indices kept, with each module's attitude `up` (world up in its
+  /// frame 0, read in the re-described frame M·G as G^T·up; to 10⁻⁶): the relaxed search's key, whose states
+  /// differ by which index is where (docs/planner.md, "The relaxed search"). A ring is written by labelled()
+  /// with its modules' `up` as they are.
+  std::string redescribed(const std::vector<Connection>& connections, const std::vector<double>& alpha,
+                          const std::vector<Eigen::Vector3d>& up) const;
+
+  /// The group elements relabelled() and redescribed() apply (indices into the group's elements; 0, the identity, first).
   const std::vector<int>& elements() const { return elements_; }
 
  private:
+  // The trees of the forest, each as its smallest text (a module's own part written by `module`(out, u, g)),
+  // sorted; then the rings' modules, written by `rings`(key, docks, angles, in_ring).
+  std::string write(const std::vector<Connection>& connections, const std::vector<double>& alpha,
+                    const std::function<void(std::string&, int, int)>& module,
+                    const std::function<void(std::string&, const std::vector<Connection>&, const std::vector<double>&,
+                                             const std::vector<char>&)>& rings) const;
+
   ModuleSymmetryGroup group_;
   int num_faces_ = 0;
   std::vector<int> elements_;
