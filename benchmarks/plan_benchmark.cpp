@@ -1,10 +1,11 @@
 // Reconfiguration planning over seeded random start/goal pairs (docs/performance.md, "Reconfiguration
 // planning"): for each module count n, `pairs` pairs (start, goal) of configurations that stand on the
 // floor within the motor ratings, each one assembly placed at the floor's origin; planReconfiguration()
-// plans it, replayPlan() replays every plan produced. Reported per n: success rate, planning time (median,
-// p95, over every pair), docks + undocks against the proven lower bound and against the naive plan (take
-// everything apart, rebuild: 2 (n - 1) operations between two trees), how often the plan is proven minimal, execution duration,
-// replay-clean rate.
+// plans it, replayPlan() replays every plan produced. Reported per n: success rate, `unreachable` verdicts,
+// the pairs decided (a plan proven minimal or a verdict: the answer is proven, not cut by the time limit),
+// planning time (median, p95, over every pair), docks + undocks against the proven lower bound and against
+// the naive plan (take everything apart, rebuild: 2 (n - 1) operations between two trees), how often the plan
+// is proven minimal, execution duration, replay-clean rate.
 //
 // How the pairs are drawn:
 //  * n <= --enumerate-max (default 8): uniformly from the enumeration's feasible trees in the floor load case
@@ -359,16 +360,19 @@ int main(int argc, char** argv) {
     all.push_back(runs);
   }
 
-  std::cout << "\n| n | pairs | planned | time median [s] | time p95 [s] | ops / bound | ops = bound | proven minimal | ops / naive | "
-               "duration median [s] | replay clean |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
+  std::cout << "\n| n | pairs | planned | unreachable | decided | time median [s] | time p95 [s] | ops / bound | ops = bound | "
+               "proven minimal | ops / naive | duration median [s] | replay clean |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const std::vector<Run>& runs : all) {
     if (runs.empty()) continue;
     const int n = runs.front().n;
     std::vector<double> t, dur;
     double ratio_bound = 0, ratio_naive = 0;
-    int planned = 0, at_bound = 0, optimal = 0, clean = 0, with_bound = 0;
+    int planned = 0, at_bound = 0, optimal = 0, clean = 0, with_bound = 0, unreachable = 0, decided = 0;
     for (const Run& r : runs) {
       t.push_back(r.seconds);
+      unreachable += r.verdict == planner::toString(planner::PlanVerdict::Unreachable);
+      // Decided: the answer is proven, a plan of the fewest docks + undocks or a verdict (not the time limit).
+      decided += r.planned ? r.optimal : r.verdict != planner::toString(planner::PlanVerdict::NoPlanInTime);
       if (!r.planned) continue;
       ++planned;
       dur.push_back(r.duration);
@@ -383,14 +387,14 @@ int main(int argc, char** argv) {
     }
     auto pct = [](int a, int b) { return b ? fmt(100.0 * a / b, 0) + " %" : std::string("-"); };
     std::cout << "| " << n << " | " << runs.size() << " | " << planned << " (" << pct(planned, static_cast<int>(runs.size())) << ") | "
-              << fmt(quantile(t, 0.5)) << " | " << fmt(quantile(t, 0.95)) << " | "
+              << unreachable << " | " << decided << " (" << pct(decided, static_cast<int>(runs.size())) << ") | " << fmt(quantile(t, 0.5)) << " | " << fmt(quantile(t, 0.95)) << " | "
               << (with_bound ? fmt(ratio_bound / with_bound, 2) : "-") << " | " << pct(at_bound, planned) << " | "
               << pct(optimal, planned) << " | " << (planned ? fmt(ratio_naive / planned, 2) : "-") << " | "
               << fmt(quantile(dur, 0.5), 1) << " | " << pct(clean, planned) << " |\n";
   }
   std::cout << "\ntime: wall-clock seconds of planReconfiguration per pair, every pair counted (a pair that ends at the time "
                "limit counts its full time). ops = docks + undocks of the plan; bound = the planner's proven lower bound "
-               "(pairs with bound 0 are left out of ops / bound); naive = the start's docks + the goal's (take everything apart, rebuild: 2 (n - 1) between two trees, n - 1 from free modules); replay clean = plans that replayPlan() accepts.\n";
+               "(pairs with bound 0 are left out of ops / bound); naive = the start's docks + the goal's (take everything apart, rebuild: 2 (n - 1) between two trees, n - 1 from free modules); replay clean = plans that replayPlan() accepts; decided = pairs whose answer is proven: a plan proven minimal, or a verdict (unreachable, goal infeasible) rather than the time limit.\n";
   // Non-zero when some plan does not replay: a benchmark run doubles as a check.
   for (const auto& runs : all)
     for (const Run& r : runs)

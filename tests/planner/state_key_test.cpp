@@ -73,51 +73,50 @@ State scrambled(const ModuleSymmetryGroup& group, const State& s, std::mt19937_6
   return out;
 }
 
-// Brute force: some permutation and some assignment of the allowed elements maps a onto b (docks as sets,
-// angles through the axis signs, inert marks).
-bool equivalent(const ModuleSymmetryGroup& group, const std::vector<int>& elements, const State& a, const State& b) {
+// World up in the frame of a module re-described by element g: G^T·up.
+Eigen::Vector3d upIn(const ModuleSymmetryGroup& group, int g, const Eigen::Vector3d& up) {
+  return latticeRotations()[static_cast<size_t>(group.elements[static_cast<size_t>(g)].rotation)].cast<double>().transpose() * up;
+}
+
+// Brute force: some assignment of the allowed elements to a's modules, then module u renamed perm[u], maps a
+// onto b: docks as sets, angles through the axis signs, inert marks and, where given, attitudes.
+bool mapsOnto(const ModuleSymmetryGroup& group, const std::vector<int>& elements, const State& a, const State& b,
+              const std::vector<int>& perm, const std::vector<Eigen::Vector3d>* up_a = nullptr,
+              const std::vector<Eigen::Vector3d>* up_b = nullptr) {
   const int n = static_cast<int>(a.alpha.size());
   if (a.docks.size() != b.docks.size()) return false;
-  const auto sorted = [](std::vector<LabelledDock> d) {
-    std::sort(d.begin(), d.end(), [](const LabelledDock& x, const LabelledDock& y) {
-      return std::tie(x.active, x.passive, x.label.face, x.label.orientation) <
-             std::tie(y.active, y.passive, y.label.face, y.label.orientation);
-    });
-    return d;
-  };
-  const std::vector<LabelledDock> want = sorted(b.docks);
-  std::vector<int> perm(static_cast<size_t>(n));
+  for (int u = 0; u < n; ++u)
+    if (a.inert[static_cast<size_t>(u)] != b.inert[static_cast<size_t>(perm[static_cast<size_t>(u)])]) return false;
+  std::vector<int> pick(static_cast<size_t>(n), 0);  // index into `elements` per module
+  while (true) {
+    std::vector<int> g(static_cast<size_t>(n));
+    bool same = true;
+    for (int u = 0; u < n && same; ++u) {
+      const size_t v = static_cast<size_t>(perm[static_cast<size_t>(u)]);
+      const int e = g[static_cast<size_t>(u)] = elements[static_cast<size_t>(pick[static_cast<size_t>(u)])];
+      same = std::abs(group.elements[static_cast<size_t>(e)].axis_sign * a.alpha[static_cast<size_t>(u)] - b.alpha[v]) < 1e-9 &&
+             (!up_a || (upIn(group, e, (*up_a)[static_cast<size_t>(u)]) - (*up_b)[v]).norm() < 1e-9);
+    }
+    for (const LabelledDock& d : same ? applySymmetries(group, a.docks, g) : std::vector<LabelledDock>{}) {
+      bool found = false;
+      for (const LabelledDock& e : b.docks)
+        found = found || (e.active == perm[static_cast<size_t>(d.active)] && e.passive == perm[static_cast<size_t>(d.passive)] &&
+                          e.label == d.label);
+      same = same && found;
+    }
+    if (same) return true;
+    int u = 0;
+    while (u < n && ++pick[static_cast<size_t>(u)] == static_cast<int>(elements.size())) pick[static_cast<size_t>(u++)] = 0;
+    if (u == n) return false;
+  }
+}
+
+// Brute force over every relabelling too.
+bool equivalent(const ModuleSymmetryGroup& group, const std::vector<int>& elements, const State& a, const State& b) {
+  std::vector<int> perm(a.alpha.size());
   std::iota(perm.begin(), perm.end(), 0);
   do {
-    bool labels = true;
-    for (int u = 0; u < n && labels; ++u)
-      labels = a.inert[static_cast<size_t>(u)] == b.inert[static_cast<size_t>(perm[static_cast<size_t>(u)])];
-    if (!labels) continue;
-    std::vector<int> pick(static_cast<size_t>(n), 0);  // index into `elements` per module
-    while (true) {
-      std::vector<int> g(static_cast<size_t>(n));
-      bool angles = true;
-      for (int u = 0; u < n; ++u) {
-        g[static_cast<size_t>(u)] = elements[static_cast<size_t>(pick[static_cast<size_t>(u)])];
-        const double read = group.elements[static_cast<size_t>(g[static_cast<size_t>(u)])].axis_sign * a.alpha[static_cast<size_t>(u)];
-        angles = angles && std::abs(read - b.alpha[static_cast<size_t>(perm[static_cast<size_t>(u)])]) < 1e-9;
-      }
-      if (angles) {
-        std::vector<LabelledDock> mapped = applySymmetries(group, a.docks, g);
-        for (LabelledDock& d : mapped) {
-          d.active = perm[static_cast<size_t>(d.active)];
-          d.passive = perm[static_cast<size_t>(d.passive)];
-        }
-        mapped = sorted(mapped);
-        bool same = true;
-        for (size_t i = 0; i < mapped.size() && same; ++i)
-          same = mapped[i].active == want[i].active && mapped[i].passive == want[i].passive && mapped[i].label == want[i].label;
-        if (same) return true;
-      }
-      int u = 0;
-      while (u < n && ++pick[static_cast<size_t>(u)] == static_cast<int>(elements.size())) pick[static_cast<size_t>(u++)] = 0;
-      if (u == n) break;
-    }
+    if (mapsOnto(group, elements, a, b, perm)) return true;
   } while (std::next_permutation(perm.begin(), perm.end()));
   return false;
 }
@@ -149,10 +148,15 @@ State nearMiss(const ModuleSpec& spec, const State& s, std::mt19937_64& rng) {
   return t;
 }
 
-TEST(StateKey, RelabelledAndRedescribedStatesShareTheirKey) {
+// The built-in module, its symmetry group and the keys on the stock joint grid.
+class StateKeys : public ::testing::Test {
+ protected:
   const ModuleSpec& spec = defaultModuleSpec();
   const ModuleSymmetryGroup group = deriveModuleSymmetry(spec);
-  const StateKey keys(spec, group, kGrid);
+  const StateKey keys{spec, group, kGrid};
+};
+
+TEST_F(StateKeys, RelabelledAndRedescribedStatesShareTheirKey) {
   ASSERT_EQ(keys.elements().size(), static_cast<size_t>(group.order())) << "M²rBot's half turn applies on the symmetric grid";
   const unsigned seed = 20261225;
   std::mt19937_64 rng(seed);
@@ -166,10 +170,7 @@ TEST(StateKey, RelabelledAndRedescribedStatesShareTheirKey) {
   }
 }
 
-TEST(StateKey, EqualKeysExactlyForStatesEquivalentByBruteForce) {
-  const ModuleSpec& spec = defaultModuleSpec();
-  const ModuleSymmetryGroup group = deriveModuleSymmetry(spec);
-  const StateKey keys(spec, group, kGrid);
+TEST_F(StateKeys, EqualKeysExactlyForStatesEquivalentByBruteForce) {
   const unsigned seed = 7;
   std::mt19937_64 rng(seed);
   int same = 0, different = 0;
@@ -189,9 +190,7 @@ TEST(StateKey, EqualKeysExactlyForStatesEquivalentByBruteForce) {
   EXPECT_GT(different, 100);
 }
 
-TEST(StateKey, RedescriptionsStayApartWhereTheGridIsNotSymmetric) {
-  const ModuleSpec& spec = defaultModuleSpec();
-  const ModuleSymmetryGroup group = deriveModuleSymmetry(spec);
+TEST_F(StateKeys, RedescriptionsStayApartWhereTheGridIsNotSymmetric) {
   int half_turn = -1;
   for (int g = 0; g < group.order(); ++g)
     if (group.elements[static_cast<size_t>(g)].axis_sign < 0) half_turn = g;
@@ -205,7 +204,7 @@ TEST(StateKey, RedescriptionsStayApartWhereTheGridIsNotSymmetric) {
   t.docks = applySymmetries(group, s.docks, {half_turn, 0});
   t.alpha = {-kQuarter, 0.0};
   ASSERT_NE(t.docks[0].label, s.docks[0].label);
-  EXPECT_EQ(keyOf(StateKey(spec, group, kGrid), s), keyOf(StateKey(spec, group, kGrid), t));
+  EXPECT_EQ(keyOf(keys, s), keyOf(keys, t));
   // A grid of 0 and +90° only: at t, the grid's +90° is the physical -90°, so t has other moves than s.
   const StateKey one_sided(spec, group, {0.0, kQuarter});
   EXPECT_EQ(one_sided.elements(), std::vector<int>{0});
@@ -218,12 +217,9 @@ TEST(StateKey, RedescriptionsStayApartWhereTheGridIsNotSymmetric) {
   EXPECT_NE(keyOf(lopsided_keys, s), keyOf(lopsided_keys, t));
 }
 
-TEST(StateKey, PredictedDocksOntoFacesTheHalfTurnSwapsShareTheirKey) {
+TEST_F(StateKeys, PredictedDocksOntoFacesTheHalfTurnSwapsShareTheirKey) {
   // A dock whose free module is not chosen yet (active -1) onto a lone module: on C1 with N, and on the
   // face and N the half turn of the target makes of it, are one predicted state; on C2 it is another.
-  const ModuleSpec& spec = defaultModuleSpec();
-  const ModuleSymmetryGroup group = deriveModuleSymmetry(spec);
-  const StateKey keys(spec, group, kGrid);
   int half_turn = -1;
   for (int g = 0; g < group.order(); ++g)
     if (group.elements[static_cast<size_t>(g)].axis_sign < 0) half_turn = g;
@@ -247,42 +243,7 @@ TEST(StateKey, PredictedDocksOntoFacesTheHalfTurnSwapsShareTheirKey) {
 
 // The relaxed search's key (module indices kept, attitudes read in the re-described frame) against a brute
 // force over every assignment of elements to the modules.
-Eigen::Vector3d upIn(const ModuleSymmetryGroup& group, int g, const Eigen::Vector3d& up) {
-  return latticeRotations()[static_cast<size_t>(group.elements[static_cast<size_t>(g)].rotation)].cast<double>().transpose() * up;
-}
-
-bool sameUpToElements(const ModuleSymmetryGroup& group, const std::vector<int>& elements, const State& a,
-                      const std::vector<Eigen::Vector3d>& up_a, const State& b, const std::vector<Eigen::Vector3d>& up_b) {
-  const int n = static_cast<int>(a.alpha.size());
-  std::vector<int> pick(static_cast<size_t>(n), 0);
-  while (true) {
-    std::vector<int> g(static_cast<size_t>(n));
-    bool same = a.docks.size() == b.docks.size();
-    for (int u = 0; u < n && same; ++u) {
-      g[static_cast<size_t>(u)] = elements[static_cast<size_t>(pick[static_cast<size_t>(u)])];
-      const int e = g[static_cast<size_t>(u)];
-      same = std::abs(group.elements[static_cast<size_t>(e)].axis_sign * a.alpha[static_cast<size_t>(u)] - b.alpha[static_cast<size_t>(u)]) < 1e-9 &&
-             (upIn(group, e, up_a[static_cast<size_t>(u)]) - up_b[static_cast<size_t>(u)]).norm() < 1e-9;
-    }
-    if (same) {
-      const std::vector<LabelledDock> mapped = applySymmetries(group, a.docks, g);
-      for (const LabelledDock& d : mapped) {
-        bool found = false;
-        for (const LabelledDock& e : b.docks) found = found || (e.active == d.active && e.passive == d.passive && e.label == d.label);
-        same = same && found;
-      }
-      if (same) return true;
-    }
-    int u = 0;
-    while (u < n && ++pick[static_cast<size_t>(u)] == static_cast<int>(elements.size())) pick[static_cast<size_t>(u++)] = 0;
-    if (u == n) return false;
-  }
-}
-
-TEST(StateKey, RelaxedKeyMergesExactlyTheRedescribedStates) {
-  const ModuleSpec& spec = defaultModuleSpec();
-  const ModuleSymmetryGroup group = deriveModuleSymmetry(spec);
-  const StateKey keys(spec, group, kGrid);
+TEST_F(StateKeys, RelaxedKeyMergesExactlyTheRedescribedStates) {
   const unsigned seed = 11;
   std::mt19937_64 rng(seed);
   // Attitudes: the lattice's six directions and a tilted one (a settled rest).
@@ -297,6 +258,7 @@ TEST(StateKey, RelaxedKeyMergesExactlyTheRedescribedStates) {
     for (int u = 0; u < n; ++u) up_a.push_back(ups[std::uniform_int_distribution<size_t>(0, ups.size() - 1)(rng)]);
     // b: a near miss (or a itself, or a's attitude of one module changed), re-described at random.
     State b = trial % 3 == 0 ? a : nearMiss(spec, a, rng);
+    b.inert = a.inert;  // inert by index: fixed in one search, and not in this key
     std::vector<Eigen::Vector3d> up_b = up_a;
     if (trial % 5 == 1) up_b[std::uniform_int_distribution<size_t>(0, static_cast<size_t>(n - 1))(rng)] = ups[std::uniform_int_distribution<size_t>(0, ups.size() - 1)(rng)];
     std::vector<int> g(static_cast<size_t>(n));
@@ -309,7 +271,9 @@ TEST(StateKey, RelaxedKeyMergesExactlyTheRedescribedStates) {
       up_c[static_cast<size_t>(u)] = upIn(group, g[static_cast<size_t>(u)], up_b[static_cast<size_t>(u)]);
     }
     std::shuffle(c.docks.begin(), c.docks.end(), rng);
-    const bool brute = sameUpToElements(group, keys.elements(), a, up_a, c, up_c);
+    std::vector<int> identity(static_cast<size_t>(n));
+    std::iota(identity.begin(), identity.end(), 0);
+    const bool brute = mapsOnto(group, keys.elements(), a, c, identity, &up_a, &up_c);
     (brute ? same : different)++;
     const bool keyed = keys.redescribed(connectionsOf(a.docks), a.alpha, up_a) == keys.redescribed(connectionsOf(c.docks), c.alpha, up_c);
     EXPECT_EQ(keyed, brute) << "seed " << seed << " trial " << trial << " brute force says " << (brute ? "the same" : "different")
