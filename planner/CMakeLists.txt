@@ -18,9 +18,8 @@ target_sources(m2r_planner PRIVATE src/drive_planner.cpp src/joint_planner.cpp)
 # with yaml-cpp (JSON is YAML), whose line numbers name the offending value.
 target_sources(m2r_planner PRIVATE src/plan.cpp src/replay.cpp)
 target_link_libraries(m2r_planner PRIVATE yaml-cpp nlohmann_json::nlohmann_json fcl)
-# Docking from the floor, the mapping bound, the search's state keys and the sequence search (floor_docking.hpp,
-# dock_mapping.hpp, state_key.hpp, sequence.hpp).
-target_sources(m2r_planner PRIVATE src/floor_docking.cpp src/dock_mapping.cpp src/state_key.cpp src/sequence.cpp)
+# Docking from the floor, the mapping bound and the sequence search (floor_docking.hpp, sequence.hpp).
+target_sources(m2r_planner PRIVATE src/floor_docking.cpp src/dock_mapping.cpp src/sequence.cpp)
 target_include_directories(m2r_planner PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 # OMPL's headers stay private (src/ only); its library is linked by path so that the exported package

@@ -18,7 +18,6 @@
 #include "m2r/planner/dock_mapping.hpp"
 #include "m2r/planner/floor_docking.hpp"
 #include "m2r/planner/replay.hpp"
-#include "m2r/planner/state_key.hpp"
 #include "m2r/planner/world_collision.hpp"
 #include "m2r/planner/world_state.hpp"
 #include "m2r/topology/docking.hpp"
@@ -115,7 +114,7 @@ class Search {
  public:
   Search(const Scene& start, const Scene& goal, const PlanRequest& request, bool use_heuristic, bool relaxed = false)
       : start_(start), goal_(goal), req_(request), use_h_(use_heuristic), relaxed_(relaxed), t0_(Clock::now()),
-        spec_(*start.spec), group_(deriveModuleSymmetry(*start.spec)), keys_(spec_, group_, request.joint_grid),
+        spec_(*start.spec), group_(deriveModuleSymmetry(*start.spec)),
         checker_(*start.spec, start.floor, start.obstacles) {}
 
   PlanResult run();
@@ -161,6 +160,8 @@ class Search {
 
   // --- the combinatorial layer ---------------------------------------------------------------------------
   std::string stateKey(const std::vector<Connection>& connections, const std::vector<double>& alpha) const;
+  std::string labelledKey(const std::vector<Connection>& connections, const std::vector<double>& alpha) const;
+  std::string relabelledKey(const std::vector<Connection>& connections, const std::vector<double>& alpha) const;
   std::string nodeKey(const WorldState& world) const;
   int heuristic(const std::vector<Connection>& connections);
   void expand(int index);
@@ -192,7 +193,6 @@ class Search {
   Clock::time_point t0_;
   const ModuleSpec& spec_;
   ModuleSymmetryGroup group_;
-  StateKey keys_;  // duplicate detection (state_key.hpp)
   WorldCollisionChecker checker_;
   std::unique_ptr<DockMapper> mapper_;
   WorldState goal_world_;
@@ -256,22 +256,99 @@ class Search {
   int wide_queries_ = 0;      // PlanResult::wide_queries
 };
 
-// The full search's key: up to relabelling and re-description (state_key.hpp).
 std::string Search::stateKey(const std::vector<Connection>& connections, const std::vector<double>& alpha) const {
-  return keys_.relabelled(connections, alpha, inert_);
+  return relaxed_ ? labelledKey(connections, alpha) : relabelledKey(connections, alpha);
 }
 
-// The key of an evaluated state. The relaxed search keeps module indices (which index docks decides which
-// part stays put at a later rest) and adds every module's attitude up to its yaw (world up in the module
-// frame): without it two states of the same docks and angles whose assemblies rest in different attitudes
-// would be one, and a state the full search reaches could be missed. Both merge re-described states.
+std::string Search::labelledKey(const std::vector<Connection>& connections, const std::vector<double>& alpha) const {
+  std::vector<std::array<int, 4>> docks;
+  for (const Connection& c : connections) docks.push_back({c.active, c.passive, c.face, c.orientation});
+  std::sort(docks.begin(), docks.end());
+  std::string key;
+  key.reserve(docks.size() * 8 + alpha.size() * 4);
+  for (const auto& d : docks) {
+    for (int v : d) appendInt(key, v);
+    key += ';';
+  }
+  key += '|';
+  // The joint grid (and any start angle) to 1e-6 rad.
+  for (double a : alpha) appendInt(key, std::llround(a * 1e6));
+  return key;
+}
+
+// Each tree written from its root (the one module whose C0 is free) down, a module as its angle (and 'i' when
+// inert) followed by what is docked at each of its passive faces in face order (face, N, the child's text):
+// modules are identical, so two states that differ only in which module is where get one text. A dock's
+// predicted child (active -1, any free module) is '?'. A component with a cycle (a ring: every C0 is used,
+// so there is no root) is written with its module indices, as labelledKey() writes everything. The module's
+// symmetry group is not applied: mirror images stay two keys, which costs search but never a plan.
+std::string Search::relabelledKey(const std::vector<Connection>& connections, const std::vector<double>& alpha) const {
+  const int n = static_cast<int>(alpha.size());
+  const int nf = static_cast<int>(spec_.faces.size());
+  std::vector<int> child(static_cast<size_t>(n * nf), -2), orientation(static_cast<size_t>(n * nf), 0);
+  std::vector<char> c0_used(static_cast<size_t>(n), 0), written(static_cast<size_t>(n), 0);
+  for (const Connection& c : connections) {
+    const size_t slot = static_cast<size_t>(c.passive * nf + c.face);
+    child[slot] = c.active;
+    orientation[slot] = c.orientation;
+    if (c.active >= 0) c0_used[static_cast<size_t>(c.active)] = 1;
+  }
+  const std::function<void(int, std::string&)> write = [&](int u, std::string& out) {
+    written[static_cast<size_t>(u)] = 1;
+    out += '(';
+    appendInt(out, std::llround(alpha[static_cast<size_t>(u)] * 1e6));
+    if (inert(u)) out += 'i';
+    for (int f = 0; f < nf; ++f) {
+      const size_t slot = static_cast<size_t>(u * nf + f);
+      if (child[slot] == -2) continue;
+      out += 'f';
+      appendInt(out, f);
+      appendInt(out, orientation[slot]);
+      if (child[slot] < 0) {
+        out += "?";
+      } else {
+        write(child[slot], out);
+      }
+    }
+    out += ')';
+  };
+  std::vector<std::string> trees;
+  for (int u = 0; u < n; ++u) {
+    if (c0_used[static_cast<size_t>(u)]) continue;
+    trees.emplace_back();
+    write(u, trees.back());
+  }
+  std::sort(trees.begin(), trees.end());
+  std::string key;
+  for (const std::string& t : trees) key += t;
+  // The rings' modules, if any, by index.
+  std::vector<Connection> rest;
+  for (const Connection& c : connections)
+    if (!written[static_cast<size_t>(c.passive)]) rest.push_back(c);
+  if (!rest.empty()) {
+    std::vector<double> ring_alpha;
+    for (int u = 0; u < n; ++u) ring_alpha.push_back(written[static_cast<size_t>(u)] ? 0.0 : alpha[static_cast<size_t>(u)]);
+    key += '#';
+    key += labelledKey(rest, ring_alpha);
+  }
+  return key;
+}
+
+// The key of an evaluated state. The relaxed search adds every module's attitude up to its yaw (world up in
+// the module frame): without it two states of the same docks and angles whose assemblies rest in different
+// attitudes would be one, and a state the full search reaches could be missed.
 std::string Search::nodeKey(const WorldState& world) const {
   std::vector<double> a;
   for (const WorldModule& m : world.modules) a.push_back(m.alpha);
-  if (!relaxed_) return stateKey(world.connections, a);
-  std::vector<Eigen::Vector3d> up;
-  for (const WorldModule& m : world.modules) up.push_back(m.T_world_module.linear().transpose().col(2));
-  return keys_.redescribed(world.connections, a, up);
+  std::string key = stateKey(world.connections, a);
+  if (relaxed_) {
+    key += '^';
+    for (const WorldModule& m : world.modules) {
+      const Eigen::Vector3d up = m.T_world_module.linear().transpose().col(2);
+      for (int i = 0; i < 3; ++i) appendInt(key, std::llround(up[i] * 1e6));
+    }
+  }
+  return key;
 }
 
 int Search::heuristic(const std::vector<Connection>& connections) {

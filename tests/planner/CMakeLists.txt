@@ -10,10 +10,10 @@ m2r_add_test(planner_joint_planner_test SOURCES joint_planner_test.cpp LIBS m2r:
 # Plans and replay.
 m2r_add_test(planner_plan_test SOURCES plan_test.cpp LIBS m2r::planner)
 m2r_add_test(planner_replay_test SOURCES replay_test.cpp LIBS m2r::planner)
-# Floor docking, mapping bound, state keys, sequence search.
+# Floor docking, mapping bound, sequence search.
 m2r_add_test(planner_floor_docking_test SOURCES floor_docking_test.cpp LIBS m2r::planner)
 m2r_add_test(planner_dock_mapping_test SOURCES dock_mapping_test.cpp LIBS m2r::planner)
-m2r_add_test(planner_state_key_test SOURCES state_key_test.cpp LIBS m2r::planner)
-# The brute-force comparisons with four modules (uniform cost expands up to 70 states) take 0.2-0.9 s each in
-# Release since the state key merges re-described states (planner/state_key.hpp), so they stay unit.
-m2r_add_test(planner_sequence_test SOURCES sequence_test.cpp LIBS m2r::planner TIMEOUT 60)
+# The brute-force comparisons with four modules (uniform cost expands up to 390 states; about 10 s in
+# Release, ten times that under the sanitizers) are label slow; the two- and three-module comparison stays unit.
+m2r_add_test(planner_sequence_test SOURCES sequence_test.cpp LIBS m2r::planner TIMEOUT 60
+             GROUP "*BruteForce*" slow 120)

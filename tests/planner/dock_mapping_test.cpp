@@ -2,8 +2,6 @@
 // assignment, and the isomorphism used for a plan's mapping.
 #include "m2r/planner/dock_mapping.hpp"
 
-#include "planner_test_util.hpp"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -18,6 +16,45 @@ struct Fixture {
   std::vector<int> passive = passiveFaces(spec);
   int faces() const { return static_cast<int>(spec.faces.size()); }
 };
+
+// A random forest of n modules: module i (in a random labelling) docks its active face onto a free passive
+// face of an earlier module with probability `p_dock`, with a random allowed N.
+std::vector<LabelledDock> randomForest(const Fixture& fx, int n, double p_dock, std::mt19937_64& rng) {
+  std::vector<int> label(static_cast<size_t>(n));
+  std::iota(label.begin(), label.end(), 0);
+  std::shuffle(label.begin(), label.end(), rng);
+  std::vector<std::vector<char>> used(static_cast<size_t>(n), std::vector<char>(fx.spec.faces.size(), 0));
+  std::vector<LabelledDock> docks;
+  std::uniform_real_distribution<double> u01(0, 1);
+  for (int i = 1; i < n; ++i) {
+    if (u01(rng) >= p_dock) continue;
+    std::vector<std::pair<int, int>> free;
+    for (int j = 0; j < i; ++j)
+      for (int f : fx.passive)
+        if (!used[static_cast<size_t>(j)][static_cast<size_t>(f)]) free.push_back({j, f});
+    const auto [j, f] = free[std::uniform_int_distribution<size_t>(0, free.size() - 1)(rng)];
+    used[static_cast<size_t>(j)][static_cast<size_t>(f)] = 1;
+    const auto& ns = fx.spec.face(f).orientations;
+    const int N = ns[std::uniform_int_distribution<size_t>(0, ns.size() - 1)(rng)];
+    docks.push_back({label[static_cast<size_t>(i)], label[static_cast<size_t>(j)], {f, N}});
+  }
+  return docks;
+}
+
+// The same configuration relabelled by a random permutation and re-described by random symmetry elements.
+std::vector<LabelledDock> scramble(const Fixture& fx, int n, const std::vector<LabelledDock>& docks, std::mt19937_64& rng) {
+  std::vector<int> perm(static_cast<size_t>(n)), g(static_cast<size_t>(n));
+  std::iota(perm.begin(), perm.end(), 0);
+  std::shuffle(perm.begin(), perm.end(), rng);
+  for (int& e : g) e = std::uniform_int_distribution<int>(0, fx.group.order() - 1)(rng);
+  std::vector<LabelledDock> out = applySymmetries(fx.group, docks, g);
+  for (LabelledDock& d : out) {
+    d.active = perm[static_cast<size_t>(d.active)];
+    d.passive = perm[static_cast<size_t>(d.passive)];
+  }
+  std::shuffle(out.begin(), out.end(), rng);
+  return out;
+}
 
 // The relaxed assignment with every module that keeps no dock moved to a goal module nobody else uses:
 // kept docks are unchanged, and the result is a bijection unless two kept groups overlap.
@@ -54,8 +91,8 @@ TEST(DockMapping, RelaxedBoundIsAtLeastTheExactKeptCount) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     std::mt19937_64 rng(seed);
     const int n = 2 + static_cast<int>(seed % 4);  // 2..5
-    const auto current = test::randomForest(fx.spec, n, 0.8, rng);
-    const auto goal = test::randomForest(fx.spec, n, 0.9, rng);
+    const auto current = randomForest(fx, n, 0.8, rng);
+    const auto goal = randomForest(fx, n, 0.9, rng);
     DockMapper mapper(fx.group, fx.faces(), n, goal);
     const int relaxed = mapper.keptRelaxed(current);
     const int exact = keptExactBruteForce(fx.group, n, current, goal);
@@ -85,8 +122,8 @@ TEST(DockMapping, IdenticalConfigurationsGiveZero) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     std::mt19937_64 rng(seed);
     const int n = 1 + static_cast<int>(seed % 10);  // 1..10
-    const auto goal = test::randomForest(fx.spec, n, 0.85, rng);
-    const auto current = test::scramble(fx.group, n, goal, rng).docks;
+    const auto goal = randomForest(fx, n, 0.85, rng);
+    const auto current = scramble(fx, n, goal, rng);
     DockMapper mapper(fx.group, fx.faces(), n, goal);
     EXPECT_EQ(mapper.keptRelaxed(current), static_cast<int>(goal.size()));
     EXPECT_EQ(mapper.lowerBound(current), 0);
@@ -104,8 +141,8 @@ TEST(DockMapping, IsomorphismExactlyWhenBruteForceKeepsEverything) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     std::mt19937_64 rng(seed);
     const int n = 2 + static_cast<int>(seed % 3);  // 2..4: small enough for many isomorphic pairs
-    const auto current = test::randomForest(fx.spec, n, 1.0, rng);
-    const auto goal = test::randomForest(fx.spec, n, 1.0, rng);
+    const auto current = randomForest(fx, n, 1.0, rng);
+    const auto goal = randomForest(fx, n, 1.0, rng);
     const int exact = keptExactBruteForce(fx.group, n, current, goal);
     const bool same = exact == static_cast<int>(goal.size()) && current.size() == goal.size();
     const auto iso = findIsomorphism(fx.group, fx.faces(), n, current, goal);
@@ -126,8 +163,8 @@ TEST(DockMapping, OneDockChangesTheBoundByAtMostOne) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     std::mt19937_64 rng(seed);
     const int n = 2 + static_cast<int>(seed % 8);
-    const auto goal = test::randomForest(fx.spec, n, 0.9, rng);
-    auto current = test::randomForest(fx.spec, n, 0.9, rng);
+    const auto goal = randomForest(fx, n, 0.9, rng);
+    auto current = randomForest(fx, n, 0.9, rng);
     if (current.empty()) continue;
     DockMapper mapper(fx.group, fx.faces(), n, goal);
     const int with = mapper.keptRelaxed(current);
@@ -159,7 +196,7 @@ TEST(DockMapping, RingsAreMatchedByCuttingTheCycle) {
   for (std::uint64_t seed = 1; seed <= 50; ++seed) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     std::mt19937_64 rng(seed);
-    const auto current = test::scramble(fx.group, 4, ring, rng).docks;
+    const auto current = scramble(fx, 4, ring, rng);
     const auto iso = findIsomorphism(fx.group, fx.faces(), 4, current, ring);
     ASSERT_TRUE(iso.has_value());
     EXPECT_EQ(keptDocks(fx.group, current, ring, *iso), 4);

@@ -1,9 +1,8 @@
 #pragma once
-// Scene builders and random configurations shared by the planner tests, the sequence-search profiling
-// driver and the planning benchmark's upright draw (benchmarks/plan_search_profile.cpp and
-// plan_benchmark.cpp, which add tests/planner to its include path as m2r_bench_dynamics does with
-// tests/dynamics): the random start/goal pairs it profiles must be the ones tests/planner/sequence_test.cpp
-// plans, so they are built by one copy of the code. Header only, no gtest.
+// Scene builders shared by the planner tests, the sequence-search profiling driver and the planning
+// benchmark's upright draw (benchmarks/plan_search_profile.cpp and plan_benchmark.cpp, which add tests/planner to its include path as m2r_bench_dynamics
+// does with tests/dynamics): the random start/goal pairs it profiles must be the ones
+// tests/planner/sequence_test.cpp plans, so they are built by one copy of the code. Header only, no gtest.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <memory>
@@ -13,8 +12,6 @@
 #include <string>
 #include <functional>
 #include <map>
-#include <numeric>
-#include <algorithm>
 #include <utility>
 #include <vector>
 
@@ -198,54 +195,6 @@ inline void forEachFeasibleTree(int n, const std::function<void(const Assembly&)
     }
   };
   runEnumeration(e, shards, opt, cb);
-}
-
-/// A random forest of n modules: module i (in a random labelling) docks its active face onto a free passive
-/// face of an earlier module with probability `p_dock`, with a random allowed N.
-inline std::vector<LabelledDock> randomForest(const ModuleSpec& spec, int n, double p_dock, std::mt19937_64& rng) {
-  const std::vector<int> passive = passiveFaces(spec);
-  std::vector<int> label(static_cast<size_t>(n));
-  std::iota(label.begin(), label.end(), 0);
-  std::shuffle(label.begin(), label.end(), rng);
-  std::vector<std::vector<char>> used(static_cast<size_t>(n), std::vector<char>(spec.faces.size(), 0));
-  std::vector<LabelledDock> docks;
-  std::uniform_real_distribution<double> u01(0, 1);
-  for (int i = 1; i < n; ++i) {
-    if (u01(rng) >= p_dock) continue;
-    std::vector<std::pair<int, int>> free;
-    for (int j = 0; j < i; ++j)
-      for (int f : passive)
-        if (!used[static_cast<size_t>(j)][static_cast<size_t>(f)]) free.push_back({j, f});
-    const auto [j, f] = free[std::uniform_int_distribution<size_t>(0, free.size() - 1)(rng)];
-    used[static_cast<size_t>(j)][static_cast<size_t>(f)] = 1;
-    const auto& ns = spec.face(f).orientations;
-    const int N = ns[std::uniform_int_distribution<size_t>(0, ns.size() - 1)(rng)];
-    docks.push_back({label[static_cast<size_t>(i)], label[static_cast<size_t>(j)], {f, N}});
-  }
-  return docks;
-}
-
-/// A configuration relabelled by a random permutation and re-described by random symmetry elements: the
-/// docks, and module u's new index perm[u] and element element[u].
-struct Scrambled {
-  std::vector<LabelledDock> docks;
-  std::vector<int> perm, element;
-};
-inline Scrambled scramble(const ModuleSymmetryGroup& group, int n, const std::vector<LabelledDock>& docks,
-                          std::mt19937_64& rng) {
-  Scrambled s;
-  s.perm.resize(static_cast<size_t>(n));
-  s.element.resize(static_cast<size_t>(n));
-  std::iota(s.perm.begin(), s.perm.end(), 0);
-  std::shuffle(s.perm.begin(), s.perm.end(), rng);
-  for (int& e : s.element) e = std::uniform_int_distribution<int>(0, group.order() - 1)(rng);
-  s.docks = applySymmetries(group, docks, s.element);
-  for (LabelledDock& d : s.docks) {
-    d.active = s.perm[static_cast<size_t>(d.active)];
-    d.passive = s.perm[static_cast<size_t>(d.passive)];
-  }
-  std::shuffle(s.docks.begin(), s.docks.end(), rng);
-  return s;
 }
 
 }  // namespace m2r::planner::test
