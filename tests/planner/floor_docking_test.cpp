@@ -68,22 +68,23 @@ TEST(FloorDocking, UprightHeightIsTheWheelHeight) {
 // re-described by M²rBot's half turn (frame M·G) is not upright and has its wheels on top. Two states that
 // differ by such a re-description rest, hold and move differently on the floor.
 TEST(FloorDocking, TheHalfTurnPutsTheWheelsOnTop) {
-  const ModuleSymmetryGroup group = deriveModuleSymmetry(*spec());
+  const std::shared_ptr<const ModuleSpec> m2rbot = spec();  // held: the loop below reads its wheels
+  const ModuleSymmetryGroup group = deriveModuleSymmetry(*m2rbot);
   int half_turn = -1;
   for (int g = 0; g < group.order(); ++g)
     if (group.elements[static_cast<size_t>(g)].axis_sign < 0) half_turn = g;
   ASSERT_GE(half_turn, 0) << "M²rBot's group has the half turn about y";
   const Eigen::Matrix3d G = latticeRotations()[static_cast<size_t>(group.elements[static_cast<size_t>(half_turn)].rotation)].cast<double>();
-  const Eigen::Isometry3d T = uprightPose(*spec(), Pose2(0.1, 0.2, 0.3));
+  const Eigen::Isometry3d T = uprightPose(*m2rbot, Pose2(0.1, 0.2, 0.3));
   Eigen::Isometry3d T_redescribed = T;
   T_redescribed.linear() = T.linear() * G;
   EXPECT_TRUE(isUpright(T));
   EXPECT_FALSE(isUpright(T_redescribed));
-  // The wheel contacts of each description, in the world: on the floor for the upright one, 0.104 m up for
-  // the other (the same physical points of the boxes, other points as wheels).
-  for (const WheelContact& w : spec()->wheels.contacts) {
+  // The wheel contacts in the world: on the floor for the upright description, 0.104 m up, on top of the
+  // module, for the re-described one.
+  for (const WheelContact& w : m2rbot->wheels.contacts) {
     EXPECT_NEAR((T * w.point).z(), 0.0, 1e-12) << w.name;
-    EXPECT_NEAR((T_redescribed * w.point).z(), 2 * uprightActiveFaceHeight(*spec()), 1e-12) << w.name;
+    EXPECT_NEAR((T_redescribed * w.point).z(), 2 * uprightActiveFaceHeight(*m2rbot), 1e-12) << w.name;
   }
 }
 
