@@ -387,7 +387,8 @@ int main(int argc, char** argv) {
     }
     auto pct = [](int a, int b) { return b ? fmt(100.0 * a / b, 0) + " %" : std::string("-"); };
     std::cout << "| " << n << " | " << runs.size() << " | " << planned << " (" << pct(planned, static_cast<int>(runs.size())) << ") | "
-              << unreachable << " | " << decided << " (" << pct(decided, static_cast<int>(runs.size())) << ") | " << fmt(quantile(t, 0.5)) << " | " << fmt(quantile(t, 0.95)) << " | "
+              << unreachable << " | " << decided << " (" << pct(decided, static_cast<int>(runs.size())) << ") | "
+              << fmt(quantile(t, 0.5)) << " | " << fmt(quantile(t, 0.95)) << " | "
               << (with_bound ? fmt(ratio_bound / with_bound, 2) : "-") << " | " << pct(at_bound, planned) << " | "
               << pct(optimal, planned) << " | " << (planned ? fmt(ratio_naive / planned, 2) : "-") << " | "
               << fmt(quantile(dur, 0.5), 1) << " | " << pct(clean, planned) << " |\n";

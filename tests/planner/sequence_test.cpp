@@ -517,6 +517,20 @@ std::vector<PlanResult> planWithSettings(const std::string& from, const std::str
   return results;
 }
 
+/// The first pair of kBudgetPairs planned with `set` applied to a quick request must be refused with
+/// std::invalid_argument naming `field` (`what` names the bad value in the failure).
+void expectRefused(const std::string& field, const std::string& what, const std::function<void(PlanRequest&)>& set) {
+  const Scene start = enumeratedScene(kBudgetPairs[0].first, "start"), goal = enumeratedScene(kBudgetPairs[0].second, "goal");
+  PlanRequest req = quickRequest(1);
+  set(req);
+  try {
+    (void)planReconfiguration(start, goal, req);
+    ADD_FAILURE() << what << " accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+  }
+}
+
 // Joint paths whose straight line passes a state at which the assembly cannot stand get a share of OMPL's
 // budget (PlanRequest::toppling_budget). On these four-module pairs (count budgets: the same search on
 // every machine) the rule cuts some queries, and the search evaluates the same successors and returns
@@ -535,17 +549,8 @@ TEST(Sequence, ToppledStraightLinesGetAShareOfTheJointBudget) {
     EXPECT_EQ(results[1].evaluated, results[0].evaluated);
   }
   // A share outside [0, 1] is refused, naming the field.
-  const Scene start = enumeratedScene("n4-tree:--0-01------", "start"), goal = enumeratedScene("n4-tree:--1-01------", "goal");
-  for (const double bad : {-0.1, 1.5, std::nan("")}) {
-    PlanRequest req = quickRequest(1);
-    req.toppling_budget = bad;
-    try {
-      (void)planReconfiguration(start, goal, req);
-      ADD_FAILURE() << "toppling_budget " << bad << " accepted";
-    } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find("toppling_budget"), std::string::npos) << e.what();
-    }
-  }
+  for (const double bad : {-0.1, 1.5, std::nan("")})
+    expectRefused("toppling_budget", "toppling_budget " + std::to_string(bad), [bad](PlanRequest& r) { r.toppling_budget = bad; });
 }
 
 // Joint paths of components with more than PlanRequest::full_budget_joints joints get toppling_budget of
@@ -564,15 +569,7 @@ TEST(Sequence, WideJointQueriesGetAShareOfTheJointBudget) {
     EXPECT_GT(results[1].wide_queries, 0);
     EXPECT_GE(results[1].plan.docks + results[1].plan.undocks, results[0].plan.docks + results[0].plan.undocks);
   }
-  const Scene start = enumeratedScene("n4-tree:--0-01------", "start"), goal = enumeratedScene("n4-tree:--1-01------", "goal");
-  PlanRequest req = quickRequest(1);
-  req.full_budget_joints = -1;
-  try {
-    (void)planReconfiguration(start, goal, req);
-    ADD_FAILURE() << "full_budget_joints -1 accepted";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("full_budget_joints"), std::string::npos) << e.what();
-  }
+  expectRefused("full_budget_joints", "full_budget_joints -1", [](PlanRequest& r) { r.full_budget_joints = -1; });
 }
 
 // The snake of examples/ rolls every other module a quarter turn about the chain: such a module can
