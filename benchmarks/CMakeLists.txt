@@ -61,3 +61,13 @@ endif()
 # of 5 ultrasonic rays per module, 100 to 30 000 wandering modules.
 add_executable(m2r_bench_swarm_physics bench_swarm_physics.cpp)
 target_link_libraries(m2r_bench_swarm_physics PRIVATE m2r::swarm benchmark::benchmark TBB::tbb)
+
+# World collision on 50 free modules beside FCL's own broadphase on the same boxes (docs/performance.md,
+# "World collision"): m2r_bench_world_collision.
+add_executable(m2r_bench_world_collision world_collision_bench.cpp)
+target_link_libraries(m2r_bench_world_collision PRIVATE m2r::planner fcl benchmark::benchmark)
+if(M2R_BUILD_TESTS)
+  # A smoke run: every query a few times (times are not checked: they belong to the benchmark).
+  add_test(NAME world_collision_benchmark_smoke COMMAND m2r_bench_world_collision --benchmark_min_time=0.01)
+  set_tests_properties(world_collision_benchmark_smoke PROPERTIES LABELS slow TIMEOUT 120)
+endif()

@@ -5,7 +5,6 @@
 // world with the group moving.
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <map>
 #include <random>
 
@@ -448,9 +447,11 @@ TEST(WorldCollision, GroupProbeKeepsARigidPairThatCollides) {
   EXPECT_GT(modules, 25);
 }
 
-TEST(WorldCollision, FiftyModulesQuickly) {
-  // 50 modules on a 2.5 x 2.5 m grid, 0.3 m apart (no collision), the planner's pattern: one module moves,
-  // check the moving one, and the whole world.
+TEST(WorldCollision, FiftyModulesTheThreeQueriesAgree) {
+  // 50 modules on a 2.5 x 2.5 m grid, 0.3 m apart (no collision), the planner's pattern: one module moves
+  // (up to 0.25 m and 1.25 rad, so that it often meets a neighbour, dips U_b below the floor or leaves it), and the moving one is
+  // checked three ways: the whole world, check() with it as the moving module, and checkModuleAt with it
+  // ignored and placed again. They must agree at every pose. (How fast each is: benchmarks/world_collision_bench.cpp.)
   std::vector<Eigen::Isometry3d> poses;
   for (int i = 0; i < 50; ++i) poses.push_back(upright(-1.0 + 0.3 * (i % 7), -1.0 + 0.3 * (i / 7)));
   WorldState w = freeModules(poses, FloorSpec{2.5, 2.5});
@@ -458,34 +459,32 @@ TEST(WorldCollision, FiftyModulesQuickly) {
   ASSERT_FALSE(checker.check(w).collision);
   const std::uint64_t seed = 5;
   std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> u(-0.05, 0.05);
-  const int rounds = 2000;
-  int hits = 0;
-  const auto t0 = std::chrono::steady_clock::now();
-  for (int k = 0; k < rounds; ++k) {
+  std::uniform_real_distribution<double> u(-0.25, 0.25);
+  std::map<WorldContact, int> seen;
+  for (int k = 0; k < 2000; ++k) {
     const int m = k % 50;
-    w.modules[m].T_world_module = upright(poses[m].translation().x() + u(rng), poses[m].translation().y() + u(rng), 20 * u(rng));
-    w.modules[m].alpha = 20 * u(rng);
-    hits += checker.check(w).collision;
+    const Eigen::Isometry3d T = upright(poses[m].translation().x() + u(rng), poses[m].translation().y() + u(rng), 5 * u(rng));
+    const double alpha = 5 * u(rng);
+    w.modules[m].T_world_module = T;
+    w.modules[m].alpha = alpha;
+    const WorldCollisionResult full = checker.check(w);
+    const WorldCollisionResult moving = checker.check(w, {.moving = {m}});
+    const WorldCollisionResult at = checker.checkModuleAt(w, T, alpha, {m});
+    ASSERT_EQ(full.collision, moving.collision) << "seed " << seed << ", round " << k << ", module " << m << ": " << full.what << " | " << moving.what;
+    ASSERT_EQ(moving.collision, at.collision) << "seed " << seed << ", round " << k << ", module " << m << ": " << moving.what << " | " << at.what;
+    ASSERT_EQ(moving.contact, at.contact) << "seed " << seed << ", round " << k << ": " << moving.what << " | " << at.what;
+    ++seen[moving.contact];
+    w.modules[m].T_world_module = poses[m];
+    w.modules[m].alpha = 0;
   }
-  const double full = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / rounds;
-  const auto t1 = std::chrono::steady_clock::now();
-  for (int k = 0; k < rounds; ++k) {
-    const int m = k % 50;
-    w.modules[m].T_world_module = upright(poses[m].translation().x() + u(rng), poses[m].translation().y() + u(rng), 20 * u(rng));
-    hits += checker.check(w, {.moving = {m}}).collision;
-  }
-  const double moving = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count() / rounds;
-  const auto t2 = std::chrono::steady_clock::now();
-  for (int k = 0; k < rounds; ++k)
-    hits += checker.checkModuleAt(w, upright(2 * u(rng), 2 * u(rng), 60 * u(rng)), 0.0, {}).collision;
-  const double probe = std::chrono::duration<double>(std::chrono::steady_clock::now() - t2).count() / rounds;
-  std::printf("50 modules: check %.1f us, check(moving one) %.1f us, checkModuleAt %.1f us (seed %llu, %d hits)\n",
-              1e6 * full, 1e6 * moving, 1e6 * probe, static_cast<unsigned long long>(seed), hits);
-  // Generous bounds (a loaded 2-core machine, sanitizer builds): the planner calls these thousands of times.
-  EXPECT_LT(full, 2e-3);
-  EXPECT_LT(moving, 1e-3);
-  EXPECT_LT(probe, 1e-3);
+  std::printf("seed %llu: %d free, %d against a module, %d below the floor, %d outside it\n",
+              static_cast<unsigned long long>(seed), seen[WorldContact::None], seen[WorldContact::Modules],
+              seen[WorldContact::BelowFloor], seen[WorldContact::OutsideFloor]);
+  // The draws reach every kind of contact a module can have here (no obstacles), and free floor.
+  EXPECT_GT(seen[WorldContact::None], 100);
+  EXPECT_GT(seen[WorldContact::Modules], 100);
+  EXPECT_GT(seen[WorldContact::BelowFloor], 100);
+  EXPECT_GT(seen[WorldContact::OutsideFloor], 10);
 }
 
 }  // namespace
