@@ -18,7 +18,7 @@ struct RandomAssemblyRequest {
   bool chain = false;
   /// Pose of the base; default upright on the floor.
   bool random_base_pose = false;
-  std::shared_ptr<const ModuleSpec> spec;  ///< nullptr: the built-in M²rBot
+  std::shared_ptr<const ModuleSpec> spec = nullptr;  ///< nullptr: the built-in M²rBot
 };
 
 /// A random tree assembly with every module in its own lattice cell (grown one module at a time).
