@@ -48,7 +48,7 @@ if(M2R_BUILD_TESTS)
   # Bad flags, an unwritable log, a --dump directory that cannot be made and an empty --log or --dump path
   # exit 2 with a message, before any planning.
   add_test(NAME plan_benchmark_bad_input
-           COMMAND sh -c "for a in '--relaxed-time-limit nan' '--time-limit nan' '--relaxed-time-limit -1' '--toppling-budget nan' '--toppling-budget 1.5' '--full-budget-joints -1' '--full-budget-joints x' '--log /dev/null/x' '--dump /dev/null/x' '--dump /etc/passwd'; do \
+           COMMAND sh -c "for a in '--relaxed-time-limit nan' '--time-limit nan' '--relaxed-time-limit -1' '--toppling-budget nan' '--toppling-budget 1.5' '--full-budget-joints -1' '--full-budget-joints x' '--joint-time-limit 0' '--joint-time-limit nan' '--drive-time-limit -1' '--drive-time-limit inf' '--log /dev/null/x' '--dump /dev/null/x' '--dump /etc/passwd'; do \
                           $<TARGET_FILE:m2r_bench_plan> --modules 2 --pairs 1 $a 2>&1 | grep -q 'm2r_bench_plan: error: --' || exit 1; \
                           $<TARGET_FILE:m2r_bench_plan> --modules 2 --pairs 1 $a >/dev/null 2>&1; [ $? -eq 2 ] || exit 1; done; \
                           for f in --log --dump; do \

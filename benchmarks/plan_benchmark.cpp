@@ -23,6 +23,7 @@
 //
 //   m2r_bench_plan [--modules 4,6,8,10,12] [--pairs 50] [--seed 1] [--time-limit 10] [--log FILE.jsonl]
 //                  [--enumerate-max 8] [--free-start] [--upright] [--every-undock-variant] [--toppling-budget F] [--full-budget-joints N] [--relaxed-time-limit S]
+//                  [--joint-time-limit S] [--drive-time-limit S]
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 #include <unistd.h>
@@ -213,6 +214,8 @@ int main(int argc, char** argv) {
   double relaxed_time_limit = planner::PlanRequest{}.relaxed_time_limit;
   double toppling_budget = planner::PlanRequest{}.toppling_budget;
   int full_budget_joints = planner::PlanRequest{}.full_budget_joints;
+  double joint_time_limit = planner::PlanRequest{}.joints.time_limit;
+  double drive_time_limit = planner::PlanRequest{}.drive.time_limit;
   std::string log_path, dump_dir;
   bool free_start = false, upright = false, every_undock_variant = false;
   app.add_flag("--upright", upright, "Draw only configurations whose every module stands on its wheels on the floor");
@@ -236,6 +239,10 @@ int main(int argc, char** argv) {
   app.add_option("--full-budget-joints", full_budget_joints,
                  "Joint paths of assemblies with more joints get the toppling share too (PlanRequest::full_budget_joints)")
       ->check(CLI::Range(0, kMaxAssemblyModules));  // more joints than any assembly has: none
+  app.add_option("--joint-time-limit", joint_time_limit, "Seconds of OMPL per joint path (PlanRequest::joints.time_limit)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--drive-time-limit", drive_time_limit, "Seconds of OMPL per drive (PlanRequest::drive.time_limit)")
+      ->check(CLI::PositiveNumber);
   // Bad flags exit 2 with the message, as m2r's do (CLI11_PARSE would exit 105); NaN passes CLI11's range
   // checks, so the seconds are checked here.
   try {
@@ -247,7 +254,9 @@ int main(int argc, char** argv) {
     return 2;
   }
   for (const auto& [flag, value] : {std::pair<const char*, double>{"--time-limit", time_limit},
-                                    std::pair<const char*, double>{"--relaxed-time-limit", relaxed_time_limit}})
+                                    std::pair<const char*, double>{"--relaxed-time-limit", relaxed_time_limit},
+                                    std::pair<const char*, double>{"--joint-time-limit", joint_time_limit},
+                                    std::pair<const char*, double>{"--drive-time-limit", drive_time_limit}})
     if (!std::isfinite(value)) {
       std::cerr << "m2r_bench_plan: error: " << flag << ": expected a finite number of seconds, got " << value << "\n";
       return 2;
@@ -286,7 +295,8 @@ int main(int argc, char** argv) {
                                    {"pairs", pairs},                 {"time_limit", time_limit}, {"enumerate_max", enumerate_max},
                                    {"free_start", free_start}, {"upright", upright},
                                    {"every_undock_variant", every_undock_variant}, {"toppling_budget", toppling_budget},
-                                   {"full_budget_joints", full_budget_joints}};
+                                   {"full_budget_joints", full_budget_joints}, {"joint_time_limit", joint_time_limit},
+                                   {"drive_time_limit", drive_time_limit}};
   if (log) log << header.dump() << "\n";
   std::cout << "m2r_bench_plan: host " << host << ", seed " << seed << ", " << pairs << " pairs per n, time limit " << time_limit
             << " s per plan" << (free_start ? ", starts: n free modules" : "")
@@ -325,6 +335,8 @@ int main(int argc, char** argv) {
       req.every_undock_variant = every_undock_variant;
       req.toppling_budget = toppling_budget;
       req.full_budget_joints = full_budget_joints;
+      req.joints.time_limit = joint_time_limit;
+      req.drive.time_limit = drive_time_limit;
       const auto t0 = std::chrono::steady_clock::now();
       const planner::PlanResult res = planner::planReconfiguration(start, goal, req);
       r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -39,6 +39,8 @@ struct PlanArgs {
   bool every_undock_variant = false;
   double toppling_budget = planner::PlanRequest{}.toppling_budget;
   int full_budget_joints = planner::PlanRequest{}.full_budget_joints;
+  double joint_time_limit = planner::PlanRequest{}.joints.time_limit;
+  double drive_time_limit = planner::PlanRequest{}.drive.time_limit;
 };
 
 planner::SceneLoadOptions sceneOptions(const std::string& module_file) {
@@ -65,6 +67,8 @@ std::string commandLine(const PlanArgs& a) {
   if (a.toppling_budget != planner::PlanRequest{}.toppling_budget) s += " --toppling-budget " + formatNumber(a.toppling_budget);
   if (a.full_budget_joints != planner::PlanRequest{}.full_budget_joints)
     s += " --full-budget-joints " + std::to_string(a.full_budget_joints);
+  if (a.joint_time_limit != planner::PlanRequest{}.joints.time_limit) s += " --joint-time-limit " + formatNumber(a.joint_time_limit);
+  if (a.drive_time_limit != planner::PlanRequest{}.drive.time_limit) s += " --drive-time-limit " + formatNumber(a.drive_time_limit);
   return s;
 }
 
@@ -85,6 +89,8 @@ int runPlan(const PlanArgs& args) {
   request.every_undock_variant = args.every_undock_variant;
   request.toppling_budget = args.toppling_budget;
   request.full_budget_joints = args.full_budget_joints;
+  request.joints.time_limit = args.joint_time_limit;
+  request.drive.time_limit = args.drive_time_limit;
   const planner::PlanResult result = planner::planReconfiguration(start, goal, request);
   const planner::Plan& plan = result.plan;
   const bool planned = result.verdict == planner::PlanVerdict::Planned;
@@ -379,6 +385,12 @@ void addPlanCommand(CLI::App& app, int& exit_code) {
   sub->add_option("--full-budget-joints", args->full_budget_joints,
                   "Joint paths of assemblies with more joints get the --toppling-budget share too (default 6)")
       ->check(CLI::Range(0, kMaxAssemblyModules));  // more joints than any assembly has: none
+  sub->add_option("--joint-time-limit", args->joint_time_limit,
+                  "Seconds OMPL gets for one joint path (default 0.1); a failing path costs this much of --time-limit")
+      ->check(positiveFiniteNumber());
+  sub->add_option("--drive-time-limit", args->drive_time_limit,
+                  "Seconds OMPL gets for one drive (default 0.1); a failing drive costs this much of --time-limit")
+      ->check(positiveFiniteNumber());
   sub->add_flag("--json", args->json,
                 "Print {feasible, verdict, reason, steps, docks, undocks, lower_bound, relaxed_bound, gap, optimal, planning_seconds, duration_s, expanded, seed}");
   sub->callback([args, &exit_code] { exit_code = runPlan(*args); });

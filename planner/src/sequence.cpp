@@ -534,7 +534,8 @@ bool Search::planJoints(const WorldState& world, const std::vector<int>& comp, c
   jr.seed = mixSeed(req_.seed, 2 * step + 1);
   jr.step_valid = step_valid;
   const double left = req_.time_limit - secondsSince(t0_);
-  jr.time_limit = std::max(0.01, std::min(jr.time_limit, left));
+  // What is left of the search, but at least 0.01 s (or the request's own limit, if shorter).
+  jr.time_limit = std::max(std::min(0.01, jr.time_limit), std::min(jr.time_limit, left));
   // A path found (a straight line or OMPL's): it rocks smoothly at the planner's resolution and, where it
   // settles, at the replay's.
   const auto pathHolds = [&](const std::vector<Eigen::VectorXd>& path) {
@@ -650,7 +651,7 @@ bool Search::drive(const WorldState& world, int module, const Pose2& from, const
   dr.bounds = Eigen::Vector4d(-world.floor.size_x / 2, -world.floor.size_y / 2, world.floor.size_x / 2,
                               world.floor.size_y / 2);
   const double left = req_.time_limit - secondsSince(t0_);
-  dr.time_limit = std::max(0.01, std::min(dr.time_limit, left));
+  dr.time_limit = std::max(std::min(0.01, dr.time_limit), std::min(dr.time_limit, left));  // as planJoints
   DriveResult r;
   try {
     r = planDrive(toDrive(from), toDrive(to), valid, limits_, dr);
@@ -1657,6 +1658,11 @@ PlanResult detail::planReconfigurationWith(const Scene& start, const Scene& goal
   if (request.full_budget_joints < 0)
     throw std::invalid_argument("planReconfiguration: full_budget_joints must be >= 0, got " +
                                 std::to_string(request.full_budget_joints));
+  for (const auto& [name, limit] : {std::pair<const char*, double>{"joints.time_limit", request.joints.time_limit},
+                                    std::pair<const char*, double>{"drive.time_limit", request.drive.time_limit}})
+    if (!(limit > 0.0 && std::isfinite(limit)))
+      throw std::invalid_argument(std::string("planReconfiguration: ") + name +
+                                  " must be a positive finite number of seconds, got " + std::to_string(limit));
   // The relaxed search first (docs/planner.md, "The relaxed search"): every plan of the full search is one
   // of its plans, so where it finds none the goal is unreachable, and its cheapest cost bounds every plan.
   // Its cheapest plans are followed first.

@@ -160,6 +160,23 @@ TEST(CliPlan, TopplingBudgetIsAShareOfTheJointBudget) {
   std::filesystem::remove_all(f.dir);
 }
 
+// --joint-time-limit and --drive-time-limit (PlanRequest::joints.time_limit, drive.time_limit): the same
+// minimum here, replayed, and the report's command line repeats them.
+TEST(CliPlan, PerQueryTimeLimitsAreFlags) {
+  const Files f = makeFiles();
+  const json j = planAndReplay(f, "pair.yaml", "pair-side.yaml", "limits", " --joint-time-limit 0.05 --drive-time-limit 0.2");
+  EXPECT_EQ(j["docks"].get<int>() + j["undocks"].get<int>(), 2);
+  EXPECT_TRUE(j["optimal"].get<bool>());
+  const std::string dir = f.path("limits-report");
+  const auto r = runM2r("plan '" + f.path("two-free.yaml") + "' '" + f.path("pair.yaml") +
+                        "' --seed 3 --joint-time-limit 0.05 --drive-time-limit 0.2 --no-replay --report '" + dir + "' --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string html = readText(dir + "/index.html");
+  EXPECT_NE(html.find("--joint-time-limit 0.05"), std::string::npos);
+  EXPECT_NE(html.find("--drive-time-limit 0.2"), std::string::npos);
+  std::filesystem::remove_all(f.dir);
+}
+
 TEST(CliPlan, StartEqualToGoalIsAnEmptyPlan) {
   const Files f = makeFiles();
   const auto r = runM2r("plan '" + f.path("pair.yaml") + "' '" + f.path("pair.yaml") + "' --json");
@@ -260,7 +277,10 @@ TEST(CliPlan, BadInputExitsTwoNamingTheFileAndLine) {
   for (const std::string flags : {"--time-limit -1", "--time-limit 0", "--time-limit nan", "--seed abc", "--seed -3",
                                   "-o ''", "--final ''", "--report ''", "--module ''", "--toppling-budget 1.5",
                                   "--toppling-budget -0.1", "--toppling-budget nan", "--toppling-budget x",
-                                  "--full-budget-joints -1", "--full-budget-joints 1.5", "--full-budget-joints x"}) {
+                                  "--full-budget-joints -1", "--full-budget-joints 1.5", "--full-budget-joints x",
+                                  "--joint-time-limit 0", "--joint-time-limit -0.1", "--joint-time-limit nan",
+                                  "--joint-time-limit inf", "--drive-time-limit 0", "--drive-time-limit x",
+                                  "--drive-time-limit ''"}) {
     r = runM2r("plan '" + f.path("two-free.yaml") + "' '" + f.path("pair.yaml") + "' " + flags);
     EXPECT_EQ(r.exit_code, 2) << flags << ": " << r.out;
     EXPECT_NE(r.err.find(flags.substr(0, flags.find(' '))), std::string::npos) << flags << ": " << r.err;

@@ -671,8 +671,8 @@ def parse_assembly(text: str, source: str = ...) -> Assembly:
 
 def parse_plan_json(text: str, source: str = ...) -> Plan: ...
 
-def plan(start: Any, goal: Any, seed: int = ..., time_limit: float = ..., max_evaluations: int = ..., module: Any = None, every_undock_variant: bool = ..., toppling_budget: float = ..., full_budget_joints: int = ...) -> PlanResult:
-    """Plans the reconfiguration from start to goal (m2r.Scene objects or paths of scene/assembly files), as `m2r plan`. max_evaluations: a budget of successor evaluations (0: none), the same on every machine. every_undock_variant: each joint an undock may turn first is a move of its own (`m2r plan --every-undock-variant`). toppling_budget: the share of OMPL's budget for a joint path whose straight line topples (`m2r plan --toppling-budget`); full_budget_joints: joint paths of assemblies with more joints get that share too (`m2r plan --full-budget-joints`). Releases the GIL; Ctrl-C raises KeyboardInterrupt."""
+def plan(start: Any, goal: Any, seed: int = ..., time_limit: float = ..., max_evaluations: int = ..., module: Any = None, every_undock_variant: bool = ..., toppling_budget: float = ..., full_budget_joints: int = ..., joint_time_limit: float = ..., drive_time_limit: float = ...) -> PlanResult:
+    """Plans the reconfiguration from start to goal (m2r.Scene objects or paths of scene/assembly files), as `m2r plan`. max_evaluations: a budget of successor evaluations (0: none), the same on every machine. every_undock_variant: each joint an undock may turn first is a move of its own (`m2r plan --every-undock-variant`). toppling_budget: the share of OMPL's budget for a joint path whose straight line topples (`m2r plan --toppling-budget`); full_budget_joints: joint paths of assemblies with more joints get that share too (`m2r plan --full-budget-joints`). joint_time_limit, drive_time_limit: seconds of OMPL per joint path and per drive (`m2r plan --joint-time-limit`, `--drive-time-limit`). Releases the GIL; Ctrl-C raises KeyboardInterrupt."""
     ...
 
 def project_onto_loops(model: Model, q: ArrayLike, v: Optional[ArrayLike] = None) -> dict:

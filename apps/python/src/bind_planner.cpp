@@ -165,7 +165,7 @@ void bindPlanner(py::module_& m) {
 
   m.def("plan", [](const py::object& start, const py::object& goal, std::uint64_t seed, double time_limit,
                    int max_evaluations, const py::object& module, bool every_undock_variant, double toppling_budget,
-                   int full_budget_joints) {
+                   int full_budget_joints, double joint_time_limit, double drive_time_limit) {
     if (!(time_limit > 0) || !std::isfinite(time_limit)) throw py::value_error("time_limit: expected a positive finite number of seconds");
     const auto s = sceneArg(start, "start", module);
     const auto g = sceneArg(goal, "goal", module);
@@ -177,6 +177,8 @@ void bindPlanner(py::module_& m) {
     req.every_undock_variant = every_undock_variant;
     req.toppling_budget = toppling_budget;  // planReconfiguration refuses a share outside [0, 1] (ValueError)
     req.full_budget_joints = full_budget_joints;  // and a negative count
+    req.joints.time_limit = joint_time_limit;     // and a per-query limit that is not a positive number
+    req.drive.time_limit = drive_time_limit;
     InterruptGuard guard;
     req.stop = guard.condition();
     planner::PlanResult r;
@@ -202,12 +204,15 @@ void bindPlanner(py::module_& m) {
   }, "start"_a, "goal"_a, "seed"_a = 1, "time_limit"_a = 10.0, "max_evaluations"_a = 0, "module"_a = py::none(),
         "every_undock_variant"_a = false, "toppling_budget"_a = planner::PlanRequest{}.toppling_budget,
         "full_budget_joints"_a = planner::PlanRequest{}.full_budget_joints,
+        "joint_time_limit"_a = planner::PlanRequest{}.joints.time_limit,
+        "drive_time_limit"_a = planner::PlanRequest{}.drive.time_limit,
         "Plans the reconfiguration from start to goal (m2r.Scene objects or paths of scene/assembly files), as "
         "`m2r plan`. max_evaluations: a budget of successor evaluations (0: none), the same on every machine. "
         "every_undock_variant: each joint an undock may turn first is a move of its own (`m2r plan "
         "--every-undock-variant`). toppling_budget: the share of OMPL's budget for a joint path whose straight "
         "line topples (`m2r plan --toppling-budget`); full_budget_joints: joint paths of assemblies with more "
-        "joints get that share too (`m2r plan --full-budget-joints`). Releases the GIL; Ctrl-C raises KeyboardInterrupt.");
+        "joints get that share too (`m2r plan --full-budget-joints`). joint_time_limit, drive_time_limit: seconds "
+        "of OMPL per joint path and per drive (`m2r plan --joint-time-limit`, `--drive-time-limit`). Releases the GIL; Ctrl-C raises KeyboardInterrupt.");
 
   m.def("replay", [](const py::object& start, const PlanHandle& p, const py::object& module) {
     const auto s = sceneArg(start, "start", module);

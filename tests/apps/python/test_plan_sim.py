@@ -104,6 +104,21 @@ def test_toppling_budget_is_the_cli_flag(files, cli_json):
         m2r.plan(str(start), str(goal), full_budget_joints=-1)
 
 
+def test_per_query_time_limits_are_the_cli_flags(files, cli_json):
+    start, goal = files / "two-free.yaml", files / "pair.yaml"
+    out = files / "limits.json"
+    j = cli_json("plan", start, goal, "--seed", 3, "--time-limit", 20, "--joint-time-limit", 0.05,
+                 "--drive-time-limit", 0.2, "-o", out, "--json")
+    r = m2r.plan(str(start), str(goal), seed=3, time_limit=20, joint_time_limit=0.05, drive_time_limit=0.2)
+    assert r.verdict == j["verdict"] == "planned" and r.optimal == j["optimal"]
+    assert without_timing(r.to_json()) == without_timing(out.read_text())
+    # Refused by planReconfiguration, naming PlanRequest's field.
+    for name, field in (("joint_time_limit", r"joints\.time_limit"), ("drive_time_limit", r"drive\.time_limit")):
+        for bad in (0.0, -1.0, float("nan"), float("inf")):
+            with pytest.raises(ValueError, match=field):
+                m2r.plan(str(start), str(goal), **{name: bad})
+
+
 def test_plan_without_a_plan(files):
     r = m2r.plan(str(files / "pair.yaml"), str(files / "two-free.yaml"), time_limit=0.001)
     if not r.feasible:
