@@ -386,7 +386,7 @@ void addPlanCommand(CLI::App& app, int& exit_code) {
                   "Joint paths of assemblies with more joints get the --toppling-budget share too (default 6)")
       ->check(CLI::Range(0, kMaxAssemblyModules));  // more joints than any assembly has: none
   sub->add_option("--joint-time-limit", args->joint_time_limit,
-                  "Seconds OMPL gets for one joint path (default 0.1); a failing path costs this much of --time-limit")
+                  "Seconds OMPL gets for one joint path (default 0.03); a failing path costs this much of --time-limit")
       ->check(positiveFiniteNumber());
   sub->add_option("--drive-time-limit", args->drive_time_limit,
                   "Seconds OMPL gets for one drive (default 0.1); a failing drive costs this much of --time-limit")

@@ -71,8 +71,10 @@ struct PlanRequest {
   /// about a millisecond, and a failing one must not hold the search; docs/performance.md). The seed is
   /// derived from `seed` and the step.
   DriveRequest drive = detail::withTimeLimit(DriveRequest{}, 0.1);
-  /// Per joint path, likewise (0.1 s).
-  JointPlanRequest joints = detail::withTimeLimit(JointPlanRequest{}, 0.1);
+  /// Per joint path, likewise (0.03 s: a failing query costs its whole budget, and failing joint paths are
+  /// most of what an unfinished search spends; on 400 benchmark pairs 0.03 s lost no plan and no verdict
+  /// that 0.1 s gave and decided 8 more within 2 s: docs/performance.md, "Reconfiguration planning").
+  JointPlanRequest joints = detail::withTimeLimit(JointPlanRequest{}, 0.03);
   /// The share of `joints`' budget (time_limit and max_iterations) OMPL gets for a joint path whose straight
   /// line passes a state at which the component cannot stand on the floor (1: the whole budget, 0: OMPL
   /// all but skipped). In the benchmark of docs/performance.md OMPL solved none of 437 such queries at the
