@@ -8,12 +8,14 @@
 //   m2r_plan_search_profile [--n N] [--pairs P] [--seed0 S] [--time-limit T] [--drive-limit D] [--joint-limit J]
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <optional>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "m2r/planner/replay.hpp"
@@ -49,6 +51,8 @@ double quantile(std::vector<double> v, double q) {
 int main(int argc, char** argv) {
   int n = 10, pairs = 10;
   std::uint64_t seed0 = 1;
+  // Drive and joint limits 0.1 s: the settings of the runs in docs/performance.md (PlanRequest's joint
+  // default is 0.03 s now).
   double time_limit = 10, drive_limit = 0.1, joint_limit = 0.1, size = 2.0;
   for (int i = 1; i < argc; ++i) {
     const auto arg = [&](const char* name) { return std::strcmp(argv[i], name) == 0 && i + 1 < argc; };
@@ -65,6 +69,14 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  for (const auto& [flag, value] : {std::pair<const char*, double>{"--time-limit", time_limit},
+                                    std::pair<const char*, double>{"--drive-limit", drive_limit},
+                                    std::pair<const char*, double>{"--joint-limit", joint_limit}})
+    if (!(value > 0 && std::isfinite(value))) {
+      std::fprintf(stderr, "%s: error: %s: expected a positive finite number of seconds, got %s\n", argv[0], flag,
+                   std::to_string(value).c_str());
+      return 2;
+    }
   std::vector<double> times;
   int planned = 0, replay_ok = 0, at_bound = 0;
   for (int k = 0; k < pairs; ++k) {

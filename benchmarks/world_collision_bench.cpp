@@ -2,23 +2,27 @@
 // FCL's own broadphase on the same boxes. docs/performance.md, "World collision".
 //
 // The world: 50 upright modules on a 2.5 x 2.5 m floor, 0.3 m apart on a 7-wide grid. Every iteration moves
-// one module (round robin) to the next of 2 000 seeded poses (up to 0.05 m from its place, up to 1 rad of
-// yaw, motor angle 0: a free module drives with its joint at rest, and any other angle dips a corner of U_b
-// below the floor) and asks whether it collides: no collision, as in most of a planner's queries.
-//
-// A moved module stays where it was moved until its next turn (every pose is its home plus an offset), so
-// every query sees all 50 modules, each up to 0.05 m from home.
+// one module (round robin) to the next of 2 000 seeded poses (up to 0.05 m from its place along x and along
+// y, up to 1 rad of yaw, motor angle 0: a free module drives with its joint at rest, and turning it dips a
+// corner of U_b below the floor) and asks whether it collides: no collision, as in most of a planner's
+// queries. In the queries that move the module inside the world (m2r/check, check_moving, check_module_at;
+// fcl/self, moving), a moved module stays where it was moved until its next turn (every pose is its home
+// plus an offset), so they see all 50 modules, each within 0.071 m of home; the probe queries (m2r/
+// module_probe, fcl/probe) see the others at home.
 //
 // Names: m2r/<query>: check = WorldCollisionChecker::check() of the whole world (every pair, floor and
 // edge); check_moving = check() with that module as `moving`; check_module_at = checkModuleAt() with the
 // module ignored and placed at the pose (a new ModuleProbe per call); module_probe = one ModuleProbe per
-// module made once with the others at home, checked at that module's poses (a drive's validity
-// checker: one probe, many poses). fcl/<query>: what a program written against FCL alone does with the same shrunk boxes,
-// one fcl::CollisionObjectd per box in one fcl::DynamicAABBTreeCollisionManagerd: self = the moved module's
-// objects updated, then the manager's self-collision with a callback that skips pairs of one module and
-// stops at the first contact (check's module pairs, without floor and edge); moving = the moved module's
-// boxes each collided against the manager (check_moving's module pairs). Counter hits: share of iterations
-// that found a collision (0 for this input; the same for both libraries is part of what is compared).
+// module made once with the others at home, checked at that module's poses (a drive's validity checker:
+// one probe, many poses). fcl/<query>: what a program written against FCL alone does with the same shrunk
+// boxes, one fcl::CollisionObjectd per box in a fcl::DynamicAABBTreeCollisionManagerd, with a callback that
+// skips pairs of one module and stops at the first contact (module pairs only: no floor or edge test):
+// self = the moved module's objects updated in the tree, then the tree's self-collision (check's module
+// pairs); moving = the same update, then each of the module's boxes collided against the tree
+// (check_moving's); probe = the tree of every module at home, never updated, and the module's boxes as
+// objects outside it, placed at the pose and collided against the tree, the module's own boxes in the tree
+// skipped (module_probe's query, answered by FCL's broadphase). Counter hits: share of iterations that found
+// a collision (0 for this input, for every query).
 #include <benchmark/benchmark.h>
 
 #include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
@@ -159,6 +163,7 @@ struct Hit {
   bool found = false;
 };
 
+// Contact between boxes of two different modules; stops at the first.
 bool otherModule(fcl::CollisionObjectd* a, fcl::CollisionObjectd* b, void* data) {
   auto* hit = static_cast<Hit*>(data);
   if (a->getUserData() == b->getUserData()) return false;
@@ -182,11 +187,36 @@ void BM_Fcl(benchmark::State& state, int query) {
     Hit hit;
     if (query == 0) {
       fw.manager.collide(&hit, otherModule);
-    } else {
+    } else if (query == 1) {
       for (fcl::CollisionObjectd* o : fw.of_module[static_cast<size_t>(mv.module)]) {
         fw.manager.collide(o, &hit, otherModule);
         if (hit.found) break;
       }
+    }
+    hits += hit.found;
+    ++n;
+  }
+  state.counters["hits"] = n ? static_cast<double>(hits) / static_cast<double>(n) : 0.0;
+}
+
+// The probe's query with FCL alone: the tree of every module at home, never updated; the moving module's
+// boxes are objects of their own (tagged with its index, so that its boxes in the tree are skipped), placed
+// at each pose and collided against the tree.
+void BM_FclProbe(benchmark::State& state) {
+  const Input& in = input();
+  const ModuleSpec& spec = *in.world.spec;
+  FclWorld fw(in.world);
+  FclWorld query(in.world);  // its objects are used outside any tree: one set of boxes per module
+  size_t k = 0;
+  long hits = 0, n = 0;
+  for (auto _ : state) {
+    const Input::Move& mv = in.moves[k];
+    k = (k + 1) % in.moves.size();
+    query.place(spec, mv.module, mv.T, mv.alpha);
+    Hit hit;
+    for (fcl::CollisionObjectd* o : query.of_module[static_cast<size_t>(mv.module)]) {
+      fw.manager.collide(o, &hit, otherModule);
+      if (hit.found) break;
     }
     hits += hit.found;
     ++n;
@@ -200,6 +230,7 @@ BENCHMARK_CAPTURE(BM_M2r, check_module_at, 2)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_M2r, module_probe, 3)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_Fcl, self, 0)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_Fcl, moving, 1)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_FclProbe)->Name("BM_Fcl/probe")->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

@@ -572,7 +572,7 @@ bool Search::planJoints(const WorldState& world, const std::vector<int>& comp, c
           toppling_queries_ += cut ? 1 : 0;
         }
         if (cut) {
-          jr.time_limit = std::max(1e-3, jr.time_limit * req_.toppling_budget);
+          jr.time_limit = std::max(std::min(1e-3, jr.time_limit), jr.time_limit * req_.toppling_budget);  // at least 1 ms, never more than the whole
           if (jr.max_iterations > 0)
             jr.max_iterations = std::max(1u, static_cast<unsigned>(std::lround(jr.max_iterations * req_.toppling_budget)));
         }

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 #include <random>
@@ -570,6 +571,15 @@ TEST(Sequence, WideJointQueriesGetAShareOfTheJointBudget) {
     EXPECT_GE(results[1].plan.docks + results[1].plan.undocks, results[0].plan.docks + results[0].plan.undocks);
   }
   expectRefused("full_budget_joints", "full_budget_joints -1", [](PlanRequest& r) { r.full_budget_joints = -1; });
+}
+
+// OMPL's budget per joint path and per drive (PlanRequest::joints.time_limit, drive.time_limit) must be a
+// positive finite number of seconds: anything else is refused, naming the field.
+TEST(Sequence, PerQueryTimeLimitsMustBePositiveSeconds) {
+  for (const double bad : {0.0, -0.1, std::nan(""), std::numeric_limits<double>::infinity()}) {
+    expectRefused("joints.time_limit", "joints.time_limit " + std::to_string(bad), [bad](PlanRequest& r) { r.joints.time_limit = bad; });
+    expectRefused("drive.time_limit", "drive.time_limit " + std::to_string(bad), [bad](PlanRequest& r) { r.drive.time_limit = bad; });
+  }
 }
 
 // The snake of examples/ rolls every other module a quarter turn about the chain: such a module can
