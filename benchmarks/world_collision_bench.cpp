@@ -55,8 +55,7 @@ Eigen::Isometry3d upright(const ModuleSpec& spec, double x, double y, double yaw
 }
 
 struct Input {
-  WorldState world;
-  std::vector<Eigen::Isometry3d> home;
+  WorldState world;  // every module at home
   struct Move {
     int module;
     Eigen::Isometry3d T;
@@ -71,15 +70,13 @@ const Input& input() {
     i.world.spec = builtinSpecPtr();
     i.world.floor = FloorSpec{2.5, 2.5};
     const ModuleSpec& spec = *i.world.spec;
-    for (int m = 0; m < kModules; ++m) {
-      i.home.push_back(upright(spec, -1.0 + 0.3 * (m % 7), -1.0 + 0.3 * (m / 7), 0));
-      i.world.modules.push_back({"f" + std::to_string(m + 1), i.home.back(), 0.0});
-    }
+    for (int m = 0; m < kModules; ++m)
+      i.world.modules.push_back({"f" + std::to_string(m + 1), upright(spec, -1.0 + 0.3 * (m % 7), -1.0 + 0.3 * (m / 7), 0), 0.0});
     std::mt19937_64 rng(kSeed);
     std::uniform_real_distribution<double> u(-0.05, 0.05);
     for (int k = 0; k < kPoses; ++k) {
       const int m = k % kModules;
-      const Eigen::Vector3d p = i.home[static_cast<size_t>(m)].translation();
+      const Eigen::Vector3d p = i.world.modules[static_cast<size_t>(m)].T_world_module.translation();
       const double dx = u(rng), dy = u(rng), yaw = 20 * u(rng), alpha = 0.0;
       i.moves.push_back({m, upright(spec, p.x() + dx, p.y() + dy, yaw), alpha});
     }
@@ -88,33 +85,40 @@ const Input& input() {
   return in;
 }
 
-void BM_M2r(benchmark::State& state, int query) {
+// The benchmark loop: each iteration asks `collides` about the next move (round robin over the 2 000);
+// counter hits = the share of iterations that found a collision.
+template <class Collides>
+void runMoves(benchmark::State& state, Collides&& collides) {
   const Input& in = input();
-  WorldState w = in.world;
-  WorldCollisionChecker checker(*w.spec, w.floor, w.obstacles);
-  std::vector<WorldCollisionChecker::ModuleProbe> probes;
-  if (query == 3)
-    for (int m = 0; m < w.size(); ++m) probes.push_back(checker.probeModule(w, 0.0, {m}));
   size_t k = 0;
   long hits = 0, n = 0;
   for (auto _ : state) {
-    const Input::Move& mv = in.moves[k];
+    hits += collides(in.moves[k]) ? 1 : 0;
     k = (k + 1) % in.moves.size();
-    bool hit = false;
-    if (query == 3) {
-      hit = probes[static_cast<size_t>(mv.module)].check(mv.T).collision;
-    } else {
-      WorldModule& m = w.modules[static_cast<size_t>(mv.module)];
-      m.T_world_module = mv.T;
-      m.alpha = mv.alpha;
-      if (query == 0) hit = checker.check(w).collision;
-      if (query == 1) hit = checker.check(w, {.moving = {mv.module}}).collision;
-      if (query == 2) hit = checker.checkModuleAt(w, mv.T, mv.alpha, {mv.module}).collision;
-    }
-    hits += hit;
     ++n;
   }
   state.counters["hits"] = n ? static_cast<double>(hits) / static_cast<double>(n) : 0.0;
+}
+
+enum class M2rQuery { Check, CheckMoving, CheckModuleAt, ModuleProbe };
+
+void BM_M2r(benchmark::State& state, M2rQuery query) {
+  WorldState w = input().world;
+  WorldCollisionChecker checker(*w.spec, w.floor, w.obstacles);
+  if (query == M2rQuery::ModuleProbe) {
+    std::vector<WorldCollisionChecker::ModuleProbe> probes;
+    for (int m = 0; m < w.size(); ++m) probes.push_back(checker.probeModule(w, 0.0, {m}));
+    runMoves(state, [&](const Input::Move& mv) { return probes[static_cast<size_t>(mv.module)].check(mv.T).collision; });
+    return;
+  }
+  runMoves(state, [&](const Input::Move& mv) {
+    WorldModule& m = w.modules[static_cast<size_t>(mv.module)];
+    m.T_world_module = mv.T;
+    m.alpha = mv.alpha;
+    if (query == M2rQuery::Check) return checker.check(w).collision;
+    if (query == M2rQuery::CheckMoving) return checker.check(w, {.moving = {mv.module}}).collision;
+    return checker.checkModuleAt(w, mv.T, mv.alpha, {mv.module}).collision;
+  });
 }
 
 // FCL alone: one collision object per shrunk box, tagged with its module.
@@ -173,64 +177,50 @@ bool otherModule(fcl::CollisionObjectd* a, fcl::CollisionObjectd* b, void* data)
   return hit->found;
 }
 
-void BM_Fcl(benchmark::State& state, int query) {
-  const Input& in = input();
-  const ModuleSpec& spec = *in.world.spec;
-  FclWorld fw(in.world);
-  size_t k = 0;
-  long hits = 0, n = 0;
-  for (auto _ : state) {
-    const Input::Move& mv = in.moves[k];
-    k = (k + 1) % in.moves.size();
+// Whether one of `boxes` (objects outside the tree or in it) meets a box of another module in the tree.
+bool anyBoxCollides(fcl::DynamicAABBTreeCollisionManagerd& manager, const std::vector<fcl::CollisionObjectd*>& boxes) {
+  Hit hit;
+  for (fcl::CollisionObjectd* o : boxes) {
+    manager.collide(o, &hit, otherModule);
+    if (hit.found) break;
+  }
+  return hit.found;
+}
+
+enum class FclQuery { Self, Moving, Probe };
+
+void BM_Fcl(benchmark::State& state, FclQuery query) {
+  const ModuleSpec& spec = *input().world.spec;
+  FclWorld fw(input().world);
+  if (query == FclQuery::Probe) {
+    // The probe's query: the tree of every module at home, never updated; the moving module's boxes are
+    // objects of their own (tagged with its index, so that its boxes in the tree are skipped), placed at each
+    // pose and collided against the tree.
+    FclWorld moved(input().world);  // its objects are used outside any tree: one set of boxes per module
+    runMoves(state, [&](const Input::Move& mv) {
+      moved.place(spec, mv.module, mv.T, mv.alpha);
+      return anyBoxCollides(fw.manager, moved.of_module[static_cast<size_t>(mv.module)]);
+    });
+    return;
+  }
+  runMoves(state, [&](const Input::Move& mv) {
+    const std::vector<fcl::CollisionObjectd*>& boxes = fw.of_module[static_cast<size_t>(mv.module)];
     fw.place(spec, mv.module, mv.T, mv.alpha);
-    fw.manager.update(fw.of_module[static_cast<size_t>(mv.module)]);
+    fw.manager.update(boxes);
+    if (query == FclQuery::Moving) return anyBoxCollides(fw.manager, boxes);
     Hit hit;
-    if (query == 0) {
-      fw.manager.collide(&hit, otherModule);
-    } else if (query == 1) {
-      for (fcl::CollisionObjectd* o : fw.of_module[static_cast<size_t>(mv.module)]) {
-        fw.manager.collide(o, &hit, otherModule);
-        if (hit.found) break;
-      }
-    }
-    hits += hit.found;
-    ++n;
-  }
-  state.counters["hits"] = n ? static_cast<double>(hits) / static_cast<double>(n) : 0.0;
+    fw.manager.collide(&hit, otherModule);
+    return hit.found;
+  });
 }
 
-// The probe's query with FCL alone: the tree of every module at home, never updated; the moving module's
-// boxes are objects of their own (tagged with its index, so that its boxes in the tree are skipped), placed
-// at each pose and collided against the tree.
-void BM_FclProbe(benchmark::State& state) {
-  const Input& in = input();
-  const ModuleSpec& spec = *in.world.spec;
-  FclWorld fw(in.world);
-  FclWorld query(in.world);  // its objects are used outside any tree: one set of boxes per module
-  size_t k = 0;
-  long hits = 0, n = 0;
-  for (auto _ : state) {
-    const Input::Move& mv = in.moves[k];
-    k = (k + 1) % in.moves.size();
-    query.place(spec, mv.module, mv.T, mv.alpha);
-    Hit hit;
-    for (fcl::CollisionObjectd* o : query.of_module[static_cast<size_t>(mv.module)]) {
-      fw.manager.collide(o, &hit, otherModule);
-      if (hit.found) break;
-    }
-    hits += hit.found;
-    ++n;
-  }
-  state.counters["hits"] = n ? static_cast<double>(hits) / static_cast<double>(n) : 0.0;
-}
-
-BENCHMARK_CAPTURE(BM_M2r, check, 0)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_M2r, check_moving, 1)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_M2r, check_module_at, 2)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_M2r, module_probe, 3)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_Fcl, self, 0)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_Fcl, moving, 1)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_FclProbe)->Name("BM_Fcl/probe")->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_M2r, check, M2rQuery::Check)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_M2r, check_moving, M2rQuery::CheckMoving)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_M2r, check_module_at, M2rQuery::CheckModuleAt)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_M2r, module_probe, M2rQuery::ModuleProbe)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Fcl, self, FclQuery::Self)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Fcl, moving, FclQuery::Moving)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Fcl, probe, FclQuery::Probe)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
