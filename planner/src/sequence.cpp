@@ -140,6 +140,11 @@ class Search {
   bool restedValid(WorldState& world, const std::vector<int>& comp, const Eigen::VectorXd& alpha, bool check_collision,
                    bool joint_turn);
   bool collisionFree(const WorldState& world, const std::vector<int>& moving);
+  /// An OMPL query's budget of `limit` s: what is left of the search, but at least 0.01 s (or `limit`
+  /// itself, if shorter).
+  double queryBudget(double limit) const {
+    return std::max(std::min(0.01, limit), std::min(limit, req_.time_limit - secondsSince(t0_)));
+  }
   bool planJoints(const WorldState& world, const std::vector<int>& comp, const Eigen::VectorXd& target,
                   std::uint64_t step, Action& action, WorldState& out);
   std::optional<Pose2> parkingPose(const WorldState& world, int module);
@@ -533,9 +538,7 @@ bool Search::planJoints(const WorldState& world, const std::vector<int>& comp, c
   JointPlanRequest jr = req_.joints;
   jr.seed = mixSeed(req_.seed, 2 * step + 1);
   jr.step_valid = step_valid;
-  const double left = req_.time_limit - secondsSince(t0_);
-  // What is left of the search, but at least 0.01 s (or the request's own limit, if shorter).
-  jr.time_limit = std::max(std::min(0.01, jr.time_limit), std::min(jr.time_limit, left));
+  jr.time_limit = queryBudget(jr.time_limit);
   // A path found (a straight line or OMPL's): it rocks smoothly at the planner's resolution and, where it
   // settles, at the replay's.
   const auto pathHolds = [&](const std::vector<Eigen::VectorXd>& path) {
@@ -650,8 +653,7 @@ bool Search::drive(const WorldState& world, int module, const Pose2& from, const
   dr.seed = mixSeed(req_.seed, 2 * step);
   dr.bounds = Eigen::Vector4d(-world.floor.size_x / 2, -world.floor.size_y / 2, world.floor.size_x / 2,
                               world.floor.size_y / 2);
-  const double left = req_.time_limit - secondsSince(t0_);
-  dr.time_limit = std::max(std::min(0.01, dr.time_limit), std::min(dr.time_limit, left));  // as planJoints
+  dr.time_limit = queryBudget(dr.time_limit);
   DriveResult r;
   try {
     r = planDrive(toDrive(from), toDrive(to), valid, limits_, dr);

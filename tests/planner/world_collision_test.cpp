@@ -449,9 +449,10 @@ TEST(WorldCollision, GroupProbeKeepsARigidPairThatCollides) {
 
 TEST(WorldCollision, FiftyModulesTheThreeQueriesAgree) {
   // 50 modules on a 2.5 x 2.5 m grid, 0.3 m apart (no collision), the planner's pattern: one module moves
-  // (up to 0.25 m and 1.25 rad, so that it often meets a neighbour, dips U_b below the floor or leaves it), and the moving one is
-  // checked three ways: the whole world, check() with it as the moving module, and checkModuleAt with it
-  // ignored and placed again. They must agree at every pose. (How fast each is: benchmarks/world_collision_bench.cpp.)
+  // (up to 0.25 m and 1.25 rad, so that it often meets a neighbour, dips U_b below the floor or leaves it),
+  // and the moving one is checked three ways: the whole world, check() with it as the moving module, and
+  // checkModuleAt with it ignored and placed again. They must agree at every pose. (How fast each is:
+  // benchmarks/world_collision_bench.cpp.)
   std::vector<Eigen::Isometry3d> poses;
   for (int i = 0; i < 50; ++i) poses.push_back(upright(-1.0 + 0.3 * (i % 7), -1.0 + 0.3 * (i / 7)));
   WorldState w = freeModules(poses, FloorSpec{2.5, 2.5});
@@ -470,9 +471,10 @@ TEST(WorldCollision, FiftyModulesTheThreeQueriesAgree) {
     const WorldCollisionResult full = checker.check(w);
     const WorldCollisionResult moving = checker.check(w, {.moving = {m}});
     const WorldCollisionResult at = checker.checkModuleAt(w, T, alpha, {m});
-    ASSERT_EQ(full.collision, moving.collision) << "seed " << seed << ", round " << k << ", module " << m << ": " << full.what << " | " << moving.what;
-    ASSERT_EQ(moving.collision, at.collision) << "seed " << seed << ", round " << k << ", module " << m << ": " << moving.what << " | " << at.what;
-    ASSERT_EQ(moving.contact, at.contact) << "seed " << seed << ", round " << k << ": " << moving.what << " | " << at.what;
+    const std::string where = "seed " + std::to_string(seed) + ", round " + std::to_string(k) + ", module " + std::to_string(m);
+    ASSERT_EQ(full.collision, moving.collision) << where << ": " << full.what << " | " << moving.what;
+    ASSERT_EQ(moving.collision, at.collision) << where << ": " << moving.what << " | " << at.what;
+    ASSERT_EQ(moving.contact, at.contact) << where << ": " << moving.what << " | " << at.what;
     ++seen[moving.contact];
     w.modules[m].T_world_module = poses[m];
     w.modules[m].alpha = 0;
